@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.25)
+project(aedem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(AEDEM_WERROR "Treat warnings as errors (CI)" OFF)
+option(AEDEM_NATIVE "Optimise for the building machine's CPU" ON)
+option(AEDEM_BUILD_TESTS "Build the tests" ON)
+option(AEDEM_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_library(aedem_warnings INTERFACE)
+target_compile_options(aedem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(AEDEM_WERROR)
+  target_compile_options(aedem_warnings INTERFACE -Werror)
+endif()
+if(AEDEM_NATIVE)
+  target_compile_options(aedem_warnings INTERFACE -march=native)
+endif()
+
+# Version string stored in every output file.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE AEDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT AEDEM_GIT)
+  set(AEDEM_GIT "unknown")
+endif()
+configure_file(core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/core/version.hpp @ONLY)
+
+# core + kernels: no file formats
+add_library(aedem_core STATIC
+  core/cell_grid.cpp
+  core/leapfrog.cpp
+  core/bond_factory.cpp
+  core/critical_timestep.cpp
+  core/specimen_generator.cpp
+  core/measurements.cpp
+  kernels/reference/reference_kernel.cpp
+)
+target_include_directories(aedem_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(aedem_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE aedem_warnings)
+
+# io: case files, CSV, HDF5, the run driver
+add_library(aedem_io STATIC
+  io/case_schema.cpp
+  io/case_config.cpp
+  io/csv_reader.cpp
+  io/scene_builder.cpp
+  io/h5_writer.cpp
+  io/results_file.cpp
+  io/progress.cpp
+  io/run_driver.cpp
+)
+target_include_directories(aedem_io PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(aedem_io PUBLIC aedem_core tomlplusplus::tomlplusplus fmt::fmt ${HDF5_C_LIBRARIES}
+                      PRIVATE aedem_warnings)
+
+add_executable(aedem io/main.cpp)
+target_link_libraries(aedem PRIVATE aedem_io CLI11::CLI11 aedem_warnings)
+set_target_properties(aedem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(AEDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AEDEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

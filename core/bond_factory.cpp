@@ -1,0 +1,84 @@
+#include "core/bond_factory.hpp"
+
+#include "core/cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aedem {
+
+double draw_positive_strength(Random &rng, double mean, double sd) {
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+        const double v = rng.normal(mean, sd);
+        if (v > 0.0) return v;
+    }
+    return mean > 0.0 ? mean : 1.0; // unreachable for sane input; the case table rejects mean <= 0
+}
+
+void add_bond(Scene &s, std::uint32_t a, std::uint32_t b, const BondRecipe &recipe,
+              double tensile_strength, double shear_strength) {
+    constexpr double pi = 3.14159265358979323846;
+    const ParticleStore &p = s.particles;
+    BondStore &bd = s.bonds;
+    const double ra = p.radius[a], rb = p.radius[b];
+    const double R = recipe.radius_ratio * std::min(ra, rb);
+    const double area = pi * R * R, I = pi * R * R * R * R / 4.0, J = 2.0 * I;
+    const double length = ra + rb;
+    const double kn = s.material.youngs_modulus * area / length;
+    const double ks = s.material.ks_over_kn * kn;
+    const std::size_t n = bd.size();
+    bd.resize(n + 1);
+    bd.i[n] = a;
+    bd.j[n] = b;
+    bd.id[n] = static_cast<std::uint32_t>(n);
+    bd.rest_distance[n] = norm(p.position(b) - p.position(a));
+    bd.disk_radius[n] = R;
+    bd.kn[n] = kn;
+    bd.ks[n] = ks;
+    bd.k_twist[n] = ks * J / area;
+    bd.k_bend[n] = kn * I / area;
+    bd.tensile_strength[n] = tensile_strength;
+    bd.shear_strength[n] = shear_strength;
+    bd.fn[n] = bd.fsx[n] = bd.fsy[n] = bd.fsz[n] = 0.0;
+    bd.mn[n] = bd.msx[n] = bd.msy[n] = bd.msz[n] = 0.0;
+    bd.kappa[n] = 0.0;
+}
+
+std::size_t bond_touching_pairs(Scene &s, double gap_ratio, const BondRecipe &recipe, Random &rng) {
+    const ParticleStore &p = s.particles;
+    double r_max = 0.0;
+    for (double r : p.radius) r_max = std::max(r_max, r);
+    CellGrid grid;
+    const double margin = gap_ratio * 2.0 * r_max;
+    grid.build(p, 2.0 * r_max + margin);
+    PairList pairs;
+    grid.find_pairs(p, margin, pairs);
+    std::size_t made = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::uint32_t a = pairs.i[k], b = pairs.j[k];
+        const double gap = norm(p.position(b) - p.position(a)) - p.radius[a] - p.radius[b];
+        if (gap > gap_ratio * (p.radius[a] + p.radius[b])) continue;
+        const double t = draw_positive_strength(rng, recipe.tensile_mean, recipe.tensile_sd);
+        const double sh = draw_positive_strength(rng, recipe.shear_mean, recipe.shear_sd);
+        add_bond(s, a, b, recipe, t, sh);
+        ++made;
+    }
+    return made;
+}
+
+std::size_t bond_pairs(Scene &s, const std::vector<std::pair<std::uint32_t, std::uint32_t>> &pairs,
+                       const BondRecipe &recipe, Random &rng) {
+    for (const auto &[a, b] : pairs) {
+        const double t = draw_positive_strength(rng, recipe.tensile_mean, recipe.tensile_sd);
+        const double sh = draw_positive_strength(rng, recipe.shear_mean, recipe.shear_sd);
+        add_bond(s, a, b, recipe, t, sh);
+    }
+    return pairs.size();
+}
+
+void finish_bonds(Scene &s) {
+    s.initial_bond_count = s.bonds.size();
+    s.breaks.reserve(s.bonds.size());
+}
+
+} // namespace aedem

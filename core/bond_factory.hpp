@@ -1,0 +1,35 @@
+#pragma once
+// Making parallel bonds: constants from SPEC 4, strengths drawn per bond.
+#include "core/random.hpp"
+#include "core/scene.hpp"
+
+#include <utility>
+#include <vector>
+
+namespace aedem {
+
+struct BondRecipe {
+    double radius_ratio = 1.0;        // lambda
+    double tensile_mean = 100e6, tensile_sd = 10e6; // Pa
+    double shear_mean = 100e6, shear_sd = 10e6;     // Pa
+};
+
+// Draw from N(mean, sd), redrawn while <= 0 (SPEC 4).
+double draw_positive_strength(Random &rng, double mean, double sd);
+
+// Adds one bond between particle indices a and b, at rest at their current distance.
+void add_bond(Scene &scene, std::uint32_t a, std::uint32_t b, const BondRecipe &recipe,
+              double tensile_strength, double shear_strength);
+
+// Bonds every pair whose gap is at most gap_ratio * (rA + rB). Returns the count.
+std::size_t bond_touching_pairs(Scene &scene, double gap_ratio, const BondRecipe &recipe,
+                                Random &rng);
+
+// Bonds the given pairs (particle indices).
+std::size_t bond_pairs(Scene &scene, const std::vector<std::pair<std::uint32_t, std::uint32_t>> &pairs,
+                       const BondRecipe &recipe, Random &rng);
+
+// Reserves the break log for every bond now present (each breaks at most once).
+void finish_bonds(Scene &scene);
+
+} // namespace aedem

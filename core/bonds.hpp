@@ -1,0 +1,55 @@
+#pragma once
+// Structure-of-arrays parallel-bond storage (SPEC 4). Geometric constants are
+// computed once when the bond is made; the effective (undamaged) state is
+// what the damage law reads, the transmitted state is (1 - D) times it.
+#include "core/aligned.hpp"
+
+#include <cstdint>
+
+namespace aedem {
+
+struct BondStore {
+    // topology
+    AlignedVector<std::uint32_t> i, j;   // particle indices (i < j not required)
+    AlignedVector<std::uint32_t> id;     // permanent bond id
+    // constants
+    AlignedVector<double> rest_distance; // centre distance when bonded (m)
+    AlignedVector<double> disk_radius;   // R = lambda min(rA, rB) (m)
+    AlignedVector<double> kn, ks;        // normal, shear stiffness (N/m)
+    AlignedVector<double> k_twist, k_bend; // twisting, bending stiffness (N m/rad)
+    AlignedVector<double> tensile_strength, shear_strength; // Pa
+    // effective state (undamaged)
+    AlignedVector<double> fn;            // normal force, compression positive (N)
+    AlignedVector<double> fsx, fsy, fsz; // shear force on particle j (N)
+    AlignedVector<double> mn;            // twisting moment on j about n (N m)
+    AlignedVector<double> msx, msy, msz; // bending moment on j (N m)
+    AlignedVector<double> kappa;         // damage history: max loading ratio
+
+    std::size_t size() const { return i.size(); }
+
+    template <class F> void for_each_array(F &&f) {
+        f(i); f(j); f(id);
+        for (auto *a : {&rest_distance, &disk_radius, &kn, &ks, &k_twist, &k_bend,
+                        &tensile_strength, &shear_strength, &fn, &fsx, &fsy, &fsz, &mn, &msx,
+                        &msy, &msz, &kappa})
+            f(*a);
+    }
+
+    void resize(std::size_t n) {
+        for_each_array([n](auto &a) { a.resize(n); });
+    }
+
+    // Keeps the bonds whose flag is set, preserving order (deterministic).
+    template <class Keep> void compact(const Keep &keep) {
+        std::size_t out = 0;
+        const std::size_t n = size();
+        for (std::size_t b = 0; b < n; ++b) {
+            if (!keep[b]) continue;
+            if (out != b) for_each_array([b, out](auto &a) { a[out] = a[b]; });
+            ++out;
+        }
+        resize(out);
+    }
+};
+
+} // namespace aedem

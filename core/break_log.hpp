@@ -1,0 +1,51 @@
+#pragma once
+// Append-only log of bond breaks (SPEC 6). Every bond breaks at most once, so
+// storage for all of them is reserved up front and an atomic cursor makes
+// appends lock-free and safe from inside an OpenMP parallel region.
+#include <atomic>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+namespace aedem {
+
+enum class BreakMode : std::uint8_t { tensile = 0, shear = 1 };
+
+struct BreakRecord {
+    std::int64_t step;
+    double time;            // s
+    std::uint32_t bond;     // permanent bond id
+    std::uint32_t i, j;     // permanent particle ids
+    double x, y, z;         // bond centre (m)
+    BreakMode mode;
+    double sigma, tau;      // effective stresses at the break (Pa)
+    double energy;          // strain energy released: bond energy just before the break (J)
+};
+
+class BreakLog {
+  public:
+    BreakLog() = default;
+    BreakLog(const BreakLog &o) : records_(o.records_), cursor_(o.cursor_.load()) {}
+    BreakLog &operator=(const BreakLog &o) {
+        records_ = o.records_;
+        cursor_.store(o.cursor_.load());
+        return *this;
+    }
+    void reserve(std::size_t capacity) {
+        records_.assign(capacity, BreakRecord{});
+        cursor_.store(0, std::memory_order_relaxed);
+    }
+    void append(const BreakRecord &r) {
+        const std::size_t slot = cursor_.fetch_add(1, std::memory_order_relaxed);
+        if (slot >= records_.size()) throw std::logic_error("break log overflow: more breaks than bonds");
+        records_[slot] = r;
+    }
+    std::size_t size() const { return cursor_.load(std::memory_order_acquire); }
+    const BreakRecord &operator[](std::size_t k) const { return records_[k]; }
+
+  private:
+    std::vector<BreakRecord> records_;
+    std::atomic<std::size_t> cursor_{0};
+};
+
+} // namespace aedem

@@ -1,0 +1,46 @@
+#include "core/measurements.hpp"
+
+namespace aedem {
+
+double platen_strain(const Scene &s, const LoadFrame &f) {
+    if (!f.valid()) return 0.0;
+    const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
+    const Platen &top = s.platens[static_cast<std::size_t>(f.top)];
+    const double height = dot(s.platen_position(top) - s.platen_position(bottom), bottom.normal);
+    return (f.initial_height - height) / f.initial_height;
+}
+
+double platen_stress(const Scene &s, const LoadFrame &f, int k) {
+    if (!f.valid() || k < 0) return 0.0;
+    const Platen &p = s.platens[static_cast<std::size_t>(k)];
+    return dot(p.force_on_particles, p.normal) / f.area;
+}
+
+Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy) {
+    Observables o;
+    o.step = s.step;
+    o.time = s.time;
+    o.strain = platen_strain(s, f);
+    o.stress_top = platen_stress(s, f, f.top);
+    o.stress_bottom = platen_stress(s, f, f.bottom);
+    o.bonds_broken = static_cast<double>(s.breaks.size());
+    o.bond_strain_energy = s.totals.bond_strain_energy;
+    o.contact_strain_energy = s.totals.contact_strain_energy;
+    o.kinetic_energy = kinetic_energy;
+    for (const Platen &p : s.platens) o.platen_work += p.work;
+    o.bond_count = static_cast<double>(s.bonds.size());
+    o.contact_count = static_cast<double>(s.contacts.size());
+    return o;
+}
+
+Momentum total_momentum(const ParticleStore &p) {
+    Momentum m;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec3d lin = p.velocity(i) * p.mass[i];
+        m.linear += lin;
+        m.angular += cross(p.position(i), lin) + p.spin(i) * p.inertia(i);
+    }
+    return m;
+}
+
+} // namespace aedem

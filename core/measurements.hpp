@@ -1,0 +1,41 @@
+#pragma once
+// Macroscopic measurements of a loading test (SPEC 5): strain from the platen
+// approach, axial stress from each platen's force over the initial area.
+#include "core/scene.hpp"
+
+namespace aedem {
+
+struct LoadFrame {
+    int top = -1, bottom = -1; // platen indices, -1 if absent
+    double initial_height = 0.0; // H0 (m)
+    double area = 0.0;           // loaded area (m^2)
+    bool valid() const { return top >= 0 && bottom >= 0 && initial_height > 0.0 && area > 0.0; }
+};
+
+struct Observables {
+    std::int64_t step = 0;
+    double time = 0.0;
+    double strain = 0.0;          // platen approach / H0
+    double stress_top = 0.0;      // Pa, compression positive
+    double stress_bottom = 0.0;   // Pa, compression positive
+    double bonds_broken = 0.0;    // cumulative count
+    double bond_strain_energy = 0.0;    // J (paper eq. 3, intact bonds)
+    double contact_strain_energy = 0.0; // J
+    double kinetic_energy = 0.0;  // J, translational + rotational
+    double platen_work = 0.0;     // J, work done by the platens on the particles
+    double bond_count = 0.0;
+    double contact_count = 0.0;
+};
+
+double platen_strain(const Scene &scene, const LoadFrame &frame);
+// Compressive stress the particles put on platen k (force along its inward normal / area).
+double platen_stress(const Scene &scene, const LoadFrame &frame, int platen);
+
+Observables measure(const Scene &scene, const LoadFrame &frame, double kinetic_energy);
+
+struct Momentum {
+    Vec3d linear, angular; // angular about the origin, spin included
+};
+Momentum total_momentum(const ParticleStore &p);
+
+} // namespace aedem

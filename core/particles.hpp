@@ -1,0 +1,59 @@
+#pragma once
+// Structure-of-arrays particle storage. Index order may change (Morton
+// reordering); `id` is the particle's permanent identity and is what every
+// output file refers to.
+#include "core/aligned.hpp"
+#include "core/vec3.hpp"
+
+#include <cstdint>
+
+namespace aedem {
+
+enum class Motion : std::uint8_t { free = 0, fixed = 1, driven = 2 };
+
+struct ParticleStore {
+    AlignedVector<double> x, y, z;        // position at step n (m)
+    AlignedVector<double> vx, vy, vz;     // velocity at step n - 1/2 (m/s)
+    AlignedVector<double> wx, wy, wz;     // angular velocity at n - 1/2 (rad/s)
+    AlignedVector<double> fx, fy, fz;     // force at step n (N)
+    AlignedVector<double> tx, ty, tz;     // torque at step n (N m)
+    AlignedVector<double> radius;         // m
+    AlignedVector<double> mass;           // kg
+    AlignedVector<double> inv_mass;       // 1/kg, 0 for fixed and driven
+    AlignedVector<double> inv_inertia;    // 1/(kg m^2), 0 for fixed and driven
+    AlignedVector<std::uint8_t> motion;   // Motion
+    AlignedVector<std::uint32_t> id;      // permanent identity
+
+    std::size_t size() const { return x.size(); }
+
+    void resize(std::size_t n) {
+        for (auto *a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
+                        &radius, &mass, &inv_mass, &inv_inertia})
+            a->assign(n, 0.0);
+        motion.assign(n, static_cast<std::uint8_t>(Motion::free));
+        id.resize(n);
+        for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
+    }
+
+    Vec3d position(std::size_t i) const { return {x[i], y[i], z[i]}; }
+    Vec3d velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
+    Vec3d spin(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
+
+    void add_force(std::size_t i, const Vec3d &f) { fx[i] += f.x; fy[i] += f.y; fz[i] += f.z; }
+    void add_torque(std::size_t i, const Vec3d &t) { tx[i] += t.x; ty[i] += t.y; tz[i] += t.z; }
+
+    // Mass and inertia of a solid sphere (SPEC 2: I = 2/5 m r^2).
+    void set_sphere(std::size_t i, double r, double density) {
+        radius[i] = r;
+        mass[i] = density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+        refresh_inverse(i);
+    }
+    void refresh_inverse(std::size_t i) {
+        const bool dynamic = motion[i] == static_cast<std::uint8_t>(Motion::free);
+        inv_mass[i] = dynamic ? 1.0 / mass[i] : 0.0;
+        inv_inertia[i] = dynamic ? 1.0 / (0.4 * mass[i] * radius[i] * radius[i]) : 0.0;
+    }
+    double inertia(std::size_t i) const { return 0.4 * mass[i] * radius[i] * radius[i]; }
+};
+
+} // namespace aedem

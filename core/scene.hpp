@@ -1,0 +1,68 @@
+#pragma once
+// What exists in a simulation: particles, bonds, contacts, platens, the laws'
+// parameters and the running counters. Built by io/ from a case file; stepped
+// by a kernel. No file formats here.
+#include "core/bonds.hpp"
+#include "core/break_log.hpp"
+#include "core/contacts.hpp"
+#include "core/particles.hpp"
+#include "kernels/laws/damage_law.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace aedem {
+
+// A rigid plane with a prescribed velocity. Particles touch it from the side
+// its normal points to.
+struct Platen {
+    std::string name;
+    Vec3d point;    // a point on the plane at time 0 (m)
+    Vec3d normal;   // unit normal pointing into the specimen
+    Vec3d velocity; // prescribed (m/s)
+    double friction = 0.0;
+    WallContactStore contacts;
+    // per-step results
+    Vec3d force_on_particles; // sum of contact forces the platen exerts (N)
+    double work = 0.0;        // work done by the platen on the particles (J)
+};
+
+struct MaterialParams {
+    double youngs_modulus = 30e9; // E0 (Pa)
+    double ks_over_kn = 0.4;
+    double friction = 0.5;        // particle-particle
+    double damping_ratio = 0.0;   // zeta of the contact dashpots
+};
+
+// Running totals of one step, filled by the kernel.
+struct StepTotals {
+    double bond_strain_energy = 0.0;
+    double contact_strain_energy = 0.0;
+    std::size_t breaks_this_step = 0;
+};
+
+struct Scene {
+    ParticleStore particles;
+    BondStore bonds;
+    ContactStore contacts;
+    std::vector<Platen> platens;
+    MaterialParams material;
+    DamageLaw damage;
+    Vec3d gravity{0, 0, 0};
+    double dt = 0.0;
+    std::int64_t step = 0;
+    double time = 0.0;
+    BreakLog breaks;
+    StepTotals totals;
+    std::size_t initial_bond_count = 0;
+
+    Vec3d platen_position(const Platen &p) const { return p.point + p.velocity * time; }
+};
+
+// Contact stiffness kn = pi Dp E0 / 4 with Dp = rA + rB (SPEC 3).
+inline double contact_normal_stiffness(double youngs, double ra, double rb) {
+    return 3.14159265358979323846 * (ra + rb) * youngs / 4.0;
+}
+
+} // namespace aedem

@@ -1,0 +1,236 @@
+#include "core/specimen_generator.hpp"
+
+#include "core/cell_grid.hpp"
+#include "core/random.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace aedem {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+double box_volume(const Vec3d &b) { return b.x * b.y * b.z; }
+
+double sphere_volume_sum(const std::vector<double> &radius, double scale) {
+    double v = 0.0;
+    for (double r : radius) v += 4.0 / 3.0 * pi * std::pow(r * scale, 3);
+    return v;
+}
+
+// Harmonic overlap energy E = 1/2 sum overlap^2 (pairs and box faces) and its
+// forces, over a Verlet list built with a skin.
+struct OverlapSystem {
+    ParticleStore &p;
+    Vec3d box;
+    double skin;
+    CellGrid grid;
+    PairList pairs;
+    std::vector<Vec3d> at_build;
+
+    void rebuild() {
+        double r_max = 0.0;
+        for (double r : p.radius) r_max = std::max(r_max, r);
+        grid.build(p, 2.0 * r_max + skin);
+        grid.find_pairs(p, skin, pairs);
+        at_build.resize(p.size());
+        for (std::size_t i = 0; i < p.size(); ++i) at_build[i] = p.position(i);
+    }
+    void maybe_rebuild() {
+        double worst = 0.0;
+        for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, norm2(p.position(i) - at_build[i]));
+        if (4.0 * worst > 0.25 * skin * skin) rebuild(); // moved more than skin/2... conservatively skin/4 each
+    }
+    // Fills p.f{x,y,z}; returns the largest overlap.
+    double forces() {
+        std::fill(p.fx.begin(), p.fx.end(), 0.0);
+        std::fill(p.fy.begin(), p.fy.end(), 0.0);
+        std::fill(p.fz.begin(), p.fz.end(), 0.0);
+        double worst = 0.0;
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+            const std::uint32_t a = pairs.i[k], b = pairs.j[k];
+            const Vec3d d = p.position(b) - p.position(a);
+            const double dist = norm(d);
+            const double overlap = p.radius[a] + p.radius[b] - dist;
+            if (overlap <= 0.0 || dist <= 0.0) continue;
+            worst = std::max(worst, overlap);
+            const Vec3d f = d * (overlap / dist);
+            p.add_force(b, f);
+            p.add_force(a, -f);
+        }
+        const double lim[3] = {box.x, box.y, box.z};
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double c[3] = {p.x[i], p.y[i], p.z[i]};
+            AlignedVector<double> *f[3] = {&p.fx, &p.fy, &p.fz};
+            for (int d = 0; d < 3; ++d) {
+                const double r = p.radius[i];
+                const double lo = r - c[d], hi = c[d] + r - lim[d];
+                if (lo > 0.0) { (*f[d])[i] += lo; worst = std::max(worst, lo); }
+                if (hi > 0.0) { (*f[d])[i] -= hi; worst = std::max(worst, hi); }
+            }
+        }
+        return worst;
+    }
+};
+
+// FIRE minimisation (Bitzek et al. 2006) of the overlap energy, unit masses
+// and stiffness. Stops when the largest overlap or the largest net force is
+// below `tol` (the packing is either overlap-free or jammed in equilibrium).
+int fire_relax(OverlapSystem &sys, double tol, int max_iterations, double &worst_overlap) {
+    ParticleStore &p = sys.p;
+    const std::size_t n = p.size();
+    for (auto *a : {&p.vx, &p.vy, &p.vz}) std::fill(a->begin(), a->end(), 0.0);
+    double dt = 0.05, alpha = 0.1;
+    const double dt_max = 0.2;
+    int positive = 0, it = 0;
+    sys.rebuild();
+    worst_overlap = sys.forces();
+    for (; it < max_iterations; ++it) {
+        double fmax2 = 0.0, power = 0.0, v2 = 0.0, f2 = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec3d f{p.fx[i], p.fy[i], p.fz[i]}, v = p.velocity(i);
+            fmax2 = std::max(fmax2, norm2(f));
+            power += dot(f, v);
+            v2 += norm2(v);
+            f2 += norm2(f);
+        }
+        if (worst_overlap < tol || std::sqrt(fmax2) < tol) break;
+        const double mix = f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0;
+        if (power > 0.0) {
+            for (std::size_t i = 0; i < n; ++i) {
+                p.vx[i] = (1.0 - alpha) * p.vx[i] + mix * p.fx[i];
+                p.vy[i] = (1.0 - alpha) * p.vy[i] + mix * p.fy[i];
+                p.vz[i] = (1.0 - alpha) * p.vz[i] + mix * p.fz[i];
+            }
+            if (++positive > 5) { dt = std::min(dt * 1.1, dt_max); alpha *= 0.99; }
+        } else {
+            positive = 0;
+            dt *= 0.5;
+            alpha = 0.1;
+            for (auto *a : {&p.vx, &p.vy, &p.vz}) std::fill(a->begin(), a->end(), 0.0);
+        }
+        // semi-implicit Euler step with unit mass
+        for (std::size_t i = 0; i < n; ++i) {
+            p.vx[i] += dt * p.fx[i]; p.vy[i] += dt * p.fy[i]; p.vz[i] += dt * p.fz[i];
+            p.x[i] += dt * p.vx[i]; p.y[i] += dt * p.vy[i]; p.z[i] += dt * p.vz[i];
+        }
+        sys.maybe_rebuild();
+        worst_overlap = sys.forces();
+    }
+    return it;
+}
+
+} // namespace
+
+std::vector<double> draw_diameters(const GeneratorSettings &s, std::uint64_t seed) {
+    Random rng(seed);
+    const double lo = s.diameter_min_ratio * s.diameter_mean, hi = s.diameter_max_ratio * s.diameter_mean;
+    const double sd = s.diameter_sd_ratio * s.diameter_mean;
+    std::vector<double> d;
+    auto draw = [&] {
+        for (;;) {
+            const double v = sd > 0.0 ? rng.normal(s.diameter_mean, sd) : s.diameter_mean;
+            if (v >= lo && v <= hi) return v;
+        }
+    };
+    if (s.solid_fraction > 0.0) {
+        const double target = s.solid_fraction * box_volume(s.box);
+        double vol = 0.0;
+        while (vol < target) {
+            d.push_back(draw());
+            vol += pi / 6.0 * std::pow(d.back(), 3);
+        }
+    } else {
+        for (std::int64_t k = 0; k < s.count; ++k) d.push_back(draw());
+    }
+    return d;
+}
+
+GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<double> diameters = draw_diameters(s, s.seed);
+    const std::size_t n = diameters.size();
+    ParticleStore p;
+    p.resize(n);
+    Random rng(s.seed ^ 0x5bd1e995ULL);
+    for (std::size_t i = 0; i < n; ++i) p.radius[i] = 0.5 * diameters[i];
+    const std::vector<double> full_radius(p.radius.begin(), p.radius.end());
+    const double full_fraction = sphere_volume_sum(full_radius, 1.0) / box_volume(s.box);
+    if (full_fraction > 0.74)
+        throw std::invalid_argument("the spheres fill more than 74% of the box: no packing exists");
+    // Start dilute (solid fraction 0.2) at random places, grow to full size.
+    double scale = std::min(1.0, std::cbrt(0.2 / full_fraction));
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = full_radius[i] * scale;
+        p.x[i] = rng.uniform(r, s.box.x - r);
+        p.y[i] = rng.uniform(r, s.box.y - r);
+        p.z[i] = rng.uniform(r, s.box.z - r);
+    }
+    GeneratorReport rep;
+    const double tol = s.overlap_tolerance * s.diameter_mean;
+    OverlapSystem sys{p, s.box, 0.2 * s.diameter_mean, {}, {}, {}};
+    // Grow in a few stages (a fast quench from random positions at full size
+    // leaves large overlaps to resolve at once), then relax at full size.
+    int iterations = 0;
+    double worst = 0.0;
+    const int stages = 8;
+    for (int stage = 1; stage <= stages; ++stage) {
+        const double f = scale + (1.0 - scale) * stage / stages;
+        for (std::size_t i = 0; i < n; ++i) p.radius[i] = full_radius[i] * f;
+        const int budget = stage == stages ? std::max(1, s.max_sweeps - iterations) : std::max(1, s.max_sweeps / (4 * stages));
+        iterations += fire_relax(sys, stage == stages ? tol : 1e-3 * s.diameter_mean, budget, worst);
+    }
+    rep.sweeps = iterations;
+    rep.largest_overlap_relaxed = worst / s.diameter_mean;
+
+    // The contacts of the relaxed packing (within the bonding tolerance):
+    // these pairs are the ones the paper bonds.
+    GeneratedSpecimen out;
+    double r_max = 0.0;
+    for (double r : p.radius) r_max = std::max(r_max, r);
+    const double margin = s.contact_gap_ratio * 2.0 * r_max;
+    sys.grid.build(p, 2.0 * r_max + margin);
+    sys.grid.find_pairs(p, margin, sys.pairs);
+    double shrink = 1.0;
+    for (std::size_t k = 0; k < sys.pairs.size(); ++k) {
+        const std::uint32_t a = sys.pairs.i[k], b = sys.pairs.j[k];
+        const double dist = norm(p.position(b) - p.position(a));
+        const double reach = p.radius[a] + p.radius[b];
+        shrink = std::min(shrink, dist / reach);
+        if (dist - reach <= s.contact_gap_ratio * reach) out.contacts.emplace_back(a, b);
+    }
+    // Shrink every radius by the same factor so that nothing overlaps: the
+    // bonds are then made at rest and the specimen holds no locked-in stress.
+    const double lim[3] = {s.box.x, s.box.y, s.box.z};
+    for (std::size_t i = 0; i < n; ++i) {
+        const double c[3] = {p.x[i], p.y[i], p.z[i]};
+        for (int d = 0; d < 3; ++d)
+            shrink = std::min({shrink, c[d] / p.radius[i], (lim[d] - c[d]) / p.radius[i]});
+    }
+    shrink *= 1.0 - 1e-12; // round-off margin
+    rep.shrink_factor = shrink;
+    out.x.assign(p.x.begin(), p.x.end());
+    out.y.assign(p.y.begin(), p.y.end());
+    out.z.assign(p.z.begin(), p.z.end());
+    out.radius.resize(n);
+    for (std::size_t i = 0; i < n; ++i) out.radius[i] = p.radius[i] * shrink;
+    rep.count = n;
+    rep.solid_fraction = sphere_volume_sum(out.radius, 1.0) / box_volume(s.box);
+    rep.porosity = 1.0 - rep.solid_fraction;
+    double final_worst = 0.0;
+    for (std::size_t k = 0; k < sys.pairs.size(); ++k) {
+        const std::uint32_t a = sys.pairs.i[k], b = sys.pairs.j[k];
+        const double dist = norm(p.position(b) - p.position(a));
+        final_worst = std::max(final_worst, out.radius[a] + out.radius[b] - dist);
+    }
+    rep.largest_overlap = final_worst;
+    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.report = rep;
+    return out;
+}
+
+} // namespace aedem

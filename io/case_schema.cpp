@@ -1,0 +1,119 @@
+#include "io/case_schema.hpp"
+
+namespace aedem {
+
+namespace {
+
+constexpr double inf = 1e308;
+
+KeyDef real(std::string path, std::string unit, double lo, double hi, std::string def, std::string help,
+            bool lo_exclusive = false) {
+    KeyDef k{std::move(path), KeyType::real, std::move(unit), lo, hi, lo_exclusive, std::move(def), {}, 0,
+             std::move(help)};
+    return k;
+}
+KeyDef positive(std::string path, std::string unit, double hi, std::string def, std::string help) {
+    return real(std::move(path), std::move(unit), 0.0, hi, std::move(def), std::move(help), true);
+}
+KeyDef integer(std::string path, double lo, double hi, std::string def, std::string help) {
+    return KeyDef{std::move(path), KeyType::integer, "1", lo, hi, false, std::move(def), {}, 0, std::move(help)};
+}
+KeyDef text(std::string path, std::string def, std::vector<std::string> choices, std::string help) {
+    return KeyDef{std::move(path), KeyType::string, "", -inf, inf, false, std::move(def),
+                  std::move(choices), 0, std::move(help)};
+}
+KeyDef flag(std::string path, std::string def, std::string help) {
+    return KeyDef{std::move(path), KeyType::boolean, "", -inf, inf, false, std::move(def), {}, 0, std::move(help)};
+}
+KeyDef vec3(std::string path, std::string unit, double lo, double hi, std::string def, std::string help) {
+    return KeyDef{std::move(path), KeyType::real_array, std::move(unit), lo, hi, false, std::move(def), {}, 3,
+                  std::move(help)};
+}
+
+std::vector<KeyDef> make_schema() {
+    return {
+        text("case.name", "\"\"", {}, "run name; default: the case file's stem"),
+        text("case.description", "\"\"", {}, "free text"),
+        integer("case.seed", 0, 9.007e15, "1", "seed of every random draw (packing, strengths)"),
+
+        text("specimen.source", "\"generate\"", {"generate", "csv"}, "generated packing or particles from CSV"),
+        text("specimen.csv", "\"\"", {}, "particle CSV (x,y,z,radius[,motion,vx,vy,vz,wx,wy,wz]), relative to the case file"),
+        vec3("specimen.box", "m", 1e-9, 1e6, "[0.1, 0.1, 0.1]", "box edge lengths; the box spans [0, box]"),
+        positive("specimen.diameter_mean", "m", 1e3, "7e-3", "mean sphere diameter"),
+        real("specimen.diameter_sd_ratio", "1", 0.0, 1.0, "0.1", "diameter standard deviation / mean"),
+        positive("specimen.diameter_min_ratio", "1", 1.0, "0.8", "truncation of the diameter distribution / mean"),
+        real("specimen.diameter_max_ratio", "1", 1.0, 100.0, "1.2", "truncation of the diameter distribution / mean"),
+        integer("specimen.count", 1, 1e9, "3262", "number of spheres (when solid_fraction = 0)"),
+        real("specimen.solid_fraction", "1", 0.0, 0.74, "0", "> 0: fill the box to this solid fraction instead of count"),
+        positive("specimen.density", "kg/m^3", 1e6, "2500", "sphere density"),
+        integer("specimen.relax_sweeps", 1, 1e8, "20000", "relaxation budget of the packing generator"),
+        positive("specimen.overlap_tolerance", "1", 1.0, "1e-5", "relaxation target: largest overlap / mean diameter"),
+
+        text("bonds.source", "\"contacts\"", {"contacts", "csv", "none"}, "bond every touching pair, list them, or none"),
+        text("bonds.csv", "\"\"", {}, "bond CSV (i,j: particle rows, 0-based), relative to the case file"),
+        real("bonds.gap_ratio", "1", 0.0, 1.0, "1e-3", "pairs with gap <= gap_ratio (rA + rB) are bonded"),
+        positive("bonds.radius_ratio", "1", 10.0, "1.0", "lambda: bond disk radius / min(rA, rB)"),
+        positive("bonds.tensile_strength_mean", "Pa", 1e15, "100e6", "mean tensile strength"),
+        real("bonds.tensile_strength_sd", "Pa", 0.0, 1e15, "10e6", "tensile strength standard deviation"),
+        positive("bonds.shear_strength_mean", "Pa", 1e15, "100e6", "mean shear strength"),
+        real("bonds.shear_strength_sd", "Pa", 0.0, 1e15, "10e6", "shear strength standard deviation"),
+
+        positive("damage.alpha", "1", 1e6, "2.0", "breaking strain ratio eps_b / eps_0"),
+        real("damage.beta", "1", 0.0, 1.0, "0.2", "residual strength ratio"),
+        positive("damage.eps_r_ratio", "1", 1e6, "1.2", "end of softening eps_r / eps_0 (> 1, <= alpha)"),
+
+        positive("material.youngs_modulus", "Pa", 1e16, "30e9", "E0 of contacts and bonds"),
+        positive("material.ks_over_kn", "1", 100.0, "0.4", "shear / normal stiffness"),
+        real("material.friction", "1", 0.0, 100.0, "0.5", "particle-particle Coulomb coefficient"),
+        positive("material.restitution", "1", 1.0, "0.5", "coefficient of restitution of the dashpots"),
+        text("material.damping_rule", "\"no_tension_exact\"", {"no_tension_exact", "closed_form"},
+             "zeta solved so the no-tension contact gives the restitution exactly, or SPEC 3's closed form"),
+
+        flag("platens.enabled", "true", "bottom and top platens at z = 0 and z = box.z"),
+        real("platens.friction", "1", 0.0, 100.0, "0.0", "particle-platen Coulomb coefficient"),
+        real("platens.top_velocity", "m/s", -1e5, 1e5, "0.03", "downward speed of the top platen"),
+        real("platens.bottom_velocity", "m/s", -1e5, 1e5, "0.0", "upward speed of the bottom platen"),
+
+        real("loading.final_strain", "1", 0.0, 1.0, "0.025", "stop at this platen strain (platens enabled)"),
+        real("loading.end_time", "s", 0.0, 1e9, "0", "> 0: stop at this time instead of the strain"),
+
+        positive("integration.dt", "s", 1.0, "7.5e-8", "time step"),
+        positive("integration.dt_safety", "1", 1.0, "0.8", "refuse dt above dt_safety x the critical step"),
+        vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
+
+        integer("output.interval_steps", 1, 1e12, "1000", "steps between samples and flushes of results.h5"),
+        positive("output.progress_seconds", "s", 1e6, "10", "seconds between progress lines when not on a terminal"),
+    };
+}
+
+} // namespace
+
+const std::vector<KeyDef> &case_schema() {
+    static const std::vector<KeyDef> schema = make_schema();
+    return schema;
+}
+
+const KeyDef *find_key(const std::string &path) {
+    for (const KeyDef &k : case_schema())
+        if (k.path == path) return &k;
+    return nullptr;
+}
+
+bool is_section(const std::string &prefix) {
+    for (const KeyDef &k : case_schema())
+        if (k.path.rfind(prefix + ".", 0) == 0) return true;
+    return false;
+}
+
+const char *type_name(KeyType t) {
+    switch (t) {
+    case KeyType::real: return "a number";
+    case KeyType::integer: return "an integer";
+    case KeyType::boolean: return "true or false";
+    case KeyType::string: return "a string";
+    case KeyType::real_array: return "an array of numbers";
+    }
+    return "?";
+}
+
+} // namespace aedem

@@ -1,0 +1,151 @@
+#include "io/h5_writer.hpp"
+
+#include <fmt/format.h>
+
+namespace aedem {
+
+namespace {
+
+void check(herr_t status, const std::string &what) {
+    if (status < 0) throw H5Error("HDF5: " + what);
+}
+hid_t check_id(hid_t id, const std::string &what) {
+    if (id < 0) throw H5Error("HDF5: " + what);
+    return id;
+}
+
+struct Handle {
+    hid_t id;
+    herr_t (*close)(hid_t);
+    ~Handle() { if (id >= 0) close(id); }
+};
+
+void write_unit(hid_t obj, const std::string &unit) {
+    const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
+    H5Tset_size(type, unit.size() + 1);
+    H5Tset_strpad(type, H5T_STR_NULLTERM);
+    Handle t{type, H5Tclose};
+    Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    if (H5Aexists(obj, "unit") > 0) H5Adelete(obj, "unit");
+    Handle attr{check_id(H5Acreate2(obj, "unit", type, space.id, H5P_DEFAULT, H5P_DEFAULT), "unit attribute"), H5Aclose};
+    check(H5Awrite(attr.id, type, unit.c_str()), "write unit");
+}
+
+std::string parent_of(const std::string &path) {
+    const auto slash = path.find_last_of('/');
+    return slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
+}
+
+} // namespace
+
+H5File::H5File(const std::string &path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
+    H5Pset_file_locking(fapl.id, false, true);
+    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
+    if (file_ < 0) throw H5Error(fmt::format("{}: cannot create the HDF5 file", path));
+}
+
+H5File::~H5File() {
+    if (file_ >= 0) H5Fclose(file_);
+}
+
+void H5File::ensure_group(const std::string &path) {
+    if (path == "/" || path.empty()) return;
+    if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) > 0) return;
+    ensure_group(parent_of(path));
+    Handle g{check_id(H5Gcreate2(file_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group " + path), H5Gclose};
+}
+
+void H5File::write_text(const std::string &path, const std::string &text) {
+    ensure_group(parent_of(path));
+    const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
+    H5Tset_size(type, text.size() + 1);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+    Handle t{type, H5Tclose};
+    Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    Handle set{check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()), "write " + path);
+    write_unit(set.id, "text");
+}
+
+template <class T>
+void H5File::write_array(const std::string &path, const std::vector<T> &data, const std::string &unit,
+                         std::size_t columns) {
+    ensure_group(parent_of(path));
+    const hsize_t dims[2] = {static_cast<hsize_t>(data.size() / columns), static_cast<hsize_t>(columns)};
+    Handle space{check_id(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), "space"), H5Sclose};
+    Handle set{check_id(H5Dcreate2(file_, path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    if (!data.empty()) check(H5Dwrite(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + path);
+    write_unit(set.id, unit);
+}
+
+template void H5File::write_array(const std::string &, const std::vector<double> &, const std::string &, std::size_t);
+template void H5File::write_array(const std::string &, const std::vector<std::int64_t> &, const std::string &, std::size_t);
+template void H5File::write_array(const std::string &, const std::vector<std::uint32_t> &, const std::string &, std::size_t);
+template void H5File::write_array(const std::string &, const std::vector<std::uint8_t> &, const std::string &, std::size_t);
+
+void H5File::set_attribute(const std::string &object, const std::string &name, const std::string &value) {
+    Handle obj{check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
+    if (H5Aexists(obj.id, name.c_str()) > 0) H5Adelete(obj.id, name.c_str());
+    const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
+    H5Tset_size(type, value.size() + 1);
+    Handle t{type, H5Tclose};
+    Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    Handle attr{check_id(H5Acreate2(obj.id, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
+    check(H5Awrite(attr.id, type, value.c_str()), "write attribute " + name);
+}
+
+void H5File::set_attribute(const std::string &object, const std::string &name, double value) {
+    Handle obj{check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
+    if (H5Aexists(obj.id, name.c_str()) > 0) H5Adelete(obj.id, name.c_str());
+    Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    Handle attr{check_id(H5Acreate2(obj.id, name.c_str(), H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
+    check(H5Awrite(attr.id, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+}
+
+void H5File::flush() { check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush"); }
+
+template <class T> H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &unit) {
+    file.ensure_group(parent_of(path));
+    const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {1024};
+    Handle space{check_id(H5Screate_simple(1, dims, maxdims), "space"), H5Sclose};
+    Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
+    check(H5Pset_chunk(dcpl.id, 1, chunk), "chunk");
+    set_ = check_id(H5Dcreate2(file.id(), path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+                    "dataset " + path);
+    write_unit(set_, unit);
+}
+
+template <class T> H5Column<T>::~H5Column() {
+    if (set_ >= 0) H5Dclose(set_);
+}
+
+template <class T> H5Column<T> &H5Column<T>::operator=(H5Column &&o) noexcept {
+    if (this != &o) {
+        if (set_ >= 0) H5Dclose(set_);
+        set_ = o.set_;
+        size_ = o.size_;
+        o.set_ = -1;
+    }
+    return *this;
+}
+
+template <class T> void H5Column<T>::append(const T *values, std::size_t n) {
+    if (n == 0) return;
+    const hsize_t new_size[1] = {static_cast<hsize_t>(size_ + n)};
+    check(H5Dset_extent(set_, new_size), "extend");
+    Handle file_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
+    const hsize_t start[1] = {static_cast<hsize_t>(size_)}, count[1] = {static_cast<hsize_t>(n)};
+    check(H5Sselect_hyperslab(file_space.id, H5S_SELECT_SET, start, nullptr, count, nullptr), "select");
+    Handle mem{check_id(H5Screate_simple(1, count, nullptr), "memory space"), H5Sclose};
+    check(H5Dwrite(set_, h5_type<T>(), mem.id, file_space.id, H5P_DEFAULT, values), "append");
+    size_ += n;
+}
+
+template class H5Column<double>;
+template class H5Column<std::int64_t>;
+template class H5Column<std::uint32_t>;
+template class H5Column<std::uint8_t>;
+
+} // namespace aedem

@@ -1,0 +1,69 @@
+#pragma once
+// Thin RAII layer over the HDF5 C API: groups, string/array datasets with a
+// `unit` attribute, and appendable 1-D columns. Every failure throws.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace aedem {
+
+struct H5Error : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+template <class T> hid_t h5_type();
+template <> inline hid_t h5_type<double>() { return H5T_NATIVE_DOUBLE; }
+template <> inline hid_t h5_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+template <> inline hid_t h5_type<std::uint32_t>() { return H5T_NATIVE_UINT32; }
+template <> inline hid_t h5_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+
+class H5File {
+  public:
+    // Creates (truncates) the file. File locking is off so h5py can read the
+    // file while a run is still writing it (after each flush).
+    explicit H5File(const std::string &path);
+    ~H5File();
+    H5File(const H5File &) = delete;
+    H5File &operator=(const H5File &) = delete;
+
+    hid_t id() const { return file_; }
+    void ensure_group(const std::string &path);
+    void write_text(const std::string &path, const std::string &text);
+    template <class T>
+    void write_array(const std::string &path, const std::vector<T> &data, const std::string &unit,
+                     std::size_t columns = 1);
+    void set_attribute(const std::string &object, const std::string &name, const std::string &value);
+    void set_attribute(const std::string &object, const std::string &name, double value);
+    void flush();
+
+  private:
+    hid_t file_ = -1;
+};
+
+// An appendable 1-D dataset (chunked, unlimited).
+template <class T> class H5Column {
+  public:
+    H5Column() = default;
+    H5Column(H5File &file, const std::string &path, const std::string &unit);
+    ~H5Column();
+    H5Column(H5Column &&o) noexcept : set_(o.set_), size_(o.size_) { o.set_ = -1; }
+    H5Column &operator=(H5Column &&o) noexcept;
+    H5Column(const H5Column &) = delete;
+    void append(const T *values, std::size_t n);
+    void append(T v) { append(&v, 1); }
+    std::size_t size() const { return size_; }
+
+  private:
+    hid_t set_ = -1;
+    std::size_t size_ = 0;
+};
+
+extern template class H5Column<double>;
+extern template class H5Column<std::int64_t>;
+extern template class H5Column<std::uint32_t>;
+extern template class H5Column<std::uint8_t>;
+
+} // namespace aedem

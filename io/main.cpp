@@ -1,0 +1,41 @@
+// aedem command line: run, validate, keys.
+#include "core/version.hpp"
+#include "io/run_driver.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+int main(int argc, char **argv) {
+    CLI::App app{"aedem: discrete element simulation of acoustic emission in rock fracture"};
+    app.set_version_flag("--version", aedem::version_string);
+    app.require_subcommand(1);
+    aedem::RunOptions options;
+    for (int i = 0; i < argc; ++i) options.argv += (i ? " " : "") + std::string(argv[i]);
+
+    auto add_common = [&](CLI::App *cmd) {
+        cmd->add_option("case", options.case_path, "case file (TOML)")->required();
+        cmd->add_option("--set", options.sets, "override a case key: --set section.key=value")->take_all();
+    };
+    CLI::App *run = app.add_subcommand("run", "run a case; writes OUT/results.h5");
+    add_common(run);
+    run->add_option("--out", options.out_dir, "output folder (default out/<case name>)");
+    run->add_option("--threads", options.threads, "OpenMP threads")->check(CLI::Range(1, 4096));
+    run->add_flag("--force", options.force, "run even if dt is above the stable limit");
+    run->add_flag("--overwrite", options.overwrite, "replace an existing results.h5");
+    CLI::App *validate = app.add_subcommand("validate", "check a case and print what it derives");
+    add_common(validate);
+    app.add_subcommand("keys", "list every case key with type, unit and default");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError &e) {
+        const int code = app.exit(e);
+        return code == 0 ? 0 : aedem::exit_bad_input;
+    }
+    if (app.got_subcommand("keys")) {
+        aedem::print_keys();
+        return 0;
+    }
+    if (app.got_subcommand("validate")) return aedem::validate_case(options);
+    return aedem::run_case(options);
+}

@@ -1,0 +1,257 @@
+#include "io/run_driver.hpp"
+
+#include "core/critical_timestep.hpp"
+#include "core/version.hpp"
+#include "io/case_config.hpp"
+#include "io/csv_reader.hpp"
+#include "io/progress.hpp"
+#include "io/results_file.hpp"
+#include "io/scene_builder.hpp"
+#include "kernels/reference/reference_kernel.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+
+namespace aedem {
+
+namespace {
+
+// Set by SIGINT/SIGTERM; the loop finishes the step, flushes and stops.
+std::atomic<bool> stop_requested{false};
+extern "C" void on_stop_signal(int) { stop_requested.store(true); }
+
+// A particle moving more than this fraction of its radius in one step means
+// the integration has left its stability region (contacts would be skipped).
+constexpr double max_step_over_radius = 0.05;
+
+struct Prepared {
+    CaseConfig config;
+    BuiltScene built;
+    TimestepEstimate estimate;
+    double dt_limit = 0.0;
+};
+
+Prepared prepare(const RunOptions &o) {
+    Prepared p{CaseConfig::load(o.case_path, o.sets), {}, {}, 0.0};
+    p.built = build_scene(p.config);
+    p.estimate = estimate_critical_timestep(p.built.scene);
+    p.dt_limit = p.config.real("integration.dt_safety") * p.estimate.dt_critical;
+    return p;
+}
+
+void print_derived(const Prepared &p) {
+    const BuiltScene &b = p.built;
+    fmt::print("case            {}\n", p.config.path());
+    fmt::print("particles       {}\n", b.scene.particles.size());
+    fmt::print("bonds           {}\n", b.scene.bonds.size());
+    fmt::print("mean diameter   {:.6g} m\n", b.mean_diameter);
+    fmt::print("coordination    {:.3f} bonds per particle\n", b.mean_coordination);
+    if (b.generated) {
+        const GeneratorReport &g = b.generator;
+        fmt::print("packing         solid fraction {:.4f}, porosity {:.4f}, {} sweeps, {:.2f} s\n",
+                   g.solid_fraction, g.porosity, g.sweeps, g.seconds);
+        fmt::print("overlaps        largest {:.3g} m after the final shrink (relaxed: {:.3g} of the mean diameter, shrink factor {:.8f})\n",
+                   g.largest_overlap, g.largest_overlap_relaxed, g.shrink_factor);
+    }
+    if (!b.scene.platens.empty())
+        fmt::print("on platens      {} bottom, {} top (within the bond gap)\n", b.touching_bottom, b.touching_top);
+    fmt::print("damping ratio   {:.6f}\n", b.scene.material.damping_ratio);
+    fmt::print("critical dt     {:.4g} s (omega_max {:.4g} rad/s, damping factor {:.4f}, {} springs)\n",
+               p.estimate.dt_critical, p.estimate.omega_max, p.estimate.damping_factor, p.estimate.springs);
+    fmt::print("dt              {:.4g} s (limit {:.4g} s = dt_safety x critical; dt / critical = {:.3f})\n",
+               b.scene.dt, p.dt_limit, b.scene.dt / p.estimate.dt_critical);
+    fmt::print("end             t = {:.6g} s, {} steps\n", b.end_time, b.steps_to_end);
+}
+
+std::string output_folder(const RunOptions &o, const CaseConfig &cfg) {
+    namespace fs = std::filesystem;
+    if (o.out_dir.empty()) {
+        fs::create_directories(fs::path("out") / cfg.name());
+        return (fs::path("out") / cfg.name()).string();
+    }
+    const fs::path out(o.out_dir);
+    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent))
+        throw CaseError(fmt::format("--out {}: the parent folder '{}' does not exist", o.out_dir, parent.string()));
+    if (fs::exists(out) && !fs::is_directory(out))
+        throw CaseError(fmt::format("--out {}: exists and is not a folder", o.out_dir));
+    std::error_code ec;
+    fs::create_directory(out, ec);
+    if (ec) throw CaseError(fmt::format("--out {}: cannot create the folder: {}", o.out_dir, ec.message()));
+    return out.string();
+}
+
+void check_writable(const std::string &folder) {
+    const std::string probe = folder + "/.aedem_write_test";
+    std::ofstream f(probe);
+    if (!f) throw CaseError(fmt::format("--out {}: the folder is not writable", folder));
+    f.close();
+    std::filesystem::remove(probe);
+}
+
+RunMetadata metadata(const Prepared &p, const RunOptions &o) {
+    RunMetadata m;
+    m.case_path = p.config.path();
+    m.case_text = p.config.case_text();
+    m.resolved_config = p.config.resolved_toml();
+    m.version = version_string;
+    m.argv = o.argv;
+    m.kernel = "reference";
+    m.seed = p.built.seed;
+    m.threads = o.threads;
+    const BuiltScene &b = p.built;
+    m.derived["particle_count"] = {static_cast<double>(b.scene.particles.size()), "1"};
+    m.derived["bond_count"] = {static_cast<double>(b.scene.bonds.size()), "1"};
+    m.derived["mean_diameter"] = {b.mean_diameter, "m"};
+    m.derived["mean_coordination"] = {b.mean_coordination, "1"};
+    m.derived["dt"] = {b.scene.dt, "s"};
+    m.derived["dt_critical"] = {p.estimate.dt_critical, "s"};
+    m.derived["damping_ratio"] = {b.scene.material.damping_ratio, "1"};
+    m.derived["steps_to_end"] = {static_cast<double>(b.steps_to_end), "1"};
+    m.derived["initial_height"] = {b.frame.initial_height, "m"};
+    m.derived["loaded_area"] = {b.frame.area, "m^2"};
+    m.derived["particles_touching_bottom"] = {static_cast<double>(b.touching_bottom), "1"};
+    m.derived["particles_touching_top"] = {static_cast<double>(b.touching_top), "1"};
+    if (b.generated) {
+        m.derived["solid_fraction"] = {b.generator.solid_fraction, "1"};
+        m.derived["porosity"] = {b.generator.porosity, "1"};
+        m.derived["largest_initial_overlap"] = {b.generator.largest_overlap, "m"};
+        m.derived["relaxed_overlap_ratio"] = {b.generator.largest_overlap_relaxed, "1"};
+        m.derived["generator_seconds"] = {b.generator.seconds, "s"};
+    }
+    return m;
+}
+
+int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o) {
+    Scene &s = p.built.scene;
+    const LoadFrame &frame = p.built.frame;
+    const std::int64_t total = p.built.steps_to_end;
+    const std::int64_t interval = p.config.integer("output.interval_steps");
+    reference::ReferenceKernel kernel;
+    Progress progress(total, p.config.real("output.progress_seconds"));
+    double kinetic = 0.0;
+    const auto flush = [&] {
+        results.append_breaks(s.breaks);
+        results.flush();
+    };
+    while (s.step < total) {
+        const reference::StepReport r = kernel.step(s);
+        kinetic = r.motion.kinetic_energy;
+        if (!r.motion.finite || r.motion.max_step_over_radius > max_step_over_radius) {
+            const std::string why = fmt::format(
+                "numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s{}",
+                s.step, s.time,
+                r.motion.finite ? fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius)
+                                : "non-finite velocity",
+                s.dt, p.estimate.dt_critical, o.force ? " (dt forced with --force)" : "");
+            fmt::print(stderr, "\naedem: {}. Stopped; results.h5 holds everything up to the last sample.\n", why);
+            results.set_status("stopped: " + why);
+            flush();
+            return exit_instability;
+        }
+        if (s.step % interval == 0 || s.step == total) {
+            results.append(measure(s, frame, kinetic));
+            flush();
+        }
+        progress.update(s.step, platen_strain(s, frame));
+        if (stop_requested.load()) {
+            results.append(measure(s, frame, kinetic));
+            results.set_status(fmt::format("interrupted at step {}", s.step));
+            flush();
+            fmt::print(stderr, "\naedem: interrupted at step {}; results.h5 is complete up to here.\n", s.step);
+            return exit_interrupted;
+        }
+    }
+    progress.finish(s.step, platen_strain(s, frame));
+    results.set_status("completed");
+    flush();
+    return exit_ok;
+}
+
+template <class F> int guarded(F &&f) {
+    try {
+        return f();
+    } catch (const CaseError &e) {
+        fmt::print(stderr, "aedem: error: {}\n", e.what());
+        return exit_bad_input;
+    } catch (const CsvError &e) {
+        fmt::print(stderr, "aedem: error: {}\n", e.what());
+        return exit_bad_input;
+    } catch (const H5Error &e) {
+        fmt::print(stderr, "aedem: output error: {}\n", e.what());
+        return exit_io_error;
+    } catch (const std::filesystem::filesystem_error &e) {
+        fmt::print(stderr, "aedem: error: {}\n", e.what());
+        return exit_bad_input;
+    }
+}
+
+} // namespace
+
+int validate_case(const RunOptions &o) {
+    return guarded([&] {
+        const Prepared p = prepare(o);
+        print_derived(p);
+        if (p.built.scene.dt > p.dt_limit) {
+            fmt::print(stderr, "aedem: error: {}: dt = {:.4g} s is above the stable limit {:.4g} s\n",
+                       p.config.locate("integration.dt"), p.built.scene.dt, p.dt_limit);
+            return static_cast<int>(exit_bad_input);
+        }
+        return static_cast<int>(exit_ok);
+    });
+}
+
+int run_case(const RunOptions &o) {
+    return guarded([&] {
+        Prepared p = prepare(o);
+        if (p.built.scene.dt > p.dt_limit) {
+            const std::string msg = fmt::format(
+                "{}: dt = {:.4g} s is above the stable limit {:.4g} s (dt_safety {} x critical step {:.4g} s); "
+                "lower integration.dt or pass --force to run anyway",
+                p.config.locate("integration.dt"), p.built.scene.dt, p.dt_limit,
+                p.config.real("integration.dt_safety"), p.estimate.dt_critical);
+            if (!o.force) throw CaseError(msg);
+            fmt::print(stderr, "aedem: warning (--force): {}\n", msg);
+        }
+        const std::string folder = output_folder(o, p.config);
+        check_writable(folder);
+        const std::string path = folder + "/results.h5";
+        if (std::filesystem::exists(path) && !o.overwrite)
+            throw CaseError(fmt::format("{}: exists; pass --overwrite to replace it", path));
+        omp_set_num_threads(o.threads);
+        print_derived(p);
+        fmt::print("output          {}\n", path);
+        std::fflush(stdout);
+        ResultsFile results(path, metadata(p, o), p.built.scene);
+        // Sample 0: the state before the first step.
+        reference::ReferenceKernel probe;
+        Scene &s = p.built.scene;
+        std::signal(SIGINT, on_stop_signal);
+        std::signal(SIGTERM, on_stop_signal);
+        {
+            Scene initial = s; // forces at t = 0 without advancing the real scene
+            probe.compute_forces(initial);
+            results.append(measure(initial, p.built.frame, 0.0));
+            results.flush();
+        }
+        const auto start = std::chrono::steady_clock::now();
+        const int code = stepping_loop(p, results, o);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        fmt::print("wall time       {:.2f} s ({:.1f} us per step), {} breaks\n", wall,
+                   s.step ? 1e6 * wall / static_cast<double>(s.step) : 0.0, s.breaks.size());
+        return code;
+    });
+}
+
+void print_keys() {
+    for (const KeyDef &k : case_schema())
+        fmt::print("{:34} {:20} {:8} default {:24} {}\n", k.path, type_name(k.type), k.unit, k.default_toml, k.help);
+}
+
+} // namespace aedem

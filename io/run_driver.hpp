@@ -1,0 +1,27 @@
+#pragma once
+// `aedem run` and `aedem validate`: case -> scene -> checks -> stepping loop
+// -> results.h5. Returns the process exit code.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace aedem {
+
+enum ExitCode : int { exit_ok = 0, exit_bad_input = 1, exit_instability = 3, exit_interrupted = 4, exit_io_error = 5 };
+
+struct RunOptions {
+    std::string case_path;
+    std::string out_dir;            // empty: out/<case name>
+    int threads = 1;
+    std::vector<std::string> sets;  // key=value overrides
+    bool force = false;             // accept a dt above the stable limit
+    bool overwrite = false;         // replace an existing results.h5
+    std::string argv;
+};
+
+int run_case(const RunOptions &options);
+int validate_case(const RunOptions &options);
+// Prints the key table.
+void print_keys();
+
+} // namespace aedem

@@ -1,0 +1,210 @@
+#include "io/scene_builder.hpp"
+
+#include "core/bond_factory.hpp"
+#include "core/damping.hpp"
+#include "io/csv_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace aedem {
+
+namespace {
+
+Motion parse_motion(const CsvTable &t, std::size_t r, int c) {
+    const std::string &v = t.rows[r][static_cast<std::size_t>(c)];
+    if (v == "free" || v == "0") return Motion::free;
+    if (v == "fixed" || v == "1") return Motion::fixed;
+    if (v == "driven" || v == "2") return Motion::driven;
+    throw CsvError(fmt::format("{}: '{}' is not free, fixed or driven", t.where(r, c), v));
+}
+
+void load_particles_csv(const CaseConfig &cfg, Scene &s, double density) {
+    if (cfg.text("specimen.csv").empty()) cfg.fail("specimen.source", "\"csv\" needs specimen.csv");
+    const std::string path = cfg.resolve_path(cfg.text("specimen.csv"));
+    const CsvTable t = read_csv(path, {"x", "y", "z", "radius"}, {"motion", "vx", "vy", "vz", "wx", "wy", "wz"});
+    ParticleStore &p = s.particles;
+    p.resize(t.rows.size());
+    const int cx = t.column("x"), cy = t.column("y"), cz = t.column("z"), cr = t.column("radius");
+    const int cm = t.column("motion");
+    const int cv[6] = {t.column("vx"), t.column("vy"), t.column("vz"), t.column("wx"), t.column("wy"), t.column("wz")};
+    AlignedVector<double> *vel[6] = {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz};
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        p.x[r] = t.number(r, cx);
+        p.y[r] = t.number(r, cy);
+        p.z[r] = t.number(r, cz);
+        const double radius = t.number(r, cr);
+        if (!(radius > 0.0)) throw CsvError(fmt::format("{}: radius must be > 0, got {}", t.where(r, cr), radius));
+        if (cm >= 0) p.motion[r] = static_cast<std::uint8_t>(parse_motion(t, r, cm));
+        for (int k = 0; k < 6; ++k)
+            if (cv[k] >= 0) (*vel[k])[r] = t.number(r, cv[k]);
+        if (p.motion[r] == static_cast<std::uint8_t>(Motion::fixed))
+            for (int k = 0; k < 6; ++k) (*vel[k])[r] = 0.0;
+        p.set_sphere(r, radius, density);
+    }
+}
+
+void load_bonds_csv(const CaseConfig &cfg, Scene &s, const BondRecipe &recipe, Random &rng) {
+    if (cfg.text("bonds.csv").empty()) cfg.fail("bonds.source", "\"csv\" needs bonds.csv");
+    const std::string path = cfg.resolve_path(cfg.text("bonds.csv"));
+    const CsvTable t = read_csv(path, {"i", "j"}, {"tensile_strength", "shear_strength"});
+    const int ci = t.column("i"), cj = t.column("j");
+    const int ct = t.column("tensile_strength"), cs = t.column("shear_strength");
+    std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+    const double n = static_cast<double>(s.particles.size());
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        const double a = t.number(r, ci), b = t.number(r, cj);
+        for (auto [v, c] : {std::pair{a, ci}, std::pair{b, cj}})
+            if (v < 0 || v >= n || v != std::floor(v))
+                throw CsvError(fmt::format("{}: {} is not a particle row (0 to {})", t.where(r, c), v, n - 1));
+        if (a == b) throw CsvError(fmt::format("{}: a particle cannot bond to itself", t.where(r, cj)));
+        const auto ia = static_cast<std::uint32_t>(a), ib = static_cast<std::uint32_t>(b);
+        if (!seen.insert({std::min(ia, ib), std::max(ia, ib)}).second)
+            throw CsvError(fmt::format("{}: duplicate bond {}-{}", t.where(r, ci), ia, ib));
+        double ts = draw_positive_strength(rng, recipe.tensile_mean, recipe.tensile_sd);
+        double ss = draw_positive_strength(rng, recipe.shear_mean, recipe.shear_sd);
+        if (ct >= 0) ts = t.number(r, ct);
+        if (cs >= 0) ss = t.number(r, cs);
+        if (!(ts > 0.0)) throw CsvError(fmt::format("{}: strength must be > 0", t.where(r, ct)));
+        if (!(ss > 0.0)) throw CsvError(fmt::format("{}: strength must be > 0", t.where(r, cs)));
+        add_bond(s, ia, ib, recipe, ts, ss);
+    }
+}
+
+GeneratorSettings generator_settings(const CaseConfig &cfg) {
+    GeneratorSettings g;
+    const auto &box = cfg.reals("specimen.box");
+    g.box = {box[0], box[1], box[2]};
+    g.diameter_mean = cfg.real("specimen.diameter_mean");
+    g.diameter_sd_ratio = cfg.real("specimen.diameter_sd_ratio");
+    g.diameter_min_ratio = cfg.real("specimen.diameter_min_ratio");
+    g.diameter_max_ratio = cfg.real("specimen.diameter_max_ratio");
+    g.count = cfg.integer("specimen.count");
+    g.solid_fraction = cfg.real("specimen.solid_fraction");
+    g.seed = static_cast<std::uint64_t>(cfg.integer("case.seed"));
+    g.max_sweeps = static_cast<int>(cfg.integer("specimen.relax_sweeps"));
+    g.overlap_tolerance = cfg.real("specimen.overlap_tolerance");
+    g.contact_gap_ratio = cfg.real("bonds.gap_ratio");
+    if (g.diameter_min_ratio >= g.diameter_max_ratio)
+        cfg.fail("specimen.diameter_min_ratio", "must be below specimen.diameter_max_ratio");
+    const double d_max = g.diameter_max_ratio * g.diameter_mean;
+    if (std::min({g.box.x, g.box.y, g.box.z}) < 2.0 * d_max)
+        cfg.fail("specimen.box", fmt::format("every edge must hold at least two of the largest spheres ({} m)", d_max));
+    return g;
+}
+
+void add_platens(const CaseConfig &cfg, BuiltScene &b) {
+    Scene &s = b.scene;
+    const auto &box = cfg.reals("specimen.box");
+    const double friction = cfg.real("platens.friction");
+    Platen bottom{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, cfg.real("platens.bottom_velocity")}, friction, {}, {}, 0.0};
+    Platen top{"top", {0, 0, box[2]}, {0, 0, -1}, {0, 0, -cfg.real("platens.top_velocity")}, friction, {}, {}, 0.0};
+    s.platens = {bottom, top};
+    b.frame.bottom = 0;
+    b.frame.top = 1;
+    b.frame.initial_height = box[2];
+    b.frame.area = box[0] * box[1];
+}
+
+void set_end(const CaseConfig &cfg, BuiltScene &b) {
+    const double dt = b.scene.dt;
+    b.final_strain = cfg.real("loading.final_strain");
+    b.end_time = cfg.real("loading.end_time");
+    if (b.end_time <= 0.0) {
+        const double closing = cfg.boolean("platens.enabled")
+                                   ? cfg.real("platens.top_velocity") + cfg.real("platens.bottom_velocity")
+                                   : 0.0;
+        if (!(closing > 0.0))
+            cfg.fail("loading.end_time", "must be > 0 when the platens do not approach each other");
+        b.end_time = b.final_strain * b.frame.initial_height / closing;
+    }
+    const double steps = std::ceil(b.end_time / dt - 1e-9);
+    if (steps > 1e13) cfg.fail("integration.dt", fmt::format("{:.3g} steps to the end: dt is too small", steps));
+    b.steps_to_end = static_cast<std::int64_t>(steps);
+}
+
+} // namespace
+
+BuiltScene build_scene(const CaseConfig &cfg) {
+    BuiltScene b;
+    Scene &s = b.scene;
+    b.seed = static_cast<std::uint64_t>(cfg.integer("case.seed"));
+    s.dt = cfg.real("integration.dt");
+    const auto &g = cfg.reals("integration.gravity");
+    s.gravity = {g[0], g[1], g[2]};
+    s.material.youngs_modulus = cfg.real("material.youngs_modulus");
+    s.material.ks_over_kn = cfg.real("material.ks_over_kn");
+    s.material.friction = cfg.real("material.friction");
+    const double e = cfg.real("material.restitution");
+    s.material.damping_ratio = cfg.text("material.damping_rule") == "closed_form" ? damping_ratio_closed_form(e)
+                                                                                   : damping_ratio_no_tension(e);
+    s.damage.alpha = cfg.real("damage.alpha");
+    s.damage.beta = cfg.real("damage.beta");
+    s.damage.eps_r_ratio = cfg.real("damage.eps_r_ratio");
+    if (s.damage.eps_r_ratio <= 1.0) cfg.fail("damage.eps_r_ratio", "must be > 1");
+    if (s.damage.alpha < s.damage.eps_r_ratio) cfg.fail("damage.alpha", "must be >= damage.eps_r_ratio");
+
+    const double density = cfg.real("specimen.density");
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> packing_contacts;
+    if (cfg.text("specimen.source") == "generate") {
+        const GeneratorSettings gs = generator_settings(cfg);
+        GeneratedSpecimen spec;
+        try {
+            spec = generate_specimen(gs);
+        } catch (const std::invalid_argument &ex) {
+            cfg.fail(cfg.given("specimen.solid_fraction") ? "specimen.solid_fraction" : "specimen.count", ex.what());
+        }
+        s.particles.resize(spec.x.size());
+        for (std::size_t i = 0; i < spec.x.size(); ++i) {
+            s.particles.x[i] = spec.x[i];
+            s.particles.y[i] = spec.y[i];
+            s.particles.z[i] = spec.z[i];
+            s.particles.set_sphere(i, spec.radius[i], density);
+        }
+        b.generated = true;
+        b.generator = spec.report;
+        packing_contacts = std::move(spec.contacts);
+    } else {
+        load_particles_csv(cfg, s, density);
+    }
+    if (cfg.boolean("platens.enabled")) add_platens(cfg, b);
+    else {
+        const auto &box = cfg.reals("specimen.box");
+        b.frame.initial_height = box[2];
+        b.frame.area = box[0] * box[1];
+    }
+
+    BondRecipe recipe;
+    recipe.radius_ratio = cfg.real("bonds.radius_ratio");
+    recipe.tensile_mean = cfg.real("bonds.tensile_strength_mean");
+    recipe.tensile_sd = cfg.real("bonds.tensile_strength_sd");
+    recipe.shear_mean = cfg.real("bonds.shear_strength_mean");
+    recipe.shear_sd = cfg.real("bonds.shear_strength_sd");
+    Random strength_rng(b.seed * 0x9e3779b97f4a7c15ULL + 7);
+    const std::string bonds = cfg.text("bonds.source");
+    const double gap_ratio = cfg.real("bonds.gap_ratio");
+    if (bonds == "contacts" && b.generated) bond_pairs(s, packing_contacts, recipe, strength_rng);
+    else if (bonds == "contacts") bond_touching_pairs(s, gap_ratio, recipe, strength_rng);
+    else if (bonds == "csv") load_bonds_csv(cfg, s, recipe, strength_rng);
+    finish_bonds(s);
+
+    double dsum = 0.0;
+    for (double r : s.particles.radius) dsum += 2.0 * r;
+    b.mean_diameter = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
+    b.mean_coordination = s.particles.size() ? 2.0 * static_cast<double>(s.bonds.size()) / static_cast<double>(s.particles.size()) : 0.0;
+    for (const Platen &pl : s.platens) {
+        std::size_t touching = 0;
+        for (std::size_t i = 0; i < s.particles.size(); ++i) {
+            const double gap = dot(s.particles.position(i) - pl.point, pl.normal) - s.particles.radius[i];
+            if (gap <= gap_ratio * 2.0 * s.particles.radius[i]) ++touching;
+        }
+        (pl.name == "top" ? b.touching_top : b.touching_bottom) = touching;
+    }
+    set_end(cfg, b);
+    return b;
+}
+
+} // namespace aedem

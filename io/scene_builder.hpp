@@ -1,0 +1,27 @@
+#pragma once
+// Case file -> Scene: the specimen (generated or from CSV), bonds, platens,
+// material and loading, with every semantic error located in the case file.
+#include "core/measurements.hpp"
+#include "core/scene.hpp"
+#include "core/specimen_generator.hpp"
+#include "io/case_config.hpp"
+
+namespace aedem {
+
+struct BuiltScene {
+    Scene scene;
+    LoadFrame frame;
+    bool generated = false;
+    GeneratorReport generator;
+    double mean_diameter = 0.0;      // m, of the particles actually present
+    double mean_coordination = 0.0;  // bonds per particle x 2
+    std::size_t touching_bottom = 0, touching_top = 0; // particles within the bond gap of each platen
+    double final_strain = 0.0;
+    double end_time = 0.0;           // s
+    std::int64_t steps_to_end = 0;
+    std::uint64_t seed = 0;
+};
+
+BuiltScene build_scene(const CaseConfig &config);
+
+} // namespace aedem

@@ -1,0 +1,92 @@
+#pragma once
+// Parallel bond with the elastic-damage law (SPEC 4, paper Fig. 1b and
+// eqs. 1-3; Potyondy & Cundall 2004). Pure function over one bond.
+#include "kernels/laws/damage_law.hpp"
+#include "kernels/laws/pair_kinematics.hpp"
+
+namespace aedem {
+
+template <class T> struct BondConstants {
+    T rest_distance;  // centre distance at bonding: the normal force is zero there
+    T disk_radius;    // R
+    T kn, ks;         // N/m
+    T k_twist, k_bend;// N m / rad
+    T tensile_strength, shear_strength; // Pa
+    T cn, cs;         // dashpot coefficients acting while the spheres do not overlap
+};
+
+// Effective (undamaged) state plus the damage history.
+template <class T> struct BondState {
+    T fn;          // normal force, compression positive (N)
+    Vec3<T> fs;    // shear force on B (N)
+    T mn;          // twisting moment on B about n (N m)
+    Vec3<T> ms;    // bending moment on B (N m)
+    T kappa;       // running max of the loading ratio
+};
+
+template <class T> struct BondResult {
+    BondState<T> state;  // new effective state
+    Vec3<T> force_on_b;  // transmitted + dashpot force on B (on A: the negative)
+    Vec3<T> moment_on_b; // transmitted moment on B (on A: the negative), excluding lever torque
+    T sigma, tau;        // effective max normal (tensile +) and shear stress (paper eqs. 1, 2)
+    T damage;            // D after this step
+    T energy;            // strain energy with the damaged stiffness (paper eq. 3)
+    T energy_before;     // same with the damage of the previous step (released on a break)
+    bool broken;
+    bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
+};
+
+template <class T> inline T bond_energy(const BondConstants<T> &c, const BondState<T> &s, T damage) {
+    // Paper eq. 3 with A Mn^2/(J Ks) = Mn^2 / k_twist and A |Ms|^2/(I Kn) = |Ms|^2 / k_bend.
+    return T(0.5) * (T(1) - damage) *
+           (s.fn * s.fn / c.kn + norm2(s.fs) / c.ks + s.mn * s.mn / c.k_twist +
+            norm2(s.ms) / c.k_bend);
+}
+
+template <class T>
+inline BondResult<T> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
+                              const BondState<T> &old, const DamageLaw &law, T dt) {
+    constexpr T pi = T(3.14159265358979323846);
+    BondResult<T> r;
+    BondState<T> &s = r.state;
+    // Normal force from the total change of centre distance: it cannot drift.
+    s.fn = c.kn * (c.rest_distance - k.distance);
+    const T spin = k.mean_spin_normal * dt;
+    s.fs = rotate_into_plane(old.fs, k.normal, spin) - k.v_tangent * (c.ks * dt);
+    const T w_twist = dot(k.w_rel, k.normal);
+    const Vec3<T> w_bend = k.w_rel - k.normal * w_twist;
+    s.mn = old.mn - c.k_twist * w_twist * dt;
+    s.ms = rotate_into_plane(old.ms, k.normal, spin) - w_bend * (c.k_bend * dt);
+
+    const T R = c.disk_radius;
+    const T area = pi * R * R;
+    const T r3 = pi * R * R * R;
+    // sigma = -Fn/A + |Ms| R / I with I = pi R^4/4; tau = |Fs|/A + |Mn| R / J with J = pi R^4/2.
+    r.sigma = -s.fn / area + std::sqrt(norm2(s.ms)) * T(4) / r3;
+    r.tau = std::sqrt(norm2(s.fs)) / area + std::abs(s.mn) * T(2) / r3;
+    const T ratio_t = r.sigma / c.tensile_strength;
+    const T ratio_s = r.tau / c.shear_strength;
+    const T load = ratio_t > ratio_s ? ratio_t : ratio_s;
+    s.kappa = old.kappa > load ? old.kappa : load;
+    r.tensile = ratio_t >= ratio_s;
+    r.energy_before = bond_energy(c, s, law.damage(old.kappa));
+    r.broken = law.broken(s.kappa);
+    if (r.broken) {
+        r.damage = T(1);
+        r.energy = T(0);
+        r.force_on_b = Vec3<T>{};
+        r.moment_on_b = Vec3<T>{};
+        return r;
+    }
+    r.damage = law.damage(s.kappa);
+    const T keep = T(1) - r.damage;
+    r.energy = bond_energy(c, s, r.damage);
+    r.force_on_b = (k.normal * s.fn + s.fs) * keep;
+    r.moment_on_b = (k.normal * s.mn + s.ms) * keep;
+    // SPEC 4: the dashpots act on a bonded pair at all times; while the spheres
+    // overlap the contact law applies them, otherwise the bond does.
+    if (k.overlap <= T(0)) r.force_on_b -= k.v_normal_part * c.cn + k.v_tangent * c.cs;
+    return r;
+}
+
+} // namespace aedem

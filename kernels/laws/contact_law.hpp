@@ -1,0 +1,55 @@
+#pragma once
+// Linear spring-dashpot contact with Mohr-Coulomb friction (SPEC 3, paper
+// Fig. 1a). Pure function: kinematics and history in, force and new history out.
+#include "kernels/laws/pair_kinematics.hpp"
+
+namespace aedem {
+
+template <class T> struct ContactParams {
+    T kn;            // normal stiffness (N/m)
+    T ks;            // tangential stiffness (N/m)
+    T cn;            // normal dashpot (N s/m), 0 for none
+    T cs;            // tangential dashpot (N s/m)
+    T friction;      // Coulomb coefficient mu
+};
+
+template <class T> struct ContactResult {
+    Vec3<T> force_on_b;     // total contact force on B (on A: the negative)
+    Vec3<T> shear_spring;   // new tangential spring history
+    T normal_force;         // >= 0, compression
+    T strain_energy;        // 1/2 kn overlap^2 + 1/2 |Fs|^2 / ks
+    bool sliding;
+};
+
+// Normal force is compression only: spring plus dashpot, clamped at zero, so
+// the dashpot never pulls the spheres together. The tangential spring is
+// carried into the new contact plane, loaded by the tangential slip and capped
+// at mu Fn; while sliding the tangential dashpot is off (as in PFC).
+template <class T>
+inline ContactResult<T> contact_law(const PairKinematics<T> &k, const ContactParams<T> &p,
+                                    const Vec3<T> &shear_history, T dt) {
+    ContactResult<T> r;
+    T fn = p.kn * k.overlap - p.cn * k.v_normal;
+    if (fn < T(0)) fn = T(0);
+    r.normal_force = fn;
+
+    Vec3<T> spring = rotate_into_plane(shear_history, k.normal, k.mean_spin_normal * dt);
+    spring -= k.v_tangent * (p.ks * dt);
+    const T cap = p.friction * fn;
+    const T s2 = norm2(spring);
+    Vec3<T> tangential;
+    r.sliding = s2 > cap * cap;
+    if (r.sliding) {
+        spring *= (s2 > T(0) ? cap / std::sqrt(s2) : T(0));
+        tangential = spring;
+    } else {
+        tangential = spring - k.v_tangent * p.cs;
+    }
+    r.shear_spring = spring;
+    r.force_on_b = k.normal * fn + tangential;
+    r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap +
+                      (p.ks > T(0) ? T(0.5) * norm2(spring) / p.ks : T(0));
+    return r;
+}
+
+} // namespace aedem

@@ -1,0 +1,27 @@
+#pragma once
+// Elastic-damage law of the parallel bond (SPEC 4, paper Fig. 2).
+// kappa is the running maximum of the loading ratio k = max(sigma/sigma_c,
+// tau/tau_c); g(kappa) is the normalised stress the bond still carries.
+
+namespace aedem {
+
+struct DamageLaw {
+    double alpha = 2.0;       // breaking strain ratio eps_b / eps_0
+    double beta = 0.2;        // residual strength ratio sigma_r / sigma_0
+    double eps_r_ratio = 1.2; // eps_r / eps_0, end of the softening branch
+
+    // Normalised stress-strain curve; valid for kappa <= alpha.
+    template <class T> T g(T kappa) const {
+        if (kappa <= T(1)) return kappa;
+        if (kappa <= T(eps_r_ratio))
+            return T(1) - T(1 - beta) * (kappa - T(1)) / T(eps_r_ratio - 1);
+        return T(beta);
+    }
+    // D = 1 - g(kappa)/kappa, so the bond transmits (1 - D) of its effective force.
+    template <class T> T damage(T kappa) const {
+        return kappa <= T(1) ? T(0) : T(1) - g(kappa) / kappa;
+    }
+    template <class T> bool broken(T kappa) const { return kappa > T(alpha); }
+};
+
+} // namespace aedem

@@ -1,0 +1,178 @@
+#include "kernels/reference/reference_kernel.hpp"
+
+#include "kernels/laws/bond_law.hpp"
+#include "kernels/laws/contact_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aedem::reference {
+
+namespace {
+
+double effective_mass(const ParticleStore &p, std::size_t a, std::size_t b) {
+    const double inv = p.inv_mass[a] + p.inv_mass[b];
+    if (inv > 0.0) return 1.0 / inv;
+    return p.mass[a] * p.mass[b] / (p.mass[a] + p.mass[b]);
+}
+
+ContactParams<double> pair_contact_params(const MaterialParams &m, double kn, double m_eff,
+                                          double friction) {
+    ContactParams<double> c;
+    c.kn = kn;
+    c.ks = m.ks_over_kn * kn;
+    c.cn = 2.0 * m.damping_ratio * std::sqrt(m_eff * c.kn);
+    c.cs = 2.0 * m.damping_ratio * std::sqrt(m_eff * c.ks);
+    c.friction = friction;
+    return c;
+}
+
+PairKinematics<double> kinematics(const ParticleStore &p, std::size_t a, std::size_t b) {
+    return pair_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b), p.spin(a),
+                           p.spin(b), p.radius[a], p.radius[b]);
+}
+
+void apply_pair(ParticleStore &p, std::size_t a, std::size_t b, const PairKinematics<double> &k,
+                const Vec3d &force_on_b, const Vec3d &moment_on_b) {
+    p.add_force(b, force_on_b);
+    p.add_force(a, -force_on_b);
+    p.add_torque(b, cross(k.lever_b, force_on_b) + moment_on_b);
+    p.add_torque(a, cross(k.lever_a, -force_on_b) - moment_on_b);
+}
+
+} // namespace
+
+void ReferenceKernel::detect_contacts(Scene &s) {
+    const ParticleStore &p = s.particles;
+    double r_max = 0.0;
+    for (double r : p.radius) r_max = std::max(r_max, r);
+    grid_.build(p, 2.0 * r_max);
+    grid_.find_pairs(p, 0.0, pairs_);
+    // Merge with the previous sorted list so persisting contacts keep their spring.
+    const ContactStore &old = s.contacts;
+    next_contacts_.clear();
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+        const std::uint32_t a = pairs_.i[k], b = pairs_.j[k];
+        while (o < old.size() && (old.i[o] < a || (old.i[o] == a && old.j[o] < b))) ++o;
+        if (o < old.size() && old.i[o] == a && old.j[o] == b)
+            next_contacts_.push(a, b, old.fsx[o], old.fsy[o], old.fsz[o]);
+        else
+            next_contacts_.push(a, b, 0.0, 0.0, 0.0);
+    }
+    std::swap(s.contacts, next_contacts_);
+}
+
+void ReferenceKernel::bond_forces(Scene &s) {
+    ParticleStore &p = s.particles;
+    BondStore &bd = s.bonds;
+    bond_alive_.assign(bd.size(), 1);
+    for (std::size_t b = 0; b < bd.size(); ++b) {
+        const std::size_t a = bd.i[b], c = bd.j[b];
+        const PairKinematics<double> k = kinematics(p, a, c);
+        const double kn_contact =
+            contact_normal_stiffness(s.material.youngs_modulus, p.radius[a], p.radius[c]);
+        const ContactParams<double> damp =
+            pair_contact_params(s.material, kn_contact, effective_mass(p, a, c), 0.0);
+        const BondConstants<double> constants{bd.rest_distance[b], bd.disk_radius[b],
+                                              bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
+                                              bd.tensile_strength[b], bd.shear_strength[b],
+                                              damp.cn, damp.cs};
+        const BondState<double> old{bd.fn[b], {bd.fsx[b], bd.fsy[b], bd.fsz[b]}, bd.mn[b],
+                                    {bd.msx[b], bd.msy[b], bd.msz[b]}, bd.kappa[b]};
+        const BondResult<double> r = bond_law(k, constants, old, s.damage, s.dt);
+        bd.fn[b] = r.state.fn;
+        bd.fsx[b] = r.state.fs.x; bd.fsy[b] = r.state.fs.y; bd.fsz[b] = r.state.fs.z;
+        bd.mn[b] = r.state.mn;
+        bd.msx[b] = r.state.ms.x; bd.msy[b] = r.state.ms.y; bd.msz[b] = r.state.ms.z;
+        bd.kappa[b] = r.state.kappa;
+        if (r.broken) {
+            bond_alive_[b] = 0;
+            const Vec3d centre = p.position(a) + k.lever_a;
+            s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x,
+                                        centre.y, centre.z,
+                                        r.tensile ? BreakMode::tensile : BreakMode::shear, r.sigma,
+                                        r.tau, r.energy_before});
+            ++breaks_this_step_;
+            continue;
+        }
+        s.totals.bond_strain_energy += r.energy;
+        apply_pair(p, a, c, k, r.force_on_b, r.moment_on_b);
+    }
+}
+
+void ReferenceKernel::contact_forces(Scene &s) {
+    ParticleStore &p = s.particles;
+    ContactStore &ct = s.contacts;
+    for (std::size_t n = 0; n < ct.size(); ++n) {
+        const std::size_t a = ct.i[n], b = ct.j[n];
+        const PairKinematics<double> k = kinematics(p, a, b);
+        const double kn = contact_normal_stiffness(s.material.youngs_modulus, p.radius[a], p.radius[b]);
+        const ContactParams<double> cp =
+            pair_contact_params(s.material, kn, effective_mass(p, a, b), s.material.friction);
+        const ContactResult<double> r = contact_law(k, cp, Vec3d{ct.fsx[n], ct.fsy[n], ct.fsz[n]}, s.dt);
+        ct.fsx[n] = r.shear_spring.x; ct.fsy[n] = r.shear_spring.y; ct.fsz[n] = r.shear_spring.z;
+        s.totals.contact_strain_energy += r.strain_energy;
+        apply_pair(p, a, b, k, r.force_on_b, Vec3d{});
+    }
+}
+
+void ReferenceKernel::platen_forces(Scene &s) {
+    ParticleStore &p = s.particles;
+    for (Platen &pl : s.platens) {
+        const Vec3d origin = s.platen_position(pl);
+        WallContactStore next;
+        std::size_t o = 0;
+        pl.force_on_particles = Vec3d{};
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double gap = dot(p.position(i) - origin, pl.normal);
+            if (gap >= p.radius[i]) continue;
+            while (o < pl.contacts.size() && pl.contacts.particle[o] < i) ++o;
+            Vec3d history{};
+            if (o < pl.contacts.size() && pl.contacts.particle[o] == i)
+                history = {pl.contacts.fsx[o], pl.contacts.fsy[o], pl.contacts.fsz[o]};
+            const PairKinematics<double> k =
+                wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), p.spin(i), p.radius[i]);
+            const double kn = contact_normal_stiffness(s.material.youngs_modulus, p.radius[i], p.radius[i]);
+            const ContactParams<double> cp = pair_contact_params(s.material, kn, p.mass[i], pl.friction);
+            const ContactResult<double> r = contact_law(k, cp, history, s.dt);
+            next.push(static_cast<std::uint32_t>(i), r.shear_spring.x, r.shear_spring.y, r.shear_spring.z);
+            s.totals.contact_strain_energy += r.strain_energy;
+            p.add_force(i, r.force_on_b);
+            p.add_torque(i, cross(k.lever_b, r.force_on_b));
+            pl.force_on_particles += r.force_on_b;
+        }
+        pl.contacts = std::move(next);
+        pl.work += dot(pl.force_on_particles, pl.velocity) * s.dt;
+    }
+}
+
+void ReferenceKernel::compute_forces(Scene &s) {
+    ParticleStore &p = s.particles;
+    for (auto *a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(a->begin(), a->end(), 0.0);
+    s.totals = StepTotals{};
+    breaks_this_step_ = 0;
+    detect_contacts(s);
+    bond_forces(s);
+    contact_forces(s);
+    platen_forces(s);
+    s.totals.breaks_this_step = breaks_this_step_;
+}
+
+void ReferenceKernel::remove_broken_bonds(Scene &s) {
+    if (breaks_this_step_ == 0) return;
+    s.bonds.compact(bond_alive_);
+}
+
+StepReport ReferenceKernel::step(Scene &s) {
+    StepReport report;
+    compute_forces(s);
+    report.breaks = breaks_this_step_;
+    report.motion = leapfrog_update(s.particles, s.gravity, s.dt);
+    remove_broken_bonds(s);
+    ++s.step;
+    s.time = static_cast<double>(s.step) * s.dt;
+    return report;
+}
+
+} // namespace aedem::reference

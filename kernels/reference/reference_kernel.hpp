@@ -1,0 +1,39 @@
+#pragma once
+// The reference kernel: serial, double precision, plain loops over the SoA
+// arrays. Contacts are found from scratch every step with the cell grid. It is
+// the oracle every optimised kernel is tested against, so it stays obvious.
+#include "core/cell_grid.hpp"
+#include "core/leapfrog.hpp"
+#include "core/scene.hpp"
+
+#include <vector>
+
+namespace aedem::reference {
+
+struct StepReport {
+    LeapfrogResult motion;
+    std::size_t breaks = 0;
+};
+
+class ReferenceKernel {
+  public:
+    // Forces and torques at the current positions; logs breaks, does not yet remove bonds.
+    void compute_forces(Scene &scene);
+    // One full step: forces, leapfrog, topology update, clock.
+    StepReport step(Scene &scene);
+
+  private:
+    void detect_contacts(Scene &scene);
+    void bond_forces(Scene &scene);
+    void contact_forces(Scene &scene);
+    void platen_forces(Scene &scene);
+    void remove_broken_bonds(Scene &scene);
+
+    CellGrid grid_;
+    PairList pairs_;
+    ContactStore next_contacts_;
+    std::vector<std::uint8_t> bond_alive_;
+    std::size_t breaks_this_step_ = 0;
+};
+
+} // namespace aedem::reference
