@@ -21,6 +21,9 @@ inline double restitution_no_tension(double zeta) {
     return -std::exp(-zeta * t) * (wd * std::cos(phase) - zeta * std::sin(phase)) / wd;
 }
 
+// Below critical damping the no-tension contact cannot bounce less than e^-2.
+inline constexpr double min_restitution_no_tension = 0.1353352832366127;
+
 // The damping ratio whose no-tension collision gives restitution e exactly,
 // found by bisection (restitution falls monotonically with zeta).
 inline double damping_ratio_no_tension(double e) {

@@ -139,6 +139,9 @@ BuiltScene build_scene(const CaseConfig &cfg) {
     s.material.ks_over_kn = cfg.real("material.ks_over_kn");
     s.material.friction = cfg.real("material.friction");
     const double e = cfg.real("material.restitution");
+    if (cfg.text("material.damping_rule") == "no_tension_exact" && e <= min_restitution_no_tension)
+        cfg.fail("material.restitution", fmt::format("must be above e^-2 = {:.4f} for the no_tension_exact rule "
+                                                     "(the dashpot would be overdamped)", min_restitution_no_tension));
     s.material.damping_ratio = cfg.text("material.damping_rule") == "closed_form" ? damping_ratio_closed_form(e)
                                                                                    : damping_ratio_no_tension(e);
     s.damage.alpha = cfg.real("damage.alpha");

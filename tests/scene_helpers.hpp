@@ -1,0 +1,47 @@
+#pragma once
+// Small programmatic scenes for the tests.
+#include "core/bond_factory.hpp"
+#include "core/damping.hpp"
+#include "core/scene.hpp"
+
+namespace aedem::test {
+
+inline Scene empty_scene(double youngs = 30e9, double restitution = 1.0) {
+    Scene s;
+    s.material.youngs_modulus = youngs;
+    s.material.ks_over_kn = 0.4;
+    s.material.friction = 0.5;
+    s.material.damping_ratio = damping_ratio_no_tension(restitution);
+    return s;
+}
+
+inline std::size_t add_sphere(Scene &s, Vec3d x, double r, Motion motion = Motion::free,
+                              Vec3d v = {}, Vec3d w = {}, double density = 2500.0) {
+    ParticleStore &p = s.particles;
+    const std::size_t n = p.size();
+    const std::size_t k = n;
+    // grow every array by one
+    for (auto *a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
+                    &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia})
+        a->push_back(0.0);
+    p.motion.push_back(static_cast<std::uint8_t>(motion));
+    p.id.push_back(static_cast<std::uint32_t>(k));
+    p.x[k] = x.x; p.y[k] = x.y; p.z[k] = x.z;
+    p.vx[k] = v.x; p.vy[k] = v.y; p.vz[k] = v.z;
+    p.wx[k] = w.x; p.wy[k] = w.y; p.wz[k] = w.z;
+    p.set_sphere(k, r, density);
+    return k;
+}
+
+// Two spheres of radius r along x, A at the origin, B at distance 2r + gap.
+inline Scene two_bonded_spheres(double r, Motion a, Motion b, double tensile = 100e6,
+                                double shear = 100e6, double gap = 0.0) {
+    Scene s = empty_scene();
+    add_sphere(s, {0, 0, 0}, r, a);
+    add_sphere(s, {2 * r + gap, 0, 0}, r, b);
+    add_bond(s, 0, 1, BondRecipe{}, tensile, shear);
+    finish_bonds(s);
+    return s;
+}
+
+} // namespace aedem::test

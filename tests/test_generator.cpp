@@ -1,0 +1,82 @@
+// Specimen generator: count, diameter bounds, overlaps, reproducibility.
+#include "core/cell_grid.hpp"
+#include "core/specimen_generator.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+using namespace aedem;
+
+namespace {
+GeneratorSettings small() {
+    GeneratorSettings g;
+    g.box = {0.05, 0.05, 0.05};
+    g.count = 360;
+    g.seed = 11;
+    return g;
+}
+} // namespace
+
+TEST_CASE("generator: count, diameter bounds, no overlaps, inside the box") {
+    const GeneratorSettings g = small();
+    const GeneratedSpecimen s = generate_specimen(g);
+    REQUIRE(s.x.size() == 360);
+    const double shrink = s.report.shrink_factor;
+    CHECK(shrink > 0.98); // a 5.7-diameter box jams early: its walls loosen the packing
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+        const double d = 2 * s.radius[i] / shrink;
+        CHECK(d >= 0.8 * 7e-3 * (1 - 1e-12));
+        CHECK(d <= 1.2 * 7e-3 * (1 + 1e-12));
+        for (double c : {s.x[i], s.y[i], s.z[i]}) {
+            CHECK(c - s.radius[i] >= 0.0);
+            CHECK(c + s.radius[i] <= 0.05);
+        }
+    }
+    CHECK(s.report.largest_overlap <= 1e-12);
+    for (std::size_t a = 0; a < s.x.size(); ++a)
+        for (std::size_t b = a + 1; b < s.x.size(); ++b) {
+            const double d = std::sqrt(std::pow(s.x[a] - s.x[b], 2) + std::pow(s.y[a] - s.y[b], 2) + std::pow(s.z[a] - s.z[b], 2));
+            REQUIRE(d >= (s.radius[a] + s.radius[b]) * (1 - 1e-12));
+        }
+    // the packing is dense: bonded contacts give a mechanically connected network
+    CHECK(s.contacts.size() > 3 * s.x.size() / 2); // coordination > 3: near jamming at this count
+    MESSAGE("solid fraction " << s.report.solid_fraction << ", contacts/particle " << 2.0 * s.contacts.size() / s.x.size()
+            << ", relaxed overlap " << s.report.largest_overlap_relaxed << ", " << s.report.seconds << " s");
+}
+
+TEST_CASE("generator: the same seed gives the same specimen, another seed another") {
+    GeneratorSettings g = small();
+    const GeneratedSpecimen a = generate_specimen(g), b = generate_specimen(g);
+    CHECK(a.x == b.x);
+    CHECK(a.radius == b.radius);
+    CHECK(a.contacts == b.contacts);
+    g.seed = 12;
+    const GeneratedSpecimen c = generate_specimen(g);
+    CHECK(a.x != c.x);
+}
+
+TEST_CASE("generator: solid fraction target and impossible fractions") {
+    GeneratorSettings g = small();
+    g.solid_fraction = 0.55;
+    const GeneratedSpecimen s = generate_specimen(g);
+    CHECK(s.report.solid_fraction > 0.5);
+    CHECK(s.report.solid_fraction < 0.56);
+    g.solid_fraction = 0.0;
+    g.count = 510; // 0.75 of the box volume
+    CHECK_THROWS_AS(generate_specimen(g), std::invalid_argument);
+}
+
+TEST_CASE("generator: truncated normal diameters") {
+    GeneratorSettings g;
+    g.count = 20000;
+    const std::vector<double> d = draw_diameters(g, 3);
+    double mean = 0.0;
+    for (double v : d) mean += v;
+    mean /= d.size();
+    CHECK(*std::min_element(d.begin(), d.end()) >= 0.8 * 7e-3);
+    CHECK(*std::max_element(d.begin(), d.end()) <= 1.2 * 7e-3);
+    CHECK(std::abs(mean - 7e-3) < 0.01 * 7e-3);
+}
