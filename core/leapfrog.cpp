@@ -6,7 +6,7 @@ namespace aedem {
 
 LeapfrogResult leapfrog_update(ParticleStore &p, const Vec3d &gravity, double dt) {
     LeapfrogResult r;
-    double ke2 = 0.0, worst = 0.0;
+    double ke2 = 0.0, worst = 0.0, work = 0.0;
     const std::size_t n = p.size();
     for (std::size_t i = 0; i < n; ++i) {
         const double im = p.inv_mass[i], ii = p.inv_inertia[i];
@@ -27,6 +27,11 @@ LeapfrogResult leapfrog_update(ParticleStore &p, const Vec3d &gravity, double dt
         const double mwx = 0.5 * (wx0 + p.wx[i]), mwy = 0.5 * (wy0 + p.wy[i]),
                      mwz = 0.5 * (wz0 + p.wz[i]);
         const double inertia = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
+        // Energy put in from outside: gravity on free particles; whatever holds
+        // a driven particle on its path does work against the contact forces.
+        if (p.motion[i] == static_cast<std::uint8_t>(Motion::driven))
+            work -= (p.fx[i] * mvx + p.fy[i] * mvy + p.fz[i] * mvz + p.tx[i] * mwx + p.ty[i] * mwy + p.tz[i] * mwz) * dt;
+        work += g * p.mass[i] * (gravity.x * mvx + gravity.y * mvy + gravity.z * mvz) * dt;
         ke2 += p.mass[i] * (mvx * mvx + mvy * mvy + mvz * mvz) +
                inertia * (mwx * mwx + mwy * mwy + mwz * mwz);
         const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
@@ -35,6 +40,7 @@ LeapfrogResult leapfrog_update(ParticleStore &p, const Vec3d &gravity, double dt
         if (!(ratio <= worst)) worst = ratio;
     }
     r.kinetic_energy = 0.5 * ke2;
+    r.external_work = work;
     r.max_step_over_radius = worst;
     r.finite = std::isfinite(worst) && std::isfinite(ke2);
     return r;

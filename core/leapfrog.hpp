@@ -10,6 +10,7 @@ namespace aedem {
 struct LeapfrogResult {
     double kinetic_energy = 0.0;   // at the whole step, from the mean of the two half-step velocities
     double max_step_over_radius = 0.0; // largest |v| dt / r: the instability detector's input
+    double external_work = 0.0;    // this step's work of gravity and of the agents driving particles (J)
     bool finite = true;
 };
 

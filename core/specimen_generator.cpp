@@ -45,6 +45,10 @@ struct OverlapSystem {
         for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, norm2(p.position(i) - at_build[i]));
         if (4.0 * worst > 0.25 * skin * skin) rebuild(); // moved more than skin/2... conservatively skin/4 each
     }
+    double forces_fresh() {
+        rebuild();
+        return forces();
+    }
     // Fills p.f{x,y,z}; returns the largest overlap.
     double forces() {
         std::fill(p.fx.begin(), p.fx.end(), 0.0);
@@ -79,7 +83,8 @@ struct OverlapSystem {
 
 // FIRE minimisation (Bitzek et al. 2006) of the overlap energy, unit masses
 // and stiffness. Stops when the largest overlap or the largest net force is
-// below `tol` (the packing is either overlap-free or jammed in equilibrium).
+// below `tol`, or the largest net force below 1e-3 tol (the packing is either
+// overlap-free or jammed in equilibrium).
 int fire_relax(OverlapSystem &sys, double tol, int max_iterations, double &worst_overlap) {
     ParticleStore &p = sys.p;
     const std::size_t n = p.size();
@@ -98,7 +103,8 @@ int fire_relax(OverlapSystem &sys, double tol, int max_iterations, double &worst
             v2 += norm2(v);
             f2 += norm2(f);
         }
-        if (worst_overlap < tol || std::sqrt(fmax2) < tol) break;
+        // Overlap-free, or jammed: net forces far below the overlaps they balance.
+        if (worst_overlap < tol || std::sqrt(fmax2) < 1e-3 * tol) break;
         const double mix = f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0;
         if (power > 0.0) {
             for (std::size_t i = 0; i < n; ++i) {
@@ -178,14 +184,60 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     int iterations = 0;
     double worst = 0.0;
     const int stages = 8;
+    const int stage_budget = std::max(1, s.max_sweeps / (4 * stages));
     for (int stage = 1; stage <= stages; ++stage) {
         const double f = scale + (1.0 - scale) * stage / stages;
         for (std::size_t i = 0; i < n; ++i) p.radius[i] = full_radius[i] * f;
-        const int budget = stage == stages ? std::max(1, s.max_sweeps - iterations) : std::max(1, s.max_sweeps / (4 * stages));
+        const int budget = stage == stages ? std::max(1, s.max_sweeps - iterations) : stage_budget;
         iterations += fire_relax(sys, stage == stages ? tol : 1e-3 * s.diameter_mean, budget, worst);
     }
-    rep.sweeps = iterations;
     rep.largest_overlap_relaxed = worst / s.diameter_mean;
+    // Jammed with overlaps: find, by bisection on a common radius factor, the
+    // largest spheres that still relax free of overlaps. That packing is at
+    // the jamming point: its contacts close within the tolerance and it
+    // touches the box faces all over (flat faces for the platens), where a
+    // plain shrink of the jammed packing would open gaps of the overlap size.
+    // Small overlaps (<= 1e-3 of the diameter) are removed by the final shrink
+    // alone; larger ones would open visible gaps, so they go to the bisection.
+    if (worst > 1e-3 * s.diameter_mean) {
+        double hi = 1.0, lo = std::max(0.5, 1.0 - 3.0 * worst / s.diameter_mean);
+        std::vector<double> keep_x, keep_y, keep_z;
+        bool have_lo = false;
+        const auto relax_at = [&](double f) {
+            for (std::size_t i = 0; i < n; ++i) p.radius[i] = full_radius[i] * f;
+            iterations += fire_relax(sys, tol, std::max(1, s.max_sweeps / 4), worst);
+            return worst < tol;
+        };
+        for (int attempt = 0; attempt < 6 && !have_lo; ++attempt) {
+            if (relax_at(lo)) have_lo = true;
+            else { hi = lo; lo = std::max(0.5, 1.0 - 2.0 * (1.0 - lo)); }
+        }
+        if (have_lo) {
+            keep_x.assign(p.x.begin(), p.x.end());
+            keep_y.assign(p.y.begin(), p.y.end());
+            keep_z.assign(p.z.begin(), p.z.end());
+            for (int it = 0; it < 12 && hi - lo > 2e-5; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                if (relax_at(mid)) {
+                    lo = mid;
+                    keep_x.assign(p.x.begin(), p.x.end());
+                    keep_y.assign(p.y.begin(), p.y.end());
+                    keep_z.assign(p.z.begin(), p.z.end());
+                } else {
+                    hi = mid;
+                    std::copy(keep_x.begin(), keep_x.end(), p.x.begin());
+                    std::copy(keep_y.begin(), keep_y.end(), p.y.begin());
+                    std::copy(keep_z.begin(), keep_z.end(), p.z.begin());
+                }
+            }
+            for (std::size_t i = 0; i < n; ++i) p.radius[i] = full_radius[i] * lo;
+            std::copy(keep_x.begin(), keep_x.end(), p.x.begin());
+            std::copy(keep_y.begin(), keep_y.end(), p.y.begin());
+            std::copy(keep_z.begin(), keep_z.end(), p.z.begin());
+            worst = sys.forces_fresh();
+        }
+    }
+    rep.sweeps = iterations;
 
     // The contacts of the relaxed packing (within the bonding tolerance):
     // these pairs are the ones the paper bonds.
@@ -212,12 +264,13 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
             shrink = std::min({shrink, c[d] / p.radius[i], (lim[d] - c[d]) / p.radius[i]});
     }
     shrink *= 1.0 - 1e-12; // round-off margin
-    rep.shrink_factor = shrink;
+
     out.x.assign(p.x.begin(), p.x.end());
     out.y.assign(p.y.begin(), p.y.end());
     out.z.assign(p.z.begin(), p.z.end());
     out.radius.resize(n);
     for (std::size_t i = 0; i < n; ++i) out.radius[i] = p.radius[i] * shrink;
+    rep.shrink_factor = n ? out.radius[0] / full_radius[0] : 1.0;
     rep.count = n;
     rep.solid_fraction = sphere_volume_sum(out.radius, 1.0) / box_volume(s.box);
     rep.porosity = 1.0 - rep.solid_fraction;

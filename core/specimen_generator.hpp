@@ -27,9 +27,9 @@ struct GeneratorReport {
     std::size_t count = 0;
     double solid_fraction = 0.0;     // after the final shrink
     double porosity = 0.0;
-    double largest_overlap_relaxed = 0.0; // before the shrink, / mean diameter
+    double largest_overlap_relaxed = 0.0; // of the first relaxation at full size, / mean diameter
     double largest_overlap = 0.0;    // after the shrink (m); 0 unless limited by round-off
-    double shrink_factor = 1.0;      // radii multiplied by this at the end
+    double shrink_factor = 1.0;      // final radii / drawn radii (jamming bisection and overlap removal)
     int sweeps = 0;
     double seconds = 0.0;
 };

@@ -128,7 +128,28 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     return m;
 }
 
-int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o) {
+double rest_energy(const ParticleStore &p) {
+    double e = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        e += 0.5 * p.mass[i] * norm2(p.velocity(i)) + 0.5 * p.inertia(i) * norm2(p.spin(i));
+    return e;
+}
+
+// Energy cannot be created: the stored and kinetic energy may not exceed what
+// was there at the start plus the work put in (platens, gravity, driven
+// particles). An unstable step size creates energy, often by snapping bonds
+// before any particle moves far, so this catches what the displacement test misses.
+struct EnergyAudit {
+    double initial = 0.0, external = 0.0;
+    bool violated(const Scene &s, double kinetic) const {
+        double input = initial + external;
+        for (const Platen &pl : s.platens) input += pl.work;
+        const double now = kinetic + s.totals.bond_strain_energy + s.totals.contact_strain_energy;
+        return !(now <= 2.0 * std::max(input, 0.0) + 1e-15);
+    }
+};
+
+int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o, double initial_energy) {
     Scene &s = p.built.scene;
     const LoadFrame &frame = p.built.frame;
     const std::int64_t total = p.built.steps_to_end;
@@ -136,6 +157,7 @@ int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o) {
     reference::ReferenceKernel kernel;
     Progress progress(total, p.config.real("output.progress_seconds"));
     double kinetic = 0.0;
+    EnergyAudit audit{initial_energy, 0.0};
     const auto flush = [&] {
         results.append_breaks(s.breaks);
         results.flush();
@@ -143,13 +165,18 @@ int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o) {
     while (s.step < total) {
         const reference::StepReport r = kernel.step(s);
         kinetic = r.motion.kinetic_energy;
-        if (!r.motion.finite || r.motion.max_step_over_radius > max_step_over_radius) {
+        audit.external += r.motion.external_work;
+        const bool moved_too_far = r.motion.max_step_over_radius > max_step_over_radius;
+        if (!r.motion.finite || moved_too_far || audit.violated(s, kinetic)) {
+            const std::string cause =
+                !r.motion.finite ? "non-finite velocity"
+                : moved_too_far  ? fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius)
+                                 : fmt::format("the energy grew to {:.4g} J, more than twice the {:.4g} J put in",
+                                               kinetic + s.totals.bond_strain_energy + s.totals.contact_strain_energy,
+                                               audit.initial + audit.external + [&] { double w = 0; for (const Platen &pl : s.platens) w += pl.work; return w; }());
             const std::string why = fmt::format(
                 "numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s{}",
-                s.step, s.time,
-                r.motion.finite ? fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius)
-                                : "non-finite velocity",
-                s.dt, p.estimate.dt_critical, o.force ? " (dt forced with --force)" : "");
+                s.step, s.time, cause, s.dt, p.estimate.dt_critical, o.force ? " (dt forced with --force)" : "");
             fmt::print(stderr, "\naedem: {}. Stopped; results.h5 holds everything up to the last sample.\n", why);
             results.set_status("stopped: " + why);
             flush();
@@ -234,14 +261,16 @@ int run_case(const RunOptions &o) {
         Scene &s = p.built.scene;
         std::signal(SIGINT, on_stop_signal);
         std::signal(SIGTERM, on_stop_signal);
+        double initial_energy = rest_energy(s.particles);
         {
             Scene initial = s; // forces at t = 0 without advancing the real scene
             probe.compute_forces(initial);
-            results.append(measure(initial, p.built.frame, 0.0));
+            results.append(measure(initial, p.built.frame, initial_energy));
             results.flush();
+            initial_energy += initial.totals.bond_strain_energy + initial.totals.contact_strain_energy;
         }
         const auto start = std::chrono::steady_clock::now();
-        const int code = stepping_loop(p, results, o);
+        const int code = stepping_loop(p, results, o, initial_energy);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         fmt::print("wall time       {:.2f} s ({:.1f} us per step), {} breaks\n", wall,
                    s.step ? 1e6 * wall / static_cast<double>(s.step) : 0.0, s.breaks.size());

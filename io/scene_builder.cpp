@@ -100,12 +100,25 @@ void add_platens(const CaseConfig &cfg, BuiltScene &b) {
     Scene &s = b.scene;
     const auto &box = cfg.reals("specimen.box");
     const double friction = cfg.real("platens.friction");
-    Platen bottom{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, cfg.real("platens.bottom_velocity")}, friction, {}, {}, 0.0};
-    Platen top{"top", {0, 0, box[2]}, {0, 0, -1}, {0, 0, -cfg.real("platens.top_velocity")}, friction, {}, {}, 0.0};
+    // A generated packing is shrunk a little to remove its overlaps (see the
+    // generator); the platens then touch its lowest and highest spheres, so
+    // loading starts at once. CSV scenes keep the box faces.
+    double z_low = 0.0, z_high = box[2];
+    const ParticleStore &p = s.particles;
+    if (b.generated && p.size() > 0) {
+        z_low = 1e300;
+        z_high = -1e300;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            z_low = std::min(z_low, p.z[i] - p.radius[i]);
+            z_high = std::max(z_high, p.z[i] + p.radius[i]);
+        }
+    }
+    Platen bottom{"bottom", {0, 0, z_low}, {0, 0, 1}, {0, 0, cfg.real("platens.bottom_velocity")}, friction, {}, {}, 0.0};
+    Platen top{"top", {0, 0, z_high}, {0, 0, -1}, {0, 0, -cfg.real("platens.top_velocity")}, friction, {}, {}, 0.0};
     s.platens = {bottom, top};
     b.frame.bottom = 0;
     b.frame.top = 1;
-    b.frame.initial_height = box[2];
+    b.frame.initial_height = z_high - z_low;
     b.frame.area = box[0] * box[1];
 }
 
