@@ -1,0 +1,72 @@
+// Case files: typed keys, defaults, overrides, and the resolved configuration.
+#include "io/case_config.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+using namespace aedem;
+
+namespace {
+std::string write_case(const std::string &name, const std::string &text) {
+    const std::string path = "/tmp/aedem_test_" + name + ".toml";
+    std::ofstream(path) << text;
+    return path;
+}
+} // namespace
+
+TEST_CASE("case config: defaults, given values, overrides") {
+    const std::string path = write_case("basic", "[specimen]\ncount = 100\n[material]\nfriction = 0.3\n");
+    const CaseConfig c = CaseConfig::load(path, {"material.friction=0.25", "specimen.source=generate"});
+    CHECK(c.integer("specimen.count") == 100);
+    CHECK(c.given("specimen.count"));
+    CHECK(c.real("material.friction") == 0.25);
+    CHECK(!c.given("integration.dt"));
+    CHECK(c.real("integration.dt") == 7.5e-8);
+    CHECK(c.name() == "aedem_test_basic");
+    CHECK(c.locate("specimen.count").find(path + ":2:9") == 0);
+    CHECK(c.locate("material.friction").find("--set") == 0);
+}
+
+TEST_CASE("case config: the resolved configuration reads back to the same values") {
+    const std::string path = write_case("resolved", "[specimen]\ncount = 123\nbox = [0.05, 0.06, 0.07]\n[integration]\ndt = 3.3e-8\n");
+    const CaseConfig a = CaseConfig::load(path);
+    const std::string again = write_case("resolved_again", a.resolved_toml());
+    const CaseConfig b = CaseConfig::load(again);
+    for (const KeyDef &k : case_schema()) {
+        if (k.path == "case.name") continue;
+        switch (k.type) {
+        case KeyType::real: CHECK(a.real(k.path) == b.real(k.path)); break;
+        case KeyType::integer: CHECK(a.integer(k.path) == b.integer(k.path)); break;
+        case KeyType::boolean: CHECK(a.boolean(k.path) == b.boolean(k.path)); break;
+        case KeyType::string: CHECK(a.text(k.path) == b.text(k.path)); break;
+        case KeyType::real_array: CHECK(a.reals(k.path) == b.reals(k.path)); break;
+        }
+    }
+    CHECK(b.text("case.name") == "aedem_test_resolved");
+}
+
+TEST_CASE("case config: every default is in range and every key documented") {
+    for (const KeyDef &k : case_schema()) {
+        CHECK(!k.help.empty());
+        CHECK(k.path.find('.') != std::string::npos);
+    }
+    const std::string path = write_case("empty", "");
+    CHECK_NOTHROW(CaseConfig::load(path)); // defaults alone pass their own ranges
+}
+
+TEST_CASE("case config: errors name file, line, column and key") {
+    const std::string path = write_case("bad", "[bonds]\ngap_ratio = 2.0\n");
+    try {
+        CaseConfig::load(path);
+        FAIL("expected an error");
+    } catch (const CaseError &e) {
+        const std::string m = e.what();
+        CHECK(m.find(path + ":2:13: key 'bonds.gap_ratio'") == 0);
+        CHECK(m.find("out of range") != std::string::npos);
+    }
+    CHECK_THROWS_AS(CaseConfig::load("/nonexistent/case.toml"), CaseError);
+    CHECK_THROWS_AS(CaseConfig::load(path, {"nonsense"}), CaseError);
+}
