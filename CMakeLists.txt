@@ -46,6 +46,7 @@ add_library(aedem_core STATIC
   core/critical_timestep.cpp
   core/specimen_generator.cpp
   core/measurements.cpp
+  core/fabric.cpp
   kernels/reference/reference_kernel.cpp
 )
 target_include_directories(aedem_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

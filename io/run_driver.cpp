@@ -52,6 +52,7 @@ void print_derived(const Prepared &p) {
     fmt::print("bonds           {}\n", b.scene.bonds.size());
     fmt::print("mean diameter   {:.6g} m\n", b.mean_diameter);
     fmt::print("coordination    {:.3f} bonds per particle\n", b.mean_coordination);
+    fmt::print("bond fabric     eigenvalues {:.4f} {:.4f} {:.4f} (isotropic: 1/3 each)\n", b.fabric[0], b.fabric[1], b.fabric[2]);
     if (b.generated) {
         const GeneratorReport &g = b.generator;
         fmt::print("packing         solid fraction {:.4f}, porosity {:.4f}, {} sweeps, {:.2f} s\n",
@@ -110,6 +111,8 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.derived["bond_count"] = {static_cast<double>(b.scene.bonds.size()), "1"};
     m.derived["mean_diameter"] = {b.mean_diameter, "m"};
     m.derived["mean_coordination"] = {b.mean_coordination, "1"};
+    m.derived["bond_fabric_min_eigenvalue"] = {b.fabric[0], "1"};
+    m.derived["bond_fabric_max_eigenvalue"] = {b.fabric[2], "1"};
     m.derived["dt"] = {b.scene.dt, "s"};
     m.derived["dt_critical"] = {p.estimate.dt_critical, "s"};
     m.derived["damping_ratio"] = {b.scene.material.damping_ratio, "1"};

@@ -2,6 +2,7 @@
 
 #include "core/bond_factory.hpp"
 #include "core/damping.hpp"
+#include "core/fabric.hpp"
 #include "io/csv_reader.hpp"
 
 #include <fmt/format.h>
@@ -211,6 +212,7 @@ BuiltScene build_scene(const CaseConfig &cfg) {
     for (double r : s.particles.radius) dsum += 2.0 * r;
     b.mean_diameter = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
     b.mean_coordination = s.particles.size() ? 2.0 * static_cast<double>(s.bonds.size()) / static_cast<double>(s.particles.size()) : 0.0;
+    b.fabric = bond_fabric_eigenvalues(s);
     for (const Platen &pl : s.platens) {
         std::size_t touching = 0;
         for (std::size_t i = 0; i < s.particles.size(); ++i) {

@@ -6,6 +6,8 @@
 #include "core/specimen_generator.hpp"
 #include "io/case_config.hpp"
 
+#include <array>
+
 namespace aedem {
 
 struct BuiltScene {
@@ -15,6 +17,7 @@ struct BuiltScene {
     GeneratorReport generator;
     double mean_diameter = 0.0;      // m, of the particles actually present
     double mean_coordination = 0.0;  // bonds per particle x 2
+    std::array<double, 3> fabric{};  // bond fabric eigenvalues, 1/3 each when isotropic
     std::size_t touching_bottom = 0, touching_top = 0; // particles within the bond gap of each platen
     double final_strain = 0.0;
     double end_time = 0.0;           // s

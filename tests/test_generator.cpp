@@ -80,3 +80,39 @@ TEST_CASE("generator: truncated normal diameters") {
     CHECK(*std::max_element(d.begin(), d.end()) <= 1.2 * 7e-3);
     CHECK(std::abs(mean - 7e-3) < 0.01 * 7e-3);
 }
+
+#include "core/bond_factory.hpp"
+#include "core/fabric.hpp"
+
+TEST_CASE("generator: the bonded network is isotropic (fabric eigenvalues near 1/3)") {
+    GeneratorSettings g;
+    g.count = 3262;
+    g.seed = 2013;
+    const GeneratedSpecimen spec = generate_specimen(g);
+    Scene s;
+    s.particles.resize(spec.x.size());
+    for (std::size_t i = 0; i < spec.x.size(); ++i) {
+        s.particles.x[i] = spec.x[i]; s.particles.y[i] = spec.y[i]; s.particles.z[i] = spec.z[i];
+        s.particles.set_sphere(i, spec.radius[i], 2500.0);
+    }
+    Random rng(1);
+    bond_pairs(s, spec.contacts, BondRecipe{}, rng);
+    const auto e = bond_fabric_eigenvalues(s);
+    MESSAGE("paper-size packing: " << s.bonds.size() << " bonds, fabric eigenvalues " << e[0] << " " << e[1] << " " << e[2]
+            << ", " << spec.report.seconds << " s");
+    CHECK(std::abs(e[0] + e[1] + e[2] - 1.0) < 1e-12);
+    CHECK(e[0] > 0.30);
+    CHECK(e[2] < 0.37);
+    CHECK(spec.report.seconds < 30.0);
+}
+
+TEST_CASE("fabric: a chain along x is fully anisotropic") {
+    Scene s;
+    s.particles.resize(3);
+    for (std::size_t i = 0; i < 3; ++i) { s.particles.x[i] = 0.002 * i; s.particles.set_sphere(i, 0.001, 2500.0); }
+    Random rng(1);
+    bond_pairs(s, {{0, 1}, {1, 2}}, BondRecipe{}, rng);
+    const auto e = bond_fabric_eigenvalues(s);
+    CHECK(std::abs(e[2] - 1.0) < 1e-12);
+    CHECK(std::abs(e[0]) < 1e-12);
+}
