@@ -26,13 +26,26 @@ struct ParticleStore {
 
     std::size_t size() const { return x.size(); }
 
-    void resize(std::size_t n) {
+    template <class F> void for_each_real_array(F &&f) {
         for (auto *a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
                         &radius, &mass, &inv_mass, &inv_inertia})
-            a->assign(n, 0.0);
+            f(*a);
+    }
+
+    void resize(std::size_t n) {
+        for_each_real_array([n](auto &a) { a.assign(n, 0.0); });
         motion.assign(n, static_cast<std::uint8_t>(Motion::free));
         id.resize(n);
         for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
+    }
+
+    // Appends a zeroed free particle; returns its index (and id).
+    std::size_t append() {
+        const std::size_t k = size();
+        for_each_real_array([](auto &a) { a.push_back(0.0); });
+        motion.push_back(static_cast<std::uint8_t>(Motion::free));
+        id.push_back(static_cast<std::uint32_t>(k));
+        return k;
     }
 
     Vec3d position(std::size_t i) const { return {x[i], y[i], z[i]}; }

@@ -69,7 +69,7 @@ std::vector<KeyDef> make_schema() {
         text("material.damping_rule", "\"no_tension_exact\"", {"no_tension_exact", "closed_form"},
              "zeta solved so the no-tension contact gives the restitution exactly, or SPEC 3's closed form"),
 
-        flag("platens.enabled", "true", "bottom and top platens at z = 0 and z = box.z"),
+        flag("platens.enabled", "true", "bottom and top platens: at z = 0 and box.z, or touching a generated specimen"),
         real("platens.friction", "1", 0.0, 100.0, "0.0", "particle-platen Coulomb coefficient"),
         real("platens.top_velocity", "m/s", -1e5, 1e5, "0.03", "downward speed of the top platen"),
         real("platens.bottom_velocity", "m/s", -1e5, 1e5, "0.0", "upward speed of the bottom platen"),

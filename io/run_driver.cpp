@@ -144,11 +144,16 @@ double rest_energy(const ParticleStore &p) {
 // before any particle moves far, so this catches what the displacement test misses.
 struct EnergyAudit {
     double initial = 0.0, external = 0.0;
+    double input(const Scene &s) const {
+        double w = initial + external;
+        for (const Platen &pl : s.platens) w += pl.work;
+        return w;
+    }
+    static double held(const Scene &s, double kinetic) {
+        return kinetic + s.totals.bond_strain_energy + s.totals.contact_strain_energy;
+    }
     bool violated(const Scene &s, double kinetic) const {
-        double input = initial + external;
-        for (const Platen &pl : s.platens) input += pl.work;
-        const double now = kinetic + s.totals.bond_strain_energy + s.totals.contact_strain_energy;
-        return !(now <= 2.0 * std::max(input, 0.0) + 1e-15);
+        return !(held(s, kinetic) <= 2.0 * std::max(input(s), 0.0) + 1e-15);
     }
 };
 
@@ -175,8 +180,7 @@ int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o, double
                 !r.motion.finite ? "non-finite velocity"
                 : moved_too_far  ? fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius)
                                  : fmt::format("the energy grew to {:.4g} J, more than twice the {:.4g} J put in",
-                                               kinetic + s.totals.bond_strain_energy + s.totals.contact_strain_energy,
-                                               audit.initial + audit.external + [&] { double w = 0; for (const Platen &pl : s.platens) w += pl.work; return w; }());
+                                               EnergyAudit::held(s, kinetic), audit.input(s));
             const std::string why = fmt::format(
                 "numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s{}",
                 s.step, s.time, cause, s.dt, p.estimate.dt_critical, o.force ? " (dt forced with --force)" : "");

@@ -18,14 +18,8 @@ inline Scene empty_scene(double youngs = 30e9, double restitution = 1.0) {
 inline std::size_t add_sphere(Scene &s, Vec3d x, double r, Motion motion = Motion::free,
                               Vec3d v = {}, Vec3d w = {}, double density = 2500.0) {
     ParticleStore &p = s.particles;
-    const std::size_t n = p.size();
-    const std::size_t k = n;
-    // grow every array by one
-    for (auto *a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
-                    &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia})
-        a->push_back(0.0);
-    p.motion.push_back(static_cast<std::uint8_t>(motion));
-    p.id.push_back(static_cast<std::uint32_t>(k));
+    const std::size_t k = p.append();
+    p.motion[k] = static_cast<std::uint8_t>(motion);
     p.x[k] = x.x; p.y[k] = x.y; p.z[k] = x.z;
     p.vx[k] = v.x; p.vy[k] = v.y; p.vz[k] = v.z;
     p.wx[k] = w.x; p.wy[k] = w.y; p.wz[k] = w.z;

@@ -121,7 +121,8 @@ void ReferenceKernel::platen_forces(Scene &s) {
     ParticleStore &p = s.particles;
     for (Platen &pl : s.platens) {
         const Vec3d origin = s.platen_position(pl);
-        WallContactStore next;
+        WallContactStore &next = next_wall_contacts_;
+        next.clear();
         std::size_t o = 0;
         pl.force_on_particles = Vec3d{};
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -142,7 +143,7 @@ void ReferenceKernel::platen_forces(Scene &s) {
             p.add_torque(i, cross(k.lever_b, r.force_on_b));
             pl.force_on_particles += r.force_on_b;
         }
-        pl.contacts = std::move(next);
+        std::swap(pl.contacts, next);
         pl.work += dot(pl.force_on_particles, pl.velocity) * s.dt;
     }
 }

@@ -32,6 +32,7 @@ class ReferenceKernel {
     CellGrid grid_;
     PairList pairs_;
     ContactStore next_contacts_;
+    WallContactStore next_wall_contacts_;
     std::vector<std::uint8_t> bond_alive_;
     std::size_t breaks_this_step_ = 0;
 };
