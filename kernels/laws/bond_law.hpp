@@ -71,21 +71,17 @@ inline BondResult<T> bond_law(const PairKinematics<T> &k, const BondConstants<T>
     r.tensile = ratio_t >= ratio_s;
     r.energy_before = bond_energy(c, s, law.damage(old.kappa));
     r.broken = law.broken(s.kappa);
-    if (r.broken) {
-        r.damage = T(1);
-        r.energy = T(0);
-        r.force_on_b = Vec3<T>{};
-        r.moment_on_b = Vec3<T>{};
-        return r;
-    }
-    r.damage = law.damage(s.kappa);
+    // A broken bond transmits nothing; selects instead of an early return keep
+    // the loop vectorisable.
+    r.damage = r.broken ? T(1) : law.damage(s.kappa);
     const T keep = T(1) - r.damage;
-    r.energy = bond_energy(c, s, r.damage);
+    r.energy = r.broken ? T(0) : bond_energy(c, s, r.damage);
     r.force_on_b = (k.normal * s.fn + s.fs) * keep;
     r.moment_on_b = (k.normal * s.mn + s.ms) * keep;
     // SPEC 4: the dashpots act on a bonded pair at all times; while the spheres
     // overlap the contact law applies them, otherwise the bond does.
-    if (k.overlap <= T(0)) r.force_on_b -= k.v_normal_part * c.cn + k.v_tangent * c.cs;
+    const T dashpot = (k.overlap <= T(0) && !r.broken) ? T(1) : T(0);
+    r.force_on_b -= (k.v_normal_part * c.cn + k.v_tangent * c.cs) * dashpot;
     return r;
 }
 

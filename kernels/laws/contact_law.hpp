@@ -29,22 +29,19 @@ template <class T>
 inline ContactResult<T> contact_law(const PairKinematics<T> &k, const ContactParams<T> &p,
                                     const Vec3<T> &shear_history, T dt) {
     ContactResult<T> r;
-    T fn = p.kn * k.overlap - p.cn * k.v_normal;
-    if (fn < T(0)) fn = T(0);
+    const T fn_trial = p.kn * k.overlap - p.cn * k.v_normal;
+    const T fn = fn_trial < T(0) ? T(0) : fn_trial;
     r.normal_force = fn;
 
     Vec3<T> spring = rotate_into_plane(shear_history, k.normal, k.mean_spin_normal * dt);
     spring -= k.v_tangent * (p.ks * dt);
     const T cap = p.friction * fn;
     const T s2 = norm2(spring);
-    Vec3<T> tangential;
     r.sliding = s2 > cap * cap;
-    if (r.sliding) {
-        spring *= (s2 > T(0) ? cap / std::sqrt(s2) : T(0));
-        tangential = spring;
-    } else {
-        tangential = spring - k.v_tangent * p.cs;
-    }
+    // Selects, not branches: this loop body is vectorised.
+    const T slip_scale = s2 > T(0) ? cap / std::sqrt(s2) : T(0);
+    spring *= r.sliding ? slip_scale : T(1);
+    const Vec3<T> tangential = spring - k.v_tangent * (r.sliding ? T(0) : p.cs);
     r.shear_spring = spring;
     r.force_on_b = k.normal * fn + tangential;
     r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap +

@@ -10,12 +10,12 @@ struct DamageLaw {
     double beta = 0.2;        // residual strength ratio sigma_r / sigma_0
     double eps_r_ratio = 1.2; // eps_r / eps_0, end of the softening branch
 
-    // Normalised stress-strain curve; valid for kappa <= alpha.
+    // Normalised stress-strain curve; valid for kappa <= alpha. Written with
+    // selects rather than branches so that it vectorises inside bond loops.
     template <class T> T g(T kappa) const {
-        if (kappa <= T(1)) return kappa;
-        if (kappa <= T(eps_r_ratio))
-            return T(1) - T(1 - beta) * (kappa - T(1)) / T(eps_r_ratio - 1);
-        return T(beta);
+        const T softening = T(1) - T(1 - beta) * (kappa - T(1)) / T(eps_r_ratio - 1);
+        const T residual_or_softening = kappa <= T(eps_r_ratio) ? softening : T(beta);
+        return kappa <= T(1) ? kappa : residual_or_softening;
     }
     // D = 1 - g(kappa)/kappa, so the bond transmits (1 - D) of its effective force.
     template <class T> T damage(T kappa) const {

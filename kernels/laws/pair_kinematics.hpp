@@ -49,7 +49,7 @@ inline Vec3<T> rotate_into_plane(const Vec3<T> &s, const Vec3<T> &n, T spin_angl
     const T len2 = norm2(s);
     Vec3<T> p = s - n * dot(s, n);
     const T plen2 = norm2(p);
-    if (plen2 > T(0)) p *= std::sqrt(len2 / plen2);
+    p *= plen2 > T(0) ? std::sqrt(len2 / plen2) : T(0); // p is zero when plen2 is
     const T c = T(1) - T(0.5) * spin_angle * spin_angle;
     return p * c + cross(n, p) * spin_angle;
 }
