@@ -22,6 +22,9 @@ find_package(fmt REQUIRED)
 
 add_library(aedem_warnings INTERFACE)
 target_compile_options(aedem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# sqrt may not set errno: otherwise every sqrt is a side effect that keeps
+# loops from being if-converted and vectorised. Nothing reads errno after math.
+target_compile_options(aedem_warnings INTERFACE -fno-math-errno)
 if(AEDEM_WERROR)
   target_compile_options(aedem_warnings INTERFACE -Werror)
 endif()
@@ -48,6 +51,9 @@ add_library(aedem_core STATIC
   core/measurements.cpp
   core/fabric.cpp
   kernels/reference/reference_kernel.cpp
+  kernels/fast/fast_kernel.cpp
+  core/verlet_list.cpp
+  core/morton.cpp
 )
 target_include_directories(aedem_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(aedem_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE aedem_warnings)

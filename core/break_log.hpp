@@ -2,6 +2,7 @@
 // Append-only log of bond breaks (SPEC 6). Every bond breaks at most once, so
 // storage for all of them is reserved up front and an atomic cursor makes
 // appends lock-free and safe from inside an OpenMP parallel region.
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <stdexcept>
@@ -39,6 +40,13 @@ class BreakLog {
         const std::size_t slot = cursor_.fetch_add(1, std::memory_order_relaxed);
         if (slot >= records_.size()) throw std::logic_error("break log overflow: more breaks than bonds");
         records_[slot] = r;
+    }
+    // Orders the records appended since `from` by bond id, so that the log
+    // does not depend on which thread appended first.
+    void sort_since(std::size_t from) {
+        std::sort(records_.begin() + static_cast<std::ptrdiff_t>(from),
+                  records_.begin() + static_cast<std::ptrdiff_t>(size()),
+                  [](const BreakRecord &a, const BreakRecord &b) { return a.bond < b.bond; });
     }
     std::size_t size() const { return cursor_.load(std::memory_order_acquire); }
     const BreakRecord &operator[](std::size_t k) const { return records_[k]; }

@@ -2,13 +2,15 @@
 
 namespace aedem {
 
-double platen_strain(const Scene &s, const LoadFrame &f) {
+double platen_strain_at(const Scene &s, const LoadFrame &f, double time) {
     if (!f.valid()) return 0.0;
     const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
     const Platen &top = s.platens[static_cast<std::size_t>(f.top)];
-    const double height = dot(s.platen_position(top) - s.platen_position(bottom), bottom.normal);
-    return (f.initial_height - height) / f.initial_height;
+    const Vec3d gap = (top.point + top.velocity * time) - (bottom.point + bottom.velocity * time);
+    return (f.initial_height - dot(gap, bottom.normal)) / f.initial_height;
 }
+
+double platen_strain(const Scene &s, const LoadFrame &f) { return platen_strain_at(s, f, s.time); }
 
 double platen_stress(const Scene &s, const LoadFrame &f, int k) {
     if (!f.valid() || k < 0) return 0.0;
@@ -16,11 +18,11 @@ double platen_stress(const Scene &s, const LoadFrame &f, int k) {
     return dot(p.force_on_particles, p.normal) / f.area;
 }
 
-Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy) {
+Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, std::int64_t step) {
     Observables o;
-    o.step = s.step;
-    o.time = s.time;
-    o.strain = platen_strain(s, f);
+    o.step = step;
+    o.time = static_cast<double>(step) * s.dt;
+    o.strain = platen_strain_at(s, f, o.time);
     o.stress_top = platen_stress(s, f, f.top);
     o.stress_bottom = platen_stress(s, f, f.bottom);
     o.bonds_broken = static_cast<double>(s.breaks.size());

@@ -28,10 +28,13 @@ struct Observables {
 };
 
 double platen_strain(const Scene &scene, const LoadFrame &frame);
+double platen_strain_at(const Scene &scene, const LoadFrame &frame, double time);
 // Compressive stress the particles put on platen k (force along its inward normal / area).
 double platen_stress(const Scene &scene, const LoadFrame &frame, int platen);
 
-Observables measure(const Scene &scene, const LoadFrame &frame, double kinetic_energy);
+// The state of the force evaluation of step `step` (which a kernel step has
+// just done; the scene's clock has moved on by one step since).
+Observables measure(const Scene &scene, const LoadFrame &frame, double kinetic_energy, std::int64_t step);
 
 struct Momentum {
     Vec3d linear, angular; // angular about the origin, spin included

@@ -79,6 +79,10 @@ std::vector<KeyDef> make_schema() {
 
         positive("integration.dt", "s", 1.0, "7.5e-8", "time step"),
         positive("integration.dt_safety", "1", 1.0, "0.8", "refuse dt above dt_safety x the critical step"),
+        text("integration.kernel", "\"fast\"", {"fast", "reference"},
+             "fast: Verlet list, Morton order, vectorised OpenMP loops; reference: the serial oracle"),
+        positive("integration.verlet_skin_ratio", "1", 10.0, "0.1", "Verlet skin / mean diameter (fast kernel)"),
+        flag("integration.morton_reorder", "true", "reorder particles along a Morton curve at each Verlet rebuild"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
 
         integer("output.interval_steps", 1, 1e12, "1000", "steps between samples and flushes of results.h5"),

@@ -7,6 +7,7 @@
 #include "io/progress.hpp"
 #include "io/results_file.hpp"
 #include "io/scene_builder.hpp"
+#include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 
 #include <fmt/format.h>
@@ -103,7 +104,7 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.resolved_config = p.config.resolved_toml();
     m.version = version_string;
     m.argv = o.argv;
-    m.kernel = "reference";
+    m.kernel = p.config.text("integration.kernel");
     m.seed = p.built.seed;
     m.threads = o.threads;
     const BuiltScene &b = p.built;
@@ -157,55 +158,66 @@ struct EnergyAudit {
     }
 };
 
-int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o, double initial_energy) {
+int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o, Kernel &kernel) {
     Scene &s = p.built.scene;
     const LoadFrame &frame = p.built.frame;
     const std::int64_t total = p.built.steps_to_end;
     const std::int64_t interval = p.config.integer("output.interval_steps");
-    reference::ReferenceKernel kernel;
     Progress progress(total, p.config.real("output.progress_seconds"));
-    double kinetic = 0.0;
-    EnergyAudit audit{initial_energy, 0.0};
-    const auto flush = [&] {
+    EnergyAudit audit{rest_energy(s.particles), 0.0};
+    const auto sample = [&](const StepReport &r, std::int64_t step) {
+        kernel.sync_contacts(s);
+        results.append(measure(s, frame, r.motion.kinetic_energy, step));
         results.append_breaks(s.breaks);
         results.flush();
     };
     while (s.step < total) {
-        const reference::StepReport r = kernel.step(s);
-        kinetic = r.motion.kinetic_energy;
+        // Step k evaluates forces at step k; energies are summed only when
+        // step k is sampled (and audited then).
+        const std::int64_t k = s.step;
+        const bool sampled = k % interval == 0 || k == total - 1;
+        const StepReport r = kernel.step(s, sampled);
+        if (k == 0) audit.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
         audit.external += r.motion.external_work;
         const bool moved_too_far = r.motion.max_step_over_radius > max_step_over_radius;
-        if (!r.motion.finite || moved_too_far || audit.violated(s, kinetic)) {
+        const bool energy_created = sampled && audit.violated(s, r.motion.kinetic_energy);
+        if (!r.motion.finite || moved_too_far || energy_created) {
             const std::string cause =
                 !r.motion.finite ? "non-finite velocity"
                 : moved_too_far  ? fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius)
                                  : fmt::format("the energy grew to {:.4g} J, more than twice the {:.4g} J put in",
-                                               EnergyAudit::held(s, kinetic), audit.input(s));
+                                               EnergyAudit::held(s, r.motion.kinetic_energy), audit.input(s));
             const std::string why = fmt::format(
                 "numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s{}",
-                s.step, s.time, cause, s.dt, p.estimate.dt_critical, o.force ? " (dt forced with --force)" : "");
+                k, static_cast<double>(k) * s.dt, cause, s.dt, p.estimate.dt_critical,
+                o.force ? " (dt forced with --force)" : "");
             fmt::print(stderr, "\naedem: {}. Stopped; results.h5 holds everything up to the last sample.\n", why);
             results.set_status("stopped: " + why);
-            flush();
+            results.flush();
             return exit_instability;
         }
-        if (s.step % interval == 0 || s.step == total) {
-            results.append(measure(s, frame, kinetic));
-            flush();
-        }
+        if (sampled) sample(r, k);
         progress.update(s.step, platen_strain(s, frame));
         if (stop_requested.load()) {
-            results.append(measure(s, frame, kinetic));
             results.set_status(fmt::format("interrupted at step {}", s.step));
-            flush();
-            fmt::print(stderr, "\naedem: interrupted at step {}; results.h5 is complete up to here.\n", s.step);
+            results.append_breaks(s.breaks);
+            results.flush();
+            fmt::print(stderr, "\naedem: interrupted at step {}; results.h5 is complete up to the last sample.\n", s.step);
             return exit_interrupted;
         }
     }
     progress.finish(s.step, platen_strain(s, frame));
     results.set_status("completed");
-    flush();
+    results.flush();
     return exit_ok;
+}
+
+std::unique_ptr<Kernel> make_kernel(const CaseConfig &cfg, Scene &s) {
+    if (cfg.text("integration.kernel") == "reference") return std::make_unique<reference::ReferenceKernel>();
+    fast::FastOptions options;
+    options.skin_ratio = cfg.real("integration.verlet_skin_ratio");
+    options.reorder = cfg.boolean("integration.morton_reorder");
+    return fast::make_fast_kernel(s, options);
 }
 
 template <class F> int guarded(F &&f) {
@@ -263,21 +275,14 @@ int run_case(const RunOptions &o) {
         fmt::print("output          {}\n", path);
         std::fflush(stdout);
         ResultsFile results(path, metadata(p, o), p.built.scene);
-        // Sample 0: the state before the first step.
-        reference::ReferenceKernel probe;
         Scene &s = p.built.scene;
+        std::unique_ptr<Kernel> kernel = make_kernel(p.config, s);
+        fmt::print("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
+        std::fflush(stdout);
         std::signal(SIGINT, on_stop_signal);
         std::signal(SIGTERM, on_stop_signal);
-        double initial_energy = rest_energy(s.particles);
-        {
-            Scene initial = s; // forces at t = 0 without advancing the real scene
-            probe.compute_forces(initial);
-            results.append(measure(initial, p.built.frame, initial_energy));
-            results.flush();
-            initial_energy += initial.totals.bond_strain_energy + initial.totals.contact_strain_energy;
-        }
         const auto start = std::chrono::steady_clock::now();
-        const int code = stepping_loop(p, results, o, initial_energy);
+        const int code = stepping_loop(p, results, o, *kernel);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         fmt::print("wall time       {:.2f} s ({:.1f} us per step), {} breaks\n", wall,
                    s.step ? 1e6 * wall / static_cast<double>(s.step) : 0.0, s.breaks.size());

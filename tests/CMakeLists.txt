@@ -9,6 +9,7 @@ add_executable(aedem_tests
   test_generator.cpp
   test_cells.cpp
   test_case_config.cpp
+  test_kernel_equivalence.cpp
 )
 target_link_libraries(aedem_tests PRIVATE aedem_io doctest::doctest aedem_warnings)
 add_test(NAME unit COMMAND aedem_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

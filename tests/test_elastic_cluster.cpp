@@ -64,7 +64,7 @@ TEST_CASE("elastic cluster: energy and momentum drift over 20000 undamped steps"
     const Momentum m0 = total_momentum(s.particles);
     double e0 = 0.0, emin = 1e300, emax = 0.0;
     for (int n = 0; n < 20000; ++n) {
-        const reference::StepReport r = k.step(s);
+        const StepReport r = k.step(s);
         const double e = r.motion.kinetic_energy + s.totals.bond_strain_energy + s.totals.contact_strain_energy;
         if (n == 0) e0 = e;
         emin = std::min(emin, e);

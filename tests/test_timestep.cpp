@@ -44,7 +44,7 @@ bool stable(Scene s, double dt, int steps) {
     }
     reference::ReferenceKernel k;
     for (int n = 0; n < steps; ++n) {
-        const reference::StepReport r = k.step(s);
+        const StepReport r = k.step(s);
         if (!r.motion.finite || r.motion.max_step_over_radius > 1e-6) return false; // ~1e4 x the start
     }
     return true;

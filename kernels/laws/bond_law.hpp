@@ -1,4 +1,5 @@
 #pragma once
+#include "core/inline.hpp"
 // Parallel bond with the elastic-damage law (SPEC 4, paper Fig. 1b and
 // eqs. 1-3; Potyondy & Cundall 2004). Pure function over one bond.
 #include "kernels/laws/damage_law.hpp"
@@ -36,7 +37,7 @@ template <class T> struct BondResult {
     bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
 };
 
-template <class T> inline T bond_energy(const BondConstants<T> &c, const BondState<T> &s, T damage) {
+template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const BondState<T> &s, T damage) {
     // Paper eq. 3 with A Mn^2/(J Ks) = Mn^2 / k_twist and A |Ms|^2/(I Kn) = |Ms|^2 / k_bend.
     return T(0.5) * (T(1) - damage) *
            (s.fn * s.fn / c.kn + norm2(s.fs) / c.ks + s.mn * s.mn / c.k_twist +
@@ -44,7 +45,7 @@ template <class T> inline T bond_energy(const BondConstants<T> &c, const BondSta
 }
 
 template <class T>
-inline BondResult<T> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
+AEDEM_INLINE BondResult<T> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
                               const BondState<T> &old, const DamageLaw &law, T dt) {
     constexpr T pi = T(3.14159265358979323846);
     BondResult<T> r;

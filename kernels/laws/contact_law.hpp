@@ -1,4 +1,5 @@
 #pragma once
+#include "core/inline.hpp"
 // Linear spring-dashpot contact with Mohr-Coulomb friction (SPEC 3, paper
 // Fig. 1a). Pure function: kinematics and history in, force and new history out.
 #include "kernels/laws/pair_kinematics.hpp"
@@ -26,7 +27,7 @@ template <class T> struct ContactResult {
 // carried into the new contact plane, loaded by the tangential slip and capped
 // at mu Fn; while sliding the tangential dashpot is off (as in PFC).
 template <class T>
-inline ContactResult<T> contact_law(const PairKinematics<T> &k, const ContactParams<T> &p,
+AEDEM_INLINE ContactResult<T> contact_law(const PairKinematics<T> &k, const ContactParams<T> &p,
                                     const Vec3<T> &shear_history, T dt) {
     ContactResult<T> r;
     const T fn_trial = p.kn * k.overlap - p.cn * k.v_normal;
@@ -46,6 +47,22 @@ inline ContactResult<T> contact_law(const PairKinematics<T> &k, const ContactPar
     r.force_on_b = k.normal * fn + tangential;
     r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap +
                       (p.ks > T(0) ? T(0.5) * norm2(spring) / p.ks : T(0));
+    return r;
+}
+
+// The same law with mu = 0, where the tangential spring is capped at zero:
+// only the clamped normal spring-dashpot remains. Scenes without friction use
+// it and skip the tangential arithmetic altogether.
+template <class T>
+AEDEM_INLINE ContactResult<T> frictionless_contact_law(const PairKinematics<T> &k, const ContactParams<T> &p) {
+    ContactResult<T> r;
+    const T fn_trial = p.kn * k.overlap - p.cn * k.v_normal;
+    const T fn = fn_trial < T(0) ? T(0) : fn_trial;
+    r.normal_force = fn;
+    r.shear_spring = Vec3<T>{};
+    r.sliding = true;
+    r.force_on_b = k.normal * fn;
+    r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap;
     return r;
 }
 

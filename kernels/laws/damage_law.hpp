@@ -1,4 +1,5 @@
 #pragma once
+#include "core/inline.hpp"
 // Elastic-damage law of the parallel bond (SPEC 4, paper Fig. 2).
 // kappa is the running maximum of the loading ratio k = max(sigma/sigma_c,
 // tau/tau_c); g(kappa) is the normalised stress the bond still carries.
@@ -12,16 +13,16 @@ struct DamageLaw {
 
     // Normalised stress-strain curve; valid for kappa <= alpha. Written with
     // selects rather than branches so that it vectorises inside bond loops.
-    template <class T> T g(T kappa) const {
+    template <class T> AEDEM_INLINE T g(T kappa) const {
         const T softening = T(1) - T(1 - beta) * (kappa - T(1)) / T(eps_r_ratio - 1);
         const T residual_or_softening = kappa <= T(eps_r_ratio) ? softening : T(beta);
         return kappa <= T(1) ? kappa : residual_or_softening;
     }
     // D = 1 - g(kappa)/kappa, so the bond transmits (1 - D) of its effective force.
-    template <class T> T damage(T kappa) const {
+    template <class T> AEDEM_INLINE T damage(T kappa) const {
         return kappa <= T(1) ? T(0) : T(1) - g(kappa) / kappa;
     }
-    template <class T> bool broken(T kappa) const { return kappa > T(alpha); }
+    template <class T> AEDEM_INLINE bool broken(T kappa) const { return kappa > T(alpha); }
 };
 
 } // namespace aedem

@@ -1,4 +1,5 @@
 #pragma once
+#include "core/inline.hpp"
 // Geometry and relative motion of two spheres at their contact (or bond) point.
 #include "core/vec3.hpp"
 
@@ -21,7 +22,7 @@ template <class T> struct PairKinematics {
 // The contact point sits in the middle of the overlap (or gap), so each lever
 // is its radius minus half the overlap.
 template <class T>
-inline PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> &xb,
+AEDEM_INLINE PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> &xb,
                                          const Vec3<T> &va, const Vec3<T> &vb,
                                          const Vec3<T> &wa, const Vec3<T> &wb, T ra, T rb) {
     PairKinematics<T> k;
@@ -45,7 +46,7 @@ inline PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> &xb,
 // pair's rigid spin about n. The spin angle per step is ~1e-6 rad, so the
 // second-order rotation is exact to round-off and avoids sin/cos in the loop.
 template <class T>
-inline Vec3<T> rotate_into_plane(const Vec3<T> &s, const Vec3<T> &n, T spin_angle) {
+AEDEM_INLINE Vec3<T> rotate_into_plane(const Vec3<T> &s, const Vec3<T> &n, T spin_angle) {
     const T len2 = norm2(s);
     Vec3<T> p = s - n * dot(s, n);
     const T plen2 = norm2(p);
@@ -61,7 +62,7 @@ namespace aedem {
 // A sphere (as B) against a plane (as A) whose unit normal points towards the
 // sphere; the plane moves rigidly with `plane_velocity` and does not spin.
 template <class T>
-inline PairKinematics<T> wall_kinematics(const Vec3<T> &normal, T gap_to_centre,
+AEDEM_INLINE PairKinematics<T> wall_kinematics(const Vec3<T> &normal, T gap_to_centre,
                                          const Vec3<T> &plane_velocity, const Vec3<T> &v,
                                          const Vec3<T> &w, T r) {
     PairKinematics<T> k;

@@ -148,7 +148,7 @@ void ReferenceKernel::platen_forces(Scene &s) {
     }
 }
 
-void ReferenceKernel::compute_forces(Scene &s) {
+void ReferenceKernel::compute_forces(Scene &s, bool) {
     ParticleStore &p = s.particles;
     for (auto *a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(a->begin(), a->end(), 0.0);
     s.totals = StepTotals{};
@@ -165,7 +165,7 @@ void ReferenceKernel::remove_broken_bonds(Scene &s) {
     s.bonds.compact(bond_alive_);
 }
 
-StepReport ReferenceKernel::step(Scene &s) {
+StepReport ReferenceKernel::step(Scene &s, bool) {
     StepReport report;
     compute_forces(s);
     report.breaks = breaks_this_step_;

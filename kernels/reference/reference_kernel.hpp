@@ -5,22 +5,19 @@
 #include "core/cell_grid.hpp"
 #include "core/leapfrog.hpp"
 #include "core/scene.hpp"
+#include "kernels/kernel.hpp"
 
 #include <vector>
 
 namespace aedem::reference {
 
-struct StepReport {
-    LeapfrogResult motion;
-    std::size_t breaks = 0;
-};
-
-class ReferenceKernel {
+class ReferenceKernel final : public Kernel {
   public:
-    // Forces and torques at the current positions; logs breaks, does not yet remove bonds.
-    void compute_forces(Scene &scene);
-    // One full step: forces, leapfrog, topology update, clock.
-    StepReport step(Scene &scene);
+    // Energies are always summed here: the reference does not optimise.
+    void compute_forces(Scene &scene, bool energy = true) override;
+    StepReport step(Scene &scene, bool energy = true) override;
+    void sync_contacts(Scene &) override {} // its contact state is the canonical one
+    std::string name() const override { return "reference"; }
 
   private:
     void detect_contacts(Scene &scene);

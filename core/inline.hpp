@@ -1,0 +1,4 @@
+#pragma once
+// Forces inlining of the per-pair laws into the kernel loops: a loop that
+// calls an out-of-line function cannot be vectorised.
+#define AEDEM_INLINE [[gnu::always_inline]] inline

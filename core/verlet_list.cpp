@@ -1,0 +1,49 @@
+#include "core/verlet_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aedem {
+
+double VerletList::max_displacement(const ParticleStore &p) const {
+    if (!built_ || x0_.size() != p.size()) return 1e300;
+    const std::size_t n = p.size();
+    double worst = 0.0;
+#pragma omp simd reduction(max : worst)
+    for (std::size_t i = 0; i < n; ++i) {
+        const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        worst = worst > d2 ? worst : d2;
+    }
+    return std::sqrt(worst);
+}
+
+bool VerletList::needs_rebuild(const ParticleStore &p) const {
+    // `!(a <= b)` also rebuilds on NaN.
+    return !(max_displacement(p) <= 0.5 * skin_);
+}
+
+void VerletList::build(const ParticleStore &p) {
+    double r_max = 0.0;
+    for (double r : p.radius) r_max = std::max(r_max, r);
+    grid_.build(p, 2.0 * r_max + skin_);
+    grid_.find_pairs(p, skin_, found_);
+    next_.clear();
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < found_.size(); ++k) {
+        const std::uint32_t a = found_.i[k], b = found_.j[k];
+        while (o < pairs_.size() && (pairs_.i[o] < a || (pairs_.i[o] == a && pairs_.j[o] < b))) ++o;
+        if (o < pairs_.size() && pairs_.i[o] == a && pairs_.j[o] == b)
+            next_.push(a, b, pairs_.fsx[o], pairs_.fsy[o], pairs_.fsz[o]);
+        else
+            next_.push(a, b, 0.0, 0.0, 0.0);
+    }
+    std::swap(pairs_, next_);
+    x0_ = p.x;
+    y0_ = p.y;
+    z0_ = p.z;
+    built_ = true;
+    ++builds_;
+}
+
+} // namespace aedem

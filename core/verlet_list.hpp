@@ -1,0 +1,46 @@
+#pragma once
+// Verlet neighbour list: candidate pairs within rA + rB + skin, rebuilt when a
+// particle has moved more than half the skin since the last build (then no
+// pair can have come into contact unseen). Each candidate carries the
+// tangential spring of its contact, zeroed while the pair is apart, and the
+// springs of persisting pairs are carried across rebuilds by a sorted merge.
+#include "core/cell_grid.hpp"
+#include "core/contacts.hpp"
+#include "core/particles.hpp"
+
+#include <vector>
+
+namespace aedem {
+
+class VerletList {
+  public:
+    explicit VerletList(double skin = 0.0) : skin_(skin) {}
+    double skin() const { return skin_; }
+    void set_skin(double skin) { skin_ = skin; }
+
+    bool needs_rebuild(const ParticleStore &p) const;
+    // Largest distance a particle has moved since the last build (infinite before the first).
+    double max_displacement(const ParticleStore &p) const;
+    // Rebuilds from the particles, carrying each persisting pair's spring
+    // from the current list (which must hold current particle indices).
+    void build(const ParticleStore &p);
+    // Starts from a given contact state (e.g. the scene's) before the first build.
+    void seed(const ContactStore &contacts) { pairs_ = contacts; }
+    // Candidate pairs (i < j, sorted) with their springs.
+    ContactStore &pairs() { return pairs_; }
+    const ContactStore &pairs() const { return pairs_; }
+    std::size_t builds() const { return builds_; }
+    // Forces a rebuild at the next check.
+    void invalidate() { built_ = false; }
+
+  private:
+    double skin_;
+    bool built_ = false;
+    std::size_t builds_ = 0;
+    ContactStore pairs_, next_;
+    AlignedVector<double> x0_, y0_, z0_;
+    CellGrid grid_;
+    PairList found_;
+};
+
+} // namespace aedem

@@ -1,0 +1,402 @@
+#include "kernels/fast/fast_kernel_impl.hpp"
+
+namespace aedem::fast {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// This thread's share [begin, end) of n items under a static partition.
+inline void chunk(std::size_t n, int t, int threads, std::size_t &begin, std::size_t &end) {
+    begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+}
+
+template <class A> inline void grow(A &a, std::size_t n) {
+    if (a.size() < n) a.resize(n);
+}
+
+template <bool Rotation> inline Vec3d spin_of(const ParticleStore &p, std::size_t i) {
+    if constexpr (Rotation) return {p.wx[i], p.wy[i], p.wz[i]};
+    return Vec3d{};
+}
+
+// Dashpot coefficients of SPEC 3 from the pair's effective mass.
+inline void dashpots(double zeta, double kn, double ks, double m_eff, double &cn, double &cs) {
+    cn = 2.0 * zeta * std::sqrt(m_eff * kn);
+    cs = 2.0 * zeta * std::sqrt(m_eff * ks);
+}
+
+inline double pair_effective_mass(const ParticleStore &p, std::size_t a, std::size_t b) {
+    const double inv = p.inv_mass[a] + p.inv_mass[b];
+    return inv > 0.0 ? 1.0 / inv : p.mass[a] * p.mass[b] / (p.mass[a] + p.mass[b]);
+}
+
+} // namespace
+
+template <bool B, bool R, bool F, bool D>
+template <bool Energy>
+void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1,
+                                       double &energy) {
+    ParticleStore &p = s.particles;
+    BondStore &bd = s.bonds;
+    const MaterialParams m = s.material;
+    const DamageLaw law = s.damage;
+    const double dt = s.dt;
+    double e = 0.0;
+#pragma omp simd reduction(+ : e)
+    for (std::size_t b = b0; b < b1; ++b) {
+        const std::size_t a = bd.i[b], c = bd.j[b];
+        const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(c), p.velocity(a), p.velocity(c),
+                                                         spin_of<R>(p, a), spin_of<R>(p, c), p.radius[a], p.radius[c]);
+        double cn = 0.0, cs = 0.0;
+        if constexpr (D) {
+            const double kn = pi * (p.radius[a] + p.radius[c]) * m.youngs_modulus / 4.0;
+            dashpots(m.damping_ratio, kn, m.ks_over_kn * kn, pair_effective_mass(p, a, c), cn, cs);
+        }
+        const BondConstants<double> constants{bd.rest_distance[b], bd.disk_radius[b], bd.kn[b], bd.ks[b],
+                                              bd.k_twist[b], bd.k_bend[b], bd.tensile_strength[b],
+                                              bd.shear_strength[b], cn, cs};
+        const BondState<double> old{bd.fn[b], {bd.fsx[b], bd.fsy[b], bd.fsz[b]}, bd.mn[b],
+                                    {bd.msx[b], bd.msy[b], bd.msz[b]}, bd.kappa[b]};
+        const BondResult<double> r = bond_law(k, constants, old, law, dt);
+        bd.fn[b] = r.state.fn;
+        bd.fsx[b] = r.state.fs.x; bd.fsy[b] = r.state.fs.y; bd.fsz[b] = r.state.fs.z;
+        bd.mn[b] = r.state.mn;
+        bd.msx[b] = r.state.ms.x; bd.msy[b] = r.state.ms.y; bd.msz[b] = r.state.ms.z;
+        bd.kappa[b] = r.state.kappa;
+        bfx_[b] = r.force_on_b.x; bfy_[b] = r.force_on_b.y; bfz_[b] = r.force_on_b.z;
+        if constexpr (R) {
+            const Vec3d ta = cross(k.lever_a, -r.force_on_b) - r.moment_on_b;
+            const Vec3d tb = cross(k.lever_b, r.force_on_b) + r.moment_on_b;
+            blax_[b] = ta.x; blay_[b] = ta.y; blaz_[b] = ta.z;
+            blbx_[b] = tb.x; blby_[b] = tb.y; blbz_[b] = tb.z;
+        }
+        bbroken_[b] = r.broken ? 1 : 0;
+        btensile_[b] = r.tensile ? 1 : 0;
+        bsigma_[b] = r.sigma;
+        btau_[b] = r.tau;
+        benergy_[b] = r.energy_before;
+        if constexpr (Energy) e += r.energy;
+    }
+    for (std::size_t b = b0; b < b1; ++b) {
+        const std::size_t a = bd.i[b], c = bd.j[b];
+        f.fx[c] += bfx_[b]; f.fy[c] += bfy_[b]; f.fz[c] += bfz_[b];
+        f.fx[a] -= bfx_[b]; f.fy[a] -= bfy_[b]; f.fz[a] -= bfz_[b];
+        if constexpr (R) {
+            f.tx[a] += blax_[b]; f.ty[a] += blay_[b]; f.tz[a] += blaz_[b];
+            f.tx[c] += blbx_[b]; f.ty[c] += blby_[b]; f.tz[c] += blbz_[b];
+        }
+    }
+    energy += e;
+}
+
+template <bool B, bool R, bool F, bool D>
+void FastKernel<B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::size_t b1) {
+    const ParticleStore &p = s.particles;
+    const BondStore &bd = s.bonds;
+    for (std::size_t b = b0; b < b1; ++b) {
+        if (!bbroken_[b]) continue;
+        const std::size_t a = bd.i[b], c = bd.j[b];
+        const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(c), p.velocity(a), p.velocity(c),
+                                                         spin_of<R>(p, a), spin_of<R>(p, c), p.radius[a], p.radius[c]);
+        const Vec3d centre = p.position(a) + k.lever_a;
+        s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x, centre.y, centre.z,
+                                    btensile_[b] ? BreakMode::tensile : BreakMode::shear, bsigma_[b], btau_[b],
+                                    benergy_[b]});
+    }
+}
+
+template <bool B, bool R, bool F, bool D>
+template <bool Energy>
+void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1,
+                                          double &energy) {
+    ParticleStore &p = s.particles;
+    ContactStore &cp = verlet_.pairs();
+    const MaterialParams m = s.material;
+    const double dt = s.dt;
+    double e = 0.0;
+    // Most candidates are apart: a cheap distance test skips them (the
+    // GCC 12 vectoriser does not take this loop body, so a branch is cheaper
+    // than computing every candidate under a mask).
+    for (std::size_t c = c0; c < c1; ++c) {
+        const std::size_t a = cp.i[c], b = cp.j[c];
+        const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a], dz = p.z[b] - p.z[a];
+        const double reach = p.radius[a] + p.radius[b];
+        if (dx * dx + dy * dy + dz * dz >= reach * reach) {
+            if constexpr (F) cp.fsx[c] = cp.fsy[c] = cp.fsz[c] = 0.0;
+            cfx_[c] = cfy_[c] = cfz_[c] = 0.0;
+            continue;
+        }
+        const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b),
+                                                         spin_of<R>(p, a), spin_of<R>(p, b), p.radius[a], p.radius[b]);
+        const bool touching = k.overlap > 0.0;
+        ContactParams<double> cpar;
+        cpar.kn = pi * (p.radius[a] + p.radius[b]) * m.youngs_modulus / 4.0;
+        cpar.ks = m.ks_over_kn * cpar.kn;
+        cpar.cn = cpar.cs = 0.0;
+        if constexpr (D) dashpots(m.damping_ratio, cpar.kn, cpar.ks, pair_effective_mass(p, a, b), cpar.cn, cpar.cs);
+        cpar.friction = m.friction;
+        // initialised, not assigned: an aggregate assignment blocks vectorisation
+        const ContactResult<double> r = [&] {
+            if constexpr (F) {
+                const Vec3d history = touching ? Vec3d{cp.fsx[c], cp.fsy[c], cp.fsz[c]} : Vec3d{};
+                return contact_law(k, cpar, history, dt);
+            } else {
+                return frictionless_contact_law(k, cpar);
+            }
+        }();
+        if constexpr (F) {
+            cp.fsx[c] = touching ? r.shear_spring.x : 0.0;
+            cp.fsy[c] = touching ? r.shear_spring.y : 0.0;
+            cp.fsz[c] = touching ? r.shear_spring.z : 0.0;
+        }
+        const Vec3d force = touching ? r.force_on_b : Vec3d{};
+        cfx_[c] = force.x; cfy_[c] = force.y; cfz_[c] = force.z;
+        if constexpr (R) {
+            const Vec3d ta = cross(k.lever_a, -force), tb = cross(k.lever_b, force);
+            clax_[c] = ta.x; clay_[c] = ta.y; claz_[c] = ta.z;
+            clbx_[c] = tb.x; clby_[c] = tb.y; clbz_[c] = tb.z;
+        }
+        if constexpr (Energy) e += touching ? r.strain_energy : 0.0;
+    }
+    for (std::size_t c = c0; c < c1; ++c) {
+        if (cfx_[c] == 0.0 && cfy_[c] == 0.0 && cfz_[c] == 0.0) continue; // not touching
+        const std::size_t a = cp.i[c], b = cp.j[c];
+        f.fx[b] += cfx_[c]; f.fy[b] += cfy_[c]; f.fz[b] += cfz_[c];
+        f.fx[a] -= cfx_[c]; f.fy[a] -= cfy_[c]; f.fz[a] -= cfz_[c];
+        if constexpr (R) {
+            f.tx[a] += clax_[c]; f.ty[a] += clay_[c]; f.tz[a] += claz_[c];
+            f.tx[b] += clbx_[c]; f.ty[b] += clby_[c]; f.tz[b] += clbz_[c];
+        }
+    }
+    energy += e;
+}
+
+template <bool B, bool R, bool F, bool D>
+template <bool Energy>
+void FastKernel<B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces::View f, double &energy,
+                                         Vec3d &total) {
+    ParticleStore &p = s.particles;
+    const Platen &pl = s.platens[pk];
+    PlatenCandidates &pc = platens_[pk];
+    const Vec3d origin = s.platen_position(pl);
+    const MaterialParams m = s.material;
+    std::size_t q0, q1;
+    chunk(pc.particle.size(), omp_get_thread_num(), omp_get_num_threads(), q0, q1);
+    for (std::size_t q = q0; q < q1; ++q) {
+        const std::size_t i = pc.particle[q];
+        const double gap = dot(p.position(i) - origin, pl.normal);
+        if (gap >= p.radius[i]) {
+            pc.fsx[q] = pc.fsy[q] = pc.fsz[q] = 0.0;
+            continue;
+        }
+        const PairKinematics<double> k = wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), spin_of<R>(p, i), p.radius[i]);
+        ContactParams<double> cpar;
+        cpar.kn = pi * (2.0 * p.radius[i]) * m.youngs_modulus / 4.0;
+        cpar.ks = m.ks_over_kn * cpar.kn;
+        cpar.cn = cpar.cs = 0.0;
+        if constexpr (D) dashpots(m.damping_ratio, cpar.kn, cpar.ks, p.mass[i], cpar.cn, cpar.cs);
+        cpar.friction = pl.friction;
+        ContactResult<double> r;
+        if constexpr (F) {
+            r = contact_law(k, cpar, Vec3d{pc.fsx[q], pc.fsy[q], pc.fsz[q]}, s.dt);
+            pc.fsx[q] = r.shear_spring.x; pc.fsy[q] = r.shear_spring.y; pc.fsz[q] = r.shear_spring.z;
+        } else {
+            r = frictionless_contact_law(k, cpar);
+        }
+        f.fx[i] += r.force_on_b.x; f.fy[i] += r.force_on_b.y; f.fz[i] += r.force_on_b.z;
+        if constexpr (R) {
+            const Vec3d t = cross(k.lever_b, r.force_on_b);
+            f.tx[i] += t.x; f.ty[i] += t.y; f.tz[i] += t.z;
+        }
+        total += r.force_on_b;
+        if constexpr (Energy) energy += r.strain_energy;
+    }
+}
+
+template <bool B, bool R, bool F, bool D>
+template <bool Energy, bool Integrate>
+LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
+    ParticleStore &p = s.particles;
+    const int threads = omp_get_max_threads();
+    forces_.prepare(p.size(), threads);
+    const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0, nc = verlet_.pairs().size();
+    if constexpr (B) {
+        for (auto *a : {&bfx_, &bfy_, &bfz_, &bsigma_, &btau_, &benergy_}) grow(*a, nb);
+        if constexpr (R) for (auto *a : {&blax_, &blay_, &blaz_, &blbx_, &blby_, &blbz_}) grow(*a, nb);
+        grow(bbroken_, nb);
+        grow(btensile_, nb);
+    }
+    for (auto *a : {&cfx_, &cfy_, &cfz_}) grow(*a, nc);
+    if constexpr (R) for (auto *a : {&clax_, &clay_, &claz_, &clbx_, &clby_, &clbz_}) grow(*a, nc);
+    const std::size_t np = s.platens.size();
+    std::vector<Vec3d> platen_force(static_cast<std::size_t>(threads) * np);
+    s.totals = StepTotals{};
+    double e_bond = 0.0, e_contact = 0.0, ke2 = 0.0, worst = 0.0, work = 0.0;
+    const Vec3d gravity = s.gravity;
+    const double dt = s.dt;
+#pragma omp parallel num_threads(threads) reduction(+ : e_bond, e_contact, ke2, work) reduction(max : worst)
+    {
+        const int t = omp_get_thread_num();
+        const ThreadForces::View f = forces_.view(t, p);
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) p.fx[i] = p.fy[i] = p.fz[i] = p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+        std::size_t c0, c1;
+        if constexpr (B) {
+            chunk(nb, t, threads, c0, c1);
+            bond_loop<Energy>(s, f, c0, c1, e_bond);
+            log_breaks(s, c0, c1);
+        }
+        chunk(nc, t, threads, c0, c1);
+        contact_loop<Energy>(s, f, c0, c1, e_contact);
+        for (std::size_t k = 0; k < np; ++k) platen_loop<Energy>(s, k, f, e_contact, platen_force[t * np + k]);
+#pragma omp barrier
+        if constexpr (Integrate) {
+            double local_worst = 0.0;
+#pragma omp for schedule(static)
+            for (std::size_t i = 0; i < n; ++i) {
+                forces_.gather(p, i);
+                leapfrog_particle<R>(p, i, gravity, dt, ke2, local_worst, work);
+            }
+            worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
+        } else {
+#pragma omp for schedule(static)
+            for (std::size_t i = 0; i < n; ++i) forces_.gather(p, i);
+        }
+    }
+    for (std::size_t k = 0; k < np; ++k) {
+        Platen &pl = s.platens[k];
+        pl.force_on_particles = Vec3d{};
+        for (int t = 0; t < threads; ++t) pl.force_on_particles += platen_force[static_cast<std::size_t>(t) * np + k];
+        if constexpr (Integrate) pl.work += dot(pl.force_on_particles, pl.velocity) * dt;
+    }
+    if constexpr (Energy) {
+        s.totals.bond_strain_energy = e_bond;
+        s.totals.contact_strain_energy = e_contact;
+    }
+    LeapfrogResult r;
+    r.kinetic_energy = 0.5 * ke2;
+    r.external_work = work;
+    r.max_step_over_radius = worst;
+    r.finite = std::isfinite(worst) && std::isfinite(ke2);
+    return r;
+}
+
+template <bool B, bool R, bool F, bool D>
+std::size_t FastKernel<B, R, F, D>::finish_breaks(Scene &s) {
+    const std::size_t fresh = s.breaks.size() - log_mark_;
+    s.totals.breaks_this_step = fresh;
+    if (fresh == 0) return 0;
+    s.breaks.sort_since(log_mark_);
+    const std::size_t nb = s.bonds.size();
+    balive_.resize(nb);
+    for (std::size_t b = 0; b < nb; ++b) balive_[b] = bbroken_[b] ? 0 : 1;
+    s.bonds.compact(balive_);
+    log_mark_ = s.breaks.size();
+    return fresh;
+}
+
+template <bool B, bool R, bool F, bool D>
+void FastKernel<B, R, F, D>::maybe_rebuild(Scene &s) {
+    ParticleStore &p = s.particles;
+    double travel = 0.0;
+    for (std::size_t k = 0; k < s.platens.size(); ++k)
+        travel = std::max(travel, norm(s.platen_position(s.platens[k]) - platens_[k].origin_at_build));
+    if (verlet_.max_displacement(p) + travel <= 0.5 * verlet_.skin()) return;
+    if (options_.reorder && p.size() > 1) {
+        double r_max = 0.0;
+        for (double r : p.radius) r_max = std::max(r_max, r);
+        const std::vector<std::uint32_t> new_index = reorder_scene(s, morton_order(p, 2.0 * r_max));
+        remap_contacts(verlet_.pairs(), new_index);
+        for (PlatenCandidates &pc : platens_)
+            for (auto &q : pc.particle) q = new_index[q];
+        forces_.clear();
+    }
+    verlet_.build(p);
+    const double skin = verlet_.skin();
+    for (std::size_t k = 0; k < s.platens.size(); ++k) {
+        const Platen &pl = s.platens[k];
+        PlatenCandidates &old = platens_[k];
+        // carry each candidate's spring by particle
+        std::vector<std::size_t> slot(p.size(), static_cast<std::size_t>(-1));
+        for (std::size_t q = 0; q < old.particle.size(); ++q) slot[old.particle[q]] = q;
+        PlatenCandidates next;
+        next.origin_at_build = s.platen_position(pl);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double gap = dot(p.position(i) - next.origin_at_build, pl.normal) - p.radius[i];
+            if (gap >= skin) continue;
+            const std::size_t q = slot[i];
+            next.particle.push_back(static_cast<std::uint32_t>(i));
+            next.fsx.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsx[q]);
+            next.fsy.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsy[q]);
+            next.fsz.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsz[q]);
+        }
+        platens_[k] = std::move(next);
+    }
+}
+
+template <bool B, bool R, bool F, bool D>
+void FastKernel<B, R, F, D>::sync_contacts(Scene &s) {
+    const ParticleStore &p = s.particles;
+    const ContactStore &cp = verlet_.pairs();
+    s.contacts.clear();
+    for (std::size_t c = 0; c < cp.size(); ++c) {
+        const std::size_t a = cp.i[c], b = cp.j[c];
+        if (norm(p.position(b) - p.position(a)) < p.radius[a] + p.radius[b])
+            s.contacts.push(cp.i[c], cp.j[c], cp.fsx[c], cp.fsy[c], cp.fsz[c]);
+    }
+    for (std::size_t k = 0; k < s.platens.size(); ++k) {
+        Platen &pl = s.platens[k];
+        const PlatenCandidates &pc = platens_[k];
+        const Vec3d origin = s.platen_position(pl);
+        pl.contacts.clear();
+        for (std::size_t q = 0; q < pc.particle.size(); ++q) {
+            const std::size_t i = pc.particle[q];
+            if (dot(p.position(i) - origin, pl.normal) < p.radius[i])
+                pl.contacts.push(pc.particle[q], pc.fsx[q], pc.fsy[q], pc.fsz[q]);
+        }
+    }
+}
+
+Features scene_features(const Scene &s) {
+    Features f;
+    f.bonds = s.bonds.size() > 0;
+    bool platen_friction = false;
+    for (const Platen &pl : s.platens) platen_friction = platen_friction || pl.friction > 0.0;
+    f.friction = s.material.friction > 0.0 || platen_friction;
+    // Without bonds and friction nothing exerts a torque: spins never change.
+    f.rotation = f.bonds || f.friction;
+    f.damping = s.material.damping_ratio > 0.0;
+    return f;
+}
+
+namespace {
+
+template <bool B, bool R, bool F>
+std::unique_ptr<Kernel> pick_damping(Scene &s, const Features &f, const FastOptions &o) {
+    if (f.damping) return std::make_unique<FastKernel<B, R, F, true>>(s, o);
+    return std::make_unique<FastKernel<B, R, F, false>>(s, o);
+}
+template <bool B, bool R>
+std::unique_ptr<Kernel> pick_friction(Scene &s, const Features &f, const FastOptions &o) {
+    return f.friction ? pick_damping<B, R, true>(s, f, o) : pick_damping<B, R, false>(s, f, o);
+}
+template <bool B> std::unique_ptr<Kernel> pick_rotation(Scene &s, const Features &f, const FastOptions &o) {
+    return f.rotation ? pick_friction<B, true>(s, f, o) : pick_friction<B, false>(s, f, o);
+}
+
+} // namespace
+
+std::unique_ptr<Kernel> make_fast_kernel(Scene &s, const Features &f, const FastOptions &o) {
+    // Friction and bonds exert torques: they cannot run without rotation.
+    Features g = f;
+    g.rotation = g.rotation || g.bonds || g.friction;
+    return g.bonds ? pick_rotation<true>(s, g, o) : pick_rotation<false>(s, g, o);
+}
+
+std::unique_ptr<Kernel> make_fast_kernel(Scene &s, const FastOptions &o) {
+    return make_fast_kernel(s, scene_features(s), o);
+}
+
+} // namespace aedem::fast

@@ -1,0 +1,38 @@
+#pragma once
+// The optimised kernel: Verlet list with a skin, Morton reordering at each
+// rebuild, SoA loops over bonds, contact candidates and platen candidates that
+// the compiler vectorises, one OpenMP parallel region per step, per-thread
+// force buffers reduced inside the integrator loop (no write races by
+// construction), lock-free break logging from inside the region and topology
+// changes after it. The per-pair laws are the reference kernel's.
+//
+// The step is specialised at compile time on what the scene has (bonds,
+// rotation, friction, damping) and whether this step must sum energies; the
+// combination is chosen once when the kernel is made.
+#include "kernels/kernel.hpp"
+
+#include <memory>
+
+namespace aedem::fast {
+
+struct Features {
+    bool bonds = true;
+    bool rotation = true; // torques and spins: needed by bonds and by friction
+    bool friction = true; // tangential springs of contacts and platens
+    bool damping = true;  // dashpots
+};
+
+struct FastOptions {
+    double skin_ratio = 0.1;  // Verlet skin / mean particle diameter
+    bool reorder = true;      // Morton reordering at each Verlet rebuild
+};
+
+// What a scene needs (a frictionless, unbonded, non-spinning scene needs neither
+// rotation nor tangential springs).
+Features scene_features(const Scene &scene);
+
+std::unique_ptr<Kernel> make_fast_kernel(Scene &scene, const FastOptions &options = {});
+// With the feature set forced (benchmarks and tests).
+std::unique_ptr<Kernel> make_fast_kernel(Scene &scene, const Features &features, const FastOptions &options);
+
+} // namespace aedem::fast

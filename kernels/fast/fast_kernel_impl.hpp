@@ -1,0 +1,92 @@
+#pragma once
+// Implementation of the optimised kernel (see fast_kernel.hpp). Only
+// fast_kernel.cpp includes this file.
+#include "core/morton.hpp"
+#include "core/verlet_list.hpp"
+#include "kernels/fast/fast_kernel.hpp"
+#include "kernels/fast/thread_forces.hpp"
+#include "kernels/laws/bond_law.hpp"
+#include "kernels/laws/contact_law.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace aedem::fast {
+
+// Particles that may touch a platen, with their tangential springs.
+struct PlatenCandidates {
+    AlignedVector<std::uint32_t> particle;
+    AlignedVector<double> fsx, fsy, fsz;
+    Vec3d origin_at_build;
+};
+
+template <bool Bonds, bool Rotation, bool Friction, bool Damping>
+class FastKernel final : public Kernel {
+  public:
+    FastKernel(Scene &s, const FastOptions &o) : options_(o), log_mark_(s.breaks.size()) {
+        double dsum = 0.0;
+        for (double r : s.particles.radius) dsum += 2.0 * r;
+        const double mean_d = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
+        verlet_.set_skin(o.skin_ratio * mean_d);
+        verlet_.seed(s.contacts);
+        platens_.resize(s.platens.size());
+        for (std::size_t k = 0; k < s.platens.size(); ++k) {
+            const WallContactStore &w = s.platens[k].contacts;
+            platens_[k].particle = w.particle;
+            platens_[k].fsx = w.fsx;
+            platens_[k].fsy = w.fsy;
+            platens_[k].fsz = w.fsz;
+        }
+    }
+
+    void compute_forces(Scene &s, bool energy) override {
+        maybe_rebuild(s);
+        energy ? region<true, false>(s) : region<false, false>(s);
+        finish_breaks(s);
+    }
+
+    StepReport step(Scene &s, bool energy) override {
+        maybe_rebuild(s);
+        StepReport r;
+        r.motion = energy ? region<true, true>(s) : region<false, true>(s);
+        r.breaks = finish_breaks(s);
+        ++s.step;
+        s.time = static_cast<double>(s.step) * s.dt;
+        return r;
+    }
+
+    void sync_contacts(Scene &s) override;
+
+    std::string name() const override {
+        return std::string("fast[") + (Bonds ? "bonds," : "") + (Rotation ? "rotation," : "") +
+               (Friction ? "friction," : "") + (Damping ? "damping" : "") + "]";
+    }
+
+    std::size_t rebuilds() const { return verlet_.builds(); }
+
+  private:
+    void maybe_rebuild(Scene &s);
+    template <bool Energy, bool Integrate> LeapfrogResult region(Scene &s);
+    template <bool Energy> void bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1, double &energy);
+    template <bool Energy> void contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1, double &energy);
+    template <bool Energy> void platen_loop(Scene &s, std::size_t k, ThreadForces::View f, double &energy, Vec3d &force);
+    void log_breaks(Scene &s, std::size_t b0, std::size_t b1);
+    std::size_t finish_breaks(Scene &s);
+
+    FastOptions options_;
+    VerletList verlet_;
+    std::vector<PlatenCandidates> platens_;
+    ThreadForces forces_;
+    std::size_t log_mark_ = 0;
+    // per-bond results of the compute loop, read by the scatter and log loops
+    AlignedVector<double> bfx_, bfy_, bfz_, bmx_, bmy_, bmz_, bsigma_, btau_, benergy_;
+    AlignedVector<double> blax_, blay_, blaz_, blbx_, blby_, blbz_;
+    AlignedVector<std::uint8_t> bbroken_, btensile_, balive_;
+    // per-candidate contact results
+    AlignedVector<double> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_;
+};
+
+} // namespace aedem::fast

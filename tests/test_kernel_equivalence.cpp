@@ -1,0 +1,199 @@
+// Every optimised kernel variant against the reference kernel, one test body
+// (STYLE 2): forces, torques and bond state on a bonded polydisperse packing
+// under load, and whole short runs up to the first break.
+#include "core/morton.hpp"
+#include "core/specimen_generator.hpp"
+#include "core/verlet_list.hpp"
+#include "kernels/fast/fast_kernel.hpp"
+#include "kernels/reference/reference_kernel.hpp"
+#include "scene_helpers.hpp"
+
+#include <doctest/doctest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+using namespace aedem;
+
+namespace {
+
+// A bonded pack squeezed by platens, with random velocities and spins, so
+// that bonds, contacts (overlaps), dashpots and friction are all active.
+Scene loaded_pack(double diameter_sd = 0.1) {
+    GeneratorSettings g;
+    g.box = {0.04, 0.04, 0.04};
+    g.count = 200;
+    g.seed = 21;
+    g.diameter_sd_ratio = diameter_sd;
+    const GeneratedSpecimen spec = generate_specimen(g);
+    Scene s = test::empty_scene(30e9, 0.5);
+    Random rng(4);
+    for (std::size_t i = 0; i < spec.x.size(); ++i)
+        test::add_sphere(s, {spec.x[i], spec.y[i], spec.z[i]}, spec.radius[i] * 1.0002, Motion::free,
+                         {rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)},
+                         {rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5)});
+    bond_pairs(s, spec.contacts, BondRecipe{}, rng); // radii grown 0.2 %: bonded pairs overlap too
+    finish_bonds(s);
+    s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0.0}, 0.3, {}, {}, 0.0},
+                 Platen{"top", {0, 0, 0.04}, {0, 0, -1}, {0, 0, -0.1}, 0.3, {}, {}, 0.0}};
+    s.dt = 5e-8;
+    return s;
+}
+
+struct Snapshot {
+    std::map<std::uint32_t, std::array<double, 12>> particles; // by id: x, v, f, t
+    std::map<std::uint32_t, std::array<double, 5>> bonds;      // by bond id: fn, fs, kappa
+};
+
+Snapshot snapshot(const Scene &s) {
+    Snapshot out;
+    const ParticleStore &p = s.particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        out.particles[p.id[i]] = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i],
+                                  p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
+    for (std::size_t b = 0; b < s.bonds.size(); ++b)
+        out.bonds[s.bonds.id[b]] = {s.bonds.fn[b], s.bonds.fsx[b], s.bonds.fsy[b], s.bonds.fsz[b], s.bonds.kappa[b]};
+    return out;
+}
+
+// Largest difference relative to the largest magnitude of each quantity.
+double worst_difference(const Snapshot &a, const Snapshot &b, int particle_fields = 12) {
+    REQUIRE(a.particles.size() == b.particles.size());
+    REQUIRE(a.bonds.size() == b.bonds.size());
+    double worst = 0.0;
+    for (int q = 0; q < particle_fields; q += 3) {
+        double scale = 0.0, diff = 0.0;
+        for (const auto &[id, va] : a.particles) {
+            const auto &vb = b.particles.at(id);
+            for (int c = q; c < q + 3; ++c) {
+                scale = std::max(scale, std::abs(va[c]));
+                diff = std::max(diff, std::abs(va[c] - vb[c]));
+            }
+        }
+        worst = std::max(worst, diff / scale);
+    }
+    for (int q = 0; q < 5; ++q) {
+        double scale = 0.0, diff = 0.0;
+        for (const auto &[id, va] : a.bonds) {
+            const auto &vb = b.bonds.at(id);
+            scale = std::max(scale, std::abs(va[q]));
+            diff = std::max(diff, std::abs(va[q] - vb[q]));
+        }
+        if (scale > 0) worst = std::max(worst, diff / scale);
+    }
+    return worst;
+}
+
+void check_against_reference(const fast::Features &features, const fast::FastOptions &options, int threads, int steps) {
+    Scene ref = loaded_pack(), opt = loaded_pack();
+    reference::ReferenceKernel rk;
+    omp_set_num_threads(threads);
+    std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, features, options);
+    double e_ref = 0.0, e_opt = 0.0;
+    for (int n = 0; n < steps; ++n) {
+        rk.step(ref, true);
+        fk->step(opt, true);
+        e_ref = ref.totals.bond_strain_energy + ref.totals.contact_strain_energy;
+        e_opt = opt.totals.bond_strain_energy + opt.totals.contact_strain_energy;
+    }
+    rk.compute_forces(ref, true);
+    fk->compute_forces(opt, true);
+    REQUIRE(ref.breaks.size() == 0);
+    REQUIRE(opt.breaks.size() == 0);
+    const double worst = worst_difference(snapshot(ref), snapshot(opt));
+    fk->sync_contacts(opt);
+    MESSAGE(fk->name() << " threads " << threads << " reorder " << options.reorder << ": worst relative difference "
+                       << worst << " after " << steps << " steps; contacts " << ref.contacts.size() << " vs "
+                       << opt.contacts.size() << "; energy " << e_ref << " vs " << e_opt);
+    CHECK(ref.contacts.size() > 50); // the test exercises contacts
+    CHECK(ref.contacts.size() == opt.contacts.size());
+    CHECK(worst < 1e-9);
+    CHECK(std::abs(e_ref - e_opt) <= 1e-9 * e_ref);
+    omp_set_num_threads(1);
+}
+
+} // namespace
+
+TEST_CASE("fast kernel = reference: full feature set, 1 and 2 threads, with and without Morton order") {
+    const fast::Features all{true, true, true, true};
+    for (int threads : {1, 2})
+        for (bool reorder : {false, true}) check_against_reference(all, fast::FastOptions{0.1, reorder}, threads, 400);
+}
+
+TEST_CASE("fast kernel = reference: the Verlet list survives rebuilds (tiny skin)") {
+    check_against_reference({true, true, true, true}, fast::FastOptions{0.002, true}, 2, 400);
+}
+
+TEST_CASE("fast kernel: features are picked from the scene") {
+    Scene s = loaded_pack();
+    fast::Features f = fast::scene_features(s);
+    CHECK(f.bonds);
+    CHECK(f.rotation);
+    CHECK(f.friction);
+    CHECK(f.damping);
+    s.bonds.resize(0);
+    s.material.friction = 0.0;
+    for (Platen &pl : s.platens) pl.friction = 0.0;
+    s.material.damping_ratio = 0.0;
+    f = fast::scene_features(s);
+    CHECK(!f.bonds);
+    CHECK(!f.rotation);
+    CHECK(!f.friction);
+    CHECK(!f.damping);
+    CHECK(fast::make_fast_kernel(s)->name() == "fast[]");
+}
+
+TEST_CASE("fast kernel = reference: a frictionless, undamped, unbonded granular scene (no rotation)") {
+    Scene ref = loaded_pack(), opt = loaded_pack();
+    for (Scene *s : {&ref, &opt}) {
+        s->bonds.resize(0);
+        s->material.friction = 0.0;
+        s->material.damping_ratio = 0.0;
+        for (Platen &pl : s->platens) pl.friction = 0.0;
+        s->breaks.reserve(0);
+        for (std::size_t i = 0; i < s->particles.size(); ++i) s->particles.wx[i] = s->particles.wy[i] = s->particles.wz[i] = 0.0;
+    }
+    reference::ReferenceKernel rk;
+    std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt);
+    for (int n = 0; n < 400; ++n) {
+        rk.step(ref, true);
+        fk->step(opt, true);
+    }
+    // positions, velocities, forces; the reference's torques are round-off (lever parallel to force)
+    const double worst = worst_difference(snapshot(ref), snapshot(opt), 9);
+    MESSAGE(fk->name() << ": worst relative difference " << worst);
+    CHECK(worst < 1e-9);
+}
+
+TEST_CASE("Verlet list: every touching pair is a candidate, as brute force finds them") {
+    Scene s = loaded_pack(0.3);
+    VerletList v(0.05 * 7e-3);
+    v.build(s.particles);
+    PairList brute;
+    find_pairs_brute_force(s.particles, 0.05 * 7e-3, brute);
+    CHECK(v.pairs().i == AlignedVector<std::uint32_t>(brute.i.begin(), brute.i.end()));
+    CHECK(v.pairs().j == AlignedVector<std::uint32_t>(brute.j.begin(), brute.j.end()));
+    CHECK(!v.needs_rebuild(s.particles));
+    s.particles.x[3] += 0.6 * v.skin();
+    CHECK(v.needs_rebuild(s.particles));
+}
+
+TEST_CASE("Morton order: keys interleave bits, reordering keeps every particle and bond") {
+    CHECK(morton_key(1, 0, 0) == 1);
+    CHECK(morton_key(0, 1, 0) == 2);
+    CHECK(morton_key(0, 0, 1) == 4);
+    CHECK(morton_key(3, 3, 3) == 63);
+    Scene s = loaded_pack();
+    const Snapshot before = snapshot(s);
+    const std::size_t bonds = s.bonds.size();
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ends_before;
+    for (std::size_t b = 0; b < bonds; ++b) ends_before.emplace_back(s.particles.id[s.bonds.i[b]], s.particles.id[s.bonds.j[b]]);
+    std::map<std::uint32_t, std::pair<std::uint32_t, std::uint32_t>> by_bond;
+    for (std::size_t b = 0; b < bonds; ++b) by_bond[s.bonds.id[b]] = ends_before[b];
+    reorder_scene(s, morton_order(s.particles, 0.01));
+    CHECK(worst_difference(before, snapshot(s)) == 0.0);
+    for (std::size_t b = 0; b < bonds; ++b)
+        CHECK(by_bond.at(s.bonds.id[b]) == std::make_pair(s.particles.id[s.bonds.i[b]], s.particles.id[s.bonds.j[b]]));
+}
