@@ -1,0 +1,101 @@
+// Kernels on the paper specimen, optimised against reference in the same run,
+// 1 and 2 threads; feature specialisation (granular scene with and without
+// bond code) and energy bookkeeping on and off.
+#include "io/case_config.hpp"
+#include "io/scene_builder.hpp"
+#include "kernels/fast/fast_kernel.hpp"
+#include "kernels/reference/reference_kernel.hpp"
+
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+namespace {
+
+// The paper specimen after 20 000 steps of loading (contacts closed, platens pressing).
+const aedem::Scene &loaded_paper_specimen() {
+    static const aedem::Scene scene = [] {
+        aedem::BuiltScene b = aedem::build_scene(aedem::CaseConfig::load(AEDEM_SOURCE_DIR "/cases/ji2013_uniaxial.toml"));
+        omp_set_num_threads(2);
+        auto k = aedem::fast::make_fast_kernel(b.scene);
+        for (int n = 0; n < 20000; ++n) k->step(b.scene, false);
+        k->sync_contacts(b.scene);
+        return b.scene;
+    }();
+    return scene;
+}
+
+aedem::Scene granular(const aedem::Scene &bonded) {
+    aedem::Scene s = bonded;
+    s.bonds.resize(0);
+    return s;
+}
+
+void report(benchmark::State &state, const aedem::Scene &s) {
+    state.counters["particles"] = static_cast<double>(s.particles.size());
+    state.counters["bonds"] = static_cast<double>(s.bonds.size());
+    state.counters["contacts"] = static_cast<double>(s.contacts.size());
+    state.counters["particle_steps_per_s"] =
+        benchmark::Counter(static_cast<double>(s.particles.size()) * static_cast<double>(state.iterations()),
+                           benchmark::Counter::kIsRate);
+}
+
+void paper_step_reference(benchmark::State &state) {
+    aedem::Scene s = loaded_paper_specimen();
+    aedem::reference::ReferenceKernel k;
+    for (auto _ : state) k.step(s, false);
+    report(state, s);
+}
+BENCHMARK(paper_step_reference)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+void paper_step_fast(benchmark::State &state) {
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    aedem::Scene s = loaded_paper_specimen();
+    auto k = aedem::fast::make_fast_kernel(s);
+    for (auto _ : state) k->step(s, false);
+    k->sync_contacts(s);
+    report(state, s);
+}
+BENCHMARK(paper_step_fast)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+void paper_step_fast_with_energy(benchmark::State &state) {
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    aedem::Scene s = loaded_paper_specimen();
+    auto k = aedem::fast::make_fast_kernel(s);
+    for (auto _ : state) k->step(s, true);
+    report(state, s);
+}
+BENCHMARK(paper_step_fast_with_energy)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+// The same packing without bonds: the kernel picked for it has no bond code;
+// the forced variant carries the (empty) bond loop and its bookkeeping.
+void granular_step_specialised(benchmark::State &state) {
+    omp_set_num_threads(1);
+    aedem::Scene s = granular(loaded_paper_specimen());
+    auto k = aedem::fast::make_fast_kernel(s);
+    for (auto _ : state) k->step(s, false);
+    report(state, s);
+}
+BENCHMARK(granular_step_specialised)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+void granular_step_with_bond_code(benchmark::State &state) {
+    omp_set_num_threads(1);
+    aedem::Scene s = granular(loaded_paper_specimen());
+    auto k = aedem::fast::make_fast_kernel(s, aedem::fast::Features{true, true, true, true}, {});
+    for (auto _ : state) k->step(s, false);
+    report(state, s);
+}
+BENCHMARK(granular_step_with_bond_code)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+void granular_frictionless_step(benchmark::State &state) {
+    omp_set_num_threads(1);
+    aedem::Scene s = granular(loaded_paper_specimen());
+    s.material.friction = 0.0;
+    auto k = aedem::fast::make_fast_kernel(s);
+    for (auto _ : state) k->step(s, false);
+    report(state, s);
+}
+BENCHMARK(granular_frictionless_step)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+} // namespace
+
+BENCHMARK_MAIN();
