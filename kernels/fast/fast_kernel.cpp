@@ -43,42 +43,65 @@ void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size
     const MaterialParams m = s.material;
     const DamageLaw law = s.damage;
     const double dt = s.dt;
-    double e = 0.0;
-#pragma omp simd reduction(+ : e)
+    // `GCC ivdep`, not `omp simd`: GCC 12 vectorises this body under ivdep
+    // but gives up under omp simd (its per-lane privatisation of the law's
+    // temporaries fails with "no vectype"). No reduction in here either: an
+    // FP sum may not be reordered, so energies go to an array summed below.
+    // Raw pointers: through the vectors, every store could move their data
+    // pointers and the loop would reload them (and not vectorise).
+    const std::uint32_t *bi = bd.i.data(), *bj = bd.j.data();
+    const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data();
+    const double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
+    const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
+    const double *rad = p.radius.data(), *im = p.inv_mass.data(), *mass = p.mass.data();
+    const double *rest = bd.rest_distance.data(), *disk = bd.disk_radius.data(), *kn = bd.kn.data(),
+                 *ks = bd.ks.data(), *kt = bd.k_twist.data(), *kb = bd.k_bend.data(),
+                 *sig_c = bd.tensile_strength.data(), *tau_c = bd.shear_strength.data();
+    double *fn = bd.fn.data(), *fsx = bd.fsx.data(), *fsy = bd.fsy.data(), *fsz = bd.fsz.data(), *mn = bd.mn.data(),
+           *msx = bd.msx.data(), *msy = bd.msy.data(), *msz = bd.msz.data(), *kappa = bd.kappa.data();
+    double *ofx = bfx_.data(), *ofy = bfy_.data(), *ofz = bfz_.data();
+    double *tax = blax_.data(), *tay = blay_.data(), *taz = blaz_.data();
+    double *tbx = blbx_.data(), *tby = blby_.data(), *tbz = blbz_.data();
+    double *osig = bsigma_.data(), *otau = btau_.data(), *oe = benergy_.data(), *ostored = bstored_.data();
+    std::uint8_t *obroken = bbroken_.data(), *otensile = btensile_.data();
+#pragma GCC ivdep
     for (std::size_t b = b0; b < b1; ++b) {
-        const std::size_t a = bd.i[b], c = bd.j[b];
-        const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(c), p.velocity(a), p.velocity(c),
-                                                         spin_of<R>(p, a), spin_of<R>(p, c), p.radius[a], p.radius[c]);
+        const std::size_t a = bi[b], c = bj[b];
+        const Vec3d wa = R ? Vec3d{wx[a], wy[a], wz[a]} : Vec3d{}, wc = R ? Vec3d{wx[c], wy[c], wz[c]} : Vec3d{};
+        const PairKinematics<double> k = pair_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[c], py[c], pz[c]},
+                                                         Vec3d{vx[a], vy[a], vz[a]}, Vec3d{vx[c], vy[c], vz[c]}, wa, wc,
+                                                         rad[a], rad[c]);
         double cn = 0.0, cs = 0.0;
         if constexpr (D) {
-            const double kn = pi * (p.radius[a] + p.radius[c]) * m.youngs_modulus / 4.0;
-            dashpots(m.damping_ratio, kn, m.ks_over_kn * kn, pair_effective_mass(p, a, c), cn, cs);
+            const double kn_contact = pi * (rad[a] + rad[c]) * m.youngs_modulus / 4.0;
+            const double inv = im[a] + im[c];
+            const double m_eff = inv > 0.0 ? 1.0 / inv : mass[a] * mass[c] / (mass[a] + mass[c]);
+            dashpots(m.damping_ratio, kn_contact, m.ks_over_kn * kn_contact, m_eff, cn, cs);
         }
-        const BondConstants<double> constants{bd.rest_distance[b], bd.disk_radius[b], bd.kn[b], bd.ks[b],
-                                              bd.k_twist[b], bd.k_bend[b], bd.tensile_strength[b],
-                                              bd.shear_strength[b], cn, cs};
-        const BondState<double> old{bd.fn[b], {bd.fsx[b], bd.fsy[b], bd.fsz[b]}, bd.mn[b],
-                                    {bd.msx[b], bd.msy[b], bd.msz[b]}, bd.kappa[b]};
+        const BondConstants<double> constants{rest[b], disk[b], kn[b], ks[b], kt[b], kb[b], sig_c[b], tau_c[b], cn, cs};
+        const BondState<double> old{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa[b]};
         const BondResult<double> r = bond_law(k, constants, old, law, dt);
-        bd.fn[b] = r.state.fn;
-        bd.fsx[b] = r.state.fs.x; bd.fsy[b] = r.state.fs.y; bd.fsz[b] = r.state.fs.z;
-        bd.mn[b] = r.state.mn;
-        bd.msx[b] = r.state.ms.x; bd.msy[b] = r.state.ms.y; bd.msz[b] = r.state.ms.z;
-        bd.kappa[b] = r.state.kappa;
-        bfx_[b] = r.force_on_b.x; bfy_[b] = r.force_on_b.y; bfz_[b] = r.force_on_b.z;
+        fn[b] = r.state.fn;
+        fsx[b] = r.state.fs.x; fsy[b] = r.state.fs.y; fsz[b] = r.state.fs.z;
+        mn[b] = r.state.mn;
+        msx[b] = r.state.ms.x; msy[b] = r.state.ms.y; msz[b] = r.state.ms.z;
+        kappa[b] = r.state.kappa;
+        ofx[b] = r.force_on_b.x; ofy[b] = r.force_on_b.y; ofz[b] = r.force_on_b.z;
         if constexpr (R) {
             const Vec3d ta = cross(k.lever_a, -r.force_on_b) - r.moment_on_b;
             const Vec3d tb = cross(k.lever_b, r.force_on_b) + r.moment_on_b;
-            blax_[b] = ta.x; blay_[b] = ta.y; blaz_[b] = ta.z;
-            blbx_[b] = tb.x; blby_[b] = tb.y; blbz_[b] = tb.z;
+            tax[b] = ta.x; tay[b] = ta.y; taz[b] = ta.z;
+            tbx[b] = tb.x; tby[b] = tb.y; tbz[b] = tb.z;
         }
-        bbroken_[b] = r.broken ? 1 : 0;
-        btensile_[b] = r.tensile ? 1 : 0;
-        bsigma_[b] = r.sigma;
-        btau_[b] = r.tau;
-        benergy_[b] = r.energy_before;
-        if constexpr (Energy) e += r.energy;
+        obroken[b] = r.broken ? 1 : 0;
+        otensile[b] = r.tensile ? 1 : 0;
+        osig[b] = r.sigma;
+        otau[b] = r.tau;
+        oe[b] = r.energy_before;
+        if constexpr (Energy) ostored[b] = r.energy;
     }
+    if constexpr (Energy)
+        for (std::size_t b = b0; b < b1; ++b) energy += bstored_[b];
     for (std::size_t b = b0; b < b1; ++b) {
         const std::size_t a = bd.i[b], c = bd.j[b];
         f.fx[c] += bfx_[b]; f.fy[c] += bfy_[b]; f.fz[c] += bfz_[b];
@@ -88,7 +111,6 @@ void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size
             f.tx[c] += blbx_[b]; f.ty[c] += blby_[b]; f.tz[c] += blbz_[b];
         }
     }
-    energy += e;
 }
 
 template <bool B, bool R, bool F, bool D>
@@ -223,7 +245,7 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     forces_.prepare(p.size(), threads);
     const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0, nc = verlet_.pairs().size();
     if constexpr (B) {
-        for (auto *a : {&bfx_, &bfy_, &bfz_, &bsigma_, &btau_, &benergy_}) grow(*a, nb);
+        for (auto *a : {&bfx_, &bfy_, &bfz_, &bsigma_, &btau_, &benergy_, &bstored_}) grow(*a, nb);
         if constexpr (R) for (auto *a : {&blax_, &blay_, &blaz_, &blbx_, &blby_, &blbz_}) grow(*a, nb);
         grow(bbroken_, nb);
         grow(btensile_, nb);

@@ -82,7 +82,7 @@ class FastKernel final : public Kernel {
     ThreadForces forces_;
     std::size_t log_mark_ = 0;
     // per-bond results of the compute loop, read by the scatter and log loops
-    AlignedVector<double> bfx_, bfy_, bfz_, bmx_, bmy_, bmz_, bsigma_, btau_, benergy_;
+    AlignedVector<double> bfx_, bfy_, bfz_, bsigma_, btau_, benergy_, bstored_;
     AlignedVector<double> blax_, blay_, blaz_, blbx_, blby_, blbz_;
     AlignedVector<std::uint8_t> bbroken_, btensile_, balive_;
     // per-candidate contact results
