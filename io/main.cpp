@@ -3,6 +3,7 @@
 #include "io/run_driver.hpp"
 
 #include <CLI/CLI.hpp>
+#include <omp.h>
 #include <fmt/format.h>
 
 int main(int argc, char **argv) {
@@ -19,7 +20,8 @@ int main(int argc, char **argv) {
     CLI::App *run = app.add_subcommand("run", "run a case; writes OUT/results.h5");
     add_common(run);
     run->add_option("--out", options.out_dir, "output folder (default out/<case name>)");
-    run->add_option("--threads", options.threads, "OpenMP threads")->check(CLI::Range(1, 4096));
+    options.threads = omp_get_num_procs();
+    run->add_option("--threads", options.threads, "OpenMP threads (default: every core)")->check(CLI::Range(1, 4096));
     run->add_flag("--force", options.force, "run even if dt is above the stable limit");
     run->add_flag("--overwrite", options.overwrite, "replace an existing results.h5");
     CLI::App *validate = app.add_subcommand("validate", "check a case and print what it derives");

@@ -274,11 +274,13 @@ int run_case(const RunOptions &o) {
         print_derived(p);
         fmt::print("output          {}\n", path);
         std::fflush(stdout);
-        ResultsFile results(path, metadata(p, o), p.built.scene);
         Scene &s = p.built.scene;
         std::unique_ptr<Kernel> kernel = make_kernel(p.config, s);
         fmt::print("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
         std::fflush(stdout);
+        RunMetadata meta = metadata(p, o);
+        meta.kernel = kernel->name();
+        ResultsFile results(path, meta, s);
         std::signal(SIGINT, on_stop_signal);
         std::signal(SIGTERM, on_stop_signal);
         const auto start = std::chrono::steady_clock::now();
