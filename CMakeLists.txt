@@ -50,6 +50,9 @@ add_library(aedem_core STATIC
   core/specimen_generator.cpp
   core/measurements.cpp
   core/fabric.cpp
+  core/ae/event_clustering.cpp
+  core/ae/gutenberg_richter.cpp
+  core/ae/kaiser.cpp
   kernels/reference/reference_kernel.cpp
   kernels/fast/fast_kernel.cpp
   core/verlet_list.cpp
@@ -68,6 +71,7 @@ add_library(aedem_io STATIC
   io/results_file.cpp
   io/progress.cpp
   io/run_driver.cpp
+  io/ae_analysis.cpp
 )
 target_include_directories(aedem_io PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(aedem_io PUBLIC aedem_core tomlplusplus::tomlplusplus fmt::fmt ${HDF5_C_LIBRARIES}

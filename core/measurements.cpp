@@ -1,5 +1,7 @@
 #include "core/measurements.hpp"
 
+#include <algorithm>
+
 namespace aedem {
 
 double platen_strain_at(const Scene &s, const LoadFrame &f, double time) {
@@ -33,6 +35,18 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
     o.bond_count = static_cast<double>(s.bonds.size());
     o.contact_count = static_cast<double>(s.contacts.size());
     return o;
+}
+
+double elastic_modulus(const std::vector<double> &strain, const std::vector<double> &stress) {
+    if (stress.empty()) return 0.0;
+    const std::size_t peak = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+    for (std::size_t k = 0; k < peak; ++k) {
+        if (stress[k] < 0.1 * stress[peak] || stress[k] > 0.5 * stress[peak]) continue;
+        sx += strain[k]; sy += stress[k]; sxx += strain[k] * strain[k]; sxy += strain[k] * stress[k]; n += 1;
+    }
+    const double d = n * sxx - sx * sx;
+    return n >= 2 && d > 0 ? (n * sxy - sx * sy) / d : 0.0;
 }
 
 Momentum total_momentum(const ParticleStore &p) {

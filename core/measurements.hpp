@@ -3,6 +3,8 @@
 // approach, axial stress from each platen's force over the initial area.
 #include "core/scene.hpp"
 
+#include <vector>
+
 namespace aedem {
 
 struct LoadFrame {
@@ -35,6 +37,11 @@ double platen_stress(const Scene &scene, const LoadFrame &frame, int platen);
 // The state of the force evaluation of step `step` (which a kernel step has
 // just done; the scene's clock has moved on by one step since).
 Observables measure(const Scene &scene, const LoadFrame &frame, double kinetic_energy, std::int64_t step);
+
+// Elastic modulus of the linear stage: least-squares slope of stress against
+// strain over the samples before the peak whose stress lies between 10 % and
+// 50 % of the peak. 0 if fewer than two samples qualify.
+double elastic_modulus(const std::vector<double> &strain, const std::vector<double> &stress);
 
 struct Momentum {
     Vec3d linear, angular; // angular about the origin, spin included

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -227,32 +228,39 @@ std::string CaseConfig::resolve_path(const std::string &relative) const {
 }
 
 std::string CaseConfig::resolved_toml() const {
-    std::string out, section;
+    // sections in order of first appearance in the key table, each written once
+    std::vector<std::string> sections;
     for (const KeyDef &def : case_schema()) {
-        const auto dot = def.path.find('.');
-        const std::string sec = def.path.substr(0, dot), key = def.path.substr(dot + 1);
-        if (sec != section) {
-            out += fmt::format("{}[{}]\n", out.empty() ? "" : "\n", sec);
-            section = sec;
+        const std::string sec = def.path.substr(0, def.path.find('.'));
+        if (std::find(sections.begin(), sections.end(), sec) == sections.end()) sections.push_back(sec);
+    }
+    std::string out;
+    for (const std::string &sec : sections) {
+        out += fmt::format("{}[{}]\n", out.empty() ? "" : "\n", sec);
+        for (const KeyDef &def : case_schema()) {
+            const auto dot = def.path.find('.');
+            if (def.path.substr(0, dot) != sec) continue;
+            const std::string key = def.path.substr(dot + 1);
+            const ConfigValue &v = values_.at(def.path);
+            std::string lit;
+            if (def.path == "case.name") {
+                out += fmt::format("name = {}\n", quote(name_));
+                continue;
+            }
+            switch (def.type) {
+            case KeyType::real: lit = format_real(v.real); break;
+            case KeyType::integer: lit = std::to_string(v.integer); break;
+            case KeyType::boolean: lit = v.boolean ? "true" : "false"; break;
+            case KeyType::string: lit = quote(v.text); break;
+            case KeyType::real_array:
+                lit = "[";
+                for (std::size_t i = 0; i < v.reals.size(); ++i) lit += fmt::format("{}{}", i ? ", " : "", format_real(v.reals[i]));
+                lit += "]";
+                break;
+            }
+            out += fmt::format("{} = {}{}\n", key, lit,
+                               def.unit.empty() || def.unit == "1" ? std::string() : fmt::format("  # {}", def.unit));
         }
-        const ConfigValue &v = values_.at(def.path);
-        std::string lit;
-        if (def.path == "case.name") {
-            out += fmt::format("name = {}\n", quote(name_));
-            continue;
-        }
-        switch (def.type) {
-        case KeyType::real: lit = format_real(v.real); break;
-        case KeyType::integer: lit = std::to_string(v.integer); break;
-        case KeyType::boolean: lit = v.boolean ? "true" : "false"; break;
-        case KeyType::string: lit = quote(v.text); break;
-        case KeyType::real_array:
-            lit = "[";
-            for (std::size_t i = 0; i < v.reals.size(); ++i) lit += fmt::format("{}{}", i ? ", " : "", format_real(v.reals[i]));
-            lit += "]";
-            break;
-        }
-        out += fmt::format("{} = {}{}\n", key, lit, def.unit.empty() || def.unit == "1" ? std::string() : fmt::format("  # {}", def.unit));
     }
     return out;
 }

@@ -85,6 +85,11 @@ std::vector<KeyDef> make_schema() {
         flag("integration.morton_reorder", "true", "reorder particles along a Morton curve at each Verlet rebuild"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
 
+        flag("output.ae_analysis", "true", "after the run: AE events, magnitudes, b values, Kaiser point into results.h5"),
+        real("ae.length_window", "m", 0.0, 1e6, "0", "Lc; 0: the mean particle diameter"),
+        real("ae.time_window", "s", 0.0, 1e6, "0", "Tc; 0: Lc / (0.5 Vs), Vs from the measured modulus"),
+        real("ae.poisson_ratio", "1", 0.0, 0.5, "0.25", "assumed for Vs = sqrt(E / (2 (1 + nu)) / rho_bulk)"),
+        positive("ae.onset_fraction", "1", 1.0, "0.01", "AE onset: cumulative count (energy) reaches this fraction of the total"),
         integer("output.interval_steps", 1, 1e12, "1000", "steps between samples and flushes of results.h5"),
         positive("output.progress_seconds", "s", 1e6, "10", "seconds between progress lines when not on a terminal"),
     };

@@ -46,6 +46,43 @@ H5File::H5File(const std::string &path) {
     if (file_ < 0) throw H5Error(fmt::format("{}: cannot create the HDF5 file", path));
 }
 
+H5File H5File::open_existing(const std::string &path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
+    H5Pset_file_locking(fapl.id, false, true);
+    H5File f;
+    f.file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id);
+    if (f.file_ < 0) throw H5Error(fmt::format("{}: cannot open the HDF5 file for writing", path));
+    return f;
+}
+
+bool H5File::exists(const std::string &path) const {
+    // every link on the way must exist
+    std::size_t pos = 0;
+    while ((pos = path.find('/', pos + 1)) != std::string::npos)
+        if (H5Lexists(file_, path.substr(0, pos).c_str(), H5P_DEFAULT) <= 0) return false;
+    return H5Lexists(file_, path.c_str(), H5P_DEFAULT) > 0;
+}
+
+void H5File::remove(const std::string &path) {
+    if (exists(path)) check(H5Ldelete(file_, path.c_str(), H5P_DEFAULT), "delete " + path);
+}
+
+template <class T> std::vector<T> H5File::read(const std::string &path) const {
+    if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
+    Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id);
+    std::vector<T> out(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
+    if (!out.empty()) check(H5Dread(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path);
+    return out;
+}
+
+template std::vector<double> H5File::read(const std::string &) const;
+template std::vector<std::int64_t> H5File::read(const std::string &) const;
+template std::vector<std::uint32_t> H5File::read(const std::string &) const;
+template std::vector<std::uint8_t> H5File::read(const std::string &) const;
+
 H5File::~H5File() {
     if (file_ >= 0) H5Fclose(file_);
 }

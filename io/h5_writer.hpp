@@ -25,9 +25,12 @@ class H5File {
     // Creates (truncates) the file. File locking is off so h5py can read the
     // file while a run is still writing it (after each flush).
     explicit H5File(const std::string &path);
+    // Opens an existing file for reading and writing.
+    static H5File open_existing(const std::string &path);
     ~H5File();
     H5File(const H5File &) = delete;
     H5File &operator=(const H5File &) = delete;
+    H5File(H5File &&o) noexcept : file_(o.file_) { o.file_ = -1; }
 
     hid_t id() const { return file_; }
     void ensure_group(const std::string &path);
@@ -39,7 +42,13 @@ class H5File {
     void set_attribute(const std::string &object, const std::string &name, double value);
     void flush();
 
+    bool exists(const std::string &path) const;
+    void remove(const std::string &path); // unlinks a dataset or group if present
+    template <class T> std::vector<T> read(const std::string &path) const;
+    double read_scalar(const std::string &path) const { return read<double>(path).at(0); }
+
   private:
+    H5File() = default;
     hid_t file_ = -1;
 };
 

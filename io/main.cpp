@@ -1,5 +1,6 @@
 // aedem command line: run, validate, keys.
 #include "core/version.hpp"
+#include "io/ae_analysis.hpp"
 #include "io/run_driver.hpp"
 
 #include <CLI/CLI.hpp>
@@ -27,6 +28,14 @@ int main(int argc, char **argv) {
     CLI::App *validate = app.add_subcommand("validate", "check a case and print what it derives");
     add_common(validate);
     app.add_subcommand("keys", "list every case key with type, unit and default");
+    CLI::App *analyze = app.add_subcommand("analyze", "AE events, magnitudes, b values, Kaiser point of a results.h5 or a lab catalogue CSV");
+    std::string analyze_input, analyze_out;
+    aedem::AnalysisSettings analysis;
+    analyze->add_option("input", analyze_input, "OUT/results.h5, or a CSV catalogue (time,x,y,z,energy|magnitude[,strain,stress])")->required();
+    analyze->add_option("--out", analyze_out, "folder for analysis.h5 (catalogues)");
+    analyze->add_option("--lc", analysis.lc, "length window Lc (m); default: mean diameter (catalogue: no clustering)")->check(CLI::NonNegativeNumber);
+    analyze->add_option("--tc", analysis.tc, "time window Tc (s); default: Lc / (0.5 Vs)")->check(CLI::NonNegativeNumber);
+    analyze->add_option("--onset-fraction", analysis.onset_fraction, "AE onset rule fraction")->check(CLI::Range(1e-9, 1.0));
 
     try {
         app.parse(argc, argv);
@@ -39,5 +48,6 @@ int main(int argc, char **argv) {
         return 0;
     }
     if (app.got_subcommand("validate")) return aedem::validate_case(options);
+    if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);
     return aedem::run_case(options);
 }

@@ -2,6 +2,7 @@
 
 #include "core/critical_timestep.hpp"
 #include "core/version.hpp"
+#include "io/ae_analysis.hpp"
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
 #include "io/progress.hpp"
@@ -111,6 +112,7 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.derived["particle_count"] = {static_cast<double>(b.scene.particles.size()), "1"};
     m.derived["bond_count"] = {static_cast<double>(b.scene.bonds.size()), "1"};
     m.derived["mean_diameter"] = {b.mean_diameter, "m"};
+    m.derived["density"] = {p.config.real("specimen.density"), "kg/m^3"};
     m.derived["mean_coordination"] = {b.mean_coordination, "1"};
     m.derived["bond_fabric_min_eigenvalue"] = {b.fabric[0], "1"};
     m.derived["bond_fabric_max_eigenvalue"] = {b.fabric[2], "1"};
@@ -240,6 +242,8 @@ template <class F> int guarded(F &&f) {
 
 } // namespace
 
+AnalysisSettings analysis_settings(const CaseConfig &cfg);
+
 int validate_case(const RunOptions &o) {
     return guarded([&] {
         const Prepared p = prepare(o);
@@ -280,15 +284,38 @@ int run_case(const RunOptions &o) {
         std::fflush(stdout);
         RunMetadata meta = metadata(p, o);
         meta.kernel = kernel->name();
-        ResultsFile results(path, meta, s);
-        std::signal(SIGINT, on_stop_signal);
-        std::signal(SIGTERM, on_stop_signal);
-        const auto start = std::chrono::steady_clock::now();
-        const int code = stepping_loop(p, results, o, *kernel);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        fmt::print("wall time       {:.2f} s ({:.1f} us per step), {} breaks\n", wall,
-                   s.step ? 1e6 * wall / static_cast<double>(s.step) : 0.0, s.breaks.size());
+        int code = exit_ok;
+        {
+            ResultsFile results(path, meta, s);
+            std::signal(SIGINT, on_stop_signal);
+            std::signal(SIGTERM, on_stop_signal);
+            const auto start = std::chrono::steady_clock::now();
+            code = stepping_loop(p, results, o, *kernel);
+            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            fmt::print("wall time       {:.2f} s ({:.1f} us per step), {} breaks\n", wall,
+                       s.step ? 1e6 * wall / static_cast<double>(s.step) : 0.0, s.breaks.size());
+        }
+        if (p.config.boolean("output.ae_analysis")) print_summary(analyze_results_file(path, analysis_settings(p.config)));
         return code;
+    });
+}
+
+AnalysisSettings analysis_settings(const CaseConfig &cfg) {
+    AnalysisSettings a;
+    a.lc = cfg.real("ae.length_window");
+    a.tc = cfg.real("ae.time_window");
+    a.poisson = cfg.real("ae.poisson_ratio");
+    a.onset_fraction = cfg.real("ae.onset_fraction");
+    return a;
+}
+
+int analyze(const std::string &input, const std::string &out_dir, const AnalysisSettings &settings) {
+    return guarded([&] {
+        const bool csv = input.size() > 4 && input.substr(input.size() - 4) == ".csv";
+        if (!std::filesystem::exists(input)) throw CaseError(fmt::format("{}: no such file", input));
+        print_summary(csv ? analyze_catalogue(input, out_dir.empty() ? "." : out_dir, settings)
+                          : analyze_results_file(input, settings));
+        return static_cast<int>(exit_ok);
     });
 }
 

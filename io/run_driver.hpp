@@ -20,6 +20,9 @@ struct RunOptions {
 };
 
 int run_case(const RunOptions &options);
+struct AnalysisSettings;
+// `aedem analyze`: a results.h5 (in place) or a laboratory catalogue CSV (into OUT/analysis.h5).
+int analyze(const std::string &input, const std::string &out_dir, const AnalysisSettings &settings);
 int validate_case(const RunOptions &options);
 // Prints the key table.
 void print_keys();

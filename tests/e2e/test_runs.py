@@ -84,6 +84,11 @@ BREAKS = {"step": "1", "time": "s", "bond": "1", "i": "1", "j": "1", "x": "m", "
           "mode": "1", "sigma": "Pa", "tau": "Pa", "energy": "J"}
 
 
+AE_EVENTS = {"id": "1", "start_time": "s", "end_time": "s", "start_strain": "1", "break_count": "1",
+             "particle_count": "1", "x": "m", "y": "m", "z": "m", "energy": "J", "energy_max": "J",
+             "tensile": "1", "shear": "1", "magnitude": "1", "break_event": "1"}
+
+
 def unit(ds):
     u = ds.attrs["unit"]
     return u.decode() if isinstance(u, bytes) else u
@@ -124,7 +129,19 @@ def test_layout(binary, tmp):
         check(np.array_equal(ends[b, 0], f["events/breaks/i"][()]) and np.array_equal(ends[b, 1], f["events/breaks/j"][()]),
               "break records do not match /connectivity/bonds")
         check(len(np.unique(b)) == n, "a bond broke twice")
-        print(f"layout ok: {len(strain)} samples, {n} breaks, stress max {stress.max() / 1e6:.2f} MPa")
+        # AE post-processing written back into the file
+        for name, u in AE_EVENTS.items():
+            check(unit(f[f"events/ae/{name}"]) == u, f"events/ae/{name}")
+        ne = len(f["events/ae/id"])
+        check(0 < ne <= n, f"{ne} events from {n} breaks")
+        check(f["events/ae/break_count"][()].sum() == n, "every break belongs to one event")
+        check(len(f["events/ae/break_event"]) == n, "break_event")
+        check(np.allclose(f["events/ae/magnitude"][()], 2 / 3 * (np.log10(f["events/ae/energy"][()]) - 4.8)), "eq. 5")
+        for name in ("magnitude", "count", "cumulative_count", "b_mle", "b_lsq", "mc", "b_mle_shi_bolt_sigma"):
+            check(f"analysis/gutenberg_richter/{name}" in f, name)
+        for name in ("strain_by_count", "stress_by_count", "strain_by_energy", "stress_by_energy"):
+            check(f"analysis/kaiser/{name}" in f, name)
+        print(f"layout ok: {len(strain)} samples, {n} breaks, {ne} AE events, stress max {stress.max() / 1e6:.2f} MPa")
 
 
 def test_two_spheres(binary, tmp):
@@ -175,6 +192,30 @@ def test_killed_run_is_readable(binary, tmp):
         check(len(f["observables/stress_top/value"]) >= n - 1, "series lengths")
         check(f["parameters/case_text"][()].decode().startswith("# Ji & Di"), "case text")
         print(f"killed run: {n} samples readable by h5py while running and after kill -9")
+
+
+def test_lab_catalogue(binary, tmp):
+    """aedem analyze on a CSV catalogue with a known b value (exponential magnitudes, b = 1.2)."""
+    os.makedirs(tmp)
+    rng = np.random.default_rng(5)
+    n = 3000
+    m = np.round((-4.05 - np.log10(1 - rng.random(n)) / 1.2) * 10) / 10
+    t = np.sort(rng.random(n)) * 100.0
+    csv = os.path.join(tmp, "lab.csv")
+    with open(csv, "w") as fh:
+        fh.write("time,x,y,z,magnitude,strain,stress\n")
+        for k in range(n):
+            fh.write(f"{t[k]},{rng.random()},{rng.random()},{rng.random()},{m[k]},{t[k] * 1e-4},{t[k] * 1e6}\n")
+    code, out, err = run(binary, "analyze", csv, "--out", tmp)
+    check(code == 0, err)
+    with h5py.File(os.path.join(tmp, "analysis.h5"), "r") as f:
+        b = f["analysis/gutenberg_richter/b_mle"][0]
+        s = f["analysis/gutenberg_richter/b_mle_shi_bolt_sigma"][0]
+        check(len(f["events/ae/id"]) == n, "a catalogue is not clustered by default")
+        check(abs(b - 1.2) < 3 * s + 0.03, f"b = {b} +- {s}, expected 1.2")
+    code, out, err = run(binary, "analyze", os.path.join(tmp, "missing.csv"))
+    check(code == 1 and "missing.csv" in err, "missing catalogue")
+    print(f"lab catalogue: b = {b:.3f} +- {s:.3f} (true 1.2)")
 
 
 TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}

@@ -1,0 +1,42 @@
+#pragma once
+// Magnitudes and the Gutenberg-Richter relation lg N(>= M) = a - b M
+// (paper eqs. 4, 5), with the paper's least-squares b and the
+// maximum-likelihood b of Aki (1965) and Utsu, its magnitude of completeness,
+// Shi & Bolt (1982) uncertainty and a bootstrap interval.
+#include <cstdint>
+#include <vector>
+
+namespace aedem::ae {
+
+// Paper eq. 5 with lg = log10 and the energy in joules: M = 2/3 (lg E - 4.8).
+double magnitude_from_energy(double joules);
+
+struct GutenbergRichter {
+    double bin_width = 0.1;
+    std::vector<double> magnitude;         // bin centres, ascending
+    std::vector<std::int64_t> count;       // events per bin
+    std::vector<std::int64_t> cumulative;  // events with M >= bin centre - half a bin
+    // Magnitude of completeness: maximum curvature (the fullest bin) + 0.2,
+    // and by goodness of fit (Wiemer & Wyss 2000: the smallest Mc whose GR
+    // model explains 90 % of the observed distribution above it, else the best one).
+    double mc_max_curvature = 0.0, mc = 0.0, mc_goodness_of_fit = 0.0, goodness_of_fit = 0.0;
+    std::int64_t events_above_mc = 0;
+    // Aki-Utsu b with the binning correction: b = lg e / (mean M - (Mc - dM/2)).
+    double b_mle = 0.0, a_mle = 0.0;
+    double b_shi_bolt = 0.0;               // 1-sigma uncertainty of b_mle
+    double b_bootstrap_low = 0.0, b_bootstrap_high = 0.0; // 2.5 and 97.5 percentiles
+    // The paper's least-squares fit of lg N(>=M) against M over the
+    // high-magnitude portion: bins from the maximum-curvature magnitude up to
+    // the last bin with N >= 2 (the straight part; the top tail of one or two
+    // events is left out).
+    double b_lsq = 0.0, a_lsq = 0.0, lsq_from = 0.0, lsq_to = 0.0;
+    bool valid = false; // enough events above Mc for a b value (>= 10)
+};
+
+GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double bin_width = 0.1,
+                                   int bootstrap_samples = 1000, std::uint64_t seed = 1);
+
+// Aki-Utsu b of the magnitudes >= mc (binning correction dm/2).
+double b_value_mle(const std::vector<double> &magnitudes, double mc, double bin_width);
+
+} // namespace aedem::ae

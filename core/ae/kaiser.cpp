@@ -1,0 +1,50 @@
+#include "core/ae/kaiser.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace aedem::ae {
+
+double interpolate(const std::vector<double> &x, const std::vector<double> &y, double x0) {
+    if (x.empty()) return 0.0;
+    if (x0 <= x.front()) return y.front();
+    if (x0 >= x.back()) return y.back();
+    const std::size_t k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), x0) - x.begin());
+    const double t = (x0 - x[k - 1]) / (x[k] - x[k - 1]);
+    return y[k - 1] + t * (y[k] - y[k - 1]);
+}
+
+KaiserPoint kaiser_point(const std::vector<double> &time, const std::vector<double> &energy,
+                         const std::vector<double> &series_time, const std::vector<double> &strain,
+                         const std::vector<double> &stress, double fraction) {
+    KaiserPoint k;
+    k.fraction = fraction;
+    if (time.empty()) return k;
+    std::vector<std::size_t> order(time.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return time[a] < time[b]; });
+    const double total_count = static_cast<double>(time.size());
+    const double total_energy = std::accumulate(energy.begin(), energy.end(), 0.0);
+    double count = 0.0, e = 0.0;
+    bool have_count = false, have_energy = false;
+    for (std::size_t q : order) {
+        count += 1.0;
+        e += energy[q];
+        if (!have_count && count >= fraction * total_count) {
+            k.time_by_count = time[q];
+            have_count = true;
+        }
+        if (!have_energy && e >= fraction * total_energy) {
+            k.time_by_energy = time[q];
+            have_energy = true;
+        }
+    }
+    k.strain_by_count = interpolate(series_time, strain, k.time_by_count);
+    k.stress_by_count = interpolate(series_time, stress, k.time_by_count);
+    k.strain_by_energy = interpolate(series_time, strain, k.time_by_energy);
+    k.stress_by_energy = interpolate(series_time, stress, k.time_by_energy);
+    k.valid = true;
+    return k;
+}
+
+} // namespace aedem::ae

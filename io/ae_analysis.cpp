@@ -1,0 +1,210 @@
+#include "io/ae_analysis.hpp"
+
+#include "core/measurements.hpp"
+#include "io/case_config.hpp"
+#include "io/csv_reader.hpp"
+#include "io/h5_writer.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace aedem {
+
+namespace {
+
+struct Series {
+    std::vector<double> time, strain, stress;
+};
+
+// Events, magnitudes, G-R and Kaiser point from breaks (or catalogue events).
+AnalysisSummary analyse(const ae::BreakCatalog &breaks, const Series &series, const AnalysisSettings &s,
+                        ae::EventCatalog &events) {
+    AnalysisSummary out;
+    out.lc = s.lc;
+    out.tc = s.tc;
+    out.breaks = breaks.size();
+    events = ae::cluster_breaks(breaks, ae::ClusteringParams{out.lc, out.tc});
+    out.events = events.events.size();
+    std::vector<double> magnitudes, start, energy;
+    for (const ae::AeEvent &e : events.events) {
+        magnitudes.push_back(ae::magnitude_from_energy(e.energy));
+        start.push_back(e.start_time);
+        energy.push_back(e.energy);
+    }
+    out.gr = ae::gutenberg_richter(magnitudes, s.bin_width);
+    out.kaiser = ae::kaiser_point(start, energy, series.time, series.strain, series.stress, s.onset_fraction);
+    return out;
+}
+
+template <class T> std::vector<T> column(const std::vector<ae::AeEvent> &ev, T ae::AeEvent::*field) {
+    std::vector<T> out;
+    for (const ae::AeEvent &e : ev) out.push_back(e.*field);
+    return out;
+}
+
+void write_scalar(H5File &f, const std::string &path, double v, const std::string &unit) {
+    f.write_array(path, std::vector<double>{v}, unit);
+}
+
+void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &events, const Series &series) {
+    f.remove("/events/ae");
+    f.remove("/analysis");
+    const auto &ev = events.events;
+    const std::string e = "/events/ae/";
+    f.write_array(e + "id", column(ev, &ae::AeEvent::id), "1");
+    f.write_array(e + "start_time", column(ev, &ae::AeEvent::start_time), "s");
+    f.write_array(e + "end_time", column(ev, &ae::AeEvent::end_time), "s");
+    std::vector<double> strain;
+    for (const ae::AeEvent &x : ev) strain.push_back(ae::interpolate(series.time, series.strain, x.start_time));
+    f.write_array(e + "start_strain", strain, "1");
+    f.write_array(e + "break_count", column(ev, &ae::AeEvent::break_count), "1");
+    f.write_array(e + "particle_count", column(ev, &ae::AeEvent::particle_count), "1");
+    f.write_array(e + "x", column(ev, &ae::AeEvent::x), "m");
+    f.write_array(e + "y", column(ev, &ae::AeEvent::y), "m");
+    f.write_array(e + "z", column(ev, &ae::AeEvent::z), "m");
+    f.write_array(e + "energy", column(ev, &ae::AeEvent::energy), "J");
+    f.write_array(e + "energy_max", column(ev, &ae::AeEvent::energy_max), "J");
+    f.write_array(e + "tensile", column(ev, &ae::AeEvent::tensile), "1");
+    f.write_array(e + "shear", column(ev, &ae::AeEvent::shear), "1");
+    std::vector<double> magnitude;
+    for (const ae::AeEvent &x : ev) magnitude.push_back(ae::magnitude_from_energy(x.energy));
+    f.write_array(e + "magnitude", magnitude, "1");
+    f.set_attribute(e + "magnitude", "definition",
+                    "paper eq. 5, M = 2/3 (log10 E - 4.8), E = the event's summed released bond strain energy in J");
+    f.write_array(e + "break_event", events.event_of_break, "1");
+    f.set_attribute(e + "break_event", "meaning", "event id of each row of /events/breaks");
+    write_scalar(f, e + "length_window", a.lc, "m");
+    write_scalar(f, e + "time_window", a.tc, "s");
+    write_scalar(f, "/analysis/specimen/elastic_modulus", a.modulus, "Pa");
+    write_scalar(f, "/analysis/specimen/shear_wave_speed", a.shear_wave_speed, "m/s");
+
+    const ae::GutenbergRichter &g = a.gr;
+    const std::string gr = "/analysis/gutenberg_richter/";
+    f.write_array(gr + "magnitude", g.magnitude, "1");
+    f.write_array(gr + "count", g.count, "1");
+    f.write_array(gr + "cumulative_count", g.cumulative, "1");
+    write_scalar(f, gr + "bin_width", g.bin_width, "1");
+    write_scalar(f, gr + "mc_max_curvature", g.mc_max_curvature, "1");
+    write_scalar(f, gr + "mc", g.mc, "1");
+    write_scalar(f, gr + "mc_goodness_of_fit", g.mc_goodness_of_fit, "1");
+    write_scalar(f, gr + "goodness_of_fit", g.goodness_of_fit, "%");
+    write_scalar(f, gr + "events_above_mc", static_cast<double>(g.events_above_mc), "1");
+    write_scalar(f, gr + "b_mle", g.b_mle, "1");
+    write_scalar(f, gr + "a_mle", g.a_mle, "1");
+    write_scalar(f, gr + "b_mle_shi_bolt_sigma", g.b_shi_bolt, "1");
+    write_scalar(f, gr + "b_mle_bootstrap_low", g.b_bootstrap_low, "1");
+    write_scalar(f, gr + "b_mle_bootstrap_high", g.b_bootstrap_high, "1");
+    write_scalar(f, gr + "b_lsq", g.b_lsq, "1");
+    write_scalar(f, gr + "a_lsq", g.a_lsq, "1");
+    write_scalar(f, gr + "b_lsq_from", g.lsq_from, "1");
+    write_scalar(f, gr + "b_lsq_to", g.lsq_to, "1");
+    f.set_attribute(gr + "b_lsq", "rule", "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
+    f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature + 0.2");
+
+    const ae::KaiserPoint &k = a.kaiser;
+    const std::string kp = "/analysis/kaiser/";
+    write_scalar(f, kp + "fraction", k.fraction, "1");
+    write_scalar(f, kp + "strain_by_count", k.strain_by_count, "1");
+    write_scalar(f, kp + "stress_by_count", k.stress_by_count, "Pa");
+    write_scalar(f, kp + "strain_by_energy", k.strain_by_energy, "1");
+    write_scalar(f, kp + "stress_by_energy", k.stress_by_energy, "Pa");
+    f.set_attribute(kp + "strain_by_count", "rule", "first event start at which the cumulative AE count reaches `fraction` of the total");
+    f.set_attribute(kp + "strain_by_energy", "rule", "first event start at which the cumulative AE energy reaches `fraction` of the total");
+}
+
+} // namespace
+
+AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings) {
+    H5File f = H5File::open_existing(path);
+    ae::BreakCatalog b;
+    const std::string br = "/events/breaks/";
+    b.time = f.read<double>(br + "time");
+    b.x = f.read<double>(br + "x");
+    b.y = f.read<double>(br + "y");
+    b.z = f.read<double>(br + "z");
+    b.energy = f.read<double>(br + "energy");
+    b.mode = f.read<std::uint8_t>(br + "mode");
+    b.i = f.read<std::uint32_t>(br + "i");
+    b.j = f.read<std::uint32_t>(br + "j");
+    Series series;
+    series.time = f.read<double>("/observables/strain/time");
+    series.strain = f.read<double>("/observables/strain/value");
+    const std::vector<double> top = f.read<double>("/observables/stress_top/value");
+    const std::vector<double> bottom = f.read<double>("/observables/stress_bottom/value");
+    series.stress.resize(top.size());
+    for (std::size_t k = 0; k < top.size(); ++k) series.stress[k] = 0.5 * (top[k] + bottom[k]);
+    const std::size_t n = std::min({series.time.size(), series.strain.size(), series.stress.size()});
+    series.time.resize(n);
+    series.strain.resize(n);
+    series.stress.resize(n);
+
+    AnalysisSettings s = settings;
+    const double modulus = elastic_modulus(series.strain, series.stress);
+    // sphere density from the stored specimen (mass / volume of the first sphere)
+    const double mass0 = f.read<double>("/particles/specimen/mass").at(0), r0 = f.read<double>("/particles/specimen/radius").at(0);
+    const double density = mass0 / (4.0 / 3.0 * 3.14159265358979323846 * r0 * r0 * r0);
+    const double solid = f.exists("/parameters/derived/solid_fraction") ? f.read_scalar("/parameters/derived/solid_fraction") : 1.0;
+    // SPEC 6: Vs = sqrt(G / rho_bulk), G from the measured modulus and an assumed Poisson ratio.
+    const double vs = modulus > 0.0 ? std::sqrt(modulus / (2.0 * (1.0 + s.poisson)) / (density * solid)) : 0.0;
+    if (s.lc <= 0.0) s.lc = f.read_scalar("/parameters/derived/mean_diameter");
+    if (s.tc <= 0.0) s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0;
+    ae::EventCatalog events;
+    AnalysisSummary a = analyse(b, series, s, events);
+    a.modulus = modulus;
+    a.shear_wave_speed = vs;
+    write_analysis(f, a, events, series);
+    f.flush();
+    return a;
+}
+
+AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir, const AnalysisSettings &settings) {
+    const CsvTable t = read_csv(csv, {"time", "x", "y", "z"}, {"energy", "magnitude", "strain", "stress"});
+    const int ce = t.column("energy"), cm = t.column("magnitude"), cs = t.column("strain"), cst = t.column("stress");
+    if ((ce < 0) == (cm < 0))
+        throw CsvError(fmt::format("{}:1: give exactly one of the columns 'energy' and 'magnitude'", csv));
+    ae::BreakCatalog b;
+    Series series;
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        b.time.push_back(t.number(r, t.column("time")));
+        b.x.push_back(t.number(r, t.column("x")));
+        b.y.push_back(t.number(r, t.column("y")));
+        b.z.push_back(t.number(r, t.column("z")));
+        // eq. 5 inverted for a catalogue of magnitudes: E = 10^(1.5 M + 4.8)
+        const double e = ce >= 0 ? t.number(r, ce) : std::pow(10.0, 1.5 * t.number(r, cm) + 4.8);
+        if (!(e > 0.0)) throw CsvError(fmt::format("{}: energy must be > 0", t.where(r, ce >= 0 ? ce : cm)));
+        if (r > 0 && b.time[r] < b.time[r - 1])
+            throw CsvError(fmt::format("{}: times must not decrease", t.where(r, t.column("time"))));
+        b.energy.push_back(e);
+        series.time.push_back(b.time.back());
+        series.strain.push_back(cs >= 0 ? t.number(r, cs) : 0.0);
+        series.stress.push_back(cst >= 0 ? t.number(r, cst) : 0.0);
+    }
+    // A laboratory catalogue lists events already: cluster only when asked.
+    AnalysisSettings s = settings;
+    ae::EventCatalog events;
+    AnalysisSummary a = analyse(b, series, s, events);
+    namespace fs = std::filesystem;
+    if (!fs::is_directory(out_dir)) throw CaseError(fmt::format("--out {}: the folder does not exist", out_dir));
+    H5File f((fs::path(out_dir) / "analysis.h5").string());
+    f.write_text("/parameters/catalogue", csv);
+    write_analysis(f, a, events, series);
+    return a;
+}
+
+void print_summary(const AnalysisSummary &a) {
+    fmt::print("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa)\n",
+               a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9);
+    const ae::GutenbergRichter &g = a.gr;
+    fmt::print("b value         least squares {:.3f} over M {:.2f} to {:.2f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), "
+               "bootstrap 95 % [{:.3f}, {:.3f}], Mc {:.2f} ({} events above; goodness-of-fit Mc {:.2f}, {:.0f} %){}\n",
+               g.b_lsq, g.lsq_from, g.lsq_to, g.b_mle, g.b_shi_bolt, g.b_bootstrap_low, g.b_bootstrap_high, g.mc,
+               g.events_above_mc, g.mc_goodness_of_fit, g.goodness_of_fit, g.valid ? "" : " (fewer than 10 events above Mc)");
+    const ae::KaiserPoint &k = a.kaiser;
+    fmt::print("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
+               k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6,
+               100.0 * k.fraction);
+}
+
+} // namespace aedem

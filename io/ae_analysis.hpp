@@ -1,0 +1,36 @@
+#pragma once
+// The AE post-processing of a run or of a laboratory catalogue: events,
+// magnitudes, Gutenberg-Richter b values, the Kaiser point. Reads the break
+// log from results.h5 and writes /events/ae and /analysis back into it.
+#include "core/ae/event_clustering.hpp"
+#include "core/ae/gutenberg_richter.hpp"
+#include "core/ae/kaiser.hpp"
+
+#include <string>
+
+namespace aedem {
+
+struct AnalysisSettings {
+    double lc = 0.0;          // 0: the mean particle diameter (SPEC 6)
+    double tc = 0.0;          // 0: Lc / (0.5 Vs) with Vs from the measured modulus
+    double poisson = 0.25;    // assumed (lateral strain is not measured yet) for G = E / (2 (1 + nu))
+    double onset_fraction = 0.01;
+    double bin_width = 0.1;
+};
+
+struct AnalysisSummary {
+    double lc = 0.0, tc = 0.0, shear_wave_speed = 0.0, modulus = 0.0;
+    std::size_t breaks = 0, events = 0;
+    ae::GutenbergRichter gr;
+    ae::KaiserPoint kaiser;
+};
+
+// Analyses OUT/results.h5 in place (replacing an earlier analysis).
+AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings);
+// A laboratory catalogue (CSV: time,x,y,z and energy or magnitude; optional
+// strain, stress) into OUT_DIR/analysis.h5.
+AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir, const AnalysisSettings &settings);
+
+void print_summary(const AnalysisSummary &s);
+
+} // namespace aedem

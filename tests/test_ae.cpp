@@ -1,0 +1,146 @@
+// AE post-processing: event clustering against brute force, magnitudes,
+// Gutenberg-Richter b values on synthetic catalogues, the Kaiser point rule.
+#include "core/ae/event_clustering.hpp"
+#include "core/ae/gutenberg_richter.hpp"
+#include "core/ae/kaiser.hpp"
+#include "core/random.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+using namespace aedem;
+using namespace aedem::ae;
+
+namespace {
+
+BreakCatalog random_catalogue(std::size_t n, std::uint64_t seed) {
+    Random rng(seed);
+    BreakCatalog c;
+    for (std::size_t k = 0; k < n; ++k) {
+        c.time.push_back(rng.uniform(0.0, 1e-3));
+        c.x.push_back(rng.uniform(0, 0.1));
+        c.y.push_back(rng.uniform(0, 0.1));
+        c.z.push_back(rng.uniform(0, 0.1));
+        c.energy.push_back(rng.uniform(1e-4, 1e-2));
+        c.mode.push_back(rng.uniform() < 0.7 ? 0 : 1);
+        c.i.push_back(static_cast<std::uint32_t>(rng.uniform(0, 300)));
+        c.j.push_back(static_cast<std::uint32_t>(rng.uniform(0, 300)));
+    }
+    return c;
+}
+
+// Same partition: breaks grouped identically (ids may differ only by naming).
+bool same_partition(const EventCatalog &a, const EventCatalog &b) {
+    if (a.event_of_break.size() != b.event_of_break.size()) return false;
+    std::map<std::int64_t, std::int64_t> ab, ba;
+    for (std::size_t k = 0; k < a.event_of_break.size(); ++k) {
+        auto [i1, f1] = ab.emplace(a.event_of_break[k], b.event_of_break[k]);
+        auto [i2, f2] = ba.emplace(b.event_of_break[k], a.event_of_break[k]);
+        if (i1->second != b.event_of_break[k] || i2->second != a.event_of_break[k]) return false;
+    }
+    return true;
+}
+
+} // namespace
+
+TEST_CASE("AE events: the swept hash finds the same connected components as brute force") {
+    for (std::uint64_t seed : {1u, 2u, 3u})
+        for (double lc : {0.005, 0.02})
+            for (double tc : {1e-6, 2e-5, 1e-3}) {
+                const BreakCatalog c = random_catalogue(1500, seed);
+                const EventCatalog fast = cluster_breaks(c, {lc, tc});
+                const EventCatalog brute = cluster_breaks_brute_force(c, {lc, tc});
+                CHECK(fast.events.size() == brute.events.size());
+                CHECK(same_partition(fast, brute));
+                CHECK(fast.event_of_break == brute.event_of_break); // ids ordered by start time both ways
+            }
+}
+
+TEST_CASE("AE events: transitive chains, windows inclusive, per-event sums, order independence") {
+    BreakCatalog c;
+    // a chain 0-1-2 (each 0.9 Lc and 0.9 Tc apart) and a lone break far away
+    for (int k = 0; k < 3; ++k) {
+        c.time.push_back(0.9e-6 * k); c.x.push_back(0.009 * k); c.y.push_back(0); c.z.push_back(0);
+        c.energy.push_back(1.0 + k); c.mode.push_back(k == 2 ? 1 : 0); c.i.push_back(k); c.j.push_back(k + 1);
+    }
+    c.time.push_back(0.5e-6); c.x.push_back(0.5); c.y.push_back(0); c.z.push_back(0); c.energy.push_back(7.0);
+    c.mode.push_back(0); c.i.push_back(50); c.j.push_back(51);
+    const EventCatalog e = cluster_breaks(c, {0.01, 1e-6});
+    REQUIRE(e.events.size() == 2);
+    const AeEvent &chain = e.events[0];
+    CHECK(chain.break_count == 3);
+    CHECK(chain.particle_count == 4);
+    CHECK(chain.energy == doctest::Approx(6.0));
+    CHECK(chain.energy_max == doctest::Approx(3.0));
+    CHECK(chain.tensile == 2);
+    CHECK(chain.shear == 1);
+    CHECK(chain.end_time == doctest::Approx(1.8e-6));
+    CHECK(chain.x == doctest::Approx(0.009));
+    CHECK(e.events[1].break_count == 1);
+    // reversed input order: same events
+    BreakCatalog r = c;
+    for (auto *v : {&r.time, &r.x, &r.y, &r.z, &r.energy}) std::reverse(v->begin(), v->end());
+    std::reverse(r.mode.begin(), r.mode.end());
+    std::reverse(r.i.begin(), r.i.end());
+    std::reverse(r.j.begin(), r.j.end());
+    const EventCatalog er = cluster_breaks(r, {0.01, 1e-6});
+    REQUIRE(er.events.size() == 2);
+    CHECK(er.events[0].energy == doctest::Approx(6.0));
+}
+
+TEST_CASE("magnitude: paper eq. 5 with log10 and joules") {
+    CHECK(magnitude_from_energy(std::pow(10.0, 4.8)) == doctest::Approx(0.0));
+    CHECK(magnitude_from_energy(1.0) == doctest::Approx(-3.2));
+    CHECK(magnitude_from_energy(1e3) - magnitude_from_energy(1.0) == doctest::Approx(2.0)); // 10^3 in energy = 2 units
+}
+
+TEST_CASE("Gutenberg-Richter: b recovered from a synthetic catalogue (b = 1.0 and 2.3)") {
+    for (double b_true : {1.0, 2.3}) {
+        Random rng(17);
+        std::vector<double> m;
+        for (int k = 0; k < 5000; ++k) {
+            // exponential magnitudes above -4.0 rounded to 0.1: Aki-Utsu with the dm/2 correction applies
+            const double v = -4.05 - std::log10(1.0 - rng.uniform()) / b_true;
+            m.push_back(std::round(v * 10.0) / 10.0);
+        }
+        const GutenbergRichter g = gutenberg_richter(m, 0.1, 500, 3);
+        MESSAGE("b = " << b_true << ": MLE " << g.b_mle << " +- " << g.b_shi_bolt << " [" << g.b_bootstrap_low << ", "
+                       << g.b_bootstrap_high << "], LSQ " << g.b_lsq << ", Mc " << g.mc << " (max curvature "
+                       << g.mc_max_curvature << ", goodness of fit " << g.mc_goodness_of_fit << ")");
+        CHECK(g.valid);
+        CHECK(g.mc_max_curvature == doctest::Approx(-4.0));
+        CHECK(std::abs(g.b_mle - b_true) < 3.0 * g.b_shi_bolt + 0.02);
+        CHECK(g.b_bootstrap_low < g.b_mle);
+        CHECK(g.b_bootstrap_high > g.b_mle);
+        CHECK(g.b_shi_bolt == doctest::Approx(b_true / std::sqrt(static_cast<double>(g.events_above_mc))).epsilon(0.2));
+        CHECK(std::abs(g.b_lsq - b_true) < 0.15 * b_true);
+        CHECK(g.cumulative.front() == 5000);
+        CHECK(std::accumulate(g.count.begin(), g.count.end(), std::int64_t{0}) == 5000);
+    }
+}
+
+TEST_CASE("Gutenberg-Richter: too few events give no b value") {
+    const GutenbergRichter g = gutenberg_richter({-4.0, -3.9, -3.5}, 0.1, 10, 1);
+    CHECK(!g.valid);
+}
+
+TEST_CASE("Kaiser point: isolated early events do not count, the burst does") {
+    std::vector<double> t, e;
+    for (int k = 0; k < 3; ++k) { t.push_back(1.0 + k); e.push_back(1.0); }         // a few early events
+    for (int k = 0; k < 997; ++k) { t.push_back(10.0 + 0.01 * k); e.push_back(1.0); } // the burst at t = 10
+    const std::vector<double> st{0.0, 20.0}, strain{0.0, 0.02}, stress{0.0, 2e8};
+    const KaiserPoint kp = kaiser_point(t, e, st, strain, stress, 0.01);
+    REQUIRE(kp.valid);
+    CHECK(kp.time_by_count == doctest::Approx(10.06)); // the 10th event of 1000
+    CHECK(kp.strain_by_count == doctest::Approx(0.01006));
+    CHECK(kp.stress_by_count == doctest::Approx(1.006e8));
+    CHECK(kp.time_by_energy == doctest::Approx(10.06));
+    e[0] = 1000.0; // one huge early event moves the energy onset, not the count onset
+    const KaiserPoint kp2 = kaiser_point(t, e, st, strain, stress, 0.01);
+    CHECK(kp2.time_by_energy == doctest::Approx(1.0));
+    CHECK(kp2.time_by_count == doctest::Approx(10.06));
+}
