@@ -89,6 +89,19 @@ void CellGrid::find_pairs(const ParticleStore &p, double margin, PairList &out) 
     }
 }
 
+void carry_springs(const ContactStore &old, const PairList &pairs, ContactStore &out) {
+    out.clear();
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::uint32_t a = pairs.i[k], b = pairs.j[k];
+        while (o < old.size() && (old.i[o] < a || (old.i[o] == a && old.j[o] < b))) ++o;
+        if (o < old.size() && old.i[o] == a && old.j[o] == b)
+            out.push(a, b, old.fsx[o], old.fsy[o], old.fsz[o]);
+        else
+            out.push(a, b, 0.0, 0.0, 0.0);
+    }
+}
+
 void find_pairs_brute_force(const ParticleStore &p, double margin, PairList &out) {
     out.clear();
     for (std::size_t a = 0; a < p.size(); ++a)

@@ -3,6 +3,7 @@
 // largest interaction range, so a pair can only touch within 27 neighbouring
 // cells. Particles are bucketed with a counting sort (no per-cell allocation).
 #include "core/aligned.hpp"
+#include "core/contacts.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -41,6 +42,10 @@ class CellGrid {
     std::vector<std::uint32_t> cell_start_; // size cells + 1
     std::vector<std::uint32_t> cell_items_; // particle indices grouped by cell
 };
+
+// The contact list for a new sorted pair list: pairs present in `old` (also
+// sorted by (i, j)) keep their tangential springs, new pairs start at zero.
+void carry_springs(const ContactStore &old, const PairList &pairs, ContactStore &out);
 
 // O(N^2) oracle for tests.
 void find_pairs_brute_force(const ParticleStore &p, double margin, PairList &out);

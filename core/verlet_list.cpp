@@ -28,16 +28,7 @@ void VerletList::build(const ParticleStore &p) {
     for (double r : p.radius) r_max = std::max(r_max, r);
     grid_.build(p, 2.0 * r_max + skin_);
     grid_.find_pairs(p, skin_, found_);
-    next_.clear();
-    std::size_t o = 0;
-    for (std::size_t k = 0; k < found_.size(); ++k) {
-        const std::uint32_t a = found_.i[k], b = found_.j[k];
-        while (o < pairs_.size() && (pairs_.i[o] < a || (pairs_.i[o] == a && pairs_.j[o] < b))) ++o;
-        if (o < pairs_.size() && pairs_.i[o] == a && pairs_.j[o] == b)
-            next_.push(a, b, pairs_.fsx[o], pairs_.fsy[o], pairs_.fsz[o]);
-        else
-            next_.push(a, b, 0.0, 0.0, 0.0);
-    }
+    carry_springs(pairs_, found_, next_);
     std::swap(pairs_, next_);
     x0_ = p.x;
     y0_ = p.y;

@@ -48,18 +48,8 @@ void ReferenceKernel::detect_contacts(Scene &s) {
     for (double r : p.radius) r_max = std::max(r_max, r);
     grid_.build(p, 2.0 * r_max);
     grid_.find_pairs(p, 0.0, pairs_);
-    // Merge with the previous sorted list so persisting contacts keep their spring.
-    const ContactStore &old = s.contacts;
-    next_contacts_.clear();
-    std::size_t o = 0;
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
-        const std::uint32_t a = pairs_.i[k], b = pairs_.j[k];
-        while (o < old.size() && (old.i[o] < a || (old.i[o] == a && old.j[o] < b))) ++o;
-        if (o < old.size() && old.i[o] == a && old.j[o] == b)
-            next_contacts_.push(a, b, old.fsx[o], old.fsy[o], old.fsz[o]);
-        else
-            next_contacts_.push(a, b, 0.0, 0.0, 0.0);
-    }
+    // Persisting contacts keep their spring.
+    carry_springs(s.contacts, pairs_, next_contacts_);
     std::swap(s.contacts, next_contacts_);
 }
 
