@@ -77,7 +77,6 @@ std::size_t bond_pairs(Scene &s, const std::vector<std::pair<std::uint32_t, std:
 }
 
 void finish_bonds(Scene &s) {
-    s.initial_bond_count = s.bonds.size();
     s.breaks.reserve(s.bonds.size());
 }
 

@@ -55,7 +55,6 @@ struct Scene {
     double time = 0.0;
     BreakLog breaks;
     StepTotals totals;
-    std::size_t initial_bond_count = 0;
 
     Vec3d platen_position(const Platen &p) const { return p.point + p.velocity * time; }
 };

@@ -30,8 +30,6 @@ class VerletList {
     ContactStore &pairs() { return pairs_; }
     const ContactStore &pairs() const { return pairs_; }
     std::size_t builds() const { return builds_; }
-    // Forces a rebuild at the next check.
-    void invalidate() { built_ = false; }
 
   private:
     double skin_;

@@ -65,8 +65,6 @@ class FastKernel final : public Kernel {
                (Friction ? "friction," : "") + (Damping ? "damping" : "") + "]";
     }
 
-    std::size_t rebuilds() const { return verlet_.builds(); }
-
   private:
     void maybe_rebuild(Scene &s);
     template <bool Energy, bool Integrate> LeapfrogResult region(Scene &s);

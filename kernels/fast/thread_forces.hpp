@@ -22,7 +22,6 @@ class ThreadForces {
         stride_ = (n + 7) / 8 * 8; // whole cache lines per array: no false sharing
         buffer_.assign(static_cast<std::size_t>(std::max(threads - 1, 0)) * 6 * stride_, 0.0);
     }
-    int threads() const { return threads_; }
 
     View view(int thread, ParticleStore &p) {
         if (thread == 0) return {p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()};
