@@ -218,6 +218,38 @@ def test_lab_catalogue(binary, tmp):
     print(f"lab catalogue: b = {b:.3f} +- {s:.3f} (true 1.2)")
 
 
+def series_of(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        for group in ("observables", "events/breaks", "events/ae"):
+            def visit(name, obj, group=group):
+                if isinstance(obj, h5py.Dataset):
+                    out[f"{group}/{name}"] = obj[()]
+            f[group].visititems(visit)
+    return out
+
+
+def test_determinism(binary, tmp):
+    """Same case, seed and thread count: bitwise-identical series (breaks included)."""
+    args = ["--set", "bonds.tensile_strength_mean=20e6", "--set", "loading.final_strain=0.004"]
+    runs = {}
+    for name, threads in (("a", 2), ("b", 2), ("c", 1)):
+        code, out, err = run(binary, "run", SMALL, "--out", f"{tmp}_{name}", "--threads", str(threads), *args)
+        check(code == 0, err)
+        runs[name] = series_of(f"{tmp}_{name}/results.h5")
+    a, b, c = runs["a"], runs["b"], runs["c"]
+    check(a.keys() == b.keys(), "different datasets")
+    for k in a:
+        check(np.array_equal(a[k], b[k]), f"{k} differs between two identical 2-thread runs")
+    n = len(a["events/breaks/time"])
+    check(n > 0, "no breaks to compare")
+    # 1 thread sums forces in another order: round-off, which the breakage cascade may amplify
+    diff = max(float(np.max(np.abs(a[k] - c[k]))) / max(float(np.max(np.abs(a[k]))), 1e-300)
+               for k in a if k.startswith("observables") and len(a[k]) == len(c[k]))
+    print(f"determinism: 2 x 2 threads bitwise identical ({len(a)} datasets, {n} breaks); "
+          f"1 vs 2 threads: largest relative difference {diff:.2e}, breaks {len(c['events/breaks/time'])} vs {n}")
+
+
 TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
 
 
