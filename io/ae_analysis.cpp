@@ -34,6 +34,7 @@ AnalysisSummary analyse(const ae::BreakCatalog &breaks, const Series &series, co
         energy.push_back(e.energy);
     }
     out.gr = ae::gutenberg_richter(magnitudes, s.bin_width);
+    out.b_series = ae::b_value_series(start, magnitudes, 200, 50, s.bin_width);
     out.kaiser = ae::kaiser_point(start, energy, series.time, series.strain, series.stress, s.onset_fraction);
     return out;
 }
@@ -75,6 +76,11 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
                     "paper eq. 5, M = 2/3 (log10 E - 4.8), E = the event's summed released bond strain energy in J");
     f.write_array(e + "break_event", events.event_of_break, "1");
     f.set_attribute(e + "break_event", "meaning", "event id of each row of /events/breaks");
+    f.write_array(e + "growth/event", events.growth.event, "1");
+    f.write_array(e + "growth/time", events.growth.time, "s");
+    f.write_array(e + "growth/particles", events.growth.particles, "1");
+    f.write_array(e + "growth/breaks", events.growth.breaks, "1");
+    f.set_attribute(e + "growth/time", "meaning", "time since the event's first break (paper Fig. 4)");
     write_scalar(f, e + "length_window", a.lc, "m");
     write_scalar(f, e + "time_window", a.tc, "s");
     write_scalar(f, "/analysis/specimen/elastic_modulus", a.modulus, "Pa");
@@ -102,6 +108,18 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     write_scalar(f, gr + "b_lsq_to", g.lsq_to, "1");
     f.set_attribute(gr + "b_lsq", "rule", "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
     f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature + 0.2");
+
+    const ae::BValueSeries &bt = a.b_series;
+    const std::string bs = "/analysis/b_value_series/";
+    std::vector<double> bt_strain;
+    for (double t : bt.time) bt_strain.push_back(ae::interpolate(series.time, series.strain, t));
+    f.write_array(bs + "time", bt.time, "s");
+    f.write_array(bs + "strain", bt_strain, "1");
+    f.write_array(bs + "b", bt.b, "1");
+    f.write_array(bs + "sigma", bt.sigma, "1");
+    f.write_array(bs + "mc", bt.mc, "1");
+    f.write_array(bs + "events_above_mc", bt.events_above_mc, "1");
+    f.set_attribute(bs + "b", "rule", "Aki-Utsu b over windows of 200 consecutive events advanced by 50, Mc per window");
 
     const ae::KaiserPoint &k = a.kaiser;
     const std::string kp = "/analysis/kaiser/";

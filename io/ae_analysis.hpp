@@ -23,6 +23,7 @@ struct AnalysisSummary {
     std::size_t breaks = 0, events = 0;
     ae::GutenbergRichter gr;
     ae::KaiserPoint kaiser;
+    ae::BValueSeries b_series;
 };
 
 // Analyses OUT/results.h5 in place (replacing an earlier analysis).

@@ -81,6 +81,12 @@ TEST_CASE("AE events: transitive chains, windows inclusive, per-event sums, orde
     CHECK(chain.end_time == doctest::Approx(1.8e-6));
     CHECK(chain.x == doctest::Approx(0.009));
     CHECK(e.events[1].break_count == 1);
+    // growth of the chain (paper Fig. 4): particles 2, 3, 4 and breaks 1, 2, 3 at 0, 0.9, 1.8 us
+    REQUIRE(e.growth.event.size() == 4);
+    CHECK(e.growth.event == std::vector<std::int64_t>{0, 0, 0, 1});
+    CHECK(e.growth.particles == std::vector<std::int64_t>{2, 3, 4, 2});
+    CHECK(e.growth.breaks == std::vector<std::int64_t>{1, 2, 3, 1});
+    CHECK(e.growth.time[2] == doctest::Approx(1.8e-6));
     // reversed input order: same events
     BreakCatalog r = c;
     for (auto *v : {&r.time, &r.x, &r.y, &r.z, &r.energy}) std::reverse(v->begin(), v->end());
@@ -121,6 +127,21 @@ TEST_CASE("Gutenberg-Richter: b recovered from a synthetic catalogue (b = 1.0 an
         CHECK(g.cumulative.front() == 5000);
         CHECK(std::accumulate(g.count.begin(), g.count.end(), std::int64_t{0}) == 5000);
     }
+}
+
+TEST_CASE("b(t): a change of b halfway through the catalogue shows in the sliding windows") {
+    Random rng(8);
+    std::vector<double> t, m;
+    for (int k = 0; k < 4000; ++k) {
+        const double b = k < 2000 ? 1.0 : 2.0;
+        t.push_back(k);
+        m.push_back(std::round((-4.05 - std::log10(1.0 - rng.uniform()) / b) * 10.0) / 10.0);
+    }
+    const BValueSeries s = b_value_series(t, m, 400, 100, 0.1);
+    REQUIRE(s.b.size() > 20);
+    CHECK(std::abs(s.b.front() - 1.0) < 4 * s.sigma.front() + 0.05);
+    CHECK(std::abs(s.b.back() - 2.0) < 4 * s.sigma.back() + 0.1);
+    CHECK(s.time.front() < s.time.back());
 }
 
 TEST_CASE("Gutenberg-Richter: too few events give no b value") {

@@ -62,6 +62,23 @@ EventCatalog collect(const BreakCatalog &c, const std::vector<std::size_t> &orde
             particles[static_cast<std::size_t>(e.id)].insert(c.j[k]);
         }
     }
+    // growth rows: group the time-ordered breaks by event
+    std::vector<std::vector<std::size_t>> members(out.events.size());
+    for (std::size_t k : order) members[static_cast<std::size_t>(out.event_of_break[k])].push_back(k);
+    for (std::size_t ev = 0; ev < members.size(); ++ev) {
+        std::set<std::uint32_t> seen;
+        std::int64_t broken = 0;
+        for (std::size_t k : members[ev]) {
+            if (!c.i.empty()) {
+                seen.insert(c.i[k]);
+                seen.insert(c.j[k]);
+            }
+            out.growth.event.push_back(static_cast<std::int64_t>(ev));
+            out.growth.time.push_back(c.time[k] - out.events[ev].start_time);
+            out.growth.particles.push_back(static_cast<std::int64_t>(seen.size()));
+            out.growth.breaks.push_back(++broken);
+        }
+    }
     for (AeEvent &e : out.events) {
         const double m = static_cast<double>(e.break_count);
         e.x /= m;

@@ -32,9 +32,18 @@ struct AeEvent {
     std::int64_t tensile = 0, shear = 0;
 };
 
+// Growth of the events (paper Fig. 4): one row per break, in time order within
+// each event: time since the event started, and the distinct particles and
+// broken bonds it involves up to then.
+struct EventGrowth {
+    std::vector<std::int64_t> event, particles, breaks;
+    std::vector<double> time;
+};
+
 struct EventCatalog {
     std::vector<AeEvent> events;          // ordered by start time (ties: first break index)
     std::vector<std::int64_t> event_of_break; // per input break
+    EventGrowth growth;                   // rows grouped by event id, ascending
 };
 
 EventCatalog cluster_breaks(const BreakCatalog &breaks, const ClusteringParams &params);

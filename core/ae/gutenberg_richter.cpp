@@ -130,4 +130,25 @@ GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double
     return g;
 }
 
+BValueSeries b_value_series(const std::vector<double> &time, const std::vector<double> &m, int window, int step,
+                            double dm) {
+    BValueSeries out;
+    std::vector<std::size_t> order(time.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return time[a] < time[b]; });
+    const std::size_t w = static_cast<std::size_t>(std::max(window, 1)), s = static_cast<std::size_t>(std::max(step, 1));
+    for (std::size_t first = 0; first + w <= order.size(); first += s) {
+        std::vector<double> mags;
+        for (std::size_t q = first; q < first + w; ++q) mags.push_back(m[order[q]]);
+        const GutenbergRichter g = gutenberg_richter(mags, dm, 0);
+        if (g.events_above_mc < 25) continue;
+        out.time.push_back(time[order[first + w / 2]]);
+        out.b.push_back(g.b_mle);
+        out.sigma.push_back(g.b_shi_bolt);
+        out.mc.push_back(g.mc);
+        out.events_above_mc.push_back(g.events_above_mc);
+    }
+    return out;
+}
+
 } // namespace aedem::ae

@@ -36,6 +36,18 @@ struct GutenbergRichter {
 GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double bin_width = 0.1,
                                    int bootstrap_samples = 1000, std::uint64_t seed = 1);
 
+// b(t): Aki-Utsu b over sliding windows of `window` consecutive events (by
+// time), advanced by `step` events, each with its own Mc (maximum curvature +
+// 0.2); windows with fewer than 25 events above their Mc are skipped.
+struct BValueSeries {
+    std::vector<double> time;     // median event time of the window
+    std::vector<double> b, sigma; // MLE b and its Shi-Bolt uncertainty
+    std::vector<double> mc;
+    std::vector<std::int64_t> events_above_mc;
+};
+BValueSeries b_value_series(const std::vector<double> &time, const std::vector<double> &magnitudes, int window = 200,
+                            int step = 50, double bin_width = 0.1);
+
 // Aki-Utsu b of the magnitudes >= mc (binning correction dm/2).
 double b_value_mle(const std::vector<double> &magnitudes, double mc, double bin_width);
 
