@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -108,6 +109,31 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     write_scalar(f, gr + "b_lsq_to", g.lsq_to, "1");
     f.set_attribute(gr + "b_lsq", "rule", "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
     f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature + 0.2");
+
+    // Cumulative AE number and energy, and the AE energy rate, on the sample
+    // times of the observables (paper Figs. 5 and 7).
+    {
+        std::vector<double> count(series.time.size(), 0.0), energy(series.time.size(), 0.0), rate(series.time.size(), 0.0);
+        std::vector<std::pair<double, double>> starts;
+        for (const ae::AeEvent &x : ev) starts.emplace_back(x.start_time, x.energy);
+        std::sort(starts.begin(), starts.end());
+        std::size_t q = 0;
+        double c = 0.0, en = 0.0;
+        for (std::size_t k = 0; k < series.time.size(); ++k) {
+            while (q < starts.size() && starts[q].first <= series.time[k]) { c += 1.0; en += starts[q].second; ++q; }
+            count[k] = c;
+            energy[k] = en;
+            if (k > 0 && series.time[k] > series.time[k - 1])
+                rate[k] = (energy[k] - energy[k - 1]) / (series.time[k] - series.time[k - 1]);
+        }
+        const std::string ts = "/analysis/ae_series/";
+        f.write_array(ts + "time", series.time, "s");
+        f.write_array(ts + "strain", series.strain, "1");
+        f.write_array(ts + "cumulative_count", count, "1");
+        f.write_array(ts + "cumulative_energy", energy, "J");
+        f.write_array(ts + "energy_rate", rate, "J/s");
+        f.set_attribute(ts + "energy_rate", "meaning", "AE energy of the events starting in each sample interval / its length");
+    }
 
     const ae::BValueSeries &bt = a.b_series;
     const std::string bs = "/analysis/b_value_series/";

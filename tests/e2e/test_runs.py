@@ -141,6 +141,10 @@ def test_layout(binary, tmp):
             check(f"analysis/gutenberg_richter/{name}" in f, name)
         for name in ("strain_by_count", "stress_by_count", "strain_by_energy", "stress_by_energy"):
             check(f"analysis/kaiser/{name}" in f, name)
+        cum = f["analysis/ae_series/cumulative_count"][()]
+        check(cum[-1] == ne and np.all(np.diff(cum) >= 0), "cumulative AE count")
+        check(abs(f["analysis/ae_series/cumulative_energy"][-1] - f["events/ae/energy"][()].sum()) < 1e-12, "AE energy")
+        check(unit(f["analysis/ae_series/energy_rate"]) == "J/s", "energy rate unit")
         print(f"layout ok: {len(strain)} samples, {n} breaks, {ne} AE events, stress max {stress.max() / 1e6:.2f} MPa")
 
 
