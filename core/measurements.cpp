@@ -4,15 +4,26 @@
 
 namespace aedem {
 
-double platen_strain_at(const Scene &s, const LoadFrame &f, double time) {
+namespace {
+double strain_of(const Scene &s, const LoadFrame &f, const Vec3d &bottom_pos, const Vec3d &top_pos) {
+    const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
+    return (f.initial_height - dot(top_pos - bottom_pos, bottom.normal)) / f.initial_height;
+}
+} // namespace
+
+double platen_strain(const Scene &s, const LoadFrame &f) {
     if (!f.valid()) return 0.0;
     const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
     const Platen &top = s.platens[static_cast<std::size_t>(f.top)];
-    const Vec3d gap = (top.point + top.velocity * time) - (bottom.point + bottom.velocity * time);
-    return (f.initial_height - dot(gap, bottom.normal)) / f.initial_height;
+    return strain_of(s, f, s.platen_position(bottom), s.platen_position(top));
 }
 
-double platen_strain(const Scene &s, const LoadFrame &f) { return platen_strain_at(s, f, s.time); }
+double platen_strain_before_step(const Scene &s, const LoadFrame &f) {
+    if (!f.valid()) return 0.0;
+    const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
+    const Platen &top = s.platens[static_cast<std::size_t>(f.top)];
+    return strain_of(s, f, s.platen_position(bottom) - bottom.velocity * s.dt, s.platen_position(top) - top.velocity * s.dt);
+}
 
 double platen_stress(const Scene &s, const LoadFrame &f, int k) {
     if (!f.valid() || k < 0) return 0.0;
@@ -24,7 +35,7 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
     Observables o;
     o.step = step;
     o.time = static_cast<double>(step) * s.dt;
-    o.strain = platen_strain_at(s, f, o.time);
+    o.strain = platen_strain_before_step(s, f);
     o.stress_top = platen_stress(s, f, f.top);
     o.stress_bottom = platen_stress(s, f, f.bottom);
     o.bonds_broken = static_cast<double>(s.breaks.size());

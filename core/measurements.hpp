@@ -30,7 +30,8 @@ struct Observables {
 };
 
 double platen_strain(const Scene &scene, const LoadFrame &frame);
-double platen_strain_at(const Scene &scene, const LoadFrame &frame, double time);
+// The strain one step earlier: that of the force evaluation a step has just done.
+double platen_strain_before_step(const Scene &scene, const LoadFrame &frame);
 // Compressive stress the particles put on platen k (force along its inward normal / area).
 double platen_stress(const Scene &scene, const LoadFrame &frame, int platen);
 

@@ -20,12 +20,13 @@ struct Platen {
     std::string name;
     Vec3d point;    // a point on the plane at time 0 (m)
     Vec3d normal;   // unit normal pointing into the specimen
-    Vec3d velocity; // prescribed (m/s)
+    Vec3d velocity; // prescribed (m/s); a loading protocol may change it between steps
     double friction = 0.0;
     WallContactStore contacts;
     // per-step results
     Vec3d force_on_particles; // sum of contact forces the platen exerts (N)
     double work = 0.0;        // work done by the platen on the particles (J)
+    Vec3d travel{};           // displacement since time 0 (m), advanced by every step
 };
 
 struct MaterialParams {
@@ -56,7 +57,12 @@ struct Scene {
     BreakLog breaks;
     StepTotals totals;
 
-    Vec3d platen_position(const Platen &p) const { return p.point + p.velocity * time; }
+    // Where the platen is now (the velocity may have changed during the run).
+    Vec3d platen_position(const Platen &p) const { return p.point + p.travel; }
+    // Called once per step, after the integrator.
+    void advance_platens() {
+        for (Platen &p : platens) p.travel += p.velocity * dt;
+    }
 };
 
 // Contact stiffness kn = pi Dp E0 / 4 with Dp = rA + rB (SPEC 3).

@@ -53,6 +53,7 @@ class FastKernel final : public Kernel {
         StepReport r;
         r.motion = energy ? region<true, true>(s) : region<false, true>(s);
         r.breaks = finish_breaks(s);
+        s.advance_platens();
         ++s.step;
         s.time = static_cast<double>(s.step) * s.dt;
         return r;

@@ -161,6 +161,7 @@ StepReport ReferenceKernel::step(Scene &s, bool) {
     report.breaks = breaks_this_step_;
     report.motion = leapfrog_update(s.particles, s.gravity, s.dt);
     remove_broken_bonds(s);
+    s.advance_platens();
     ++s.step;
     s.time = static_cast<double>(s.step) * s.dt;
     return report;
