@@ -50,6 +50,7 @@ add_library(aedem_core STATIC
   core/specimen_generator.cpp
   core/measurements.cpp
   core/fabric.cpp
+  core/loading_protocol.cpp
   core/ae/event_clustering.cpp
   core/ae/gutenberg_richter.cpp
   core/ae/kaiser.cpp

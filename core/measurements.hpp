@@ -27,6 +27,8 @@ struct Observables {
     double platen_work = 0.0;     // J, work done by the platens on the particles
     double bond_count = 0.0;
     double contact_count = 0.0;
+    double cycle = 0.0;           // loading protocol: 0 first loading, n the n-th reload
+    double loading = 1.0;         // +1 loading, -1 unloading
 };
 
 double platen_strain(const Scene &scene, const LoadFrame &frame);

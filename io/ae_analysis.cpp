@@ -16,7 +16,7 @@ namespace aedem {
 namespace {
 
 struct Series {
-    std::vector<double> time, strain, stress;
+    std::vector<double> time, strain, stress, cycle, loading; // cycle/loading: empty unless recorded
 };
 
 // Events, magnitudes, G-R and Kaiser point from breaks (or catalogue events).
@@ -37,6 +37,7 @@ AnalysisSummary analyse(const ae::BreakCatalog &breaks, const Series &series, co
     out.gr = ae::gutenberg_richter(magnitudes, s.bin_width);
     out.b_series = ae::b_value_series(start, magnitudes, 200, 50, s.bin_width);
     out.kaiser = ae::kaiser_point(start, energy, series.time, series.strain, series.stress, s.onset_fraction);
+    if (!series.cycle.empty()) out.felicity = ae::felicity_ratios(start, series.time, series.stress, series.cycle, series.loading);
     return out;
 }
 
@@ -135,6 +136,27 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
         f.set_attribute(ts + "energy_rate", "meaning", "AE energy of the events starting in each sample interval / its length");
     }
 
+    if (!a.felicity.empty()) {
+        const std::string fr = "/analysis/felicity/";
+        std::vector<std::int64_t> cyc, count;
+        std::vector<double> t0, prev, onset, ratio;
+        for (const ae::FelicityRatio &x : a.felicity) {
+            cyc.push_back(x.cycle);
+            count.push_back(x.events_on_leg);
+            t0.push_back(x.reload_time);
+            prev.push_back(x.previous_max_stress);
+            onset.push_back(x.onset_stress);
+            ratio.push_back(x.ratio);
+        }
+        f.write_array(fr + "cycle", cyc, "1");
+        f.write_array(fr + "reload_time", t0, "s");
+        f.write_array(fr + "previous_max_stress", prev, "Pa");
+        f.write_array(fr + "onset_stress", onset, "Pa");
+        f.write_array(fr + "ratio", ratio, "1");
+        f.write_array(fr + "events_on_leg", count, "1");
+        f.set_attribute(fr + "ratio", "rule", "stress at the 3rd AE event of the reload leg / largest stress before the leg; 0: AE did not resume");
+    }
+
     const ae::BValueSeries &bt = a.b_series;
     const std::string bs = "/analysis/b_value_series/";
     std::vector<double> bt_strain;
@@ -179,10 +201,19 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     const std::vector<double> bottom = f.read<double>("/observables/stress_bottom/value");
     series.stress.resize(top.size());
     for (std::size_t k = 0; k < top.size(); ++k) series.stress[k] = 0.5 * (top[k] + bottom[k]);
-    const std::size_t n = std::min({series.time.size(), series.strain.size(), series.stress.size()});
+    if (f.exists("/observables/cycle/value")) {
+        series.cycle = f.read<double>("/observables/cycle/value");
+        series.loading = f.read<double>("/observables/loading/value");
+    }
+    std::size_t n = std::min({series.time.size(), series.strain.size(), series.stress.size()});
+    if (!series.cycle.empty()) n = std::min({n, series.cycle.size(), series.loading.size()});
     series.time.resize(n);
     series.strain.resize(n);
     series.stress.resize(n);
+    if (!series.cycle.empty()) {
+        series.cycle.resize(n);
+        series.loading.resize(n);
+    }
 
     AnalysisSettings s = settings;
     const double modulus = elastic_modulus(series.strain, series.stress);
@@ -249,6 +280,9 @@ void print_summary(const AnalysisSummary &a) {
     fmt::print("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
                k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6,
                100.0 * k.fraction);
+    for (const ae::FelicityRatio &x : a.felicity)
+        fmt::print("reload {}        previous max {:.4g} MPa, AE resumes at {:.4g} MPa: Felicity ratio {:.3f} ({} events on the leg)\n",
+                   x.cycle, x.previous_max_stress / 1e6, x.onset_stress / 1e6, x.ratio, x.events_on_leg);
 }
 
 } // namespace aedem

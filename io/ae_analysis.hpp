@@ -24,6 +24,7 @@ struct AnalysisSummary {
     ae::GutenbergRichter gr;
     ae::KaiserPoint kaiser;
     ae::BValueSeries b_series;
+    std::vector<ae::FelicityRatio> felicity; // cyclic runs
 };
 
 // Analyses OUT/results.h5 in place (replacing an earlier analysis).

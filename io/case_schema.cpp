@@ -76,6 +76,12 @@ std::vector<KeyDef> make_schema() {
 
         real("loading.final_strain", "1", 0.0, 1.0, "0.025", "stop at this platen strain (platens enabled)"),
         real("loading.end_time", "s", 0.0, 1e9, "0", "> 0: stop at this time instead of the strain"),
+        text("loading.protocol", "\"monotonic\"", {"monotonic", "cyclic"}, "monotonic, or load-unload-reload cycles (then to final_strain)"),
+        text("loading.cycle_control", "\"strain\"", {"strain", "stress"}, "the cycle peaks are strains or stresses"),
+        KeyDef{"loading.cycle_peaks", KeyType::real_array, "1 or Pa", 0.0, 1e12, true, "[]", {}, 0,
+               "increasing peak levels of the cycles (strain, or stress in Pa)"},
+        real("loading.unload_stress_ratio", "1", 0.0, 1.0, "0.1", "unload until the stress falls to this fraction of the cycle's peak"),
+        positive("loading.unload_velocity", "m/s", 1e5, "0.03", "upward speed of the top platen while unloading"),
 
         positive("integration.dt", "s", 1.0, "7.5e-8", "time step"),
         positive("integration.dt_safety", "1", 1.0, "0.8", "refuse dt above dt_safety x the critical step"),

@@ -64,7 +64,7 @@ ResultsFile::ResultsFile(const std::string &path, const RunMetadata &meta, const
     const std::pair<const char *, const char *> names[] = {
         {"strain", "1"}, {"stress_top", "Pa"}, {"stress_bottom", "Pa"}, {"bonds_broken", "1"},
         {"bond_strain_energy", "J"}, {"contact_strain_energy", "J"}, {"kinetic_energy", "J"},
-        {"platen_work", "J"}, {"bond_count", "1"}, {"contact_count", "1"}};
+        {"platen_work", "J"}, {"bond_count", "1"}, {"contact_count", "1"}, {"cycle", "1"}, {"loading", "1"}};
     for (const auto &[n, u] : names) add_series(n, u);
     const std::string e = "/events/breaks/";
     b_step_ = H5Column<std::int64_t>(file_, e + "step", "1");
@@ -96,7 +96,8 @@ void ResultsFile::append(const Observables &o) {
         {"strain", o.strain}, {"stress_top", o.stress_top}, {"stress_bottom", o.stress_bottom},
         {"bonds_broken", o.bonds_broken}, {"bond_strain_energy", o.bond_strain_energy},
         {"contact_strain_energy", o.contact_strain_energy}, {"kinetic_energy", o.kinetic_energy},
-        {"platen_work", o.platen_work}, {"bond_count", o.bond_count}, {"contact_count", o.contact_count}};
+        {"platen_work", o.platen_work}, {"bond_count", o.bond_count}, {"contact_count", o.contact_count},
+        {"cycle", o.cycle}, {"loading", o.loading}};
     for (const auto &[n, v] : values) {
         Series &s = series_.at(n);
         s.step.append(o.step);

@@ -167,17 +167,29 @@ int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o, Kernel
     const std::int64_t interval = p.config.integer("output.interval_steps");
     Progress progress(total, p.config.real("output.progress_seconds"));
     EnergyAudit audit{rest_energy(s.particles), 0.0};
+    LoadController controller(p.built.cycles);
+    const bool cyclic = p.built.cyclic;
     const auto sample = [&](const StepReport &r, std::int64_t step) {
         kernel.sync_contacts(s);
-        results.append(measure(s, frame, r.motion.kinetic_energy, step));
+        Observables obs = measure(s, frame, r.motion.kinetic_energy, step);
+        obs.cycle = controller.cycle();
+        obs.loading = cyclic && controller.unloading() ? -1.0 : 1.0;
+        results.append(obs);
         results.append_breaks(s.breaks);
         results.flush();
     };
-    while (s.step < total) {
+    // A cyclic protocol decides when the test ends; `total` is then only an
+    // estimate for the progress line, and a bound of 20 x it stops a runaway.
+    while (cyclic ? !controller.done() && s.step < 20 * total : s.step < total) {
         // Step k evaluates forces at step k; energies are summed only when
         // step k is sampled (and audited then).
         const std::int64_t k = s.step;
         const bool sampled = k % interval == 0 || k == total - 1;
+        if (cyclic) {
+            const double stress = 0.5 * (platen_stress(s, frame, frame.top) + platen_stress(s, frame, frame.bottom));
+            s.platens[static_cast<std::size_t>(frame.top)].velocity = Vec3d{0, 0, -controller.speed(platen_strain(s, frame), stress)};
+            if (controller.done()) break;
+        }
         const StepReport r = kernel.step(s, sampled);
         if (k == 0) audit.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
         audit.external += r.motion.external_work;

@@ -123,6 +123,33 @@ void add_platens(const CaseConfig &cfg, BuiltScene &b) {
     b.frame.area = box[0] * box[1];
 }
 
+void set_cycles(const CaseConfig &cfg, BuiltScene &b) {
+    if (!cfg.boolean("platens.enabled")) cfg.fail("loading.protocol", "\"cyclic\" needs the platens");
+    if (cfg.real("loading.end_time") > 0.0) cfg.fail("loading.end_time", "a cyclic protocol ends at loading.final_strain");
+    CyclicLoading &c = b.cycles;
+    c.control = cfg.text("loading.cycle_control") == "stress" ? CyclicLoading::Control::stress : CyclicLoading::Control::strain;
+    c.peaks = cfg.reals("loading.cycle_peaks");
+    if (c.peaks.empty()) cfg.fail("loading.protocol", "\"cyclic\" needs loading.cycle_peaks with at least one peak");
+    for (std::size_t k = 1; k < c.peaks.size(); ++k)
+        if (!(c.peaks[k] > c.peaks[k - 1])) cfg.fail("loading.cycle_peaks", "the peaks must increase");
+    c.final_strain = b.final_strain;
+    if (c.control == CyclicLoading::Control::strain && c.peaks.back() >= c.final_strain)
+        cfg.fail("loading.cycle_peaks", "strain peaks must stay below loading.final_strain");
+    c.unload_stress_ratio = cfg.real("loading.unload_stress_ratio");
+    c.load_speed = cfg.real("platens.top_velocity");
+    c.unload_speed = cfg.real("loading.unload_velocity");
+    if (!(c.load_speed > 0.0)) cfg.fail("platens.top_velocity", "must be > 0 for a cyclic protocol");
+    if (cfg.real("platens.bottom_velocity") != 0.0) cfg.fail("platens.bottom_velocity", "must be 0 for a cyclic protocol");
+    b.cyclic = true;
+    // estimate for progress: every strain peak loaded and about unloaded again
+    double travel = b.final_strain;
+    if (c.control == CyclicLoading::Control::strain)
+        for (double peak : c.peaks) travel += 2.0 * peak * (c.load_speed / c.unload_speed + 1.0) / 2.0;
+    else
+        travel *= 2.0;
+    b.end_time = travel * b.frame.initial_height / c.load_speed;
+}
+
 void set_end(const CaseConfig &cfg, BuiltScene &b) {
     const double dt = b.scene.dt;
     b.final_strain = cfg.real("loading.final_strain");
@@ -135,6 +162,7 @@ void set_end(const CaseConfig &cfg, BuiltScene &b) {
             cfg.fail("loading.end_time", "must be > 0 when the platens do not approach each other");
         b.end_time = b.final_strain * b.frame.initial_height / closing;
     }
+    if (cfg.text("loading.protocol") == "cyclic") set_cycles(cfg, b);
     const double steps = std::ceil(b.end_time / dt - 1e-9);
     if (steps > 1e13) cfg.fail("integration.dt", fmt::format("{:.3g} steps to the end: dt is too small", steps));
     b.steps_to_end = static_cast<std::int64_t>(steps);

@@ -1,6 +1,7 @@
 #pragma once
 // Case file -> Scene: the specimen (generated or from CSV), bonds, platens,
 // material and loading, with every semantic error located in the case file.
+#include "core/loading_protocol.hpp"
 #include "core/measurements.hpp"
 #include "core/scene.hpp"
 #include "core/specimen_generator.hpp"
@@ -21,7 +22,9 @@ struct BuiltScene {
     std::size_t touching_bottom = 0, touching_top = 0; // particles within the bond gap of each platen
     double final_strain = 0.0;
     double end_time = 0.0;           // s
-    std::int64_t steps_to_end = 0;
+    std::int64_t steps_to_end = 0;   // cyclic: an estimate (the protocol decides when it ends)
+    bool cyclic = false;
+    CyclicLoading cycles;
     std::uint64_t seed = 0;
 };
 

@@ -47,4 +47,34 @@ KaiserPoint kaiser_point(const std::vector<double> &time, const std::vector<doub
     return k;
 }
 
+std::vector<FelicityRatio> felicity_ratios(const std::vector<double> &event_time, const std::vector<double> &t,
+                                           const std::vector<double> &stress, const std::vector<double> &cycle,
+                                           const std::vector<double> &loading, int events_to_resume) {
+    std::vector<FelicityRatio> out;
+    std::vector<double> events(event_time);
+    std::sort(events.begin(), events.end());
+    const std::size_t n = std::min({t.size(), stress.size(), cycle.size(), loading.size()});
+    for (std::size_t k = 0; k < n; ++k) {
+        const bool leg_start = cycle[k] >= 1.0 && loading[k] > 0.0 && (k == 0 || cycle[k - 1] != cycle[k] || loading[k - 1] < 0.0);
+        if (!leg_start) continue;
+        // the leg lasts while the cycle and the loading direction stay
+        std::size_t end = k;
+        while (end + 1 < n && cycle[end + 1] == cycle[k] && loading[end + 1] > 0.0) ++end;
+        FelicityRatio f;
+        f.cycle = static_cast<int>(cycle[k]);
+        f.reload_time = t[k];
+        for (std::size_t q = 0; q < k; ++q) f.previous_max_stress = std::max(f.previous_max_stress, stress[q]);
+        const double t_end = end + 1 < n ? t[end + 1] : t[end];
+        const auto first = std::lower_bound(events.begin(), events.end(), t[k]);
+        const auto last = std::upper_bound(events.begin(), events.end(), t_end);
+        f.events_on_leg = static_cast<int>(last - first);
+        if (f.events_on_leg >= events_to_resume) {
+            f.onset_stress = interpolate(t, stress, *(first + (events_to_resume - 1)));
+            f.ratio = f.previous_max_stress > 0.0 ? f.onset_stress / f.previous_max_stress : 0.0;
+        }
+        out.push_back(f);
+    }
+    return out;
+}
+
 } // namespace aedem::ae

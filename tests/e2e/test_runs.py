@@ -254,6 +254,27 @@ def test_determinism(binary, tmp):
           f"1 vs 2 threads: largest relative difference {diff:.2e}, breaks {len(c['events/breaks/time'])} vs {n}")
 
 
+def test_kaiser_cyclic(binary, tmp):
+    """Two load-unload cycles on the small pack: the platen reverses, the Felicity ratios are written."""
+    code, out, err = run(binary, "run", "cases/scenes/kaiser_cyclic_small.toml", "--out", tmp)
+    check(code == 0, err)
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        strain = f["observables/strain/value"][()]
+        stress = 0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()])
+        loading = f["observables/loading/value"][()]
+        cycle = f["observables/cycle/value"][()]
+        check(set(np.unique(cycle)) == {0.0, 1.0, 2.0}, f"cycles {np.unique(cycle)}")
+        down = loading < 0
+        check(down.any() and np.all(np.diff(strain)[down[1:] & down[:-1]] < 0), "strain must fall while unloading")
+        check(abs(strain.max() - 0.0012) < 1e-5, f"end strain {strain.max()}")
+        fr = f["analysis/felicity/ratio"][()]
+        prev = f["analysis/felicity/previous_max_stress"][()]
+        check(len(fr) == 2, f"{len(fr)} reloads")
+        check(np.all(prev > 0) and prev[1] >= prev[0], "previous maxima")
+        check(f["analysis/felicity/events_on_leg"][1] > 0, "AE on the second reload")
+        print(f"cyclic: Felicity ratios {fr}, previous maxima {prev / 1e6} MPa")
+
+
 TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
 
 
