@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+
 namespace aedem {
 
 Progress::Progress(std::int64_t total, double plain_interval, std::FILE *out)
@@ -23,8 +25,8 @@ void Progress::finish(std::int64_t step, double strain) { print(step, strain, tr
 void Progress::print(std::int64_t step, double strain, bool final) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = elapsed > 0 ? static_cast<double>(step) / elapsed : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(total_ - step) / rate : 0.0;
-    const double pct = total_ > 0 ? 100.0 * static_cast<double>(step) / static_cast<double>(total_) : 100.0;
+    const double eta = rate > 0 && step < total_ ? static_cast<double>(total_ - step) / rate : 0.0; // cyclic: total is an estimate
+    const double pct = total_ > 0 ? std::min(100.0, 100.0 * static_cast<double>(step) / static_cast<double>(total_)) : 100.0;
     const std::string line = fmt::format("step {}/{} ({:.1f}%)  strain {:.5f}  {:.0f} steps/s  elapsed {:.0f} s  ETA {:.0f} s",
                                          step, total_, pct, strain, rate, elapsed, eta);
     if (terminal_) fmt::print(out_, "\r{}\x1b[K{}", line, final ? "\n" : "");
