@@ -51,9 +51,7 @@ void write_scalar(H5File &f, const std::string &path, double v, const std::strin
     f.write_array(path, std::vector<double>{v}, unit);
 }
 
-void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &events, const Series &series) {
-    f.remove("/events/ae");
-    f.remove("/analysis");
+void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &events, const Series &series) {
     const auto &ev = events.events;
     const std::string e = "/events/ae/";
     f.write_array(e + "id", column(ev, &ae::AeEvent::id), "1");
@@ -87,8 +85,9 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     write_scalar(f, e + "time_window", a.tc, "s");
     write_scalar(f, "/analysis/specimen/elastic_modulus", a.modulus, "Pa");
     write_scalar(f, "/analysis/specimen/shear_wave_speed", a.shear_wave_speed, "m/s");
+}
 
-    const ae::GutenbergRichter &g = a.gr;
+void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g) {
     const std::string gr = "/analysis/gutenberg_richter/";
     f.write_array(gr + "magnitude", g.magnitude, "1");
     f.write_array(gr + "count", g.count, "1");
@@ -110,9 +109,11 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     write_scalar(f, gr + "b_lsq_to", g.lsq_to, "1");
     f.set_attribute(gr + "b_lsq", "rule", "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
     f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature + 0.2");
+}
 
-    // Cumulative AE number and energy, and the AE energy rate, on the sample
-    // times of the observables (paper Figs. 5 and 7).
+// Cumulative AE number and energy, and the AE energy rate, on the sample
+// times of the observables (paper Figs. 5 and 7).
+void write_ae_series(H5File &f, const std::vector<ae::AeEvent> &ev, const Series &series) {
     {
         std::vector<double> count(series.time.size(), 0.0), energy(series.time.size(), 0.0), rate(series.time.size(), 0.0);
         std::vector<std::pair<double, double>> starts;
@@ -135,12 +136,14 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
         f.write_array(ts + "energy_rate", rate, "J/s");
         f.set_attribute(ts + "energy_rate", "meaning", "AE energy of the events starting in each sample interval / its length");
     }
+}
 
-    if (!a.felicity.empty()) {
+void write_felicity(H5File &f, const std::vector<ae::FelicityRatio> &felicity) {
+    if (!felicity.empty()) {
         const std::string fr = "/analysis/felicity/";
         std::vector<std::int64_t> cyc, count;
         std::vector<double> t0, prev, onset, ratio;
-        for (const ae::FelicityRatio &x : a.felicity) {
+        for (const ae::FelicityRatio &x : felicity) {
             cyc.push_back(x.cycle);
             count.push_back(x.events_on_leg);
             t0.push_back(x.reload_time);
@@ -156,8 +159,9 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
         f.write_array(fr + "events_on_leg", count, "1");
         f.set_attribute(fr + "ratio", "rule", "stress at the 3rd AE event of the reload leg / largest stress before the leg; 0: AE did not resume");
     }
+}
 
-    const ae::BValueSeries &bt = a.b_series;
+void write_b_series(H5File &f, const ae::BValueSeries &bt, const Series &series) {
     const std::string bs = "/analysis/b_value_series/";
     std::vector<double> bt_strain;
     for (double t : bt.time) bt_strain.push_back(ae::interpolate(series.time, series.strain, t));
@@ -168,8 +172,9 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     f.write_array(bs + "mc", bt.mc, "1");
     f.write_array(bs + "events_above_mc", bt.events_above_mc, "1");
     f.set_attribute(bs + "b", "rule", "Aki-Utsu b over windows of 200 consecutive events advanced by 50, Mc per window");
+}
 
-    const ae::KaiserPoint &k = a.kaiser;
+void write_kaiser(H5File &f, const ae::KaiserPoint &k) {
     const std::string kp = "/analysis/kaiser/";
     write_scalar(f, kp + "fraction", k.fraction, "1");
     write_scalar(f, kp + "strain_by_count", k.strain_by_count, "1");
@@ -178,6 +183,17 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     write_scalar(f, kp + "stress_by_energy", k.stress_by_energy, "Pa");
     f.set_attribute(kp + "strain_by_count", "rule", "first event start at which the cumulative AE count reaches `fraction` of the total");
     f.set_attribute(kp + "strain_by_energy", "rule", "first event start at which the cumulative AE energy reaches `fraction` of the total");
+}
+
+void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &events, const Series &series) {
+    f.remove("/events/ae");
+    f.remove("/analysis");
+    write_events(f, a, events, series);
+    write_gutenberg_richter(f, a.gr);
+    write_ae_series(f, events.events, series);
+    write_felicity(f, a.felicity);
+    write_b_series(f, a.b_series, series);
+    write_kaiser(f, a.kaiser);
 }
 
 } // namespace
