@@ -137,51 +137,70 @@ void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::s
     ContactStore &cp = verlet_.pairs();
     const MaterialParams m = s.material;
     const double dt = s.dt;
-    double e = 0.0;
-    // Most candidates are apart: a cheap distance test skips them (the
-    // GCC 12 vectoriser does not take this loop body, so a branch is cheaper
-    // than computing every candidate under a mask).
+    // Two passes: a vectorised distance test compacts the touching candidates
+    // (most are apart) and clears the springs of the others; then the law runs
+    // vectorised over the touching ones only (raw pointers + GCC ivdep, as in
+    // the bond loop).
+    const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data();
+    const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *rad = p.radius.data();
+    const double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
+    const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
+    const double *im = p.inv_mass.data(), *mass = p.mass.data();
+    double *fsx = cp.fsx.data(), *fsy = cp.fsy.data(), *fsz = cp.fsz.data();
+    double *ofx = cfx_.data(), *ofy = cfy_.data(), *ofz = cfz_.data();
+    double *tax = clax_.data(), *tay = clay_.data(), *taz = claz_.data();
+    double *tbx = clbx_.data(), *tby = clby_.data(), *tbz = clbz_.data();
+    double *oe = cenergy_.data();
+    std::uint32_t *touching_list = ctouch_.data();
+    std::size_t touching_count = c0;
     for (std::size_t c = c0; c < c1; ++c) {
-        const std::size_t a = cp.i[c], b = cp.j[c];
-        const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a], dz = p.z[b] - p.z[a];
-        const double reach = p.radius[a] + p.radius[b];
-        if (dx * dx + dy * dy + dz * dz >= reach * reach) {
-            if constexpr (F) cp.fsx[c] = cp.fsy[c] = cp.fsz[c] = 0.0;
-            cfx_[c] = cfy_[c] = cfz_[c] = 0.0;
-            continue;
+        const std::size_t a = ci[c], b = cj[c];
+        const double dx = px[b] - px[a], dy = py[b] - py[a], dz = pz[b] - pz[a];
+        const double reach = rad[a] + rad[b];
+        const bool touching = dx * dx + dy * dy + dz * dz < reach * reach;
+        ofx[c] = ofy[c] = ofz[c] = 0.0;
+        if constexpr (F) {
+            if (!touching) fsx[c] = fsy[c] = fsz[c] = 0.0;
         }
-        const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b),
-                                                         spin_of<R>(p, a), spin_of<R>(p, b), p.radius[a], p.radius[b]);
-        const bool touching = k.overlap > 0.0;
+        touching_list[touching_count] = static_cast<std::uint32_t>(c);
+        touching_count += touching ? 1 : 0;
+    }
+#pragma GCC ivdep
+    for (std::size_t t = c0; t < touching_count; ++t) {
+        const std::size_t c = touching_list[t];
+        const std::size_t a = ci[c], b = cj[c];
+        const Vec3d wa = R ? Vec3d{wx[a], wy[a], wz[a]} : Vec3d{}, wb = R ? Vec3d{wx[b], wy[b], wz[b]} : Vec3d{};
+        const PairKinematics<double> k = pair_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[b], py[b], pz[b]},
+                                                         Vec3d{vx[a], vy[a], vz[a]}, Vec3d{vx[b], vy[b], vz[b]}, wa, wb,
+                                                         rad[a], rad[b]);
         ContactParams<double> cpar;
-        cpar.kn = pi * (p.radius[a] + p.radius[b]) * m.youngs_modulus / 4.0;
+        cpar.kn = pi * (rad[a] + rad[b]) * m.youngs_modulus / 4.0;
         cpar.ks = m.ks_over_kn * cpar.kn;
         cpar.cn = cpar.cs = 0.0;
-        if constexpr (D) dashpots(m.damping_ratio, cpar.kn, cpar.ks, pair_effective_mass(p, a, b), cpar.cn, cpar.cs);
+        if constexpr (D) {
+            const double inv = im[a] + im[b];
+            const double m_eff = inv > 0.0 ? 1.0 / inv : mass[a] * mass[b] / (mass[a] + mass[b]);
+            dashpots(m.damping_ratio, cpar.kn, cpar.ks, m_eff, cpar.cn, cpar.cs);
+        }
         cpar.friction = m.friction;
         // initialised, not assigned: an aggregate assignment blocks vectorisation
         const ContactResult<double> r = [&] {
-            if constexpr (F) {
-                const Vec3d history = touching ? Vec3d{cp.fsx[c], cp.fsy[c], cp.fsz[c]} : Vec3d{};
-                return contact_law(k, cpar, history, dt);
-            } else {
-                return frictionless_contact_law(k, cpar);
-            }
+            if constexpr (F) return contact_law(k, cpar, Vec3d{fsx[c], fsy[c], fsz[c]}, dt);
+            else return frictionless_contact_law(k, cpar);
         }();
         if constexpr (F) {
-            cp.fsx[c] = touching ? r.shear_spring.x : 0.0;
-            cp.fsy[c] = touching ? r.shear_spring.y : 0.0;
-            cp.fsz[c] = touching ? r.shear_spring.z : 0.0;
+            fsx[c] = r.shear_spring.x; fsy[c] = r.shear_spring.y; fsz[c] = r.shear_spring.z;
         }
-        const Vec3d force = touching ? r.force_on_b : Vec3d{};
-        cfx_[c] = force.x; cfy_[c] = force.y; cfz_[c] = force.z;
+        ofx[c] = r.force_on_b.x; ofy[c] = r.force_on_b.y; ofz[c] = r.force_on_b.z;
         if constexpr (R) {
-            const Vec3d ta = cross(k.lever_a, -force), tb = cross(k.lever_b, force);
-            clax_[c] = ta.x; clay_[c] = ta.y; claz_[c] = ta.z;
-            clbx_[c] = tb.x; clby_[c] = tb.y; clbz_[c] = tb.z;
+            const Vec3d ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
+            tax[c] = ta.x; tay[c] = ta.y; taz[c] = ta.z;
+            tbx[c] = tb.x; tby[c] = tb.y; tbz[c] = tb.z;
         }
-        if constexpr (Energy) e += touching ? r.strain_energy : 0.0;
+        if constexpr (Energy) oe[c] = r.strain_energy;
     }
+    if constexpr (Energy)
+        for (std::size_t t = c0; t < touching_count; ++t) energy += oe[touching_list[t]];
     for (std::size_t c = c0; c < c1; ++c) {
         if (cfx_[c] == 0.0 && cfy_[c] == 0.0 && cfz_[c] == 0.0) continue; // not touching
         const std::size_t a = cp.i[c], b = cp.j[c];
@@ -192,7 +211,6 @@ void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::s
             f.tx[b] += clbx_[c]; f.ty[b] += clby_[c]; f.tz[b] += clbz_[c];
         }
     }
-    energy += e;
 }
 
 template <bool B, bool R, bool F, bool D>
@@ -250,7 +268,8 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
         grow(bbroken_, nb);
         grow(btensile_, nb);
     }
-    for (auto *a : {&cfx_, &cfy_, &cfz_}) grow(*a, nc);
+    for (auto *a : {&cfx_, &cfy_, &cfz_, &cenergy_}) grow(*a, nc);
+    grow(ctouch_, nc);
     if constexpr (R) for (auto *a : {&clax_, &clay_, &claz_, &clbx_, &clby_, &clbz_}) grow(*a, nc);
     const std::size_t np = s.platens.size();
     std::vector<Vec3d> platen_force(static_cast<std::size_t>(threads) * np);

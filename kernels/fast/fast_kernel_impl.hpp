@@ -85,7 +85,8 @@ class FastKernel final : public Kernel {
     AlignedVector<double> blax_, blay_, blaz_, blbx_, blby_, blbz_;
     AlignedVector<std::uint8_t> bbroken_, btensile_, balive_;
     // per-candidate contact results
-    AlignedVector<double> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_;
+    AlignedVector<double> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_;
+    AlignedVector<std::uint32_t> ctouch_; // touching candidates of this step, per thread chunk
 };
 
 } // namespace aedem::fast
