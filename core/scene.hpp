@@ -3,6 +3,7 @@
 // parameters and the running counters. Built by io/ from a case file; stepped
 // by a kernel. No file formats here.
 #include "core/bonds.hpp"
+#include "core/inline.hpp"
 #include "core/break_log.hpp"
 #include "core/contacts.hpp"
 #include "core/particles.hpp"
@@ -66,7 +67,7 @@ struct Scene {
 };
 
 // Contact stiffness kn = pi Dp E0 / 4 with Dp = rA + rB (SPEC 3).
-inline double contact_normal_stiffness(double youngs, double ra, double rb) {
+AEDEM_INLINE double contact_normal_stiffness(double youngs, double ra, double rb) {
     return 3.14159265358979323846 * (ra + rb) * youngs / 4.0;
 }
 

@@ -4,7 +4,6 @@ namespace aedem::fast {
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 
 // This thread's share [begin, end) of n items under a static partition.
 inline void chunk(std::size_t n, int t, int threads, std::size_t &begin, std::size_t &end) {
@@ -19,17 +18,6 @@ template <class A> inline void grow(A &a, std::size_t n) {
 template <bool Rotation> inline Vec3d spin_of(const ParticleStore &p, std::size_t i) {
     if constexpr (Rotation) return {p.wx[i], p.wy[i], p.wz[i]};
     return Vec3d{};
-}
-
-// Dashpot coefficients of SPEC 3 from the pair's effective mass.
-inline void dashpots(double zeta, double kn, double ks, double m_eff, double &cn, double &cs) {
-    cn = 2.0 * zeta * std::sqrt(m_eff * kn);
-    cs = 2.0 * zeta * std::sqrt(m_eff * ks);
-}
-
-inline double pair_effective_mass(const ParticleStore &p, std::size_t a, std::size_t b) {
-    const double inv = p.inv_mass[a] + p.inv_mass[b];
-    return inv > 0.0 ? 1.0 / inv : p.mass[a] * p.mass[b] / (p.mass[a] + p.mass[b]);
 }
 
 } // namespace
@@ -71,13 +59,14 @@ void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size
         const PairKinematics<double> k = pair_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[c], py[c], pz[c]},
                                                          Vec3d{vx[a], vy[a], vz[a]}, Vec3d{vx[c], vy[c], vz[c]}, wa, wc,
                                                          rad[a], rad[c]);
-        double cn = 0.0, cs = 0.0;
+        // the bond's dashpots are the contact's (SPEC 4: they act on bonded pairs at all times)
+        ContactParams<double> damp{};
         if constexpr (D) {
-            const double kn_contact = pi * (rad[a] + rad[c]) * m.youngs_modulus / 4.0;
-            const double inv = im[a] + im[c];
-            const double m_eff = inv > 0.0 ? 1.0 / inv : mass[a] * mass[c] / (mass[a] + mass[c]);
-            dashpots(m.damping_ratio, kn_contact, m.ks_over_kn * kn_contact, m_eff, cn, cs);
+            damp.kn = contact_normal_stiffness(m.youngs_modulus, rad[a], rad[c]);
+            damp.ks = m.ks_over_kn * damp.kn;
+            set_dashpots(damp, m.damping_ratio, effective_mass(im[a], im[c], mass[a], mass[c]));
         }
+        const double cn = damp.cn, cs = damp.cs;
         const BondConstants<double> constants{rest[b], disk[b], kn[b], ks[b], kt[b], kb[b], sig_c[b], tau_c[b], cn, cs};
         const BondState<double> old{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa[b]};
         const BondResult<double> r = bond_law(k, constants, old, law, dt);
@@ -174,14 +163,10 @@ void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::s
                                                          Vec3d{vx[a], vy[a], vz[a]}, Vec3d{vx[b], vy[b], vz[b]}, wa, wb,
                                                          rad[a], rad[b]);
         ContactParams<double> cpar;
-        cpar.kn = pi * (rad[a] + rad[b]) * m.youngs_modulus / 4.0;
+        cpar.kn = contact_normal_stiffness(m.youngs_modulus, rad[a], rad[b]);
         cpar.ks = m.ks_over_kn * cpar.kn;
         cpar.cn = cpar.cs = 0.0;
-        if constexpr (D) {
-            const double inv = im[a] + im[b];
-            const double m_eff = inv > 0.0 ? 1.0 / inv : mass[a] * mass[b] / (mass[a] + mass[b]);
-            dashpots(m.damping_ratio, cpar.kn, cpar.ks, m_eff, cpar.cn, cpar.cs);
-        }
+        if constexpr (D) set_dashpots(cpar, m.damping_ratio, effective_mass(im[a], im[b], mass[a], mass[b]));
         cpar.friction = m.friction;
         // initialised, not assigned: an aggregate assignment blocks vectorisation
         const ContactResult<double> r = [&] {
@@ -233,10 +218,10 @@ void FastKernel<B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces:
         }
         const PairKinematics<double> k = wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), spin_of<R>(p, i), p.radius[i]);
         ContactParams<double> cpar;
-        cpar.kn = pi * (2.0 * p.radius[i]) * m.youngs_modulus / 4.0;
+        cpar.kn = contact_normal_stiffness(m.youngs_modulus, p.radius[i], p.radius[i]);
         cpar.ks = m.ks_over_kn * cpar.kn;
         cpar.cn = cpar.cs = 0.0;
-        if constexpr (D) dashpots(m.damping_ratio, cpar.kn, cpar.ks, p.mass[i], cpar.cn, cpar.cs);
+        if constexpr (D) set_dashpots(cpar, m.damping_ratio, p.mass[i]);
         cpar.friction = pl.friction;
         ContactResult<double> r;
         if constexpr (F) {

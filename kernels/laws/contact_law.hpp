@@ -14,6 +14,20 @@ template <class T> struct ContactParams {
     T friction;      // Coulomb coefficient mu
 };
 
+// SPEC 3 effective mass of a pair. A fixed or driven particle (inverse mass
+// 0) counts as infinitely heavy; a pair of them falls back to the plain
+// reduced mass, so their dashpot still has a coefficient.
+template <class T> AEDEM_INLINE T effective_mass(T inv_mass_a, T inv_mass_b, T mass_a, T mass_b) {
+    const T inv = inv_mass_a + inv_mass_b;
+    return inv > T(0) ? T(1) / inv : mass_a * mass_b / (mass_a + mass_b);
+}
+
+// SPEC 3 dashpots from the damping ratio: cn = 2 zeta sqrt(m_eff kn), cs = 2 zeta sqrt(m_eff ks).
+template <class T> AEDEM_INLINE void set_dashpots(ContactParams<T> &p, T damping_ratio, T m_eff) {
+    p.cn = T(2) * damping_ratio * std::sqrt(m_eff * p.kn);
+    p.cs = T(2) * damping_ratio * std::sqrt(m_eff * p.ks);
+}
+
 template <class T> struct ContactResult {
     Vec3<T> force_on_b;     // total contact force on B (on A: the negative)
     Vec3<T> shear_spring;   // new tangential spring history

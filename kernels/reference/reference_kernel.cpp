@@ -10,10 +10,8 @@ namespace aedem::reference {
 
 namespace {
 
-double effective_mass(const ParticleStore &p, std::size_t a, std::size_t b) {
-    const double inv = p.inv_mass[a] + p.inv_mass[b];
-    if (inv > 0.0) return 1.0 / inv;
-    return p.mass[a] * p.mass[b] / (p.mass[a] + p.mass[b]);
+double pair_mass(const ParticleStore &p, std::size_t a, std::size_t b) {
+    return effective_mass(p.inv_mass[a], p.inv_mass[b], p.mass[a], p.mass[b]);
 }
 
 ContactParams<double> pair_contact_params(const MaterialParams &m, double kn, double m_eff,
@@ -21,8 +19,7 @@ ContactParams<double> pair_contact_params(const MaterialParams &m, double kn, do
     ContactParams<double> c;
     c.kn = kn;
     c.ks = m.ks_over_kn * kn;
-    c.cn = 2.0 * m.damping_ratio * std::sqrt(m_eff * c.kn);
-    c.cs = 2.0 * m.damping_ratio * std::sqrt(m_eff * c.ks);
+    set_dashpots(c, m.damping_ratio, m_eff);
     c.friction = friction;
     return c;
 }
@@ -63,7 +60,7 @@ void ReferenceKernel::bond_forces(Scene &s) {
         const double kn_contact =
             contact_normal_stiffness(s.material.youngs_modulus, p.radius[a], p.radius[c]);
         const ContactParams<double> damp =
-            pair_contact_params(s.material, kn_contact, effective_mass(p, a, c), 0.0);
+            pair_contact_params(s.material, kn_contact, pair_mass(p, a, c), 0.0);
         const BondConstants<double> constants{bd.rest_distance[b], bd.disk_radius[b],
                                               bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
                                               bd.tensile_strength[b], bd.shear_strength[b],
@@ -99,7 +96,7 @@ void ReferenceKernel::contact_forces(Scene &s) {
         const PairKinematics<double> k = kinematics(p, a, b);
         const double kn = contact_normal_stiffness(s.material.youngs_modulus, p.radius[a], p.radius[b]);
         const ContactParams<double> cp =
-            pair_contact_params(s.material, kn, effective_mass(p, a, b), s.material.friction);
+            pair_contact_params(s.material, kn, pair_mass(p, a, b), s.material.friction);
         const ContactResult<double> r = contact_law(k, cp, Vec3d{ct.fsx[n], ct.fsy[n], ct.fsz[n]}, s.dt);
         ct.fsx[n] = r.shear_spring.x; ct.fsy[n] = r.shear_spring.y; ct.fsz[n] = r.shear_spring.z;
         s.totals.contact_strain_energy += r.strain_energy;
