@@ -114,51 +114,48 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g) {
 // Cumulative AE number and energy, and the AE energy rate, on the sample
 // times of the observables (paper Figs. 5 and 7).
 void write_ae_series(H5File &f, const std::vector<ae::AeEvent> &ev, const Series &series) {
-    {
-        std::vector<double> count(series.time.size(), 0.0), energy(series.time.size(), 0.0), rate(series.time.size(), 0.0);
-        std::vector<std::pair<double, double>> starts;
-        for (const ae::AeEvent &x : ev) starts.emplace_back(x.start_time, x.energy);
-        std::sort(starts.begin(), starts.end());
-        std::size_t q = 0;
-        double c = 0.0, en = 0.0;
-        for (std::size_t k = 0; k < series.time.size(); ++k) {
-            while (q < starts.size() && starts[q].first <= series.time[k]) { c += 1.0; en += starts[q].second; ++q; }
-            count[k] = c;
-            energy[k] = en;
-            if (k > 0 && series.time[k] > series.time[k - 1])
-                rate[k] = (energy[k] - energy[k - 1]) / (series.time[k] - series.time[k - 1]);
-        }
-        const std::string ts = "/analysis/ae_series/";
-        f.write_array(ts + "time", series.time, "s");
-        f.write_array(ts + "strain", series.strain, "1");
-        f.write_array(ts + "cumulative_count", count, "1");
-        f.write_array(ts + "cumulative_energy", energy, "J");
-        f.write_array(ts + "energy_rate", rate, "J/s");
-        f.set_attribute(ts + "energy_rate", "meaning", "AE energy of the events starting in each sample interval / its length");
+    std::vector<double> count(series.time.size(), 0.0), energy(series.time.size(), 0.0), rate(series.time.size(), 0.0);
+    std::vector<std::pair<double, double>> starts;
+    for (const ae::AeEvent &x : ev) starts.emplace_back(x.start_time, x.energy);
+    std::sort(starts.begin(), starts.end());
+    std::size_t q = 0;
+    double c = 0.0, en = 0.0;
+    for (std::size_t k = 0; k < series.time.size(); ++k) {
+        while (q < starts.size() && starts[q].first <= series.time[k]) { c += 1.0; en += starts[q].second; ++q; }
+        count[k] = c;
+        energy[k] = en;
+        if (k > 0 && series.time[k] > series.time[k - 1])
+            rate[k] = (energy[k] - energy[k - 1]) / (series.time[k] - series.time[k - 1]);
     }
+    const std::string ts = "/analysis/ae_series/";
+    f.write_array(ts + "time", series.time, "s");
+    f.write_array(ts + "strain", series.strain, "1");
+    f.write_array(ts + "cumulative_count", count, "1");
+    f.write_array(ts + "cumulative_energy", energy, "J");
+    f.write_array(ts + "energy_rate", rate, "J/s");
+    f.set_attribute(ts + "energy_rate", "meaning", "AE energy of the events starting in each sample interval / its length");
 }
 
 void write_felicity(H5File &f, const std::vector<ae::FelicityRatio> &felicity) {
-    if (!felicity.empty()) {
-        const std::string fr = "/analysis/felicity/";
-        std::vector<std::int64_t> cyc, count;
-        std::vector<double> t0, prev, onset, ratio;
-        for (const ae::FelicityRatio &x : felicity) {
-            cyc.push_back(x.cycle);
-            count.push_back(x.events_on_leg);
-            t0.push_back(x.reload_time);
-            prev.push_back(x.previous_max_stress);
-            onset.push_back(x.onset_stress);
-            ratio.push_back(x.ratio);
-        }
-        f.write_array(fr + "cycle", cyc, "1");
-        f.write_array(fr + "reload_time", t0, "s");
-        f.write_array(fr + "previous_max_stress", prev, "Pa");
-        f.write_array(fr + "onset_stress", onset, "Pa");
-        f.write_array(fr + "ratio", ratio, "1");
-        f.write_array(fr + "events_on_leg", count, "1");
-        f.set_attribute(fr + "ratio", "rule", "stress at the 3rd AE event of the reload leg / largest stress before the leg; 0: AE did not resume");
+    if (felicity.empty()) return;
+    const std::string fr = "/analysis/felicity/";
+    std::vector<std::int64_t> cyc, count;
+    std::vector<double> t0, prev, onset, ratio;
+    for (const ae::FelicityRatio &x : felicity) {
+        cyc.push_back(x.cycle);
+        count.push_back(x.events_on_leg);
+        t0.push_back(x.reload_time);
+        prev.push_back(x.previous_max_stress);
+        onset.push_back(x.onset_stress);
+        ratio.push_back(x.ratio);
     }
+    f.write_array(fr + "cycle", cyc, "1");
+    f.write_array(fr + "reload_time", t0, "s");
+    f.write_array(fr + "previous_max_stress", prev, "Pa");
+    f.write_array(fr + "onset_stress", onset, "Pa");
+    f.write_array(fr + "ratio", ratio, "1");
+    f.write_array(fr + "events_on_leg", count, "1");
+    f.set_attribute(fr + "ratio", "rule", "stress at the 3rd AE event of the reload leg / largest stress before the leg; 0: AE did not resume");
 }
 
 void write_b_series(H5File &f, const ae::BValueSeries &bt, const Series &series) {
