@@ -19,6 +19,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto) # SHA-256 of case texts
 
 add_library(aedem_warnings INTERFACE)
 target_compile_options(aedem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
@@ -70,12 +71,15 @@ add_library(aedem_io STATIC
   io/scene_builder.cpp
   io/h5_writer.cpp
   io/results_file.cpp
+  io/xdmf_writer.cpp
+  io/checkpoint.cpp
+  io/sha256.cpp
   io/progress.cpp
   io/run_driver.cpp
   io/ae_analysis.cpp
 )
 target_include_directories(aedem_io PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(aedem_io PUBLIC aedem_core tomlplusplus::tomlplusplus fmt::fmt ${HDF5_C_LIBRARIES}
+target_link_libraries(aedem_io PUBLIC aedem_core tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES}
                       PRIVATE aedem_warnings)
 
 add_executable(aedem io/main.cpp)

@@ -48,6 +48,13 @@ class BreakLog {
                   records_.begin() + static_cast<std::ptrdiff_t>(size()),
                   [](const BreakRecord &a, const BreakRecord &b) { return a.bond < b.bond; });
     }
+    // Replaces the log with `records` (restoring a checkpoint); capacity unchanged.
+    void restore(const std::vector<BreakRecord> &records) {
+        if (records.size() > records_.size()) throw std::logic_error("break log restore: more records than capacity");
+        std::copy(records.begin(), records.end(), records_.begin());
+        cursor_.store(records.size(), std::memory_order_release);
+    }
+    std::size_t capacity() const { return records_.size(); }
     std::size_t size() const { return cursor_.load(std::memory_order_acquire); }
     const BreakRecord &operator[](std::size_t k) const { return records_[k]; }
 

@@ -27,6 +27,20 @@ class LoadController {
     int cycle() const { return cycle_; }          // 0 on first loading, n on the n-th reload
     bool unloading() const { return unloading_; }
 
+    // Everything that changes during a test (checkpoints save and restore it).
+    struct State {
+        int cycle = 0;
+        bool unloading = false, done = false;
+        double leg_peak_stress = 0.0;
+    };
+    State state() const { return {cycle_, unloading_, done_, leg_peak_stress_}; }
+    void restore(const State &s) {
+        cycle_ = s.cycle;
+        unloading_ = s.unloading;
+        done_ = s.done;
+        leg_peak_stress_ = s.leg_peak_stress;
+    }
+
   private:
     CyclicLoading p_;
     int cycle_ = 0;

@@ -31,6 +31,22 @@ class VerletList {
     const ContactStore &pairs() const { return pairs_; }
     std::size_t builds() const { return builds_; }
 
+    // The list as built (candidate pairs and the positions of the build):
+    // saved by checkpoints so a resumed run continues with the same list.
+    struct State {
+        ContactStore pairs;
+        AlignedVector<double> x0, y0, z0;
+        bool built = false;
+    };
+    State state() const { return {pairs_, x0_, y0_, z0_, built_}; }
+    void restore(const State &s) {
+        pairs_ = s.pairs;
+        x0_ = s.x0;
+        y0_ = s.y0;
+        z0_ = s.z0;
+        built_ = s.built;
+    }
+
   private:
     double skin_;
     bool built_ = false;

@@ -97,6 +97,13 @@ std::vector<KeyDef> make_schema() {
         real("ae.poisson_ratio", "1", 0.0, 0.5, "0.25", "assumed for Vs = sqrt(E / (2 (1 + nu)) / rho_bulk)"),
         positive("ae.onset_fraction", "1", 1.0, "0.01", "AE onset: cumulative count (energy) reaches this fraction of the total"),
         integer("output.interval_steps", 1, 1e12, "1000", "steps between samples and flushes of results.h5"),
+        KeyDef{"output.snapshot_strains", KeyType::real_array, "1", 0.0, 10.0, false, "[0.001, 0.005, 0.010, 0.015, 0.025]", {}, 0,
+               "platen strains at which particles (and bonds, contacts) are written; [] for none"},
+        flag("output.snapshot_bonds", "true", "snapshots hold every bond's force, damage and state"),
+        flag("output.snapshot_contacts", "true", "snapshots hold the touching contacts and their forces (force chains)"),
+        flag("output.xdmf", "true", "write results.xdmf beside results.h5 so ParaView opens the snapshots"),
+        integer("output.checkpoint_interval_steps", 0, 1e15, "0", "steps between checkpoints (OUT/checkpoint.h5); 0: by time only"),
+        real("output.checkpoint_minutes", "min", 0.0, 1e9, "5", "wall minutes between checkpoints; 0: by steps only"),
         positive("output.progress_seconds", "s", 1e6, "10", "seconds between progress lines when not on a terminal"),
     };
 }

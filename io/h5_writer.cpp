@@ -56,6 +56,32 @@ H5File H5File::open_existing(const std::string &path) {
     return f;
 }
 
+H5File H5File::open_read_only(const std::string &path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
+    H5Pset_file_locking(fapl.id, false, true);
+    H5File f;
+    f.file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id);
+    if (f.file_ < 0) throw H5Error(fmt::format("{}: cannot open the HDF5 file", path));
+    return f;
+}
+
+std::string H5File::read_text(const std::string &path) const {
+    if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
+    Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    Handle type{check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
+    if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
+        throw H5Error(fmt::format("HDF5: {} is not a fixed-length string", path));
+    Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    if (H5Sget_simple_extent_npoints(space.id) != 1) throw H5Error(fmt::format("HDF5: {} is not a scalar string", path));
+    const std::size_t size = H5Tget_size(type.id);
+    if (size == 0 || size > (std::size_t(1) << 30)) throw H5Error(fmt::format("HDF5: {} has an implausible size", path));
+    std::string out(size, '\0');
+    check(H5Dread(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path);
+    out.resize(out.find('\0') == std::string::npos ? out.size() : out.find('\0'));
+    return out;
+}
+
 bool H5File::exists(const std::string &path) const {
     // every link on the way must exist
     std::size_t pos = 0;
@@ -143,15 +169,39 @@ void H5File::set_attribute(const std::string &object, const std::string &name, d
 
 void H5File::flush() { check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush"); }
 
-template <class T> H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &unit) {
+template <class T>
+H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &unit, std::vector<std::size_t> row) {
     file.ensure_group(parent_of(path));
-    const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {1024};
-    Handle space{check_id(H5Screate_simple(1, dims, maxdims), "space"), H5Sclose};
+    const int rank = 1 + static_cast<int>(row.size());
+    std::vector<hsize_t> dims(rank, 0), maxdims(rank, H5S_UNLIMITED), chunk(rank, 1024);
+    for (std::size_t d = 0; d < row.size(); ++d) {
+        dims[d + 1] = maxdims[d + 1] = chunk[d + 1] = row[d];
+        row_elements_ *= row[d];
+    }
+    if (!row.empty()) chunk[0] = 1; // one snapshot per chunk
+    Handle space{check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space"), H5Sclose};
     Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
-    check(H5Pset_chunk(dcpl.id, 1, chunk), "chunk");
+    check(H5Pset_chunk(dcpl.id, rank, chunk.data()), "chunk");
     set_ = check_id(H5Dcreate2(file.id(), path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
                     "dataset " + path);
     write_unit(set_, unit);
+}
+
+template <class T> H5Column<T> H5Column<T>::reopen(H5File &file, const std::string &path, std::size_t rows) {
+    if (!file.exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
+    H5Column c;
+    c.set_ = check_id(H5Dopen2(file.id(), path.c_str(), H5P_DEFAULT), "open " + path);
+    Handle space{check_id(H5Dget_space(c.set_), "space"), H5Sclose};
+    const int rank = H5Sget_simple_extent_ndims(space.id);
+    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)));
+    H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
+    for (int d = 1; d < rank; ++d) c.row_elements_ *= dims[static_cast<std::size_t>(d)];
+    if (dims[0] < rows)
+        throw H5Error(fmt::format("HDF5: {} has {} rows, fewer than the {} the checkpoint expects", path, dims[0], rows));
+    dims[0] = rows;
+    check(H5Dset_extent(c.set_, dims.data()), "truncate " + path);
+    c.size_ = rows;
+    return c;
 }
 
 template <class T> H5Column<T>::~H5Column() {
@@ -163,6 +213,7 @@ template <class T> H5Column<T> &H5Column<T>::operator=(H5Column &&o) noexcept {
         if (set_ >= 0) H5Dclose(set_);
         set_ = o.set_;
         size_ = o.size_;
+        row_elements_ = o.row_elements_;
         o.set_ = -1;
     }
     return *this;
@@ -170,12 +221,18 @@ template <class T> H5Column<T> &H5Column<T>::operator=(H5Column &&o) noexcept {
 
 template <class T> void H5Column<T>::append(const T *values, std::size_t n) {
     if (n == 0) return;
-    const hsize_t new_size[1] = {static_cast<hsize_t>(size_ + n)};
-    check(H5Dset_extent(set_, new_size), "extend");
+    Handle old_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
+    const int rank = H5Sget_simple_extent_ndims(old_space.id);
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(dims.size(), 0);
+    H5Sget_simple_extent_dims(old_space.id, dims.data(), nullptr);
+    std::vector<hsize_t> count = dims;
+    count[0] = n;
+    start[0] = size_;
+    dims[0] = size_ + n;
+    check(H5Dset_extent(set_, dims.data()), "extend");
     Handle file_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
-    const hsize_t start[1] = {static_cast<hsize_t>(size_)}, count[1] = {static_cast<hsize_t>(n)};
-    check(H5Sselect_hyperslab(file_space.id, H5S_SELECT_SET, start, nullptr, count, nullptr), "select");
-    Handle mem{check_id(H5Screate_simple(1, count, nullptr), "memory space"), H5Sclose};
+    check(H5Sselect_hyperslab(file_space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select");
+    Handle mem{check_id(H5Screate_simple(rank, count.data(), nullptr), "memory space"), H5Sclose};
     check(H5Dwrite(set_, h5_type<T>(), mem.id, file_space.id, H5P_DEFAULT, values), "append");
     size_ += n;
 }

@@ -27,6 +27,7 @@ class H5File {
     explicit H5File(const std::string &path);
     // Opens an existing file for reading and writing.
     static H5File open_existing(const std::string &path);
+    static H5File open_read_only(const std::string &path);
     ~H5File();
     H5File(const H5File &) = delete;
     H5File &operator=(const H5File &) = delete;
@@ -46,28 +47,36 @@ class H5File {
     void remove(const std::string &path); // unlinks a dataset or group if present
     template <class T> std::vector<T> read(const std::string &path) const;
     double read_scalar(const std::string &path) const { return read<double>(path).at(0); }
+    // A scalar string dataset written by write_text.
+    std::string read_text(const std::string &path) const;
 
   private:
     H5File() = default;
     hid_t file_ = -1;
 };
 
-// An appendable 1-D dataset (chunked, unlimited).
+// An appendable dataset of rows: 1-D when `row` is empty, else [rows][row...]
+// (a snapshot series [T][N][3] has row {N, 3}). Chunked, unlimited in rows.
 template <class T> class H5Column {
   public:
     H5Column() = default;
-    H5Column(H5File &file, const std::string &path, const std::string &unit);
+    H5Column(H5File &file, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
+    // Opens an existing column and cuts it back to `rows` rows (resuming a run).
+    static H5Column reopen(H5File &file, const std::string &path, std::size_t rows);
     ~H5Column();
-    H5Column(H5Column &&o) noexcept : set_(o.set_), size_(o.size_) { o.set_ = -1; }
+    H5Column(H5Column &&o) noexcept : set_(o.set_), size_(o.size_), row_elements_(o.row_elements_) { o.set_ = -1; }
     H5Column &operator=(H5Column &&o) noexcept;
     H5Column(const H5Column &) = delete;
+    // Appends n rows (n x row_elements values).
     void append(const T *values, std::size_t n);
     void append(T v) { append(&v, 1); }
     std::size_t size() const { return size_; }
+    std::size_t row_elements() const { return row_elements_; }
 
   private:
     hid_t set_ = -1;
     std::size_t size_ = 0;
+    std::size_t row_elements_ = 1;
 };
 
 extern template class H5Column<double>;

@@ -25,6 +25,11 @@ int main(int argc, char **argv) {
     run->add_option("--threads", options.threads, "OpenMP threads (default: every core)")->check(CLI::Range(1, 4096));
     run->add_flag("--force", options.force, "run even if dt is above the stable limit");
     run->add_flag("--overwrite", options.overwrite, "replace an existing results.h5");
+    CLI::App *resume = app.add_subcommand("resume", "continue an interrupted run from OUT/checkpoint.h5");
+    std::string resume_dir;
+    int resume_threads = 0;
+    resume->add_option("out", resume_dir, "the run's output folder")->required();
+    resume->add_option("--threads", resume_threads, "OpenMP threads (default: as the run was started)")->check(CLI::Range(1, 4096));
     CLI::App *validate = app.add_subcommand("validate", "check a case and print what it derives");
     add_common(validate);
     app.add_subcommand("keys", "list every case key with type, unit and default");
@@ -47,6 +52,7 @@ int main(int argc, char **argv) {
         aedem::print_keys();
         return 0;
     }
+    if (app.got_subcommand("resume")) return aedem::resume_run(resume_dir, resume_threads);
     if (app.got_subcommand("validate")) return aedem::validate_case(options);
     if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);
     return aedem::run_case(options);

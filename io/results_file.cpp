@@ -1,5 +1,9 @@
 #include "io/results_file.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 namespace aedem {
 
 namespace {
@@ -58,37 +62,213 @@ void write_specimen(H5File &f, const Scene &s) {
 
 } // namespace
 
-ResultsFile::ResultsFile(const std::string &path, const RunMetadata &meta, const Scene &scene) : file_(path) {
+ResultsFile::ResultsFile(const std::string &path, const RunMetadata &meta, const Scene &scene,
+                         const SnapshotContent &content)
+    : file_(path), content_(content) {
     write_parameters(file_, meta);
     write_specimen(file_, scene);
-    const std::pair<const char *, const char *> names[] = {
-        {"strain", "1"}, {"stress_top", "Pa"}, {"stress_bottom", "Pa"}, {"bonds_broken", "1"},
-        {"bond_strain_energy", "J"}, {"contact_strain_energy", "J"}, {"kinetic_energy", "J"},
-        {"platen_work", "J"}, {"bond_count", "1"}, {"contact_count", "1"}, {"cycle", "1"}, {"loading", "1"}};
-    for (const auto &[n, u] : names) add_series(n, u);
-    const std::string e = "/events/breaks/";
-    b_step_ = H5Column<std::int64_t>(file_, e + "step", "1");
-    b_time_ = H5Column<double>(file_, e + "time", "s");
-    b_bond_ = H5Column<std::uint32_t>(file_, e + "bond", "1");
-    b_i_ = H5Column<std::uint32_t>(file_, e + "i", "1");
-    b_j_ = H5Column<std::uint32_t>(file_, e + "j", "1");
-    b_x_ = H5Column<double>(file_, e + "x", "m");
-    b_y_ = H5Column<double>(file_, e + "y", "m");
-    b_z_ = H5Column<double>(file_, e + "z", "m");
-    b_mode_ = H5Column<std::uint8_t>(file_, e + "mode", "1");
-    file_.set_attribute(e + "mode", "legend", "0 tensile, 1 shear");
-    b_sigma_ = H5Column<double>(file_, e + "sigma", "Pa");
-    b_tau_ = H5Column<double>(file_, e + "tau", "Pa");
-    b_energy_ = H5Column<double>(file_, e + "energy", "J");
+    particle_count_ = scene.particles.size();
+    bond_count_ = scene.bonds.size() + scene.breaks.size();
+    open_columns(scene);
     set_status("running");
     file_.flush();
 }
 
-void ResultsFile::add_series(const std::string &name, const std::string &unit) {
-    const std::string g = "/observables/" + name + "/";
-    Series s{H5Column<std::int64_t>(file_, g + "step", "1"), H5Column<double>(file_, g + "time", "s"),
-             H5Column<double>(file_, g + "value", unit)};
-    series_.emplace(name, std::move(s));
+ResultsFile::ResultsFile(const std::string &path, const Scene &scene, const SnapshotContent &content,
+                         const ColumnSizes &sizes)
+    : file_(H5File::open_existing(path)), content_(content), reopen_(&sizes) {
+    particle_count_ = file_.read<std::uint32_t>("/particles/specimen/id").size();
+    bond_count_ = file_.read<std::uint32_t>("/bonds/id").size();
+    if (particle_count_ != scene.particles.size())
+        throw H5Error(fmt::format("{}: holds {} particles, the checkpoint {}", path, particle_count_, scene.particles.size()));
+    open_columns(scene);
+    for (const auto &[name, rows] : sizes)
+        if (!registry_.count(name)) throw H5Error(fmt::format("{}: the checkpoint names {}, which the run does not write", path, name));
+    reopen_ = nullptr;
+    breaks_written_ = b_step_.size();
+    if (content_.enabled) {
+        const auto step = file_.read<std::int64_t>("/particles/specimen/position/step");
+        const auto time = file_.read<double>("/particles/specimen/position/time");
+        const auto strain = file_.read<double>("/particles/specimen/strain/value");
+        std::vector<std::uint32_t> count;
+        if (content_.contacts) count = file_.read<std::uint32_t>("/contacts/count");
+        std::size_t offset = 0;
+        for (std::size_t k = 0; k < step.size(); ++k) {
+            SnapshotEntry e{step[k], time[k], strain[k], offset, content_.contacts ? count.at(k) : 0};
+            offset += e.contact_count;
+            snapshots_.push_back(e);
+        }
+    }
+    set_status("running (resumed)");
+    file_.flush();
+}
+
+template <class T>
+void ResultsFile::column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row) {
+    if (reopen_) {
+        const auto it = reopen_->find(path);
+        if (it == reopen_->end()) throw H5Error(fmt::format("the checkpoint does not record the column {}", path));
+        c = H5Column<T>::reopen(file_, path, it->second);
+    } else {
+        c = H5Column<T>(file_, path, unit, std::move(row));
+    }
+    registry_[path] = [&c] { return c.size(); };
+}
+
+template <class T>
+void ResultsFile::series(Series<T> &s, const std::string &group, const std::string &unit, std::vector<std::size_t> row) {
+    column(s.step, group + "/step", "1");
+    column(s.time, group + "/time", "s");
+    column(s.value, group + "/value", unit, std::move(row));
+}
+
+void ResultsFile::open_columns(const Scene &) {
+    content_.bonds = content_.bonds && bond_count_ > 0; // a granular scene has no bond series
+    const std::pair<const char *, const char *> names[] = {
+        {"strain", "1"}, {"stress_top", "Pa"}, {"stress_bottom", "Pa"}, {"bonds_broken", "1"},
+        {"bond_strain_energy", "J"}, {"contact_strain_energy", "J"}, {"kinetic_energy", "J"},
+        {"platen_work", "J"}, {"bond_count", "1"}, {"contact_count", "1"}, {"cycle", "1"}, {"loading", "1"}};
+    for (const auto &[n, u] : names) series(observables_[n], std::string("/observables/") + n, u);
+    const std::string e = "/events/breaks/";
+    column(b_step_, e + "step", "1");
+    column(b_time_, e + "time", "s");
+    column(b_bond_, e + "bond", "1");
+    column(b_i_, e + "i", "1");
+    column(b_j_, e + "j", "1");
+    column(b_x_, e + "x", "m");
+    column(b_y_, e + "y", "m");
+    column(b_z_, e + "z", "m");
+    column(b_mode_, e + "mode", "1");
+    if (!reopen_) file_.set_attribute(e + "mode", "legend", "0 tensile, 1 shear");
+    column(b_sigma_, e + "sigma", "Pa");
+    column(b_tau_, e + "tau", "Pa");
+    column(b_energy_, e + "energy", "J");
+    if (!content_.enabled) return;
+    const std::size_t n = particle_count_, b = bond_count_;
+    const std::string ps = "/particles/specimen/";
+    series(s_position_, ps + "position", "m", {n, 3});
+    series(s_velocity_, ps + "velocity", "m/s", {n, 3});
+    series(s_spin_, ps + "angular_velocity", "rad/s", {n, 3});
+    series(s_broken_bonds_, ps + "broken_bonds", "1", {n});
+    series(s_damage_, ps + "damage", "1", {n});
+    series(s_strain_, ps + "strain", "1");
+    if (content_.bonds) {
+        series(s_bond_fn_, "/bonds/normal_force", "N", {b});
+        series(s_bond_fs_, "/bonds/shear_force", "N", {b});
+        series(s_bond_damage_, "/bonds/damage", "1", {b});
+        series(s_bond_broken_, "/bonds/broken", "1", {b});
+    }
+    if (content_.contacts) {
+        column(c_step_, "/contacts/step", "1");
+        column(c_time_, "/contacts/time", "s");
+        column(c_count_, "/contacts/count", "1");
+        column(c_pairs_, "/contacts/pairs", "1", {2});
+        column(c_fn_, "/contacts/normal_force", "N");
+        column(c_ft_, "/contacts/tangential_force", "N");
+    }
+    if (!reopen_) {
+        file_.set_attribute(ps + "damage/value", "meaning", "broken bonds / bonds the particle had at the start");
+        file_.set_attribute(ps + "strain/value", "meaning", "platen strain of each snapshot");
+        if (content_.contacts) {
+            file_.set_attribute("/contacts/pairs", "meaning",
+                                "particle ids of the touching pairs of every snapshot, concatenated; snapshot k holds "
+                                "rows sum(count[:k]) .. sum(count[:k+1])");
+            file_.set_attribute("/contacts/normal_force", "meaning", "elastic normal force kn x overlap (dashpot excluded)");
+            file_.set_attribute("/contacts/tangential_force", "meaning", "magnitude of the tangential spring force");
+        }
+        if (content_.bonds) {
+            file_.set_attribute("/bonds/normal_force/value", "meaning", "transmitted normal force (1 - D) fn, compression positive; 0 once broken");
+            file_.set_attribute("/bonds/shear_force/value", "meaning", "magnitude of the transmitted shear force (1 - D) |fs|");
+        }
+    }
+}
+
+ColumnSizes ResultsFile::sizes() const {
+    ColumnSizes out;
+    for (const auto &[path, size] : registry_) out[path] = size();
+    return out;
+}
+
+template <class T>
+void ResultsFile::append_frame(Series<T> &s, std::int64_t step, double time, const std::vector<T> &v) {
+    s.step.append(step);
+    s.time.append(time);
+    s.value.append(v.data(), 1);
+}
+
+void ResultsFile::append_snapshot(const Scene &scene, double strain) {
+    if (!content_.enabled) return;
+    const ParticleStore &p = scene.particles;
+    const std::size_t n = p.size();
+    std::vector<std::size_t> index_of(n);
+    for (std::size_t i = 0; i < n; ++i) index_of[p.id[i]] = i;
+    std::vector<double> pos(3 * n), vel(3 * n), spin(3 * n), damage(n);
+    for (std::size_t id = 0; id < n; ++id) {
+        const std::size_t i = index_of[id];
+        pos[3 * id] = p.x[i]; pos[3 * id + 1] = p.y[i]; pos[3 * id + 2] = p.z[i];
+        vel[3 * id] = p.vx[i]; vel[3 * id + 1] = p.vy[i]; vel[3 * id + 2] = p.vz[i];
+        spin[3 * id] = p.wx[i]; spin[3 * id + 1] = p.wy[i]; spin[3 * id + 2] = p.wz[i];
+    }
+    std::vector<std::uint32_t> broken(n, 0), live(n, 0);
+    for (std::size_t k = 0; k < scene.breaks.size(); ++k) {
+        ++broken[scene.breaks[k].i];
+        ++broken[scene.breaks[k].j];
+    }
+    const BondStore &b = scene.bonds;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        ++live[p.id[b.i[k]]];
+        ++live[p.id[b.j[k]]];
+    }
+    for (std::size_t id = 0; id < n; ++id)
+        damage[id] = broken[id] ? static_cast<double>(broken[id]) / (broken[id] + live[id]) : 0.0;
+    const std::int64_t step = scene.step;
+    const double time = scene.time;
+    append_frame(s_position_, step, time, pos);
+    append_frame(s_velocity_, step, time, vel);
+    append_frame(s_spin_, step, time, spin);
+    append_frame(s_broken_bonds_, step, time, broken);
+    append_frame(s_damage_, step, time, damage);
+    append_frame(s_strain_, step, time, std::vector<double>{strain});
+    if (content_.bonds) {
+        // broken bonds have left the store: they stay at zero force, damage 1
+        std::vector<double> fn(bond_count_, 0.0), fs(bond_count_, 0.0), d(bond_count_, 1.0);
+        std::vector<std::uint8_t> gone(bond_count_, 1);
+        for (std::size_t k = 0; k < b.size(); ++k) {
+            const std::uint32_t id = b.id[k];
+            const double dk = scene.damage.damage(b.kappa[k]);
+            fn[id] = (1.0 - dk) * b.fn[k];
+            fs[id] = (1.0 - dk) * std::sqrt(b.fsx[k] * b.fsx[k] + b.fsy[k] * b.fsy[k] + b.fsz[k] * b.fsz[k]);
+            d[id] = dk;
+            gone[id] = 0;
+        }
+        append_frame(s_bond_fn_, step, time, fn);
+        append_frame(s_bond_fs_, step, time, fs);
+        append_frame(s_bond_damage_, step, time, d);
+        append_frame(s_bond_broken_, step, time, gone);
+    }
+    SnapshotEntry entry{step, time, strain, snapshots_.empty() ? 0 : snapshots_.back().contact_offset + snapshots_.back().contact_count, 0};
+    if (content_.contacts) {
+        const ContactStore &c = scene.contacts;
+        std::vector<std::uint32_t> pairs;
+        std::vector<double> fn, ft;
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const std::size_t i = c.i[k], j = c.j[k];
+            const double overlap = p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i));
+            if (overlap <= 0.0) continue;
+            pairs.push_back(p.id[i]);
+            pairs.push_back(p.id[j]);
+            fn.push_back(contact_normal_stiffness(scene.material.youngs_modulus, p.radius[i], p.radius[j]) * overlap);
+            ft.push_back(std::sqrt(c.fsx[k] * c.fsx[k] + c.fsy[k] * c.fsy[k] + c.fsz[k] * c.fsz[k]));
+        }
+        entry.contact_count = fn.size();
+        c_step_.append(step);
+        c_time_.append(time);
+        c_count_.append(static_cast<std::uint32_t>(fn.size()));
+        c_pairs_.append(pairs.data(), fn.size());
+        c_fn_.append(fn.data(), fn.size());
+        c_ft_.append(ft.data(), ft.size());
+    }
+    snapshots_.push_back(entry);
 }
 
 void ResultsFile::append(const Observables &o) {
@@ -99,7 +279,7 @@ void ResultsFile::append(const Observables &o) {
         {"platen_work", o.platen_work}, {"bond_count", o.bond_count}, {"contact_count", o.contact_count},
         {"cycle", o.cycle}, {"loading", o.loading}};
     for (const auto &[n, v] : values) {
-        Series &s = series_.at(n);
+        Series<double> &s = observables_.at(n);
         s.step.append(o.step);
         s.time.append(o.time);
         s.value.append(v);

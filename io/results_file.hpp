@@ -1,13 +1,20 @@
 #pragma once
 // OUT/results.h5 in H5MD conventions (layout documented in the README):
-// /h5md, /parameters, /particles/specimen, /connectivity/bonds,
-// /observables/<name>/{step,time,value}, /events/breaks/<column>.
+// /h5md, /parameters, /particles/specimen (constants and snapshot series),
+// /connectivity/bonds, /bonds (constants and snapshot series), /contacts
+// (snapshots, concatenated), /observables/<name>/{step,time,value},
+// /events/breaks/<column>.
+//
+// Every appendable column is registered by path, so a checkpoint can record
+// how many rows each held and a resumed run can cut the file back to them.
 #include "core/measurements.hpp"
 #include "io/h5_writer.hpp"
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace aedem {
 
@@ -19,28 +26,82 @@ struct RunMetadata {
     std::map<std::string, std::pair<double, std::string>> derived;
 };
 
+// What a snapshot holds besides the particles (SPEC: only what the case asks for).
+struct SnapshotContent {
+    bool enabled = false;  // any snapshot strains at all
+    bool bonds = true;
+    bool contacts = true;
+};
+
+// One written snapshot, as the XDMF sidecar needs it.
+struct SnapshotEntry {
+    std::int64_t step = 0;
+    double time = 0.0, strain = 0.0;
+    std::size_t contact_offset = 0, contact_count = 0;
+};
+
+// Rows held by every column, by dataset path.
+using ColumnSizes = std::map<std::string, std::size_t>;
+
 class ResultsFile {
   public:
-    ResultsFile(const std::string &path, const RunMetadata &meta, const Scene &scene);
+    // Creates the file (the caller has checked it may).
+    ResultsFile(const std::string &path, const RunMetadata &meta, const Scene &scene, const SnapshotContent &content);
+    // Reopens the results of an interrupted run and cuts every column back to
+    // `sizes` (what the checkpoint recorded).
+    ResultsFile(const std::string &path, const Scene &scene, const SnapshotContent &content, const ColumnSizes &sizes);
+    ResultsFile(const ResultsFile &) = delete;
+    ResultsFile &operator=(const ResultsFile &) = delete;
+
     void append(const Observables &o);
     // Appends the break records [written, log.size()).
     void append_breaks(const BreakLog &log);
+    // Particles (and bonds, contacts as configured) in id order; the scene's
+    // contacts must be synced.
+    void append_snapshot(const Scene &scene, double strain);
     void set_status(const std::string &status);
     void flush() { file_.flush(); }
 
+    ColumnSizes sizes() const;
+    const std::vector<SnapshotEntry> &snapshots() const { return snapshots_; }
+    const SnapshotContent &content() const { return content_; }
+    std::size_t particle_count() const { return particle_count_; }
+    std::size_t bond_count() const { return bond_count_; }
+    H5File &file() { return file_; }
+
   private:
-    struct Series {
+    template <class T> struct Series {
         H5Column<std::int64_t> step;
-        H5Column<double> time, value;
+        H5Column<double> time;
+        H5Column<T> value;
     };
-    void add_series(const std::string &name, const std::string &unit);
+    void open_columns(const Scene &scene);
+    template <class T> void column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
+    template <class T> void series(Series<T> &s, const std::string &group, const std::string &unit, std::vector<std::size_t> row = {});
+    template <class T> void append_frame(Series<T> &s, std::int64_t step, double time, const std::vector<T> &v);
+
     H5File file_;
-    std::map<std::string, Series> series_;
+    SnapshotContent content_;
+    const ColumnSizes *reopen_ = nullptr; // set while reopening
+    std::map<std::string, std::function<std::size_t()>> registry_;
+    std::size_t particle_count_ = 0, bond_count_ = 0;
+    std::vector<SnapshotEntry> snapshots_;
+
+    std::map<std::string, Series<double>> observables_;
     std::size_t breaks_written_ = 0;
     H5Column<std::int64_t> b_step_;
     H5Column<double> b_time_, b_x_, b_y_, b_z_, b_sigma_, b_tau_, b_energy_;
     H5Column<std::uint32_t> b_bond_, b_i_, b_j_;
     H5Column<std::uint8_t> b_mode_;
+
+    Series<double> s_position_, s_velocity_, s_spin_, s_damage_, s_strain_;
+    Series<std::uint32_t> s_broken_bonds_;
+    Series<double> s_bond_fn_, s_bond_fs_, s_bond_damage_;
+    Series<std::uint8_t> s_bond_broken_;
+    H5Column<std::int64_t> c_step_;
+    H5Column<double> c_time_;
+    H5Column<std::uint32_t> c_count_, c_pairs_;
+    H5Column<double> c_fn_, c_ft_;
 };
 
 } // namespace aedem

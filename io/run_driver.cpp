@@ -3,6 +3,9 @@
 #include "core/critical_timestep.hpp"
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
+#include "io/checkpoint.hpp"
+#include "io/sha256.hpp"
+#include "io/xdmf_writer.hpp"
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
 #include "io/progress.hpp"
@@ -14,6 +17,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -160,15 +164,33 @@ struct EnergyAudit {
     }
 };
 
-int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o, Kernel &kernel) {
+// Everything the loop writes to, and when.
+struct Outputs {
+    ResultsFile &results;
+    std::string folder;
+    std::vector<double> snapshot_strains; // ascending
+    bool xdmf = true;
+    std::int64_t checkpoint_steps = 0;    // 0: by steps never
+    double checkpoint_seconds = 0.0;      // 0: by time never
+    CheckpointIdentity identity;
+    double wall_before = 0.0;             // wall time of the run before a resume
+};
+
+std::string checkpoint_path(const std::string &folder) { return folder + "/checkpoint.h5"; }
+
+int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel, DriverState &state) {
     Scene &s = p.built.scene;
+    ResultsFile &results = out.results;
     const LoadFrame &frame = p.built.frame;
     const std::int64_t total = p.built.steps_to_end;
     const std::int64_t interval = p.config.integer("output.interval_steps");
     Progress progress(total, p.config.real("output.progress_seconds"));
-    EnergyAudit audit{rest_energy(s.particles), 0.0};
+    EnergyAudit audit{state.audit_initial, state.audit_external};
     LoadController controller(p.built.cycles);
+    controller.restore(state.controller);
     const bool cyclic = p.built.cyclic;
+    const auto start = std::chrono::steady_clock::now();
+    auto last_checkpoint = start;
     const auto sample = [&](const StepReport &r, std::int64_t step) {
         kernel.sync_contacts(s);
         Observables obs = measure(s, frame, r.motion.kinetic_energy, step);
@@ -178,6 +200,26 @@ int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o, Kernel
         results.append_breaks(s.breaks);
         results.flush();
     };
+    const auto checkpoint = [&] {
+        kernel.sync_contacts(s);
+        results.append_breaks(s.breaks);
+        results.flush();
+        state.audit_initial = audit.initial;
+        state.audit_external = audit.external;
+        state.controller = controller.state();
+        state.columns = results.sizes();
+        Checkpoint c{out.identity, state, kernel.save_state()};
+        c.identity.wall_seconds =
+            out.wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        write_checkpoint(checkpoint_path(out.folder), s, c);
+        last_checkpoint = std::chrono::steady_clock::now();
+    };
+    const auto snapshot_due = [&] {
+        return state.next_snapshot < out.snapshot_strains.size() &&
+               platen_strain(s, frame) >= out.snapshot_strains[state.next_snapshot];
+    };
+    // A run killed before its first timed checkpoint can still be resumed.
+    if (s.step == 0 && (out.checkpoint_steps > 0 || out.checkpoint_seconds > 0.0)) checkpoint();
     // A cyclic protocol decides when the test ends; `total` is then only an
     // estimate for the progress line, and a bound of 20 x it stops a runaway.
     while (cyclic ? !controller.done() && s.step < 20 * total : s.step < total) {
@@ -211,26 +253,46 @@ int stepping_loop(Prepared &p, ResultsFile &results, const RunOptions &o, Kernel
             return exit_instability;
         }
         if (sampled) sample(r, k);
+        if (snapshot_due()) {
+            kernel.sync_contacts(s);
+            results.append_snapshot(s, platen_strain(s, frame));
+            ++state.next_snapshot;
+            if (out.xdmf) write_xdmf(out.folder + "/results.xdmf", "results.h5", results);
+            results.flush();
+        }
         progress.update(s.step, platen_strain(s, frame));
         if (stop_requested.load()) {
+            checkpoint();
             results.set_status(fmt::format("interrupted at step {}", s.step));
-            results.append_breaks(s.breaks);
             results.flush();
-            fmt::print(stderr, "\naedem: interrupted at step {}; results.h5 is complete up to the last sample.\n", s.step);
+            fmt::print(stderr, "\naedem: interrupted at step {}; checkpoint written, continue with: aedem resume {}\n",
+                       s.step, out.folder);
             return exit_interrupted;
         }
+        const bool by_steps = out.checkpoint_steps > 0 && s.step % out.checkpoint_steps == 0;
+        const bool by_time = out.checkpoint_seconds > 0.0 &&
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+                                 out.checkpoint_seconds;
+        if (by_steps || by_time) checkpoint();
     }
     progress.finish(s.step, platen_strain(s, frame));
+    results.append_breaks(s.breaks);
     results.set_status("completed");
     results.flush();
     return exit_ok;
 }
 
-std::unique_ptr<Kernel> make_kernel(const CaseConfig &cfg, Scene &s) {
+// The kernel the case asks for; resuming, specialised as the saved one was
+// (a scene whose bonds have all broken still continues on the bonded variant).
+std::unique_ptr<Kernel> make_kernel(const CaseConfig &cfg, Scene &s, const KernelState *saved = nullptr) {
     if (cfg.text("integration.kernel") == "reference") return std::make_unique<reference::ReferenceKernel>();
     fast::FastOptions options;
     options.skin_ratio = cfg.real("integration.verlet_skin_ratio");
     options.reorder = cfg.boolean("integration.morton_reorder");
+    if (saved && saved->indices.count("features") && saved->indices.at("features").size() == 4) {
+        const std::vector<std::uint32_t> &f = saved->indices.at("features");
+        return fast::make_fast_kernel(s, fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0}, options);
+    }
     return fast::make_fast_kernel(s, options);
 }
 
@@ -247,6 +309,9 @@ template <class F> int guarded(F &&f) {
         fmt::print(stderr, "aedem: output error: {}\n", e.what());
         return exit_io_error;
     } catch (const std::filesystem::filesystem_error &e) {
+        fmt::print(stderr, "aedem: error: {}\n", e.what());
+        return exit_bad_input;
+    } catch (const std::invalid_argument &e) {
         fmt::print(stderr, "aedem: error: {}\n", e.what());
         return exit_bad_input;
     }
@@ -269,6 +334,70 @@ int validate_case(const RunOptions &o) {
     });
 }
 
+namespace {
+
+std::string join_lines(const std::vector<std::string> &v) {
+    std::string out;
+    for (const std::string &x : v) out += x + "\n";
+    return out;
+}
+std::vector<std::string> split_lines(const std::string &text) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        out.push_back(text.substr(start, end - start));
+        start = end + 1;
+    }
+    return out;
+}
+
+SnapshotContent snapshot_content(const CaseConfig &cfg) {
+    SnapshotContent c;
+    c.enabled = !cfg.reals("output.snapshot_strains").empty();
+    c.bonds = cfg.boolean("output.snapshot_bonds");
+    c.contacts = cfg.boolean("output.snapshot_contacts");
+    return c;
+}
+
+std::vector<double> snapshot_strains(const CaseConfig &cfg) {
+    std::vector<double> v = cfg.reals("output.snapshot_strains");
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
+// The loop with its outputs, and what happens after it (both run and resume).
+int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kernel &kernel, DriverState &state,
+                   const std::string &folder, CheckpointIdentity identity, double wall_before) {
+    Outputs out{results, folder, snapshot_strains(p.config), p.config.boolean("output.xdmf"),
+                p.config.integer("output.checkpoint_interval_steps"), 60.0 * p.config.real("output.checkpoint_minutes"),
+                std::move(identity), wall_before};
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+    Scene &s = p.built.scene;
+    const std::int64_t first = s.step;
+    const auto start = std::chrono::steady_clock::now();
+    const int code = stepping_loop(p, out, o, kernel, state);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::int64_t steps = s.step - first;
+    fmt::print("wall time       {:.2f} s ({:.1f} us per step over {} steps){}, {} breaks\n", wall,
+               steps ? 1e6 * wall / static_cast<double>(steps) : 0.0, steps,
+               wall_before > 0.0 ? fmt::format(", {:.2f} s before the resume", wall_before) : std::string(), s.breaks.size());
+    results.file().write_array("/parameters/wall_seconds_" + std::to_string(first), std::vector<double>{wall}, "s");
+    if (out.xdmf && snapshot_content(p.config).enabled) write_xdmf(folder + "/results.xdmf", "results.h5", results);
+    results.flush();
+    return code;
+}
+
+int after_run(const Prepared &p, const std::string &path, int code) {
+    if (code == exit_ok && p.config.boolean("output.ae_analysis"))
+        print_summary(analyze_results_file(path, analysis_settings(p.config)));
+    return code;
+}
+
+} // namespace
+
 int run_case(const RunOptions &o) {
     return guarded([&] {
         Prepared p = prepare(o);
@@ -286,6 +415,7 @@ int run_case(const RunOptions &o) {
         const std::string path = folder + "/results.h5";
         if (std::filesystem::exists(path) && !o.overwrite)
             throw CaseError(fmt::format("{}: exists; pass --overwrite to replace it", path));
+        std::filesystem::remove(checkpoint_path(folder)); // belongs to the results being replaced
         omp_set_num_threads(o.threads);
         print_derived(p);
         fmt::print("output          {}\n", path);
@@ -296,19 +426,58 @@ int run_case(const RunOptions &o) {
         std::fflush(stdout);
         RunMetadata meta = metadata(p, o);
         meta.kernel = kernel->name();
+        CheckpointIdentity identity{version_string, p.config.path(), sha256_hex(p.config.case_text()),
+                                    join_lines(o.sets), kernel->name(), o.threads, p.built.seed, 0, 0.0};
+        DriverState state;
+        state.audit_initial = rest_energy(s.particles);
         int code = exit_ok;
         {
-            ResultsFile results(path, meta, s);
-            std::signal(SIGINT, on_stop_signal);
-            std::signal(SIGTERM, on_stop_signal);
-            const auto start = std::chrono::steady_clock::now();
-            code = stepping_loop(p, results, o, *kernel);
-            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            fmt::print("wall time       {:.2f} s ({:.1f} us per step), {} breaks\n", wall,
-                       s.step ? 1e6 * wall / static_cast<double>(s.step) : 0.0, s.breaks.size());
+            ResultsFile results(path, meta, s, snapshot_content(p.config));
+            code = run_and_finish(p, results, o, *kernel, state, folder, identity, 0.0);
         }
-        if (p.config.boolean("output.ae_analysis")) print_summary(analyze_results_file(path, analysis_settings(p.config)));
-        return code;
+        return after_run(p, path, code);
+    });
+}
+
+int resume_run(const std::string &folder, int threads_override) {
+    return guarded([&] {
+        const std::string cpath = checkpoint_path(folder);
+        const std::string path = folder + "/results.h5";
+        if (!std::filesystem::exists(cpath))
+            throw CaseError(fmt::format("{}: no checkpoint (the run finished, or never wrote one)", cpath));
+        if (!std::filesystem::exists(path)) throw CaseError(fmt::format("{}: missing; nothing to resume", path));
+        const Checkpoint saved = read_checkpoint(cpath);
+        RunOptions o;
+        o.case_path = saved.identity.case_path;
+        o.sets = split_lines(saved.identity.overrides);
+        o.threads = threads_override > 0 ? static_cast<int>(threads_override) : static_cast<int>(saved.identity.threads);
+        o.argv = "aedem resume " + folder;
+        o.force = true; // the dt was accepted when the run started
+        Prepared p = prepare(o);
+        if (sha256_hex(p.config.case_text()) != saved.identity.case_sha256)
+            throw CaseError(fmt::format("{}: the case file changed since the run started (sha256 differs); "
+                                        "restore it or start a new run", p.config.path()));
+        if (saved.identity.version != version_string)
+            fmt::print(stderr, "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
+                               "guaranteed to be bitwise identical\n", saved.identity.version, version_string);
+        if (o.threads != saved.identity.threads)
+            fmt::print(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only\n",
+                       saved.identity.threads, o.threads);
+        Scene &s = p.built.scene;
+        Checkpoint c = read_checkpoint(cpath, &s);
+        omp_set_num_threads(o.threads);
+        std::unique_ptr<Kernel> kernel = make_kernel(p.config, s, &c.kernel);
+        kernel->restore_state(s, c.kernel);
+        fmt::print("resuming        {} at step {} of {} ({} breaks so far)\n", folder, s.step, p.built.steps_to_end,
+                   s.breaks.size());
+        fmt::print("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
+        std::fflush(stdout);
+        int code = exit_ok;
+        {
+            ResultsFile results(path, s, snapshot_content(p.config), c.state.columns);
+            code = run_and_finish(p, results, o, *kernel, c.state, folder, c.identity, c.identity.wall_seconds);
+        }
+        return after_run(p, path, code);
     });
 }
 

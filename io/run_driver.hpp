@@ -20,6 +20,9 @@ struct RunOptions {
 };
 
 int run_case(const RunOptions &options);
+// `aedem resume OUT`: continues the run whose checkpoint is OUT/checkpoint.h5
+// (threads: 0 = as the run was started).
+int resume_run(const std::string &folder, int threads);
 struct AnalysisSettings;
 // `aedem analyze`: a results.h5 (in place) or a laboratory catalogue CSV (into OUT/analysis.h5).
 int analyze(const std::string &input, const std::string &out_dir, const AnalysisSettings &settings);

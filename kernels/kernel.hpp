@@ -4,10 +4,20 @@
 #include "core/leapfrog.hpp"
 #include "core/scene.hpp"
 
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace aedem {
+
+// A kernel's own state that a bitwise continuation needs (neighbour lists and
+// their springs), as named arrays a checkpoint stores as they are.
+struct KernelState {
+    std::map<std::string, std::vector<double>> reals;
+    std::map<std::string, std::vector<std::uint32_t>> indices;
+};
 
 struct StepReport {
     LeapfrogResult motion;
@@ -26,6 +36,10 @@ class Kernel {
     // contacts (canonical form: touching pairs only), for output and checks.
     virtual void sync_contacts(Scene &scene) = 0;
     virtual std::string name() const = 0;
+    // Checkpoints: what the kernel keeps between steps besides the scene, and
+    // putting it back into a kernel made for the restored scene.
+    virtual KernelState save_state() const { return {}; }
+    virtual void restore_state(const Scene &, const KernelState &) {}
 };
 
 } // namespace aedem

@@ -60,6 +60,8 @@ class FastKernel final : public Kernel {
     }
 
     void sync_contacts(Scene &s) override;
+    KernelState save_state() const override;
+    void restore_state(const Scene &s, const KernelState &state) override;
 
     std::string name() const override {
         return std::string("fast[") + (Bonds ? "bonds," : "") + (Rotation ? "rotation," : "") +

@@ -1,0 +1,301 @@
+#include "io/checkpoint.hpp"
+
+#include "io/h5_writer.hpp"
+
+#include <fmt/format.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+namespace aedem {
+
+namespace {
+
+template <class V> std::vector<typename V::value_type> plain(const V &v) { return {v.begin(), v.end()}; }
+
+template <class T, class V> void load(const H5File &f, const std::string &path, V &out, std::size_t expected) {
+    const std::vector<T> data = f.read<T>(path);
+    if (data.size() != expected)
+        throw H5Error(fmt::format("checkpoint: {} holds {} values, {} expected", path, data.size(), expected));
+    out.assign(data.begin(), data.end());
+}
+
+double scalar(const H5File &f, const std::string &path) {
+    const std::vector<double> v = f.read<double>(path);
+    if (v.size() != 1) throw H5Error(fmt::format("checkpoint: {} is not a scalar", path));
+    return v[0];
+}
+std::int64_t integer(const H5File &f, const std::string &path) {
+    const std::vector<std::int64_t> v = f.read<std::int64_t>(path);
+    if (v.size() != 1) throw H5Error(fmt::format("checkpoint: {} is not a scalar", path));
+    return v[0];
+}
+
+std::vector<std::string> lines(const std::string &text) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        const std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) throw H5Error("checkpoint: a name list does not end with a newline");
+        const std::string name = text.substr(start, end - start);
+        if (name.empty() || name.find('/') != std::string::npos || name.find('.') == 0)
+            throw H5Error("checkpoint: a name list holds an invalid name");
+        out.push_back(name);
+        start = end + 1;
+    }
+    return out;
+}
+
+void fsync_path(const std::string &path, bool directory) {
+    const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+    if (fd < 0) throw H5Error(fmt::format("{}: cannot open to sync", path));
+    const int rc = ::fsync(fd);
+    ::close(fd);
+    if (rc != 0 && !directory) throw H5Error(fmt::format("{}: fsync failed", path));
+}
+
+#define AEDEM_PARTICLE_REALS(X)                                                                              \
+    X(x) X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(fx) X(fy) X(fz) X(tx) X(ty) X(tz) X(radius) X(mass) \
+        X(inv_mass) X(inv_inertia)
+#define AEDEM_BOND_REALS(X)                                                                                       \
+    X(rest_distance) X(disk_radius) X(kn) X(ks) X(k_twist) X(k_bend) X(tensile_strength) X(shear_strength) X(fn) \
+        X(fsx) X(fsy) X(fsz) X(mn) X(msx) X(msy) X(msz) X(kappa)
+
+void write_scene(H5File &f, const Scene &s) {
+    const ParticleStore &p = s.particles;
+#define W(name) f.write_array("/particles/" #name, plain(p.name), "");
+    AEDEM_PARTICLE_REALS(W)
+#undef W
+    f.write_array("/particles/motion", plain(p.motion), "1");
+    f.write_array("/particles/id", plain(p.id), "1");
+    const BondStore &b = s.bonds;
+#define W(name) f.write_array("/bonds/" #name, plain(b.name), "");
+    AEDEM_BOND_REALS(W)
+#undef W
+    f.write_array("/bonds/i", plain(b.i), "1");
+    f.write_array("/bonds/j", plain(b.j), "1");
+    f.write_array("/bonds/id", plain(b.id), "1");
+    const ContactStore &c = s.contacts;
+    f.write_array("/contacts/i", plain(c.i), "1");
+    f.write_array("/contacts/j", plain(c.j), "1");
+    f.write_array("/contacts/fsx", plain(c.fsx), "N");
+    f.write_array("/contacts/fsy", plain(c.fsy), "N");
+    f.write_array("/contacts/fsz", plain(c.fsz), "N");
+    for (std::size_t k = 0; k < s.platens.size(); ++k) {
+        const Platen &pl = s.platens[k];
+        const std::string g = fmt::format("/platens/{}/", k);
+        f.write_array(g + "velocity", std::vector<double>{pl.velocity.x, pl.velocity.y, pl.velocity.z}, "m/s");
+        f.write_array(g + "travel", std::vector<double>{pl.travel.x, pl.travel.y, pl.travel.z}, "m");
+        f.write_array(g + "force", std::vector<double>{pl.force_on_particles.x, pl.force_on_particles.y, pl.force_on_particles.z}, "N");
+        f.write_array(g + "work", std::vector<double>{pl.work}, "J");
+        f.write_array(g + "contact_particle", plain(pl.contacts.particle), "1");
+        f.write_array(g + "contact_fsx", plain(pl.contacts.fsx), "N");
+        f.write_array(g + "contact_fsy", plain(pl.contacts.fsy), "N");
+        f.write_array(g + "contact_fsz", plain(pl.contacts.fsz), "N");
+    }
+    f.write_array("/clock/step", std::vector<std::int64_t>{s.step}, "1");
+    f.write_array("/clock/time", std::vector<double>{s.time}, "s");
+    f.write_array("/clock/dt", std::vector<double>{s.dt}, "s");
+    const std::size_t n = s.breaks.size();
+    std::vector<std::int64_t> step(n);
+    std::vector<double> time(n), x(n), y(n), z(n), sigma(n), tau(n), energy(n);
+    std::vector<std::uint32_t> bond(n), bi(n), bj(n);
+    std::vector<std::uint8_t> mode(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const BreakRecord &r = s.breaks[k];
+        step[k] = r.step; time[k] = r.time; bond[k] = r.bond; bi[k] = r.i; bj[k] = r.j;
+        x[k] = r.x; y[k] = r.y; z[k] = r.z; mode[k] = static_cast<std::uint8_t>(r.mode);
+        sigma[k] = r.sigma; tau[k] = r.tau; energy[k] = r.energy;
+    }
+    f.write_array("/breaks/step", step, "1");
+    f.write_array("/breaks/time", time, "s");
+    f.write_array("/breaks/bond", bond, "1");
+    f.write_array("/breaks/i", bi, "1");
+    f.write_array("/breaks/j", bj, "1");
+    f.write_array("/breaks/x", x, "m");
+    f.write_array("/breaks/y", y, "m");
+    f.write_array("/breaks/z", z, "m");
+    f.write_array("/breaks/mode", mode, "1");
+    f.write_array("/breaks/sigma", sigma, "Pa");
+    f.write_array("/breaks/tau", tau, "Pa");
+    f.write_array("/breaks/energy", energy, "J");
+}
+
+void read_scene(const H5File &f, Scene &s) {
+    ParticleStore &p = s.particles;
+    const std::size_t n = f.read<std::uint32_t>("/particles/id").size();
+    if (n != p.size()) throw H5Error(fmt::format("checkpoint: {} particles, the case builds {}", n, p.size()));
+#define R(name) load<double>(f, "/particles/" #name, p.name, n);
+    AEDEM_PARTICLE_REALS(R)
+#undef R
+    load<std::uint8_t>(f, "/particles/motion", p.motion, n);
+    load<std::uint32_t>(f, "/particles/id", p.id, n);
+    std::vector<char> seen(n, 0);
+    for (std::uint32_t id : p.id) {
+        if (id >= n || seen[id]) throw H5Error("checkpoint: /particles/id is not a permutation of 0..N-1");
+        seen[id] = 1;
+    }
+    BondStore &b = s.bonds;
+    const std::size_t nb = f.read<std::uint32_t>("/bonds/id").size();
+    const std::size_t breaks = f.read<std::int64_t>("/breaks/step").size();
+    if (nb + breaks != s.breaks.capacity())
+        throw H5Error(fmt::format("checkpoint: {} bonds + {} breaks, the case builds {} bonds", nb, breaks, s.breaks.capacity()));
+#define R(name) load<double>(f, "/bonds/" #name, b.name, nb);
+    AEDEM_BOND_REALS(R)
+#undef R
+    load<std::uint32_t>(f, "/bonds/i", b.i, nb);
+    load<std::uint32_t>(f, "/bonds/j", b.j, nb);
+    load<std::uint32_t>(f, "/bonds/id", b.id, nb);
+    for (std::size_t k = 0; k < nb; ++k)
+        if (b.i[k] >= n || b.j[k] >= n || b.id[k] >= s.breaks.capacity())
+            throw H5Error("checkpoint: a bond refers to a particle or id out of range");
+    ContactStore &c = s.contacts;
+    const std::size_t nc = f.read<std::uint32_t>("/contacts/i").size();
+    load<std::uint32_t>(f, "/contacts/i", c.i, nc);
+    load<std::uint32_t>(f, "/contacts/j", c.j, nc);
+    load<double>(f, "/contacts/fsx", c.fsx, nc);
+    load<double>(f, "/contacts/fsy", c.fsy, nc);
+    load<double>(f, "/contacts/fsz", c.fsz, nc);
+    for (std::size_t k = 0; k < nc; ++k)
+        if (c.i[k] >= n || c.j[k] >= n || c.i[k] >= c.j[k]) throw H5Error("checkpoint: a contact pair is out of range or unordered");
+    for (std::size_t k = 0; k < s.platens.size(); ++k) {
+        Platen &pl = s.platens[k];
+        const std::string g = fmt::format("/platens/{}/", k);
+        std::vector<double> v;
+        load<double>(f, g + "velocity", v, 3);
+        pl.velocity = {v[0], v[1], v[2]};
+        load<double>(f, g + "travel", v, 3);
+        pl.travel = {v[0], v[1], v[2]};
+        load<double>(f, g + "force", v, 3);
+        pl.force_on_particles = {v[0], v[1], v[2]};
+        pl.work = scalar(f, g + "work");
+        const std::size_t m = f.read<std::uint32_t>(g + "contact_particle").size();
+        load<std::uint32_t>(f, g + "contact_particle", pl.contacts.particle, m);
+        load<double>(f, g + "contact_fsx", pl.contacts.fsx, m);
+        load<double>(f, g + "contact_fsy", pl.contacts.fsy, m);
+        load<double>(f, g + "contact_fsz", pl.contacts.fsz, m);
+        for (std::uint32_t q : pl.contacts.particle)
+            if (q >= n) throw H5Error("checkpoint: a platen contact refers to a particle out of range");
+    }
+    if (f.exists(fmt::format("/platens/{}", s.platens.size())))
+        throw H5Error("checkpoint: more platens than the case builds");
+    s.step = integer(f, "/clock/step");
+    s.time = scalar(f, "/clock/time");
+    if (scalar(f, "/clock/dt") != s.dt) throw H5Error("checkpoint: the time step differs from the case's");
+    std::vector<std::int64_t> step;
+    std::vector<double> time, x, y, z, sigma, tau, energy;
+    std::vector<std::uint32_t> bond, bi, bj;
+    std::vector<std::uint8_t> mode;
+    load<std::int64_t>(f, "/breaks/step", step, breaks);
+    load<double>(f, "/breaks/time", time, breaks);
+    load<std::uint32_t>(f, "/breaks/bond", bond, breaks);
+    load<std::uint32_t>(f, "/breaks/i", bi, breaks);
+    load<std::uint32_t>(f, "/breaks/j", bj, breaks);
+    load<double>(f, "/breaks/x", x, breaks);
+    load<double>(f, "/breaks/y", y, breaks);
+    load<double>(f, "/breaks/z", z, breaks);
+    load<std::uint8_t>(f, "/breaks/mode", mode, breaks);
+    load<double>(f, "/breaks/sigma", sigma, breaks);
+    load<double>(f, "/breaks/tau", tau, breaks);
+    load<double>(f, "/breaks/energy", energy, breaks);
+    std::vector<BreakRecord> records(breaks);
+    for (std::size_t k = 0; k < breaks; ++k) {
+        if (bi[k] >= n || bj[k] >= n || mode[k] > 1) throw H5Error("checkpoint: a break record is out of range");
+        records[k] = BreakRecord{step[k], time[k], bond[k], bi[k], bj[k], x[k], y[k], z[k],
+                                 static_cast<BreakMode>(mode[k]), sigma[k], tau[k], energy[k]};
+    }
+    s.breaks.restore(records);
+}
+
+} // namespace
+
+void write_checkpoint(const std::string &path, const Scene &scene, const Checkpoint &c) {
+    const std::string tmp = path + ".tmp";
+    {
+        H5File f(tmp);
+        const CheckpointIdentity &id = c.identity;
+        f.write_text("/identity/version", id.version);
+        f.write_text("/identity/case_path", id.case_path);
+        f.write_text("/identity/case_sha256", id.case_sha256);
+        f.write_text("/identity/overrides", id.overrides);
+        f.write_text("/identity/kernel", id.kernel);
+        f.write_array("/identity/threads", std::vector<std::int64_t>{id.threads}, "1");
+        f.write_array("/identity/seed", std::vector<std::int64_t>{static_cast<std::int64_t>(id.seed)}, "1");
+        f.write_array("/identity/step", std::vector<std::int64_t>{scene.step}, "1");
+        f.write_array("/identity/wall_seconds", std::vector<double>{id.wall_seconds}, "s");
+        const DriverState &d = c.state;
+        f.write_array("/driver/audit", std::vector<double>{d.audit_initial, d.audit_external}, "J");
+        f.write_array("/driver/controller", std::vector<double>{static_cast<double>(d.controller.cycle),
+                                                                 d.controller.unloading ? 1.0 : 0.0,
+                                                                 d.controller.done ? 1.0 : 0.0,
+                                                                 d.controller.leg_peak_stress}, "");
+        f.write_array("/driver/next_snapshot", std::vector<std::int64_t>{static_cast<std::int64_t>(d.next_snapshot)}, "1");
+        std::string names;
+        std::vector<std::int64_t> rows;
+        for (const auto &[name, size] : d.columns) {
+            names += name + "\n";
+            rows.push_back(static_cast<std::int64_t>(size));
+        }
+        f.write_text("/driver/column_names", names);
+        f.write_array("/driver/column_rows", rows, "1");
+        write_scene(f, scene);
+        std::string reals, indices;
+        for (const auto &[name, v] : c.kernel.reals) {
+            reals += name + "\n";
+            f.write_array("/kernel/reals/" + name, v, "");
+        }
+        for (const auto &[name, v] : c.kernel.indices) {
+            indices += name + "\n";
+            f.write_array("/kernel/indices/" + name, v, "1");
+        }
+        f.write_text("/kernel/real_names", reals);
+        f.write_text("/kernel/index_names", indices);
+        f.flush();
+    }
+    fsync_path(tmp, false);
+    std::filesystem::rename(tmp, path);
+    fsync_path(std::filesystem::path(path).parent_path().empty() ? "." : std::filesystem::path(path).parent_path().string(), true);
+}
+
+Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
+    const H5File f = H5File::open_read_only(path);
+    Checkpoint c;
+    CheckpointIdentity &id = c.identity;
+    id.version = f.read_text("/identity/version");
+    id.case_path = f.read_text("/identity/case_path");
+    id.case_sha256 = f.read_text("/identity/case_sha256");
+    id.overrides = f.read_text("/identity/overrides");
+    id.kernel = f.read_text("/identity/kernel");
+    id.threads = integer(f, "/identity/threads");
+    id.seed = static_cast<std::uint64_t>(integer(f, "/identity/seed"));
+    id.step = integer(f, "/identity/step");
+    id.wall_seconds = scalar(f, "/identity/wall_seconds");
+    DriverState &d = c.state;
+    const std::vector<double> audit = f.read<double>("/driver/audit");
+    const std::vector<double> ctl = f.read<double>("/driver/controller");
+    if (audit.size() != 2 || ctl.size() != 4) throw H5Error("checkpoint: /driver is malformed");
+    d.audit_initial = audit[0];
+    d.audit_external = audit[1];
+    d.controller = LoadController::State{static_cast<int>(ctl[0]), ctl[1] != 0.0, ctl[2] != 0.0, ctl[3]};
+    d.next_snapshot = static_cast<std::uint64_t>(integer(f, "/driver/next_snapshot"));
+    const std::string names = f.read_text("/driver/column_names");
+    const std::vector<std::int64_t> rows = f.read<std::int64_t>("/driver/column_rows");
+    std::size_t start = 0, k = 0;
+    while (start < names.size()) {
+        const std::size_t end = names.find('\n', start);
+        if (end == std::string::npos || k >= rows.size() || rows[k] < 0) throw H5Error("checkpoint: /driver/column_* are malformed");
+        d.columns[names.substr(start, end - start)] = static_cast<std::size_t>(rows[k++]);
+        start = end + 1;
+    }
+    if (k != rows.size()) throw H5Error("checkpoint: /driver/column_* are malformed");
+    for (const std::string &name : lines(f.read_text("/kernel/real_names")))
+        c.kernel.reals[name] = f.read<double>("/kernel/reals/" + name);
+    for (const std::string &name : lines(f.read_text("/kernel/index_names")))
+        c.kernel.indices[name] = f.read<std::uint32_t>("/kernel/indices/" + name);
+    if (scene) read_scene(f, *scene);
+    return c;
+}
+
+} // namespace aedem

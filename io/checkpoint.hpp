@@ -1,0 +1,50 @@
+#pragma once
+// OUT/checkpoint.h5: everything a run needs to continue bitwise-identically
+// (particle arrays in their current order with half-step velocities, bonds
+// with their damage state, contact and platen springs, the break log, the
+// loading protocol's state and how many rows each results.h5 column held).
+// Written atomically: a temporary file, fsync, rename, fsync of the folder,
+// so a kill at any moment leaves either the previous checkpoint or the new one.
+//
+// The kernel's own state (its neighbour list with the springs, in its order)
+// is saved too, so writing a checkpoint does not perturb the run: a run with
+// checkpoints is bitwise the run without them.
+#include "core/loading_protocol.hpp"
+#include "core/scene.hpp"
+#include "io/results_file.hpp"
+#include "kernels/kernel.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace aedem {
+
+// The run driver's own state besides the scene.
+struct DriverState {
+    double audit_initial = 0.0, audit_external = 0.0; // the energy audit's counters (J)
+    LoadController::State controller;
+    std::uint64_t next_snapshot = 0;                   // index into output.snapshot_strains
+    ColumnSizes columns;                               // results.h5 rows at the checkpoint
+};
+
+// What a resumed run checks it is continuing.
+struct CheckpointIdentity {
+    std::string version, case_path, case_sha256, overrides, kernel;
+    std::int64_t threads = 1;
+    std::uint64_t seed = 0;
+    std::int64_t step = 0;
+    double wall_seconds = 0.0; // run time spent up to the checkpoint
+};
+
+struct Checkpoint {
+    CheckpointIdentity identity;
+    DriverState state;
+    KernelState kernel;
+};
+
+void write_checkpoint(const std::string &path, const Scene &scene, const Checkpoint &checkpoint);
+// Reads identity and driver state; with a scene, also replaces its dynamic
+// state (the scene must have been built from the same case: counts are checked).
+Checkpoint read_checkpoint(const std::string &path, Scene *scene = nullptr);
+
+} // namespace aedem
