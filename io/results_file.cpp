@@ -18,6 +18,7 @@ void write_parameters(H5File &f, const RunMetadata &m) {
     f.set_attribute("/h5md/author", "name", "aedem user");
     f.write_text("/parameters/case_file", m.case_path);
     f.write_text("/parameters/case_text", m.case_text);
+    f.write_text("/parameters/case_sha256", m.case_sha256);
     f.write_text("/parameters/resolved_config", m.resolved_config);
     f.write_text("/parameters/version", m.version);
     f.write_text("/parameters/argv", m.argv);

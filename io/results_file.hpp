@@ -19,7 +19,7 @@
 namespace aedem {
 
 struct RunMetadata {
-    std::string case_path, case_text, resolved_config, version, argv, kernel;
+    std::string case_path, case_text, case_sha256, resolved_config, version, argv, kernel;
     std::uint64_t seed = 0;
     int threads = 1;
     // derived quantities, name -> (value, unit)

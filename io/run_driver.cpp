@@ -106,6 +106,7 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     RunMetadata m;
     m.case_path = p.config.path();
     m.case_text = p.config.case_text();
+    m.case_sha256 = sha256_hex(m.case_text);
     m.resolved_config = p.config.resolved_toml();
     m.version = version_string;
     m.argv = o.argv;

@@ -55,7 +55,7 @@ void write_xdmf(const std::string &xdmf_path, const std::string &h5, const Resul
     const std::string ps = "/particles/specimen/";
     std::string out = R"(<?xml version="1.0" ?>
 <!-- written by aedem; the data live in results.h5 (H5MD layout, see the README) -->
-<Xdmf Version="3.0" xmlns:xi="http://www.w3.org/2001/XInclude">
+<Xdmf Version="2.0">
   <Domain>
     <Grid Name="aedem" GridType="Collection" CollectionType="Temporal">
 )";

@@ -1,5 +1,5 @@
 #pragma once
-// OUT/results.xdmf: an XDMF 3 sidecar that points into results.h5 so that
+// OUT/results.xdmf: an XDMF 2 sidecar that points into results.h5 so that
 // ParaView opens the run directly: per snapshot, the particles as points
 // (radius, velocity, damage), the bonds and the touching contacts (force
 // chains) as lines with their forces, in a temporal collection.

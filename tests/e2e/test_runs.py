@@ -69,7 +69,7 @@ def test_refusal(binary, tmp):
 DOCUMENTED = {
     "parameters/case_text": "text", "parameters/case_file": "text", "parameters/resolved_config": "text",
     "parameters/version": "text", "parameters/argv": "text", "parameters/kernel": "text",
-    "parameters/seed": "1", "parameters/threads": "1",
+    "parameters/seed": "1", "parameters/threads": "1", "parameters/case_sha256": "text",
     "parameters/derived/particle_count": "1", "parameters/derived/bond_count": "1",
     "parameters/derived/dt": "s", "parameters/derived/dt_critical": "s",
     "particles/specimen/id": "1", "particles/specimen/radius": "m", "particles/specimen/mass": "kg",
@@ -273,6 +273,169 @@ def test_kaiser_cyclic(binary, tmp):
         check(np.all(prev > 0) and prev[1] >= prev[0], "previous maxima")
         check(f["analysis/felicity/events_on_leg"][1] > 0, "AE on the second reload")
         print(f"cyclic: Felicity ratios {fr}, previous maxima {prev / 1e6} MPa")
+
+
+SNAPSHOT_SERIES = {"particles/specimen/position": ("m", 3), "particles/specimen/velocity": ("m/s", 3),
+                   "particles/specimen/angular_velocity": ("rad/s", 3), "particles/specimen/damage": ("1", 1),
+                   "particles/specimen/broken_bonds": ("1", 1), "bonds/normal_force": ("N", 1),
+                   "bonds/shear_force": ("N", 1), "bonds/damage": ("1", 1), "bonds/broken": ("1", 1)}
+SNAP_ARGS = ("--set", "loading.final_strain=0.005", "--set", "output.snapshot_strains=[0.001, 0.003, 0.0045]",
+             "--set", "bonds.tensile_strength_mean=40e6", "--set", "bonds.shear_strength_mean=40e6")
+
+
+def xdmf_references(xdmf):
+    """(file, dataset, dims) of every HDF DataItem in an XDMF file."""
+    import xml.etree.ElementTree as ET
+    out = []
+    for item in ET.parse(xdmf).getroot().iter("DataItem"):
+        if item.get("Format") == "HDF":
+            name, dataset = item.text.strip().split(":", 1)
+            out.append((name, dataset, tuple(int(d) for d in item.get("Dimensions").split())))
+    return out
+
+
+def test_snapshots(binary, tmp):
+    """Snapshots at the listed strains: particle, bond and contact series with units, and an XDMF sidecar whose
+    every HDF reference resolves to a dataset of the stated shape."""
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, *SNAP_ARGS)
+    check(code == 0, err)
+    path = os.path.join(tmp, "results.h5")
+    with h5py.File(path, "r") as f:
+        n, nb = len(f["particles/specimen/id"]), len(f["connectivity/bonds"])
+        strains = f["particles/specimen/strain/value"][()]
+        check(len(strains) == 3, f"{len(strains)} snapshots")
+        for want, got in zip([0.001, 0.003, 0.0045], strains):
+            check(want <= got < want + 1e-5, f"snapshot at strain {got} for {want}")
+        for group, (u, cols) in SNAPSHOT_SERIES.items():
+            v = f[group + "/value"]
+            width = n if group.startswith("particles") else nb
+            check(v.shape == ((3, width, 3) if cols == 3 else (3, width)), f"{group}: shape {v.shape}")
+            check(unit(v) == u and unit(f[group + "/step"]) == "1" and unit(f[group + "/time"]) == "s", group)
+        # the snapshot's positions are the particles' (id order): the first one lies near the initial packing
+        p0 = f["particles/specimen/initial_position"][()]
+        check(np.abs(f["particles/specimen/position/value"][0] - p0).max() < 1e-4, "positions not in id order")
+        broken = f["bonds/broken/value"][()]
+        n_breaks_by_step = [np.sum(f["events/breaks/step"][()] < s) for s in f["bonds/broken/step"][()]]
+        check([int(b.sum()) for b in broken] == n_breaks_by_step, "bond broken flags do not match the break log")
+        check(np.all(f["bonds/normal_force/value"][()][broken == 1] == 0), "a broken bond carries force")
+        count = f["contacts/count"][()]
+        check(len(count) == 3 and count.sum() == len(f["contacts/pairs"]), "contact snapshot counts")
+        check(np.all(f["contacts/normal_force"][()] > 0), "contacts are touching pairs")
+        check(unit(f["contacts/normal_force"]) == "N" and unit(f["contacts/pairs"]) == "1", "contact units")
+        refs = xdmf_references(os.path.join(tmp, "results.xdmf"))
+        check(len(refs) > 20, f"{len(refs)} references in the XDMF")
+        for name, dataset, dims in refs:
+            check(name == "results.h5", name)
+            check(f[dataset].shape == dims, f"{dataset}: XDMF says {dims}, file has {f[dataset].shape}")
+        print(f"snapshots at strains {strains}; {n} particles, {nb} bonds, contacts per snapshot {count}; "
+              f"{len(refs)} XDMF references resolved")
+
+
+def test_paraview_xdmf(binary, tmp):
+    """ParaView (pvbatch under xvfb-run) opens results.xdmf, reads point and line counts and a field, renders a PNG."""
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, *SNAP_ARGS)
+    check(code == 0, err)
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        n, nb = len(f["particles/specimen/id"]), len(f["connectivity/bonds"])
+        contacts = int(f["contacts/count"][-1])
+        damage_max = float(f["particles/specimen/damage/value"][-1].max())
+    png = os.path.join(tmp, "paraview.png")
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paraview_open.py")
+    p = subprocess.run(["xvfb-run", "-a", "pvbatch", script, os.path.join(tmp, "results.xdmf"), png],
+                       capture_output=True, text=True, timeout=300)
+    lines = [l for l in p.stdout.splitlines() if l.startswith("aedem-xdmf")]
+    check(p.returncode == 0 and lines, f"pvbatch failed ({p.returncode}): {p.stdout[-2000:]} {p.stderr[-2000:]}")
+    got = dict(kv.split("=") for kv in lines[-1].split()[1:])
+    check(int(got["particles"]) == n, f"ParaView read {got['particles']} particles, the file has {n}")
+    check(int(got["bonds"]) == nb, f"ParaView read {got['bonds']} bonds, the file has {nb}")
+    check(int(got["contacts"]) == contacts, f"ParaView read {got['contacts']} contacts, the file has {contacts}")
+    check(abs(float(got["damage_max"]) - damage_max) < 1e-12, f"damage {got['damage_max']} vs {damage_max}")
+    check(int(got["timesteps"]) == 3, f"{got['timesteps']} time steps")
+    check(os.path.getsize(png) > 10000, "the rendered PNG is empty")
+    print(f"ParaView: {lines[-1]}; PNG {os.path.getsize(png)} bytes")
+
+
+def compare_results(a, b):
+    """Names of the datasets outside /parameters and /analysis whose contents differ."""
+    bad = []
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        def visit(name, obj):
+            if not isinstance(obj, h5py.Dataset) or name.startswith(("parameters", "analysis")):
+                return
+            if name not in fb or obj.shape != fb[name].shape or not np.array_equal(obj[()], fb[name][()]):
+                bad.append(name)
+        fa.visititems(visit)
+    return bad
+
+
+RESTART_ARGS = ("--set", "loading.final_strain=0.005", "--set", "output.snapshot_strains=[0.001, 0.004]",
+                "--set", "bonds.tensile_strength_mean=40e6", "--set", "bonds.shear_strength_mean=40e6",
+                "--set", "output.checkpoint_interval_steps=4000", "--set", "output.interval_steps=100")
+
+
+def last_sample(path):
+    with h5py.File(path, "r") as f:
+        return int(f["observables/strain/step"][-1]) if len(f["observables/strain/step"]) else 0
+
+
+def test_restart_equal(binary, tmp):
+    """SIGINT halfway (finish the step, checkpoint, exit 4) then `aedem resume`: every series equals the straight
+    run's bit for bit, on 1 and on 2 threads."""
+    for threads in ("1", "2"):
+        straight, cut = f"{tmp}_straight_{threads}", f"{tmp}_cut_{threads}"
+        code, out, err = run(binary, "run", SMALL, "--out", straight, "--threads", threads, *RESTART_ARGS)
+        check(code == 0, err)
+        wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
+        p = subprocess.Popen([binary, "run", SMALL, "--out", cut, "--threads", threads, *RESTART_ARGS],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(1.0 + 0.5 * wall)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate()
+        check(p.returncode == 4, f"SIGINT: exit {p.returncode}\n{err}")
+        check("aedem resume" in err, err)
+        code, out, err = run(binary, "resume", cut)
+        check(code == 0, err)
+        at = int(re.search(r"at step (\d+)", out).group(1))
+        bad = compare_results(f"{straight}/results.h5", f"{cut}/results.h5")
+        check(not bad, f"{threads} thread(s): resumed at step {at}, differs in {bad}")
+        print(f"{threads} thread(s): interrupted and resumed at step {at}; every series identical to the straight run")
+
+
+def test_kill_resume(binary, tmp):
+    """kill -9 at 20 random moments, `aedem resume` each: all finish, lose at most one checkpoint interval, and end
+    bitwise equal to the uninterrupted run."""
+    ref = f"{tmp}_ref"
+    code, out, err = run(binary, "run", SMALL, "--out", ref, *RESTART_ARGS)
+    check(code == 0, err)
+    wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
+    rng = np.random.default_rng(11)
+    resumed = identical = 0
+    lost = []
+    for k in range(20):
+        out_dir = f"{tmp}_{k}"
+        p = subprocess.Popen([binary, "run", SMALL, "--out", out_dir, *RESTART_ARGS],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(0.3 + rng.random() * (wall + 0.7))  # setup takes ~0.3 s, some kills land after the end
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        try:
+            sampled = last_sample(f"{out_dir}/results.h5")
+        except Exception:  # killed while the file was being created
+            sampled = 0
+        code, out, err = run(binary, "resume", out_dir)
+        if code == 1 and "no checkpoint" in err:
+            check(False, f"kill {k}: {err}")
+        if code != 0:
+            check(False, f"kill {k}: resume exit {code}: {err}")
+        resumed += 1
+        at = int(re.search(r"at step (\d+)", out).group(1)) if "at step" in out else sampled
+        lost.append(max(sampled - at, 0))
+        bad = compare_results(f"{ref}/results.h5", f"{out_dir}/results.h5")
+        identical += not bad
+        check(not bad, f"kill {k}: differs in {bad}")
+        check(lost[-1] <= 4000, f"kill {k}: {lost[-1]} steps lost, more than one checkpoint interval")
+    print(f"kill -9 at 20 random moments: {resumed}/20 resumed, {identical}/20 bitwise identical to the uninterrupted "
+          f"run, steps recomputed median {int(np.median(lost))} max {max(lost)} (checkpoint interval 4000)")
 
 
 TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
