@@ -74,11 +74,14 @@ add_library(aedem_io STATIC
   io/xdmf_writer.cpp
   io/checkpoint.cpp
   io/sha256.cpp
+  io/figures.cpp
   io/progress.cpp
   io/run_driver.cpp
   io/ae_analysis.cpp
 )
 target_include_directories(aedem_io PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+# `aedem plot` runs the plotting script from the source tree
+target_compile_definitions(aedem_io PRIVATE AEDEM_PYTHON_DIR="${CMAKE_SOURCE_DIR}/io/python")
 target_link_libraries(aedem_io PUBLIC aedem_core tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES}
                       PRIVATE aedem_warnings)
 

@@ -1,6 +1,7 @@
 // aedem command line: run, validate, keys.
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
+#include "io/figures.hpp"
 #include "io/run_driver.hpp"
 
 #include <CLI/CLI.hpp>
@@ -30,6 +31,10 @@ int main(int argc, char **argv) {
     int resume_threads = 0;
     resume->add_option("out", resume_dir, "the run's output folder")->required();
     resume->add_option("--threads", resume_threads, "OpenMP threads (default: as the run was started)")->check(CLI::Range(1, 4096));
+    CLI::App *plot = app.add_subcommand("plot", "draw the run's figures into OUT/figures/ (Python 3, matplotlib)");
+    std::string plot_dir, plot_only;
+    plot->add_option("out", plot_dir, "the run's output folder")->required();
+    plot->add_option("--only", plot_only, "one figure: fig4 fig5 fig6 fig7 fig8 b_series energy");
     CLI::App *validate = app.add_subcommand("validate", "check a case and print what it derives");
     add_common(validate);
     app.add_subcommand("keys", "list every case key with type, unit and default");
@@ -52,6 +57,7 @@ int main(int argc, char **argv) {
         aedem::print_keys();
         return 0;
     }
+    if (app.got_subcommand("plot")) return aedem::plot_figures(plot_dir, plot_only) == 0 ? 0 : aedem::exit_bad_input;
     if (app.got_subcommand("resume")) return aedem::resume_run(resume_dir, resume_threads);
     if (app.got_subcommand("validate")) return aedem::validate_case(options);
     if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);

@@ -4,6 +4,7 @@
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
 #include "io/checkpoint.hpp"
+#include "io/figures.hpp"
 #include "io/sha256.hpp"
 #include "io/xdmf_writer.hpp"
 #include "io/case_config.hpp"
@@ -391,9 +392,12 @@ int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kerne
     return code;
 }
 
-int after_run(const Prepared &p, const std::string &path, int code) {
-    if (code == exit_ok && p.config.boolean("output.ae_analysis"))
-        print_summary(analyze_results_file(path, analysis_settings(p.config)));
+int after_run(const Prepared &p, const std::string &folder, int code) {
+    if (code != exit_ok) return code;
+    if (p.config.boolean("output.ae_analysis")) print_summary(analyze_results_file(folder + "/results.h5", analysis_settings(p.config)));
+    // A run whose figures failed still has its results: say so, keep exit 0.
+    if (p.config.boolean("output.figures") && plot_figures(folder) != 0)
+        fmt::print(stderr, "aedem: warning: the figures could not be drawn; results.h5 is complete (retry: aedem plot {})\n", folder);
     return code;
 }
 
@@ -436,7 +440,7 @@ int run_case(const RunOptions &o) {
             ResultsFile results(path, meta, s, snapshot_content(p.config));
             code = run_and_finish(p, results, o, *kernel, state, folder, identity, 0.0);
         }
-        return after_run(p, path, code);
+        return after_run(p, folder, code);
     });
 }
 
@@ -478,7 +482,7 @@ int resume_run(const std::string &folder, int threads_override) {
             ResultsFile results(path, s, snapshot_content(p.config), c.state.columns);
             code = run_and_finish(p, results, o, *kernel, c.state, folder, c.identity, c.identity.wall_seconds);
         }
-        return after_run(p, path, code);
+        return after_run(p, folder, code);
     });
 }
 

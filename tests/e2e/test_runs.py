@@ -355,6 +355,26 @@ def test_paraview_xdmf(binary, tmp):
     print(f"ParaView: {lines[-1]}; PNG {os.path.getsize(png)} bytes")
 
 
+FIGURES = ["fig4_event_growth.png", "fig5_stress_strain_ae.png", "fig6_force_chains.png", "fig7_ae_energy.png",
+           "fig8_frequency_magnitude.png", "b_value_series.png", "energy_budget.png"]
+
+
+def test_plots(binary, tmp):
+    """The run draws the documented figures by default; `aedem plot` redraws them; a missing folder is an error."""
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, *SNAP_ARGS, "--set", "loading.final_strain=0.006",
+                         "--set", "ae.length_window=0.02")
+    check(code == 0, err)
+    for name in FIGURES:
+        path = os.path.join(tmp, "figures", name)
+        check(os.path.exists(path) and os.path.getsize(path) > 5000, f"{name} missing or empty\n{out}\n{err}")
+        os.remove(path)
+    code, out, err = run(binary, "plot", tmp)
+    check(code == 0 and all(os.path.getsize(os.path.join(tmp, "figures", n)) > 5000 for n in FIGURES), err)
+    code, out, err = run(binary, "plot", tmp + "_missing")
+    check(code == 1 and "no such file" in err, f"plot of a missing folder: exit {code} {err}")
+    print(f"{len(FIGURES)} figures drawn by the run and again by aedem plot")
+
+
 def compare_results(a, b):
     """Names of the datasets outside /parameters and /analysis whose contents differ."""
     bad = []
@@ -370,7 +390,8 @@ def compare_results(a, b):
 
 RESTART_ARGS = ("--set", "loading.final_strain=0.005", "--set", "output.snapshot_strains=[0.001, 0.004]",
                 "--set", "bonds.tensile_strength_mean=40e6", "--set", "bonds.shear_strength_mean=40e6",
-                "--set", "output.checkpoint_interval_steps=4000", "--set", "output.interval_steps=100")
+                "--set", "output.checkpoint_interval_steps=4000", "--set", "output.interval_steps=100",
+                "--set", "output.figures=false")
 
 
 def last_sample(path):

@@ -1,0 +1,12 @@
+#pragma once
+// `aedem plot OUT`: the figures of a run, drawn by io/python/plot.py with
+// Debian's Python 3 (h5py, numpy, matplotlib) into OUT/figures/.
+#include <string>
+
+namespace aedem {
+
+// Runs the plotting script on `folder`; returns its exit status (127 when
+// Python cannot be started). `only`: figure names, empty for all.
+int plot_figures(const std::string &folder, const std::string &only = "");
+
+} // namespace aedem

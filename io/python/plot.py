@@ -1,0 +1,291 @@
+#!/usr/bin/python3
+"""The paper's figures (and a few more) from one run: `aedem plot OUT/` calls this.
+
+Usage: plot.py OUT/ [--only NAME ...]
+
+Writes into OUT/figures/ (each figure only when the run holds its data):
+  fig4_event_growth.png       growth of the largest AE event: particles involved and broken bonds vs time (Fig. 4)
+  fig5_stress_strain_ae.png   stress-strain with the cumulative AE number (Fig. 5)
+  fig6_force_chains.png       force chains in a central slab at the snapshot strains, and the breakage pattern (Fig. 6)
+  fig7_ae_energy.png          AE energy rate and cumulative AE energy vs strain (Fig. 7)
+  fig8_frequency_magnitude.png  cumulative frequency-magnitude with the least-squares and maximum-likelihood fits (Fig. 8)
+  b_value_series.png          b (maximum likelihood) over sliding windows of events vs strain
+  energy_budget.png           bond and contact strain energy, kinetic energy, platen work, cumulative AE energy
+Fig. 9 (virtual sensors) is not drawn: aedem has no virtual sensors yet (see the README).
+Python 3 from Debian (h5py, numpy, matplotlib); no display needed.
+"""
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+
+def stress_of(f):
+    return 0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()])
+
+
+def save(fig, out, name, written):
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    written.append(path)
+
+
+def notice(out, name, title, message, written):
+    """A figure whose data the run does not hold: the file exists and says why it is empty."""
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    ax.axis("off")
+    ax.text(0.5, 0.5, message, ha="center", va="center", wrap=True)
+    ax.set_title(title)
+    save(fig, out, name, written)
+
+
+def title_of(f):
+    case = f["parameters/case_file"][()].decode()
+    return os.path.splitext(os.path.basename(case))[0]
+
+
+def fig5(f, out, written):
+    strain = f["observables/strain/value"][()]
+    stress = stress_of(f) / 1e6
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    ax.plot(strain, stress, "k-", lw=1.5, label="axial stress")
+    ax.set_xlabel("axial strain")
+    ax.set_ylabel("axial stress (MPa)")
+    ax2 = ax.twinx()
+    if "analysis/ae_series/strain" in f:
+        ax2.plot(f["analysis/ae_series/strain"][()], f["analysis/ae_series/cumulative_count"][()], "r-", lw=1.2,
+                 label="cumulative AE events")
+    breaks_t = f["events/breaks/time"][()]
+    if len(breaks_t):
+        t = f["observables/strain/time"][()]
+        ax2.plot(np.interp(np.sort(breaks_t), t, strain), np.arange(1, len(breaks_t) + 1), "b:", lw=1.0,
+                 label="cumulative bond breaks")
+    if "analysis/kaiser/strain_by_count" in f:
+        k = float(f["analysis/kaiser/strain_by_count"][0])
+        if k > 0:
+            ax.axvline(k, color="grey", ls="--", lw=0.8)
+            ax.text(k, ax.get_ylim()[1] * 0.02, f" AE onset {k:.4f}", color="grey", fontsize=8, va="bottom")
+    ax2.set_ylabel("cumulative count")
+    lines = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+    labels = ax.get_legend_handles_labels()[1] + ax2.get_legend_handles_labels()[1]
+    ax.legend(lines, labels, loc="upper left", fontsize=8)
+    ax.set_title(f"{title_of(f)}: stress-strain and AE (paper Fig. 5)")
+    save(fig, out, "fig5_stress_strain_ae.png", written)
+
+
+def fig6(f, out, written):
+    if "particles/specimen/position/value" not in f:
+        notice(out, "fig6_force_chains.png", "force chains", "no snapshots (output.snapshot_strains = [])", written)
+        return
+    pos_all = f["particles/specimen/position/value"]
+    strains = f["particles/specimen/strain/value"][()]
+    radius = f["particles/specimen/radius"][()]
+    d = 2.0 * radius.mean()
+    motion = f["particles/specimen/motion"][()]
+    bonds = f["connectivity/bonds"][()]
+    has_bonds = "bonds/normal_force/value" in f
+    has_contacts = "contacts/pairs" in f
+    counts = f["contacts/count"][()] if has_contacts else None
+    offsets = np.concatenate([[0], np.cumsum(counts)]) if has_contacts else None
+    shown = list(range(len(strains)))[:5]
+    ncols = 3
+    nrows = (len(shown) + 1 + ncols - 1) // ncols
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 4.4 * nrows), squeeze=False)
+    p0 = pos_all[0]
+    yc = 0.5 * (p0[:, 1].min() + p0[:, 1].max())
+    fmax = 0.0
+    frames = []
+    for k in shown:
+        pos = pos_all[k]
+        in_slab = np.abs(pos[:, 1] - yc) < 1.0 * d
+        segs, force = [], []
+        if has_bonds:
+            fn = f["bonds/normal_force/value"][k]
+            keep = (f["bonds/broken/value"][k] == 0) & in_slab[bonds[:, 0]] & in_slab[bonds[:, 1]]
+            segs.append(np.stack([pos[bonds[keep, 0]][:, [0, 2]], pos[bonds[keep, 1]][:, [0, 2]]], axis=1))
+            force.append(fn[keep])
+        if has_contacts:
+            a, b = int(offsets[k]), int(offsets[k + 1])
+            pairs = f["contacts/pairs"][a:b]
+            cf = f["contacts/normal_force"][a:b]
+            keep = in_slab[pairs[:, 0]] & in_slab[pairs[:, 1]]
+            segs.append(np.stack([pos[pairs[keep, 0]][:, [0, 2]], pos[pairs[keep, 1]][:, [0, 2]]], axis=1))
+            force.append(cf[keep])
+        segs = np.concatenate(segs) if segs else np.zeros((0, 2, 2))
+        force = np.concatenate(force) if force else np.zeros(0)
+        if len(force):
+            fmax = max(fmax, np.abs(force).max())
+        frames.append((k, pos, in_slab, segs, force))
+    norm = matplotlib.colors.Normalize(vmin=-fmax, vmax=fmax) if fmax > 0 else None
+    for ax, (k, pos, in_slab, segs, force) in zip(axes.flat, frames):
+        damage = f["particles/specimen/damage/value"][k]
+        free = in_slab & (motion == 0)
+        broken = free & (damage > 0)
+        intact = free & (damage == 0)
+        ax.scatter(pos[intact, 0], pos[intact, 2], s=7, c="red", lw=0, label="intact particle")
+        ax.scatter(pos[broken, 0], pos[broken, 2], s=7, c="blue", lw=0, label="particle with a broken bond")
+        if len(force) and norm is not None:
+            lc = LineCollection(segs, array=force, cmap="coolwarm", norm=norm,
+                                linewidths=0.3 + 2.5 * np.abs(force) / fmax)
+            ax.add_collection(lc)
+        ax.set_aspect("equal")
+        ax.set_title(f"strain {strains[k]:.4f}", fontsize=10)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("z (m)")
+    if norm is not None:
+        sm = matplotlib.cm.ScalarMappable(norm=norm, cmap="coolwarm")
+        fig.colorbar(sm, ax=axes.ravel().tolist(), shrink=0.6,
+                     label="normal force (N): compression > 0 (bonds and contacts), tension < 0 (bonds)")
+    ax = axes.flat[len(frames)]
+    bx, bz, mode = f["events/breaks/x"][()], f["events/breaks/z"][()], f["events/breaks/mode"][()]
+    ax.scatter(bx[mode == 0], bz[mode == 0], s=3, c="tab:orange", lw=0, label=f"tensile ({(mode == 0).sum()})")
+    ax.scatter(bx[mode == 1], bz[mode == 1], s=3, c="tab:purple", lw=0, label=f"shear ({(mode == 1).sum()})")
+    ax.set_aspect("equal")
+    ax.set_xlim(axes.flat[0].get_xlim())
+    ax.set_ylim(axes.flat[0].get_ylim())
+    ax.set_title("breakage pattern: every break (x-z projection)", fontsize=10)
+    ax.set_xlabel("x (m)")
+    ax.legend(fontsize=7, loc="upper right", markerscale=3)
+    for extra in list(axes.flat)[len(frames) + 1:]:
+        extra.axis("off")
+    axes.flat[0].legend(fontsize=7, loc="lower left", markerscale=3)
+    fig.suptitle(f"{title_of(f)}: force chains in the slab |y - y_c| < d (width and colour by force), paper Fig. 6")
+    save(fig, out, "fig6_force_chains.png", written)
+
+
+def fig7(f, out, written):
+    if "analysis/ae_series/strain" not in f:
+        notice(out, "fig7_ae_energy.png", "AE energy", "no AE analysis in results.h5", written)
+        return
+    s = f["analysis/ae_series/strain"][()]
+    rate = f["analysis/ae_series/energy_rate"][()]
+    cum = f["analysis/ae_series/cumulative_energy"][()]
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    ax.plot(s, rate, "b-", lw=1.0, label="AE energy rate")
+    ax.set_xlabel("axial strain")
+    ax.set_ylabel("AE energy rate (J/s)")
+    ax2 = ax.twinx()
+    ax2.plot(s, cum, "r-", lw=1.5, label="cumulative AE energy")
+    ax2.set_ylabel("cumulative AE energy (J)")
+    lines = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+    labels = ax.get_legend_handles_labels()[1] + ax2.get_legend_handles_labels()[1]
+    ax.legend(lines, labels, loc="upper left", fontsize=8)
+    ax.set_title(f"{title_of(f)}: released strain energy (paper Fig. 7)")
+    save(fig, out, "fig7_ae_energy.png", written)
+
+
+def fig8(f, out, written):
+    g = "analysis/gutenberg_richter/"
+    if g + "magnitude" not in f or len(f[g + "magnitude"]) == 0:
+        notice(out, "fig8_frequency_magnitude.png", "frequency-magnitude", "no AE events", written)
+        return
+    m, n = f[g + "magnitude"][()], f[g + "cumulative_count"][()]
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    ax.semilogy(m, n, "ko", ms=4, label="cumulative count N(>= M)")
+    b_lsq, a_lsq = float(f[g + "b_lsq"][0]), float(f[g + "a_lsq"][0])
+    lo, hi = float(f[g + "b_lsq_from"][0]), float(f[g + "b_lsq_to"][0])
+    if b_lsq > 0:
+        mm = np.linspace(lo, hi, 20)
+        ax.semilogy(mm, 10 ** (a_lsq - b_lsq * mm), "b-", lw=1.5, label=f"least squares b = {b_lsq:.2f}")
+    b_mle, a_mle, mc = float(f[g + "b_mle"][0]), float(f[g + "a_mle"][0]), float(f[g + "mc"][0])
+    sigma = float(f[g + "b_mle_shi_bolt_sigma"][0])
+    if b_mle > 0:
+        mm = np.linspace(mc, m.max(), 20)
+        ax.semilogy(mm, 10 ** (a_mle - b_mle * mm), "r--", lw=1.5,
+                    label=f"max. likelihood b = {b_mle:.2f} +- {sigma:.2f} (M >= Mc = {mc:.2f})")
+    ax.set_xlabel("magnitude M = (2/3) log10 dE - 3.2 (dE in J)")
+    ax.set_ylabel("N")
+    ax.legend(fontsize=8)
+    ax.set_title(f"{title_of(f)}: frequency-magnitude (paper Fig. 8)")
+    save(fig, out, "fig8_frequency_magnitude.png", written)
+
+
+def fig4(f, out, written):
+    g = "events/ae/growth/"
+    if g + "event" not in f or len(f[g + "event"]) == 0:
+        notice(out, "fig4_event_growth.png", "AE event growth", "no AE events (run the AE analysis first)", written)
+        return
+    counts = f["events/ae/break_count"][()]
+    big = int(f["events/ae/id"][int(np.argmax(counts))])
+    ev = f[g + "event"][()]
+    sel = ev == big
+    t = f[g + "time"][()][sel]
+    t0 = t.min()
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    ax.step((t - t0) * 1e6, f[g + "particles"][()][sel], "b-", where="post", label="particles involved")
+    ax.step((t - t0) * 1e6, f[g + "breaks"][()][sel], "r-", where="post", label="broken bonds")
+    ax.set_xlabel("time since the event's first break (us)")
+    ax.set_ylabel("count")
+    ax.legend(fontsize=8)
+    ax.set_title(f"growth of the largest AE event (id {big}, {counts.max()} breaks), paper Fig. 4")
+    save(fig, out, "fig4_event_growth.png", written)
+
+
+def b_series(f, out, written):
+    g = "analysis/b_value_series/"
+    if g + "b" not in f or len(f[g + "b"]) == 0:
+        notice(out, "b_value_series.png", "b over sliding windows of events",
+               "too few AE events above the magnitude of completeness for one window", written)
+        return
+    s, b, sig = f[g + "strain"][()], f[g + "b"][()], f[g + "sigma"][()]
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    ax.errorbar(s, b, yerr=sig, fmt="o-", ms=3, lw=1.0, capsize=2)
+    ax.set_xlabel("axial strain (window end)")
+    ax.set_ylabel("b (maximum likelihood)")
+    ax.set_title(f"{title_of(f)}: b over sliding windows of events")
+    save(fig, out, "b_value_series.png", written)
+
+
+def energy_budget(f, out, written):
+    s = f["observables/strain/value"][()]
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for name, label in (("platen_work", "platen work"), ("bond_strain_energy", "bond strain energy (eq. 3)"),
+                        ("contact_strain_energy", "contact strain energy"), ("kinetic_energy", "kinetic energy")):
+        ax.plot(s, f[f"observables/{name}/value"][()], lw=1.2, label=label)
+    if "analysis/ae_series/strain" in f:
+        ax.plot(f["analysis/ae_series/strain"][()], f["analysis/ae_series/cumulative_energy"][()], "k--", lw=1.2,
+                label="cumulative AE (released) energy")
+    ax.set_xlabel("axial strain")
+    ax.set_ylabel("energy (J)")
+    ax.legend(fontsize=8)
+    ax.set_title(f"{title_of(f)}: energy budget (dissipation terms not yet recorded)")
+    save(fig, out, "energy_budget.png", written)
+
+
+FIGURES = {"fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8, "b_series": b_series,
+           "energy": energy_budget}
+
+
+def main(argv):
+    if len(argv) < 2:
+        print(__doc__)
+        return 1
+    folder = argv[1]
+    only = argv[argv.index("--only") + 1:] if "--only" in argv else list(FIGURES)
+    path = os.path.join(folder, "results.h5")
+    if not os.path.exists(path):
+        print(f"aedem plot: {path}: no such file", file=sys.stderr)
+        return 1
+    out = os.path.join(folder, "figures")
+    os.makedirs(out, exist_ok=True)
+    written = []
+    with h5py.File(path, "r") as f:
+        for name in only:
+            if name not in FIGURES:
+                print(f"aedem plot: unknown figure '{name}' (known: {', '.join(FIGURES)})", file=sys.stderr)
+                return 1
+            FIGURES[name](f, out, written)
+    for w in written:
+        print(f"figure          {w}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
