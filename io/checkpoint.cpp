@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 namespace aedem {
@@ -132,6 +133,15 @@ void read_scene(const H5File &f, Scene &s) {
 #undef R
     load<std::uint8_t>(f, "/particles/motion", p.motion, n);
     load<std::uint32_t>(f, "/particles/id", p.id, n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double values[] = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i],
+                                 p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i], p.inv_mass[i], p.inv_inertia[i]};
+        for (double v : values)
+            if (!std::isfinite(v)) throw H5Error("checkpoint: a particle holds a non-finite value");
+        if (!(p.radius[i] > 0.0 && std::isfinite(p.radius[i]) && p.mass[i] > 0.0 && std::isfinite(p.mass[i])) ||
+            p.motion[i] > 2)
+            throw H5Error("checkpoint: a particle has a non-positive radius or mass, or an unknown motion");
+    }
     std::vector<char> seen(n, 0);
     for (std::uint32_t id : p.id) {
         if (id >= n || seen[id]) throw H5Error("checkpoint: /particles/id is not a permutation of 0..N-1");
@@ -148,9 +158,15 @@ void read_scene(const H5File &f, Scene &s) {
     load<std::uint32_t>(f, "/bonds/i", b.i, nb);
     load<std::uint32_t>(f, "/bonds/j", b.j, nb);
     load<std::uint32_t>(f, "/bonds/id", b.id, nb);
-    for (std::size_t k = 0; k < nb; ++k)
-        if (b.i[k] >= n || b.j[k] >= n || b.id[k] >= s.breaks.capacity())
+    for (std::size_t k = 0; k < nb; ++k) {
+        if (b.i[k] >= n || b.j[k] >= n || b.i[k] == b.j[k] || b.id[k] >= s.breaks.capacity())
             throw H5Error("checkpoint: a bond refers to a particle or id out of range");
+        const double values[] = {b.rest_distance[k], b.disk_radius[k], b.kn[k], b.ks[k], b.k_twist[k], b.k_bend[k],
+                                 b.tensile_strength[k], b.shear_strength[k], b.fn[k], b.fsx[k], b.fsy[k], b.fsz[k],
+                                 b.mn[k], b.msx[k], b.msy[k], b.msz[k], b.kappa[k]};
+        for (double v : values)
+            if (!std::isfinite(v)) throw H5Error("checkpoint: a bond holds a non-finite value");
+    }
     ContactStore &c = s.contacts;
     const std::size_t nc = f.read<std::uint32_t>("/contacts/i").size();
     load<std::uint32_t>(f, "/contacts/i", c.i, nc);
@@ -158,8 +174,11 @@ void read_scene(const H5File &f, Scene &s) {
     load<double>(f, "/contacts/fsx", c.fsx, nc);
     load<double>(f, "/contacts/fsy", c.fsy, nc);
     load<double>(f, "/contacts/fsz", c.fsz, nc);
-    for (std::size_t k = 0; k < nc; ++k)
+    for (std::size_t k = 0; k < nc; ++k) {
         if (c.i[k] >= n || c.j[k] >= n || c.i[k] >= c.j[k]) throw H5Error("checkpoint: a contact pair is out of range or unordered");
+        if (!std::isfinite(c.fsx[k]) || !std::isfinite(c.fsy[k]) || !std::isfinite(c.fsz[k]))
+            throw H5Error("checkpoint: a contact spring is non-finite");
+    }
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         Platen &pl = s.platens[k];
         const std::string g = fmt::format("/platens/{}/", k);
@@ -171,6 +190,10 @@ void read_scene(const H5File &f, Scene &s) {
         load<double>(f, g + "force", v, 3);
         pl.force_on_particles = {v[0], v[1], v[2]};
         pl.work = scalar(f, g + "work");
+        const double values[] = {pl.velocity.x, pl.velocity.y, pl.velocity.z, pl.travel.x, pl.travel.y, pl.travel.z,
+                                 pl.force_on_particles.x, pl.force_on_particles.y, pl.force_on_particles.z, pl.work};
+        for (double x : values)
+            if (!std::isfinite(x)) throw H5Error("checkpoint: a platen holds a non-finite value");
         const std::size_t m = f.read<std::uint32_t>(g + "contact_particle").size();
         load<std::uint32_t>(f, g + "contact_particle", pl.contacts.particle, m);
         load<double>(f, g + "contact_fsx", pl.contacts.fsx, m);
@@ -183,6 +206,7 @@ void read_scene(const H5File &f, Scene &s) {
         throw H5Error("checkpoint: more platens than the case builds");
     s.step = integer(f, "/clock/step");
     s.time = scalar(f, "/clock/time");
+    if (s.step < 0 || !std::isfinite(s.time)) throw H5Error("checkpoint: the clock is invalid");
     if (scalar(f, "/clock/dt") != s.dt) throw H5Error("checkpoint: the time step differs from the case's");
     std::vector<std::int64_t> step;
     std::vector<double> time, x, y, z, sigma, tau, energy;
@@ -269,6 +293,7 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     id.overrides = f.read_text("/identity/overrides");
     id.kernel = f.read_text("/identity/kernel");
     id.threads = integer(f, "/identity/threads");
+    if (id.threads < 1 || id.threads > 4096) throw H5Error("checkpoint: /identity/threads is out of range");
     id.seed = static_cast<std::uint64_t>(integer(f, "/identity/seed"));
     id.step = integer(f, "/identity/step");
     id.wall_seconds = scalar(f, "/identity/wall_seconds");
@@ -276,6 +301,9 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     const std::vector<double> audit = f.read<double>("/driver/audit");
     const std::vector<double> ctl = f.read<double>("/driver/controller");
     if (audit.size() != 2 || ctl.size() != 4) throw H5Error("checkpoint: /driver is malformed");
+    for (double v : audit)
+        if (!std::isfinite(v)) throw H5Error("checkpoint: /driver/audit is non-finite");
+    if (!(ctl[0] >= 0.0 && ctl[0] < 1e9 && std::isfinite(ctl[3]))) throw H5Error("checkpoint: /driver/controller is invalid");
     d.audit_initial = audit[0];
     d.audit_external = audit[1];
     d.controller = LoadController::State{static_cast<int>(ctl[0]), ctl[1] != 0.0, ctl[2] != 0.0, ctl[3]};

@@ -66,6 +66,19 @@ H5File H5File::open_read_only(const std::string &path) {
     return f;
 }
 
+namespace {
+herr_t collect_dataset(hid_t, const char *name, const H5O_info2_t *info, void *out) {
+    if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string> *>(out)->push_back(std::string("/") + name);
+    return 0;
+}
+} // namespace
+
+std::vector<std::string> H5File::datasets() const {
+    std::vector<std::string> out;
+    check(H5Ovisit3(file_, H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &out, H5O_INFO_BASIC), "list datasets");
+    return out;
+}
+
 std::string H5File::read_text(const std::string &path) const {
     if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
     Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};

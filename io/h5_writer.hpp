@@ -47,6 +47,8 @@ class H5File {
     void remove(const std::string &path); // unlinks a dataset or group if present
     template <class T> std::vector<T> read(const std::string &path) const;
     double read_scalar(const std::string &path) const { return read<double>(path).at(0); }
+    // Paths of every dataset in the file.
+    std::vector<std::string> datasets() const;
     // A scalar string dataset written by write_text.
     std::string read_text(const std::string &path) const;
 
