@@ -67,7 +67,7 @@ H5File H5File::open_read_only(const std::string &path) {
 }
 
 namespace {
-herr_t collect_dataset(hid_t, const char *name, const H5O_info2_t *info, void *out) {
+herr_t collect_dataset(hid_t, const char *name, const H5O_info_t *info, void *out) {
     if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string> *>(out)->push_back(std::string("/") + name);
     return 0;
 }
@@ -75,7 +75,7 @@ herr_t collect_dataset(hid_t, const char *name, const H5O_info2_t *info, void *o
 
 std::vector<std::string> H5File::datasets() const {
     std::vector<std::string> out;
-    check(H5Ovisit3(file_, H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &out, H5O_INFO_BASIC), "list datasets");
+    check(H5Ovisit2(file_, H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &out, H5O_INFO_BASIC), "list datasets");
     return out;
 }
 
