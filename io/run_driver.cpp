@@ -394,6 +394,8 @@ int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kerne
 
 int after_run(const Prepared &p, const std::string &folder, int code) {
     if (code != exit_ok) return code;
+    // A finished run has nothing to resume: a stale checkpoint would only mislead.
+    std::filesystem::remove(checkpoint_path(folder));
     if (p.config.boolean("output.ae_analysis")) print_summary(analyze_results_file(folder + "/results.h5", analysis_settings(p.config)));
     // A run whose figures failed still has its results: say so, keep exit 0.
     if (p.config.boolean("output.figures") && plot_figures(folder) != 0)

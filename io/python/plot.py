@@ -136,6 +136,9 @@ def fig6(f, out, written):
                                 linewidths=0.3 + 2.5 * np.abs(force) / fmax)
             ax.add_collection(lc)
         ax.set_aspect("equal")
+        # the specimen's initial extent: fragments thrown out after failure leave the frame
+        ax.set_xlim(p0[:, 0].min() - d, p0[:, 0].max() + d)
+        ax.set_ylim(p0[:, 2].min() - d, p0[:, 2].max() + d)
         ax.set_title(f"strain {strains[k]:.4f}", fontsize=10)
         ax.set_xlabel("x (m)")
         ax.set_ylabel("z (m)")
@@ -194,11 +197,13 @@ def fig8(f, out, written):
     if b_lsq > 0:
         mm = np.linspace(lo, hi, 20)
         ax.semilogy(mm, 10 ** (a_lsq - b_lsq * mm), "b-", lw=1.5, label=f"least squares b = {b_lsq:.2f}")
-    b_mle, a_mle, mc = float(f[g + "b_mle"][0]), float(f[g + "a_mle"][0]), float(f[g + "mc"][0])
+    b_mle, mc = float(f[g + "b_mle"][0]), float(f[g + "mc"][0])
     sigma = float(f[g + "b_mle_shi_bolt_sigma"][0])
     if b_mle > 0:
+        # anchored at the observed count above Mc (the a value's binning convention aside)
+        n_mc = float(f[g + "events_above_mc"][0])
         mm = np.linspace(mc, m.max(), 20)
-        ax.semilogy(mm, 10 ** (a_mle - b_mle * mm), "r--", lw=1.5,
+        ax.semilogy(mm, n_mc * 10 ** (-b_mle * (mm - mc)), "r--", lw=1.5,
                     label=f"max. likelihood b = {b_mle:.2f} +- {sigma:.2f} (M >= Mc = {mc:.2f})")
     ax.set_xlabel("magnitude M = (2/3) log10 dE - 3.2 (dE in J)")
     ax.set_ylabel("N")
@@ -238,6 +243,7 @@ def b_series(f, out, written):
     fig, ax = plt.subplots(figsize=(6.0, 4.0))
     ax.errorbar(s, b, yerr=sig, fmt="o-", ms=3, lw=1.0, capsize=2)
     ax.set_xlabel("axial strain (window end)")
+    ax.tick_params(axis="x", labelrotation=30)
     ax.set_ylabel("b (maximum likelihood)")
     ax.set_title(f"{title_of(f)}: b over sliding windows of events")
     save(fig, out, "b_value_series.png", written)

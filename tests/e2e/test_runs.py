@@ -430,7 +430,7 @@ def test_kill_resume(binary, tmp):
     check(code == 0, err)
     wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
     rng = np.random.default_rng(11)
-    resumed = identical = 0
+    resumed = identical = after_end = 0
     lost = []
     for k in range(20):
         out_dir = f"{tmp}_{k}"
@@ -441,8 +441,19 @@ def test_kill_resume(binary, tmp):
         p.wait()
         try:
             sampled = last_sample(f"{out_dir}/results.h5")
+            with h5py.File(f"{out_dir}/results.h5", "r") as f:
+                finished = f.attrs["status"].decode() == "completed" and not os.path.exists(f"{out_dir}/checkpoint.h5")
         except Exception:  # killed while the file was being created
-            sampled = 0
+            sampled, finished = 0, False
+        if finished:  # the kill came after the end: nothing to resume
+            code, out, err = run(binary, "resume", out_dir)
+            check(code == 1 and "no checkpoint" in err, f"resume of a finished run: exit {code} {err}")
+            after_end += 1
+            bad = compare_results(f"{ref}/results.h5", f"{out_dir}/results.h5")
+            check(not bad, f"kill {k} after the end: differs in {bad}")
+            identical += 1
+            lost.append(0)
+            continue
         code, out, err = run(binary, "resume", out_dir)
         if code == 1 and "no checkpoint" in err:
             check(False, f"kill {k}: {err}")
@@ -455,8 +466,9 @@ def test_kill_resume(binary, tmp):
         identical += not bad
         check(not bad, f"kill {k}: differs in {bad}")
         check(lost[-1] <= 4000, f"kill {k}: {lost[-1]} steps lost, more than one checkpoint interval")
-    print(f"kill -9 at 20 random moments: {resumed}/20 resumed, {identical}/20 bitwise identical to the uninterrupted "
-          f"run, steps recomputed median {int(np.median(lost))} max {max(lost)} (checkpoint interval 4000)")
+    print(f"kill -9 at 20 random moments: {resumed} resumed and {after_end} after the run had ended; {identical}/20 "
+          f"bitwise identical to the uninterrupted run, steps recomputed median {int(np.median(lost))} max {max(lost)} "
+          f"(checkpoint interval 4000)")
 
 
 TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
