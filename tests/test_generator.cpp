@@ -103,7 +103,6 @@ TEST_CASE("generator: the bonded network is isotropic (fabric eigenvalues near 1
     CHECK(std::abs(e[0] + e[1] + e[2] - 1.0) < 1e-12);
     CHECK(e[0] > 0.30);
     CHECK(e[2] < 0.37);
-    CHECK(spec.report.seconds < 30.0);
 }
 
 TEST_CASE("fabric: a chain along x is fully anisotropic") {

@@ -20,7 +20,7 @@ for target in case_config particle_csv catalogue_csv checkpoint; do
         -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$scratch/artifacts_$target/" \
         > "$log" 2>&1)
     status=$?
-    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$')
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
     runs=${runs:-0}
     total=$((total + runs))
     if [ "$status" -ne 0 ]; then
