@@ -291,6 +291,8 @@ std::unique_ptr<Kernel> make_kernel(const CaseConfig &cfg, Scene &s, const Kerne
     fast::FastOptions options;
     options.skin_ratio = cfg.real("integration.verlet_skin_ratio");
     options.reorder = cfg.boolean("integration.morton_reorder");
+    options.deterministic = cfg.boolean("integration.deterministic");
+    options.chunks = static_cast<int>(cfg.integer("integration.deterministic_chunks"));
     if (saved && saved->indices.count("features") && saved->indices.at("features").size() == 4) {
         const std::vector<std::uint32_t> &f = saved->indices.at("features");
         return fast::make_fast_kernel(s, fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0}, options);

@@ -197,3 +197,21 @@ TEST_CASE("Morton order: keys interleave bits, reordering keeps every particle a
     for (std::size_t b = 0; b < bonds; ++b)
         CHECK(by_bond.at(s.bonds.id[b]) == std::make_pair(s.particles.id[s.bonds.i[b]], s.particles.id[s.bonds.j[b]]));
 }
+
+TEST_CASE("fast kernel, deterministic mode: = reference, and 1, 2 and 3 threads bitwise identical") {
+    fast::FastOptions options;
+    options.deterministic = true;
+    options.chunks = 8;
+    check_against_reference({true, true, true, true}, options, 2, 200);
+    std::vector<Snapshot> runs;
+    for (int threads : {1, 2, 3}) {
+        Scene s = loaded_pack();
+        omp_set_num_threads(threads);
+        std::unique_ptr<Kernel> k = fast::make_fast_kernel(s, fast::Features{true, true, true, true}, options);
+        for (int n = 0; n < 300; ++n) k->step(s, n % 50 == 0);
+        runs.push_back(snapshot(s));
+    }
+    omp_set_num_threads(1);
+    CHECK(worst_difference(runs[0], runs[1]) == 0.0);
+    CHECK(worst_difference(runs[0], runs[2]) == 0.0);
+}

@@ -95,6 +95,7 @@ void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size
         for (std::size_t b = b0; b < b1; ++b) energy += bstored_[b];
     for (std::size_t b = b0; b < b1; ++b) {
         const std::size_t a = bd.i[b], c = bd.j[b];
+        f.range->touch(a, c);
         f.fx[c] += bfx_[b]; f.fy[c] += bfy_[b]; f.fz[c] += bfz_[b];
         f.fx[a] -= bfx_[b]; f.fy[a] -= bfy_[b]; f.fz[a] -= bfz_[b];
         if constexpr (R) {
@@ -191,6 +192,7 @@ void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::s
     for (std::size_t c = c0; c < c1; ++c) {
         if (cfx_[c] == 0.0 && cfy_[c] == 0.0 && cfz_[c] == 0.0) continue; // not touching
         const std::size_t a = cp.i[c], b = cp.j[c];
+        f.range->touch(a, b);
         f.fx[b] += cfx_[c]; f.fy[b] += cfy_[c]; f.fz[b] += cfz_[c];
         f.fx[a] -= cfx_[c]; f.fy[a] -= cfy_[c]; f.fz[a] -= cfz_[c];
         if constexpr (R) {
@@ -202,15 +204,15 @@ void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::s
 
 template <bool B, bool R, bool F, bool D>
 template <bool Energy>
-void FastKernel<B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces::View f, double &energy,
-                                         Vec3d &total) {
+void FastKernel<B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces::View f, int piece, int pieces,
+                                         double &energy, Vec3d &total) {
     ParticleStore &p = s.particles;
     const Platen &pl = s.platens[pk];
     PlatenCandidates &pc = platens_[pk];
     const Vec3d origin = s.platen_position(pl);
     const MaterialParams m = s.material;
     std::size_t q0, q1;
-    chunk(pc.particle.size(), omp_get_thread_num(), omp_get_num_threads(), q0, q1);
+    chunk(pc.particle.size(), piece, pieces, q0, q1);
     for (std::size_t q = q0; q < q1; ++q) {
         const std::size_t i = pc.particle[q];
         const double gap = dot(p.position(i) - origin, pl.normal);
@@ -232,6 +234,7 @@ void FastKernel<B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces:
         } else {
             r = frictionless_contact_law(k, cpar);
         }
+        f.range->touch(i);
         f.fx[i] += r.force_on_b.x; f.fy[i] += r.force_on_b.y; f.fz[i] += r.force_on_b.z;
         if constexpr (R) {
             const Vec3d t = cross(k.lever_b, r.force_on_b);
@@ -247,7 +250,13 @@ template <bool Energy, bool Integrate>
 LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     ParticleStore &p = s.particles;
     const int threads = omp_get_max_threads();
-    forces_.prepare(p.size(), threads);
+    // The work is cut into `chunks` pieces, each with its own force buffer and
+    // partial sums, combined in chunk order. By default one chunk per thread;
+    // in deterministic mode a fixed count whatever the threads, so every sum
+    // is associated the same way and 1 and N threads agree bit for bit.
+    const int chunks = options_.deterministic ? options_.chunks : threads;
+    forces_.prepare(p.size(), chunks);
+    forces_.begin_step();
     const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0, nc = verlet_.pairs().size();
     if constexpr (B) {
         for (auto *a : {&bfx_, &bfy_, &bfz_, &bsigma_, &btau_, &benergy_, &bstored_}) grow(*a, nb);
@@ -259,44 +268,65 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     grow(ctouch_, nc);
     if constexpr (R) for (auto *a : {&clax_, &clay_, &claz_, &clbx_, &clby_, &clbz_}) grow(*a, nc);
     const std::size_t np = s.platens.size();
-    std::vector<Vec3d> platen_force(static_cast<std::size_t>(threads) * np);
+    const std::size_t nchunks = static_cast<std::size_t>(chunks);
+    std::vector<Vec3d> platen_force(nchunks * np);
+    // per chunk: bond energy, contact energy, 2 x kinetic energy, external work
+    // (padded to a cache line each: no false sharing between threads)
+    constexpr std::size_t stride = 8;
+    std::vector<double> partial(nchunks * stride, 0.0);
     s.totals = StepTotals{};
-    double e_bond = 0.0, e_contact = 0.0, ke2 = 0.0, worst = 0.0, work = 0.0;
+    double worst = 0.0;
     const Vec3d gravity = s.gravity;
     const double dt = s.dt;
-#pragma omp parallel num_threads(threads) reduction(+ : e_bond, e_contact, ke2, work) reduction(max : worst)
+#pragma omp parallel num_threads(threads) reduction(max : worst)
     {
         const int t = omp_get_thread_num();
-        const ThreadForces::View f = forces_.view(t, p);
+        // consecutive chunks per thread: a thread then gathers mostly what it wrote itself
+        const int first = chunks * t / threads, last = chunks * (t + 1) / threads;
 #pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i) p.fx[i] = p.fy[i] = p.fz[i] = p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
-        std::size_t c0, c1;
-        if constexpr (B) {
-            chunk(nb, t, threads, c0, c1);
-            bond_loop<Energy>(s, f, c0, c1, e_bond);
-            log_breaks(s, c0, c1);
-        }
-        chunk(nc, t, threads, c0, c1);
-        contact_loop<Energy>(s, f, c0, c1, e_contact);
-        for (std::size_t k = 0; k < np; ++k) platen_loop<Energy>(s, k, f, e_contact, platen_force[t * np + k]);
-#pragma omp barrier
-        if constexpr (Integrate) {
-            double local_worst = 0.0;
-#pragma omp for schedule(static)
-            for (std::size_t i = 0; i < n; ++i) {
-                forces_.gather(p, i);
-                leapfrog_particle<R>(p, i, gravity, dt, ke2, local_worst, work);
+        for (int c = first; c < last; ++c) {
+            const ThreadForces::View f = forces_.view(c, p);
+            double e_b = 0.0, e_c = 0.0;
+            std::size_t c0, c1;
+            if constexpr (B) {
+                chunk(nb, c, chunks, c0, c1);
+                bond_loop<Energy>(s, f, c0, c1, e_b);
+                log_breaks(s, c0, c1);
             }
-            worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
-        } else {
-#pragma omp for schedule(static)
-            for (std::size_t i = 0; i < n; ++i) forces_.gather(p, i);
+            chunk(nc, c, chunks, c0, c1);
+            contact_loop<Energy>(s, f, c0, c1, e_c);
+            for (std::size_t k = 0; k < np; ++k)
+                platen_loop<Energy>(s, k, f, c, chunks, e_c, platen_force[static_cast<std::size_t>(c) * np + k]);
+            partial[static_cast<std::size_t>(c) * stride] = e_b;
+            partial[static_cast<std::size_t>(c) * stride + 1] = e_c;
         }
+#pragma omp barrier
+        double local_worst = 0.0;
+        for (int c = first; c < last; ++c) {
+            std::size_t i0, i1;
+            chunk(n, c, chunks, i0, i1);
+            double ke2_c = 0.0, work_c = 0.0; // locals: stores through `partial` could alias the particle arrays
+            for (std::size_t i = i0; i < i1; ++i) {
+                forces_.gather(p, i);
+                if constexpr (Integrate) leapfrog_particle<R>(p, i, gravity, dt, ke2_c, local_worst, work_c);
+            }
+            partial[static_cast<std::size_t>(c) * stride + 2] = ke2_c;
+            partial[static_cast<std::size_t>(c) * stride + 3] = work_c;
+        }
+        worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
+    }
+    double e_bond = 0.0, e_contact = 0.0, ke2 = 0.0, work = 0.0;
+    for (std::size_t c = 0; c < nchunks; ++c) {
+        e_bond += partial[c * stride];
+        e_contact += partial[c * stride + 1];
+        ke2 += partial[c * stride + 2];
+        work += partial[c * stride + 3];
     }
     for (std::size_t k = 0; k < np; ++k) {
         Platen &pl = s.platens[k];
         pl.force_on_particles = Vec3d{};
-        for (int t = 0; t < threads; ++t) pl.force_on_particles += platen_force[static_cast<std::size_t>(t) * np + k];
+        for (std::size_t c = 0; c < nchunks; ++c) pl.force_on_particles += platen_force[c * np + k];
         if constexpr (Integrate) pl.work += dot(pl.force_on_particles, pl.velocity) * dt;
     }
     if constexpr (Energy) {

@@ -25,6 +25,11 @@ struct Features {
 struct FastOptions {
     double skin_ratio = 0.1;  // Verlet skin / mean particle diameter
     bool reorder = true;      // Morton reordering at each Verlet rebuild
+    // Bitwise-identical results for any thread count: the work is cut into a
+    // fixed number of chunks (each with its own force buffer) instead of one
+    // per thread, and every sum is combined in chunk order.
+    bool deterministic = false;
+    int chunks = 8;
 };
 
 // What a scene needs (a frictionless, unbonded, non-spinning scene needs neither

@@ -73,7 +73,8 @@ class FastKernel final : public Kernel {
     template <bool Energy, bool Integrate> LeapfrogResult region(Scene &s);
     template <bool Energy> void bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1, double &energy);
     template <bool Energy> void contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1, double &energy);
-    template <bool Energy> void platen_loop(Scene &s, std::size_t k, ThreadForces::View f, double &energy, Vec3d &force);
+    template <bool Energy>
+    void platen_loop(Scene &s, std::size_t k, ThreadForces::View f, int piece, int pieces, double &energy, Vec3d &force);
     void log_breaks(Scene &s, std::size_t b0, std::size_t b1);
     std::size_t finish_breaks(Scene &s);
 

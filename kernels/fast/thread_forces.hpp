@@ -10,8 +10,21 @@ namespace aedem::fast {
 
 class ThreadForces {
   public:
+    // The particle-index range a buffer was written in this step: a chunk of
+    // Morton-sorted pairs touches a narrow range, and the gather skips a
+    // buffer outside it (one cache line each: no false sharing).
+    struct alignas(64) Range {
+        std::size_t lo = 0, hi = 0;
+        void touch(std::size_t a, std::size_t b) {
+            const std::size_t mn = a < b ? a : b, mx = a < b ? b : a;
+            lo = mn < lo ? mn : lo;
+            hi = mx + 1 > hi ? mx + 1 : hi;
+        }
+        void touch(std::size_t a) { touch(a, a); }
+    };
     struct View {
         double *fx, *fy, *fz, *tx, *ty, *tz;
+        Range *range; // of this buffer (thread 0 writes the particle arrays: a dummy)
     };
 
     // Sizes the buffers for `threads` threads and n particles (cleared).
@@ -21,16 +34,25 @@ class ThreadForces {
         threads_ = threads;
         stride_ = (n + 7) / 8 * 8; // whole cache lines per array: no false sharing
         buffer_.assign(static_cast<std::size_t>(std::max(threads - 1, 0)) * 6 * stride_, 0.0);
+        ranges_.assign(static_cast<std::size_t>(std::max(threads, 1)), Range{});
+    }
+    // Before a step's scatter: no buffer written yet.
+    void begin_step() {
+        for (Range &r : ranges_) r = Range{n_, 0};
     }
 
     View view(int thread, ParticleStore &p) {
-        if (thread == 0) return {p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()};
+        Range *r = &ranges_[static_cast<std::size_t>(thread)];
+        if (thread == 0) return {p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data(), r};
         double *b = buffer_.data() + static_cast<std::size_t>(thread - 1) * 6 * stride_;
-        return {b, b + stride_, b + 2 * stride_, b + 3 * stride_, b + 4 * stride_, b + 5 * stride_};
+        return {b, b + stride_, b + 2 * stride_, b + 3 * stride_, b + 4 * stride_, b + 5 * stride_, r};
     }
-    // Adds the buffers of threads 1..T-1 into particle i and clears them there.
+    // Adds the buffers of threads 1..T-1 into particle i and clears them there
+    // (always in buffer order, so the sum does not depend on who wrote what).
     void gather(ParticleStore &p, std::size_t i) {
         for (int t = 1; t < threads_; ++t) {
+            const Range &r = ranges_[static_cast<std::size_t>(t)];
+            if (i < r.lo || i >= r.hi) continue; // never written here this step: holds zeros
             double *b = buffer_.data() + static_cast<std::size_t>(t - 1) * 6 * stride_ + i;
             p.fx[i] += b[0]; b[0] = 0.0;
             p.fy[i] += b[stride_]; b[stride_] = 0.0;
@@ -47,6 +69,7 @@ class ThreadForces {
     std::size_t n_ = static_cast<std::size_t>(-1), stride_ = 0;
     int threads_ = 0;
     AlignedVector<double> buffer_;
+    std::vector<Range> ranges_;
 };
 
 } // namespace aedem::fast

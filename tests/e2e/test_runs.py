@@ -254,6 +254,24 @@ def test_determinism(binary, tmp):
           f"1 vs 2 threads: largest relative difference {diff:.2e}, breaks {len(c['events/breaks/time'])} vs {n}")
 
 
+def test_deterministic_mode(binary, tmp):
+    """integration.deterministic: 1 and 2 threads bitwise identical, breaks and AE catalogue included."""
+    args = ["--set", "bonds.tensile_strength_mean=20e6", "--set", "loading.final_strain=0.004",
+            "--set", "integration.deterministic=true", "--set", "output.figures=false"]
+    runs = {}
+    for threads in (1, 2):
+        code, out, err = run(binary, "run", SMALL, "--out", f"{tmp}_{threads}", "--threads", str(threads), *args)
+        check(code == 0, err)
+        runs[threads] = series_of(f"{tmp}_{threads}/results.h5")
+    a, b = runs[1], runs[2]
+    check(a.keys() == b.keys(), "different datasets")
+    differ = [k for k in a if not np.array_equal(a[k], b[k])]
+    check(not differ, f"deterministic mode: 1 and 2 threads differ in {differ}")
+    n = len(a["events/breaks/time"])
+    check(n > 0, "no breaks to compare")
+    print(f"deterministic mode: 1 and 2 threads bitwise identical ({len(a)} datasets, {n} breaks)")
+
+
 def test_kaiser_cyclic(binary, tmp):
     """Two load-unload cycles on the small pack: the platen reverses, the Felicity ratios are written."""
     code, out, err = run(binary, "run", "cases/scenes/kaiser_cyclic_small.toml", "--out", tmp)
