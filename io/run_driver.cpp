@@ -455,7 +455,15 @@ int resume_run(const std::string &folder, int threads_override) {
         if (!std::filesystem::exists(cpath))
             throw CaseError(fmt::format("{}: no checkpoint (the run finished, or never wrote one)", cpath));
         if (!std::filesystem::exists(path)) throw CaseError(fmt::format("{}: missing; nothing to resume", path));
-        const Checkpoint saved = read_checkpoint(cpath);
+        // A damaged checkpoint is bad input to `resume`, not an output error.
+        const auto checked = [&](Scene *scene) {
+            try {
+                return read_checkpoint(cpath, scene);
+            } catch (const H5Error &e) {
+                throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
+            }
+        };
+        const Checkpoint saved = checked(nullptr);
         RunOptions o;
         o.case_path = saved.identity.case_path;
         o.sets = split_lines(saved.identity.overrides);
@@ -469,14 +477,18 @@ int resume_run(const std::string &folder, int threads_override) {
         if (saved.identity.version != version_string)
             fmt::print(stderr, "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
                                "guaranteed to be bitwise identical\n", saved.identity.version, version_string);
-        if (o.threads != saved.identity.threads)
-            fmt::print(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only\n",
-                       saved.identity.threads, o.threads);
+        if (o.threads != saved.identity.threads && !p.config.boolean("integration.deterministic"))
+            fmt::print(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only "
+                               "(integration.deterministic = true makes it bitwise)\n", saved.identity.threads, o.threads);
         Scene &s = p.built.scene;
-        Checkpoint c = read_checkpoint(cpath, &s);
+        Checkpoint c = checked(&s);
         omp_set_num_threads(o.threads);
         std::unique_ptr<Kernel> kernel = make_kernel(p.config, s, &c.kernel);
-        kernel->restore_state(s, c.kernel);
+        try {
+            kernel->restore_state(s, c.kernel);
+        } catch (const std::invalid_argument &e) {
+            throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
+        }
         fmt::print("resuming        {} at step {} of {} ({} breaks so far)\n", folder, s.step, p.built.steps_to_end,
                    s.breaks.size());
         fmt::print("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);

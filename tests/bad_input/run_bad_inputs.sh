@@ -15,9 +15,23 @@ for case in *.toml; do
     [ -n "$command" ] || command="validate"
     command=${command//@TMP@/$tmp}
     if grep -q '^# setup: existing-results' "$case"; then touch "$tmp/results.h5"; fi
-    read -r sub rest <<<"$command"
-    # shellcheck disable=SC2086
-    timeout 60 "$bin" $sub "$case" $rest >"$tmp/stdout" 2>"$tmp/stderr"
+    if grep -q '^# setup: garbage-checkpoint' "$case"; then
+        touch "$tmp/results.h5"; head -c 3000 /dev/urandom > "$tmp/checkpoint.h5"
+    fi
+    if grep -q '^# setup: text-checkpoint' "$case"; then
+        touch "$tmp/results.h5"; cp "$case" "$tmp/checkpoint.h5"
+    fi
+    raw=$(sed -n 's/^# raw-command: //p' "$case")
+    if [ -n "$raw" ]; then
+        # a command that takes no case file (resume, plot); the .toml only describes it
+        raw=${raw//@TMP@/$tmp}
+        # shellcheck disable=SC2086
+        timeout 60 "$bin" $raw >"$tmp/stdout" 2>"$tmp/stderr"
+    else
+        read -r sub rest <<<"$command"
+        # shellcheck disable=SC2086
+        timeout 60 "$bin" $sub "$case" $rest >"$tmp/stdout" 2>"$tmp/stderr"
+    fi
     code=$?
     ok=1
     if [ "$code" -ne 1 ]; then

@@ -440,6 +440,31 @@ def test_restart_equal(binary, tmp):
         print(f"{threads} thread(s): interrupted and resumed at step {at}; every series identical to the straight run")
 
 
+def test_resume_refusals(binary, tmp):
+    """Resume refuses a case file changed since the run started (sha256), and continues once it is restored."""
+    import shutil
+    os.makedirs(tmp)
+    case = os.path.join(tmp, "case.toml")
+    shutil.copy(SMALL, case)
+    out_dir = os.path.join(tmp, "out")
+    p = subprocess.Popen([binary, "run", case, "--out", out_dir, *RESTART_ARGS, "--threads", "2"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.2)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    original = open(case).read()
+    with open(case, "a") as f:
+        f.write("# edited after the run started\n")
+    code, out, err = run(binary, "resume", out_dir)
+    check(code == 1 and "changed since the run started" in err, f"changed case: exit {code} {err}")
+    with open(case, "w") as f:
+        f.write(original)
+    code, out, err = run(binary, "resume", out_dir, "--threads", "1")
+    check(code == 0, f"restored case: exit {code} {err}")
+    check("round-off only" in err, "resuming on another thread count must say what it costs")
+    print("resume: refused a changed case file (exit 1), continued after it was restored")
+
+
 def test_kill_resume(binary, tmp):
     """kill -9 at 20 random moments, `aedem resume` each: all finish, lose at most one checkpoint interval, and end
     bitwise equal to the uninterrupted run."""
