@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 namespace aedem {
@@ -56,6 +57,8 @@ double CsvTable::number(std::size_t r, int c) const {
 
 CsvTable read_csv(const std::string &path, const std::vector<std::string> &required,
                   const std::vector<std::string> &optional) {
+    if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
+        throw CsvError(fmt::format("{}: cannot open the CSV file: not a regular file", path));
     std::ifstream in(path);
     if (!in) throw CsvError(fmt::format("{}: cannot open the CSV file", path));
     CsvTable t;

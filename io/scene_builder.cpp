@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <set>
 
@@ -26,6 +27,7 @@ Motion parse_motion(const CsvTable &t, std::size_t r, int c) {
 void load_particles_csv(const CaseConfig &cfg, Scene &s, double density) {
     if (cfg.text("specimen.csv").empty()) cfg.fail("specimen.source", "\"csv\" needs specimen.csv");
     const std::string path = cfg.resolve_path(cfg.text("specimen.csv"));
+    if (std::filesystem::is_directory(path)) cfg.fail("specimen.csv", fmt::format("'{}' is a folder, not a CSV file", path));
     const CsvTable t = read_csv(path, {"x", "y", "z", "radius"}, {"motion", "vx", "vy", "vz", "wx", "wy", "wz"});
     ParticleStore &p = s.particles;
     p.resize(t.rows.size());
@@ -51,6 +53,7 @@ void load_particles_csv(const CaseConfig &cfg, Scene &s, double density) {
 void load_bonds_csv(const CaseConfig &cfg, Scene &s, const BondRecipe &recipe, Random &rng) {
     if (cfg.text("bonds.csv").empty()) cfg.fail("bonds.source", "\"csv\" needs bonds.csv");
     const std::string path = cfg.resolve_path(cfg.text("bonds.csv"));
+    if (std::filesystem::is_directory(path)) cfg.fail("bonds.csv", fmt::format("'{}' is a folder, not a CSV file", path));
     const CsvTable t = read_csv(path, {"i", "j"}, {"tensile_strength", "shear_strength"});
     const int ci = t.column("i"), cj = t.column("j");
     const int ct = t.column("tensile_strength"), cs = t.column("shear_strength");
