@@ -83,9 +83,15 @@ double largest_eigenvalue(const ParticleStore &p, const std::vector<Spring> &spr
         apply_operator(p, springs, z, y);
         const double next = dofs_dot(z, y); // Rayleigh quotient
         iterations = it + 1;
+        // The Rayleigh quotient approaches the largest eigenvalue from below,
+        // which would put dt above the limit. For a symmetric operator and a
+        // unit z an eigenvalue lies within |y - theta z| of theta: adding that
+        // residual makes the estimate err on the stable side.
+        const double residual = std::sqrt(std::max(dofs_dot(y, y) - next * next, 0.0));
         std::swap(z, y);
-        if (it > 50 && std::abs(next - lambda) <= 1e-7 * next) { lambda = next; break; }
+        if (it > 50 && std::abs(next - lambda) <= 1e-7 * next) { lambda = next + residual; break; }
         lambda = next;
+        if (it == 1999) lambda = next + residual;
     }
     return lambda;
 }

@@ -84,6 +84,7 @@ std::vector<KeyDef> make_schema() {
         positive("loading.unload_velocity", "m/s", 1e5, "0.03", "upward speed of the top platen while unloading"),
 
         positive("integration.dt", "s", 1.0, "7.5e-8", "time step"),
+        real("integration.dt_ratio", "1", 0.0, 10.0, "0", "> 0: dt = dt_ratio x the estimated critical step (instead of integration.dt)"),
         positive("integration.dt_safety", "1", 1.0, "0.8", "refuse dt above dt_safety x the critical step"),
         text("integration.kernel", "\"fast\"", {"fast", "reference"},
              "fast: Verlet list, Morton order, vectorised OpenMP loops; reference: the serial oracle"),

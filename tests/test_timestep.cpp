@@ -60,13 +60,13 @@ TEST_CASE("critical dt: the estimate sits at the true stability limit") {
     double lo = 0.5 * e.dt_critical, hi = 2.0 * e.dt_critical;
     REQUIRE(stable(s, lo, 20000));
     REQUIRE(!stable(s, hi, 20000));
-    for (int it = 0; it < 12; ++it) {
+    for (int it = 0; it < 24; ++it) { // resolves the limit to 1e-7
         const double mid = 0.5 * (lo + hi);
         (stable(s, mid, 20000) ? lo : hi) = mid;
     }
     MESSAGE("estimate " << e.dt_critical << " s, bisection " << lo << " s, ratio " << e.dt_critical / lo);
-    CHECK(e.dt_critical <= lo * 1.01);
-    CHECK(e.dt_critical >= lo * 0.9);
+    CHECK(e.dt_critical <= lo);        // at or below the true limit (the estimator errs on the stable side)
+    CHECK(e.dt_critical >= lo * 0.98); // and not far below it
 }
 
 TEST_CASE("critical dt: a scene without contacts still gets a limit from a twin contact") {
