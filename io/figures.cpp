@@ -6,20 +6,18 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <vector>
 
 extern char **environ;
 
 namespace aedem {
 
-int plot_figures(const std::string &folder, const std::string &only) {
+namespace {
+
+int run_python(std::vector<std::string> args) {
     const std::string python = "/usr/bin/python3";
-    const std::string script = std::string(AEDEM_PYTHON_DIR) + "/plot.py";
-    std::vector<std::string> args{python, script, folder};
-    if (!only.empty()) {
-        args.push_back("--only");
-        args.push_back(only);
-    }
+    args.insert(args.begin(), python);
     std::vector<char *> argv;
     for (std::string &a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -32,6 +30,28 @@ int plot_figures(const std::string &folder, const std::string &only) {
     int status = 0;
     if (waitpid(pid, &status, 0) < 0) return 127;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+} // namespace
+
+int plot_figures(const std::string &folder, const std::string &only) {
+    std::vector<std::string> args{std::string(AEDEM_PYTHON_DIR) + "/plot.py", folder};
+    if (!only.empty()) {
+        args.push_back("--only");
+        args.push_back(only);
+    }
+    return run_python(args);
+}
+
+int run_study(const std::string &study, const std::string &out_dir) {
+    // the study runs this very binary
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+    std::vector<std::string> args{std::string(AEDEM_PYTHON_DIR) + "/study.py", self, study};
+    if (!out_dir.empty()) {
+        args.push_back("--out");
+        args.push_back(out_dir);
+    }
+    return run_python(args);
 }
 
 } // namespace aedem

@@ -35,6 +35,10 @@ int main(int argc, char **argv) {
     std::string plot_dir, plot_only;
     plot->add_option("out", plot_dir, "the run's output folder")->required();
     plot->add_option("--only", plot_only, "one figure: fig4 fig5 fig6 fig7 fig8 b_series energy");
+    CLI::App *study = app.add_subcommand("study", "run a study's variants: error against run time (table and plot)");
+    std::string study_file, study_out;
+    study->add_option("study", study_file, "study file (TOML), e.g. cases/studies/ji2013_accuracy.toml")->required();
+    study->add_option("--out", study_out, "output folder (default out/study_<name>)");
     CLI::App *validate = app.add_subcommand("validate", "check a case and print what it derives");
     add_common(validate);
     app.add_subcommand("keys", "list every case key with type, unit and default");
@@ -58,6 +62,7 @@ int main(int argc, char **argv) {
         return 0;
     }
     if (app.got_subcommand("plot")) return aedem::plot_figures(plot_dir, plot_only) == 0 ? 0 : aedem::exit_bad_input;
+    if (app.got_subcommand("study")) return aedem::run_study(study_file, study_out) == 0 ? 0 : aedem::exit_bad_input;
     if (app.got_subcommand("resume")) return aedem::resume_run(resume_dir, resume_threads);
     if (app.got_subcommand("validate")) return aedem::validate_case(options);
     if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);

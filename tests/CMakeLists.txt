@@ -20,7 +20,8 @@ add_test(NAME unit COMMAND aedem_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 add_test(NAME bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/run_bad_inputs.sh $<TARGET_FILE:aedem>)
 
 foreach(name instability refusal layout two_spheres sphere_rests_on_platen killed_run_is_readable lab_catalogue
-             determinism deterministic_mode kaiser_cyclic snapshots paraview_xdmf plots restart_equal resume_refusals
+             determinism deterministic_mode kaiser_cyclic snapshots paraview_xdmf plots reduced_study restart_equal
+             resume_refusals
              kill_resume)
   add_test(NAME e2e_${name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_runs.py $<TARGET_FILE:aedem> ${name}

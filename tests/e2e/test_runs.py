@@ -393,6 +393,24 @@ def test_plots(binary, tmp):
     print(f"{len(FIGURES)} figures drawn by the run and again by aedem plot")
 
 
+def test_reduced_study(binary, tmp):
+    """`aedem study` on the small pack: table, Markdown and plot written; the stress-strain error to the peak falls as
+    the time step and the platen speed fall."""
+    import csv as csvmod
+    code, out, err = run(binary, "study", "cases/studies/small_pack_reduced.toml", "--out", tmp)
+    check(code == 0, f"study: exit {code}\n{out[-2000:]}\n{err[-2000:]}")
+    for name in ("study.csv", "study.md", "study.png"):
+        check(os.path.getsize(os.path.join(tmp, name)) > 200, f"{name} missing")
+    with open(os.path.join(tmp, "study.csv")) as f:
+        rows = {r["name"]: r for r in csvmod.DictReader(f)}
+    e = lambda n: float(rows[n]["err_l2_to_peak"])  # noqa: E731
+    check(e("dt 0.2 crit") < e("dt 0.8 crit"), f"dt: {e('dt 0.2 crit')} vs {e('dt 0.8 crit')}")
+    check(e("0.3 m/s") < e("1 m/s") < e("3 m/s"), f"speed: {e('0.3 m/s')}, {e('1 m/s')}, {e('3 m/s')}")
+    print(f"reduced study: L2 to peak {100 * e('dt 0.2 crit'):.2f} % < {100 * e('dt 0.8 crit'):.2f} % (dt 0.2 vs 0.8 x "
+          f"critical); {100 * e('0.3 m/s'):.2f} % < {100 * e('1 m/s'):.2f} % < {100 * e('3 m/s'):.2f} % (0.3, 1, 3 m/s "
+          "against 0.03 m/s)")
+
+
 def compare_results(a, b):
     """Names of the datasets outside /parameters and /analysis whose contents differ."""
     bad = []
