@@ -52,7 +52,6 @@ Prepared prepare(const RunOptions &o) {
     p.dt_limit = p.config.real("integration.dt_safety") * p.estimate.dt_critical;
     const double ratio = p.config.real("integration.dt_ratio");
     if (ratio > 0.0) {
-        if (p.config.given("integration.dt")) p.config.fail("integration.dt_ratio", "give integration.dt or dt_ratio, not both");
         BuiltScene &b = p.built;
         b.scene.dt = ratio * p.estimate.dt_critical;
         b.steps_to_end = static_cast<std::int64_t>(std::ceil(b.end_time / b.scene.dt - 1e-9));

@@ -2,7 +2,8 @@
 """Error against run time: runs the variants of one case that a study file lists and compares each with the most
 accurate run of its axis. `aedem study STUDY.toml` calls this.
 
-Usage: study.py AEDEM_BINARY STUDY.toml [--out DIR] [--only AXIS ...]
+Usage: study.py AEDEM_BINARY STUDY.toml [--out DIR] [--reuse] [--only AXIS ...]
+(--reuse: keep the runs of an interrupted study whose command is unchanged)
 
 Study file (TOML):
     case = "cases/ji2013_uniaxial.toml"   # relative to the study file's folder's parent or absolute
@@ -23,6 +24,7 @@ each run's results.h5 under DIR/runs/<name>/. Errors (relative, against the axis
 Wall time is the run's stepping time as aedem reports it (setup and analysis excluded), measured in the same study.
 """
 import csv
+import json
 import math
 import os
 import re
@@ -71,15 +73,23 @@ def errors(m, ref):
     return out
 
 
-def run_variant(binary, case, out_dir, sets, threads):
+def run_variant(binary, case, out_dir, sets, threads, reuse):
     cmd = [binary, "run", case, "--out", out_dir, "--overwrite", "--threads", str(threads)]
     for s in sets:
         cmd += ["--set", s]
+    record = os.path.join(out_dir, "study_run.json")
+    if reuse and os.path.exists(record):  # `--reuse`: a run of an interrupted study with the same command
+        with open(record) as f:
+            r = json.load(f)
+        if r["cmd"] == cmd[1:]:
+            return r["wall"], r["steps"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)}: exit {p.returncode}\n{p.stderr[-2000:]}")
     wall = float(re.search(r"wall time\s+([0-9.]+) s", p.stdout).group(1))
     steps = int(re.search(r"over (\d+) steps", p.stdout).group(1))
+    with open(record, "w") as f:
+        json.dump({"cmd": cmd[1:], "wall": wall, "steps": steps}, f)
     return wall, steps
 
 
@@ -153,7 +163,7 @@ def main(argv):
     binary, study_path = os.path.abspath(argv[1]), argv[2]
     out = argv[argv.index("--out") + 1] if "--out" in argv else os.path.join(
         "out", "study_" + os.path.splitext(os.path.basename(study_path))[0])
-    only = argv[argv.index("--only") + 1:] if "--only" in argv else None
+    only = [a for a in argv[argv.index("--only") + 1:] if a != "--reuse"] if "--only" in argv else None
     with open(study_path, "rb") as f:
         study = tomllib.load(f)
     for key in study:
@@ -182,7 +192,7 @@ def main(argv):
             sets = study.get("set", []) + v.get("set", [])
             key = (tuple(sorted(sets)), threads)
             if key not in done:
-                wall, steps = run_variant(binary, case, run_dir, sets, threads)
+                wall, steps = run_variant(binary, case, run_dir, sets, threads, "--reuse" in argv)
                 done[key] = (run_dir, wall, steps)
             run_dir, wall, steps = done[key]
             m = measure(os.path.join(run_dir, "results.h5"))
