@@ -9,6 +9,7 @@ Study file (TOML):
     case = "cases/ji2013_uniaxial.toml"   # relative to the study file's folder's parent or absolute
     threads = 2
     set = ["output.figures=false"]        # applied to every variant
+    recommend_from = ["time step"]        # axes that share the first axis' specimen (default: all)
     [[variant]]
     name = "dt x1"
     axis = "time step"                    # variants are compared within their axis
@@ -104,13 +105,17 @@ def pareto(rows):
     return front
 
 
-def recommend(rows):
-    ok = [r for r in rows if r["err_modulus"] < 0.01 and r["err_peak_stress"] < 0.01 and r["err_events"] < 0.05 and
-          (math.isnan(r["err_b_mle"]) or r["err_b_mle"] < 0.05)]
-    return min(ok, key=lambda r: r["wall_s"]) if ok else None
+def recommend(rows, floor):
+    """The fastest run whose errors against the study's global reference stay under the bounds; a bound below the
+    round-off floor (what changing only the thread count does) cannot be met and is replaced by that floor."""
+    bounds = {"modulus": 0.01, "peak_stress": 0.01, "events": 0.05, "b_mle": 0.05}
+    used = {k: max(b, floor.get(k, 0.0)) for k, b in bounds.items()}
+    ok = [r for r in rows if r["global"] is not None and
+          all(math.isnan(r["global"][k]) or r["global"][k] <= used[k] for k in bounds)]
+    return (min(ok, key=lambda r: r["wall_s"]) if ok else None), used
 
 
-def write_outputs(rows, out):
+def write_outputs(rows, out, floor):
     keys = ["axis", "name", "reference", "threads", "particles", "steps", "wall_s", "us_per_step"] + \
            [f"err_{k}" for k in METRICS] + ["err_energy_residual"] + METRICS[2:]
     with open(os.path.join(out, "study.csv"), "w", newline="") as f:
@@ -119,7 +124,7 @@ def write_outputs(rows, out):
         for r in rows:
             w.writerow(r)
     front = pareto(rows)
-    rec = recommend(rows)
+    rec, used = recommend(rows, floor)
     lines = ["| axis | variant | wall (s) | us/step | L2 to peak | L2 to end | modulus | peak stress | peak strain | "
              "Kaiser strain | breaks | events | b (MLE) |", "| --- " * 13 + "|"]
     pct = lambda v: "ref" if v == 0.0 else ("n/a" if math.isnan(v) else f"{100 * v:.2f} %")  # noqa: E731
@@ -131,8 +136,17 @@ def write_outputs(rows, out):
     lines.append("`*`: on the Pareto front of its axis (no run of the axis is both faster and closer to the "
                  "reference in L2 to peak). Energy-balance residual: not measured yet.")
     lines.append("")
-    lines.append("Recommended (fastest run with modulus and peak-stress errors < 1 % and AE-count and b errors < 5 %): " +
-                 (f"**{rec['name']}** ({rec['axis']}, {rec['wall_s']:.1f} s)" if rec else "none reaches those bounds"))
+    if floor:
+        lines.append("Round-off floor (the threads axis: the same run on another thread count): " +
+                     ", ".join(f"{k} {100 * v:.2f} %" for k, v in floor.items()) + ".")
+        lines.append("")
+    lines.append("Recommended: the fastest run whose modulus and peak-stress errors stay under 1 % and AE-count and b "
+                 "errors under 5 % against the global reference (the first axis' reference), each bound raised to the "
+                 "round-off floor where that is higher (bounds used: " +
+                 ", ".join(f"{k} {100 * v:.1f} %" for k, v in used.items()) + "): " +
+                 (f"**{rec['name']}** ({rec['axis']}, {rec['wall_s']:.1f} s; modulus {100 * rec['global']['modulus']:.2f} %, "
+                  f"peak {100 * rec['global']['peak_stress']:.2f} %, events {100 * rec['global']['events']:.2f} %, "
+                  f"b {100 * rec['global']['b_mle']:.2f} %)" if rec else "none reaches those bounds"))
     with open(os.path.join(out, "study.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     import matplotlib
@@ -167,7 +181,7 @@ def main(argv):
     with open(study_path, "rb") as f:
         study = tomllib.load(f)
     for key in study:
-        if key not in ("case", "threads", "set", "variant", "description"):
+        if key not in ("case", "threads", "set", "variant", "description", "recommend_from"):
             print(f"aedem study: {study_path}: unknown key '{key}'", file=sys.stderr)
             return 1
     case = study["case"]
@@ -182,6 +196,9 @@ def main(argv):
                   file=sys.stderr)
             return 1
     rows = []
+    measured_all = {}
+    global_dir = None
+    comparable = study.get("recommend_from", list(axes))
     done = {}  # identical settings run once (an axis reference is often another axis' variant)
     for axis, vs in axes.items():
         measured = {}
@@ -197,6 +214,9 @@ def main(argv):
             run_dir, wall, steps = done[key]
             m = measure(os.path.join(run_dir, "results.h5"))
             measured[name] = (v, m, wall, steps, threads)
+            measured_all[name] = m
+            if global_dir is None and v.get("reference", False):
+                global_dir = run_dir
             print(f"study: {axis:12} {name:24} {wall:8.1f} s  {steps} steps  peak {m['peak_stress'] / 1e6:.1f} MPa "
                   f"breaks {m['breaks']:.0f}", flush=True)
         ref = next(m for v, m, *_ in measured.values() if v.get("reference", False))
@@ -208,7 +228,15 @@ def main(argv):
             row.update({f"err_{k}": e[k] for k in METRICS})
             row.update({k: m[k] for k in METRICS[2:]})
             rows.append(row)
-    rec = write_outputs(rows, out)
+    # errors against the global reference (the first axis' reference) for the axes that share its specimen
+    gm = measure(os.path.join(global_dir, "results.h5")) if global_dir else None
+    floor = {}
+    for r in rows:
+        r["global"] = errors(measured_all[r["name"]], gm) if gm and r["axis"] in comparable else None
+        if r["axis"] == "threads" and not r["reference"]:
+            for k in ("modulus", "peak_stress", "events", "b_mle"):
+                floor[k] = max(floor.get(k, 0.0), r[f"err_{k}"])
+    rec = write_outputs(rows, out, floor)
     print(f"study: wrote {out}/study.csv, study.md, study.png; recommended: {rec['name'] if rec else 'none'}")
     return 0
 
