@@ -1,0 +1,184 @@
+// Scaling from the paper's size to 10^6 particles, and the arithmetic bound.
+//
+// Specimens: bonded spheres on a jittered simple cubic lattice (n^3 spheres of
+// the paper's 7 mm, each bonded to its 6 neighbours, agitated by random
+// velocities and spins so bonds and contacts are loaded), built directly: the packing generator is
+// not what is measured and would take minutes at 10^6 spheres. The paper's
+// material, damage law and time step.
+//
+// bond_law_l1: the bond loop's arithmetic alone (kinematics + bond law + the
+// force results) over 128 bonds whose data sit in L1, so memory plays no part:
+// the bound a bond loop on this CPU cannot beat. The README quotes our full
+// step's ns per bond against it.
+#include "core/bond_factory.hpp"
+#include "core/random.hpp"
+#include "io/case_config.hpp"
+#include "io/scene_builder.hpp"
+#include "kernels/fast/fast_kernel.hpp"
+#include "kernels/laws/bond_law.hpp"
+#include "kernels/reference/reference_kernel.hpp"
+
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <fstream>
+#include <map>
+#include <memory>
+
+namespace {
+
+using namespace aedem;
+
+const Scene &paper_material() {
+    static const Scene s = build_scene(CaseConfig::load(AEDEM_SOURCE_DIR "/cases/ji2013_uniaxial.toml")).scene;
+    return s;
+}
+
+Scene lattice(int n) {
+    const Scene &paper = paper_material();
+    Scene s;
+    s.material = paper.material;
+    s.damage = paper.damage;
+    s.dt = paper.dt;
+    const double d = 7e-3, r = 0.5 * d;
+    Random rng(99);
+    const std::size_t count = static_cast<std::size_t>(n) * n * n;
+    s.particles.resize(count);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) {
+                const std::size_t q = (static_cast<std::size_t>(i) * n + j) * n + k;
+                s.particles.x[q] = d * i + 0.005 * d * rng.uniform(-1, 1);
+                s.particles.y[q] = d * j + 0.005 * d * rng.uniform(-1, 1);
+                s.particles.z[q] = d * k + 0.005 * d * rng.uniform(-1, 1);
+                s.particles.set_sphere(q, r * (1.0 + 0.01 * rng.uniform(-1, 1)), 2500.0);
+            }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    pairs.reserve(3 * count);
+    const auto at = [n](int i, int j, int k) { return static_cast<std::uint32_t>((static_cast<std::size_t>(i) * n + j) * n + k); };
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) {
+                if (i + 1 < n) pairs.emplace_back(at(i, j, k), at(i + 1, j, k));
+                if (j + 1 < n) pairs.emplace_back(at(i, j, k), at(i, j + 1, k));
+                if (k + 1 < n) pairs.emplace_back(at(i, j, k), at(i, j, k + 1));
+            }
+    bond_pairs(s, pairs, BondRecipe{}, rng);
+    finish_bonds(s);
+    // thermal agitation (0.01 m/s, 10 rad/s): bonds and touching contacts loaded in every direction, while the
+    // lattice stays put (a squeezed free lattice would spring apart and rebuild its lists every few steps)
+    for (std::size_t q = 0; q < count; ++q) {
+        s.particles.vx[q] = 0.01 * rng.uniform(-1, 1);
+        s.particles.vy[q] = 0.01 * rng.uniform(-1, 1);
+        s.particles.vz[q] = 0.01 * rng.uniform(-1, 1);
+        s.particles.wx[q] = 10.0 * rng.uniform(-1, 1);
+        s.particles.wy[q] = 10.0 * rng.uniform(-1, 1);
+        s.particles.wz[q] = 10.0 * rng.uniform(-1, 1);
+    }
+    return s;
+}
+
+const Scene &lattice_cached(int n) {
+    static std::map<int, std::unique_ptr<Scene>> cache;
+    auto &slot = cache[n];
+    if (!slot) slot = std::make_unique<Scene>(lattice(n));
+    return *slot;
+}
+
+double resident_bytes() {
+    std::ifstream f("/proc/self/statm");
+    double pages = 0, resident = 0;
+    f >> pages >> resident;
+    return resident * 4096.0;
+}
+
+void report(benchmark::State &state, const Scene &s) {
+    state.counters["particles"] = static_cast<double>(s.particles.size());
+    state.counters["bonds"] = static_cast<double>(s.bonds.size());
+    state.counters["particle_steps_per_s"] =
+        benchmark::Counter(static_cast<double>(s.particles.size()) * static_cast<double>(state.iterations()),
+                           benchmark::Counter::kIsRate);
+    state.counters["ns_per_bond_step"] = benchmark::Counter(
+        static_cast<double>(s.bonds.size()) * static_cast<double>(state.iterations()),
+        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// n = 15, 32, 64, 100: 3375, 32 768, 262 144, 1 000 000 spheres.
+void lattice_step_fast(benchmark::State &state) {
+    const int n = static_cast<int>(state.range(0));
+    omp_set_num_threads(static_cast<int>(state.range(1)));
+    const double before = resident_bytes();
+    Scene s = lattice_cached(n);
+    auto k = fast::make_fast_kernel(s);
+    k->step(s, false);
+    const double bytes = resident_bytes() - before;
+    for (auto _ : state) k->step(s, false);
+    report(state, s);
+    state.counters["contacts"] = [&] { k->sync_contacts(s); return static_cast<double>(s.contacts.size()); }();
+    // the scene copy, the kernel's lists and scratch: what a run of this size holds
+    state.counters["bytes_per_particle"] = bytes / static_cast<double>(s.particles.size());
+}
+BENCHMARK(lattice_step_fast)
+    ->ArgsProduct({{15, 32, 64, 100}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(1.0)
+    ->UseRealTime();
+
+void lattice_step_reference(benchmark::State &state) {
+    const int n = static_cast<int>(state.range(0));
+    Scene s = lattice_cached(n);
+    reference::ReferenceKernel k;
+    for (auto _ : state) k.step(s, false);
+    report(state, s);
+}
+BENCHMARK(lattice_step_reference)->Arg(15)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond)->MinTime(1.0)->UseRealTime();
+
+// The bond arithmetic alone on data in L1 (128 bonds, about 30 kB).
+void bond_law_l1(benchmark::State &state) {
+    const Scene &paper = paper_material();
+    const DamageLaw law = paper.damage;
+    const double dt = paper.dt;
+    constexpr std::size_t nb = 128;
+    Random rng(5);
+    struct Soa {
+        double ax[nb], ay[nb], az[nb], bx[nb], by[nb], bz[nb], vx[nb], vy[nb], vz[nb], wx[nb], wy[nb], wz[nb];
+        double fn[nb], fsx[nb], fsy[nb], fsz[nb], mn[nb], msx[nb], msy[nb], msz[nb], kappa[nb];
+        double ofx[nb], ofy[nb], ofz[nb], oe[nb];
+    };
+    auto d = std::make_unique<Soa>();
+    for (std::size_t b = 0; b < nb; ++b) {
+        d->ax[b] = d->ay[b] = d->az[b] = 0.0;
+        d->bx[b] = 7e-3 * (1.0 - 1e-4 * rng.uniform(0, 1));
+        d->by[b] = 1e-5 * rng.uniform(-1, 1);
+        d->bz[b] = 1e-5 * rng.uniform(-1, 1);
+        d->vx[b] = 1e-3 * rng.uniform(-1, 1); d->vy[b] = 1e-3 * rng.uniform(-1, 1); d->vz[b] = 1e-3 * rng.uniform(-1, 1);
+        d->wx[b] = rng.uniform(-1, 1); d->wy[b] = rng.uniform(-1, 1); d->wz[b] = rng.uniform(-1, 1);
+        d->fn[b] = d->fsx[b] = d->fsy[b] = d->fsz[b] = d->mn[b] = d->msx[b] = d->msy[b] = d->msz[b] = d->kappa[b] = 0.0;
+    }
+    const double r = 3.5e-3, kn = 3.14159265358979 * 2 * r * paper.material.youngs_modulus / 4.0;
+    const BondConstants<double> c{7e-3, r, kn * 0.5, 0.4 * kn * 0.5, 1e-3, 1e-3, 1e8, 1e8, 1.0, 1.0};
+    Soa *p = d.get();
+    for (auto _ : state) {
+#pragma GCC ivdep
+        for (std::size_t b = 0; b < nb; ++b) {
+            const PairKinematics<double> k = pair_kinematics(Vec3d{p->ax[b], p->ay[b], p->az[b]}, Vec3d{p->bx[b], p->by[b], p->bz[b]},
+                                                             Vec3d{}, Vec3d{p->vx[b], p->vy[b], p->vz[b]}, Vec3d{},
+                                                             Vec3d{p->wx[b], p->wy[b], p->wz[b]}, r, r);
+            const BondState<double> old{p->fn[b], {p->fsx[b], p->fsy[b], p->fsz[b]}, p->mn[b],
+                                        {p->msx[b], p->msy[b], p->msz[b]}, p->kappa[b]};
+            const BondResult<double> res = bond_law(k, c, old, law, dt);
+            // the state is not written back: every pass sees the same input (a steady, branch-free workload)
+            p->ofx[b] = res.force_on_b.x; p->ofy[b] = res.force_on_b.y; p->ofz[b] = res.force_on_b.z;
+            p->oe[b] = res.energy_before + res.state.fn + res.moment_on_b.x;
+        }
+        benchmark::DoNotOptimize(p->ofx[0]);
+        benchmark::ClobberMemory();
+    }
+    state.counters["ns_per_bond"] = benchmark::Counter(static_cast<double>(nb) * static_cast<double>(state.iterations()),
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(bond_law_l1)->MinTime(1.0);
+
+} // namespace
+
+BENCHMARK_MAIN();
