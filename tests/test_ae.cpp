@@ -165,3 +165,15 @@ TEST_CASE("Kaiser point: isolated early events do not count, the burst does") {
     CHECK(kp2.time_by_energy == doctest::Approx(1.0));
     CHECK(kp2.time_by_count == doctest::Approx(10.06));
 }
+
+TEST_CASE("AE events: far-off coordinates (found by fuzzing) neither overflow the hash nor merge") {
+    BreakCatalog c;
+    const double far[] = {0.0, 1.1e49, -3e300, 1.1e49 + 1e40, 2e30};
+    for (int k = 0; k < 5; ++k) {
+        c.time.push_back(1e-7 * k); c.x.push_back(0); c.y.push_back(0); c.z.push_back(far[k]);
+        c.energy.push_back(1.0); c.mode.push_back(0);
+    }
+    const EventCatalog e = cluster_breaks(c, {0.01, 1e-6});
+    CHECK(e.events.size() == 5); // all more than Lc apart: five events, as brute force says
+    CHECK(cluster_breaks_brute_force(c, {0.01, 1e-6}).events.size() == 5);
+}

@@ -102,7 +102,14 @@ EventCatalog cluster_breaks(const BreakCatalog &c, const ClusteringParams &p) {
     const std::vector<std::size_t> order = time_order(c);
     UnionFind uf(c.size());
     const double cell = p.length > 0.0 ? p.length : 1.0;
-    const auto coord = [cell](double v) { return static_cast<std::int64_t>(std::floor(v / cell)); };
+    // Far-off coordinates (a lab catalogue may hold anything finite) share the
+    // outermost cells instead of overflowing the cast; `linked` still compares
+    // exact distances, so sharing a cell merges nothing.
+    const auto coord = [cell](double v) {
+        constexpr double limit = 4.0e18; // below 2^62: a neighbour's index +-1 cannot overflow either
+        const double q = std::floor(v / cell);
+        return static_cast<std::int64_t>(q < -limit ? -limit : (q > limit ? limit : q));
+    };
     const auto key = [](std::int64_t a, std::int64_t b, std::int64_t d) {
         return (static_cast<std::uint64_t>(a) * 73856093ULL) ^ (static_cast<std::uint64_t>(b) * 19349663ULL) ^
                (static_cast<std::uint64_t>(d) * 83492791ULL);
