@@ -23,16 +23,13 @@ template <class T, class V> void load(const H5File &f, const std::string &path, 
     out.assign(data.begin(), data.end());
 }
 
-double scalar(const H5File &f, const std::string &path) {
-    const std::vector<double> v = f.read<double>(path);
+template <class T> T single(const H5File &f, const std::string &path) {
+    const std::vector<T> v = f.read<T>(path);
     if (v.size() != 1) throw H5Error(fmt::format("checkpoint: {} is not a scalar", path));
     return v[0];
 }
-std::int64_t integer(const H5File &f, const std::string &path) {
-    const std::vector<std::int64_t> v = f.read<std::int64_t>(path);
-    if (v.size() != 1) throw H5Error(fmt::format("checkpoint: {} is not a scalar", path));
-    return v[0];
-}
+double scalar(const H5File &f, const std::string &path) { return single<double>(f, path); }
+std::int64_t integer(const H5File &f, const std::string &path) { return single<std::int64_t>(f, path); }
 
 std::vector<std::string> lines(const std::string &text) {
     std::vector<std::string> out;

@@ -46,25 +46,19 @@ H5File::H5File(const std::string &path) {
     if (file_ < 0) throw H5Error(fmt::format("{}: cannot create the HDF5 file", path));
 }
 
-H5File H5File::open_existing(const std::string &path) {
+H5File H5File::open(const std::string &path, unsigned flags, const char *what) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
     H5File f;
-    f.file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id);
-    if (f.file_ < 0) throw H5Error(fmt::format("{}: cannot open the HDF5 file for writing", path));
+    f.file_ = H5Fopen(path.c_str(), flags, fapl.id);
+    if (f.file_ < 0) throw H5Error(fmt::format("{}: cannot open the HDF5 file{}", path, what));
     return f;
 }
 
-H5File H5File::open_read_only(const std::string &path) {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
-    H5Pset_file_locking(fapl.id, false, true);
-    H5File f;
-    f.file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id);
-    if (f.file_ < 0) throw H5Error(fmt::format("{}: cannot open the HDF5 file", path));
-    return f;
-}
+H5File H5File::open_existing(const std::string &path) { return open(path, H5F_ACC_RDWR, " for writing"); }
+
+H5File H5File::open_read_only(const std::string &path) { return open(path, H5F_ACC_RDONLY, ""); }
 
 namespace {
 herr_t collect_dataset(hid_t, const char *name, const H5O_info_t *info, void *out) {

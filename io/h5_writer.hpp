@@ -54,6 +54,7 @@ class H5File {
 
   private:
     H5File() = default;
+    static H5File open(const std::string &path, unsigned flags, const char *what);
     hid_t file_ = -1;
 };
 

@@ -532,15 +532,13 @@ def test_kill_resume(binary, tmp):
           f"(checkpoint interval 4000)")
 
 
-TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
-
-
-def main():
+def main(tests):
+    """Runs tests[argv[2]] with the binary argv[1] in a scratch folder (also used by test_stability.py)."""
     binary, name = os.path.abspath(sys.argv[1]), sys.argv[2]
     with tempfile.TemporaryDirectory() as tmp:
-        TESTS[name](binary, os.path.join(tmp, "out"))
+        tests[name](binary, os.path.join(tmp, "out"))
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main({name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}))

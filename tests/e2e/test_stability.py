@@ -7,13 +7,12 @@ Usage: test_stability.py AEDEM_BINARY TEST_NAME   (run from the source folder)
 import os
 import re
 import sys
-import tempfile
 
 import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from test_runs import all_finite, check, run  # noqa: E402
+from test_runs import all_finite, check, main, run  # noqa: E402
 
 S = "cases/stability/"
 
@@ -168,15 +167,5 @@ def test_leaving_domain(binary, tmp):
     print(f"leaving the domain: kinetic energy {ke[0]:.4g} J kept to {abs(ke[-1] / ke[0] - 1):.1e}, run completed")
 
 
-TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
-
-
-def main():
-    binary, name = os.path.abspath(sys.argv[1]), sys.argv[2]
-    with tempfile.TemporaryDirectory() as tmp:
-        TESTS[name](binary, os.path.join(tmp, "out"))
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main({name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}))
