@@ -70,7 +70,7 @@ ResultsFile::ResultsFile(const std::string &path, const RunMetadata &meta, const
     write_specimen(file_, scene);
     particle_count_ = scene.particles.size();
     bond_count_ = scene.bonds.size() + scene.breaks.size();
-    open_columns(scene);
+    open_columns();
     set_status("running");
     file_.flush();
 }
@@ -82,7 +82,7 @@ ResultsFile::ResultsFile(const std::string &path, const Scene &scene, const Snap
     bond_count_ = file_.read<std::uint32_t>("/bonds/id").size();
     if (particle_count_ != scene.particles.size())
         throw H5Error(fmt::format("{}: holds {} particles, the checkpoint {}", path, particle_count_, scene.particles.size()));
-    open_columns(scene);
+    open_columns();
     for (const auto &[name, rows] : sizes)
         if (!registry_.count(name)) throw H5Error(fmt::format("{}: the checkpoint names {}, which the run does not write", path, name));
     reopen_ = nullptr;
@@ -123,7 +123,7 @@ void ResultsFile::series(Series<T> &s, const std::string &group, const std::stri
     column(s.value, group + "/value", unit, std::move(row));
 }
 
-void ResultsFile::open_columns(const Scene &) {
+void ResultsFile::open_columns() {
     content_.bonds = content_.bonds && bond_count_ > 0; // a granular scene has no bond series
     const std::pair<const char *, const char *> names[] = {
         {"strain", "1"}, {"stress_top", "Pa"}, {"stress_bottom", "Pa"}, {"bonds_broken", "1"},

@@ -75,7 +75,7 @@ class ResultsFile {
         H5Column<double> time;
         H5Column<T> value;
     };
-    void open_columns(const Scene &scene);
+    void open_columns();
     template <class T> void column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
     template <class T> void series(Series<T> &s, const std::string &group, const std::string &unit, std::vector<std::size_t> row = {});
     template <class T> void append_frame(Series<T> &s, std::int64_t step, double time, const std::vector<T> &v);

@@ -269,11 +269,14 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     if constexpr (R) for (auto *a : {&clax_, &clay_, &claz_, &clbx_, &clby_, &clbz_}) grow(*a, nc);
     const std::size_t np = s.platens.size();
     const std::size_t nchunks = static_cast<std::size_t>(chunks);
-    std::vector<Vec3d> platen_force(nchunks * np);
+    // per-step scratch kept in the kernel: assign reuses the capacity, so the hot path does not allocate
+    std::vector<Vec3d> &platen_force = platen_force_;
+    platen_force.assign(nchunks * np, Vec3d{});
     // per chunk: bond energy, contact energy, 2 x kinetic energy, external work
     // (padded to a cache line each: no false sharing between threads)
     constexpr std::size_t stride = 8;
-    std::vector<double> partial(nchunks * stride, 0.0);
+    std::vector<double> &partial = partial_;
+    partial.assign(nchunks * stride, 0.0);
     s.totals = StepTotals{};
     double worst = 0.0;
     const Vec3d gravity = s.gravity;

@@ -90,6 +90,8 @@ class FastKernel final : public Kernel {
     // per-candidate contact results
     AlignedVector<double> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_;
     AlignedVector<std::uint32_t> ctouch_; // touching candidates of this step, per thread chunk
+    std::vector<Vec3d> platen_force_;     // per chunk and platen
+    std::vector<double> partial_;         // per chunk: energies, kinetic energy, external work
 };
 
 } // namespace aedem::fast
