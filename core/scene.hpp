@@ -37,10 +37,15 @@ struct MaterialParams {
     double damping_ratio = 0.0;   // zeta of the contact dashpots
 };
 
-// Running totals of one step, filled by the kernel.
+// Running totals of one step, filled by the kernel. The stored energies are
+// summed on the steps that ask for them; the losses of this step (J) on every
+// step when the kernel keeps the energy budget (the reference kernel always does).
 struct StepTotals {
     double bond_strain_energy = 0.0;
     double contact_strain_energy = 0.0;
+    double viscous_loss = 0.0;  // contact and bond dashpots, platen contacts included
+    double friction_loss = 0.0; // Coulomb slip
+    double damage_loss = 0.0;   // bonds whose damage grew (not the energy of breaking bonds: the break log has it)
     std::size_t breaks_this_step = 0;
 };
 

@@ -104,6 +104,7 @@ std::vector<KeyDef> make_schema() {
                "platen strains at which particles (and bonds, contacts) are written; [] for none"},
         flag("output.snapshot_bonds", "true", "snapshots hold every bond's force, damage and state"),
         flag("output.snapshot_contacts", "true", "snapshots hold the touching contacts and their forces (force chains)"),
+        flag("output.energy_budget", "true", "sum the dashpot, friction and damage losses every step and write the energy balance (/observables)"),
         flag("output.figures", "true", "after the run: the paper's figures into OUT/figures/ (aedem plot)"),
         flag("output.xdmf", "true", "write results.xdmf beside results.h5 so ParaView opens the snapshots"),
         integer("output.checkpoint_interval_steps", 0, 1e15, "0", "steps between checkpoints (OUT/checkpoint.h5); 0: by time only"),

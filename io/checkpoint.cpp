@@ -247,7 +247,8 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         f.write_array("/identity/step", std::vector<std::int64_t>{scene.step}, "1");
         f.write_array("/identity/wall_seconds", std::vector<double>{id.wall_seconds}, "s");
         const DriverState &d = c.state;
-        f.write_array("/driver/audit", std::vector<double>{d.audit_initial, d.audit_external}, "J");
+        const std::array<double, 6> ledger = d.energy.values();
+        f.write_array("/driver/energy", std::vector<double>(ledger.begin(), ledger.end()), "J");
         f.write_array("/driver/controller", std::vector<double>{static_cast<double>(d.controller.cycle),
                                                                  d.controller.unloading ? 1.0 : 0.0,
                                                                  d.controller.done ? 1.0 : 0.0,
@@ -295,14 +296,13 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     id.step = integer(f, "/identity/step");
     id.wall_seconds = scalar(f, "/identity/wall_seconds");
     DriverState &d = c.state;
-    const std::vector<double> audit = f.read<double>("/driver/audit");
+    const std::vector<double> ledger = f.read<double>("/driver/energy");
     const std::vector<double> ctl = f.read<double>("/driver/controller");
-    if (audit.size() != 2 || ctl.size() != 4) throw H5Error("checkpoint: /driver is malformed");
-    for (double v : audit)
-        if (!std::isfinite(v)) throw H5Error("checkpoint: /driver/audit is non-finite");
+    if (ledger.size() != 6 || ctl.size() != 4) throw H5Error("checkpoint: /driver is malformed");
+    for (double v : ledger)
+        if (!std::isfinite(v)) throw H5Error("checkpoint: /driver/energy is non-finite");
     if (!(ctl[0] >= 0.0 && ctl[0] < 1e9 && std::isfinite(ctl[3]))) throw H5Error("checkpoint: /driver/controller is invalid");
-    d.audit_initial = audit[0];
-    d.audit_external = audit[1];
+    d.energy = EnergyLedger::from({ledger[0], ledger[1], ledger[2], ledger[3], ledger[4], ledger[5]});
     d.controller = LoadController::State{static_cast<int>(ctl[0]), ctl[1] != 0.0, ctl[2] != 0.0, ctl[3]};
     d.next_snapshot = static_cast<std::uint64_t>(integer(f, "/driver/next_snapshot"));
     const std::string names = f.read_text("/driver/column_names");

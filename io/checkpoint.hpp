@@ -12,6 +12,7 @@
 #include "core/loading_protocol.hpp"
 #include "core/scene.hpp"
 #include "io/results_file.hpp"
+#include "core/energy_ledger.hpp"
 #include "kernels/kernel.hpp"
 
 #include <cstdint>
@@ -21,7 +22,7 @@ namespace aedem {
 
 // The run driver's own state besides the scene.
 struct DriverState {
-    double audit_initial = 0.0, audit_external = 0.0; // the energy audit's counters (J)
+    EnergyLedger energy;                               // the energy budget and audit's counters
     LoadController::State controller;
     std::uint64_t next_snapshot = 0;                   // index into output.snapshot_strains
     ColumnSizes columns;                               // results.h5 rows at the checkpoint

@@ -64,7 +64,7 @@ void write_specimen(H5File &f, const Scene &s) {
 } // namespace
 
 ResultsFile::ResultsFile(const std::string &path, const RunMetadata &meta, const Scene &scene,
-                         const SnapshotContent &content)
+                         const OutputContent &content)
     : file_(path), content_(content) {
     write_parameters(file_, meta);
     write_specimen(file_, scene);
@@ -75,7 +75,7 @@ ResultsFile::ResultsFile(const std::string &path, const RunMetadata &meta, const
     file_.flush();
 }
 
-ResultsFile::ResultsFile(const std::string &path, const Scene &scene, const SnapshotContent &content,
+ResultsFile::ResultsFile(const std::string &path, const Scene &scene, const OutputContent &content,
                          const ColumnSizes &sizes)
     : file_(H5File::open_existing(path)), content_(content), reopen_(&sizes) {
     particle_count_ = file_.read<std::uint32_t>("/particles/specimen/id").size();
@@ -123,6 +123,12 @@ void ResultsFile::series(Series<T> &s, const std::string &group, const std::stri
     column(s.value, group + "/value", unit, std::move(row));
 }
 
+namespace {
+// The energy budget's cumulative series (J), written when the case asks for the budget.
+constexpr const char *budget_names[] = {"viscous_loss", "friction_loss", "damage_loss", "broken_bond_energy",
+                                        "energy_residual"};
+} // namespace
+
 void ResultsFile::open_columns() {
     content_.bonds = content_.bonds && bond_count_ > 0; // a granular scene has no bond series
     const std::pair<const char *, const char *> names[] = {
@@ -130,6 +136,8 @@ void ResultsFile::open_columns() {
         {"bond_strain_energy", "J"}, {"contact_strain_energy", "J"}, {"kinetic_energy", "J"},
         {"platen_work", "J"}, {"bond_count", "1"}, {"contact_count", "1"}, {"cycle", "1"}, {"loading", "1"}};
     for (const auto &[n, u] : names) series(observables_[n], std::string("/observables/") + n, u);
+    if (content_.energy_budget)
+        for (const char *n : budget_names) series(observables_[n], std::string("/observables/") + n, "J");
     const std::string e = "/events/breaks/";
     column(b_step_, e + "step", "1");
     column(b_time_, e + "time", "s");
@@ -278,9 +286,13 @@ void ResultsFile::append(const Observables &o) {
         {"bonds_broken", o.bonds_broken}, {"bond_strain_energy", o.bond_strain_energy},
         {"contact_strain_energy", o.contact_strain_energy}, {"kinetic_energy", o.kinetic_energy},
         {"platen_work", o.platen_work}, {"bond_count", o.bond_count}, {"contact_count", o.contact_count},
-        {"cycle", o.cycle}, {"loading", o.loading}};
+        {"cycle", o.cycle}, {"loading", o.loading},
+        {"viscous_loss", o.viscous_loss}, {"friction_loss", o.friction_loss}, {"damage_loss", o.damage_loss},
+        {"broken_bond_energy", o.broken_bond_energy}, {"energy_residual", o.energy_residual}};
     for (const auto &[n, v] : values) {
-        Series<double> &s = observables_.at(n);
+        const auto it = observables_.find(n);
+        if (it == observables_.end()) continue; // not asked for
+        Series<double> &s = it->second;
         s.step.append(o.step);
         s.time.append(o.time);
         s.value.append(v);

@@ -26,11 +26,13 @@ struct RunMetadata {
     std::map<std::string, std::pair<double, std::string>> derived;
 };
 
-// What a snapshot holds besides the particles (SPEC: only what the case asks for).
-struct SnapshotContent {
+// What the file holds beyond the always-written series (SPEC: only what the
+// case asks for).
+struct OutputContent {
     bool enabled = false;  // any snapshot strains at all
-    bool bonds = true;
-    bool contacts = true;
+    bool bonds = true;     // snapshots: bond series
+    bool contacts = true;  // snapshots: contact series
+    bool energy_budget = false; // observables: the losses and the energy-balance residual
 };
 
 // One written snapshot, as the XDMF sidecar needs it.
@@ -46,10 +48,10 @@ using ColumnSizes = std::map<std::string, std::size_t>;
 class ResultsFile {
   public:
     // Creates the file (the caller has checked it may).
-    ResultsFile(const std::string &path, const RunMetadata &meta, const Scene &scene, const SnapshotContent &content);
+    ResultsFile(const std::string &path, const RunMetadata &meta, const Scene &scene, const OutputContent &content);
     // Reopens the results of an interrupted run and cuts every column back to
     // `sizes` (what the checkpoint recorded).
-    ResultsFile(const std::string &path, const Scene &scene, const SnapshotContent &content, const ColumnSizes &sizes);
+    ResultsFile(const std::string &path, const Scene &scene, const OutputContent &content, const ColumnSizes &sizes);
     ResultsFile(const ResultsFile &) = delete;
     ResultsFile &operator=(const ResultsFile &) = delete;
 
@@ -64,7 +66,7 @@ class ResultsFile {
 
     ColumnSizes sizes() const;
     const std::vector<SnapshotEntry> &snapshots() const { return snapshots_; }
-    const SnapshotContent &content() const { return content_; }
+    const OutputContent &content() const { return content_; }
     std::size_t particle_count() const { return particle_count_; }
     std::size_t bond_count() const { return bond_count_; }
     H5File &file() { return file_; }
@@ -81,7 +83,7 @@ class ResultsFile {
     template <class T> void append_frame(Series<T> &s, std::int64_t step, double time, const std::vector<T> &v);
 
     H5File file_;
-    SnapshotContent content_;
+    OutputContent content_;
     const ColumnSizes *reopen_ = nullptr; // set while reopening
     std::map<std::string, std::function<std::size_t()>> registry_;
     std::size_t particle_count_ = 0, bond_count_ = 0;

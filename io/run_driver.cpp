@@ -158,20 +158,9 @@ double rest_energy(const ParticleStore &p) {
 // was there at the start plus the work put in (platens, gravity, driven
 // particles). An unstable step size creates energy, often by snapping bonds
 // before any particle moves far, so this catches what the displacement test misses.
-struct EnergyAudit {
-    double initial = 0.0, external = 0.0;
-    double input(const Scene &s) const {
-        double w = initial + external;
-        for (const Platen &pl : s.platens) w += pl.work;
-        return w;
-    }
-    static double held(const Scene &s, double kinetic) {
-        return kinetic + s.totals.bond_strain_energy + s.totals.contact_strain_energy;
-    }
-    bool violated(const Scene &s, double kinetic) const {
-        return !(held(s, kinetic) <= 2.0 * std::max(input(s), 0.0) + 1e-15);
-    }
-};
+bool energy_created(const EnergyLedger &e, const Scene &s, double kinetic) {
+    return !(EnergyLedger::held(s, kinetic) <= 2.0 * std::max(e.input(s), 0.0) + 1e-15);
+}
 
 // Everything the loop writes to, and when.
 struct Outputs {
@@ -194,7 +183,8 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
     const std::int64_t total = p.built.steps_to_end;
     const std::int64_t interval = p.config.integer("output.interval_steps");
     Progress progress(total, p.config.real("output.progress_seconds"));
-    EnergyAudit audit{state.audit_initial, state.audit_external};
+    EnergyLedger &energy = state.energy;
+    const bool budget = results.content().energy_budget;
     LoadController controller(p.built.cycles);
     controller.restore(state.controller);
     const bool cyclic = p.built.cyclic;
@@ -203,6 +193,13 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
     const auto sample = [&](const StepReport &r, std::int64_t step) {
         kernel.sync_contacts(s);
         Observables obs = measure(s, frame, r.motion.kinetic_energy, step);
+        if (budget) {
+            obs.viscous_loss = energy.viscous;
+            obs.friction_loss = energy.friction;
+            obs.damage_loss = energy.damage;
+            obs.broken_bond_energy = energy.broken;
+            obs.energy_residual = energy.residual(s, r.motion.kinetic_energy);
+        }
         obs.cycle = controller.cycle();
         obs.loading = cyclic && controller.unloading() ? -1.0 : 1.0;
         results.append(obs);
@@ -213,8 +210,6 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
         kernel.sync_contacts(s);
         results.append_breaks(s.breaks);
         results.flush();
-        state.audit_initial = audit.initial;
-        state.audit_external = audit.external;
         state.controller = controller.state();
         state.columns = results.sizes();
         Checkpoint c{out.identity, state, kernel.save_state()};
@@ -241,17 +236,19 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
             s.platens[static_cast<std::size_t>(frame.top)].velocity = Vec3d{0, 0, -controller.speed(platen_strain(s, frame), stress)};
             if (controller.done()) break;
         }
+        const std::size_t breaks_before = s.breaks.size();
         const StepReport r = kernel.step(s, sampled);
-        if (k == 0) audit.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
-        audit.external += r.motion.external_work;
+        if (k == 0) energy.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
+        energy.external += r.motion.external_work;
+        if (budget) energy.add_losses(s, breaks_before);
         const bool moved_too_far = r.motion.max_step_over_radius > max_step_over_radius;
-        const bool energy_created = sampled && audit.violated(s, r.motion.kinetic_energy);
-        if (!r.motion.finite || moved_too_far || energy_created) {
+        const bool created = sampled && energy_created(energy, s, r.motion.kinetic_energy);
+        if (!r.motion.finite || moved_too_far || created) {
             const std::string cause =
                 !r.motion.finite ? "non-finite velocity"
                 : moved_too_far  ? fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius)
                                  : fmt::format("the energy grew to {:.4g} J, more than twice the {:.4g} J put in",
-                                               EnergyAudit::held(s, r.motion.kinetic_energy), audit.input(s));
+                                               EnergyLedger::held(s, r.motion.kinetic_energy), energy.input(s));
             const std::string why = fmt::format(
                 "numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s{}",
                 k, static_cast<double>(k) * s.dt, cause, s.dt, p.estimate.dt_critical,
@@ -300,6 +297,7 @@ std::unique_ptr<Kernel> make_kernel(const CaseConfig &cfg, Scene &s, const Kerne
     options.reorder = cfg.boolean("integration.morton_reorder");
     options.deterministic = cfg.boolean("integration.deterministic");
     options.chunks = static_cast<int>(cfg.integer("integration.deterministic_chunks"));
+    options.energy_budget = cfg.boolean("output.energy_budget");
     if (saved && saved->indices.count("features") && saved->indices.at("features").size() == 4) {
         const std::vector<std::uint32_t> &f = saved->indices.at("features");
         return fast::make_fast_kernel(s, fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0}, options);
@@ -364,11 +362,12 @@ std::vector<std::string> split_lines(const std::string &text) {
     return out;
 }
 
-SnapshotContent snapshot_content(const CaseConfig &cfg) {
-    SnapshotContent c;
+OutputContent output_content(const CaseConfig &cfg) {
+    OutputContent c;
     c.enabled = !cfg.reals("output.snapshot_strains").empty();
     c.bonds = cfg.boolean("output.snapshot_bonds");
     c.contacts = cfg.boolean("output.snapshot_contacts");
+    c.energy_budget = cfg.boolean("output.energy_budget");
     return c;
 }
 
@@ -396,7 +395,7 @@ int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kerne
                steps ? 1e6 * wall / static_cast<double>(steps) : 0.0, steps,
                wall_before > 0.0 ? fmt::format(", {:.2f} s before the resume", wall_before) : std::string(), s.breaks.size());
     results.file().write_array("/parameters/wall_seconds_" + std::to_string(first), std::vector<double>{wall}, "s");
-    if (out.xdmf && snapshot_content(p.config).enabled) write_xdmf(folder + "/results.xdmf", "results.h5", results);
+    if (out.xdmf && output_content(p.config).enabled) write_xdmf(folder + "/results.xdmf", "results.h5", results);
     results.flush();
     return code;
 }
@@ -445,10 +444,10 @@ int run_case(const RunOptions &o) {
         CheckpointIdentity identity{version_string, p.config.path(), sha256_hex(p.config.case_text()),
                                     join_lines(o.sets), kernel->name(), o.threads, p.built.seed, 0, 0.0};
         DriverState state;
-        state.audit_initial = rest_energy(s.particles);
+        state.energy.initial = rest_energy(s.particles);
         int code = exit_ok;
         {
-            ResultsFile results(path, meta, s, snapshot_content(p.config));
+            ResultsFile results(path, meta, s, output_content(p.config));
             code = run_and_finish(p, results, o, *kernel, state, folder, identity, 0.0);
         }
         return after_run(p, folder, code);
@@ -502,7 +501,7 @@ int resume_run(const std::string &folder, int threads_override) {
         std::fflush(stdout);
         int code = exit_ok;
         {
-            ResultsFile results(path, s, snapshot_content(p.config), c.state.columns);
+            ResultsFile results(path, s, output_content(p.config), c.state.columns);
             code = run_and_finish(p, results, o, *kernel, c.state, folder, c.identity, c.identity.wall_seconds);
         }
         return after_run(p, folder, code);

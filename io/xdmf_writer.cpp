@@ -48,7 +48,7 @@ std::string attribute(const std::string &name, const char *center, const char *k
 
 void write_xdmf(const std::string &xdmf_path, const std::string &h5, const ResultsFile &results) {
     const std::vector<SnapshotEntry> &snaps = results.snapshots();
-    const SnapshotContent &content = results.content();
+    const OutputContent &content = results.content();
     const std::size_t n = results.particle_count(), nb = results.bond_count(), t = snaps.size();
     std::size_t contacts_total = 0;
     for (const SnapshotEntry &e : snaps) contacts_total += e.contact_count;

@@ -129,6 +129,68 @@ TEST_CASE("Gutenberg-Richter: b recovered from a synthetic catalogue (b = 1.0 an
     }
 }
 
+namespace {
+
+// Standard normal CDF: the detection probability of a magnitude below completeness.
+double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+// A G-R catalogue (b, magnitudes from mc_true - 1) seen through a detector
+// that misses small events with the usual normal-CDF detection curve
+// (Ogata & Katsura 1993), width 0.1, which reaches 99 % at mc_true (the
+// completeness magnitude by definition), binned to 0.1, with about
+// `complete` events above mc_true.
+std::vector<double> incomplete_catalogue(double b, double mc_true, int complete, Random &rng) {
+    std::vector<double> m;
+    const double m0 = mc_true - 1.0;
+    const double total = static_cast<double>(complete) * std::pow(10.0, b * (mc_true - 0.05 - m0));
+    for (int k = 0; k < static_cast<int>(total); ++k) {
+        const double v = m0 - 0.05 - std::log10(1.0 - rng.uniform()) / b;
+        if (rng.uniform() > normal_cdf((v - mc_true) / 0.1 + 2.326)) continue;
+        m.push_back(std::round(v * 10.0) / 10.0);
+    }
+    return m;
+}
+
+} // namespace
+
+TEST_CASE("Gutenberg-Richter: 1000 incomplete catalogues per b: coverage, Shi-Bolt against the spread, Mc") {
+    // The paper run has about 250 events above Mc; 300 here.
+    for (double b_true : {1.0, 2.3}) {
+        const double mc_true = -4.0;
+        Random rng(b_true > 2 ? 1234 : 99);
+        int covered = 0, mc_within = 0, gof_within = 0, runs = 0;
+        std::vector<double> b_hat, sigma;
+        for (int r = 0; r < 1000; ++r) {
+            const std::vector<double> m = incomplete_catalogue(b_true, mc_true, 300, rng);
+            const GutenbergRichter g = gutenberg_richter(m, 0.1, 0);
+            REQUIRE(g.valid);
+            ++runs;
+            b_hat.push_back(g.b_mle);
+            sigma.push_back(g.b_shi_bolt);
+            covered += std::abs(g.b_mle - b_true) <= 2.0 * g.b_shi_bolt ? 1 : 0;
+            mc_within += std::abs(g.mc - mc_true) <= 0.1 + 1e-9 ? 1 : 0;
+            gof_within += std::abs(g.mc_goodness_of_fit - mc_true) <= 0.1 + 1e-9 ? 1 : 0;
+        }
+        const double mean_b = std::accumulate(b_hat.begin(), b_hat.end(), 0.0) / runs;
+        double var = 0.0;
+        for (double v : b_hat) var += (v - mean_b) * (v - mean_b);
+        const double spread = std::sqrt(var / (runs - 1));
+        std::vector<double> sorted_sigma = sigma;
+        std::sort(sorted_sigma.begin(), sorted_sigma.end());
+        const double median_sigma = sorted_sigma[sorted_sigma.size() / 2];
+        const double coverage = static_cast<double>(covered) / runs, mc_rate = static_cast<double>(mc_within) / runs;
+        MESSAGE("b = " << b_true << ": mean MLE " << mean_b << ", 2-sigma coverage " << coverage << ", spread "
+                       << spread << " vs median Shi-Bolt " << median_sigma << " (ratio " << median_sigma / spread
+                       << "), Mc within 0.1 in " << mc_rate << ", goodness-of-fit Mc in "
+                       << static_cast<double>(gof_within) / runs);
+        CHECK(coverage >= 0.93);
+        CHECK(std::abs(median_sigma / spread - 1.0) <= 0.15);
+        // Measured: 0.896 (b = 1: the histogram's peak is broad, 1 catalogue in 10
+        // misses by 0.2) and 1.0 (b = 2.3).
+        CHECK(mc_rate >= (b_true < 2 ? 0.85 : 0.95));
+    }
+}
+
 TEST_CASE("b(t): a change of b halfway through the catalogue shows in the sliding windows") {
     Random rng(8);
     std::vector<double> t, m;

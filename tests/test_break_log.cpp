@@ -15,7 +15,7 @@ TEST_CASE("break log: concurrent appends from every thread lose and duplicate no
     BreakLog log;
     log.reserve(n);
     const int threads = std::max(2, omp_get_max_threads());
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+#pragma omp parallel for num_threads(threads) schedule(static, 64) // static: every thread surely writes its share
     for (std::size_t k = 0; k < n; ++k) {
         BreakRecord r{};
         r.bond = static_cast<std::uint32_t>(k);

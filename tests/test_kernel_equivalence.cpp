@@ -92,11 +92,19 @@ void check_against_reference(const fast::Features &features, const fast::FastOpt
     omp_set_num_threads(threads);
     std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, features, options);
     double e_ref = 0.0, e_opt = 0.0;
+    std::array<double, 3> loss_ref{}, loss_opt{}; // viscous, friction, damage
+    const auto add_losses = [](std::array<double, 3> &l, const Scene &s) {
+        l[0] += s.totals.viscous_loss;
+        l[1] += s.totals.friction_loss;
+        l[2] += s.totals.damage_loss;
+    };
     for (int n = 0; n < steps; ++n) {
         rk.step(ref, true);
         fk->step(opt, true);
         e_ref = ref.totals.bond_strain_energy + ref.totals.contact_strain_energy;
         e_opt = opt.totals.bond_strain_energy + opt.totals.contact_strain_energy;
+        add_losses(loss_ref, ref);
+        add_losses(loss_opt, opt);
     }
     rk.compute_forces(ref, true);
     fk->compute_forces(opt, true);
@@ -111,6 +119,18 @@ void check_against_reference(const fast::Features &features, const fast::FastOpt
     CHECK(ref.contacts.size() == opt.contacts.size());
     CHECK(worst < 1e-9);
     CHECK(std::abs(e_ref - e_opt) <= 1e-9 * e_ref);
+    MESSAGE("losses (viscous, friction, damage) reference " << loss_ref[0] << ", " << loss_ref[1] << ", " << loss_ref[2]
+                                                            << "; fast " << loss_opt[0] << ", " << loss_opt[1] << ", "
+                                                            << loss_opt[2]);
+    for (int q = 0; q < 3; ++q) {
+        if (options.energy_budget) {
+            CHECK(std::abs(loss_ref[q] - loss_opt[q]) <= 1e-9 * (loss_ref[0] + loss_ref[1] + loss_ref[2]));
+        } else {
+            CHECK(loss_opt[q] == 0.0); // no budget asked for: nothing summed
+        }
+    }
+    if (features.damping) CHECK(loss_ref[0] > 0.0);
+    if (features.friction) CHECK(loss_ref[1] > 0.0);
     omp_set_num_threads(1);
 }
 
@@ -119,11 +139,17 @@ void check_against_reference(const fast::Features &features, const fast::FastOpt
 TEST_CASE("fast kernel = reference: full feature set, 1 and 2 threads, with and without Morton order") {
     const fast::Features all{true, true, true, true};
     for (int threads : {1, 2})
-        for (bool reorder : {false, true}) check_against_reference(all, fast::FastOptions{0.1, reorder}, threads, 400);
+        for (bool reorder : {false, true}) {
+            fast::FastOptions o{0.1, reorder};
+            o.energy_budget = reorder; // with and without the energy budget's losses
+            check_against_reference(all, o, threads, 400);
+        }
 }
 
 TEST_CASE("fast kernel = reference: the Verlet list survives rebuilds (tiny skin)") {
-    check_against_reference({true, true, true, true}, fast::FastOptions{0.002, true}, 2, 400);
+    fast::FastOptions tiny_skin{0.002, true};
+    tiny_skin.energy_budget = true;
+    check_against_reference({true, true, true, true}, tiny_skin, 2, 400);
 }
 
 TEST_CASE("fast kernel: features are picked from the scene") {

@@ -62,7 +62,22 @@ GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double
     std::int64_t running = 0;
     for (std::size_t k = g.count.size(); k-- > 0;) g.cumulative[k] = running += g.count[k];
 
-    const std::size_t fullest = static_cast<std::size_t>(std::max_element(g.count.begin(), g.count.end()) - g.count.begin());
+    // The fullest bin of the histogram smoothed over three bins (1 2 1): near its
+    // peak a frequency-magnitude histogram is flat, and the raw maximum jumps
+    // between neighbouring bins with the counting noise (by 0.3 on the paper
+    // run between round-off-different builds).
+    std::size_t fullest = 0;
+    double best = -1.0;
+    for (std::size_t k = 0; k < g.count.size(); ++k) {
+        const double left = k > 0 ? static_cast<double>(g.count[k - 1]) : 0.0;
+        const double right = k + 1 < g.count.size() ? static_cast<double>(g.count[k + 1]) : 0.0;
+        const double smoothed = left + 2.0 * static_cast<double>(g.count[k]) + right;
+        if (smoothed > best) { best = smoothed; fullest = k; }
+    }
+    // ... then the fullest raw bin next to it: a catalogue cut off sharply
+    // (no events below some magnitude) peaks at its first bin, which the
+    // smoothing alone would move up by one.
+    if (fullest > 0 && g.count[fullest - 1] > g.count[fullest]) --fullest;
     g.mc_max_curvature = g.magnitude[fullest];
     g.mc = g.mc_max_curvature + 0.2;
 

@@ -16,7 +16,7 @@ struct GutenbergRichter {
     std::vector<double> magnitude;         // bin centres, ascending
     std::vector<std::int64_t> count;       // events per bin
     std::vector<std::int64_t> cumulative;  // events with M >= bin centre - half a bin
-    // Magnitude of completeness: maximum curvature (the fullest bin) + 0.2,
+    // Magnitude of completeness: maximum curvature (the fullest bin of the 1-2-1 smoothed histogram) + 0.2,
     // and by goodness of fit (Wiemer & Wyss 2000: the smallest Mc whose GR
     // model explains 90 % of the observed distribution above it, else the best one).
     double mc_max_curvature = 0.0, mc = 0.0, mc_goodness_of_fit = 0.0, goodness_of_fit = 0.0;

@@ -10,7 +10,7 @@ Writes into OUT/figures/ (each figure only when the run holds its data):
   fig7_ae_energy.png          AE energy rate and cumulative AE energy vs strain (Fig. 7)
   fig8_frequency_magnitude.png  cumulative frequency-magnitude with the least-squares and maximum-likelihood fits (Fig. 8)
   b_value_series.png          b (maximum likelihood) over sliding windows of events vs strain
-  energy_budget.png           bond and contact strain energy, kinetic energy, platen work, cumulative AE energy
+  energy_budget.png           platen work, stored and kinetic energy, the losses and the balance residual
 Fig. 9 (virtual sensors) is not drawn: aedem has no virtual sensors yet (see the README).
 Python 3 from Debian (h5py, numpy, matplotlib); no display needed.
 """
@@ -251,17 +251,25 @@ def b_series(f, out, written):
 
 def energy_budget(f, out, written):
     s = f["observables/strain/value"][()]
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for name, label in (("platen_work", "platen work"), ("bond_strain_energy", "bond strain energy (eq. 3)"),
-                        ("contact_strain_energy", "contact strain energy"), ("kinetic_energy", "kinetic energy")):
-        ax.plot(s, f[f"observables/{name}/value"][()], lw=1.2, label=label)
-    if "analysis/ae_series/strain" in f:
-        ax.plot(f["analysis/ae_series/strain"][()], f["analysis/ae_series/cumulative_energy"][()], "k--", lw=1.2,
-                label="cumulative AE (released) energy")
+    budget = "observables/energy_residual" in f
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    names = [("platen_work", "platen work (in)", "k-"), ("bond_strain_energy", "bond strain energy (eq. 3)", "-"),
+             ("contact_strain_energy", "contact strain energy", "-"), ("kinetic_energy", "kinetic energy", "-")]
+    if budget:
+        names += [("viscous_loss", "dashpot loss", "--"), ("friction_loss", "friction loss", "--"),
+                  ("damage_loss", "damage loss (intact bonds)", "--"),
+                  ("broken_bond_energy", "energy of broken bonds", "--"), ("energy_residual", "residual", ":")]
+    for name, label, style in names:
+        ax.plot(s, f[f"observables/{name}/value"][()], style, lw=1.2, label=label)
     ax.set_xlabel("axial strain")
     ax.set_ylabel("energy (J)")
-    ax.legend(fontsize=8)
-    ax.set_title(f"{title_of(f)}: energy budget (dissipation terms not yet recorded)")
+    ax.legend(fontsize=7)
+    if budget:
+        work = f["observables/platen_work/value"][-1]
+        res = f["observables/energy_residual/value"][-1]
+        ax.set_title(f"{title_of(f)}: energy budget (residual {100 * res / work:.2f} % of the platen work)", fontsize=9)
+    else:
+        ax.set_title(f"{title_of(f)}: energy (run without output.energy_budget: no losses)", fontsize=9)
     save(fig, out, "energy_budget.png", written)
 
 

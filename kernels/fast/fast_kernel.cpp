@@ -25,9 +25,9 @@ template <bool Rotation> inline Vec3d spin_of(const ParticleStore &p, std::size_
 } // namespace
 
 template <bool B, bool R, bool F, bool D>
-template <bool Energy>
+template <bool Energy, bool Budget>
 void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1,
-                                       double &energy) {
+                                       double &energy, Losses &losses) {
     ParticleStore &p = s.particles;
     BondStore &bd = s.bonds;
     const MaterialParams m = s.material;
@@ -53,6 +53,7 @@ void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size
     double *tax = blax_.data(), *tay = blay_.data(), *taz = blaz_.data();
     double *tbx = blbx_.data(), *tby = blby_.data(), *tbz = blbz_.data();
     double *osig = bsigma_.data(), *otau = btau_.data(), *oe = benergy_.data(), *ostored = bstored_.data();
+    double *oviscous = bviscous_.data(), *odamage = bdamage_.data();
     std::uint8_t *obroken = bbroken_.data(), *otensile = btensile_.data();
 #pragma GCC ivdep
     for (std::size_t b = b0; b < b1; ++b) {
@@ -90,9 +91,18 @@ void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size
         otau[b] = r.tau;
         oe[b] = r.energy_before;
         if constexpr (Energy) ostored[b] = r.energy;
+        if constexpr (Budget) {
+            oviscous[b] = r.dashpot_power * dt;
+            odamage[b] = r.broken ? 0.0 : r.energy_before - r.energy;
+        }
     }
     if constexpr (Energy)
         for (std::size_t b = b0; b < b1; ++b) energy += bstored_[b];
+    if constexpr (Budget)
+        for (std::size_t b = b0; b < b1; ++b) {
+            losses.viscous += bviscous_[b];
+            losses.damage += bdamage_[b];
+        }
     for (std::size_t b = b0; b < b1; ++b) {
         const std::size_t a = bd.i[b], c = bd.j[b];
         f.range->touch(a, c);
@@ -122,9 +132,9 @@ void FastKernel<B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::size_t b1
 }
 
 template <bool B, bool R, bool F, bool D>
-template <bool Energy>
+template <bool Energy, bool Budget>
 void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1,
-                                          double &energy) {
+                                          double &energy, Losses &losses) {
     ParticleStore &p = s.particles;
     ContactStore &cp = verlet_.pairs();
     const MaterialParams m = s.material;
@@ -142,7 +152,7 @@ void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::s
     double *ofx = cfx_.data(), *ofy = cfy_.data(), *ofz = cfz_.data();
     double *tax = clax_.data(), *tay = clay_.data(), *taz = claz_.data();
     double *tbx = clbx_.data(), *tby = clby_.data(), *tbz = clbz_.data();
-    double *oe = cenergy_.data();
+    double *oe = cenergy_.data(), *oviscous = cviscous_.data(), *ofriction = cfriction_.data();
     std::uint32_t *touching_list = ctouch_.data();
     std::size_t touching_count = c0;
     for (std::size_t c = c0; c < c1; ++c) {
@@ -186,9 +196,18 @@ void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::s
             tbx[c] = tb.x; tby[c] = tb.y; tbz[c] = tb.z;
         }
         if constexpr (Energy) oe[c] = r.strain_energy;
+        if constexpr (Budget) {
+            oviscous[c] = r.viscous_power * dt;
+            ofriction[c] = r.friction_loss;
+        }
     }
     if constexpr (Energy)
         for (std::size_t t = c0; t < touching_count; ++t) energy += oe[touching_list[t]];
+    if constexpr (Budget)
+        for (std::size_t t = c0; t < touching_count; ++t) {
+            losses.viscous += oviscous[touching_list[t]];
+            losses.friction += ofriction[touching_list[t]];
+        }
     for (std::size_t c = c0; c < c1; ++c) {
         if (cfx_[c] == 0.0 && cfy_[c] == 0.0 && cfz_[c] == 0.0) continue; // not touching
         const std::size_t a = cp.i[c], b = cp.j[c];
@@ -203,9 +222,9 @@ void FastKernel<B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::s
 }
 
 template <bool B, bool R, bool F, bool D>
-template <bool Energy>
+template <bool Energy, bool Budget>
 void FastKernel<B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces::View f, int piece, int pieces,
-                                         double &energy, Vec3d &total) {
+                                         double &energy, Losses &losses, Vec3d &total) {
     ParticleStore &p = s.particles;
     const Platen &pl = s.platens[pk];
     PlatenCandidates &pc = platens_[pk];
@@ -242,11 +261,15 @@ void FastKernel<B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces:
         }
         total += r.force_on_b;
         if constexpr (Energy) energy += r.strain_energy;
+        if constexpr (Budget) {
+            losses.viscous += r.viscous_power * s.dt;
+            losses.friction += r.friction_loss;
+        }
     }
 }
 
 template <bool B, bool R, bool F, bool D>
-template <bool Energy, bool Integrate>
+template <bool Energy, bool Integrate, bool Budget>
 LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     ParticleStore &p = s.particles;
     const int threads = omp_get_max_threads();
@@ -260,11 +283,13 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0, nc = verlet_.pairs().size();
     if constexpr (B) {
         for (auto *a : {&bfx_, &bfy_, &bfz_, &bsigma_, &btau_, &benergy_, &bstored_}) grow(*a, nb);
+        if constexpr (Budget) for (auto *a : {&bviscous_, &bdamage_}) grow(*a, nb);
         if constexpr (R) for (auto *a : {&blax_, &blay_, &blaz_, &blbx_, &blby_, &blbz_}) grow(*a, nb);
         grow(bbroken_, nb);
         grow(btensile_, nb);
     }
     for (auto *a : {&cfx_, &cfy_, &cfz_, &cenergy_}) grow(*a, nc);
+    if constexpr (Budget) for (auto *a : {&cviscous_, &cfriction_}) grow(*a, nc);
     grow(ctouch_, nc);
     if constexpr (R) for (auto *a : {&clax_, &clay_, &claz_, &clbx_, &clby_, &clbz_}) grow(*a, nc);
     const std::size_t np = s.platens.size();
@@ -272,8 +297,9 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     // per-step scratch kept in the kernel: assign reuses the capacity, so the hot path does not allocate
     std::vector<Vec3d> &platen_force = platen_force_;
     platen_force.assign(nchunks * np, Vec3d{});
-    // per chunk: bond energy, contact energy, 2 x kinetic energy, external work
-    // (padded to a cache line each: no false sharing between threads)
+    // per chunk: bond energy, contact energy, 2 x kinetic energy, external work,
+    // viscous, friction and damage losses (padded to a cache line each: no
+    // false sharing between threads)
     constexpr std::size_t stride = 8;
     std::vector<double> &partial = partial_;
     partial.assign(nchunks * stride, 0.0);
@@ -291,18 +317,24 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
         for (int c = first; c < last; ++c) {
             const ThreadForces::View f = forces_.view(c, p);
             double e_b = 0.0, e_c = 0.0;
+            Losses losses;
             std::size_t c0, c1;
             if constexpr (B) {
                 chunk(nb, c, chunks, c0, c1);
-                bond_loop<Energy>(s, f, c0, c1, e_b);
+                bond_loop<Energy, Budget>(s, f, c0, c1, e_b, losses);
                 log_breaks(s, c0, c1);
             }
             chunk(nc, c, chunks, c0, c1);
-            contact_loop<Energy>(s, f, c0, c1, e_c);
+            contact_loop<Energy, Budget>(s, f, c0, c1, e_c, losses);
             for (std::size_t k = 0; k < np; ++k)
-                platen_loop<Energy>(s, k, f, c, chunks, e_c, platen_force[static_cast<std::size_t>(c) * np + k]);
-            partial[static_cast<std::size_t>(c) * stride] = e_b;
-            partial[static_cast<std::size_t>(c) * stride + 1] = e_c;
+                platen_loop<Energy, Budget>(s, k, f, c, chunks, e_c, losses,
+                                            platen_force[static_cast<std::size_t>(c) * np + k]);
+            double *mine = &partial[static_cast<std::size_t>(c) * stride];
+            mine[0] = e_b;
+            mine[1] = e_c;
+            mine[4] = losses.viscous;
+            mine[5] = losses.friction;
+            mine[6] = losses.damage;
         }
 #pragma omp barrier
         double local_worst = 0.0;
@@ -320,11 +352,15 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
         worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
     }
     double e_bond = 0.0, e_contact = 0.0, ke2 = 0.0, work = 0.0;
+    Losses losses;
     for (std::size_t c = 0; c < nchunks; ++c) {
         e_bond += partial[c * stride];
         e_contact += partial[c * stride + 1];
         ke2 += partial[c * stride + 2];
         work += partial[c * stride + 3];
+        losses.viscous += partial[c * stride + 4];
+        losses.friction += partial[c * stride + 5];
+        losses.damage += partial[c * stride + 6];
     }
     for (std::size_t k = 0; k < np; ++k) {
         Platen &pl = s.platens[k];
@@ -335,6 +371,11 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     if constexpr (Energy) {
         s.totals.bond_strain_energy = e_bond;
         s.totals.contact_strain_energy = e_contact;
+    }
+    if constexpr (Budget) {
+        s.totals.viscous_loss = losses.viscous;
+        s.totals.friction_loss = losses.friction;
+        s.totals.damage_loss = losses.damage;
     }
     LeapfrogResult r;
     r.kinetic_energy = 0.5 * ke2;

@@ -8,7 +8,9 @@
 //
 // The step is specialised at compile time on what the scene has (bonds,
 // rotation, friction, damping) and whether this step must sum energies; the
-// combination is chosen once when the kernel is made.
+// combination is chosen once when the kernel is made. The energy budget's
+// losses (dashpots, friction, damage) are summed on every step only when the
+// kernel is made with `energy_budget`; without it they cost nothing.
 #include "kernels/kernel.hpp"
 
 #include <memory>
@@ -30,6 +32,7 @@ struct FastOptions {
     // per thread, and every sum is combined in chunk order.
     bool deterministic = false;
     int chunks = 8;
+    bool energy_budget = false; // sum the losses of every step into scene.totals
 };
 
 // What a scene needs (a frictionless, unbonded, non-spinning scene needs neither

@@ -44,14 +44,14 @@ class FastKernel final : public Kernel {
 
     void compute_forces(Scene &s, bool energy) override {
         maybe_rebuild(s);
-        energy ? region<true, false>(s) : region<false, false>(s);
+        dispatch<false>(s, energy);
         finish_breaks(s);
     }
 
     StepReport step(Scene &s, bool energy) override {
         maybe_rebuild(s);
         StepReport r;
-        r.motion = energy ? region<true, true>(s) : region<false, true>(s);
+        r.motion = dispatch<true>(s, energy);
         r.breaks = finish_breaks(s);
         s.advance_platens();
         ++s.step;
@@ -69,12 +69,24 @@ class FastKernel final : public Kernel {
     }
 
   private:
+    // Losses of one chunk's pairs this step (J).
+    struct Losses {
+        double viscous = 0.0, friction = 0.0, damage = 0.0;
+    };
+    template <bool Integrate> LeapfrogResult dispatch(Scene &s, bool energy) {
+        if (options_.energy_budget)
+            return energy ? region<true, Integrate, true>(s) : region<false, Integrate, true>(s);
+        return energy ? region<true, Integrate, false>(s) : region<false, Integrate, false>(s);
+    }
     void maybe_rebuild(Scene &s);
-    template <bool Energy, bool Integrate> LeapfrogResult region(Scene &s);
-    template <bool Energy> void bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1, double &energy);
-    template <bool Energy> void contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1, double &energy);
-    template <bool Energy>
-    void platen_loop(Scene &s, std::size_t k, ThreadForces::View f, int piece, int pieces, double &energy, Vec3d &force);
+    template <bool Energy, bool Integrate, bool Budget> LeapfrogResult region(Scene &s);
+    template <bool Energy, bool Budget>
+    void bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1, double &energy, Losses &losses);
+    template <bool Energy, bool Budget>
+    void contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1, double &energy, Losses &losses);
+    template <bool Energy, bool Budget>
+    void platen_loop(Scene &s, std::size_t k, ThreadForces::View f, int piece, int pieces, double &energy, Losses &losses,
+                     Vec3d &force);
     void log_breaks(Scene &s, std::size_t b0, std::size_t b1);
     std::size_t finish_breaks(Scene &s);
 
@@ -84,14 +96,14 @@ class FastKernel final : public Kernel {
     ThreadForces forces_;
     std::size_t log_mark_ = 0;
     // per-bond results of the compute loop, read by the scatter and log loops
-    AlignedVector<double> bfx_, bfy_, bfz_, bsigma_, btau_, benergy_, bstored_;
+    AlignedVector<double> bfx_, bfy_, bfz_, bsigma_, btau_, benergy_, bstored_, bviscous_, bdamage_;
     AlignedVector<double> blax_, blay_, blaz_, blbx_, blby_, blbz_;
     AlignedVector<std::uint8_t> bbroken_, btensile_, balive_;
     // per-candidate contact results
-    AlignedVector<double> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_;
+    AlignedVector<double> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_, cviscous_, cfriction_;
     AlignedVector<std::uint32_t> ctouch_; // touching candidates of this step, per thread chunk
     std::vector<Vec3d> platen_force_;     // per chunk and platen
-    std::vector<double> partial_;         // per chunk: energies, kinetic energy, external work
+    std::vector<double> partial_;         // per chunk: energies, kinetic energy, external work, losses
 };
 
 } // namespace aedem::fast

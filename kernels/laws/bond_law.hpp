@@ -25,6 +25,8 @@ template <class T> struct BondState {
     T kappa;       // running max of the loading ratio
 };
 
+// Damage dissipates energy_before - energy in a step (the damage grew at the
+// new deformation); a break releases energy_before.
 template <class T> struct BondResult {
     BondState<T> state;  // new effective state
     Vec3<T> force_on_b;  // transmitted + dashpot force on B (on A: the negative)
@@ -33,6 +35,7 @@ template <class T> struct BondResult {
     T damage;            // D after this step
     T energy;            // strain energy with the damaged stiffness (paper eq. 3)
     T energy_before;     // same with the damage of the previous step (released on a break)
+    T dashpot_power;     // W dissipated by the bond's dashpots this step (>= 0)
     bool broken;
     bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
 };
@@ -83,6 +86,7 @@ AEDEM_INLINE BondResult<T> bond_law(const PairKinematics<T> &k, const BondConsta
     // overlap the contact law applies them, otherwise the bond does.
     const T dashpot = (k.overlap <= T(0) && !r.broken) ? T(1) : T(0);
     r.force_on_b -= (k.v_normal_part * c.cn + k.v_tangent * c.cs) * dashpot;
+    r.dashpot_power = (c.cn * k.v_normal * k.v_normal + c.cs * norm2(k.v_tangent)) * dashpot;
     return r;
 }
 

@@ -33,6 +33,10 @@ template <class T> struct ContactResult {
     Vec3<T> shear_spring;   // new tangential spring history
     T normal_force;         // >= 0, compression
     T strain_energy;        // 1/2 kn overlap^2 + 1/2 |Fs|^2 / ks
+    // The energy budget's sinks (kernels read them only when a case asks for
+    // the budget; otherwise the inlined arithmetic is dead code):
+    T viscous_power;        // W dissipated by the dashpots (>= 0)
+    T friction_loss;        // J dissipated by Coulomb slip this step (>= 0)
     bool sliding;
 };
 
@@ -61,6 +65,12 @@ AEDEM_INLINE ContactResult<T> contact_law(const PairKinematics<T> &k, const Cont
     r.force_on_b = k.normal * fn + tangential;
     r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap +
                       (p.ks > T(0) ? T(0.5) * norm2(spring) / p.ks : T(0));
+    // The normal dashpot dissipates (kn overlap - fn) v_n: cn v_n^2 while the
+    // force is not clamped, the spring's whole power when it is.
+    r.viscous_power = (p.kn * k.overlap - fn) * k.v_normal + (r.sliding ? T(0) : p.cs * norm2(k.v_tangent));
+    // Friction work: the cap times the slip, (|trial| - cap) / ks. Exact for
+    // steady sliding; zero without friction, where no tangential force acts.
+    r.friction_loss = r.sliding && p.ks > T(0) ? cap * (std::sqrt(s2) - cap) / p.ks : T(0);
     return r;
 }
 
@@ -77,6 +87,8 @@ AEDEM_INLINE ContactResult<T> frictionless_contact_law(const PairKinematics<T> &
     r.sliding = true;
     r.force_on_b = k.normal * fn;
     r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap;
+    r.viscous_power = (p.kn * k.overlap - fn) * k.v_normal;
+    r.friction_loss = T(0);
     return r;
 }
 

@@ -84,6 +84,8 @@ void ReferenceKernel::bond_forces(Scene &s) {
             continue;
         }
         s.totals.bond_strain_energy += r.energy;
+        s.totals.damage_loss += r.energy_before - r.energy;
+        s.totals.viscous_loss += r.dashpot_power * s.dt;
         apply_pair(p, a, c, k, r.force_on_b, r.moment_on_b);
     }
 }
@@ -100,6 +102,8 @@ void ReferenceKernel::contact_forces(Scene &s) {
         const ContactResult<double> r = contact_law(k, cp, Vec3d{ct.fsx[n], ct.fsy[n], ct.fsz[n]}, s.dt);
         ct.fsx[n] = r.shear_spring.x; ct.fsy[n] = r.shear_spring.y; ct.fsz[n] = r.shear_spring.z;
         s.totals.contact_strain_energy += r.strain_energy;
+        s.totals.viscous_loss += r.viscous_power * s.dt;
+        s.totals.friction_loss += r.friction_loss;
         apply_pair(p, a, b, k, r.force_on_b, Vec3d{});
     }
 }
@@ -126,6 +130,8 @@ void ReferenceKernel::platen_forces(Scene &s) {
             const ContactResult<double> r = contact_law(k, cp, history, s.dt);
             next.push(static_cast<std::uint32_t>(i), r.shear_spring.x, r.shear_spring.y, r.shear_spring.z);
             s.totals.contact_strain_energy += r.strain_energy;
+            s.totals.viscous_loss += r.viscous_power * s.dt;
+            s.totals.friction_loss += r.friction_loss;
             p.add_force(i, r.force_on_b);
             p.add_torque(i, cross(k.lever_b, r.force_on_b));
             pl.force_on_particles += r.force_on_b;

@@ -79,7 +79,9 @@ DOCUMENTED = {
 }
 OBSERVABLES = {"strain": "1", "stress_top": "Pa", "stress_bottom": "Pa", "bonds_broken": "1",
                "bond_strain_energy": "J", "contact_strain_energy": "J", "kinetic_energy": "J",
-               "platen_work": "J", "bond_count": "1", "contact_count": "1"}
+               "platen_work": "J", "bond_count": "1", "contact_count": "1",
+               "viscous_loss": "J", "friction_loss": "J", "damage_loss": "J", "broken_bond_energy": "J",
+               "energy_residual": "J"}
 BREAKS = {"step": "1", "time": "s", "bond": "1", "i": "1", "j": "1", "x": "m", "y": "m", "z": "m",
           "mode": "1", "sigma": "Pa", "tau": "Pa", "energy": "J"}
 
@@ -220,6 +222,39 @@ def test_lab_catalogue(binary, tmp):
     code, out, err = run(binary, "analyze", os.path.join(tmp, "missing.csv"))
     check(code == 1 and "missing.csv" in err, "missing catalogue")
     print(f"lab catalogue: b = {b:.3f} +- {s:.3f} (true 1.2)")
+
+
+def test_energy_balance(binary, tmp):
+    """A weakened pack compressed through its failure: the budget closes."""
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, "--threads", "2", "--set", "loading.final_strain=0.01",
+                         "--set", "bonds.tensile_strength_mean=20e6", "--set", "output.figures=false")
+    check(code == 0, f"run failed: {err}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        o = {k: f[f"observables/{k}/value"][()] for k in f["observables"]}
+        work = o["platen_work"][-1]
+        for name in ("viscous_loss", "friction_loss", "damage_loss", "broken_bond_energy"):
+            check(np.all(np.diff(o[name]) >= 0), f"{name} must not decrease")
+            check(o[name][-1] > 1e-3 * work, f"{name} should be active in this run: {o[name][-1]}")
+        breaks = f["events/breaks/energy"][()].sum()
+        check(abs(o["broken_bond_energy"][-1] - breaks) <= 1e-9 * breaks, "broken-bond energy = the break log's energies")
+        held = o["kinetic_energy"] + o["bond_strain_energy"] + o["contact_strain_energy"]
+        lost = o["viscous_loss"] + o["friction_loss"] + o["damage_loss"] + o["broken_bond_energy"]
+        # the residual is what it says (the initial energy, unknown here, from the first sample)
+        initial = held[0] + lost[0] - o["platen_work"][0] + o["energy_residual"][0]
+        check(np.allclose(o["energy_residual"], initial + o["platen_work"] - held - lost, atol=1e-12 * work),
+              "energy_residual != input - held - lost")
+        worst = np.abs(o["energy_residual"]).max() / work
+        print(f"energy balance: platen work {work:.4g} J, residual at end {o['energy_residual'][-1]:.3g} J "
+              f"({100 * o['energy_residual'][-1] / work:.3f} %), worst {100 * worst:.3f} %; losses: viscous "
+              f"{o['viscous_loss'][-1]:.3g}, friction {o['friction_loss'][-1]:.3g}, damage {o['damage_loss'][-1]:.3g}, "
+              f"broken bonds {o['broken_bond_energy'][-1]:.3g} J")
+        check(abs(o["energy_residual"][-1]) < 0.01 * work, "residual above 1 % of the platen work")
+    # without the budget the columns are not written, and the run is otherwise the same
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, "--overwrite", "--threads", "2", "--set",
+                         "loading.final_strain=0.002", "--set", "output.energy_budget=false", "--set", "output.figures=false")
+    check(code == 0, f"run failed: {err}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        check("observables/energy_residual" not in f and "observables/kinetic_energy" in f, "budget columns written unasked")
 
 
 def series_of(path):
@@ -445,7 +480,12 @@ def test_restart_equal(binary, tmp):
         wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
         p = subprocess.Popen([binary, "run", SMALL, "--out", cut, "--threads", threads, *RESTART_ARGS],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(1.0 + 0.5 * wall)
+        # the step-0 checkpoint appears once the signal handler is in place;
+        # a fixed sleep raced with slow scene setup on a loaded machine
+        deadline = time.time() + 120
+        while not os.path.exists(f"{cut}/checkpoint.h5") and p.poll() is None and time.time() < deadline:
+            time.sleep(0.02)
+        time.sleep(0.4 * wall)
         p.send_signal(signal.SIGINT)
         _, err = p.communicate()
         check(p.returncode == 4, f"SIGINT: exit {p.returncode}\n{err}")
