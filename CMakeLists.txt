@@ -61,6 +61,9 @@ add_library(aedem_core STATIC
   core/ae/event_clustering.cpp
   core/ae/gutenberg_richter.cpp
   core/ae/kaiser.cpp
+  core/ae/picking.cpp
+  core/ae/kinetic_recorder.cpp
+  core/sensors.cpp
   kernels/reference/reference_kernel.cpp
   kernels/fast/fast_kernel.cpp
   core/verlet_list.cpp

@@ -1,5 +1,7 @@
 #include "io/ae_analysis.hpp"
 
+#include "core/ae/picking.hpp"
+
 #include "core/measurements.hpp"
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
@@ -10,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 namespace aedem {
 
@@ -193,6 +196,123 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     write_kaiser(f, a.kaiser);
 }
 
+// Picks on every sensor record, matched to the events (paper Fig. 9), and the
+// detection rate against the number of sensors (the first k of the spread-out list).
+void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events) {
+    const std::string g = "/sensors/";
+    f.remove(g + "picks");
+    if (!f.exists(g + "kinetic_energy/value")) return;
+    const std::vector<std::uint32_t> ids = f.read<std::uint32_t>(g + "particle");
+    const std::vector<double> xyz = f.read<double>(g + "position");
+    const std::vector<double> time = f.read<double>(g + "kinetic_energy/time");
+    const std::vector<double> ke = f.read<double>(g + "kinetic_energy/value");
+    const std::size_t ns = ids.size(), nt = std::min(time.size(), ns ? ke.size() / ns : 0);
+    if (ns == 0 || nt < 2 || xyz.size() != 3 * ns) return;
+    ae::PickerSettings pk;
+    pk.sta = static_cast<int>(f.read<std::int64_t>(g + "picker/sta_samples").at(0));
+    pk.lta = static_cast<int>(f.read<std::int64_t>(g + "picker/lta_samples").at(0));
+    pk.trigger = f.read_scalar(g + "picker/trigger_ratio");
+    pk.detrigger = f.read_scalar(g + "picker/detrigger_ratio");
+    const double sample_dt = (time[nt - 1] - time[0]) / static_cast<double>(nt - 1);
+    // slowest accepted wave: half the shear-wave speed (the speed behind the default Tc)
+    const ae::MatchRule rule{a.shear_wave_speed > 0.0 ? 0.5 * a.shear_wave_speed : 1e300, pk.sta * sample_dt};
+    std::vector<ae::EventWindow> windows;
+    for (const ae::AeEvent &e : events.events) windows.push_back({e.start_time, e.end_time, e.x, e.y, e.z});
+    const std::size_t ne = windows.size();
+    std::vector<std::vector<std::uint8_t>> detected(ns, std::vector<std::uint8_t>(ne, 0));
+    std::vector<std::int64_t> hits(ne, 0), p_sensor, p_event;
+    std::vector<double> p_time, record(nt);
+    for (std::size_t s = 0; s < ns; ++s) {
+        for (std::size_t t = 0; t < nt; ++t) record[t] = ke[t * ns + s];
+        std::vector<double> times;
+        for (std::size_t k : ae::sta_lta_picks(record, pk)) times.push_back(time[k]);
+        const std::vector<std::int64_t> m = ae::match_picks(times, xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2], windows, rule);
+        for (std::size_t q = 0; q < times.size(); ++q) {
+            p_sensor.push_back(static_cast<std::int64_t>(s));
+            p_time.push_back(times[q]);
+            p_event.push_back(m[q]);
+            if (m[q] >= 0 && !detected[s][static_cast<std::size_t>(m[q])]) {
+                detected[s][static_cast<std::size_t>(m[q])] = 1;
+                ++hits[static_cast<std::size_t>(m[q])];
+            }
+            a.matched_picks += m[q] >= 0 ? 1 : 0;
+        }
+    }
+    a.sensors = ns;
+    a.picks = p_time.size();
+    for (std::size_t k = 1; k < ns; k = k < 5 ? k + 1 : 2 * k) a.sensor_counts.push_back(k);
+    a.sensor_counts.push_back(ns);
+    std::vector<std::uint8_t> all(ne, 1), large(ne, 0);
+    for (std::size_t e = 0; e < ne; ++e) large[e] = ae::magnitude_from_energy(events.events[e].energy) >= a.gr.mc ? 1 : 0;
+    a.detection_rate = ae::detection_rate(detected, a.sensor_counts, all);
+    a.detection_rate_above_mc = ae::detection_rate(detected, a.sensor_counts, large);
+    f.write_array(g + "picks/sensor", p_sensor, "1");
+    f.write_array(g + "picks/time", p_time, "s");
+    f.write_array(g + "picks/event", p_event, "1");
+    f.set_attribute(g + "picks/event", "rule",
+                    "STA/LTA pick at t matches the latest event with start <= t <= end + distance / (0.5 Vs) + STA window; -1: none");
+    f.write_array("/events/ae/sensor_hits", hits, "1");
+    std::vector<std::int64_t> counts(a.sensor_counts.begin(), a.sensor_counts.end());
+    const std::string an = "/analysis/sensors/";
+    f.write_array(an + "sensor_count", counts, "1");
+    f.write_array(an + "detection_rate", a.detection_rate, "1");
+    f.write_array(an + "detection_rate_above_mc", a.detection_rate_above_mc, "1");
+    f.set_attribute(an + "detection_rate", "rule", "fraction of the AE events matched by a pick on at least one of the first k sensors");
+    write_scalar(f, an + "matched_pick_fraction", a.picks ? static_cast<double>(a.matched_picks) / static_cast<double>(a.picks) : 0.0, "1");
+}
+
+// Kinetic-energy magnitudes: an event's kinetic energy is the largest rise
+// recorded after any of its breaks.
+void analyse_kinetic(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, double bin_width) {
+    if (!f.exists("/events/breaks_kinetic/energy")) return;
+    const std::vector<std::int64_t> row = f.read<std::int64_t>("/events/breaks_kinetic/break");
+    const std::vector<double> energy = f.read<double>("/events/breaks_kinetic/energy");
+    std::vector<double> ek(events.events.size(), 0.0);
+    for (std::size_t q = 0; q < std::min(row.size(), energy.size()); ++q) {
+        if (row[q] < 0 || static_cast<std::size_t>(row[q]) >= events.event_of_break.size()) continue;
+        const std::int64_t e = events.event_of_break[static_cast<std::size_t>(row[q])];
+        ek[static_cast<std::size_t>(e)] = std::max(ek[static_cast<std::size_t>(e)], energy[q]);
+    }
+    std::vector<double> magnitude, positive;
+    for (double e : ek) {
+        magnitude.push_back(e > 0.0 ? ae::magnitude_from_energy(e) : std::nan(""));
+        if (e > 0.0) positive.push_back(magnitude.back());
+    }
+    f.write_array("/events/ae/kinetic_energy", ek, "J");
+    f.write_array("/events/ae/magnitude_kinetic", magnitude, "1");
+    f.set_attribute("/events/ae/magnitude_kinetic", "definition",
+                    "eq. 5 with E = the event's kinetic energy (Hazzard & Young 2000: the largest rise of the kinetic energy "
+                    "of the particles around any of its breaks, /events/breaks_kinetic); NaN where the energy did not rise");
+    a.kinetic = true;
+    a.gr_kinetic = ae::gutenberg_richter(positive, bin_width);
+    const ae::GutenbergRichter &g = a.gr_kinetic;
+    const std::string gr = "/analysis/gutenberg_richter_kinetic/";
+    f.write_array(gr + "magnitude", g.magnitude, "1");
+    f.write_array(gr + "count", g.count, "1");
+    f.write_array(gr + "cumulative_count", g.cumulative, "1");
+    write_scalar(f, gr + "mc", g.mc, "1");
+    write_scalar(f, gr + "events_above_mc", static_cast<double>(g.events_above_mc), "1");
+    write_scalar(f, gr + "b_mle", g.b_mle, "1");
+    write_scalar(f, gr + "b_mle_shi_bolt_sigma", g.b_shi_bolt, "1");
+    write_scalar(f, gr + "b_mle_bootstrap_low", g.b_bootstrap_low, "1");
+    write_scalar(f, gr + "b_mle_bootstrap_high", g.b_bootstrap_high, "1");
+    write_scalar(f, gr + "b_lsq", g.b_lsq, "1");
+    f.set_attribute(gr + "b_mle", "definition", "the rules of /analysis/gutenberg_richter on the kinetic-energy magnitudes");
+}
+
+// The event catalogue as CSV, for spreadsheets and other codes.
+void write_event_csv(const std::string &path, const ae::EventCatalog &events, const Series &series) {
+    std::ofstream out(path);
+    out << "id,start_time_s,end_time_s,start_strain,break_count,particle_count,x_m,y_m,z_m,energy_J,energy_max_J,"
+           "tensile,shear,magnitude\n";
+    for (const ae::AeEvent &e : events.events)
+        out << fmt::format("{},{:.9g},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6f}\n", e.id,
+                           e.start_time, e.end_time, ae::interpolate(series.time, series.strain, e.start_time),
+                           e.break_count, e.particle_count, e.x, e.y, e.z, e.energy, e.energy_max, e.tensile, e.shear,
+                           ae::magnitude_from_energy(e.energy));
+    if (!out) throw H5Error(fmt::format("{}: could not be written", path));
+}
+
 } // namespace
 
 AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings) {
@@ -243,7 +363,10 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     a.modulus = modulus;
     a.shear_wave_speed = vs;
     write_analysis(f, a, events, series);
+    analyse_sensors(f, a, events);
+    analyse_kinetic(f, a, events, s.bin_width);
     f.flush();
+    write_event_csv((std::filesystem::path(path).parent_path() / "ae_events.csv").string(), events, series);
     return a;
 }
 
@@ -293,6 +416,19 @@ void print_summary(const AnalysisSummary &a) {
     fmt::print("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
                k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6,
                100.0 * k.fraction);
+    if (a.kinetic) {
+        const ae::GutenbergRichter &q = a.gr_kinetic;
+        fmt::print("b (kinetic M)   least squares {:.3f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), Mc {:.2f} ({} events above) "
+                   "with Hazzard & Young kinetic-energy magnitudes\n", q.b_lsq, q.b_mle, q.b_shi_bolt, q.mc, q.events_above_mc);
+    }
+    if (a.sensors > 0) {
+        std::string rates;
+        for (std::size_t q = 0; q < a.sensor_counts.size(); ++q)
+            rates += fmt::format("{}{}: {:.0f} % ({:.0f} %)", q ? ", " : "", a.sensor_counts[q], 100.0 * a.detection_rate[q],
+                                 100.0 * a.detection_rate_above_mc[q]);
+        fmt::print("sensors         {} sensors, {} picks ({} matched); events detected by the first k sensors "
+                   "(events above Mc): {}\n", a.sensors, a.picks, a.matched_picks, rates);
+    }
     for (const ae::FelicityRatio &x : a.felicity)
         fmt::print("reload {}        previous max {:.4g} MPa, AE resumes at {:.4g} MPa: Felicity ratio {:.3f} ({} events on the leg)\n",
                    x.cycle, x.previous_max_stress / 1e6, x.onset_stress / 1e6, x.ratio, x.events_on_leg);

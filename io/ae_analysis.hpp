@@ -25,9 +25,17 @@ struct AnalysisSummary {
     ae::KaiserPoint kaiser;
     ae::BValueSeries b_series;
     std::vector<ae::FelicityRatio> felicity; // cyclic runs
+    // Hazzard & Young kinetic-energy magnitudes (when the run recorded them)
+    bool kinetic = false;
+    ae::GutenbergRichter gr_kinetic;
+    // virtual sensors (when the run recorded them)
+    std::size_t sensors = 0, picks = 0, matched_picks = 0;
+    std::vector<std::size_t> sensor_counts;
+    std::vector<double> detection_rate, detection_rate_above_mc;
 };
 
-// Analyses OUT/results.h5 in place (replacing an earlier analysis).
+// Analyses OUT/results.h5 in place (replacing an earlier analysis) and
+// writes the event catalogue as OUT/ae_events.csv beside it.
 AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings);
 // A laboratory catalogue (CSV: time,x,y,z and energy or magnitude; optional
 // strain, stress) into OUT_DIR/analysis.h5.

@@ -232,6 +232,35 @@ void read_scene(const H5File &f, Scene &s) {
 
 } // namespace
 
+namespace {
+
+// Named arrays (a kernel's or a recorder's state) under `group`, with the
+// list of names, since HDF5 has no cheap way to enumerate them back.
+void write_named_arrays(H5File &f, const std::string &group, const KernelState &k) {
+    std::string reals, indices;
+    for (const auto &[name, v] : k.reals) {
+        reals += name + "\n";
+        f.write_array(group + "/reals/" + name, v, "");
+    }
+    for (const auto &[name, v] : k.indices) {
+        indices += name + "\n";
+        f.write_array(group + "/indices/" + name, v, "1");
+    }
+    f.write_text(group + "/real_names", reals);
+    f.write_text(group + "/index_names", indices);
+}
+
+KernelState read_named_arrays(const H5File &f, const std::string &group) {
+    KernelState k;
+    for (const std::string &name : lines(f.read_text(group + "/real_names")))
+        k.reals[name] = f.read<double>(group + "/reals/" + name);
+    for (const std::string &name : lines(f.read_text(group + "/index_names")))
+        k.indices[name] = f.read<std::uint32_t>(group + "/indices/" + name);
+    return k;
+}
+
+} // namespace
+
 void write_checkpoint(const std::string &path, const Scene &scene, const Checkpoint &c) {
     const std::string tmp = path + ".tmp";
     {
@@ -263,17 +292,8 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         f.write_text("/driver/column_names", names);
         f.write_array("/driver/column_rows", rows, "1");
         write_scene(f, scene);
-        std::string reals, indices;
-        for (const auto &[name, v] : c.kernel.reals) {
-            reals += name + "\n";
-            f.write_array("/kernel/reals/" + name, v, "");
-        }
-        for (const auto &[name, v] : c.kernel.indices) {
-            indices += name + "\n";
-            f.write_array("/kernel/indices/" + name, v, "1");
-        }
-        f.write_text("/kernel/real_names", reals);
-        f.write_text("/kernel/index_names", indices);
+        write_named_arrays(f, "/kernel", c.kernel);
+        write_named_arrays(f, "/recorder", c.state.recorder);
         f.flush();
     }
     fsync_path(tmp, false);
@@ -315,10 +335,8 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
         start = end + 1;
     }
     if (k != rows.size()) throw H5Error("checkpoint: /driver/column_* are malformed");
-    for (const std::string &name : lines(f.read_text("/kernel/real_names")))
-        c.kernel.reals[name] = f.read<double>("/kernel/reals/" + name);
-    for (const std::string &name : lines(f.read_text("/kernel/index_names")))
-        c.kernel.indices[name] = f.read<std::uint32_t>("/kernel/indices/" + name);
+    c.kernel = read_named_arrays(f, "/kernel");
+    c.state.recorder = read_named_arrays(f, "/recorder");
     if (scene) read_scene(f, *scene);
     return c;
 }

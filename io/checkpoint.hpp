@@ -26,6 +26,7 @@ struct DriverState {
     LoadController::State controller;
     std::uint64_t next_snapshot = 0;                   // index into output.snapshot_strains
     ColumnSizes columns;                               // results.h5 rows at the checkpoint
+    KernelState recorder;                              // the in-run recorders (kinetic-energy watches)
 };
 
 // What a resumed run checks it is continuing.

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace aedem {
 
 namespace {
@@ -185,7 +187,8 @@ H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &
         dims[d + 1] = maxdims[d + 1] = chunk[d + 1] = row[d];
         row_elements_ *= row[d];
     }
-    if (!row.empty()) chunk[0] = 1; // one snapshot per chunk
+    // about 8 k values per chunk: one row of a snapshot series, hundreds of rows of a sensor record
+    if (!row.empty()) chunk[0] = std::max<hsize_t>(1, 8192 / row_elements_);
     Handle space{check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space"), H5Sclose};
     Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
     check(H5Pset_chunk(dcpl.id, rank, chunk.data()), "chunk");

@@ -129,6 +129,60 @@ constexpr const char *budget_names[] = {"viscous_loss", "friction_loss", "damage
                                         "energy_residual"};
 } // namespace
 
+void ResultsFile::open_sensor_columns() {
+    const std::string g = "/sensors/";
+    if (reopen_ && file_.exists(g + "particle")) {
+        // the layout was chosen from the scene at the start, not from the restored one
+        SensorLayout &l = content_.sensors;
+        l.id = file_.read<std::uint32_t>(g + "particle");
+        const std::vector<double> xyz = file_.read<double>(g + "position");
+        l.position.clear();
+        for (std::size_t k = 0; k + 2 < xyz.size(); k += 3) l.position.push_back({xyz[k], xyz[k + 1], xyz[k + 2]});
+    }
+    const SensorLayout &l = content_.sensors;
+    if (l.id.empty()) return;
+    if (!reopen_) {
+        file_.write_array(g + "particle", l.id, "1");
+        std::vector<double> xyz;
+        for (const Vec3d &x : l.position) xyz.insert(xyz.end(), {x.x, x.y, x.z});
+        file_.write_array(g + "position", xyz, "m", 3);
+        file_.set_attribute(g + "particle", "rule",
+                            "free particles on the lateral faces (outer surface within half a mean radius of the bounding box), "
+                            "farthest-point order from the middle of the +x face: every prefix is spread out");
+        const ae::PickerSettings &pk = content_.picker;
+        file_.write_array(g + "picker/sta_samples", std::vector<std::int64_t>{pk.sta}, "1");
+        file_.write_array(g + "picker/lta_samples", std::vector<std::int64_t>{pk.lta}, "1");
+        file_.write_array(g + "picker/trigger_ratio", std::vector<double>{pk.trigger}, "1");
+        file_.write_array(g + "picker/detrigger_ratio", std::vector<double>{pk.detrigger}, "1");
+    }
+    series(sensor_ke_, g + "kinetic_energy", "J", {l.id.size()});
+}
+
+void ResultsFile::append_sensors(std::int64_t step, double time, const std::vector<double> &kinetic_energy) {
+    sensor_steps_.push_back(step);
+    sensor_times_.push_back(time);
+    sensor_rows_.insert(sensor_rows_.end(), kinetic_energy.begin(), kinetic_energy.end());
+}
+
+void ResultsFile::flush() {
+    if (!sensor_steps_.empty()) {
+        sensor_ke_.step.append(sensor_steps_.data(), sensor_steps_.size());
+        sensor_ke_.time.append(sensor_times_.data(), sensor_times_.size());
+        sensor_ke_.value.append(sensor_rows_.data(), sensor_steps_.size());
+        sensor_steps_.clear();
+        sensor_times_.clear();
+        sensor_rows_.clear();
+    }
+    file_.flush();
+}
+
+void ResultsFile::append_kinetic(const std::vector<ae::KineticResult> &done) {
+    for (const ae::KineticResult &r : done) {
+        k_row_.append(static_cast<std::int64_t>(r.break_row));
+        k_energy_.append(r.energy);
+    }
+}
+
 void ResultsFile::open_columns() {
     content_.bonds = content_.bonds && bond_count_ > 0; // a granular scene has no bond series
     const std::pair<const char *, const char *> names[] = {
@@ -152,6 +206,15 @@ void ResultsFile::open_columns() {
     column(b_sigma_, e + "sigma", "Pa");
     column(b_tau_, e + "tau", "Pa");
     column(b_energy_, e + "energy", "J");
+    open_sensor_columns();
+    if (content_.kinetic_magnitude) {
+        column(k_row_, "/events/breaks_kinetic/break", "1");
+        column(k_energy_, "/events/breaks_kinetic/energy", "J");
+        if (!reopen_)
+            file_.set_attribute("/events/breaks_kinetic/energy", "definition",
+                                "Hazzard & Young (2000): largest rise of the summed kinetic energy of the free particles within "
+                                "ae.kinetic_radius of the break, over ae.kinetic_window after it; rows in the order the watches ended");
+    }
     if (!content_.enabled) return;
     const std::size_t n = particle_count_, b = bond_count_;
     const std::string ps = "/particles/specimen/";

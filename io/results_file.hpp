@@ -7,7 +7,10 @@
 //
 // Every appendable column is registered by path, so a checkpoint can record
 // how many rows each held and a resumed run can cut the file back to them.
+#include "core/ae/kinetic_recorder.hpp"
+#include "core/ae/picking.hpp"
 #include "core/measurements.hpp"
+#include "core/sensors.hpp"
 #include "io/h5_writer.hpp"
 
 #include <functional>
@@ -33,6 +36,9 @@ struct OutputContent {
     bool bonds = true;     // snapshots: bond series
     bool contacts = true;  // snapshots: contact series
     bool energy_budget = false; // observables: the losses and the energy-balance residual
+    SensorLayout sensors;       // virtual sensors (none: no /sensors group)
+    ae::PickerSettings picker;  // stored with the sensors for the analysis
+    bool kinetic_magnitude = false; // /events/breaks_kinetic: the kinetic-energy rise after each break
 };
 
 // One written snapshot, as the XDMF sidecar needs it.
@@ -61,8 +67,13 @@ class ResultsFile {
     // Particles (and bonds, contacts as configured) in id order; the scene's
     // contacts must be synced.
     void append_snapshot(const Scene &scene, double strain);
+    // One row of the virtual sensors' kinetic energy (J), one value per sensor.
+    void append_sensors(std::int64_t step, double time, const std::vector<double> &kinetic_energy);
+    // Finished kinetic-energy watches (break-log row, energy rise in J).
+    void append_kinetic(const std::vector<ae::KineticResult> &done);
     void set_status(const std::string &status);
-    void flush() { file_.flush(); }
+    // Writes what is buffered (sensor rows) and flushes the file.
+    void flush();
 
     ColumnSizes sizes() const;
     const std::vector<SnapshotEntry> &snapshots() const { return snapshots_; }
@@ -78,6 +89,7 @@ class ResultsFile {
         H5Column<T> value;
     };
     void open_columns();
+    void open_sensor_columns();
     template <class T> void column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
     template <class T> void series(Series<T> &s, const std::string &group, const std::string &unit, std::vector<std::size_t> row = {});
     template <class T> void append_frame(Series<T> &s, std::int64_t step, double time, const std::vector<T> &v);
@@ -90,6 +102,11 @@ class ResultsFile {
     std::vector<SnapshotEntry> snapshots_;
 
     std::map<std::string, Series<double>> observables_;
+    Series<double> sensor_ke_;
+    std::vector<std::int64_t> sensor_steps_; // rows buffered until the next flush: one HDF5 write per
+    std::vector<double> sensor_times_, sensor_rows_; // output interval, not per sensor sample
+    H5Column<std::int64_t> k_row_;
+    H5Column<double> k_energy_;
     std::size_t breaks_written_ = 0;
     H5Column<std::int64_t> b_step_;
     H5Column<double> b_time_, b_x_, b_y_, b_z_, b_sigma_, b_tau_, b_energy_;

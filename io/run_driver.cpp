@@ -47,6 +47,11 @@ struct Prepared {
 
 Prepared prepare(const RunOptions &o) {
     Prepared p{CaseConfig::load(o.case_path, o.sets), {}, {}, 0.0};
+    const CaseConfig &cfg = p.config;
+    // checked before the (possibly long) scene build
+    if (!(cfg.real("sensors.detrigger_ratio") < cfg.real("sensors.trigger_ratio")))
+        throw CaseError(fmt::format("{}: must be below sensors.trigger_ratio ({}), or the picker never re-arms",
+                                    cfg.locate("sensors.detrigger_ratio"), cfg.real("sensors.trigger_ratio")));
     p.built = build_scene(p.config);
     p.estimate = estimate_critical_timestep(p.built.scene);
     p.dt_limit = p.config.real("integration.dt_safety") * p.estimate.dt_critical;
@@ -176,6 +181,28 @@ struct Outputs {
 
 std::string checkpoint_path(const std::string &folder) { return folder + "/checkpoint.h5"; }
 
+// The kinetic-magnitude recorder's radius and window (see the case keys).
+ae::KineticSettings kinetic_settings(const Prepared &p) {
+    const CaseConfig &cfg = p.config;
+    const Scene &s = p.built.scene;
+    ae::KineticSettings k;
+    k.interval_steps = cfg.integer("ae.kinetic_interval_steps");
+    k.radius = cfg.real("ae.kinetic_radius") > 0.0   ? cfg.real("ae.kinetic_radius")
+               : cfg.real("ae.length_window") > 0.0 ? cfg.real("ae.length_window")
+                                                     : p.built.mean_diameter;
+    if (cfg.real("ae.kinetic_window") > 0.0 || cfg.real("ae.time_window") > 0.0) {
+        k.window = cfg.real("ae.kinetic_window") > 0.0 ? cfg.real("ae.kinetic_window") : cfg.real("ae.time_window");
+    } else {
+        // the modulus is measured only after the run: the contact modulus E0 bounds it from above
+        const ParticleStore &ps = s.particles;
+        const double density = ps.size() ? ps.mass[0] / (4.0 / 3.0 * 3.14159265358979323846 * std::pow(ps.radius[0], 3)) : 1.0;
+        const double solid = p.built.generated ? p.built.generator.solid_fraction : 1.0;
+        const double g = s.material.youngs_modulus / (2.0 * (1.0 + cfg.real("ae.poisson_ratio")));
+        k.window = k.radius / (0.5 * std::sqrt(g / (density * solid)));
+    }
+    return k;
+}
+
 int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel, DriverState &state) {
     Scene &s = p.built.scene;
     ResultsFile &results = out.results;
@@ -185,6 +212,14 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
     Progress progress(total, p.config.real("output.progress_seconds"));
     EnergyLedger &energy = state.energy;
     const bool budget = results.content().energy_budget;
+    SensorRecorder sensors(results.content().sensors);
+    std::unique_ptr<ae::KineticRecorder> kinetic;
+    if (results.content().kinetic_magnitude) {
+        kinetic = std::make_unique<ae::KineticRecorder>(kinetic_settings(p));
+        if (!state.recorder.reals.empty()) kinetic->restore(state.recorder.reals, state.recorder.indices);
+    }
+    const std::int64_t sensor_interval = p.config.integer("sensors.interval_steps");
+    std::vector<double> sensor_row;
     LoadController controller(p.built.cycles);
     controller.restore(state.controller);
     const bool cyclic = p.built.cyclic;
@@ -211,6 +246,8 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
         results.append_breaks(s.breaks);
         results.flush();
         state.controller = controller.state();
+        state.recorder = KernelState{};
+        if (kinetic) kinetic->save(state.recorder.reals, state.recorder.indices);
         state.columns = results.sizes();
         Checkpoint c{out.identity, state, kernel.save_state()};
         c.identity.wall_seconds =
@@ -259,6 +296,11 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
             return exit_instability;
         }
         if (sampled) sample(r, k);
+        if (kinetic) results.append_kinetic(kinetic->update(s, breaks_before));
+        if (sensors.size() > 0 && s.step % sensor_interval == 0) {
+            sensors.record(s.particles, sensor_row);
+            results.append_sensors(s.step, s.time, sensor_row);
+        }
         if (snapshot_due()) {
             kernel.sync_contacts(s);
             results.append_snapshot(s, platen_strain(s, frame));
@@ -282,6 +324,7 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
         if (by_steps || by_time) checkpoint();
     }
     progress.finish(s.step, platen_strain(s, frame));
+    if (kinetic) results.append_kinetic(kinetic->finish()); // watches cut short by the end of the test
     results.append_breaks(s.breaks);
     results.set_status("completed");
     results.flush();
@@ -362,8 +405,13 @@ std::vector<std::string> split_lines(const std::string &text) {
     return out;
 }
 
-OutputContent output_content(const CaseConfig &cfg) {
+OutputContent output_content(const CaseConfig &cfg, const Scene &scene) {
     OutputContent c;
+    c.sensors = choose_sensors(scene.particles, static_cast<std::size_t>(cfg.integer("sensors.count")));
+    c.kinetic_magnitude = cfg.boolean("ae.kinetic_magnitude");
+    c.picker = ae::PickerSettings{static_cast<int>(cfg.integer("sensors.sta_samples")),
+                                  static_cast<int>(cfg.integer("sensors.lta_samples")), cfg.real("sensors.trigger_ratio"),
+                                  cfg.real("sensors.detrigger_ratio")};
     c.enabled = !cfg.reals("output.snapshot_strains").empty();
     c.bonds = cfg.boolean("output.snapshot_bonds");
     c.contacts = cfg.boolean("output.snapshot_contacts");
@@ -395,7 +443,7 @@ int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kerne
                steps ? 1e6 * wall / static_cast<double>(steps) : 0.0, steps,
                wall_before > 0.0 ? fmt::format(", {:.2f} s before the resume", wall_before) : std::string(), s.breaks.size());
     results.file().write_array("/parameters/wall_seconds_" + std::to_string(first), std::vector<double>{wall}, "s");
-    if (out.xdmf && output_content(p.config).enabled) write_xdmf(folder + "/results.xdmf", "results.h5", results);
+    if (out.xdmf && results.content().enabled) write_xdmf(folder + "/results.xdmf", "results.h5", results);
     results.flush();
     return code;
 }
@@ -447,7 +495,7 @@ int run_case(const RunOptions &o) {
         state.energy.initial = rest_energy(s.particles);
         int code = exit_ok;
         {
-            ResultsFile results(path, meta, s, output_content(p.config));
+            ResultsFile results(path, meta, s, output_content(p.config, s));
             code = run_and_finish(p, results, o, *kernel, state, folder, identity, 0.0);
         }
         return after_run(p, folder, code);
@@ -501,7 +549,7 @@ int resume_run(const std::string &folder, int threads_override) {
         std::fflush(stdout);
         int code = exit_ok;
         {
-            ResultsFile results(path, s, output_content(p.config), c.state.columns);
+            ResultsFile results(path, s, output_content(p.config, s), c.state.columns);
             code = run_and_finish(p, results, o, *kernel, c.state, folder, c.identity, c.identity.wall_seconds);
         }
         return after_run(p, folder, code);

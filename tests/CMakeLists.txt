@@ -13,6 +13,7 @@ add_executable(aedem_tests
   test_ae.cpp
   test_loading_protocol.cpp
   test_break_log.cpp
+  test_sensors.cpp
 )
 target_link_libraries(aedem_tests PRIVATE aedem_io doctest::doctest aedem_warnings)
 add_test(NAME unit COMMAND aedem_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

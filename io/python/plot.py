@@ -11,7 +11,8 @@ Writes into OUT/figures/ (each figure only when the run holds its data):
   fig8_frequency_magnitude.png  cumulative frequency-magnitude with the least-squares and maximum-likelihood fits (Fig. 8)
   b_value_series.png          b (maximum likelihood) over sliding windows of events vs strain
   energy_budget.png           platen work, stored and kinetic energy, the losses and the balance residual
-Fig. 9 (virtual sensors) is not drawn: aedem has no virtual sensors yet (see the README).
+  fig9_sensors.png            kinetic energy of five virtual sensors with their picks and the AE events, and the
+                              detection rate against the number of sensors (Fig. 9; runs with sensors.count > 0)
 Python 3 from Debian (h5py, numpy, matplotlib); no display needed.
 """
 import os
@@ -249,6 +250,46 @@ def b_series(f, out, written):
     save(fig, out, "b_value_series.png", written)
 
 
+def fig9(f, out, written):
+    g = "sensors/"
+    if g + "kinetic_energy/value" not in f:
+        notice(out, "fig9_sensors.png", "virtual sensors", "the run recorded no sensors (sensors.count = 0)", written)
+        return
+    t = f[g + "kinetic_energy/time"][()]
+    ke = f[g + "kinetic_energy/value"][()]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.4), gridspec_kw={"width_ratios": [2.2, 1]})
+    starts = f["events/ae/start_time"][()] if "events/ae/start_time" in f else np.array([])
+    # the busiest stretch: the 2 ms around the median event
+    centre = np.median(starts) if len(starts) else t[len(t) // 2]
+    keep = (t >= centre - 1e-3) & (t <= centre + 1e-3)
+    shown = min(5, ke.shape[1])
+    picks_s = f[g + "picks/sensor"][()] if g + "picks/sensor" in f else np.array([])
+    picks_t = f[g + "picks/time"][()] if g + "picks/time" in f else np.array([])
+    for s in range(shown):
+        offset = 1.0 * s
+        y = ke[keep, s] / max(ke[keep, s].max(), 1e-300)
+        ax.plot(t[keep] * 1e3, y + offset, lw=0.7, label=f"sensor {s} (particle {f[g + 'particle'][s]})")
+        mine = picks_t[(picks_s == s) & (picks_t >= t[keep][0]) & (picks_t <= t[keep][-1])]
+        ax.plot(mine * 1e3, np.full(len(mine), offset + 0.9), "kv", ms=4)
+    shown_events = starts[(starts >= t[keep][0]) & (starts <= t[keep][-1])]
+    ax.plot(shown_events * 1e3, np.full(len(shown_events), -0.15), "r|", ms=10, label="AE event starts")
+    ax.set_xlabel("time (ms)")
+    ax.set_ylabel("kinetic energy / window maximum (offset)")
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title(f"{title_of(f)}: five virtual sensors, picks (triangles) and AE events (paper Fig. 9)", fontsize=9)
+    a = "analysis/sensors/"
+    if a + "sensor_count" in f:
+        k = f[a + "sensor_count"][()]
+        ax2.plot(k, 100 * f[a + "detection_rate"][()], "o-", label="all events")
+        ax2.plot(k, 100 * f[a + "detection_rate_above_mc"][()], "s--", label="events with M >= Mc")
+        ax2.set_xscale("log")
+        ax2.set_xlabel("number of sensors (first k)")
+        ax2.set_ylabel("AE events detected (%)")
+        ax2.legend(fontsize=8)
+        ax2.set_title("detection rate", fontsize=9)
+    save(fig, out, "fig9_sensors.png", written)
+
+
 def energy_budget(f, out, written):
     s = f["observables/strain/value"][()]
     budget = "observables/energy_residual" in f
@@ -273,8 +314,8 @@ def energy_budget(f, out, written):
     save(fig, out, "energy_budget.png", written)
 
 
-FIGURES = {"fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8, "b_series": b_series,
-           "energy": energy_budget}
+FIGURES = {"fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8, "fig9": fig9,
+           "b_series": b_series, "energy": energy_budget}
 
 
 def main(argv):

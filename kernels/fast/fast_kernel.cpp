@@ -93,7 +93,7 @@ void FastKernel<B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size
         if constexpr (Energy) ostored[b] = r.energy;
         if constexpr (Budget) {
             oviscous[b] = r.dashpot_power * dt;
-            odamage[b] = r.broken ? 0.0 : r.energy_before - r.energy;
+            odamage[b] = r.damage_loss;
         }
     }
     if constexpr (Energy)

@@ -36,6 +36,7 @@ template <class T> struct BondResult {
     T energy;            // strain energy with the damaged stiffness (paper eq. 3)
     T energy_before;     // same with the damage of the previous step (released on a break)
     T dashpot_power;     // W dissipated by the bond's dashpots this step (>= 0)
+    T damage_loss;       // J dissipated by the growth of the damage this step (energy_before - energy; 0 on a break)
     bool broken;
     bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
 };
@@ -73,13 +74,18 @@ AEDEM_INLINE BondResult<T> bond_law(const PairKinematics<T> &k, const BondConsta
     const T load = ratio_t > ratio_s ? ratio_t : ratio_s;
     s.kappa = old.kappa > load ? old.kappa : load;
     r.tensile = ratio_t >= ratio_s;
-    r.energy_before = bond_energy(c, s, law.damage(old.kappa));
+    // One undamaged energy for the three energies below (its four divisions
+    // are the costliest arithmetic of the law).
+    const T undamaged = bond_energy(c, s, T(0));
+    const T damage_before = law.damage(old.kappa);
+    r.energy_before = (T(1) - damage_before) * undamaged;
     r.broken = law.broken(s.kappa);
     // A broken bond transmits nothing; selects instead of an early return keep
     // the loop vectorisable.
     r.damage = r.broken ? T(1) : law.damage(s.kappa);
     const T keep = T(1) - r.damage;
-    r.energy = r.broken ? T(0) : bond_energy(c, s, r.damage);
+    r.energy = keep * undamaged;
+    r.damage_loss = r.broken ? T(0) : (r.damage - damage_before) * undamaged;
     r.force_on_b = (k.normal * s.fn + s.fs) * keep;
     r.moment_on_b = (k.normal * s.mn + s.ms) * keep;
     // SPEC 4: the dashpots act on a bonded pair at all times; while the spheres

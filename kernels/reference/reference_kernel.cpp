@@ -84,7 +84,7 @@ void ReferenceKernel::bond_forces(Scene &s) {
             continue;
         }
         s.totals.bond_strain_energy += r.energy;
-        s.totals.damage_loss += r.energy_before - r.energy;
+        s.totals.damage_loss += r.damage_loss;
         s.totals.viscous_loss += r.dashpot_power * s.dt;
         apply_pair(p, a, c, k, r.force_on_b, r.moment_on_b);
     }

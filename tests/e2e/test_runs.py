@@ -227,9 +227,38 @@ def test_lab_catalogue(binary, tmp):
 def test_energy_balance(binary, tmp):
     """A weakened pack compressed through its failure: the budget closes."""
     code, out, err = run(binary, "run", SMALL, "--out", tmp, "--threads", "2", "--set", "loading.final_strain=0.01",
-                         "--set", "bonds.tensile_strength_mean=20e6", "--set", "output.figures=false")
+                         "--set", "bonds.tensile_strength_mean=20e6", "--set", "output.figures=false",
+                         "--set", "sensors.count=12", "--set", "ae.kinetic_magnitude=true")
     check(code == 0, f"run failed: {err}")
     with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        # Hazzard & Young kinetic magnitudes of the same run: every break watched once
+        rows = f["events/breaks_kinetic/break"][()]
+        nb = len(f["events/breaks/time"])
+        check(np.array_equal(np.sort(rows), np.arange(nb)), "each break watched exactly once")
+        ek = f["events/ae/kinetic_energy"][()]
+        check(np.all(ek >= 0) and np.mean(ek > 0) > 0.5, f"kinetic energies: {np.mean(ek > 0)} positive")
+        mk = f["events/ae/magnitude_kinetic"][()]
+        check(np.allclose(mk[ek > 0], 2 / 3 * (np.log10(ek[ek > 0]) - 4.8)), "eq. 5 on the kinetic energy")
+        check("definition" in f["events/ae/magnitude_kinetic"].attrs, "the magnitude says its definition")
+        print(f"kinetic magnitudes: {np.sum(ek > 0)} of {len(ek)} events, median kinetic / strain energy "
+              f"{np.median(ek[ek > 0] / f['events/ae/energy'][()][ek > 0]):.3g}, b (MLE) "
+              f"{f['analysis/gutenberg_richter_kinetic/b_mle'][0]:.3f}")
+        # the virtual sensors of the same run (paper Fig. 9)
+        ke = f["sensors/kinetic_energy/value"][()]
+        check(ke.shape[1] == 12 and len(f["sensors/particle"]) == 12, f"sensor record shape {ke.shape}")
+        check(np.all(np.diff(f["sensors/kinetic_energy/step"][()]) == 10), "a sensor sample every 10 steps")
+        check(np.all(ke >= 0) and ke.max() > 0, "kinetic energies")
+        ne = len(f["events/ae/id"])
+        ev = f["sensors/picks/event"][()]
+        check(len(ev) > 0 and np.all((ev >= -1) & (ev < ne)), "picks and their events")
+        hits = f["events/ae/sensor_hits"][()]
+        check(len(hits) == ne and hits.max() <= 12, "sensor hits per event")
+        rate = f["analysis/sensors/detection_rate"][()]
+        check(np.all(np.diff(rate) >= 0) and 0 < rate[-1] <= 1, f"detection rate {rate}")
+        check(abs(rate[-1] - np.mean(hits > 0)) < 1e-12, "all-sensor rate = events with a hit")
+        print(f"sensors: {len(ev)} picks, {np.sum(ev >= 0)} matched; detection rate {rate}")
+        csv = np.genfromtxt(os.path.join(tmp, "ae_events.csv"), delimiter=",", names=True)
+        check(len(csv) == ne and np.allclose(csv["energy_J"], f["events/ae/energy"][()], rtol=1e-8), "ae_events.csv")
         o = {k: f[f"observables/{k}/value"][()] for k in f["observables"]}
         work = o["platen_work"][-1]
         for name in ("viscous_loss", "friction_loss", "damage_loss", "broken_bond_energy"):
@@ -453,7 +482,8 @@ def compare_results(a, b):
         def visit(name, obj):
             if not isinstance(obj, h5py.Dataset) or name.startswith(("parameters", "analysis")):
                 return
-            if name not in fb or obj.shape != fb[name].shape or not np.array_equal(obj[()], fb[name][()]):
+            if name not in fb or obj.shape != fb[name].shape or not np.array_equal(
+                    obj[()], fb[name][()], equal_nan=obj.dtype.kind == "f"):
                 bad.append(name)
         fa.visititems(visit)
     return bad
@@ -462,7 +492,7 @@ def compare_results(a, b):
 RESTART_ARGS = ("--set", "loading.final_strain=0.005", "--set", "output.snapshot_strains=[0.001, 0.004]",
                 "--set", "bonds.tensile_strength_mean=40e6", "--set", "bonds.shear_strength_mean=40e6",
                 "--set", "output.checkpoint_interval_steps=4000", "--set", "output.interval_steps=100",
-                "--set", "output.figures=false")
+                "--set", "output.figures=false", "--set", "sensors.count=6", "--set", "ae.kinetic_magnitude=true")
 
 
 def last_sample(path):

@@ -1,0 +1,80 @@
+#include "core/ae/picking.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aedem::ae {
+
+std::vector<std::size_t> sta_lta_picks(const std::vector<double> &r, const PickerSettings &s) {
+    std::vector<std::size_t> picks;
+    const std::size_t sta = static_cast<std::size_t>(std::max(s.sta, 1)), lta = static_cast<std::size_t>(std::max(s.lta, 1));
+    if (r.size() < sta + lta) return picks;
+    // prefix sums: every window mean in O(1)
+    std::vector<double> sum(r.size() + 1, 0.0);
+    for (std::size_t k = 0; k < r.size(); ++k) sum[k + 1] = sum[k] + r[k];
+    bool armed = true;
+    for (std::size_t k = sta + lta - 1; k < r.size(); ++k) {
+        const double short_mean = (sum[k + 1] - sum[k + 1 - sta]) / static_cast<double>(sta);
+        const double long_mean = (sum[k + 1 - sta] - sum[k + 1 - sta - lta]) / static_cast<double>(lta);
+        // a silent long window (particles at rest) triggers on any motion
+        const double ratio = long_mean > 0.0 ? short_mean / long_mean : (short_mean > 0.0 ? HUGE_VAL : 0.0);
+        if (armed && ratio >= s.trigger) {
+            picks.push_back(k);
+            armed = false;
+        } else if (!armed && ratio < s.detrigger) {
+            armed = true;
+        }
+    }
+    return picks;
+}
+
+std::vector<std::int64_t> match_picks(const std::vector<double> &pick_time, double sx, double sy, double sz,
+                                      const std::vector<EventWindow> &events, const MatchRule &rule) {
+    // events by start time; a pick looks back over those that started before it
+    std::vector<std::size_t> order(events.size());
+    for (std::size_t e = 0; e < order.size(); ++e) order[e] = e;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return events[a].start < events[b].start; });
+    std::vector<double> starts, distance(events.size());
+    double reach = 0.0; // the longest an event can still be matched after its start
+    for (std::size_t e = 0; e < events.size(); ++e) {
+        const EventWindow &w = events[e];
+        distance[e] = std::sqrt((w.x - sx) * (w.x - sx) + (w.y - sy) * (w.y - sy) + (w.z - sz) * (w.z - sz));
+        reach = std::max(reach, w.end - w.start + distance[e] / rule.speed + rule.slack);
+    }
+    for (std::size_t e : order) starts.push_back(events[e].start);
+    std::vector<std::int64_t> match(pick_time.size(), -1);
+    for (std::size_t q = 0; q < pick_time.size(); ++q) {
+        const double t = pick_time[q];
+        std::size_t k = static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), t) - starts.begin());
+        while (k-- > 0) {
+            const EventWindow &e = events[order[k]];
+            if (t - e.start > reach) break; // nothing earlier can qualify
+            if (t <= e.end + distance[order[k]] / rule.speed + rule.slack) {
+                match[q] = static_cast<std::int64_t>(order[k]);
+                break;
+            }
+        }
+    }
+    return match;
+}
+
+std::vector<double> detection_rate(const std::vector<std::vector<std::uint8_t>> &detected,
+                                   const std::vector<std::size_t> &sensor_counts,
+                                   const std::vector<std::uint8_t> &counted) {
+    std::vector<double> rate;
+    const std::size_t events = counted.size();
+    for (std::size_t k : sensor_counts) {
+        std::size_t seen = 0, total = 0;
+        for (std::size_t e = 0; e < events; ++e) {
+            if (!counted[e]) continue;
+            ++total;
+            bool any = false;
+            for (std::size_t s = 0; s < std::min(k, detected.size()) && !any; ++s) any = detected[s][e] != 0;
+            seen += any ? 1 : 0;
+        }
+        rate.push_back(total ? static_cast<double>(seen) / static_cast<double>(total) : 0.0);
+    }
+    return rate;
+}
+
+} // namespace aedem::ae
