@@ -1,6 +1,7 @@
 // Kernels on the paper specimen, optimised against reference in the same run,
 // 1 and 2 threads; feature specialisation (granular scene with and without
-// bond code) and energy bookkeeping on and off.
+// bond code), energy sums on sampled steps and the energy budget's losses on
+// every step, on and off.
 #include "io/case_config.hpp"
 #include "io/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
@@ -65,6 +66,19 @@ void paper_step_fast_with_energy(benchmark::State &state) {
     report(state, s);
 }
 BENCHMARK(paper_step_fast_with_energy)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+// The energy budget's losses summed on every step (output.energy_budget),
+// against paper_step_fast in the same run.
+void paper_step_fast_with_budget(benchmark::State &state) {
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    aedem::Scene s = loaded_paper_specimen();
+    aedem::fast::FastOptions o;
+    o.energy_budget = true;
+    auto k = aedem::fast::make_fast_kernel(s, o);
+    for (auto _ : state) k->step(s, false);
+    report(state, s);
+}
+BENCHMARK(paper_step_fast_with_budget)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
 
 // The same packing without bonds: the kernel picked for it has no bond code;
 // the forced variant carries the (empty) bond loop and its bookkeeping.

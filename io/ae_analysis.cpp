@@ -317,6 +317,10 @@ void write_event_csv(const std::string &path, const ae::EventCatalog &events, co
 
 AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings) {
     H5File f = H5File::open_existing(path);
+    // A kill during the analysis leaves it half written: the attribute says
+    // so, and `aedem analyze` redoes it from the intact run data.
+    f.set_attribute("/", "analysis", "running (interrupted if it stays so: rerun aedem analyze)");
+    f.flush();
     ae::BreakCatalog b;
     const std::string br = "/events/breaks/";
     b.time = f.read<double>(br + "time");
@@ -365,6 +369,7 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     write_analysis(f, a, events, series);
     analyse_sensors(f, a, events);
     analyse_kinetic(f, a, events, s.bin_width);
+    f.set_attribute("/", "analysis", "complete");
     f.flush();
     write_event_csv((std::filesystem::path(path).parent_path() / "ae_events.csv").string(), events, series);
     return a;

@@ -24,6 +24,21 @@ struct StepReport {
     std::size_t breaks = 0;
 };
 
+// Wall time of the parts of one step (s), for the per-kernel benchmarks. In
+// the fast kernel the parallel parts are thread 0's: `wait` is its time at the
+// barrier for the other threads (load imbalance and their late start).
+struct PhaseTimes {
+    double rebuild = 0.0;   // fast: displacement check, Verlet build, Morton reorder; reference: contact detection
+    double zero = 0.0;      // clearing the force arrays
+    double bonds = 0.0;     // bond law, scatter and break logging
+    double contacts = 0.0;  // contact law and scatter
+    double platens = 0.0;
+    double wait = 0.0;
+    double integrate = 0.0; // gathering the force buffers and the leapfrog update
+    double topology = 0.0;  // ordering the step's break records, removing broken bonds, the clock
+    double total = 0.0;
+};
+
 class Kernel {
   public:
     virtual ~Kernel() = default;
@@ -32,6 +47,8 @@ class Kernel {
     virtual void compute_forces(Scene &scene, bool energy) = 0;
     // One full step: forces, leapfrog, topology update, clock.
     virtual StepReport step(Scene &scene, bool energy) = 0;
+    // The same step (without energy sums), timed part by part.
+    virtual PhaseTimes profile_step(Scene &scene) = 0;
     // Writes the kernel's contact state into scene.contacts and each platen's
     // contacts (canonical form: touching pairs only), for output and checks.
     virtual void sync_contacts(Scene &scene) = 0;

@@ -269,8 +269,8 @@ void FastKernel<B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces:
 }
 
 template <bool B, bool R, bool F, bool D>
-template <bool Energy, bool Integrate, bool Budget>
-LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
+template <bool Energy, bool Integrate, bool Budget, bool Profile>
+LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s, PhaseTimes *times) {
     ParticleStore &p = s.particles;
     const int threads = omp_get_max_threads();
     // The work is cut into `chunks` pieces, each with its own force buffer and
@@ -307,28 +307,47 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
     double worst = 0.0;
     const Vec3d gravity = s.gravity;
     const double dt = s.dt;
+    // thread 0's stamps: start, zeroed, bonds, contacts, platens, barrier passed, integrated
+    double stamp[7] = {};
+    const auto mark = [&stamp](int t, int k) {
+        if constexpr (Profile) {
+            if (t == 0) stamp[k] = omp_get_wtime();
+        }
+    };
 #pragma omp parallel num_threads(threads) reduction(max : worst)
     {
         const int t = omp_get_thread_num();
+        mark(t, 0);
         // consecutive chunks per thread: a thread then gathers mostly what it wrote itself
         const int first = chunks * t / threads, last = chunks * (t + 1) / threads;
 #pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i) p.fx[i] = p.fy[i] = p.fz[i] = p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+        mark(t, 1);
+        double part[3] = {}; // bonds, contacts, platens of this thread's chunks (profile only)
         for (int c = first; c < last; ++c) {
             const ThreadForces::View f = forces_.view(c, p);
             double e_b = 0.0, e_c = 0.0;
             Losses losses;
             std::size_t c0, c1;
+            double clock0 = 0.0, clock1 = 0.0, clock2 = 0.0;
+            if constexpr (Profile) clock0 = omp_get_wtime();
             if constexpr (B) {
                 chunk(nb, c, chunks, c0, c1);
                 bond_loop<Energy, Budget>(s, f, c0, c1, e_b, losses);
                 log_breaks(s, c0, c1);
             }
+            if constexpr (Profile) clock1 = omp_get_wtime();
             chunk(nc, c, chunks, c0, c1);
             contact_loop<Energy, Budget>(s, f, c0, c1, e_c, losses);
+            if constexpr (Profile) clock2 = omp_get_wtime();
             for (std::size_t k = 0; k < np; ++k)
                 platen_loop<Energy, Budget>(s, k, f, c, chunks, e_c, losses,
                                             platen_force[static_cast<std::size_t>(c) * np + k]);
+            if constexpr (Profile) {
+                part[0] += clock1 - clock0;
+                part[1] += clock2 - clock1;
+                part[2] += omp_get_wtime() - clock2;
+            }
             double *mine = &partial[static_cast<std::size_t>(c) * stride];
             mine[0] = e_b;
             mine[1] = e_c;
@@ -336,7 +355,16 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
             mine[5] = losses.friction;
             mine[6] = losses.damage;
         }
+        if constexpr (Profile) {
+            if (t == 0) {
+                times->bonds = part[0];
+                times->contacts = part[1];
+                times->platens = part[2];
+            }
+        }
+        mark(t, 4);
 #pragma omp barrier
+        mark(t, 5);
         double local_worst = 0.0;
         for (int c = first; c < last; ++c) {
             std::size_t i0, i1;
@@ -349,7 +377,13 @@ LeapfrogResult FastKernel<B, R, F, D>::region(Scene &s) {
             partial[static_cast<std::size_t>(c) * stride + 2] = ke2_c;
             partial[static_cast<std::size_t>(c) * stride + 3] = work_c;
         }
+        mark(t, 6);
         worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
+    }
+    if constexpr (Profile) {
+        times->zero = stamp[1] - stamp[0];
+        times->wait = stamp[5] - stamp[4];
+        times->integrate = stamp[6] - stamp[5];
     }
     double e_bond = 0.0, e_contact = 0.0, ke2 = 0.0, work = 0.0;
     Losses losses;

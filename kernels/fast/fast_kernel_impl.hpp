@@ -59,6 +59,24 @@ class FastKernel final : public Kernel {
         return r;
     }
 
+    PhaseTimes profile_step(Scene &s) override {
+        PhaseTimes t;
+        const double t0 = omp_get_wtime();
+        maybe_rebuild(s);
+        const double t1 = omp_get_wtime();
+        region<false, true, false, true>(s, &t);
+        const double t2 = omp_get_wtime();
+        finish_breaks(s);
+        s.advance_platens();
+        ++s.step;
+        s.time = static_cast<double>(s.step) * s.dt;
+        const double t3 = omp_get_wtime();
+        t.rebuild = t1 - t0;
+        t.topology = t3 - t2;
+        t.total = t3 - t0;
+        return t;
+    }
+
     void sync_contacts(Scene &s) override;
     KernelState save_state() const override;
     void restore_state(const Scene &s, const KernelState &state) override;
@@ -79,7 +97,9 @@ class FastKernel final : public Kernel {
         return energy ? region<true, Integrate, false>(s) : region<false, Integrate, false>(s);
     }
     void maybe_rebuild(Scene &s);
-    template <bool Energy, bool Integrate, bool Budget> LeapfrogResult region(Scene &s);
+    // Profile: thread 0 stamps the end of each part into `times` (benchmarks only).
+    template <bool Energy, bool Integrate, bool Budget, bool Profile = false>
+    LeapfrogResult region(Scene &s, PhaseTimes *times = nullptr);
     template <bool Energy, bool Budget>
     void bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1, double &energy, Losses &losses);
     template <bool Energy, bool Budget>

@@ -4,6 +4,7 @@
 #include "kernels/laws/contact_law.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace aedem::reference {
@@ -168,6 +169,43 @@ StepReport ReferenceKernel::step(Scene &s, bool) {
     ++s.step;
     s.time = static_cast<double>(s.step) * s.dt;
     return report;
+}
+
+PhaseTimes ReferenceKernel::profile_step(Scene &s) {
+    using clock = std::chrono::steady_clock;
+    const auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    PhaseTimes t;
+    ParticleStore &p = s.particles;
+    const auto t0 = clock::now();
+    for (auto *a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(a->begin(), a->end(), 0.0);
+    s.totals = StepTotals{};
+    breaks_this_step_ = 0;
+    const auto t1 = clock::now();
+    detect_contacts(s);
+    const auto t2 = clock::now();
+    bond_forces(s);
+    const auto t3 = clock::now();
+    contact_forces(s);
+    const auto t4 = clock::now();
+    platen_forces(s);
+    s.totals.breaks_this_step = breaks_this_step_;
+    const auto t5 = clock::now();
+    leapfrog_update(s.particles, s.gravity, s.dt);
+    const auto t6 = clock::now();
+    remove_broken_bonds(s);
+    s.advance_platens();
+    ++s.step;
+    s.time = static_cast<double>(s.step) * s.dt;
+    const auto t7 = clock::now();
+    t.zero = seconds(t0, t1);
+    t.rebuild = seconds(t1, t2);
+    t.bonds = seconds(t2, t3);
+    t.contacts = seconds(t3, t4);
+    t.platens = seconds(t4, t5);
+    t.integrate = seconds(t5, t6);
+    t.topology = seconds(t6, t7);
+    t.total = seconds(t0, t7);
+    return t;
 }
 
 } // namespace aedem::reference

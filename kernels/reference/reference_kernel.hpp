@@ -16,6 +16,7 @@ class ReferenceKernel final : public Kernel {
     // Energies are always summed here: the reference does not optimise.
     void compute_forces(Scene &scene, bool energy = true) override;
     StepReport step(Scene &scene, bool energy = true) override;
+    PhaseTimes profile_step(Scene &scene) override;
     void sync_contacts(Scene &) override {} // its contact state is the canonical one
     std::string name() const override { return "reference"; }
 

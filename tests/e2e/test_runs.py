@@ -120,6 +120,7 @@ def test_layout(binary, tmp):
         check("tensile_strength_mean = 20000000" in resolved, "override missing from the resolved config")
         check("--set bonds.tensile_strength_mean=20e6" in f["parameters/argv"][()].decode(), "argv")
         check(f["h5md"].attrs["version"].decode() == "1.1", "h5md version")
+        check(f.attrs["analysis"].decode() == "complete", "the AE analysis says it completed")
         strain = f["observables/strain/value"][()]
         stress = f["observables/stress_top/value"][()]
         check(np.all(np.diff(strain) > 0), "strain must grow monotonically")
@@ -561,7 +562,7 @@ def test_kill_resume(binary, tmp):
     check(code == 0, err)
     wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
     rng = np.random.default_rng(11)
-    resumed = identical = after_end = 0
+    resumed = identical = after_end = interrupted_analysis = 0
     lost = []
     for k in range(20):
         out_dir = f"{tmp}_{k}"
@@ -580,6 +581,12 @@ def test_kill_resume(binary, tmp):
             code, out, err = run(binary, "resume", out_dir)
             check(code == 1 and "no checkpoint" in err, f"resume of a finished run: exit {code} {err}")
             after_end += 1
+            with h5py.File(f"{out_dir}/results.h5", "r") as f:
+                analysed = f.attrs.get("analysis", b"").decode() == "complete"
+            if not analysed:  # killed during the AE analysis: the run data are whole, the analysis is redone
+                code, out, err = run(binary, "analyze", f"{out_dir}/results.h5")
+                check(code == 0, f"kill {k} during the analysis; aedem analyze: exit {code} {err}")
+                interrupted_analysis += 1
             bad = compare_results(f"{ref}/results.h5", f"{out_dir}/results.h5")
             check(not bad, f"kill {k} after the end: differs in {bad}")
             identical += 1
@@ -597,7 +604,8 @@ def test_kill_resume(binary, tmp):
         identical += not bad
         check(not bad, f"kill {k}: differs in {bad}")
         check(lost[-1] <= 4000, f"kill {k}: {lost[-1]} steps lost, more than one checkpoint interval")
-    print(f"kill -9 at 20 random moments: {resumed} resumed and {after_end} after the run had ended; {identical}/20 "
+    print(f"kill -9 at 20 random moments: {resumed} resumed and {after_end} after the run had ended "
+          f"({interrupted_analysis} during the AE analysis, redone by aedem analyze); {identical}/20 "
           f"bitwise identical to the uninterrupted run, steps recomputed median {int(np.median(lost))} max {max(lost)} "
           f"(checkpoint interval 4000)")
 
