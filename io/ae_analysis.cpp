@@ -111,7 +111,8 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g) {
     write_scalar(f, gr + "b_lsq_from", g.lsq_from, "1");
     write_scalar(f, gr + "b_lsq_to", g.lsq_to, "1");
     f.set_attribute(gr + "b_lsq", "rule", "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
-    f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature + 0.2");
+    f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature (1-2-1 smoothed) + 0.2");
+    f.set_attribute(gr + "magnitude", "definition", "strain-energy magnitudes: /events/ae/magnitude (paper eq. 5)");
 }
 
 // Cumulative AE number and energy, and the AE energy rate, on the sample
