@@ -21,7 +21,8 @@ Writes DIR/study.csv, DIR/study.md and DIR/study.png (error against wall time, t
 each run's results.h5 under DIR/runs/<name>/. Errors (relative, against the axis reference):
 - l2_to_peak, l2_to_end: relative L2 of the stress-strain curve over [0, reference peak strain] and [0, end];
 - modulus, peak_stress, peak_strain, kaiser_strain (AE onset by count), breaks, events, b_mle;
-- energy residual: not measured (the dissipation terms are not recorded yet; reported as nan).
+- err_energy_residual: the run's own energy-balance residual at the end over its platen work (absolute, not against
+  the reference; nan for runs without output.energy_budget).
 Wall time is the run's stepping time as aedem reports it (setup and analysis excluded), measured in the same study.
 """
 import csv
@@ -54,6 +55,10 @@ def measure(path):
             "breaks": float(len(f["events/breaks/time"])), "events": float(len(f["events/ae/id"])),
             "b_mle": float(f[g + "b_mle"][0]) if len(f["events/ae/id"]) else float("nan"),
             "particles": int(len(f["particles/specimen/id"])),
+            "energy_residual": (abs(float(f["observables/energy_residual/value"][-1])) /
+                                float(f["observables/platen_work/value"][-1])
+                                if "observables/energy_residual" in f and f["observables/platen_work/value"][-1] > 0
+                                else float("nan")),
         }
 
 
@@ -126,15 +131,18 @@ def write_outputs(rows, out, floor):
     front = pareto(rows)
     rec, used = recommend(rows, floor)
     lines = ["| axis | variant | wall (s) | us/step | L2 to peak | L2 to end | modulus | peak stress | peak strain | "
-             "Kaiser strain | breaks | events | b (MLE) |", "| --- " * 13 + "|"]
+             "Kaiser strain | breaks | events | b (MLE) | energy residual |", "| --- " * 14 + "|"]
     pct = lambda v: "ref" if v == 0.0 else ("n/a" if math.isnan(v) else f"{100 * v:.2f} %")  # noqa: E731
+    residual = lambda v: "n/a" if math.isnan(v) else f"{100 * v:.3f} %"  # noqa: E731
     for r in rows:
         mark = " *" if r["name"] in front else ""
         lines.append(f"| {r['axis']} | {r['name']}{mark} | {r['wall_s']:.1f} | {r['us_per_step']:.0f} | " +
-                     " | ".join(pct(0.0 if r["reference"] else r[f"err_{k}"]) for k in METRICS) + " |")
+                     " | ".join(pct(0.0 if r["reference"] else r[f"err_{k}"]) for k in METRICS) +
+                     " | " + residual(r["err_energy_residual"]) + " |")
     lines.append("")
     lines.append("`*`: on the Pareto front of its axis (no run of the axis is both faster and closer to the "
-                 "reference in L2 to peak). Energy-balance residual: not measured yet.")
+                 "reference in L2 to peak). Energy residual: the run's own balance residual at the end over its "
+                 "platen work (not against the reference).")
     lines.append("")
     if floor:
         lines.append("Round-off floor (the threads axis: the same run on another thread count): " +
@@ -224,7 +232,7 @@ def main(argv):
             e = errors(m, ref)
             row = {"axis": axis, "name": name, "reference": bool(v.get("reference", False)), "threads": threads,
                    "particles": m["particles"], "steps": steps, "wall_s": wall, "us_per_step": 1e6 * wall / steps,
-                   "err_energy_residual": float("nan")}
+                   "err_energy_residual": m["energy_residual"]}
             row.update({f"err_{k}": e[k] for k in METRICS})
             row.update({k: m[k] for k in METRICS[2:]})
             rows.append(row)

@@ -471,6 +471,12 @@ def test_reduced_study(binary, tmp):
     e = lambda n: float(rows[n]["err_l2_to_peak"])  # noqa: E731
     check(e("dt 0.2 crit") < e("dt 0.8 crit"), f"dt: {e('dt 0.2 crit')} vs {e('dt 0.8 crit')}")
     check(e("0.3 m/s") < e("1 m/s") < e("3 m/s"), f"speed: {e('0.3 m/s')}, {e('1 m/s')}, {e('3 m/s')}")
+    residuals = {n: float(r["err_energy_residual"]) for n, r in rows.items()}
+    check(all(0 <= v < 0.05 for v in residuals.values()), f"energy residuals: {residuals}")
+    # the balance closes better as the step shrinks (measured 0.10 / 0.40 / 1.93 %)
+    check(residuals["dt 0.05 crit"] < residuals["dt 0.2 crit"] < residuals["dt 0.8 crit"], f"residual vs dt: {residuals}")
+    print("energy residual per variant (% of the platen work): " +
+          ", ".join(f"{n} {100 * v:.3f}" for n, v in residuals.items()))
     print(f"reduced study: L2 to peak {100 * e('dt 0.2 crit'):.2f} % < {100 * e('dt 0.8 crit'):.2f} % (dt 0.2 vs 0.8 x "
           f"critical); {100 * e('0.3 m/s'):.2f} % < {100 * e('1 m/s'):.2f} % < {100 * e('3 m/s'):.2f} % (0.3, 1, 3 m/s "
           "against 0.03 m/s)")
