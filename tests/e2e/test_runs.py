@@ -287,6 +287,29 @@ def test_energy_balance(binary, tmp):
         check("observables/energy_residual" not in f and "observables/kinetic_energy" in f, "budget columns written unasked")
 
 
+def test_paper_specimen_balance(binary, tmp):
+    """The paper specimen (its case file as it is: sensors, kinetic magnitudes) through its failure to strain 0.0072:
+    energy-balance residual under 1 % of the platen work, AE number and energy curves, b both ways."""
+    code, out, err = run(binary, "run", "cases/ji2013_uniaxial.toml", "--out", tmp, "--set", "loading.final_strain=0.0072",
+                         "--set", "output.figures=false", "--set", "output.snapshot_strains=[]", timeout=1200)
+    check(code == 0, f"run failed: {err}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        work = f["observables/platen_work/value"][-1]
+        residual = f["observables/energy_residual/value"][-1]
+        breaks = len(f["events/breaks/time"])
+        check(breaks > 1000, f"the specimen should have failed by strain 0.0072: {breaks} breaks")
+        count = f["analysis/ae_series/cumulative_count"][()]
+        energy = f["analysis/ae_series/cumulative_energy"][()]
+        check(count[-1] == len(f["events/ae/id"]) and np.all(np.diff(count) >= 0) and np.all(np.diff(energy) >= 0),
+              "AE number and energy curves")
+        g = "analysis/gutenberg_richter/"
+        b_lsq, b_mle, sigma = f[g + "b_lsq"][0], f[g + "b_mle"][0], f[g + "b_mle_shi_bolt_sigma"][0]
+        check(0.5 < b_lsq < 5 and 0.5 < b_mle < 5 and 0 < sigma < 1, f"b: {b_lsq} {b_mle} +- {sigma}")
+        print(f"paper specimen to 0.0072: {breaks} breaks, {count[-1]:.0f} events, b LSQ {b_lsq:.2f} MLE {b_mle:.2f} "
+              f"+- {sigma:.2f}; platen work {work:.1f} J, residual {residual:.3f} J ({100 * residual / work:.3f} %)")
+        check(abs(residual) < 0.01 * work, "energy-balance residual above 1 % of the platen work")
+
+
 def series_of(path):
     out = {}
     with h5py.File(path, "r") as f:
