@@ -90,8 +90,9 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     write_scalar(f, "/analysis/specimen/shear_wave_speed", a.shear_wave_speed, "m/s");
 }
 
-void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g) {
-    const std::string gr = "/analysis/gutenberg_richter/";
+// One G-R fit under `gr` ("/analysis/gutenberg_richter/" or its kinetic twin);
+// `definition` names the magnitudes it fitted.
+void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std::string &gr, const std::string &definition) {
     f.write_array(gr + "magnitude", g.magnitude, "1");
     f.write_array(gr + "count", g.count, "1");
     f.write_array(gr + "cumulative_count", g.cumulative, "1");
@@ -112,7 +113,7 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g) {
     write_scalar(f, gr + "b_lsq_to", g.lsq_to, "1");
     f.set_attribute(gr + "b_lsq", "rule", "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
     f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature (1-2-1 smoothed) + 0.2");
-    f.set_attribute(gr + "magnitude", "definition", "strain-energy magnitudes: /events/ae/magnitude (paper eq. 5)");
+    f.set_attribute(gr + "magnitude", "definition", definition);
 }
 
 // Cumulative AE number and energy, and the AE energy rate, on the sample
@@ -190,7 +191,7 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     f.remove("/events/ae");
     f.remove("/analysis");
     write_events(f, a, events, series);
-    write_gutenberg_richter(f, a.gr);
+    write_gutenberg_richter(f, a.gr, "/analysis/gutenberg_richter/", "strain-energy magnitudes: /events/ae/magnitude (paper eq. 5)");
     write_ae_series(f, events.events, series);
     write_felicity(f, a.felicity);
     write_b_series(f, a.b_series, series);
@@ -286,19 +287,8 @@ void analyse_kinetic(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
                     "of the particles around any of its breaks, /events/breaks_kinetic); NaN where the energy did not rise");
     a.kinetic = true;
     a.gr_kinetic = ae::gutenberg_richter(positive, bin_width);
-    const ae::GutenbergRichter &g = a.gr_kinetic;
-    const std::string gr = "/analysis/gutenberg_richter_kinetic/";
-    f.write_array(gr + "magnitude", g.magnitude, "1");
-    f.write_array(gr + "count", g.count, "1");
-    f.write_array(gr + "cumulative_count", g.cumulative, "1");
-    write_scalar(f, gr + "mc", g.mc, "1");
-    write_scalar(f, gr + "events_above_mc", static_cast<double>(g.events_above_mc), "1");
-    write_scalar(f, gr + "b_mle", g.b_mle, "1");
-    write_scalar(f, gr + "b_mle_shi_bolt_sigma", g.b_shi_bolt, "1");
-    write_scalar(f, gr + "b_mle_bootstrap_low", g.b_bootstrap_low, "1");
-    write_scalar(f, gr + "b_mle_bootstrap_high", g.b_bootstrap_high, "1");
-    write_scalar(f, gr + "b_lsq", g.b_lsq, "1");
-    f.set_attribute(gr + "b_mle", "definition", "the rules of /analysis/gutenberg_richter on the kinetic-energy magnitudes");
+    write_gutenberg_richter(f, a.gr_kinetic, "/analysis/gutenberg_richter_kinetic/",
+                            "kinetic-energy magnitudes: /events/ae/magnitude_kinetic (Hazzard & Young)");
 }
 
 // The event catalogue as CSV, for spreadsheets and other codes.
