@@ -6,6 +6,7 @@
 #include "core/vec3.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace aedem {
 
@@ -67,6 +68,21 @@ struct ParticleStore {
         inv_inertia[i] = dynamic ? 1.0 / (0.4 * mass[i] * radius[i] * radius[i]) : 0.0;
     }
     double inertia(std::size_t i) const { return 0.4 * mass[i] * radius[i] * radius[i]; }
+    // Translational + rotational kinetic energy of particle i at its (half-step) velocities (J).
+    double kinetic_energy(std::size_t i) const {
+        return 0.5 * mass[i] * norm2(velocity(i)) + 0.5 * inertia(i) * norm2(spin(i));
+    }
 };
+
+// index_of_id[id] = where particle `id` sits now (ids missing from the store
+// map to 0: check p.id[index] == id). For recorders that follow particles by
+// id across Morton reorders.
+inline std::vector<std::uint32_t> index_by_id(const ParticleStore &p) {
+    std::uint32_t top = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) top = top > p.id[i] ? top : p.id[i];
+    std::vector<std::uint32_t> index(static_cast<std::size_t>(top) + 1, 0);
+    for (std::size_t i = 0; i < p.size(); ++i) index[p.id[i]] = static_cast<std::uint32_t>(i);
+    return index;
+}
 
 } // namespace aedem

@@ -72,16 +72,13 @@ void SensorRecorder::record(const ParticleStore &p, std::vector<double> &ke) {
     bool current = true;
     for (std::size_t k = 0; k < id_.size() && current; ++k) current = index_[k] < p.size() && p.id[index_[k]] == id_[k];
     if (!current) {
-        std::uint32_t top = 0;
-        for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.id[i]);
-        std::vector<std::uint32_t> index_of_id(static_cast<std::size_t>(top) + 1, 0);
-        for (std::size_t i = 0; i < p.size(); ++i) index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
+        const std::vector<std::uint32_t> index_of_id = index_by_id(p);
         for (std::size_t k = 0; k < id_.size(); ++k) index_[k] = index_of_id[id_[k]];
     }
     ke.resize(id_.size());
     for (std::size_t k = 0; k < id_.size(); ++k) {
         const std::size_t i = index_[k];
-        ke[k] = 0.5 * p.mass[i] * norm2(p.velocity(i)) + 0.5 * p.inertia(i) * norm2(p.spin(i));
+        ke[k] = p.kinetic_energy(i);
     }
 }
 

@@ -154,8 +154,7 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
 
 double rest_energy(const ParticleStore &p) {
     double e = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-        e += 0.5 * p.mass[i] * norm2(p.velocity(i)) + 0.5 * p.inertia(i) * norm2(p.spin(i));
+    for (std::size_t i = 0; i < p.size(); ++i) e += p.kinetic_energy(i);
     return e;
 }
 

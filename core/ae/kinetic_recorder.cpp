@@ -9,10 +9,6 @@ namespace aedem::ae {
 
 namespace {
 
-double particle_kinetic(const ParticleStore &p, std::size_t i) {
-    return 0.5 * p.mass[i] * norm2(p.velocity(i)) + 0.5 * p.inertia(i) * norm2(p.spin(i));
-}
-
 // Particles bucketed by cells of edge `cell`, for the neighbourhoods of the
 // breaks of one step (built only on steps that broke bonds).
 struct Buckets {
@@ -32,24 +28,17 @@ struct Buckets {
 
 } // namespace
 
-void KineticRecorder::refresh_index(const ParticleStore &p) {
-    std::uint32_t top = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.id[i]);
-    index_of_id_.assign(static_cast<std::size_t>(top) + 1, 0);
-    for (std::size_t i = 0; i < p.size(); ++i) index_of_id_[p.id[i]] = static_cast<std::uint32_t>(i);
-}
-
 double KineticRecorder::kinetic(const ParticleStore &p, Watch &w) {
     double sum = 0.0;
     for (std::size_t k = 0; k < w.ids.size(); ++k) {
         // the particles may have been reordered since the last reading
         if (w.index[k] >= p.size() || p.id[w.index[k]] != w.ids[k]) {
             const auto known = [&] { return w.ids[k] < index_of_id_.size() && p.id[index_of_id_[w.ids[k]]] == w.ids[k]; };
-            if (!known()) refresh_index(p);
+            if (!known()) index_of_id_ = index_by_id(p);
             if (!known()) throw std::invalid_argument("kinetic recorder: a watched particle id is not in the scene");
             w.index[k] = index_of_id_[w.ids[k]];
         }
-        sum += particle_kinetic(p, w.index[k]);
+        sum += p.kinetic_energy(w.index[k]);
     }
     return sum;
 }

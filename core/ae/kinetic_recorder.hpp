@@ -48,7 +48,6 @@ class KineticRecorder {
         std::vector<std::uint32_t> ids, index; // particle ids, and where they were last seen
     };
     double kinetic(const ParticleStore &p, Watch &w);
-    void refresh_index(const ParticleStore &p);
 
     KineticSettings settings_;
     std::vector<Watch> watches_;
