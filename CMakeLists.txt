@@ -32,6 +32,10 @@ target_compile_options(aedem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
 # sqrt may not set errno: otherwise every sqrt is a side effect that keeps
 # loops from being if-converted and vectorised. Nothing reads errno after math.
 target_compile_options(aedem_warnings INTERFACE -fno-math-errno)
+# Nothing enables FP traps either: without this GCC will not if-convert a
+# select whose arm converts a double to float (it "could trap"), and the
+# mixed-precision loops stay scalar. Values are unchanged (no reassociation).
+target_compile_options(aedem_warnings INTERFACE -fno-trapping-math)
 if(AEDEM_WERROR)
   target_compile_options(aedem_warnings INTERFACE -Werror)
 endif()
@@ -66,6 +70,8 @@ add_library(aedem_core STATIC
   core/sensors.cpp
   kernels/reference/reference_kernel.cpp
   kernels/fast/fast_kernel.cpp
+  kernels/fast/fast_kernel_double.cpp
+  kernels/fast/fast_kernel_mixed.cpp
   core/verlet_list.cpp
   core/morton.cpp
 )

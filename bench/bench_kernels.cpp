@@ -1,7 +1,7 @@
 // Kernels on the paper specimen, optimised against reference in the same run,
 // 1 and 2 threads; feature specialisation (granular scene with and without
 // bond code), energy sums on sampled steps and the energy budget's losses on
-// every step, on and off.
+// every step, on and off; double against mixed-precision pair arithmetic.
 #include "io/case_config.hpp"
 #include "io/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
@@ -57,6 +57,19 @@ void paper_step_fast(benchmark::State &state) {
     report(state, s);
 }
 BENCHMARK(paper_step_fast)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+// integration.precision = "mixed": single-precision pair arithmetic.
+void paper_step_fast_mixed(benchmark::State &state) {
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    aedem::Scene s = loaded_paper_specimen();
+    aedem::fast::FastOptions o;
+    o.mixed_precision = true;
+    auto k = aedem::fast::make_fast_kernel(s, o);
+    for (auto _ : state) k->step(s, false);
+    k->sync_contacts(s);
+    report(state, s);
+}
+BENCHMARK(paper_step_fast_mixed)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
 
 void paper_step_fast_with_energy(benchmark::State &state) {
     omp_set_num_threads(static_cast<int>(state.range(0)));

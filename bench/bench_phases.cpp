@@ -1,6 +1,7 @@
 // The parts of a step measured one by one (bond, contact and platen loops,
 // clearing, gathering + integration, barrier wait, neighbour check and
-// rebuild, topology change), fast kernel at 1 and 2 threads against the
+// rebuild, topology change), fast kernel (double and mixed-precision pair
+// arithmetic) at 1 and 2 threads against the
 // reference kernel in the same run, on the lattice specimens from 3375 to
 // 10^6 spheres; and the pieces that run rarely, timed directly: the Verlet
 // build against the reference kernel's per-step cell-grid search, the Morton
@@ -69,10 +70,12 @@ PhaseTimes add(PhaseTimes a, const PhaseTimes &b) {
 }
 
 // args: lattice edge n, threads
-void phases_fast(benchmark::State &state) {
+void phases(benchmark::State &state, bool mixed) {
     omp_set_num_threads(static_cast<int>(state.range(1)));
     Scene s = specimen(static_cast<int>(state.range(0)));
-    auto k = fast::make_fast_kernel(s);
+    fast::FastOptions o;
+    o.mixed_precision = mixed;
+    auto k = fast::make_fast_kernel(s, o);
     for (int w = 0; w < 20; ++w) k->step(s, false); // lists built, caches warm
     PhaseTimes sum;
     for (auto _ : state) sum = add(sum, k->profile_step(s));
@@ -83,8 +86,15 @@ void phases_fast(benchmark::State &state) {
         1e9 * sum.contacts * static_cast<double>(state.range(1)) / static_cast<double>(state.iterations()) /
         std::max<double>(1.0, static_cast<double>(touching(s)));
 }
+void phases_fast(benchmark::State &state) { phases(state, false); }
+void phases_fast_mixed(benchmark::State &state) { phases(state, true); }
 BENCHMARK(phases_fast)
     ->ArgsProduct({{15, 32, 64, 100}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(1.0)
+    ->UseRealTime();
+BENCHMARK(phases_fast_mixed)
+    ->ArgsProduct({{15, 64}, {1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(1.0)
     ->UseRealTime();

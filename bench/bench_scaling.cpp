@@ -86,8 +86,10 @@ void lattice_step_reference(benchmark::State &state) {
 }
 BENCHMARK(lattice_step_reference)->Arg(15)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond)->MinTime(1.0)->UseRealTime();
 
-// The bond arithmetic alone on data in L1 (128 bonds, about 30 kB).
-void bond_law_l1(benchmark::State &state) {
+// The bond arithmetic alone on data in L1 (128 bonds, about 30 kB), with the
+// pair arithmetic in Real (float: the mixed-precision kernel's, from double
+// positions and state).
+template <class Real> void bond_law_l1(benchmark::State &state) {
     const Scene &paper = paper_material();
     const DamageLaw law = paper.damage;
     const double dt = paper.dt;
@@ -109,17 +111,28 @@ void bond_law_l1(benchmark::State &state) {
         d->fn[b] = d->fsx[b] = d->fsy[b] = d->fsz[b] = d->mn[b] = d->msx[b] = d->msy[b] = d->msz[b] = d->kappa[b] = 0.0;
     }
     const double r = 3.5e-3, kn = 3.14159265358979 * 2 * r * paper.material.youngs_modulus / 4.0;
-    const BondConstants<double> c{7e-3, r, kn * 0.5, 0.4 * kn * 0.5, 1e-3, 1e-3, 1e8, 1e8, 1.0, 1.0};
+    const BondConstants<Real> c{Real(7e-3), Real(r), Real(kn * 0.5), Real(0.4 * kn * 0.5), Real(1e-3), Real(1e-3),
+                                Real(1e8), Real(1e8), Real(1.0), Real(1.0)};
     Soa *p = d.get();
     for (auto _ : state) {
 #pragma GCC ivdep
         for (std::size_t b = 0; b < nb; ++b) {
-            const PairKinematics<double> k = pair_kinematics(Vec3d{p->ax[b], p->ay[b], p->az[b]}, Vec3d{p->bx[b], p->by[b], p->bz[b]},
-                                                             Vec3d{}, Vec3d{p->vx[b], p->vy[b], p->vz[b]}, Vec3d{},
-                                                             Vec3d{p->wx[b], p->wy[b], p->wz[b]}, r, r);
+            const double dx = p->bx[b] - p->ax[b], dy = p->by[b] - p->ay[b], dz = p->bz[b] - p->az[b];
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            const Vec3<Real> vb{Real(p->vx[b]), Real(p->vy[b]), Real(p->vz[b])}, wb{Real(p->wx[b]), Real(p->wy[b]), Real(p->wz[b])};
+            const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (std::is_same_v<Real, double>)
+                    return pair_kinematics(Vec3d{p->ax[b], p->ay[b], p->az[b]}, Vec3d{p->bx[b], p->by[b], p->bz[b]}, Vec3d{},
+                                           vb, Vec3d{}, wb, r, r);
+                else
+                    return split_kinematics(dx, dy, dz, d2, Vec3<Real>{}, vb, Vec3<Real>{}, wb, r, r);
+            }();
             const BondState<double> old{p->fn[b], {p->fsx[b], p->fsy[b], p->fsz[b]}, p->mn[b],
                                         {p->msx[b], p->msy[b], p->msz[b]}, p->kappa[b]};
-            const BondResult<double> res = bond_law(k, c, old, law, dt);
+            const BondResult<Real, double> res = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (std::is_same_v<Real, double>) return bond_law(k, c, old, law, dt);
+                else return bond_law(k, c, old, law, Real(dt), split_compression(7e-3, d2, k.distance));
+            }();
             // the state is not written back: every pass sees the same input (a steady, branch-free workload)
             p->ofx[b] = res.force_on_b.x; p->ofy[b] = res.force_on_b.y; p->ofz[b] = res.force_on_b.z;
             p->oe[b] = res.energy_before + res.state.fn + res.moment_on_b.x;
@@ -130,7 +143,8 @@ void bond_law_l1(benchmark::State &state) {
     state.counters["ns_per_bond"] = benchmark::Counter(static_cast<double>(nb) * static_cast<double>(state.iterations()),
                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(bond_law_l1)->MinTime(1.0);
+BENCHMARK(bond_law_l1<double>)->MinTime(1.0);
+BENCHMARK(bond_law_l1<float>)->MinTime(1.0);
 
 } // namespace
 

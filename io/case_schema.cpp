@@ -90,6 +90,9 @@ std::vector<KeyDef> make_schema() {
              "fast: Verlet list, Morton order, vectorised OpenMP loops; reference: the serial oracle"),
         positive("integration.verlet_skin_ratio", "1", 10.0, "0.1", "Verlet skin / mean diameter (fast kernel)"),
         flag("integration.morton_reorder", "true", "reorder particles along a Morton curve at each Verlet rebuild"),
+        text("integration.precision", "\"double\"", {"double", "mixed"},
+             "fast kernel's pair arithmetic: double, or mixed (single-precision pair arithmetic; positions, forces and "
+             "accumulated bond and spring state double)"),
         flag("integration.deterministic", "false", "fast kernel: results bitwise identical for any thread count (fixed work chunks)"),
         integer("integration.deterministic_chunks", 1, 4096, "8", "work chunks of the deterministic mode (more threads than chunks do not help)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),

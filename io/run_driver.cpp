@@ -52,6 +52,10 @@ Prepared prepare(const RunOptions &o) {
     if (!(cfg.real("sensors.detrigger_ratio") < cfg.real("sensors.trigger_ratio")))
         throw CaseError(fmt::format("{}: must be below sensors.trigger_ratio ({}), or the picker never re-arms",
                                     cfg.locate("sensors.detrigger_ratio"), cfg.real("sensors.trigger_ratio")));
+    if (cfg.text("integration.precision") != "double" && cfg.text("integration.kernel") == "reference")
+        throw CaseError(fmt::format("{}: the reference kernel is the double-precision oracle; \"{}\" needs "
+                                    "integration.kernel = \"fast\"",
+                                    cfg.locate("integration.precision"), cfg.text("integration.precision")));
     p.built = build_scene(p.config);
     p.estimate = estimate_critical_timestep(p.built.scene);
     p.dt_limit = p.config.real("integration.dt_safety") * p.estimate.dt_critical;
@@ -124,6 +128,7 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.version = version_string;
     m.argv = o.argv;
     m.kernel = p.config.text("integration.kernel");
+    if (m.kernel == "fast" && p.config.text("integration.precision") == "mixed") m.kernel = "fast (mixed precision)";
     m.seed = p.built.seed;
     m.threads = o.threads;
     const BuiltScene &b = p.built;
@@ -340,6 +345,7 @@ std::unique_ptr<Kernel> make_kernel(const CaseConfig &cfg, Scene &s, const Kerne
     options.deterministic = cfg.boolean("integration.deterministic");
     options.chunks = static_cast<int>(cfg.integer("integration.deterministic_chunks"));
     options.energy_budget = cfg.boolean("output.energy_budget");
+    options.mixed_precision = cfg.text("integration.precision") == "mixed";
     if (saved && saved->indices.count("features") && saved->indices.at("features").size() == 4) {
         const std::vector<std::uint32_t> &f = saved->indices.at("features");
         return fast::make_fast_kernel(s, fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0}, options);

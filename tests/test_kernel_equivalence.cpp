@@ -86,7 +86,11 @@ double worst_difference(const Snapshot &a, const Snapshot &b, int particle_field
     return worst;
 }
 
-void check_against_reference(const fast::Features &features, const fast::FastOptions &options, int threads, int steps) {
+// tolerance: of the largest relative difference of every quantity (round-off
+// for double pair arithmetic; single-precision round-off carried for `steps`
+// steps for mixed precision)
+void check_against_reference(const fast::Features &features, const fast::FastOptions &options, int threads, int steps,
+                             double tolerance = 1e-9) {
     Scene ref = loaded_pack(), opt = loaded_pack();
     reference::ReferenceKernel rk;
     omp_set_num_threads(threads);
@@ -117,14 +121,14 @@ void check_against_reference(const fast::Features &features, const fast::FastOpt
                        << opt.contacts.size() << "; energy " << e_ref << " vs " << e_opt);
     CHECK(ref.contacts.size() > 50); // the test exercises contacts
     CHECK(ref.contacts.size() == opt.contacts.size());
-    CHECK(worst < 1e-9);
-    CHECK(std::abs(e_ref - e_opt) <= 1e-9 * e_ref);
+    CHECK(worst < tolerance);
+    CHECK(std::abs(e_ref - e_opt) <= tolerance * e_ref);
     MESSAGE("losses (viscous, friction, damage) reference " << loss_ref[0] << ", " << loss_ref[1] << ", " << loss_ref[2]
                                                             << "; fast " << loss_opt[0] << ", " << loss_opt[1] << ", "
                                                             << loss_opt[2]);
     for (int q = 0; q < 3; ++q) {
         if (options.energy_budget) {
-            CHECK(std::abs(loss_ref[q] - loss_opt[q]) <= 1e-9 * (loss_ref[0] + loss_ref[1] + loss_ref[2]));
+            CHECK(std::abs(loss_ref[q] - loss_opt[q]) <= tolerance * (loss_ref[0] + loss_ref[1] + loss_ref[2]));
         } else {
             CHECK(loss_opt[q] == 0.0); // no budget asked for: nothing summed
         }
@@ -144,6 +148,24 @@ TEST_CASE("fast kernel = reference: full feature set, 1 and 2 threads, with and 
             o.energy_budget = reorder; // with and without the energy budget's losses
             check_against_reference(all, o, threads, 400);
         }
+}
+
+TEST_CASE("fast kernel, mixed precision = reference within single-precision round-off") {
+    // Stated tolerance 2e-5 of each quantity's largest magnitude after 400
+    // steps (float epsilon 6e-8; measured 0.7e-6 to 1.0e-6 here).
+    for (int threads : {1, 2}) {
+        fast::FastOptions o;
+        o.mixed_precision = true;
+        o.energy_budget = threads == 2;
+        check_against_reference({true, true, true, true}, o, threads, 400, 2e-5);
+    }
+    fast::FastOptions tiny_skin{0.002, true};
+    tiny_skin.mixed_precision = true;
+    check_against_reference({true, true, true, true}, tiny_skin, 1, 400, 2e-5);
+    Scene s = loaded_pack();
+    fast::FastOptions o;
+    o.mixed_precision = true;
+    CHECK(fast::make_fast_kernel(s, o)->name() == "fast[bonds,rotation,friction,damping]-mixed");
 }
 
 TEST_CASE("fast kernel = reference: the Verlet list survives rebuilds (tiny skin)") {

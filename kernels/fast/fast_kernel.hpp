@@ -6,7 +6,8 @@
 // construction), lock-free break logging from inside the region and topology
 // changes after it. The per-pair laws are the reference kernel's.
 //
-// The step is specialised at compile time on what the scene has (bonds,
+// The step is specialised at compile time on the pair arithmetic's precision
+// (double, or mixed: see FastOptions) and on what the scene has (bonds,
 // rotation, friction, damping) and whether this step must sum energies; the
 // combination is chosen once when the kernel is made. The energy budget's
 // losses (dashpots, friction, damage) are summed on every step only when the
@@ -33,6 +34,13 @@ struct FastOptions {
     bool deterministic = false;
     int chunks = 8;
     bool energy_budget = false; // sum the losses of every step into scene.totals
+    // Mixed precision: the per-pair arithmetic of the bond and contact loops in
+    // single precision (twice the SIMD lanes, half the bytes per pair result);
+    // positions, velocities, forces and the accumulated pair state (shear
+    // springs, moments, kappa) stay double, the separation and overlap are
+    // formed from double positions, and each step's change of a spring or
+    // moment is added in double. Platens and integration stay double.
+    bool mixed_precision = false;
 };
 
 // What a scene needs (a frictionless, unbonded, non-spinning scene needs neither

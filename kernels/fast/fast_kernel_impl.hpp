@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 namespace aedem::fast {
 
@@ -23,7 +24,9 @@ struct PlatenCandidates {
     Vec3d origin_at_build;
 };
 
-template <bool Bonds, bool Rotation, bool Friction, bool Damping>
+// Real: the type of the per-pair arithmetic and its result arrays (double,
+// or float for mixed precision).
+template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping>
 class FastKernel final : public Kernel {
   public:
     FastKernel(Scene &s, const FastOptions &o) : options_(o), log_mark_(s.breaks.size()) {
@@ -83,7 +86,8 @@ class FastKernel final : public Kernel {
 
     std::string name() const override {
         return std::string("fast[") + (Bonds ? "bonds," : "") + (Rotation ? "rotation," : "") +
-               (Friction ? "friction," : "") + (Damping ? "damping" : "") + "]";
+               (Friction ? "friction," : "") + (Damping ? "damping" : "") + "]" +
+               (std::is_same_v<Real, double> ? "" : "-mixed");
     }
 
   private:
@@ -116,14 +120,20 @@ class FastKernel final : public Kernel {
     ThreadForces forces_;
     std::size_t log_mark_ = 0;
     // per-bond results of the compute loop, read by the scatter and log loops
-    AlignedVector<double> bfx_, bfy_, bfz_, bsigma_, btau_, benergy_, bstored_, bviscous_, bdamage_;
-    AlignedVector<double> blax_, blay_, blaz_, blbx_, blby_, blbz_;
+    AlignedVector<Real> bfx_, bfy_, bfz_, bsigma_, btau_, benergy_, bstored_, bviscous_, bdamage_;
+    AlignedVector<Real> blax_, blay_, blaz_, blbx_, blby_, blbz_;
     AlignedVector<std::uint8_t> bbroken_, btensile_, balive_;
     // per-candidate contact results
-    AlignedVector<double> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_, cviscous_, cfriction_;
-    AlignedVector<std::uint32_t> ctouch_; // touching candidates of this step, per thread chunk
+    AlignedVector<Real> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_, cviscous_, cfriction_;
+    // touching candidates of this step (per thread chunk, from its first candidate): candidate, particles, springs
+    AlignedVector<std::uint32_t> ctouch_, ctouch_a_, ctouch_b_;
+    AlignedVector<double> ctouch_sx_, ctouch_sy_, ctouch_sz_;
     std::vector<Vec3d> platen_force_;     // per chunk and platen
     std::vector<double> partial_;         // per chunk: energies, kinetic energy, external work, losses
 };
+
+// The kernel for the scene's features with pair arithmetic in Real (defined in
+// fast_kernel_members.hpp, instantiated in fast_kernel_{double,mixed}.cpp).
+template <class Real> std::unique_ptr<Kernel> make_fast_kernel_for(Scene &s, const Features &f, const FastOptions &o);
 
 } // namespace aedem::fast

@@ -26,9 +26,10 @@ template <class T> struct BondState {
 };
 
 // Damage dissipates energy_before - energy in a step (the damage grew at the
-// new deformation); a break releases energy_before.
-template <class T> struct BondResult {
-    BondState<T> state;  // new effective state
+// new deformation); a break releases energy_before. The state is stored in S
+// (double in both kernels' storage), the rest computed in T.
+template <class T, class S = T> struct BondResult {
+    BondState<S> state;  // new effective state
     Vec3<T> force_on_b;  // transmitted + dashpot force on B (on A: the negative)
     Vec3<T> moment_on_b; // transmitted moment on B (on A: the negative), excluding lever torque
     T sigma, tau;        // effective max normal (tensile +) and shear stress (paper eqs. 1, 2)
@@ -48,52 +49,67 @@ template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const B
             norm2(s.ms) / c.k_bend);
 }
 
-template <class T>
-AEDEM_INLINE BondResult<T> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
-                              const BondState<T> &old, const DamageLaw &law, T dt) {
+// `compression` is rest distance - centre distance; the mixed-precision
+// kernel passes it formed from double positions (a difference of squares),
+// since in single precision the difference of two nearly equal distances
+// would keep only a few digits of the normal force.
+template <class T, class S>
+AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
+                                       const BondState<S> &old, const DamageLaw &law, T dt, T compression) {
     constexpr T pi = T(3.14159265358979323846);
-    BondResult<T> r;
-    BondState<T> &s = r.state;
+    BondResult<T, S> r;
+    BondState<S> &s = r.state;
     // Normal force from the total change of centre distance: it cannot drift.
-    s.fn = c.kn * (c.rest_distance - k.distance);
+    s.fn = S(c.kn * compression);
     const T spin = k.mean_spin_normal * dt;
-    s.fs = rotate_into_plane(old.fs, k.normal, spin) - k.v_tangent * (c.ks * dt);
+    s.fs = carry_tangential(old.fs, k.normal, spin, k.v_tangent * (c.ks * dt));
     const T w_twist = dot(k.w_rel, k.normal);
     const Vec3<T> w_bend = k.w_rel - k.normal * w_twist;
-    s.mn = old.mn - c.k_twist * w_twist * dt;
-    s.ms = rotate_into_plane(old.ms, k.normal, spin) - w_bend * (c.k_bend * dt);
+    s.mn = old.mn - S(c.k_twist * w_twist * dt);
+    s.ms = carry_tangential(old.ms, k.normal, spin, w_bend * (c.k_bend * dt));
+    // the rest of the law in T
+    const BondState<T> st{T(s.fn), vec_cast<T>(s.fs), T(s.mn), vec_cast<T>(s.ms), T(0)};
+    const T kappa_old = T(old.kappa);
 
     const T R = c.disk_radius;
     const T area = pi * R * R;
     const T r3 = pi * R * R * R;
     // sigma = -Fn/A + |Ms| R / I with I = pi R^4/4; tau = |Fs|/A + |Mn| R / J with J = pi R^4/2.
-    r.sigma = -s.fn / area + std::sqrt(norm2(s.ms)) * T(4) / r3;
-    r.tau = std::sqrt(norm2(s.fs)) / area + std::abs(s.mn) * T(2) / r3;
+    r.sigma = -st.fn / area + std::sqrt(norm2(st.ms)) * T(4) / r3;
+    r.tau = std::sqrt(norm2(st.fs)) / area + std::abs(st.mn) * T(2) / r3;
     const T ratio_t = r.sigma / c.tensile_strength;
     const T ratio_s = r.tau / c.shear_strength;
     const T load = ratio_t > ratio_s ? ratio_t : ratio_s;
-    s.kappa = old.kappa > load ? old.kappa : load;
+    const T kappa = kappa_old > load ? kappa_old : load;
+    s.kappa = S(kappa);
     r.tensile = ratio_t >= ratio_s;
     // One undamaged energy for the three energies below (its four divisions
     // are the costliest arithmetic of the law).
-    const T undamaged = bond_energy(c, s, T(0));
-    const T damage_before = law.damage(old.kappa);
+    const T undamaged = bond_energy(c, st, T(0));
+    const T damage_before = law.damage(kappa_old);
     r.energy_before = (T(1) - damage_before) * undamaged;
-    r.broken = law.broken(s.kappa);
+    r.broken = law.broken(kappa);
     // A broken bond transmits nothing; selects instead of an early return keep
     // the loop vectorisable.
-    r.damage = r.broken ? T(1) : law.damage(s.kappa);
+    r.damage = r.broken ? T(1) : law.damage(kappa);
     const T keep = T(1) - r.damage;
     r.energy = keep * undamaged;
     r.damage_loss = r.broken ? T(0) : (r.damage - damage_before) * undamaged;
-    r.force_on_b = (k.normal * s.fn + s.fs) * keep;
-    r.moment_on_b = (k.normal * s.mn + s.ms) * keep;
+    r.force_on_b = (k.normal * st.fn + st.fs) * keep;
+    r.moment_on_b = (k.normal * st.mn + st.ms) * keep;
     // SPEC 4: the dashpots act on a bonded pair at all times; while the spheres
     // overlap the contact law applies them, otherwise the bond does.
     const T dashpot = (k.overlap <= T(0) && !r.broken) ? T(1) : T(0);
     r.force_on_b -= (k.v_normal_part * c.cn + k.v_tangent * c.cs) * dashpot;
     r.dashpot_power = (c.cn * k.v_normal * k.v_normal + c.cs * norm2(k.v_tangent)) * dashpot;
     return r;
+}
+
+// Both kernels' double law: the compression from the distance itself.
+template <class T>
+AEDEM_INLINE BondResult<T> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c, const BondState<T> &old,
+                                    const DamageLaw &law, T dt) {
+    return bond_law(k, c, old, law, dt, c.rest_distance - k.distance);
 }
 
 } // namespace aedem

@@ -28,9 +28,10 @@ template <class T> AEDEM_INLINE void set_dashpots(ContactParams<T> &p, T damping
     p.cs = T(2) * damping_ratio * std::sqrt(m_eff * p.ks);
 }
 
-template <class T> struct ContactResult {
+// The spring history is stored in S (double), the rest computed in T.
+template <class T, class S = T> struct ContactResult {
     Vec3<T> force_on_b;     // total contact force on B (on A: the negative)
-    Vec3<T> shear_spring;   // new tangential spring history
+    Vec3<S> shear_spring;   // new tangential spring history
     T normal_force;         // >= 0, compression
     T strain_energy;        // 1/2 kn overlap^2 + 1/2 |Fs|^2 / ks
     // The energy budget's sinks (kernels read them only when a case asks for
@@ -44,16 +45,16 @@ template <class T> struct ContactResult {
 // the dashpot never pulls the spheres together. The tangential spring is
 // carried into the new contact plane, loaded by the tangential slip and capped
 // at mu Fn; while sliding the tangential dashpot is off (as in PFC).
-template <class T>
-AEDEM_INLINE ContactResult<T> contact_law(const PairKinematics<T> &k, const ContactParams<T> &p,
-                                    const Vec3<T> &shear_history, T dt) {
-    ContactResult<T> r;
+template <class T, class S>
+AEDEM_INLINE ContactResult<T, S> contact_law(const PairKinematics<T> &k, const ContactParams<T> &p,
+                                             const Vec3<S> &shear_history, T dt) {
+    ContactResult<T, S> r;
     const T fn_trial = p.kn * k.overlap - p.cn * k.v_normal;
     const T fn = fn_trial < T(0) ? T(0) : fn_trial;
     r.normal_force = fn;
 
-    Vec3<T> spring = rotate_into_plane(shear_history, k.normal, k.mean_spin_normal * dt);
-    spring -= k.v_tangent * (p.ks * dt);
+    const Vec3<S> stuck = carry_tangential(shear_history, k.normal, k.mean_spin_normal * dt, k.v_tangent * (p.ks * dt));
+    Vec3<T> spring = vec_cast<T>(stuck);
     const T cap = p.friction * fn;
     const T s2 = norm2(spring);
     r.sliding = s2 > cap * cap;
@@ -61,7 +62,10 @@ AEDEM_INLINE ContactResult<T> contact_law(const PairKinematics<T> &k, const Cont
     const T slip_scale = s2 > T(0) ? cap / std::sqrt(s2) : T(0);
     spring *= r.sliding ? slip_scale : T(1);
     const Vec3<T> tangential = spring - k.v_tangent * (r.sliding ? T(0) : p.cs);
-    r.shear_spring = spring;
+    // sticking, the history keeps its accumulation in S; sliding, the cap sets it
+    // (component by component: a select of whole vectors keeps `stuck` in memory and the loop scalar)
+    r.shear_spring = {r.sliding ? static_cast<S>(spring.x) : stuck.x, r.sliding ? static_cast<S>(spring.y) : stuck.y,
+                      r.sliding ? static_cast<S>(spring.z) : stuck.z};
     r.force_on_b = k.normal * fn + tangential;
     r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap +
                       (p.ks > T(0) ? T(0.5) * norm2(spring) / p.ks : T(0));
@@ -77,13 +81,13 @@ AEDEM_INLINE ContactResult<T> contact_law(const PairKinematics<T> &k, const Cont
 // The same law with mu = 0, where the tangential spring is capped at zero:
 // only the clamped normal spring-dashpot remains. Scenes without friction use
 // it and skip the tangential arithmetic altogether.
-template <class T>
-AEDEM_INLINE ContactResult<T> frictionless_contact_law(const PairKinematics<T> &k, const ContactParams<T> &p) {
-    ContactResult<T> r;
+template <class T, class S = T>
+AEDEM_INLINE ContactResult<T, S> frictionless_contact_law(const PairKinematics<T> &k, const ContactParams<T> &p) {
+    ContactResult<T, S> r;
     const T fn_trial = p.kn * k.overlap - p.cn * k.v_normal;
     const T fn = fn_trial < T(0) ? T(0) : fn_trial;
     r.normal_force = fn;
-    r.shear_spring = Vec3<T>{};
+    r.shear_spring = Vec3<S>{};
     r.sliding = true;
     r.force_on_b = k.normal * fn;
     r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap;

@@ -3,6 +3,8 @@
 // Geometry and relative motion of two spheres at their contact (or bond) point.
 #include "core/vec3.hpp"
 
+#include <type_traits>
+
 namespace aedem {
 
 template <class T> struct PairKinematics {
@@ -19,17 +21,19 @@ template <class T> struct PairKinematics {
     T mean_spin_normal;    // (wA + wB)/2 . n, rigid spin of the pair about n
 };
 
-// The contact point sits in the middle of the overlap (or gap), so each lever
-// is its radius minus half the overlap.
+// The same from the relative position d = xB - xA, its length and the
+// overlap. The mixed-precision kernel forms d, the distance and the overlap
+// from double positions (the overlap as a difference of squares, exact before
+// it is rounded) and the rest in single precision.
 template <class T>
-AEDEM_INLINE PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> &xb,
-                                         const Vec3<T> &va, const Vec3<T> &vb,
-                                         const Vec3<T> &wa, const Vec3<T> &wb, T ra, T rb) {
+AEDEM_INLINE PairKinematics<T> relative_kinematics(const Vec3<T> &d, T distance, T overlap, const Vec3<T> &va,
+                                                   const Vec3<T> &vb, const Vec3<T> &wa, const Vec3<T> &wb, T ra, T rb) {
     PairKinematics<T> k;
-    const Vec3<T> d = xb - xa;
-    k.distance = norm(d);
+    k.distance = distance;
     k.normal = d * (T(1) / k.distance);
-    k.overlap = ra + rb - k.distance;
+    k.overlap = overlap;
+    // The contact point sits in the middle of the overlap (or gap), so each
+    // lever is its radius minus half the overlap.
     k.lever_a = k.normal * (ra - T(0.5) * k.overlap);
     k.lever_b = k.normal * (-(rb - T(0.5) * k.overlap));
     k.v_rel = (vb + cross(wb, k.lever_b)) - (va + cross(wa, k.lever_a));
@@ -39,6 +43,36 @@ AEDEM_INLINE PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> 
     k.w_rel = wb - wa;
     k.mean_spin_normal = T(0.5) * dot(wa + wb, k.normal);
     return k;
+}
+
+template <class T>
+AEDEM_INLINE PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> &xb,
+                                         const Vec3<T> &va, const Vec3<T> &vb,
+                                         const Vec3<T> &wa, const Vec3<T> &wb, T ra, T rb) {
+    const Vec3<T> d = xb - xa;
+    const T distance = norm(d);
+    return relative_kinematics(d, distance, ra + rb - distance, va, vb, wa, wb, ra, rb);
+}
+
+// The kinematics in T of a pair whose positions are double (mixed precision):
+// the separation d and its square d2 come in double, the overlap is formed
+// as (reach^2 - d2) / (reach + distance), whose numerator is exact in double,
+// so it keeps T's relative precision (rA + rB - distance in T would keep
+// only the digits of the overlap's ratio to the distance); the rest in T.
+template <class T>
+AEDEM_INLINE PairKinematics<T> split_kinematics(double dx, double dy, double dz, double d2, const Vec3<T> &va,
+                                                const Vec3<T> &vb, const Vec3<T> &wa, const Vec3<T> &wb, double ra,
+                                                double rb) {
+    const T distance = std::sqrt(static_cast<T>(d2));
+    const double reach = ra + rb;
+    const T overlap = static_cast<T>(reach * reach - d2) / (static_cast<T>(reach) + distance);
+    return relative_kinematics(Vec3<T>{static_cast<T>(dx), static_cast<T>(dy), static_cast<T>(dz)}, distance, overlap,
+                               va, vb, wa, wb, static_cast<T>(ra), static_cast<T>(rb));
+}
+
+// A bond's rest distance - centre distance, formed the same way.
+template <class T> AEDEM_INLINE T split_compression(double rest, double d2, T distance) {
+    return static_cast<T>(rest * rest - d2) / (static_cast<T>(rest) + distance);
 }
 
 // Carries a tangential vector (shear spring, bending moment) into the new
@@ -53,6 +87,36 @@ AEDEM_INLINE Vec3<T> rotate_into_plane(const Vec3<T> &s, const Vec3<T> &n, T spi
     p *= plen2 > T(0) ? std::sqrt(len2 / plen2) : T(0); // p is zero when plen2 is
     const T c = T(1) - T(0.5) * spin_angle * spin_angle;
     return p * c + cross(n, p) * spin_angle;
+}
+
+// rotate_into_plane(s, n, a) - s, written so that its round-off is relative to
+// the (small) change rather than to |s|: with |p| scaled back to |s|,
+// p scale c - s = -n (s.n) + p ((scale - 1) c + (c - 1)), and
+// scale - 1 = (s.n)^2 / (|p|^2 (scale + 1)).
+template <class T> AEDEM_INLINE Vec3<T> turn_increment(const Vec3<T> &s, const Vec3<T> &n, T spin_angle) {
+    const T sn = dot(s, n);
+    const Vec3<T> p = s - n * sn;
+    const T plen2 = norm2(p);
+    const T safe = plen2 > T(0) ? plen2 : T(1);
+    const T scale = plen2 > T(0) ? std::sqrt(norm2(s) / safe) : T(0);
+    const T scale_minus_1 = plen2 > T(0) ? sn * sn / (safe * (scale + T(1))) : T(0); // p = 0: the result is -s anyway
+    const T c_minus_1 = T(-0.5) * spin_angle * spin_angle;
+    return p * (scale_minus_1 * (T(1) + c_minus_1) + c_minus_1) - n * sn + cross(n, p) * (scale * spin_angle);
+}
+
+template <class U, class T> AEDEM_INLINE constexpr Vec3<U> vec_cast(const Vec3<T> &v) {
+    return {static_cast<U>(v.x), static_cast<U>(v.y), static_cast<U>(v.z)};
+}
+
+// A tangential history (shear spring, bending moment) carried into the new
+// plane, less `decrement`. Stored in S, computed in T: when S is
+// wider (mixed precision: double state, single-precision arithmetic), the
+// step's increment is formed in T and added in S, so the history accumulates
+// in double and T's round-off is relative to one step's change.
+template <class T, class S>
+AEDEM_INLINE Vec3<S> carry_tangential(const Vec3<S> &old, const Vec3<T> &n, T spin_angle, const Vec3<T> &decrement) {
+    if constexpr (std::is_same_v<T, S>) return rotate_into_plane(old, n, spin_angle) - decrement;
+    else return old + vec_cast<S>(turn_increment(vec_cast<T>(old), n, spin_angle) - decrement);
 }
 
 } // namespace aedem

@@ -1,0 +1,651 @@
+#pragma once
+// The optimised kernel's member definitions, templated on the per-pair
+// arithmetic type; fast_kernel_double.cpp and fast_kernel_mixed.cpp each
+// instantiate one (two translation units: they compile in parallel).
+#include "kernels/fast/fast_kernel_impl.hpp"
+
+#include <stdexcept>
+
+namespace aedem::fast {
+
+namespace {
+
+
+// This thread's share [begin, end) of n items under a static partition.
+inline void chunk(std::size_t n, int t, int threads, std::size_t &begin, std::size_t &end) {
+    begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+}
+
+template <class A> inline void grow(A &a, std::size_t n) {
+    if (a.size() < n) a.resize(n);
+}
+
+template <class Real> inline constexpr bool is_mixed = !std::is_same_v<Real, double>;
+
+template <class T> AEDEM_INLINE Vec3<T> vec_of(const double *x, const double *y, const double *z, std::size_t i) {
+    return {static_cast<T>(x[i]), static_cast<T>(y[i]), static_cast<T>(z[i])};
+}
+
+template <bool Rotation> inline Vec3d spin_of(const ParticleStore &p, std::size_t i) {
+    if constexpr (Rotation) return {p.wx[i], p.wy[i], p.wz[i]};
+    return Vec3d{};
+}
+
+} // namespace
+
+template <class Real, bool B, bool R, bool F, bool D>
+template <bool Energy, bool Budget>
+void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1,
+                                       double &energy, Losses &losses) {
+    ParticleStore &p = s.particles;
+    BondStore &bd = s.bonds;
+    const MaterialParams m = s.material;
+    const DamageLaw law = s.damage;
+    const double dt = s.dt;
+    // `GCC ivdep`, not `omp simd`: GCC 12 vectorises this body under ivdep
+    // but gives up under omp simd (its per-lane privatisation of the law's
+    // temporaries fails with "no vectype"). No reduction in here either: an
+    // FP sum may not be reordered, so energies go to an array summed below.
+    // Raw pointers: through the vectors, every store could move their data
+    // pointers and the loop would reload them (and not vectorise).
+    const std::uint32_t *bi = bd.i.data(), *bj = bd.j.data();
+    const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data();
+    const double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
+    const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
+    const double *rad = p.radius.data(), *im = p.inv_mass.data(), *mass = p.mass.data();
+    const double *rest = bd.rest_distance.data(), *disk = bd.disk_radius.data(), *kn = bd.kn.data(),
+                 *ks = bd.ks.data(), *kt = bd.k_twist.data(), *kb = bd.k_bend.data(),
+                 *sig_c = bd.tensile_strength.data(), *tau_c = bd.shear_strength.data();
+    double *fn = bd.fn.data(), *fsx = bd.fsx.data(), *fsy = bd.fsy.data(), *fsz = bd.fsz.data(), *mn = bd.mn.data(),
+           *msx = bd.msx.data(), *msy = bd.msy.data(), *msz = bd.msz.data(), *kappa = bd.kappa.data();
+    Real *ofx = bfx_.data(), *ofy = bfy_.data(), *ofz = bfz_.data();
+    Real *tax = blax_.data(), *tay = blay_.data(), *taz = blaz_.data();
+    Real *tbx = blbx_.data(), *tby = blby_.data(), *tbz = blbz_.data();
+    Real *osig = bsigma_.data(), *otau = btau_.data(), *oe = benergy_.data(), *ostored = bstored_.data();
+    Real *oviscous = bviscous_.data(), *odamage = bdamage_.data();
+    std::uint8_t *obroken = bbroken_.data(), *otensile = btensile_.data();
+#pragma GCC ivdep
+    for (std::size_t b = b0; b < b1; ++b) {
+        const std::size_t a = bi[b], c = bj[b];
+        const Vec3<Real> wa = R ? vec_of<Real>(wx, wy, wz, a) : Vec3<Real>{}, wc = R ? vec_of<Real>(wx, wy, wz, c) : Vec3<Real>{};
+        const double dx = px[c] - px[a], dy = py[c] - py[a], dz = pz[c] - pz[a], d2 = dx * dx + dy * dy + dz * dz;
+        const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
+            if constexpr (is_mixed<Real>)
+                return split_kinematics(dx, dy, dz, d2, vec_of<Real>(vx, vy, vz, a), vec_of<Real>(vx, vy, vz, c), wa, wc,
+                                        rad[a], rad[c]);
+            else
+                return pair_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[c], py[c], pz[c]}, Vec3d{vx[a], vy[a], vz[a]},
+                                       Vec3d{vx[c], vy[c], vz[c]}, wa, wc, rad[a], rad[c]);
+        }();
+        // the bond's dashpots are the contact's (SPEC 4: they act on bonded pairs at all times)
+        ContactParams<Real> damp{};
+        if constexpr (D) {
+            damp.kn = static_cast<Real>(contact_normal_stiffness(m.youngs_modulus, rad[a], rad[c]));
+            damp.ks = static_cast<Real>(m.ks_over_kn) * damp.kn;
+            set_dashpots(damp, static_cast<Real>(m.damping_ratio),
+                         effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[c]), static_cast<Real>(mass[a]),
+                                        static_cast<Real>(mass[c])));
+        }
+        const Real cn = damp.cn, cs = damp.cs;
+        const BondConstants<Real> constants{static_cast<Real>(rest[b]), static_cast<Real>(disk[b]), static_cast<Real>(kn[b]),
+                                            static_cast<Real>(ks[b]),   static_cast<Real>(kt[b]),   static_cast<Real>(kb[b]),
+                                            static_cast<Real>(sig_c[b]), static_cast<Real>(tau_c[b]), cn, cs};
+        const BondState<double> old{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa[b]};
+        const BondResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
+            if constexpr (is_mixed<Real>)
+                return bond_law(k, constants, old, law, static_cast<Real>(dt), split_compression(rest[b], d2, k.distance));
+            else
+                return bond_law(k, constants, old, law, dt);
+        }();
+        fn[b] = r.state.fn;
+        fsx[b] = r.state.fs.x; fsy[b] = r.state.fs.y; fsz[b] = r.state.fs.z;
+        mn[b] = r.state.mn;
+        msx[b] = r.state.ms.x; msy[b] = r.state.ms.y; msz[b] = r.state.ms.z;
+        kappa[b] = r.state.kappa;
+        ofx[b] = r.force_on_b.x; ofy[b] = r.force_on_b.y; ofz[b] = r.force_on_b.z;
+        if constexpr (R) {
+            const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b) - r.moment_on_b;
+            const Vec3<Real> tb = cross(k.lever_b, r.force_on_b) + r.moment_on_b;
+            tax[b] = ta.x; tay[b] = ta.y; taz[b] = ta.z;
+            tbx[b] = tb.x; tby[b] = tb.y; tbz[b] = tb.z;
+        }
+        obroken[b] = r.broken ? 1 : 0;
+        otensile[b] = r.tensile ? 1 : 0;
+        osig[b] = r.sigma;
+        otau[b] = r.tau;
+        oe[b] = r.energy_before;
+        if constexpr (Energy) ostored[b] = r.energy;
+        if constexpr (Budget) {
+            oviscous[b] = r.dashpot_power * static_cast<Real>(dt);
+            odamage[b] = r.damage_loss;
+        }
+    }
+    if constexpr (Energy)
+        for (std::size_t b = b0; b < b1; ++b) energy += bstored_[b];
+    if constexpr (Budget)
+        for (std::size_t b = b0; b < b1; ++b) {
+            losses.viscous += bviscous_[b];
+            losses.damage += bdamage_[b];
+        }
+    for (std::size_t b = b0; b < b1; ++b) {
+        const std::size_t a = bd.i[b], c = bd.j[b];
+        f.range->touch(a, c);
+        f.fx[c] += bfx_[b]; f.fy[c] += bfy_[b]; f.fz[c] += bfz_[b];
+        f.fx[a] -= bfx_[b]; f.fy[a] -= bfy_[b]; f.fz[a] -= bfz_[b];
+        if constexpr (R) {
+            f.tx[a] += blax_[b]; f.ty[a] += blay_[b]; f.tz[a] += blaz_[b];
+            f.tx[c] += blbx_[b]; f.ty[c] += blby_[b]; f.tz[c] += blbz_[b];
+        }
+    }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+void FastKernel<Real, B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::size_t b1) {
+    const ParticleStore &p = s.particles;
+    const BondStore &bd = s.bonds;
+    for (std::size_t b = b0; b < b1; ++b) {
+        if (!bbroken_[b]) continue;
+        const std::size_t a = bd.i[b], c = bd.j[b];
+        const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(c), p.velocity(a), p.velocity(c),
+                                                         spin_of<R>(p, a), spin_of<R>(p, c), p.radius[a], p.radius[c]);
+        const Vec3d centre = p.position(a) + k.lever_a;
+        s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x, centre.y, centre.z,
+                                    btensile_[b] ? BreakMode::tensile : BreakMode::shear, bsigma_[b], btau_[b],
+                                    benergy_[b]});
+    }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+template <bool Energy, bool Budget>
+void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1,
+                                          double &energy, Losses &losses) {
+    ParticleStore &p = s.particles;
+    ContactStore &cp = verlet_.pairs();
+    const MaterialParams m = s.material;
+    const double dt = s.dt;
+    // Three passes: a vectorised distance test compacts the touching
+    // candidates (most are apart: their springs are cleared) with their
+    // particle indices and springs; the law runs vectorised over the compacted
+    // arrays (raw pointers + GCC ivdep, as in the bond loop: one indirection
+    // per load; a candidate index loaded from the list and then used to gather
+    // or scatter keeps GCC 12 from vectorising the single-precision loop at
+    // all); a scalar pass writes the springs back and scatters the forces.
+    const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data();
+    const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *rad = p.radius.data();
+    const double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
+    const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
+    const double *im = p.inv_mass.data(), *mass = p.mass.data();
+    double *fsx = cp.fsx.data(), *fsy = cp.fsy.data(), *fsz = cp.fsz.data();
+    // indexed by the slot t of a touching candidate, from c0
+    Real *ofx = cfx_.data(), *ofy = cfy_.data(), *ofz = cfz_.data();
+    Real *tax = clax_.data(), *tay = clay_.data(), *taz = claz_.data();
+    Real *tbx = clbx_.data(), *tby = clby_.data(), *tbz = clbz_.data();
+    Real *oe = cenergy_.data(), *oviscous = cviscous_.data(), *ofriction = cfriction_.data();
+    std::uint32_t *touching_list = ctouch_.data(), *ta_list = ctouch_a_.data(), *tb_list = ctouch_b_.data();
+    double *tsx = ctouch_sx_.data(), *tsy = ctouch_sy_.data(), *tsz = ctouch_sz_.data();
+    std::size_t touching_count = c0;
+    for (std::size_t c = c0; c < c1; ++c) {
+        const std::uint32_t a = ci[c], b = cj[c];
+        const double dx = px[b] - px[a], dy = py[b] - py[a], dz = pz[b] - pz[a];
+        const double reach = rad[a] + rad[b];
+        const bool touching = dx * dx + dy * dy + dz * dz < reach * reach;
+        if constexpr (F) {
+            if (!touching) fsx[c] = fsy[c] = fsz[c] = 0.0;
+            tsx[touching_count] = fsx[c]; tsy[touching_count] = fsy[c]; tsz[touching_count] = fsz[c];
+        }
+        touching_list[touching_count] = static_cast<std::uint32_t>(c);
+        ta_list[touching_count] = a;
+        tb_list[touching_count] = b;
+        touching_count += touching ? 1 : 0;
+    }
+#pragma GCC ivdep
+    for (std::size_t t = c0; t < touching_count; ++t) {
+        const std::size_t a = ta_list[t], b = tb_list[t];
+        const Vec3<Real> wa = R ? vec_of<Real>(wx, wy, wz, a) : Vec3<Real>{}, wb = R ? vec_of<Real>(wx, wy, wz, b) : Vec3<Real>{};
+        // initialised, not assigned: an aggregate assignment blocks vectorisation
+        const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
+            if constexpr (is_mixed<Real>) {
+                const double dx = px[b] - px[a], dy = py[b] - py[a], dz = pz[b] - pz[a];
+                return split_kinematics(dx, dy, dz, dx * dx + dy * dy + dz * dz, vec_of<Real>(vx, vy, vz, a),
+                                        vec_of<Real>(vx, vy, vz, b), wa, wb, rad[a], rad[b]);
+            } else {
+                return pair_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[b], py[b], pz[b]}, Vec3d{vx[a], vy[a], vz[a]},
+                                       Vec3d{vx[b], vy[b], vz[b]}, wa, wb, rad[a], rad[b]);
+            }
+        }();
+        ContactParams<Real> cpar;
+        cpar.kn = static_cast<Real>(contact_normal_stiffness(m.youngs_modulus, rad[a], rad[b]));
+        cpar.ks = static_cast<Real>(m.ks_over_kn) * cpar.kn;
+        cpar.cn = cpar.cs = Real(0);
+        if constexpr (D)
+            set_dashpots(cpar, static_cast<Real>(m.damping_ratio),
+                         effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[b]), static_cast<Real>(mass[a]),
+                                        static_cast<Real>(mass[b])));
+        cpar.friction = static_cast<Real>(m.friction);
+        const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
+            if constexpr (F) return contact_law(k, cpar, Vec3d{tsx[t], tsy[t], tsz[t]}, static_cast<Real>(dt));
+            else return frictionless_contact_law<Real, double>(k, cpar);
+        }();
+        if constexpr (F) {
+            tsx[t] = r.shear_spring.x; tsy[t] = r.shear_spring.y; tsz[t] = r.shear_spring.z;
+        }
+        ofx[t] = r.force_on_b.x; ofy[t] = r.force_on_b.y; ofz[t] = r.force_on_b.z;
+        if constexpr (R) {
+            const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
+            tax[t] = ta.x; tay[t] = ta.y; taz[t] = ta.z;
+            tbx[t] = tb.x; tby[t] = tb.y; tbz[t] = tb.z;
+        }
+        if constexpr (Energy) oe[t] = r.strain_energy;
+        if constexpr (Budget) {
+            oviscous[t] = r.viscous_power * static_cast<Real>(dt);
+            ofriction[t] = r.friction_loss;
+        }
+    }
+    if constexpr (Energy)
+        for (std::size_t t = c0; t < touching_count; ++t) energy += oe[t];
+    if constexpr (Budget)
+        for (std::size_t t = c0; t < touching_count; ++t) {
+            losses.viscous += oviscous[t];
+            losses.friction += ofriction[t];
+        }
+    for (std::size_t t = c0; t < touching_count; ++t) {
+        if constexpr (F) {
+            const std::size_t c = touching_list[t];
+            fsx[c] = tsx[t]; fsy[c] = tsy[t]; fsz[c] = tsz[t];
+        }
+        const std::size_t a = ta_list[t], b = tb_list[t];
+        f.range->touch(a, b);
+        f.fx[b] += ofx[t]; f.fy[b] += ofy[t]; f.fz[b] += ofz[t];
+        f.fx[a] -= ofx[t]; f.fy[a] -= ofy[t]; f.fz[a] -= ofz[t];
+        if constexpr (R) {
+            f.tx[a] += tax[t]; f.ty[a] += tay[t]; f.tz[a] += taz[t];
+            f.tx[b] += tbx[t]; f.ty[b] += tby[t]; f.tz[b] += tbz[t];
+        }
+    }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+template <bool Energy, bool Budget>
+void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces::View f, int piece, int pieces,
+                                         double &energy, Losses &losses, Vec3d &total) {
+    ParticleStore &p = s.particles;
+    const Platen &pl = s.platens[pk];
+    PlatenCandidates &pc = platens_[pk];
+    const Vec3d origin = s.platen_position(pl);
+    const MaterialParams m = s.material;
+    std::size_t q0, q1;
+    chunk(pc.particle.size(), piece, pieces, q0, q1);
+    for (std::size_t q = q0; q < q1; ++q) {
+        const std::size_t i = pc.particle[q];
+        const double gap = dot(p.position(i) - origin, pl.normal);
+        if (gap >= p.radius[i]) {
+            pc.fsx[q] = pc.fsy[q] = pc.fsz[q] = 0.0;
+            continue;
+        }
+        const PairKinematics<double> k = wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), spin_of<R>(p, i), p.radius[i]);
+        ContactParams<double> cpar;
+        cpar.kn = contact_normal_stiffness(m.youngs_modulus, p.radius[i], p.radius[i]);
+        cpar.ks = m.ks_over_kn * cpar.kn;
+        cpar.cn = cpar.cs = 0.0;
+        if constexpr (D) set_dashpots(cpar, m.damping_ratio, p.mass[i]);
+        cpar.friction = pl.friction;
+        ContactResult<double> r;
+        if constexpr (F) {
+            r = contact_law(k, cpar, Vec3d{pc.fsx[q], pc.fsy[q], pc.fsz[q]}, s.dt);
+            pc.fsx[q] = r.shear_spring.x; pc.fsy[q] = r.shear_spring.y; pc.fsz[q] = r.shear_spring.z;
+        } else {
+            r = frictionless_contact_law(k, cpar);
+        }
+        f.range->touch(i);
+        f.fx[i] += r.force_on_b.x; f.fy[i] += r.force_on_b.y; f.fz[i] += r.force_on_b.z;
+        if constexpr (R) {
+            const Vec3d t = cross(k.lever_b, r.force_on_b);
+            f.tx[i] += t.x; f.ty[i] += t.y; f.tz[i] += t.z;
+        }
+        total += r.force_on_b;
+        if constexpr (Energy) energy += r.strain_energy;
+        if constexpr (Budget) {
+            losses.viscous += r.viscous_power * s.dt;
+            losses.friction += r.friction_loss;
+        }
+    }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+template <bool Energy, bool Integrate, bool Budget, bool Profile>
+LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times) {
+    ParticleStore &p = s.particles;
+    const int threads = omp_get_max_threads();
+    // The work is cut into `chunks` pieces, each with its own force buffer and
+    // partial sums, combined in chunk order. By default one chunk per thread;
+    // in deterministic mode a fixed count whatever the threads, so every sum
+    // is associated the same way and 1 and N threads agree bit for bit.
+    const int chunks = options_.deterministic ? options_.chunks : threads;
+    forces_.prepare(p.size(), chunks);
+    forces_.begin_step();
+    const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0, nc = verlet_.pairs().size();
+    if constexpr (B) {
+        for (auto *a : {&bfx_, &bfy_, &bfz_, &bsigma_, &btau_, &benergy_, &bstored_}) grow(*a, nb);
+        if constexpr (Budget) for (auto *a : {&bviscous_, &bdamage_}) grow(*a, nb);
+        if constexpr (R) for (auto *a : {&blax_, &blay_, &blaz_, &blbx_, &blby_, &blbz_}) grow(*a, nb);
+        grow(bbroken_, nb);
+        grow(btensile_, nb);
+    }
+    for (auto *a : {&cfx_, &cfy_, &cfz_, &cenergy_}) grow(*a, nc);
+    if constexpr (Budget) for (auto *a : {&cviscous_, &cfriction_}) grow(*a, nc);
+    for (auto *a : {&ctouch_, &ctouch_a_, &ctouch_b_}) grow(*a, nc);
+    if constexpr (F) for (auto *a : {&ctouch_sx_, &ctouch_sy_, &ctouch_sz_}) grow(*a, nc);
+    if constexpr (R) for (auto *a : {&clax_, &clay_, &claz_, &clbx_, &clby_, &clbz_}) grow(*a, nc);
+    const std::size_t np = s.platens.size();
+    const std::size_t nchunks = static_cast<std::size_t>(chunks);
+    // per-step scratch kept in the kernel: assign reuses the capacity, so the hot path does not allocate
+    std::vector<Vec3d> &platen_force = platen_force_;
+    platen_force.assign(nchunks * np, Vec3d{});
+    // per chunk: bond energy, contact energy, 2 x kinetic energy, external work,
+    // viscous, friction and damage losses (padded to a cache line each: no
+    // false sharing between threads)
+    constexpr std::size_t stride = 8;
+    std::vector<double> &partial = partial_;
+    partial.assign(nchunks * stride, 0.0);
+    s.totals = StepTotals{};
+    double worst = 0.0;
+    const Vec3d gravity = s.gravity;
+    const double dt = s.dt;
+    // thread 0's stamps: start, zeroed, bonds, contacts, platens, barrier passed, integrated
+    double stamp[7] = {};
+    const auto mark = [&stamp](int t, int k) {
+        if constexpr (Profile) {
+            if (t == 0) stamp[k] = omp_get_wtime();
+        }
+    };
+#pragma omp parallel num_threads(threads) reduction(max : worst)
+    {
+        const int t = omp_get_thread_num();
+        mark(t, 0);
+        // consecutive chunks per thread: a thread then gathers mostly what it wrote itself
+        const int first = chunks * t / threads, last = chunks * (t + 1) / threads;
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) p.fx[i] = p.fy[i] = p.fz[i] = p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+        mark(t, 1);
+        double part[3] = {}; // bonds, contacts, platens of this thread's chunks (profile only)
+        for (int c = first; c < last; ++c) {
+            const ThreadForces::View f = forces_.view(c, p);
+            double e_b = 0.0, e_c = 0.0;
+            Losses losses;
+            std::size_t c0, c1;
+            double clock0 = 0.0, clock1 = 0.0, clock2 = 0.0;
+            if constexpr (Profile) clock0 = omp_get_wtime();
+            if constexpr (B) {
+                chunk(nb, c, chunks, c0, c1);
+                bond_loop<Energy, Budget>(s, f, c0, c1, e_b, losses);
+                log_breaks(s, c0, c1);
+            }
+            if constexpr (Profile) clock1 = omp_get_wtime();
+            chunk(nc, c, chunks, c0, c1);
+            contact_loop<Energy, Budget>(s, f, c0, c1, e_c, losses);
+            if constexpr (Profile) clock2 = omp_get_wtime();
+            for (std::size_t k = 0; k < np; ++k)
+                platen_loop<Energy, Budget>(s, k, f, c, chunks, e_c, losses,
+                                            platen_force[static_cast<std::size_t>(c) * np + k]);
+            if constexpr (Profile) {
+                part[0] += clock1 - clock0;
+                part[1] += clock2 - clock1;
+                part[2] += omp_get_wtime() - clock2;
+            }
+            double *mine = &partial[static_cast<std::size_t>(c) * stride];
+            mine[0] = e_b;
+            mine[1] = e_c;
+            mine[4] = losses.viscous;
+            mine[5] = losses.friction;
+            mine[6] = losses.damage;
+        }
+        if constexpr (Profile) {
+            if (t == 0) {
+                times->bonds = part[0];
+                times->contacts = part[1];
+                times->platens = part[2];
+            }
+        }
+        mark(t, 4);
+#pragma omp barrier
+        mark(t, 5);
+        double local_worst = 0.0;
+        for (int c = first; c < last; ++c) {
+            std::size_t i0, i1;
+            chunk(n, c, chunks, i0, i1);
+            double ke2_c = 0.0, work_c = 0.0; // locals: stores through `partial` could alias the particle arrays
+            for (std::size_t i = i0; i < i1; ++i) {
+                forces_.gather(p, i);
+                if constexpr (Integrate) leapfrog_particle<R>(p, i, gravity, dt, ke2_c, local_worst, work_c);
+            }
+            partial[static_cast<std::size_t>(c) * stride + 2] = ke2_c;
+            partial[static_cast<std::size_t>(c) * stride + 3] = work_c;
+        }
+        mark(t, 6);
+        worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
+    }
+    if constexpr (Profile) {
+        times->zero = stamp[1] - stamp[0];
+        times->wait = stamp[5] - stamp[4];
+        times->integrate = stamp[6] - stamp[5];
+    }
+    double e_bond = 0.0, e_contact = 0.0, ke2 = 0.0, work = 0.0;
+    Losses losses;
+    for (std::size_t c = 0; c < nchunks; ++c) {
+        e_bond += partial[c * stride];
+        e_contact += partial[c * stride + 1];
+        ke2 += partial[c * stride + 2];
+        work += partial[c * stride + 3];
+        losses.viscous += partial[c * stride + 4];
+        losses.friction += partial[c * stride + 5];
+        losses.damage += partial[c * stride + 6];
+    }
+    for (std::size_t k = 0; k < np; ++k) {
+        Platen &pl = s.platens[k];
+        pl.force_on_particles = Vec3d{};
+        for (std::size_t c = 0; c < nchunks; ++c) pl.force_on_particles += platen_force[c * np + k];
+        if constexpr (Integrate) pl.work += dot(pl.force_on_particles, pl.velocity) * dt;
+    }
+    if constexpr (Energy) {
+        s.totals.bond_strain_energy = e_bond;
+        s.totals.contact_strain_energy = e_contact;
+    }
+    if constexpr (Budget) {
+        s.totals.viscous_loss = losses.viscous;
+        s.totals.friction_loss = losses.friction;
+        s.totals.damage_loss = losses.damage;
+    }
+    LeapfrogResult r;
+    r.kinetic_energy = 0.5 * ke2;
+    r.external_work = work;
+    r.max_step_over_radius = worst;
+    r.finite = std::isfinite(worst) && std::isfinite(ke2);
+    return r;
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
+    const std::size_t fresh = s.breaks.size() - log_mark_;
+    s.totals.breaks_this_step = fresh;
+    if (fresh == 0) return 0;
+    s.breaks.sort_since(log_mark_);
+    const std::size_t nb = s.bonds.size();
+    balive_.resize(nb);
+    for (std::size_t b = 0; b < nb; ++b) balive_[b] = bbroken_[b] ? 0 : 1;
+    s.bonds.compact(balive_);
+    log_mark_ = s.breaks.size();
+    return fresh;
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
+    ParticleStore &p = s.particles;
+    double travel = 0.0;
+    for (std::size_t k = 0; k < s.platens.size(); ++k)
+        travel = std::max(travel, norm(s.platen_position(s.platens[k]) - platens_[k].origin_at_build));
+    if (verlet_.max_displacement(p) + travel <= 0.5 * verlet_.skin()) return;
+    if (options_.reorder && p.size() > 1) {
+        double r_max = 0.0;
+        for (double r : p.radius) r_max = std::max(r_max, r);
+        const std::vector<std::uint32_t> new_index = reorder_scene(s, morton_order(p, 2.0 * r_max));
+        remap_contacts(verlet_.pairs(), new_index);
+        for (PlatenCandidates &pc : platens_)
+            for (auto &q : pc.particle) q = new_index[q];
+        forces_.clear();
+    }
+    verlet_.build(p);
+    const double skin = verlet_.skin();
+    for (std::size_t k = 0; k < s.platens.size(); ++k) {
+        const Platen &pl = s.platens[k];
+        PlatenCandidates &old = platens_[k];
+        // carry each candidate's spring by particle
+        std::vector<std::size_t> slot(p.size(), static_cast<std::size_t>(-1));
+        for (std::size_t q = 0; q < old.particle.size(); ++q) slot[old.particle[q]] = q;
+        PlatenCandidates next;
+        next.origin_at_build = s.platen_position(pl);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double gap = dot(p.position(i) - next.origin_at_build, pl.normal) - p.radius[i];
+            if (gap >= skin) continue;
+            const std::size_t q = slot[i];
+            next.particle.push_back(static_cast<std::uint32_t>(i));
+            next.fsx.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsx[q]);
+            next.fsy.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsy[q]);
+            next.fsz.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsz[q]);
+        }
+        platens_[k] = std::move(next);
+    }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+KernelState FastKernel<Real, B, R, F, D>::save_state() const {
+    KernelState k;
+    const VerletList::State v = verlet_.state();
+    k.indices["features"] = {B, R, F, D};
+    k.indices["pair_precision_bits"] = {8 * sizeof(Real)};
+    k.indices["verlet_built"] = {v.built};
+    k.indices["verlet_i"].assign(v.pairs.i.begin(), v.pairs.i.end());
+    k.indices["verlet_j"].assign(v.pairs.j.begin(), v.pairs.j.end());
+    k.reals["verlet_fsx"].assign(v.pairs.fsx.begin(), v.pairs.fsx.end());
+    k.reals["verlet_fsy"].assign(v.pairs.fsy.begin(), v.pairs.fsy.end());
+    k.reals["verlet_fsz"].assign(v.pairs.fsz.begin(), v.pairs.fsz.end());
+    k.reals["verlet_x0"].assign(v.x0.begin(), v.x0.end());
+    k.reals["verlet_y0"].assign(v.y0.begin(), v.y0.end());
+    k.reals["verlet_z0"].assign(v.z0.begin(), v.z0.end());
+    for (std::size_t q = 0; q < platens_.size(); ++q) {
+        const PlatenCandidates &pc = platens_[q];
+        const std::string g = "platen" + std::to_string(q) + "_";
+        k.indices[g + "particle"].assign(pc.particle.begin(), pc.particle.end());
+        k.reals[g + "fsx"].assign(pc.fsx.begin(), pc.fsx.end());
+        k.reals[g + "fsy"].assign(pc.fsy.begin(), pc.fsy.end());
+        k.reals[g + "fsz"].assign(pc.fsz.begin(), pc.fsz.end());
+        k.reals[g + "origin"] = {pc.origin_at_build.x, pc.origin_at_build.y, pc.origin_at_build.z};
+    }
+    return k;
+}
+
+namespace {
+
+template <class T>
+const std::vector<T> &field(const std::map<std::string, std::vector<T>> &m, const std::string &name, std::size_t size = 0,
+                            bool sized = false) {
+    const auto it = m.find(name);
+    if (it == m.end()) throw std::invalid_argument("kernel state: " + name + " is missing");
+    if (sized && it->second.size() != size) throw std::invalid_argument("kernel state: " + name + " has the wrong length");
+    return it->second;
+}
+
+} // namespace
+
+template <class Real, bool B, bool R, bool F, bool D>
+void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelState &k) {
+    const std::size_t particles = s.particles.size();
+    const std::vector<std::uint32_t> features{B, R, F, D};
+    if (field(k.indices, "features") != features)
+        throw std::invalid_argument("kernel state: saved by a kernel specialised for other scene features");
+    // states saved before the mixed-precision kernel existed are double
+    const auto bits = k.indices.find("pair_precision_bits");
+    const std::uint32_t saved_bits = bits == k.indices.end() || bits->second.empty() ? 64 : bits->second[0];
+    if (saved_bits != 8 * sizeof(Real))
+        throw std::invalid_argument("kernel state: saved with " + std::to_string(saved_bits) +
+                                    "-bit pair arithmetic, resumed with " + std::to_string(8 * sizeof(Real)) +
+                                    " (integration.precision differs)");
+    VerletList::State v;
+    v.built = field(k.indices, "verlet_built", 1, true)[0] != 0;
+    const auto &vi = field(k.indices, "verlet_i");
+    const std::size_t n = vi.size();
+    v.pairs.i.assign(vi.begin(), vi.end());
+    const auto &vj = field(k.indices, "verlet_j", n, true);
+    v.pairs.j.assign(vj.begin(), vj.end());
+    for (std::size_t c = 0; c < n; ++c)
+        if (!(vi[c] < vj[c] && vj[c] < particles)) throw std::invalid_argument("kernel state: a candidate pair is out of range");
+    const auto copy = [](const std::vector<double> &from, AlignedVector<double> &to) { to.assign(from.begin(), from.end()); };
+    copy(field(k.reals, "verlet_fsx", n, true), v.pairs.fsx);
+    copy(field(k.reals, "verlet_fsy", n, true), v.pairs.fsy);
+    copy(field(k.reals, "verlet_fsz", n, true), v.pairs.fsz);
+    const std::size_t np = field(k.reals, "verlet_x0").size();
+    copy(field(k.reals, "verlet_x0"), v.x0);
+    copy(field(k.reals, "verlet_y0", np, true), v.y0);
+    copy(field(k.reals, "verlet_z0", np, true), v.z0);
+    verlet_.restore(v);
+    for (std::size_t q = 0; q < platens_.size(); ++q) {
+        PlatenCandidates &pc = platens_[q];
+        const std::string g = "platen" + std::to_string(q) + "_";
+        const auto &part = field(k.indices, g + "particle");
+        const std::size_t m = part.size();
+        pc.particle.assign(part.begin(), part.end());
+        for (std::uint32_t i : part)
+            if (i >= particles) throw std::invalid_argument("kernel state: a platen candidate is out of range");
+        copy(field(k.reals, g + "fsx", m, true), pc.fsx);
+        copy(field(k.reals, g + "fsy", m, true), pc.fsy);
+        copy(field(k.reals, g + "fsz", m, true), pc.fsz);
+        const auto &o = field(k.reals, g + "origin", 3, true);
+        pc.origin_at_build = {o[0], o[1], o[2]};
+    }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+void FastKernel<Real, B, R, F, D>::sync_contacts(Scene &s) {
+    const ParticleStore &p = s.particles;
+    const ContactStore &cp = verlet_.pairs();
+    s.contacts.clear();
+    for (std::size_t c = 0; c < cp.size(); ++c) {
+        const std::size_t a = cp.i[c], b = cp.j[c];
+        if (norm(p.position(b) - p.position(a)) < p.radius[a] + p.radius[b])
+            s.contacts.push(cp.i[c], cp.j[c], cp.fsx[c], cp.fsy[c], cp.fsz[c]);
+    }
+    for (std::size_t k = 0; k < s.platens.size(); ++k) {
+        Platen &pl = s.platens[k];
+        const PlatenCandidates &pc = platens_[k];
+        const Vec3d origin = s.platen_position(pl);
+        pl.contacts.clear();
+        for (std::size_t q = 0; q < pc.particle.size(); ++q) {
+            const std::size_t i = pc.particle[q];
+            if (dot(p.position(i) - origin, pl.normal) < p.radius[i])
+                pl.contacts.push(pc.particle[q], pc.fsx[q], pc.fsy[q], pc.fsz[q]);
+        }
+    }
+}
+
+namespace {
+
+template <class Real, bool B, bool R, bool F>
+std::unique_ptr<Kernel> pick_damping(Scene &s, const Features &f, const FastOptions &o) {
+    if (f.damping) return std::make_unique<FastKernel<Real, B, R, F, true>>(s, o);
+    return std::make_unique<FastKernel<Real, B, R, F, false>>(s, o);
+}
+template <class Real, bool B, bool R>
+std::unique_ptr<Kernel> pick_friction(Scene &s, const Features &f, const FastOptions &o) {
+    return f.friction ? pick_damping<Real, B, R, true>(s, f, o) : pick_damping<Real, B, R, false>(s, f, o);
+}
+template <class Real, bool B> std::unique_ptr<Kernel> pick_rotation(Scene &s, const Features &f, const FastOptions &o) {
+    return f.rotation ? pick_friction<Real, B, true>(s, f, o) : pick_friction<Real, B, false>(s, f, o);
+}
+
+} // namespace
+
+template <class Real> std::unique_ptr<Kernel> make_fast_kernel_for(Scene &s, const Features &f, const FastOptions &o) {
+    return f.bonds ? pick_rotation<Real, true>(s, f, o) : pick_rotation<Real, false>(s, f, o);
+}
+
+} // namespace aedem::fast
