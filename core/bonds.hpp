@@ -39,6 +39,19 @@ struct BondStore {
         for_each_array([n](auto &a) { a.resize(n); });
     }
 
+    // Removes the bonds at `descending` (strictly decreasing indices) by
+    // moving the last bond into each hole: O(removed), not O(bonds). The order
+    // changes (deterministically); the fast kernel re-sorts the bonds at each
+    // Morton reorder, and everything else finds a bond by its id.
+    template <class Indices> void swap_remove(const Indices &descending) {
+        std::size_t n = size();
+        for (const std::size_t b : descending) {
+            --n;
+            if (b != n) for_each_array([b, n](auto &a) { a[b] = a[n]; });
+        }
+        resize(n);
+    }
+
     // Keeps the bonds whose flag is set, preserving order (deterministic).
     template <class Keep> void compact(const Keep &keep) {
         std::size_t out = 0;

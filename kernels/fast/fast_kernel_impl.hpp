@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <type_traits>
 
@@ -122,7 +123,8 @@ class FastKernel final : public Kernel {
     // per-bond results of the compute loop, read by the scatter and log loops
     AlignedVector<Real> bfx_, bfy_, bfz_, bsigma_, btau_, benergy_, bstored_, bviscous_, bdamage_;
     AlignedVector<Real> blax_, blay_, blaz_, blbx_, blby_, blbz_;
-    AlignedVector<std::uint8_t> bbroken_, btensile_, balive_;
+    AlignedVector<std::uint8_t> bbroken_, btensile_;
+    std::vector<std::uint32_t> removed_; // this step's broken bonds, by decreasing index
     // per-candidate contact results
     AlignedVector<Real> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_, cviscous_, cfriction_;
     // touching candidates of this step (per thread chunk, from its first candidate): candidate, particles, springs

@@ -470,10 +470,22 @@ std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
     s.totals.breaks_this_step = fresh;
     if (fresh == 0) return 0;
     s.breaks.sort_since(log_mark_);
+    // The broken bonds, found eight flags at a time (a step breaks a few of
+    // thousands to millions), then removed by swapping in the last bond.
     const std::size_t nb = s.bonds.size();
-    balive_.resize(nb);
-    for (std::size_t b = 0; b < nb; ++b) balive_[b] = bbroken_[b] ? 0 : 1;
-    s.bonds.compact(balive_);
+    removed_.clear();
+    std::size_t b = 0;
+    for (; b + 8 <= nb; b += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, bbroken_.data() + b, 8);
+        if (word == 0) continue;
+        for (std::size_t q = b; q < b + 8; ++q)
+            if (bbroken_[q]) removed_.push_back(static_cast<std::uint32_t>(q));
+    }
+    for (; b < nb; ++b)
+        if (bbroken_[b]) removed_.push_back(static_cast<std::uint32_t>(b));
+    std::reverse(removed_.begin(), removed_.end());
+    s.bonds.swap_remove(removed_);
     log_mark_ = s.breaks.size();
     return fresh;
 }

@@ -494,6 +494,11 @@ def test_reduced_study(binary, tmp):
     e = lambda n: float(rows[n]["err_l2_to_peak"])  # noqa: E731
     check(e("dt 0.2 crit") < e("dt 0.8 crit"), f"dt: {e('dt 0.2 crit')} vs {e('dt 0.8 crit')}")
     check(e("0.3 m/s") < e("1 m/s") < e("3 m/s"), f"speed: {e('0.3 m/s')}, {e('1 m/s')}, {e('3 m/s')}")
+    # mixed precision against double: the pre-peak curve and modulus to well under the discretisation errors
+    mixed_l2, mixed_modulus = e("mixed"), float(rows["mixed"]["err_modulus"])
+    check(mixed_l2 < 0.002 and mixed_modulus < 0.002, f"mixed precision: L2 to peak {mixed_l2}, modulus {mixed_modulus}")
+    print(f"mixed precision against double: L2 to peak {mixed_l2:.2e}, modulus {mixed_modulus:.2e} (relative), "
+          f"wall {rows['mixed']['wall_s']} s against {rows['double']['wall_s']} s")
     residuals = {n: float(r["err_energy_residual"]) for n, r in rows.items()}
     check(all(0 <= v < 0.05 for v in residuals.values()), f"energy residuals: {residuals}")
     # the balance closes better as the step shrinks (measured 0.10 / 0.40 / 1.93 %)
