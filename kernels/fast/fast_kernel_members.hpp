@@ -121,13 +121,22 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std
             odamage[b] = r.damage_loss;
         }
     }
-    if constexpr (Energy)
-        for (std::size_t b = b0; b < b1; ++b) energy += bstored_[b];
-    if constexpr (Budget)
+    // Sums in locals, in the same order: through the references every add
+    // would be a load and a store (they may alias the result arrays).
+    if constexpr (Energy) {
+        double sum = energy;
+        for (std::size_t b = b0; b < b1; ++b) sum += ostored[b];
+        energy = sum;
+    }
+    if constexpr (Budget) {
+        double viscous = losses.viscous, damage = losses.damage;
         for (std::size_t b = b0; b < b1; ++b) {
-            losses.viscous += bviscous_[b];
-            losses.damage += bdamage_[b];
+            viscous += oviscous[b];
+            damage += odamage[b];
         }
+        losses.viscous = viscous;
+        losses.damage = damage;
+    }
     for (std::size_t b = b0; b < b1; ++b) {
         const std::size_t a = bd.i[b], c = bd.j[b];
         f.range->touch(a, c);
@@ -242,13 +251,20 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, 
             ofriction[t] = r.friction_loss;
         }
     }
-    if constexpr (Energy)
-        for (std::size_t t = c0; t < touching_count; ++t) energy += oe[t];
-    if constexpr (Budget)
+    if constexpr (Energy) { // in locals, as in the bond loop
+        double sum = energy;
+        for (std::size_t t = c0; t < touching_count; ++t) sum += oe[t];
+        energy = sum;
+    }
+    if constexpr (Budget) {
+        double viscous = losses.viscous, friction = losses.friction;
         for (std::size_t t = c0; t < touching_count; ++t) {
-            losses.viscous += oviscous[t];
-            losses.friction += ofriction[t];
+            viscous += oviscous[t];
+            friction += ofriction[t];
         }
+        losses.viscous = viscous;
+        losses.friction = friction;
+    }
     for (std::size_t t = c0; t < touching_count; ++t) {
         if constexpr (F) {
             const std::size_t c = touching_list[t];
