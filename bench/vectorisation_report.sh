@@ -8,16 +8,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
+root=$PWD
 out=bench/results/vectorisation.txt
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for v in double mixed; do
+for v in double mixed; do # both at once: one core each
     cmd=$(ninja -C "$build" -t commands aedem_core | grep "fast_kernel_$v.cpp" | head -1)
     [ -n "$cmd" ] || { echo "no compile command for fast_kernel_$v.cpp in $build" >&2; exit 1; }
     # the build's own command, with the report added and the object sent elsewhere
     cmd=${cmd%% -MD *}
-    (cd "$build" && eval "$cmd -fopt-info-vec-optimized=$tmp/$v.txt -o $tmp/$v.o -c $PWD/kernels/fast/fast_kernel_$v.cpp")
+    (cd "$build" && eval "$cmd -fopt-info-vec-optimized=$tmp/$v.txt -o $tmp/$v.o -c $root/kernels/fast/fast_kernel_$v.cpp") &
 done
+wait
 {
     echo "# g++ -fopt-info-vec-optimized on kernels/fast/fast_kernel_{double,mixed}.cpp ($(g++ --version | head -1))"
     echo "# count, file:line:column of the loop, width; loops that matter: the bond law loop and the contact law loop"
