@@ -27,6 +27,14 @@ template <class T> AEDEM_INLINE Vec3<T> vec_of(const double *x, const double *y,
     return {static_cast<T>(x[i]), static_cast<T>(y[i]), static_cast<T>(z[i])};
 }
 
+// total += a[i0] + ... + a[i1 - 1], in index order, summed in a local: through
+// the reference (which may alias the array) every add would be a load and a store.
+template <class T> inline void add_in_order(double &total, const T *a, std::size_t i0, std::size_t i1) {
+    double sum = total;
+    for (std::size_t i = i0; i < i1; ++i) sum += a[i];
+    total = sum;
+}
+
 template <bool Rotation> inline Vec3d spin_of(const ParticleStore &p, std::size_t i) {
     if constexpr (Rotation) return {p.wx[i], p.wy[i], p.wz[i]};
     return Vec3d{};
@@ -121,21 +129,10 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std
             odamage[b] = r.damage_loss;
         }
     }
-    // Sums in locals, in the same order: through the references every add
-    // would be a load and a store (they may alias the result arrays).
-    if constexpr (Energy) {
-        double sum = energy;
-        for (std::size_t b = b0; b < b1; ++b) sum += ostored[b];
-        energy = sum;
-    }
+    if constexpr (Energy) add_in_order(energy, ostored, b0, b1);
     if constexpr (Budget) {
-        double viscous = losses.viscous, damage = losses.damage;
-        for (std::size_t b = b0; b < b1; ++b) {
-            viscous += oviscous[b];
-            damage += odamage[b];
-        }
-        losses.viscous = viscous;
-        losses.damage = damage;
+        add_in_order(losses.viscous, oviscous, b0, b1);
+        add_in_order(losses.damage, odamage, b0, b1);
     }
     for (std::size_t b = b0; b < b1; ++b) {
         const std::size_t a = bd.i[b], c = bd.j[b];
@@ -251,19 +248,10 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, 
             ofriction[t] = r.friction_loss;
         }
     }
-    if constexpr (Energy) { // in locals, as in the bond loop
-        double sum = energy;
-        for (std::size_t t = c0; t < touching_count; ++t) sum += oe[t];
-        energy = sum;
-    }
+    if constexpr (Energy) add_in_order(energy, oe, c0, touching_count);
     if constexpr (Budget) {
-        double viscous = losses.viscous, friction = losses.friction;
-        for (std::size_t t = c0; t < touching_count; ++t) {
-            viscous += oviscous[t];
-            friction += ofriction[t];
-        }
-        losses.viscous = viscous;
-        losses.friction = friction;
+        add_in_order(losses.viscous, oviscous, c0, touching_count);
+        add_in_order(losses.friction, ofriction, c0, touching_count);
     }
     for (std::size_t t = c0; t < touching_count; ++t) {
         if constexpr (F) {
