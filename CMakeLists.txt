@@ -52,56 +52,118 @@ if(NOT AEDEM_GIT)
 endif()
 configure_file(core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/core/version.hpp @ONLY)
 
-# core + kernels: no file formats
+# Layers. Each folder is a target whose links are the layers it may use, and
+# each target's include root holds links to its own folder only: a header of a
+# layer that is not linked (an upward include) is not found and the build
+# fails (tests/layers checks that it does).
+#   base:    core/{vec3,inline,aligned,random}.hpp, the math every layer uses
+#   laws:    kernels/laws, the pure per-pair laws and their parameters -> base
+#   core:    stores, scene, cells, Verlet list, Morton order, integrator,
+#            bonds, generator, critical time step                     -> laws
+#   kernels: the Kernel interface, reference/ and fast/                 -> core
+#   ae:      events, Gutenberg-Richter, Kaiser/Felicity, picking         -> base
+#   sim:     measurements, load control, energy ledger, sensors, kinetic
+#            recorder                                          -> core, kernels
+#   io:      case schema and configuration, CSV, HDF5, results, checkpoint,
+#            XDMF, the AE analysis of a results file           -> sim, ae
+#   app:     the commands, the scene builder, progress, figures       -> io
+function(aedem_layer_root target)
+  set(root ${CMAKE_BINARY_DIR}/layers/${target})
+  foreach(rel IN LISTS ARGN)
+    get_filename_component(parent ${root}/${rel} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    if(NOT EXISTS ${root}/${rel})
+      file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${rel} ${root}/${rel} SYMBOLIC)
+    endif()
+  endforeach()
+  set(${target}_ROOT ${root} PARENT_SCOPE)
+endfunction()
+
+aedem_layer_root(base core/vec3.hpp core/inline.hpp core/aligned.hpp core/random.hpp)
+add_library(aedem_base INTERFACE)
+target_include_directories(aedem_base INTERFACE ${base_ROOT})
+
+aedem_layer_root(laws kernels/laws)
+add_library(aedem_laws INTERFACE)
+target_include_directories(aedem_laws INTERFACE ${laws_ROOT})
+target_link_libraries(aedem_laws INTERFACE aedem_base)
+
+aedem_layer_root(core core)
 add_library(aedem_core STATIC
   core/cell_grid.cpp
   core/leapfrog.cpp
   core/bond_factory.cpp
   core/critical_timestep.cpp
   core/specimen_generator.cpp
-  core/measurements.cpp
   core/fabric.cpp
-  core/loading_protocol.cpp
-  core/ae/event_clustering.cpp
-  core/ae/gutenberg_richter.cpp
-  core/ae/kaiser.cpp
-  core/ae/picking.cpp
-  core/ae/kinetic_recorder.cpp
-  core/sensors.cpp
+  core/verlet_list.cpp
+  core/morton.cpp
+)
+target_include_directories(aedem_core PUBLIC ${core_ROOT} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(aedem_core PUBLIC aedem_laws OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE aedem_warnings)
+
+aedem_layer_root(kernels kernels)
+add_library(aedem_kernels STATIC
   kernels/reference/reference_kernel.cpp
   kernels/fast/fast_kernel.cpp
   kernels/fast/fast_kernel_double.cpp
   kernels/fast/fast_kernel_mixed.cpp
-  core/verlet_list.cpp
-  core/morton.cpp
 )
-target_include_directories(aedem_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(aedem_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE aedem_warnings)
+target_include_directories(aedem_kernels PUBLIC ${kernels_ROOT})
+target_link_libraries(aedem_kernels PUBLIC aedem_core PRIVATE aedem_warnings)
 
-# io: case files, CSV, HDF5, the run driver
+aedem_layer_root(ae ae)
+add_library(aedem_ae STATIC
+  ae/event_clustering.cpp
+  ae/gutenberg_richter.cpp
+  ae/kaiser.cpp
+  ae/picking.cpp
+)
+target_include_directories(aedem_ae PUBLIC ${ae_ROOT})
+target_link_libraries(aedem_ae PUBLIC aedem_base PRIVATE aedem_warnings)
+
+aedem_layer_root(sim sim)
+add_library(aedem_sim STATIC
+  sim/measurements.cpp
+  sim/loading_protocol.cpp
+  sim/sensors.cpp
+  sim/kinetic_recorder.cpp
+  sim/simulation.cpp
+)
+target_include_directories(aedem_sim PUBLIC ${sim_ROOT})
+target_link_libraries(aedem_sim PUBLIC aedem_kernels PRIVATE fmt::fmt aedem_warnings)
+
+aedem_layer_root(io io)
 add_library(aedem_io STATIC
   io/case_schema.cpp
   io/case_config.cpp
+  io/case_spec.cpp
   io/csv_reader.cpp
-  io/scene_builder.cpp
   io/h5_writer.cpp
   io/results_file.cpp
   io/xdmf_writer.cpp
   io/checkpoint.cpp
   io/sha256.cpp
-  io/figures.cpp
-  io/progress.cpp
-  io/run_driver.cpp
   io/ae_analysis.cpp
 )
-target_include_directories(aedem_io PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-# `aedem plot` runs the plotting script from the source tree
-target_compile_definitions(aedem_io PRIVATE AEDEM_PYTHON_DIR="${CMAKE_SOURCE_DIR}/io/python")
-target_link_libraries(aedem_io PUBLIC aedem_core tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES}
-                      PRIVATE aedem_warnings)
+target_include_directories(aedem_io PUBLIC ${io_ROOT} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(aedem_io PUBLIC aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto
+                      ${HDF5_C_LIBRARIES} PRIVATE aedem_warnings)
 
-add_executable(aedem io/main.cpp)
-target_link_libraries(aedem PRIVATE aedem_io CLI11::CLI11 aedem_warnings)
+aedem_layer_root(app app)
+add_library(aedem_app STATIC
+  app/scene_builder.cpp
+  app/figures.cpp
+  app/progress.cpp
+  app/run_driver.cpp
+)
+target_include_directories(aedem_app PUBLIC ${app_ROOT})
+# `aedem plot` and `aedem study` run the scripts of tools/ from the source tree
+target_compile_definitions(aedem_app PRIVATE AEDEM_PYTHON_DIR="${CMAKE_SOURCE_DIR}/tools")
+target_link_libraries(aedem_app PUBLIC aedem_io PRIVATE aedem_warnings)
+
+add_executable(aedem app/main.cpp)
+target_link_libraries(aedem PRIVATE aedem_app CLI11::CLI11 aedem_warnings)
 set_target_properties(aedem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(AEDEM_BUILD_TESTS)

@@ -2,6 +2,7 @@
 #include "core/cell_grid.hpp"
 #include "core/particles.hpp"
 #include "core/specimen_generator.hpp"
+#include "oracles/pair_oracle.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -40,7 +41,7 @@ void brute_force_pairs(benchmark::State &state) {
     const aedem::ParticleStore p = packing(state.range(0));
     aedem::PairList pairs;
     for (auto _ : state) {
-        aedem::find_pairs_brute_force(p, 0.0, pairs);
+        aedem::test::find_pairs_brute_force(p, 0.0, pairs);
         benchmark::DoNotOptimize(pairs.i.data());
     }
     state.SetItemsProcessed(state.iterations() * state.range(0));

@@ -2,8 +2,8 @@
 // 1 and 2 threads; feature specialisation (granular scene with and without
 // bond code), energy sums on sampled steps and the energy budget's losses on
 // every step, on and off; double against mixed-precision pair arithmetic.
-#include "io/case_config.hpp"
-#include "io/scene_builder.hpp"
+#include "io/case_spec.hpp"
+#include "app/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 
@@ -15,7 +15,7 @@ namespace {
 // The paper specimen after 20 000 steps of loading (contacts closed, platens pressing).
 const aedem::Scene &loaded_paper_specimen() {
     static const aedem::Scene scene = [] {
-        aedem::BuiltScene b = aedem::build_scene(aedem::CaseConfig::load(AEDEM_SOURCE_DIR "/cases/ji2013_uniaxial.toml"));
+        aedem::BuiltScene b = aedem::build_scene(aedem::CaseSpec::load(AEDEM_SOURCE_DIR "/cases/ji2013_uniaxial.toml"));
         omp_set_num_threads(2);
         auto k = aedem::fast::make_fast_kernel(b.scene);
         for (int n = 0; n < 20000; ++n) k->step(b.scene, false);

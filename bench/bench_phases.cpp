@@ -6,7 +6,7 @@
 // 10^6 spheres; and the pieces that run rarely, timed directly: the Verlet
 // build against the reference kernel's per-step cell-grid search, the Morton
 // reorder of every array, and break-log appends from every thread.
-#include "bench/lattice_specimen.hpp"
+#include "lattice_specimen.hpp"
 #include "core/break_log.hpp"
 #include "core/cell_grid.hpp"
 #include "core/morton.hpp"

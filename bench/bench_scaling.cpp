@@ -10,11 +10,11 @@
 // force results) over 128 bonds whose data sit in L1, so memory plays no part:
 // the bound a bond loop on this CPU cannot beat. The README quotes our full
 // step's ns per bond against it.
-#include "bench/lattice_specimen.hpp"
+#include "lattice_specimen.hpp"
 #include "core/bond_factory.hpp"
 #include "core/random.hpp"
 #include "io/case_config.hpp"
-#include "io/scene_builder.hpp"
+#include "app/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/laws/bond_law.hpp"
 #include "kernels/reference/reference_kernel.hpp"
@@ -25,6 +25,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numbers>
 
 namespace {
 
@@ -110,7 +111,7 @@ template <class Real> void bond_law_l1(benchmark::State &state) {
         d->wx[b] = rng.uniform(-1, 1); d->wy[b] = rng.uniform(-1, 1); d->wz[b] = rng.uniform(-1, 1);
         d->fn[b] = d->fsx[b] = d->fsy[b] = d->fsz[b] = d->mn[b] = d->msx[b] = d->msy[b] = d->msz[b] = d->kappa[b] = 0.0;
     }
-    const double r = 3.5e-3, kn = 3.14159265358979 * 2 * r * paper.material.youngs_modulus / 4.0;
+    const double r = 3.5e-3, kn = std::numbers::pi * 2 * r * paper.material.youngs_modulus / 4.0;
     const BondConstants<Real> c{Real(7e-3), Real(r), Real(kn * 0.5), Real(0.4 * kn * 0.5), Real(1e-3), Real(1e-3),
                                 Real(1e8), Real(1e8), Real(1.0), Real(1.0)};
     Soa *p = d.get();

@@ -7,8 +7,8 @@
 // take minutes at 10^6 spheres.
 #include "core/bond_factory.hpp"
 #include "core/random.hpp"
-#include "io/case_config.hpp"
-#include "io/scene_builder.hpp"
+#include "io/case_spec.hpp"
+#include "app/scene_builder.hpp"
 
 #include <utility>
 #include <vector>
@@ -16,7 +16,7 @@
 namespace aedem {
 
 inline const Scene &paper_material() {
-    static const Scene s = build_scene(CaseConfig::load(AEDEM_SOURCE_DIR "/cases/ji2013_uniaxial.toml")).scene;
+    static const Scene s = build_scene(CaseSpec::load(AEDEM_SOURCE_DIR "/cases/ji2013_uniaxial.toml")).scene;
     return s;
 }
 

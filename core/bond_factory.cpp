@@ -17,26 +17,20 @@ double draw_positive_strength(Random &rng, double mean, double sd) {
 
 void add_bond(Scene &s, std::uint32_t a, std::uint32_t b, const BondRecipe &recipe,
               double tensile_strength, double shear_strength) {
-    constexpr double pi = 3.14159265358979323846;
     const ParticleStore &p = s.particles;
     BondStore &bd = s.bonds;
-    const double ra = p.radius[a], rb = p.radius[b];
-    const double R = recipe.radius_ratio * std::min(ra, rb);
-    const double area = pi * R * R, I = pi * R * R * R * R / 4.0, J = 2.0 * I;
-    const double length = ra + rb;
-    const double kn = s.material.youngs_modulus * area / length;
-    const double ks = s.material.ks_over_kn * kn;
+    const BondStiffness k = bond_stiffness(s.material, recipe.radius_ratio, p.radius[a], p.radius[b]);
     const std::size_t n = bd.size();
     bd.resize(n + 1);
     bd.i[n] = a;
     bd.j[n] = b;
     bd.id[n] = static_cast<std::uint32_t>(n);
     bd.rest_distance[n] = norm(p.position(b) - p.position(a));
-    bd.disk_radius[n] = R;
-    bd.kn[n] = kn;
-    bd.ks[n] = ks;
-    bd.k_twist[n] = ks * J / area;
-    bd.k_bend[n] = kn * I / area;
+    bd.disk_radius[n] = k.disk_radius;
+    bd.kn[n] = k.kn;
+    bd.ks[n] = k.ks;
+    bd.k_twist[n] = k.k_twist;
+    bd.k_bend[n] = k.k_bend;
     bd.tensile_strength[n] = tensile_strength;
     bd.shear_strength[n] = shear_strength;
     bd.fn[n] = bd.fsx[n] = bd.fsy[n] = bd.fsz[n] = 0.0;

@@ -1,5 +1,5 @@
 #pragma once
-// Making parallel bonds: constants from SPEC 4, strengths drawn per bond.
+// Making parallel bonds: constants from model.md §4, strengths drawn per bond.
 #include "core/random.hpp"
 #include "core/scene.hpp"
 
@@ -14,7 +14,7 @@ struct BondRecipe {
     double shear_mean = 100e6, shear_sd = 10e6;     // Pa
 };
 
-// Draw from N(mean, sd), redrawn while <= 0 (SPEC 4).
+// Draw from N(mean, sd), redrawn while <= 0 (model.md §4).
 double draw_positive_strength(Random &rng, double mean, double sd);
 
 // Adds one bond between particle indices a and b, at rest at their current distance.

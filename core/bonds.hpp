@@ -1,5 +1,5 @@
 #pragma once
-// Structure-of-arrays parallel-bond storage (SPEC 4). Geometric constants are
+// Structure-of-arrays parallel-bond storage (model.md §4). Geometric constants are
 // computed once when the bond is made; the effective (undamaged) state is
 // what the damage law reads, the transmitted state is (1 - D) times it.
 #include "core/aligned.hpp"

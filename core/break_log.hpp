@@ -1,5 +1,5 @@
 #pragma once
-// Append-only log of bond breaks (SPEC 6). Every bond breaks at most once, so
+// Append-only log of bond breaks (model.md §6). Every bond breaks at most once, so
 // storage for all of them is reserved up front and an atomic cursor makes
 // appends lock-free and safe from inside an OpenMP parallel region.
 #include <algorithm>

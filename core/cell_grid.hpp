@@ -47,7 +47,5 @@ class CellGrid {
 // sorted by (i, j)) keep their tangential springs, new pairs start at zero.
 void carry_springs(const ContactStore &old, const PairList &pairs, ContactStore &out);
 
-// O(N^2) oracle for tests.
-void find_pairs_brute_force(const ParticleStore &p, double margin, PairList &out);
 
 } // namespace aedem

@@ -98,7 +98,7 @@ double largest_eigenvalue(const ParticleStore &p, const std::vector<Spring> &spr
 
 Spring pair_spring(const Scene &s, std::int64_t a, std::int64_t b, const Vec3d &normal, double ra,
                    double rb) {
-    const double kn = contact_normal_stiffness(s.material.youngs_modulus, ra, rb);
+    const double kn = contact_normal_stiffness(s.material, ra, rb);
     return Spring{a, b, normal, ra, rb, kn, s.material.ks_over_kn * kn, 0.0, 0.0};
 }
 

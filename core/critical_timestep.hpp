@@ -1,5 +1,5 @@
 #pragma once
-// Critical time step of the explicit integrator (SPEC 2). Instead of a
+// Critical time step of the explicit integrator (model.md §2). Instead of a
 // stiffest-spring/lightest-mass rule of thumb, the largest eigenfrequency of
 // the linearised bonded-particle system (translations and rotations, bond and
 // contact springs in parallel, bending and twisting springs, platens) is found

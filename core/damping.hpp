@@ -1,13 +1,14 @@
 #pragma once
 // Damping ratio of the contact dashpots from the coefficient of restitution.
 #include <cmath>
+#include <numbers>
 
 namespace aedem {
 
-// SPEC 3 closed form, exact for a dashpot that may pull at the end of impact.
+// model.md §3 closed form, exact for a dashpot that may pull at the end of impact.
 inline double damping_ratio_closed_form(double e) {
     const double l = std::log(e);
-    return -l / std::sqrt(3.14159265358979323846 * 3.14159265358979323846 + l * l);
+    return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
 }
 
 // Restitution of the no-tension spring-dashpot (the normal force is clamped at
@@ -16,7 +17,7 @@ inline double damping_ratio_closed_form(double e) {
 inline double restitution_no_tension(double zeta) {
     if (zeta <= 0.0) return 1.0;
     const double wd = std::sqrt(1.0 - zeta * zeta);
-    const double phase = 3.14159265358979323846 - std::atan2(2.0 * zeta * wd, 1.0 - 2.0 * zeta * zeta);
+    const double phase = std::numbers::pi - std::atan2(2.0 * zeta * wd, 1.0 - 2.0 * zeta * zeta);
     const double t = phase / wd;
     return -std::exp(-zeta * t) * (wd * std::cos(phase) - zeta * std::sin(phase)) / wd;
 }

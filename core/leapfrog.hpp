@@ -1,5 +1,5 @@
 #pragma once
-// Explicit central-difference (leapfrog) update, SPEC 2: velocities live at
+// Explicit central-difference (leapfrog) update, model.md §2: velocities live at
 // half steps, positions at whole steps. Fixed and driven particles have zero
 // inverse mass and inertia, so the same branch-free update leaves their
 // (zero or prescribed) velocities unchanged.

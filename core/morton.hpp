@@ -1,6 +1,6 @@
 #pragma once
 // Space-filling-curve ordering (Morton / Z-order) of particles, so that
-// particles close in space are close in memory (STYLE 9). Reordering permutes
+// particles close in space are close in memory. Reordering permutes
 // every particle array and remaps every index the scene holds; permanent ids
 // travel with the particles.
 #include "core/scene.hpp"

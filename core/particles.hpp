@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <vector>
+#include <numbers>
 
 namespace aedem {
 
@@ -56,10 +57,10 @@ struct ParticleStore {
     void add_force(std::size_t i, const Vec3d &f) { fx[i] += f.x; fy[i] += f.y; fz[i] += f.z; }
     void add_torque(std::size_t i, const Vec3d &t) { tx[i] += t.x; ty[i] += t.y; tz[i] += t.z; }
 
-    // Mass and inertia of a solid sphere (SPEC 2: I = 2/5 m r^2).
+    // Mass and inertia of a solid sphere (model.md §2: I = 2/5 m r^2).
     void set_sphere(std::size_t i, double r, double density) {
         radius[i] = r;
-        mass[i] = density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+        mass[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
         refresh_inverse(i);
     }
     void refresh_inverse(std::size_t i) {

@@ -8,6 +8,7 @@
 #include "core/contacts.hpp"
 #include "core/particles.hpp"
 #include "kernels/laws/damage_law.hpp"
+#include "kernels/laws/material.hpp"
 
 #include <cstdint>
 #include <string>
@@ -28,13 +29,6 @@ struct Platen {
     Vec3d force_on_particles; // sum of contact forces the platen exerts (N)
     double work = 0.0;        // work done by the platen on the particles (J)
     Vec3d travel{};           // displacement since time 0 (m), advanced by every step
-};
-
-struct MaterialParams {
-    double youngs_modulus = 30e9; // E0 (Pa)
-    double ks_over_kn = 0.4;
-    double friction = 0.5;        // particle-particle
-    double damping_ratio = 0.0;   // zeta of the contact dashpots
 };
 
 // Running totals of one step, filled by the kernel. The stored energies are
@@ -65,15 +59,12 @@ struct Scene {
 
     // Where the platen is now (the velocity may have changed during the run).
     Vec3d platen_position(const Platen &p) const { return p.point + p.travel; }
-    // Called once per step, after the integrator.
-    void advance_platens() {
+    // Called once per step, after the integrator: the platens move and the clock advances.
+    void advance_clock() {
         for (Platen &p : platens) p.travel += p.velocity * dt;
+        ++step;
+        time = static_cast<double>(step) * dt;
     }
 };
-
-// Contact stiffness kn = pi Dp E0 / 4 with Dp = rA + rB (SPEC 3).
-AEDEM_INLINE double contact_normal_stiffness(double youngs, double ra, double rb) {
-    return 3.14159265358979323846 * (ra + rb) * youngs / 4.0;
-}
 
 } // namespace aedem

@@ -7,12 +7,13 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <numbers>
 
 namespace aedem {
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+constexpr double pi = std::numbers::pi;
 
 double box_volume(const Vec3d &b) { return b.x * b.y * b.z; }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Seeded random dense packing inside a box, against its six faces (SPEC 1):
+// Seeded random dense packing inside a box, against its six faces (model.md §1):
 // radius expansion with geometric relaxation of overlaps, then a final
 // uniform shrink so that no pair overlaps (zero locked-in stress).
 #include "core/particles.hpp"

@@ -1,8 +1,8 @@
 #include "io/ae_analysis.hpp"
 
-#include "core/ae/picking.hpp"
+#include "ae/picking.hpp"
 
-#include "core/measurements.hpp"
+#include "sim/measurements.hpp"
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
 #include "io/h5_writer.hpp"
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 namespace aedem {
 
@@ -347,9 +348,9 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     const double modulus = elastic_modulus(series.strain, series.stress);
     // sphere density from the stored specimen (mass / volume of the first sphere)
     const double mass0 = f.read<double>("/particles/specimen/mass").at(0), r0 = f.read<double>("/particles/specimen/radius").at(0);
-    const double density = mass0 / (4.0 / 3.0 * 3.14159265358979323846 * r0 * r0 * r0);
+    const double density = mass0 / (4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0);
     const double solid = f.exists("/parameters/derived/solid_fraction") ? f.read_scalar("/parameters/derived/solid_fraction") : 1.0;
-    // SPEC 6: Vs = sqrt(G / rho_bulk), G from the measured modulus and an assumed Poisson ratio.
+    // model.md §6: Vs = sqrt(G / rho_bulk), G from the measured modulus and an assumed Poisson ratio.
     const double vs = modulus > 0.0 ? std::sqrt(modulus / (2.0 * (1.0 + s.poisson)) / (density * solid)) : 0.0;
     if (s.lc <= 0.0) s.lc = f.read_scalar("/parameters/derived/mean_diameter");
     if (s.tc <= 0.0) s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0;

@@ -2,16 +2,16 @@
 // The AE post-processing of a run or of a laboratory catalogue: events,
 // magnitudes, Gutenberg-Richter b values, the Kaiser point. Reads the break
 // log from results.h5 and writes /events/ae and /analysis back into it.
-#include "core/ae/event_clustering.hpp"
-#include "core/ae/gutenberg_richter.hpp"
-#include "core/ae/kaiser.hpp"
+#include "ae/event_clustering.hpp"
+#include "ae/gutenberg_richter.hpp"
+#include "ae/kaiser.hpp"
 
 #include <string>
 
 namespace aedem {
 
 struct AnalysisSettings {
-    double lc = 0.0;          // 0: the mean particle diameter (SPEC 6)
+    double lc = 0.0;          // 0: the mean particle diameter (model.md §6)
     double tc = 0.0;          // 0: Lc / (0.5 Vs) with Vs from the measured modulus
     double poisson = 0.25;    // assumed (lateral strain is not measured yet) for G = E / (2 (1 + nu))
     double onset_fraction = 0.01;

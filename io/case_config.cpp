@@ -196,6 +196,7 @@ const ConfigValue &CaseConfig::get(const std::string &key, KeyType type) const {
     auto it = values_.find(key);
     if (it == values_.end() || it->second.type != type)
         throw std::logic_error("case key not in the table or of another type: " + key);
+    read_.insert(key);
     return it->second;
 }
 
@@ -225,6 +226,13 @@ std::string CaseConfig::resolve_path(const std::string &relative) const {
     std::filesystem::path p(relative);
     if (p.is_absolute()) return p.string();
     return (std::filesystem::path(path_).parent_path() / p).lexically_normal().string();
+}
+
+std::vector<std::string> CaseConfig::unread_keys() const {
+    std::vector<std::string> out;
+    for (const KeyDef &def : case_schema())
+        if (!read_.count(def.path)) out.push_back(def.path);
+    return out;
 }
 
 std::string CaseConfig::resolved_toml() const {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -48,11 +49,14 @@ class CaseConfig {
     std::string resolved_toml() const;
     // A path given in the case, resolved against the case file's folder.
     std::string resolve_path(const std::string &relative) const;
+    // Keys of the table that no one has read yet (a binding that forgets a key shows here).
+    std::vector<std::string> unread_keys() const;
 
   private:
     const ConfigValue &get(const std::string &key, KeyType type) const;
     std::string path_, case_text_, name_;
     std::map<std::string, ConfigValue> values_;
+    mutable std::set<std::string> read_;
     friend struct CaseLoader;
 };
 

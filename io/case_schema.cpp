@@ -67,7 +67,7 @@ std::vector<KeyDef> make_schema() {
         real("material.friction", "1", 0.0, 100.0, "0.5", "particle-particle Coulomb coefficient"),
         positive("material.restitution", "1", 1.0, "0.5", "coefficient of restitution of the dashpots"),
         text("material.damping_rule", "\"no_tension_exact\"", {"no_tension_exact", "closed_form"},
-             "zeta solved so the no-tension contact gives the restitution exactly, or SPEC 3's closed form"),
+             "zeta solved so the no-tension contact gives the restitution exactly, or model.md §3's closed form"),
 
         flag("platens.enabled", "true", "bottom and top platens: at z = 0 and box.z, or touching a generated specimen"),
         real("platens.friction", "1", 0.0, 100.0, "0.0", "particle-platen Coulomb coefficient"),

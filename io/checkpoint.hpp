@@ -9,10 +9,10 @@
 // The kernel's own state (its neighbour list with the springs, in its order)
 // is saved too, so writing a checkpoint does not perturb the run: a run with
 // checkpoints is bitwise the run without them.
-#include "core/loading_protocol.hpp"
+#include "sim/loading_protocol.hpp"
 #include "core/scene.hpp"
 #include "io/results_file.hpp"
-#include "core/energy_ledger.hpp"
+#include "sim/simulation.hpp"
 #include "kernels/kernel.hpp"
 
 #include <cstdint>
@@ -20,13 +20,10 @@
 
 namespace aedem {
 
-// The run driver's own state besides the scene.
-struct DriverState {
-    EnergyLedger energy;                               // the energy budget and audit's counters
-    LoadController::State controller;
-    std::uint64_t next_snapshot = 0;                   // index into output.snapshot_strains
-    ColumnSizes columns;                               // results.h5 rows at the checkpoint
-    KernelState recorder;                              // the in-run recorders (kinetic-energy watches)
+// The run's own state besides the scene: the stepping loop's, and how many
+// rows each results.h5 column held at the checkpoint.
+struct DriverState : LoopState {
+    ColumnSizes columns;
 };
 
 // What a resumed run checks it is continuing.

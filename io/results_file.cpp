@@ -329,7 +329,7 @@ void ResultsFile::append_snapshot(const Scene &scene, double strain) {
             if (overlap <= 0.0) continue;
             pairs.push_back(p.id[i]);
             pairs.push_back(p.id[j]);
-            fn.push_back(contact_normal_stiffness(scene.material.youngs_modulus, p.radius[i], p.radius[j]) * overlap);
+            fn.push_back(contact_normal_stiffness(scene.material, p.radius[i], p.radius[j]) * overlap);
             ft.push_back(std::sqrt(c.fsx[k] * c.fsx[k] + c.fsy[k] * c.fsy[k] + c.fsz[k] * c.fsz[k]));
         }
         entry.contact_count = fn.size();

@@ -7,10 +7,10 @@
 //
 // Every appendable column is registered by path, so a checkpoint can record
 // how many rows each held and a resumed run can cut the file back to them.
-#include "core/ae/kinetic_recorder.hpp"
-#include "core/ae/picking.hpp"
-#include "core/measurements.hpp"
-#include "core/sensors.hpp"
+#include "sim/kinetic_recorder.hpp"
+#include "ae/picking.hpp"
+#include "sim/measurements.hpp"
+#include "sim/sensors.hpp"
 #include "io/h5_writer.hpp"
 
 #include <functional>

@@ -14,8 +14,9 @@ add_executable(aedem_tests
   test_loading_protocol.cpp
   test_break_log.cpp
   test_sensors.cpp
+  test_simulation.cpp
 )
-target_link_libraries(aedem_tests PRIVATE aedem_io doctest::doctest aedem_warnings)
+target_link_libraries(aedem_tests PRIVATE aedem_app doctest::doctest aedem_warnings)
 add_test(NAME unit COMMAND aedem_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 
 add_test(NAME bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/run_bad_inputs.sh $<TARGET_FILE:aedem>)
@@ -34,3 +35,4 @@ foreach(name stiff polydisperse tiny_particles impact critical_dt undamped_clust
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_stability.py $<TARGET_FILE:aedem> ${name}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
+add_subdirectory(layers)

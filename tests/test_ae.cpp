@@ -1,9 +1,10 @@
 // AE post-processing: event clustering against brute force, magnitudes,
 // Gutenberg-Richter b values on synthetic catalogues, the Kaiser point rule.
-#include "core/ae/event_clustering.hpp"
-#include "core/ae/gutenberg_richter.hpp"
-#include "core/ae/kaiser.hpp"
+#include "ae/event_clustering.hpp"
+#include "ae/gutenberg_richter.hpp"
+#include "ae/kaiser.hpp"
 #include "core/random.hpp"
+#include "oracles/event_oracle.hpp"
 
 #include <doctest/doctest.h>
 
@@ -33,18 +34,6 @@ BreakCatalog random_catalogue(std::size_t n, std::uint64_t seed) {
     return c;
 }
 
-// Same partition: breaks grouped identically (ids may differ only by naming).
-bool same_partition(const EventCatalog &a, const EventCatalog &b) {
-    if (a.event_of_break.size() != b.event_of_break.size()) return false;
-    std::map<std::int64_t, std::int64_t> ab, ba;
-    for (std::size_t k = 0; k < a.event_of_break.size(); ++k) {
-        auto [i1, f1] = ab.emplace(a.event_of_break[k], b.event_of_break[k]);
-        auto [i2, f2] = ba.emplace(b.event_of_break[k], a.event_of_break[k]);
-        if (i1->second != b.event_of_break[k] || i2->second != a.event_of_break[k]) return false;
-    }
-    return true;
-}
-
 } // namespace
 
 TEST_CASE("AE events: the swept hash finds the same connected components as brute force") {
@@ -53,10 +42,9 @@ TEST_CASE("AE events: the swept hash finds the same connected components as brut
             for (double tc : {1e-6, 2e-5, 1e-3}) {
                 const BreakCatalog c = random_catalogue(1500, seed);
                 const EventCatalog fast = cluster_breaks(c, {lc, tc});
-                const EventCatalog brute = cluster_breaks_brute_force(c, {lc, tc});
-                CHECK(fast.events.size() == brute.events.size());
-                CHECK(same_partition(fast, brute));
-                CHECK(fast.event_of_break == brute.event_of_break); // ids ordered by start time both ways
+                const std::vector<std::int64_t> brute = test::events_by_brute_force(c, {lc, tc});
+                CHECK(fast.events.size() == static_cast<std::size_t>(*std::max_element(brute.begin(), brute.end()) + 1));
+                CHECK(fast.event_of_break == brute); // the same components, numbered by start time both ways
             }
 }
 
@@ -237,5 +225,6 @@ TEST_CASE("AE events: far-off coordinates (found by fuzzing) neither overflow th
     }
     const EventCatalog e = cluster_breaks(c, {0.01, 1e-6});
     CHECK(e.events.size() == 5); // all more than Lc apart: five events, as brute force says
-    CHECK(cluster_breaks_brute_force(c, {0.01, 1e-6}).events.size() == 5);
+    const std::vector<std::int64_t> brute = test::events_by_brute_force(c, {0.01, 1e-6});
+    CHECK(*std::max_element(brute.begin(), brute.end()) == 4);
 }

@@ -1,16 +1,17 @@
-// Two bonded spheres against the closed forms of SPEC 4.
+// Two bonded spheres against the closed forms of model.md §4.
 #include "kernels/reference/reference_kernel.hpp"
 #include "scene_helpers.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <numbers>
 
 using namespace aedem;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+constexpr double pi = std::numbers::pi;
 constexpr double r = 3.5e-3, E0 = 30e9;
 const double R = r, A = pi * R * R, I = pi * R * R * R * R / 4, J = pi * R * R * R * R / 2;
 const double L = 2 * r, Kn = E0 * A / L, Ks = 0.4 * Kn;
@@ -26,7 +27,7 @@ double g_paper(double kappa) {
 
 } // namespace
 
-TEST_CASE("bond: constants are the SPEC 4 closed forms") {
+TEST_CASE("bond: constants are the model.md §4 closed forms") {
     Scene s = test::two_bonded_spheres(r, Motion::fixed, Motion::driven);
     CHECK(rel(s.bonds.kn[0], Kn) < 1e-12);
     CHECK(rel(s.bonds.kn[0], pi * 2 * r * E0 / 4) < 1e-12); // equals pi Dp E0 / 4 for equal spheres
@@ -142,4 +143,70 @@ TEST_CASE("bond: breaks in shear at the drawn strength, shear mode, g(kappa) poi
     CHECK(s.breaks[0].mode == BreakMode::shear);
     CHECK(s.breaks[0].tau > 2.0 * tau_c);
     CHECK(s.breaks[0].tau < 2.0 * tau_c * (1 + 1e-4));
+}
+
+namespace {
+
+// Unequal spheres and lambda != 1: the readings that coincide for equal
+// spheres (R = lambda min r, L = rA + rB, Kn = E0 A / L against pi Dp E0 / 4)
+// come apart here.
+constexpr double ra = 3.0e-3, rb = 4.5e-3, lambda = 0.7;
+const double R2 = lambda * ra, A2 = pi * R2 * R2, I2 = pi * R2 * R2 * R2 * R2 / 4, J2 = 2 * I2;
+const double L2 = ra + rb, Kn2 = E0 * A2 / L2, Ks2 = 0.4 * Kn2;
+
+Scene unequal_pair(Motion a, Motion b, double sigma_c = 100e6, double tau_c = 100e6) {
+    Scene s = test::empty_scene();
+    test::add_sphere(s, {0, 0, 0}, ra, a);
+    test::add_sphere(s, {ra + rb, 0, 0}, rb, b);
+    BondRecipe recipe;
+    recipe.radius_ratio = lambda;
+    add_bond(s, 0, 1, recipe, sigma_c, tau_c);
+    finish_bonds(s);
+    s.dt = 1e-8;
+    return s;
+}
+
+} // namespace
+
+TEST_CASE("bond, unequal spheres and lambda 0.7: constants are the closed forms, not the equal-sphere shortcut") {
+    const Scene s = unequal_pair(Motion::fixed, Motion::driven);
+    CHECK(rel(s.bonds.disk_radius[0], R2) < 1e-12);
+    CHECK(rel(s.bonds.kn[0], Kn2) < 1e-12);
+    CHECK(rel(s.bonds.kn[0], pi * (ra + rb) * E0 / 4) > 0.5); // the shortcut is far off here
+    CHECK(rel(s.bonds.ks[0], Ks2) < 1e-12);
+    CHECK(rel(s.bonds.k_twist[0], Ks2 * J2 / A2) < 1e-12);
+    CHECK(rel(s.bonds.k_bend[0], Kn2 * I2 / A2) < 1e-12);
+    CHECK(rel(s.bonds.rest_distance[0], ra + rb) < 1e-12);
+}
+
+TEST_CASE("bond, unequal spheres and lambda 0.7: pull and twist follow Kn and Ks J / A") {
+    Scene s = unequal_pair(Motion::fixed, Motion::driven);
+    s.particles.vx[1] = 1e-3;
+    s.particles.wx[1] = 1.0; // twist about the bond axis
+    reference::ReferenceKernel k;
+    for (int n = 0; n < 10; ++n) k.step(s);
+    k.compute_forces(s);
+    const double u = s.particles.x[1] - (ra + rb);
+    CHECK(rel(s.particles.fx[1], -Kn2 * u) < 1e-9);
+    const double theta = 11 * 1.0 * 1e-8; // the last force evaluation adds an 11th increment
+    CHECK(rel(-s.bonds.mn[0], Ks2 * J2 / A2 * theta) < 1e-9);
+}
+
+TEST_CASE("bond, unequal spheres and lambda 0.7: breaks in tension at alpha sigma_c over the disk area") {
+    const double sigma_c = 64e6;
+    Scene s = unequal_pair(Motion::fixed, Motion::driven, sigma_c, 200e6);
+    const double speed = 1e-2;
+    s.particles.vx[1] = speed;
+    reference::ReferenceKernel k;
+    for (int n = 0; n < 2000000 && s.breaks.size() == 0; ++n) k.step(s);
+    REQUIRE(s.breaks.size() == 1);
+    const BreakRecord &b = s.breaks[0];
+    CHECK(b.mode == BreakMode::tensile);
+    const double step_sigma = Kn2 * speed * s.dt / A2;
+    CHECK(b.sigma > 2.0 * sigma_c);
+    CHECK(b.sigma < 2.0 * sigma_c + 2 * step_sigma);
+    // the break lies midway across the gap u = Fn / Kn that the pull opened beyond A's surface
+    const double fn = b.sigma * A2;
+    CHECK(std::abs(b.x - (ra + 0.5 * fn / Kn2)) < 1e-6 * ra);
+    CHECK(rel(b.energy, 0.2 / (b.sigma / sigma_c) * fn * fn / (2 * Kn2)) < 1e-3);
 }

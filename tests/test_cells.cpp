@@ -2,6 +2,7 @@
 #include "core/cell_grid.hpp"
 #include "core/particles.hpp"
 #include "core/random.hpp"
+#include "oracles/pair_oracle.hpp"
 
 #include <doctest/doctest.h>
 
@@ -28,7 +29,7 @@ TEST_CASE("cells: same pairs as brute force on random polydisperse packings") {
             grid.build(p, 2 * r_max + margin);
             PairList cells, brute;
             grid.find_pairs(p, margin, cells);
-            find_pairs_brute_force(p, margin, brute);
+            test::find_pairs_brute_force(p, margin, brute);
             CHECK(cells.i == brute.i);
             CHECK(cells.j == brute.j);
             CHECK(brute.size() > 0);

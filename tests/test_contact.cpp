@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <numbers>
 
 using namespace aedem;
 
@@ -31,6 +32,29 @@ double collide(double restitution, bool closed_form) {
     return after / (2 * v0);
 }
 
+// The no-tension contact on its own, independently of the engine's closed
+// form: x'' = -x - 2 zeta x' (omega = 1) from x = 0, x' = 1, integrated by RK4
+// until the clamped force x + 2 zeta x' reaches zero; then the spheres fly
+// apart at the speed they have, so the restitution is -x' there.
+double restitution_by_integration(double zeta) {
+    const auto accel = [zeta](double x, double v) { return -x - 2.0 * zeta * v; };
+    double x = 0.0, v = 1.0;
+    const double h = 1e-5;
+    for (int n = 0; n < 10000000; ++n) {
+        const double k1x = v, k1v = accel(x, v);
+        const double k2x = v + 0.5 * h * k1v, k2v = accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+        const double k3x = v + 0.5 * h * k2v, k3v = accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+        const double k4x = v + h * k3v, k4v = accel(x + h * k3x, v + h * k3v);
+        const double xn = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+        const double vn = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        const double f0 = x + 2.0 * zeta * v, f1 = xn + 2.0 * zeta * vn;
+        if (n > 0 && f1 <= 0.0) return -(v + (vn - v) * f0 / (f0 - f1)); // linear to the crossing
+        x = xn;
+        v = vn;
+    }
+    return 0.0;
+}
+
 } // namespace
 
 TEST_CASE("contact: restitution e = 0.5 from a head-on collision (no-tension exact damping)") {
@@ -39,7 +63,7 @@ TEST_CASE("contact: restitution e = 0.5 from a head-on collision (no-tension exa
     CHECK(std::abs(e - 0.5) < 0.005);
 }
 
-TEST_CASE("contact: restitution across e, and SPEC's closed form under no tension") {
+TEST_CASE("contact: restitution across e, and the closed-form damping ratio under no tension") {
     for (double target : {0.2, 0.3, 0.7, 0.9}) {
         const double e = collide(target, false);
         CHECK(std::abs(e - target) < 0.01 * target);
@@ -48,7 +72,10 @@ TEST_CASE("contact: restitution across e, and SPEC's closed form under no tensio
     // normal force it gives a livelier bounce, which is why it is not the default.
     const double e_closed = collide(0.5, true);
     MESSAGE("closed-form damping ratio measures e = " << e_closed);
-    CHECK(std::abs(e_closed - restitution_no_tension(damping_ratio_closed_form(0.5))) < 0.005);
+    const double e_expected = restitution_by_integration(damping_ratio_closed_form(0.5));
+    MESSAGE("the no-tension oscillator integrated on its own gives e = " << e_expected);
+    CHECK(e_expected > 0.55); // livelier than the 0.5 the closed form is for
+    CHECK(std::abs(e_closed - e_expected) < 0.005);
 }
 
 TEST_CASE("contact: tangential spring loads at ks and slides at mu Fn") {
@@ -59,7 +86,7 @@ TEST_CASE("contact: tangential spring loads at ks and slides at mu Fn") {
     finish_bonds(s);
     s.dt = 1e-8;
     s.material.friction = 0.5;
-    const double kn = contact_normal_stiffness(30e9, r, r), ks = 0.4 * kn;
+    const double kn = std::numbers::pi * 2.0 * r * 30e9 / 4.0, ks = 0.4 * kn;
     reference::ReferenceKernel k;
     bool slid = false;
     double max_ratio = 0.0;

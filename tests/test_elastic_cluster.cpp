@@ -1,6 +1,6 @@
 // An undamped elastic bonded cluster: energy and momentum drift, Newton's
 // third law for forces and torques.
-#include "core/measurements.hpp"
+#include "sim/measurements.hpp"
 #include "core/critical_timestep.hpp"
 #include "core/random.hpp"
 #include "core/specimen_generator.hpp"

@@ -1,16 +1,19 @@
 // Every optimised kernel variant against the reference kernel, one test body
-// (STYLE 2): forces, torques and bond state on a bonded polydisperse packing
-// under load, and whole short runs up to the first break.
+// (as OpenMM tests its platforms): forces, torques and bond state on a bonded polydisperse packing
+// under load, short runs up to the first break, and every specialisation in
+// both precisions through damage and breaks.
 #include "core/morton.hpp"
 #include "core/specimen_generator.hpp"
 #include "core/verlet_list.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 #include "scene_helpers.hpp"
+#include "oracles/pair_oracle.hpp"
 
 #include <doctest/doctest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -220,7 +223,7 @@ TEST_CASE("Verlet list: every touching pair is a candidate, as brute force finds
     VerletList v(0.05 * 7e-3);
     v.build(s.particles);
     PairList brute;
-    find_pairs_brute_force(s.particles, 0.05 * 7e-3, brute);
+    test::find_pairs_brute_force(s.particles, 0.05 * 7e-3, brute);
     CHECK(v.pairs().i == AlignedVector<std::uint32_t>(brute.i.begin(), brute.i.end()));
     CHECK(v.pairs().j == AlignedVector<std::uint32_t>(brute.j.begin(), brute.j.end()));
     CHECK(!v.needs_rebuild(s.particles));
@@ -262,4 +265,138 @@ TEST_CASE("fast kernel, deterministic mode: = reference, and 1, 2 and 3 threads 
     omp_set_num_threads(1);
     CHECK(worst_difference(runs[0], runs[1]) == 0.0);
     CHECK(worst_difference(runs[0], runs[2]) == 0.0);
+}
+
+namespace {
+
+// Every specialisation the fast kernel can pick: bonds, friction and damping
+// on or off, and rotation on or off where neither bonds nor friction need it.
+std::vector<fast::Features> every_specialisation() {
+    std::vector<fast::Features> out;
+    for (bool bonds : {false, true})
+        for (bool friction : {false, true})
+            for (bool damping : {false, true}) {
+                if (!bonds && !friction) out.push_back({bonds, false, friction, damping});
+                out.push_back({bonds, true, friction, damping});
+            }
+    return out;
+}
+
+// A pack of unequal spheres (diameter sd 0.15 of the mean), bond disks of
+// lambda = 0.7 and weak bonds (N(5 MPa, 1.5 MPa)), squeezed and shaken so that
+// bonds damage and break within a few hundred steps; the scene has only what
+// the specialisation handles.
+Scene breaking_pack(const fast::Features &f) {
+    GeneratorSettings g;
+    g.box = {0.04, 0.04, 0.04};
+    g.count = 200;
+    g.seed = 33;
+    g.diameter_sd_ratio = 0.15;
+    const GeneratedSpecimen spec = generate_specimen(g);
+    Scene s = test::empty_scene(30e9, 0.5);
+    Random rng(8);
+    for (std::size_t i = 0; i < spec.x.size(); ++i) {
+        const Vec3d spin = f.rotation ? Vec3d{rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)} : Vec3d{};
+        test::add_sphere(s, {spec.x[i], spec.y[i], spec.z[i]}, spec.radius[i] * 1.0002, Motion::free,
+                         {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)}, spin);
+    }
+    if (f.bonds) {
+        BondRecipe weak;
+        weak.radius_ratio = 0.7;
+        weak.tensile_mean = 5e6;
+        weak.tensile_sd = 1.5e6;
+        weak.shear_mean = 5e6;
+        weak.shear_sd = 1.5e6;
+        bond_pairs(s, spec.contacts, weak, rng);
+    }
+    finish_bonds(s);
+    const double mu_platen = f.friction ? 0.3 : 0.0;
+    s.material.friction = f.friction ? 0.5 : 0.0;
+    if (!f.damping) s.material.damping_ratio = 0.0;
+    s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0.0}, mu_platen, {}, {}, 0.0},
+                 Platen{"top", {0, 0, 0.04}, {0, 0, -1}, {0, 0, -0.5}, mu_platen, {}, {}, 0.0}};
+    s.dt = 5e-8;
+    return s;
+}
+
+// The break log in (step, bond id) order: which bond broke when, between
+// which particles, in which mode, exactly; its stresses, energy and place to
+// `tolerance` of the largest magnitude.
+void check_same_breaks(const BreakLog &ref, const BreakLog &opt, double tolerance) {
+    const auto sorted = [](const BreakLog &log) {
+        std::vector<BreakRecord> v;
+        for (std::size_t k = 0; k < log.size(); ++k) v.push_back(log[k]);
+        std::sort(v.begin(), v.end(), [](const BreakRecord &a, const BreakRecord &b) {
+            return a.step != b.step ? a.step < b.step : a.bond < b.bond;
+        });
+        return v;
+    };
+    const std::vector<BreakRecord> a = sorted(ref), b = sorted(opt);
+    REQUIRE(a.size() == b.size());
+    double sigma_scale = 0.0, energy_scale = 0.0;
+    for (const BreakRecord &r : a) {
+        sigma_scale = std::max({sigma_scale, std::abs(r.sigma), std::abs(r.tau)});
+        energy_scale = std::max(energy_scale, r.energy);
+    }
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        CHECK(a[k].step == b[k].step);
+        CHECK(a[k].bond == b[k].bond);
+        CHECK(a[k].i == b[k].i);
+        CHECK(a[k].j == b[k].j);
+        CHECK(a[k].mode == b[k].mode);
+        CHECK(std::abs(a[k].sigma - b[k].sigma) <= tolerance * sigma_scale);
+        CHECK(std::abs(a[k].tau - b[k].tau) <= tolerance * sigma_scale);
+        CHECK(std::abs(a[k].energy - b[k].energy) <= tolerance * energy_scale);
+        CHECK(std::abs(a[k].x - b[k].x) <= tolerance * 0.04);
+        CHECK(std::abs(a[k].z - b[k].z) <= tolerance * 0.04);
+    }
+}
+
+} // namespace
+
+TEST_CASE("fast kernel = reference through damage and breaks: every specialisation, both precisions, 2 threads") {
+    // Tolerances: double 1e-9 (round-off); mixed 2e-5 (single-precision
+    // round-off over 300 steps, as stated for the mixed kernel).
+    int specialisations = 0;
+    for (const fast::Features &f : every_specialisation())
+        for (bool mixed : {false, true}) {
+            Scene ref = breaking_pack(f), opt = breaking_pack(f);
+            fast::FastOptions o;
+            o.mixed_precision = mixed;
+            o.energy_budget = true;
+            omp_set_num_threads(2);
+            std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, f, o);
+            reference::ReferenceKernel rk;
+            std::size_t damaged = 0; // most bonds in softening at one time (intact, 1 < kappa <= alpha)
+            for (int n = 0; n < 300; ++n) {
+                rk.step(ref, n % 25 == 0);
+                fk->step(opt, n % 25 == 0);
+                std::size_t now = 0;
+                for (std::size_t b = 0; b < ref.bonds.size(); ++b) now += ref.bonds.kappa[b] > 1.0 ? 1 : 0;
+                damaged = std::max(damaged, now);
+            }
+            rk.compute_forces(ref, true);
+            fk->compute_forces(opt, true);
+            omp_set_num_threads(1);
+            const double tolerance = mixed ? 2e-5 : 1e-9;
+            INFO(fk->name());
+            // the variant is the one asked for, and the scene exercises what it has
+            CHECK(fk->name().find(f.bonds ? "bonds" : "[") != std::string::npos);
+            if (f.bonds) {
+                CHECK(ref.breaks.size() >= 20);
+                CHECK(ref.bonds.size() > 0); // not everything broke: the survivors' states are compared too
+                CHECK(damaged > 0);          // bonds went through the softening branch
+            }
+            check_same_breaks(ref.breaks, opt.breaks, tolerance);
+            // torques only where the kernel integrates rotation (elsewhere the reference's are round-off)
+            const double worst = worst_difference(snapshot(ref), snapshot(opt), f.rotation && (f.bonds || f.friction) ? 12 : 9);
+            MESSAGE(fk->name() << ": " << ref.breaks.size() << " breaks, up to " << damaged
+                                << " bonds softening at once, worst relative difference " << worst);
+            CHECK(worst < tolerance);
+            CHECK(std::abs(ref.totals.bond_strain_energy + ref.totals.contact_strain_energy -
+                           opt.totals.bond_strain_energy - opt.totals.contact_strain_energy) <=
+                  tolerance * (ref.totals.bond_strain_energy + ref.totals.contact_strain_energy));
+            ++specialisations;
+        }
+    CHECK(specialisations == 20);
 }

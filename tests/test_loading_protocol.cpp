@@ -1,6 +1,6 @@
 // The cyclic loading controller and the Felicity ratio rule.
-#include "core/ae/kaiser.hpp"
-#include "core/loading_protocol.hpp"
+#include "ae/kaiser.hpp"
+#include "sim/loading_protocol.hpp"
 
 #include <doctest/doctest.h>
 

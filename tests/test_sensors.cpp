@@ -1,10 +1,10 @@
 // Virtual sensors: the choice of surface particles, reading them by id, the
 // STA/LTA picker on synthetic pulses in noise, matching picks to events.
-#include "core/ae/kinetic_recorder.hpp"
-#include "core/ae/picking.hpp"
+#include "sim/kinetic_recorder.hpp"
+#include "ae/picking.hpp"
 #include "kernels/kernel.hpp"
 #include "core/random.hpp"
-#include "core/sensors.hpp"
+#include "sim/sensors.hpp"
 #include "scene_helpers.hpp"
 
 #include <doctest/doctest.h>

@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <numbers>
 
 using namespace aedem;
 
@@ -26,7 +27,7 @@ Scene pressed_pair_chain(double overlap) {
     for (std::uint32_t k = 0; k + 1 < 4; ++k) {
         add_bond(s, k, k + 1, BondRecipe{}, 1e15, 1e15);
         // pre-tension the bond so it balances the contact's push: static equilibrium
-        const double kn = contact_normal_stiffness(30e9, s.particles.radius[k], s.particles.radius[k + 1]);
+        const double kn = std::numbers::pi * (s.particles.radius[k] + s.particles.radius[k + 1]) * 30e9 / 4.0;
         s.bonds.rest_distance[k] -= kn * overlap / s.bonds.kn[k];
     }
     finish_bonds(s);
@@ -74,7 +75,7 @@ TEST_CASE("critical dt: a scene without contacts still gets a limit from a twin 
     test::add_sphere(s, {0, 0, 0.01}, 1e-3);
     finish_bonds(s);
     const TimestepEstimate e = estimate_critical_timestep(s);
-    const double m = s.particles.mass[0], kn = contact_normal_stiffness(30e9, 1e-3, 1e-3);
+    const double m = s.particles.mass[0], kn = std::numbers::pi * 2e-3 * 30e9 / 4.0;
     // a twin pair's normal mode alone: omega^2 = 2 kn / m
     CHECK(e.dt_critical <= 2.0 / std::sqrt(2.0 * kn / m));
     CHECK(e.dt_critical > 0.3 * 2.0 / std::sqrt(2.0 * kn / m));

@@ -57,9 +57,7 @@ class FastKernel final : public Kernel {
         StepReport r;
         r.motion = dispatch<true>(s, energy);
         r.breaks = finish_breaks(s);
-        s.advance_platens();
-        ++s.step;
-        s.time = static_cast<double>(s.step) * s.dt;
+        s.advance_clock();
         return r;
     }
 
@@ -71,9 +69,7 @@ class FastKernel final : public Kernel {
         region<false, true, false, true>(s, &t);
         const double t2 = omp_get_wtime();
         finish_breaks(s);
-        s.advance_platens();
-        ++s.step;
-        s.time = static_cast<double>(s.step) * s.dt;
+        s.advance_clock();
         const double t3 = omp_get_wtime();
         t.rebuild = t1 - t0;
         t.topology = t3 - t2;

@@ -86,16 +86,17 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std
                 return pair_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[c], py[c], pz[c]}, Vec3d{vx[a], vy[a], vz[a]},
                                        Vec3d{vx[c], vy[c], vz[c]}, wa, wc, rad[a], rad[c]);
         }();
-        // the bond's dashpots are the contact's (SPEC 4: they act on bonded pairs at all times)
-        ContactParams<Real> damp{};
+        // the bond's dashpots are the contact's (model.md §4: they act on bonded pairs at all times)
+        Real cn = Real(0), cs = Real(0);
         if constexpr (D) {
-            damp.kn = static_cast<Real>(contact_normal_stiffness(m.youngs_modulus, rad[a], rad[c]));
-            damp.ks = static_cast<Real>(m.ks_over_kn) * damp.kn;
-            set_dashpots(damp, static_cast<Real>(m.damping_ratio),
-                         effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[c]), static_cast<Real>(mass[a]),
-                                        static_cast<Real>(mass[c])));
+            const ContactParams<Real> damp = ContactParams<Real>::pair(
+                m, rad[a], rad[c],
+                effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[c]), static_cast<Real>(mass[a]),
+                               static_cast<Real>(mass[c])),
+                Real(0));
+            cn = damp.cn;
+            cs = damp.cs;
         }
-        const Real cn = damp.cn, cs = damp.cs;
         const BondConstants<Real> constants{static_cast<Real>(rest[b]), static_cast<Real>(disk[b]), static_cast<Real>(kn[b]),
                                             static_cast<Real>(ks[b]),   static_cast<Real>(kt[b]),   static_cast<Real>(kb[b]),
                                             static_cast<Real>(sig_c[b]), static_cast<Real>(tau_c[b]), cn, cs};
@@ -220,15 +221,11 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, 
                                        Vec3d{vx[b], vy[b], vz[b]}, wa, wb, rad[a], rad[b]);
             }
         }();
-        ContactParams<Real> cpar;
-        cpar.kn = static_cast<Real>(contact_normal_stiffness(m.youngs_modulus, rad[a], rad[b]));
-        cpar.ks = static_cast<Real>(m.ks_over_kn) * cpar.kn;
-        cpar.cn = cpar.cs = Real(0);
-        if constexpr (D)
-            set_dashpots(cpar, static_cast<Real>(m.damping_ratio),
-                         effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[b]), static_cast<Real>(mass[a]),
-                                        static_cast<Real>(mass[b])));
-        cpar.friction = static_cast<Real>(m.friction);
+        const Real m_eff = D ? effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[b]),
+                                              static_cast<Real>(mass[a]), static_cast<Real>(mass[b]))
+                             : Real(0);
+        const ContactParams<Real> cpar =
+            ContactParams<Real>::template pair<D>(m, rad[a], rad[b], m_eff, static_cast<Real>(m.friction));
         const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
             if constexpr (F) return contact_law(k, cpar, Vec3d{tsx[t], tsy[t], tsz[t]}, static_cast<Real>(dt));
             else return frictionless_contact_law<Real, double>(k, cpar);
@@ -288,12 +285,7 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadF
             continue;
         }
         const PairKinematics<double> k = wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), spin_of<R>(p, i), p.radius[i]);
-        ContactParams<double> cpar;
-        cpar.kn = contact_normal_stiffness(m.youngs_modulus, p.radius[i], p.radius[i]);
-        cpar.ks = m.ks_over_kn * cpar.kn;
-        cpar.cn = cpar.cs = 0.0;
-        if constexpr (D) set_dashpots(cpar, m.damping_ratio, p.mass[i]);
-        cpar.friction = pl.friction;
+        const ContactParams<double> cpar = ContactParams<double>::template wall<D>(m, p.radius[i], p.mass[i], pl.friction);
         ContactResult<double> r;
         if constexpr (F) {
             r = contact_law(k, cpar, Vec3d{pc.fsx[q], pc.fsy[q], pc.fsz[q]}, s.dt);

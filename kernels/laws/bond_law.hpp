@@ -1,6 +1,6 @@
 #pragma once
 #include "core/inline.hpp"
-// Parallel bond with the elastic-damage law (SPEC 4, paper Fig. 1b and
+// Parallel bond with the elastic-damage law (model.md §4, paper Fig. 1b and
 // eqs. 1-3; Potyondy & Cundall 2004). Pure function over one bond.
 #include "kernels/laws/damage_law.hpp"
 #include "kernels/laws/pair_kinematics.hpp"
@@ -56,7 +56,6 @@ template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const B
 template <class T, class S>
 AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
                                        const BondState<S> &old, const DamageLaw &law, T dt, T compression) {
-    constexpr T pi = T(3.14159265358979323846);
     BondResult<T, S> r;
     BondState<S> &s = r.state;
     // Normal force from the total change of centre distance: it cannot drift.
@@ -72,8 +71,8 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
     const T kappa_old = T(old.kappa);
 
     const T R = c.disk_radius;
-    const T area = pi * R * R;
-    const T r3 = pi * R * R * R;
+    const T area = disk_area(R);
+    const T r3 = area * R;
     // sigma = -Fn/A + |Ms| R / I with I = pi R^4/4; tau = |Fs|/A + |Mn| R / J with J = pi R^4/2.
     r.sigma = -st.fn / area + std::sqrt(norm2(st.ms)) * T(4) / r3;
     r.tau = std::sqrt(norm2(st.fs)) / area + std::abs(st.mn) * T(2) / r3;
@@ -97,7 +96,7 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
     r.damage_loss = r.broken ? T(0) : (r.damage - damage_before) * undamaged;
     r.force_on_b = (k.normal * st.fn + st.fs) * keep;
     r.moment_on_b = (k.normal * st.mn + st.ms) * keep;
-    // SPEC 4: the dashpots act on a bonded pair at all times; while the spheres
+    // model.md §4: the dashpots act on a bonded pair at all times; while the spheres
     // overlap the contact law applies them, otherwise the bond does.
     const T dashpot = (k.overlap <= T(0) && !r.broken) ? T(1) : T(0);
     r.force_on_b -= (k.v_normal_part * c.cn + k.v_tangent * c.cs) * dashpot;

@@ -1,20 +1,13 @@
 #pragma once
 #include "core/inline.hpp"
-// Linear spring-dashpot contact with Mohr-Coulomb friction (SPEC 3, paper
+// Linear spring-dashpot contact with Mohr-Coulomb friction (model.md §3, paper
 // Fig. 1a). Pure function: kinematics and history in, force and new history out.
+#include "kernels/laws/material.hpp"
 #include "kernels/laws/pair_kinematics.hpp"
 
 namespace aedem {
 
-template <class T> struct ContactParams {
-    T kn;            // normal stiffness (N/m)
-    T ks;            // tangential stiffness (N/m)
-    T cn;            // normal dashpot (N s/m), 0 for none
-    T cs;            // tangential dashpot (N s/m)
-    T friction;      // Coulomb coefficient mu
-};
-
-// SPEC 3 effective mass of a pair. A fixed or driven particle (inverse mass
+// model.md §3 effective mass of a pair. A fixed or driven particle (inverse mass
 // 0) counts as infinitely heavy; a pair of them falls back to the plain
 // reduced mass, so their dashpot still has a coefficient.
 template <class T> AEDEM_INLINE T effective_mass(T inv_mass_a, T inv_mass_b, T mass_a, T mass_b) {
@@ -22,11 +15,41 @@ template <class T> AEDEM_INLINE T effective_mass(T inv_mass_a, T inv_mass_b, T m
     return inv > T(0) ? T(1) / inv : mass_a * mass_b / (mass_a + mass_b);
 }
 
-// SPEC 3 dashpots from the damping ratio: cn = 2 zeta sqrt(m_eff kn), cs = 2 zeta sqrt(m_eff ks).
-template <class T> AEDEM_INLINE void set_dashpots(ContactParams<T> &p, T damping_ratio, T m_eff) {
-    p.cn = T(2) * damping_ratio * std::sqrt(m_eff * p.kn);
-    p.cs = T(2) * damping_ratio * std::sqrt(m_eff * p.ks);
-}
+template <class T> struct ContactParams {
+    T kn;            // normal stiffness (N/m)
+    T ks;            // tangential stiffness (N/m)
+    T cn;            // normal dashpot (N s/m), 0 for none
+    T cs;            // tangential dashpot (N s/m)
+    T friction;      // Coulomb coefficient mu
+
+    // The one place a contact's parameters come from the material: the
+    // stiffness in double from the radii, the rest in T; dashpots
+    // cn = 2 zeta sqrt(m_eff kn), cs = 2 zeta sqrt(m_eff ks) from the pair's
+    // effective mass unless the scene has none (model.md §3).
+    template <bool Dashpots = true>
+    AEDEM_INLINE static ContactParams from_normal_stiffness(const MaterialParams &m, double kn, T m_eff, T friction) {
+        ContactParams p;
+        p.kn = static_cast<T>(kn);
+        p.ks = static_cast<T>(m.ks_over_kn) * p.kn;
+        p.cn = p.cs = T(0);
+        if constexpr (Dashpots) {
+            p.cn = T(2) * static_cast<T>(m.damping_ratio) * std::sqrt(m_eff * p.kn);
+            p.cs = T(2) * static_cast<T>(m.damping_ratio) * std::sqrt(m_eff * p.ks);
+        }
+        p.friction = friction;
+        return p;
+    }
+    // Two spheres of radii ra and rb.
+    template <bool Dashpots = true>
+    AEDEM_INLINE static ContactParams pair(const MaterialParams &m, double ra, double rb, T m_eff, T friction) {
+        return from_normal_stiffness<Dashpots>(m, contact_normal_stiffness(m, ra, rb), m_eff, friction);
+    }
+    // A sphere of radius r and mass `mass` on a rigid platen.
+    template <bool Dashpots = true>
+    AEDEM_INLINE static ContactParams wall(const MaterialParams &m, double r, T mass, T friction) {
+        return from_normal_stiffness<Dashpots>(m, wall_normal_stiffness(m, r), mass, friction);
+    }
+};
 
 // The spring history is stored in S (double), the rest computed in T.
 template <class T, class S = T> struct ContactResult {

@@ -1,6 +1,6 @@
 #pragma once
 #include "core/inline.hpp"
-// Elastic-damage law of the parallel bond (SPEC 4, paper Fig. 2).
+// Elastic-damage law of the parallel bond (model.md §4, paper Fig. 2).
 // kappa is the running maximum of the loading ratio k = max(sigma/sigma_c,
 // tau/tau_c); g(kappa) is the normalised stress the bond still carries.
 

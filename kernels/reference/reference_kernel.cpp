@@ -15,16 +15,6 @@ double pair_mass(const ParticleStore &p, std::size_t a, std::size_t b) {
     return effective_mass(p.inv_mass[a], p.inv_mass[b], p.mass[a], p.mass[b]);
 }
 
-ContactParams<double> pair_contact_params(const MaterialParams &m, double kn, double m_eff,
-                                          double friction) {
-    ContactParams<double> c;
-    c.kn = kn;
-    c.ks = m.ks_over_kn * kn;
-    set_dashpots(c, m.damping_ratio, m_eff);
-    c.friction = friction;
-    return c;
-}
-
 PairKinematics<double> kinematics(const ParticleStore &p, std::size_t a, std::size_t b) {
     return pair_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b), p.spin(a),
                            p.spin(b), p.radius[a], p.radius[b]);
@@ -58,10 +48,9 @@ void ReferenceKernel::bond_forces(Scene &s) {
     for (std::size_t b = 0; b < bd.size(); ++b) {
         const std::size_t a = bd.i[b], c = bd.j[b];
         const PairKinematics<double> k = kinematics(p, a, c);
-        const double kn_contact =
-            contact_normal_stiffness(s.material.youngs_modulus, p.radius[a], p.radius[c]);
+        // the bond's dashpots are the contact's (model.md §4: they act on bonded pairs at all times)
         const ContactParams<double> damp =
-            pair_contact_params(s.material, kn_contact, pair_mass(p, a, c), 0.0);
+            ContactParams<double>::pair(s.material, p.radius[a], p.radius[c], pair_mass(p, a, c), 0.0);
         const BondConstants<double> constants{bd.rest_distance[b], bd.disk_radius[b],
                                               bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
                                               bd.tensile_strength[b], bd.shear_strength[b],
@@ -97,9 +86,8 @@ void ReferenceKernel::contact_forces(Scene &s) {
     for (std::size_t n = 0; n < ct.size(); ++n) {
         const std::size_t a = ct.i[n], b = ct.j[n];
         const PairKinematics<double> k = kinematics(p, a, b);
-        const double kn = contact_normal_stiffness(s.material.youngs_modulus, p.radius[a], p.radius[b]);
         const ContactParams<double> cp =
-            pair_contact_params(s.material, kn, pair_mass(p, a, b), s.material.friction);
+            ContactParams<double>::pair(s.material, p.radius[a], p.radius[b], pair_mass(p, a, b), s.material.friction);
         const ContactResult<double> r = contact_law(k, cp, Vec3d{ct.fsx[n], ct.fsy[n], ct.fsz[n]}, s.dt);
         ct.fsx[n] = r.shear_spring.x; ct.fsy[n] = r.shear_spring.y; ct.fsz[n] = r.shear_spring.z;
         s.totals.contact_strain_energy += r.strain_energy;
@@ -126,8 +114,7 @@ void ReferenceKernel::platen_forces(Scene &s) {
                 history = {pl.contacts.fsx[o], pl.contacts.fsy[o], pl.contacts.fsz[o]};
             const PairKinematics<double> k =
                 wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), p.spin(i), p.radius[i]);
-            const double kn = contact_normal_stiffness(s.material.youngs_modulus, p.radius[i], p.radius[i]);
-            const ContactParams<double> cp = pair_contact_params(s.material, kn, p.mass[i], pl.friction);
+            const ContactParams<double> cp = ContactParams<double>::wall(s.material, p.radius[i], p.mass[i], pl.friction);
             const ContactResult<double> r = contact_law(k, cp, history, s.dt);
             next.push(static_cast<std::uint32_t>(i), r.shear_spring.x, r.shear_spring.y, r.shear_spring.z);
             s.totals.contact_strain_energy += r.strain_energy;
@@ -165,9 +152,7 @@ StepReport ReferenceKernel::step(Scene &s, bool) {
     report.breaks = breaks_this_step_;
     report.motion = leapfrog_update(s.particles, s.gravity, s.dt);
     remove_broken_bonds(s);
-    s.advance_platens();
-    ++s.step;
-    s.time = static_cast<double>(s.step) * s.dt;
+    s.advance_clock();
     return report;
 }
 
@@ -193,9 +178,7 @@ PhaseTimes ReferenceKernel::profile_step(Scene &s) {
     leapfrog_update(s.particles, s.gravity, s.dt);
     const auto t6 = clock::now();
     remove_broken_bonds(s);
-    s.advance_platens();
-    ++s.step;
-    s.time = static_cast<double>(s.step) * s.dt;
+    s.advance_clock();
     const auto t7 = clock::now();
     t.zero = seconds(t0, t1);
     t.rebuild = seconds(t1, t2);

@@ -305,6 +305,18 @@ def test_paper_specimen_balance(binary, tmp):
         g = "analysis/gutenberg_richter/"
         b_lsq, b_mle, sigma = f[g + "b_lsq"][0], f[g + "b_mle"][0], f[g + "b_mle_shi_bolt_sigma"][0]
         check(0.5 < b_lsq < 5 and 0.5 < b_mle < 5 and 0 < sigma < 1, f"b: {b_lsq} {b_mle} +- {sigma}")
+        # both b values again from the events' magnitudes, by the stated rules
+        m = f["events/ae/magnitude"][()]
+        mc, dm = f[g + "mc"][0], f[g + "bin_width"][0]
+        top = m[m >= mc - dm / 2 - 1e-9]
+        b_aki = np.log10(np.e) / (top.mean() - (mc - dm / 2))
+        check(abs(b_mle - b_aki) <= 1e-9 * b_aki, f"b MLE {b_mle} != Aki-Utsu {b_aki} over M >= {mc}")
+        bins = f[g + "magnitude"][()]
+        lo, hi = f[g + "b_lsq_from"][0], f[g + "b_lsq_to"][0]
+        fit = bins[(bins >= lo - 1e-9) & (bins <= hi + 1e-9)]
+        n_above = np.array([np.sum(m >= c - dm / 2 - 1e-9) for c in fit])
+        b_fit = -np.polyfit(fit, np.log10(n_above), 1)[0]
+        check(abs(b_lsq - b_fit) <= 1e-6 * b_fit, f"b LSQ {b_lsq} != least squares {b_fit} over M {lo} to {hi}")
         print(f"paper specimen to 0.0072: {breaks} breaks, {count[-1]:.0f} events, b LSQ {b_lsq:.2f} MLE {b_mle:.2f} "
               f"+- {sigma:.2f}; platen work {work:.1f} J, residual {residual:.3f} J ({100 * residual / work:.3f} %)")
         check(abs(residual) < 0.01 * work, "energy-balance residual above 1 % of the platen work")
@@ -335,11 +347,23 @@ def test_determinism(binary, tmp):
         check(np.array_equal(a[k], b[k]), f"{k} differs between two identical 2-thread runs")
     n = len(a["events/breaks/time"])
     check(n > 0, "no breaks to compare")
-    # 1 thread sums forces in another order: round-off, which the breakage cascade may amplify
-    diff = max(float(np.max(np.abs(a[k] - c[k]))) / max(float(np.max(np.abs(a[k]))), 1e-300)
-               for k in a if k.startswith("observables") and len(a[k]) == len(c[k]))
+    # 1 thread sums forces in another order: round-off, which the breakage cascade may amplify once bonds
+    # break; up to the first break the two stay within round-off (stated bound 1e-9 of each series' scale)
+    first_break = min(a["events/breaks/time"].min(), c["events/breaks/time"].min())
+    diff = 0.0
+    for k in a:
+        if not (k.startswith("observables") and k.endswith("/value")):
+            continue
+        t = a[k.replace("/value", "/time")]
+        m = min(len(a[k]), len(c[k]))
+        before = t[:m] < first_break
+        scale = max(float(np.max(np.abs(a[k][:m][before]))) if before.any() else 0.0, 1e-300)
+        if before.any() and scale > 1e-300:
+            diff = max(diff, float(np.max(np.abs(a[k][:m][before] - c[k][:m][before]))) / scale)
+    check(diff < 1e-9, f"1 vs 2 threads differ by {diff:.2e} of a series before the first break")
     print(f"determinism: 2 x 2 threads bitwise identical ({len(a)} datasets, {n} breaks); "
-          f"1 vs 2 threads: largest relative difference {diff:.2e}, breaks {len(c['events/breaks/time'])} vs {n}")
+          f"1 vs 2 threads before the first break: largest relative difference {diff:.2e} (< 1e-9); "
+          f"breaks {len(c['events/breaks/time'])} vs {n} over the whole run")
 
 
 def test_deterministic_mode(binary, tmp):
@@ -375,10 +399,28 @@ def test_kaiser_cyclic(binary, tmp):
         check(abs(strain.max() - 0.0012) < 1e-5, f"end strain {strain.max()}")
         fr = f["analysis/felicity/ratio"][()]
         prev = f["analysis/felicity/previous_max_stress"][()]
+        on_leg = f["analysis/felicity/events_on_leg"][()]
         check(len(fr) == 2, f"{len(fr)} reloads")
         check(np.all(prev > 0) and prev[1] >= prev[0], "previous maxima")
-        check(f["analysis/felicity/events_on_leg"][1] > 0, "AE on the second reload")
-        print(f"cyclic: Felicity ratios {fr}, previous maxima {prev / 1e6} MPa")
+        check(on_leg[1] > 0, "AE on the second reload")
+        # the ratios again, from the stated rule: the stress at the 3rd event that starts on each reload
+        # leg over the largest stress sampled before the leg
+        t = f["observables/strain/time"][()]
+        starts = np.sort(f["events/ae/start_time"][()])
+        expected = []
+        legs = [k for k in range(len(t)) if cycle[k] >= 1 and loading[k] > 0 and (k == 0 or cycle[k - 1] != cycle[k]
+                                                                              or loading[k - 1] < 0)]
+        for k in legs:
+            end = k
+            while end + 1 < len(t) and cycle[end + 1] == cycle[k] and loading[end + 1] > 0:
+                end += 1
+            t_end = t[end + 1] if end + 1 < len(t) else t[end]
+            leg = starts[(starts >= t[k]) & (starts <= t_end)]
+            expected.append(np.interp(leg[2], t, stress) / stress[:k].max() if len(leg) >= 3 else 0.0)
+        check(np.allclose(fr, expected, rtol=1e-9, atol=0), f"Felicity ratios {fr}, by the rule {expected}")
+        check(np.all((fr > 0.3) & (fr < 1.5)), f"Felicity ratios {fr} outside 0.3-1.5")
+        print(f"cyclic: Felicity ratios {fr} (= the rule recomputed), previous maxima {prev / 1e6} MPa, "
+              f"events on the reload legs {on_leg}")
 
 
 SNAPSHOT_SERIES = {"particles/specimen/position": ("m", 3), "particles/specimen/velocity": ("m/s", 3),

@@ -1,5 +1,5 @@
 foreach(target fuzz_case_config fuzz_particle_csv fuzz_catalogue_csv fuzz_checkpoint)
   add_executable(${target} ${target}.cpp)
-  target_link_libraries(${target} PRIVATE aedem_io)
+  target_link_libraries(${target} PRIVATE aedem_app)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -5,8 +5,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
     const std::string path = aedem::fuzz::write_input("case.toml", data, size);
     aedem::fuzz::expect_clean_errors([&] {
-        const aedem::CaseConfig c = aedem::CaseConfig::load(path, {"output.interval_steps=10"});
-        (void)c.resolved_toml();
+        const aedem::CaseSpec c = aedem::CaseSpec::load(path, {"output.interval_steps=10"});
+        (void)c.config().resolved_toml();
     });
     return 0;
 }

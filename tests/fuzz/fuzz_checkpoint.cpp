@@ -7,7 +7,7 @@
 // libhdf5's parser, not ours.
 #include "fuzz_common.hpp"
 #include "io/checkpoint.hpp"
-#include "io/scene_builder.hpp"
+#include "app/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 
 #include <cmath>
@@ -22,7 +22,7 @@ using namespace aedem;
 struct Template {
     std::string path;
     std::vector<std::string> datasets;
-    CaseConfig config;
+    CaseSpec config;
 };
 
 const Template &make_template() {
@@ -38,7 +38,7 @@ const Template &make_template() {
             c << "[specimen]\nsource = \"csv\"\ncsv = \"chain.csv\"\n[bonds]\nsource = \"contacts\"\n"
                  "[platens]\nenabled = false\n[loading]\nend_time = 1e-3\n[integration]\ndt = 5e-8\n";
         }
-        Template out{dir + "/template_checkpoint.h5", {}, CaseConfig::load(dir + "/chain.toml")};
+        Template out{dir + "/template_checkpoint.h5", {}, CaseSpec::load(dir + "/chain.toml")};
         BuiltScene b = build_scene(out.config);
         auto kernel = fast::make_fast_kernel(b.scene);
         for (int k = 0; k < 300; ++k) kernel->step(b.scene, k % 50 == 0);

@@ -3,7 +3,7 @@
 // input to a file there, and the rule that only aedem's documented error
 // types may escape (the CLI turns exactly those into exit code 1 or 5; any
 // other exception, a crash or a sanitizer report is a finding).
-#include "io/case_config.hpp"
+#include "io/case_spec.hpp"
 #include "io/csv_reader.hpp"
 #include "io/h5_writer.hpp"
 

@@ -1,7 +1,7 @@
 // libFuzzer target: a particle CSV (x,y,z,radius[,motion,v...,w...]) read into
 // a scene with bonds from contacts, as `specimen.source = "csv"` does.
 #include "fuzz_common.hpp"
-#include "io/scene_builder.hpp"
+#include "app/scene_builder.hpp"
 
 #include <fstream>
 
@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     }();
     fuzz::write_input("particles.csv", data, size);
     fuzz::expect_clean_errors([&] {
-        const CaseConfig c = CaseConfig::load(case_path);
+        const CaseSpec c = CaseSpec::load(case_path);
         const BuiltScene b = build_scene(c);
         (void)b;
     });

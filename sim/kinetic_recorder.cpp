@@ -1,4 +1,4 @@
-#include "core/ae/kinetic_recorder.hpp"
+#include "sim/kinetic_recorder.hpp"
 
 #include <algorithm>
 #include <cmath>

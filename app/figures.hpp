@@ -1,5 +1,5 @@
 #pragma once
-// `aedem plot OUT`: the figures of a run, drawn by io/python/plot.py with
+// `aedem plot OUT`: the figures of a run, drawn by tools/plot.py with
 // Debian's Python 3 (h5py, numpy, matplotlib) into OUT/figures/.
 #include <string>
 
@@ -8,7 +8,7 @@ namespace aedem {
 // Runs the plotting script on `folder`; returns its exit status (127 when
 // Python cannot be started). `only`: figure names, empty for all.
 int plot_figures(const std::string &folder, const std::string &only = "");
-// `aedem study STUDY.toml`: io/python/study.py with this binary (error against run time).
+// `aedem study STUDY.toml`: tools/study.py with this binary (error against run time).
 int run_study(const std::string &study, const std::string &out_dir);
 
 } // namespace aedem

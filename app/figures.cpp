@@ -1,4 +1,4 @@
-#include "io/figures.hpp"
+#include "app/figures.hpp"
 
 #include <fmt/format.h>
 

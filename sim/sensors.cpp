@@ -1,4 +1,4 @@
-#include "core/sensors.hpp"
+#include "sim/sensors.hpp"
 
 #include <algorithm>
 #include <limits>

@@ -1,5 +1,5 @@
 #pragma once
-// The energy budget of a run (paper Fig. 7, SPEC 6): what went in (initial
+// The energy budget of a run (paper Fig. 7, model.md §6): what went in (initial
 // kinetic and stored energy, platen work, gravity and driven particles),
 // what is held (kinetic and stored), what was lost (dashpots, friction, damage
 // growth, the strain energy of breaking bonds), and the residual, which

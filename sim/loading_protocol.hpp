@@ -1,5 +1,5 @@
 #pragma once
-// Loading protocols (SPEC 5): monotonic compression, or load-unload-reload
+// Loading protocols (model.md §5): monotonic compression, or load-unload-reload
 // cycles to given strain or stress levels, as laboratories do to see the
 // Kaiser effect. The controller is asked before every step what the top
 // platen's downward speed is; it only reads the measured strain and stress.

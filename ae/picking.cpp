@@ -1,4 +1,4 @@
-#include "core/ae/picking.hpp"
+#include "ae/picking.hpp"
 
 #include <algorithm>
 #include <cmath>

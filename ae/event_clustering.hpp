@@ -1,5 +1,5 @@
 #pragma once
-// AE events from bond breaks (SPEC 6): two breaks belong to the same event
+// AE events from bond breaks (model.md §6): two breaks belong to the same event
 // when they are within Lc in space and Tc in time; events are the connected
 // components of that relation. Time-sorted sweep with a spatial hash of the
 // breaks still inside the time window: O(B log B) for the sort plus the
@@ -47,8 +47,5 @@ struct EventCatalog {
 };
 
 EventCatalog cluster_breaks(const BreakCatalog &breaks, const ClusteringParams &params);
-
-// O(B^2) oracle for tests.
-EventCatalog cluster_breaks_brute_force(const BreakCatalog &breaks, const ClusteringParams &params);
 
 } // namespace aedem::ae

@@ -1,4 +1,4 @@
-#include "core/ae/gutenberg_richter.hpp"
+#include "ae/gutenberg_richter.hpp"
 
 #include "core/random.hpp"
 

@@ -1,4 +1,4 @@
-#include "core/loading_protocol.hpp"
+#include "sim/loading_protocol.hpp"
 
 #include <algorithm>
 

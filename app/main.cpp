@@ -1,8 +1,8 @@
 // aedem command line: run, validate, keys.
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
-#include "io/figures.hpp"
-#include "io/run_driver.hpp"
+#include "app/figures.hpp"
+#include "app/run_driver.hpp"
 
 #include <CLI/CLI.hpp>
 #include <omp.h>

@@ -1,4 +1,4 @@
-#include "core/measurements.hpp"
+#include "sim/measurements.hpp"
 
 #include <algorithm>
 

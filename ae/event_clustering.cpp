@@ -1,4 +1,4 @@
-#include "core/ae/event_clustering.hpp"
+#include "ae/event_clustering.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -143,14 +143,6 @@ EventCatalog cluster_breaks(const BreakCatalog &c, const ClusteringParams &p) {
         own->items.push_back(k);
     }
     return collect(c, order, uf);
-}
-
-EventCatalog cluster_breaks_brute_force(const BreakCatalog &c, const ClusteringParams &p) {
-    UnionFind uf(c.size());
-    for (std::size_t a = 0; a < c.size(); ++a)
-        for (std::size_t b = a + 1; b < c.size(); ++b)
-            if (linked(c, a, b, p)) uf.unite(a, b);
-    return collect(c, time_order(c), uf);
 }
 
 } // namespace aedem::ae

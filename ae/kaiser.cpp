@@ -1,4 +1,4 @@
-#include "core/ae/kaiser.hpp"
+#include "ae/kaiser.hpp"
 
 #include <algorithm>
 #include <numeric>

@@ -1,11 +1,11 @@
 #pragma once
 // Case file -> Scene: the specimen (generated or from CSV), bonds, platens,
 // material and loading, with every semantic error located in the case file.
-#include "core/loading_protocol.hpp"
-#include "core/measurements.hpp"
+#include "sim/loading_protocol.hpp"
+#include "sim/measurements.hpp"
 #include "core/scene.hpp"
 #include "core/specimen_generator.hpp"
-#include "io/case_config.hpp"
+#include "io/case_spec.hpp"
 
 #include <array>
 
@@ -28,6 +28,6 @@ struct BuiltScene {
     std::uint64_t seed = 0;
 };
 
-BuiltScene build_scene(const CaseConfig &config);
+BuiltScene build_scene(const CaseSpec &spec);
 
 } // namespace aedem

@@ -1,5 +1,5 @@
 #pragma once
-// Macroscopic measurements of a loading test (SPEC 5): strain from the platen
+// Macroscopic measurements of a loading test (model.md §5): strain from the platen
 // approach, axial stress from each platen's force over the initial area.
 #include "core/scene.hpp"
 

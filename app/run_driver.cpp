@@ -1,17 +1,18 @@
-#include "io/run_driver.hpp"
+#include "app/run_driver.hpp"
 
 #include "core/critical_timestep.hpp"
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
 #include "io/checkpoint.hpp"
-#include "io/figures.hpp"
+#include "app/figures.hpp"
 #include "io/sha256.hpp"
 #include "io/xdmf_writer.hpp"
-#include "io/case_config.hpp"
+#include "sim/simulation.hpp"
+#include "io/case_spec.hpp"
 #include "io/csv_reader.hpp"
-#include "io/progress.hpp"
+#include "app/progress.hpp"
 #include "io/results_file.hpp"
-#include "io/scene_builder.hpp"
+#include "app/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 
@@ -25,41 +26,26 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 namespace aedem {
 
 namespace {
 
-// Set by SIGINT/SIGTERM; the loop finishes the step, flushes and stops.
-std::atomic<bool> stop_requested{false};
-extern "C" void on_stop_signal(int) { stop_requested.store(true); }
-
-// A particle moving more than this fraction of its radius in one step means
-// the integration has left its stability region (contacts would be skipped).
-constexpr double max_step_over_radius = 0.05;
-
 struct Prepared {
-    CaseConfig config;
+    CaseSpec spec;
     BuiltScene built;
     TimestepEstimate estimate;
     double dt_limit = 0.0;
 };
 
 Prepared prepare(const RunOptions &o) {
-    Prepared p{CaseConfig::load(o.case_path, o.sets), {}, {}, 0.0};
-    const CaseConfig &cfg = p.config;
-    // checked before the (possibly long) scene build
-    if (!(cfg.real("sensors.detrigger_ratio") < cfg.real("sensors.trigger_ratio")))
-        throw CaseError(fmt::format("{}: must be below sensors.trigger_ratio ({}), or the picker never re-arms",
-                                    cfg.locate("sensors.detrigger_ratio"), cfg.real("sensors.trigger_ratio")));
-    if (cfg.text("integration.precision") != "double" && cfg.text("integration.kernel") == "reference")
-        throw CaseError(fmt::format("{}: the reference kernel is the double-precision oracle; \"{}\" needs "
-                                    "integration.kernel = \"fast\"",
-                                    cfg.locate("integration.precision"), cfg.text("integration.precision")));
-    p.built = build_scene(p.config);
+    // every value checked when bound, before the (possibly long) scene build
+    Prepared p{CaseSpec::load(o.case_path, o.sets), {}, {}, 0.0};
+    p.built = build_scene(p.spec);
     p.estimate = estimate_critical_timestep(p.built.scene);
-    p.dt_limit = p.config.real("integration.dt_safety") * p.estimate.dt_critical;
-    const double ratio = p.config.real("integration.dt_ratio");
+    p.dt_limit = p.spec.integration.dt_safety * p.estimate.dt_critical;
+    const double ratio = p.spec.integration.dt_ratio;
     if (ratio > 0.0) {
         BuiltScene &b = p.built;
         b.scene.dt = ratio * p.estimate.dt_critical;
@@ -70,7 +56,7 @@ Prepared prepare(const RunOptions &o) {
 
 void print_derived(const Prepared &p) {
     const BuiltScene &b = p.built;
-    fmt::print("case            {}\n", p.config.path());
+    fmt::print("case            {}\n", p.spec.config().path());
     fmt::print("particles       {}\n", b.scene.particles.size());
     fmt::print("bonds           {}\n", b.scene.bonds.size());
     fmt::print("mean diameter   {:.6g} m\n", b.mean_diameter);
@@ -93,11 +79,11 @@ void print_derived(const Prepared &p) {
     fmt::print("end             t = {:.6g} s, {} steps\n", b.end_time, b.steps_to_end);
 }
 
-std::string output_folder(const RunOptions &o, const CaseConfig &cfg) {
+std::string output_folder(const RunOptions &o, const CaseSpec &spec) {
     namespace fs = std::filesystem;
     if (o.out_dir.empty()) {
-        fs::create_directories(fs::path("out") / cfg.name());
-        return (fs::path("out") / cfg.name()).string();
+        fs::create_directories(fs::path("out") / spec.case_.name);
+        return (fs::path("out") / spec.case_.name).string();
     }
     const fs::path out(o.out_dir);
     const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
@@ -121,21 +107,19 @@ void check_writable(const std::string &folder) {
 
 RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     RunMetadata m;
-    m.case_path = p.config.path();
-    m.case_text = p.config.case_text();
+    m.case_path = p.spec.config().path();
+    m.case_text = p.spec.config().case_text();
     m.case_sha256 = sha256_hex(m.case_text);
-    m.resolved_config = p.config.resolved_toml();
+    m.resolved_config = p.spec.config().resolved_toml();
     m.version = version_string;
     m.argv = o.argv;
-    m.kernel = p.config.text("integration.kernel");
-    if (m.kernel == "fast" && p.config.text("integration.precision") == "mixed") m.kernel = "fast (mixed precision)";
     m.seed = p.built.seed;
     m.threads = o.threads;
     const BuiltScene &b = p.built;
     m.derived["particle_count"] = {static_cast<double>(b.scene.particles.size()), "1"};
     m.derived["bond_count"] = {static_cast<double>(b.scene.bonds.size()), "1"};
     m.derived["mean_diameter"] = {b.mean_diameter, "m"};
-    m.derived["density"] = {p.config.real("specimen.density"), "kg/m^3"};
+    m.derived["density"] = {p.spec.specimen.density, "kg/m^3"};
     m.derived["mean_coordination"] = {b.mean_coordination, "1"};
     m.derived["bond_fabric_min_eigenvalue"] = {b.fabric[0], "1"};
     m.derived["bond_fabric_max_eigenvalue"] = {b.fabric[2], "1"};
@@ -163,172 +147,134 @@ double rest_energy(const ParticleStore &p) {
     return e;
 }
 
-// Energy cannot be created: the stored and kinetic energy may not exceed what
-// was there at the start plus the work put in (platens, gravity, driven
-// particles). An unstable step size creates energy, often by snapping bonds
-// before any particle moves far, so this catches what the displacement test misses.
-bool energy_created(const EnergyLedger &e, const Scene &s, double kinetic) {
-    return !(EnergyLedger::held(s, kinetic) <= 2.0 * std::max(e.input(s), 0.0) + 1e-15);
-}
-
-// Everything the loop writes to, and when.
-struct Outputs {
-    ResultsFile &results;
-    std::string folder;
-    std::vector<double> snapshot_strains; // ascending
-    bool xdmf = true;
-    std::int64_t checkpoint_steps = 0;    // 0: by steps never
-    double checkpoint_seconds = 0.0;      // 0: by time never
-    CheckpointIdentity identity;
-    double wall_before = 0.0;             // wall time of the run before a resume
-};
-
 std::string checkpoint_path(const std::string &folder) { return folder + "/checkpoint.h5"; }
 
 // The kinetic-magnitude recorder's radius and window (see the case keys).
 ae::KineticSettings kinetic_settings(const Prepared &p) {
-    const CaseConfig &cfg = p.config;
+    const CaseSpec::Ae &a = p.spec.ae;
     const Scene &s = p.built.scene;
     ae::KineticSettings k;
-    k.interval_steps = cfg.integer("ae.kinetic_interval_steps");
-    k.radius = cfg.real("ae.kinetic_radius") > 0.0   ? cfg.real("ae.kinetic_radius")
-               : cfg.real("ae.length_window") > 0.0 ? cfg.real("ae.length_window")
-                                                     : p.built.mean_diameter;
-    if (cfg.real("ae.kinetic_window") > 0.0 || cfg.real("ae.time_window") > 0.0) {
-        k.window = cfg.real("ae.kinetic_window") > 0.0 ? cfg.real("ae.kinetic_window") : cfg.real("ae.time_window");
+    k.interval_steps = a.kinetic_interval_steps;
+    k.radius = a.kinetic_radius > 0.0   ? a.kinetic_radius
+               : a.length_window > 0.0 ? a.length_window
+                                        : p.built.mean_diameter;
+    if (a.kinetic_window > 0.0 || a.time_window > 0.0) {
+        k.window = a.kinetic_window > 0.0 ? a.kinetic_window : a.time_window;
     } else {
         // the modulus is measured only after the run: the contact modulus E0 bounds it from above
         const ParticleStore &ps = s.particles;
-        const double density = ps.size() ? ps.mass[0] / (4.0 / 3.0 * 3.14159265358979323846 * std::pow(ps.radius[0], 3)) : 1.0;
+        const double density = ps.size() ? ps.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[0], 3)) : 1.0;
         const double solid = p.built.generated ? p.built.generator.solid_fraction : 1.0;
-        const double g = s.material.youngs_modulus / (2.0 * (1.0 + cfg.real("ae.poisson_ratio")));
+        const double g = s.material.youngs_modulus / (2.0 * (1.0 + a.poisson_ratio));
         k.window = k.radius / (0.5 * std::sqrt(g / (density * solid)));
     }
     return k;
 }
 
-int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel, DriverState &state) {
-    Scene &s = p.built.scene;
-    ResultsFile &results = out.results;
-    const LoadFrame &frame = p.built.frame;
-    const std::int64_t total = p.built.steps_to_end;
-    const std::int64_t interval = p.config.integer("output.interval_steps");
-    Progress progress(total, p.config.real("output.progress_seconds"));
-    EnergyLedger &energy = state.energy;
-    const bool budget = results.content().energy_budget;
-    SensorRecorder sensors(results.content().sensors);
-    std::unique_ptr<ae::KineticRecorder> kinetic;
-    if (results.content().kinetic_magnitude) {
-        kinetic = std::make_unique<ae::KineticRecorder>(kinetic_settings(p));
-        if (!state.recorder.reals.empty()) kinetic->restore(state.recorder.reals, state.recorder.indices);
+LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
+    LoopSettings l;
+    l.total_steps = p.built.steps_to_end;
+    l.sample_interval = p.spec.output.interval_steps;
+    l.energy_budget = content.energy_budget;
+    if (p.built.cyclic) l.cycles = p.built.cycles;
+    l.snapshot_strains = p.spec.output.snapshot_strains;
+    l.sensors = content.sensors;
+    l.sensor_interval = p.spec.sensors.interval_steps;
+    if (content.kinetic_magnitude) l.kinetic = kinetic_settings(p);
+    return l;
+}
+
+// The loop's outputs: results.h5 (with the XDMF sidecar), checkpoints, the
+// progress line and the stop signal.
+class RunOutputs final : public LoopObserver {
+  public:
+    struct Schedule {
+        bool xdmf = true;
+        std::int64_t checkpoint_steps = 0; // 0: by steps never
+        double checkpoint_seconds = 0.0;   // 0: by time never
+    };
+    RunOutputs(ResultsFile &results, std::string folder, Schedule schedule, CheckpointIdentity identity,
+               double wall_before, DriverState &state, Progress &progress)
+        : results_(results), folder_(std::move(folder)), schedule_(schedule), identity_(std::move(identity)),
+          wall_before_(wall_before), state_(state), progress_(progress) {}
+
+    void sample(const Scene &s, const Observables &obs) override {
+        results_.append(obs);
+        results_.append_breaks(s.breaks);
+        results_.flush();
     }
-    const std::int64_t sensor_interval = p.config.integer("sensors.interval_steps");
-    std::vector<double> sensor_row;
-    LoadController controller(p.built.cycles);
-    controller.restore(state.controller);
-    const bool cyclic = p.built.cyclic;
-    const auto start = std::chrono::steady_clock::now();
-    auto last_checkpoint = start;
-    const auto sample = [&](const StepReport &r, std::int64_t step) {
-        kernel.sync_contacts(s);
-        Observables obs = measure(s, frame, r.motion.kinetic_energy, step);
-        if (budget) {
-            obs.viscous_loss = energy.viscous;
-            obs.friction_loss = energy.friction;
-            obs.damage_loss = energy.damage;
-            obs.broken_bond_energy = energy.broken;
-            obs.energy_residual = energy.residual(s, r.motion.kinetic_energy);
-        }
-        obs.cycle = controller.cycle();
-        obs.loading = cyclic && controller.unloading() ? -1.0 : 1.0;
-        results.append(obs);
-        results.append_breaks(s.breaks);
-        results.flush();
-    };
-    const auto checkpoint = [&] {
-        kernel.sync_contacts(s);
-        results.append_breaks(s.breaks);
-        results.flush();
-        state.controller = controller.state();
-        state.recorder = KernelState{};
-        if (kinetic) kinetic->save(state.recorder.reals, state.recorder.indices);
-        state.columns = results.sizes();
-        Checkpoint c{out.identity, state, kernel.save_state()};
+    void sensors(std::int64_t step, double time, const std::vector<double> &row) override {
+        results_.append_sensors(step, time, row);
+    }
+    void kinetic(const std::vector<ae::KineticResult> &done) override { results_.append_kinetic(done); }
+    void snapshot(const Scene &s, double strain) override {
+        results_.append_snapshot(s, strain);
+        if (schedule_.xdmf) write_xdmf(folder_ + "/results.xdmf", "results.h5", results_);
+        results_.flush();
+    }
+    void progress(std::int64_t step, double strain) override { progress_.update(step, strain); }
+    bool stop_requested() override { return stop_requested_flag.load(); }
+    bool checkpoints_scheduled() const override {
+        return schedule_.checkpoint_steps > 0 || schedule_.checkpoint_seconds > 0.0;
+    }
+    bool checkpoint_due(std::int64_t step) override {
+        const bool by_steps = schedule_.checkpoint_steps > 0 && step % schedule_.checkpoint_steps == 0;
+        const bool by_time = schedule_.checkpoint_seconds > 0.0 &&
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
+                                 schedule_.checkpoint_seconds;
+        return by_steps || by_time;
+    }
+    void checkpoint(const Scene &s, const Kernel &kernel, const LoopState &) override {
+        // `state_` is the loop's state: the loop has just filled it
+        results_.append_breaks(s.breaks);
+        results_.flush();
+        state_.columns = results_.sizes();
+        Checkpoint c{identity_, state_, kernel.save_state()};
         c.identity.wall_seconds =
-            out.wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        write_checkpoint(checkpoint_path(out.folder), s, c);
-        last_checkpoint = std::chrono::steady_clock::now();
-    };
-    const auto snapshot_due = [&] {
-        return state.next_snapshot < out.snapshot_strains.size() &&
-               platen_strain(s, frame) >= out.snapshot_strains[state.next_snapshot];
-    };
-    // A run killed before its first timed checkpoint can still be resumed.
-    if (s.step == 0 && (out.checkpoint_steps > 0 || out.checkpoint_seconds > 0.0)) checkpoint();
-    // A cyclic protocol decides when the test ends; `total` is then only an
-    // estimate for the progress line, and a bound of 20 x it stops a runaway.
-    while (cyclic ? !controller.done() && s.step < 20 * total : s.step < total) {
-        // Step k evaluates forces at step k; energies are summed only when
-        // step k is sampled (and audited then).
-        const std::int64_t k = s.step;
-        const bool sampled = k % interval == 0 || k == total - 1;
-        if (cyclic) {
-            const double stress = 0.5 * (platen_stress(s, frame, frame.top) + platen_stress(s, frame, frame.bottom));
-            s.platens[static_cast<std::size_t>(frame.top)].velocity = Vec3d{0, 0, -controller.speed(platen_strain(s, frame), stress)};
-            if (controller.done()) break;
-        }
-        const std::size_t breaks_before = s.breaks.size();
-        const StepReport r = kernel.step(s, sampled);
-        if (k == 0) energy.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
-        energy.external += r.motion.external_work;
-        if (budget) energy.add_losses(s, breaks_before);
-        const bool moved_too_far = r.motion.max_step_over_radius > max_step_over_radius;
-        const bool created = sampled && energy_created(energy, s, r.motion.kinetic_energy);
-        if (!r.motion.finite || moved_too_far || created) {
-            const std::string cause =
-                !r.motion.finite ? "non-finite velocity"
-                : moved_too_far  ? fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius)
-                                 : fmt::format("the energy grew to {:.4g} J, more than twice the {:.4g} J put in",
-                                               EnergyLedger::held(s, r.motion.kinetic_energy), energy.input(s));
-            const std::string why = fmt::format(
-                "numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s{}",
-                k, static_cast<double>(k) * s.dt, cause, s.dt, p.estimate.dt_critical,
-                o.force ? " (dt forced with --force)" : "");
-            fmt::print(stderr, "\naedem: {}. Stopped; results.h5 holds everything up to the last sample.\n", why);
-            results.set_status("stopped: " + why);
-            results.flush();
-            return exit_instability;
-        }
-        if (sampled) sample(r, k);
-        if (kinetic) results.append_kinetic(kinetic->update(s, breaks_before));
-        if (sensors.size() > 0 && s.step % sensor_interval == 0) {
-            sensors.record(s.particles, sensor_row);
-            results.append_sensors(s.step, s.time, sensor_row);
-        }
-        if (snapshot_due()) {
-            kernel.sync_contacts(s);
-            results.append_snapshot(s, platen_strain(s, frame));
-            ++state.next_snapshot;
-            if (out.xdmf) write_xdmf(out.folder + "/results.xdmf", "results.h5", results);
-            results.flush();
-        }
-        progress.update(s.step, platen_strain(s, frame));
-        if (stop_requested.load()) {
-            checkpoint();
-            results.set_status(fmt::format("interrupted at step {}", s.step));
-            results.flush();
-            fmt::print(stderr, "\naedem: interrupted at step {}; checkpoint written, continue with: aedem resume {}\n",
-                       s.step, out.folder);
-            return exit_interrupted;
-        }
-        const bool by_steps = out.checkpoint_steps > 0 && s.step % out.checkpoint_steps == 0;
-        const bool by_time = out.checkpoint_seconds > 0.0 &&
-                             std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
-                                 out.checkpoint_seconds;
-        if (by_steps || by_time) checkpoint();
+            wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        write_checkpoint(checkpoint_path(folder_), s, c);
+        last_checkpoint_ = std::chrono::steady_clock::now();
+    }
+
+    // Set by SIGINT/SIGTERM; the loop finishes the step, writes a checkpoint and stops.
+    static inline std::atomic<bool> stop_requested_flag{false};
+
+  private:
+    ResultsFile &results_;
+    std::string folder_;
+    Schedule schedule_;
+    CheckpointIdentity identity_;
+    double wall_before_;
+    DriverState &state_;
+    Progress &progress_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_checkpoint_ = start_;
+};
+
+extern "C" void on_stop_signal(int) { RunOutputs::stop_requested_flag.store(true); }
+
+int stepping_loop(Prepared &p, RunOutputs &out, ResultsFile &results, const RunOptions &o, Kernel &kernel,
+                  DriverState &state, Progress &progress, const std::string &folder) {
+    Scene &s = p.built.scene;
+    const LoadFrame &frame = p.built.frame;
+    const LoopOutcome end = run_loop(s, kernel, frame, loop_settings(p, results.content()), p.estimate.dt_critical,
+                                     state, out);
+    switch (end.end) {
+    case LoopEnd::instability: {
+        const std::string why = end.why + (o.force ? " (dt forced with --force)" : "");
+        fmt::print(stderr, "\naedem: {}. Stopped; results.h5 holds everything up to the last sample.\n", why);
+        results.set_status("stopped: " + why);
+        results.flush();
+        return exit_instability;
+    }
+    case LoopEnd::interrupted:
+        results.set_status(fmt::format("interrupted at step {}", s.step));
+        results.flush();
+        fmt::print(stderr, "\naedem: interrupted at step {}; checkpoint written, continue with: aedem resume {}\n",
+                   s.step, folder);
+        return exit_interrupted;
+    case LoopEnd::completed: break;
     }
     progress.finish(s.step, platen_strain(s, frame));
-    if (kinetic) results.append_kinetic(kinetic->finish()); // watches cut short by the end of the test
     results.append_breaks(s.breaks);
     results.set_status("completed");
     results.flush();
@@ -337,15 +283,16 @@ int stepping_loop(Prepared &p, Outputs &out, const RunOptions &o, Kernel &kernel
 
 // The kernel the case asks for; resuming, specialised as the saved one was
 // (a scene whose bonds have all broken still continues on the bonded variant).
-std::unique_ptr<Kernel> make_kernel(const CaseConfig &cfg, Scene &s, const KernelState *saved = nullptr) {
-    if (cfg.text("integration.kernel") == "reference") return std::make_unique<reference::ReferenceKernel>();
+std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved = nullptr) {
+    const CaseSpec::Integration &i = spec.integration;
+    if (i.kernel == CaseSpec::Integration::Kernel::reference) return std::make_unique<reference::ReferenceKernel>();
     fast::FastOptions options;
-    options.skin_ratio = cfg.real("integration.verlet_skin_ratio");
-    options.reorder = cfg.boolean("integration.morton_reorder");
-    options.deterministic = cfg.boolean("integration.deterministic");
-    options.chunks = static_cast<int>(cfg.integer("integration.deterministic_chunks"));
-    options.energy_budget = cfg.boolean("output.energy_budget");
-    options.mixed_precision = cfg.text("integration.precision") == "mixed";
+    options.skin_ratio = i.verlet_skin_ratio;
+    options.reorder = i.morton_reorder;
+    options.deterministic = i.deterministic;
+    options.chunks = i.deterministic_chunks;
+    options.energy_budget = spec.output.energy_budget;
+    options.mixed_precision = i.precision == CaseSpec::Integration::Precision::mixed;
     if (saved && saved->indices.count("features") && saved->indices.at("features").size() == 4) {
         const std::vector<std::uint32_t> &f = saved->indices.at("features");
         return fast::make_fast_kernel(s, fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0}, options);
@@ -376,7 +323,8 @@ template <class F> int guarded(F &&f) {
 
 } // namespace
 
-AnalysisSettings analysis_settings(const CaseConfig &cfg);
+
+AnalysisSettings analysis_settings(const CaseSpec &spec);
 
 int validate_case(const RunOptions &o) {
     return guarded([&] {
@@ -384,7 +332,7 @@ int validate_case(const RunOptions &o) {
         print_derived(p);
         if (p.built.scene.dt > p.dt_limit) {
             fmt::print(stderr, "aedem: error: {}: dt = {:.4g} s is above the stable limit {:.4g} s\n",
-                       p.config.locate("integration.dt"), p.built.scene.dt, p.dt_limit);
+                       p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit);
             return static_cast<int>(exit_bad_input);
         }
         return static_cast<int>(exit_ok);
@@ -410,45 +358,39 @@ std::vector<std::string> split_lines(const std::string &text) {
     return out;
 }
 
-OutputContent output_content(const CaseConfig &cfg, const Scene &scene) {
+OutputContent output_content(const CaseSpec &spec, const Scene &scene) {
     OutputContent c;
-    c.sensors = choose_sensors(scene.particles, static_cast<std::size_t>(cfg.integer("sensors.count")));
-    c.kinetic_magnitude = cfg.boolean("ae.kinetic_magnitude");
-    c.picker = ae::PickerSettings{static_cast<int>(cfg.integer("sensors.sta_samples")),
-                                  static_cast<int>(cfg.integer("sensors.lta_samples")), cfg.real("sensors.trigger_ratio"),
-                                  cfg.real("sensors.detrigger_ratio")};
-    c.enabled = !cfg.reals("output.snapshot_strains").empty();
-    c.bonds = cfg.boolean("output.snapshot_bonds");
-    c.contacts = cfg.boolean("output.snapshot_contacts");
-    c.energy_budget = cfg.boolean("output.energy_budget");
+    const CaseSpec::Sensors &sn = spec.sensors;
+    c.sensors = choose_sensors(scene.particles, sn.count);
+    c.kinetic_magnitude = spec.ae.kinetic_magnitude;
+    c.picker = ae::PickerSettings{sn.sta_samples, sn.lta_samples, sn.trigger_ratio, sn.detrigger_ratio};
+    c.enabled = !spec.output.snapshot_strains.empty();
+    c.bonds = spec.output.snapshot_bonds;
+    c.contacts = spec.output.snapshot_contacts;
+    c.energy_budget = spec.output.energy_budget;
     return c;
-}
-
-std::vector<double> snapshot_strains(const CaseConfig &cfg) {
-    std::vector<double> v = cfg.reals("output.snapshot_strains");
-    std::sort(v.begin(), v.end());
-    return v;
 }
 
 // The loop with its outputs, and what happens after it (both run and resume).
 int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kernel &kernel, DriverState &state,
                    const std::string &folder, CheckpointIdentity identity, double wall_before) {
-    Outputs out{results, folder, snapshot_strains(p.config), p.config.boolean("output.xdmf"),
-                p.config.integer("output.checkpoint_interval_steps"), 60.0 * p.config.real("output.checkpoint_minutes"),
-                std::move(identity), wall_before};
+    const CaseSpec::Output &o_spec = p.spec.output;
+    const RunOutputs::Schedule schedule{o_spec.xdmf, o_spec.checkpoint_interval_steps, 60.0 * o_spec.checkpoint_minutes};
+    Progress progress(p.built.steps_to_end, o_spec.progress_seconds);
+    RunOutputs out(results, folder, schedule, std::move(identity), wall_before, state, progress);
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
     Scene &s = p.built.scene;
     const std::int64_t first = s.step;
     const auto start = std::chrono::steady_clock::now();
-    const int code = stepping_loop(p, out, o, kernel, state);
+    const int code = stepping_loop(p, out, results, o, kernel, state, progress, folder);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::int64_t steps = s.step - first;
     fmt::print("wall time       {:.2f} s ({:.1f} us per step over {} steps){}, {} breaks\n", wall,
                steps ? 1e6 * wall / static_cast<double>(steps) : 0.0, steps,
                wall_before > 0.0 ? fmt::format(", {:.2f} s before the resume", wall_before) : std::string(), s.breaks.size());
     results.file().write_array("/parameters/wall_seconds_" + std::to_string(first), std::vector<double>{wall}, "s");
-    if (out.xdmf && results.content().enabled) write_xdmf(folder + "/results.xdmf", "results.h5", results);
+    if (o_spec.xdmf && results.content().enabled) write_xdmf(folder + "/results.xdmf", "results.h5", results);
     results.flush();
     return code;
 }
@@ -457,9 +399,9 @@ int after_run(const Prepared &p, const std::string &folder, int code) {
     if (code != exit_ok) return code;
     // A finished run has nothing to resume: a stale checkpoint would only mislead.
     std::filesystem::remove(checkpoint_path(folder));
-    if (p.config.boolean("output.ae_analysis")) print_summary(analyze_results_file(folder + "/results.h5", analysis_settings(p.config)));
+    if (p.spec.output.ae_analysis) print_summary(analyze_results_file(folder + "/results.h5", analysis_settings(p.spec)));
     // A run whose figures failed still has its results: say so, keep exit 0.
-    if (p.config.boolean("output.figures") && plot_figures(folder) != 0)
+    if (p.spec.output.figures && plot_figures(folder) != 0)
         fmt::print(stderr, "aedem: warning: the figures could not be drawn; results.h5 is complete (retry: aedem plot {})\n", folder);
     return code;
 }
@@ -473,12 +415,12 @@ int run_case(const RunOptions &o) {
             const std::string msg = fmt::format(
                 "{}: dt = {:.4g} s is above the stable limit {:.4g} s (dt_safety {} x critical step {:.4g} s); "
                 "lower integration.dt or pass --force to run anyway",
-                p.config.locate("integration.dt"), p.built.scene.dt, p.dt_limit,
-                p.config.real("integration.dt_safety"), p.estimate.dt_critical);
+                p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit,
+                p.spec.integration.dt_safety, p.estimate.dt_critical);
             if (!o.force) throw CaseError(msg);
             fmt::print(stderr, "aedem: warning (--force): {}\n", msg);
         }
-        const std::string folder = output_folder(o, p.config);
+        const std::string folder = output_folder(o, p.spec);
         check_writable(folder);
         const std::string path = folder + "/results.h5";
         if (std::filesystem::exists(path) && !o.overwrite)
@@ -489,18 +431,18 @@ int run_case(const RunOptions &o) {
         fmt::print("output          {}\n", path);
         std::fflush(stdout);
         Scene &s = p.built.scene;
-        std::unique_ptr<Kernel> kernel = make_kernel(p.config, s);
+        std::unique_ptr<Kernel> kernel = make_kernel(p.spec, s);
         fmt::print("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
         std::fflush(stdout);
         RunMetadata meta = metadata(p, o);
         meta.kernel = kernel->name();
-        CheckpointIdentity identity{version_string, p.config.path(), sha256_hex(p.config.case_text()),
+        CheckpointIdentity identity{version_string, p.spec.config().path(), sha256_hex(p.spec.config().case_text()),
                                     join_lines(o.sets), kernel->name(), o.threads, p.built.seed, 0, 0.0};
         DriverState state;
         state.energy.initial = rest_energy(s.particles);
         int code = exit_ok;
         {
-            ResultsFile results(path, meta, s, output_content(p.config, s));
+            ResultsFile results(path, meta, s, output_content(p.spec, s));
             code = run_and_finish(p, results, o, *kernel, state, folder, identity, 0.0);
         }
         return after_run(p, folder, code);
@@ -530,19 +472,19 @@ int resume_run(const std::string &folder, int threads_override) {
         o.argv = "aedem resume " + folder;
         o.force = true; // the dt was accepted when the run started
         Prepared p = prepare(o);
-        if (sha256_hex(p.config.case_text()) != saved.identity.case_sha256)
+        if (sha256_hex(p.spec.config().case_text()) != saved.identity.case_sha256)
             throw CaseError(fmt::format("{}: the case file changed since the run started (sha256 differs); "
-                                        "restore it or start a new run", p.config.path()));
+                                        "restore it or start a new run", p.spec.config().path()));
         if (saved.identity.version != version_string)
             fmt::print(stderr, "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
                                "guaranteed to be bitwise identical\n", saved.identity.version, version_string);
-        if (o.threads != saved.identity.threads && !p.config.boolean("integration.deterministic"))
+        if (o.threads != saved.identity.threads && !p.spec.integration.deterministic)
             fmt::print(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only "
                                "(integration.deterministic = true makes it bitwise)\n", saved.identity.threads, o.threads);
         Scene &s = p.built.scene;
         Checkpoint c = checked(&s);
         omp_set_num_threads(o.threads);
-        std::unique_ptr<Kernel> kernel = make_kernel(p.config, s, &c.kernel);
+        std::unique_ptr<Kernel> kernel = make_kernel(p.spec, s, &c.kernel);
         try {
             kernel->restore_state(s, c.kernel);
         } catch (const std::invalid_argument &e) {
@@ -554,19 +496,19 @@ int resume_run(const std::string &folder, int threads_override) {
         std::fflush(stdout);
         int code = exit_ok;
         {
-            ResultsFile results(path, s, output_content(p.config, s), c.state.columns);
+            ResultsFile results(path, s, output_content(p.spec, s), c.state.columns);
             code = run_and_finish(p, results, o, *kernel, c.state, folder, c.identity, c.identity.wall_seconds);
         }
         return after_run(p, folder, code);
     });
 }
 
-AnalysisSettings analysis_settings(const CaseConfig &cfg) {
+AnalysisSettings analysis_settings(const CaseSpec &spec) {
     AnalysisSettings a;
-    a.lc = cfg.real("ae.length_window");
-    a.tc = cfg.real("ae.time_window");
-    a.poisson = cfg.real("ae.poisson_ratio");
-    a.onset_fraction = cfg.real("ae.onset_fraction");
+    a.lc = spec.ae.length_window;
+    a.tc = spec.ae.time_window;
+    a.poisson = spec.ae.poisson_ratio;
+    a.onset_fraction = spec.ae.onset_fraction;
     return a;
 }
 

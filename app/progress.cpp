@@ -1,4 +1,4 @@
-#include "io/progress.hpp"
+#include "app/progress.hpp"
 
 #include <fmt/format.h>
 

@@ -1,0 +1,233 @@
+#include "app/scene_builder.hpp"
+
+#include "core/bond_factory.hpp"
+#include "core/damping.hpp"
+#include "core/fabric.hpp"
+#include "io/csv_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <cmath>
+#include <set>
+
+namespace aedem {
+
+namespace {
+
+Motion parse_motion(const CsvTable &t, std::size_t r, int c) {
+    const std::string &v = t.rows[r][static_cast<std::size_t>(c)];
+    if (v == "free" || v == "0") return Motion::free;
+    if (v == "fixed" || v == "1") return Motion::fixed;
+    if (v == "driven" || v == "2") return Motion::driven;
+    throw CsvError(fmt::format("{}: '{}' is not free, fixed or driven", t.where(r, c), v));
+}
+
+void load_particles_csv(const CaseSpec &spec, Scene &s, double density) {
+    const std::string &path = spec.specimen.csv;
+    const CsvTable t = read_csv(path, {"x", "y", "z", "radius"}, {"motion", "vx", "vy", "vz", "wx", "wy", "wz"});
+    ParticleStore &p = s.particles;
+    p.resize(t.rows.size());
+    const int cx = t.column("x"), cy = t.column("y"), cz = t.column("z"), cr = t.column("radius");
+    const int cm = t.column("motion");
+    const int cv[6] = {t.column("vx"), t.column("vy"), t.column("vz"), t.column("wx"), t.column("wy"), t.column("wz")};
+    AlignedVector<double> *vel[6] = {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz};
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        p.x[r] = t.number(r, cx);
+        p.y[r] = t.number(r, cy);
+        p.z[r] = t.number(r, cz);
+        const double radius = t.number(r, cr);
+        if (!(radius > 0.0)) throw CsvError(fmt::format("{}: radius must be > 0, got {}", t.where(r, cr), radius));
+        if (cm >= 0) p.motion[r] = static_cast<std::uint8_t>(parse_motion(t, r, cm));
+        for (int k = 0; k < 6; ++k)
+            if (cv[k] >= 0) (*vel[k])[r] = t.number(r, cv[k]);
+        if (p.motion[r] == static_cast<std::uint8_t>(Motion::fixed))
+            for (int k = 0; k < 6; ++k) (*vel[k])[r] = 0.0;
+        p.set_sphere(r, radius, density);
+    }
+}
+
+void load_bonds_csv(const CaseSpec &spec, Scene &s, const BondRecipe &recipe, Random &rng) {
+    const std::string &path = spec.bonds.csv;
+    const CsvTable t = read_csv(path, {"i", "j"}, {"tensile_strength", "shear_strength"});
+    const int ci = t.column("i"), cj = t.column("j");
+    const int ct = t.column("tensile_strength"), cs = t.column("shear_strength");
+    std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+    const double n = static_cast<double>(s.particles.size());
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        const double a = t.number(r, ci), b = t.number(r, cj);
+        for (auto [v, c] : {std::pair{a, ci}, std::pair{b, cj}})
+            if (v < 0 || v >= n || v != std::floor(v))
+                throw CsvError(fmt::format("{}: {} is not a particle row (0 to {})", t.where(r, c), v, n - 1));
+        if (a == b) throw CsvError(fmt::format("{}: a particle cannot bond to itself", t.where(r, cj)));
+        const auto ia = static_cast<std::uint32_t>(a), ib = static_cast<std::uint32_t>(b);
+        if (!seen.insert({std::min(ia, ib), std::max(ia, ib)}).second)
+            throw CsvError(fmt::format("{}: duplicate bond {}-{}", t.where(r, ci), ia, ib));
+        double ts = draw_positive_strength(rng, recipe.tensile_mean, recipe.tensile_sd);
+        double ss = draw_positive_strength(rng, recipe.shear_mean, recipe.shear_sd);
+        if (ct >= 0) ts = t.number(r, ct);
+        if (cs >= 0) ss = t.number(r, cs);
+        if (!(ts > 0.0)) throw CsvError(fmt::format("{}: strength must be > 0", t.where(r, ct)));
+        if (!(ss > 0.0)) throw CsvError(fmt::format("{}: strength must be > 0", t.where(r, cs)));
+        add_bond(s, ia, ib, recipe, ts, ss);
+    }
+}
+
+GeneratorSettings generator_settings(const CaseSpec &spec) {
+    const CaseSpec::Specimen &sp = spec.specimen;
+    GeneratorSettings g;
+    g.box = {sp.box[0], sp.box[1], sp.box[2]};
+    g.diameter_mean = sp.diameter_mean;
+    g.diameter_sd_ratio = sp.diameter_sd_ratio;
+    g.diameter_min_ratio = sp.diameter_min_ratio;
+    g.diameter_max_ratio = sp.diameter_max_ratio;
+    g.count = sp.count;
+    g.solid_fraction = sp.solid_fraction;
+    g.seed = spec.case_.seed;
+    g.max_sweeps = sp.relax_sweeps;
+    g.overlap_tolerance = sp.overlap_tolerance;
+    g.contact_gap_ratio = spec.bonds.gap_ratio;
+    return g;
+}
+
+void add_platens(const CaseSpec &spec, BuiltScene &b) {
+    Scene &s = b.scene;
+    const auto &box = spec.specimen.box;
+    const double friction = spec.platens.friction;
+    // A generated packing is shrunk a little to remove its overlaps (see the
+    // generator); the platens then touch its lowest and highest spheres, so
+    // loading starts at once. CSV scenes keep the box faces.
+    double z_low = 0.0, z_high = box[2];
+    const ParticleStore &p = s.particles;
+    if (b.generated && p.size() > 0) {
+        z_low = 1e300;
+        z_high = -1e300;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            z_low = std::min(z_low, p.z[i] - p.radius[i]);
+            z_high = std::max(z_high, p.z[i] + p.radius[i]);
+        }
+    }
+    Platen bottom{"bottom", {0, 0, z_low}, {0, 0, 1}, {0, 0, spec.platens.bottom_velocity}, friction, {}, {}, 0.0};
+    Platen top{"top", {0, 0, z_high}, {0, 0, -1}, {0, 0, -spec.platens.top_velocity}, friction, {}, {}, 0.0};
+    s.platens = {bottom, top};
+    b.frame.bottom = 0;
+    b.frame.top = 1;
+    b.frame.initial_height = z_high - z_low;
+    b.frame.area = box[0] * box[1];
+}
+
+void set_cycles(const CaseSpec &spec, BuiltScene &b) {
+    const CaseSpec::Loading &l = spec.loading;
+    CyclicLoading &c = b.cycles;
+    c.control = l.cycle_control == CaseSpec::Loading::CycleControl::stress ? CyclicLoading::Control::stress
+                                                                         : CyclicLoading::Control::strain;
+    c.peaks = l.cycle_peaks;
+    c.final_strain = b.final_strain;
+    c.unload_stress_ratio = l.unload_stress_ratio;
+    c.load_speed = spec.platens.top_velocity;
+    c.unload_speed = l.unload_velocity;
+    b.cyclic = true;
+    // estimate for progress: every strain peak loaded and about unloaded again
+    double travel = b.final_strain;
+    if (c.control == CyclicLoading::Control::strain)
+        for (double peak : c.peaks) travel += 2.0 * peak * (c.load_speed / c.unload_speed + 1.0) / 2.0;
+    else
+        travel *= 2.0;
+    b.end_time = travel * b.frame.initial_height / c.load_speed;
+}
+
+void set_end(const CaseSpec &spec, BuiltScene &b) {
+    const double dt = b.scene.dt;
+    b.final_strain = spec.loading.final_strain;
+    b.end_time = spec.loading.end_time;
+    if (b.end_time <= 0.0) // the binding checked that the platens approach each other
+        b.end_time = b.final_strain * b.frame.initial_height / (spec.platens.top_velocity + spec.platens.bottom_velocity);
+    if (spec.loading.protocol == CaseSpec::Loading::Protocol::cyclic) set_cycles(spec, b);
+    const double steps = std::ceil(b.end_time / dt - 1e-9);
+    if (steps > 1e13) spec.fail("integration.dt", fmt::format("{:.3g} steps to the end: dt is too small", steps));
+    b.steps_to_end = static_cast<std::int64_t>(steps);
+}
+
+} // namespace
+
+BuiltScene build_scene(const CaseSpec &spec) {
+    BuiltScene b;
+    Scene &s = b.scene;
+    b.seed = spec.case_.seed;
+    s.dt = spec.integration.dt;
+    const auto &g = spec.integration.gravity;
+    s.gravity = {g[0], g[1], g[2]};
+    s.material.youngs_modulus = spec.material.youngs_modulus;
+    s.material.ks_over_kn = spec.material.ks_over_kn;
+    s.material.friction = spec.material.friction;
+    const double e = spec.material.restitution;
+    s.material.damping_ratio = spec.material.damping_rule == CaseSpec::Material::DampingRule::closed_form
+                                   ? damping_ratio_closed_form(e)
+                                   : damping_ratio_no_tension(e);
+    s.damage.alpha = spec.damage.alpha;
+    s.damage.beta = spec.damage.beta;
+    s.damage.eps_r_ratio = spec.damage.eps_r_ratio;
+
+    const double density = spec.specimen.density;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> packing_contacts;
+    if (spec.specimen.source == CaseSpec::Specimen::Source::generate) {
+        const GeneratorSettings gs = generator_settings(spec);
+        GeneratedSpecimen packing;
+        try {
+            packing = generate_specimen(gs);
+        } catch (const std::invalid_argument &ex) {
+            spec.fail(spec.specimen.solid_fraction_given ? "specimen.solid_fraction" : "specimen.count", ex.what());
+        }
+        s.particles.resize(packing.x.size());
+        for (std::size_t i = 0; i < packing.x.size(); ++i) {
+            s.particles.x[i] = packing.x[i];
+            s.particles.y[i] = packing.y[i];
+            s.particles.z[i] = packing.z[i];
+            s.particles.set_sphere(i, packing.radius[i], density);
+        }
+        b.generated = true;
+        b.generator = packing.report;
+        packing_contacts = std::move(packing.contacts);
+    } else {
+        load_particles_csv(spec, s, density);
+    }
+    if (spec.platens.enabled) add_platens(spec, b);
+    else {
+        const auto &box = spec.specimen.box;
+        b.frame.initial_height = box[2];
+        b.frame.area = box[0] * box[1];
+    }
+
+    BondRecipe recipe;
+    recipe.radius_ratio = spec.bonds.radius_ratio;
+    recipe.tensile_mean = spec.bonds.tensile_strength_mean;
+    recipe.tensile_sd = spec.bonds.tensile_strength_sd;
+    recipe.shear_mean = spec.bonds.shear_strength_mean;
+    recipe.shear_sd = spec.bonds.shear_strength_sd;
+    Random strength_rng(b.seed * 0x9e3779b97f4a7c15ULL + 7);
+    using BondSource = CaseSpec::Bonds::Source;
+    const double gap_ratio = spec.bonds.gap_ratio;
+    if (spec.bonds.source == BondSource::contacts && b.generated) bond_pairs(s, packing_contacts, recipe, strength_rng);
+    else if (spec.bonds.source == BondSource::contacts) bond_touching_pairs(s, gap_ratio, recipe, strength_rng);
+    else if (spec.bonds.source == BondSource::csv) load_bonds_csv(spec, s, recipe, strength_rng);
+    finish_bonds(s);
+
+    double dsum = 0.0;
+    for (double r : s.particles.radius) dsum += 2.0 * r;
+    b.mean_diameter = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
+    b.mean_coordination = s.particles.size() ? 2.0 * static_cast<double>(s.bonds.size()) / static_cast<double>(s.particles.size()) : 0.0;
+    b.fabric = bond_fabric_eigenvalues(s);
+    for (const Platen &pl : s.platens) {
+        std::size_t touching = 0;
+        for (std::size_t i = 0; i < s.particles.size(); ++i) {
+            const double gap = dot(s.particles.position(i) - pl.point, pl.normal) - s.particles.radius[i];
+            if (gap <= gap_ratio * 2.0 * s.particles.radius[i]) ++touching;
+        }
+        (pl.name == "top" ? b.touching_top : b.touching_bottom) = touching;
+    }
+    set_end(spec, b);
+    return b;
+}
+
+} // namespace aedem

@@ -1,0 +1,197 @@
+#include "io/case_spec.hpp"
+
+#include "core/damping.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+
+namespace aedem {
+
+namespace {
+
+template <class E> E choice(const CaseConfig &c, const std::string &key, std::initializer_list<std::pair<const char *, E>> map) {
+    const std::string &v = c.text(key);
+    for (const auto &[name, value] : map)
+        if (v == name) return value;
+    c.fail(key, fmt::format("\"{}\" is not a known choice", v)); // the key table checked the choices already
+}
+
+std::array<double, 3> triple(const std::vector<double> &v) { return {v[0], v[1], v[2]}; }
+
+void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
+    using Source = CaseSpec::Specimen::Source;
+    s.source = choice<Source>(c, "specimen.source", {{"generate", Source::generate}, {"csv", Source::csv}});
+    s.csv = c.text("specimen.csv");
+    s.box = triple(c.reals("specimen.box"));
+    s.diameter_mean = c.real("specimen.diameter_mean");
+    s.diameter_sd_ratio = c.real("specimen.diameter_sd_ratio");
+    s.diameter_min_ratio = c.real("specimen.diameter_min_ratio");
+    s.diameter_max_ratio = c.real("specimen.diameter_max_ratio");
+    s.count = c.integer("specimen.count");
+    s.solid_fraction = c.real("specimen.solid_fraction");
+    s.solid_fraction_given = c.given("specimen.solid_fraction");
+    s.density = c.real("specimen.density");
+    s.relax_sweeps = static_cast<int>(c.integer("specimen.relax_sweeps"));
+    s.overlap_tolerance = c.real("specimen.overlap_tolerance");
+    if (s.source == Source::csv) {
+        if (s.csv.empty()) c.fail("specimen.source", "\"csv\" needs specimen.csv");
+        s.csv = c.resolve_path(s.csv);
+        if (std::filesystem::is_directory(s.csv))
+            c.fail("specimen.csv", fmt::format("'{}' is a folder, not a CSV file", s.csv));
+    } else {
+        if (s.diameter_min_ratio >= s.diameter_max_ratio)
+            c.fail("specimen.diameter_min_ratio", "must be below specimen.diameter_max_ratio");
+        const double d_max = s.diameter_max_ratio * s.diameter_mean;
+        if (std::min({s.box[0], s.box[1], s.box[2]}) < 2.0 * d_max)
+            c.fail("specimen.box", fmt::format("every edge must hold at least two of the largest spheres ({} m)", d_max));
+    }
+}
+
+void bind_bonds(const CaseConfig &c, CaseSpec::Bonds &b) {
+    using Source = CaseSpec::Bonds::Source;
+    b.source = choice<Source>(c, "bonds.source", {{"contacts", Source::contacts}, {"csv", Source::csv}, {"none", Source::none}});
+    b.csv = c.text("bonds.csv");
+    b.gap_ratio = c.real("bonds.gap_ratio");
+    b.radius_ratio = c.real("bonds.radius_ratio");
+    b.tensile_strength_mean = c.real("bonds.tensile_strength_mean");
+    b.tensile_strength_sd = c.real("bonds.tensile_strength_sd");
+    b.shear_strength_mean = c.real("bonds.shear_strength_mean");
+    b.shear_strength_sd = c.real("bonds.shear_strength_sd");
+    if (b.source == Source::csv) {
+        if (b.csv.empty()) c.fail("bonds.source", "\"csv\" needs bonds.csv");
+        b.csv = c.resolve_path(b.csv);
+        if (std::filesystem::is_directory(b.csv)) c.fail("bonds.csv", fmt::format("'{}' is a folder, not a CSV file", b.csv));
+    }
+}
+
+void bind_laws(const CaseConfig &c, CaseSpec &s) {
+    s.damage.alpha = c.real("damage.alpha");
+    s.damage.beta = c.real("damage.beta");
+    s.damage.eps_r_ratio = c.real("damage.eps_r_ratio");
+    using Rule = CaseSpec::Material::DampingRule;
+    CaseSpec::Material &m = s.material;
+    m.youngs_modulus = c.real("material.youngs_modulus");
+    m.ks_over_kn = c.real("material.ks_over_kn");
+    m.friction = c.real("material.friction");
+    m.restitution = c.real("material.restitution");
+    m.damping_rule = choice<Rule>(c, "material.damping_rule",
+                                  {{"no_tension_exact", Rule::no_tension_exact}, {"closed_form", Rule::closed_form}});
+    if (m.damping_rule == Rule::no_tension_exact && m.restitution <= min_restitution_no_tension)
+        c.fail("material.restitution", fmt::format("must be above e^-2 = {:.4f} for the no_tension_exact rule "
+                                                   "(the dashpot would be overdamped)", min_restitution_no_tension));
+    if (s.damage.eps_r_ratio <= 1.0) c.fail("damage.eps_r_ratio", "must be > 1");
+    if (s.damage.alpha < s.damage.eps_r_ratio) c.fail("damage.alpha", "must be >= damage.eps_r_ratio");
+}
+
+void bind_loading(const CaseConfig &c, CaseSpec &s) {
+    CaseSpec::Platens &p = s.platens;
+    p.enabled = c.boolean("platens.enabled");
+    p.friction = c.real("platens.friction");
+    p.top_velocity = c.real("platens.top_velocity");
+    p.bottom_velocity = c.real("platens.bottom_velocity");
+    CaseSpec::Loading &l = s.loading;
+    using Protocol = CaseSpec::Loading::Protocol;
+    using Control = CaseSpec::Loading::CycleControl;
+    l.final_strain = c.real("loading.final_strain");
+    l.end_time = c.real("loading.end_time");
+    l.protocol = choice<Protocol>(c, "loading.protocol", {{"monotonic", Protocol::monotonic}, {"cyclic", Protocol::cyclic}});
+    l.cycle_control = choice<Control>(c, "loading.cycle_control", {{"strain", Control::strain}, {"stress", Control::stress}});
+    l.cycle_peaks = c.reals("loading.cycle_peaks");
+    l.unload_stress_ratio = c.real("loading.unload_stress_ratio");
+    l.unload_velocity = c.real("loading.unload_velocity");
+    if (l.end_time <= 0.0 && !(p.enabled && p.top_velocity + p.bottom_velocity > 0.0))
+        c.fail("loading.end_time", "must be > 0 when the platens do not approach each other");
+    if (l.protocol != Protocol::cyclic) return;
+    if (!p.enabled) c.fail("loading.protocol", "\"cyclic\" needs the platens");
+    if (l.end_time > 0.0) c.fail("loading.end_time", "a cyclic protocol ends at loading.final_strain");
+    if (l.cycle_peaks.empty()) c.fail("loading.protocol", "\"cyclic\" needs loading.cycle_peaks with at least one peak");
+    for (std::size_t k = 1; k < l.cycle_peaks.size(); ++k)
+        if (!(l.cycle_peaks[k] > l.cycle_peaks[k - 1])) c.fail("loading.cycle_peaks", "the peaks must increase");
+    if (l.cycle_control == Control::strain && l.cycle_peaks.back() >= l.final_strain)
+        c.fail("loading.cycle_peaks", "strain peaks must stay below loading.final_strain");
+    if (!(p.top_velocity > 0.0)) c.fail("platens.top_velocity", "must be > 0 for a cyclic protocol");
+    if (p.bottom_velocity != 0.0) c.fail("platens.bottom_velocity", "must be 0 for a cyclic protocol");
+}
+
+void bind_integration(const CaseConfig &c, CaseSpec::Integration &i) {
+    using Kernel = CaseSpec::Integration::Kernel;
+    using Precision = CaseSpec::Integration::Precision;
+    i.dt = c.real("integration.dt");
+    i.dt_ratio = c.real("integration.dt_ratio");
+    i.dt_safety = c.real("integration.dt_safety");
+    i.kernel = choice<Kernel>(c, "integration.kernel", {{"fast", Kernel::fast}, {"reference", Kernel::reference}});
+    i.verlet_skin_ratio = c.real("integration.verlet_skin_ratio");
+    i.morton_reorder = c.boolean("integration.morton_reorder");
+    i.precision = choice<Precision>(c, "integration.precision", {{"double", Precision::double_}, {"mixed", Precision::mixed}});
+    i.deterministic = c.boolean("integration.deterministic");
+    i.deterministic_chunks = static_cast<int>(c.integer("integration.deterministic_chunks"));
+    i.gravity = triple(c.reals("integration.gravity"));
+    if (i.precision != Precision::double_ && i.kernel == Kernel::reference)
+        throw CaseError(fmt::format("{}: the reference kernel is the double-precision oracle; \"{}\" needs "
+                                    "integration.kernel = \"fast\"",
+                                    c.locate("integration.precision"), c.text("integration.precision")));
+}
+
+void bind_ae(const CaseConfig &c, CaseSpec::Ae &a, CaseSpec::Sensors &s) {
+    a.length_window = c.real("ae.length_window");
+    a.time_window = c.real("ae.time_window");
+    a.poisson_ratio = c.real("ae.poisson_ratio");
+    a.onset_fraction = c.real("ae.onset_fraction");
+    a.kinetic_magnitude = c.boolean("ae.kinetic_magnitude");
+    a.kinetic_radius = c.real("ae.kinetic_radius");
+    a.kinetic_window = c.real("ae.kinetic_window");
+    a.kinetic_interval_steps = c.integer("ae.kinetic_interval_steps");
+    s.count = static_cast<std::size_t>(c.integer("sensors.count"));
+    s.interval_steps = c.integer("sensors.interval_steps");
+    s.sta_samples = static_cast<int>(c.integer("sensors.sta_samples"));
+    s.lta_samples = static_cast<int>(c.integer("sensors.lta_samples"));
+    s.trigger_ratio = c.real("sensors.trigger_ratio");
+    s.detrigger_ratio = c.real("sensors.detrigger_ratio");
+    if (!(s.detrigger_ratio < s.trigger_ratio))
+        throw CaseError(fmt::format("{}: must be below sensors.trigger_ratio ({}), or the picker never re-arms",
+                                    c.locate("sensors.detrigger_ratio"), s.trigger_ratio));
+}
+
+void bind_output(const CaseConfig &c, CaseSpec::Output &o) {
+    o.ae_analysis = c.boolean("output.ae_analysis");
+    o.interval_steps = c.integer("output.interval_steps");
+    o.snapshot_strains = c.reals("output.snapshot_strains");
+    std::sort(o.snapshot_strains.begin(), o.snapshot_strains.end());
+    o.snapshot_bonds = c.boolean("output.snapshot_bonds");
+    o.snapshot_contacts = c.boolean("output.snapshot_contacts");
+    o.energy_budget = c.boolean("output.energy_budget");
+    o.figures = c.boolean("output.figures");
+    o.xdmf = c.boolean("output.xdmf");
+    o.checkpoint_interval_steps = c.integer("output.checkpoint_interval_steps");
+    o.checkpoint_minutes = c.real("output.checkpoint_minutes");
+    o.progress_seconds = c.real("output.progress_seconds");
+}
+
+} // namespace
+
+CaseSpec CaseSpec::bind(std::shared_ptr<const CaseConfig> config) {
+    const CaseConfig &c = *config;
+    CaseSpec s;
+    s.config_ = std::move(config);
+    s.case_.name = c.name();
+    s.case_.description = c.text("case.description");
+    s.case_.seed = static_cast<std::uint64_t>(c.integer("case.seed"));
+    (void)c.text("case.name"); // bound through c.name(), which falls back to the file's stem
+    // in the order of the old checks, so a case with several errors names the same one first
+    bind_ae(c, s.ae, s.sensors);
+    bind_integration(c, s.integration);
+    bind_laws(c, s);
+    bind_specimen(c, s.specimen);
+    bind_bonds(c, s.bonds);
+    bind_loading(c, s);
+    bind_output(c, s.output);
+    return s;
+}
+
+CaseSpec CaseSpec::load(const std::string &path, const std::vector<std::string> &overrides) {
+    return bind(std::make_shared<const CaseConfig>(CaseConfig::load(path, overrides)));
+}
+
+} // namespace aedem

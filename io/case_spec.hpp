@@ -1,0 +1,117 @@
+#pragma once
+// A case as typed values: the key table bound once to a struct, so code past
+// io/ reads `spec.material.youngs_modulus`, never a key string, and a
+// misspelt field fails to compile. The checks that need several keys
+// together (a cyclic protocol's peaks against its end strain, ...) run when
+// the case is bound; errors name file:line:column and key as the key table does.
+#include "io/case_config.hpp"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace aedem {
+
+struct CaseSpec {
+    struct Case {
+        std::string name; // the case file's stem unless given
+        std::string description;
+        std::uint64_t seed = 1;
+    };
+    struct Specimen {
+        enum class Source { generate, csv } source = Source::generate;
+        std::string csv; // resolved against the case file's folder
+        std::array<double, 3> box{};
+        double diameter_mean = 0.0, diameter_sd_ratio = 0.0, diameter_min_ratio = 0.0, diameter_max_ratio = 0.0;
+        std::int64_t count = 0;
+        double solid_fraction = 0.0;
+        bool solid_fraction_given = false; // a packing failure blames the key the user set
+        double density = 0.0;
+        int relax_sweeps = 0;
+        double overlap_tolerance = 0.0;
+    };
+    struct Bonds {
+        enum class Source { contacts, csv, none } source = Source::contacts;
+        std::string csv; // resolved against the case file's folder
+        double gap_ratio = 0.0, radius_ratio = 1.0;
+        double tensile_strength_mean = 0.0, tensile_strength_sd = 0.0;
+        double shear_strength_mean = 0.0, shear_strength_sd = 0.0;
+    };
+    struct Damage {
+        double alpha = 0.0, beta = 0.0, eps_r_ratio = 0.0;
+    };
+    struct Material {
+        double youngs_modulus = 0.0, ks_over_kn = 0.0, friction = 0.0, restitution = 0.0;
+        enum class DampingRule { no_tension_exact, closed_form } damping_rule = DampingRule::no_tension_exact;
+    };
+    struct Platens {
+        bool enabled = true;
+        double friction = 0.0, top_velocity = 0.0, bottom_velocity = 0.0;
+    };
+    struct Loading {
+        double final_strain = 0.0, end_time = 0.0;
+        enum class Protocol { monotonic, cyclic } protocol = Protocol::monotonic;
+        enum class CycleControl { strain, stress } cycle_control = CycleControl::strain;
+        std::vector<double> cycle_peaks;
+        double unload_stress_ratio = 0.0, unload_velocity = 0.0;
+    };
+    struct Integration {
+        double dt = 0.0, dt_ratio = 0.0, dt_safety = 0.0;
+        enum class Kernel { fast, reference } kernel = Kernel::fast;
+        double verlet_skin_ratio = 0.0;
+        bool morton_reorder = true;
+        enum class Precision { double_, mixed } precision = Precision::double_;
+        bool deterministic = false;
+        int deterministic_chunks = 8;
+        std::array<double, 3> gravity{};
+    };
+    struct Ae {
+        double length_window = 0.0, time_window = 0.0, poisson_ratio = 0.0, onset_fraction = 0.0;
+        bool kinetic_magnitude = false;
+        double kinetic_radius = 0.0, kinetic_window = 0.0;
+        std::int64_t kinetic_interval_steps = 1;
+    };
+    struct Sensors {
+        std::size_t count = 0;
+        std::int64_t interval_steps = 1;
+        int sta_samples = 1, lta_samples = 1;
+        double trigger_ratio = 0.0, detrigger_ratio = 0.0;
+    };
+    struct Output {
+        bool ae_analysis = true;
+        std::int64_t interval_steps = 1;
+        std::vector<double> snapshot_strains; // ascending
+        bool snapshot_bonds = true, snapshot_contacts = true, energy_budget = true, figures = true, xdmf = true;
+        std::int64_t checkpoint_interval_steps = 0;
+        double checkpoint_minutes = 0.0;
+        double progress_seconds = 0.0;
+    };
+
+    Case case_;
+    Specimen specimen;
+    Bonds bonds;
+    Damage damage;
+    Material material;
+    Platens platens;
+    Loading loading;
+    Integration integration;
+    Ae ae;
+    Sensors sensors;
+    Output output;
+
+    // The key table's values bound once (the checks across keys included).
+    static CaseSpec bind(std::shared_ptr<const CaseConfig> config);
+    static CaseSpec load(const std::string &path, const std::vector<std::string> &overrides = {});
+    // The key table behind the values: for the stored configuration and for
+    // locating an error found later (while the scene is built) in the case file.
+    const CaseConfig &config() const { return *config_; }
+    [[noreturn]] void fail(const std::string &key, const std::string &message) const { config_->fail(key, message); }
+    std::string locate(const std::string &key) const { return config_->locate(key); }
+
+  private:
+    std::shared_ptr<const CaseConfig> config_;
+};
+
+} // namespace aedem

@@ -1,0 +1,114 @@
+#include "sim/simulation.hpp"
+
+#include <fmt/format.h>
+
+namespace aedem {
+
+namespace {
+
+// Energy cannot be created: the stored and kinetic energy may not exceed what
+// was there at the start plus the work put in (platens, gravity, driven
+// particles). An unstable step size creates energy, often by snapping bonds
+// before any particle moves far, so this catches what the displacement test misses.
+bool energy_created(const EnergyLedger &e, const Scene &s, double kinetic) {
+    return !(EnergyLedger::held(s, kinetic) <= 2.0 * std::max(e.input(s), 0.0) + 1e-15);
+}
+
+std::string instability_cause(const StepReport &r, const EnergyLedger &e, const Scene &s) {
+    if (!r.motion.finite) return "non-finite velocity";
+    if (r.motion.max_step_over_radius > max_step_over_radius)
+        return fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius);
+    return fmt::format("the energy grew to {:.4g} J, more than twice the {:.4g} J put in",
+                       EnergyLedger::held(s, r.motion.kinetic_energy), e.input(s));
+}
+
+} // namespace
+
+LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const LoopSettings &settings,
+                     double dt_critical, LoopState &state, LoopObserver &observer) {
+    const std::int64_t total = settings.total_steps;
+    const std::int64_t interval = settings.sample_interval;
+    EnergyLedger &energy = state.energy;
+    const bool budget = settings.energy_budget;
+    SensorRecorder sensors(settings.sensors);
+    std::vector<double> sensor_row;
+    std::unique_ptr<ae::KineticRecorder> kinetic;
+    if (settings.kinetic) {
+        kinetic = std::make_unique<ae::KineticRecorder>(*settings.kinetic);
+        if (!state.recorder.reals.empty()) kinetic->restore(state.recorder.reals, state.recorder.indices);
+    }
+    const bool cyclic = settings.cycles.has_value();
+    LoadController controller(cyclic ? *settings.cycles : CyclicLoading{});
+    controller.restore(state.controller);
+    const auto sample = [&](const StepReport &r, std::int64_t step) {
+        kernel.sync_contacts(s);
+        Observables obs = measure(s, frame, r.motion.kinetic_energy, step);
+        if (budget) {
+            obs.viscous_loss = energy.viscous;
+            obs.friction_loss = energy.friction;
+            obs.damage_loss = energy.damage;
+            obs.broken_bond_energy = energy.broken;
+            obs.energy_residual = energy.residual(s, r.motion.kinetic_energy);
+        }
+        obs.cycle = controller.cycle();
+        obs.loading = cyclic && controller.unloading() ? -1.0 : 1.0;
+        observer.sample(s, obs);
+    };
+    const auto checkpoint = [&] {
+        kernel.sync_contacts(s);
+        state.controller = controller.state();
+        state.recorder = KernelState{};
+        if (kinetic) kinetic->save(state.recorder.reals, state.recorder.indices);
+        observer.checkpoint(s, kernel, state);
+    };
+    const std::vector<double> &snapshots = settings.snapshot_strains;
+    const auto snapshot_due = [&] {
+        return state.next_snapshot < snapshots.size() && platen_strain(s, frame) >= snapshots[state.next_snapshot];
+    };
+    // A run killed before its first timed checkpoint can still be resumed.
+    if (s.step == 0 && observer.checkpoints_scheduled()) checkpoint();
+    while (cyclic ? !controller.done() && s.step < 20 * total : s.step < total) {
+        // Step k evaluates forces at step k; energies are summed only when
+        // step k is sampled (and audited then).
+        const std::int64_t k = s.step;
+        const bool sampled = k % interval == 0 || k == total - 1;
+        if (cyclic) {
+            const double stress = 0.5 * (platen_stress(s, frame, frame.top) + platen_stress(s, frame, frame.bottom));
+            s.platens[static_cast<std::size_t>(frame.top)].velocity =
+                Vec3d{0, 0, -controller.speed(platen_strain(s, frame), stress)};
+            if (controller.done()) break;
+        }
+        const std::size_t breaks_before = s.breaks.size();
+        const StepReport r = kernel.step(s, sampled);
+        if (k == 0) energy.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
+        energy.external += r.motion.external_work;
+        if (budget) energy.add_losses(s, breaks_before);
+        const bool moved_too_far = r.motion.max_step_over_radius > max_step_over_radius;
+        const bool created = sampled && energy_created(energy, s, r.motion.kinetic_energy);
+        if (!r.motion.finite || moved_too_far || created)
+            return {LoopEnd::instability,
+                    fmt::format("numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s",
+                                k, static_cast<double>(k) * s.dt, instability_cause(r, energy, s), s.dt, dt_critical)};
+        if (sampled) sample(r, k);
+        if (kinetic) observer.kinetic(kinetic->update(s, breaks_before));
+        if (sensors.size() > 0 && s.step % settings.sensor_interval == 0) {
+            sensors.record(s.particles, sensor_row);
+            observer.sensors(s.step, s.time, sensor_row);
+        }
+        if (snapshot_due()) {
+            kernel.sync_contacts(s);
+            ++state.next_snapshot;
+            observer.snapshot(s, platen_strain(s, frame));
+        }
+        observer.progress(s.step, platen_strain(s, frame));
+        if (observer.stop_requested()) {
+            checkpoint();
+            return {LoopEnd::interrupted, {}};
+        }
+        if (observer.checkpoint_due(s.step)) checkpoint();
+    }
+    if (kinetic) observer.kinetic(kinetic->finish()); // watches cut short by the end of the test
+    return {LoopEnd::completed, {}};
+}
+
+} // namespace aedem

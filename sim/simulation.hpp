@@ -1,0 +1,79 @@
+#pragma once
+// The stepping loop of a loading test. A kernel steps the scene; the loop
+// drives the load protocol, keeps the energy ledger and the stability guard,
+// runs the in-run recorders (virtual sensors, kinetic-energy magnitudes) and
+// calls an observer on its triggers: samples, sensor rows, finished kinetic
+// watches, snapshot strains, checkpoints. It knows no file format: the results
+// file is one observer, a test's recorder another.
+#include "kernels/kernel.hpp"
+#include "sim/energy_ledger.hpp"
+#include "sim/kinetic_recorder.hpp"
+#include "sim/loading_protocol.hpp"
+#include "sim/measurements.hpp"
+#include "sim/sensors.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aedem {
+
+// A particle moving more than this fraction of its radius in one step means
+// the integration has left its stability region (contacts would be skipped).
+inline constexpr double max_step_over_radius = 0.05;
+
+struct LoopSettings {
+    // Monotonic: the step to stop at. Cyclic: an estimate for the progress;
+    // the protocol ends the test, and 20 x this stops a runaway.
+    std::int64_t total_steps = 0;
+    std::int64_t sample_interval = 1000; // and the last step
+    bool energy_budget = true;           // the kernel sums losses: keep the ledger's losses
+    std::optional<CyclicLoading> cycles; // a load-unload-reload protocol, else monotonic
+    std::vector<double> snapshot_strains; // ascending
+    SensorLayout sensors;                 // none: no sensor rows
+    std::int64_t sensor_interval = 10;
+    std::optional<ae::KineticSettings> kinetic; // the kinetic-energy magnitude recorder, if asked for
+};
+
+// What the loop carries across a checkpoint.
+struct LoopState {
+    EnergyLedger energy;
+    LoadController::State controller;
+    std::uint64_t next_snapshot = 0; // index into snapshot_strains
+    KernelState recorder;            // the kinetic-energy watches
+};
+
+class LoopObserver {
+  public:
+    virtual ~LoopObserver() = default;
+    // Every sample (scene.breaks holds the breaks so far).
+    virtual void sample(const Scene &, const Observables &) {}
+    virtual void sensors(std::int64_t /*step*/, double /*time*/, const std::vector<double> & /*kinetic_energy*/) {}
+    // Watches of the kinetic-energy recorder that ended this step (often none).
+    virtual void kinetic(const std::vector<ae::KineticResult> &) {}
+    // The platen strain reached the next snapshot strain (contacts synced).
+    virtual void snapshot(const Scene &, double /*strain*/) {}
+    virtual void progress(std::int64_t /*step*/, double /*strain*/) {}
+    // Asked after every step: a true answer writes a checkpoint and ends the run as interrupted.
+    virtual bool stop_requested() { return false; }
+    // Checkpoints: one before the first step of a fresh run, if any are
+    // scheduled; then whenever due (asked after every step).
+    virtual bool checkpoints_scheduled() const { return false; }
+    virtual bool checkpoint_due(std::int64_t /*step*/) { return false; }
+    virtual void checkpoint(const Scene &, const Kernel &, const LoopState &) {}
+};
+
+enum class LoopEnd { completed, instability, interrupted };
+struct LoopOutcome {
+    LoopEnd end = LoopEnd::completed;
+    std::string why; // instability: the cause, with step, time and dt
+};
+
+// Runs the test from the scene's current step to its end (or to a stop).
+// `state` is updated as the run goes (a resumed run passes the checkpoint's).
+LoopOutcome run_loop(Scene &scene, Kernel &kernel, const LoadFrame &frame, const LoopSettings &settings,
+                     double dt_critical, LoopState &state, LoopObserver &observer);
+
+} // namespace aedem

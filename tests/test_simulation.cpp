@@ -1,0 +1,173 @@
+// The stepping loop without any file: a recording observer sees the samples,
+// snapshots, sensors, stops and instabilities the loop's rules promise.
+#include "core/bond_factory.hpp"
+#include "core/critical_timestep.hpp"
+#include "core/specimen_generator.hpp"
+#include "kernels/fast/fast_kernel.hpp"
+#include "scene_helpers.hpp"
+#include "sim/simulation.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <set>
+
+using namespace aedem;
+
+namespace {
+
+struct Test {
+    Scene scene;
+    LoadFrame frame;
+};
+
+// A small bonded pack between platens, the top one moving down.
+Test small_test(double top_speed = 0.5) {
+    GeneratorSettings g;
+    g.box = {0.03, 0.03, 0.03};
+    g.count = 80;
+    g.seed = 5;
+    const GeneratedSpecimen spec = generate_specimen(g);
+    Test t{test::empty_scene(30e9, 0.5), {}};
+    Scene &s = t.scene;
+    double z_low = 1e300, z_high = -1e300;
+    for (std::size_t i = 0; i < spec.x.size(); ++i) {
+        test::add_sphere(s, {spec.x[i], spec.y[i], spec.z[i]}, spec.radius[i]);
+        z_low = std::min(z_low, spec.z[i] - spec.radius[i]);
+        z_high = std::max(z_high, spec.z[i] + spec.radius[i]);
+    }
+    Random rng(3);
+    bond_pairs(s, spec.contacts, BondRecipe{}, rng);
+    finish_bonds(s);
+    s.platens = {Platen{"bottom", {0, 0, z_low}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
+                 Platen{"top", {0, 0, z_high}, {0, 0, -1}, {0, 0, -top_speed}, 0.0, {}, {}, 0.0}};
+    t.frame = LoadFrame{1, 0, z_high - z_low, 0.03 * 0.03};
+    s.dt = 0.2 * estimate_critical_timestep(s).dt_critical;
+    return t;
+}
+
+struct Recorder final : LoopObserver {
+    std::vector<std::int64_t> sample_steps;
+    std::vector<double> snapshot_strains;
+    std::vector<std::int64_t> sensor_steps;
+    std::size_t sensor_width = 0;
+    std::int64_t progress_calls = 0, checkpoints = 0;
+    std::int64_t stop_after = -1; // stop once this many steps have run
+    bool scheduled = false;
+    std::int64_t last_step = 0;
+
+    void sample(const Scene &, const Observables &o) override { sample_steps.push_back(o.step); }
+    void snapshot(const Scene &, double strain) override { snapshot_strains.push_back(strain); }
+    void sensors(std::int64_t step, double, const std::vector<double> &row) override {
+        sensor_steps.push_back(step);
+        sensor_width = row.size();
+    }
+    void progress(std::int64_t step, double) override {
+        ++progress_calls;
+        last_step = step;
+    }
+    bool stop_requested() override { return stop_after >= 0 && last_step >= stop_after; }
+    bool checkpoints_scheduled() const override { return scheduled; }
+    void checkpoint(const Scene &, const Kernel &, const LoopState &) override { ++checkpoints; }
+};
+
+} // namespace
+
+TEST_CASE("simulation loop: samples every interval and the last step, snapshots at their strains, sensor rows") {
+    Test t = small_test();
+    fast::FastOptions budget;
+    budget.energy_budget = true;
+    std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(t.scene, budget);
+    LoopSettings settings;
+    settings.total_steps = 1003;
+    settings.sample_interval = 100;
+    const double strain_per_step = 0.5 * t.scene.dt / t.frame.initial_height;
+    settings.snapshot_strains = {200.5 * strain_per_step, 700.5 * strain_per_step};
+    settings.sensors = choose_sensors(t.scene.particles, 4);
+    settings.sensor_interval = 50;
+    LoopState state;
+    Recorder rec;
+    const LoopOutcome end = run_loop(t.scene, *kernel, t.frame, settings, 1.0, state, rec);
+    CHECK(end.end == LoopEnd::completed);
+    CHECK(t.scene.step == 1003);
+    std::vector<std::int64_t> expected;
+    for (std::int64_t k = 0; k < 1003; k += 100) expected.push_back(k);
+    expected.push_back(1002);
+    CHECK(rec.sample_steps == expected);
+    REQUIRE(rec.snapshot_strains.size() == 2);
+    for (int q = 0; q < 2; ++q) { // the first step at or past each strain
+        CHECK(rec.snapshot_strains[q] >= settings.snapshot_strains[q]);
+        CHECK(rec.snapshot_strains[q] < settings.snapshot_strains[q] + 1.01 * strain_per_step);
+    }
+    CHECK(state.next_snapshot == 2);
+    CHECK(rec.sensor_width == 4);
+    CHECK(rec.sensor_steps.size() == 1003 / 50);
+    CHECK(rec.sensor_steps.front() == 50);
+    CHECK(rec.progress_calls == 1003);
+    CHECK(rec.checkpoints == 0);
+    CHECK(state.energy.input(t.scene) > 0.0); // the platen did work
+    CHECK(state.energy.viscous > 0.0);       // the budget's losses were kept
+}
+
+TEST_CASE("simulation loop: a stop request writes a checkpoint and ends the run as interrupted") {
+    Test t = small_test();
+    std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(t.scene);
+    LoopSettings settings;
+    settings.total_steps = 500;
+    LoopState state;
+    Recorder rec;
+    rec.scheduled = true;
+    rec.stop_after = 37;
+    const LoopOutcome end = run_loop(t.scene, *kernel, t.frame, settings, 1.0, state, rec);
+    CHECK(end.end == LoopEnd::interrupted);
+    CHECK(t.scene.step == 37);
+    CHECK(rec.checkpoints == 2); // the one before the first step, and the one at the stop
+}
+
+TEST_CASE("simulation loop: a time step far above the critical one stops with its cause") {
+    Test t = small_test();
+    const double critical = estimate_critical_timestep(t.scene).dt_critical;
+    t.scene.dt = 8.0 * critical;
+    std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(t.scene);
+    LoopSettings settings;
+    settings.total_steps = 100000;
+    settings.sample_interval = 10;
+    LoopState state;
+    Recorder rec;
+    const LoopOutcome end = run_loop(t.scene, *kernel, t.frame, settings, critical, state, rec);
+    CHECK(end.end == LoopEnd::instability);
+    CHECK(end.why.find("numerical instability at step") == 0);
+    CHECK(t.scene.step < 100000);
+}
+
+TEST_CASE("simulation loop: a cyclic protocol unloads after its peak and ends at the final strain") {
+    Test t = small_test(0.5);
+    std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(t.scene);
+    LoopSettings settings;
+    const double h = t.frame.initial_height;
+    CyclicLoading c;
+    c.peaks = {300 * 0.5 * t.scene.dt / h};
+    c.final_strain = 600 * 0.5 * t.scene.dt / h;
+    c.load_speed = 0.5;
+    c.unload_speed = 0.5;
+    c.unload_stress_ratio = 0.5;
+    settings.cycles = c;
+    settings.total_steps = 2000;
+    settings.sample_interval = 1;
+    LoopState state;
+    struct Legs final : LoopObserver {
+        std::set<double> cycles;
+        bool unloaded = false;
+        double strain = 0.0;
+        void sample(const Scene &, const Observables &o) override {
+            cycles.insert(o.cycle);
+            unloaded = unloaded || o.loading < 0.0;
+            strain = o.strain;
+        }
+    } legs;
+    const LoopOutcome end = run_loop(t.scene, *kernel, t.frame, settings, 1.0, state, legs);
+    CHECK(end.end == LoopEnd::completed);
+    CHECK(legs.unloaded);
+    CHECK(legs.cycles == std::set<double>{0.0, 1.0});
+    CHECK(legs.strain == doctest::Approx(c.final_strain).epsilon(0.01));
+}
