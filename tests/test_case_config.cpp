@@ -1,10 +1,12 @@
 // Case files: typed keys, defaults, overrides, and the resolved configuration.
 #include "io/case_config.hpp"
+#include "io/case_spec.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
 
 using namespace aedem;
@@ -69,4 +71,35 @@ TEST_CASE("case config: errors name file, line, column and key") {
     }
     CHECK_THROWS_AS(CaseConfig::load("/nonexistent/case.toml"), CaseError);
     CHECK_THROWS_AS(CaseConfig::load(path, {"nonsense"}), CaseError);
+}
+
+TEST_CASE("case spec: the binding reads every key of the table, typed, with the checks across keys") {
+    const std::string path = write_case("spec", "[specimen]\ncount = 150\n[material]\nfriction = 0.3\n"
+                                                "[integration]\nprecision = \"mixed\"\n");
+    auto config = std::make_shared<const CaseConfig>(CaseConfig::load(path, {"loading.final_strain=0.01"}));
+    const CaseSpec spec = CaseSpec::bind(config);
+    const std::vector<std::string> unread = config->unread_keys();
+    for (const std::string &k : unread) MESSAGE("not bound: " << k);
+    CHECK(unread.empty()); // a key added to the table but not to CaseSpec shows here
+    CHECK(spec.specimen.count == 150);
+    CHECK(spec.material.friction == 0.3);
+    CHECK(spec.loading.final_strain == 0.01);
+    CHECK(spec.integration.precision == CaseSpec::Integration::Precision::mixed);
+    CHECK(spec.integration.kernel == CaseSpec::Integration::Kernel::fast);
+    CHECK(spec.case_.name == "aedem_test_spec");
+    CHECK(spec.output.snapshot_strains == std::vector<double>{0.001, 0.005, 0.010, 0.015, 0.025});
+
+    // a check across keys names the key and where it was set
+    const std::string cyclic = write_case("spec_cyclic", "[loading]\nfinal_strain = 0.01\nprotocol = \"cyclic\"\n"
+                                                         "cycle_peaks = [0.004, 0.012]\n");
+    try {
+        (void)CaseSpec::load(cyclic);
+        FAIL("expected an error");
+    } catch (const CaseError &e) {
+        const std::string m = e.what();
+        CHECK(m.find(cyclic + ":4:15: key 'loading.cycle_peaks'") == 0);
+        CHECK(m.find("below loading.final_strain") != std::string::npos);
+    }
+    // the reference kernel is double only
+    CHECK_THROWS_AS(CaseSpec::load(path, {"integration.kernel=reference"}), CaseError);
 }
