@@ -36,3 +36,6 @@ foreach(name stiff polydisperse tiny_particles impact critical_dt undamped_clust
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
 add_subdirectory(layers)
+
+# the README's tables are what the committed results give
+add_test(NAME docs_tables COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/docs_tables.py --check)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Summary of a uniaxial run for the README: counts, modulus, peak, break onset.
 
-Usage: summarize.py OUT/results.h5 [--markdown]
+Usage: summarize.py OUT/results.h5 [--json]
 
 Rules (stated so the numbers can be checked):
 - stress = mean of the top and bottom platen stresses (compression positive);
@@ -9,8 +9,15 @@ Rules (stated so the numbers can be checked):
   samples before the peak whose stress lies between 10 % and 50 % of the peak;
 - peak = largest stress sample, and its strain;
 - break onset = platen strain at the first break; also the strains by which
-  1 % and 10 % of all breaks had happened.
+  1 % and 10 % of all breaks had happened;
+- stress at strains 0.02 and 0.025 (interpolated), and the steepest drop: the
+  largest fall of stress within 0.001 of strain after the peak, over the peak;
+- particles still inside the initial box grown by one mean diameter on each
+  side, at the last snapshot;
+- AE: events, onset strains by count and by energy, b by least squares and by
+  maximum likelihood (with Mc and the Shi-Bolt sigma), as the run's analysis wrote them.
 """
+import json
 import sys
 
 import h5py
@@ -53,7 +60,46 @@ def summarize(path):
         "strain_1pct_breaks": strain_at(np.sort(breaks_t)[max(0, int(0.01 * n) - 1)]) if n else float("nan"),
         "strain_10pct_breaks": strain_at(np.sort(breaks_t)[max(0, int(0.10 * n) - 1)]) if n else float("nan"),
     })
+    drop = 0.0
+    for q in range(k, len(stress)):
+        later = (strain >= strain[q]) & (strain <= strain[q] + 0.001)
+        drop = max(drop, float(stress[q] - stress[later].min()))
+    out.update({
+        "stress_0.02_MPa": float(np.interp(0.02, strain, stress)) / 1e6 if strain[-1] >= 0.02 - 1e-6 else float("nan"),
+        "stress_0.025_MPa": float(np.interp(0.025, strain, stress)) / 1e6 if strain[-1] >= 0.025 - 1e-6 else float("nan"),
+        "steepest_drop_over_peak": drop / peak,
+    })
+    with h5py.File(path, "r") as f:
+        out.update(inside_box(f))
+        out.update(ae_summary(f))
     return out
+
+
+def inside_box(f):
+    if "particles/specimen/position" not in f:
+        return {}
+    initial = f["particles/specimen/initial_position"][()]
+    last = f["particles/specimen/position/value"][-1]
+    d = float(f["parameters/derived/mean_diameter"][0])
+    lo, hi = initial.min(axis=0) - d, initial.max(axis=0) + d
+    inside = np.all((last >= lo) & (last <= hi), axis=1)
+    return {"inside_box_fraction": float(inside.mean()),
+            "inside_box_strain": float(f["particles/specimen/strain/value"][-1])}
+
+
+def ae_summary(f):
+    if "analysis/kaiser" not in f:
+        return {}
+    g, k = f["analysis/gutenberg_richter"], f["analysis/kaiser"]
+    scalar = lambda d, name: float(d[name][0])
+    return {
+        "events": int(len(f["events/ae/id"])),
+        "onset_strain_count": scalar(k, "strain_by_count"),
+        "onset_strain_energy": scalar(k, "strain_by_energy"),
+        "b_lsq": scalar(g, "b_lsq"), "b_lsq_from": scalar(g, "b_lsq_from"), "b_lsq_to": scalar(g, "b_lsq_to"),
+        "b_mle": scalar(g, "b_mle"), "b_mle_sigma": scalar(g, "b_mle_shi_bolt_sigma"), "mc": scalar(g, "mc"),
+        "modulus_for_tc_GPa": scalar(f["analysis/specimen"], "elastic_modulus") / 1e9,
+    }
 
 
 def main():
@@ -61,6 +107,9 @@ def main():
         print(__doc__)
         return 1
     s = summarize(sys.argv[1])
+    if "--json" in sys.argv[2:]:
+        print(json.dumps(s, indent=1, sort_keys=True))
+        return 0
     for key, value in s.items():
         print(f"{key:22} {value:.6g}" if isinstance(value, float) else f"{key:22} {value}")
     return 0
