@@ -67,100 +67,57 @@ configure_file(core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/core/version.hp
 #   io:      case schema and configuration, CSV, HDF5, results, checkpoint,
 #            XDMF, the AE analysis of a results file           -> sim, ae
 #   app:     the commands, the scene builder, progress, figures       -> io
-function(aedem_layer_root target)
-  set(root ${CMAKE_BINARY_DIR}/layers/${target})
-  foreach(rel IN LISTS ARGN)
+# aedem_layer(NAME EXPOSE paths... [SOURCES files...] [LINKS targets...]):
+# the target aedem_NAME whose include root links to the exposed paths only.
+function(aedem_layer name)
+  cmake_parse_arguments(L "" "" "EXPOSE;SOURCES;LINKS" ${ARGN})
+  set(root ${CMAKE_BINARY_DIR}/layers/${name})
+  foreach(rel IN LISTS L_EXPOSE)
     get_filename_component(parent ${root}/${rel} DIRECTORY)
     file(MAKE_DIRECTORY ${parent})
     if(NOT EXISTS ${root}/${rel})
       file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${rel} ${root}/${rel} SYMBOLIC)
     endif()
   endforeach()
-  set(${target}_ROOT ${root} PARENT_SCOPE)
+  if(L_SOURCES)
+    add_library(aedem_${name} STATIC ${L_SOURCES})
+    target_include_directories(aedem_${name} PUBLIC ${root})
+    target_link_libraries(aedem_${name} PUBLIC ${L_LINKS} PRIVATE aedem_warnings)
+  else()
+    add_library(aedem_${name} INTERFACE)
+    target_include_directories(aedem_${name} INTERFACE ${root})
+    target_link_libraries(aedem_${name} INTERFACE ${L_LINKS})
+  endif()
 endfunction()
 
-aedem_layer_root(base core/vec3.hpp core/inline.hpp core/aligned.hpp core/random.hpp)
-add_library(aedem_base INTERFACE)
-target_include_directories(aedem_base INTERFACE ${base_ROOT})
-
-aedem_layer_root(laws kernels/laws)
-add_library(aedem_laws INTERFACE)
-target_include_directories(aedem_laws INTERFACE ${laws_ROOT})
-target_link_libraries(aedem_laws INTERFACE aedem_base)
-
-aedem_layer_root(core core)
-add_library(aedem_core STATIC
-  core/cell_grid.cpp
-  core/leapfrog.cpp
-  core/bond_factory.cpp
-  core/critical_timestep.cpp
-  core/specimen_generator.cpp
-  core/fabric.cpp
-  core/verlet_list.cpp
-  core/morton.cpp
-)
-target_include_directories(aedem_core PUBLIC ${core_ROOT} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(aedem_core PUBLIC aedem_laws OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE aedem_warnings)
-
-aedem_layer_root(kernels kernels)
-add_library(aedem_kernels STATIC
-  kernels/reference/reference_kernel.cpp
-  kernels/fast/fast_kernel.cpp
-  kernels/fast/fast_kernel_double.cpp
-  kernels/fast/fast_kernel_mixed.cpp
-)
-target_include_directories(aedem_kernels PUBLIC ${kernels_ROOT})
-target_link_libraries(aedem_kernels PUBLIC aedem_core PRIVATE aedem_warnings)
-
-aedem_layer_root(ae ae)
-add_library(aedem_ae STATIC
-  ae/event_clustering.cpp
-  ae/gutenberg_richter.cpp
-  ae/kaiser.cpp
-  ae/picking.cpp
-)
-target_include_directories(aedem_ae PUBLIC ${ae_ROOT})
-target_link_libraries(aedem_ae PUBLIC aedem_base PRIVATE aedem_warnings)
-
-aedem_layer_root(sim sim)
-add_library(aedem_sim STATIC
-  sim/measurements.cpp
-  sim/loading_protocol.cpp
-  sim/sensors.cpp
-  sim/kinetic_recorder.cpp
-  sim/simulation.cpp
-)
-target_include_directories(aedem_sim PUBLIC ${sim_ROOT})
-target_link_libraries(aedem_sim PUBLIC aedem_kernels PRIVATE fmt::fmt aedem_warnings)
-
-aedem_layer_root(io io)
-add_library(aedem_io STATIC
-  io/case_schema.cpp
-  io/case_config.cpp
-  io/case_spec.cpp
-  io/csv_reader.cpp
-  io/h5_writer.cpp
-  io/results_file.cpp
-  io/xdmf_writer.cpp
-  io/checkpoint.cpp
-  io/sha256.cpp
-  io/ae_analysis.cpp
-)
-target_include_directories(aedem_io PUBLIC ${io_ROOT} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(aedem_io PUBLIC aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto
-                      ${HDF5_C_LIBRARIES} PRIVATE aedem_warnings)
-
-aedem_layer_root(app app)
-add_library(aedem_app STATIC
-  app/scene_builder.cpp
-  app/figures.cpp
-  app/progress.cpp
-  app/run_driver.cpp
-)
-target_include_directories(aedem_app PUBLIC ${app_ROOT})
+aedem_layer(base EXPOSE core/vec3.hpp core/inline.hpp core/aligned.hpp core/random.hpp)
+aedem_layer(laws EXPOSE kernels/laws LINKS aedem_base)
+aedem_layer(core EXPOSE core
+  SOURCES core/cell_grid.cpp core/leapfrog.cpp core/bond_factory.cpp core/critical_timestep.cpp
+          core/specimen_generator.cpp core/fabric.cpp core/verlet_list.cpp core/morton.cpp
+  LINKS aedem_laws OpenMP::OpenMP_CXX Eigen3::Eigen)
+target_include_directories(aedem_core PUBLIC ${CMAKE_BINARY_DIR}/generated) # core/version.hpp
+aedem_layer(kernels EXPOSE kernels
+  SOURCES kernels/reference/reference_kernel.cpp kernels/fast/fast_kernel.cpp kernels/fast/fast_kernel_double.cpp
+          kernels/fast/fast_kernel_mixed.cpp
+  LINKS aedem_core)
+aedem_layer(ae EXPOSE ae
+  SOURCES ae/event_clustering.cpp ae/gutenberg_richter.cpp ae/kaiser.cpp ae/picking.cpp
+  LINKS aedem_base)
+aedem_layer(sim EXPOSE sim
+  SOURCES sim/measurements.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
+  LINKS aedem_kernels)
+target_link_libraries(aedem_sim PRIVATE fmt::fmt)
+aedem_layer(io EXPOSE io
+  SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/h5_writer.cpp
+          io/results_file.cpp io/xdmf_writer.cpp io/checkpoint.cpp io/sha256.cpp io/ae_analysis.cpp
+  LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
+target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
+aedem_layer(app EXPOSE app
+  SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp
+  LINKS aedem_io)
 # `aedem plot` and `aedem study` run the scripts of tools/ from the source tree
 target_compile_definitions(aedem_app PRIVATE AEDEM_PYTHON_DIR="${CMAKE_SOURCE_DIR}/tools")
-target_link_libraries(aedem_app PUBLIC aedem_io PRIVATE aedem_warnings)
 
 add_executable(aedem app/main.cpp)
 target_link_libraries(aedem PRIVATE aedem_app CLI11::CLI11 aedem_warnings)

@@ -27,12 +27,12 @@ struct BondStore {
 
     std::size_t size() const { return i.size(); }
 
+    // The one list of the real arrays, with the names checkpoints store them by.
+    template <class F> void for_each_named_real(F &&f) { named_reals(*this, f); }
+    template <class F> void for_each_named_real(F &&f) const { named_reals(*this, f); }
     template <class F> void for_each_array(F &&f) {
         f(i); f(j); f(id);
-        for (auto *a : {&rest_distance, &disk_radius, &kn, &ks, &k_twist, &k_bend,
-                        &tensile_strength, &shear_strength, &fn, &fsx, &fsy, &fsz, &mn, &msx,
-                        &msy, &msz, &kappa})
-            f(*a);
+        for_each_named_real([&f](const char *, auto &a) { f(a); });
     }
 
     void resize(std::size_t n) {
@@ -62,6 +62,15 @@ struct BondStore {
             ++out;
         }
         resize(out);
+    }
+
+  private:
+    template <class S, class F> static void named_reals(S &s, F &f) {
+        f("rest_distance", s.rest_distance); f("disk_radius", s.disk_radius);
+        f("kn", s.kn); f("ks", s.ks); f("k_twist", s.k_twist); f("k_bend", s.k_bend);
+        f("tensile_strength", s.tensile_strength); f("shear_strength", s.shear_strength);
+        f("fn", s.fn); f("fsx", s.fsx); f("fsy", s.fsy); f("fsz", s.fsz);
+        f("mn", s.mn); f("msx", s.msx); f("msy", s.msy); f("msz", s.msz); f("kappa", s.kappa);
     }
 };
 

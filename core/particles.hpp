@@ -28,10 +28,11 @@ struct ParticleStore {
 
     std::size_t size() const { return x.size(); }
 
+    // The one list of the real arrays, with the names checkpoints store them by.
+    template <class F> void for_each_named_real(F &&f) { named_reals(*this, f); }
+    template <class F> void for_each_named_real(F &&f) const { named_reals(*this, f); }
     template <class F> void for_each_real_array(F &&f) {
-        for (auto *a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
-                        &radius, &mass, &inv_mass, &inv_inertia})
-            f(*a);
+        for_each_named_real([&f](const char *, auto &a) { f(a); });
     }
 
     void resize(std::size_t n) {
@@ -72,6 +73,16 @@ struct ParticleStore {
     // Translational + rotational kinetic energy of particle i at its (half-step) velocities (J).
     double kinetic_energy(std::size_t i) const {
         return 0.5 * mass[i] * norm2(velocity(i)) + 0.5 * inertia(i) * norm2(spin(i));
+    }
+
+  private:
+    template <class S, class F> static void named_reals(S &s, F &f) {
+        f("x", s.x); f("y", s.y); f("z", s.z);
+        f("vx", s.vx); f("vy", s.vy); f("vz", s.vz);
+        f("wx", s.wx); f("wy", s.wy); f("wz", s.wz);
+        f("fx", s.fx); f("fy", s.fy); f("fz", s.fz);
+        f("tx", s.tx); f("ty", s.ty); f("tz", s.tz);
+        f("radius", s.radius); f("mass", s.mass); f("inv_mass", s.inv_mass); f("inv_inertia", s.inv_inertia);
     }
 };
 

@@ -54,24 +54,13 @@ void fsync_path(const std::string &path, bool directory) {
     if (rc != 0 && !directory) throw H5Error(fmt::format("{}: fsync failed", path));
 }
 
-#define AEDEM_PARTICLE_REALS(X)                                                                              \
-    X(x) X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(fx) X(fy) X(fz) X(tx) X(ty) X(tz) X(radius) X(mass) \
-        X(inv_mass) X(inv_inertia)
-#define AEDEM_BOND_REALS(X)                                                                                       \
-    X(rest_distance) X(disk_radius) X(kn) X(ks) X(k_twist) X(k_bend) X(tensile_strength) X(shear_strength) X(fn) \
-        X(fsx) X(fsy) X(fsz) X(mn) X(msx) X(msy) X(msz) X(kappa)
-
 void write_scene(H5File &f, const Scene &s) {
     const ParticleStore &p = s.particles;
-#define W(name) f.write_array("/particles/" #name, plain(p.name), "");
-    AEDEM_PARTICLE_REALS(W)
-#undef W
+    p.for_each_named_real([&f](const char *name, const auto &a) { f.write_array(std::string("/particles/") + name, plain(a), ""); });
     f.write_array("/particles/motion", plain(p.motion), "1");
     f.write_array("/particles/id", plain(p.id), "1");
     const BondStore &b = s.bonds;
-#define W(name) f.write_array("/bonds/" #name, plain(b.name), "");
-    AEDEM_BOND_REALS(W)
-#undef W
+    b.for_each_named_real([&f](const char *name, const auto &a) { f.write_array(std::string("/bonds/") + name, plain(a), ""); });
     f.write_array("/bonds/i", plain(b.i), "1");
     f.write_array("/bonds/j", plain(b.j), "1");
     f.write_array("/bonds/id", plain(b.id), "1");
@@ -125,9 +114,7 @@ void read_scene(const H5File &f, Scene &s) {
     ParticleStore &p = s.particles;
     const std::size_t n = f.read<std::uint32_t>("/particles/id").size();
     if (n != p.size()) throw H5Error(fmt::format("checkpoint: {} particles, the case builds {}", n, p.size()));
-#define R(name) load<double>(f, "/particles/" #name, p.name, n);
-    AEDEM_PARTICLE_REALS(R)
-#undef R
+    p.for_each_named_real([&](const char *name, auto &a) { load<double>(f, std::string("/particles/") + name, a, n); });
     load<std::uint8_t>(f, "/particles/motion", p.motion, n);
     load<std::uint32_t>(f, "/particles/id", p.id, n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -149,9 +136,7 @@ void read_scene(const H5File &f, Scene &s) {
     const std::size_t breaks = f.read<std::int64_t>("/breaks/step").size();
     if (nb + breaks != s.breaks.capacity())
         throw H5Error(fmt::format("checkpoint: {} bonds + {} breaks, the case builds {} bonds", nb, breaks, s.breaks.capacity()));
-#define R(name) load<double>(f, "/bonds/" #name, b.name, nb);
-    AEDEM_BOND_REALS(R)
-#undef R
+    b.for_each_named_real([&](const char *name, auto &a) { load<double>(f, std::string("/bonds/") + name, a, nb); });
     load<std::uint32_t>(f, "/bonds/i", b.i, nb);
     load<std::uint32_t>(f, "/bonds/j", b.j, nb);
     load<std::uint32_t>(f, "/bonds/id", b.id, nb);

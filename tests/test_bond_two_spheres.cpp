@@ -25,6 +25,22 @@ double g_paper(double kappa) {
     return 0.2;
 }
 
+// The one tensile break of a bond of stiffness kn and disk area `area` pulled
+// at `speed`: tensile mode, sigma just past alpha sigma_c (within two steps'
+// stress increments), and the released energy of paper eq. 3 with
+// D = 1 - beta / kappa: (1 - D) Fn^2 / (2 Kn).
+void check_tensile_break(const Scene &s, double sigma_c, double kn, double area, double speed) {
+    REQUIRE(s.breaks.size() == 1);
+    const BreakRecord &b = s.breaks[0];
+    CHECK(b.mode == BreakMode::tensile);
+    const double step_sigma = kn * speed * s.dt / area;
+    CHECK(b.sigma > 2.0 * sigma_c);
+    CHECK(b.sigma < 2.0 * sigma_c + 2 * step_sigma);
+    CHECK(s.bonds.size() == 0);
+    const double fn = b.sigma * area;
+    CHECK(rel(b.energy, 0.2 / (b.sigma / sigma_c) * fn * fn / (2 * kn)) < 1e-3);
+}
+
 } // namespace
 
 TEST_CASE("bond: constants are the model.md §4 closed forms") {
@@ -105,16 +121,7 @@ TEST_CASE("bond: breaks in tension at the drawn strength, tensile mode, g(kappa)
     MESSAGE("tension: g(kappa) checked at " << checked << " steps, worst |error| " << worst);
     CHECK(checked > 1000);
     CHECK(worst < 1e-9);
-    REQUIRE(s.breaks.size() == 1);
-    const BreakRecord &b = s.breaks[0];
-    CHECK(b.mode == BreakMode::tensile);
-    const double step_sigma = Kn * speed * s.dt / A;
-    CHECK(b.sigma > 2.0 * sigma_c);
-    CHECK(b.sigma < 2.0 * sigma_c + 2 * step_sigma);
-    CHECK(s.bonds.size() == 0);
-    // energy just before the break: (1 - D) Fn^2 / (2 Kn) with D = 1 - beta / kappa
-    const double fn = b.sigma * A;
-    CHECK(rel(b.energy, 0.2 / (b.sigma / sigma_c) * fn * fn / (2 * Kn)) < 1e-3);
+    check_tensile_break(s, sigma_c, Kn, A, speed);
 }
 
 TEST_CASE("bond: breaks in shear at the drawn strength, shear mode, g(kappa) point by point") {
@@ -199,14 +206,8 @@ TEST_CASE("bond, unequal spheres and lambda 0.7: breaks in tension at alpha sigm
     s.particles.vx[1] = speed;
     reference::ReferenceKernel k;
     for (int n = 0; n < 2000000 && s.breaks.size() == 0; ++n) k.step(s);
-    REQUIRE(s.breaks.size() == 1);
-    const BreakRecord &b = s.breaks[0];
-    CHECK(b.mode == BreakMode::tensile);
-    const double step_sigma = Kn2 * speed * s.dt / A2;
-    CHECK(b.sigma > 2.0 * sigma_c);
-    CHECK(b.sigma < 2.0 * sigma_c + 2 * step_sigma);
+    check_tensile_break(s, sigma_c, Kn2, A2, speed);
     // the break lies midway across the gap u = Fn / Kn that the pull opened beyond A's surface
-    const double fn = b.sigma * A2;
-    CHECK(std::abs(b.x - (ra + 0.5 * fn / Kn2)) < 1e-6 * ra);
-    CHECK(rel(b.energy, 0.2 / (b.sigma / sigma_c) * fn * fn / (2 * Kn2)) < 1e-3);
+    const double u = s.breaks[0].sigma * A2 / Kn2;
+    CHECK(std::abs(s.breaks[0].x - (ra + 0.5 * u)) < 1e-6 * ra);
 }

@@ -136,14 +136,8 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std
         add_in_order(losses.damage, odamage, b0, b1);
     }
     for (std::size_t b = b0; b < b1; ++b) {
-        const std::size_t a = bd.i[b], c = bd.j[b];
-        f.range->touch(a, c);
-        f.fx[c] += bfx_[b]; f.fy[c] += bfy_[b]; f.fz[c] += bfz_[b];
-        f.fx[a] -= bfx_[b]; f.fy[a] -= bfy_[b]; f.fz[a] -= bfz_[b];
-        if constexpr (R) {
-            f.tx[a] += blax_[b]; f.ty[a] += blay_[b]; f.tz[a] += blaz_[b];
-            f.tx[c] += blbx_[b]; f.ty[c] += blby_[b]; f.tz[c] += blbz_[b];
-        }
+        f.add_pair_force(bd.i[b], bd.j[b], bfx_[b], bfy_[b], bfz_[b]);
+        if constexpr (R) f.add_pair_torques(bd.i[b], bd.j[b], blax_[b], blay_[b], blaz_[b], blbx_[b], blby_[b], blbz_[b]);
     }
 }
 
@@ -255,14 +249,8 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, 
             const std::size_t c = touching_list[t];
             fsx[c] = tsx[t]; fsy[c] = tsy[t]; fsz[c] = tsz[t];
         }
-        const std::size_t a = ta_list[t], b = tb_list[t];
-        f.range->touch(a, b);
-        f.fx[b] += ofx[t]; f.fy[b] += ofy[t]; f.fz[b] += ofz[t];
-        f.fx[a] -= ofx[t]; f.fy[a] -= ofy[t]; f.fz[a] -= ofz[t];
-        if constexpr (R) {
-            f.tx[a] += tax[t]; f.ty[a] += tay[t]; f.tz[a] += taz[t];
-            f.tx[b] += tbx[t]; f.ty[b] += tby[t]; f.tz[b] += tbz[t];
-        }
+        f.add_pair_force(ta_list[t], tb_list[t], ofx[t], ofy[t], ofz[t]);
+        if constexpr (R) f.add_pair_torques(ta_list[t], tb_list[t], tax[t], tay[t], taz[t], tbx[t], tby[t], tbz[t]);
     }
 }
 

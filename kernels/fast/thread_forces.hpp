@@ -25,6 +25,20 @@ class ThreadForces {
     struct View {
         double *fx, *fy, *fz, *tx, *ty, *tz;
         Range *range; // of this buffer (thread 0 writes the particle arrays: a dummy)
+
+        // A pair's force on b (on a its negative).
+        template <class Real> void add_pair_force(std::size_t a, std::size_t b, Real f_x, Real f_y, Real f_z) {
+            range->touch(a, b);
+            fx[b] += f_x; fy[b] += f_y; fz[b] += f_z;
+            fx[a] -= f_x; fy[a] -= f_y; fz[a] -= f_z;
+        }
+        // Its torques on a and on b (after add_pair_force: the range is touched).
+        template <class Real>
+        void add_pair_torques(std::size_t a, std::size_t b, Real ta_x, Real ta_y, Real ta_z, Real tb_x, Real tb_y,
+                              Real tb_z) {
+            tx[a] += ta_x; ty[a] += ta_y; tz[a] += ta_z;
+            tx[b] += tb_x; ty[b] += tb_y; tz[b] += tb_z;
+        }
     };
 
     // Sizes the buffers for `threads` threads and n particles (cleared).
