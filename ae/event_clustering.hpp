@@ -40,6 +40,20 @@ struct EventGrowth {
     std::vector<double> time;
 };
 
+// Which energy of an event paper eq. 5 turns into its magnitude: the paper's
+// dE_Kmax, "the maximum value of AE energy in one AE event" (the largest
+// single break), or the event's summed released energy.
+enum class MagnitudeEnergy { largest_break, event_sum };
+inline double magnitude_energy(const AeEvent &e, MagnitudeEnergy m) {
+    return m == MagnitudeEnergy::largest_break ? e.energy_max : e.energy;
+}
+inline const char *magnitude_energy_definition(MagnitudeEnergy m) {
+    return m == MagnitudeEnergy::largest_break
+               ? "paper eq. 5, M = 2/3 (log10 E - 4.8), E = the largest released bond strain energy of one break "
+                 "of the event (the paper's dE_Kmax) in J"
+               : "paper eq. 5, M = 2/3 (log10 E - 4.8), E = the event's summed released bond strain energy in J";
+}
+
 struct EventCatalog {
     std::vector<AeEvent> events;          // ordered by start time (ties: first break index)
     std::vector<std::int64_t> event_of_break; // per input break

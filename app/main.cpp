@@ -5,6 +5,8 @@
 #include "app/run_driver.hpp"
 
 #include <CLI/CLI.hpp>
+
+#include <map>
 #include <omp.h>
 #include <fmt/format.h>
 
@@ -50,6 +52,10 @@ int main(int argc, char **argv) {
     analyze->add_option("--lc", analysis.lc, "length window Lc (m); default: mean diameter (catalogue: no clustering)")->check(CLI::NonNegativeNumber);
     analyze->add_option("--tc", analysis.tc, "time window Tc (s); default: Lc / (0.5 Vs)")->check(CLI::NonNegativeNumber);
     analyze->add_option("--onset-fraction", analysis.onset_fraction, "AE onset rule fraction")->check(CLI::Range(1e-9, 1.0));
+    analyze->add_option("--magnitude-energy", analysis.magnitude_energy,
+                        "eq. 5's energy: largest_break (the paper's dE_Kmax, default) or event_sum")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, aedem::ae::MagnitudeEnergy>{
+            {"largest_break", aedem::ae::MagnitudeEnergy::largest_break}, {"event_sum", aedem::ae::MagnitudeEnergy::event_sum}}));
 
     try {
         app.parse(argc, argv);

@@ -509,6 +509,7 @@ AnalysisSettings analysis_settings(const CaseSpec &spec) {
     a.tc = spec.ae.time_window;
     a.poisson = spec.ae.poisson_ratio;
     a.onset_fraction = spec.ae.onset_fraction;
+    a.magnitude_energy = spec.ae.magnitude_from_largest_break ? ae::MagnitudeEnergy::largest_break : ae::MagnitudeEnergy::event_sum;
     return a;
 }
 

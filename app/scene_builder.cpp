@@ -161,6 +161,8 @@ BuiltScene build_scene(const CaseSpec &spec) {
     s.material.youngs_modulus = spec.material.youngs_modulus;
     s.material.ks_over_kn = spec.material.ks_over_kn;
     s.material.friction = spec.material.friction;
+    s.material.contact_reading = spec.material.contact_stiffness;
+    s.material.bond_reading = spec.material.bond_stiffness;
     const double e = spec.material.restitution;
     s.material.damping_ratio = spec.material.damping_rule == CaseSpec::Material::DampingRule::closed_form
                                    ? damping_ratio_closed_form(e)

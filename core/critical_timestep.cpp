@@ -145,8 +145,9 @@ TimestepEstimate estimate_critical_timestep(const Scene &s, double gap_ratio) {
             for (std::size_t i = 0; i < p.size(); ++i) {
                 const double gap = dot(p.position(i) - origin, pl.normal) - p.radius[i];
                 if (gap > gap_ratio * 2.0 * p.radius[i]) continue;
-                springs.push_back(pair_spring(s, -1, static_cast<std::int64_t>(i), pl.normal,
-                                              p.radius[i], p.radius[i]));
+                const double kn = wall_normal_stiffness(s.material, p.radius[i]);
+                springs.push_back(Spring{-1, static_cast<std::int64_t>(i), pl.normal, p.radius[i], p.radius[i], kn,
+                                         s.material.ks_over_kn * kn, 0.0, 0.0});
             }
         }
     }

@@ -29,12 +29,13 @@ AnalysisSummary analyse(const ae::BreakCatalog &breaks, const Series &series, co
     AnalysisSummary out;
     out.lc = s.lc;
     out.tc = s.tc;
+    out.magnitude_energy = s.magnitude_energy;
     out.breaks = breaks.size();
     events = ae::cluster_breaks(breaks, ae::ClusteringParams{out.lc, out.tc});
     out.events = events.events.size();
     std::vector<double> magnitudes, start, energy;
     for (const ae::AeEvent &e : events.events) {
-        magnitudes.push_back(ae::magnitude_from_energy(e.energy));
+        magnitudes.push_back(ae::magnitude_from_energy(ae::magnitude_energy(e, s.magnitude_energy)));
         start.push_back(e.start_time);
         energy.push_back(e.energy);
     }
@@ -74,10 +75,11 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     f.write_array(e + "tensile", column(ev, &ae::AeEvent::tensile), "1");
     f.write_array(e + "shear", column(ev, &ae::AeEvent::shear), "1");
     std::vector<double> magnitude;
-    for (const ae::AeEvent &x : ev) magnitude.push_back(ae::magnitude_from_energy(x.energy));
+    for (const ae::AeEvent &x : ev) magnitude.push_back(ae::magnitude_from_energy(ae::magnitude_energy(x, a.magnitude_energy)));
     f.write_array(e + "magnitude", magnitude, "1");
-    f.set_attribute(e + "magnitude", "definition",
-                    "paper eq. 5, M = 2/3 (log10 E - 4.8), E = the event's summed released bond strain energy in J");
+    f.set_attribute(e + "magnitude", "definition", ae::magnitude_energy_definition(a.magnitude_energy));
+    f.set_attribute(e + "magnitude", "energy",
+                    a.magnitude_energy == ae::MagnitudeEnergy::largest_break ? "energy_max" : "energy");
     f.write_array(e + "break_event", events.event_of_break, "1");
     f.set_attribute(e + "break_event", "meaning", "event id of each row of /events/breaks");
     f.write_array(e + "growth/event", events.growth.event, "1");
@@ -246,7 +248,8 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
     for (std::size_t k = 1; k < ns; k = k < 5 ? k + 1 : 2 * k) a.sensor_counts.push_back(k);
     a.sensor_counts.push_back(ns);
     std::vector<std::uint8_t> all(ne, 1), large(ne, 0);
-    for (std::size_t e = 0; e < ne; ++e) large[e] = ae::magnitude_from_energy(events.events[e].energy) >= a.gr.mc ? 1 : 0;
+    for (std::size_t e = 0; e < ne; ++e)
+        large[e] = ae::magnitude_from_energy(ae::magnitude_energy(events.events[e], a.magnitude_energy)) >= a.gr.mc ? 1 : 0;
     a.detection_rate = ae::detection_rate(detected, a.sensor_counts, all);
     a.detection_rate_above_mc = ae::detection_rate(detected, a.sensor_counts, large);
     f.write_array(g + "picks/sensor", p_sensor, "1");
@@ -293,7 +296,8 @@ void analyse_kinetic(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
 }
 
 // The event catalogue as CSV, for spreadsheets and other codes.
-void write_event_csv(const std::string &path, const ae::EventCatalog &events, const Series &series) {
+void write_event_csv(const std::string &path, const ae::EventCatalog &events, const Series &series,
+                     ae::MagnitudeEnergy magnitude_energy) {
     std::ofstream out(path);
     out << "id,start_time_s,end_time_s,start_strain,break_count,particle_count,x_m,y_m,z_m,energy_J,energy_max_J,"
            "tensile,shear,magnitude\n";
@@ -301,7 +305,7 @@ void write_event_csv(const std::string &path, const ae::EventCatalog &events, co
         out << fmt::format("{},{:.9g},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6f}\n", e.id,
                            e.start_time, e.end_time, ae::interpolate(series.time, series.strain, e.start_time),
                            e.break_count, e.particle_count, e.x, e.y, e.z, e.energy, e.energy_max, e.tensile, e.shear,
-                           ae::magnitude_from_energy(e.energy));
+                           ae::magnitude_from_energy(ae::magnitude_energy(e, magnitude_energy)));
     if (!out) throw H5Error(fmt::format("{}: could not be written", path));
 }
 
@@ -363,7 +367,7 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     analyse_kinetic(f, a, events, s.bin_width);
     f.set_attribute("/", "analysis", "complete");
     f.flush();
-    write_event_csv((std::filesystem::path(path).parent_path() / "ae_events.csv").string(), events, series);
+    write_event_csv((std::filesystem::path(path).parent_path() / "ae_events.csv").string(), events, series, a.magnitude_energy);
     return a;
 }
 
@@ -406,9 +410,12 @@ void print_summary(const AnalysisSummary &a) {
                a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9);
     const ae::GutenbergRichter &g = a.gr;
     fmt::print("b value         least squares {:.3f} over M {:.2f} to {:.2f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), "
-               "bootstrap 95 % [{:.3f}, {:.3f}], Mc {:.2f} ({} events above; goodness-of-fit Mc {:.2f}, {:.0f} %){}\n",
+               "bootstrap 95 % [{:.3f}, {:.3f}], Mc {:.2f} ({} events above; goodness-of-fit Mc {:.2f}, {:.0f} %){}; magnitudes "
+               "from {}\n",
                g.b_lsq, g.lsq_from, g.lsq_to, g.b_mle, g.b_shi_bolt, g.b_bootstrap_low, g.b_bootstrap_high, g.mc,
-               g.events_above_mc, g.mc_goodness_of_fit, g.goodness_of_fit, g.valid ? "" : " (fewer than 10 events above Mc)");
+               g.events_above_mc, g.mc_goodness_of_fit, g.goodness_of_fit, g.valid ? "" : " (fewer than 10 events above Mc)",
+               a.magnitude_energy == ae::MagnitudeEnergy::largest_break ? "each event's largest break energy"
+                                                                        : "each event's summed energy");
     const ae::KaiserPoint &k = a.kaiser;
     fmt::print("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
                k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6,

@@ -16,10 +16,12 @@ struct AnalysisSettings {
     double poisson = 0.25;    // assumed (lateral strain is not measured yet) for G = E / (2 (1 + nu))
     double onset_fraction = 0.01;
     double bin_width = 0.1;
+    ae::MagnitudeEnergy magnitude_energy = ae::MagnitudeEnergy::largest_break; // the paper's dE_Kmax
 };
 
 struct AnalysisSummary {
     double lc = 0.0, tc = 0.0, shear_wave_speed = 0.0, modulus = 0.0;
+    ae::MagnitudeEnergy magnitude_energy = ae::MagnitudeEnergy::largest_break;
     std::size_t breaks = 0, events = 0;
     ae::GutenbergRichter gr;
     ae::KaiserPoint kaiser;

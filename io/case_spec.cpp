@@ -78,6 +78,10 @@ void bind_laws(const CaseConfig &c, CaseSpec &s) {
     m.restitution = c.real("material.restitution");
     m.damping_rule = choice<Rule>(c, "material.damping_rule",
                                   {{"no_tension_exact", Rule::no_tension_exact}, {"closed_form", Rule::closed_form}});
+    const std::initializer_list<std::pair<const char *, StiffnessReading>> readings{{"pair", StiffnessReading::pair},
+                                                                                   {"series", StiffnessReading::series}};
+    m.contact_stiffness = choice<StiffnessReading>(c, "material.contact_stiffness", readings);
+    m.bond_stiffness = choice<StiffnessReading>(c, "material.bond_stiffness", readings);
     if (m.damping_rule == Rule::no_tension_exact && m.restitution <= min_restitution_no_tension)
         c.fail("material.restitution", fmt::format("must be above e^-2 = {:.4f} for the no_tension_exact rule "
                                                    "(the dashpot would be overdamped)", min_restitution_no_tension));
@@ -139,6 +143,7 @@ void bind_ae(const CaseConfig &c, CaseSpec::Ae &a, CaseSpec::Sensors &s) {
     a.time_window = c.real("ae.time_window");
     a.poisson_ratio = c.real("ae.poisson_ratio");
     a.onset_fraction = c.real("ae.onset_fraction");
+    a.magnitude_from_largest_break = c.text("ae.magnitude_energy") == "largest_break";
     a.kinetic_magnitude = c.boolean("ae.kinetic_magnitude");
     a.kinetic_radius = c.real("ae.kinetic_radius");
     a.kinetic_window = c.real("ae.kinetic_window");

@@ -5,6 +5,7 @@
 // together (a cyclic protocol's peaks against its end strain, ...) run when
 // the case is bound; errors name file:line:column and key as the key table does.
 #include "io/case_config.hpp"
+#include "kernels/laws/material.hpp"
 
 #include <array>
 #include <cstdint>
@@ -45,6 +46,7 @@ struct CaseSpec {
     struct Material {
         double youngs_modulus = 0.0, ks_over_kn = 0.0, friction = 0.0, restitution = 0.0;
         enum class DampingRule { no_tension_exact, closed_form } damping_rule = DampingRule::no_tension_exact;
+        StiffnessReading contact_stiffness = StiffnessReading::pair, bond_stiffness = StiffnessReading::pair;
     };
     struct Platens {
         bool enabled = true;
@@ -69,6 +71,7 @@ struct CaseSpec {
     };
     struct Ae {
         double length_window = 0.0, time_window = 0.0, poisson_ratio = 0.0, onset_fraction = 0.0;
+        bool magnitude_from_largest_break = true; // else from the event's summed energy
         bool kinetic_magnitude = false;
         double kinetic_radius = 0.0, kinetic_window = 0.0;
         std::int64_t kinetic_interval_steps = 1;

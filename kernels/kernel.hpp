@@ -42,8 +42,9 @@ struct PhaseTimes {
 class Kernel {
   public:
     virtual ~Kernel() = default;
-    // Forces, torques and bond state at the current positions; logs breaks but
-    // leaves the topology alone. With `energy`, fills scene.totals' energies.
+    // Forces, torques and bond state at the current positions; logs the breaks
+    // and removes the broken bonds (each bond breaks once). With `energy`,
+    // fills scene.totals' energies.
     virtual void compute_forces(Scene &scene, bool energy) = 0;
     // One full step: forces, leapfrog, topology update, clock.
     virtual StepReport step(Scene &scene, bool energy) = 0;

@@ -211,3 +211,24 @@ TEST_CASE("bond, unequal spheres and lambda 0.7: breaks in tension at alpha sigm
     const double u = s.breaks[0].sigma * A2 / Kn2;
     CHECK(std::abs(s.breaks[0].x - (ra + 0.5 * u)) < 1e-6 * ra);
 }
+
+TEST_CASE("bond stiffness reading series, unequal spheres and lambda 0.7: Kn = E0 A / (DA + DB)") {
+    Scene s = test::empty_scene();
+    s.material.bond_reading = StiffnessReading::series;
+    test::add_sphere(s, {0, 0, 0}, ra, Motion::fixed);
+    test::add_sphere(s, {ra + rb, 0, 0}, rb, Motion::driven);
+    BondRecipe recipe;
+    recipe.radius_ratio = lambda;
+    add_bond(s, 0, 1, recipe, 100e6, 100e6);
+    finish_bonds(s);
+    const double kn_series = E0 * A2 / (2 * ra + 2 * rb);
+    CHECK(rel(s.bonds.kn[0], kn_series) < 1e-12);
+    CHECK(rel(s.bonds.kn[0], 0.5 * Kn2) < 1e-12); // half the pair reading, whatever the radii
+    CHECK(rel(s.bonds.k_bend[0], kn_series * I2 / A2) < 1e-12);
+    s.dt = 1e-8;
+    s.particles.vx[1] = 1e-3;
+    reference::ReferenceKernel k;
+    for (int n = 0; n < 10; ++n) k.step(s);
+    k.compute_forces(s);
+    CHECK(rel(s.particles.fx[1], -kn_series * (s.particles.x[1] - (ra + rb))) < 1e-9);
+}

@@ -105,3 +105,27 @@ TEST_CASE("contact: tangential spring loads at ks and slides at mu Fn") {
     CHECK(max_ratio <= 1.0 + 1e-9);
     CHECK(max_ratio >= 1.0 - 1e-9);
 }
+
+TEST_CASE("contact stiffness readings, unequal spheres: pair pi (rA + rB) E0 / 4, series (pi E0 / 4) DA DB / (DA + DB)") {
+    const double ra = 3.0e-3, rb = 4.5e-3, overlap = 1e-6, E0 = 30e9;
+    const double pair = std::numbers::pi * (ra + rb) * E0 / 4.0;
+    const double da = 2 * ra, db = 2 * rb, series = std::numbers::pi * E0 / 4.0 * da * db / (da + db);
+    CHECK(series < 0.6 * pair); // the readings are far apart here (for equal spheres: exactly half)
+    for (const StiffnessReading reading : {StiffnessReading::pair, StiffnessReading::series}) {
+        Scene s = test::empty_scene(E0, 1.0);
+        s.material.contact_reading = reading;
+        test::add_sphere(s, {0, 0, 0}, ra, Motion::fixed);
+        test::add_sphere(s, {ra + rb - overlap, 0, 0}, rb, Motion::fixed);
+        // and a sphere on a platen: its own spring pi D E0 / 4 in either reading
+        test::add_sphere(s, {0.1, 0, rb - overlap}, rb, Motion::fixed);
+        s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0}};
+        finish_bonds(s);
+        s.dt = 1e-9;
+        reference::ReferenceKernel k;
+        k.compute_forces(s);
+        const double expected = reading == StiffnessReading::series ? series : pair;
+        CHECK(std::abs(s.particles.fx[1] - expected * overlap) < 1e-9 * expected * overlap);
+        const double wall = std::numbers::pi * db * E0 / 4.0;
+        CHECK(std::abs(s.particles.fz[2] - wall * overlap) < 1e-9 * wall * overlap);
+    }
+}

@@ -285,7 +285,7 @@ std::vector<fast::Features> every_specialisation() {
 // A pack of unequal spheres (diameter sd 0.15 of the mean), bond disks of
 // lambda = 0.7 and weak bonds (N(5 MPa, 1.5 MPa)), squeezed and shaken so that
 // bonds damage and break within a few hundred steps; the scene has only what
-// the specialisation handles.
+// the specialisation handles (and, with friction, the series stiffness readings).
 Scene breaking_pack(const fast::Features &f) {
     GeneratorSettings g;
     g.box = {0.04, 0.04, 0.04};
@@ -294,6 +294,9 @@ Scene breaking_pack(const fast::Features &f) {
     g.diameter_sd_ratio = 0.15;
     const GeneratedSpecimen spec = generate_specimen(g);
     Scene s = test::empty_scene(30e9, 0.5);
+    // both stiffness readings: series where the scene has friction, pair elsewhere
+    const StiffnessReading reading = f.friction ? StiffnessReading::series : StiffnessReading::pair;
+    s.material.contact_reading = s.material.bond_reading = reading;
     Random rng(8);
     for (std::size_t i = 0; i < spec.x.size(); ++i) {
         const Vec3d spin = f.rotation ? Vec3d{rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)} : Vec3d{};

@@ -39,7 +39,7 @@ def paper_table(s):
         ("b value, high-energy portion", "2.29",
          f"least squares {s['b_lsq']:.2f} (M {s['b_lsq_from']:.1f} to {s['b_lsq_to']:.1f}); maximum likelihood "
          f"{s['b_mle']:.2f} +- {s['b_mle_sigma']:.2f}, Mc {s['mc']:.1f}",
-         "eq. 5 magnitudes of the events' strain energy; one seed (see below)"),
+         "eq. 5 magnitudes of each event's largest break energy (the paper's dE_Kmax); one seed (see below)"),
     ]
     out = ["| quantity | paper | aedem | how it is computed |", "| --- | --- | --- | --- |"]
     out += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]

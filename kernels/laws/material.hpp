@@ -5,25 +5,41 @@
 #include "core/inline.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <numbers>
 
 namespace aedem {
+
+// How E0 becomes a pair's normal stiffness (model.md §3, §4, §8). The paper
+// calls pi D E0 / 4 the *particle* stiffness: that is a bar of the sphere's
+// diameter D and cross-section pi D^2 / 4.
+enum class StiffnessReading : std::uint8_t {
+    pair,   // one spring for the pair: contact pi (rA + rB) E0 / 4, bond E0 A / (rA + rB)
+    series, // one per sphere, in series: contact (pi E0 / 4) DA DB / (DA + DB), bond E0 A / (DA + DB)
+};
 
 struct MaterialParams {
     double youngs_modulus = 30e9; // E0 (Pa)
     double ks_over_kn = 0.4;
     double friction = 0.5;        // particle-particle
     double damping_ratio = 0.0;   // zeta of the contact dashpots
+    StiffnessReading contact_reading = StiffnessReading::pair;
+    StiffnessReading bond_reading = StiffnessReading::pair;
 };
 
-// Contact normal stiffness kn = pi Dp E0 / 4 with Dp = rA + rB (model.md §3).
+// Contact normal stiffness (model.md §3): pi (rA + rB) E0 / 4 for the pair
+// reading; the two spheres' springs pi D E0 / 4 in series for the series
+// reading, (pi E0 / 2) rA rB / (rA + rB), half the pair value for equal spheres.
 AEDEM_INLINE double contact_normal_stiffness(const MaterialParams &m, double ra, double rb) {
-    return std::numbers::pi * (ra + rb) * m.youngs_modulus / 4.0;
+    const double pair = std::numbers::pi * (ra + rb) * m.youngs_modulus / 4.0;
+    const double series = std::numbers::pi * m.youngs_modulus / 2.0 * (ra * rb / (ra + rb));
+    return m.contact_reading == StiffnessReading::series ? series : pair;
 }
 
-// A sphere on a rigid platen: Dp = 2r (model.md §3).
+// A sphere on a rigid platen: the sphere's own spring pi D E0 / 4 with
+// D = 2r, in either reading (the platen adds no compliance).
 AEDEM_INLINE double wall_normal_stiffness(const MaterialParams &m, double r) {
-    return contact_normal_stiffness(m, r, r);
+    return std::numbers::pi * (r + r) * m.youngs_modulus / 4.0;
 }
 
 // Cross-section of the bond disk of radius R (model.md §4).
@@ -35,7 +51,8 @@ template <class T> AEDEM_INLINE T disk_polar_inertia(T radius) { return T(2) * d
 
 // The springs of a parallel bond between spheres of radii ra and rb
 // (model.md §4): disk radius R = lambda min(ra, rb), Kn = E0 A / L with
-// L = ra + rb, Ks = ks/kn Kn, twisting Ks J / A, bending Kn I / A.
+// L = ra + rb (pair reading) or 2 (ra + rb) (series: each sphere a bar of
+// its diameter), Ks = ks/kn Kn, twisting Ks J / A, bending Kn I / A.
 struct BondStiffness {
     double disk_radius;
     double kn, ks;          // N/m
@@ -47,7 +64,8 @@ AEDEM_INLINE BondStiffness bond_stiffness(const MaterialParams &m, double radius
     b.disk_radius = radius_ratio * std::min(ra, rb);
     const double area = disk_area(b.disk_radius), I = disk_bending_inertia(b.disk_radius);
     const double J = 2.0 * I;
-    const double length = ra + rb;
+    // the bar's length: the centre distance, or both diameters in series
+    const double length = m.bond_reading == StiffnessReading::series ? 2.0 * (ra + rb) : ra + rb;
     b.kn = m.youngs_modulus * area / length;
     b.ks = m.ks_over_kn * b.kn;
     b.k_twist = b.ks * J / area;

@@ -139,6 +139,8 @@ void ReferenceKernel::compute_forces(Scene &s, bool) {
     contact_forces(s);
     platen_forces(s);
     s.totals.breaks_this_step = breaks_this_step_;
+    // a bond breaks once: it leaves the store with its break record (as in the fast kernel)
+    remove_broken_bonds(s);
 }
 
 void ReferenceKernel::remove_broken_bonds(Scene &s) {
@@ -151,7 +153,6 @@ StepReport ReferenceKernel::step(Scene &s, bool) {
     compute_forces(s);
     report.breaks = breaks_this_step_;
     report.motion = leapfrog_update(s.particles, s.gravity, s.dt);
-    remove_broken_bonds(s);
     s.advance_clock();
     return report;
 }

@@ -139,7 +139,11 @@ def test_layout(binary, tmp):
         check(0 < ne <= n, f"{ne} events from {n} breaks")
         check(f["events/ae/break_count"][()].sum() == n, "every break belongs to one event")
         check(len(f["events/ae/break_event"]) == n, "break_event")
-        check(np.allclose(f["events/ae/magnitude"][()], 2 / 3 * (np.log10(f["events/ae/energy"][()]) - 4.8)), "eq. 5")
+        which = f["events/ae/magnitude"].attrs["energy"]
+        which = which.decode() if isinstance(which, bytes) else which
+        check(which == "energy_max", f"default magnitude energy: {which}")  # the paper's dE_Kmax
+        check(np.allclose(f["events/ae/magnitude"][()], 2 / 3 * (np.log10(f["events/ae/energy_max"][()]) - 4.8)), "eq. 5")
+        check(np.all(f["events/ae/energy_max"][()] <= f["events/ae/energy"][()] * (1 + 1e-12)), "largest break <= sum")
         for name in ("magnitude", "count", "cumulative_count", "b_mle", "b_lsq", "mc", "b_mle_shi_bolt_sigma"):
             check(f"analysis/gutenberg_richter/{name}" in f, name)
         for name in ("strain_by_count", "stress_by_count", "strain_by_energy", "stress_by_energy"):
