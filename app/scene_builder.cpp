@@ -158,6 +158,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
     s.dt = spec.integration.dt;
     const auto &g = spec.integration.gravity;
     s.gravity = {g[0], g[1], g[2]};
+    s.local_damping = spec.integration.local_damping;
     s.material.youngs_modulus = spec.material.youngs_modulus;
     s.material.ks_over_kn = spec.material.ks_over_kn;
     s.material.friction = spec.material.friction;
@@ -214,6 +215,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
     else if (spec.bonds.source == BondSource::contacts) bond_touching_pairs(s, gap_ratio, recipe, strength_rng);
     else if (spec.bonds.source == BondSource::csv) load_bonds_csv(spec, s, recipe, strength_rng);
     finish_bonds(s);
+    if (spec.bonds.contact_rest == CaseSpec::Bonds::ContactRest::bonded_distance) rest_contacts_at_bonds(s);
 
     double dsum = 0.0;
     for (double r : s.particles.radius) dsum += 2.0 * r;

@@ -119,7 +119,7 @@ void neighbour_verlet_build(benchmark::State &state) {
     const Scene &s = specimen(static_cast<int>(state.range(0)));
     VerletList v(0.1 * 7e-3);
     for (auto _ : state) {
-        v.build(s.particles);
+        v.build(s.particles, s.bonded_rest);
         benchmark::DoNotOptimize(v.pairs().size());
     }
     state.counters["candidates"] = static_cast<double>(v.pairs().size());

@@ -74,4 +74,24 @@ void finish_bonds(Scene &s) {
     s.breaks.reserve(s.bonds.size());
 }
 
+void rest_contacts_at_bonds(Scene &s) {
+    const ParticleStore &p = s.particles;
+    const BondStore &bd = s.bonds;
+    std::vector<std::pair<std::uint64_t, double>> rows;
+    rows.reserve(bd.size());
+    BondedRest &rest = s.bonded_rest;
+    rest = BondedRest{};
+    for (std::size_t b = 0; b < bd.size(); ++b) {
+        const std::uint32_t a = bd.i[b], c = bd.j[b];
+        rows.emplace_back(BondedRest::key_of(p.id[a], p.id[c]), bd.rest_distance[b]);
+        rest.max_gap = std::max(rest.max_gap, bd.rest_distance[b] - (p.radius[a] + p.radius[c]));
+    }
+    std::sort(rows.begin(), rows.end());
+    for (const auto &[k, d] : rows) {
+        rest.key.push_back(k);
+        rest.distance.push_back(d);
+    }
+    set_reach(s.contacts, p, rest);
+}
+
 } // namespace aedem

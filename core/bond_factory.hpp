@@ -32,4 +32,9 @@ std::size_t bond_pairs(Scene &scene, const std::vector<std::pair<std::uint32_t, 
 // Reserves the break log for every bond now present (each breaks at most once).
 void finish_bonds(Scene &scene);
 
+// Every bonded pair's contact is compressed from its bonded distance from now
+// on (BondedRest), broken or not: the specimen is stress-free and its contact
+// and bond springs engage together. Call once, after the bonds are made.
+void rest_contacts_at_bonds(Scene &scene);
+
 } // namespace aedem

@@ -89,17 +89,25 @@ void CellGrid::find_pairs(const ParticleStore &p, double margin, PairList &out) 
     }
 }
 
-void carry_springs(const ContactStore &old, const PairList &pairs, ContactStore &out) {
+void carry_springs(const ContactStore &old, const PairList &pairs, const ParticleStore &p, const BondedRest &rest,
+                   ContactStore &out) {
     out.clear();
     std::size_t o = 0;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         const std::uint32_t a = pairs.i[k], b = pairs.j[k];
+        const double reach = rest.reach(p.id[a], p.id[b], p.radius[a] + p.radius[b]);
         while (o < old.size() && (old.i[o] < a || (old.i[o] == a && old.j[o] < b))) ++o;
         if (o < old.size() && old.i[o] == a && old.j[o] == b)
-            out.push(a, b, old.fsx[o], old.fsy[o], old.fsz[o]);
+            out.push(a, b, old.fsx[o], old.fsy[o], old.fsz[o], reach);
         else
-            out.push(a, b, 0.0, 0.0, 0.0);
+            out.push(a, b, 0.0, 0.0, 0.0, reach);
     }
+}
+
+void set_reach(ContactStore &c, const ParticleStore &p, const BondedRest &rest) {
+    c.reach.resize(c.size());
+    for (std::size_t k = 0; k < c.size(); ++k)
+        c.reach[k] = rest.reach(p.id[c.i[k]], p.id[c.j[k]], p.radius[c.i[k]] + p.radius[c.j[k]]);
 }
 
 } // namespace aedem

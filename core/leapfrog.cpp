@@ -4,10 +4,12 @@
 
 namespace aedem {
 
-LeapfrogResult leapfrog_update(ParticleStore &p, const Vec3d &gravity, double dt) {
+LeapfrogResult leapfrog_update(ParticleStore &p, const Vec3d &gravity, double dt, double local_damping) {
     LeapfrogResult r;
-    double ke2 = 0.0, worst = 0.0, work = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) leapfrog_particle<true>(p, i, gravity, dt, ke2, worst, work);
+    double ke2 = 0.0, worst = 0.0, work = 0.0, damped = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        leapfrog_particle<true>(p, i, gravity, dt, local_damping, ke2, worst, work, damped);
+    r.damping_loss = damped;
     r.kinetic_energy = 0.5 * ke2;
     r.external_work = work;
     r.max_step_over_radius = worst;

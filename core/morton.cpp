@@ -78,6 +78,7 @@ void remap_contacts(ContactStore &c, const std::vector<std::uint32_t> &new_index
     permute(c.fsx, order);
     permute(c.fsy, order);
     permute(c.fsz, order);
+    permute(c.reach, order);
 }
 
 std::vector<std::uint32_t> reorder_scene(Scene &s, const std::vector<std::uint32_t> &order) {

@@ -37,7 +37,7 @@ struct Platen {
 struct StepTotals {
     double bond_strain_energy = 0.0;
     double contact_strain_energy = 0.0;
-    double viscous_loss = 0.0;  // contact and bond dashpots, platen contacts included
+    double viscous_loss = 0.0;  // contact and bond dashpots, platen contacts included, and local damping
     double friction_loss = 0.0; // Coulomb slip
     double damage_loss = 0.0;   // bonds whose damage grew (not the energy of breaking bonds: the break log has it)
     std::size_t breaks_this_step = 0;
@@ -47,10 +47,12 @@ struct Scene {
     ParticleStore particles;
     BondStore bonds;
     ContactStore contacts;
+    BondedRest bonded_rest; // empty unless the case measures bonded contacts from their bonded distance
     std::vector<Platen> platens;
     MaterialParams material;
     DamageLaw damage;
     Vec3d gravity{0, 0, 0};
+    double local_damping = 0.0; // alpha of the integrator's local damping (core/leapfrog.hpp), 0 for none
     double dt = 0.0;
     std::int64_t step = 0;
     double time = 0.0;

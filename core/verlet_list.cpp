@@ -23,12 +23,13 @@ bool VerletList::needs_rebuild(const ParticleStore &p) const {
     return !(max_displacement(p) <= 0.5 * skin_);
 }
 
-void VerletList::build(const ParticleStore &p) {
+void VerletList::build(const ParticleStore &p, const BondedRest &rest) {
     double r_max = 0.0;
     for (double r : p.radius) r_max = std::max(r_max, r);
-    grid_.build(p, 2.0 * r_max + skin_);
-    grid_.find_pairs(p, skin_, found_);
-    carry_springs(pairs_, found_, next_);
+    const double margin = skin_ + rest.max_gap;
+    grid_.build(p, 2.0 * r_max + margin);
+    grid_.find_pairs(p, margin, found_);
+    carry_springs(pairs_, found_, p, rest, next_);
     std::swap(pairs_, next_);
     x0_ = p.x;
     y0_ = p.y;

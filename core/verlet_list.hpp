@@ -22,8 +22,10 @@ class VerletList {
     // Largest distance a particle has moved since the last build (infinite before the first).
     double max_displacement(const ParticleStore &p) const;
     // Rebuilds from the particles, carrying each persisting pair's spring
-    // from the current list (which must hold current particle indices).
-    void build(const ParticleStore &p);
+    // from the current list (which must hold current particle indices). The
+    // search reaches rest.max_gap further, so a pair bonded at rest with a gap
+    // is a candidate whenever it can touch.
+    void build(const ParticleStore &p, const BondedRest &rest);
     // Starts from a given contact state (e.g. the scene's) before the first build.
     void seed(const ContactStore &contacts) { pairs_ = contacts; }
     // Candidate pairs (i < j, sorted) with their springs.

@@ -52,6 +52,8 @@ std::vector<KeyDef> make_schema() {
         text("bonds.source", "\"contacts\"", {"contacts", "csv", "none"}, "bond every touching pair, list them, or none"),
         text("bonds.csv", "\"\"", {}, "bond CSV (i,j: particle rows, 0-based), relative to the case file"),
         real("bonds.gap_ratio", "1", 0.0, 1.0, "1e-3", "pairs with gap <= gap_ratio (rA + rB) are bonded"),
+        text("bonds.contact_rest", "\"radii\"", {"radii", "bonded_distance"},
+             "a bonded pair's contact is compressed below rA + rB, or below its bonded distance (stress-free start, the contact engaged with the bond; kept after the break)"),
         positive("bonds.radius_ratio", "1", 10.0, "1.0", "lambda: bond disk radius / min(rA, rB)"),
         positive("bonds.tensile_strength_mean", "Pa", 1e15, "100e6", "mean tensile strength"),
         real("bonds.tensile_strength_sd", "Pa", 0.0, 1e15, "10e6", "tensile strength standard deviation"),
@@ -99,6 +101,8 @@ std::vector<KeyDef> make_schema() {
              "accumulated bond and spring state double)"),
         flag("integration.deterministic", "false", "fast kernel: results bitwise identical for any thread count (fixed work chunks)"),
         integer("integration.deterministic_chunks", 1, 4096, "8", "work chunks of the deterministic mode (more threads than chunks do not help)"),
+        real("integration.local_damping", "1", 0.0, 0.99, "0.0",
+             "alpha of local damping: each force and torque component times 1 - alpha sign(F v) (PFC, Yade; 0: none)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
 
         flag("output.ae_analysis", "true", "after the run: AE events, magnitudes, b values, Kaiser point into results.h5"),

@@ -54,6 +54,9 @@ void bind_bonds(const CaseConfig &c, CaseSpec::Bonds &b) {
     b.source = choice<Source>(c, "bonds.source", {{"contacts", Source::contacts}, {"csv", Source::csv}, {"none", Source::none}});
     b.csv = c.text("bonds.csv");
     b.gap_ratio = c.real("bonds.gap_ratio");
+    b.contact_rest = choice<CaseSpec::Bonds::ContactRest>(c, "bonds.contact_rest",
+                                                {{"radii", CaseSpec::Bonds::ContactRest::radii},
+                                                 {"bonded_distance", CaseSpec::Bonds::ContactRest::bonded_distance}});
     b.radius_ratio = c.real("bonds.radius_ratio");
     b.tensile_strength_mean = c.real("bonds.tensile_strength_mean");
     b.tensile_strength_sd = c.real("bonds.tensile_strength_sd");
@@ -125,6 +128,7 @@ void bind_integration(const CaseConfig &c, CaseSpec::Integration &i) {
     i.dt = c.real("integration.dt");
     i.dt_ratio = c.real("integration.dt_ratio");
     i.dt_safety = c.real("integration.dt_safety");
+    i.local_damping = c.real("integration.local_damping");
     i.kernel = choice<Kernel>(c, "integration.kernel", {{"fast", Kernel::fast}, {"reference", Kernel::reference}});
     i.verlet_skin_ratio = c.real("integration.verlet_skin_ratio");
     i.morton_reorder = c.boolean("integration.morton_reorder");

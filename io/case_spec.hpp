@@ -37,6 +37,7 @@ struct CaseSpec {
         enum class Source { contacts, csv, none } source = Source::contacts;
         std::string csv; // resolved against the case file's folder
         double gap_ratio = 0.0, radius_ratio = 1.0;
+        enum class ContactRest { radii, bonded_distance } contact_rest = ContactRest::radii;
         double tensile_strength_mean = 0.0, tensile_strength_sd = 0.0;
         double shear_strength_mean = 0.0, shear_strength_sd = 0.0;
     };
@@ -68,6 +69,7 @@ struct CaseSpec {
         bool deterministic = false;
         int deterministic_chunks = 8;
         std::array<double, 3> gravity{};
+        double local_damping = 0.0;
     };
     struct Ae {
         double length_window = 0.0, time_window = 0.0, poisson_ratio = 0.0, onset_fraction = 0.0;

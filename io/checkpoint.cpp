@@ -2,6 +2,8 @@
 
 #include "io/h5_writer.hpp"
 
+#include "core/cell_grid.hpp"
+
 #include <fmt/format.h>
 
 #include <fcntl.h>
@@ -161,6 +163,7 @@ void read_scene(const H5File &f, Scene &s) {
         if (!std::isfinite(c.fsx[k]) || !std::isfinite(c.fsy[k]) || !std::isfinite(c.fsz[k]))
             throw H5Error("checkpoint: a contact spring is non-finite");
     }
+    set_reach(c, s.particles, s.bonded_rest); // a constant of the case, rebuilt with the scene
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         Platen &pl = s.platens[k];
         const std::string g = fmt::format("/platens/{}/", k);

@@ -325,7 +325,7 @@ void ResultsFile::append_snapshot(const Scene &scene, double strain) {
         std::vector<double> fn, ft;
         for (std::size_t k = 0; k < c.size(); ++k) {
             const std::size_t i = c.i[k], j = c.j[k];
-            const double overlap = p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i));
+            const double overlap = c.reach[k] - norm(p.position(j) - p.position(i));
             if (overlap <= 0.0) continue;
             pairs.push_back(p.id[i]);
             pairs.push_back(p.id[j]);

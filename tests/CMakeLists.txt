@@ -3,6 +3,8 @@ find_package(doctest REQUIRED)
 add_executable(aedem_tests
   test_main.cpp
   test_bond_two_spheres.cpp
+  test_bonded_rest.cpp
+  test_local_damping.cpp
   test_contact.cpp
   test_elastic_cluster.cpp
   test_timestep.cpp

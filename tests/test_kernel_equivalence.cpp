@@ -221,7 +221,7 @@ TEST_CASE("fast kernel = reference: a frictionless, undamped, unbonded granular 
 TEST_CASE("Verlet list: every touching pair is a candidate, as brute force finds them") {
     Scene s = loaded_pack(0.3);
     VerletList v(0.05 * 7e-3);
-    v.build(s.particles);
+    v.build(s.particles, s.bonded_rest);
     PairList brute;
     test::find_pairs_brute_force(s.particles, 0.05 * 7e-3, brute);
     CHECK(v.pairs().i == AlignedVector<std::uint32_t>(brute.i.begin(), brute.i.end()));

@@ -36,6 +36,7 @@ class FastKernel final : public Kernel {
         const double mean_d = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
         verlet_.set_skin(o.skin_ratio * mean_d);
         verlet_.seed(s.contacts);
+        set_reach(verlet_.pairs(), s.particles, s.bonded_rest);
         platens_.resize(s.platens.size());
         for (std::size_t k = 0; k < s.platens.size(); ++k) {
             const WallContactStore &w = s.platens[k].contacts;
@@ -125,7 +126,7 @@ class FastKernel final : public Kernel {
     AlignedVector<Real> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_, cviscous_, cfriction_;
     // touching candidates of this step (per thread chunk, from its first candidate): candidate, particles, springs
     AlignedVector<std::uint32_t> ctouch_, ctouch_a_, ctouch_b_;
-    AlignedVector<double> ctouch_sx_, ctouch_sy_, ctouch_sz_;
+    AlignedVector<double> ctouch_sx_, ctouch_sy_, ctouch_sz_, ctouch_reach_;
     std::vector<Vec3d> platen_force_;     // per chunk and platen
     std::vector<double> partial_;         // per chunk: energies, kinetic energy, external work, losses
 };

@@ -178,6 +178,9 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, 
     const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
     const double *im = p.inv_mass.data(), *mass = p.mass.data();
     double *fsx = cp.fsx.data(), *fsy = cp.fsy.data(), *fsz = cp.fsz.data();
+    // a scene without bonds has no bonded rest distances: its reach is rA + rB
+    const double *creach = cp.reach.data();
+    double *treach = ctouch_reach_.data();
     // indexed by the slot t of a touching candidate, from c0
     Real *ofx = cfx_.data(), *ofy = cfy_.data(), *ofz = cfz_.data();
     Real *tax = clax_.data(), *tay = clay_.data(), *taz = claz_.data();
@@ -189,8 +192,9 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, 
     for (std::size_t c = c0; c < c1; ++c) {
         const std::uint32_t a = ci[c], b = cj[c];
         const double dx = px[b] - px[a], dy = py[b] - py[a], dz = pz[b] - pz[a];
-        const double reach = rad[a] + rad[b];
+        const double reach = B ? creach[c] : rad[a] + rad[b];
         const bool touching = dx * dx + dy * dy + dz * dz < reach * reach;
+        if constexpr (B) treach[touching_count] = reach;
         if constexpr (F) {
             if (!touching) fsx[c] = fsy[c] = fsz[c] = 0.0;
             tsx[touching_count] = fsx[c]; tsy[touching_count] = fsy[c]; tsz[touching_count] = fsz[c];
@@ -209,10 +213,12 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, 
             if constexpr (is_mixed<Real>) {
                 const double dx = px[b] - px[a], dy = py[b] - py[a], dz = pz[b] - pz[a];
                 return split_kinematics(dx, dy, dz, dx * dx + dy * dy + dz * dz, vec_of<Real>(vx, vy, vz, a),
-                                        vec_of<Real>(vx, vy, vz, b), wa, wb, rad[a], rad[b]);
+                                        vec_of<Real>(vx, vy, vz, b), wa, wb, rad[a], rad[b],
+                                        B ? treach[t] : rad[a] + rad[b]);
             } else {
-                return pair_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[b], py[b], pz[b]}, Vec3d{vx[a], vy[a], vz[a]},
-                                       Vec3d{vx[b], vy[b], vz[b]}, wa, wb, rad[a], rad[b]);
+                return contact_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[b], py[b], pz[b]},
+                                          Vec3d{vx[a], vy[a], vz[a]}, Vec3d{vx[b], vy[b], vz[b]}, wa, wb, rad[a],
+                                          rad[b], B ? treach[t] : rad[a] + rad[b]);
             }
         }();
         const Real m_eff = D ? effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[b]),
@@ -320,6 +326,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     if constexpr (Budget) for (auto *a : {&cviscous_, &cfriction_}) grow(*a, nc);
     for (auto *a : {&ctouch_, &ctouch_a_, &ctouch_b_}) grow(*a, nc);
     if constexpr (F) for (auto *a : {&ctouch_sx_, &ctouch_sy_, &ctouch_sz_}) grow(*a, nc);
+    if constexpr (B) grow(ctouch_reach_, nc);
     if constexpr (R) for (auto *a : {&clax_, &clay_, &claz_, &clbx_, &clby_, &clbz_}) grow(*a, nc);
     const std::size_t np = s.platens.size();
     const std::size_t nchunks = static_cast<std::size_t>(chunks);
@@ -327,7 +334,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     std::vector<Vec3d> &platen_force = platen_force_;
     platen_force.assign(nchunks * np, Vec3d{});
     // per chunk: bond energy, contact energy, 2 x kinetic energy, external work,
-    // viscous, friction and damage losses (padded to a cache line each: no
+    // viscous, friction and damage losses, local damping's loss (padded to a cache line each: no
     // false sharing between threads)
     constexpr std::size_t stride = 8;
     std::vector<double> &partial = partial_;
@@ -335,7 +342,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     s.totals = StepTotals{};
     double worst = 0.0;
     const Vec3d gravity = s.gravity;
-    const double dt = s.dt;
+    const double dt = s.dt, alpha = s.local_damping;
     // thread 0's stamps: start, zeroed, bonds, contacts, platens, barrier passed, integrated
     double stamp[7] = {};
     const auto mark = [&stamp](int t, int k) {
@@ -398,13 +405,16 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
         for (int c = first; c < last; ++c) {
             std::size_t i0, i1;
             chunk(n, c, chunks, i0, i1);
-            double ke2_c = 0.0, work_c = 0.0; // locals: stores through `partial` could alias the particle arrays
+            // locals: stores through `partial` could alias the particle arrays
+            double ke2_c = 0.0, work_c = 0.0, damped_c = 0.0;
             for (std::size_t i = i0; i < i1; ++i) {
                 forces_.gather(p, i);
-                if constexpr (Integrate) leapfrog_particle<R>(p, i, gravity, dt, ke2_c, local_worst, work_c);
+                if constexpr (Integrate)
+                    leapfrog_particle<R>(p, i, gravity, dt, alpha, ke2_c, local_worst, work_c, damped_c);
             }
             partial[static_cast<std::size_t>(c) * stride + 2] = ke2_c;
             partial[static_cast<std::size_t>(c) * stride + 3] = work_c;
+            partial[static_cast<std::size_t>(c) * stride + 7] = damped_c;
         }
         mark(t, 6);
         worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
@@ -424,6 +434,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
         losses.viscous += partial[c * stride + 4];
         losses.friction += partial[c * stride + 5];
         losses.damage += partial[c * stride + 6];
+        losses.viscous += partial[c * stride + 7];
     }
     for (std::size_t k = 0; k < np; ++k) {
         Platen &pl = s.platens[k];
@@ -490,7 +501,7 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
             for (auto &q : pc.particle) q = new_index[q];
         forces_.clear();
     }
-    verlet_.build(p);
+    verlet_.build(p, s.bonded_rest);
     const double skin = verlet_.skin();
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         const Platen &pl = s.platens[k];
@@ -579,6 +590,7 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
     copy(field(k.reals, "verlet_fsx", n, true), v.pairs.fsx);
     copy(field(k.reals, "verlet_fsy", n, true), v.pairs.fsy);
     copy(field(k.reals, "verlet_fsz", n, true), v.pairs.fsz);
+    set_reach(v.pairs, s.particles, s.bonded_rest); // a constant of the case, not saved
     const std::size_t np = field(k.reals, "verlet_x0").size();
     copy(field(k.reals, "verlet_x0"), v.x0);
     copy(field(k.reals, "verlet_y0", np, true), v.y0);
@@ -607,8 +619,8 @@ void FastKernel<Real, B, R, F, D>::sync_contacts(Scene &s) {
     s.contacts.clear();
     for (std::size_t c = 0; c < cp.size(); ++c) {
         const std::size_t a = cp.i[c], b = cp.j[c];
-        if (norm(p.position(b) - p.position(a)) < p.radius[a] + p.radius[b])
-            s.contacts.push(cp.i[c], cp.j[c], cp.fsx[c], cp.fsy[c], cp.fsz[c]);
+        if (norm(p.position(b) - p.position(a)) < cp.reach[c])
+            s.contacts.push(cp.i[c], cp.j[c], cp.fsx[c], cp.fsy[c], cp.fsz[c], cp.reach[c]);
     }
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         Platen &pl = s.platens[k];

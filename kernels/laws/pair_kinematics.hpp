@@ -54,20 +54,42 @@ AEDEM_INLINE PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> 
     return relative_kinematics(d, distance, ra + rb - distance, va, vb, wa, wb, ra, rb);
 }
 
+// A contact compressed from centre distance `reach` (rA + rB, or a bonded
+// pair's rest distance): overlap = reach - distance, and the difference
+// reach - rA - rB is shared evenly by the two levers, so the contact point
+// still sits in the middle of the overlap and the levers span the distance.
+template <class T>
+AEDEM_INLINE PairKinematics<T> contact_kinematics(const Vec3<T> &xa, const Vec3<T> &xb, const Vec3<T> &va,
+                                                  const Vec3<T> &vb, const Vec3<T> &wa, const Vec3<T> &wb, T ra, T rb,
+                                                  T reach) {
+    const Vec3<T> d = xb - xa;
+    const T distance = norm(d);
+    const T half_extra = T(0.5) * (reach - (ra + rb)); // exactly 0 for reach = ra + rb
+    return relative_kinematics(d, distance, reach - distance, va, vb, wa, wb, ra + half_extra, rb + half_extra);
+}
+
 // The kinematics in T of a pair whose positions are double (mixed precision):
 // the separation d and its square d2 come in double, the overlap is formed
 // as (reach^2 - d2) / (reach + distance), whose numerator is exact in double,
 // so it keeps T's relative precision (rA + rB - distance in T would keep
 // only the digits of the overlap's ratio to the distance); the rest in T.
+// `reach` as in contact_kinematics.
+template <class T>
+AEDEM_INLINE PairKinematics<T> split_kinematics(double dx, double dy, double dz, double d2, const Vec3<T> &va,
+                                                const Vec3<T> &vb, const Vec3<T> &wa, const Vec3<T> &wb, double ra,
+                                                double rb, double reach) {
+    const T distance = std::sqrt(static_cast<T>(d2));
+    const T overlap = static_cast<T>(reach * reach - d2) / (static_cast<T>(reach) + distance);
+    const double half_extra = 0.5 * (reach - (ra + rb));
+    return relative_kinematics(Vec3<T>{static_cast<T>(dx), static_cast<T>(dy), static_cast<T>(dz)}, distance, overlap,
+                               va, vb, wa, wb, static_cast<T>(ra + half_extra), static_cast<T>(rb + half_extra));
+}
+
 template <class T>
 AEDEM_INLINE PairKinematics<T> split_kinematics(double dx, double dy, double dz, double d2, const Vec3<T> &va,
                                                 const Vec3<T> &vb, const Vec3<T> &wa, const Vec3<T> &wb, double ra,
                                                 double rb) {
-    const T distance = std::sqrt(static_cast<T>(d2));
-    const double reach = ra + rb;
-    const T overlap = static_cast<T>(reach * reach - d2) / (static_cast<T>(reach) + distance);
-    return relative_kinematics(Vec3<T>{static_cast<T>(dx), static_cast<T>(dy), static_cast<T>(dz)}, distance, overlap,
-                               va, vb, wa, wb, static_cast<T>(ra), static_cast<T>(rb));
+    return split_kinematics(dx, dy, dz, d2, va, vb, wa, wb, ra, rb, ra + rb);
 }
 
 // A bond's rest distance - centre distance, formed the same way.

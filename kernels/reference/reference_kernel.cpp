@@ -34,10 +34,12 @@ void ReferenceKernel::detect_contacts(Scene &s) {
     const ParticleStore &p = s.particles;
     double r_max = 0.0;
     for (double r : p.radius) r_max = std::max(r_max, r);
-    grid_.build(p, 2.0 * r_max);
-    grid_.find_pairs(p, 0.0, pairs_);
+    // pairs bonded at rest with a gap touch up to rest.max_gap further apart
+    const double margin = s.bonded_rest.max_gap;
+    grid_.build(p, 2.0 * r_max + margin);
+    grid_.find_pairs(p, margin, pairs_);
     // Persisting contacts keep their spring.
-    carry_springs(s.contacts, pairs_, next_contacts_);
+    carry_springs(s.contacts, pairs_, p, s.bonded_rest, next_contacts_);
     std::swap(s.contacts, next_contacts_);
 }
 
@@ -85,7 +87,12 @@ void ReferenceKernel::contact_forces(Scene &s) {
     ContactStore &ct = s.contacts;
     for (std::size_t n = 0; n < ct.size(); ++n) {
         const std::size_t a = ct.i[n], b = ct.j[n];
-        const PairKinematics<double> k = kinematics(p, a, b);
+        const PairKinematics<double> k = contact_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b),
+                                                            p.spin(a), p.spin(b), p.radius[a], p.radius[b], ct.reach[n]);
+        if (!(k.overlap > 0.0)) { // found within the search margin but apart
+            ct.fsx[n] = ct.fsy[n] = ct.fsz[n] = 0.0;
+            continue;
+        }
         const ContactParams<double> cp =
             ContactParams<double>::pair(s.material, p.radius[a], p.radius[b], pair_mass(p, a, b), s.material.friction);
         const ContactResult<double> r = contact_law(k, cp, Vec3d{ct.fsx[n], ct.fsy[n], ct.fsz[n]}, s.dt);
@@ -152,7 +159,8 @@ StepReport ReferenceKernel::step(Scene &s, bool) {
     StepReport report;
     compute_forces(s);
     report.breaks = breaks_this_step_;
-    report.motion = leapfrog_update(s.particles, s.gravity, s.dt);
+    report.motion = leapfrog_update(s.particles, s.gravity, s.dt, s.local_damping);
+    s.totals.viscous_loss += report.motion.damping_loss;
     s.advance_clock();
     return report;
 }
@@ -176,7 +184,7 @@ PhaseTimes ReferenceKernel::profile_step(Scene &s) {
     platen_forces(s);
     s.totals.breaks_this_step = breaks_this_step_;
     const auto t5 = clock::now();
-    leapfrog_update(s.particles, s.gravity, s.dt);
+    s.totals.viscous_loss += leapfrog_update(s.particles, s.gravity, s.dt, s.local_damping).damping_loss;
     const auto t6 = clock::now();
     remove_broken_bonds(s);
     s.advance_clock();
