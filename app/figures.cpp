@@ -43,6 +43,14 @@ int plot_figures(const std::string &folder, const std::string &only) {
     return run_python(args);
 }
 
+int run_with_self(const std::string &script, const std::vector<std::string> &args) {
+    // the tool runs this very binary
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+    std::vector<std::string> all{std::string(AEDEM_PYTHON_DIR) + "/" + script, self};
+    all.insert(all.end(), args.begin(), args.end());
+    return run_python(all);
+}
+
 int run_study(const std::string &study, const std::string &out_dir) {
     // the study runs this very binary
     const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();

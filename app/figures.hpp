@@ -2,6 +2,7 @@
 // `aedem plot OUT`: the figures of a run, drawn by tools/plot.py with
 // Debian's Python 3 (h5py, numpy, matplotlib) into OUT/figures/.
 #include <string>
+#include <vector>
 
 namespace aedem {
 
@@ -10,5 +11,7 @@ namespace aedem {
 int plot_figures(const std::string &folder, const std::string &only = "");
 // `aedem study STUDY.toml`: tools/study.py with this binary (error against run time).
 int run_study(const std::string &study, const std::string &out_dir);
+// A tool in the scripts folder that runs this binary: SCRIPT AEDEM ARGS... (its exit code).
+int run_with_self(const std::string &script, const std::vector<std::string> &args);
 
 } // namespace aedem

@@ -41,6 +41,13 @@ int main(int argc, char **argv) {
     std::string study_file, study_out;
     study->add_option("study", study_file, "study file (TOML), e.g. cases/studies/ji2013_accuracy.toml")->required();
     study->add_option("--out", study_out, "output folder (default out/study_<name>)");
+    // Both forward their arguments to the scripts, which print their usage when called without.
+    CLI::App *ensemble = app.add_subcommand(
+        "ensemble", "run a case over N seeds: every figure with mean, sd and 95 % interval (CASE --seeds N [--set ...])");
+    ensemble->prefix_command();
+    CLI::App *calibrate = app.add_subcommand(
+        "calibrate", "search open keys for stated targets (CASE --vary KEY=LO:HI --target FIELD=VALUE ...)");
+    calibrate->prefix_command();
     CLI::App *validate = app.add_subcommand("validate", "check a case and print what it derives");
     add_common(validate);
     app.add_subcommand("keys", "list every case key with type, unit and default");
@@ -69,6 +76,8 @@ int main(int argc, char **argv) {
     }
     if (app.got_subcommand("plot")) return aedem::plot_figures(plot_dir, plot_only) == 0 ? 0 : aedem::exit_bad_input;
     if (app.got_subcommand("study")) return aedem::run_study(study_file, study_out) == 0 ? 0 : aedem::exit_bad_input;
+    if (app.got_subcommand("ensemble")) return aedem::run_with_self("ensemble.py", ensemble->remaining());
+    if (app.got_subcommand("calibrate")) return aedem::run_with_self("calibrate.py", calibrate->remaining());
     if (app.got_subcommand("resume")) return aedem::resume_run(resume_dir, resume_threads);
     if (app.got_subcommand("validate")) return aedem::validate_case(options);
     if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);

@@ -13,7 +13,8 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from summarize import summarize  # noqa: E402
 
-COLUMNS = [("modulus_GPa", "E (GPa)", "{:.2f}"), ("peak_MPa", "peak (MPa)", "{:.0f}"),
+COLUMNS = [("modulus_GPa", "E (GPa)", "{:.2f}"), ("tangent_initial_GPa", "tangent 0-0.0015 (GPa)", "{:.1f}"),
+           ("tangent_mid_GPa", "tangent 0.004-0.006 (GPa)", "{:.1f}"), ("peak_MPa", "peak (MPa)", "{:.0f}"),
            ("peak_strain", "peak strain", "{:.4f}"), ("onset_strain_count", "onset, number", "{:.4f}"),
            ("onset_strain_energy", "onset, energy", "{:.4f}"),
            ("steepest_drop_over_peak", "largest drop in 0.001 / peak", "{:.2f}"),

@@ -10,6 +10,7 @@ Study file (TOML):
     threads = 2
     set = ["output.figures=false"]        # applied to every variant
     recommend_from = ["time step"]        # axes that share the first axis' specimen (default: all)
+    seeds = [2, 3]                        # optional: the global reference run again with these case.seed values
     [[variant]]
     name = "dt x1"
     axis = "time step"                    # variants are compared within their axis
@@ -24,6 +25,13 @@ each run's results.h5 under DIR/runs/<name>/. Errors (relative, against the axis
 - err_energy_residual: the run's own energy-balance residual at the end over its platen work (absolute, not against
   the reference; nan for runs without output.energy_budget).
 Wall time is the run's stepping time as aedem reports it (setup and analysis excluded), measured in the same study.
+
+Seed spread (with `seeds`): the global reference (the first axis' reference) is run again with each listed
+case.seed; for every metric the spread is the standard deviation over those runs and the reference (n - 1) over
+their mean (for the L2 metrics: the root mean square of the seed runs' L2 against the reference). Each variant's
+errors are then stated against it: DIR/study.md marks the errors above the seed spread, study.csv gives
+`above_seed_spread`, and DIR/seed_spread.csv the spreads. An error below the spread cannot be told from a change
+of seed.
 """
 import csv
 import json
@@ -120,9 +128,33 @@ def recommend(rows, floor):
     return (min(ok, key=lambda r: r["wall_s"]) if ok else None), used
 
 
-def write_outputs(rows, out, floor):
+def seed_spread(ref, seed_runs):
+    """Relative spread of each metric over the reference and its seed runs (see the module doc)."""
+    spread = {}
+    for key in METRICS[:2]:
+        upto = lambda m: ref["peak_strain"] if key == "l2_to_peak" else min(m["strain"][-1], ref["strain"][-1])  # noqa
+        e = [rel_l2(m, ref, upto(m)) for m in seed_runs]
+        spread[key] = math.sqrt(sum(x * x for x in e) / len(e))
+    for key in METRICS[2:]:
+        v = np.array([ref[key]] + [m[key] for m in seed_runs], dtype=float)
+        v = v[np.isfinite(v)]
+        spread[key] = float(v.std(ddof=1) / abs(v.mean())) if len(v) > 1 and v.mean() != 0 else float("nan")
+    return spread
+
+
+def write_outputs(rows, out, floor, spread=None):
     keys = ["axis", "name", "reference", "threads", "particles", "steps", "wall_s", "us_per_step"] + \
-           [f"err_{k}" for k in METRICS] + ["err_energy_residual"] + METRICS[2:]
+           [f"err_{k}" for k in METRICS] + ["err_energy_residual"] + METRICS[2:] + \
+           (["above_seed_spread"] if spread else [])
+    if spread:
+        for r in rows:
+            r["above_seed_spread"] = " ".join(k for k in METRICS if not r["reference"] and
+                                              math.isfinite(spread[k]) and r[f"err_{k}"] > spread[k])
+        with open(os.path.join(out, "seed_spread.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["metric", "relative_spread", "seeds"])
+            for k in METRICS:
+                w.writerow([k, spread[k], spread["_n"]])
     with open(os.path.join(out, "study.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
@@ -136,14 +168,23 @@ def write_outputs(rows, out, floor):
     residual = lambda v: "n/a" if math.isnan(v) else f"{100 * v:.3f} %"  # noqa: E731
     for r in rows:
         mark = " *" if r["name"] in front else ""
+        flag = lambda k: "" if not spread or r["reference"] or not r[f"err_{k}"] > spread[k] else " !"  # noqa: E731
         lines.append(f"| {r['axis']} | {r['name']}{mark} | {r['wall_s']:.1f} | {r['us_per_step']:.0f} | " +
-                     " | ".join(pct(0.0 if r["reference"] else r[f"err_{k}"]) for k in METRICS) +
+                     " | ".join(pct(0.0 if r["reference"] else r[f"err_{k}"]) + flag(k) for k in METRICS) +
                      " | " + residual(r["err_energy_residual"]) + " |")
+    if spread:
+        lines.append(f"| seed spread | {spread['_n']} seeds | | | " +
+                     " | ".join(pct(spread[k]) if spread[k] != 0.0 else "0 %" for k in METRICS) + " | |")
     lines.append("")
     lines.append("`*`: on the Pareto front of its axis (no run of the axis is both faster and closer to the "
                  "reference in L2 to peak). Energy residual: the run's own balance residual at the end over its "
                  "platen work (not against the reference).")
     lines.append("")
+    if spread:
+        lines.append("Seed spread: the global reference run with " + f"{spread['_n']} seeds (the case's own and "
+                     "`seeds`); `!` marks an error above it. An error below the seed spread cannot be told from a "
+                     "change of seed.")
+        lines.append("")
     if floor:
         lines.append("Round-off floor (the threads axis: the same run on another thread count): " +
                      ", ".join(f"{k} {100 * v:.2f} %" for k, v in floor.items()) + ".")
@@ -189,7 +230,7 @@ def main(argv):
     with open(study_path, "rb") as f:
         study = tomllib.load(f)
     for key in study:
-        if key not in ("case", "threads", "set", "variant", "description", "recommend_from"):
+        if key not in ("case", "threads", "set", "variant", "description", "recommend_from", "seeds"):
             print(f"aedem study: {study_path}: unknown key '{key}'", file=sys.stderr)
             return 1
     case = study["case"]
@@ -244,7 +285,25 @@ def main(argv):
         if r["axis"] == "threads" and not r["reference"]:
             for k in ("modulus", "peak_stress", "events", "b_mle"):
                 floor[k] = max(floor.get(k, 0.0), r[f"err_{k}"])
-    rec = write_outputs(rows, out, floor)
+    spread = None
+    seeds = study.get("seeds", [])
+    if seeds and global_dir:
+        if not (isinstance(seeds, list) and all(isinstance(x, int) for x in seeds)):
+            print(f"aedem study: {study_path}: seeds must be a list of whole numbers", file=sys.stderr)
+            return 1
+        ref_variant = next(v for v in variants if v.get("reference", False))
+        sets = study.get("set", []) + ref_variant.get("set", [])
+        threads = ref_variant.get("threads", study.get("threads", 2))
+        seed_runs = []
+        for seed in seeds:
+            run_dir = os.path.join(out, "runs", f"seed_{seed}")
+            wall, steps = run_variant(binary, case, run_dir, sets + [f"case.seed={seed}"], threads, "--reuse" in argv)
+            seed_runs.append(measure(os.path.join(run_dir, "results.h5")))
+            print(f"study: seed {seed:<6} {ref_variant['name']:24} {wall:8.1f} s  peak "
+                  f"{seed_runs[-1]['peak_stress'] / 1e6:.1f} MPa breaks {seed_runs[-1]['breaks']:.0f}", flush=True)
+        spread = seed_spread(gm, seed_runs)
+        spread["_n"] = len(seeds) + 1
+    rec = write_outputs(rows, out, floor, spread)
     print(f"study: wrote {out}/study.csv, study.md, study.png; recommended: {rec['name'] if rec else 'none'}")
     return 0
 

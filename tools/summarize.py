@@ -7,6 +7,8 @@ Rules (stated so the numbers can be checked):
 - stress = mean of the top and bottom platen stresses (compression positive);
 - elastic modulus = least-squares slope of stress against strain over the
   samples before the peak whose stress lies between 10 % and 50 % of the peak;
+- tangent moduli: least-squares slopes over strains [0, 0.0015] (initial) and
+  [0.004, 0.006] (mid); equal for a linear elastic stage;
 - peak = largest stress sample, and its strain;
 - break onset = platen strain at the first break; also the strains by which
   1 % and 10 % of all breaks had happened;
@@ -15,7 +17,10 @@ Rules (stated so the numbers can be checked):
 - particles still inside the initial box grown by one mean diameter on each
   side, at the last snapshot;
 - AE: events, onset strains by count and by energy, b by least squares and by
-  maximum likelihood (with Mc and the Shi-Bolt sigma), as the run's analysis wrote them.
+  maximum likelihood (with Mc and the Shi-Bolt sigma), and the kinetic-magnitude
+  b by maximum likelihood, as the run's analysis wrote them;
+- energy residual: |input - held - lost| at the end over the platen work
+  (runs with the energy budget).
 """
 import json
 import sys
@@ -48,10 +53,16 @@ def summarize(path):
     sel = (np.arange(len(stress)) < k) & (stress >= 0.1 * peak) & (stress <= 0.5 * peak)
     modulus = np.polyfit(strain[sel], stress[sel], 1)[0] if sel.sum() >= 2 else float("nan")
     strain_at = lambda t: float(np.interp(t, time, strain))
+
+    def tangent(lo, hi):
+        sel = (strain >= lo) & (strain <= hi) & (np.arange(len(stress)) <= k)
+        return float(np.polyfit(strain[sel], stress[sel], 1)[0]) / 1e9 if sel.sum() >= 3 else float("nan")
     n = len(breaks_t)
     out.update({
         "final_strain": float(strain[-1]),
         "modulus_GPa": modulus / 1e9,
+        "tangent_initial_GPa": tangent(0.0, 0.0015),
+        "tangent_mid_GPa": tangent(0.004, 0.006),
         "peak_MPa": peak / 1e6,
         "peak_strain": float(strain[k]),
         "breaks": n,
@@ -72,6 +83,9 @@ def summarize(path):
     with h5py.File(path, "r") as f:
         out.update(inside_box(f))
         out.update(ae_summary(f))
+        if "observables/energy_residual" in f and f["observables/platen_work/value"][-1] > 0:
+            out["energy_residual_over_work"] = (abs(float(f["observables/energy_residual/value"][-1])) /
+                                                float(f["observables/platen_work/value"][-1]))
     return out
 
 
@@ -99,6 +113,8 @@ def ae_summary(f):
         "b_lsq": scalar(g, "b_lsq"), "b_lsq_from": scalar(g, "b_lsq_from"), "b_lsq_to": scalar(g, "b_lsq_to"),
         "b_mle": scalar(g, "b_mle"), "b_mle_sigma": scalar(g, "b_mle_shi_bolt_sigma"), "mc": scalar(g, "mc"),
         "modulus_for_tc_GPa": scalar(f["analysis/specimen"], "elastic_modulus") / 1e9,
+        "b_mle_kinetic": (scalar(f["analysis/gutenberg_richter_kinetic"], "b_mle")
+                          if "analysis/gutenberg_richter_kinetic" in f else float("nan")),
     }
 
 

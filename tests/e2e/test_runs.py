@@ -283,6 +283,19 @@ def test_energy_balance(binary, tmp):
               f"{o['viscous_loss'][-1]:.3g}, friction {o['friction_loss'][-1]:.3g}, damage {o['damage_loss'][-1]:.3g}, "
               f"broken bonds {o['broken_bond_energy'][-1]:.3g} J")
         check(abs(o["energy_residual"][-1]) < 0.01 * work, "residual above 1 % of the platen work")
+    # local damping takes its share into the viscous sink, and the budget still closes
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, "--overwrite", "--threads", "2", "--set",
+                         "loading.final_strain=0.01", "--set", "bonds.tensile_strength_mean=20e6", "--set",
+                         "output.figures=false", "--set", "integration.local_damping=0.5")
+    check(code == 0, f"run failed: {err}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        damped_viscous = f["observables/viscous_loss/value"][-1]
+        damped_work = f["observables/platen_work/value"][-1]
+        damped_residual = f["observables/energy_residual/value"][-1]
+    print(f"local damping 0.5: viscous loss {damped_viscous:.3g} J (without {o['viscous_loss'][-1]:.3g} J), "
+          f"residual {100 * damped_residual / damped_work:.3f} % of the platen work")
+    check(damped_viscous > 1.2 * o["viscous_loss"][-1], "local damping should add to the viscous loss")
+    check(abs(damped_residual) < 0.01 * damped_work, "residual with local damping above 1 % of the platen work")
     # without the budget the columns are not written, and the run is otherwise the same
     code, out, err = run(binary, "run", SMALL, "--out", tmp, "--overwrite", "--threads", "2", "--set",
                          "loading.final_strain=0.002", "--set", "output.energy_budget=false", "--set", "output.figures=false")
@@ -292,16 +305,18 @@ def test_energy_balance(binary, tmp):
 
 
 def test_paper_specimen_balance(binary, tmp):
-    """The paper specimen (its case file as it is: sensors, kinetic magnitudes) through its failure to strain 0.0072:
-    energy-balance residual under 1 % of the platen work, AE number and energy curves, b both ways."""
-    code, out, err = run(binary, "run", "cases/ji2013_uniaxial.toml", "--out", tmp, "--set", "loading.final_strain=0.0072",
+    """The paper specimen (its case file as it is: sensors, kinetic magnitudes, local damping) through its failure
+    to strain 0.0175, loaded ten times faster (a tenth of the steps): energy-balance residual under 1 % of the
+    platen work, AE number and energy curves, b both ways."""
+    code, out, err = run(binary, "run", "cases/ji2013_uniaxial.toml", "--out", tmp, "--set", "loading.final_strain=0.0175",
+                         "--set", "platens.top_velocity=0.3",
                          "--set", "output.figures=false", "--set", "output.snapshot_strains=[]", timeout=1200)
     check(code == 0, f"run failed: {err}")
     with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
         work = f["observables/platen_work/value"][-1]
         residual = f["observables/energy_residual/value"][-1]
         breaks = len(f["events/breaks/time"])
-        check(breaks > 1000, f"the specimen should have failed by strain 0.0072: {breaks} breaks")
+        check(breaks > 1000, f"the specimen should have failed by strain 0.0175: {breaks} breaks")
         count = f["analysis/ae_series/cumulative_count"][()]
         energy = f["analysis/ae_series/cumulative_energy"][()]
         check(count[-1] == len(f["events/ae/id"]) and np.all(np.diff(count) >= 0) and np.all(np.diff(energy) >= 0),
@@ -321,7 +336,7 @@ def test_paper_specimen_balance(binary, tmp):
         n_above = np.array([np.sum(m >= c - dm / 2 - 1e-9) for c in fit])
         b_fit = -np.polyfit(fit, np.log10(n_above), 1)[0]
         check(abs(b_lsq - b_fit) <= 1e-6 * b_fit, f"b LSQ {b_lsq} != least squares {b_fit} over M {lo} to {hi}")
-        print(f"paper specimen to 0.0072: {breaks} breaks, {count[-1]:.0f} events, b LSQ {b_lsq:.2f} MLE {b_mle:.2f} "
+        print(f"paper specimen to 0.0175: {breaks} breaks, {count[-1]:.0f} events, b LSQ {b_lsq:.2f} MLE {b_mle:.2f} "
               f"+- {sigma:.2f}; platen work {work:.1f} J, residual {residual:.3f} J ({100 * residual / work:.3f} %)")
         check(abs(residual) < 0.01 * work, "energy-balance residual above 1 % of the platen work")
 
@@ -551,6 +566,24 @@ def test_reduced_study(binary, tmp):
     check(residuals["dt 0.05 crit"] < residuals["dt 0.2 crit"] < residuals["dt 0.8 crit"], f"residual vs dt: {residuals}")
     print("energy residual per variant (% of the platen work): " +
           ", ".join(f"{n} {100 * v:.3f}" for n, v in residuals.items()))
+    # the seed axis: the global reference with seeds 8 and 9 beside its own 7; the modulus spread recomputed here
+    moduli = []
+    for d in ("time_step_dt_0.05_crit", "seed_8", "seed_9"):
+        with h5py.File(os.path.join(tmp, "runs", d, "results.h5"), "r") as f:
+            moduli.append(float(f["analysis/specimen/elastic_modulus"][0]))
+    moduli = np.array(moduli)
+    check(len(set(moduli)) == 3, f"the seeds should give three specimens: {moduli}")
+    with open(os.path.join(tmp, "seed_spread.csv")) as f:
+        spread = {r["metric"]: float(r["relative_spread"]) for r in csvmod.DictReader(f)}
+    want = moduli.std(ddof=1) / moduli.mean()
+    check(abs(spread["modulus"] - want) <= 1e-9 * want, f"modulus seed spread {spread['modulus']} != {want}")
+    with open(os.path.join(tmp, "study.md")) as f:
+        md = f.read()
+    check("| seed spread | 3 seeds |" in md, "study.md states the seed spread")
+    flagged = rows["3 m/s"]["above_seed_spread"].split()
+    check(("l2_to_peak" in flagged) == (e("3 m/s") > spread["l2_to_peak"]), "above_seed_spread marks")
+    print(f"seed spread over 3 seeds: modulus {100 * want:.2f} %, L2 to peak {100 * spread['l2_to_peak']:.2f} %; "
+          f"3 m/s above it in: {' '.join(flagged) or 'nothing'}")
     print(f"reduced study: L2 to peak {100 * e('dt 0.2 crit'):.2f} % < {100 * e('dt 0.8 crit'):.2f} % (dt 0.2 vs 0.8 x "
           f"critical); {100 * e('0.3 m/s'):.2f} % < {100 * e('1 m/s'):.2f} % < {100 * e('3 m/s'):.2f} % (0.3, 1, 3 m/s "
           "against 0.03 m/s)")
@@ -688,6 +721,82 @@ def test_kill_resume(binary, tmp):
           f"({interrupted_analysis} during the AE analysis, redone by aedem analyze); {identical}/20 "
           f"bitwise identical to the uninterrupted run, steps recomputed median {int(np.median(lost))} max {max(lost)} "
           f"(checkpoint interval 4000)")
+
+
+def test_ensemble(binary, tmp):
+    """Three seeds of the small pack: per-seed rows equal each run's own summary, the statistics equal an
+    independent computation (mean, sd with n - 1, Student t 4.303 for 2 degrees of freedom), seeds differ, a
+    rerun reuses every finished seed, and a changed override runs them again."""
+    sys.path.insert(0, os.path.join(os.getcwd(), "tools"))
+    from summarize import summarize
+    args = ("ensemble", SMALL, "--seeds", "3", "--first-seed", "11", "--out", tmp, "--threads", "1",
+            "--set", "loading.final_strain=0.008", "--set", "output.figures=false")
+    code, out, err = run(binary, *args)
+    check(code == 0, f"ensemble failed: {out} {err}")
+    import json
+    with open(os.path.join(tmp, "ensemble.json")) as f:
+        e = json.load(f)
+    check(e["seeds"] == [11, 12, 13], f"seeds {e['seeds']}")
+    moduli = []
+    for seed, row in zip(e["seeds"], e["runs"]):
+        path = os.path.join(tmp, "runs", f"seed_{seed}", "results.h5")
+        with h5py.File(path, "r") as f:
+            check(f["parameters/resolved_config"][()].decode().count(f"seed = {seed}") == 1, "the seed is stored")
+        own = summarize(path)
+        check(own["modulus_GPa"] == row["modulus_GPa"] and own["breaks"] == row["breaks"], "per-seed row")
+        moduli.append(own["modulus_GPa"])
+    m = np.array(moduli)
+    check(len(set(moduli)) == 3, f"seeds give the same specimen: {moduli}")
+    st = e["statistics"]["modulus_GPa"]
+    sd = np.sqrt(np.sum((m - m.mean()) ** 2) / 2)
+    half = 4.303 * sd / np.sqrt(3)
+    for key, want in (("mean", m.mean()), ("sd", sd), ("ci_lo", m.mean() - half), ("ci_hi", m.mean() + half),
+                      ("min", m.min()), ("max", m.max())):
+        check(abs(st[key] - want) <= 1e-12 * abs(want), f"modulus {key}: {st[key]} != {want}")
+    check(st["n"] == 3, "n")
+    with open(os.path.join(tmp, "ensemble_runs.csv")) as f:
+        check(len(f.read().strip().splitlines()) == 4, "one CSV row per seed")
+    for name in ("ensemble.md", "ensemble.csv", "stress_strain_envelope.png", "gutenberg_richter_band.png"):
+        check(os.path.getsize(os.path.join(tmp, name)) > 0, f"{name} written")
+    code, out, err = run(binary, *args)
+    check(code == 0 and out.count("reused") == 3, f"rerun should reuse the three seeds: {out}")
+    code, out, err = run(binary, *args[:-2], "--set", "output.figures=false", "--set", "material.friction=0.4")
+    check(code == 0 and "reused" not in out, f"a changed override must run the seeds again: {out}")
+    code, out, err = run(binary, "ensemble", SMALL, "--seeds", "0")
+    check(code != 0 and "--seeds 0 is out of range" in err, f"--seeds 0: {code} {err}")
+    code, out, err = run(binary, "ensemble", SMALL, "--seeds", "2", "--set", "case.seed=3")
+    check(code != 0 and "case.seed" in err, f"case.seed as an override: {code} {err}")
+    print(f"ensemble of 3 seeds: modulus {m.mean():.3f} +- {sd:.3f} GPa, statistics equal the independent ones, "
+          f"reruns reuse, a changed override reruns")
+
+
+def test_calibrate(binary, tmp):
+    """Calibration recovers a known parameter: the small pack's modulus made with ks/kn = 0.3 is the target,
+    the search over [0.1, 0.6] must find ks/kn within 2 % of 0.3."""
+    sys.path.insert(0, os.path.join(os.getcwd(), "tools"))
+    from summarize import summarize
+    code, out, err = run(binary, "run", SMALL, "--out", tmp + "_truth", "--threads", "1",
+                         "--set", "material.ks_over_kn=0.3", "--set", "output.figures=false")
+    check(code == 0, f"run failed: {err}")
+    target = summarize(os.path.join(tmp + "_truth", "results.h5"))["modulus_GPa"]
+    code, out, err = run(binary, "calibrate", SMALL, "--vary", "material.ks_over_kn=0.1:0.6",
+                         "--target", f"modulus_GPa={target:.9g}", "--tolerance", "0.0005", "--threads", "1",
+                         "--set", "output.figures=false", "--out", tmp)
+    check(code == 0, f"calibrate failed ({code}): {out} {err}")
+    import json
+    with open(os.path.join(tmp, "calibration.json")) as f:
+        c = json.load(f)
+    found = c["values"]["material.ks_over_kn"]
+    check(c["status"] == "converged", c["status"])
+    check(abs(found - 0.3) <= 0.02 * 0.3, f"recovered ks/kn {found}, made with 0.3")
+    with open(os.path.join(tmp, "trail.csv")) as f:
+        trials = len(f.read().strip().splitlines()) - 1
+    check(trials == c["trials"] and trials >= 3, f"trail has {trials} trials")
+    code, out, err = run(binary, "calibrate", SMALL, "--vary", "material.ks_over_kn=0.1:0.6",
+                         "--target", "modulus_GPa=1000", "--max-trials", "4", "--threads", "1",
+                         "--set", "output.figures=false", "--out", tmp + "_unreachable")
+    check(code == 3 and "out of reach" in out, f"an unreachable target: {code} {out}")
+    print(f"calibration: ks/kn {found:.4f} recovered (made with 0.3) in {trials} trials; target {target:.4f} GPa")
 
 
 def main(tests):
