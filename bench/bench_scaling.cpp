@@ -131,8 +131,8 @@ template <class Real> void bond_law_l1(benchmark::State &state) {
             const BondState<double> old{p->fn[b], {p->fsx[b], p->fsy[b], p->fsz[b]}, p->mn[b],
                                         {p->msx[b], p->msy[b], p->msz[b]}, p->kappa[b]};
             const BondResult<Real, double> res = [&]() AEDEM_INLINE_LAMBDA {
-                if constexpr (std::is_same_v<Real, double>) return bond_law(k, c, old, law, dt);
-                else return bond_law(k, c, old, law, Real(dt), split_compression(7e-3, d2, k.distance));
+                if constexpr (std::is_same_v<Real, double>) return bond_law(k, c, old, law, dt, k.overlap > 0);
+                else return bond_law(k, c, old, law, Real(dt), split_compression(7e-3, d2, k.distance), k.overlap > 0);
             }();
             // the state is not written back: every pass sees the same input (a steady, branch-free workload)
             p->ofx[b] = res.force_on_b.x; p->ofy[b] = res.force_on_b.y; p->ofz[b] = res.force_on_b.z;

@@ -13,7 +13,7 @@ out=bench/results/vectorisation.txt
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for v in double mixed; do # both at once: one core each
-    cmd=$(ninja -C "$build" -t commands aedem_core | grep "fast_kernel_$v.cpp" | head -1)
+    cmd=$(ninja -C "$build" -t commands aedem_kernels | grep "fast_kernel_$v.cpp" | head -1)
     [ -n "$cmd" ] || { echo "no compile command for fast_kernel_$v.cpp in $build" >&2; exit 1; }
     # the build's own command, with the report added and the object sent elsewhere
     cmd=${cmd%% -MD *}

@@ -122,3 +122,23 @@ TEST_CASE("bonded rest table: keyed by particle ids, so it survives reordering; 
     CHECK(o.bonded_rest.max_gap == 0.0);
     CHECK(std::abs(o.bonded_rest.reach(0, 1, ra + rb) - (ra + rb - gap)) < 1e-15);
 }
+
+TEST_CASE("bonded pair at rest with dashpots: the contact applies them once it touches, the bond before, never both") {
+    for (const MakeKernel &make : {MakeKernel(reference_kernel), MakeKernel(fast_double)}) {
+        Scene s = gapped_pair(true);
+        s.material.damping_ratio = damping_ratio_no_tension(0.5);
+        const double v = -0.01; // B approaches A
+        s.particles.vx[1] = v;
+        const double ma = s.particles.mass[0], mb = s.particles.mass[1];
+        const double m_eff = ma * mb / (ma + mb); // both held: the plain reduced mass
+        const double zeta = s.material.damping_ratio;
+        const double cn = 2 * zeta * std::sqrt(m_eff * kn_contact);
+        std::unique_ptr<Kernel> k = make(s);
+        // apart by a hair beyond d0: the bond alone, spring (stretched) and dashpot
+        const double u_apart = -0.25 * gap;
+        CHECK(std::abs(force_at(s, *k, u_apart) - (kn_bond * u_apart + cn * -v)) <= 1e-9 * cn * -v);
+        // compressed, short of rA + rB: contact and bond springs, one dashpot (the contact's)
+        const double u = 0.5 * gap;
+        CHECK(std::abs(force_at(s, *k, u) - ((kn_bond + kn_contact) * u + cn * -v)) <= 1e-9 * (kn_bond + kn_contact) * u);
+    }
+}

@@ -297,11 +297,18 @@ Scene breaking_pack(const fast::Features &f) {
     // both stiffness readings: series where the scene has friction, pair elsewhere
     const StiffnessReading reading = f.friction ? StiffnessReading::series : StiffnessReading::pair;
     s.material.contact_reading = s.material.bond_reading = reading;
+    // bonded contacts at rest where the scene has bonds and friction, with the radii shrunk so the bonded
+    // pairs have gaps (the widened neighbour search); elsewhere grown, so bonded pairs overlap
+    const bool at_rest = f.bonds && f.friction;
+    // local damping where the scene rotates: forces and torques
+    s.local_damping = f.rotation ? 0.3 : 0.0;
     Random rng(8);
     for (std::size_t i = 0; i < spec.x.size(); ++i) {
         const Vec3d spin = f.rotation ? Vec3d{rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)} : Vec3d{};
-        test::add_sphere(s, {spec.x[i], spec.y[i], spec.z[i]}, spec.radius[i] * 1.0002, Motion::free,
-                         {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)}, spin);
+        // a specimen at rest has no overlaps pushing bonded pairs apart: faster motion breaks its bonds instead
+        const double v = at_rest ? 2.0 : 0.05;
+        test::add_sphere(s, {spec.x[i], spec.y[i], spec.z[i]}, spec.radius[i] * (at_rest ? 0.9998 : 1.0002), Motion::free,
+                         {rng.uniform(-v, v), rng.uniform(-v, v), rng.uniform(-v, v)}, spin);
     }
     if (f.bonds) {
         BondRecipe weak;
@@ -313,6 +320,10 @@ Scene breaking_pack(const fast::Features &f) {
         bond_pairs(s, spec.contacts, weak, rng);
     }
     finish_bonds(s);
+    if (at_rest) {
+        rest_contacts_at_bonds(s);
+        REQUIRE(s.bonded_rest.max_gap > 0.0);
+    }
     const double mu_platen = f.friction ? 0.3 : 0.0;
     s.material.friction = f.friction ? 0.5 : 0.0;
     if (!f.damping) s.material.damping_ratio = 0.0;
@@ -403,3 +414,4 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
         }
     CHECK(specialisations == 20);
 }
+

@@ -222,15 +222,17 @@ def figures(out, seeds, dirs, rows):
     fig.savefig(os.path.join(out, "stress_strain_envelope.png"), dpi=130)
     plt.close(fig)
 
-    mgrid = np.arange(-6.0, 0.01, 0.1)
-    counts = []
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    magnitudes = []
     for seed in seeds:
         with h5py.File(os.path.join(dirs[seed], "results.h5"), "r") as f:
-            if "events/ae/magnitude" not in f:
-                continue
-            m = f["events/ae/magnitude"][()]
-        m = m[np.isfinite(m)]
+            if "events/ae/magnitude" in f:
+                m = f["events/ae/magnitude"][()]
+                magnitudes.append(m[np.isfinite(m)])
+    every = np.concatenate(magnitudes) if magnitudes else np.array([0.0])
+    mgrid = np.arange(np.floor(10 * every.min()) / 10, every.max() + 0.1, 0.1) if every.size else np.array([0.0])
+    counts = []
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for m in magnitudes:
         n = np.array([(m >= x).sum() for x in mgrid], dtype=float)
         counts.append(n)
         ax.semilogy(mgrid, np.where(n > 0, n, np.nan), lw=0.6, color="0.6")

@@ -73,11 +73,14 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std
     Real *osig = bsigma_.data(), *otau = btau_.data(), *oe = benergy_.data(), *ostored = bstored_.data();
     Real *oviscous = bviscous_.data(), *odamage = bdamage_.data();
     std::uint8_t *obroken = bbroken_.data(), *otensile = btensile_.data();
+    // the contact of a bonded pair reaches to its bonded distance when the case measures it from there
+    const bool at_rest = !s.bonded_rest.empty();
 #pragma GCC ivdep
     for (std::size_t b = b0; b < b1; ++b) {
         const std::size_t a = bi[b], c = bj[b];
         const Vec3<Real> wa = R ? vec_of<Real>(wx, wy, wz, a) : Vec3<Real>{}, wc = R ? vec_of<Real>(wx, wy, wz, c) : Vec3<Real>{};
         const double dx = px[c] - px[a], dy = py[c] - py[a], dz = pz[c] - pz[a], d2 = dx * dx + dy * dy + dz * dz;
+        const bool touching = contact_touches(dx, dy, dz, at_rest ? rest[b] : rad[a] + rad[c]);
         const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
             if constexpr (is_mixed<Real>)
                 return split_kinematics(dx, dy, dz, d2, vec_of<Real>(vx, vy, vz, a), vec_of<Real>(vx, vy, vz, c), wa, wc,
@@ -103,9 +106,10 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std
         const BondState<double> old{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa[b]};
         const BondResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
             if constexpr (is_mixed<Real>)
-                return bond_law(k, constants, old, law, static_cast<Real>(dt), split_compression(rest[b], d2, k.distance));
+                return bond_law(k, constants, old, law, static_cast<Real>(dt), split_compression(rest[b], d2, k.distance),
+                                touching);
             else
-                return bond_law(k, constants, old, law, dt);
+                return bond_law(k, constants, old, law, dt, touching);
         }();
         fn[b] = r.state.fn;
         fsx[b] = r.state.fs.x; fsy[b] = r.state.fs.y; fsz[b] = r.state.fs.z;
@@ -193,7 +197,7 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, 
         const std::uint32_t a = ci[c], b = cj[c];
         const double dx = px[b] - px[a], dy = py[b] - py[a], dz = pz[b] - pz[a];
         const double reach = B ? creach[c] : rad[a] + rad[b];
-        const bool touching = dx * dx + dy * dy + dz * dz < reach * reach;
+        const bool touching = contact_touches(dx, dy, dz, reach);
         if constexpr (B) treach[touching_count] = reach;
         if constexpr (F) {
             if (!touching) fsx[c] = fsy[c] = fsz[c] = 0.0;

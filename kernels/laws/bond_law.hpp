@@ -13,7 +13,7 @@ template <class T> struct BondConstants {
     T kn, ks;         // N/m
     T k_twist, k_bend;// N m / rad
     T tensile_strength, shear_strength; // Pa
-    T cn, cs;         // dashpot coefficients acting while the spheres do not overlap
+    T cn, cs;         // dashpot coefficients acting while the pair's contact does not touch
 };
 
 // Effective (undamaged) state plus the damage history.
@@ -52,10 +52,13 @@ template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const B
 // `compression` is rest distance - centre distance; the mixed-precision
 // kernel passes it formed from double positions (a difference of squares),
 // since in single precision the difference of two nearly equal distances
-// would keep only a few digits of the normal force.
+// would keep only a few digits of the normal force. `contact_touching`: the
+// pair's contact law acts this step (contact_touches on the same d^2 and
+// reach as the contact loop), so the contact applies the dashpots, not the bond.
 template <class T, class S>
 AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
-                                       const BondState<S> &old, const DamageLaw &law, T dt, T compression) {
+                                       const BondState<S> &old, const DamageLaw &law, T dt, T compression,
+                                       bool contact_touching) {
     BondResult<T, S> r;
     BondState<S> &s = r.state;
     // Normal force from the total change of centre distance: it cannot drift.
@@ -96,9 +99,9 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
     r.damage_loss = r.broken ? T(0) : (r.damage - damage_before) * undamaged;
     r.force_on_b = (k.normal * st.fn + st.fs) * keep;
     r.moment_on_b = (k.normal * st.mn + st.ms) * keep;
-    // model.md §4: the dashpots act on a bonded pair at all times; while the spheres
-    // overlap the contact law applies them, otherwise the bond does.
-    const T dashpot = (k.overlap <= T(0) && !r.broken) ? T(1) : T(0);
+    // model.md §4: the dashpots act on a bonded pair at all times; while its
+    // contact touches the contact law applies them, otherwise the bond does.
+    const T dashpot = (!contact_touching && !r.broken) ? T(1) : T(0);
     r.force_on_b -= (k.v_normal_part * c.cn + k.v_tangent * c.cs) * dashpot;
     r.dashpot_power = (c.cn * k.v_normal * k.v_normal + c.cs * norm2(k.v_tangent)) * dashpot;
     return r;
@@ -107,8 +110,8 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
 // Both kernels' double law: the compression from the distance itself.
 template <class T>
 AEDEM_INLINE BondResult<T> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c, const BondState<T> &old,
-                                    const DamageLaw &law, T dt) {
-    return bond_law(k, c, old, law, dt, c.rest_distance - k.distance);
+                                    const DamageLaw &law, T dt, bool contact_touching) {
+    return bond_law(k, c, old, law, dt, c.rest_distance - k.distance, contact_touching);
 }
 
 } // namespace aedem

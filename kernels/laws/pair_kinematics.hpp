@@ -92,6 +92,14 @@ AEDEM_INLINE PairKinematics<T> split_kinematics(double dx, double dy, double dz,
     return split_kinematics(dx, dy, dz, d2, va, vb, wa, wb, ra, rb, ra + rb);
 }
 
+// The one touching test of a pair's contact, for both kernels and for the
+// bond's dashpot switch: centre distance squared (dx^2 + dy^2 + dz^2 of
+// xB - xA, in that order) below the reach squared. A pair bonded at rest
+// starts exactly at its reach, so every place must decide alike.
+AEDEM_INLINE bool contact_touches(double dx, double dy, double dz, double reach) {
+    return dx * dx + dy * dy + dz * dz < reach * reach;
+}
+
 // A bond's rest distance - centre distance, formed the same way.
 template <class T> AEDEM_INLINE T split_compression(double rest, double d2, T distance) {
     return static_cast<T>(rest * rest - d2) / (static_cast<T>(rest) + distance);

@@ -59,7 +59,9 @@ void ReferenceKernel::bond_forces(Scene &s) {
                                               damp.cn, damp.cs};
         const BondState<double> old{bd.fn[b], {bd.fsx[b], bd.fsy[b], bd.fsz[b]}, bd.mn[b],
                                     {bd.msx[b], bd.msy[b], bd.msz[b]}, bd.kappa[b]};
-        const BondResult<double> r = bond_law(k, constants, old, s.damage, s.dt);
+        const Vec3d d = p.position(c) - p.position(a);
+        const double reach = s.bonded_rest.empty() ? p.radius[a] + p.radius[c] : bd.rest_distance[b];
+        const BondResult<double> r = bond_law(k, constants, old, s.damage, s.dt, contact_touches(d.x, d.y, d.z, reach));
         bd.fn[b] = r.state.fn;
         bd.fsx[b] = r.state.fs.x; bd.fsy[b] = r.state.fs.y; bd.fsz[b] = r.state.fs.z;
         bd.mn[b] = r.state.mn;
@@ -87,12 +89,13 @@ void ReferenceKernel::contact_forces(Scene &s) {
     ContactStore &ct = s.contacts;
     for (std::size_t n = 0; n < ct.size(); ++n) {
         const std::size_t a = ct.i[n], b = ct.j[n];
-        const PairKinematics<double> k = contact_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b),
-                                                            p.spin(a), p.spin(b), p.radius[a], p.radius[b], ct.reach[n]);
-        if (!(k.overlap > 0.0)) { // found within the search margin but apart
+        const Vec3d d = p.position(b) - p.position(a);
+        if (!contact_touches(d.x, d.y, d.z, ct.reach[n])) { // found within the search margin but apart
             ct.fsx[n] = ct.fsy[n] = ct.fsz[n] = 0.0;
             continue;
         }
+        const PairKinematics<double> k = contact_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b),
+                                                            p.spin(a), p.spin(b), p.radius[a], p.radius[b], ct.reach[n]);
         const ContactParams<double> cp =
             ContactParams<double>::pair(s.material, p.radius[a], p.radius[b], pair_mass(p, a, b), s.material.friction);
         const ContactResult<double> r = contact_law(k, cp, Vec3d{ct.fsx[n], ct.fsy[n], ct.fsz[n]}, s.dt);
