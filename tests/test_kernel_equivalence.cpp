@@ -375,6 +375,10 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
     for (const fast::Features &f : every_specialisation())
         for (bool mixed : {false, true}) {
             Scene ref = breaking_pack(f), opt = breaking_pack(f);
+            // Local damping switches each force component by 2 alpha where the velocity changes sign, so
+            // single-precision round-off in a velocity crossing zero becomes a force jump: the mixed kernel is
+            // held to the reference without it (its closed form is tests/test_local_damping.cpp).
+            if (mixed) ref.local_damping = opt.local_damping = 0.0;
             fast::FastOptions o;
             o.mixed_precision = mixed;
             o.energy_budget = true;
