@@ -52,14 +52,12 @@ int run_with_self(const std::string &script, const std::vector<std::string> &arg
 }
 
 int run_study(const std::string &study, const std::string &out_dir) {
-    // the study runs this very binary
-    const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-    std::vector<std::string> args{std::string(AEDEM_PYTHON_DIR) + "/study.py", self, study};
+    std::vector<std::string> args{study};
     if (!out_dir.empty()) {
         args.push_back("--out");
         args.push_back(out_dir);
     }
-    return run_python(args);
+    return run_with_self("study.py", args);
 }
 
 } // namespace aedem
