@@ -623,7 +623,8 @@ void FastKernel<Real, B, R, F, D>::sync_contacts(Scene &s) {
     s.contacts.clear();
     for (std::size_t c = 0; c < cp.size(); ++c) {
         const std::size_t a = cp.i[c], b = cp.j[c];
-        if (norm(p.position(b) - p.position(a)) < cp.reach[c])
+        const Vec3d d = p.position(b) - p.position(a);
+        if (contact_touches(d.x, d.y, d.z, cp.reach[c])) // the test the contact loop applies
             s.contacts.push(cp.i[c], cp.j[c], cp.fsx[c], cp.fsy[c], cp.fsz[c], cp.reach[c]);
     }
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
