@@ -1,9 +1,15 @@
 #include "app/figures.hpp"
 
+#include "io/console.hpp"
+
 #include <fmt/format.h>
 
+#include "app/stop_signal.hpp"
+
+#include <csignal>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -24,11 +30,23 @@ int run_python(std::vector<std::string> args) {
     std::fflush(stdout);
     pid_t pid = 0;
     if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
-        fmt::print(stderr, "aedem: cannot start {} for the figures (install python3-matplotlib python3-h5py)\n", python);
+        say_to(stderr, "aedem: cannot start {} for the figures (install python3-matplotlib python3-h5py)\n", python);
         return 127;
     }
+    // polled, so a stop request (SIGTERM to aedem alone) ends the script too
     int status = 0;
-    if (waitpid(pid, &status, 0) < 0) return 127;
+    bool stopped = false;
+    for (;;) {
+        const pid_t done = waitpid(pid, &status, WNOHANG);
+        if (done == pid) break;
+        if (done < 0) return 127;
+        if (!stopped && stop_requested()) {
+            kill(pid, SIGTERM);
+            stopped = true;
+        }
+        usleep(20000);
+    }
+    if (stopped) return script_stopped;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 

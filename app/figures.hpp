@@ -6,6 +6,9 @@
 
 namespace aedem {
 
+// What the functions below return when a stop signal ended the script.
+inline constexpr int script_stopped = -4;
+
 // Runs the plotting script on `folder`; returns its exit status (127 when
 // Python cannot be started). `only`: figure names, empty for all.
 int plot_figures(const std::string &folder, const std::string &only = "");

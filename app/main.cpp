@@ -3,9 +3,11 @@
 #include "io/ae_analysis.hpp"
 #include "app/figures.hpp"
 #include "app/run_driver.hpp"
+#include "app/stop_signal.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <map>
 #include <omp.h>
 #include <fmt/format.h>
@@ -74,10 +76,18 @@ int main(int argc, char **argv) {
         aedem::print_keys();
         return 0;
     }
-    if (app.got_subcommand("plot")) return aedem::plot_figures(plot_dir, plot_only) == 0 ? 0 : aedem::exit_bad_input;
-    if (app.got_subcommand("study")) return aedem::run_study(study_file, study_out) == 0 ? 0 : aedem::exit_bad_input;
-    if (app.got_subcommand("ensemble")) return aedem::run_with_self("ensemble.py", ensemble->remaining());
-    if (app.got_subcommand("calibrate")) return aedem::run_with_self("calibrate.py", calibrate->remaining());
+    // until a command installs its stop handlers: a closed stdout fails writes instead of killing
+    std::signal(SIGPIPE, SIG_IGN);
+    if (!app.got_subcommand("run") && !app.got_subcommand("resume") && !app.got_subcommand("validate"))
+        aedem::install_stop_handlers();
+    const auto script = [](int code) { return code == aedem::script_stopped ? int(aedem::exit_interrupted) : code; };
+    if (app.got_subcommand("plot")) return aedem::plot_run(plot_dir, plot_only);
+    if (app.got_subcommand("study")) {
+        const int code = aedem::run_study(study_file, study_out);
+        return code == 0 ? 0 : code == aedem::script_stopped ? int(aedem::exit_interrupted) : int(aedem::exit_bad_input);
+    }
+    if (app.got_subcommand("ensemble")) return script(aedem::run_with_self("ensemble.py", ensemble->remaining()));
+    if (app.got_subcommand("calibrate")) return script(aedem::run_with_self("calibrate.py", calibrate->remaining()));
     if (app.got_subcommand("resume")) return aedem::resume_run(resume_dir, resume_threads);
     if (app.got_subcommand("validate")) return aedem::validate_case(options);
     if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);

@@ -1,5 +1,7 @@
 #include "app/progress.hpp"
 
+#include "io/console.hpp"
+
 #include <fmt/format.h>
 
 #include <unistd.h>
@@ -29,8 +31,8 @@ void Progress::print(std::int64_t step, double strain, bool final) {
     const double pct = total_ > 0 ? std::min(100.0, 100.0 * static_cast<double>(step) / static_cast<double>(total_)) : 100.0;
     const std::string line = fmt::format("step {}/{} ({:.1f}%)  strain {:.5f}  {:.0f} steps/s  elapsed {:.0f} s  ETA {:.0f} s",
                                          step, total_, pct, strain, rate, elapsed, eta);
-    if (terminal_) fmt::print(out_, "\r{}\x1b[K{}", line, final ? "\n" : "");
-    else fmt::print(out_, "{}\n", line);
+    if (terminal_) say_to(out_, "\r{}\x1b[K{}", line, final ? "\n" : "");
+    else say_to(out_, "{}\n", line);
     std::fflush(out_);
 }
 

@@ -5,6 +5,8 @@
 #include "io/ae_analysis.hpp"
 #include "io/checkpoint.hpp"
 #include "app/figures.hpp"
+#include "app/output_lock.hpp"
+#include "app/stop_signal.hpp"
 #include "io/sha256.hpp"
 #include "io/xdmf_writer.hpp"
 #include "sim/simulation.hpp"
@@ -15,6 +17,8 @@
 #include "app/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
+
+#include "io/console.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -56,27 +60,27 @@ Prepared prepare(const RunOptions &o) {
 
 void print_derived(const Prepared &p) {
     const BuiltScene &b = p.built;
-    fmt::print("case            {}\n", p.spec.config().path());
-    fmt::print("particles       {}\n", b.scene.particles.size());
-    fmt::print("bonds           {}\n", b.scene.bonds.size());
-    fmt::print("mean diameter   {:.6g} m\n", b.mean_diameter);
-    fmt::print("coordination    {:.3f} bonds per particle\n", b.mean_coordination);
-    fmt::print("bond fabric     eigenvalues {:.4f} {:.4f} {:.4f} (isotropic: 1/3 each)\n", b.fabric[0], b.fabric[1], b.fabric[2]);
+    say("case            {}\n", p.spec.config().path());
+    say("particles       {}\n", b.scene.particles.size());
+    say("bonds           {}\n", b.scene.bonds.size());
+    say("mean diameter   {:.6g} m\n", b.mean_diameter);
+    say("coordination    {:.3f} bonds per particle\n", b.mean_coordination);
+    say("bond fabric     eigenvalues {:.4f} {:.4f} {:.4f} (isotropic: 1/3 each)\n", b.fabric[0], b.fabric[1], b.fabric[2]);
     if (b.generated) {
         const GeneratorReport &g = b.generator;
-        fmt::print("packing         solid fraction {:.4f}, porosity {:.4f}, {} sweeps, {:.2f} s\n",
+        say("packing         solid fraction {:.4f}, porosity {:.4f}, {} sweeps, {:.2f} s\n",
                    g.solid_fraction, g.porosity, g.sweeps, g.seconds);
-        fmt::print("overlaps        largest {:.3g} m after the final shrink (relaxed: {:.3g} of the mean diameter, shrink factor {:.8f})\n",
+        say("overlaps        largest {:.3g} m after the final shrink (relaxed: {:.3g} of the mean diameter, shrink factor {:.8f})\n",
                    g.largest_overlap, g.largest_overlap_relaxed, g.shrink_factor);
     }
     if (!b.scene.platens.empty())
-        fmt::print("on platens      {} bottom, {} top (within the bond gap)\n", b.touching_bottom, b.touching_top);
-    fmt::print("damping ratio   {:.6f}\n", b.scene.material.damping_ratio);
-    fmt::print("critical dt     {:.4g} s (omega_max {:.4g} rad/s, damping factor {:.4f}, {} springs)\n",
+        say("on platens      {} bottom, {} top (within the bond gap)\n", b.touching_bottom, b.touching_top);
+    say("damping ratio   {:.6f}\n", b.scene.material.damping_ratio);
+    say("critical dt     {:.4g} s (omega_max {:.4g} rad/s, damping factor {:.4f}, {} springs)\n",
                p.estimate.dt_critical, p.estimate.omega_max, p.estimate.damping_factor, p.estimate.springs);
-    fmt::print("dt              {:.4g} s (limit {:.4g} s = dt_safety x critical; dt / critical = {:.3f})\n",
+    say("dt              {:.4g} s (limit {:.4g} s = dt_safety x critical; dt / critical = {:.3f})\n",
                b.scene.dt, p.dt_limit, b.scene.dt / p.estimate.dt_critical);
-    fmt::print("end             t = {:.6g} s, {} steps\n", b.end_time, b.steps_to_end);
+    say("end             t = {:.6g} s, {} steps\n", b.end_time, b.steps_to_end);
 }
 
 std::string output_folder(const RunOptions &o, const CaseSpec &spec) {
@@ -213,7 +217,7 @@ class RunOutputs final : public LoopObserver {
         results_.flush();
     }
     void progress(std::int64_t step, double strain) override { progress_.update(step, strain); }
-    bool stop_requested() override { return stop_requested_flag.load(); }
+    bool stop_requested() override { return aedem::stop_requested(); }
     bool checkpoints_scheduled() const override {
         return schedule_.checkpoint_steps > 0 || schedule_.checkpoint_seconds > 0.0;
     }
@@ -236,9 +240,6 @@ class RunOutputs final : public LoopObserver {
         last_checkpoint_ = std::chrono::steady_clock::now();
     }
 
-    // Set by SIGINT/SIGTERM; the loop finishes the step, writes a checkpoint and stops.
-    static inline std::atomic<bool> stop_requested_flag{false};
-
   private:
     ResultsFile &results_;
     std::string folder_;
@@ -250,8 +251,6 @@ class RunOutputs final : public LoopObserver {
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_checkpoint_ = start_;
 };
 
-extern "C" void on_stop_signal(int) { RunOutputs::stop_requested_flag.store(true); }
-
 int stepping_loop(Prepared &p, RunOutputs &out, ResultsFile &results, const RunOptions &o, Kernel &kernel,
                   DriverState &state, Progress &progress, const std::string &folder) {
     Scene &s = p.built.scene;
@@ -261,7 +260,7 @@ int stepping_loop(Prepared &p, RunOutputs &out, ResultsFile &results, const RunO
     switch (end.end) {
     case LoopEnd::instability: {
         const std::string why = end.why + (o.force ? " (dt forced with --force)" : "");
-        fmt::print(stderr, "\naedem: {}. Stopped; results.h5 holds everything up to the last sample.\n", why);
+        say_to(stderr, "\naedem: {}. Stopped; results.h5 holds everything up to the last sample.\n", why);
         results.set_status("stopped: " + why);
         results.flush();
         return exit_instability;
@@ -269,7 +268,7 @@ int stepping_loop(Prepared &p, RunOutputs &out, ResultsFile &results, const RunO
     case LoopEnd::interrupted:
         results.set_status(fmt::format("interrupted at step {}", s.step));
         results.flush();
-        fmt::print(stderr, "\naedem: interrupted at step {}; checkpoint written, continue with: aedem resume {}\n",
+        say_to(stderr, "\naedem: interrupted at step {}; checkpoint written, continue with: aedem resume {}\n",
                    s.step, folder);
         return exit_interrupted;
     case LoopEnd::completed: break;
@@ -304,19 +303,22 @@ template <class F> int guarded(F &&f) {
     try {
         return f();
     } catch (const CaseError &e) {
-        fmt::print(stderr, "aedem: error: {}\n", e.what());
+        say_to(stderr, "aedem: error: {}\n", e.what());
         return exit_bad_input;
     } catch (const CsvError &e) {
-        fmt::print(stderr, "aedem: error: {}\n", e.what());
+        say_to(stderr, "aedem: error: {}\n", e.what());
         return exit_bad_input;
     } catch (const H5Error &e) {
-        fmt::print(stderr, "aedem: output error: {}\n", e.what());
+        say_to(stderr, "aedem: output error: {}\n", e.what());
         return exit_io_error;
+    } catch (const AnalysisInterrupted &e) {
+        say_to(stderr, "aedem: {}\n", e.what());
+        return exit_interrupted;
     } catch (const std::filesystem::filesystem_error &e) {
-        fmt::print(stderr, "aedem: error: {}\n", e.what());
+        say_to(stderr, "aedem: error: {}\n", e.what());
         return exit_bad_input;
     } catch (const std::invalid_argument &e) {
-        fmt::print(stderr, "aedem: error: {}\n", e.what());
+        say_to(stderr, "aedem: error: {}\n", e.what());
         return exit_bad_input;
     }
 }
@@ -331,7 +333,7 @@ int validate_case(const RunOptions &o) {
         const Prepared p = prepare(o);
         print_derived(p);
         if (p.built.scene.dt > p.dt_limit) {
-            fmt::print(stderr, "aedem: error: {}: dt = {:.4g} s is above the stable limit {:.4g} s\n",
+            say_to(stderr, "aedem: error: {}: dt = {:.4g} s is above the stable limit {:.4g} s\n",
                        p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit);
             return static_cast<int>(exit_bad_input);
         }
@@ -341,21 +343,31 @@ int validate_case(const RunOptions &o) {
 
 namespace {
 
-std::string join_lines(const std::vector<std::string> &v) {
-    std::string out;
-    for (const std::string &x : v) out += x + "\n";
-    return out;
+std::string file_sha256(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw CaseError(fmt::format("{}: cannot read", path));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return sha256_hex(text);
 }
-std::vector<std::string> split_lines(const std::string &text) {
-    std::vector<std::string> out;
-    std::size_t start = 0;
-    while (start < text.size()) {
-        std::size_t end = text.find('\n', start);
-        if (end == std::string::npos) end = text.size();
-        out.push_back(text.substr(start, end - start));
-        start = end + 1;
+
+// What `aedem resume` checks it continues: the absolute case path (resume works
+// from any folder), the overrides one item each, and every file the case names.
+CheckpointIdentity identity_of(const Prepared &p, const RunOptions &o, const std::string &kernel) {
+    CheckpointIdentity id;
+    id.version = version_string;
+    id.case_path = std::filesystem::weakly_canonical(std::filesystem::absolute(p.spec.config().path())).string();
+    id.case_sha256 = sha256_hex(p.spec.config().case_text());
+    id.overrides = o.sets;
+    id.kernel = kernel;
+    id.threads = o.threads;
+    id.seed = p.built.seed;
+    for (const std::string &csv : {p.spec.specimen.source == CaseSpec::Specimen::Source::csv ? p.spec.specimen.csv : std::string(),
+                                   p.spec.bonds.source == CaseSpec::Bonds::Source::csv ? p.spec.bonds.csv : std::string()}) {
+        if (csv.empty()) continue;
+        id.inputs.push_back(std::filesystem::weakly_canonical(std::filesystem::absolute(csv)).string());
+        id.input_sha256.push_back(file_sha256(csv));
     }
-    return out;
+    return id;
 }
 
 OutputContent output_content(const CaseSpec &spec, const Scene &scene) {
@@ -378,15 +390,13 @@ int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kerne
     const RunOutputs::Schedule schedule{o_spec.xdmf, o_spec.checkpoint_interval_steps, 60.0 * o_spec.checkpoint_minutes};
     Progress progress(p.built.steps_to_end, o_spec.progress_seconds);
     RunOutputs out(results, folder, schedule, std::move(identity), wall_before, state, progress);
-    std::signal(SIGINT, on_stop_signal);
-    std::signal(SIGTERM, on_stop_signal);
     Scene &s = p.built.scene;
     const std::int64_t first = s.step;
     const auto start = std::chrono::steady_clock::now();
     const int code = stepping_loop(p, out, results, o, kernel, state, progress, folder);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::int64_t steps = s.step - first;
-    fmt::print("wall time       {:.2f} s ({:.1f} us per step over {} steps){}, {} breaks\n", wall,
+    say("wall time       {:.2f} s ({:.1f} us per step over {} steps){}, {} breaks\n", wall,
                steps ? 1e6 * wall / static_cast<double>(steps) : 0.0, steps,
                wall_before > 0.0 ? fmt::format(", {:.2f} s before the resume", wall_before) : std::string(), s.breaks.size());
     results.file().write_array("/parameters/wall_seconds_" + std::to_string(first), std::vector<double>{wall}, "s");
@@ -399,10 +409,25 @@ int after_run(const Prepared &p, const std::string &folder, int code) {
     if (code != exit_ok) return code;
     // A finished run has nothing to resume: a stale checkpoint would only mislead.
     std::filesystem::remove(checkpoint_path(folder));
-    if (p.spec.output.ae_analysis) print_summary(analyze_results_file(folder + "/results.h5", analysis_settings(p.spec)));
+    const std::string path = folder + "/results.h5";
+    if (p.spec.output.ae_analysis) {
+        AnalysisSettings settings = analysis_settings(p.spec);
+        settings.cancel = &stop_flag();
+        print_summary(analyze_results_file(path, settings));
+    }
+    if (!p.spec.output.figures) return code;
+    if (stop_requested()) {
+        say_to(stderr, "aedem: stopped before the figures; results.h5 is complete (draw them with: aedem plot {})\n", folder);
+        return exit_interrupted;
+    }
+    const int figures = plot_figures(folder);
+    if (figures == script_stopped) {
+        say_to(stderr, "aedem: the figures were stopped; results.h5 is complete (draw them with: aedem plot {})\n", folder);
+        return exit_interrupted;
+    }
     // A run whose figures failed still has its results: say so, keep exit 0.
-    if (p.spec.output.figures && plot_figures(folder) != 0)
-        fmt::print(stderr, "aedem: warning: the figures could not be drawn; results.h5 is complete (retry: aedem plot {})\n", folder);
+    if (figures != 0)
+        say_to(stderr, "aedem: warning: the figures could not be drawn; results.h5 is complete (retry: aedem plot {})\n", folder);
     return code;
 }
 
@@ -418,26 +443,32 @@ int run_case(const RunOptions &o) {
                 p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit,
                 p.spec.integration.dt_safety, p.estimate.dt_critical);
             if (!o.force) throw CaseError(msg);
-            fmt::print(stderr, "aedem: warning (--force): {}\n", msg);
+            say_to(stderr, "aedem: warning (--force): {}\n", msg);
         }
         const std::string folder = output_folder(o, p.spec);
+        // held until the analysis and figures are done: the existence check below cannot race
+        const OutputLock lock(folder, o.argv);
+        install_stop_handlers();
         check_writable(folder);
         const std::string path = folder + "/results.h5";
         if (std::filesystem::exists(path) && !o.overwrite)
             throw CaseError(fmt::format("{}: exists; pass --overwrite to replace it", path));
+        if (stop_requested()) {
+            say_to(stderr, "aedem: stopped before the run began; nothing written\n");
+            return static_cast<int>(exit_interrupted);
+        }
         std::filesystem::remove(checkpoint_path(folder)); // belongs to the results being replaced
         omp_set_num_threads(o.threads);
         print_derived(p);
-        fmt::print("output          {}\n", path);
+        say("output          {}\n", path);
         std::fflush(stdout);
         Scene &s = p.built.scene;
         std::unique_ptr<Kernel> kernel = make_kernel(p.spec, s);
-        fmt::print("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
+        say("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
         std::fflush(stdout);
         RunMetadata meta = metadata(p, o);
         meta.kernel = kernel->name();
-        CheckpointIdentity identity{version_string, p.spec.config().path(), sha256_hex(p.spec.config().case_text()),
-                                    join_lines(o.sets), kernel->name(), o.threads, p.built.seed, 0, 0.0};
+        CheckpointIdentity identity = identity_of(p, o, kernel->name());
         DriverState state;
         state.energy.initial = rest_energy(s.particles);
         int code = exit_ok;
@@ -453,6 +484,9 @@ int resume_run(const std::string &folder, int threads_override) {
     return guarded([&] {
         const std::string cpath = checkpoint_path(folder);
         const std::string path = folder + "/results.h5";
+        if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("{}: no such folder", folder));
+        const OutputLock lock(folder, "aedem resume " + folder);
+        install_stop_handlers();
         if (!std::filesystem::exists(cpath))
             throw CaseError(fmt::format("{}: no checkpoint (the run finished, or never wrote one)", cpath));
         if (!std::filesystem::exists(path)) throw CaseError(fmt::format("{}: missing; nothing to resume", path));
@@ -467,19 +501,30 @@ int resume_run(const std::string &folder, int threads_override) {
         const Checkpoint saved = checked(nullptr);
         RunOptions o;
         o.case_path = saved.identity.case_path;
-        o.sets = split_lines(saved.identity.overrides);
+        o.sets = saved.identity.overrides;
+        if (!std::filesystem::exists(o.case_path))
+            throw CaseError(fmt::format("{}: the run's case file is gone (restore it to resume)", o.case_path));
         o.threads = threads_override > 0 ? static_cast<int>(threads_override) : static_cast<int>(saved.identity.threads);
         o.argv = "aedem resume " + folder;
         o.force = true; // the dt was accepted when the run started
-        Prepared p = prepare(o);
-        if (sha256_hex(p.spec.config().case_text()) != saved.identity.case_sha256)
+        // every file checked before the scene is built from them
+        if (file_sha256(o.case_path) != saved.identity.case_sha256)
             throw CaseError(fmt::format("{}: the case file changed since the run started (sha256 differs); "
-                                        "restore it or start a new run", p.spec.config().path()));
+                                        "restore it or start a new run", o.case_path));
+        for (std::size_t k = 0; k < saved.identity.inputs.size(); ++k) {
+            const std::string &input = saved.identity.inputs[k];
+            if (!std::filesystem::exists(input))
+                throw CaseError(fmt::format("{}: named by the case, gone since the run started; restore it to resume", input));
+            if (file_sha256(input) != saved.identity.input_sha256[k])
+                throw CaseError(fmt::format("{}: named by the case, changed since the run started (sha256 differs); "
+                                            "restore it or start a new run", input));
+        }
+        Prepared p = prepare(o);
         if (saved.identity.version != version_string)
-            fmt::print(stderr, "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
+            say_to(stderr, "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
                                "guaranteed to be bitwise identical\n", saved.identity.version, version_string);
         if (o.threads != saved.identity.threads && !p.spec.integration.deterministic)
-            fmt::print(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only "
+            say_to(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only "
                                "(integration.deterministic = true makes it bitwise)\n", saved.identity.threads, o.threads);
         Scene &s = p.built.scene;
         Checkpoint c = checked(&s);
@@ -490,9 +535,9 @@ int resume_run(const std::string &folder, int threads_override) {
         } catch (const std::invalid_argument &e) {
             throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
         }
-        fmt::print("resuming        {} at step {} of {} ({} breaks so far)\n", folder, s.step, p.built.steps_to_end,
+        say("resuming        {} at step {} of {} ({} breaks so far)\n", folder, s.step, p.built.steps_to_end,
                    s.breaks.size());
-        fmt::print("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
+        say("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
         std::fflush(stdout);
         int code = exit_ok;
         {
@@ -517,15 +562,31 @@ int analyze(const std::string &input, const std::string &out_dir, const Analysis
     return guarded([&] {
         const bool csv = input.size() > 4 && input.substr(input.size() - 4) == ".csv";
         if (!std::filesystem::exists(input)) throw CaseError(fmt::format("{}: no such file", input));
-        print_summary(csv ? analyze_catalogue(input, out_dir.empty() ? "." : out_dir, settings)
-                          : analyze_results_file(input, settings));
+        const std::string folder = csv ? (out_dir.empty() ? std::string(".") : out_dir)
+                                       : std::filesystem::absolute(input).parent_path().string();
+        if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("--out {}: no such folder", folder));
+        // analysing a results.h5 writes into it: not while its run (or another analysis) writes
+        const OutputLock lock(folder, "aedem analyze " + input);
+        AnalysisSettings s = settings;
+        s.cancel = &stop_flag();
+        print_summary(csv ? analyze_catalogue(input, folder, s) : analyze_results_file(input, s));
         return static_cast<int>(exit_ok);
+    });
+}
+
+int plot_run(const std::string &folder, const std::string &only) {
+    return guarded([&] {
+        if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("{}: no such folder", folder));
+        const OutputLock lock(folder, "aedem plot " + folder);
+        const int code = plot_figures(folder, only);
+        if (code == script_stopped) return static_cast<int>(exit_interrupted);
+        return code == 0 ? static_cast<int>(exit_ok) : static_cast<int>(exit_bad_input);
     });
 }
 
 void print_keys() {
     for (const KeyDef &k : case_schema())
-        fmt::print("{:34} {:20} {:8} default {:24} {}\n", k.path, type_name(k.type), k.unit, k.default_toml, k.help);
+        say("{:34} {:20} {:8} default {:24} {}\n", k.path, type_name(k.type), k.unit, k.default_toml, k.help);
 }
 
 } // namespace aedem

@@ -27,6 +27,8 @@ struct AnalysisSettings;
 // `aedem analyze`: a results.h5 (in place) or a laboratory catalogue CSV (into OUT/analysis.h5).
 int analyze(const std::string &input, const std::string &out_dir, const AnalysisSettings &settings);
 int validate_case(const RunOptions &options);
+// `aedem plot OUT [--only NAME]`: the figures, with OUT's writer lock held.
+int plot_run(const std::string &folder, const std::string &only);
 // Prints the key table.
 void print_keys();
 

@@ -7,6 +7,8 @@
 #include "io/csv_reader.hpp"
 #include "io/h5_writer.hpp"
 
+#include "io/console.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -311,7 +313,14 @@ void write_event_csv(const std::string &path, const ae::EventCatalog &events, co
 
 } // namespace
 
+static void stop_if_asked(const AnalysisSettings &s, const std::string &path, const char *where) {
+    if (s.cancel && s.cancel->load())
+        throw AnalysisInterrupted(fmt::format("{}: the AE analysis was stopped {}; the run's data are intact, redo it with: "
+                                              "aedem analyze {}", path, where, path));
+}
+
 AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings) {
+    stop_if_asked(settings, path, "before it began");
     H5File f = H5File::open_existing(path);
     // A kill during the analysis leaves it half written: the attribute says
     // so, and `aedem analyze` redoes it from the intact run data.
@@ -359,12 +368,17 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     if (s.lc <= 0.0) s.lc = f.read_scalar("/parameters/derived/mean_diameter");
     if (s.tc <= 0.0) s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0;
     ae::EventCatalog events;
+    stop_if_asked(s, path, "after reading the break log");
     AnalysisSummary a = analyse(b, series, s, events);
     a.modulus = modulus;
     a.shear_wave_speed = vs;
+    stop_if_asked(s, path, "after the event clustering");
     write_analysis(f, a, events, series);
+    stop_if_asked(s, path, "after writing the events");
     analyse_sensors(f, a, events);
+    stop_if_asked(s, path, "after the sensors");
     analyse_kinetic(f, a, events, s.bin_width);
+    stop_if_asked(s, path, "after the kinetic magnitudes");
     f.set_attribute("/", "analysis", "complete");
     f.flush();
     write_event_csv((std::filesystem::path(path).parent_path() / "ae_events.csv").string(), events, series, a.magnitude_energy);
@@ -406,10 +420,10 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
 }
 
 void print_summary(const AnalysisSummary &a) {
-    fmt::print("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa)\n",
+    say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa)\n",
                a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9);
     const ae::GutenbergRichter &g = a.gr;
-    fmt::print("b value         least squares {:.3f} over M {:.2f} to {:.2f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), "
+    say("b value         least squares {:.3f} over M {:.2f} to {:.2f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), "
                "bootstrap 95 % [{:.3f}, {:.3f}], Mc {:.2f} ({} events above; goodness-of-fit Mc {:.2f}, {:.0f} %){}; magnitudes "
                "from {}\n",
                g.b_lsq, g.lsq_from, g.lsq_to, g.b_mle, g.b_shi_bolt, g.b_bootstrap_low, g.b_bootstrap_high, g.mc,
@@ -417,12 +431,12 @@ void print_summary(const AnalysisSummary &a) {
                a.magnitude_energy == ae::MagnitudeEnergy::largest_break ? "each event's largest break energy"
                                                                         : "each event's summed energy");
     const ae::KaiserPoint &k = a.kaiser;
-    fmt::print("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
+    say("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
                k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6,
                100.0 * k.fraction);
     if (a.kinetic) {
         const ae::GutenbergRichter &q = a.gr_kinetic;
-        fmt::print("b (kinetic M)   least squares {:.3f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), Mc {:.2f} ({} events above) "
+        say("b (kinetic M)   least squares {:.3f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), Mc {:.2f} ({} events above) "
                    "with Hazzard & Young kinetic-energy magnitudes\n", q.b_lsq, q.b_mle, q.b_shi_bolt, q.mc, q.events_above_mc);
     }
     if (a.sensors > 0) {
@@ -430,11 +444,11 @@ void print_summary(const AnalysisSummary &a) {
         for (std::size_t q = 0; q < a.sensor_counts.size(); ++q)
             rates += fmt::format("{}{}: {:.0f} % ({:.0f} %)", q ? ", " : "", a.sensor_counts[q], 100.0 * a.detection_rate[q],
                                  100.0 * a.detection_rate_above_mc[q]);
-        fmt::print("sensors         {} sensors, {} picks ({} matched); events detected by the first k sensors "
+        say("sensors         {} sensors, {} picks ({} matched); events detected by the first k sensors "
                    "(events above Mc): {}\n", a.sensors, a.picks, a.matched_picks, rates);
     }
     for (const ae::FelicityRatio &x : a.felicity)
-        fmt::print("reload {}        previous max {:.4g} MPa, AE resumes at {:.4g} MPa: Felicity ratio {:.3f} ({} events on the leg)\n",
+        say("reload {}        previous max {:.4g} MPa, AE resumes at {:.4g} MPa: Felicity ratio {:.3f} ({} events on the leg)\n",
                    x.cycle, x.previous_max_stress / 1e6, x.onset_stress / 1e6, x.ratio, x.events_on_leg);
 }
 

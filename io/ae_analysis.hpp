@@ -6,6 +6,8 @@
 #include "ae/gutenberg_richter.hpp"
 #include "ae/kaiser.hpp"
 
+#include <atomic>
+#include <stdexcept>
 #include <string>
 
 namespace aedem {
@@ -17,6 +19,14 @@ struct AnalysisSettings {
     double onset_fraction = 0.01;
     double bin_width = 0.1;
     ae::MagnitudeEnergy magnitude_energy = ae::MagnitudeEnergy::largest_break; // the paper's dE_Kmax
+    // checked between the analysis's phases: set, it stops with AnalysisInterrupted
+    const std::atomic<bool> *cancel = nullptr;
+};
+
+// The analysis was asked to stop; what it wrote is marked `running` and is
+// redone by the next `aedem analyze`.
+struct AnalysisInterrupted : std::runtime_error {
+    using std::runtime_error::runtime_error;
 };
 
 struct AnalysisSummary {

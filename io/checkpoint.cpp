@@ -257,7 +257,9 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         f.write_text("/identity/version", id.version);
         f.write_text("/identity/case_path", id.case_path);
         f.write_text("/identity/case_sha256", id.case_sha256);
-        f.write_text("/identity/overrides", id.overrides);
+        f.write_text_list("/identity/overrides", id.overrides);
+        f.write_text_list("/identity/inputs", id.inputs);
+        f.write_text_list("/identity/input_sha256", id.input_sha256);
         f.write_text("/identity/kernel", id.kernel);
         f.write_array("/identity/threads", std::vector<std::int64_t>{id.threads}, "1");
         f.write_array("/identity/seed", std::vector<std::int64_t>{static_cast<std::int64_t>(id.seed)}, "1");
@@ -296,7 +298,10 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     id.version = f.read_text("/identity/version");
     id.case_path = f.read_text("/identity/case_path");
     id.case_sha256 = f.read_text("/identity/case_sha256");
-    id.overrides = f.read_text("/identity/overrides");
+    id.overrides = f.read_text_list("/identity/overrides");
+    id.inputs = f.read_text_list("/identity/inputs");
+    id.input_sha256 = f.read_text_list("/identity/input_sha256");
+    if (id.inputs.size() != id.input_sha256.size()) throw H5Error("checkpoint: /identity/inputs and input_sha256 differ in length");
     id.kernel = f.read_text("/identity/kernel");
     id.threads = integer(f, "/identity/threads");
     if (id.threads < 1 || id.threads > 4096) throw H5Error("checkpoint: /identity/threads is out of range");

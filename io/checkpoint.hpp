@@ -16,6 +16,7 @@
 #include "kernels/kernel.hpp"
 
 #include <cstdint>
+#include <vector>
 #include <string>
 
 namespace aedem {
@@ -28,7 +29,9 @@ struct DriverState : LoopState {
 
 // What a resumed run checks it is continuing.
 struct CheckpointIdentity {
-    std::string version, case_path, case_sha256, overrides, kernel;
+    std::string version, case_path, case_sha256, kernel; // case_path absolute
+    std::vector<std::string> overrides;                  // the --set arguments, one item each
+    std::vector<std::string> inputs, input_sha256;       // the files the case names (particle, bond CSVs)
     std::int64_t threads = 1;
     std::uint64_t seed = 0;
     std::int64_t step = 0;

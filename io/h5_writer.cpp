@@ -141,6 +141,46 @@ void H5File::write_text(const std::string &path, const std::string &text) {
     write_unit(set.id, "text");
 }
 
+void H5File::write_text_list(const std::string &path, const std::vector<std::string> &items) {
+    ensure_group(parent_of(path));
+    std::size_t width = 1;
+    for (const std::string &x : items) width = std::max(width, x.size() + 1);
+    std::string packed(items.size() * width, '\0');
+    for (std::size_t k = 0; k < items.size(); ++k) packed.replace(k * width, items[k].size(), items[k]);
+    const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
+    H5Tset_size(type, width);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+    Handle t{type, H5Tclose};
+    const hsize_t dims[1] = {static_cast<hsize_t>(items.size())};
+    Handle space{check_id(H5Screate_simple(1, dims, nullptr), "list space"), H5Sclose};
+    Handle set{check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    if (!items.empty()) check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "write " + path);
+    write_unit(set.id, "text");
+}
+
+std::vector<std::string> H5File::read_text_list(const std::string &path) const {
+    if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
+    Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    Handle type{check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
+    if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
+        throw H5Error(fmt::format("HDF5: {} is not a list of fixed-length strings", path));
+    Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    if (H5Sget_simple_extent_ndims(space.id) != 1) throw H5Error(fmt::format("HDF5: {} is not a list", path));
+    const std::size_t n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id));
+    const std::size_t width = H5Tget_size(type.id);
+    if (width == 0 || width > (std::size_t(1) << 24) || n > (std::size_t(1) << 20))
+        throw H5Error(fmt::format("HDF5: {} has an implausible size", path));
+    std::string packed(n * width, '\0');
+    if (n) check(H5Dread(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "read " + path);
+    std::vector<std::string> out;
+    for (std::size_t k = 0; k < n; ++k) {
+        std::string item = packed.substr(k * width, width);
+        item.resize(item.find('\0') == std::string::npos ? item.size() : item.find('\0'));
+        out.push_back(std::move(item));
+    }
+    return out;
+}
+
 template <class T>
 void H5File::write_array(const std::string &path, const std::vector<T> &data, const std::string &unit,
                          std::size_t columns) {

@@ -36,6 +36,8 @@ class H5File {
     hid_t id() const { return file_; }
     void ensure_group(const std::string &path);
     void write_text(const std::string &path, const std::string &text);
+    // A 1-D dataset of fixed-length strings (h5py: an array of bytes); items may hold any character but NUL.
+    void write_text_list(const std::string &path, const std::vector<std::string> &items);
     template <class T>
     void write_array(const std::string &path, const std::vector<T> &data, const std::string &unit,
                      std::size_t columns = 1);
@@ -51,6 +53,7 @@ class H5File {
     std::vector<std::string> datasets() const;
     // A scalar string dataset written by write_text.
     std::string read_text(const std::string &path) const;
+    std::vector<std::string> read_text_list(const std::string &path) const;
 
   private:
     H5File() = default;

@@ -87,6 +87,17 @@ def fig6(f, out, written):
         return
     pos_all = f["particles/specimen/position/value"]
     strains = f["particles/specimen/strain/value"][()]
+    if len(strains) == 0:
+        asked = f["parameters/resolved_config"][()].decode() if "parameters/resolved_config" in f else ""
+        wanted = next((line.split("=", 1)[1].strip(" []") for line in asked.splitlines()
+                       if line.strip().startswith("snapshot_strains")), "")
+        first = min((float(x) for x in wanted.split(",") if x.strip()), default=float("nan"))
+        reached = f["observables/strain/value"][()]
+        end = f"{reached.max():.5g}" if len(reached) else "0"
+        notice(out, "fig6_force_chains.png", "force chains",
+               f"no snapshot taken: the run's largest strain {end} stayed below\n"
+               f"the first snapshot strain {first:g} (output.snapshot_strains)", written)
+        return
     radius = f["particles/specimen/radius"][()]
     d = 2.0 * radius.mean()
     motion = f["particles/specimen/motion"][()]
@@ -308,7 +319,9 @@ def energy_budget(f, out, written):
     if budget:
         work = f["observables/platen_work/value"][-1]
         res = f["observables/energy_residual/value"][-1]
-        ax.set_title(f"{title_of(f)}: energy budget (residual {100 * res / work:.2f} % of the platen work)", fontsize=9)
+        # a scene without platens (or with them at rest) does no platen work: the residual in joules then
+        share = f"{100 * res / work:.2f} % of the platen work" if work != 0 else f"{res:.3g} J, no platen work"
+        ax.set_title(f"{title_of(f)}: energy budget (residual {share})", fontsize=9)
     else:
         ax.set_title(f"{title_of(f)}: energy (run without output.energy_budget: no losses)", fontsize=9)
     save(fig, out, "energy_budget.png", written)
@@ -316,6 +329,9 @@ def energy_budget(f, out, written):
 
 FIGURES = {"fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8, "fig9": fig9,
            "b_series": b_series, "energy": energy_budget}
+FILES = {"fig4": "fig4_event_growth.png", "fig5": "fig5_stress_strain_ae.png", "fig6": "fig6_force_chains.png",
+         "fig7": "fig7_ae_energy.png", "fig8": "fig8_frequency_magnitude.png", "fig9": "fig9_sensors.png",
+         "b_series": "b_value_series.png", "energy": "energy_budget.png"}
 
 
 def main(argv):
@@ -330,15 +346,23 @@ def main(argv):
         return 1
     out = os.path.join(folder, "figures")
     os.makedirs(out, exist_ok=True)
-    written = []
+    written, failed = [], []
     with h5py.File(path, "r") as f:
         for name in only:
             if name not in FIGURES:
                 print(f"aedem plot: unknown figure '{name}' (known: {', '.join(FIGURES)})", file=sys.stderr)
                 return 1
-            FIGURES[name](f, out, written)
+            try:
+                FIGURES[name](f, out, written)
+            except Exception as e:  # noqa: BLE001 - one figure's failure must not cost the others
+                failed.append(name)
+                print(f"aedem plot: {name}: {type(e).__name__}: {e}", file=sys.stderr)
+                notice(out, FILES[name], name, f"could not be drawn:\n{type(e).__name__}: {e}", written)
     for w in written:
         print(f"figure          {w}")
+    if failed:
+        print(f"aedem plot: {len(failed)} figure(s) failed: {', '.join(failed)}", file=sys.stderr)
+        return 2
     return 0
 
 

@@ -538,7 +538,7 @@ def test_plots(binary, tmp):
     code, out, err = run(binary, "plot", tmp)
     check(code == 0 and all(os.path.getsize(os.path.join(tmp, "figures", n)) > 5000 for n in FIGURES), err)
     code, out, err = run(binary, "plot", tmp + "_missing")
-    check(code == 1 and "no such file" in err, f"plot of a missing folder: exit {code} {err}")
+    check(code == 1 and "no such folder" in err, f"plot of a missing folder: exit {code} {err}")
     print(f"{len(FIGURES)} figures drawn by the run and again by aedem plot")
 
 

@@ -1,0 +1,25 @@
+#include "app/stop_signal.hpp"
+
+#include <csignal>
+
+namespace aedem {
+
+namespace {
+std::atomic<bool> flag{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+extern "C" void on_stop_signal(int) { flag.store(true); }
+} // namespace
+
+void install_stop_handlers() {
+    struct sigaction action{};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    // a closed stdout (`aedem run CASE | head -1`) is a request to stop, not a silent death
+    for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) sigaction(s, &action, nullptr);
+}
+
+bool stop_requested() { return flag.load(); }
+const std::atomic<bool> &stop_flag() { return flag; }
+
+} // namespace aedem

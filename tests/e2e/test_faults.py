@@ -1,0 +1,216 @@
+#!/usr/bin/python3
+"""Faults a user meets: two writers on one folder, signals, resume from elsewhere, edited inputs.
+
+Usage: test_faults.py AEDEM_BINARY TEST_NAME   (run from the source folder)
+"""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_runs import SMALL, check, main, run  # noqa: E402
+
+# long enough to be caught running (tens of seconds on a busy machine), ended by SIGTERM in every test
+LONG = ("--threads", "1", "--set", "loading.final_strain=0.2", "--set", "output.figures=false")
+
+
+def start(binary, *args, **kwargs):
+    return subprocess.Popen([binary, *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, **kwargs)
+
+
+def wait_for_samples(path, n=2, timeout=120):
+    """Until results.h5 holds n samples (the run is in its loop)."""
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        try:
+            with h5py.File(path, "r") as f:
+                if len(f["observables/strain/value"]) >= n:
+                    return
+        except (OSError, KeyError):
+            pass
+        time.sleep(0.1)
+    raise AssertionError(f"{path}: no {n} samples within {timeout} s")
+
+
+def stop(p, sig=signal.SIGTERM):
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=120)
+    return p.returncode, err
+
+
+def status(path):
+    with h5py.File(path, "r") as f:
+        return f.attrs["status"].decode()
+
+
+def test_one_writer(binary, tmp):
+    """A second writer on a folder in use is refused at once, naming the holder; the first run is unharmed."""
+    results = os.path.join(tmp, "results.h5")
+    first = start(binary, "run", SMALL, "--out", tmp, *LONG)
+    wait_for_samples(results)
+    refusals = {
+        "run --overwrite": ("run", SMALL, "--out", tmp, "--overwrite", "--threads", "1"),
+        "resume": ("resume", tmp),
+        "analyze": ("analyze", results),
+        "plot": ("plot", tmp),
+    }
+    for what, args in refusals.items():
+        t0 = time.time()
+        code, out, err = run(binary, *args, timeout=60)
+        check(code == 1, f"{what} while the run writes: exit {code}\n{err}")
+        check(f"PID {first.pid}" in err and "in use by" in err, f"{what}: the holder is not named: {err}")
+        check(time.time() - t0 < 30, f"{what}: not refused at once")
+    code, err = stop(first)
+    check(code == 4, f"the first run, stopped: exit {code}\n{err}")
+    check(status(results).startswith("interrupted at step"), status(results))
+    # the folder is free again: the run continues to its checkpoint's end state
+    check(os.path.exists(os.path.join(tmp, "checkpoint.h5")), "no checkpoint after SIGTERM")
+    print(f"second writer refused with the holder's PID: {', '.join(refusals)}; the first run stopped cleanly (exit 4)")
+
+
+def test_simultaneous_runs(binary, tmp):
+    """Two runs started at the same moment on a new folder: one runs, the other is refused (no check-then-create race)."""
+    runs = [start(binary, "run", SMALL, "--out", tmp, *LONG) for _ in range(2)]
+    deadline = time.time() + 120
+    while time.time() < deadline and all(p.poll() is None for p in runs):
+        time.sleep(0.05)
+    loser = next((p for p in runs if p.poll() is not None), None)
+    check(loser is not None, "neither run was refused")
+    winner = runs[1] if loser is runs[0] else runs[0]
+    _, err = loser.communicate()
+    check(loser.returncode == 1 and "in use by" in err, f"the second run: exit {loser.returncode}\n{err}")
+    check(winner.poll() is None, "the first run ended too")
+    code, err = stop(winner)
+    check(code == 4, f"the running one, stopped: exit {code}\n{err}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        check(len(f["observables/strain/value"]) >= 1, "results.h5 unreadable")
+    print("two runs started together on one folder: one ran, the other was refused at once (exit 1)")
+
+
+def test_signals(binary, tmp):
+    """SIGHUP and SIGTERM stop with a checkpoint (exit 4); a closed stdout pipe does too; all resume to the end."""
+    for sig in (signal.SIGHUP, signal.SIGTERM):
+        out_dir = f"{tmp}_{sig.name}"
+        p = start(binary, "run", SMALL, "--out", out_dir, *LONG)
+        wait_for_samples(os.path.join(out_dir, "results.h5"))
+        code, err = stop(p, sig)
+        check(code == 4, f"{sig.name}: exit {code}\n{err}")
+        check(status(os.path.join(out_dir, "results.h5")).startswith("interrupted"), f"{sig.name}: status")
+        check(os.path.exists(os.path.join(out_dir, "checkpoint.h5")), f"{sig.name}: no checkpoint")
+    # `aedem run CASE | grep -m1 'critical dt'`: the reader leaves after its line
+    out_dir = f"{tmp}_pipe"
+    p = subprocess.Popen([binary, "run", SMALL, "--out", out_dir, *LONG], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    for line in p.stdout:
+        if "critical dt" in line:
+            break
+    p.stdout.close()
+    err = p.stderr.read()
+    p.wait(timeout=120)
+    check(p.returncode == 4, f"closed stdout: exit {p.returncode}, expected 4 (stopped with a checkpoint)\n{err}")
+    check("interrupted at step" in err and "aedem resume" in err, f"closed stdout: {err}")
+    check(status(os.path.join(out_dir, "results.h5")).startswith("interrupted"), "closed stdout: status")
+    # resumed to the end at a short final strain: the case's checkpoint continues
+    shortened = f"{tmp}_short"
+    p = start(binary, "run", SMALL, "--out", shortened, "--threads", "1", "--set", "loading.final_strain=0.004",
+              "--set", "output.figures=false", "--set", "output.interval_steps=200")
+    wait_for_samples(os.path.join(shortened, "results.h5"))
+    code, err = stop(p, signal.SIGHUP)
+    check(code == 4, f"SIGHUP: exit {code}\n{err}")
+    code, out, err = run(binary, "resume", shortened)
+    check(code == 0, f"resume after SIGHUP: exit {code}\n{err}")
+    check(status(os.path.join(shortened, "results.h5")) == "completed", "resumed run not completed")
+    print("SIGHUP, SIGTERM and a closed stdout: exit 4 with status 'interrupted' and a checkpoint; resumed to the end")
+
+
+def test_stop_during_figures(binary, tmp):
+    """SIGTERM while the figures are drawn stops them: exit 4, results complete, `aedem plot` redoes them."""
+    p = subprocess.Popen([binary, "run", SMALL, "--out", tmp, "--threads", "1", "--set", "loading.final_strain=0.004",
+                          "--set", "bonds.tensile_strength_mean=20e6"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for line in p.stdout:
+        if line.startswith("AE onset"):  # the analysis has printed; the figures come next
+            break
+    time.sleep(0.5)
+    p.send_signal(signal.SIGTERM)
+    rest, err = p.communicate(timeout=120)
+    check(p.returncode == 4, f"SIGTERM in the figures: exit {p.returncode}\n{err}")
+    check("aedem plot" in err, f"no redo hint: {err}")
+    check(status(os.path.join(tmp, "results.h5")) == "completed", "the run's status")
+    code, out, err = run(binary, "plot", tmp)
+    check(code == 0 and "fig5" in out, f"aedem plot after the stop: exit {code}\n{err}")
+    print("SIGTERM during the figures: exit 4, results.h5 complete, aedem plot drew them afterwards")
+
+
+def test_newline_override(binary, tmp):
+    """An override holding a newline is one override after a resume (it used to become two)."""
+    p = start(binary, "run", SMALL, "--out", tmp, "--threads", "1", "--set", "loading.final_strain=0.003",
+              "--set", "case.description=n\nloading.final_strain=0.001", "--set", "output.figures=false",
+              "--set", "output.interval_steps=200")
+    wait_for_samples(os.path.join(tmp, "results.h5"))
+    code, err = stop(p)
+    check(code == 4, f"stop: exit {code}\n{err}")
+    with h5py.File(os.path.join(tmp, "checkpoint.h5"), "r") as f:
+        overrides = [x.decode() for x in f["identity/overrides"][()]]
+    check(len(overrides) == 4 and overrides[1] == "case.description=n\nloading.final_strain=0.001", str(overrides))
+    code, out, err = run(binary, "resume", tmp)
+    check(code == 0, f"resume: exit {code}\n{err}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        final = f["observables/strain/value"][-1]
+    check(abs(final - 0.003) < 1e-6, f"resumed run ended at strain {final}, the case asked 0.003")
+    print(f"override with a newline kept whole in the checkpoint; resumed run ended at strain {final:.6f} (asked 0.003)")
+
+
+def test_resume_anywhere(binary, tmp):
+    """Started with a relative case path, resumed from another folder; an edited CSV is named when resuming."""
+    work = os.path.join(tmp, "work")
+    os.makedirs(work)
+    for name in ("bonded_chain.toml", "bonded_chain.csv"):
+        shutil.copy(os.path.join("cases/scenes", name), work)
+    out_dir = os.path.join(tmp, "out")
+    args = ("run", "bonded_chain.toml", "--out", out_dir, "--threads", "1", "--set", "loading.end_time=0.4",
+            "--set", "output.interval_steps=20000")
+    p = start(binary, *args, cwd=work)
+    wait_for_samples(os.path.join(out_dir, "results.h5"))
+    code, err = stop(p)
+    check(code == 4, f"stop: exit {code}\n{err}")
+    with open(os.path.join(work, "bonded_chain.csv"), "a") as f:
+        f.write("0.2,0.05,0.05,0.0035,free,0,0,0\n")
+    code, out, err = run(binary, "resume", out_dir, timeout=60)
+    check(code == 1 and "bonded_chain.csv" in err and "changed since the run started" in err,
+          f"edited CSV: exit {code}\n{err}")
+    shutil.copy("cases/scenes/bonded_chain.csv", work)
+    p = subprocess.Popen([binary, "resume", os.path.abspath(out_dir)], cwd="/", stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    code, err = stop(p)
+    check(code in (0, 4), f"resume from /: exit {code}\n{err}")
+    check("cannot open" not in err, err)
+    print(f"resume from / of a run started with a relative case path: exit {code}; an edited CSV was named and refused")
+
+
+FIGURE_FILES = ("fig4_event_growth.png", "fig5_stress_strain_ae.png", "fig6_force_chains.png", "fig7_ae_energy.png",
+                "fig8_frequency_magnitude.png", "fig9_sensors.png", "b_value_series.png", "energy_budget.png")
+
+
+def test_figures_without_data(binary, tmp):
+    """Runs that reach no snapshot strain, or break no bond, still get every figure, each saying what it lacks."""
+    cases = {"two bonded spheres as shipped": ("cases/scenes/two_bonded_spheres.toml",),
+             "small pack to strain 0.0008": (SMALL, "--set", "loading.final_strain=0.0008")}
+    for k, (what, args) in enumerate(cases.items()):
+        out_dir = f"{tmp}_{k}"
+        code, out, err = run(binary, "run", *args, "--out", out_dir, "--threads", "1")
+        check(code == 0, f"{what}: exit {code}\n{err}")
+        check("could not be drawn" not in err and "Traceback" not in err, f"{what}: {err}")
+        missing = [n for n in FIGURE_FILES if not os.path.exists(os.path.join(out_dir, "figures", n))]
+        check(not missing, f"{what}: figures missing: {missing}")
+    print(f"every one of the {len(FIGURE_FILES)} figures written for: {', '.join(cases)}")
+
+
+if __name__ == "__main__":
+    sys.exit(main({name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}))
