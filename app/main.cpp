@@ -6,6 +6,7 @@
 #include "app/stop_signal.hpp"
 
 #include <CLI/CLI.hpp>
+#include <hdf5.h>
 
 #include <csignal>
 #include <map>
@@ -13,6 +14,9 @@
 #include <fmt/format.h>
 
 int main(int argc, char **argv) {
+    // HDF5's exit handler closes files still open and crashes on one whose
+    // flush failed (a full disk); aedem closes its files itself.
+    H5dont_atexit();
     CLI::App app{"aedem: discrete element simulation of acoustic emission in rock fracture"};
     app.set_version_flag("--version", aedem::version_string);
     app.require_subcommand(1);

@@ -5,6 +5,7 @@
 #include "io/ae_analysis.hpp"
 #include "io/checkpoint.hpp"
 #include "app/figures.hpp"
+#include "app/disk_space.hpp"
 #include "app/output_lock.hpp"
 #include "app/stop_signal.hpp"
 #include "io/sha256.hpp"
@@ -153,6 +154,11 @@ double rest_energy(const ParticleStore &p) {
 
 std::string checkpoint_path(const std::string &folder) { return folder + "/checkpoint.h5"; }
 
+// A checkpoint's size before one is written: the particles', bonds' and contacts' state in doubles.
+std::uint64_t checkpoint_estimate(const Scene &s) {
+    return 64 * 1024 + 8 * (30 * s.particles.size() + 25 * s.bonds.size() + 8 * s.contacts.size());
+}
+
 // The kinetic-magnitude recorder's radius and window (see the case keys).
 ae::KineticSettings kinetic_settings(const Prepared &p) {
     const CaseSpec::Ae &a = p.spec.ae;
@@ -198,14 +204,16 @@ class RunOutputs final : public LoopObserver {
         double checkpoint_seconds = 0.0;   // 0: by time never
     };
     RunOutputs(ResultsFile &results, std::string folder, Schedule schedule, CheckpointIdentity identity,
-               double wall_before, DriverState &state, Progress &progress)
+               double wall_before, DriverState &state, Progress &progress, DiskReserve &disk)
         : results_(results), folder_(std::move(folder)), schedule_(schedule), identity_(std::move(identity)),
-          wall_before_(wall_before), state_(state), progress_(progress) {}
+          wall_before_(wall_before), state_(state), progress_(progress), disk_(disk) {}
+    const DiskReserve &disk() const { return disk_; }
 
     void sample(const Scene &s, const Observables &obs) override {
         results_.append(obs);
         results_.append_breaks(s.breaks);
         results_.flush();
+        disk_.results_written(file_bytes(folder_ + "/results.h5"));
     }
     void sensors(std::int64_t step, double time, const std::vector<double> &row) override {
         results_.append_sensors(step, time, row);
@@ -217,7 +225,8 @@ class RunOutputs final : public LoopObserver {
         results_.flush();
     }
     void progress(std::int64_t step, double strain) override { progress_.update(step, strain); }
-    bool stop_requested() override { return aedem::stop_requested(); }
+    // a signal, or the disk about to fill up: either way the loop checkpoints and stops
+    bool stop_requested() override { return aedem::stop_requested() || disk_.low(); }
     bool checkpoints_scheduled() const override {
         return schedule_.checkpoint_steps > 0 || schedule_.checkpoint_seconds > 0.0;
     }
@@ -237,6 +246,7 @@ class RunOutputs final : public LoopObserver {
         c.identity.wall_seconds =
             wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         write_checkpoint(checkpoint_path(folder_), s, c);
+        disk_.checkpoint_written(file_bytes(checkpoint_path(folder_)));
         last_checkpoint_ = std::chrono::steady_clock::now();
     }
 
@@ -248,6 +258,12 @@ class RunOutputs final : public LoopObserver {
     double wall_before_;
     DriverState &state_;
     Progress &progress_;
+    DiskReserve &disk_;
+    static std::uint64_t file_bytes(const std::string &path) {
+        std::error_code ec;
+        const std::uintmax_t n = std::filesystem::file_size(path, ec);
+        return ec ? 0 : static_cast<std::uint64_t>(n);
+    }
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_checkpoint_ = start_;
 };
 
@@ -266,6 +282,18 @@ int stepping_loop(Prepared &p, RunOutputs &out, ResultsFile &results, const RunO
         return exit_instability;
     }
     case LoopEnd::interrupted:
+        if (out.disk().low() && !stop_requested()) {
+            const std::string why = fmt::format("the disk is nearly full ({:.2f} MB free, {:.2f} MB kept for the "
+                                                "checkpoint and the next samples)",
+                                                static_cast<double>(out.disk().last_free()) / 1e6,
+                                                static_cast<double>(out.disk().reserve()) / 1e6);
+            results.set_status(fmt::format("stopped at step {}: {}", s.step, why));
+            results.flush();
+            say_to(stderr, "\naedem: {}: stopped at step {}: {}; results.h5 holds every sample so far and a checkpoint "
+                           "was written: free some space, then continue with: aedem resume {}\n",
+                   folder, s.step, why, folder);
+            return exit_io_error;
+        }
         results.set_status(fmt::format("interrupted at step {}", s.step));
         results.flush();
         say_to(stderr, "\naedem: interrupted at step {}; checkpoint written, continue with: aedem resume {}\n",
@@ -385,11 +413,11 @@ OutputContent output_content(const CaseSpec &spec, const Scene &scene) {
 
 // The loop with its outputs, and what happens after it (both run and resume).
 int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kernel &kernel, DriverState &state,
-                   const std::string &folder, CheckpointIdentity identity, double wall_before) {
+                   const std::string &folder, CheckpointIdentity identity, double wall_before, DiskReserve &disk) {
     const CaseSpec::Output &o_spec = p.spec.output;
     const RunOutputs::Schedule schedule{o_spec.xdmf, o_spec.checkpoint_interval_steps, 60.0 * o_spec.checkpoint_minutes};
     Progress progress(p.built.steps_to_end, o_spec.progress_seconds);
-    RunOutputs out(results, folder, schedule, std::move(identity), wall_before, state, progress);
+    RunOutputs out(results, folder, schedule, std::move(identity), wall_before, state, progress, disk);
     Scene &s = p.built.scene;
     const std::int64_t first = s.step;
     const auto start = std::chrono::steady_clock::now();
@@ -471,10 +499,12 @@ int run_case(const RunOptions &o) {
         CheckpointIdentity identity = identity_of(p, o, kernel->name());
         DriverState state;
         state.energy.initial = rest_energy(s.particles);
+        DiskReserve disk(folder, checkpoint_estimate(s));
+        disk.require("a run of this case");
         int code = exit_ok;
         {
             ResultsFile results(path, meta, s, output_content(p.spec, s));
-            code = run_and_finish(p, results, o, *kernel, state, folder, identity, 0.0);
+            code = run_and_finish(p, results, o, *kernel, state, folder, identity, 0.0, disk);
         }
         return after_run(p, folder, code);
     });
@@ -539,10 +569,15 @@ int resume_run(const std::string &folder, int threads_override) {
                    s.breaks.size());
         say("kernel          {} on {} thread(s)\n", kernel->name(), o.threads);
         std::fflush(stdout);
+        // results.h5 is cut back to the checkpoint only when the run can go on writing
+        std::error_code ec;
+        const std::uintmax_t saved_bytes = std::filesystem::file_size(cpath, ec);
+        DiskReserve disk(folder, ec ? checkpoint_estimate(s) : static_cast<std::uint64_t>(saved_bytes));
+        disk.require("resuming");
         int code = exit_ok;
         {
             ResultsFile results(path, s, output_content(p.spec, s), c.state.columns);
-            code = run_and_finish(p, results, o, *kernel, c.state, folder, c.identity, c.identity.wall_seconds);
+            code = run_and_finish(p, results, o, *kernel, c.state, folder, c.identity, c.identity.wall_seconds, disk);
         }
         return after_run(p, folder, code);
     });

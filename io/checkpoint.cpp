@@ -251,6 +251,15 @@ KernelState read_named_arrays(const H5File &f, const std::string &group) {
 
 void write_checkpoint(const std::string &path, const Scene &scene, const Checkpoint &c) {
     const std::string tmp = path + ".tmp";
+    // a failed write leaves the previous checkpoint as it was, and no partial file beside it
+    struct RemoveOnFailure {
+        const std::string &tmp;
+        bool done = false;
+        ~RemoveOnFailure() {
+            std::error_code ec;
+            if (!done) std::filesystem::remove(tmp, ec);
+        }
+    } guard{tmp};
     {
         H5File f(tmp);
         const CheckpointIdentity &id = c.identity;
@@ -288,6 +297,7 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
     }
     fsync_path(tmp, false);
     std::filesystem::rename(tmp, path);
+    guard.done = true;
     fsync_path(std::filesystem::path(path).parent_path().empty() ? "." : std::filesystem::path(path).parent_path().string(), true);
 }
 

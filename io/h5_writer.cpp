@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 namespace aedem {
 
@@ -44,8 +46,11 @@ H5File::H5File(const std::string &path) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
+    path_ = path;
+    errno = 0;
     file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
-    if (file_ < 0) throw H5Error(fmt::format("{}: cannot create the HDF5 file", path));
+    if (file_ < 0)
+        throw H5Error(fmt::format("{}: cannot create the HDF5 file{}", path, errno ? std::string(": ") + std::strerror(errno) : ""));
 }
 
 H5File H5File::open(const std::string &path, unsigned flags, const char *what) {
@@ -53,6 +58,7 @@ H5File H5File::open(const std::string &path, unsigned flags, const char *what) {
     Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
     H5File f;
+    f.path_ = path;
     f.file_ = H5Fopen(path.c_str(), flags, fapl.id);
     if (f.file_ < 0) throw H5Error(fmt::format("{}: cannot open the HDF5 file{}", path, what));
     return f;
@@ -216,7 +222,12 @@ void H5File::set_attribute(const std::string &object, const std::string &name, d
     check(H5Awrite(attr.id, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
 }
 
-void H5File::flush() { check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush"); }
+void H5File::flush() {
+    errno = 0;
+    if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0)
+        throw H5Error(fmt::format("{}: cannot write to the disk: {}", path_,
+                                  errno ? std::strerror(errno) : "the HDF5 library refused the flush"));
+}
 
 template <class T>
 H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &unit, std::vector<std::size_t> row) {

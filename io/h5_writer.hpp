@@ -31,7 +31,7 @@ class H5File {
     ~H5File();
     H5File(const H5File &) = delete;
     H5File &operator=(const H5File &) = delete;
-    H5File(H5File &&o) noexcept : file_(o.file_) { o.file_ = -1; }
+    H5File(H5File &&o) noexcept : file_(o.file_), path_(std::move(o.path_)) { o.file_ = -1; }
 
     hid_t id() const { return file_; }
     void ensure_group(const std::string &path);
@@ -59,6 +59,7 @@ class H5File {
     H5File() = default;
     static H5File open(const std::string &path, unsigned flags, const char *what);
     hid_t file_ = -1;
+    std::string path_;
 };
 
 // An appendable dataset of rows: 1-D when `row` is empty, else [rows][row...]

@@ -194,6 +194,59 @@ def test_resume_anywhere(binary, tmp):
     print(f"resume from / of a run started with a relative case path: exit {code}; an edited CSV was named and refused")
 
 
+def mount_tmpfs(path, size):
+    os.makedirs(path, exist_ok=True)
+    return subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", path],
+                          capture_output=True).returncode == 0
+
+
+def test_disk_full(binary, tmp):
+    """A small disk: the run stops before it fills (exit 5, checkpoint kept) and resumes to the same end once space
+    is freed; a disk filled by someone else mid-run: exit 5 with the path and cause, no crash, results readable."""
+    disk = f"{tmp}_disk"
+    if os.geteuid() != 0 or not mount_tmpfs(disk, "1m"):
+        print("SKIPPED: mounting a small tmpfs needs root (run the suite as root to test a full disk)")
+        return
+    try:
+        args = ("--threads", "1", "--set", "output.figures=false", "--set", "loading.final_strain=0.012",
+                "--set", "output.snapshot_strains=[" + ", ".join(f"{0.0005 * k:.4f}" for k in range(1, 24)) + "]",
+                "--set", "output.snapshot_bonds=true", "--set", "output.snapshot_contacts=true",
+                "--set", "output.checkpoint_interval_steps=5000")
+        code, out, err = run(binary, "run", SMALL, "--out", f"{disk}/refused", *args)
+        check(code == 5 and "MB free on its disk" in err, f"1 MB disk: exit {code}\n{err}")
+        check(not os.path.exists(f"{disk}/refused/results.h5"), "results.h5 written although refused")
+        subprocess.run(["umount", disk], check=True)
+        check(mount_tmpfs(disk, "6m"), "remount")
+        code, out, err = run(binary, "run", SMALL, "--out", f"{disk}/o", *args)
+        check(code == 5 and "disk is nearly full" in err and "aedem resume" in err, f"6 MB disk: exit {code}\n{err}")
+        check(status(f"{disk}/o/results.h5").startswith("stopped at step"), status(f"{disk}/o/results.h5"))
+        check(os.path.exists(f"{disk}/o/checkpoint.h5"), "no checkpoint at the stop")
+        subprocess.run(["mount", "-o", "remount,size=64m", disk], check=True)
+        code, out, err = run(binary, "resume", f"{disk}/o")
+        check(code == 0, f"resume after freeing space: exit {code}\n{err}")
+        code, out, err = run(binary, "run", SMALL, "--out", f"{tmp}_straight", *args)
+        check(code == 0, f"the same run on a roomy disk: exit {code}\n{err}")
+        from test_runs import compare_results
+        bad = compare_results(f"{tmp}_straight/results.h5", f"{disk}/o/results.h5")
+        check(not bad, f"stopped for space and resumed: differs from the straight run in {bad}")
+        # someone else fills the disk while the run writes
+        p = start(binary, "run", SMALL, "--out", f"{disk}/filled", "--threads", "1", "--set", "output.figures=false",
+                  "--set", "loading.final_strain=0.2")
+        wait_for_samples(f"{disk}/filled/results.h5")
+        free = os.statvfs(disk).f_bavail * os.statvfs(disk).f_frsize
+        subprocess.run(["fallocate", "-l", str(free), f"{disk}/filler"], check=True)
+        _, err = p.communicate(timeout=120)
+        check(p.returncode == 5, f"disk filled mid-run: exit {p.returncode} (a crash is 139)\n{err}")
+        check(f"{disk}/filled" in err and ("No space" in err or "nearly full" in err), f"no path or cause: {err}")
+        with h5py.File(f"{disk}/filled/results.h5", "r") as f:
+            n = len(f["observables/strain/value"])
+        os.remove(f"{disk}/filler")
+        print(f"1 MB disk: refused at once (exit 5); 6 MB disk: stopped before full with a checkpoint (exit 5), resumed "
+              f"after freeing space, identical to the straight run; disk filled mid-run: exit 5, {n} samples readable")
+    finally:
+        subprocess.run(["umount", disk], capture_output=True)
+
+
 FIGURE_FILES = ("fig4_event_growth.png", "fig5_stress_strain_ae.png", "fig6_force_chains.png", "fig7_ae_energy.png",
                 "fig8_frequency_magnitude.png", "fig9_sensors.png", "b_value_series.png", "energy_budget.png")
 
