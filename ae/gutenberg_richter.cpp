@@ -102,6 +102,8 @@ GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double
         if (r >= 90.0) { g.mc_goodness_of_fit = mc; g.goodness_of_fit = r; found = true; }
     }
     if (!found) { g.mc_goodness_of_fit = best_mc; g.goodness_of_fit = best_r; }
+    g.goodness_of_fit_valid = best_r > -1e300;
+    if (!g.goodness_of_fit_valid) { g.mc_goodness_of_fit = g.mc; g.goodness_of_fit = 0.0; }
 
     const std::vector<double> top = above(m, g.mc, dm);
     g.events_above_mc = static_cast<std::int64_t>(top.size());

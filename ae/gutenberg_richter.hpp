@@ -20,6 +20,7 @@ struct GutenbergRichter {
     // and by goodness of fit (Wiemer & Wyss 2000: the smallest Mc whose GR
     // model explains 90 % of the observed distribution above it, else the best one).
     double mc_max_curvature = 0.0, mc = 0.0, mc_goodness_of_fit = 0.0, goodness_of_fit = 0.0;
+    bool goodness_of_fit_valid = false; // false: no Mc had the 10 events a fit needs (mc_goodness_of_fit = mc, 0 %)
     std::int64_t events_above_mc = 0;
     // Aki-Utsu b with the binning correction: b = lg e / (mean M - (Mc - dM/2)).
     double b_mle = 0.0, a_mle = 0.0;

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <hdf5.h>
 
+#include <cmath>
 #include <csignal>
 #include <map>
 #include <omp.h>
@@ -62,9 +63,23 @@ int main(int argc, char **argv) {
     aedem::AnalysisSettings analysis;
     analyze->add_option("input", analyze_input, "OUT/results.h5, or a CSV catalogue (time,x,y,z,energy|magnitude[,strain,stress])")->required();
     analyze->add_option("--out", analyze_out, "folder for analysis.h5 (catalogues)");
-    analyze->add_option("--lc", analysis.lc, "length window Lc (m); default: mean diameter (catalogue: no clustering)")->check(CLI::NonNegativeNumber);
-    analyze->add_option("--tc", analysis.tc, "time window Tc (s); default: Lc / (0.5 Vs)")->check(CLI::NonNegativeNumber);
-    analyze->add_option("--onset-fraction", analysis.onset_fraction, "AE onset rule fraction")->check(CLI::Range(1e-9, 1.0));
+    // nan passes CLI11's range checks (every comparison with it is false)
+    const CLI::Validator finite(
+        [](std::string &text) {
+            try {
+                std::size_t used = 0;
+                const double v = std::stod(text, &used);
+                if (used == text.size() && std::isfinite(v)) return std::string();
+            } catch (const std::exception &) {
+            }
+            return "must be a finite number, got '" + text + "'";
+        },
+        "FINITE");
+    analyze->add_option("--lc", analysis.lc, "length window Lc (m); default: mean diameter (catalogue: no clustering)")
+        ->check(finite & CLI::NonNegativeNumber);
+    analyze->add_option("--tc", analysis.tc, "time window Tc (s); default: Lc / (0.5 Vs)")->check(finite & CLI::NonNegativeNumber);
+    analyze->add_option("--onset-fraction", analysis.onset_fraction, "AE onset rule fraction")->check(finite & CLI::Range(1e-9, 1.0));
+    analyze->add_flag("--overwrite", analysis.overwrite, "replace an existing OUT/analysis.h5 (catalogues)");
     analyze->add_option("--magnitude-energy", analysis.magnitude_energy,
                         "eq. 5's energy: largest_break (the paper's dE_Kmax, default) or event_sum")
         ->transform(CLI::CheckedTransformer(std::map<std::string, aedem::ae::MagnitudeEnergy>{

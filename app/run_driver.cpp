@@ -48,7 +48,17 @@ Prepared prepare(const RunOptions &o) {
     // every value checked when bound, before the (possibly long) scene build
     Prepared p{CaseSpec::load(o.case_path, o.sets), {}, {}, 0.0};
     p.built = build_scene(p.spec);
+    if (const std::size_t wanted = p.spec.sensors.count; wanted > 0) {
+        const std::size_t found = choose_sensors(p.built.scene.particles, wanted).id.size();
+        if (found < wanted)
+            p.spec.fail("sensors.count", fmt::format("{} sensors asked, but the specimen has only {} free particles on "
+                                                     "its side faces to carry them", wanted, found));
+    }
     p.estimate = estimate_critical_timestep(p.built.scene);
+    if (!std::isfinite(p.estimate.dt_critical) || p.estimate.dt_critical <= 0.0)
+        throw CaseError(fmt::format("{}: the critical time step is {} (coincident spheres, or a stiffness or mass that is "
+                                    "not finite?); the scene cannot be integrated", p.spec.config().path(),
+                                    p.estimate.dt_critical));
     p.dt_limit = p.spec.integration.dt_safety * p.estimate.dt_critical;
     const double ratio = p.spec.integration.dt_ratio;
     if (ratio > 0.0) {
@@ -62,6 +72,9 @@ Prepared prepare(const RunOptions &o) {
 void print_derived(const Prepared &p) {
     const BuiltScene &b = p.built;
     say("case            {}\n", p.spec.config().path());
+    if (p.spec.config().sets_nothing())
+        say("note            {} sets no key: every value is its default, which is the paper's case "
+            "(Ji & Di 2013; `aedem keys` lists them)\n", p.spec.config().path());
     say("particles       {}\n", b.scene.particles.size());
     say("bonds           {}\n", b.scene.bonds.size());
     say("mean diameter   {:.6g} m\n", b.mean_diameter);
@@ -84,22 +97,28 @@ void print_derived(const Prepared &p) {
     say("end             t = {:.6g} s, {} steps\n", b.end_time, b.steps_to_end);
 }
 
+// --out FOLDER: made if its parent exists (one level, so a typo does not grow a tree).
+std::string create_out_folder(const std::string &out_dir) {
+    namespace fs = std::filesystem;
+    const fs::path out(out_dir);
+    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent))
+        throw CaseError(fmt::format("--out {}: the parent folder '{}' does not exist", out_dir, parent.string()));
+    if (fs::exists(out) && !fs::is_directory(out))
+        throw CaseError(fmt::format("--out {}: exists and is not a folder", out_dir));
+    std::error_code ec;
+    fs::create_directory(out, ec);
+    if (ec) throw CaseError(fmt::format("--out {}: cannot create the folder: {}", out_dir, ec.message()));
+    return out.string();
+}
+
 std::string output_folder(const RunOptions &o, const CaseSpec &spec) {
     namespace fs = std::filesystem;
     if (o.out_dir.empty()) {
         fs::create_directories(fs::path("out") / spec.case_.name);
         return (fs::path("out") / spec.case_.name).string();
     }
-    const fs::path out(o.out_dir);
-    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent))
-        throw CaseError(fmt::format("--out {}: the parent folder '{}' does not exist", o.out_dir, parent.string()));
-    if (fs::exists(out) && !fs::is_directory(out))
-        throw CaseError(fmt::format("--out {}: exists and is not a folder", o.out_dir));
-    std::error_code ec;
-    fs::create_directory(out, ec);
-    if (ec) throw CaseError(fmt::format("--out {}: cannot create the folder: {}", o.out_dir, ec.message()));
-    return out.string();
+    return create_out_folder(o.out_dir);
 }
 
 void check_writable(const std::string &folder) {
@@ -150,6 +169,14 @@ double rest_energy(const ParticleStore &p) {
     double e = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) e += p.kinetic_energy(i);
     return e;
+}
+
+// More threads than cores wait on each other at every barrier of every step.
+void warn_oversubscribed(int threads) {
+    const int cores = omp_get_num_procs();
+    if (threads > cores)
+        say_to(stderr, "aedem: warning: {} threads on {} cores: the threads share cores and wait for each other at every "
+                       "step (many times slower); use --threads {} or fewer\n", threads, cores, cores);
 }
 
 std::string checkpoint_path(const std::string &folder) { return folder + "/checkpoint.h5"; }
@@ -348,6 +375,12 @@ template <class F> int guarded(F &&f) {
     } catch (const std::invalid_argument &e) {
         say_to(stderr, "aedem: error: {}\n", e.what());
         return exit_bad_input;
+    } catch (const std::out_of_range &e) { // a dataset shorter than its meaning (a damaged file)
+        say_to(stderr, "aedem: error: an input holds fewer values than it should: {}\n", e.what());
+        return exit_bad_input;
+    } catch (const std::bad_alloc &) {
+        say_to(stderr, "aedem: error: out of memory (is the scene or an input far larger than intended?)\n");
+        return exit_bad_input;
     }
 }
 
@@ -486,6 +519,7 @@ int run_case(const RunOptions &o) {
             return static_cast<int>(exit_interrupted);
         }
         std::filesystem::remove(checkpoint_path(folder)); // belongs to the results being replaced
+        warn_oversubscribed(o.threads);
         omp_set_num_threads(o.threads);
         print_derived(p);
         say("output          {}\n", path);
@@ -558,6 +592,7 @@ int resume_run(const std::string &folder, int threads_override) {
                                "(integration.deterministic = true makes it bitwise)\n", saved.identity.threads, o.threads);
         Scene &s = p.built.scene;
         Checkpoint c = checked(&s);
+        warn_oversubscribed(o.threads);
         omp_set_num_threads(o.threads);
         std::unique_ptr<Kernel> kernel = make_kernel(p.spec, s, &c.kernel);
         try {
@@ -599,6 +634,7 @@ int analyze(const std::string &input, const std::string &out_dir, const Analysis
         if (!std::filesystem::exists(input)) throw CaseError(fmt::format("{}: no such file", input));
         const std::string folder = csv ? (out_dir.empty() ? std::string(".") : out_dir)
                                        : std::filesystem::absolute(input).parent_path().string();
+        if (csv && !out_dir.empty()) (void)create_out_folder(out_dir); // as `run` makes its --out
         if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("--out {}: no such folder", folder));
         // analysing a results.h5 writes into it: not while its run (or another analysis) writes
         const OutputLock lock(folder, "aedem analyze " + input);

@@ -8,6 +8,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <unordered_map>
 #include <filesystem>
 #include <cmath>
 #include <set>
@@ -22,6 +25,45 @@ Motion parse_motion(const CsvTable &t, std::size_t r, int c) {
     if (v == "fixed" || v == "1") return Motion::fixed;
     if (v == "driven" || v == "2") return Motion::driven;
     throw CsvError(fmt::format("{}: '{}' is not free, fixed or driven", t.where(r, c), v));
+}
+
+// Two spheres at (nearly) one centre have no contact normal: the critical
+// time step and every force between them would be NaN. A hash of cells the
+// size of the tolerance finds them in O(n), lattices included.
+void reject_coincident(const CsvTable &t, const ParticleStore &p, int cx) {
+    double r_max = 0.0;
+    for (double r : p.radius) r_max = std::max(r_max, r);
+    const double h = 2e-6 * r_max; // the largest tolerance 1e-6 (ra + rb)
+    if (!(h > 0.0)) return;
+    struct KeyHash {
+        std::size_t operator()(const std::array<std::int64_t, 3> &k) const {
+            return static_cast<std::size_t>(k[0] * 73856093 ^ k[1] * 19349663 ^ k[2] * 83492791);
+        }
+    };
+    std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::size_t>, KeyHash> cells;
+    const auto cell = [&](std::size_t i) {
+        return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(p.x[i] / h)),
+                                           static_cast<std::int64_t>(std::floor(p.y[i] / h)),
+                                           static_cast<std::int64_t>(std::floor(p.z[i] / h))};
+    };
+    for (std::size_t b = 0; b < p.size(); ++b) {
+        const std::array<std::int64_t, 3> c = cell(b);
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+                    if (it == cells.end()) continue;
+                    for (std::size_t a : it->second) {
+                        const double tolerance = 1e-6 * (p.radius[a] + p.radius[b]);
+                        const double ex = p.x[b] - p.x[a], ey = p.y[b] - p.y[a], ez = p.z[b] - p.z[a];
+                        if (ex * ex + ey * ey + ez * ez <= tolerance * tolerance)
+                            throw CsvError(fmt::format("{}: the sphere has the centre of the one on line {} (closer than "
+                                                       "1e-6 of their radii): two spheres cannot share a centre",
+                                                       t.where(b, cx), t.line_of_row[a]));
+                    }
+                }
+        cells[c].push_back(b);
+    }
 }
 
 void load_particles_csv(const CaseSpec &spec, Scene &s, double density) {
@@ -45,6 +87,22 @@ void load_particles_csv(const CaseSpec &spec, Scene &s, double density) {
         if (p.motion[r] == static_cast<std::uint8_t>(Motion::fixed))
             for (int k = 0; k < 6; ++k) (*vel[k])[r] = 0.0;
         p.set_sphere(r, radius, density);
+        if (!std::isfinite(p.mass[r]) || !(p.mass[r] > 0.0))
+            throw CsvError(fmt::format("{}: radius {} gives a sphere mass of {} kg, not a finite positive number",
+                                       t.where(r, cr), radius, p.mass[r]));
+    }
+    reject_coincident(t, p, cx);
+    // the platens load the box's bottom and top faces, and the stress is the force over its cross-section
+    if (spec.platens.enabled) {
+        const auto &box = spec.specimen.box;
+        for (std::size_t r = 0; r < p.size(); ++r) {
+            const double c[3] = {p.x[r], p.y[r], p.z[r]};
+            for (int a = 0; a < 3; ++a)
+                if (c[a] < 0.0 || c[a] > box[a])
+                    throw CsvError(fmt::format("{}: the centre ({:.6g}, {:.6g}, {:.6g}) m lies outside specimen.box "
+                                               "[0, {:.6g}] x [0, {:.6g}] x [0, {:.6g}] m, between whose faces the platens "
+                                               "load the specimen", t.where(r, a == 0 ? cx : a == 1 ? cy : cz), c[0], c[1], c[2], box[0], box[1], box[2]));
+        }
     }
 }
 

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 
 namespace aedem {
 
@@ -106,6 +107,7 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std
     write_scalar(f, gr + "mc", g.mc, "1");
     write_scalar(f, gr + "mc_goodness_of_fit", g.mc_goodness_of_fit, "1");
     write_scalar(f, gr + "goodness_of_fit", g.goodness_of_fit, "%");
+    write_scalar(f, gr + "goodness_of_fit_valid", g.goodness_of_fit_valid ? 1.0 : 0.0, "1");
     write_scalar(f, gr + "events_above_mc", static_cast<double>(g.events_above_mc), "1");
     write_scalar(f, gr + "b_mle", g.b_mle, "1");
     write_scalar(f, gr + "a_mle", g.a_mle, "1");
@@ -216,8 +218,8 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
     const std::size_t ns = ids.size(), nt = std::min(time.size(), ns ? ke.size() / ns : 0);
     if (ns == 0 || nt < 2 || xyz.size() != 3 * ns) return;
     ae::PickerSettings pk;
-    pk.sta = static_cast<int>(f.read<std::int64_t>(g + "picker/sta_samples").at(0));
-    pk.lta = static_cast<int>(f.read<std::int64_t>(g + "picker/lta_samples").at(0));
+    pk.sta = static_cast<int>(f.read_integer(g + "picker/sta_samples"));
+    pk.lta = static_cast<int>(f.read_integer(g + "picker/lta_samples"));
     pk.trigger = f.read_scalar(g + "picker/trigger_ratio");
     pk.detrigger = f.read_scalar(g + "picker/detrigger_ratio");
     const double sample_dt = (time[nt - 1] - time[0]) / static_cast<double>(nt - 1);
@@ -319,14 +321,19 @@ static void stop_if_asked(const AnalysisSettings &s, const std::string &path, co
                                               "aedem analyze {}", path, where, path));
 }
 
-AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings) {
-    stop_if_asked(settings, path, "before it began");
-    H5File f = H5File::open_existing(path);
-    // A kill during the analysis leaves it half written: the attribute says
-    // so, and `aedem analyze` redoes it from the intact run data.
-    f.set_attribute("/", "analysis", "running (interrupted if it stays so: rerun aedem analyze)");
-    f.flush();
+namespace {
+
+// The run data the analysis needs, read and checked.
+struct RunData {
     ae::BreakCatalog b;
+    Series series;
+    double density = 0.0, solid = 1.0, mean_diameter = 0.0;
+};
+
+RunData read_run_data(const H5File &f) {
+    RunData d;
+    ae::BreakCatalog &b = d.b;
+    Series &series = d.series;
     const std::string br = "/events/breaks/";
     b.time = f.read<double>(br + "time");
     b.x = f.read<double>(br + "x");
@@ -336,7 +343,15 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     b.mode = f.read<std::uint8_t>(br + "mode");
     b.i = f.read<std::uint32_t>(br + "i");
     b.j = f.read<std::uint32_t>(br + "j");
-    Series series;
+    for (const auto &[name, n] : {std::pair<const char *, std::size_t>{"x", b.x.size()}, {"y", b.y.size()}, {"z", b.z.size()},
+                                  {"energy", b.energy.size()}, {"mode", b.mode.size()}, {"i", b.i.size()}, {"j", b.j.size()}})
+        if (n != b.time.size())
+            throw H5Error(fmt::format("{}{} holds {} rows, {}time {}: the break columns must be equally long", br, name, n,
+                                      br, b.time.size()));
+    for (std::size_t k = 0; k < b.time.size(); ++k)
+        if (!std::isfinite(b.time[k]) || !std::isfinite(b.energy[k]) || !(b.energy[k] >= 0.0) || !std::isfinite(b.x[k]) ||
+            !std::isfinite(b.y[k]) || !std::isfinite(b.z[k]))
+            throw H5Error(fmt::format("{}: row {} is not finite (or its energy is negative)", br, k));
     series.time = f.read<double>("/observables/strain/time");
     series.strain = f.read<double>("/observables/strain/value");
     const std::vector<double> top = f.read<double>("/observables/stress_top/value");
@@ -357,15 +372,49 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
         series.loading.resize(n);
     }
 
+    // sphere density from the stored specimen (mass / volume of the first sphere)
+    const std::vector<double> masses = f.read<double>("/particles/specimen/mass"), radii = f.read<double>("/particles/specimen/radius");
+    if (masses.empty() || radii.empty()) throw H5Error("/particles/specimen/mass and radius must hold the specimen's spheres");
+    const double mass0 = masses[0], r0 = radii[0];
+    if (!(mass0 > 0.0) || !(r0 > 0.0) || !std::isfinite(mass0) || !std::isfinite(r0))
+        throw H5Error(fmt::format("/particles/specimen: the first sphere's mass {} kg and radius {} m must be finite and > 0",
+                                  mass0, r0));
+    d.density = mass0 / (4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0);
+    d.solid = f.exists("/parameters/derived/solid_fraction") ? f.read_scalar("/parameters/derived/solid_fraction") : 1.0;
+    d.mean_diameter = f.read_scalar("/parameters/derived/mean_diameter");
+    return d;
+}
+
+} // namespace
+
+AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings) {
+    stop_if_asked(settings, path, "before it began");
+    // What is read is checked: a damaged or truncated file is bad input (exit 1) naming the dataset, not an
+    // output error and never a read past the end of a column.
+    const auto damaged = [&](const H5Error &e) {
+        return CaseError(fmt::format("{}: damaged or incomplete results file: {}", path, e.what()));
+    };
+    std::optional<H5File> opened;
+    RunData d;
+    try {
+        opened.emplace(H5File::open_existing(path));
+        d = read_run_data(*opened);
+    } catch (const H5Error &e) {
+        throw damaged(e);
+    }
+    H5File &f = *opened;
+    const ae::BreakCatalog &b = d.b;
+    const Series &series = d.series;
+    // A kill during the analysis leaves it half written: the attribute says
+    // so, and `aedem analyze` redoes it from the intact run data.
+    f.set_attribute("/", "analysis", "running (interrupted if it stays so: rerun aedem analyze)");
+    f.flush();
     AnalysisSettings s = settings;
     const double modulus = elastic_modulus(series.strain, series.stress);
-    // sphere density from the stored specimen (mass / volume of the first sphere)
-    const double mass0 = f.read<double>("/particles/specimen/mass").at(0), r0 = f.read<double>("/particles/specimen/radius").at(0);
-    const double density = mass0 / (4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0);
-    const double solid = f.exists("/parameters/derived/solid_fraction") ? f.read_scalar("/parameters/derived/solid_fraction") : 1.0;
+    const double density = d.density, solid = d.solid;
     // model.md §6: Vs = sqrt(G / rho_bulk), G from the measured modulus and an assumed Poisson ratio.
     const double vs = modulus > 0.0 ? std::sqrt(modulus / (2.0 * (1.0 + s.poisson)) / (density * solid)) : 0.0;
-    if (s.lc <= 0.0) s.lc = f.read_scalar("/parameters/derived/mean_diameter");
+    if (s.lc <= 0.0) s.lc = d.mean_diameter;
     if (s.tc <= 0.0) s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0;
     ae::EventCatalog events;
     stop_if_asked(s, path, "after reading the break log");
@@ -399,7 +448,10 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
         b.z.push_back(t.number(r, t.column("z")));
         // eq. 5 inverted for a catalogue of magnitudes: E = 10^(1.5 M + 4.8)
         const double e = ce >= 0 ? t.number(r, ce) : std::pow(10.0, 1.5 * t.number(r, cm) + 4.8);
-        if (!(e > 0.0)) throw CsvError(fmt::format("{}: energy must be > 0", t.where(r, ce >= 0 ? ce : cm)));
+        if (!(e > 0.0) || !std::isfinite(e))
+            throw CsvError(ce >= 0 ? fmt::format("{}: energy must be finite and > 0", t.where(r, ce))
+                                   : fmt::format("{}: magnitude {} gives the energy 10^(1.5 M + 4.8) = {} J, outside the "
+                                                 "range of a double", t.where(r, cm), t.number(r, cm), e));
         if (r > 0 && b.time[r] < b.time[r - 1])
             throw CsvError(fmt::format("{}: times must not decrease", t.where(r, t.column("time"))));
         b.energy.push_back(e);
@@ -413,7 +465,10 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
     AnalysisSummary a = analyse(b, series, s, events);
     namespace fs = std::filesystem;
     if (!fs::is_directory(out_dir)) throw CaseError(fmt::format("--out {}: the folder does not exist", out_dir));
-    H5File f((fs::path(out_dir) / "analysis.h5").string());
+    const std::string target = (fs::path(out_dir) / "analysis.h5").string();
+    if (fs::exists(target) && !settings.overwrite)
+        throw CaseError(fmt::format("{}: exists; pass --overwrite to replace it (or --out another folder)", target));
+    H5File f(target);
     f.write_text("/parameters/catalogue", csv);
     write_analysis(f, a, events, series);
     return a;
@@ -424,10 +479,13 @@ void print_summary(const AnalysisSummary &a) {
                a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9);
     const ae::GutenbergRichter &g = a.gr;
     say("b value         least squares {:.3f} over M {:.2f} to {:.2f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), "
-               "bootstrap 95 % [{:.3f}, {:.3f}], Mc {:.2f} ({} events above; goodness-of-fit Mc {:.2f}, {:.0f} %){}; magnitudes "
+               "bootstrap 95 % [{:.3f}, {:.3f}], Mc {:.2f} ({} events above; {}){}; magnitudes "
                "from {}\n",
                g.b_lsq, g.lsq_from, g.lsq_to, g.b_mle, g.b_shi_bolt, g.b_bootstrap_low, g.b_bootstrap_high, g.mc,
-               g.events_above_mc, g.mc_goodness_of_fit, g.goodness_of_fit, g.valid ? "" : " (fewer than 10 events above Mc)",
+               g.events_above_mc,
+               g.goodness_of_fit_valid ? fmt::format("goodness-of-fit Mc {:.2f}, {:.0f} %", g.mc_goodness_of_fit, g.goodness_of_fit)
+                                       : std::string("goodness-of-fit Mc: too few events"),
+               g.valid ? "" : " (fewer than 10 events above Mc)",
                a.magnitude_energy == ae::MagnitudeEnergy::largest_break ? "each event's largest break energy"
                                                                         : "each event's summed energy");
     const ae::KaiserPoint &k = a.kaiser;

@@ -21,6 +21,7 @@ struct AnalysisSettings {
     ae::MagnitudeEnergy magnitude_energy = ae::MagnitudeEnergy::largest_break; // the paper's dE_Kmax
     // checked between the analysis's phases: set, it stops with AnalysisInterrupted
     const std::atomic<bool> *cancel = nullptr;
+    bool overwrite = false; // a catalogue's OUT/analysis.h5 may be replaced
 };
 
 // The analysis was asked to stop; what it wrote is marked `running` and is

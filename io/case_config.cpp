@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -171,6 +172,17 @@ struct CaseLoader {
 CaseConfig CaseConfig::load(const std::string &path, const std::vector<std::string> &overrides) {
     CaseConfig cfg;
     cfg.path_ = path;
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (fs::is_directory(st)) throw CaseError(fmt::format("{}: is a folder, not a case file (give the .toml inside it)", path));
+    if (fs::exists(st) && !fs::is_regular_file(st))
+        throw CaseError(fmt::format("{}: not a regular file (a case is a TOML text file)", path));
+    // a case is a few kilobytes of text; anything far larger is not one
+    constexpr std::uintmax_t largest = 16u << 20;
+    if (fs::is_regular_file(st) && fs::file_size(path, ec) > largest)
+        throw CaseError(fmt::format("{}: {} bytes, larger than any case file can be (16 MiB); particle and bond "
+                                    "tables belong in CSV files the case names", path, fs::file_size(path, ec)));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw CaseError(fmt::format("{}: cannot open the case file", path));
     std::stringstream buf;
@@ -183,11 +195,21 @@ CaseConfig CaseConfig::load(const std::string &path, const std::vector<std::stri
         throw CaseError(fmt::format("{}:{}:{}: syntax error: {}", path, e.source().begin.line,
                                     e.source().begin.column, e.description()));
     }
+    cfg.sets_nothing_ = root.empty() && overrides.empty();
     CaseLoader loader{cfg};
     loader.walk(root, "");
     for (const std::string &o : overrides) loader.apply_override(o);
     loader.fill_defaults();
     cfg.name_ = cfg.text("case.name");
+    // the name becomes the folder out/<name>: one plain path component
+    if (!cfg.name_.empty()) {
+        const bool plain = cfg.name_ != "." && cfg.name_ != ".." &&
+                           std::all_of(cfg.name_.begin(), cfg.name_.end(), [](unsigned char ch) {
+                               return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.';
+                           });
+        if (!plain) cfg.fail("case.name", fmt::format("'{}' is not a plain name (letters, digits, '_', '-', '.'): it "
+                                                      "names the output folder out/<name>", cfg.name_));
+    }
     if (cfg.name_.empty()) cfg.name_ = std::filesystem::path(path).stem().string();
     return cfg;
 }

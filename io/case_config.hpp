@@ -45,6 +45,8 @@ class CaseConfig {
     const std::string &path() const { return path_; }
     const std::string &case_text() const { return case_text_; }
     const std::string &name() const { return name_; }
+    // The file sets no key and nothing was overridden: every value is its default (the paper's case).
+    bool sets_nothing() const { return sets_nothing_; }
     // Every key with its final value, as TOML.
     std::string resolved_toml() const;
     // A path given in the case, resolved against the case file's folder.
@@ -55,6 +57,7 @@ class CaseConfig {
   private:
     const ConfigValue &get(const std::string &key, KeyType type) const;
     std::string path_, case_text_, name_;
+    bool sets_nothing_ = false;
     std::map<std::string, ConfigValue> values_;
     mutable std::set<std::string> read_;
     friend struct CaseLoader;

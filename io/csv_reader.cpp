@@ -68,6 +68,8 @@ CsvTable read_csv(const std::string &path, const std::vector<std::string> &requi
     bool have_header = false;
     while (std::getline(in, line)) {
         ++line_no;
+        // a UTF-8 byte order mark (spreadsheet exports) is not part of the first column's name
+        if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
         const std::string s = trim(line);
         if (s.empty() || s[0] == '#') continue;
         if (!have_header) {

@@ -193,7 +193,13 @@ void H5File::write_array(const std::string &path, const std::vector<T> &data, co
     ensure_group(parent_of(path));
     const hsize_t dims[2] = {static_cast<hsize_t>(data.size() / columns), static_cast<hsize_t>(columns)};
     Handle space{check_id(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), "space"), H5Sclose};
-    Handle set{check_id(H5Dcreate2(file_, path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    // one checksummed chunk (HDF5 filters need chunks; an empty array has none to check)
+    Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
+    if (!data.empty()) {
+        check(H5Pset_chunk(dcpl.id, columns == 1 ? 1 : 2, dims), "chunk");
+        check(H5Pset_fletcher32(dcpl.id), "checksum");
+    }
+    Handle set{check_id(H5Dcreate2(file_, path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), "dataset " + path), H5Dclose};
     if (!data.empty()) check(H5Dwrite(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + path);
     write_unit(set.id, unit);
 }
@@ -243,6 +249,8 @@ H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &
     Handle space{check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space"), H5Sclose};
     Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
     check(H5Pset_chunk(dcpl.id, rank, chunk.data()), "chunk");
+    // a checksum per chunk: damaged bytes make the read fail instead of returning wrong numbers
+    check(H5Pset_fletcher32(dcpl.id), "checksum");
     set_ = check_id(H5Dcreate2(file.id(), path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
                     "dataset " + path);
     write_unit(set_, unit);

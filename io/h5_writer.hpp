@@ -48,7 +48,16 @@ class H5File {
     bool exists(const std::string &path) const;
     void remove(const std::string &path); // unlinks a dataset or group if present
     template <class T> std::vector<T> read(const std::string &path) const;
-    double read_scalar(const std::string &path) const { return read<double>(path).at(0); }
+    std::int64_t read_integer(const std::string &path) const {
+        const std::vector<std::int64_t> v = read<std::int64_t>(path);
+        if (v.empty()) throw H5Error("HDF5: " + path + " is empty (a value was expected)");
+        return v[0];
+    }
+    double read_scalar(const std::string &path) const {
+        const std::vector<double> v = read<double>(path);
+        if (v.empty()) throw H5Error("HDF5: " + path + " is empty (a value was expected)");
+        return v[0];
+    }
     // Paths of every dataset in the file.
     std::vector<std::string> datasets() const;
     // A scalar string dataset written by write_text.

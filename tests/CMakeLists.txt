@@ -32,7 +32,7 @@ foreach(name instability refusal layout two_spheres sphere_rests_on_platen kille
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
 
-foreach(name one_writer simultaneous_runs signals stop_during_figures newline_override resume_anywhere figures_without_data disk_full)
+foreach(name one_writer simultaneous_runs signals stop_during_figures newline_override resume_anywhere figures_without_data disk_full damaged_results surprises)
   add_test(NAME faults_${name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_faults.py $<TARGET_FILE:aedem> ${name}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

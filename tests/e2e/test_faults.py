@@ -247,6 +247,92 @@ def test_disk_full(binary, tmp):
         subprocess.run(["umount", disk], capture_output=True)
 
 
+def test_damaged_results(binary, tmp):
+    """analyze on a damaged results.h5: exit 1 naming the dataset (an empty specimen array, break columns of
+    different lengths, 4 KB of garbage over a data chunk), never a crash, an output error or wrong numbers."""
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, "--threads", "1", "--set", "loading.final_strain=0.004",
+                         "--set", "bonds.tensile_strength_mean=20e6", "--set", "output.figures=false")
+    check(code == 0, err)
+    good = os.path.join(tmp, "results.h5")
+    with h5py.File(good, "r") as f:
+        breaks = len(f["events/breaks/time"])
+        check(f["events/breaks/energy"].fletcher32 and f["particles/specimen/mass"].fletcher32,
+              "datasets without checksums")
+    check(breaks > 10, f"only {breaks} breaks")
+
+    def damaged(name, damage):
+        folder = f"{tmp}_{name}"
+        os.makedirs(folder)
+        path = os.path.join(folder, "results.h5")
+        shutil.copy(good, path)
+        damage(path)
+        return run(binary, "analyze", path)
+
+    def empty_mass(path):
+        with h5py.File(path, "r+") as f:
+            del f["particles/specimen/mass"]
+            f.create_dataset("particles/specimen/mass", shape=(0,), dtype="f8")
+
+    def short_column(path):
+        with h5py.File(path, "r+") as f:
+            f["events/breaks/x"].resize((breaks - 3,))
+
+    def garbage(path):
+        with h5py.File(path, "r") as f:
+            offset = f["events/breaks/energy"].id.get_chunk_info(0).byte_offset
+        with open(path, "r+b") as g:
+            g.seek(offset)
+            g.write(os.urandom(4096))
+
+    outcomes = {}
+    for name, damage, names in (("empty_mass", empty_mass, "/particles/specimen/mass"),
+                                ("short_column", short_column, "/events/breaks/x"),
+                                ("garbage", garbage, "/events/breaks/")):
+        code, out, err = damaged(name, damage)
+        check(code == 1, f"{name}: exit {code}, expected 1 (bad input)\n{err}")
+        check(names in err and "damaged" in err, f"{name}: the dataset is not named: {err}")
+        outcomes[name] = err.strip().splitlines()[-1][:120]
+    print("damaged results.h5 refused with exit 1: " + "; ".join(f"{k}: {v}" for k, v in outcomes.items()))
+
+
+def test_surprises(binary, tmp):
+    """A BOM before a CSV header is read; an empty case says its values are the paper's defaults; more threads
+    than cores warn; a catalogue's --out is created and its analysis.h5 not replaced without --overwrite."""
+    os.makedirs(tmp)
+    csv = os.path.join(tmp, "spheres.csv")
+    with open(csv, "wb") as f:
+        f.write(b"\xef\xbb\xbfx,y,z,radius\n0.01,0.02,0.02,0.002\n0.014,0.02,0.02,0.002\n")
+    case = os.path.join(tmp, "bom.toml")
+    with open(case, "w") as f:
+        f.write('[specimen]\nsource = "csv"\ncsv = "spheres.csv"\nbox = [0.04, 0.04, 0.04]\n[bonds]\nsource = "none"\n'
+                '[loading]\nend_time = 1e-6\n')
+    code, out, err = run(binary, "validate", case)
+    check(code == 0 and "particles       2" in out, f"BOM: exit {code}\n{err}")
+    empty = os.path.join(tmp, "empty.toml")
+    open(empty, "w").close()
+    code, out, err = run(binary, "validate", empty)
+    check(code == 0 and "sets no key" in out and "paper's case" in out, f"empty case: exit {code}\n{out}{err}")
+    cores = os.cpu_count()
+    code, out, err = run(binary, "run", case, "--out", os.path.join(tmp, "o"), "--threads", str(cores + 1),
+                         "--set", "output.figures=false")
+    check(code == 0 and f"{cores + 1} threads on {cores} cores" in err, f"threads: exit {code}\n{err}")
+    cat = os.path.join(tmp, "catalogue.csv")
+    with open(cat, "w") as f:
+        f.write("time,x,y,z,magnitude\n" + "".join(f"{k},0,0,0,{1 + 0.1 * (k % 7)}\n" for k in range(30)))
+    out_dir = os.path.join(tmp, "new_folder")
+    code, out, err = run(binary, "analyze", cat, "--out", out_dir)
+    check(code == 0 and os.path.exists(os.path.join(out_dir, "analysis.h5")), f"catalogue: exit {code}\n{err}")
+    check("goodness-of-fit" in out and len(max(out.split(), key=len)) < 60, f"a number printed at full width: {out}")
+    code, out, err = run(binary, "analyze", cat, "--out", out_dir)
+    check(code == 1 and "--overwrite" in err, f"second analysis into the same folder: exit {code}\n{err}")
+    code, out, err = run(binary, "analyze", cat, "--out", out_dir, "--overwrite")
+    check(code == 0, f"--overwrite: exit {code}\n{err}")
+    code, out, err = run(binary, "analyze", os.path.join(tmp, "o", "results.h5"), "--tc", "nan")
+    check(code == 1 and "finite" in err, f"--tc nan: exit {code}\n{err}")
+    print("BOM read; empty case: note that the defaults are the paper's; --threads above the cores warned; "
+          "catalogue --out created, not replaced without --overwrite; --tc nan refused")
+
+
 FIGURE_FILES = ("fig4_event_growth.png", "fig5_stress_strain_ae.png", "fig6_force_chains.png", "fig7_ae_energy.png",
                 "fig8_frequency_magnitude.png", "fig9_sensors.png", "b_value_series.png", "energy_budget.png")
 
