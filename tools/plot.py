@@ -347,7 +347,12 @@ def main(argv):
     out = os.path.join(folder, "figures")
     os.makedirs(out, exist_ok=True)
     written, failed = [], []
-    with h5py.File(path, "r") as f:
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        print(f"aedem plot: {path}: not a readable HDF5 file ({e})", file=sys.stderr)
+        return 1
+    with f:
         for name in only:
             if name not in FIGURES:
                 print(f"aedem plot: unknown figure '{name}' (known: {', '.join(FIGURES)})", file=sys.stderr)

@@ -227,8 +227,15 @@ def main(argv):
     out = argv[argv.index("--out") + 1] if "--out" in argv else os.path.join(
         "out", "study_" + os.path.splitext(os.path.basename(study_path))[0])
     only = [a for a in argv[argv.index("--only") + 1:] if a != "--reuse"] if "--only" in argv else None
-    with open(study_path, "rb") as f:
-        study = tomllib.load(f)
+    try:
+        with open(study_path, "rb") as f:
+            study = tomllib.load(f)
+    except OSError as e:
+        print(f"aedem study: {study_path}: cannot read: {e.strerror}", file=sys.stderr)
+        return 1
+    except tomllib.TOMLDecodeError as e:
+        print(f"aedem study: {study_path}: {e}", file=sys.stderr)
+        return 1
     for key in study:
         if key not in ("case", "threads", "set", "variant", "description", "recommend_from", "seeds"):
             print(f"aedem study: {study_path}: unknown key '{key}'", file=sys.stderr)

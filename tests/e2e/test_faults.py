@@ -37,6 +37,20 @@ def wait_for_samples(path, n=2, timeout=120):
     raise AssertionError(f"{path}: no {n} samples within {timeout} s")
 
 
+def wait_for_holder(folder, p, timeout=60):
+    """Until process p holds the folder's writer lock (its stop handlers are installed from then on)."""
+    deadline = time.time() + timeout
+    while time.time() < deadline and p.poll() is None:
+        try:
+            with open(os.path.join(folder, ".aedem.lock")) as f:
+                if f"PID {p.pid} " in f.read():
+                    return
+        except OSError:
+            pass
+        time.sleep(0.05)
+    raise AssertionError(f"{folder}: process {p.pid} never took the lock")
+
+
 def stop(p, sig=signal.SIGTERM):
     p.send_signal(sig)
     _, err = p.communicate(timeout=120)
@@ -68,9 +82,16 @@ def test_one_writer(binary, tmp):
     code, err = stop(first)
     check(code == 4, f"the first run, stopped: exit {code}\n{err}")
     check(status(results).startswith("interrupted at step"), status(results))
-    # the folder is free again: the run continues to its checkpoint's end state
     check(os.path.exists(os.path.join(tmp, "checkpoint.h5")), "no checkpoint after SIGTERM")
-    print(f"second writer refused with the holder's PID: {', '.join(refusals)}; the first run stopped cleanly (exit 4)")
+    # two resumes at once: the second is refused while the first continues
+    resume = start(binary, "resume", tmp)
+    wait_for_holder(tmp, resume)
+    code, out, err = run(binary, "resume", tmp, timeout=60)
+    check(code == 1 and f"PID {resume.pid}" in err, f"second resume: exit {code}\n{err}")
+    code, err = stop(resume)
+    check(code == 4, f"the first resume, stopped: exit {code}\n{err}")
+    print(f"second writer refused with the holder's PID: {', '.join(refusals)}, a second resume; "
+          "the first run and resume stopped cleanly (exit 4)")
 
 
 def test_simultaneous_runs(binary, tmp):
@@ -187,6 +208,7 @@ def test_resume_anywhere(binary, tmp):
     shutil.copy("cases/scenes/bonded_chain.csv", work)
     p = subprocess.Popen([binary, "resume", os.path.abspath(out_dir)], cwd="/", stdout=subprocess.DEVNULL,
                          stderr=subprocess.PIPE, text=True)
+    wait_for_holder(out_dir, p)
     time.sleep(1.0)
     code, err = stop(p)
     check(code in (0, 4), f"resume from /: exit {code}\n{err}")
@@ -241,8 +263,16 @@ def test_disk_full(binary, tmp):
         with h5py.File(f"{disk}/filled/results.h5", "r") as f:
             n = len(f["observables/strain/value"])
         os.remove(f"{disk}/filler")
+        # space freed: the resume continues from the last checkpoint (stopped again here, it is a long run)
+        p = start(binary, "resume", f"{disk}/filled")
+        wait_for_holder(f"{disk}/filled", p)
+        time.sleep(1.0)
+        code, err = stop(p)
+        check(code == 4 and status(f"{disk}/filled/results.h5").startswith("interrupted"),
+              f"resume after the disk was freed: exit {code}\n{err}")
         print(f"1 MB disk: refused at once (exit 5); 6 MB disk: stopped before full with a checkpoint (exit 5), resumed "
-              f"after freeing space, identical to the straight run; disk filled mid-run: exit 5, {n} samples readable")
+              f"after freeing space, identical to the straight run; disk filled mid-run: exit 5, {n} samples readable, "
+              "resumed once space was freed")
     finally:
         subprocess.run(["umount", disk], capture_output=True)
 
@@ -329,8 +359,20 @@ def test_surprises(binary, tmp):
     check(code == 0, f"--overwrite: exit {code}\n{err}")
     code, out, err = run(binary, "analyze", os.path.join(tmp, "o", "results.h5"), "--tc", "nan")
     check(code == 1 and "finite" in err, f"--tc nan: exit {code}\n{err}")
+    bad_study = os.path.join(tmp, "bad_study.toml")
+    with open(bad_study, "w") as f:
+        f.write("case = = 1\n")
+    garbage = os.path.join(tmp, "garbage")
+    os.makedirs(garbage)
+    with open(os.path.join(garbage, "results.h5"), "wb") as f:
+        f.write(os.urandom(5000))
+    for what, args in (("study of a missing file", ("study", os.path.join(tmp, "none.toml"))),
+                       ("study with a TOML error", ("study", bad_study)), ("plot of garbage", ("plot", garbage))):
+        code, out, err = run(binary, *args)
+        check(code == 1 and "Traceback" not in err and err.strip(), f"{what}: exit {code}\n{err}")
     print("BOM read; empty case: note that the defaults are the paper's; --threads above the cores warned; "
-          "catalogue --out created, not replaced without --overwrite; --tc nan refused")
+          "catalogue --out created, not replaced without --overwrite; --tc nan refused; study and plot errors in "
+          "one line, no traceback")
 
 
 FIGURE_FILES = ("fig4_event_growth.png", "fig5_stress_strain_ae.png", "fig6_force_chains.png", "fig7_ae_energy.png",
