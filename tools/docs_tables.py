@@ -8,8 +8,9 @@ Usage: docs_tables.py [--check]
 - README.md's speed table from bench/results/bench_kernels.json (Google Benchmark medians);
 - docs/calibration.md's tables: the readings (cases/results/ji2013_readings/summary.md), the calibration
   trail (cases/results/ji2013_calibration/calibration.md and trail.csv) and the ensemble
-  (cases/results/ji2013_ensemble/ensemble.md) and the dashpot fix's one-seed comparison
-  (cases/results/ji2013_dashpot_fix/summary.md).
+  (cases/results/ji2013_ensemble/ensemble.md), the dashpot fix's one-seed comparison
+  (cases/results/ji2013_dashpot_fix/summary.md) and the local-damping comparison after the peak
+  (cases/results/ji2013_local_damping/summary.md).
 Each table sits between <!-- NAME:begin --> and <!-- NAME:end -->. With --check nothing is written and the
 exit code is 1 if a file differs from what the results give.
 """
@@ -141,7 +142,8 @@ def main():
         "docs/calibration.md": [("readings-table", markdown_table("cases/results/ji2013_readings/summary.md")),
                                 ("calibration-trail", calibration_trail()),
                                 ("ensemble-table", markdown_table("cases/results/ji2013_ensemble/ensemble.md")),
-                                ("dashpot-fix-table", markdown_table("cases/results/ji2013_dashpot_fix/summary.md"))],
+                                ("dashpot-fix-table", markdown_table("cases/results/ji2013_dashpot_fix/summary.md")),
+                                ("damping-table", markdown_table("cases/results/ji2013_local_damping/summary.md"))],
     }
     differ = []
     for name, tables in files.items():
