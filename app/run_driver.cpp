@@ -251,7 +251,10 @@ class RunOutputs final : public LoopObserver {
         if (schedule_.xdmf) write_xdmf(folder_ + "/results.xdmf", "results.h5", results_);
         results_.flush();
     }
-    void progress(std::int64_t step, double strain) override { progress_.update(step, strain); }
+    void progress(std::int64_t step, double strain) override {
+        progress_.update(step, strain);
+        if (step % 4096 == 0) (void)stdout_reader_gone(); // one poll(2) per 4096 steps
+    }
     // a signal, or the disk about to fill up: either way the loop checkpoints and stops
     bool stop_requested() override { return aedem::stop_requested() || disk_.low(); }
     bool checkpoints_scheduled() const override {

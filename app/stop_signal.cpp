@@ -2,6 +2,10 @@
 
 #include <csignal>
 
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace aedem {
 
 namespace {
@@ -20,6 +24,15 @@ void install_stop_handlers() {
 }
 
 bool stop_requested() { return flag.load(); }
+
+bool stdout_reader_gone() {
+    struct stat st{};
+    if (fstat(STDOUT_FILENO, &st) != 0 || !(S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode))) return false;
+    pollfd p{STDOUT_FILENO, POLLOUT, 0};
+    if (poll(&p, 1, 0) != 1 || !(p.revents & (POLLERR | POLLHUP))) return false;
+    flag.store(true);
+    return true;
+}
 const std::atomic<bool> &stop_flag() { return flag; }
 
 } // namespace aedem

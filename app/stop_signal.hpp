@@ -13,6 +13,10 @@ namespace aedem {
 void install_stop_handlers();
 // Set once one of the signals arrived.
 bool stop_requested();
+// A reader of stdout that went away is a SIGPIPE waiting for the next write, which may come only at the end of a
+// run (the progress line goes to stderr): true, and the stop requested, once stdout is a pipe or socket whose
+// reader has closed it.
+bool stdout_reader_gone();
 const std::atomic<bool> &stop_flag();
 
 } // namespace aedem

@@ -123,12 +123,13 @@ def test_signals(binary, tmp):
         check(code == 4, f"{sig.name}: exit {code}\n{err}")
         check(status(os.path.join(out_dir, "results.h5")).startswith("interrupted"), f"{sig.name}: status")
         check(os.path.exists(os.path.join(out_dir, "checkpoint.h5")), f"{sig.name}: no checkpoint")
-    # `aedem run CASE | grep -m1 'critical dt'`: the reader leaves after its line
+    # `aedem run CASE | grep -m1 'critical dt'`: the reader leaves after its line. Here it leaves after the last
+    # line before the loop, so no write of the run meets the closed pipe until the end: the run must notice anyway.
     out_dir = f"{tmp}_pipe"
     p = subprocess.Popen([binary, "run", SMALL, "--out", out_dir, *LONG], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     for line in p.stdout:
-        if "critical dt" in line:
+        if line.startswith("kernel"):
             break
     p.stdout.close()
     err = p.stderr.read()
