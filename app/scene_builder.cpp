@@ -36,15 +36,19 @@ void reject_coincident(const CsvTable &t, const ParticleStore &p, int cx) {
     const double h = 2e-6 * r_max; // the largest tolerance 1e-6 (ra + rb)
     if (!(h > 0.0)) return;
     struct KeyHash {
-        std::size_t operator()(const std::array<std::int64_t, 3> &k) const {
-            return static_cast<std::size_t>(k[0] * 73856093 ^ k[1] * 19349663 ^ k[2] * 83492791);
+        std::size_t operator()(const std::array<std::int64_t, 3> &k) const { // unsigned: wraps, never overflows
+            return static_cast<std::size_t>(static_cast<std::uint64_t>(k[0]) * 73856093u ^
+                                            static_cast<std::uint64_t>(k[1]) * 19349663u ^
+                                            static_cast<std::uint64_t>(k[2]) * 83492791u);
         }
     };
     std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::size_t>, KeyHash> cells;
+    // far-off coordinates share the outermost cells (the cast of a larger value is undefined); distances still decide
+    const auto index = [h](double c) {
+        return static_cast<std::int64_t>(std::clamp(std::floor(c / h), -4.0e15, 4.0e15));
+    };
     const auto cell = [&](std::size_t i) {
-        return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(p.x[i] / h)),
-                                           static_cast<std::int64_t>(std::floor(p.y[i] / h)),
-                                           static_cast<std::int64_t>(std::floor(p.z[i] / h))};
+        return std::array<std::int64_t, 3>{index(p.x[i]), index(p.y[i]), index(p.z[i])};
     };
     for (std::size_t b = 0; b < p.size(); ++b) {
         const std::array<std::int64_t, 3> c = cell(b);
