@@ -3,9 +3,11 @@
 // half steps, positions at whole steps. Fixed and driven particles have zero
 // inverse mass and inertia, so the same branch-free update leaves their
 // (zero or prescribed) velocities unchanged.
+#include "core/inline.hpp"
 #include "core/particles.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace aedem {
 
@@ -29,13 +31,33 @@ inline double local_damping_factor(double alpha, double force, double velocity) 
     return 1.0 - alpha * static_cast<double>((fv > 0.0) - (fv < 0.0));
 }
 
-// The update of one particle, shared by every kernel. Accumulates twice the
-// kinetic energy, the largest |v| dt / r (NaN-propagating), the external work
-// and the work taken by local damping. Without rotation (no torques in the
-// scene) spins are left as they are.
+// The arrays the update reads and writes, as raw pointers: stores through
+// them cannot move the vectors' data, so a loop over particles vectorises.
+struct LeapfrogArrays {
+    double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+    const double *fx, *fy, *fz, *tx, *ty, *tz, *radius, *mass, *inv_mass, *inv_inertia;
+    const std::uint8_t *motion;
+    explicit LeapfrogArrays(ParticleStore &p)
+        : x(p.x.data()), y(p.y.data()), z(p.z.data()), vx(p.vx.data()), vy(p.vy.data()), vz(p.vz.data()),
+          wx(p.wx.data()), wy(p.wy.data()), wz(p.wz.data()), fx(p.fx.data()), fy(p.fy.data()), fz(p.fz.data()),
+          tx(p.tx.data()), ty(p.ty.data()), tz(p.tz.data()), radius(p.radius.data()), mass(p.mass.data()),
+          inv_mass(p.inv_mass.data()), inv_inertia(p.inv_inertia.data()), motion(p.motion.data()) {}
+};
+
+// What one particle's update adds to the step's sums.
+struct LeapfrogTerms {
+    double ke2;    // twice its kinetic energy
+    double work;   // external work on it
+    double damped; // work taken by local damping
+    double ratio;  // |v| dt / r
+};
+
+// The update of one particle, shared by every kernel. Without rotation (no
+// torques in the scene) spins are left as they are. Selects, not branches:
+// the fast kernel's loop over particles is vectorised.
 template <bool Rotation>
-inline void leapfrog_particle(ParticleStore &p, std::size_t i, const Vec3d &gravity, double dt, double alpha,
-                              double &ke2, double &worst, double &work, double &damped) {
+AEDEM_INLINE LeapfrogTerms leapfrog_particle(const LeapfrogArrays &p, std::size_t i, const Vec3d &gravity, double dt,
+                                             double alpha) {
     const double im = p.inv_mass[i], ii = p.inv_inertia[i];
     const double g = im > 0.0 ? 1.0 : 0.0;
     const double vx0 = p.vx[i], vy0 = p.vy[i], vz0 = p.vz[i];
@@ -44,37 +66,73 @@ inline void leapfrog_particle(ParticleStore &p, std::size_t i, const Vec3d &grav
     const double ax = p.fx[i] * im + g * gravity.x, ay = p.fy[i] * im + g * gravity.y, az = p.fz[i] * im + g * gravity.z;
     const double cx = local_damping_factor(alpha, ax, vx0), cy = local_damping_factor(alpha, ay, vy0),
                  cz = local_damping_factor(alpha, az, vz0);
-    p.vx[i] += ax * cx * dt;
-    p.vy[i] += ay * cy * dt;
-    p.vz[i] += az * cz * dt;
+    const double vx1 = vx0 + ax * cx * dt, vy1 = vy0 + ay * cy * dt, vz1 = vz0 + az * cz * dt;
+    p.vx[i] = vx1;
+    p.vy[i] = vy1;
+    p.vz[i] = vz1;
     double bx = 0.0, by = 0.0, bz = 0.0, kx = 1.0, ky = 1.0, kz = 1.0; // angular accelerations and factors
+    double wx1 = wx0, wy1 = wy0, wz1 = wz0;
     if constexpr (Rotation) {
         bx = p.tx[i] * ii, by = p.ty[i] * ii, bz = p.tz[i] * ii;
         kx = local_damping_factor(alpha, bx, wx0), ky = local_damping_factor(alpha, by, wy0),
         kz = local_damping_factor(alpha, bz, wz0);
-        p.wx[i] += bx * kx * dt;
-        p.wy[i] += by * ky * dt;
-        p.wz[i] += bz * kz * dt;
+        wx1 = wx0 + bx * kx * dt;
+        wy1 = wy0 + by * ky * dt;
+        wz1 = wz0 + bz * kz * dt;
+        p.wx[i] = wx1;
+        p.wy[i] = wy1;
+        p.wz[i] = wz1;
     }
-    p.x[i] += p.vx[i] * dt;
-    p.y[i] += p.vy[i] * dt;
-    p.z[i] += p.vz[i] * dt;
-    const double mvx = 0.5 * (vx0 + p.vx[i]), mvy = 0.5 * (vy0 + p.vy[i]), mvz = 0.5 * (vz0 + p.vz[i]);
-    const double mwx = 0.5 * (wx0 + p.wx[i]), mwy = 0.5 * (wy0 + p.wy[i]), mwz = 0.5 * (wz0 + p.wz[i]);
-    const double inertia = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
-    ke2 += p.mass[i] * (mvx * mvx + mvy * mvy + mvz * mvz) + inertia * (mwx * mwx + mwy * mwy + mwz * mwz);
+    p.x[i] += vx1 * dt;
+    p.y[i] += vy1 * dt;
+    p.z[i] += vz1 * dt;
+    const double m = p.mass[i], r = p.radius[i];
+    const double mvx = 0.5 * (vx0 + vx1), mvy = 0.5 * (vy0 + vy1), mvz = 0.5 * (vz0 + vz1);
+    const double mwx = 0.5 * (wx0 + wx1), mwy = 0.5 * (wy0 + wy1), mwz = 0.5 * (wz0 + wz1);
+    const double inertia = 0.4 * m * r * r;
+    LeapfrogTerms t;
+    t.ke2 = m * (mvx * mvx + mvy * mvy + mvz * mvz) + inertia * (mwx * mwx + mwy * mwy + mwz * mwz);
     // Energy put in from outside: gravity on free particles; whatever holds a
     // driven particle on its path does work against the contact forces.
-    if (p.motion[i] == static_cast<std::uint8_t>(Motion::driven))
-        work -= (p.fx[i] * mvx + p.fy[i] * mvy + p.fz[i] * mvz + p.tx[i] * mwx + p.ty[i] * mwy + p.tz[i] * mwz) * dt;
-    work += g * p.mass[i] * (gravity.x * mvx + gravity.y * mvy + gravity.z * mvz) * dt;
+    const double held = p.motion[i] == static_cast<std::uint8_t>(Motion::driven) ? 1.0 : 0.0;
+    t.work = g * m * (gravity.x * mvx + gravity.y * mvy + gravity.z * mvz) * dt -
+             held * (p.fx[i] * mvx + p.fy[i] * mvy + p.fz[i] * mvz + p.tx[i] * mwx + p.ty[i] * mwy + p.tz[i] * mwz) * dt;
     // the damping force is (c - 1) m a per component; its negative work is the loss
     const double inertia_free = g * inertia;
-    damped += g * p.mass[i] * ((1.0 - cx) * ax * mvx + (1.0 - cy) * ay * mvy + (1.0 - cz) * az * mvz) * dt +
-              inertia_free * ((1.0 - kx) * bx * mwx + (1.0 - ky) * by * mwy + (1.0 - kz) * bz * mwz) * dt;
-    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-    const double ratio = std::sqrt(v2) * dt / p.radius[i];
-    if (!(ratio <= worst)) worst = ratio; // also takes NaN
+    t.damped = g * m * ((1.0 - cx) * ax * mvx + (1.0 - cy) * ay * mvy + (1.0 - cz) * az * mvz) * dt +
+               inertia_free * ((1.0 - kx) * bx * mwx + (1.0 - ky) * by * mwy + (1.0 - kz) * bz * mwz) * dt;
+    t.ratio = std::sqrt(vx1 * vx1 + vy1 * vy1 + vz1 * vz1) * dt / r;
+    return t;
+}
+
+// Sums of a range of particles' updates.
+struct LeapfrogSums {
+    double ke2 = 0.0, work = 0.0, damped = 0.0;
+    double worst = 0.0; // largest |v| dt / r; NaN if any is NaN
+};
+
+// Particles [i0, i1), vectorised: the sums are reassociated across SIMD
+// lanes (deterministically for a given range), unlike leapfrog_update's.
+template <bool Rotation>
+inline void leapfrog_range(ParticleStore &store, std::size_t i0, std::size_t i1, const Vec3d &gravity, double dt,
+                           double alpha, LeapfrogSums &sums) {
+    const LeapfrogArrays p(store);
+    double ke2 = 0.0, work = 0.0, damped = 0.0, worst = 0.0;
+    int nan = 0;
+#pragma omp simd reduction(+ : ke2, work, damped, nan) reduction(max : worst)
+    for (std::size_t i = i0; i < i1; ++i) {
+        const LeapfrogTerms t = leapfrog_particle<Rotation>(p, i, gravity, dt, alpha);
+        ke2 += t.ke2;
+        work += t.work;
+        damped += t.damped;
+        worst = t.ratio > worst ? t.ratio : worst;
+        nan += t.ratio == t.ratio ? 0 : 1;
+    }
+    sums.ke2 += ke2;
+    sums.work += work;
+    sums.damped += damped;
+    const double w = nan > 0 ? std::numeric_limits<double>::quiet_NaN() : worst;
+    if (!(w <= sums.worst)) sums.worst = w; // also takes NaN
 }
 
 } // namespace aedem

@@ -28,9 +28,13 @@ struct Features {
 struct FastOptions {
     double skin_ratio = 0.1;  // Verlet skin / mean particle diameter
     bool reorder = true;      // Morton reordering at each Verlet rebuild
-    // Bitwise-identical results for any thread count: the work is cut into a
-    // fixed number of chunks (each with its own force buffer) instead of one
-    // per thread, and every sum is combined in chunk order.
+    // The work is cut into chunks, each with its own force buffer and partial
+    // sums, combined in chunk order; threads take consecutive chunks. By
+    // default there is one chunk per thread the kernel was made with
+    // (omp_get_max_threads() then), so a run whose thread count is lowered
+    // later (a loaded machine) keeps its results bit for bit. Deterministic:
+    // a fixed number of chunks, so results are bitwise identical for any
+    // thread count the kernel is made with.
     bool deterministic = false;
     int chunks = 8;
     bool energy_budget = false; // sum the losses of every step into scene.totals

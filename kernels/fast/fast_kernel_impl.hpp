@@ -25,12 +25,36 @@ struct PlatenCandidates {
     Vec3d origin_at_build;
 };
 
+// Pairs are processed in blocks: a block's law results stay in L1 (the
+// chunk's scratch) until its scatter, right after the law loop.
+inline constexpr std::size_t pair_block = 128;
+
+// The bond law's results for one block.
+template <class Real> struct alignas(64) BondBlock {
+    Real fx[pair_block], fy[pair_block], fz[pair_block];
+    Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
+    Real sigma[pair_block], tau[pair_block], energy_before[pair_block], stored[pair_block];
+    Real viscous[pair_block], damage[pair_block];
+    std::uint8_t tensile[pair_block];
+};
+
+// One block of contact candidates: the touching ones compacted with their
+// particles and springs, and the law's results for them.
+template <class Real> struct alignas(64) ContactBlock {
+    std::uint32_t candidate[pair_block], a[pair_block], b[pair_block];
+    double sx[pair_block], sy[pair_block], sz[pair_block], reach[pair_block];
+    Real fx[pair_block], fy[pair_block], fz[pair_block];
+    Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
+    Real energy[pair_block], viscous[pair_block], friction[pair_block];
+};
+
 // Real: the type of the per-pair arithmetic and its result arrays (double,
 // or float for mixed precision).
 template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping>
 class FastKernel final : public Kernel {
   public:
-    FastKernel(Scene &s, const FastOptions &o) : options_(o), log_mark_(s.breaks.size()) {
+    FastKernel(Scene &s, const FastOptions &o)
+        : options_(o), chunks_(o.deterministic ? o.chunks : omp_get_max_threads()), log_mark_(s.breaks.size()) {
         double dsum = 0.0;
         for (double r : s.particles.radius) dsum += 2.0 * r;
         const double mean_d = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
@@ -102,31 +126,38 @@ class FastKernel final : public Kernel {
     // Profile: thread 0 stamps the end of each part into `times` (benchmarks only).
     template <bool Energy, bool Integrate, bool Budget, bool Profile = false>
     LeapfrogResult region(Scene &s, PhaseTimes *times = nullptr);
+    // force records: force and torque side by side with rotation, force alone without
+    static constexpr std::size_t record = Rotation ? 8 : 4;
+    using Forces = ThreadForces<record>;
     template <bool Energy, bool Budget>
-    void bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1, double &energy, Losses &losses);
+    void bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1, double &energy, Losses &losses,
+                   BondBlock<Real> &blk);
     template <bool Energy, bool Budget>
-    void contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1, double &energy, Losses &losses);
+    void contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1, double &energy,
+                      Losses &losses, ContactBlock<Real> &blk);
     template <bool Energy, bool Budget>
-    void platen_loop(Scene &s, std::size_t k, ThreadForces::View f, int piece, int pieces, double &energy, Losses &losses,
-                     Vec3d &force);
-    void log_breaks(Scene &s, std::size_t b0, std::size_t b1);
+    void platen_loop(Scene &s, std::size_t k, typename Forces::View f, int piece, int pieces, double &energy,
+                     Losses &losses, Vec3d &force);
+    void log_breaks(Scene &s, std::size_t b0, std::size_t b1, const BondBlock<Real> &blk);
+    // The particle fields a pair reads together, copied side by side at the
+    // start of each step: x, y, z, r (one half line) and vx, vy, vz, wx, wy, wz,
+    // 1/m, m (one line), so a pair's gathers touch two lines per particle.
+    void pack_particles(const ParticleStore &p, std::size_t i0, std::size_t i1);
     std::size_t finish_breaks(Scene &s);
 
     FastOptions options_;
+    // the work is cut into this many chunks, whatever the threads running them
+    int chunks_;
     VerletList verlet_;
     std::vector<PlatenCandidates> platens_;
-    ThreadForces forces_;
+    Forces forces_;
     std::size_t log_mark_ = 0;
-    // per-bond results of the compute loop, read by the scatter and log loops
-    AlignedVector<Real> bfx_, bfy_, bfz_, bsigma_, btau_, benergy_, bstored_, bviscous_, bdamage_;
-    AlignedVector<Real> blax_, blay_, blaz_, blbx_, blby_, blbz_;
-    AlignedVector<std::uint8_t> bbroken_, btensile_;
+    AlignedVector<double> pos_, mot_; // packed particle fields (pack_particles)
+    AlignedVector<std::uint8_t> bbroken_; // per bond: broke this step (read by finish_breaks)
     std::vector<std::uint32_t> removed_; // this step's broken bonds, by decreasing index
-    // per-candidate contact results
-    AlignedVector<Real> cfx_, cfy_, cfz_, clax_, clay_, claz_, clbx_, clby_, clbz_, cenergy_, cviscous_, cfriction_;
-    // touching candidates of this step (per thread chunk, from its first candidate): candidate, particles, springs
-    AlignedVector<std::uint32_t> ctouch_, ctouch_a_, ctouch_b_;
-    AlignedVector<double> ctouch_sx_, ctouch_sy_, ctouch_sz_, ctouch_reach_;
+    // per chunk: the scratch of its current block
+    std::vector<BondBlock<Real>, AlignedAllocator<BondBlock<Real>>> bond_blocks_;
+    std::vector<ContactBlock<Real>, AlignedAllocator<ContactBlock<Real>>> contact_blocks_;
     std::vector<Vec3d> platen_force_;     // per chunk and platen
     std::vector<double> partial_;         // per chunk: energies, kinetic energy, external work, losses
 };

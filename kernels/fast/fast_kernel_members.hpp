@@ -26,6 +26,10 @@ template <class Real> inline constexpr bool is_mixed = !std::is_same_v<Real, dou
 template <class T> AEDEM_INLINE Vec3<T> vec_of(const double *x, const double *y, const double *z, std::size_t i) {
     return {static_cast<T>(x[i]), static_cast<T>(y[i]), static_cast<T>(z[i])};
 }
+// Three consecutive fields of a packed record from offset o.
+template <class T> AEDEM_INLINE Vec3<T> vec_of(const double *rec, std::size_t o) {
+    return {static_cast<T>(rec[o]), static_cast<T>(rec[o + 1]), static_cast<T>(rec[o + 2])};
+}
 
 // total += a[i0] + ... + a[i1 - 1], in index order, summed in a local: through
 // the reference (which may alias the array) every add would be a load and a store.
@@ -43,10 +47,26 @@ template <bool Rotation> inline Vec3d spin_of(const ParticleStore &p, std::size_
 } // namespace
 
 template <class Real, bool B, bool R, bool F, bool D>
+void FastKernel<Real, B, R, F, D>::pack_particles(const ParticleStore &p, std::size_t i0, std::size_t i1) {
+    const double *x = p.x.data(), *y = p.y.data(), *z = p.z.data(), *rad = p.radius.data();
+    const double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
+    const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
+    const double *im = p.inv_mass.data(), *mass = p.mass.data();
+    double *pos = pos_.data(), *mot = mot_.data();
+#pragma omp simd
+    for (std::size_t i = i0; i < i1; ++i) {
+        double *q = pos + 4 * i, *m = mot + 8 * i;
+        q[0] = x[i]; q[1] = y[i]; q[2] = z[i]; q[3] = rad[i];
+        m[0] = vx[i]; m[1] = vy[i]; m[2] = vz[i];
+        m[3] = R ? wx[i] : 0.0; m[4] = R ? wy[i] : 0.0; m[5] = R ? wz[i] : 0.0;
+        m[6] = im[i]; m[7] = mass[i];
+    }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
 template <bool Energy, bool Budget>
-void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std::size_t b0, std::size_t b1,
-                                       double &energy, Losses &losses) {
-    ParticleStore &p = s.particles;
+void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1,
+                                             double &energy, Losses &losses, BondBlock<Real> &blk) {
     BondStore &bd = s.bonds;
     const MaterialParams m = s.material;
     const DamageLaw law = s.damage;
@@ -58,216 +78,232 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, ThreadForces::View f, std
     // Raw pointers: through the vectors, every store could move their data
     // pointers and the loop would reload them (and not vectorise).
     const std::uint32_t *bi = bd.i.data(), *bj = bd.j.data();
-    const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data();
-    const double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
-    const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
-    const double *rad = p.radius.data(), *im = p.inv_mass.data(), *mass = p.mass.data();
+    const double *pos = pos_.data(), *mot = mot_.data();
     const double *rest = bd.rest_distance.data(), *disk = bd.disk_radius.data(), *kn = bd.kn.data(),
                  *ks = bd.ks.data(), *kt = bd.k_twist.data(), *kb = bd.k_bend.data(),
                  *sig_c = bd.tensile_strength.data(), *tau_c = bd.shear_strength.data();
     double *fn = bd.fn.data(), *fsx = bd.fsx.data(), *fsy = bd.fsy.data(), *fsz = bd.fsz.data(), *mn = bd.mn.data(),
            *msx = bd.msx.data(), *msy = bd.msy.data(), *msz = bd.msz.data(), *kappa = bd.kappa.data();
-    Real *ofx = bfx_.data(), *ofy = bfy_.data(), *ofz = bfz_.data();
-    Real *tax = blax_.data(), *tay = blay_.data(), *taz = blaz_.data();
-    Real *tbx = blbx_.data(), *tby = blby_.data(), *tbz = blbz_.data();
-    Real *osig = bsigma_.data(), *otau = btau_.data(), *oe = benergy_.data(), *ostored = bstored_.data();
-    Real *oviscous = bviscous_.data(), *odamage = bdamage_.data();
-    std::uint8_t *obroken = bbroken_.data(), *otensile = btensile_.data();
+    // indexed by the bond's place q in the block
+    Real *ofx = blk.fx, *ofy = blk.fy, *ofz = blk.fz;
+    Real *tax = blk.tax, *tay = blk.tay, *taz = blk.taz, *tbx = blk.tbx, *tby = blk.tby, *tbz = blk.tbz;
+    Real *osig = blk.sigma, *otau = blk.tau, *oe = blk.energy_before, *ostored = blk.stored;
+    Real *oviscous = blk.viscous, *odamage = blk.damage;
+    std::uint8_t *otensile = blk.tensile;
+    std::uint8_t *obroken = bbroken_.data(); // by bond: finish_breaks reads it
     // the contact of a bonded pair reaches to its bonded distance when the case measures it from there
     const bool at_rest = !s.bonded_rest.empty();
+    for (std::size_t s0 = b0; s0 < b1; s0 += pair_block) {
+        const std::size_t s1 = std::min(b1, s0 + pair_block), count = s1 - s0;
 #pragma GCC ivdep
-    for (std::size_t b = b0; b < b1; ++b) {
-        const std::size_t a = bi[b], c = bj[b];
-        const Vec3<Real> wa = R ? vec_of<Real>(wx, wy, wz, a) : Vec3<Real>{}, wc = R ? vec_of<Real>(wx, wy, wz, c) : Vec3<Real>{};
-        const double dx = px[c] - px[a], dy = py[c] - py[a], dz = pz[c] - pz[a], d2 = dx * dx + dy * dy + dz * dz;
-        const bool touching = contact_touches(dx, dy, dz, at_rest ? rest[b] : rad[a] + rad[c]);
-        const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
-            if constexpr (is_mixed<Real>)
-                return split_kinematics(dx, dy, dz, d2, vec_of<Real>(vx, vy, vz, a), vec_of<Real>(vx, vy, vz, c), wa, wc,
-                                        rad[a], rad[c]);
-            else
-                return pair_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[c], py[c], pz[c]}, Vec3d{vx[a], vy[a], vz[a]},
-                                       Vec3d{vx[c], vy[c], vz[c]}, wa, wc, rad[a], rad[c]);
-        }();
-        // the bond's dashpots are the contact's (model.md §4: they act on bonded pairs at all times)
-        Real cn = Real(0), cs = Real(0);
-        if constexpr (D) {
-            const ContactParams<Real> damp = ContactParams<Real>::pair(
-                m, rad[a], rad[c],
-                effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[c]), static_cast<Real>(mass[a]),
-                               static_cast<Real>(mass[c])),
-                Real(0));
-            cn = damp.cn;
-            cs = damp.cs;
+        for (std::size_t b = s0; b < s1; ++b) {
+            const std::size_t q = b - s0;
+            const std::size_t a = bi[b], c = bj[b];
+            const std::size_t pa = 4 * a, pc = 4 * c, ma = 8 * a, mc = 8 * c;
+            const double ra = pos[pa + 3], rc = pos[pc + 3];
+            const Vec3<Real> wa = R ? vec_of<Real>(mot, ma + 3) : Vec3<Real>{}, wc = R ? vec_of<Real>(mot, mc + 3) : Vec3<Real>{};
+            const double dx = pos[pc] - pos[pa], dy = pos[pc + 1] - pos[pa + 1], dz = pos[pc + 2] - pos[pa + 2],
+                         d2 = dx * dx + dy * dy + dz * dz;
+            const bool touching = contact_touches(dx, dy, dz, at_rest ? rest[b] : ra + rc);
+            const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (is_mixed<Real>)
+                    return split_kinematics(dx, dy, dz, d2, vec_of<Real>(mot, ma), vec_of<Real>(mot, mc), wa, wc, ra, rc);
+                else
+                    return pair_kinematics(vec_of<double>(pos, pa), vec_of<double>(pos, pc), vec_of<double>(mot, ma),
+                                           vec_of<double>(mot, mc), wa, wc, ra, rc);
+            }();
+            // the bond's dashpots are the contact's (model.md §4: they act on bonded pairs at all times)
+            Real cn = Real(0), cs = Real(0);
+            if constexpr (D) {
+                const ContactParams<Real> damp = ContactParams<Real>::pair(
+                    m, ra, rc,
+                    effective_mass(static_cast<Real>(mot[ma + 6]), static_cast<Real>(mot[mc + 6]),
+                                   static_cast<Real>(mot[ma + 7]), static_cast<Real>(mot[mc + 7])),
+                    Real(0));
+                cn = damp.cn;
+                cs = damp.cs;
+            }
+            const BondConstants<Real> constants{static_cast<Real>(rest[b]), static_cast<Real>(disk[b]), static_cast<Real>(kn[b]),
+                                                static_cast<Real>(ks[b]),   static_cast<Real>(kt[b]),   static_cast<Real>(kb[b]),
+                                                static_cast<Real>(sig_c[b]), static_cast<Real>(tau_c[b]), cn, cs};
+            const BondState<double> old{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa[b]};
+            const BondResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (is_mixed<Real>)
+                    return bond_law(k, constants, old, law, static_cast<Real>(dt), split_compression(rest[b], d2, k.distance),
+                                    touching);
+                else
+                    return bond_law(k, constants, old, law, dt, touching);
+            }();
+            fn[b] = r.state.fn;
+            fsx[b] = r.state.fs.x; fsy[b] = r.state.fs.y; fsz[b] = r.state.fs.z;
+            mn[b] = r.state.mn;
+            msx[b] = r.state.ms.x; msy[b] = r.state.ms.y; msz[b] = r.state.ms.z;
+            kappa[b] = r.state.kappa;
+            ofx[q] = r.force_on_b.x; ofy[q] = r.force_on_b.y; ofz[q] = r.force_on_b.z;
+            if constexpr (R) {
+                const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b) - r.moment_on_b;
+                const Vec3<Real> tb = cross(k.lever_b, r.force_on_b) + r.moment_on_b;
+                tax[q] = ta.x; tay[q] = ta.y; taz[q] = ta.z;
+                tbx[q] = tb.x; tby[q] = tb.y; tbz[q] = tb.z;
+            }
+            obroken[b] = r.broken ? 1 : 0;
+            otensile[q] = r.tensile ? 1 : 0;
+            osig[q] = r.sigma;
+            otau[q] = r.tau;
+            oe[q] = r.energy_before;
+            if constexpr (Energy) ostored[q] = r.energy;
+            if constexpr (Budget) {
+                oviscous[q] = r.dashpot_power * static_cast<Real>(dt);
+                odamage[q] = r.damage_loss;
+            }
         }
-        const BondConstants<Real> constants{static_cast<Real>(rest[b]), static_cast<Real>(disk[b]), static_cast<Real>(kn[b]),
-                                            static_cast<Real>(ks[b]),   static_cast<Real>(kt[b]),   static_cast<Real>(kb[b]),
-                                            static_cast<Real>(sig_c[b]), static_cast<Real>(tau_c[b]), cn, cs};
-        const BondState<double> old{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa[b]};
-        const BondResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
-            if constexpr (is_mixed<Real>)
-                return bond_law(k, constants, old, law, static_cast<Real>(dt), split_compression(rest[b], d2, k.distance),
-                                touching);
-            else
-                return bond_law(k, constants, old, law, dt, touching);
-        }();
-        fn[b] = r.state.fn;
-        fsx[b] = r.state.fs.x; fsy[b] = r.state.fs.y; fsz[b] = r.state.fs.z;
-        mn[b] = r.state.mn;
-        msx[b] = r.state.ms.x; msy[b] = r.state.ms.y; msz[b] = r.state.ms.z;
-        kappa[b] = r.state.kappa;
-        ofx[b] = r.force_on_b.x; ofy[b] = r.force_on_b.y; ofz[b] = r.force_on_b.z;
-        if constexpr (R) {
-            const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b) - r.moment_on_b;
-            const Vec3<Real> tb = cross(k.lever_b, r.force_on_b) + r.moment_on_b;
-            tax[b] = ta.x; tay[b] = ta.y; taz[b] = ta.z;
-            tbx[b] = tb.x; tby[b] = tb.y; tbz[b] = tb.z;
-        }
-        obroken[b] = r.broken ? 1 : 0;
-        otensile[b] = r.tensile ? 1 : 0;
-        osig[b] = r.sigma;
-        otau[b] = r.tau;
-        oe[b] = r.energy_before;
-        if constexpr (Energy) ostored[b] = r.energy;
+        // in bond order, the running totals carried from block to block
+        if constexpr (Energy) add_in_order(energy, ostored, 0, count);
         if constexpr (Budget) {
-            oviscous[b] = r.dashpot_power * static_cast<Real>(dt);
-            odamage[b] = r.damage_loss;
+            add_in_order(losses.viscous, oviscous, 0, count);
+            add_in_order(losses.damage, odamage, 0, count);
         }
-    }
-    if constexpr (Energy) add_in_order(energy, ostored, b0, b1);
-    if constexpr (Budget) {
-        add_in_order(losses.viscous, oviscous, b0, b1);
-        add_in_order(losses.damage, odamage, b0, b1);
-    }
-    for (std::size_t b = b0; b < b1; ++b) {
-        f.add_pair_force(bd.i[b], bd.j[b], bfx_[b], bfy_[b], bfz_[b]);
-        if constexpr (R) f.add_pair_torques(bd.i[b], bd.j[b], blax_[b], blay_[b], blaz_[b], blbx_[b], blby_[b], blbz_[b]);
+        log_breaks(s, s0, s1, blk);
+        for (std::size_t b = s0; b < s1; ++b) {
+            const std::size_t q = b - s0;
+            f.add_pair_force(bi[b], bj[b], ofx[q], ofy[q], ofz[q]);
+            if constexpr (R) f.add_pair_torques(bi[b], bj[b], tax[q], tay[q], taz[q], tbx[q], tby[q], tbz[q]);
+        }
     }
 }
 
 template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::size_t b1) {
+void FastKernel<Real, B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::size_t b1, const BondBlock<Real> &blk) {
+    std::uint64_t any = 0; // eight flags at a time: a step breaks a few bonds of thousands
+    std::size_t b = b0;
+    for (; b + 8 <= b1; b += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, bbroken_.data() + b, 8);
+        any |= word;
+    }
+    for (; b < b1; ++b) any |= bbroken_[b];
+    if (any == 0) return;
     const ParticleStore &p = s.particles;
     const BondStore &bd = s.bonds;
-    for (std::size_t b = b0; b < b1; ++b) {
+    for (b = b0; b < b1; ++b) {
         if (!bbroken_[b]) continue;
+        const std::size_t q = b - b0;
         const std::size_t a = bd.i[b], c = bd.j[b];
         const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(c), p.velocity(a), p.velocity(c),
                                                          spin_of<R>(p, a), spin_of<R>(p, c), p.radius[a], p.radius[c]);
         const Vec3d centre = p.position(a) + k.lever_a;
         s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x, centre.y, centre.z,
-                                    btensile_[b] ? BreakMode::tensile : BreakMode::shear, bsigma_[b], btau_[b],
-                                    benergy_[b]});
+                                    blk.tensile[q] ? BreakMode::tensile : BreakMode::shear, blk.sigma[q], blk.tau[q],
+                                    blk.energy_before[q]});
     }
 }
 
 template <class Real, bool B, bool R, bool F, bool D>
 template <bool Energy, bool Budget>
-void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, ThreadForces::View f, std::size_t c0, std::size_t c1,
-                                          double &energy, Losses &losses) {
-    ParticleStore &p = s.particles;
+void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1,
+                                                double &energy, Losses &losses, ContactBlock<Real> &blk) {
     ContactStore &cp = verlet_.pairs();
     const MaterialParams m = s.material;
     const double dt = s.dt;
-    // Three passes: a vectorised distance test compacts the touching
-    // candidates (most are apart: their springs are cleared) with their
-    // particle indices and springs; the law runs vectorised over the compacted
-    // arrays (raw pointers + GCC ivdep, as in the bond loop: one indirection
-    // per load; a candidate index loaded from the list and then used to gather
-    // or scatter keeps GCC 12 from vectorising the single-precision loop at
-    // all); a scalar pass writes the springs back and scatters the forces.
+    // Per block of candidates, three passes: a distance test compacts the
+    // touching candidates (most are apart: their springs are cleared) with
+    // their particle indices and springs; the law runs vectorised over the
+    // compacted block (raw pointers + GCC ivdep, as in the bond loop: one
+    // indirection per load; a candidate index loaded from the list and then
+    // used to gather or scatter keeps GCC 12 from vectorising the
+    // single-precision loop at all); a scalar pass writes the springs back and
+    // scatters the forces.
     const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data();
-    const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *rad = p.radius.data();
-    const double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
-    const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
-    const double *im = p.inv_mass.data(), *mass = p.mass.data();
+    const double *pos = pos_.data(), *mot = mot_.data();
     double *fsx = cp.fsx.data(), *fsy = cp.fsy.data(), *fsz = cp.fsz.data();
     // a scene without bonds has no bonded rest distances: its reach is rA + rB
     const double *creach = cp.reach.data();
-    double *treach = ctouch_reach_.data();
-    // indexed by the slot t of a touching candidate, from c0
-    Real *ofx = cfx_.data(), *ofy = cfy_.data(), *ofz = cfz_.data();
-    Real *tax = clax_.data(), *tay = clay_.data(), *taz = claz_.data();
-    Real *tbx = clbx_.data(), *tby = clby_.data(), *tbz = clbz_.data();
-    Real *oe = cenergy_.data(), *oviscous = cviscous_.data(), *ofriction = cfriction_.data();
-    std::uint32_t *touching_list = ctouch_.data(), *ta_list = ctouch_a_.data(), *tb_list = ctouch_b_.data();
-    double *tsx = ctouch_sx_.data(), *tsy = ctouch_sy_.data(), *tsz = ctouch_sz_.data();
-    std::size_t touching_count = c0;
-    for (std::size_t c = c0; c < c1; ++c) {
-        const std::uint32_t a = ci[c], b = cj[c];
-        const double dx = px[b] - px[a], dy = py[b] - py[a], dz = pz[b] - pz[a];
-        const double reach = B ? creach[c] : rad[a] + rad[b];
-        const bool touching = contact_touches(dx, dy, dz, reach);
-        if constexpr (B) treach[touching_count] = reach;
-        if constexpr (F) {
-            if (!touching) fsx[c] = fsy[c] = fsz[c] = 0.0;
-            tsx[touching_count] = fsx[c]; tsy[touching_count] = fsy[c]; tsz[touching_count] = fsz[c];
-        }
-        touching_list[touching_count] = static_cast<std::uint32_t>(c);
-        ta_list[touching_count] = a;
-        tb_list[touching_count] = b;
-        touching_count += touching ? 1 : 0;
-    }
-#pragma GCC ivdep
-    for (std::size_t t = c0; t < touching_count; ++t) {
-        const std::size_t a = ta_list[t], b = tb_list[t];
-        const Vec3<Real> wa = R ? vec_of<Real>(wx, wy, wz, a) : Vec3<Real>{}, wb = R ? vec_of<Real>(wx, wy, wz, b) : Vec3<Real>{};
-        // initialised, not assigned: an aggregate assignment blocks vectorisation
-        const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
-            if constexpr (is_mixed<Real>) {
-                const double dx = px[b] - px[a], dy = py[b] - py[a], dz = pz[b] - pz[a];
-                return split_kinematics(dx, dy, dz, dx * dx + dy * dy + dz * dz, vec_of<Real>(vx, vy, vz, a),
-                                        vec_of<Real>(vx, vy, vz, b), wa, wb, rad[a], rad[b],
-                                        B ? treach[t] : rad[a] + rad[b]);
-            } else {
-                return contact_kinematics(Vec3d{px[a], py[a], pz[a]}, Vec3d{px[b], py[b], pz[b]},
-                                          Vec3d{vx[a], vy[a], vz[a]}, Vec3d{vx[b], vy[b], vz[b]}, wa, wb, rad[a],
-                                          rad[b], B ? treach[t] : rad[a] + rad[b]);
+    // indexed by the slot t of a touching candidate in the block
+    Real *ofx = blk.fx, *ofy = blk.fy, *ofz = blk.fz;
+    Real *tax = blk.tax, *tay = blk.tay, *taz = blk.taz, *tbx = blk.tbx, *tby = blk.tby, *tbz = blk.tbz;
+    Real *oe = blk.energy, *oviscous = blk.viscous, *ofriction = blk.friction;
+    std::uint32_t *touching_list = blk.candidate, *ta_list = blk.a, *tb_list = blk.b;
+    double *tsx = blk.sx, *tsy = blk.sy, *tsz = blk.sz, *treach = blk.reach;
+    for (std::size_t s0 = c0; s0 < c1; s0 += pair_block) {
+        const std::size_t s1 = std::min(c1, s0 + pair_block);
+        std::size_t touching_count = 0;
+        for (std::size_t c = s0; c < s1; ++c) {
+            const std::uint32_t a = ci[c], b = cj[c];
+            const double *xa = pos + 4 * static_cast<std::size_t>(a), *xb = pos + 4 * static_cast<std::size_t>(b);
+            const double dx = xb[0] - xa[0], dy = xb[1] - xa[1], dz = xb[2] - xa[2];
+            const double reach = B ? creach[c] : xa[3] + xb[3];
+            const bool touching = contact_touches(dx, dy, dz, reach);
+            treach[touching_count] = reach;
+            if constexpr (F) {
+                if (!touching) fsx[c] = fsy[c] = fsz[c] = 0.0;
+                tsx[touching_count] = fsx[c]; tsy[touching_count] = fsy[c]; tsz[touching_count] = fsz[c];
             }
-        }();
-        const Real m_eff = D ? effective_mass(static_cast<Real>(im[a]), static_cast<Real>(im[b]),
-                                              static_cast<Real>(mass[a]), static_cast<Real>(mass[b]))
-                             : Real(0);
-        const ContactParams<Real> cpar =
-            ContactParams<Real>::template pair<D>(m, rad[a], rad[b], m_eff, static_cast<Real>(m.friction));
-        const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
-            if constexpr (F) return contact_law(k, cpar, Vec3d{tsx[t], tsy[t], tsz[t]}, static_cast<Real>(dt));
-            else return frictionless_contact_law<Real, double>(k, cpar);
-        }();
-        if constexpr (F) {
-            tsx[t] = r.shear_spring.x; tsy[t] = r.shear_spring.y; tsz[t] = r.shear_spring.z;
+            touching_list[touching_count] = static_cast<std::uint32_t>(c);
+            ta_list[touching_count] = a;
+            tb_list[touching_count] = b;
+            touching_count += touching ? 1 : 0;
         }
-        ofx[t] = r.force_on_b.x; ofy[t] = r.force_on_b.y; ofz[t] = r.force_on_b.z;
-        if constexpr (R) {
-            const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
-            tax[t] = ta.x; tay[t] = ta.y; taz[t] = ta.z;
-            tbx[t] = tb.x; tby[t] = tb.y; tbz[t] = tb.z;
+#pragma GCC ivdep
+        for (std::size_t t = 0; t < touching_count; ++t) {
+            const std::size_t pa = 4 * static_cast<std::size_t>(ta_list[t]), pb = 4 * static_cast<std::size_t>(tb_list[t]);
+            const std::size_t ma = 2 * pa, mb = 2 * pb;
+            const double ra = pos[pa + 3], rb = pos[pb + 3];
+            const Vec3<Real> wa = R ? vec_of<Real>(mot, ma + 3) : Vec3<Real>{}, wb = R ? vec_of<Real>(mot, mb + 3) : Vec3<Real>{};
+            // initialised, not assigned: an aggregate assignment blocks vectorisation
+            const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (is_mixed<Real>) {
+                    const double dx = pos[pb] - pos[pa], dy = pos[pb + 1] - pos[pa + 1], dz = pos[pb + 2] - pos[pa + 2];
+                    return split_kinematics(dx, dy, dz, dx * dx + dy * dy + dz * dz, vec_of<Real>(mot, ma),
+                                            vec_of<Real>(mot, mb), wa, wb, ra, rb, treach[t]);
+                } else {
+                    return contact_kinematics(vec_of<double>(pos, pa), vec_of<double>(pos, pb), vec_of<double>(mot, ma),
+                                              vec_of<double>(mot, mb), wa, wb, ra, rb, treach[t]);
+                }
+            }();
+            const Real m_eff = D ? effective_mass(static_cast<Real>(mot[ma + 6]), static_cast<Real>(mot[mb + 6]),
+                                                  static_cast<Real>(mot[ma + 7]), static_cast<Real>(mot[mb + 7]))
+                                 : Real(0);
+            const ContactParams<Real> cpar =
+                ContactParams<Real>::template pair<D>(m, ra, rb, m_eff, static_cast<Real>(m.friction));
+            const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (F) return contact_law(k, cpar, Vec3d{tsx[t], tsy[t], tsz[t]}, static_cast<Real>(dt));
+                else return frictionless_contact_law<Real, double>(k, cpar);
+            }();
+            if constexpr (F) {
+                tsx[t] = r.shear_spring.x; tsy[t] = r.shear_spring.y; tsz[t] = r.shear_spring.z;
+            }
+            ofx[t] = r.force_on_b.x; ofy[t] = r.force_on_b.y; ofz[t] = r.force_on_b.z;
+            if constexpr (R) {
+                const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
+                tax[t] = ta.x; tay[t] = ta.y; taz[t] = ta.z;
+                tbx[t] = tb.x; tby[t] = tb.y; tbz[t] = tb.z;
+            }
+            if constexpr (Energy) oe[t] = r.strain_energy;
+            if constexpr (Budget) {
+                oviscous[t] = r.viscous_power * static_cast<Real>(dt);
+                ofriction[t] = r.friction_loss;
+            }
         }
-        if constexpr (Energy) oe[t] = r.strain_energy;
+        if constexpr (Energy) add_in_order(energy, oe, 0, touching_count);
         if constexpr (Budget) {
-            oviscous[t] = r.viscous_power * static_cast<Real>(dt);
-            ofriction[t] = r.friction_loss;
+            add_in_order(losses.viscous, oviscous, 0, touching_count);
+            add_in_order(losses.friction, ofriction, 0, touching_count);
         }
-    }
-    if constexpr (Energy) add_in_order(energy, oe, c0, touching_count);
-    if constexpr (Budget) {
-        add_in_order(losses.viscous, oviscous, c0, touching_count);
-        add_in_order(losses.friction, ofriction, c0, touching_count);
-    }
-    for (std::size_t t = c0; t < touching_count; ++t) {
-        if constexpr (F) {
-            const std::size_t c = touching_list[t];
-            fsx[c] = tsx[t]; fsy[c] = tsy[t]; fsz[c] = tsz[t];
+        for (std::size_t t = 0; t < touching_count; ++t) {
+            if constexpr (F) {
+                const std::size_t c = touching_list[t];
+                fsx[c] = tsx[t]; fsy[c] = tsy[t]; fsz[c] = tsz[t];
+            }
+            f.add_pair_force(ta_list[t], tb_list[t], ofx[t], ofy[t], ofz[t]);
+            if constexpr (R) f.add_pair_torques(ta_list[t], tb_list[t], tax[t], tay[t], taz[t], tbx[t], tby[t], tbz[t]);
         }
-        f.add_pair_force(ta_list[t], tb_list[t], ofx[t], ofy[t], ofz[t]);
-        if constexpr (R) f.add_pair_torques(ta_list[t], tb_list[t], tax[t], tay[t], taz[t], tbx[t], tby[t], tbz[t]);
     }
 }
 
 template <class Real, bool B, bool R, bool F, bool D>
 template <bool Energy, bool Budget>
-void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadForces::View f, int piece, int pieces,
-                                         double &energy, Losses &losses, Vec3d &total) {
+void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typename Forces::View f, int piece,
+                                               int pieces, double &energy, Losses &losses, Vec3d &total) {
     ParticleStore &p = s.particles;
     const Platen &pl = s.platens[pk];
     PlatenCandidates &pc = platens_[pk];
@@ -291,11 +327,10 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, ThreadF
         } else {
             r = frictionless_contact_law(k, cpar);
         }
-        f.range->touch(i);
-        f.fx[i] += r.force_on_b.x; f.fy[i] += r.force_on_b.y; f.fz[i] += r.force_on_b.z;
+        f.add_force(i, r.force_on_b.x, r.force_on_b.y, r.force_on_b.z);
         if constexpr (R) {
             const Vec3d t = cross(k.lever_b, r.force_on_b);
-            f.tx[i] += t.x; f.ty[i] += t.y; f.tz[i] += t.z;
+            f.add_torque(i, t.x, t.y, t.z);
         }
         total += r.force_on_b;
         if constexpr (Energy) energy += r.strain_energy;
@@ -310,30 +345,23 @@ template <class Real, bool B, bool R, bool F, bool D>
 template <bool Energy, bool Integrate, bool Budget, bool Profile>
 LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times) {
     ParticleStore &p = s.particles;
-    const int threads = omp_get_max_threads();
-    // The work is cut into `chunks` pieces, each with its own force buffer and
-    // partial sums, combined in chunk order. By default one chunk per thread;
-    // in deterministic mode a fixed count whatever the threads, so every sum
-    // is associated the same way and 1 and N threads agree bit for bit.
-    const int chunks = options_.deterministic ? options_.chunks : threads;
+    // The chunks are fixed when the kernel is made (see FastOptions): the
+    // threads running them now may be fewer (or more).
+    const int chunks = chunks_;
+    const int threads = std::min(omp_get_max_threads(), chunks);
     forces_.prepare(p.size(), chunks);
     forces_.begin_step();
-    const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0, nc = verlet_.pairs().size();
-    if constexpr (B) {
-        for (auto *a : {&bfx_, &bfy_, &bfz_, &bsigma_, &btau_, &benergy_, &bstored_}) grow(*a, nb);
-        if constexpr (Budget) for (auto *a : {&bviscous_, &bdamage_}) grow(*a, nb);
-        if constexpr (R) for (auto *a : {&blax_, &blay_, &blaz_, &blbx_, &blby_, &blbz_}) grow(*a, nb);
-        grow(bbroken_, nb);
-        grow(btensile_, nb);
-    }
-    for (auto *a : {&cfx_, &cfy_, &cfz_, &cenergy_}) grow(*a, nc);
-    if constexpr (Budget) for (auto *a : {&cviscous_, &cfriction_}) grow(*a, nc);
-    for (auto *a : {&ctouch_, &ctouch_a_, &ctouch_b_}) grow(*a, nc);
-    if constexpr (F) for (auto *a : {&ctouch_sx_, &ctouch_sy_, &ctouch_sz_}) grow(*a, nc);
-    if constexpr (B) grow(ctouch_reach_, nc);
-    if constexpr (R) for (auto *a : {&clax_, &clay_, &claz_, &clbx_, &clby_, &clbz_}) grow(*a, nc);
-    const std::size_t np = s.platens.size();
+    const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0;
     const std::size_t nchunks = static_cast<std::size_t>(chunks);
+    if constexpr (B) {
+        grow(bbroken_, nb);
+        if (bond_blocks_.size() < nchunks) bond_blocks_.resize(nchunks);
+    }
+    if (contact_blocks_.size() < nchunks) contact_blocks_.resize(nchunks);
+    grow(pos_, 4 * n);
+    grow(mot_, 8 * n);
+    const std::size_t nc = verlet_.pairs().size();
+    const std::size_t np = s.platens.size();
     // per-step scratch kept in the kernel: assign reuses the capacity, so the hot path does not allocate
     std::vector<Vec3d> &platen_force = platen_force_;
     platen_force.assign(nchunks * np, Vec3d{});
@@ -347,7 +375,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     double worst = 0.0;
     const Vec3d gravity = s.gravity;
     const double dt = s.dt, alpha = s.local_damping;
-    // thread 0's stamps: start, zeroed, bonds, contacts, platens, barrier passed, integrated
+    // thread 0's stamps: start, packed, bonds, contacts, platens, barrier passed, integrated
     double stamp[7] = {};
     const auto mark = [&stamp](int t, int k) {
         if constexpr (Profile) {
@@ -360,12 +388,16 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
         mark(t, 0);
         // consecutive chunks per thread: a thread then gathers mostly what it wrote itself
         const int first = chunks * t / threads, last = chunks * (t + 1) / threads;
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) p.fx[i] = p.fy[i] = p.fz[i] = p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+        for (int c = first; c < last; ++c) {
+            std::size_t i0, i1;
+            chunk(n, c, chunks, i0, i1);
+            pack_particles(p, i0, i1);
+        }
+#pragma omp barrier
         mark(t, 1);
         double part[3] = {}; // bonds, contacts, platens of this thread's chunks (profile only)
         for (int c = first; c < last; ++c) {
-            const ThreadForces::View f = forces_.view(c, p);
+            const typename Forces::View f = forces_.view(c);
             double e_b = 0.0, e_c = 0.0;
             Losses losses;
             std::size_t c0, c1;
@@ -373,12 +405,11 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
             if constexpr (Profile) clock0 = omp_get_wtime();
             if constexpr (B) {
                 chunk(nb, c, chunks, c0, c1);
-                bond_loop<Energy, Budget>(s, f, c0, c1, e_b, losses);
-                log_breaks(s, c0, c1);
+                bond_loop<Energy, Budget>(s, f, c0, c1, e_b, losses, bond_blocks_[static_cast<std::size_t>(c)]);
             }
             if constexpr (Profile) clock1 = omp_get_wtime();
             chunk(nc, c, chunks, c0, c1);
-            contact_loop<Energy, Budget>(s, f, c0, c1, e_c, losses);
+            contact_loop<Energy, Budget>(s, f, c0, c1, e_c, losses, contact_blocks_[static_cast<std::size_t>(c)]);
             if constexpr (Profile) clock2 = omp_get_wtime();
             for (std::size_t k = 0; k < np; ++k)
                 platen_loop<Energy, Budget>(s, k, f, c, chunks, e_c, losses,
@@ -409,16 +440,15 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
         for (int c = first; c < last; ++c) {
             std::size_t i0, i1;
             chunk(n, c, chunks, i0, i1);
-            // locals: stores through `partial` could alias the particle arrays
-            double ke2_c = 0.0, work_c = 0.0, damped_c = 0.0;
-            for (std::size_t i = i0; i < i1; ++i) {
-                forces_.gather(p, i);
-                if constexpr (Integrate)
-                    leapfrog_particle<R>(p, i, gravity, dt, alpha, ke2_c, local_worst, work_c, damped_c);
+            forces_.template gather<R>(p, i0, i1);
+            if constexpr (Integrate) {
+                LeapfrogSums sums;
+                leapfrog_range<R>(p, i0, i1, gravity, dt, alpha, sums);
+                partial[static_cast<std::size_t>(c) * stride + 2] = sums.ke2;
+                partial[static_cast<std::size_t>(c) * stride + 3] = sums.work;
+                partial[static_cast<std::size_t>(c) * stride + 7] = sums.damped;
+                if (!(sums.worst <= local_worst)) local_worst = sums.worst; // also takes NaN
             }
-            partial[static_cast<std::size_t>(c) * stride + 2] = ke2_c;
-            partial[static_cast<std::size_t>(c) * stride + 3] = work_c;
-            partial[static_cast<std::size_t>(c) * stride + 7] = damped_c;
         }
         mark(t, 6);
         worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
