@@ -106,6 +106,7 @@ aedem_layer(ae EXPOSE ae
   LINKS aedem_base)
 aedem_layer(sim EXPOSE sim
   SOURCES sim/measurements.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
+          sim/thread_governor.cpp
   LINKS aedem_kernels)
 target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io

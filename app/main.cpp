@@ -32,14 +32,20 @@ int main(int argc, char **argv) {
     add_common(run);
     run->add_option("--out", options.out_dir, "output folder (default out/<case name>)");
     options.threads = omp_get_num_procs();
-    run->add_option("--threads", options.threads, "OpenMP threads (default: every core)")->check(CLI::Range(1, 4096));
+    run->add_option("--threads", options.threads,
+                    "OpenMP threads at most (default: every core this process may use); fewer are used while they "
+                    "step faster, as on a busy machine")
+        ->check(CLI::Range(1, 4096));
+    run->add_flag("--fixed-threads", options.fixed_threads, "run every step on --threads threads, however busy the machine");
     run->add_flag("--force", options.force, "run even if dt is above the stable limit");
     run->add_flag("--overwrite", options.overwrite, "replace an existing results.h5");
     CLI::App *resume = app.add_subcommand("resume", "continue an interrupted run from OUT/checkpoint.h5");
     std::string resume_dir;
     int resume_threads = 0;
     resume->add_option("out", resume_dir, "the run's output folder")->required();
-    resume->add_option("--threads", resume_threads, "OpenMP threads (default: as the run was started)")->check(CLI::Range(1, 4096));
+    resume->add_option("--threads", resume_threads, "OpenMP threads at most (default: as the run was started)")->check(CLI::Range(1, 4096));
+    bool resume_fixed = false;
+    resume->add_flag("--fixed-threads", resume_fixed, "run every step on --threads threads");
     CLI::App *plot = app.add_subcommand("plot", "draw the run's figures into OUT/figures/ (Python 3, matplotlib)");
     std::string plot_dir, plot_only;
     plot->add_option("out", plot_dir, "the run's output folder")->required();
@@ -107,7 +113,7 @@ int main(int argc, char **argv) {
     }
     if (app.got_subcommand("ensemble")) return script(aedem::run_with_self("ensemble.py", ensemble->remaining()));
     if (app.got_subcommand("calibrate")) return script(aedem::run_with_self("calibrate.py", calibrate->remaining()));
-    if (app.got_subcommand("resume")) return aedem::resume_run(resume_dir, resume_threads);
+    if (app.got_subcommand("resume")) return aedem::resume_run(resume_dir, resume_threads, resume_fixed);
     if (app.got_subcommand("validate")) return aedem::validate_case(options);
     if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);
     return aedem::run_case(options);

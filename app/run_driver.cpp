@@ -298,11 +298,13 @@ class RunOutputs final : public LoopObserver {
 };
 
 int stepping_loop(Prepared &p, RunOutputs &out, ResultsFile &results, const RunOptions &o, Kernel &kernel,
-                  DriverState &state, Progress &progress, const std::string &folder) {
+                  DriverState &state, Progress &progress, const std::string &folder, std::string &threads_used) {
     Scene &s = p.built.scene;
     const LoadFrame &frame = p.built.frame;
-    const LoopOutcome end = run_loop(s, kernel, frame, loop_settings(p, results.content()), p.estimate.dt_critical,
-                                     state, out);
+    LoopSettings settings = loop_settings(p, results.content());
+    settings.adapt_threads = o.fixed_threads ? 0 : o.threads;
+    const LoopOutcome end = run_loop(s, kernel, frame, settings, p.estimate.dt_critical, state, out);
+    threads_used = end.threads;
     switch (end.end) {
     case LoopEnd::instability: {
         const std::string why = end.why + (o.force ? " (dt forced with --force)" : "");
@@ -457,13 +459,18 @@ int run_and_finish(Prepared &p, ResultsFile &results, const RunOptions &o, Kerne
     Scene &s = p.built.scene;
     const std::int64_t first = s.step;
     const auto start = std::chrono::steady_clock::now();
-    const int code = stepping_loop(p, out, results, o, kernel, state, progress, folder);
+    std::string threads_used;
+    const int code = stepping_loop(p, out, results, o, kernel, state, progress, folder, threads_used);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::int64_t steps = s.step - first;
     say("wall time       {:.2f} s ({:.1f} us per step over {} steps){}, {} breaks\n", wall,
                steps ? 1e6 * wall / static_cast<double>(steps) : 0.0, steps,
                wall_before > 0.0 ? fmt::format(", {:.2f} s before the resume", wall_before) : std::string(), s.breaks.size());
     results.file().write_array("/parameters/wall_seconds_" + std::to_string(first), std::vector<double>{wall}, "s");
+    if (!threads_used.empty()) {
+        say("threads         {}\n", threads_used);
+        results.file().write_text("/parameters/threads_used_" + std::to_string(first), threads_used);
+    }
     if (o_spec.xdmf && results.content().enabled) write_xdmf(folder + "/results.xdmf", "results.h5", results);
     results.flush();
     return code;
@@ -547,7 +554,7 @@ int run_case(const RunOptions &o) {
     });
 }
 
-int resume_run(const std::string &folder, int threads_override) {
+int resume_run(const std::string &folder, int threads_override, bool fixed_threads) {
     return guarded([&] {
         const std::string cpath = checkpoint_path(folder);
         const std::string path = folder + "/results.h5";
@@ -572,6 +579,7 @@ int resume_run(const std::string &folder, int threads_override) {
         if (!std::filesystem::exists(o.case_path))
             throw CaseError(fmt::format("{}: the run's case file is gone (restore it to resume)", o.case_path));
         o.threads = threads_override > 0 ? static_cast<int>(threads_override) : static_cast<int>(saved.identity.threads);
+        o.fixed_threads = fixed_threads;
         o.argv = "aedem resume " + folder;
         o.force = true; // the dt was accepted when the run started
         // every file checked before the scene is built from them

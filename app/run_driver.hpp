@@ -12,7 +12,8 @@ enum ExitCode : int { exit_ok = 0, exit_bad_input = 1, exit_instability = 3, exi
 struct RunOptions {
     std::string case_path;
     std::string out_dir;            // empty: out/<case name>
-    int threads = 1;
+    int threads = 1;                // at most; the count is chosen while the run goes unless fixed
+    bool fixed_threads = false;     // run every step on `threads` threads
     std::vector<std::string> sets;  // key=value overrides
     bool force = false;             // accept a dt above the stable limit
     bool overwrite = false;         // replace an existing results.h5
@@ -21,8 +22,8 @@ struct RunOptions {
 
 int run_case(const RunOptions &options);
 // `aedem resume OUT`: continues the run whose checkpoint is OUT/checkpoint.h5
-// (threads: 0 = as the run was started).
-int resume_run(const std::string &folder, int threads);
+// (threads: 0 = as the run was started; fixed as for run).
+int resume_run(const std::string &folder, int threads, bool fixed_threads = false);
 struct AnalysisSettings;
 // `aedem analyze`: a results.h5 (in place) or a laboratory catalogue CSV (into OUT/analysis.h5).
 int analyze(const std::string &input, const std::string &out_dir, const AnalysisSettings &settings);

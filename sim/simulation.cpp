@@ -1,6 +1,11 @@
 #include "sim/simulation.hpp"
 
+#include "sim/thread_governor.hpp"
+
 #include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
 
 namespace aedem {
 
@@ -65,6 +70,18 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     const auto snapshot_due = [&] {
         return state.next_snapshot < snapshots.size() && platen_strain(s, frame) >= snapshots[state.next_snapshot];
     };
+    std::optional<ThreadGovernor> governor;
+    if (settings.adapt_threads > 1) {
+        governor.emplace(settings.adapt_threads);
+        omp_set_num_threads(governor->threads());
+    }
+    const auto ended = [&](LoopOutcome o) {
+        if (governor) {
+            o.threads = governor->summary();
+            omp_set_num_threads(settings.adapt_threads);
+        }
+        return o;
+    };
     // A run killed before its first timed checkpoint can still be resumed.
     if (s.step == 0 && observer.checkpoints_scheduled()) checkpoint();
     while (cyclic ? !controller.done() && s.step < 20 * total : s.step < total) {
@@ -79,16 +96,23 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             if (controller.done()) break;
         }
         const std::size_t breaks_before = s.breaks.size();
+        const auto started = std::chrono::steady_clock::now();
         const StepReport r = kernel.step(s, sampled);
+        if (governor && !sampled) { // a sampled step also sums energies: not timed
+            const int before = governor->threads();
+            const int next =
+                governor->record(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+            if (next != before) omp_set_num_threads(next);
+        }
         if (k == 0) energy.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
         energy.external += r.motion.external_work;
         if (budget) energy.add_losses(s, breaks_before);
         const bool moved_too_far = r.motion.max_step_over_radius > max_step_over_radius;
         const bool created = sampled && energy_created(energy, s, r.motion.kinetic_energy);
         if (!r.motion.finite || moved_too_far || created)
-            return {LoopEnd::instability,
+            return ended({LoopEnd::instability,
                     fmt::format("numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s",
-                                k, static_cast<double>(k) * s.dt, instability_cause(r, energy, s), s.dt, dt_critical)};
+                                k, static_cast<double>(k) * s.dt, instability_cause(r, energy, s), s.dt, dt_critical), {}});
         if (sampled) sample(r, k);
         if (kinetic) observer.kinetic(kinetic->update(s, breaks_before));
         if (sensors.size() > 0 && s.step % settings.sensor_interval == 0) {
@@ -103,12 +127,12 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
         observer.progress(s.step, platen_strain(s, frame));
         if (observer.stop_requested()) {
             checkpoint();
-            return {LoopEnd::interrupted, {}};
+            return ended({LoopEnd::interrupted, {}, {}});
         }
         if (observer.checkpoint_due(s.step)) checkpoint();
     }
     if (kinetic) observer.kinetic(kinetic->finish()); // watches cut short by the end of the test
-    return {LoopEnd::completed, {}};
+    return ended({LoopEnd::completed, {}, {}});
 }
 
 } // namespace aedem

@@ -35,6 +35,9 @@ struct LoopSettings {
     SensorLayout sensors;                 // none: no sensor rows
     std::int64_t sensor_interval = 10;
     std::optional<ae::KineticSettings> kinetic; // the kinetic-energy magnitude recorder, if asked for
+    // Above 1: the step's thread count is chosen while the run goes, at most
+    // this many (ThreadGovernor); otherwise the OpenMP setting is kept.
+    int adapt_threads = 0;
 };
 
 // What the loop carries across a checkpoint.
@@ -69,6 +72,7 @@ enum class LoopEnd { completed, instability, interrupted };
 struct LoopOutcome {
     LoopEnd end = LoopEnd::completed;
     std::string why; // instability: the cause, with step, time and dt
+    std::string threads; // with adapt_threads: how many steps ran on how many threads
 };
 
 // Runs the test from the scene's current step to its end (or to a stop).
