@@ -7,8 +7,15 @@
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 
+#include "sim/thread_governor.hpp"
+
 #include <benchmark/benchmark.h>
 #include <omp.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 
 namespace {
 
@@ -124,5 +131,36 @@ void granular_frictionless_step(benchmark::State &state) {
 BENCHMARK(granular_frictionless_step)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
 
 } // namespace
+
+// The paper case on a busy machine: a child process spins on a core for the
+// whole benchmark, as another user's job would. Arg: 1 = one thread; 2 = two
+// threads, every step; 0 = two threads under the run's thread governor.
+void paper_step_busy(benchmark::State &state) {
+    const int mode = static_cast<int>(state.range(0));
+    omp_set_num_threads(mode == 1 ? 1 : 2);
+    aedem::Scene s = loaded_paper_specimen();
+    auto k = aedem::fast::make_fast_kernel(s);
+    const pid_t spinner = fork();
+    if (spinner == 0) { // the busy neighbour: spins until killed
+        for (;;) asm volatile("");
+    }
+    aedem::ThreadGovernor governor(2);
+    if (mode == 0) omp_set_num_threads(governor.threads());
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        k->step(s, false);
+        if (mode == 0) {
+            const int before = governor.threads();
+            const int next = governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            if (next != before) omp_set_num_threads(next);
+        }
+    }
+    kill(spinner, SIGKILL);
+    waitpid(spinner, nullptr, 0);
+    report(state, s);
+    if (mode == 0) state.counters["one_thread_share"] = static_cast<double>(governor.steps_with()[1]) /
+                                                        static_cast<double>(std::max<std::int64_t>(1, governor.steps_with()[0] + governor.steps_with()[1]));
+}
+BENCHMARK(paper_step_busy)->Arg(1)->Arg(2)->Arg(0)->Unit(benchmark::kMicrosecond)->MinTime(4.0)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -88,8 +88,9 @@ void phases(benchmark::State &state, bool mixed) {
 }
 void phases_fast(benchmark::State &state) { phases(state, false); }
 void phases_fast_mixed(benchmark::State &state) { phases(state, true); }
+// 3: the tiny scene (27 spheres); 15: the paper's size; 48: 110 592 spheres; 100: 10^6
 BENCHMARK(phases_fast)
-    ->ArgsProduct({{15, 32, 64, 100}, {1, 2}})
+    ->ArgsProduct({{3, 15, 32, 48, 64, 100}, {1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(1.0)
     ->UseRealTime();

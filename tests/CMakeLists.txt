@@ -9,6 +9,7 @@ add_executable(aedem_tests
   test_elastic_cluster.cpp
   test_timestep.cpp
   test_thread_governor.cpp
+  test_record_gather.cpp
   test_generator.cpp
   test_cells.cpp
   test_case_config.cpp

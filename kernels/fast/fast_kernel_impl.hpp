@@ -4,6 +4,7 @@
 #include "core/morton.hpp"
 #include "core/verlet_list.hpp"
 #include "kernels/fast/fast_kernel.hpp"
+#include "kernels/fast/record_gather.hpp"
 #include "kernels/fast/thread_forces.hpp"
 #include "kernels/laws/bond_law.hpp"
 #include "kernels/laws/contact_law.hpp"
@@ -25,12 +26,13 @@ struct PlatenCandidates {
     Vec3d origin_at_build;
 };
 
-// Pairs are processed in blocks: a block's law results stay in L1 (the
-// chunk's scratch) until its scatter, right after the law loop.
-inline constexpr std::size_t pair_block = 128;
+// Pairs are processed in blocks: a block's particle fields and law results
+// stay in L1 (the chunk's scratch) from the gather to the scatter.
+inline constexpr std::size_t pair_block = 64;
 
 // The bond law's results for one block.
 template <class Real> struct alignas(64) BondBlock {
+    SideRecords<pair_block> side_a, side_b; // the fields of particles i and j, field by field
     Real fx[pair_block], fy[pair_block], fz[pair_block];
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
     Real sigma[pair_block], tau[pair_block], energy_before[pair_block], stored[pair_block];
@@ -41,6 +43,7 @@ template <class Real> struct alignas(64) BondBlock {
 // One block of contact candidates: the touching ones compacted with their
 // particles and springs, and the law's results for them.
 template <class Real> struct alignas(64) ContactBlock {
+    SideRecords<pair_block> side_a, side_b;
     std::uint32_t candidate[pair_block], a[pair_block], b[pair_block];
     double sx[pair_block], sy[pair_block], sz[pair_block], reach[pair_block];
     Real fx[pair_block], fy[pair_block], fz[pair_block];

@@ -26,6 +26,10 @@ template <class Real> inline constexpr bool is_mixed = !std::is_same_v<Real, dou
 template <class T> AEDEM_INLINE Vec3<T> vec_of(const double *x, const double *y, const double *z, std::size_t i) {
     return {static_cast<T>(x[i]), static_cast<T>(y[i]), static_cast<T>(z[i])};
 }
+// Fields k, k+1, k+2 of entry q of a block's field arrays.
+template <class T, std::size_t N> AEDEM_INLINE Vec3<T> field3(const double (*f)[N], std::size_t k, std::size_t q) {
+    return {static_cast<T>(f[k][q]), static_cast<T>(f[k + 1][q]), static_cast<T>(f[k + 2][q])};
+}
 // Three consecutive fields of a packed record from offset o.
 template <class T> AEDEM_INLINE Vec3<T> vec_of(const double *rec, std::size_t o) {
     return {static_cast<T>(rec[o]), static_cast<T>(rec[o + 1]), static_cast<T>(rec[o + 2])};
@@ -93,32 +97,34 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
     std::uint8_t *obroken = bbroken_.data(); // by bond: finish_breaks reads it
     // the contact of a bonded pair reaches to its bonded distance when the case measures it from there
     const bool at_rest = !s.bonded_rest.empty();
+    const double(*const xa)[pair_block] = blk.side_a.pos, (*const xc)[pair_block] = blk.side_b.pos;
+    const double(*const ma)[pair_block] = blk.side_a.mot, (*const mc)[pair_block] = blk.side_b.mot;
     for (std::size_t s0 = b0; s0 < b1; s0 += pair_block) {
         const std::size_t s1 = std::min(b1, s0 + pair_block), count = s1 - s0;
+        blk.side_a.fill(pos, mot, bi + s0, count);
+        blk.side_b.fill(pos, mot, bj + s0, count);
 #pragma GCC ivdep
         for (std::size_t b = s0; b < s1; ++b) {
             const std::size_t q = b - s0;
-            const std::size_t a = bi[b], c = bj[b];
-            const std::size_t pa = 4 * a, pc = 4 * c, ma = 8 * a, mc = 8 * c;
-            const double ra = pos[pa + 3], rc = pos[pc + 3];
-            const Vec3<Real> wa = R ? vec_of<Real>(mot, ma + 3) : Vec3<Real>{}, wc = R ? vec_of<Real>(mot, mc + 3) : Vec3<Real>{};
-            const double dx = pos[pc] - pos[pa], dy = pos[pc + 1] - pos[pa + 1], dz = pos[pc + 2] - pos[pa + 2],
+            const double ra = xa[3][q], rc = xc[3][q];
+            const Vec3<Real> wa = R ? field3<Real>(ma, 3, q) : Vec3<Real>{}, wc = R ? field3<Real>(mc, 3, q) : Vec3<Real>{};
+            const double dx = xc[0][q] - xa[0][q], dy = xc[1][q] - xa[1][q], dz = xc[2][q] - xa[2][q],
                          d2 = dx * dx + dy * dy + dz * dz;
             const bool touching = contact_touches(dx, dy, dz, at_rest ? rest[b] : ra + rc);
             const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
                 if constexpr (is_mixed<Real>)
-                    return split_kinematics(dx, dy, dz, d2, vec_of<Real>(mot, ma), vec_of<Real>(mot, mc), wa, wc, ra, rc);
+                    return split_kinematics(dx, dy, dz, d2, field3<Real>(ma, 0, q), field3<Real>(mc, 0, q), wa, wc, ra, rc);
                 else
-                    return pair_kinematics(vec_of<double>(pos, pa), vec_of<double>(pos, pc), vec_of<double>(mot, ma),
-                                           vec_of<double>(mot, mc), wa, wc, ra, rc);
+                    return pair_kinematics(field3<double>(xa, 0, q), field3<double>(xc, 0, q), field3<double>(ma, 0, q),
+                                           field3<double>(mc, 0, q), wa, wc, ra, rc);
             }();
             // the bond's dashpots are the contact's (model.md §4: they act on bonded pairs at all times)
             Real cn = Real(0), cs = Real(0);
             if constexpr (D) {
                 const ContactParams<Real> damp = ContactParams<Real>::pair(
                     m, ra, rc,
-                    effective_mass(static_cast<Real>(mot[ma + 6]), static_cast<Real>(mot[mc + 6]),
-                                   static_cast<Real>(mot[ma + 7]), static_cast<Real>(mot[mc + 7])),
+                    effective_mass(static_cast<Real>(ma[6][q]), static_cast<Real>(mc[6][q]),
+                                   static_cast<Real>(ma[7][q]), static_cast<Real>(mc[7][q])),
                     Real(0));
                 cn = damp.cn;
                 cs = damp.cs;
@@ -224,14 +230,16 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
     Real *oe = blk.energy, *oviscous = blk.viscous, *ofriction = blk.friction;
     std::uint32_t *touching_list = blk.candidate, *ta_list = blk.a, *tb_list = blk.b;
     double *tsx = blk.sx, *tsy = blk.sy, *tsz = blk.sz, *treach = blk.reach;
+    const double(*const xa)[pair_block] = blk.side_a.pos, (*const xb)[pair_block] = blk.side_b.pos;
+    const double(*const ma)[pair_block] = blk.side_a.mot, (*const mb)[pair_block] = blk.side_b.mot;
     for (std::size_t s0 = c0; s0 < c1; s0 += pair_block) {
         const std::size_t s1 = std::min(c1, s0 + pair_block);
         std::size_t touching_count = 0;
         for (std::size_t c = s0; c < s1; ++c) {
             const std::uint32_t a = ci[c], b = cj[c];
-            const double *xa = pos + 4 * static_cast<std::size_t>(a), *xb = pos + 4 * static_cast<std::size_t>(b);
-            const double dx = xb[0] - xa[0], dy = xb[1] - xa[1], dz = xb[2] - xa[2];
-            const double reach = B ? creach[c] : xa[3] + xb[3];
+            const double *qa = pos + 4 * static_cast<std::size_t>(a), *qb = pos + 4 * static_cast<std::size_t>(b);
+            const double dx = qb[0] - qa[0], dy = qb[1] - qa[1], dz = qb[2] - qa[2];
+            const double reach = B ? creach[c] : qa[3] + qb[3];
             const bool touching = contact_touches(dx, dy, dz, reach);
             treach[touching_count] = reach;
             if constexpr (F) {
@@ -243,25 +251,25 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             tb_list[touching_count] = b;
             touching_count += touching ? 1 : 0;
         }
+        blk.side_a.fill(pos, mot, ta_list, touching_count);
+        blk.side_b.fill(pos, mot, tb_list, touching_count);
 #pragma GCC ivdep
         for (std::size_t t = 0; t < touching_count; ++t) {
-            const std::size_t pa = 4 * static_cast<std::size_t>(ta_list[t]), pb = 4 * static_cast<std::size_t>(tb_list[t]);
-            const std::size_t ma = 2 * pa, mb = 2 * pb;
-            const double ra = pos[pa + 3], rb = pos[pb + 3];
-            const Vec3<Real> wa = R ? vec_of<Real>(mot, ma + 3) : Vec3<Real>{}, wb = R ? vec_of<Real>(mot, mb + 3) : Vec3<Real>{};
+            const double ra = xa[3][t], rb = xb[3][t];
+            const Vec3<Real> wa = R ? field3<Real>(ma, 3, t) : Vec3<Real>{}, wb = R ? field3<Real>(mb, 3, t) : Vec3<Real>{};
             // initialised, not assigned: an aggregate assignment blocks vectorisation
             const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
                 if constexpr (is_mixed<Real>) {
-                    const double dx = pos[pb] - pos[pa], dy = pos[pb + 1] - pos[pa + 1], dz = pos[pb + 2] - pos[pa + 2];
-                    return split_kinematics(dx, dy, dz, dx * dx + dy * dy + dz * dz, vec_of<Real>(mot, ma),
-                                            vec_of<Real>(mot, mb), wa, wb, ra, rb, treach[t]);
+                    const double dx = xb[0][t] - xa[0][t], dy = xb[1][t] - xa[1][t], dz = xb[2][t] - xa[2][t];
+                    return split_kinematics(dx, dy, dz, dx * dx + dy * dy + dz * dz, field3<Real>(ma, 0, t),
+                                            field3<Real>(mb, 0, t), wa, wb, ra, rb, treach[t]);
                 } else {
-                    return contact_kinematics(vec_of<double>(pos, pa), vec_of<double>(pos, pb), vec_of<double>(mot, ma),
-                                              vec_of<double>(mot, mb), wa, wb, ra, rb, treach[t]);
+                    return contact_kinematics(field3<double>(xa, 0, t), field3<double>(xb, 0, t), field3<double>(ma, 0, t),
+                                              field3<double>(mb, 0, t), wa, wb, ra, rb, treach[t]);
                 }
             }();
-            const Real m_eff = D ? effective_mass(static_cast<Real>(mot[ma + 6]), static_cast<Real>(mot[mb + 6]),
-                                                  static_cast<Real>(mot[ma + 7]), static_cast<Real>(mot[mb + 7]))
+            const Real m_eff = D ? effective_mass(static_cast<Real>(ma[6][t]), static_cast<Real>(mb[6][t]),
+                                                  static_cast<Real>(ma[7][t]), static_cast<Real>(mb[7][t]))
                                  : Real(0);
             const ContactParams<Real> cpar =
                 ContactParams<Real>::template pair<D>(m, ra, rb, m_eff, static_cast<Real>(m.friction));
@@ -348,17 +356,22 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     // The chunks are fixed when the kernel is made (see FastOptions): the
     // threads running them now may be fewer (or more).
     const int chunks = chunks_;
-    const int threads = std::min(omp_get_max_threads(), chunks);
+    const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0;
+    // A small scene runs on one thread (the same chunks, so the same
+    // results): below a few thousand pairs per thread the barriers cost more
+    // than the second thread saves.
+    const std::size_t pairs = nb + verlet_.pairs().size();
+    const int by_work = static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(pairs / 4096, 1), 4096));
+    const int threads = std::min({omp_get_max_threads(), chunks, by_work});
     forces_.prepare(p.size(), chunks);
     forces_.begin_step();
-    const std::size_t n = p.size(), nb = B ? s.bonds.size() : 0;
     const std::size_t nchunks = static_cast<std::size_t>(chunks);
     if constexpr (B) {
         grow(bbroken_, nb);
         if (bond_blocks_.size() < nchunks) bond_blocks_.resize(nchunks);
     }
     if (contact_blocks_.size() < nchunks) contact_blocks_.resize(nchunks);
-    grow(pos_, 4 * n);
+    grow(pos_, 4 * n + 4); // a spare record: gather_records reads whole lines
     grow(mot_, 8 * n);
     const std::size_t nc = verlet_.pairs().size();
     const std::size_t np = s.platens.size();
