@@ -170,6 +170,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             add_in_order(losses.damage, odamage, 0, count);
         }
         log_breaks(s, s0, s1, blk);
+        f.touch_block(bi + s0, bj + s0, count);
         for (std::size_t b = s0; b < s1; ++b) {
             const std::size_t q = b - s0;
             f.add_pair_force(bi[b], bj[b], ofx[q], ofy[q], ofz[q]);
@@ -235,21 +236,34 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
     for (std::size_t s0 = c0; s0 < c1; s0 += pair_block) {
         const std::size_t s1 = std::min(c1, s0 + pair_block);
         std::size_t touching_count = 0;
+        // the compaction stores only the candidate and its particles (few
+        // live pointers: nothing spills); springs and reach follow for the touching
         for (std::size_t c = s0; c < s1; ++c) {
             const std::uint32_t a = ci[c], b = cj[c];
             const double *qa = pos + 4 * static_cast<std::size_t>(a), *qb = pos + 4 * static_cast<std::size_t>(b);
             const double dx = qb[0] - qa[0], dy = qb[1] - qa[1], dz = qb[2] - qa[2];
-            const double reach = B ? creach[c] : qa[3] + qb[3];
-            const bool touching = contact_touches(dx, dy, dz, reach);
-            treach[touching_count] = reach;
-            if constexpr (F) {
-                if (!touching) fsx[c] = fsy[c] = fsz[c] = 0.0;
-                tsx[touching_count] = fsx[c]; tsy[touching_count] = fsy[c]; tsz[touching_count] = fsz[c];
-            }
+            const bool touching = contact_touches(dx, dy, dz, B ? creach[c] : qa[3] + qb[3]);
             touching_list[touching_count] = static_cast<std::uint32_t>(c);
             ta_list[touching_count] = a;
             tb_list[touching_count] = b;
             touching_count += touching ? 1 : 0;
+        }
+        if constexpr (F) { // the springs of the pairs apart are cleared
+            std::size_t next = 0;
+            for (std::size_t c = s0; c < s1; ++c) {
+                if (next < touching_count && touching_list[next] == c) {
+                    ++next;
+                    continue;
+                }
+                fsx[c] = fsy[c] = fsz[c] = 0.0;
+            }
+        }
+        for (std::size_t t = 0; t < touching_count; ++t) {
+            const std::size_t c = touching_list[t];
+            treach[t] = B ? creach[c] : pos[4 * static_cast<std::size_t>(ta_list[t]) + 3] + pos[4 * static_cast<std::size_t>(tb_list[t]) + 3];
+            if constexpr (F) {
+                tsx[t] = fsx[c]; tsy[t] = fsy[c]; tsz[t] = fsz[c];
+            }
         }
         blk.side_a.fill(pos, mot, ta_list, touching_count);
         blk.side_b.fill(pos, mot, tb_list, touching_count);
@@ -297,6 +311,7 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             add_in_order(losses.viscous, oviscous, 0, touching_count);
             add_in_order(losses.friction, ofriction, 0, touching_count);
         }
+        f.touch_block(ta_list, tb_list, touching_count);
         for (std::size_t t = 0; t < touching_count; ++t) {
             if constexpr (F) {
                 const std::size_t c = touching_list[t];

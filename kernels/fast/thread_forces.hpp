@@ -10,6 +10,7 @@
 #include "core/particles.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 namespace aedem::fast {
@@ -34,14 +35,24 @@ template <std::size_t W> class ThreadForces {
         double *acc;  // W doubles per particle
         Range *range; // of this buffer
 
-        // A pair's force on b (on a its negative).
+        // Marks the particles of a block of n pairs (indices ia, ib) as written:
+        // once per block, not per pair (the scatter then does no range work).
+        void touch_block(const std::uint32_t *ia, const std::uint32_t *ib, std::size_t n) {
+            std::uint32_t lo = 0xffffffffu, hi = 0;
+            for (std::size_t q = 0; q < n; ++q) {
+                const std::uint32_t a = ia[q], b = ib[q];
+                lo = std::min(lo, std::min(a, b));
+                hi = std::max(hi, std::max(a, b));
+            }
+            if (n > 0) range->touch(lo, hi);
+        }
+        // A pair's force on b (on a its negative); its particles marked by touch_block.
         template <class Real> void add_pair_force(std::size_t a, std::size_t b, Real f_x, Real f_y, Real f_z) {
-            range->touch(a, b);
             double *ra = acc + W * a, *rb = acc + W * b;
             rb[0] += f_x; rb[1] += f_y; rb[2] += f_z;
             ra[0] -= f_x; ra[1] -= f_y; ra[2] -= f_z;
         }
-        // Its torques on a and on b (after add_pair_force: the range is touched).
+        // Its torques on a and on b.
         template <class Real>
         void add_pair_torques(std::size_t a, std::size_t b, Real ta_x, Real ta_y, Real ta_z, Real tb_x, Real tb_y,
                               Real tb_z) {
