@@ -97,7 +97,9 @@ void check_against_reference(const fast::Features &features, const fast::FastOpt
     Scene ref = loaded_pack(), opt = loaded_pack();
     reference::ReferenceKernel rk;
     omp_set_num_threads(threads);
-    std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, features, options);
+    fast::FastOptions threaded = options;
+    threaded.pairs_per_thread = 0; // a small pack on every thread asked for
+    std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, features, threaded);
     double e_ref = 0.0, e_opt = 0.0;
     std::array<double, 3> loss_ref{}, loss_opt{}; // viscous, friction, damage
     const auto add_losses = [](std::array<double, 3> &l, const Scene &s) {
@@ -253,6 +255,7 @@ TEST_CASE("fast kernel, deterministic mode: = reference, and 1, 2 and 3 threads 
     fast::FastOptions options;
     options.deterministic = true;
     options.chunks = 8;
+    options.pairs_per_thread = 0;
     check_against_reference({true, true, true, true}, options, 2, 200);
     std::vector<Snapshot> runs;
     for (int threads : {1, 2, 3}) {
@@ -265,6 +268,29 @@ TEST_CASE("fast kernel, deterministic mode: = reference, and 1, 2 and 3 threads 
     omp_set_num_threads(1);
     CHECK(worst_difference(runs[0], runs[1]) == 0.0);
     CHECK(worst_difference(runs[0], runs[2]) == 0.0);
+}
+
+TEST_CASE("fast kernel: a run whose thread count changes between steps is bitwise the run on fixed threads") {
+    // The thread governor lowers and raises the count while a run goes; the
+    // chunks are fixed when the kernel is made, so nothing may change. With
+    // a small pack also on one thread by size (the default rule).
+    for (std::size_t per : {std::size_t{0}, std::size_t{4096}}) {
+        fast::FastOptions o;
+        o.pairs_per_thread = per;
+        omp_set_num_threads(2);
+        Scene fixed = loaded_pack(), varied = loaded_pack();
+        std::unique_ptr<Kernel> kf = fast::make_fast_kernel(fixed, fast::Features{true, true, true, true}, o);
+        std::unique_ptr<Kernel> kv = fast::make_fast_kernel(varied, fast::Features{true, true, true, true}, o);
+        for (int n = 0; n < 300; ++n) {
+            omp_set_num_threads(2);
+            kf->step(fixed, n % 50 == 0);
+            omp_set_num_threads(n % 7 < 3 ? 1 : 2);
+            kv->step(varied, n % 50 == 0);
+        }
+        omp_set_num_threads(1);
+        CHECK(worst_difference(snapshot(fixed), snapshot(varied)) == 0.0);
+        CHECK(fixed.breaks.size() == varied.breaks.size());
+    }
 }
 
 namespace {
@@ -382,6 +408,7 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
             fast::FastOptions o;
             o.mixed_precision = mixed;
             o.energy_budget = true;
+            o.pairs_per_thread = 0;
             omp_set_num_threads(2);
             std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, f, o);
             reference::ReferenceKernel rk;

@@ -45,6 +45,11 @@ struct FastOptions {
     // formed from double positions, and each step's change of a spring or
     // moment is added in double. Platens and integration stay double.
     bool mixed_precision = false;
+    // A step uses one thread per this many pairs (bonds + contact candidates),
+    // at least one, at most the OpenMP setting: in a small scene the barriers
+    // cost more than another thread saves. The chunks stay as they are, so the
+    // results do not change. 0: every thread always (tests of the threading).
+    std::size_t pairs_per_thread = 4096;
 };
 
 // What a scene needs (a frictionless, unbonded, non-spinning scene needs neither

@@ -375,8 +375,8 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     // A small scene runs on one thread (the same chunks, so the same
     // results): below a few thousand pairs per thread the barriers cost more
     // than the second thread saves.
-    const std::size_t pairs = nb + verlet_.pairs().size();
-    const int by_work = static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(pairs / 4096, 1), 4096));
+    const std::size_t pairs = nb + verlet_.pairs().size(), per = options_.pairs_per_thread;
+    const int by_work = per == 0 ? chunks : static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(pairs / per, 1), 4096));
     const int threads = std::min({omp_get_max_threads(), chunks, by_work});
     forces_.prepare(p.size(), chunks);
     forces_.begin_step();

@@ -100,7 +100,12 @@ def test_layout(binary, tmp):
     code, out, err = run(binary, "run", SMALL, "--out", tmp, "--threads", "2", "--set", "loading.final_strain=0.004",
                          "--set", "bonds.tensile_strength_mean=20e6")
     check(code == 0, f"run failed: {err}")
+    # the thread governor's account: the log's line and the same text in the file, shares adding up to 100 %
+    used = re.search(r"^threads +(2 threads (\d+) %, 1 thread (\d+) % of the steps; \d+ switch(es)?)$", out, re.M)
+    check(used is not None, f"no thread account in the log:\n{out}")
+    check(abs(int(used.group(2)) + int(used.group(3)) - 100) <= 1, used.group(1))
     with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        check(f["parameters/threads_used_0"][()].decode() == used.group(1), "threads_used_0 differs from the log")
         for path, u in DOCUMENTED.items():
             check(path in f, f"missing {path}")
             check(unit(f[path]) == u, f"{path}: unit {unit(f[path])}, expected {u}")
