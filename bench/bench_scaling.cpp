@@ -9,7 +9,7 @@
 // bond_law_l1: the bond loop's arithmetic alone (kinematics + bond law + the
 // force results) over 128 bonds whose data sit in L1, so memory plays no part:
 // the bound a bond loop on this CPU cannot beat. The README quotes our full
-// step's ns per bond against it.
+// step's ns per bond against it. contact_law_l1: the same for the contact law.
 #include "lattice_specimen.hpp"
 #include "core/bond_factory.hpp"
 #include "core/random.hpp"
@@ -17,6 +17,7 @@
 #include "app/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/laws/bond_law.hpp"
+#include "kernels/laws/contact_law.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 
 #include <benchmark/benchmark.h>
@@ -146,6 +147,57 @@ template <class Real> void bond_law_l1(benchmark::State &state) {
 }
 BENCHMARK(bond_law_l1<double>)->MinTime(1.0);
 BENCHMARK(bond_law_l1<float>)->MinTime(1.0);
+
+// The same for the contact law (kinematics with levers, friction, dashpots)
+// over 128 touching pairs in L1.
+template <class Real> void contact_law_l1(benchmark::State &state) {
+    const Scene &paper = paper_material();
+    const MaterialParams m = paper.material;
+    const double dt = paper.dt;
+    constexpr std::size_t nc = 128;
+    Random rng(6);
+    struct Soa {
+        double bx[nc], by[nc], bz[nc], vx[nc], vy[nc], vz[nc], wx[nc], wy[nc], wz[nc], sx[nc], sy[nc], sz[nc];
+        double ofx[nc], ofy[nc], ofz[nc], oe[nc];
+    };
+    auto d = std::make_unique<Soa>();
+    for (std::size_t c = 0; c < nc; ++c) {
+        d->bx[c] = 7e-3 * (1.0 - 1e-4 * rng.uniform(0, 1));
+        d->by[c] = 1e-5 * rng.uniform(-1, 1);
+        d->bz[c] = 1e-5 * rng.uniform(-1, 1);
+        d->vx[c] = 1e-3 * rng.uniform(-1, 1); d->vy[c] = 1e-3 * rng.uniform(-1, 1); d->vz[c] = 1e-3 * rng.uniform(-1, 1);
+        d->wx[c] = rng.uniform(-1, 1); d->wy[c] = rng.uniform(-1, 1); d->wz[c] = rng.uniform(-1, 1);
+        d->sx[c] = 0.0; d->sy[c] = 1e-2 * rng.uniform(-1, 1); d->sz[c] = 1e-2 * rng.uniform(-1, 1);
+    }
+    const double r = 3.5e-3, mass = 2650.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    Soa *p = d.get();
+    for (auto _ : state) {
+#pragma GCC ivdep
+        for (std::size_t c = 0; c < nc; ++c) {
+            const double dx = p->bx[c], dy = p->by[c], dz = p->bz[c];
+            const Vec3<Real> vb{Real(p->vx[c]), Real(p->vy[c]), Real(p->vz[c])}, wb{Real(p->wx[c]), Real(p->wy[c]), Real(p->wz[c])};
+            const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (std::is_same_v<Real, double>)
+                    return contact_kinematics(Vec3d{}, Vec3d{dx, dy, dz}, Vec3d{}, vb, Vec3d{}, wb, r, r, 2 * r);
+                else
+                    return split_kinematics(dx, dy, dz, dx * dx + dy * dy + dz * dz, Vec3<Real>{}, vb, Vec3<Real>{}, wb, r, r,
+                                            2 * r);
+            }();
+            const ContactParams<Real> cp =
+                ContactParams<Real>::pair(m, r, r, effective_mass(Real(1 / mass), Real(1 / mass), Real(mass), Real(mass)),
+                                          static_cast<Real>(m.friction));
+            const ContactResult<Real, double> res = contact_law(k, cp, Vec3d{p->sx[c], p->sy[c], p->sz[c]}, Real(dt));
+            p->ofx[c] = res.force_on_b.x; p->ofy[c] = res.force_on_b.y; p->ofz[c] = res.force_on_b.z;
+            p->oe[c] = res.shear_spring.x + res.shear_spring.y + res.shear_spring.z + (k.lever_b.x * res.force_on_b.y);
+        }
+        benchmark::DoNotOptimize(p->ofx[0]);
+        benchmark::ClobberMemory();
+    }
+    state.counters["ns_per_contact"] = benchmark::Counter(static_cast<double>(nc) * static_cast<double>(state.iterations()),
+                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(contact_law_l1<double>)->MinTime(1.0);
+BENCHMARK(contact_law_l1<float>)->MinTime(1.0);
 
 } // namespace
 

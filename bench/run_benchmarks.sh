@@ -6,6 +6,6 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 mkdir -p bench/results
 for b in bench_kernels bench_cells bench_scaling bench_phases; do
-    "$build/bench/$b" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+    "$build/bench/$b" --benchmark_repetitions=${AEDEM_BENCH_REPETITIONS:-5} --benchmark_report_aggregates_only=true \
         --benchmark_out="bench/results/$b.json" --benchmark_out_format=json
 done
