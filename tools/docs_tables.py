@@ -6,6 +6,8 @@ Usage: docs_tables.py [--check]
 - README.md's paper table from cases/results/ji2013_ensemble/ensemble.json (tools/ensemble.py: the paper case
   over seeds), with the targets each figure is held to;
 - README.md's speed table from bench/results/bench_kernels.json (Google Benchmark medians);
+- docs/performance.md's tables: part by part (bench/results/bench_phases.json), against the floor (with
+  bench_bound.json), scaling (bench_scaling.json) and the whole paper run (paper_run.json, bench/paper_run.sh);
 - docs/calibration.md's tables: the readings (cases/results/ji2013_readings/summary.md), the calibration
   trail (cases/results/ji2013_calibration/calibration.md and trail.csv) and the ensemble
   (cases/results/ji2013_ensemble/ensemble.md), the dashpot fix's one-seed comparison
@@ -119,6 +121,111 @@ def speed_table(bench):
             rows.append((label, t, us(f"{name}/{t}/min_time:2.000/real_time")))
     out = ["| paper specimen, one step | threads | us per step (median) | vs reference |", "| --- | --- | --- | --- |"]
     out += [f"| {a} | {t} | {v:.0f} | {ref / v:.1f} x |" for a, t, v in rows]
+    one = us("paper_step_busy/1/min_time:4.000/real_time")
+    for label, arg, threads in (("beside a busy process: fast, double", 1, "1"),
+                                ("beside a busy process: fast, double, every step", 2, "2"),
+                                ("beside a busy process: fast, double, thread governor", 0, "2 at most")):
+        v = us(f"paper_step_busy/{arg}/min_time:4.000/real_time")
+        out.append(f"| {label} | {threads} | {v:.0f} | {one / v:.2f} x the 1-thread run |")
+    return "\n".join(out)
+
+
+def medians(bench):
+    return {b["run_name"]: b for b in bench["benchmarks"] if b.get("aggregate_name") == "median"}
+
+
+def phase_table(phases):
+    """docs/performance.md: the parts of a step at each size, 1 and 2 threads (bench_phases.json)."""
+    med = medians(phases)
+    out = ["| spheres | bonds | threads | precision | total | pack | bonds | contacts | platens | integrate | wait | other | rebuild check | topology | ns per bond | ns per contact |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for n in (3, 15, 32, 48, 64, 100):
+        for name, label in (("phases_fast", "double"), ("phases_fast_mixed", "mixed")):
+            for t in (1, 2):
+                b = med.get(f"{name}/{n}/{t}/min_time:1.000/real_time")
+                if not b:
+                    continue
+                c = lambda k: b[k]
+                out.append(f"| {c('particles'):,.0f} | {c('bonds'):,.0f} | {t} | {label} | {c('us_total'):,.1f} | {c('us_zero'):,.1f} | "
+                           f"{c('us_bonds'):,.1f} | {c('us_contacts'):,.1f} | {c('us_platens'):,.1f} | {c('us_integrate'):,.1f} | "
+                           f"{c('us_wait'):,.1f} | {c('us_other'):,.1f} | {c('us_rebuild'):,.1f} | {c('us_topology'):,.1f} | "
+                           f"{c('ns_per_bond'):.1f} | {c('ns_per_contact'):.1f} |".replace(",", " "))
+    return "\n".join(out)
+
+
+def scaling_table(scaling):
+    """docs/performance.md: whole steps from the paper's size to 10^6 spheres (bench_scaling.json)."""
+    med = medians(scaling)
+    def ms(name):
+        b = med.get(name)
+        if not b:
+            return None, None
+        scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0}[b["time_unit"]]
+        return b["real_time"] * scale, b
+    out = ["| spheres | bonds | fast, 1 thread (ms/step) | fast, 2 threads | 2 vs 1 | reference, 1 thread | fast (2 threads) vs reference | ns per bond-step (2 threads) |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for n in (15, 32, 64, 100):
+        one, b = ms(f"lattice_step_fast/{n}/1/min_time:1.000/real_time")
+        two, _ = ms(f"lattice_step_fast/{n}/2/min_time:1.000/real_time")
+        ref, _ = ms(f"lattice_step_reference/{n}/min_time:1.000/real_time")
+        if one is None or two is None:
+            continue
+        refs = f"{ref:.3g}" if ref else "(not run)"
+        vs = f"{ref / two:.1f} x" if ref else ""
+        out.append(f"| {b['particles']:,.0f} | {b['bonds']:,.0f} | {one:.3g} | {two:.3g} | {one / two:.2f} x | {refs} | {vs} | "
+                   f"{1e6 * two / b['bonds']:.0f} |".replace(",", " "))
+    return "\n".join(out)
+
+
+def paper_run_table(run):
+    """docs/performance.md: the whole paper run, timed by itself (bench/paper_run.sh)."""
+    out = ["| precision | threads (at most) | wall time (s) | us per step | steps | threads used |", "| --- | --- | --- | --- | --- | --- |"]
+    for r in run["runs"]:
+        out.append(f"| {r['precision']} | {r['threads']} | {r['wall_seconds']:.0f} | {r['us_per_step']:.0f} | {r['steps']} | {r['threads_used']} |")
+    out.append("")
+    out.append(f"Measured {run['date'][:10]} with {run['version']}.")
+    return "\n".join(out)
+
+
+def wait_table():
+    """docs/performance.md: libgomp's wait policy, quiet and busy (bench/wait_policy.sh)."""
+    rows = []
+    for name, label in (("default", "default (spin, then sleep)"), ("passive", "OMP_WAIT_POLICY=passive"),
+                        ("spincount", "GOMP_SPINCOUNT=10000")):
+        with open(os.path.join(ROOT, f"bench/results/wait_policy_{name}.json")) as f:
+            med = medians(json.load(f))
+        v = lambda n: med[n]["real_time"]
+        rows.append(f"| {label} | {v('paper_step_fast/1/min_time:2.000/real_time'):.0f} | {v('paper_step_fast/2/min_time:2.000/real_time'):.0f} | "
+                    f"{v('paper_step_busy/1/min_time:4.000/real_time'):.0f} | {v('paper_step_busy/2/min_time:4.000/real_time'):.0f} | "
+                    f"{v('paper_step_busy/0/min_time:4.000/real_time'):.0f} |")
+    head = ["| wait policy | quiet, 1 thread | quiet, 2 threads | busy, 1 thread | busy, 2 threads every step | busy, governor (2 at most) |",
+            "| --- | --- | --- | --- | --- | --- |"]
+    return "\n".join(head + rows)
+
+
+def floor_table(phases, bound):
+    """docs/performance.md: the paper-size step part by part against its floor (one thread)."""
+    med, lim = medians(phases), medians(bound)
+    out = ["| part (3 375 spheres, 1 thread) | precision | us per step | floor (us) | x floor | the floor |",
+           "| --- | --- | --- | --- | --- | --- |"]
+    for name, real, label in (("phases_fast", "double", "double"), ("phases_fast_mixed", "float", "mixed")):
+        b = med[f"{name}/15/1/min_time:1.000/real_time"]
+        bond_ns = lim[f"bond_law_l1<{real}>/min_time:1.000"]["ns_per_bond"] * 1e9
+        contact_ns = lim[f"contact_law_l1<{real}>/min_time:1.000"]["ns_per_contact"] * 1e9
+        bonds_floor = bond_ns * b["bonds"] * 1e-3
+        contacts_floor = contact_ns * b["contacts"] * 1e-3
+        rest = b["us_total"] - b["us_bonds"] - b["us_contacts"]
+        rows = [("bond loop", b["us_bonds"], bonds_floor,
+                 f"bond law alone in L1, {bond_ns:.1f} ns per bond x {b['bonds']:.0f} bonds"),
+                ("contact loop", b["us_contacts"], contacts_floor,
+                 f"contact law alone in L1, {contact_ns:.1f} ns per touching pair x {b['contacts']:.0f}"),
+                ("the rest (pack, integrate, rebuild check, topology, platens)", rest, None,
+                 "no arithmetic floor measured: streams over the particles"),
+                ("whole step", b["us_total"], None, "")]
+        for part, v, f, why in rows:
+            fs = f"{f:.0f}" if f else ""
+            xs = f"{v / f:.1f} x" if f else ""
+            out.append(f"| {part} | {label} | {v:.0f} | {fs} | {xs} | {why} |")
     return "\n".join(out)
 
 
@@ -137,13 +244,25 @@ def main():
         ensemble = json.load(f)
     with open(os.path.join(ROOT, "bench/results/bench_kernels.json")) as f:
         bench = json.load(f)
+    with open(os.path.join(ROOT, "bench/results/bench_phases.json")) as f:
+        phases = json.load(f)
+    with open(os.path.join(ROOT, "bench/results/bench_bound.json")) as f:
+        bound = json.load(f)
+    with open(os.path.join(ROOT, "bench/results/bench_scaling.json")) as f:
+        scaling = json.load(f)
+    with open(os.path.join(ROOT, "bench/results/paper_run.json")) as f:
+        paper_run = json.load(f)
     files = {
-        "README.md": [("paper-table", paper_table(ensemble)), ("speed-table", speed_table(bench))],
+        "README.md": [("paper-table", paper_table(ensemble)), ("speed-table", speed_table(bench)),
+                      ("paper-run-line", paper_run_table(paper_run))],
         "docs/calibration.md": [("readings-table", markdown_table("cases/results/ji2013_readings/summary.md")),
                                 ("calibration-trail", calibration_trail()),
                                 ("ensemble-table", markdown_table("cases/results/ji2013_ensemble/ensemble.md")),
                                 ("dashpot-fix-table", markdown_table("cases/results/ji2013_dashpot_fix/summary.md")),
                                 ("damping-table", markdown_table("cases/results/ji2013_local_damping/summary.md"))],
+        "docs/performance.md": [("phase-table", phase_table(phases)), ("floor-table", floor_table(phases, bound)),
+                                ("scaling-table", scaling_table(scaling)), ("paper-run-table", paper_run_table(paper_run)),
+                                ("wait-table", wait_table())],
     }
     differ = []
     for name, tables in files.items():
@@ -161,7 +280,7 @@ def main():
         if differ:
             print(f"{', '.join(differ)}: tables differ from the committed results: run /usr/bin/python3 tools/docs_tables.py")
             return 1
-        print("README.md and docs/calibration.md tables match the committed results")
+        print("README.md, docs/calibration.md and docs/performance.md tables match the committed results")
     return 0
 
 
