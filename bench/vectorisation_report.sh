@@ -22,15 +22,14 @@ done
 wait
 {
     echo "# g++ -fopt-info-vec-optimized on kernels/fast/fast_kernel_{double,mixed}.cpp ($(g++ --version | head -1))"
-    echo "# count, file:line:column of the loop, width; loops that matter: the bond law loop and the contact law loop"
+    echo "# count, file:line:column of the loop, width; loops that matter: the bond law loop and the contact law loop (listed below)"
     for v in double mixed; do
         echo "## $v"
         grep "fast_kernel_members.hpp" "$tmp/$v.txt" | grep -v "basic block" | sed 's/^.*kernels\///; s/: optimized: / /' |
             sort | uniq -c | sort -k2 -t: -n
-        for pattern in "for (std::size_t b = b0; b < b1; ++b) {" "for (std::size_t t = c0; t < touching_count; ++t) {"; do
-            line=$(grep -nF "$pattern" kernels/fast/fast_kernel_members.hpp | head -1 | cut -d: -f1)
-            echo "line $line: $pattern"
-        done
+        # the law loops: the loop after each `#pragma GCC ivdep`
+        grep -n -A1 "#pragma GCC ivdep" kernels/fast/fast_kernel_members.hpp | grep -E "^[0-9]+-" |
+            sed -E 's/^([0-9]+)- */law loop at line \1: /'
     done
 } > "$out"
 echo "wrote $out"
