@@ -240,18 +240,12 @@ def replace_tables(text, tables):
 
 def main():
     check = "--check" in sys.argv[1:]
-    with open(os.path.join(ROOT, "cases/results/ji2013_ensemble/ensemble.json")) as f:
-        ensemble = json.load(f)
-    with open(os.path.join(ROOT, "bench/results/bench_kernels.json")) as f:
-        bench = json.load(f)
-    with open(os.path.join(ROOT, "bench/results/bench_phases.json")) as f:
-        phases = json.load(f)
-    with open(os.path.join(ROOT, "bench/results/bench_bound.json")) as f:
-        bound = json.load(f)
-    with open(os.path.join(ROOT, "bench/results/bench_scaling.json")) as f:
-        scaling = json.load(f)
-    with open(os.path.join(ROOT, "bench/results/paper_run.json")) as f:
-        paper_run = json.load(f)
+    def load(path):
+        with open(os.path.join(ROOT, path)) as f:
+            return json.load(f)
+    ensemble = load("cases/results/ji2013_ensemble/ensemble.json")
+    bench, phases, bound, scaling, paper_run = (load(f"bench/results/{name}.json") for name in (
+        "bench_kernels", "bench_phases", "bench_bound", "bench_scaling", "paper_run"))
     files = {
         "README.md": [("paper-table", paper_table(ensemble)), ("speed-table", speed_table(bench)),
                       ("paper-run-line", paper_run_table(paper_run))],
