@@ -1,10 +1,12 @@
 #pragma once
 // The optimised kernel: Verlet list with a skin, Morton reordering at each
-// rebuild, SoA loops over bonds, contact candidates and platen candidates that
-// the compiler vectorises, one OpenMP parallel region per step, per-thread
-// force buffers reduced inside the integrator loop (no write races by
-// construction), lock-free break logging from inside the region and topology
-// changes after it. The per-pair laws are the reference kernel's.
+// rebuild, bonds and contact candidates in blocks of 64 pairs (the particle
+// records transposed into field arrays, the law loop vectorised, the results
+// scattered while they are in L1), one OpenMP parallel region per step,
+// per-chunk force buffers reduced inside the integrator loop (no write races
+// by construction, sums independent of the thread count), lock-free break
+// logging from inside the region and topology changes after it. The per-pair
+// laws are the reference kernel's.
 //
 // The step is specialised at compile time on the pair arithmetic's precision
 // (double, or mixed: see FastOptions) and on what the scene has (bonds,
