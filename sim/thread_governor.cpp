@@ -36,6 +36,7 @@ int ThreadGovernor::record(double seconds) {
         return current_;
     }
     window_time_ += seconds;
+    trials_time_ += seconds;
     ++window_count_;
     if (window_time_ < settings_.window_seconds || window_count_ < settings_.window_steps) return current_;
     trial_seconds_per_step_[trying_] = window_time_ / window_count_;
@@ -55,6 +56,9 @@ void ThreadGovernor::end_trials() {
     } else {
         period_ = std::min(2.0 * period_, settings_.max_period);
     }
+    // trials of slow steps take long: keep them a small share of the run
+    period_ = std::max(period_, trials_time_ / settings_.trial_share);
+    trials_time_ = 0.0;
     chosen_ = best;
     in_trials_ = false;
     since_trials_ = 0.0;

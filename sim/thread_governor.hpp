@@ -19,9 +19,10 @@ class ThreadGovernor {
   public:
     struct Settings {
         double window_seconds = 0.05; // time per trial of one thread count
-        int window_steps = 16;        // and at least this many steps
+        int window_steps = 4;         // and at least this many steps
         double first_period = 2.0;    // seconds between trials; doubled each time the choice holds
         double max_period = 32.0;
+        double trial_share = 0.05;    // and at least 1 / this times the last trials' time (slow steps)
         double margin = 0.05;         // switch only to a count at least this much faster
     };
     explicit ThreadGovernor(int max_threads) : ThreadGovernor(max_threads, Settings{}) {}
@@ -56,6 +57,7 @@ class ThreadGovernor {
     double window_time_ = 0.0;
     int window_count_ = 0;
     double since_trials_ = 0.0; // seconds stepped since the last trials
+    double trials_time_ = 0.0;  // seconds the current round of trials has taken
     double period_ = 0.0;
 };
 

@@ -59,6 +59,20 @@ TEST_CASE("thread governor: a quiet machine keeps every thread; a busy one drops
     }
 }
 
+TEST_CASE("thread governor: with slow steps (a large scene) the trials stay a small share of the run") {
+    ThreadGovernor g(2); // the run's settings
+    // 0.2 s per step on 2 threads, 3 x that on 1: each trial of 1 thread costs 4 steps of 0.6 s
+    double spent_on_one = 0.0, total = 0.0;
+    for (int n = 0; n < 3000; ++n) {
+        const double dt = g.threads() == 2 ? 0.2 : 0.6;
+        total += dt;
+        if (g.threads() == 1) spent_on_one += dt;
+        g.record(dt);
+    }
+    CHECK(g.threads() == 2);
+    CHECK(spent_on_one < 0.05 * total);
+}
+
 TEST_CASE("thread governor: a count within the margin does not take over") {
     ThreadGovernor g(2, quick());
     drive(g, [](int t) { return t == 2 ? 1.0e-3 : 0.97e-3; }, 10.0); // 3 % faster: below the 5 % margin
