@@ -7,7 +7,8 @@ Usage: docs_tables.py [--check]
   over seeds), with the targets each figure is held to;
 - README.md's speed table from bench/results/bench_kernels.json (Google Benchmark medians);
 - docs/performance.md's tables: part by part (bench/results/bench_phases.json), against the floor (with
-  bench_bound.json), scaling (bench_scaling.json) and the whole paper run (paper_run.json, bench/paper_run.sh);
+  bench_bound.json), scaling (bench_scaling.json), the whole paper run (paper_run.json, bench/paper_run.sh), the
+  wait policies (wait_policy_*.json) and LAMMPS on the same specimen (peers_lammps.json, bench/peers/lammps_paper.py);
 - docs/calibration.md's tables: the readings (cases/results/ji2013_readings/summary.md), the calibration
   trail (cases/results/ji2013_calibration/calibration.md and trail.csv) and the ensemble
   (cases/results/ji2013_ensemble/ensemble.md), the dashpot fix's one-seed comparison
@@ -203,6 +204,20 @@ def wait_table():
     return "\n".join(head + rows)
 
 
+def peers_table(peers):
+    """docs/performance.md: LAMMPS' simpler model and aedem on the paper specimen (bench/peers/lammps_paper.py)."""
+    l = peers["lammps_harmonic_gran_hooke_1_rank_at_rest"]
+    a = peers["aedem_full_model_1_thread_at_rest_whole_run_loop"]
+    k = peers["aedem_full_model_1_thread_loaded_kernel_only"]
+    out = ["| code, model, state | us per step | LAMMPS / aedem |", "| --- | --- | --- |",
+           f"| {l['version']}: harmonic bonds + gran/hooke, 1 rank, specimen at rest | {l['us_per_step']:.0f} | |",
+           f"| aedem, full model, 1 thread, the paper run's first {a['steps']} steps (AE recorders on) | {a['us_per_step']:.0f} | "
+           f"{peers['lammps_over_aedem_at_rest']:.2f} |",
+           f"| aedem kernel alone, loaded specimen, double | {k['double_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_double']:.2f} |",
+           f"| aedem kernel alone, loaded specimen, mixed | {k['mixed_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_mixed']:.2f} |"]
+    return "\n".join(out) + f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds."
+
+
 def floor_table(phases, bound):
     """docs/performance.md: the paper-size step part by part against its floor (one thread)."""
     med, lim = medians(phases), medians(bound)
@@ -256,7 +271,7 @@ def main():
                                 ("damping-table", markdown_table("cases/results/ji2013_local_damping/summary.md"))],
         "docs/performance.md": [("phase-table", phase_table(phases)), ("floor-table", floor_table(phases, bound)),
                                 ("scaling-table", scaling_table(scaling)), ("paper-run-table", paper_run_table(paper_run)),
-                                ("wait-table", wait_table())],
+                                ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json")))],
     }
     differ = []
     for name, tables in files.items():

@@ -1,0 +1,148 @@
+#!/usr/bin/python3
+"""aedem against LAMMPS on the paper specimen, one after the other in one run.
+
+LAMMPS (Debian's `lammps`, installed on demand: `apt-get install lammps`) runs the simpler model on the same spheres and
+bonds: harmonic bonds (central springs, no moments, no breakage test) and gran/hooke contacts with friction, the
+paper's time step, one MPI rank, one thread. aedem runs its full model on the same specimen (bench_kernels'
+paper_step_fast and paper_step_fast_mixed, 1 thread). Both take the specimen from one short aedem run's results.h5
+(initial positions, radii, bonds), so the packing and the bond list are the same. LAMMPS steps the specimen at rest;
+aedem is timed twice: its kernel on the loaded specimen (bench_kernels, the kernel alone) and the first 5000 steps of
+the paper run from the specimen at rest (the whole run loop with the AE recorders on). Above 1 in the ratios, aedem is
+faster.
+
+Usage: bench/peers/lammps_paper.py [build dir]. Writes bench/results/peers_lammps.json.
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+STEPS = 5000
+DT = 7.5e-8
+DENSITY = 2500.0
+KN = 3.3e8  # N/m, the order of the paper's contact stiffness; the cost does not depend on it
+BOND_K = 0.5 * KN  # LAMMPS' harmonic energy K (r - r0)^2: a spring of 2 K = KN
+
+
+def specimen(build, tmp):
+    out = os.path.join(tmp, "spec")
+    subprocess.run([os.path.join(build, "aedem"), "run", "cases/ji2013_uniaxial.toml", "--out", out,
+                    "--set", "loading.final_strain=0.00001", "--set", "output.figures=false", "--threads", "1"],
+                   cwd=ROOT, check=True, capture_output=True)
+    with h5py.File(os.path.join(out, "results.h5"), "r") as f:
+        x = f["particles/specimen/initial_position"][()]
+        r = f["particles/specimen/radius"][()]
+        ids = f["particles/specimen/id"][()]
+        bonds = f["connectivity/bonds"][()]
+        rest = f["bonds/rest_distance"][()]
+    return x, r, ids, bonds, rest
+
+
+def write_data(path, x, r, ids, bonds, rest):
+    lo, hi = x.min(axis=0) - 0.02, x.max(axis=0) + 0.02
+    index = {int(i): k + 1 for k, i in enumerate(ids)}
+    with open(path, "w") as f:
+        f.write("aedem paper specimen\n\n")
+        # one bond type per bond: each its own rest length, so the specimen starts at rest as in aedem
+        f.write(f"{len(x)} atoms\n1 atom types\n{len(bonds)} bonds\n{len(bonds)} bond types\n\n")
+        for d, (a, b) in enumerate(zip(lo, hi)):
+            f.write(f"{a:.9g} {b:.9g} {'xyz'[d]}lo {'xyz'[d]}hi\n")
+        f.write("\nAtoms # hybrid sphere bond\n\n")
+        for k in range(len(x)):
+            f.write(f"{k + 1} 1 {x[k, 0]:.12g} {x[k, 1]:.12g} {x[k, 2]:.12g} {2 * r[k]:.12g} {DENSITY} 1\n")
+        f.write("\nBond Coeffs # harmonic\n\n")
+        for k in range(len(bonds)):
+            f.write(f"{k + 1} {BOND_K:.6g} {rest[k]:.12g}\n")
+        f.write("\nBonds\n\n")
+        for k, (a, b) in enumerate(bonds):
+            f.write(f"{k + 1} {k + 1} {index[int(a)]} {index[int(b)]}\n")
+
+
+def run_lammps(tmp, rest):
+    kn = KN
+    script = f"""units si
+atom_style hybrid sphere bond
+boundary f f f
+newton off
+comm_modify vel yes
+bond_style harmonic
+read_data {tmp}/paper.data
+pair_style gran/hooke {kn:.6g} NULL 0.0 NULL 0.5 0
+pair_coeff * *
+special_bonds lj 1 1 1
+comm_modify cutoff 0.02
+neighbor {0.1 * 7e-3:.6g} bin
+neigh_modify delay 0 every 1 check yes
+fix 1 all nve/sphere
+timestep {DT}
+thermo {STEPS}
+run {STEPS}
+"""
+    with open(os.path.join(tmp, "in.paper"), "w") as f:
+        f.write(script)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.run(["lmp", "-in", os.path.join(tmp, "in.paper"), "-log", "none"], cwd=tmp, env=env,
+                       capture_output=True, text=True, check=True)
+    m = re.search(r"Loop time of ([0-9.e+-]+) on (\d+) procs for (\d+) steps", p.stdout)
+    pairs = re.search(r"Total # of neighbors = (\d+)", p.stdout)
+    return {"us_per_step": 1e6 * float(m.group(1)) / int(m.group(3)), "steps": int(m.group(3)),
+            "neighbour_pairs": int(pairs.group(1)) if pairs else None,
+            "version": p.stdout.splitlines()[0].strip()}
+
+
+def run_aedem_start(build, tmp):
+    """The first 5000 steps of the paper run, from the same specimen at rest (the state LAMMPS runs), 1 thread."""
+    out = os.path.join(tmp, "start")
+    p = subprocess.run([os.path.join(build, "aedem"), "run", "cases/ji2013_uniaxial.toml", "--out", out,
+                        "--set", f"loading.final_strain={0.025 * STEPS / 1111104:.9g}", "--set", "output.figures=false",
+                        "--threads", "1", "--fixed-threads"], cwd=ROOT, check=True, capture_output=True, text=True)
+    m = re.search(r"^wall time +[0-9.]+ s \(([0-9.]+) us per step over (\d+) steps", p.stdout, re.M)
+    return {"us_per_step": float(m.group(1)), "steps": int(m.group(2))}
+
+
+def run_aedem(build):
+    out = subprocess.run([os.path.join(build, "bench", "bench_kernels"),
+                          "--benchmark_filter=paper_step_fast(_mixed)?/1/", "--benchmark_repetitions=3",
+                          "--benchmark_report_aggregates_only=true", "--benchmark_format=json"],
+                         cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    med = {b["run_name"]: b["real_time"] for b in json.loads(out)["benchmarks"] if b.get("aggregate_name") == "median"}
+    return {"double_us_per_step": med["paper_step_fast/1/min_time:2.000/real_time"],
+            "mixed_us_per_step": med["paper_step_fast_mixed/1/min_time:2.000/real_time"]}
+
+
+def main():
+    build = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build"))
+    if shutil.which("lmp") is None:
+        print("lmp not found: apt-get install lammps", file=sys.stderr)
+        return 2
+    tmp = tempfile.mkdtemp()
+    try:
+        x, r, ids, bonds, rest = specimen(build, tmp)
+        write_data(os.path.join(tmp, "paper.data"), x, r, ids, bonds, rest)
+        lammps = run_lammps(tmp, rest)
+        aedem = run_aedem(build)
+        aedem_start = run_aedem_start(build, tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    result = {"spheres": int(len(x)), "bonds": int(len(bonds)),
+              "lammps_harmonic_gran_hooke_1_rank_at_rest": lammps,
+              "aedem_full_model_1_thread_loaded_kernel_only": aedem,
+              "aedem_full_model_1_thread_at_rest_whole_run_loop": aedem_start,
+              "lammps_over_aedem_at_rest": lammps["us_per_step"] / aedem_start["us_per_step"],
+              "lammps_over_aedem_loaded_double": lammps["us_per_step"] / aedem["double_us_per_step"],
+              "lammps_over_aedem_loaded_mixed": lammps["us_per_step"] / aedem["mixed_us_per_step"]}
+    with open(os.path.join(ROOT, "bench/results/peers_lammps.json"), "w") as f:
+        json.dump(result, f, indent=1)
+    print(json.dumps(result, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
