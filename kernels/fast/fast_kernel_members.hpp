@@ -43,6 +43,21 @@ template <class T> inline void add_in_order(double &total, const T *a, std::size
     total = sum;
 }
 
+// Calls f(i) for every i in [i0, i1) whose flag is set, in order, testing
+// eight flags at a time (a step breaks a few bonds of thousands to millions).
+template <class F> inline void for_each_set_flag(const std::uint8_t *flags, std::size_t i0, std::size_t i1, F &&f) {
+    std::size_t i = i0;
+    for (; i + 8 <= i1; i += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, flags + i, 8);
+        if (word == 0) continue;
+        for (std::size_t q = i; q < i + 8; ++q)
+            if (flags[q]) f(q);
+    }
+    for (; i < i1; ++i)
+        if (flags[i]) f(i);
+}
+
 template <bool Rotation> inline Vec3d spin_of(const ParticleStore &p, std::size_t i) {
     if constexpr (Rotation) return {p.wx[i], p.wy[i], p.wz[i]};
     return Vec3d{};
@@ -181,19 +196,9 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
 
 template <class Real, bool B, bool R, bool F, bool D>
 void FastKernel<Real, B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::size_t b1, const BondBlock<Real> &blk) {
-    std::uint64_t any = 0; // eight flags at a time: a step breaks a few bonds of thousands
-    std::size_t b = b0;
-    for (; b + 8 <= b1; b += 8) {
-        std::uint64_t word;
-        std::memcpy(&word, bbroken_.data() + b, 8);
-        any |= word;
-    }
-    for (; b < b1; ++b) any |= bbroken_[b];
-    if (any == 0) return;
     const ParticleStore &p = s.particles;
     const BondStore &bd = s.bonds;
-    for (b = b0; b < b1; ++b) {
-        if (!bbroken_[b]) continue;
+    for_each_set_flag(bbroken_.data(), b0, b1, [&](std::size_t b) {
         const std::size_t q = b - b0;
         const std::size_t a = bd.i[b], c = bd.j[b];
         const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(c), p.velocity(a), p.velocity(c),
@@ -202,7 +207,7 @@ void FastKernel<Real, B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::siz
         s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x, centre.y, centre.z,
                                     blk.tensile[q] ? BreakMode::tensile : BreakMode::shear, blk.sigma[q], blk.tau[q],
                                     blk.energy_before[q]});
-    }
+    });
 }
 
 template <class Real, bool B, bool R, bool F, bool D>
@@ -527,20 +532,10 @@ std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
     s.totals.breaks_this_step = fresh;
     if (fresh == 0) return 0;
     s.breaks.sort_since(log_mark_);
-    // The broken bonds, found eight flags at a time (a step breaks a few of
-    // thousands to millions), then removed by swapping in the last bond.
-    const std::size_t nb = s.bonds.size();
+    // The broken bonds, then removed by swapping in the last bond.
     removed_.clear();
-    std::size_t b = 0;
-    for (; b + 8 <= nb; b += 8) {
-        std::uint64_t word;
-        std::memcpy(&word, bbroken_.data() + b, 8);
-        if (word == 0) continue;
-        for (std::size_t q = b; q < b + 8; ++q)
-            if (bbroken_[q]) removed_.push_back(static_cast<std::uint32_t>(q));
-    }
-    for (; b < nb; ++b)
-        if (bbroken_[b]) removed_.push_back(static_cast<std::uint32_t>(b));
+    for_each_set_flag(bbroken_.data(), 0, s.bonds.size(),
+                      [this](std::size_t b) { removed_.push_back(static_cast<std::uint32_t>(b)); });
     std::reverse(removed_.begin(), removed_.end());
     s.bonds.swap_remove(removed_);
     log_mark_ = s.breaks.size();
