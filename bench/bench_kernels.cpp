@@ -149,11 +149,7 @@ void paper_step_busy(benchmark::State &state) {
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
         k->step(s, false);
-        if (mode == 0) {
-            const int before = governor.threads();
-            const int next = governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-            if (next != before) omp_set_num_threads(next);
-        }
+        if (mode == 0) aedem::record_step(governor, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     kill(spinner, SIGKILL);
     waitpid(spinner, nullptr, 0);

@@ -98,12 +98,8 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
         const std::size_t breaks_before = s.breaks.size();
         const auto started = std::chrono::steady_clock::now();
         const StepReport r = kernel.step(s, sampled);
-        if (governor && !sampled) { // a sampled step also sums energies: not timed
-            const int before = governor->threads();
-            const int next =
-                governor->record(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
-            if (next != before) omp_set_num_threads(next);
-        }
+        if (governor && !sampled) // a sampled step also sums energies: not timed
+            record_step(*governor, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
         if (k == 0) energy.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
         energy.external += r.motion.external_work;
         if (budget) energy.add_losses(s, breaks_before);

@@ -1,6 +1,7 @@
 #include "sim/thread_governor.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <numeric>
@@ -75,6 +76,12 @@ std::string ThreadGovernor::summary() const {
                          total ? 100.0 * static_cast<double>(steps_with_[k]) / static_cast<double>(total) : 0.0);
     }
     return fmt::format("{} of the steps; {} switch{}", s, switches_, switches_ == 1 ? "" : "es");
+}
+
+void record_step(ThreadGovernor &governor, double seconds) {
+    const int before = governor.threads();
+    const int next = governor.record(seconds);
+    if (next != before) omp_set_num_threads(next);
 }
 
 } // namespace aedem

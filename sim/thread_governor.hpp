@@ -61,4 +61,8 @@ class ThreadGovernor {
     double period_ = 0.0;
 };
 
+// Reports one step's wall time to the governor and, when its choice for the
+// next step changes, sets OpenMP's thread count to it.
+void record_step(ThreadGovernor &governor, double seconds);
+
 } // namespace aedem

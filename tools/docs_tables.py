@@ -109,8 +109,12 @@ def calibration_trail():
     return "\n".join(out)
 
 
+def medians(bench):
+    return {b["run_name"]: b for b in bench["benchmarks"] if b.get("aggregate_name") == "median"}
+
+
 def speed_table(bench):
-    med = {b["run_name"]: b for b in bench["benchmarks"] if b.get("aggregate_name") == "median"}
+    med = medians(bench)
     def us(name):
         b = med[name]
         scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}[b["time_unit"]]
@@ -129,10 +133,6 @@ def speed_table(bench):
         v = us(f"paper_step_busy/{arg}/min_time:4.000/real_time")
         out.append(f"| {label} | {threads} | {v:.0f} | {one / v:.2f} x the 1-thread run |")
     return "\n".join(out)
-
-
-def medians(bench):
-    return {b["run_name"]: b for b in bench["benchmarks"] if b.get("aggregate_name") == "median"}
 
 
 def phase_table(phases):
