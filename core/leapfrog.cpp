@@ -9,7 +9,7 @@ LeapfrogResult leapfrog_update(ParticleStore &p, const Vec3d &gravity, double dt
     double ke2 = 0.0, worst = 0.0, work = 0.0, damped = 0.0;
     const LeapfrogArrays a(p);
     for (std::size_t i = 0; i < p.size(); ++i) {
-        const LeapfrogTerms t = leapfrog_particle<true>(a, i, gravity, dt, local_damping);
+        const LeapfrogTerms t = leapfrog_particle<true>(a, i, gravity, dt, local_damping, held_on_path(a, i));
         ke2 += t.ke2;
         work += t.work;
         damped += t.damped;

@@ -6,6 +6,7 @@
 #include "core/inline.hpp"
 #include "core/particles.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -44,6 +45,13 @@ struct LeapfrogArrays {
           inv_mass(p.inv_mass.data()), inv_inertia(p.inv_inertia.data()), motion(p.motion.data()) {}
 };
 
+// 1 for a driven particle (held on its path by an agent), else 0. Kept out
+// of leapfrog_particle: GCC 12 does not vectorise a byte compare turned
+// into a double beside double arithmetic.
+AEDEM_INLINE double held_on_path(const LeapfrogArrays &p, std::size_t i) {
+    return p.motion[i] == static_cast<std::uint8_t>(Motion::driven) ? 1.0 : 0.0;
+}
+
 // What one particle's update adds to the step's sums.
 struct LeapfrogTerms {
     double ke2;    // twice its kinetic energy
@@ -57,7 +65,7 @@ struct LeapfrogTerms {
 // the fast kernel's loop over particles is vectorised.
 template <bool Rotation>
 AEDEM_INLINE LeapfrogTerms leapfrog_particle(const LeapfrogArrays &p, std::size_t i, const Vec3d &gravity, double dt,
-                                             double alpha) {
+                                             double alpha, double held) {
     const double im = p.inv_mass[i], ii = p.inv_inertia[i];
     const double g = im > 0.0 ? 1.0 : 0.0;
     const double vx0 = p.vx[i], vy0 = p.vy[i], vz0 = p.vz[i];
@@ -93,8 +101,7 @@ AEDEM_INLINE LeapfrogTerms leapfrog_particle(const LeapfrogArrays &p, std::size_
     LeapfrogTerms t;
     t.ke2 = m * (mvx * mvx + mvy * mvy + mvz * mvz) + inertia * (mwx * mwx + mwy * mwy + mwz * mwz);
     // Energy put in from outside: gravity on free particles; whatever holds a
-    // driven particle on its path does work against the contact forces.
-    const double held = p.motion[i] == static_cast<std::uint8_t>(Motion::driven) ? 1.0 : 0.0;
+    // driven particle (held = 1) on its path does work against the contact forces.
     t.work = g * m * (gravity.x * mvx + gravity.y * mvy + gravity.z * mvz) * dt -
              held * (p.fx[i] * mvx + p.fy[i] * mvy + p.fz[i] * mvz + p.tx[i] * mwx + p.ty[i] * mwy + p.tz[i] * mwz) * dt;
     // the damping force is (c - 1) m a per component; its negative work is the loss
@@ -111,26 +118,62 @@ struct LeapfrogSums {
     double worst = 0.0; // largest |v| dt / r; NaN if any is NaN
 };
 
-// Particles [i0, i1), vectorised: the sums are reassociated across SIMD
-// lanes (deterministically for a given range), unlike leapfrog_update's.
+// Eight running sums, one per lane, added in a fixed order: vectorisable and
+// deterministic for a given range.
+struct LaneSums {
+    double lane[8] = {};
+    AEDEM_INLINE void add(const double *a, std::size_t n) {
+        std::size_t q = 0;
+        for (; q + 8 <= n; q += 8)
+            for (std::size_t j = 0; j < 8; ++j) lane[j] += a[q + j];
+        for (std::size_t j = 0; q < n; ++q, ++j) lane[j] += a[q];
+    }
+    double total() const {
+        double t = 0.0;
+        for (double v : lane) t += v;
+        return t;
+    }
+};
+
+// Particles [i0, i1), vectorised: in blocks whose per-particle terms go to
+// small arrays, summed lane by lane (reassociated, unlike leapfrog_update's
+// sums, but deterministically for a given range). `GCC ivdep` rather than
+// `omp simd reduction`: GCC 12 gives up on the latter here (its per-lane
+// copies of the terms get "no vectype").
 template <bool Rotation>
 inline void leapfrog_range(ParticleStore &store, std::size_t i0, std::size_t i1, const Vec3d &gravity, double dt,
                            double alpha, LeapfrogSums &sums) {
     const LeapfrogArrays p(store);
-    double ke2 = 0.0, work = 0.0, damped = 0.0, worst = 0.0;
+    // a local copy: read through the reference, a store in the loop might
+    // change it, and GCC then carries it from one particle to the next (no vectors)
+    const Vec3d grav = gravity;
+    constexpr std::size_t block = 64;
+    alignas(64) double held[block], ke2[block], work[block], damped[block], ratio[block];
+    LaneSums ke2_sum, work_sum, damped_sum;
+    double worst = 0.0;
     int nan = 0;
-#pragma omp simd reduction(+ : ke2, work, damped, nan) reduction(max : worst)
-    for (std::size_t i = i0; i < i1; ++i) {
-        const LeapfrogTerms t = leapfrog_particle<Rotation>(p, i, gravity, dt, alpha);
-        ke2 += t.ke2;
-        work += t.work;
-        damped += t.damped;
-        worst = t.ratio > worst ? t.ratio : worst;
-        nan += t.ratio == t.ratio ? 0 : 1;
+    for (std::size_t s0 = i0; s0 < i1; s0 += block) {
+        const std::size_t n = std::min(block, i1 - s0);
+        for (std::size_t q = 0; q < n; ++q) held[q] = held_on_path(p, s0 + q);
+#pragma GCC ivdep
+        for (std::size_t q = 0; q < n; ++q) {
+            const LeapfrogTerms t = leapfrog_particle<Rotation>(p, s0 + q, grav, dt, alpha, held[q]);
+            ke2[q] = t.ke2;
+            work[q] = t.work;
+            damped[q] = t.damped;
+            ratio[q] = t.ratio;
+        }
+        ke2_sum.add(ke2, n);
+        work_sum.add(work, n);
+        damped_sum.add(damped, n);
+        for (std::size_t q = 0; q < n; ++q) {
+            worst = ratio[q] > worst ? ratio[q] : worst;
+            nan += ratio[q] == ratio[q] ? 0 : 1;
+        }
     }
-    sums.ke2 += ke2;
-    sums.work += work;
-    sums.damped += damped;
+    sums.ke2 += ke2_sum.total();
+    sums.work += work_sum.total();
+    sums.damped += damped_sum.total();
     const double w = nan > 0 ? std::numeric_limits<double>::quiet_NaN() : worst;
     if (!(w <= sums.worst)) sums.worst = w; // also takes NaN
 }
