@@ -36,6 +36,12 @@ target_compile_options(aedem_warnings INTERFACE -fno-math-errno)
 # select whose arm converts a double to float (it "could trap"), and the
 # mixed-precision loops stay scalar. Values are unchanged (no reassociation).
 target_compile_options(aedem_warnings INTERFACE -fno-trapping-math)
+# Fused multiply-adds only where the source writes them: GCC otherwise fuses
+# a * b + c wherever it likes (in ISO C++ mode too), and its choice differs
+# between the step's specialisations, so turning on a recorder (the energy
+# budget) or building with clang changed the round-off and, through the
+# breakage cascade, the run. Costs 5-10 % of a step (measured).
+target_compile_options(aedem_warnings INTERFACE -ffp-contract=off)
 if(AEDEM_WERROR)
   target_compile_options(aedem_warnings INTERFACE -Werror)
 endif()

@@ -26,7 +26,7 @@ add_test(NAME unit COMMAND aedem_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 add_test(NAME bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/run_bad_inputs.sh $<TARGET_FILE:aedem>)
 
 foreach(name instability refusal layout two_spheres sphere_rests_on_platen killed_run_is_readable lab_catalogue
-             determinism deterministic_mode kaiser_cyclic snapshots paraview_xdmf plots reduced_study restart_equal
+             determinism deterministic_mode recorders_leave_physics kaiser_cyclic snapshots paraview_xdmf plots reduced_study restart_equal
              resume_refusals energy_balance paper_specimen_balance
              kill_resume ensemble calibrate)
   add_test(NAME e2e_${name}

@@ -390,6 +390,33 @@ def test_determinism(binary, tmp):
           f"breaks {len(c['events/breaks/time'])} vs {n} over the whole run")
 
 
+def test_recorders_leave_physics(binary, tmp):
+    """The AE recorders only watch: a run with the energy budget, 20 sensors and the kinetic magnitude on steps
+    the same particles, bonds and breaks, bit for bit, as one with all of them off (same case, seed, threads).
+    Built with fused multiply-adds formed only where the source writes them: otherwise the compiler's choice
+    differs between the two builds of the step and round-off alone tells the runs apart."""
+    args = ["--set", "bonds.tensile_strength_mean=20e6", "--set", "loading.final_strain=0.004",
+            "--set", "output.figures=false", "--threads", "1", "--fixed-threads"]
+    on = ["--set", "output.energy_budget=true", "--set", "sensors.count=20", "--set", "ae.kinetic_magnitude=true"]
+    off = ["--set", "output.energy_budget=false", "--set", "sensors.count=0", "--set", "ae.kinetic_magnitude=false"]
+    runs = {}
+    for name, extra in (("on", on), ("off", off)):
+        code, out, err = run(binary, "run", SMALL, "--out", f"{tmp}_{name}", *args, *extra)
+        check(code == 0, err)
+        runs[name] = series_of(f"{tmp}_{name}/results.h5")
+    a, b = runs["on"], runs["off"]
+    common = sorted(set(a) & set(b))
+    physics = [k for k in common if k.startswith("observables/") or k.startswith("events/breaks/")]
+    check(len(physics) > 10, f"only {len(physics)} series to compare")
+    check("observables/energy_residual/value" in a and "observables/energy_residual/value" not in b,
+          "the budget's series should exist only with the budget on")
+    n = len(a["events/breaks/time"])
+    check(n > 50, f"{n} breaks: too few for the cascade to amplify a difference")
+    differ = [k for k in physics if a[k].shape != b[k].shape or not np.array_equal(a[k], b[k])]
+    check(not differ, f"recorders changed {len(differ)} series: {differ[:6]}")
+    print(f"recorders leave physics: {len(physics)} series bitwise equal with the recorders on and off, {n} breaks")
+
+
 def test_deterministic_mode(binary, tmp):
     """integration.deterministic: 1 and 2 threads bitwise identical, breaks and AE catalogue included."""
     args = ["--set", "bonds.tensile_strength_mean=20e6", "--set", "loading.final_strain=0.004",
