@@ -19,8 +19,10 @@ exit code is 1 if a file differs from what the results give.
 """
 import csv
 import json
+import math
 import os
 import re
+import statistics
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -132,7 +134,7 @@ def speed_table(bench):
                                 ("beside a busy process: fast, double, thread governor", 0, "2 at most")):
         v = us(f"paper_step_busy/{arg}/min_time:4.000/real_time")
         out.append(f"| {label} | {threads} | {v:.0f} | {one / v:.2f} x the 1-thread run |")
-    return "\n".join(out)
+    return "\n".join(out) + f"\n\nMedians of {bench['context']['date'][:10]}."
 
 
 def phase_table(phases):
@@ -218,6 +220,57 @@ def peers_table(peers):
     return "\n".join(out) + f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds."
 
 
+def recorder_table(costs):
+    """docs/performance.md: what each AE recorder costs (bench/recorder_costs.sh)."""
+    runs = {}
+    for r in costs["runs"]:
+        runs.setdefault(r["config"], []).append(r)
+    median = lambda rs: statistics.median(r["us_per_step"] for r in rs)
+    base = median(runs["none"])
+    labels = (("none", "none"), ("energy_budget", "energy budget (losses summed every step)"),
+              ("sensors_20", "20 virtual sensors (every 10 steps)"),
+              ("kinetic_magnitude", "kinetic magnitude (watches around each break)"),
+              ("all", "all three (the paper case)"))
+    out = ["| recorders on | us per step (median) | over none | runs (us per step) | breaks |",
+           "| --- | --- | --- | --- | --- |"]
+    for key, label in labels:
+        rs = runs[key]
+        m = median(rs)
+        over = "" if key == "none" else f"{m - base:+.0f} us ({100 * (m - base) / base:+.1f} %)"
+        each = ", ".join(f"{r['us_per_step']:.0f}" for r in rs)
+        breaks = ", ".join(sorted({str(r["breaks"]) for r in rs}))
+        out.append(f"| {label} | {m:.0f} | {over} | {each} | {breaks} |")
+    return "\n".join(out) + f"\n\nMeasured {costs['date'][:10]} with {costs['version']} on {costs['cpu']}."
+
+
+PRECISION_METRICS = (("modulus_GPa", "modulus (GPa)", 3), ("peak_MPa", "peak stress (MPa)", 2),
+                     ("peak_strain", "peak strain", 5), ("first_break_strain", "first break strain", 5),
+                     ("breaks", "breaks", 0), ("events", "AE events", 0), ("b_mle", "b (MLE)", 2),
+                     ("b_lsq", "b (least squares)", 2), ("onset_strain_count", "AE onset strain (count)", 5),
+                     ("stress_0.02_MPa", "stress at strain 0.02 (MPa)", 2),
+                     ("energy_residual_over_work", "energy residual / platen work", 6))
+
+
+def precision_table(double, mixed):
+    """docs/accuracy.md: double against mixed precision over the same seeds (two `aedem ensemble` runs)."""
+    out = ["| quantity | double: mean +- sd | mixed: mean +- sd | mixed - double | over its standard error |",
+           "| --- | --- | --- | --- | --- |"]
+    beyond = []
+    for key, label, digits in PRECISION_METRICS:
+        a, b = double["statistics"][key], mixed["statistics"][key]
+        se = math.sqrt(a["sd"] ** 2 / a["n"] + b["sd"] ** 2 / b["n"])
+        diff = b["mean"] - a["mean"]
+        z = diff / se if se > 0 else (0.0 if diff == 0 else math.inf)
+        if abs(z) > 2:
+            beyond.append(label)
+        f = lambda v: f"{v:.{digits}f}"
+        out.append(f"| {label} | {f(a['mean'])} +- {f(a['sd'])} | {f(b['mean'])} +- {f(b['sd'])} | {diff:+.{digits + 1}f} | {z:+.2f} |")
+    n = double["statistics"]["breaks"]["n"]
+    verdict = ("every difference within 2 standard errors" if not beyond else
+               "beyond 2 standard errors: " + ", ".join(beyond))
+    return "\n".join(out) + f"\n\n{n} seeds each ({double['command']}; the same with mixed precision): {verdict}."
+
+
 def floor_table(phases, bound):
     """docs/performance.md: the paper-size step part by part against its floor (one thread)."""
     med, lim = medians(phases), medians(bound)
@@ -271,7 +324,11 @@ def main():
                                 ("damping-table", markdown_table("cases/results/ji2013_local_damping/summary.md"))],
         "docs/performance.md": [("phase-table", phase_table(phases)), ("floor-table", floor_table(phases, bound)),
                                 ("scaling-table", scaling_table(scaling)), ("paper-run-table", paper_run_table(paper_run)),
-                                ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json")))],
+                                ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json"))),
+                                ("recorder-table", recorder_table(load("bench/results/recorder_costs.json")))],
+        "docs/accuracy.md": [("precision-ensemble-table",
+                              precision_table(load("cases/results/ji2013_precision_ensemble/double/ensemble.json"),
+                                              load("cases/results/ji2013_precision_ensemble/mixed/ensemble.json")))],
     }
     differ = []
     for name, tables in files.items():
@@ -289,7 +346,7 @@ def main():
         if differ:
             print(f"{', '.join(differ)}: tables differ from the committed results: run /usr/bin/python3 tools/docs_tables.py")
             return 1
-        print("README.md, docs/calibration.md and docs/performance.md tables match the committed results")
+        print("README.md, docs/calibration.md, docs/performance.md and docs/accuracy.md tables match the committed results")
     return 0
 
 
