@@ -220,6 +220,24 @@ def peers_table(peers):
     return "\n".join(out) + f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds."
 
 
+def peers_yade_table(peers):
+    """docs/performance.md: Yade's JCFpm and aedem on the paper specimen (bench/peers/yade_paper.py)."""
+    y = peers["yade_jcfpm_1_thread_at_rest"]
+    a = peers["aedem_full_model_1_thread_at_rest_whole_run_loop"]
+    k = peers["aedem_full_model_1_thread_loaded_kernel_only"]
+    ns = peers["ns_per_bond_step"]
+    out = ["| code, model, state | us per step | ns per bond-step | Yade / aedem |", "| --- | --- | --- | --- |",
+           f"| {y['version']}: JCFpm, 1 thread, specimen at rest | {y['us_per_step']:.0f} | {ns['yade']:.0f} | |",
+           f"| aedem, full model, 1 thread, the paper run's first {a['steps']} steps (AE recorders on) | "
+           f"{a['us_per_step']:.0f} | {ns['aedem_at_rest']:.0f} | {peers['yade_over_aedem_at_rest']:.1f} |",
+           f"| aedem kernel alone, loaded specimen, double | {k['double_us_per_step']:.0f} | | "
+           f"{peers['yade_over_aedem_loaded_double']:.1f} |",
+           f"| aedem kernel alone, loaded specimen, mixed | {k['mixed_us_per_step']:.0f} | | "
+           f"{peers['yade_over_aedem_loaded_mixed']:.1f} |"]
+    return "\n".join(out) + (f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds (Yade holds the same "
+                             f"{y['cohesive_bonds']} as cohesive interactions).")
+
+
 def recorder_table(costs):
     """docs/performance.md: what each AE recorder costs (bench/recorder_costs.sh)."""
     runs = {}
@@ -325,6 +343,7 @@ def main():
         "docs/performance.md": [("phase-table", phase_table(phases)), ("floor-table", floor_table(phases, bound)),
                                 ("scaling-table", scaling_table(scaling)), ("paper-run-table", paper_run_table(paper_run)),
                                 ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json"))),
+                                ("peers-yade-table", peers_yade_table(load("bench/results/peers_yade.json"))),
                                 ("recorder-table", recorder_table(load("bench/results/recorder_costs.json")))],
         "docs/accuracy.md": [("precision-ensemble-table",
                               precision_table(load("cases/results/ji2013_precision_ensemble/double/ensemble.json"),
