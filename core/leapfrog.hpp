@@ -155,7 +155,9 @@ inline void leapfrog_range(ParticleStore &store, std::size_t i0, std::size_t i1,
     for (std::size_t s0 = i0; s0 < i1; s0 += block) {
         const std::size_t n = std::min(block, i1 - s0);
         for (std::size_t q = 0; q < n; ++q) held[q] = held_on_path(p, s0 + q);
+#if !defined(__clang__) // (clang has no ivdep and warns; its vectoriser decides alone)
 #pragma GCC ivdep
+#endif
         for (std::size_t q = 0; q < n; ++q) {
             const LeapfrogTerms t = leapfrog_particle<Rotation>(p, s0 + q, grav, dt, alpha, held[q]);
             ke2[q] = t.ke2;
