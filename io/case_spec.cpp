@@ -6,10 +6,23 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <system_error>
 
 namespace aedem {
 
 namespace {
+
+// A CSV path from the case that names a folder, or that cannot even be looked
+// at (too long, say), is refused naming its key. The error_code overload: the
+// throwing one would escape as std::filesystem::filesystem_error. A file that
+// does not exist is left to the reader, which names it.
+void refuse_unusable_csv_path(const CaseConfig &c, const char *key, const std::string &path) {
+    std::error_code ec;
+    const bool folder = std::filesystem::is_directory(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+        c.fail(key, fmt::format("'{}' cannot be looked at: {}", path, ec.message()));
+    if (folder) c.fail(key, fmt::format("'{}' is a folder, not a CSV file", path));
+}
 
 template <class E> E choice(const CaseConfig &c, const std::string &key, std::initializer_list<std::pair<const char *, E>> map) {
     const std::string &v = c.text(key);
@@ -38,8 +51,7 @@ void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
     if (s.source == Source::csv) {
         if (s.csv.empty()) c.fail("specimen.source", "\"csv\" needs specimen.csv");
         s.csv = c.resolve_path(s.csv);
-        if (std::filesystem::is_directory(s.csv))
-            c.fail("specimen.csv", fmt::format("'{}' is a folder, not a CSV file", s.csv));
+        refuse_unusable_csv_path(c, "specimen.csv", s.csv);
     } else {
         if (s.diameter_min_ratio >= s.diameter_max_ratio)
             c.fail("specimen.diameter_min_ratio", "must be below specimen.diameter_max_ratio");
@@ -65,7 +77,7 @@ void bind_bonds(const CaseConfig &c, CaseSpec::Bonds &b) {
     if (b.source == Source::csv) {
         if (b.csv.empty()) c.fail("bonds.source", "\"csv\" needs bonds.csv");
         b.csv = c.resolve_path(b.csv);
-        if (std::filesystem::is_directory(b.csv)) c.fail("bonds.csv", fmt::format("'{}' is a folder, not a CSV file", b.csv));
+        refuse_unusable_csv_path(c, "bonds.csv", b.csv);
     }
 }
 

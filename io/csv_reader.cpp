@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <system_error>
 
 namespace aedem {
 
@@ -57,7 +58,10 @@ double CsvTable::number(std::size_t r, int c) const {
 
 CsvTable read_csv(const std::string &path, const std::vector<std::string> &required,
                   const std::vector<std::string> &optional) {
-    if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
+    // the error_code overload: the throwing one would escape as filesystem_error (a path too long, say)
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(path, ec);
+    if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
         throw CsvError(fmt::format("{}: cannot open the CSV file: not a regular file", path));
     std::ifstream in(path);
     if (!in) throw CsvError(fmt::format("{}: cannot open the CSV file", path));
