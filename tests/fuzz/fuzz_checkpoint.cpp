@@ -85,7 +85,12 @@ void apply_edit(H5File &f, const std::string &name, std::uint8_t op, std::uint16
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
     const Template &t = make_template();
     const std::string copy = fuzz::scratch() + "/checkpoint.h5";
-    std::filesystem::copy_file(t.path, copy, std::filesystem::copy_options::overwrite_existing);
+    // libFuzzer's time-limit signal can interrupt the copy (EINTR): try again then
+    for (std::error_code ec;;) {
+        std::filesystem::copy_file(t.path, copy, std::filesystem::copy_options::overwrite_existing, ec);
+        if (!ec) break;
+        if (ec != std::errc::interrupted) throw std::filesystem::filesystem_error("copy of the template", ec);
+    }
     {
         H5File f = H5File::open_existing(copy);
         for (std::size_t k = 0; k + 12 <= size; k += 12) {
