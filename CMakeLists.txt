@@ -108,8 +108,9 @@ aedem_layer(kernels EXPOSE kernels
           kernels/fast/fast_kernel_mixed.cpp
   LINKS aedem_core)
 aedem_layer(ae EXPOSE ae
-  SOURCES ae/event_clustering.cpp ae/gutenberg_richter.cpp ae/kaiser.cpp ae/picking.cpp
-  LINKS aedem_base)
+  SOURCES ae/event_clustering.cpp ae/gutenberg_richter.cpp ae/kaiser.cpp ae/picking.cpp ae/moment_tensor.cpp
+          ae/location.cpp
+  LINKS aedem_base Eigen3::Eigen)
 aedem_layer(sim EXPOSE sim
   SOURCES sim/measurements.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
           sim/thread_governor.cpp

@@ -13,6 +13,9 @@ struct BreakCatalog {
     std::vector<double> time, x, y, z, energy;  // s, m, J
     std::vector<std::uint8_t> mode;             // 0 tensile, 1 shear
     std::vector<std::uint32_t> i, j;            // particle ids (empty for lab catalogues)
+    // released force on j and x_j - x_i per break (empty for lab catalogues
+    // and for runs of versions that did not record them)
+    std::vector<double> fx, fy, fz, dx, dy, dz; // N, m
     std::size_t size() const { return time.size(); }
 };
 

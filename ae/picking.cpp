@@ -28,6 +28,34 @@ std::vector<std::size_t> sta_lta_picks(const std::vector<double> &r, const Picke
     return picks;
 }
 
+std::size_t aic_onset(const std::vector<double> &x, std::size_t from, std::size_t to) {
+    to = std::min(to, x.size());
+    if (to < from + 6) return to;
+    const std::size_t n = to - from;
+    // prefix sums of x and x^2 give every variance in O(1)
+    std::vector<double> s1(n + 1, 0.0), s2(n + 1, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+        s1[k + 1] = s1[k] + x[from + k];
+        s2[k + 1] = s2[k] + x[from + k] * x[from + k];
+    }
+    const auto variance = [&](std::size_t a, std::size_t b) {
+        const double m = static_cast<double>(b - a), mean = (s1[b] - s1[a]) / m;
+        return std::max((s2[b] - s2[a]) / m - mean * mean, 0.0);
+    };
+    double best = HUGE_VAL;
+    std::size_t onset = to;
+    const double tiny = 1e-300; // a silent stretch (exact zeros) is the quietest noise there is
+    for (std::size_t k = 2; k + 2 <= n; ++k) {
+        const double aic = static_cast<double>(k) * std::log(variance(0, k) + tiny) +
+                           static_cast<double>(n - k) * std::log(variance(k, n) + tiny);
+        if (aic < best) {
+            best = aic;
+            onset = from + k;
+        }
+    }
+    return onset;
+}
+
 std::vector<std::int64_t> match_picks(const std::vector<double> &pick_time, double sx, double sy, double sz,
                                       const std::vector<EventWindow> &events, const MatchRule &rule) {
     // events by start time; a pick looks back over those that started before it

@@ -21,6 +21,13 @@ struct PickerSettings {
 // Sample indices of the picks. The first pick is possible at sample sta + lta - 1.
 std::vector<std::size_t> sta_lta_picks(const std::vector<double> &record, const PickerSettings &s);
 
+// The onset inside a window of a record (Maeda 1985): the split k of
+// [from, to) that minimises AIC(k) = (k - from) log var(x[from, k)) +
+// (to - k) log var(x[k, to)), the point where the record stops looking like
+// the noise before it. Refines an STA/LTA trigger, which fires some samples
+// after the onset, more for weaker arrivals. Windows of fewer than 6 samples: `to`.
+std::size_t aic_onset(const std::vector<double> &x, std::size_t from, std::size_t to);
+
 struct EventWindow {
     double start = 0.0, end = 0.0; // s
     double x = 0.0, y = 0.0, z = 0.0;

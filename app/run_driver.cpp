@@ -242,8 +242,9 @@ class RunOutputs final : public LoopObserver {
         results_.flush();
         disk_.results_written(file_bytes(folder_ + "/results.h5"));
     }
-    void sensors(std::int64_t step, double time, const std::vector<double> &row) override {
-        results_.append_sensors(step, time, row);
+    void sensors(std::int64_t step, double time, const std::vector<double> &row,
+                 const std::vector<double> &normal_velocity) override {
+        results_.append_sensors(step, time, row, normal_velocity);
     }
     void kinetic(const std::vector<ae::KineticResult> &done) override { results_.append_kinetic(done); }
     void snapshot(const Scene &s, double strain) override {
@@ -439,7 +440,7 @@ CheckpointIdentity identity_of(const Prepared &p, const RunOptions &o, const std
 OutputContent output_content(const CaseSpec &spec, const Scene &scene) {
     OutputContent c;
     const CaseSpec::Sensors &sn = spec.sensors;
-    c.sensors = choose_sensors(scene.particles, sn.count);
+    c.sensors = choose_sensors(scene.particles, sn.count, 2, sn.face_diameter);
     c.kinetic_magnitude = spec.ae.kinetic_magnitude;
     c.picker = ae::PickerSettings{sn.sta_samples, sn.lta_samples, sn.trigger_ratio, sn.detrigger_ratio};
     c.enabled = !spec.output.snapshot_strains.empty();

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/vec3.hpp"
+
 namespace aedem {
 
 enum class BreakMode : std::uint8_t { tensile = 0, shear = 1 };
@@ -21,6 +23,8 @@ struct BreakRecord {
     BreakMode mode;
     double sigma, tau;      // effective stresses at the break (Pa)
     double energy;          // strain energy released: bond energy just before the break (J)
+    Vec3d force;            // force the bond exerted on j just before the break, dashpots excluded (N)
+    Vec3d branch;           // x_j - x_i at the break (m): with `force`, the force dipole the break removes
 };
 
 class BreakLog {

@@ -1,5 +1,7 @@
 #include "io/ae_analysis.hpp"
 
+#include "ae/location.hpp"
+#include "ae/moment_tensor.hpp"
 #include "ae/picking.hpp"
 
 #include "sim/measurements.hpp"
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -205,17 +208,179 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     write_kaiser(f, a.kaiser);
 }
 
-// Picks on every sensor record, matched to the events (paper Fig. 9), and the
-// detection rate against the number of sensors (the first k of the spread-out list).
-void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events) {
+// Picks on one record per sensor, matched to the events: which sensor saw
+// which event, and when.
+struct SensorPicks {
+    std::vector<std::int64_t> sensor, event;
+    std::vector<double> time;
+    std::vector<std::vector<std::uint8_t>> detected; // [sensor][event]
+    std::size_t matched = 0;
+};
+
+// `records`: the picker's (characteristic) records; `raw`, when given, the
+// signed records whose AIC onset before each trigger is the pick's time.
+SensorPicks pick_and_match(const std::vector<std::vector<double>> &records, const std::vector<std::vector<double>> *raw,
+                           const std::vector<double> &time, const std::vector<double> &xyz,
+                           const std::vector<ae::EventWindow> &windows, const ae::PickerSettings &pk,
+                           const ae::MatchRule &rule) {
+    SensorPicks out;
+    out.detected.assign(records.size(), std::vector<std::uint8_t>(windows.size(), 0));
+    // the AIC window: 8 STA windows of noise before the trigger, one STA window after it
+    const std::size_t before = 8 * static_cast<std::size_t>(std::max(pk.sta, 1)), after = static_cast<std::size_t>(std::max(pk.sta, 1));
+    for (std::size_t s = 0; s < records.size(); ++s) {
+        std::vector<double> times;
+        std::size_t previous = 0;
+        for (std::size_t k : ae::sta_lta_picks(records[s], pk)) {
+            // the onset lies between the previous pick and the trigger
+            const std::size_t from = std::max(k > before ? k - before : 0, previous);
+            const std::size_t onset = std::min(raw ? ae::aic_onset((*raw)[s], from, k + after + 1) : k, k);
+            times.push_back(time[onset]);
+            previous = k + 1;
+        }
+        const std::vector<std::int64_t> m = ae::match_picks(times, xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2], windows, rule);
+        for (std::size_t q = 0; q < times.size(); ++q) {
+            out.sensor.push_back(static_cast<std::int64_t>(s));
+            out.time.push_back(times[q]);
+            out.event.push_back(m[q]);
+            if (m[q] >= 0) {
+                out.detected[s][static_cast<std::size_t>(m[q])] = 1;
+                ++out.matched;
+            }
+        }
+    }
+    return out;
+}
+
+// A sensor's acceleration along its face normal: the normal velocity
+// differenced between samples. The loading's steady surface motion and a
+// fragment that drifts away have none; an arriving wave has. Its square is
+// the picker's record.
+std::vector<double> normal_acceleration(const std::vector<double> &vn, const std::vector<double> &time, std::size_t ns,
+                                        std::size_t s, std::size_t nt) {
+    std::vector<double> r(nt, 0.0);
+    for (std::size_t t = 1; t < nt; ++t) {
+        const double dt = time[t] - time[t - 1];
+        r[t] = dt > 0.0 ? (vn[t * ns + s] - vn[(t - 1) * ns + s]) / dt : 0.0;
+    }
+    return r;
+}
+
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return std::nan("");
+    std::sort(v.begin(), v.end());
+    const double pos = q * static_cast<double>(v.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(pos);
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// Each event seen by four sensors or more is located from the first pick of
+// each of them (Geiger's method, P-wave speed `vp`), against its breaks' centroid.
+void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, const SensorPicks &picks,
+                   const std::vector<double> &xyz, double vp, double sample_dt, double picker_window) {
+    const std::size_t ne = events.events.size(), ns = picks.detected.size();
+    std::vector<std::vector<double>> first(ne, std::vector<double>(ns, std::numeric_limits<double>::infinity()));
+    for (std::size_t q = 0; q < picks.time.size(); ++q)
+        if (picks.event[q] >= 0) {
+            double &t = first[static_cast<std::size_t>(picks.event[q])][static_cast<std::size_t>(picks.sensor[q])];
+            t = std::min(t, picks.time[q]);
+        }
+    // Only an event alone in time can be told apart at the sensors: no other
+    // event starts within the longest travel across the sensor array (plus the
+    // picker's window) before its start or after its end.
+    Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (std::size_t s = 0; s < ns; ++s) {
+        lo = {std::min(lo.x, xyz[3 * s]), std::min(lo.y, xyz[3 * s + 1]), std::min(lo.z, xyz[3 * s + 2])};
+        hi = {std::max(hi.x, xyz[3 * s]), std::max(hi.y, xyz[3 * s + 1]), std::max(hi.z, xyz[3 * s + 2])};
+    }
+    const double alone = norm(hi - lo) / vp + picker_window;
+    std::vector<double> starts;
+    for (const ae::AeEvent &ev : events.events) starts.push_back(ev.start_time);
+    std::sort(starts.begin(), starts.end());
+    const auto isolated = [&](const ae::AeEvent &ev) {
+        const auto from = std::lower_bound(starts.begin(), starts.end(), ev.start_time - alone);
+        const auto last = std::upper_bound(starts.begin(), starts.end(), ev.end_time + alone);
+        return last - from == 1; // itself only
+    };
+    std::vector<std::int64_t> event, used;
+    std::vector<double> x, y, z, error, origin, rms;
+    a.isolated_events = 0;
+    for (std::size_t e = 0; e < ne; ++e) {
+        if (!isolated(events.events[e])) continue;
+        ++a.isolated_events;
+        std::vector<ae::Arrival> arrivals;
+        for (std::size_t s = 0; s < ns; ++s)
+            if (std::isfinite(first[e][s])) arrivals.push_back({{xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2]}, first[e][s]});
+        if (arrivals.size() < 4) continue;
+        ae::SourceLocation l = ae::locate(arrivals, ae::LocationSettings{vp});
+        // a pick of another wave (a neighbouring event's, a reflection) spoils the fit: while the
+        // residuals exceed two sample intervals and five arrivals or more remain, the worst one goes
+        while (arrivals.size() > 4 && l.rms > 2.0 * sample_dt) {
+            std::size_t worst = 0;
+            double largest = -1.0;
+            for (std::size_t q = 0; q < arrivals.size(); ++q) {
+                const double r = std::abs(arrivals[q].time - l.origin_time - norm(l.x - arrivals[q].sensor) / vp);
+                if (r > largest) { largest = r; worst = q; }
+            }
+            arrivals.erase(arrivals.begin() + static_cast<std::ptrdiff_t>(worst));
+            l = ae::locate(arrivals, ae::LocationSettings{vp});
+        }
+        const ae::AeEvent &ev = events.events[e];
+        event.push_back(static_cast<std::int64_t>(e));
+        used.push_back(static_cast<std::int64_t>(arrivals.size()));
+        x.push_back(l.x.x);
+        y.push_back(l.x.y);
+        z.push_back(l.x.z);
+        error.push_back(norm(l.x - Vec3d{ev.x, ev.y, ev.z}));
+        origin.push_back(l.origin_time);
+        rms.push_back(l.rms);
+    }
+    a.located = event.size();
+    a.p_wave_speed = vp;
+    a.location_error_median = quantile(error, 0.5);
+    a.location_error_p90 = quantile(error, 0.9);
+    const std::string g = "/analysis/location/";
+    f.write_array(g + "event", event, "1");
+    f.write_array(g + "x", x, "m");
+    f.write_array(g + "y", y, "m");
+    f.write_array(g + "z", z, "m");
+    f.write_array(g + "error", error, "m");
+    f.write_array(g + "sensors_used", used, "1");
+    f.write_array(g + "origin_time", origin, "s");
+    f.write_array(g + "rms_residual", rms, "s");
+    write_scalar(f, g + "p_wave_speed", vp, "m/s");
+    write_scalar(f, g + "isolated_events", static_cast<double>(a.isolated_events), "1");
+    write_scalar(f, g + "isolation_window", alone, "s");
+    f.set_attribute(g + "isolated_events", "rule", "events with no other event starting within isolation_window (the "
+                    "longest travel across the sensor array at the P-wave speed plus the STA window) of their start and end; "
+                    "only these are located");
+    write_scalar(f, g + "error_median", a.location_error_median, "m");
+    write_scalar(f, g + "error_p90", a.location_error_p90, "m");
+    f.set_attribute(g + "error", "meaning", "distance from the located source to the centroid of the event's breaks");
+    f.set_attribute(g + "x", "rule",
+                    "Geiger's method (damped Gauss-Newton on x, y, z and the origin time) on the first acceleration pick "
+                    "(AIC onset) of each sensor matched to the event, events with 4 sensors or more; while the rms residual "
+                    "exceeds two sample intervals and 5 arrivals or more remain, the worst arrival is dropped; P-wave speed "
+                    "from the measured modulus, the assumed Poisson ratio and the bulk density");
+}
+
+// Picks on every sensor, matched to the events (paper Fig. 9), the detection
+// rate against the number of sensors (the first k of the spread-out list),
+// and the events located from the picks.
+void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, double vp) {
     const std::string g = "/sensors/";
     f.remove(g + "picks");
+    f.remove(g + "picks_kinetic_energy");
     if (!f.exists(g + "kinetic_energy/value")) return;
     const std::vector<std::uint32_t> ids = f.read<std::uint32_t>(g + "particle");
     const std::vector<double> xyz = f.read<double>(g + "position");
     const std::vector<double> time = f.read<double>(g + "kinetic_energy/time");
     const std::vector<double> ke = f.read<double>(g + "kinetic_energy/value");
-    const std::size_t ns = ids.size(), nt = std::min(time.size(), ns ? ke.size() / ns : 0);
+    const bool velocity = f.exists(g + "normal_velocity/value");
+    const std::vector<double> vn = velocity ? f.read<double>(g + "normal_velocity/value") : std::vector<double>{};
+    const std::size_t ns = ids.size();
+    std::size_t nt = std::min(time.size(), ns ? ke.size() / ns : 0);
+    if (velocity) nt = std::min(nt, vn.size() / std::max<std::size_t>(ns, 1));
     if (ns == 0 || nt < 2 || xyz.size() != 3 * ns) return;
     ae::PickerSettings pk;
     pk.sta = static_cast<int>(f.read_integer(g + "picker/sta_samples"));
@@ -228,47 +393,127 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
     std::vector<ae::EventWindow> windows;
     for (const ae::AeEvent &e : events.events) windows.push_back({e.start_time, e.end_time, e.x, e.y, e.z});
     const std::size_t ne = windows.size();
-    std::vector<std::vector<std::uint8_t>> detected(ns, std::vector<std::uint8_t>(ne, 0));
-    std::vector<std::int64_t> hits(ne, 0), p_sensor, p_event;
-    std::vector<double> p_time, record(nt);
-    for (std::size_t s = 0; s < ns; ++s) {
-        for (std::size_t t = 0; t < nt; ++t) record[t] = ke[t * ns + s];
-        std::vector<double> times;
-        for (std::size_t k : ae::sta_lta_picks(record, pk)) times.push_back(time[k]);
-        const std::vector<std::int64_t> m = ae::match_picks(times, xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2], windows, rule);
-        for (std::size_t q = 0; q < times.size(); ++q) {
-            p_sensor.push_back(static_cast<std::int64_t>(s));
-            p_time.push_back(times[q]);
-            p_event.push_back(m[q]);
-            if (m[q] >= 0 && !detected[s][static_cast<std::size_t>(m[q])]) {
-                detected[s][static_cast<std::size_t>(m[q])] = 1;
-                ++hits[static_cast<std::size_t>(m[q])];
-            }
-            a.matched_picks += m[q] >= 0 ? 1 : 0;
-        }
+    std::vector<std::vector<double>> energy_records(ns, std::vector<double>(nt)), acceleration, squared;
+    for (std::size_t s = 0; s < ns; ++s)
+        for (std::size_t t = 0; t < nt; ++t) energy_records[s][t] = ke[t * ns + s];
+    for (std::size_t s = 0; s < ns && velocity; ++s) {
+        acceleration.push_back(normal_acceleration(vn, time, ns, s, nt));
+        squared.push_back(acceleration.back());
+        for (double &v : squared.back()) v *= v;
     }
+    const SensorPicks by_energy = pick_and_match(energy_records, nullptr, time, xyz, windows, pk, rule);
+    const SensorPicks picks = velocity ? pick_and_match(squared, &acceleration, time, xyz, windows, pk, rule) : by_energy;
+    std::vector<std::int64_t> hits(ne, 0);
+    for (std::size_t s = 0; s < ns; ++s)
+        for (std::size_t e = 0; e < ne; ++e) hits[e] += picks.detected[s][e];
     a.sensors = ns;
-    a.picks = p_time.size();
+    a.picks = picks.time.size();
+    a.matched_picks = picks.matched;
+    a.picks_kinetic = by_energy.time.size();
+    a.matched_picks_kinetic = by_energy.matched;
     for (std::size_t k = 1; k < ns; k = k < 5 ? k + 1 : 2 * k) a.sensor_counts.push_back(k);
     a.sensor_counts.push_back(ns);
     std::vector<std::uint8_t> all(ne, 1), large(ne, 0);
     for (std::size_t e = 0; e < ne; ++e)
         large[e] = ae::magnitude_from_energy(ae::magnitude_energy(events.events[e], a.magnitude_energy)) >= a.gr.mc ? 1 : 0;
-    a.detection_rate = ae::detection_rate(detected, a.sensor_counts, all);
-    a.detection_rate_above_mc = ae::detection_rate(detected, a.sensor_counts, large);
-    f.write_array(g + "picks/sensor", p_sensor, "1");
-    f.write_array(g + "picks/time", p_time, "s");
-    f.write_array(g + "picks/event", p_event, "1");
-    f.set_attribute(g + "picks/event", "rule",
-                    "STA/LTA pick at t matches the latest event with start <= t <= end + distance / (0.5 Vs) + STA window; -1: none");
+    a.detection_rate = ae::detection_rate(picks.detected, a.sensor_counts, all);
+    a.detection_rate_above_mc = ae::detection_rate(picks.detected, a.sensor_counts, large);
+    a.detection_rate_kinetic = ae::detection_rate(by_energy.detected, a.sensor_counts, all);
+    const char *match_rule =
+        "STA/LTA pick at t matches the latest event with start <= t <= end + distance / (0.5 Vs) + STA window; -1: none";
+    const auto write_picks = [&](const std::string &group, const SensorPicks &p, const char *record) {
+        f.write_array(group + "sensor", p.sensor, "1");
+        f.write_array(group + "time", p.time, "s");
+        f.write_array(group + "event", p.event, "1");
+        f.set_attribute(group + "event", "rule", match_rule);
+        f.set_attribute(group + "time", "record", record);
+    };
+    write_picks(g + "picks/", picks,
+                velocity ? "squared acceleration along the face normal (normal velocity differenced between samples)"
+                         : "kinetic energy (this run recorded no normal velocity)");
+    write_picks(g + "picks_kinetic_energy/", by_energy, "kinetic energy of the sensor particle");
     f.write_array("/events/ae/sensor_hits", hits, "1");
     std::vector<std::int64_t> counts(a.sensor_counts.begin(), a.sensor_counts.end());
     const std::string an = "/analysis/sensors/";
     f.write_array(an + "sensor_count", counts, "1");
     f.write_array(an + "detection_rate", a.detection_rate, "1");
     f.write_array(an + "detection_rate_above_mc", a.detection_rate_above_mc, "1");
+    f.write_array(an + "detection_rate_kinetic_energy", a.detection_rate_kinetic, "1");
     f.set_attribute(an + "detection_rate", "rule", "fraction of the AE events matched by a pick on at least one of the first k sensors");
-    write_scalar(f, an + "matched_pick_fraction", a.picks ? static_cast<double>(a.matched_picks) / static_cast<double>(a.picks) : 0.0, "1");
+    f.set_attribute(an + "detection_rate_kinetic_energy", "rule", "the same with the picker on the sensors' kinetic energy");
+    write_scalar(f, an + "matched_pick_fraction", a.picks ? static_cast<double>(a.matched_picks) / static_cast<double>(a.picks) : std::nan(""), "1");
+    write_scalar(f, an + "matched_pick_fraction_kinetic_energy",
+                 a.picks_kinetic ? static_cast<double>(a.matched_picks_kinetic) / static_cast<double>(a.picks_kinetic) : std::nan(""), "1");
+    if (velocity && vp > 0.0) locate_events(f, a, events, picks, xyz, vp, sample_dt, pk.sta * sample_dt);
+}
+
+// Moment tensors: per event the sum of its breaks' force-dipole tensors,
+// decomposed (ae/moment_tensor.hpp); Mw and its own Gutenberg-Richter fit.
+void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalog &b, const ae::EventCatalog &events,
+                            double bin_width) {
+    if (b.fx.size() != b.size()) return;
+    const std::size_t ne = events.events.size();
+    std::vector<ae::MomentTensor> tensor(ne, ae::MomentTensor{});
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        const std::int64_t e = events.event_of_break[k];
+        if (e < 0) continue;
+        ae::accumulate(tensor[static_cast<std::size_t>(e)],
+                       ae::break_moment_tensor({b.fx[k], b.fy[k], b.fz[k]}, {b.dx[k], b.dy[k], b.dz[k]}));
+    }
+    std::vector<double> flat, m0, mw, iso, clvd, dc, t_axis, b_axis, p_axis, eigen, finite;
+    std::vector<std::uint8_t> type;
+    a.source_types = {};
+    for (const ae::MomentTensor &m : tensor) {
+        const ae::SourceDecomposition d = ae::decompose(m);
+        flat.insert(flat.end(), m.begin(), m.end());
+        m0.push_back(d.m0);
+        mw.push_back(d.mw);
+        iso.push_back(d.iso);
+        clvd.push_back(d.clvd);
+        dc.push_back(d.dc);
+        t_axis.insert(t_axis.end(), {d.t_axis.x, d.t_axis.y, d.t_axis.z});
+        b_axis.insert(b_axis.end(), {d.b_axis.x, d.b_axis.y, d.b_axis.z});
+        p_axis.insert(p_axis.end(), {d.p_axis.x, d.p_axis.y, d.p_axis.z});
+        eigen.insert(eigen.end(), d.eigenvalue.begin(), d.eigenvalue.end());
+        type.push_back(static_cast<std::uint8_t>(d.type));
+        if (std::isfinite(d.mw) && std::isfinite(d.dc)) {
+            finite.push_back(d.mw);
+            ++a.source_types[static_cast<std::size_t>(d.type)];
+        }
+    }
+    const std::string e = "/events/ae/";
+    f.write_array(e + "moment_tensor", flat, "N m", 6);
+    f.set_attribute(e + "moment_tensor", "components", "xx, yy, zz, xy, xz, yz");
+    f.set_attribute(e + "moment_tensor", "rule",
+                    "sum over the event's breaks of -sym(F (x) d): F the force the bond exerted on j just before it broke, "
+                    "d = x_j - x_i (the force dipole the break removes, applied at the sphere centres; bond moments and the "
+                    "redistribution of the neighbouring forces are not part of it)");
+    f.write_array(e + "m0", m0, "N m");
+    f.set_attribute(e + "m0", "rule", "|M_ISO| + |M_CLVD| + M_DC (Vavrycuk 2015)");
+    f.write_array(e + "mw", mw, "1");
+    f.set_attribute(e + "mw", "rule", "Hanks & Kanamori: 2/3 (log10 M0 - 9.1), M0 in N m");
+    f.write_array(e + "iso", iso, "%");
+    f.write_array(e + "clvd", clvd, "%");
+    f.write_array(e + "dc", dc, "%");
+    f.set_attribute(e + "iso", "rule", "Vavrycuk (2015): 100 M_ISO / M0, signed (opening positive); |iso| + |clvd| + dc = 100");
+    f.write_array(e + "eigenvalues", eigen, "N m", 3);
+    f.set_attribute(e + "eigenvalues", "order", "descending");
+    f.write_array(e + "t_axis", t_axis, "1", 3);
+    f.write_array(e + "b_axis", b_axis, "1", 3);
+    f.write_array(e + "p_axis", p_axis, "1", 3);
+    f.set_attribute(e + "t_axis", "meaning", "unit eigenvector of the largest eigenvalue (tension axis), largest component positive");
+    f.write_array(e + "source_type", type, "1");
+    f.set_attribute(e + "source_type", "legend", ae::source_type_legend());
+    f.set_attribute(e + "source_type", "rule", "Ohtsu (1991): dc >= 60 % shear, dc <= 40 % tensile (closing when iso < 0), mixed between");
+    a.moment_tensors = true;
+    a.gr_mw = ae::gutenberg_richter(finite, bin_width);
+    a.mw_min = finite.empty() ? std::nan("") : *std::min_element(finite.begin(), finite.end());
+    a.mw_max = finite.empty() ? std::nan("") : *std::max_element(finite.begin(), finite.end());
+    write_gutenberg_richter(f, a.gr_mw, "/analysis/gutenberg_richter_mw/", "moment magnitudes: /events/ae/mw (Hanks & Kanamori)");
+    const std::string st = "/analysis/source_types/";
+    std::vector<std::int64_t> counts(a.source_types.begin(), a.source_types.end());
+    f.write_array(st + "count", counts, "1");
+    f.set_attribute(st + "count", "legend", ae::source_type_legend());
 }
 
 // Kinetic-energy magnitudes: an event's kinetic energy is the largest rise
@@ -343,6 +588,20 @@ RunData read_run_data(const H5File &f) {
     b.mode = f.read<std::uint8_t>(br + "mode");
     b.i = f.read<std::uint32_t>(br + "i");
     b.j = f.read<std::uint32_t>(br + "j");
+    if (f.exists(br + "force_x")) {
+        b.fx = f.read<double>(br + "force_x");
+        b.fy = f.read<double>(br + "force_y");
+        b.fz = f.read<double>(br + "force_z");
+        b.dx = f.read<double>(br + "branch_x");
+        b.dy = f.read<double>(br + "branch_y");
+        b.dz = f.read<double>(br + "branch_z");
+        for (const auto &[name, n] : {std::pair<const char *, std::size_t>{"force_x", b.fx.size()}, {"force_y", b.fy.size()},
+                                      {"force_z", b.fz.size()}, {"branch_x", b.dx.size()}, {"branch_y", b.dy.size()},
+                                      {"branch_z", b.dz.size()}})
+            if (n != b.time.size())
+                throw H5Error(fmt::format("{}{} holds {} rows, {}time {}: the break columns must be equally long", br, name,
+                                          n, br, b.time.size()));
+    }
     for (const auto &[name, n] : {std::pair<const char *, std::size_t>{"x", b.x.size()}, {"y", b.y.size()}, {"z", b.z.size()},
                                   {"energy", b.energy.size()}, {"mode", b.mode.size()}, {"i", b.i.size()}, {"j", b.j.size()}})
         if (n != b.time.size())
@@ -424,7 +683,13 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     stop_if_asked(s, path, "after the event clustering");
     write_analysis(f, a, events, series);
     stop_if_asked(s, path, "after writing the events");
-    analyse_sensors(f, a, events);
+    analyse_moment_tensors(f, a, b, events, s.bin_width);
+    stop_if_asked(s, path, "after the moment tensors");
+    // model.md §6: the P-wave speed of an isotropic solid from E, nu and the bulk density
+    const double vp = modulus > 0.0 ? std::sqrt(modulus * (1.0 - s.poisson) / ((1.0 + s.poisson) * (1.0 - 2.0 * s.poisson)) /
+                                                (density * solid))
+                                    : 0.0;
+    analyse_sensors(f, a, events, vp);
     stop_if_asked(s, path, "after the sensors");
     analyse_kinetic(f, a, events, s.bin_width);
     stop_if_asked(s, path, "after the kinetic magnitudes");
@@ -502,8 +767,25 @@ void print_summary(const AnalysisSummary &a) {
         for (std::size_t q = 0; q < a.sensor_counts.size(); ++q)
             rates += fmt::format("{}{}: {:.0f} % ({:.0f} %)", q ? ", " : "", a.sensor_counts[q], 100.0 * a.detection_rate[q],
                                  100.0 * a.detection_rate_above_mc[q]);
+        std::string before;
+        for (std::size_t q = 0; q < a.sensor_counts.size(); ++q)
+            before += fmt::format("{}{}: {:.0f} %", q ? ", " : "", a.sensor_counts[q], 100.0 * a.detection_rate_kinetic[q]);
         say("sensors         {} sensors, {} picks ({} matched); events detected by the first k sensors "
                    "(events above Mc): {}\n", a.sensors, a.picks, a.matched_picks, rates);
+        say("                picking on kinetic energy instead: {} picks ({} matched); detected: {}\n", a.picks_kinetic,
+            a.matched_picks_kinetic, before);
+        if (a.p_wave_speed > 0.0)
+            say("location        {} of {} events alone in time located (4 sensors or more, Vp = {:.0f} m/s); error to "
+                "the breaks' centroid: median {:.3g} mm, 90 % {:.3g} mm\n", a.located, a.isolated_events, a.p_wave_speed,
+                1e3 * a.location_error_median, 1e3 * a.location_error_p90);
+    }
+    if (a.moment_tensors) {
+        const auto &t = a.source_types;
+        const double n = static_cast<double>(t[0] + t[1] + t[2] + t[3]);
+        const auto pct = [&](std::size_t c) { return n > 0 ? 100.0 * static_cast<double>(t[c]) / n : std::nan(""); };
+        say("moment tensors  Mw {:.2f} to {:.2f}; b(Mw) MLE {:.3f} +- {:.3f}, Mc {:.2f} ({} events above); source types "
+            "(Ohtsu): tensile {:.0f} %, shear {:.0f} %, mixed {:.0f} %, closing {:.0f} %\n", a.mw_min, a.mw_max,
+            a.gr_mw.b_mle, a.gr_mw.b_shi_bolt, a.gr_mw.mc, a.gr_mw.events_above_mc, pct(0), pct(1), pct(2), pct(3));
     }
     for (const ae::FelicityRatio &x : a.felicity)
         say("reload {}        previous max {:.4g} MPa, AE resumes at {:.4g} MPa: Felicity ratio {:.3f} ({} events on the leg)\n",

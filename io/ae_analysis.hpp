@@ -6,6 +6,7 @@
 #include "ae/gutenberg_richter.hpp"
 #include "ae/kaiser.hpp"
 
+#include <array>
 #include <atomic>
 #include <stdexcept>
 #include <string>
@@ -45,6 +46,17 @@ struct AnalysisSummary {
     std::size_t sensors = 0, picks = 0, matched_picks = 0;
     std::vector<std::size_t> sensor_counts;
     std::vector<double> detection_rate, detection_rate_above_mc;
+    // the same with the sensors' kinetic energy as the picker's record (the former picking)
+    std::size_t picks_kinetic = 0, matched_picks_kinetic = 0;
+    std::vector<double> detection_rate_kinetic;
+    // moment tensors (when the run recorded the forces its breaks released)
+    bool moment_tensors = false;
+    ae::GutenbergRichter gr_mw;
+    double mw_min = 0.0, mw_max = 0.0;
+    std::array<std::size_t, 4> source_types{}; // by ae::SourceType
+    // source location from the sensors' picks
+    std::size_t located = 0, isolated_events = 0;
+    double p_wave_speed = 0.0, location_error_median = 0.0, location_error_p90 = 0.0;
 };
 
 // Analyses OUT/results.h5 in place (replacing an earlier analysis) and

@@ -118,6 +118,8 @@ std::vector<KeyDef> make_schema() {
         integer("ae.kinetic_interval_steps", 1, 1e9, "5", "kinetic magnitude: steps between two readings of a watch"),
         integer("sensors.count", 0, 1e6, "0", "virtual sensors: surface particles on the lateral faces whose kinetic energy is recorded (paper Fig. 9)"),
         integer("sensors.interval_steps", 1, 1e9, "10", "steps between two sensor samples"),
+        real("sensors.face_diameter", "m", 0.0, 1e6, "0",
+             "transducer face: the normal velocity is the mean over the surface particles within it; 0: two mean particle diameters"),
         integer("sensors.sta_samples", 1, 1e6, "5", "picker: short-term window (samples)"),
         integer("sensors.lta_samples", 1, 1e8, "200", "picker: long-term window (samples) before the short one"),
         positive("sensors.trigger_ratio", "1", 1e12, "4", "picker: a pulse starts where STA/LTA reaches this"),

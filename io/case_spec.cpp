@@ -166,6 +166,7 @@ void bind_ae(const CaseConfig &c, CaseSpec::Ae &a, CaseSpec::Sensors &s) {
     a.kinetic_interval_steps = c.integer("ae.kinetic_interval_steps");
     s.count = static_cast<std::size_t>(c.integer("sensors.count"));
     s.interval_steps = c.integer("sensors.interval_steps");
+    s.face_diameter = c.real("sensors.face_diameter");
     s.sta_samples = static_cast<int>(c.integer("sensors.sta_samples"));
     s.lta_samples = static_cast<int>(c.integer("sensors.lta_samples"));
     s.trigger_ratio = c.real("sensors.trigger_ratio");

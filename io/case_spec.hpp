@@ -81,6 +81,7 @@ struct CaseSpec {
     struct Sensors {
         std::size_t count = 0;
         std::int64_t interval_steps = 1;
+        double face_diameter = 0.0; // 0: two mean particle diameters
         int sta_samples = 1, lta_samples = 1;
         double trigger_ratio = 0.0, detrigger_ratio = 0.0;
     };

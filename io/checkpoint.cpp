@@ -89,7 +89,7 @@ void write_scene(H5File &f, const Scene &s) {
     f.write_array("/clock/dt", std::vector<double>{s.dt}, "s");
     const std::size_t n = s.breaks.size();
     std::vector<std::int64_t> step(n);
-    std::vector<double> time(n), x(n), y(n), z(n), sigma(n), tau(n), energy(n);
+    std::vector<double> time(n), x(n), y(n), z(n), sigma(n), tau(n), energy(n), force(3 * n), branch(3 * n);
     std::vector<std::uint32_t> bond(n), bi(n), bj(n);
     std::vector<std::uint8_t> mode(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -97,6 +97,8 @@ void write_scene(H5File &f, const Scene &s) {
         step[k] = r.step; time[k] = r.time; bond[k] = r.bond; bi[k] = r.i; bj[k] = r.j;
         x[k] = r.x; y[k] = r.y; z[k] = r.z; mode[k] = static_cast<std::uint8_t>(r.mode);
         sigma[k] = r.sigma; tau[k] = r.tau; energy[k] = r.energy;
+        force[3 * k] = r.force.x; force[3 * k + 1] = r.force.y; force[3 * k + 2] = r.force.z;
+        branch[3 * k] = r.branch.x; branch[3 * k + 1] = r.branch.y; branch[3 * k + 2] = r.branch.z;
     }
     f.write_array("/breaks/step", step, "1");
     f.write_array("/breaks/time", time, "s");
@@ -110,6 +112,8 @@ void write_scene(H5File &f, const Scene &s) {
     f.write_array("/breaks/sigma", sigma, "Pa");
     f.write_array("/breaks/tau", tau, "Pa");
     f.write_array("/breaks/energy", energy, "J");
+    f.write_array("/breaks/force", force, "N");
+    f.write_array("/breaks/branch", branch, "m");
 }
 
 void read_scene(const H5File &f, Scene &s) {
@@ -209,11 +213,20 @@ void read_scene(const H5File &f, Scene &s) {
     load<double>(f, "/breaks/sigma", sigma, breaks);
     load<double>(f, "/breaks/tau", tau, breaks);
     load<double>(f, "/breaks/energy", energy, breaks);
+    // checkpoints of earlier versions have no released forces: NaN, and the
+    // moment tensors of their breaks' events are NaN
+    std::vector<double> force(3 * breaks, std::nan("")), branch(3 * breaks, std::nan(""));
+    if (f.exists("/breaks/force")) {
+        load<double>(f, "/breaks/force", force, 3 * breaks);
+        load<double>(f, "/breaks/branch", branch, 3 * breaks);
+    }
     std::vector<BreakRecord> records(breaks);
     for (std::size_t k = 0; k < breaks; ++k) {
         if (bi[k] >= n || bj[k] >= n || mode[k] > 1) throw H5Error("checkpoint: a break record is out of range");
         records[k] = BreakRecord{step[k], time[k], bond[k], bi[k], bj[k], x[k], y[k], z[k],
-                                 static_cast<BreakMode>(mode[k]), sigma[k], tau[k], energy[k]};
+                                 static_cast<BreakMode>(mode[k]), sigma[k], tau[k], energy[k],
+                                 {force[3 * k], force[3 * k + 1], force[3 * k + 2]},
+                                 {branch[3 * k], branch[3 * k + 1], branch[3 * k + 2]}};
     }
     s.breaks.restore(records);
 }

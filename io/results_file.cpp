@@ -138,6 +138,13 @@ void ResultsFile::open_sensor_columns() {
         const std::vector<double> xyz = file_.read<double>(g + "position");
         l.position.clear();
         for (std::size_t k = 0; k + 2 < xyz.size(); k += 3) l.position.push_back({xyz[k], xyz[k + 1], xyz[k + 2]});
+        if (file_.exists(g + "normal")) {
+            const std::vector<double> n = file_.read<double>(g + "normal");
+            l.normal.clear();
+            for (std::size_t k = 0; k + 2 < n.size(); k += 3) l.normal.push_back({n[k], n[k + 1], n[k + 2]});
+            l.face_start = file_.read<std::uint32_t>(g + "face_start");
+            l.face_id = file_.read<std::uint32_t>(g + "face_particle");
+        }
     }
     const SensorLayout &l = content_.sensors;
     if (l.id.empty()) return;
@@ -146,6 +153,16 @@ void ResultsFile::open_sensor_columns() {
         std::vector<double> xyz;
         for (const Vec3d &x : l.position) xyz.insert(xyz.end(), {x.x, x.y, x.z});
         file_.write_array(g + "position", xyz, "m", 3);
+        std::vector<double> normal;
+        for (const Vec3d &x : l.normal) normal.insert(normal.end(), {x.x, x.y, x.z});
+        file_.write_array(g + "normal", normal, "1", 3);
+        file_.set_attribute(g + "normal", "meaning", "outward unit normal of the lateral face each sensor sits on");
+        file_.write_array(g + "face_start", l.face_start, "1");
+        file_.write_array(g + "face_particle", l.face_id, "1");
+        file_.write_array(g + "face_diameter", std::vector<double>{l.face_diameter}, "m");
+        file_.set_attribute(g + "face_particle", "meaning",
+                            "particle ids of sensor k's transducer face: rows face_start[k] to face_start[k + 1] - 1 (surface "
+                            "particles of its face within face_diameter / 2 in the face's plane)");
         file_.set_attribute(g + "particle", "rule",
                             "free particles on the lateral faces (outer surface within half a mean radius of the bounding box), "
                             "farthest-point order from the middle of the +x face: every prefix is spread out");
@@ -156,12 +173,18 @@ void ResultsFile::open_sensor_columns() {
         file_.write_array(g + "picker/detrigger_ratio", std::vector<double>{pk.detrigger}, "1");
     }
     series(sensor_ke_, g + "kinetic_energy", "J", {l.id.size()});
+    series(sensor_vn_, g + "normal_velocity", "m/s", {l.id.size()});
+    if (!reopen_)
+        file_.set_attribute(g + "normal_velocity/value", "meaning",
+                            "mass-weighted mean velocity of each sensor's face particles along the outward normal (/sensors/normal)");
 }
 
-void ResultsFile::append_sensors(std::int64_t step, double time, const std::vector<double> &kinetic_energy) {
+void ResultsFile::append_sensors(std::int64_t step, double time, const std::vector<double> &kinetic_energy,
+                                 const std::vector<double> &normal_velocity) {
     sensor_steps_.push_back(step);
     sensor_times_.push_back(time);
     sensor_rows_.insert(sensor_rows_.end(), kinetic_energy.begin(), kinetic_energy.end());
+    sensor_vn_rows_.insert(sensor_vn_rows_.end(), normal_velocity.begin(), normal_velocity.end());
 }
 
 void ResultsFile::flush() {
@@ -169,9 +192,13 @@ void ResultsFile::flush() {
         sensor_ke_.step.append(sensor_steps_.data(), sensor_steps_.size());
         sensor_ke_.time.append(sensor_times_.data(), sensor_times_.size());
         sensor_ke_.value.append(sensor_rows_.data(), sensor_steps_.size());
+        sensor_vn_.step.append(sensor_steps_.data(), sensor_steps_.size());
+        sensor_vn_.time.append(sensor_times_.data(), sensor_times_.size());
+        sensor_vn_.value.append(sensor_vn_rows_.data(), sensor_steps_.size());
         sensor_steps_.clear();
         sensor_times_.clear();
         sensor_rows_.clear();
+        sensor_vn_rows_.clear();
     }
     file_.flush();
 }
@@ -206,6 +233,16 @@ void ResultsFile::open_columns() {
     column(b_sigma_, e + "sigma", "Pa");
     column(b_tau_, e + "tau", "Pa");
     column(b_energy_, e + "energy", "J");
+    column(b_fx_, e + "force_x", "N");
+    column(b_fy_, e + "force_y", "N");
+    column(b_fz_, e + "force_z", "N");
+    column(b_dx_, e + "branch_x", "m");
+    column(b_dy_, e + "branch_y", "m");
+    column(b_dz_, e + "branch_z", "m");
+    if (!reopen_) {
+        file_.set_attribute(e + "force_x", "meaning", "force the bond exerted on particle j just before it broke (dashpots excluded)");
+        file_.set_attribute(e + "branch_x", "meaning", "centre of j minus centre of i at the break");
+    }
     open_sensor_columns();
     if (content_.kinetic_magnitude) {
         column(k_row_, "/events/breaks_kinetic/break", "1");
@@ -367,7 +404,7 @@ void ResultsFile::append_breaks(const BreakLog &log) {
     if (end == breaks_written_) return;
     const std::size_t n = end - breaks_written_;
     std::vector<std::int64_t> step(n);
-    std::vector<double> time(n), x(n), y(n), z(n), sigma(n), tau(n), energy(n);
+    std::vector<double> time(n), x(n), y(n), z(n), sigma(n), tau(n), energy(n), fx(n), fy(n), fz(n), dx(n), dy(n), dz(n);
     std::vector<std::uint32_t> bond(n), i(n), j(n);
     std::vector<std::uint8_t> mode(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -375,12 +412,16 @@ void ResultsFile::append_breaks(const BreakLog &log) {
         step[k] = r.step; time[k] = r.time; bond[k] = r.bond; i[k] = r.i; j[k] = r.j;
         x[k] = r.x; y[k] = r.y; z[k] = r.z; mode[k] = static_cast<std::uint8_t>(r.mode);
         sigma[k] = r.sigma; tau[k] = r.tau; energy[k] = r.energy;
+        fx[k] = r.force.x; fy[k] = r.force.y; fz[k] = r.force.z;
+        dx[k] = r.branch.x; dy[k] = r.branch.y; dz[k] = r.branch.z;
     }
     b_step_.append(step.data(), n); b_time_.append(time.data(), n);
     b_bond_.append(bond.data(), n); b_i_.append(i.data(), n); b_j_.append(j.data(), n);
     b_x_.append(x.data(), n); b_y_.append(y.data(), n); b_z_.append(z.data(), n);
     b_mode_.append(mode.data(), n); b_sigma_.append(sigma.data(), n); b_tau_.append(tau.data(), n);
     b_energy_.append(energy.data(), n);
+    b_fx_.append(fx.data(), n); b_fy_.append(fy.data(), n); b_fz_.append(fz.data(), n);
+    b_dx_.append(dx.data(), n); b_dy_.append(dy.data(), n); b_dz_.append(dz.data(), n);
     breaks_written_ = end;
 }
 

@@ -68,7 +68,8 @@ class ResultsFile {
     // contacts must be synced.
     void append_snapshot(const Scene &scene, double strain);
     // One row of the virtual sensors' kinetic energy (J), one value per sensor.
-    void append_sensors(std::int64_t step, double time, const std::vector<double> &kinetic_energy);
+    void append_sensors(std::int64_t step, double time, const std::vector<double> &kinetic_energy,
+                        const std::vector<double> &normal_velocity);
     // Finished kinetic-energy watches (break-log row, energy rise in J).
     void append_kinetic(const std::vector<ae::KineticResult> &done);
     void set_status(const std::string &status);
@@ -102,14 +103,15 @@ class ResultsFile {
     std::vector<SnapshotEntry> snapshots_;
 
     std::map<std::string, Series<double>> observables_;
-    Series<double> sensor_ke_;
+    Series<double> sensor_ke_, sensor_vn_;
     std::vector<std::int64_t> sensor_steps_; // rows buffered until the next flush: one HDF5 write per
-    std::vector<double> sensor_times_, sensor_rows_; // output interval, not per sensor sample
+    std::vector<double> sensor_times_, sensor_rows_, sensor_vn_rows_; // output interval, not per sensor sample
     H5Column<std::int64_t> k_row_;
     H5Column<double> k_energy_;
     std::size_t breaks_written_ = 0;
     H5Column<std::int64_t> b_step_;
     H5Column<double> b_time_, b_x_, b_y_, b_z_, b_sigma_, b_tau_, b_energy_;
+    H5Column<double> b_fx_, b_fy_, b_fz_, b_dx_, b_dy_, b_dz_; // released force and branch vector
     H5Column<std::uint32_t> b_bond_, b_i_, b_j_;
     H5Column<std::uint8_t> b_mode_;
 

@@ -36,7 +36,7 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     EnergyLedger &energy = state.energy;
     const bool budget = settings.energy_budget;
     SensorRecorder sensors(settings.sensors);
-    std::vector<double> sensor_row;
+    std::vector<double> sensor_row, sensor_velocity;
     std::unique_ptr<ae::KineticRecorder> kinetic;
     if (settings.kinetic) {
         kinetic = std::make_unique<ae::KineticRecorder>(*settings.kinetic);
@@ -112,8 +112,8 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
         if (sampled) sample(r, k);
         if (kinetic) observer.kinetic(kinetic->update(s, breaks_before));
         if (sensors.size() > 0 && s.step % settings.sensor_interval == 0) {
-            sensors.record(s.particles, sensor_row);
-            observer.sensors(s.step, s.time, sensor_row);
+            sensors.record(s.particles, sensor_row, sensor_velocity);
+            observer.sensors(s.step, s.time, sensor_row, sensor_velocity);
         }
         if (snapshot_due()) {
             kernel.sync_contacts(s);

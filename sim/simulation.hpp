@@ -53,7 +53,8 @@ class LoopObserver {
     virtual ~LoopObserver() = default;
     // Every sample (scene.breaks holds the breaks so far).
     virtual void sample(const Scene &, const Observables &) {}
-    virtual void sensors(std::int64_t /*step*/, double /*time*/, const std::vector<double> & /*kinetic_energy*/) {}
+    virtual void sensors(std::int64_t /*step*/, double /*time*/, const std::vector<double> & /*kinetic_energy*/,
+                         const std::vector<double> & /*normal_velocity*/) {}
     // Watches of the kinetic-energy recorder that ended this step (often none).
     virtual void kinetic(const std::vector<ae::KineticResult> &) {}
     // The platen strain reached the next snapshot strain (contacts synced).

@@ -18,6 +18,8 @@ add_executable(aedem_tests
   test_loading_protocol.cpp
   test_break_log.cpp
   test_sensors.cpp
+  test_moment_tensor.cpp
+  test_location.cpp
   test_simulation.cpp
 )
 target_link_libraries(aedem_tests PRIVATE aedem_app doctest::doctest aedem_warnings)

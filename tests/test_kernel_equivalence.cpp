@@ -373,10 +373,11 @@ void check_same_breaks(const BreakLog &ref, const BreakLog &opt, double toleranc
     };
     const std::vector<BreakRecord> a = sorted(ref), b = sorted(opt);
     REQUIRE(a.size() == b.size());
-    double sigma_scale = 0.0, energy_scale = 0.0;
+    double sigma_scale = 0.0, energy_scale = 0.0, force_scale = 0.0;
     for (const BreakRecord &r : a) {
         sigma_scale = std::max({sigma_scale, std::abs(r.sigma), std::abs(r.tau)});
         energy_scale = std::max(energy_scale, r.energy);
+        force_scale = std::max(force_scale, norm(r.force));
     }
     for (std::size_t k = 0; k < a.size(); ++k) {
         CHECK(a[k].step == b[k].step);
@@ -389,7 +390,11 @@ void check_same_breaks(const BreakLog &ref, const BreakLog &opt, double toleranc
         CHECK(std::abs(a[k].energy - b[k].energy) <= tolerance * energy_scale);
         CHECK(std::abs(a[k].x - b[k].x) <= tolerance * 0.04);
         CHECK(std::abs(a[k].z - b[k].z) <= tolerance * 0.04);
+        // the released force and the branch vector behind the moment tensors
+        CHECK(norm(a[k].force - b[k].force) <= tolerance * force_scale);
+        CHECK(norm(a[k].branch - b[k].branch) <= tolerance * 0.04);
     }
+    CHECK((a.empty() || force_scale > 0.0));
 }
 
 } // namespace

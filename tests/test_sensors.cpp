@@ -60,15 +60,65 @@ TEST_CASE("sensors: lateral-face particles, spread out, chosen by id whatever th
     }
     const SensorLayout b = choose_sensors(r.particles, 20, 2);
     CHECK(a.id == b.id);
+    REQUIRE(a.normal.size() == b.normal.size());
+    for (std::size_t q = 0; q < a.normal.size(); ++q) CHECK(norm(a.normal[q] - b.normal[q]) == 0.0);
     SensorRecorder ra(a), rb(a);
-    std::vector<double> ka, kb;
-    ra.record(s.particles, ka);
-    rb.record(r.particles, kb);
+    std::vector<double> ka, kb, va, vb;
+    ra.record(s.particles, ka, va);
+    rb.record(r.particles, kb, vb);
     CHECK(ka == kb);
+    CHECK(va == vb);
     CHECK(ka[0] > 0.0);
+    // the face normal: outward, along x or y, the face the sensor is nearest to; the
+    // normal velocity is the particle's velocity along it (the lattice moves along x only)
+    double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+        const ParticleStore &p = s.particles;
+        lo_x = std::min(lo_x, p.x[i] - p.radius[i]); hi_x = std::max(hi_x, p.x[i] + p.radius[i]);
+        lo_y = std::min(lo_y, p.y[i] - p.radius[i]); hi_y = std::max(hi_y, p.y[i] + p.radius[i]);
+    }
+    double mean_radius = 0.0;
+    for (std::size_t c = 0; c < s.particles.size(); ++c) mean_radius += s.particles.radius[c];
+    mean_radius /= static_cast<double>(s.particles.size());
+    std::size_t faces = 0;
+    for (std::size_t q = 0; q < a.id.size(); ++q) {
+        const Vec3d n = a.normal[q], x = a.position[q];
+        std::size_t i = 0;
+        while (s.particles.id[i] != a.id[q]) ++i;
+        const double ri = s.particles.radius[i];
+        // gap between the sphere's surface and each lateral face of the bounding box
+        const double to_face[4] = {x.x - ri - lo_x, hi_x - x.x - ri, x.y - ri - lo_y, hi_y - x.y - ri};
+        const int nearest = static_cast<int>(std::min_element(to_face, to_face + 4) - to_face);
+        const Vec3d expected = nearest == 0 ? Vec3d{-1, 0, 0} : nearest == 1 ? Vec3d{1, 0, 0} : nearest == 2 ? Vec3d{0, -1, 0} : Vec3d{0, 1, 0};
+        CHECK(n.x == expected.x);
+        CHECK(n.y == expected.y);
+        CHECK(n.z == 0.0);
+        // the transducer face, found by brute force: the particles whose surface touches the same
+        // face of the box (within half a mean radius) and whose centres lie within half the face
+        // diameter of the sensor's, in the face's plane; the record is their mass-weighted mean
+        double momentum = 0.0, mass = 0.0;
+        std::size_t members = 0;
+        for (std::size_t c = 0; c < s.particles.size(); ++c) {
+            const ParticleStore &p = s.particles;
+            const double gap = n.x > 0.5 ? hi_x - p.x[c] - p.radius[c] : n.x < -0.5 ? p.x[c] - p.radius[c] - lo_x
+                               : n.y > 0.5 ? hi_y - p.y[c] - p.radius[c] : p.y[c] - p.radius[c] - lo_y;
+            const double in_plane2 = std::abs(n.x) > 0.5 ? std::pow(p.y[c] - x.y, 2) + std::pow(p.z[c] - x.z, 2)
+                                                          : std::pow(p.x[c] - x.x, 2) + std::pow(p.z[c] - x.z, 2);
+            if (gap <= 0.5 * mean_radius && in_plane2 <= std::pow(0.5 * a.face_diameter, 2)) {
+                momentum += p.mass[c] * (p.vx[c] * n.x + p.vy[c] * n.y);
+                mass += p.mass[c];
+                ++members;
+            }
+        }
+        CHECK(members == a.face_start[q + 1] - a.face_start[q]);
+        CHECK(va[q] == doctest::Approx(momentum / mass).epsilon(1e-12));
+        faces += members;
+    }
+    CHECK(a.face_diameter == doctest::Approx(4.0 * mean_radius));
+    CHECK(faces > a.id.size()); // the faces hold more than the sensor particles themselves
     // ... and keeps up when the particles are reordered between two reads
     std::reverse(r.particles.id.begin(), r.particles.id.end());
-    rb.record(r.particles, kb);
+    rb.record(r.particles, kb, vb);
     CHECK(kb.size() == 20);
 }
 

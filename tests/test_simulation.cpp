@@ -58,7 +58,7 @@ struct Recorder final : LoopObserver {
 
     void sample(const Scene &, const Observables &o) override { sample_steps.push_back(o.step); }
     void snapshot(const Scene &, double strain) override { snapshot_strains.push_back(strain); }
-    void sensors(std::int64_t step, double, const std::vector<double> &row) override {
+    void sensors(std::int64_t step, double, const std::vector<double> &row, const std::vector<double> &) override {
         sensor_steps.push_back(step);
         sensor_width = row.size();
     }

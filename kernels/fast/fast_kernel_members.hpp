@@ -204,9 +204,14 @@ void FastKernel<Real, B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::siz
         const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(c), p.velocity(a), p.velocity(c),
                                                          spin_of<R>(p, a), spin_of<R>(p, c), p.radius[a], p.radius[c]);
         const Vec3d centre = p.position(a) + k.lever_a;
+        // the bond's arrays hold its effective state at the break
+        const BondState<double> at_break{bd.fn[b], {bd.fsx[b], bd.fsy[b], bd.fsz[b]}, bd.mn[b],
+                                         {bd.msx[b], bd.msy[b], bd.msz[b]}, bd.kappa[b]};
+        const Vec3d released = released_force_on_b(at_break, bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
+                                                   static_cast<double>(blk.energy_before[q]), k.normal);
         s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x, centre.y, centre.z,
                                     blk.tensile[q] ? BreakMode::tensile : BreakMode::shear, blk.sigma[q], blk.tau[q],
-                                    blk.energy_before[q]});
+                                    blk.energy_before[q], released, p.position(c) - p.position(a)});
     });
 }
 

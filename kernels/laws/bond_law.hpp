@@ -107,6 +107,18 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
     return r;
 }
 
+// The force a bond exerted on B just before it broke: its effective state at
+// the break scaled by the previous step's damage, found from the released
+// energy (energy_before = (1 - D_before) * the undamaged energy of `s`), so
+// the kernels need not keep the old damage. Dashpots are not part of it: a
+// break releases the stored elastic force only.
+template <class T>
+Vec3<T> released_force_on_b(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend, T energy_before, const Vec3<T> &normal) {
+    const T undamaged = T(0.5) * (s.fn * s.fn / kn + norm2(s.fs) / ks + s.mn * s.mn / k_twist + norm2(s.ms) / k_bend);
+    const T keep = undamaged > T(0) ? energy_before / undamaged : T(0);
+    return (normal * s.fn + s.fs) * keep;
+}
+
 // Both kernels' double law: the compression from the distance itself.
 template <class T>
 AEDEM_INLINE BondResult<T> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c, const BondState<T> &old,

@@ -70,10 +70,12 @@ void ReferenceKernel::bond_forces(Scene &s) {
         if (r.broken) {
             bond_alive_[b] = 0;
             const Vec3d centre = p.position(a) + k.lever_a;
+            const Vec3d released = released_force_on_b(r.state, bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
+                                                       r.energy_before, k.normal);
             s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x,
                                         centre.y, centre.z,
                                         r.tensile ? BreakMode::tensile : BreakMode::shear, r.sigma,
-                                        r.tau, r.energy_before});
+                                        r.tau, r.energy_before, released, d});
             ++breaks_this_step_;
             continue;
         }

@@ -267,6 +267,40 @@ def test_energy_balance(binary, tmp):
         check(np.all(np.diff(rate) >= 0) and 0 < rate[-1] <= 1, f"detection rate {rate}")
         check(abs(rate[-1] - np.mean(hits > 0)) < 1e-12, "all-sensor rate = events with a hit")
         print(f"sensors: {len(ev)} picks, {np.sum(ev >= 0)} matched; detection rate {rate}")
+        vn = f["sensors/normal_velocity/value"][()]
+        check(vn.shape == ke.shape and np.all(np.isfinite(vn)) and np.abs(vn).max() > 0, "normal velocity record")
+        normal = f["sensors/normal"][()]
+        check(np.allclose(np.abs(normal).sum(axis=1), 1.0) and np.allclose(normal[:, 2], 0.0), "face normals")
+        faces = np.diff(f["sensors/face_start"][()])
+        check(len(faces) == 12 and faces.min() >= 1, f"transducer faces {faces}")
+        before = f["analysis/sensors/detection_rate_kinetic_energy"][()]
+        check(len(before) == len(rate), "detection rate with the kinetic-energy picker")
+        print(f"detection rate, all 12 sensors: {rate[-1]:.3f} (acceleration picks), {before[-1]:.3f} (kinetic energy)")
+        # moment tensors from the break log, recomputed here: -sym(F (x) d) summed per event
+        br = f["events/breaks/"]
+        force = np.c_[br["force_x"][()], br["force_y"][()], br["force_z"][()]]
+        branch = np.c_[br["branch_x"][()], br["branch_y"][()], br["branch_z"][()]]
+        check(np.all(np.isfinite(force)) and np.all(np.linalg.norm(branch, axis=1) > 0), "released forces and branches")
+        of_break = f["events/ae/break_event"][()]
+        m = np.zeros((ne, 3, 3))
+        for k in range(nb):
+            d = -np.outer(force[k], branch[k])
+            m[of_break[k]] += 0.5 * (d + d.T)
+        mt = f["events/ae/moment_tensor"][()]
+        check(mt.shape == (ne, 6), f"moment tensor shape {mt.shape}")
+        mine = np.c_[m[:, 0, 0], m[:, 1, 1], m[:, 2, 2], m[:, 0, 1], m[:, 0, 2], m[:, 1, 2]]
+        check(np.allclose(mt, mine, rtol=1e-9, atol=1e-12 * np.abs(mine).max()), "moment tensors = the break log's dipoles")
+        ev_eig = np.sort(np.linalg.eigvalsh(m), axis=1)[:, ::-1]
+        check(np.allclose(f["events/ae/eigenvalues"][()], ev_eig, atol=1e-9 * np.abs(ev_eig).max()), "eigenvalues")
+        iso, clvd, dc = f["events/ae/iso"][()], f["events/ae/clvd"][()], f["events/ae/dc"][()]
+        check(np.allclose(np.abs(iso) + np.abs(clvd) + dc, 100.0), "ISO + CLVD + DC = 100 %")
+        m0, mw = f["events/ae/m0"][()], f["events/ae/mw"][()]
+        check(np.allclose(mw, 2 / 3 * (np.log10(m0) - 9.1)), "Hanks-Kanamori")
+        kinds = np.bincount(f["events/ae/source_type"][()], minlength=4)
+        print(f"moment tensors: Mw {mw.min():.2f} to {mw.max():.2f}; tensile / shear / mixed / closing {kinds}")
+        loc = f["analysis/location/"]
+        check(set(loc["event"][()]) <= set(range(ne)) and np.all(loc["sensors_used"][()] >= 4), "located events")
+        check(np.all(loc["error"][()] >= 0), "location errors")
         csv = np.genfromtxt(os.path.join(tmp, "ae_events.csv"), delimiter=",", names=True)
         check(len(csv) == ne and np.allclose(csv["energy_J"], f["events/ae/energy"][()], rtol=1e-8), "ae_events.csv")
         o = {k: f[f"observables/{k}/value"][()] for k in f["observables"]}
