@@ -3,6 +3,7 @@
 #include "core/random.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numeric>
 
@@ -39,9 +40,9 @@ double magnitude_from_energy(double joules) { return 2.0 / 3.0 * (std::log10(jou
 
 double b_value_mle(const std::vector<double> &m, double mc, double dm) {
     const std::vector<double> top = above(m, mc, dm);
-    if (top.size() < 2) return 0.0;
+    if (top.size() < 2) return std::numeric_limits<double>::quiet_NaN();
     const double denominator = mean(top) - (mc - 0.5 * dm);
-    return denominator > 0.0 ? log10_e / denominator : 0.0;
+    return denominator > 0.0 ? log10_e / denominator : std::numeric_limits<double>::quiet_NaN();
 }
 
 GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double dm, int samples, std::uint64_t seed) {
@@ -103,7 +104,7 @@ GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double
     }
     if (!found) { g.mc_goodness_of_fit = best_mc; g.goodness_of_fit = best_r; }
     g.goodness_of_fit_valid = best_r > -1e300;
-    if (!g.goodness_of_fit_valid) { g.mc_goodness_of_fit = g.mc; g.goodness_of_fit = 0.0; }
+    if (!g.goodness_of_fit_valid) { g.mc_goodness_of_fit = g.mc; g.goodness_of_fit = std::numeric_limits<double>::quiet_NaN(); }
 
     const std::vector<double> top = above(m, g.mc, dm);
     g.events_above_mc = static_cast<std::int64_t>(top.size());

@@ -4,6 +4,7 @@
 // maximum-likelihood b of Aki (1965) and Utsu, its magnitude of completeness,
 // Shi & Bolt (1982) uncertainty and a bootstrap interval.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace aedem::ae {
@@ -12,6 +13,7 @@ namespace aedem::ae {
 double magnitude_from_energy(double joules);
 
 struct GutenbergRichter {
+    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     double bin_width = 0.1;
     std::vector<double> magnitude;         // bin centres, ascending
     std::vector<std::int64_t> count;       // events per bin
@@ -19,18 +21,19 @@ struct GutenbergRichter {
     // Magnitude of completeness: maximum curvature (the fullest bin of the 1-2-1 smoothed histogram) + 0.2,
     // and by goodness of fit (Wiemer & Wyss 2000: the smallest Mc whose GR
     // model explains 90 % of the observed distribution above it, else the best one).
-    double mc_max_curvature = 0.0, mc = 0.0, mc_goodness_of_fit = 0.0, goodness_of_fit = 0.0;
-    bool goodness_of_fit_valid = false; // false: no Mc had the 10 events a fit needs (mc_goodness_of_fit = mc, 0 %)
+    // NaN where a value cannot be computed (no events, too few above Mc, fewer than two bins): never a 0 that reads like one
+    double mc_max_curvature = nan, mc = nan, mc_goodness_of_fit = nan, goodness_of_fit = nan;
+    bool goodness_of_fit_valid = false; // false: no Mc had the 10 events a fit needs (mc_goodness_of_fit = mc, NaN %)
     std::int64_t events_above_mc = 0;
     // Aki-Utsu b with the binning correction: b = lg e / (mean M - (Mc - dM/2)).
-    double b_mle = 0.0, a_mle = 0.0;
-    double b_shi_bolt = 0.0;               // 1-sigma uncertainty of b_mle
-    double b_bootstrap_low = 0.0, b_bootstrap_high = 0.0; // 2.5 and 97.5 percentiles
+    double b_mle = nan, a_mle = nan;       // from 2 events above Mc on (valid: 10)
+    double b_shi_bolt = nan;               // 1-sigma uncertainty of b_mle
+    double b_bootstrap_low = nan, b_bootstrap_high = nan; // 2.5 and 97.5 percentiles
     // The paper's least-squares fit of lg N(>=M) against M over the
     // high-magnitude portion: bins from the maximum-curvature magnitude up to
     // the last bin with N >= 2 (the straight part; the top tail of one or two
     // events is left out).
-    double b_lsq = 0.0, a_lsq = 0.0, lsq_from = 0.0, lsq_to = 0.0;
+    double b_lsq = nan, a_lsq = nan, lsq_from = nan, lsq_to = nan;
     bool valid = false; // enough events above Mc for a b value (>= 10)
 };
 
@@ -49,7 +52,7 @@ struct BValueSeries {
 BValueSeries b_value_series(const std::vector<double> &time, const std::vector<double> &magnitudes, int window = 200,
                             int step = 50, double bin_width = 0.1);
 
-// Aki-Utsu b of the magnitudes >= mc (binning correction dm/2).
+// Aki-Utsu b of the magnitudes >= mc (binning correction dm/2); NaN below two of them.
 double b_value_mle(const std::vector<double> &magnitudes, double mc, double bin_width);
 
 } // namespace aedem::ae

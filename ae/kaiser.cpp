@@ -1,12 +1,13 @@
 #include "ae/kaiser.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace aedem::ae {
 
 double interpolate(const std::vector<double> &x, const std::vector<double> &y, double x0) {
-    if (x.empty()) return 0.0;
+    if (x.empty()) return std::numeric_limits<double>::quiet_NaN();
     if (x0 <= x.front()) return y.front();
     if (x0 >= x.back()) return y.back();
     const std::size_t k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), x0) - x.begin());
@@ -70,7 +71,7 @@ std::vector<FelicityRatio> felicity_ratios(const std::vector<double> &event_time
         f.events_on_leg = static_cast<int>(last - first);
         if (f.events_on_leg >= events_to_resume) {
             f.onset_stress = interpolate(t, stress, *(first + (events_to_resume - 1)));
-            f.ratio = f.previous_max_stress > 0.0 ? f.onset_stress / f.previous_max_stress : 0.0;
+            f.ratio = f.previous_max_stress > 0.0 ? f.onset_stress / f.previous_max_stress : std::numeric_limits<double>::quiet_NaN();
         }
         out.push_back(f);
     }

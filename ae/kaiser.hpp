@@ -4,14 +4,17 @@
 // energy, reaches `fraction` of its final value. The rule ignores a few early
 // isolated events (the paper reads "AE number approaches zero" before the
 // point) and needs no rate threshold; the fraction is a parameter (default 1 %).
+#include <limits>
 #include <vector>
 
 namespace aedem::ae {
 
 struct KaiserPoint {
+    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     double fraction = 0.01;
-    double time_by_count = 0.0, strain_by_count = 0.0, stress_by_count = 0.0;
-    double time_by_energy = 0.0, strain_by_energy = 0.0, stress_by_energy = 0.0;
+    // NaN without events (and strain or stress NaN where the series has none)
+    double time_by_count = nan, strain_by_count = nan, stress_by_count = nan;
+    double time_by_energy = nan, strain_by_energy = nan, stress_by_energy = nan;
     bool valid = false; // at least one event
 };
 
@@ -30,8 +33,8 @@ struct FelicityRatio {
     int cycle = 0;
     double reload_time = 0.0;        // start of the reload leg (s)
     double previous_max_stress = 0.0; // Pa
-    double onset_stress = 0.0;        // Pa; 0 if AE did not resume on the leg
-    double ratio = 0.0;               // onset / previous max; 0 if AE did not resume
+    double onset_stress = std::numeric_limits<double>::quiet_NaN(); // Pa; NaN if AE did not resume on the leg
+    double ratio = std::numeric_limits<double>::quiet_NaN();        // onset / previous max; NaN if AE did not resume
     int events_on_leg = 0;
 };
 
@@ -40,7 +43,7 @@ std::vector<FelicityRatio> felicity_ratios(const std::vector<double> &event_time
                                            const std::vector<double> &stress, const std::vector<double> &cycle,
                                            const std::vector<double> &loading, int events_to_resume = 3);
 
-// Linear interpolation of y(x) at x0 (x ascending; clamped at the ends).
+// Linear interpolation of y(x) at x0 (x ascending; clamped at the ends; NaN for an empty x).
 double interpolate(const std::vector<double> &x, const std::vector<double> &y, double x0);
 
 } // namespace aedem::ae

@@ -653,6 +653,11 @@ int analyze(const std::string &input, const std::string &out_dir, const Analysis
         AnalysisSettings s = settings;
         s.cancel = &stop_flag();
         print_summary(csv ? analyze_catalogue(input, folder, s) : analyze_results_file(input, s));
+        if (!csv) return static_cast<int>(exit_ok);
+        // a catalogue's figures (a run's come with `aedem plot`); the analysis stands if they fail
+        const int figures = plot_figures(folder);
+        if (figures == script_stopped) return static_cast<int>(exit_interrupted);
+        if (figures != 0) say_to(stderr, "aedem: the catalogue's figures could not all be drawn; analysis.h5 is complete\n");
         return static_cast<int>(exit_ok);
     });
 }

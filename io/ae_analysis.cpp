@@ -1,5 +1,6 @@
 #include "io/ae_analysis.hpp"
 
+#include "core/version.hpp"
 #include "ae/location.hpp"
 #include "ae/moment_tensor.hpp"
 #include "ae/picking.hpp"
@@ -121,6 +122,11 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std
     write_scalar(f, gr + "a_lsq", g.a_lsq, "1");
     write_scalar(f, gr + "b_lsq_from", g.lsq_from, "1");
     write_scalar(f, gr + "b_lsq_to", g.lsq_to, "1");
+    write_scalar(f, gr + "valid", g.valid ? 1.0 : 0.0, "1");
+    f.set_attribute(gr + "valid", "rule",
+                    g.valid ? "at least 10 events above Mc"
+                            : fmt::format("{} events above Mc: below the 10 a b value needs (NaN where not computable at all)",
+                                          g.events_above_mc));
     f.set_attribute(gr + "b_lsq", "rule", "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
     f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature (1-2-1 smoothed) + 0.2");
     f.set_attribute(gr + "magnitude", "definition", definition);
@@ -170,7 +176,7 @@ void write_felicity(H5File &f, const std::vector<ae::FelicityRatio> &felicity) {
     f.write_array(fr + "onset_stress", onset, "Pa");
     f.write_array(fr + "ratio", ratio, "1");
     f.write_array(fr + "events_on_leg", count, "1");
-    f.set_attribute(fr + "ratio", "rule", "stress at the 3rd AE event of the reload leg / largest stress before the leg; 0: AE did not resume");
+    f.set_attribute(fr + "ratio", "rule", "stress at the 3rd AE event of the reload leg / largest stress before the leg; NaN: AE did not resume");
 }
 
 void write_b_series(H5File &f, const ae::BValueSeries &bt, const Series &series) {
@@ -193,6 +199,10 @@ void write_kaiser(H5File &f, const ae::KaiserPoint &k) {
     write_scalar(f, kp + "stress_by_count", k.stress_by_count, "Pa");
     write_scalar(f, kp + "strain_by_energy", k.strain_by_energy, "1");
     write_scalar(f, kp + "stress_by_energy", k.stress_by_energy, "Pa");
+    write_scalar(f, kp + "time_by_count", k.time_by_count, "s");
+    write_scalar(f, kp + "time_by_energy", k.time_by_energy, "s");
+    write_scalar(f, kp + "valid", k.valid ? 1.0 : 0.0, "1");
+    f.set_attribute(kp + "valid", "rule", "at least one AE event (else every onset value is NaN)");
     f.set_attribute(kp + "strain_by_count", "rule", "first event start at which the cumulative AE count reaches `fraction` of the total");
     f.set_attribute(kp + "strain_by_energy", "rule", "first event start at which the cumulative AE energy reaches `fraction` of the total");
 }
@@ -700,34 +710,49 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
 }
 
 AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir, const AnalysisSettings &settings) {
-    const CsvTable t = read_csv(csv, {"time", "x", "y", "z"}, {"energy", "magnitude", "strain", "stress"});
+    const CsvTable t = read_csv(csv, {"time", "x", "y", "z"}, {"energy", "magnitude", "strain", "stress"}, ExtraColumns::keep);
     const int ce = t.column("energy"), cm = t.column("magnitude"), cs = t.column("strain"), cst = t.column("stress");
-    if ((ce < 0) == (cm < 0))
-        throw CsvError(fmt::format("{}:1: give exactly one of the columns 'energy' and 'magnitude'", csv));
+    if (ce < 0 && cm < 0)
+        throw CsvError(fmt::format("{}:1: give a column 'energy' (J) or 'magnitude' (or both: the magnitude is used)", csv));
     ae::BreakCatalog b;
     Series series;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    double difference = 0.0;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
         b.time.push_back(t.number(r, t.column("time")));
         b.x.push_back(t.number(r, t.column("x")));
         b.y.push_back(t.number(r, t.column("y")));
         b.z.push_back(t.number(r, t.column("z")));
         // eq. 5 inverted for a catalogue of magnitudes: E = 10^(1.5 M + 4.8)
-        const double e = ce >= 0 ? t.number(r, ce) : std::pow(10.0, 1.5 * t.number(r, cm) + 4.8);
+        const double e = cm >= 0 ? std::pow(10.0, 1.5 * t.number(r, cm) + 4.8) : t.number(r, ce);
         if (!(e > 0.0) || !std::isfinite(e))
-            throw CsvError(ce >= 0 ? fmt::format("{}: energy must be finite and > 0", t.where(r, ce))
-                                   : fmt::format("{}: magnitude {} gives the energy 10^(1.5 M + 4.8) = {} J, outside the "
-                                                 "range of a double", t.where(r, cm), t.number(r, cm), e));
+            throw CsvError(cm < 0 ? fmt::format("{}: energy must be finite and > 0", t.where(r, ce))
+                                  : fmt::format("{}: magnitude {} gives the energy 10^(1.5 M + 4.8) = {} J, outside the "
+                                                "range of a double", t.where(r, cm), t.number(r, cm), e));
+        if (cm >= 0 && ce >= 0) { // both: the energy column cross-checks the magnitudes
+            const double given = t.number(r, ce);
+            if (!(given > 0.0)) throw CsvError(fmt::format("{}: energy must be finite and > 0", t.where(r, ce)));
+            difference = std::max(difference, std::abs(ae::magnitude_from_energy(given) - t.number(r, cm)));
+        }
         if (r > 0 && b.time[r] < b.time[r - 1])
             throw CsvError(fmt::format("{}: times must not decrease", t.where(r, t.column("time"))));
         b.energy.push_back(e);
         series.time.push_back(b.time.back());
-        series.strain.push_back(cs >= 0 ? t.number(r, cs) : 0.0);
-        series.stress.push_back(cst >= 0 ? t.number(r, cst) : 0.0);
+        // a catalogue without strain or stress has none: NaN, never a 0 that reads like a value
+        series.strain.push_back(cs >= 0 ? t.number(r, cs) : nan);
+        series.stress.push_back(cst >= 0 ? t.number(r, cst) : nan);
     }
     // A laboratory catalogue lists events already: cluster only when asked.
     AnalysisSettings s = settings;
     ae::EventCatalog events;
     AnalysisSummary a = analyse(b, series, s, events);
+    a.catalogue = true;
+    a.catalogue_strain = cs >= 0;
+    a.catalogue_stress = cst >= 0;
+    a.magnitude_source = cm >= 0 ? "magnitude" : "energy";
+    a.energy_magnitude_difference = cm >= 0 && ce >= 0 ? difference : nan;
+    a.extra_columns = t.extra;
+    a.modulus = a.shear_wave_speed = nan;
     namespace fs = std::filesystem;
     if (!fs::is_directory(out_dir)) throw CaseError(fmt::format("--out {}: the folder does not exist", out_dir));
     const std::string target = (fs::path(out_dir) / "analysis.h5").string();
@@ -735,28 +760,74 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
         throw CaseError(fmt::format("{}: exists; pass --overwrite to replace it (or --out another folder)", target));
     H5File f(target);
     f.write_text("/parameters/catalogue", csv);
+    f.write_text("/parameters/version", version_string);
+    f.write_text("/parameters/magnitude_source", a.magnitude_source);
     write_analysis(f, a, events, series);
+    if (cm >= 0 && ce >= 0) {
+        write_scalar(f, "/catalogue/energy_magnitude_difference", difference, "1");
+        f.set_attribute("/catalogue/energy_magnitude_difference", "rule",
+                        "largest |2/3 (log10 energy - 4.8) - magnitude| over the rows: how far the energy column is from "
+                        "the magnitudes used");
+    }
+    for (const std::string &name : t.extra) {
+        std::vector<std::string> cells;
+        const int c = t.column(name);
+        for (const auto &row : t.rows) cells.push_back(row[static_cast<std::size_t>(c)]);
+        f.write_text_list("/catalogue/" + name, cells);
+        f.set_attribute("/catalogue/" + name, "meaning", "a column of the catalogue aedem does not read, kept as given (text)");
+    }
     return a;
 }
 
 void print_summary(const AnalysisSummary &a) {
-    say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa)\n",
-               a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9);
+    if (!a.catalogue) {
+        say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa)\n",
+            a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9);
+    } else {
+        if (a.lc > 0.0 || a.tc > 0.0)
+            say("AE events       {} from {} catalogue rows, clustered with Lc = {:.4g} m, Tc = {:.4g} s\n", a.events,
+                a.breaks, a.lc, a.tc);
+        else
+            say("AE events       {} catalogue rows, each one event (--lc and --tc cluster them)\n", a.events);
+        say("magnitudes      from the '{}' column{}\n", a.magnitude_source,
+            std::isfinite(a.energy_magnitude_difference)
+                ? fmt::format("; the 'energy' column's eq. 5 magnitudes differ by {:.3g} at most", a.energy_magnitude_difference)
+                : std::string());
+        if (!a.extra_columns.empty()) {
+            std::string names;
+            for (const std::string &c : a.extra_columns) names += (names.empty() ? "" : ", ") + c;
+            say("other columns   kept as given under /catalogue/ in analysis.h5: {}\n", names);
+        }
+    }
     const ae::GutenbergRichter &g = a.gr;
-    say("b value         least squares {:.3f} over M {:.2f} to {:.2f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), "
-               "bootstrap 95 % [{:.3f}, {:.3f}], Mc {:.2f} ({} events above; {}){}; magnitudes "
-               "from {}\n",
-               g.b_lsq, g.lsq_from, g.lsq_to, g.b_mle, g.b_shi_bolt, g.b_bootstrap_low, g.b_bootstrap_high, g.mc,
-               g.events_above_mc,
-               g.goodness_of_fit_valid ? fmt::format("goodness-of-fit Mc {:.2f}, {:.0f} %", g.mc_goodness_of_fit, g.goodness_of_fit)
-                                       : std::string("goodness-of-fit Mc: too few events"),
-               g.valid ? "" : " (fewer than 10 events above Mc)",
-               a.magnitude_energy == ae::MagnitudeEnergy::largest_break ? "each event's largest break energy"
-                                                                        : "each event's summed energy");
+    if (!g.valid) {
+        say("b value         not computable: {} events, {} above Mc (a b value needs 10; analysis.h5 holds NaN or the "
+            "few-event values with valid = 0)\n", a.events, g.events_above_mc);
+    } else {
+        say("b value         least squares {:.3f} over M {:.2f} to {:.2f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), "
+                   "bootstrap 95 % [{:.3f}, {:.3f}], Mc {:.2f} ({} events above; {}){}; magnitudes "
+                   "from {}\n",
+                   g.b_lsq, g.lsq_from, g.lsq_to, g.b_mle, g.b_shi_bolt, g.b_bootstrap_low, g.b_bootstrap_high, g.mc,
+                   g.events_above_mc,
+                   g.goodness_of_fit_valid ? fmt::format("goodness-of-fit Mc {:.2f}, {:.0f} %", g.mc_goodness_of_fit, g.goodness_of_fit)
+                                           : std::string("goodness-of-fit Mc: too few events"),
+                   g.valid ? "" : " (fewer than 10 events above Mc)",
+                   a.catalogue ? fmt::format("the catalogue's '{}' column", a.magnitude_source)
+                   : a.magnitude_energy == ae::MagnitudeEnergy::largest_break ? std::string("each event's largest break energy")
+                                                                              : std::string("each event's summed energy"));
+    }
     const ae::KaiserPoint &k = a.kaiser;
-    say("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
-               k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6,
-               100.0 * k.fraction);
+    if (!k.valid)
+        say("AE onset        none: no AE events\n");
+    else if (!a.catalogue || (a.catalogue_strain && a.catalogue_stress))
+        say("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
+            k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6, 100.0 * k.fraction);
+    else if (a.catalogue_strain)
+        say("AE onset        strain {:.5f} by count, {:.5f} by energy ({:.0f} % rule; no stress column)\n",
+            k.strain_by_count, k.strain_by_energy, 100.0 * k.fraction);
+    else
+        say("AE onset        time {:.6g} s by count, {:.6g} s by energy ({:.0f} % rule; no strain column)\n",
+            k.time_by_count, k.time_by_energy, 100.0 * k.fraction);
     if (a.kinetic) {
         const ae::GutenbergRichter &q = a.gr_kinetic;
         say("b (kinetic M)   least squares {:.3f}; MLE {:.3f} +- {:.3f} (Shi-Bolt), Mc {:.2f} ({} events above) "
@@ -779,7 +850,7 @@ void print_summary(const AnalysisSummary &a) {
                 "the breaks' centroid: median {:.3g} mm, 90 % {:.3g} mm\n", a.located, a.isolated_events, a.p_wave_speed,
                 1e3 * a.location_error_median, 1e3 * a.location_error_p90);
     }
-    if (a.moment_tensors) {
+    if (a.moment_tensors && a.events > 0) {
         const auto &t = a.source_types;
         const double n = static_cast<double>(t[0] + t[1] + t[2] + t[3]);
         const auto pct = [&](std::size_t c) { return n > 0 ? 100.0 * static_cast<double>(t[c]) / n : std::nan(""); };

@@ -32,6 +32,12 @@ struct AnalysisInterrupted : std::runtime_error {
 };
 
 struct AnalysisSummary {
+    // a laboratory catalogue: what it held and which of its columns were used
+    bool catalogue = false;
+    bool catalogue_strain = false, catalogue_stress = false;
+    std::string magnitude_source;           // which column the magnitudes came from
+    double energy_magnitude_difference = 0.0; // both columns: largest |M(energy) - magnitude|
+    std::vector<std::string> extra_columns; // kept under /catalogue/ in analysis.h5
     double lc = 0.0, tc = 0.0, shear_wave_speed = 0.0, modulus = 0.0;
     ae::MagnitudeEnergy magnitude_energy = ae::MagnitudeEnergy::largest_break;
     std::size_t breaks = 0, events = 0;
@@ -62,8 +68,8 @@ struct AnalysisSummary {
 // Analyses OUT/results.h5 in place (replacing an earlier analysis) and
 // writes the event catalogue as OUT/ae_events.csv beside it.
 AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSettings &settings);
-// A laboratory catalogue (CSV: time,x,y,z and energy or magnitude; optional
-// strain, stress) into OUT_DIR/analysis.h5.
+// A laboratory catalogue (CSV: time,x,y,z and energy or magnitude or both;
+// optional strain, stress; any other column kept) into OUT_DIR/analysis.h5.
 AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir, const AnalysisSettings &settings);
 
 void print_summary(const AnalysisSummary &s);

@@ -57,7 +57,7 @@ double CsvTable::number(std::size_t r, int c) const {
 }
 
 CsvTable read_csv(const std::string &path, const std::vector<std::string> &required,
-                  const std::vector<std::string> &optional) {
+                  const std::vector<std::string> &optional, ExtraColumns extra) {
     // the error_code overload: the throwing one would escape as filesystem_error (a path too long, say)
     std::error_code ec;
     const std::filesystem::file_status st = std::filesystem::status(path, ec);
@@ -82,8 +82,10 @@ CsvTable read_csv(const std::string &path, const std::vector<std::string> &requi
                 const std::string &h = t.header[c];
                 const bool known = std::count(required.begin(), required.end(), h) ||
                                    std::count(optional.begin(), optional.end(), h);
-                if (!known)
+                if (!known && extra == ExtraColumns::refuse)
                     throw CsvError(fmt::format("{}:{}: unknown column '{}'", path, line_no, h));
+                if (h.empty()) throw CsvError(fmt::format("{}:{}: column {} has no name", path, line_no, c + 1));
+                if (!known) t.extra.push_back(h);
                 if (std::count(t.header.begin(), t.header.end(), h) > 1)
                     throw CsvError(fmt::format("{}:{}: duplicate column '{}'", path, line_no, h));
             }

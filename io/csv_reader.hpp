@@ -14,6 +14,7 @@ struct CsvError : std::runtime_error {
 struct CsvTable {
     std::string path;
     std::vector<std::string> header;
+    std::vector<std::string> extra; // columns outside `required` and `optional` (ExtraColumns::keep), header order
     std::vector<std::vector<std::string>> rows;
     std::vector<std::size_t> line_of_row; // file line of each data row
 
@@ -24,8 +25,13 @@ struct CsvTable {
     std::string where(std::size_t r, int c) const;
 };
 
-// Reads a CSV file; `allowed` lists the column names accepted (others are an error).
+// What a column outside `required` and `optional` is: an error (input a run
+// builds from, where a misspelt column would be silently ignored physics), or
+// kept and listed in CsvTable::extra (catalogues that carry more than aedem reads).
+enum class ExtraColumns { refuse, keep };
+
+// Reads a CSV file with a header row naming its columns.
 CsvTable read_csv(const std::string &path, const std::vector<std::string> &required,
-                  const std::vector<std::string> &optional);
+                  const std::vector<std::string> &optional, ExtraColumns extra = ExtraColumns::refuse);
 
 } // namespace aedem

@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 using namespace aedem;
 
 TEST_CASE("load controller: strain-controlled cycles, then loading to the end strain") {
@@ -72,5 +74,5 @@ TEST_CASE("Felicity ratio: AE resuming at, above and below the previous maximum"
     const auto early = ae::felicity_ratios({4.5, 4.6, 4.7}, t, stress, cycle, loading, 3);
     CHECK(early[0].ratio == doctest::Approx(3.8e6 / 10e6)); // AE before the previous maximum: Kaiser effect broken
     const auto none = ae::felicity_ratios({1.0}, t, stress, cycle, loading, 3);
-    CHECK(none[0].ratio == 0.0);
+    CHECK(std::isnan(none[0].ratio)); // AE did not resume: no ratio, not a 0 that reads like one
 }

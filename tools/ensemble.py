@@ -44,7 +44,20 @@ FIELDS = [("modulus_GPa", "elastic modulus (GPa)"), ("tangent_initial_GPa", "tan
           ("first_break_strain", "first break strain"), ("breaks", "breaks"), ("events", "AE events"),
           ("b_lsq", "b, least squares"), ("b_mle", "b, maximum likelihood"), ("mc", "Mc"),
           ("b_mle_kinetic", "b, kinetic magnitudes (MLE)"), ("energy_residual_over_work", "energy residual / platen work"),
-          ("inside_box_fraction", "inside the initial box + 1 diameter at the end")]
+          ("inside_box_fraction", "inside the initial box + 1 diameter at the end"),
+          ("mw_min", "Mw, smallest"), ("mw_median", "Mw, median"), ("mw_max", "Mw, largest"),
+          ("b_mle_mw", "b of Mw (MLE)"), ("mc_mw", "Mc of Mw"),
+          ("tensile_fraction", "source type tensile (fraction of events)"),
+          ("shear_fraction", "source type shear"), ("mixed_fraction", "source type mixed"),
+          ("closing_fraction", "source type closing"),
+          ("detection_1", "detected by 1 sensor (acceleration picks)"),
+          ("detection_4", "detected by 4 sensors"), ("detection_20", "detected by 20 sensors"),
+          ("detection_1_kinetic_energy", "detected by 1 sensor, kinetic-energy picks"),
+          ("detection_20_kinetic_energy", "detected by 20 sensors, kinetic-energy picks"),
+          ("matched_pick_fraction", "picks matched to an event"),
+          ("isolated_events", "events alone in time"), ("located", "events located"),
+          ("location_error_median_mm", "location error, median (mm)"),
+          ("location_error_p90_mm", "location error, 90th percentile (mm)")]
 
 
 def t95(dof):

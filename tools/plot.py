@@ -13,6 +13,11 @@ Writes into OUT/figures/ (each figure only when the run holds its data):
   energy_budget.png           platen work, stored and kinetic energy, the losses and the balance residual
   fig9_sensors.png            kinetic energy of five virtual sensors with their picks and the AE events, and the
                               detection rate against the number of sensors (Fig. 9; runs with sensors.count > 0)
+  moment_tensors.png          Mw against the energy magnitudes, the source types, the frequency-Mw distribution
+  location.png                sources located from the sensors' picks against the events' break centroids
+A laboratory catalogue's folder (OUT/analysis.h5 of `aedem analyze CATALOGUE.csv --out OUT`) gets
+  fig8_frequency_magnitude.png, b_value_series.png (against time without a strain column) and
+  ae_series.png (cumulative AE count and energy against time).
 Python 3 from Debian (h5py, numpy, matplotlib); no display needed.
 """
 import os
@@ -48,8 +53,8 @@ def notice(out, name, title, message, written):
 
 
 def title_of(f):
-    case = f["parameters/case_file"][()].decode()
-    return os.path.splitext(os.path.basename(case))[0]
+    key = "parameters/case_file" if "parameters/case_file" in f else "parameters/catalogue"
+    return os.path.splitext(os.path.basename(f[key][()].decode()))[0]
 
 
 def fig5(f, out, written):
@@ -206,6 +211,8 @@ def fig8(f, out, written):
     ax.semilogy(m, n, "ko", ms=4, label="cumulative count N(>= M)")
     b_lsq, a_lsq = float(f[g + "b_lsq"][0]), float(f[g + "a_lsq"][0])
     lo, hi = float(f[g + "b_lsq_from"][0]), float(f[g + "b_lsq_to"][0])
+    if np.isfinite(float(f[g + "mc"][0])):
+        ax.axvline(float(f[g + "mc"][0]), color="0.6", lw=0.8, ls=":", label=f"Mc = {float(f[g + 'mc'][0]):.2f}")
     if b_lsq > 0:
         mm = np.linspace(lo, hi, 20)
         ax.semilogy(mm, 10 ** (a_lsq - b_lsq * mm), "b-", lw=1.5, label=f"least squares b = {b_lsq:.2f}")
@@ -217,10 +224,11 @@ def fig8(f, out, written):
         mm = np.linspace(mc, m.max(), 20)
         ax.semilogy(mm, n_mc * 10 ** (-b_mle * (mm - mc)), "r--", lw=1.5,
                     label=f"max. likelihood b = {b_mle:.2f} +- {sigma:.2f} (M >= Mc = {mc:.2f})")
-    ax.set_xlabel("magnitude M = (2/3) log10 dE - 3.2 (dE in J)")
+    ax.set_xlabel("magnitude M = (2/3) log10 dE - 3.2 (dE in J)" if "parameters/case_file" in f
+                  else f"magnitude (the catalogue's '{f['parameters/magnitude_source'][()].decode()}' column)")
     ax.set_ylabel("N")
     ax.legend(fontsize=8)
-    ax.set_title(f"{title_of(f)}: frequency-magnitude (paper Fig. 8)")
+    ax.set_title(f"{title_of(f)}: frequency-magnitude" + (" (paper Fig. 8)" if "parameters/case_file" in f else ""))
     save(fig, out, "fig8_frequency_magnitude.png", written)
 
 
@@ -252,9 +260,12 @@ def b_series(f, out, written):
                "too few AE events above the magnitude of completeness for one window", written)
         return
     s, b, sig = f[g + "strain"][()], f[g + "b"][()], f[g + "sigma"][()]
+    by_time = not np.all(np.isfinite(s))  # a catalogue without strain
+    if by_time:
+        s = f[g + "time"][()]
     fig, ax = plt.subplots(figsize=(6.0, 4.0))
     ax.errorbar(s, b, yerr=sig, fmt="o-", ms=3, lw=1.0, capsize=2)
-    ax.set_xlabel("axial strain (window end)")
+    ax.set_xlabel("time (s, window median)" if by_time else "axial strain (window end)")
     ax.tick_params(axis="x", labelrotation=30)
     ax.set_ylabel("b (maximum likelihood)")
     ax.set_title(f"{title_of(f)}: b over sliding windows of events")
@@ -293,6 +304,9 @@ def fig9(f, out, written):
         k = f[a + "sensor_count"][()]
         ax2.plot(k, 100 * f[a + "detection_rate"][()], "o-", label="all events")
         ax2.plot(k, 100 * f[a + "detection_rate_above_mc"][()], "s--", label="events with M >= Mc")
+        if a + "detection_rate_kinetic_energy" in f:
+            ax2.plot(k, 100 * f[a + "detection_rate_kinetic_energy"][()], "^:", color="0.5",
+                     label="all events, picking on kinetic energy")
         ax2.set_xscale("log")
         ax2.set_xlabel("number of sensors (first k)")
         ax2.set_ylabel("AE events detected (%)")
@@ -327,11 +341,106 @@ def energy_budget(f, out, written):
     save(fig, out, "energy_budget.png", written)
 
 
+def ae_series(f, out, written):
+    """Cumulative AE count and energy against time (catalogues: they may have no strain)."""
+    g = "analysis/ae_series/"
+    if g + "time" not in f or len(f[g + "time"]) == 0:
+        notice(out, "ae_series.png", "cumulative AE", "no AE events", written)
+        return
+    t, n, e = f[g + "time"][()], f[g + "cumulative_count"][()], f[g + "cumulative_energy"][()]
+    fig, ax = plt.subplots(figsize=(6.2, 4.0))
+    ax.plot(t, n, "k-", lw=1.3, label="cumulative AE count")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("cumulative count")
+    ax2 = ax.twinx()
+    ax2.plot(t, e, "r-", lw=1.0, label="cumulative AE energy")
+    ax2.set_ylabel("cumulative energy (J)", color="r")
+    onset = "analysis/kaiser/time_by_count"
+    if onset in f and np.isfinite(f[onset][0]):
+        ax.axvline(f[onset][0], color="0.5", ls=":", lw=0.8, label="AE onset (count)")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title(f"{title_of(f)}: cumulative AE count and energy", fontsize=9)
+    save(fig, out, "ae_series.png", written)
+
+
+def moment_tensors(f, out, written):
+    """Mw against the strain-energy (and kinetic) magnitude, the source types, and the G-R of Mw."""
+    e = "events/ae/"
+    if e + "mw" not in f or len(f[e + "mw"]) == 0:
+        notice(out, "moment_tensors.png", "moment tensors", "no moment tensors (no AE events, or a run that did not record "
+               "the released bond forces)", written)
+        return
+    mw, m = f[e + "mw"][()], f[e + "magnitude"][()]
+    ok = np.isfinite(mw)
+    fig, (ax, ax2, ax3) = plt.subplots(1, 3, figsize=(13.0, 4.0))
+    ax.plot(m[ok], mw[ok], "k.", ms=3, label="strain-energy magnitude (eq. 5)")
+    if e + "magnitude_kinetic" in f:
+        mk = f[e + "magnitude_kinetic"][()]
+        both = ok & np.isfinite(mk)
+        ax.plot(mk[both], mw[both], "r.", ms=3, alpha=0.5, label="kinetic magnitude (Hazzard & Young)")
+    ax.set_xlabel("energy magnitude M")
+    ax.set_ylabel("moment magnitude Mw")
+    ax.legend(fontsize=7)
+    ax.set_title("Mw against the energy magnitudes", fontsize=9)
+    kinds = np.bincount(f[e + "source_type"][()][ok], minlength=4)
+    labels = ["tensile", "shear", "mixed", "closing"]
+    ax2.bar(labels, 100 * kinds / max(kinds.sum(), 1), color=["tab:red", "tab:blue", "tab:purple", "tab:gray"])
+    ax2.set_ylabel("events (%)")
+    ax2.set_title("source type (Ohtsu: DC >= 60 % shear, <= 40 % tensile)", fontsize=9)
+    g = "analysis/gutenberg_richter_mw/"
+    if g + "magnitude" in f and len(f[g + "magnitude"]):
+        ax3.semilogy(f[g + "magnitude"][()], f[g + "cumulative_count"][()], "ko", ms=3, label="N(>= Mw)")
+        b, mc, n_mc = float(f[g + "b_mle"][0]), float(f[g + "mc"][0]), float(f[g + "events_above_mc"][0])
+        if np.isfinite(b) and b > 0:
+            mm = np.linspace(mc, np.nanmax(mw), 20)
+            ax3.semilogy(mm, n_mc * 10 ** (-b * (mm - mc)), "r--", label=f"max. likelihood b(Mw) = {b:.2f} (Mw >= {mc:.2f})")
+        ax3.set_xlabel("Mw")
+        ax3.legend(fontsize=7)
+        ax3.set_title("frequency-moment magnitude", fontsize=9)
+    fig.suptitle(f"{title_of(f)}: moment tensors of the AE events", fontsize=10)
+    save(fig, out, "moment_tensors.png", written)
+
+
+def location(f, out, written):
+    """Located sources against the events' break centroids."""
+    g = "analysis/location/"
+    if g + "error" not in f or len(f[g + "error"]) == 0:
+        notice(out, "location.png", "source location", "no event was located (no sensors, or no event alone in time "
+               "seen by 4 sensors)", written)
+        return
+    ev, err = f[g + "event"][()], f[g + "error"][()]
+    x = np.c_[f[g + "x"][()], f[g + "y"][()], f[g + "z"][()]]
+    true = np.c_[f["events/ae/x"][()][ev], f["events/ae/y"][()][ev], f["events/ae/z"][()][ev]]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10.0, 4.2))
+    for k, (name, style) in enumerate([("x", "r."), ("y", "g."), ("z", "b.")]):
+        ax.plot(true[:, k] * 1e3, x[:, k] * 1e3, style, ms=4, label=name)
+    lo, hi = 1e3 * np.nanmin(true), 1e3 * np.nanmax(true)
+    ax.plot([lo, hi], [lo, hi], "k-", lw=0.6)
+    ax.set_xlim(lo - 5, hi + 5)
+    ax.set_ylim(lo - 20, hi + 20)
+    ax.set_xlabel("break centroid (mm)")
+    ax.set_ylabel("located (mm)")
+    ax.legend(fontsize=8)
+    ax.set_title(f"{len(ev)} events located", fontsize=9)
+    finite = err[np.isfinite(err)] * 1e3
+    ax2.hist(np.minimum(finite, 100.0), bins=40, color="0.4")
+    ax2.axvline(np.median(finite), color="r", ls="--", label=f"median {np.median(finite):.1f} mm")
+    ax2.set_xlabel("location error (mm, 100 and beyond in the last bin)")
+    ax2.set_ylabel("events")
+    ax2.legend(fontsize=8)
+    fig.suptitle(f"{title_of(f)}: sources located from the virtual sensors' picks (P wave "
+                 f"{f[g + 'p_wave_speed'][0]:.0f} m/s)", fontsize=10)
+    save(fig, out, "location.png", written)
+
+
 FIGURES = {"fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8, "fig9": fig9,
-           "b_series": b_series, "energy": energy_budget}
+           "b_series": b_series, "energy": energy_budget, "moment_tensors": moment_tensors, "location": location}
 FILES = {"fig4": "fig4_event_growth.png", "fig5": "fig5_stress_strain_ae.png", "fig6": "fig6_force_chains.png",
          "fig7": "fig7_ae_energy.png", "fig8": "fig8_frequency_magnitude.png", "fig9": "fig9_sensors.png",
-         "b_series": "b_value_series.png", "energy": "energy_budget.png"}
+         "b_series": "b_value_series.png", "energy": "energy_budget.png", "moment_tensors": "moment_tensors.png",
+         "location": "location.png", "ae_series": "ae_series.png"}
+# a laboratory catalogue (OUT/analysis.h5) has no run: its figures
+CATALOGUE_FIGURES = {"fig8": fig8, "b_series": b_series, "ae_series": ae_series}
 
 
 def main(argv):
@@ -339,8 +448,11 @@ def main(argv):
         print(__doc__)
         return 1
     folder = argv[1]
-    only = argv[argv.index("--only") + 1:] if "--only" in argv else list(FIGURES)
     path = os.path.join(folder, "results.h5")
+    figures = FIGURES
+    if not os.path.exists(path) and os.path.exists(os.path.join(folder, "analysis.h5")):
+        path, figures = os.path.join(folder, "analysis.h5"), CATALOGUE_FIGURES
+    only = argv[argv.index("--only") + 1:] if "--only" in argv else list(figures)
     if not os.path.exists(path):
         print(f"aedem plot: {path}: no such file", file=sys.stderr)
         return 1
@@ -354,11 +466,11 @@ def main(argv):
         return 1
     with f:
         for name in only:
-            if name not in FIGURES:
-                print(f"aedem plot: unknown figure '{name}' (known: {', '.join(FIGURES)})", file=sys.stderr)
+            if name not in figures:
+                print(f"aedem plot: unknown figure '{name}' (known: {', '.join(figures)})", file=sys.stderr)
                 return 1
             try:
-                FIGURES[name](f, out, written)
+                figures[name](f, out, written)
             except Exception as e:  # noqa: BLE001 - one figure's failure must not cost the others
                 failed.append(name)
                 print(f"aedem plot: {name}: {type(e).__name__}: {e}", file=sys.stderr)

@@ -83,6 +83,7 @@ def summarize(path):
     with h5py.File(path, "r") as f:
         out.update(inside_box(f))
         out.update(ae_summary(f))
+        out.update(ae_science(f))
         if "observables/energy_residual" in f and f["observables/platen_work/value"][-1] > 0:
             out["energy_residual_over_work"] = (abs(float(f["observables/energy_residual/value"][-1])) /
                                                 float(f["observables/platen_work/value"][-1]))
@@ -116,6 +117,39 @@ def ae_summary(f):
         "b_mle_kinetic": (scalar(f["analysis/gutenberg_richter_kinetic"], "b_mle")
                           if "analysis/gutenberg_richter_kinetic" in f else float("nan")),
     }
+
+
+def ae_science(f):
+    """Moment magnitudes and source types, the sensors' detection rates and the location error."""
+    out = {}
+    e = "events/ae/"
+    if e + "mw" in f and len(f[e + "mw"]):
+        mw = f[e + "mw"][()]
+        ok = np.isfinite(mw)
+        kinds = np.bincount(f[e + "source_type"][()][ok], minlength=4)
+        total = max(int(kinds.sum()), 1)
+        g = f["analysis/gutenberg_richter_mw"]
+        out.update({"mw_min": float(mw[ok].min()), "mw_median": float(np.median(mw[ok])), "mw_max": float(mw[ok].max()),
+                    "b_mle_mw": float(g["b_mle"][0]), "mc_mw": float(g["mc"][0]),
+                    "tensile_fraction": kinds[0] / total, "shear_fraction": kinds[1] / total,
+                    "mixed_fraction": kinds[2] / total, "closing_fraction": kinds[3] / total})
+    a = "analysis/sensors/"
+    if a + "sensor_count" in f:
+        k = list(f[a + "sensor_count"][()])
+        rate = f[a + "detection_rate"][()]
+        before = f[a + "detection_rate_kinetic_energy"][()] if a + "detection_rate_kinetic_energy" in f else None
+        for n in (1, 4, 20):
+            if n in k:
+                out[f"detection_{n}"] = float(rate[k.index(n)])
+                if before is not None:
+                    out[f"detection_{n}_kinetic_energy"] = float(before[k.index(n)])
+        out["matched_pick_fraction"] = float(f[a + "matched_pick_fraction"][0])
+    g = "analysis/location/"
+    if g + "error" in f:
+        out.update({"located": int(len(f[g + "event"])), "isolated_events": int(f[g + "isolated_events"][0]),
+                    "location_error_median_mm": 1e3 * float(f[g + "error_median"][0]),
+                    "location_error_p90_mm": 1e3 * float(f[g + "error_p90"][0])})
+    return out
 
 
 def main():

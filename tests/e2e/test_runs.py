@@ -233,6 +233,52 @@ def test_lab_catalogue(binary, tmp):
     check(code == 1 and "missing.csv" in err, "missing catalogue")
     print(f"lab catalogue: b = {b:.3f} +- {s:.3f} (true 1.2)")
 
+    # as laboratories export them: an event id and other columns, energy and magnitude both, no strain or stress;
+    # into a folder that does not exist yet, with figures
+    lab = os.path.join(tmp, "exported.csv")
+    energy = 10 ** (1.5 * m + 4.8) * 1.01  # 1 % off: 0.0029 in magnitude
+    with open(lab, "w") as fh:
+        fh.write("event_id,time,x,y,z,energy,magnitude,amplitude_dB,channel\n")
+        for k in range(n):
+            fh.write(f"ev{k},{t[k]},{rng.random()},{rng.random()},{rng.random()},{energy[k]},{m[k]},{50 + k % 7},ch{k % 4}\n")
+    out_dir = os.path.join(tmp, "new_analysis")  # created, as run creates its --out
+    code, out, err = run(binary, "analyze", lab, "--out", out_dir)
+    check(code == 0, err)
+    check("event_id, amplitude_dB, channel" in out, f"extra columns listed: {out}")
+    check("from the 'magnitude' column" in out and "differ by 0.00" in out, f"which column the magnitudes came from: {out}")
+    check("strain 0.0" not in out and "Vs = 0" not in out and "no strain column" in out, f"catalogue terms: {out}")
+    for name in ("fig8_frequency_magnitude.png", "b_value_series.png", "ae_series.png"):
+        check(os.path.getsize(os.path.join(out_dir, "figures", name)) > 10000, f"catalogue figure {name}")
+    with h5py.File(os.path.join(out_dir, "analysis.h5"), "r") as f:
+        check([c.decode() for c in f["catalogue/event_id"][:3]] == ["ev0", "ev1", "ev2"], "extra column kept")
+        check(abs(f["analysis/gutenberg_richter/b_mle"][0] - b) < 1e-9, "the magnitudes, not the energies, are used")
+        d = f["catalogue/energy_magnitude_difference"][0]
+        check(abs(d - 2 / 3 * np.log10(1.01)) < 1e-6, f"energy cross-check {d}")
+        check(np.isnan(f["analysis/kaiser/strain_by_count"][0]) and np.isfinite(f["analysis/kaiser/time_by_count"][0]),
+              "no strain column: the onset strain is NaN, its time is known")
+        check(f["analysis/kaiser/valid"][0] == 1 and f["analysis/gutenberg_richter/valid"][0] == 1, "validity flags")
+    code, out, err = run(binary, "analyze", lab, "--out", out_dir)
+    check(code == 1 and "--overwrite" in err, "an existing analysis is not replaced without --overwrite")
+
+    # too few events for a b value: NaN and the reason, never a 0 that reads like a result
+    few = os.path.join(tmp, "few.csv")
+    with open(few, "w") as fh:
+        fh.write("time,x,y,z,magnitude\n")
+        for k in range(4):
+            fh.write(f"{k},0,0,0,{-3 + 0.1 * k}\n")
+    code, out, err = run(binary, "analyze", few, "--out", os.path.join(tmp, "few"))
+    check(code == 0, err)
+    check("not computable" in out, f"summary of an uncomputable b: {out}")
+    with h5py.File(os.path.join(tmp, "few", "analysis.h5"), "r") as f:
+        g = f["analysis/gutenberg_richter"]
+        rule = g["valid"].attrs["rule"]
+        check(g["valid"][0] == 0 and "below the 10" in (rule.decode() if isinstance(rule, bytes) else rule),
+              "the fit says it is not valid")
+        check(g["events_above_mc"][0] < 2, f"{g['events_above_mc'][0]} events above Mc")
+        for name in ("b_mle", "b_mle_shi_bolt_sigma", "b_mle_bootstrap_low", "b_mle_bootstrap_high", "a_mle"):
+            check(np.isnan(g[name][0]), f"{name} = {g[name][0]} from one event above Mc")
+    print("lab catalogue as exported: extra columns kept, magnitude used and energy cross-checked, NaN where uncomputable")
+
 
 def test_energy_balance(binary, tmp):
     """A weakened pack compressed through its failure: the budget closes."""
