@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -769,12 +770,19 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
                         "largest |2/3 (log10 energy - 4.8) - magnitude| over the rows: how far the energy column is from "
                         "the magnitudes used");
     }
-    for (const std::string &name : t.extra) {
+    for (std::size_t k = 0; k < t.extra.size(); ++k) {
+        const std::string &name = t.extra[k];
         std::vector<std::string> cells;
         const int c = t.column(name);
         for (const auto &row : t.rows) cells.push_back(row[static_cast<std::size_t>(c)]);
-        f.write_text_list("/catalogue/" + name, cells);
-        f.set_attribute("/catalogue/" + name, "meaning", "a column of the catalogue aedem does not read, kept as given (text)");
+        // an HDF5 name of its own: what is not a letter, digit, '_', '-' or '.' becomes '_', and a
+        // name taken already (or a leading '.') gets the column's number
+        std::string safe;
+        for (char ch : name) safe += std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' ? ch : '_';
+        if (safe.empty() || safe[0] == '.' || f.exists("/catalogue/" + safe)) safe = fmt::format("column_{}_{}", c + 1, safe);
+        f.write_text_list("/catalogue/" + safe, cells);
+        f.set_attribute("/catalogue/" + safe, "meaning", "a column of the catalogue aedem does not read, kept as given (text)");
+        f.set_attribute("/catalogue/" + safe, "column", name);
     }
     return a;
 }

@@ -131,8 +131,8 @@ def ae_science(f):
         g = f["analysis/gutenberg_richter_mw"]
         out.update({"mw_min": float(mw[ok].min()), "mw_median": float(np.median(mw[ok])), "mw_max": float(mw[ok].max()),
                     "b_mle_mw": float(g["b_mle"][0]), "mc_mw": float(g["mc"][0]),
-                    "tensile_fraction": kinds[0] / total, "shear_fraction": kinds[1] / total,
-                    "mixed_fraction": kinds[2] / total, "closing_fraction": kinds[3] / total})
+                    "source_tensile_fraction": kinds[0] / total, "source_shear_fraction": kinds[1] / total,
+                    "source_mixed_fraction": kinds[2] / total, "source_closing_fraction": kinds[3] / total})
     a = "analysis/sensors/"
     if a + "sensor_count" in f:
         k = list(f[a + "sensor_count"][()])
