@@ -49,7 +49,7 @@ int main(int argc, char **argv) {
     CLI::App *plot = app.add_subcommand("plot", "draw the run's figures into OUT/figures/ (Python 3, matplotlib)");
     std::string plot_dir, plot_only;
     plot->add_option("out", plot_dir, "the run's output folder")->required();
-    plot->add_option("--only", plot_only, "one figure: fig4 fig5 fig6 fig7 fig8 b_series energy");
+    plot->add_option("--only", plot_only, "one figure: fig4 fig5 fig6 fig7 fig8 fig9 b_series energy moment_tensors location (a catalogue: fig8 b_series ae_series)");
     CLI::App *study = app.add_subcommand("study", "run a study's variants: error against run time (table and plot)");
     std::string study_file, study_out;
     study->add_option("study", study_file, "study file (TOML), e.g. cases/studies/ji2013_accuracy.toml")->required();

@@ -288,7 +288,8 @@ double quantile(std::vector<double> v, double q) {
 // Each event seen by four sensors or more is located from the first pick of
 // each of them (Geiger's method, P-wave speed `vp`), against its breaks' centroid.
 void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, const SensorPicks &picks,
-                   const std::vector<double> &xyz, double vp, double sample_dt, double picker_window) {
+                   const std::vector<double> &xyz, double vp, double sample_dt, double picker_window,
+                   const Vec3d &box_lo, const Vec3d &box_hi) {
     const std::size_t ne = events.events.size(), ns = picks.detected.size();
     std::vector<std::vector<double>> first(ne, std::vector<double>(ns, std::numeric_limits<double>::infinity()));
     for (std::size_t q = 0; q < picks.time.size(); ++q)
@@ -314,7 +315,8 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
         return last - from == 1; // itself only
     };
     std::vector<std::int64_t> event, used;
-    std::vector<double> x, y, z, error, origin, rms;
+    std::vector<std::uint8_t> inside;
+    std::vector<double> x, y, z, error, origin, rms, error_inside;
     a.isolated_events = 0;
     for (std::size_t e = 0; e < ne; ++e) {
         if (!isolated(events.events[e])) continue;
@@ -345,11 +347,16 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
         error.push_back(norm(l.x - Vec3d{ev.x, ev.y, ev.z}));
         origin.push_back(l.origin_time);
         rms.push_back(l.rms);
+        // a source outside the specimen is no location (the fit ran off with inconsistent picks)
+        const bool in = l.x.x >= box_lo.x && l.x.x <= box_hi.x && l.x.y >= box_lo.y && l.x.y <= box_hi.y &&
+                        l.x.z >= box_lo.z && l.x.z <= box_hi.z;
+        inside.push_back(in ? 1 : 0);
+        if (in) error_inside.push_back(error.back());
     }
-    a.located = event.size();
+    a.located = error_inside.size();
     a.p_wave_speed = vp;
-    a.location_error_median = quantile(error, 0.5);
-    a.location_error_p90 = quantile(error, 0.9);
+    a.location_error_median = quantile(error_inside, 0.5);
+    a.location_error_p90 = quantile(error_inside, 0.9);
     const std::string g = "/analysis/location/";
     f.write_array(g + "event", event, "1");
     f.write_array(g + "x", x, "m");
@@ -359,6 +366,10 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
     f.write_array(g + "sensors_used", used, "1");
     f.write_array(g + "origin_time", origin, "s");
     f.write_array(g + "rms_residual", rms, "s");
+    f.write_array(g + "inside", inside, "1");
+    f.set_attribute(g + "inside", "rule", "1: the source lies inside the specimen's initial bounding box (the only ones "
+                    "counted as located; error_median and error_p90 are over these)");
+    write_scalar(f, g + "located_inside", static_cast<double>(a.located), "1");
     write_scalar(f, g + "p_wave_speed", vp, "m/s");
     write_scalar(f, g + "isolated_events", static_cast<double>(a.isolated_events), "1");
     write_scalar(f, g + "isolation_window", alone, "s");
@@ -455,7 +466,17 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
     write_scalar(f, an + "matched_pick_fraction", a.picks ? static_cast<double>(a.matched_picks) / static_cast<double>(a.picks) : std::nan(""), "1");
     write_scalar(f, an + "matched_pick_fraction_kinetic_energy",
                  a.picks_kinetic ? static_cast<double>(a.matched_picks_kinetic) / static_cast<double>(a.picks_kinetic) : std::nan(""), "1");
-    if (velocity && vp > 0.0) locate_events(f, a, events, picks, xyz, vp, sample_dt, pk.sta * sample_dt);
+    if (velocity && vp > 0.0) {
+        // the specimen's initial bounding box (sphere surfaces included)
+        const std::vector<double> x0 = f.read<double>("/particles/specimen/initial_position");
+        const std::vector<double> r0 = f.read<double>("/particles/specimen/radius");
+        Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+        for (std::size_t i = 0; i < r0.size() && 3 * i + 2 < x0.size(); ++i) {
+            lo = {std::min(lo.x, x0[3 * i] - r0[i]), std::min(lo.y, x0[3 * i + 1] - r0[i]), std::min(lo.z, x0[3 * i + 2] - r0[i])};
+            hi = {std::max(hi.x, x0[3 * i] + r0[i]), std::max(hi.y, x0[3 * i + 1] + r0[i]), std::max(hi.z, x0[3 * i + 2] + r0[i])};
+        }
+        locate_events(f, a, events, picks, xyz, vp, sample_dt, pk.sta * sample_dt, lo, hi);
+    }
 }
 
 // Moment tensors: per event the sum of its breaks' force-dipole tensors,
@@ -854,9 +875,9 @@ void print_summary(const AnalysisSummary &a) {
         say("                picking on kinetic energy instead: {} picks ({} matched); detected: {}\n", a.picks_kinetic,
             a.matched_picks_kinetic, before);
         if (a.p_wave_speed > 0.0)
-            say("location        {} of {} events alone in time located (4 sensors or more, Vp = {:.0f} m/s); error to "
-                "the breaks' centroid: median {:.3g} mm, 90 % {:.3g} mm\n", a.located, a.isolated_events, a.p_wave_speed,
-                1e3 * a.location_error_median, 1e3 * a.location_error_p90);
+            say("location        {} of {} events alone in time located inside the specimen (4 sensors or more, Vp = "
+                "{:.0f} m/s); error to the breaks' centroid: median {:.3g} mm, 90 % {:.3g} mm\n", a.located,
+                a.isolated_events, a.p_wave_speed, 1e3 * a.location_error_median, 1e3 * a.location_error_p90);
     }
     if (a.moment_tensors && a.events > 0) {
         const auto &t = a.source_types;

@@ -38,4 +38,19 @@ inline Scene two_bonded_spheres(double r, Motion a, Motion b, double tensile = 1
     return s;
 }
 
+// Two touching spheres of radii ra and rb bonded with disk radius lambda min(ra, rb),
+// A at the origin and B along the unit vector `axis`; dt 1e-8 s.
+inline Scene bonded_pair(double ra, double rb, double lambda, Vec3d axis, Motion a, Motion b, double tensile,
+                         double shear) {
+    Scene s = empty_scene();
+    add_sphere(s, {0, 0, 0}, ra, a);
+    add_sphere(s, axis * (ra + rb), rb, b);
+    BondRecipe recipe;
+    recipe.radius_ratio = lambda;
+    add_bond(s, 0, 1, recipe, tensile, shear);
+    finish_bonds(s);
+    s.dt = 1e-8;
+    return s;
+}
+
 } // namespace aedem::test

@@ -162,15 +162,7 @@ const double R2 = lambda * ra, A2 = pi * R2 * R2, I2 = pi * R2 * R2 * R2 * R2 / 
 const double L2 = ra + rb, Kn2 = E0 * A2 / L2, Ks2 = 0.4 * Kn2;
 
 Scene unequal_pair(Motion a, Motion b, double sigma_c = 100e6, double tau_c = 100e6) {
-    Scene s = test::empty_scene();
-    test::add_sphere(s, {0, 0, 0}, ra, a);
-    test::add_sphere(s, {ra + rb, 0, 0}, rb, b);
-    BondRecipe recipe;
-    recipe.radius_ratio = lambda;
-    add_bond(s, 0, 1, recipe, sigma_c, tau_c);
-    finish_bonds(s);
-    s.dt = 1e-8;
-    return s;
+    return test::bonded_pair(ra, rb, lambda, {1, 0, 0}, a, b, sigma_c, tau_c);
 }
 
 } // namespace

@@ -25,15 +25,7 @@ const double R = lambda * ra, A = pi * R * R, Kn = E0 * A / (ra + rb);
 const Vec3d axis = Vec3d{2.0, 1.0, -1.5} * (1.0 / std::sqrt(4.0 + 1.0 + 2.25));
 
 Scene oblique_pair(double sigma_c, double tau_c) {
-    Scene s = test::empty_scene(E0);
-    test::add_sphere(s, {0, 0, 0}, ra, Motion::fixed);
-    test::add_sphere(s, axis * (ra + rb), rb, Motion::driven);
-    BondRecipe recipe;
-    recipe.radius_ratio = lambda;
-    add_bond(s, 0, 1, recipe, sigma_c, tau_c);
-    finish_bonds(s);
-    s.dt = 1e-8;
-    return s;
+    return test::bonded_pair(ra, rb, lambda, axis, Motion::fixed, Motion::driven, sigma_c, tau_c);
 }
 
 // The paper's damage law at a break: D = 1 - beta / kappa (beta 0.2), so the

@@ -5,7 +5,8 @@ Usage: docs_tables.py [--check]
 
 - README.md's paper table from cases/results/ji2013_ensemble/ensemble.json (tools/ensemble.py: the paper case
   over seeds), with the targets each figure is held to;
-- README.md's speed table from bench/results/bench_kernels.json (Google Benchmark medians);
+- README.md's speed table from bench/results/bench_kernels.json (Google Benchmark medians), and its AE-science
+  table from cases/results/ji2013_ae_science/ensemble.json (moment tensors, sensors, location over seeds);
 - docs/performance.md's tables: part by part (bench/results/bench_phases.json), against the floor (with
   bench_bound.json), scaling (bench_scaling.json), the whole paper run (paper_run.json, bench/paper_run.sh), the
   wait policies (wait_policy_*.json) and LAMMPS on the same specimen (peers_lammps.json, bench/peers/lammps_paper.py);
@@ -315,6 +316,56 @@ def floor_table(phases, bound):
     return "\n".join(out)
 
 
+def ae_science_table(e):
+    """The paper case's AE science over seeds: moment magnitudes, source types, detection, location."""
+    st, n = e["statistics"], len(e["seeds"])
+
+    def ms(key, fmt="{:.2f}", scale=1.0):
+        v = st[key]
+        return f"{fmt.format(scale * v['mean'])} +- {fmt.format(scale * v['sd'])}"
+
+    pct = lambda key: ms(key, "{:.0f}", 100.0)
+    rows = [
+        ("Mw, smallest / median / largest", f"{ms('mw_min')} / {ms('mw_median')} / {ms('mw_max')}",
+         "Hanks-Kanamori from each event's moment tensor (the force dipoles its breaks release)"),
+        ("b of Mw (maximum likelihood), Mc", f"{ms('b_mle_mw')}, Mc {ms('mc_mw')}", "the b rules of the energy magnitudes, on Mw"),
+        ("source type: tensile / shear / mixed / closing (% of events)",
+         f"{pct('source_tensile_fraction')} / {pct('source_shear_fraction')} / {pct('source_mixed_fraction')} / "
+         f"{pct('source_closing_fraction')}",
+         "Vavrycuk decomposition, Ohtsu's DC 40 / 60 % thresholds"),
+        ("events detected by 1 / 4 / 20 sensors (%)",
+         f"{pct('detection_1')} / {pct('detection_4')} / {pct('detection_20')}",
+         "picks on each transducer face's normal acceleration, matched to events"),
+        ("the same, picking on the sensors' kinetic energy (%)",
+         f"{pct('detection_1_kinetic_energy')} / - / {pct('detection_20_kinetic_energy')}", "the former picker, same runs"),
+        ("picks matched to an event (%)", pct("matched_pick_fraction"), "the rest fall outside every event's travel-time window"),
+        ("events alone in time / located inside the specimen", f"{ms('isolated_events', '{:.0f}')} / "
+         f"{ms('located', '{:.0f}')}", "4 sensors or more, Geiger's method at the P-wave speed"),
+        ("location error, median / 90th percentile (mm)",
+         f"{ms('location_error_median_mm', '{:.0f}')} / {ms('location_error_p90_mm', '{:.0f}')}",
+         "distance to the event's break centroid, events located inside the specimen (a 100 mm cube)"),
+    ]
+    out = [f"| quantity | aedem, mean +- sd over {n} seeds | how |", "| --- | --- | --- |"]
+    out += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    out.append("")
+    out.append(f"Seeds {e['seeds'][0]}-{e['seeds'][-1]}, made with `{e['command']}`.")
+    return "\n".join(out)
+
+
+def ae_location_table(e, undamped):
+    """Location and detection with the case's local damping (over seeds) and without it (one seed, before the peak)."""
+    st = e["statistics"]
+    row = lambda name, get: (f"| {name} | {get('isolated_events'):.0f} | {get('located'):.0f} | "
+                             f"{get('location_error_median_mm'):.0f} | {get('location_error_p90_mm'):.0f} | "
+                             f"{100 * get('detection_20'):.0f} | {100 * get('matched_pick_fraction'):.0f} |")
+    out = ["| run | events alone in time | located inside | error median (mm) | error 90 % (mm) | detected by 20 sensors (%) "
+           "| picks matched (%) |", "| --- | --- | --- | --- | --- | --- | --- |",
+           row(f"the paper case (local damping 0.7), to strain 0.025, mean of {len(e['seeds'])} seeds",
+               lambda k: st[k]["mean"]),
+           row("no local damping, to strain 0.012, seed 2013", lambda k: undamped[k])]
+    return "\n".join(out)
+
+
 def replace_tables(text, tables):
     for name, table in tables:
         pattern = re.compile(f"(<!-- {name}:begin -->\n)(?:.*?\n)?(<!-- {name}:end -->)", re.S)
@@ -334,7 +385,8 @@ def main():
         "bench_kernels", "bench_phases", "bench_bound", "bench_scaling", "paper_run"))
     files = {
         "README.md": [("paper-table", paper_table(ensemble)), ("speed-table", speed_table(bench)),
-                      ("paper-run-line", paper_run_table(paper_run))],
+                      ("paper-run-line", paper_run_table(paper_run)),
+                      ("ae-science-table", ae_science_table(load("cases/results/ji2013_ae_science/ensemble.json")))],
         "docs/calibration.md": [("readings-table", markdown_table("cases/results/ji2013_readings/summary.md")),
                                 ("calibration-trail", calibration_trail()),
                                 ("ensemble-table", markdown_table("cases/results/ji2013_ensemble/ensemble.md")),
@@ -345,6 +397,8 @@ def main():
                                 ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json"))),
                                 ("peers-yade-table", peers_yade_table(load("bench/results/peers_yade.json"))),
                                 ("recorder-table", recorder_table(load("bench/results/recorder_costs.json")))],
+        "docs/ae.md": [("ae-location-table", ae_location_table(load("cases/results/ji2013_ae_science/ensemble.json"),
+                                                            load("cases/results/ji2013_ae_science/undamped_prepeak.json")))],
         "docs/accuracy.md": [("precision-ensemble-table",
                               precision_table(load("cases/results/ji2013_precision_ensemble/double/ensemble.json"),
                                               load("cases/results/ji2013_precision_ensemble/mixed/ensemble.json")))],
@@ -365,7 +419,8 @@ def main():
         if differ:
             print(f"{', '.join(differ)}: tables differ from the committed results: run /usr/bin/python3 tools/docs_tables.py")
             return 1
-        print("README.md, docs/calibration.md, docs/performance.md and docs/accuracy.md tables match the committed results")
+        print("README.md, docs/calibration.md, docs/performance.md, docs/ae.md and docs/accuracy.md tables match the "
+              "committed results")
     return 0
 
 

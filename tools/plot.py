@@ -287,16 +287,21 @@ def fig9(f, out, written):
     shown = min(5, ke.shape[1])
     picks_s = f[g + "picks/sensor"][()] if g + "picks/sensor" in f else np.array([])
     picks_t = f[g + "picks/time"][()] if g + "picks/time" in f else np.array([])
+    # the transducer's signal where the run recorded it (the picks are on its acceleration), else the kinetic energy
+    velocity = g + "normal_velocity/value" in f
+    signal = f[g + "normal_velocity/value"][()] if velocity else ke
     for s in range(shown):
         offset = 1.0 * s
-        y = ke[keep, s] / max(ke[keep, s].max(), 1e-300)
+        y = signal[keep, s]
+        y = 0.5 * y / max(np.abs(y).max(), 1e-300) + 0.45 if velocity else y / max(y.max(), 1e-300)
         ax.plot(t[keep] * 1e3, y + offset, lw=0.7, label=f"sensor {s} (particle {f[g + 'particle'][s]})")
         mine = picks_t[(picks_s == s) & (picks_t >= t[keep][0]) & (picks_t <= t[keep][-1])]
-        ax.plot(mine * 1e3, np.full(len(mine), offset + 0.9), "kv", ms=4)
+        ax.plot(mine * 1e3, np.full(len(mine), offset + 0.95), "kv", ms=4)
     shown_events = starts[(starts >= t[keep][0]) & (starts <= t[keep][-1])]
     ax.plot(shown_events * 1e3, np.full(len(shown_events), -0.15), "r|", ms=10, label="AE event starts")
     ax.set_xlabel("time (ms)")
-    ax.set_ylabel("kinetic energy / window maximum (offset)")
+    ax.set_ylabel("face normal velocity / window maximum (offset)" if velocity
+                  else "kinetic energy / window maximum (offset)")
     ax.legend(fontsize=7, loc="upper left")
     ax.set_title(f"{title_of(f)}: five virtual sensors, picks (triangles) and AE events (paper Fig. 9)", fontsize=9)
     a = "analysis/sensors/"

@@ -146,7 +146,8 @@ def ae_science(f):
         out["matched_pick_fraction"] = float(f[a + "matched_pick_fraction"][0])
     g = "analysis/location/"
     if g + "error" in f:
-        out.update({"located": int(len(f[g + "event"])), "isolated_events": int(f[g + "isolated_events"][0]),
+        located = int(f[g + "located_inside"][0]) if g + "located_inside" in f else int(len(f[g + "event"]))
+        out.update({"located": located, "isolated_events": int(f[g + "isolated_events"][0]),
                     "location_error_median_mm": 1e3 * float(f[g + "error_median"][0]),
                     "location_error_p90_mm": 1e3 * float(f[g + "error_p90"][0])})
     return out

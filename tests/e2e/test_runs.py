@@ -347,6 +347,10 @@ def test_energy_balance(binary, tmp):
         loc = f["analysis/location/"]
         check(set(loc["event"][()]) <= set(range(ne)) and np.all(loc["sensors_used"][()] >= 4), "located events")
         check(np.all(loc["error"][()] >= 0), "location errors")
+        inside = loc["inside"][()].astype(bool)
+        check(len(inside) == len(loc["event"]) and loc["located_inside"][0] == inside.sum(), "located inside the specimen")
+        if inside.any():
+            check(abs(loc["error_median"][0] - np.median(loc["error"][()][inside])) < 1e-12, "median error over the inside ones")
         csv = np.genfromtxt(os.path.join(tmp, "ae_events.csv"), delimiter=",", names=True)
         check(len(csv) == ne and np.allclose(csv["energy_J"], f["events/ae/energy"][()], rtol=1e-8), "ae_events.csv")
         o = {k: f[f"observables/{k}/value"][()] for k in f["observables"]}
