@@ -42,10 +42,33 @@ std::string parent_of(const std::string &path) {
 
 } // namespace
 
+namespace {
+
+// A file written by a run is whole on disk at each flush and nowhere else: a
+// kill -9 between two flushes must leave the last flushed state. HDF5 writes
+// dirty metadata (object headers, chunk indices) whenever its metadata cache
+// evicts, which a run with many growing datasets makes it do between flushes,
+// so a kill could land on a half-updated index. With evictions off the cache
+// holds every dirty entry until the next flush (a few kB per output
+// interval here).
+void metadata_written_at_flush_only(hid_t fapl) {
+    H5AC_cache_config_t c;
+    c.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+    if (H5Pget_mdc_config(fapl, &c) < 0) return;
+    c.evictions_enabled = false;
+    c.incr_mode = H5C_incr__off;
+    c.flash_incr_mode = H5C_flash_incr__off;
+    c.decr_mode = H5C_decr__off;
+    H5Pset_mdc_config(fapl, &c);
+}
+
+} // namespace
+
 H5File::H5File(const std::string &path) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
+    metadata_written_at_flush_only(fapl.id);
     path_ = path;
     errno = 0;
     file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
@@ -57,6 +80,7 @@ H5File H5File::open(const std::string &path, unsigned flags, const char *what) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
+    if (flags & H5F_ACC_RDWR) metadata_written_at_flush_only(fapl.id);
     H5File f;
     f.path_ = path;
     f.file_ = H5Fopen(path.c_str(), flags, fapl.id);

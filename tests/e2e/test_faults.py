@@ -353,7 +353,8 @@ def test_surprises(binary, tmp):
     out_dir = os.path.join(tmp, "new_folder")
     code, out, err = run(binary, "analyze", cat, "--out", out_dir)
     check(code == 0 and os.path.exists(os.path.join(out_dir, "analysis.h5")), f"catalogue: exit {code}\n{err}")
-    check("goodness-of-fit" in out and len(max(out.split(), key=len)) < 60, f"a number printed at full width: {out}")
+    summary = " ".join(line for line in out.splitlines() if not line.startswith("figure"))  # paths may be long
+    check("goodness-of-fit" in out and len(max(summary.split(), key=len)) < 60, f"a number printed at full width: {out}")
     code, out, err = run(binary, "analyze", cat, "--out", out_dir)
     check(code == 1 and "--overwrite" in err, f"second analysis into the same folder: exit {code}\n{err}")
     code, out, err = run(binary, "analyze", cat, "--out", out_dir, "--overwrite")

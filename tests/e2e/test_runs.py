@@ -34,9 +34,13 @@ def stable_limit(binary, case):
 
 
 def all_finite(path):
+    """The run's data that are not finite. The AE statistics are left out: a value they cannot compute (a b value
+    without events, the onset of a run without breaks) is NaN by design (docs/ae.md)."""
     bad = []
     with h5py.File(path, "r") as f:
         def visit(name, obj):
+            if name.startswith(("analysis/", "events/ae/")):
+                return
             if isinstance(obj, h5py.Dataset) and obj.dtype.kind == "f" and not np.all(np.isfinite(obj[()])):
                 bad.append(name)
         f.visititems(visit)
