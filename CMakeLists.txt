@@ -44,6 +44,14 @@ target_compile_options(aedem_warnings INTERFACE -fno-trapping-math)
 target_compile_options(aedem_warnings INTERFACE -ffp-contract=off)
 if(AEDEM_WERROR)
   target_compile_options(aedem_warnings INTERFACE -Werror)
+  # GCC 12's own AVX-512 intrinsics (_mm512_undefined_pd in avx512fintrin.h)
+  # trip -Wmaybe-uninitialized wherever Eigen's packet code is inlined, so a
+  # -march=native build on an AVX-512 machine failed (GCC bug 105593, fixed
+  # in 13). The warning stays on and printed; only its promotion to an error
+  # goes for those compilers.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(aedem_warnings INTERFACE -Wno-error=maybe-uninitialized)
+  endif()
 endif()
 if(AEDEM_NATIVE)
   target_compile_options(aedem_warnings INTERFACE -march=native)

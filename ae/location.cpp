@@ -22,24 +22,22 @@ double squared_residuals(const std::vector<Arrival> &a, const Eigen::Vector4d &u
 SourceLocation solve_from(const std::vector<Arrival> &a, const LocationSettings &s, Eigen::Vector4d u) {
     const double v = s.speed;
     const std::size_t n = a.size();
-    // unknowns scaled alike: the origin time as a distance (v t0)
-    Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 4);
-    Eigen::VectorXd res(static_cast<Eigen::Index>(n));
+    // unknowns scaled alike: the origin time as a distance (v t0). The normal equations are summed row by
+    // row in fixed-size 4 x 4 form: no dynamic matrix product (whose AVX-512 packing GCC 12 warns about).
     double lambda = 1e-3, cost = squared_residuals(a, u, v);
     SourceLocation out;
     for (out.iterations = 0; out.iterations < s.max_iterations; ++out.iterations) {
+        Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
+        Eigen::Vector4d jtr = Eigen::Vector4d::Zero();
         for (std::size_t k = 0; k < n; ++k) {
             const Vec3d d = Vec3d{u[0], u[1], u[2]} - a[k].sensor;
             const double dist = std::max(norm(d), 1e-12);
-            const auto row = static_cast<Eigen::Index>(k);
-            res[row] = v * (a[k].time - u[3]) - dist; // in m
-            jac(row, 0) = d.x / dist;
-            jac(row, 1) = d.y / dist;
-            jac(row, 2) = d.z / dist;
-            jac(row, 3) = 1.0; // d(dist + v t0) / d(v t0)
+            const double res = v * (a[k].time - u[3]) - dist; // in m
+            // d(dist + v t0) / d(x, y, z, v t0)
+            const Eigen::Vector4d row{d.x / dist, d.y / dist, d.z / dist, 1.0};
+            jtj.noalias() += row * row.transpose();
+            jtr += row * res;
         }
-        const Eigen::Matrix4d jtj = jac.transpose() * jac;
-        const Eigen::Vector4d jtr = jac.transpose() * res;
         bool improved = false;
         Eigen::Vector4d step = Eigen::Vector4d::Zero();
         for (int tries = 0; tries < 30 && !improved; ++tries) {

@@ -38,13 +38,14 @@ std::vector<Arrival> arrivals(const std::vector<Vec3d> &s, const Vec3d &x, doubl
 // the arrival times by (x, y, z, t0): the spread least squares reaches for
 // small Gaussian noise
 double predicted_rms_error(const std::vector<Vec3d> &s, const Vec3d &x, double v, double noise) {
-    Eigen::MatrixXd j(static_cast<Eigen::Index>(s.size()), 4);
-    for (std::size_t k = 0; k < s.size(); ++k) {
-        const Vec3d d = x - s[k];
+    Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
+    for (const Vec3d &p : s) {
+        const Vec3d d = x - p;
         const double r = norm(d);
-        j.row(static_cast<Eigen::Index>(k)) << d.x / (r * v), d.y / (r * v), d.z / (r * v), 1.0;
+        const Eigen::Vector4d row{d.x / (r * v), d.y / (r * v), d.z / (r * v), 1.0};
+        jtj += row * row.transpose();
     }
-    const Eigen::Matrix4d cov = (j.transpose() * j).inverse() * noise * noise;
+    const Eigen::Matrix4d cov = jtj.inverse() * noise * noise;
     return std::sqrt(cov(0, 0) + cov(1, 1) + cov(2, 2));
 }
 

@@ -7,9 +7,8 @@
 
 #include <doctest/doctest.h>
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -23,6 +22,22 @@ constexpr double pi = std::numbers::pi;
 constexpr double ra = 3.0e-3, rb = 4.5e-3, lambda = 0.7, E0 = 30e9;
 const double R = lambda * ra, A = pi * R * R, Kn = E0 * A / (ra + rb);
 const Vec3d axis = Vec3d{2.0, 1.0, -1.5} * (1.0 / std::sqrt(4.0 + 1.0 + 2.25));
+
+// eigenvalues of the symmetric tensor (xx, yy, zz, xy, xz, yz), largest first, by
+// the trigonometric solution of its characteristic cubic (Smith 1961): a second
+// method beside the library's iterative solver
+std::array<double, 3> cubic_eigenvalues(const MomentTensor &m) {
+    const double q = (m[0] + m[1] + m[2]) / 3.0;
+    const double off = m[3] * m[3] + m[4] * m[4] + m[5] * m[5];
+    const double p = std::sqrt(((m[0] - q) * (m[0] - q) + (m[1] - q) * (m[1] - q) + (m[2] - q) * (m[2] - q) +
+                                2.0 * off) / 6.0);
+    const double b0 = (m[0] - q) / p, b1 = (m[1] - q) / p, b2 = (m[2] - q) / p;
+    const double bxy = m[3] / p, bxz = m[4] / p, byz = m[5] / p;
+    const double det = b0 * (b1 * b2 - byz * byz) - bxy * (bxy * b2 - byz * bxz) + bxz * (bxy * byz - b1 * bxz);
+    const double phi = std::acos(std::clamp(det / 2.0, -1.0, 1.0)) / 3.0;
+    const double e1 = q + 2.0 * p * std::cos(phi), e3 = q + 2.0 * p * std::cos(phi + 2.0 * pi / 3.0);
+    return {e1, 3.0 * q - e1 - e3, e3};
+}
 
 Scene oblique_pair(double sigma_c, double tau_c) {
     return test::bonded_pair(ra, rb, lambda, axis, Motion::fixed, Motion::driven, sigma_c, tau_c);
@@ -99,19 +114,16 @@ TEST_CASE("moment tensor decomposition: percentages add to 100 and the parts reb
         const SourceDecomposition d = decompose(m);
         CHECK(std::abs(d.iso) + std::abs(d.clvd) + d.dc == doctest::Approx(100.0).epsilon(1e-9));
         CHECK(d.dc >= -1e-12);
-        Eigen::Matrix3d a;
-        a << m[0], m[3], m[4], m[3], m[1], m[5], m[4], m[5], m[2];
-        Eigen::Vector3d ev = a.eigenvalues().real();
-        std::sort(ev.data(), ev.data() + 3, [](double p, double q) { return p > q; });
-        CHECK(d.iso == doctest::Approx(100.0 * a.trace() / 3.0 / d.m0).epsilon(1e-9));
+        const std::array<double, 3> ev = cubic_eigenvalues(m);
+        CHECK(d.iso == doctest::Approx(100.0 * (m[0] + m[1] + m[2]) / 3.0 / d.m0).epsilon(1e-9));
         // the parts rebuild the eigenvalues: ISO (1, 1, 1), DC (1, 0, -1), CLVD (1, -1/2, -1/2)
         // when positive, |CLVD| (1/2, 1/2, -1) when negative (Vavrycuk 2015, eq. 13)
         const double iso_m = d.iso * d.m0 / 100.0, clvd_m = d.clvd * d.m0 / 100.0, dc_m = d.dc * d.m0 / 100.0;
         const double e_clvd[3] = {clvd_m >= 0 ? clvd_m : -0.5 * clvd_m, clvd_m >= 0 ? -0.5 * clvd_m : -0.5 * clvd_m,
                                   clvd_m >= 0 ? -0.5 * clvd_m : clvd_m};
         const double e_dc[3] = {dc_m, 0.0, -dc_m};
-        for (int k = 0; k < 3; ++k) CHECK(iso_m + e_clvd[k] + e_dc[k] == doctest::Approx(ev[k]).epsilon(1e-9));
-        for (int k = 0; k < 3; ++k) CHECK(d.eigenvalue[static_cast<std::size_t>(k)] == doctest::Approx(ev[k]).epsilon(1e-9));
+        for (int k = 0; k < 3; ++k) CHECK(iso_m + e_clvd[k] + e_dc[k] == doctest::Approx(ev[static_cast<std::size_t>(k)]).epsilon(1e-9));
+        for (int k = 0; k < 3; ++k) CHECK(d.eigenvalue[static_cast<std::size_t>(k)] == doctest::Approx(ev[static_cast<std::size_t>(k)]).epsilon(1e-9));
     }
     // the three pure sources
     const SourceDecomposition dc = decompose({0, 0, 0, 1, 0, 0});   // eigenvalues 1, 0, -1

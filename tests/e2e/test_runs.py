@@ -628,10 +628,19 @@ def test_paraview_xdmf(binary, tmp):
         damage_max = float(f["particles/specimen/damage/value"][-1].max())
     png = os.path.join(tmp, "paraview.png")
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paraview_open.py")
-    p = subprocess.run(["xvfb-run", "-a", "pvbatch", script, os.path.join(tmp, "results.xdmf"), png],
-                       capture_output=True, text=True, timeout=300)
-    lines = [l for l in p.stdout.splitlines() if l.startswith("aedem-xdmf")]
-    check(p.returncode == 0 and lines, f"pvbatch failed ({p.returncode}): {p.stdout[-2000:]} {p.stderr[-2000:]}")
+    # The virtual X server now and then offers pvbatch no OpenGL visual and VTK aborts while it creates the
+    # render window, before the script reads anything (seen once in many runs); that is the display, not the
+    # file, so it is tried again on a fresh server, at most three times. Any other failure fails at once.
+    for attempt in range(3):
+        p = subprocess.run(["xvfb-run", "-a", "pvbatch", script, os.path.join(tmp, "results.xdmf"), png],
+                           capture_output=True, text=True, timeout=300)
+        lines = [l for l in p.stdout.splitlines() if l.startswith("aedem-xdmf")]
+        display_failed = p.returncode != 0 and not lines and "vtkXOpenGLRenderWindow" in p.stderr
+        if not display_failed:
+            break
+        print(f"pvbatch could not open its render window (attempt {attempt + 1}): {p.stderr[:300]}")
+    check(p.returncode == 0 and lines,
+          f"pvbatch failed ({p.returncode}): {p.stdout[-2000:]} {p.stderr[:1500]} ... {p.stderr[-1500:]}")
     got = dict(kv.split("=") for kv in lines[-1].split()[1:])
     check(int(got["particles"]) == n, f"ParaView read {got['particles']} particles, the file has {n}")
     check(int(got["bonds"]) == nb, f"ParaView read {got['bonds']} bonds, the file has {nb}")
