@@ -437,8 +437,9 @@ CheckpointIdentity identity_of(const Prepared &p, const RunOptions &o, const std
     return id;
 }
 
-OutputContent output_content(const CaseSpec &spec, const Scene &scene) {
+OutputContent output_content(const CaseSpec &spec, const Scene &scene, const LoadFrame &frame) {
     OutputContent c;
+    c.gauges = frame.gauges.valid();
     const CaseSpec::Sensors &sn = spec.sensors;
     c.sensors = choose_sensors(scene.particles, sn.count, 2, sn.face_diameter);
     c.kinetic_magnitude = spec.ae.kinetic_magnitude;
@@ -548,7 +549,7 @@ int run_case(const RunOptions &o) {
         disk.require("a run of this case");
         int code = exit_ok;
         {
-            ResultsFile results(path, meta, s, output_content(p.spec, s));
+            ResultsFile results(path, meta, s, output_content(p.spec, s, p.built.frame));
             code = run_and_finish(p, results, o, *kernel, state, folder, identity, 0.0, disk);
         }
         return after_run(p, folder, code);
@@ -623,7 +624,7 @@ int resume_run(const std::string &folder, int threads_override, bool fixed_threa
         disk.require("resuming");
         int code = exit_ok;
         {
-            ResultsFile results(path, s, output_content(p.spec, s), c.state.columns);
+            ResultsFile results(path, s, output_content(p.spec, s, p.built.frame), c.state.columns);
             code = run_and_finish(p, results, o, *kernel, c.state, folder, c.identity, c.identity.wall_seconds, disk);
         }
         return after_run(p, folder, code);
@@ -634,7 +635,7 @@ AnalysisSettings analysis_settings(const CaseSpec &spec) {
     AnalysisSettings a;
     a.lc = spec.ae.length_window;
     a.tc = spec.ae.time_window;
-    a.poisson = spec.ae.poisson_ratio;
+    if (spec.ae.poisson_ratio_given) a.poisson = spec.ae.poisson_ratio; // else measured
     a.onset_fraction = spec.ae.onset_fraction;
     a.magnitude_energy = spec.ae.magnitude_from_largest_break ? ae::MagnitudeEnergy::largest_break : ae::MagnitudeEnergy::event_sum;
     return a;

@@ -263,6 +263,8 @@ BuiltScene build_scene(const CaseSpec &spec) {
         b.frame.initial_height = box[2];
         b.frame.area = box[0] * box[1];
     }
+    // placed on the specimen as built: a resumed run rebuilds it, so its gauges are the run's
+    b.frame.gauges = place_strain_gauges(s.particles);
 
     BondRecipe recipe;
     recipe.radius_ratio = spec.bonds.radius_ratio;

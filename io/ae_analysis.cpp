@@ -29,6 +29,7 @@ namespace {
 
 struct Series {
     std::vector<double> time, strain, stress, cycle, loading; // cycle/loading: empty unless recorded
+    std::vector<double> gauge_axial, lateral, volumetric;     // empty unless the run had valid gauges
 };
 
 // Events, magnitudes, G-R and Kaiser point from breaks (or catalogue events).
@@ -99,6 +100,19 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     write_scalar(f, e + "time_window", a.tc, "s");
     write_scalar(f, "/analysis/specimen/elastic_modulus", a.modulus, "Pa");
     write_scalar(f, "/analysis/specimen/shear_wave_speed", a.shear_wave_speed, "m/s");
+    if (a.catalogue) return;
+    const std::string sp = "/analysis/specimen/";
+    write_scalar(f, sp + "poisson_ratio", a.gauges.poisson_ratio, "1");
+    f.set_attribute(sp + "poisson_ratio", "meaning",
+                    "-d(lateral strain) / d(axial strain) of the mid-height gauges over the linear stage; NaN without gauges");
+    write_scalar(f, sp + "gauge_modulus", a.gauges.modulus, "Pa");
+    f.set_attribute(sp + "gauge_modulus", "meaning", "d(stress) / d(axial gauge strain) over the linear stage");
+    write_scalar(f, sp + "dilatancy_onset_strain", a.gauges.dilatancy_strain, "1");
+    write_scalar(f, sp + "dilatancy_onset_stress", a.gauges.dilatancy_stress, "Pa");
+    f.set_attribute(sp + "dilatancy_onset_strain", "meaning",
+                    "platen strain where the volumetric strain stops growing before the peak; NaN if it grows to the peak");
+    write_scalar(f, sp + "poisson_ratio_for_wave_speeds", a.poisson_used, "1");
+    f.set_attribute(sp + "poisson_ratio_for_wave_speeds", "source", a.poisson_source);
 }
 
 // One G-R fit under `gr` ("/analysis/gutenberg_richter/" or its kinetic twin);
@@ -383,7 +397,7 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
                     "Geiger's method (damped Gauss-Newton on x, y, z and the origin time) on the first acceleration pick "
                     "(AIC onset) of each sensor matched to the event, events with 4 sensors or more; while the rms residual "
                     "exceeds two sample intervals and 5 arrivals or more remain, the worst arrival is dropped; P-wave speed "
-                    "from the measured modulus, the assumed Poisson ratio and the bulk density");
+                    "from the measured modulus, the Poisson ratio (/analysis/specimen/poisson_ratio_for_wave_speeds) and the bulk density");
 }
 
 // Picks on every sensor, matched to the events (paper Fig. 9), the detection
@@ -653,14 +667,28 @@ RunData read_run_data(const H5File &f) {
         series.cycle = f.read<double>("/observables/cycle/value");
         series.loading = f.read<double>("/observables/loading/value");
     }
+    if (f.exists("/observables/gauge_axial_strain/value")) {
+        series.gauge_axial = f.read<double>("/observables/gauge_axial_strain/value");
+        const std::vector<double> lx = f.read<double>("/observables/lateral_strain_x/value");
+        const std::vector<double> ly = f.read<double>("/observables/lateral_strain_y/value");
+        series.volumetric = f.read<double>("/observables/volumetric_strain/value");
+        series.lateral.resize(std::min(lx.size(), ly.size()));
+        for (std::size_t k = 0; k < series.lateral.size(); ++k) series.lateral[k] = 0.5 * (lx[k] + ly[k]);
+    }
     std::size_t n = std::min({series.time.size(), series.strain.size(), series.stress.size()});
     if (!series.cycle.empty()) n = std::min({n, series.cycle.size(), series.loading.size()});
+    if (!series.gauge_axial.empty()) n = std::min({n, series.gauge_axial.size(), series.lateral.size(), series.volumetric.size()});
     series.time.resize(n);
     series.strain.resize(n);
     series.stress.resize(n);
     if (!series.cycle.empty()) {
         series.cycle.resize(n);
         series.loading.resize(n);
+    }
+    if (!series.gauge_axial.empty()) {
+        series.gauge_axial.resize(n);
+        series.lateral.resize(n);
+        series.volumetric.resize(n);
     }
 
     // sphere density from the stored specimen (mass / volume of the first sphere)
@@ -703,7 +731,15 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     AnalysisSettings s = settings;
     const double modulus = elastic_modulus(series.strain, series.stress);
     const double density = d.density, solid = d.solid;
-    // model.md §6: Vs = sqrt(G / rho_bulk), G from the measured modulus and an assumed Poisson ratio.
+    const GaugeReadings gauges =
+        read_gauges(series.strain, series.stress, series.gauge_axial, series.lateral, series.volumetric);
+    std::string poisson_source = "given";
+    if (!std::isfinite(s.poisson)) {
+        const bool measured = gauges.poisson_ratio > 0.0 && gauges.poisson_ratio < 0.5;
+        s.poisson = measured ? gauges.poisson_ratio : assumed_poisson_ratio;
+        poisson_source = measured ? "measured" : "assumed";
+    }
+    // model.md §6: Vs = sqrt(G / rho_bulk), G from the measured modulus and the Poisson ratio.
     const double vs = modulus > 0.0 ? std::sqrt(modulus / (2.0 * (1.0 + s.poisson)) / (density * solid)) : 0.0;
     if (s.lc <= 0.0) s.lc = d.mean_diameter;
     if (s.tc <= 0.0) s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0;
@@ -712,6 +748,9 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     AnalysisSummary a = analyse(b, series, s, events);
     a.modulus = modulus;
     a.shear_wave_speed = vs;
+    a.gauges = gauges;
+    a.poisson_used = s.poisson;
+    a.poisson_source = poisson_source;
     stop_if_asked(s, path, "after the event clustering");
     write_analysis(f, a, events, series);
     stop_if_asked(s, path, "after writing the events");
@@ -810,8 +849,18 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
 
 void print_summary(const AnalysisSummary &a) {
     if (!a.catalogue) {
-        say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa)\n",
-            a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9);
+        const GaugeReadings &g = a.gauges;
+        if (std::isfinite(g.poisson_ratio))
+            say("gauges          Poisson ratio {:.3f}, modulus {:.4g} GPa (mid-height gauges; the platens give {:.4g} GPa)\n",
+                g.poisson_ratio, g.modulus / 1e9, a.modulus / 1e9);
+        if (std::isfinite(g.dilatancy_strain))
+            say("dilatancy       from strain {:.5f} at {:.4g} MPa (the volumetric strain's reversal)\n", g.dilatancy_strain,
+                g.dilatancy_stress / 1e6);
+        else if (std::isfinite(g.poisson_ratio))
+            say("dilatancy       none before the peak (the volumetric strain grows to it)\n");
+        say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa, "
+            "nu = {:.3f} {})\n",
+            a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9, a.poisson_used, a.poisson_source);
     } else {
         if (a.lc > 0.0 || a.tc > 0.0)
             say("AE events       {} from {} catalogue rows, clustered with Lc = {:.4g} m, Tc = {:.4g} s\n", a.events,

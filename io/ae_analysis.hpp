@@ -5,18 +5,25 @@
 #include "ae/event_clustering.hpp"
 #include "ae/gutenberg_richter.hpp"
 #include "ae/kaiser.hpp"
+#include "sim/measurements.hpp"
 
 #include <array>
 #include <atomic>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace aedem {
 
+// The Poisson ratio behind the wave speeds when the case gives none and the run measured none.
+inline constexpr double assumed_poisson_ratio = 0.25;
+
 struct AnalysisSettings {
     double lc = 0.0;          // 0: the mean particle diameter (model.md §6)
     double tc = 0.0;          // 0: Lc / (0.5 Vs) with Vs from the measured modulus
-    double poisson = 0.25;    // assumed (lateral strain is not measured yet) for G = E / (2 (1 + nu))
+    // for G = E / (2 (1 + nu)); NaN: the ratio the specimen's gauges measured, or
+    // assumed_poisson_ratio where they measured none
+    double poisson = std::numeric_limits<double>::quiet_NaN();
     double onset_fraction = 0.01;
     double bin_width = 0.1;
     ae::MagnitudeEnergy magnitude_energy = ae::MagnitudeEnergy::largest_break; // the paper's dE_Kmax
@@ -39,6 +46,10 @@ struct AnalysisSummary {
     double energy_magnitude_difference = 0.0; // both columns: largest |M(energy) - magnitude|
     std::vector<std::string> extra_columns; // kept under /catalogue/ in analysis.h5
     double lc = 0.0, tc = 0.0, shear_wave_speed = 0.0, modulus = 0.0;
+    // the specimen's gauges (NaN without them); the Poisson ratio behind Vs and where it came from
+    GaugeReadings gauges;
+    double poisson_used = 0.0;
+    std::string poisson_source;
     ae::MagnitudeEnergy magnitude_energy = ae::MagnitudeEnergy::largest_break;
     std::size_t breaks = 0, events = 0;
     ae::GutenbergRichter gr;

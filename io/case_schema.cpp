@@ -108,7 +108,9 @@ std::vector<KeyDef> make_schema() {
         flag("output.ae_analysis", "true", "after the run: AE events, magnitudes, b values, Kaiser point into results.h5"),
         real("ae.length_window", "m", 0.0, 1e6, "0", "Lc; 0: the mean particle diameter"),
         real("ae.time_window", "s", 0.0, 1e6, "0", "Tc; 0: Lc / (0.5 Vs), Vs from the measured modulus"),
-        real("ae.poisson_ratio", "1", 0.0, 0.5, "0.25", "assumed for Vs = sqrt(E / (2 (1 + nu)) / rho_bulk)"),
+        real("ae.poisson_ratio", "1", 0.0, 0.5, "0.25",
+             "for Vs = sqrt(E / (2 (1 + nu)) / rho_bulk) and Vp; not given: the ratio the specimen's gauges "
+             "measure, this default where they measure none"),
         text("ae.magnitude_energy", "\"largest_break\"", {"largest_break", "event_sum"},
              "paper eq. 5's energy: the event's largest single-break energy (the paper's dE_Kmax) or its summed energy"),
         positive("ae.onset_fraction", "1", 1.0, "0.01", "AE onset: cumulative count (energy) reaches this fraction of the total"),

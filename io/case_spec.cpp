@@ -158,6 +158,7 @@ void bind_ae(const CaseConfig &c, CaseSpec::Ae &a, CaseSpec::Sensors &s) {
     a.length_window = c.real("ae.length_window");
     a.time_window = c.real("ae.time_window");
     a.poisson_ratio = c.real("ae.poisson_ratio");
+    a.poisson_ratio_given = c.given("ae.poisson_ratio");
     a.onset_fraction = c.real("ae.onset_fraction");
     a.magnitude_from_largest_break = c.text("ae.magnitude_energy") == "largest_break";
     a.kinetic_magnitude = c.boolean("ae.kinetic_magnitude");

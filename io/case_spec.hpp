@@ -73,6 +73,7 @@ struct CaseSpec {
     };
     struct Ae {
         double length_window = 0.0, time_window = 0.0, poisson_ratio = 0.0, onset_fraction = 0.0;
+        bool poisson_ratio_given = false; // else the analysis uses the measured ratio
         bool magnitude_from_largest_break = true; // else from the event's summed energy
         bool kinetic_magnitude = false;
         double kinetic_radius = 0.0, kinetic_window = 0.0;

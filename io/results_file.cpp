@@ -124,6 +124,9 @@ void ResultsFile::series(Series<T> &s, const std::string &group, const std::stri
 }
 
 namespace {
+// The specimen's gauge strains (1), written when its gauges are valid.
+constexpr const char *gauge_names[] = {"gauge_axial_strain", "lateral_strain_x", "lateral_strain_y",
+                                       "volumetric_strain"};
 // The energy budget's cumulative series (J), written when the case asks for the budget.
 constexpr const char *budget_names[] = {"viscous_loss", "friction_loss", "damage_loss", "broken_bond_energy",
                                         "energy_residual"};
@@ -219,6 +222,8 @@ void ResultsFile::open_columns() {
     for (const auto &[n, u] : names) series(observables_[n], std::string("/observables/") + n, u);
     if (content_.energy_budget)
         for (const char *n : budget_names) series(observables_[n], std::string("/observables/") + n, "J");
+    if (content_.gauges)
+        for (const char *n : gauge_names) series(observables_[n], std::string("/observables/") + n, "1");
     const std::string e = "/events/breaks/";
     column(b_step_, e + "step", "1");
     column(b_time_, e + "time", "s");
@@ -388,7 +393,9 @@ void ResultsFile::append(const Observables &o) {
         {"platen_work", o.platen_work}, {"bond_count", o.bond_count}, {"contact_count", o.contact_count},
         {"cycle", o.cycle}, {"loading", o.loading},
         {"viscous_loss", o.viscous_loss}, {"friction_loss", o.friction_loss}, {"damage_loss", o.damage_loss},
-        {"broken_bond_energy", o.broken_bond_energy}, {"energy_residual", o.energy_residual}};
+        {"broken_bond_energy", o.broken_bond_energy}, {"energy_residual", o.energy_residual},
+        {"gauge_axial_strain", o.gauge_axial_strain}, {"lateral_strain_x", o.lateral_strain_x},
+        {"lateral_strain_y", o.lateral_strain_y}, {"volumetric_strain", o.volumetric_strain}};
     for (const auto &[n, v] : values) {
         const auto it = observables_.find(n);
         if (it == observables_.end()) continue; // not asked for

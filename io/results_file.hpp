@@ -36,6 +36,7 @@ struct OutputContent {
     bool bonds = true;     // snapshots: bond series
     bool contacts = true;  // snapshots: contact series
     bool energy_budget = false; // observables: the losses and the energy-balance residual
+    bool gauges = false;        // observables: the specimen's gauge strains (valid gauges only)
     SensorLayout sensors;       // virtual sensors (none: no /sensors group)
     ae::PickerSettings picker;  // stored with the sensors for the analysis
     bool kinetic_magnitude = false; // /events/breaks_kinetic: the kinetic-energy rise after each break

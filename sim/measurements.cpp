@@ -1,6 +1,8 @@
 #include "sim/measurements.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace aedem {
 
@@ -45,19 +47,63 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
     for (const Platen &p : s.platens) o.platen_work += p.work;
     o.bond_count = static_cast<double>(s.bonds.size());
     o.contact_count = static_cast<double>(s.contacts.size());
+    if (f.gauges.valid()) {
+        const std::array<double, 3> e = gauge_strains(f.gauges, s.particles);
+        // the two lateral gauges in axis order (loading along z: x, then y)
+        const std::size_t a = static_cast<std::size_t>(f.gauges.axis);
+        o.gauge_axial_strain = e[a];
+        o.lateral_strain_x = e[(a + 1) % 3 < (a + 2) % 3 ? (a + 1) % 3 : (a + 2) % 3];
+        o.lateral_strain_y = e[(a + 1) % 3 < (a + 2) % 3 ? (a + 2) % 3 : (a + 1) % 3];
+        o.volumetric_strain = e[0] + e[1] + e[2];
+    } else {
+        o.gauge_axial_strain = o.lateral_strain_x = o.lateral_strain_y = o.volumetric_strain =
+            std::numeric_limits<double>::quiet_NaN();
+    }
     return o;
 }
 
-double elastic_modulus(const std::vector<double> &strain, const std::vector<double> &stress) {
-    if (stress.empty()) return 0.0;
-    const std::size_t peak = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+double linear_stage_slope(const std::vector<double> &x, const std::vector<double> &y, const std::vector<double> &stress) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::size_t n_all = std::min({x.size(), y.size(), stress.size()});
+    if (n_all == 0) return nan;
+    const std::size_t peak = static_cast<std::size_t>(std::max_element(stress.begin(), stress.begin() + static_cast<std::ptrdiff_t>(n_all)) -
+                                                      stress.begin());
     double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
     for (std::size_t k = 0; k < peak; ++k) {
         if (stress[k] < 0.1 * stress[peak] || stress[k] > 0.5 * stress[peak]) continue;
-        sx += strain[k]; sy += stress[k]; sxx += strain[k] * strain[k]; sxy += strain[k] * stress[k]; n += 1;
+        if (!std::isfinite(x[k]) || !std::isfinite(y[k])) continue;
+        sx += x[k]; sy += y[k]; sxx += x[k] * x[k]; sxy += x[k] * y[k]; n += 1;
     }
     const double d = n * sxx - sx * sx;
-    return n >= 2 && d > 0 ? (n * sxy - sx * sy) / d : 0.0;
+    return n >= 2 && d > 0 ? (n * sxy - sx * sy) / d : nan;
+}
+
+double elastic_modulus(const std::vector<double> &strain, const std::vector<double> &stress) {
+    const double e = linear_stage_slope(strain, stress, stress);
+    return std::isfinite(e) ? e : 0.0;
+}
+
+GaugeReadings read_gauges(const std::vector<double> &strain, const std::vector<double> &stress,
+                          const std::vector<double> &axial_gauge, const std::vector<double> &lateral,
+                          const std::vector<double> &volumetric) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    GaugeReadings g{nan, nan, nan, nan};
+    if (axial_gauge.empty() || stress.empty()) return g;
+    g.poisson_ratio = -linear_stage_slope(axial_gauge, lateral, stress);
+    g.modulus = linear_stage_slope(axial_gauge, stress, stress);
+    const std::size_t n = std::min({strain.size(), stress.size(), volumetric.size()});
+    if (n == 0) return g;
+    const std::size_t peak = static_cast<std::size_t>(std::max_element(stress.begin(), stress.begin() + static_cast<std::ptrdiff_t>(n)) -
+                                                      stress.begin());
+    std::size_t top = 0;
+    for (std::size_t k = 1; k <= peak; ++k)
+        if (std::isfinite(volumetric[k]) && volumetric[k] > volumetric[top]) top = k;
+    // a reversal, not the round-off of a curve still climbing at the peak
+    if (top < peak && volumetric[peak] < volumetric[top] - 0.01 * std::abs(volumetric[top])) {
+        g.dilatancy_strain = strain[top];
+        g.dilatancy_stress = stress[top];
+    }
+    return g;
 }
 
 Momentum total_momentum(const ParticleStore &p) {

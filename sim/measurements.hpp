@@ -2,6 +2,7 @@
 // Macroscopic measurements of a loading test (model.md §5): strain from the platen
 // approach, axial stress from each platen's force over the initial area.
 #include "core/scene.hpp"
+#include "sim/strain_gauges.hpp"
 
 #include <vector>
 
@@ -11,6 +12,7 @@ struct LoadFrame {
     int top = -1, bottom = -1; // platen indices, -1 if absent
     double initial_height = 0.0; // H0 (m)
     double area = 0.0;           // loaded area (m^2)
+    StrainGauges gauges;         // on the specimen (not valid(): no gauge strains)
     bool valid() const { return top >= 0 && bottom >= 0 && initial_height > 0.0 && area > 0.0; }
 };
 
@@ -27,6 +29,9 @@ struct Observables {
     double platen_work = 0.0;     // J, work done by the platens on the particles
     double bond_count = 0.0;
     double contact_count = 0.0;
+    // the specimen's own gauges (compression positive; NaN without valid gauges)
+    double gauge_axial_strain = 0.0, lateral_strain_x = 0.0, lateral_strain_y = 0.0;
+    double volumetric_strain = 0.0; // the three gauge strains summed
     double cycle = 0.0;           // loading protocol: 0 first loading, n the n-th reload
     double loading = 1.0;         // +1 loading, -1 unloading
     // The energy budget (cumulative J; filled by the run driver when it keeps one):
@@ -48,10 +53,29 @@ double platen_stress(const Scene &scene, const LoadFrame &frame, int platen);
 // just done; the scene's clock has moved on by one step since).
 Observables measure(const Scene &scene, const LoadFrame &frame, double kinetic_energy, std::int64_t step);
 
-// Elastic modulus of the linear stage: least-squares slope of stress against
-// strain over the samples before the peak whose stress lies between 10 % and
-// 50 % of the peak. 0 if fewer than two samples qualify.
+// Least-squares slope of y against x over the linear stage: the samples
+// before the stress peak whose stress lies between 10 % and 50 % of the peak
+// (non-finite pairs left out). NaN if fewer than two samples qualify.
+double linear_stage_slope(const std::vector<double> &x, const std::vector<double> &y, const std::vector<double> &stress);
+
+// Elastic modulus of the linear stage: the slope of stress against strain. 0
+// if fewer than two samples qualify.
 double elastic_modulus(const std::vector<double> &strain, const std::vector<double> &stress);
+
+// The elastic constants and the dilatancy onset from the specimen's gauges
+// (model of a laboratory test: strain gauges at mid-height, compression positive).
+struct GaugeReadings {
+    double poisson_ratio = 0.0; // -d(lateral strain) / d(axial gauge strain) over the linear stage
+    double modulus = 0.0;       // d(stress) / d(axial gauge strain) over the linear stage (Pa)
+    // The onset of dilatancy: where the volumetric strain stops growing (compaction turns to dilation)
+    // before the stress peak, the crack damage threshold of Martin & Chandler (1994). NaN when the
+    // volumetric strain still grows at the peak.
+    double dilatancy_strain = 0.0, dilatancy_stress = 0.0;
+};
+// NaN everywhere for empty gauge series; lateral: the mean of the two lateral gauges.
+GaugeReadings read_gauges(const std::vector<double> &strain, const std::vector<double> &stress,
+                          const std::vector<double> &axial_gauge, const std::vector<double> &lateral,
+                          const std::vector<double> &volumetric);
 
 struct Momentum {
     Vec3d linear, angular; // angular about the origin, spin included

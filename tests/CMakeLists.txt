@@ -20,6 +20,7 @@ add_executable(aedem_tests
   test_sensors.cpp
   test_moment_tensor.cpp
   test_location.cpp
+  test_strain_gauges.cpp
   test_simulation.cpp
 )
 target_link_libraries(aedem_tests PRIVATE aedem_app doctest::doctest aedem_warnings)

@@ -85,7 +85,8 @@ OBSERVABLES = {"strain": "1", "stress_top": "Pa", "stress_bottom": "Pa", "bonds_
                "bond_strain_energy": "J", "contact_strain_energy": "J", "kinetic_energy": "J",
                "platen_work": "J", "bond_count": "1", "contact_count": "1",
                "viscous_loss": "J", "friction_loss": "J", "damage_loss": "J", "broken_bond_energy": "J",
-               "energy_residual": "J"}
+               "energy_residual": "J", "gauge_axial_strain": "1", "lateral_strain_x": "1", "lateral_strain_y": "1",
+               "volumetric_strain": "1"}
 BREAKS = {"step": "1", "time": "s", "bond": "1", "i": "1", "j": "1", "x": "m", "y": "m", "z": "m",
           "mode": "1", "sigma": "Pa", "tau": "Pa", "energy": "J"}
 
@@ -161,7 +162,18 @@ def test_layout(binary, tmp):
         check(cum[-1] == ne and np.all(np.diff(cum) >= 0), "cumulative AE count")
         check(abs(f["analysis/ae_series/cumulative_energy"][-1] - f["events/ae/energy"][()].sum()) < 1e-12, "AE energy")
         check(unit(f["analysis/ae_series/energy_rate"]) == "J/s", "energy rate unit")
-        print(f"layout ok: {len(strain)} samples, {n} breaks, {ne} AE events, stress max {stress.max() / 1e6:.2f} MPa")
+        # the specimen's gauges: the printed Poisson ratio is the stored one, and the wave speeds used it
+        nu = float(f["analysis/specimen/poisson_ratio"][0])
+        printed = re.search(r"^gauges +Poisson ratio ([0-9.]+), modulus ([0-9.]+) GPa", out, re.M)
+        check(printed is not None and abs(float(printed.group(1)) - nu) < 6e-4, f"Poisson ratio {nu} vs the log:\n{out}")
+        check(0.1 < nu < 0.4, f"Poisson ratio {nu} of a bonded sphere pack")
+        check(abs(float(printed.group(2)) - f["analysis/specimen/gauge_modulus"][0] / 1e9) < 0.01, "gauge modulus")
+        check(f["analysis/specimen/poisson_ratio_for_wave_speeds"][0] == nu, "Vs did not use the measured ratio")
+        vol = f["observables/volumetric_strain/value"][()]
+        parts = sum(f[f"observables/{c}/value"][()] for c in ("gauge_axial_strain", "lateral_strain_x", "lateral_strain_y"))
+        check(np.allclose(vol, parts, rtol=0, atol=1e-15), "volumetric strain is the gauges' sum")
+        print(f"layout ok: {len(strain)} samples, {n} breaks, {ne} AE events, stress max {stress.max() / 1e6:.2f} MPa, "
+              f"nu {nu:.3f}")
 
 
 def test_two_spheres(binary, tmp):

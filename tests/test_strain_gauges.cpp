@@ -1,0 +1,125 @@
+// The specimen's strain gauges: the Poisson ratio of a bonded face-centred
+// cubic lattice loaded along a cube axis against its closed form, and the
+// gauges' layers and strains on a hand-placed specimen.
+#include "core/bond_factory.hpp"
+#include "core/critical_timestep.hpp"
+#include "core/random.hpp"
+#include "kernels/fast/fast_kernel.hpp"
+#include "scene_helpers.hpp"
+#include "sim/simulation.hpp"
+#include "sim/strain_gauges.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace aedem;
+
+namespace {
+
+struct Samples final : LoopObserver {
+    std::vector<double> strain, stress, axial, lateral, volumetric;
+    void sample(const Scene &, const Observables &o) override {
+        strain.push_back(o.strain);
+        stress.push_back(o.stress_top);
+        axial.push_back(o.gauge_axial_strain);
+        lateral.push_back(0.5 * (o.lateral_strain_x + o.lateral_strain_y));
+        volumetric.push_back(o.volumetric_strain);
+    }
+};
+
+// Bonded FCC lattice of `cells` cubic cells a side (every lattice point of the
+// closed cube), neighbours bonded across a gap of 5e-4 of their diameter so
+// that no contact ever touches: the bonds' springs alone carry the load.
+// Loaded along z between frictionless platens, slowly, with local damping.
+Samples load_fcc(int cells, double ks_over_kn) {
+    const double r = 1e-3, a = 2.0 * std::sqrt(2.0) * r * (1.0 + 5e-4), h = 0.5 * a;
+    Scene s = test::empty_scene(30e9, 0.5);
+    s.material.ks_over_kn = ks_over_kn;
+    s.material.friction = 0.0;
+    s.local_damping = 0.7;
+    for (int i = 0; i <= 2 * cells; ++i)
+        for (int j = 0; j <= 2 * cells; ++j)
+            for (int k = 0; k <= 2 * cells; ++k)
+                if ((i + j + k) % 2 == 0) test::add_sphere(s, {i * h, j * h, k * h}, r);
+    Random rng(1);
+    BondRecipe recipe;
+    recipe.radius_ratio = 0.7;
+    bond_touching_pairs(s, 1e-3, recipe, rng);
+    finish_bonds(s);
+    const double top = 2 * cells * h + r;
+    const double height = top + r, speed = 0.01;
+    s.platens = {Platen{"bottom", {0, 0, -r}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
+                 Platen{"top", {0, 0, top}, {0, 0, -1}, {0, 0, -speed}, 0.0, {}, {}, 0.0}};
+    LoadFrame frame{1, 0, height, height * height, place_strain_gauges(s.particles)};
+    REQUIRE(frame.gauges.valid());
+    s.dt = 0.2 * estimate_critical_timestep(s).dt_critical;
+    std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(s, fast::FastOptions{});
+    LoopSettings settings;
+    settings.total_steps = static_cast<std::int64_t>(2e-4 * height / speed / s.dt); // to a strain of 2e-4
+    settings.sample_interval = settings.total_steps / 40;
+    LoopState state;
+    Samples out;
+    const LoopOutcome end = run_loop(s, *kernel, frame, settings, 1.0, state, out);
+    REQUIRE(end.end == LoopEnd::completed);
+    REQUIRE(s.breaks.size() == 0);
+    REQUIRE(s.contacts.size() == 0);
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("strain gauges: the Poisson ratio of a bonded FCC lattice along a cube axis is (kn - ks) / (3 kn + ks)") {
+    // Every particle of a Bravais lattice sits at a centre of symmetry, so a
+    // homogeneous strain is in equilibrium: sigma = (1/V) sum f (x) l with
+    // f = kn (n.e n) l + ks (e l - (n.e n) l) over the twelve neighbours gives
+    // sigma_xx = (kn - ks)(2 e_xx + e_yy + e_zz) + 4 ks e_xx (over a), and
+    // sigma_xx = sigma_yy = 0 the ratio above (1/3 without shear springs, 0
+    // with ks = kn). The free faces of a (100) cube are in equilibrium too.
+    for (const double ratio : {0.1, 0.4}) {
+        const Samples out = load_fcc(5, ratio);
+        const GaugeReadings g = read_gauges(out.strain, out.stress, out.axial, out.lateral, out.volumetric);
+        const double expected = (1.0 - ratio) / (3.0 + ratio);
+        INFO("ks/kn = " << ratio << ": measured " << g.poisson_ratio << ", closed form " << expected);
+        // within 3 % at five cells a side (the edges' own deformation reaches into the faces: 4 % at four cells)
+        CHECK(std::abs(g.poisson_ratio - expected) < 0.03 * expected);
+        CHECK(std::isnan(g.dilatancy_strain)); // an elastic lattice only compacts
+        // the volumetric strain is the three gauges' sum, compaction positive: (1 - 2 nu) e_axial
+        const double v = (1.0 - 2.0 * expected) * out.axial.back();
+        CHECK(std::abs(out.volumetric.back() - v) < 0.05 * v);
+    }
+}
+
+TEST_CASE("strain gauges: layers at mid-height and a quarter of the height, strains from their mean separation") {
+    // a block of spheres 7 high and 4 x 4 across: the lateral layers are the
+    // outer columns at mid-height; a move of the +x layer by u gives -u / L0
+    Scene s = test::empty_scene();
+    const double r = 1e-3, d = 2.0 * r;
+    for (int k = 0; k < 7; ++k)
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) test::add_sphere(s, {r + i * d, r + j * d, r + k * d}, r);
+    const StrainGauges g = place_strain_gauges(s.particles);
+    REQUIRE(g.valid());
+    // the middle half of the 14 mm height (3.5 to 10.5 mm) holds the rows at z = 5, 7, 9 mm,
+    // the middle half of the 8 mm width the columns at 3 and 5 mm
+    CHECK(g.low[0].size() == 2 * 3); // the x = r face
+    CHECK(g.high[1].size() == 2 * 3);
+    CHECK(std::abs(g.length[0] - 3 * d) < 1e-15);
+    // axial layers: centres within r of 3.5 mm and 10.5 mm: the rows at z = 3 and 11 mm
+    CHECK(g.low[2].size() == 16);
+    CHECK(g.high[2].size() == 16);
+    CHECK(std::abs(g.length[2] - 8e-3) < 1e-15);
+    const double u = 1e-5;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+        if (s.particles.x[i] > 3 * d) s.particles.x[i] += u;
+    // reorder: the gauges follow ids
+    std::reverse(s.particles.x.begin(), s.particles.x.end());
+    std::reverse(s.particles.y.begin(), s.particles.y.end());
+    std::reverse(s.particles.z.begin(), s.particles.z.end());
+    std::reverse(s.particles.id.begin(), s.particles.id.end());
+    const std::array<double, 3> e = gauge_strains(g, s.particles);
+    CHECK(std::abs(e[0] + u / (3 * d)) < 1e-9 * u / (3 * d));
+    CHECK(std::abs(e[1]) < 1e-12);
+    CHECK(std::abs(e[2]) < 1e-12);
+}
