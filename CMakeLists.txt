@@ -120,7 +120,7 @@ aedem_layer(ae EXPOSE ae
           ae/location.cpp
   LINKS aedem_base Eigen3::Eigen)
 aedem_layer(sim EXPOSE sim
-  SOURCES sim/measurements.cpp sim/strain_gauges.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
+  SOURCES sim/measurements.cpp sim/strain_gauges.cpp sim/confinement.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
           sim/thread_governor.cpp
   LINKS aedem_kernels)
 target_link_libraries(aedem_sim PRIVATE fmt::fmt)

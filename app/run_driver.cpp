@@ -155,6 +155,13 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.derived["loaded_area"] = {b.frame.area, "m^2"};
     m.derived["particles_touching_bottom"] = {static_cast<double>(b.touching_bottom), "1"};
     m.derived["particles_touching_top"] = {static_cast<double>(b.touching_top), "1"};
+    if (b.confined) {
+        m.derived["confining_pressure"] = {b.confinement.pressure, "Pa"};
+        m.derived["confining_tolerance"] = {b.confinement.tolerance, "1"};
+        const char *sides[4] = {"x_low", "x_high", "y_low", "y_high"};
+        for (int w = 0; w < 4; ++w)
+            m.derived[std::string("particles_touching_") + sides[w]] = {static_cast<double>(b.touching_sides[static_cast<std::size_t>(w)]), "1"};
+    }
     if (b.generated) {
         m.derived["solid_fraction"] = {b.generator.solid_fraction, "1"};
         m.derived["porosity"] = {b.generator.porosity, "1"};
@@ -214,6 +221,7 @@ LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
     l.sample_interval = p.spec.output.interval_steps;
     l.energy_budget = content.energy_budget;
     if (p.built.cyclic) l.cycles = p.built.cycles;
+    if (p.built.confined) l.confinement = p.built.confinement;
     l.snapshot_strains = p.spec.output.snapshot_strains;
     l.sensors = content.sensors;
     l.sensor_interval = p.spec.sensors.interval_steps;
@@ -440,6 +448,7 @@ CheckpointIdentity identity_of(const Prepared &p, const RunOptions &o, const std
 OutputContent output_content(const CaseSpec &spec, const Scene &scene, const LoadFrame &frame) {
     OutputContent c;
     c.gauges = frame.gauges.valid();
+    c.confined = frame.confined();
     const CaseSpec::Sensors &sn = spec.sensors;
     c.sensors = choose_sensors(scene.particles, sn.count, 2, sn.face_diameter);
     c.kinetic_magnitude = spec.ae.kinetic_magnitude;

@@ -4,6 +4,7 @@
 #include "core/damping.hpp"
 #include "core/fabric.hpp"
 #include "io/csv_reader.hpp"
+#include "kernels/laws/contact_law.hpp"
 
 #include <fmt/format.h>
 
@@ -179,6 +180,65 @@ void add_platens(const CaseSpec &spec, BuiltScene &b) {
     b.frame.area = box[0] * box[1];
 }
 
+// A confined test's side walls: frictionless planes touching the specimen's
+// lateral extremes (a membrane carries no shear), and the servo's bounds of
+// every wall: the wall contact stiffness and dashpot of each particle of its face layer.
+void add_side_walls(const CaseSpec &spec, BuiltScene &b) {
+    Scene &s = b.scene;
+    const ParticleStore &p = s.particles;
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    double dsum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double c[2] = {p.x[i], p.y[i]};
+        for (int a = 0; a < 2; ++a) {
+            lo[a] = std::min(lo[a], c[a] - p.radius[i]);
+            hi[a] = std::max(hi[a], c[a] + p.radius[i]);
+        }
+        dsum += 2.0 * p.radius[i];
+    }
+    const Vec3d axes[2] = {{1, 0, 0}, {0, 1, 0}};
+    const char *names[4] = {"x_low", "x_high", "y_low", "y_high"};
+    for (int w = 0; w < 4; ++w) {
+        const int a = w / 2;
+        const bool low = w % 2 == 0;
+        const Vec3d n = low ? axes[a] : axes[a] * -1.0;
+        const Vec3d point = axes[a] * (low ? lo[a] : hi[a]);
+        b.frame.sides[static_cast<std::size_t>(w)] = static_cast<int>(s.platens.size());
+        s.platens.push_back(Platen{names[w], point, n, {0, 0, 0}, 0.0, {}, {}, 0.0});
+    }
+    const double layer = 0.5 * dsum / static_cast<double>(std::max<std::size_t>(p.size(), 1)); // half a mean diameter
+    ConfinementSettings &c = b.confinement;
+    for (int w = 0; w < 6; ++w) {
+        const Platen &pl = s.platens[static_cast<std::size_t>(w < 4 ? b.frame.sides[static_cast<std::size_t>(w)] : w == 4 ? b.frame.bottom : b.frame.top)];
+        double k = 0.0, damping = 0.0;
+        std::size_t touching = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double gap = dot(p.position(i) - pl.point, pl.normal) - p.radius[i];
+            if (gap <= layer) {
+                const ContactParams<double> cp = ContactParams<double>::wall(s.material, p.radius[i], p.mass[i], 0.0);
+                k += cp.kn;
+                damping += cp.cn;
+            }
+            if (w < 4 && gap <= spec.bonds.gap_ratio * 2.0 * p.radius[i]) ++touching;
+        }
+        c.stiffness[static_cast<std::size_t>(w)] = k;
+        c.damping[static_cast<std::size_t>(w)] = damping;
+        if (w < 4) b.touching_sides[static_cast<std::size_t>(w)] = touching;
+    }
+    const CaseSpec::Confinement &cf = spec.confinement;
+    c.pressure = cf.pressure;
+    c.tolerance = cf.tolerance;
+    c.gain = cf.servo_gain;
+    c.max_speed = cf.max_wall_speed;
+    c.hold_steps = cf.hold_steps;
+    c.top_speed = spec.platens.top_velocity;
+    c.bottom_speed = spec.platens.bottom_velocity;
+    c.final_strain = spec.loading.final_strain;
+    b.confined = true;
+    // the platens wait for the hydrostatic stage
+    for (int k : {b.frame.bottom, b.frame.top}) s.platens[static_cast<std::size_t>(k)].velocity = Vec3d{};
+}
+
 void set_cycles(const CaseSpec &spec, BuiltScene &b) {
     const CaseSpec::Loading &l = spec.loading;
     CyclicLoading &c = b.cycles;
@@ -206,6 +266,9 @@ void set_end(const CaseSpec &spec, BuiltScene &b) {
     if (b.end_time <= 0.0) // the binding checked that the platens approach each other
         b.end_time = b.final_strain * b.frame.initial_height / (spec.platens.top_velocity + spec.platens.bottom_velocity);
     if (spec.loading.protocol == CaseSpec::Loading::Protocol::cyclic) set_cycles(spec, b);
+    // a confined test's estimate: the hydrostatic stage's hold (and about as long again to reach the
+    // pressure), then the loading
+    if (b.confined) b.end_time += 2.0 * static_cast<double>(spec.confinement.hold_steps) * dt;
     const double steps = std::ceil(b.end_time / dt - 1e-9);
     if (steps > 1e13) spec.fail("integration.dt", fmt::format("{:.3g} steps to the end: dt is too small", steps));
     b.steps_to_end = static_cast<std::int64_t>(steps);
@@ -263,6 +326,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
         b.frame.initial_height = box[2];
         b.frame.area = box[0] * box[1];
     }
+    if (spec.confinement.enabled()) add_side_walls(spec, b);
     // placed on the specimen as built: a resumed run rebuilds it, so its gauges are the run's
     b.frame.gauges = place_strain_gauges(s.particles);
 
@@ -292,7 +356,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
             const double gap = dot(s.particles.position(i) - pl.point, pl.normal) - s.particles.radius[i];
             if (gap <= gap_ratio * 2.0 * s.particles.radius[i]) ++touching;
         }
-        (pl.name == "top" ? b.touching_top : b.touching_bottom) = touching;
+        if (pl.name == "top" || pl.name == "bottom") (pl.name == "top" ? b.touching_top : b.touching_bottom) = touching;
     }
     set_end(spec, b);
     return b;

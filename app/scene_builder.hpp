@@ -2,6 +2,7 @@
 // Case file -> Scene: the specimen (generated or from CSV), bonds, platens,
 // material and loading, with every semantic error located in the case file.
 #include "sim/loading_protocol.hpp"
+#include "sim/confinement.hpp"
 #include "sim/measurements.hpp"
 #include "core/scene.hpp"
 #include "core/specimen_generator.hpp"
@@ -20,11 +21,14 @@ struct BuiltScene {
     double mean_coordination = 0.0;  // bonds per particle x 2
     std::array<double, 3> fabric{};  // bond fabric eigenvalues, 1/3 each when isotropic
     std::size_t touching_bottom = 0, touching_top = 0; // particles within the bond gap of each platen
+    std::array<std::size_t, 4> touching_sides{};       // a confined test: of each side wall (x-, x+, y-, y+)
     double final_strain = 0.0;
     double end_time = 0.0;           // s
     std::int64_t steps_to_end = 0;   // cyclic: an estimate (the protocol decides when it ends)
     bool cyclic = false;
     CyclicLoading cycles;
+    bool confined = false;
+    ConfinementSettings confinement;
     std::uint64_t seed = 0;
 };
 

@@ -30,6 +30,9 @@ namespace {
 struct Series {
     std::vector<double> time, strain, stress, cycle, loading; // cycle/loading: empty unless recorded
     std::vector<double> gauge_axial, lateral, volumetric;     // empty unless the run had valid gauges
+    // a confined test: the axial stress (stress holds the deviator), the side walls' stresses and the stage
+    std::vector<double> axial, confining_x, confining_y, stage;
+    double pressure = 0.0;
 };
 
 // Events, magnitudes, G-R and Kaiser point from breaks (or catalogue events).
@@ -104,7 +107,7 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     const std::string sp = "/analysis/specimen/";
     write_scalar(f, sp + "poisson_ratio", a.gauges.poisson_ratio, "1");
     f.set_attribute(sp + "poisson_ratio", "meaning",
-                    "-d(lateral strain) / d(axial strain) of the mid-height gauges over the linear stage; NaN without gauges");
+                    "-d(lateral strain) / d(axial strain) of the interior gauges over the linear stage; NaN without gauges");
     write_scalar(f, sp + "gauge_modulus", a.gauges.modulus, "Pa");
     f.set_attribute(sp + "gauge_modulus", "meaning", "d(stress) / d(axial gauge strain) over the linear stage");
     write_scalar(f, sp + "dilatancy_onset_strain", a.gauges.dilatancy_strain, "1");
@@ -112,6 +115,21 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     f.set_attribute(sp + "dilatancy_onset_strain", "meaning",
                     "platen strain where the volumetric strain stops growing before the peak; NaN if it grows to the peak");
     write_scalar(f, sp + "poisson_ratio_for_wave_speeds", a.poisson_used, "1");
+    if (a.confinement.present) {
+        const AnalysisSummary::Confinement &c = a.confinement;
+        const std::string g = "/analysis/confinement/";
+        write_scalar(f, g + "pressure", c.pressure, "Pa");
+        write_scalar(f, g + "hydrostatic_end_time", c.hydrostatic_end_time, "s");
+        write_scalar(f, g + "peak_axial_stress", c.peak_axial_stress, "Pa");
+        write_scalar(f, g + "peak_deviator_stress", c.peak_deviator, "Pa");
+        write_scalar(f, g + "peak_strain", c.peak_strain, "1");
+        write_scalar(f, g + "confining_stress_at_peak", c.confining_at_peak, "Pa");
+        write_scalar(f, g + "wall_deviation_p95", c.deviation_p95, "1");
+        write_scalar(f, g + "wall_deviation_max", c.deviation_max, "1");
+        f.set_attribute(g + "wall_deviation_p95", "meaning",
+                        "|side wall stress - pressure| / pressure over the axial stage up to the peak, both side pairs: 95th percentile");
+        f.set_attribute("/analysis/specimen/elastic_modulus", "stress", "the deviator sigma1 - sigma3");
+    }
     f.set_attribute(sp + "poisson_ratio_for_wave_speeds", "source", a.poisson_source);
 }
 
@@ -675,6 +693,14 @@ RunData read_run_data(const H5File &f) {
         series.lateral.resize(std::min(lx.size(), ly.size()));
         for (std::size_t k = 0; k < series.lateral.size(); ++k) series.lateral[k] = 0.5 * (lx[k] + ly[k]);
     }
+    if (f.exists("/observables/confining_stress_x/value")) {
+        series.confining_x = f.read<double>("/observables/confining_stress_x/value");
+        series.confining_y = f.read<double>("/observables/confining_stress_y/value");
+        series.stage = f.read<double>("/observables/stage/value");
+        if (!f.exists("/parameters/derived/confining_pressure"))
+            throw H5Error("/observables/confining_stress_x exists but /parameters/derived/confining_pressure does not");
+        series.pressure = f.read_scalar("/parameters/derived/confining_pressure");
+    }
     std::size_t n = std::min({series.time.size(), series.strain.size(), series.stress.size()});
     if (!series.cycle.empty()) n = std::min({n, series.cycle.size(), series.loading.size()});
     if (!series.gauge_axial.empty()) n = std::min({n, series.gauge_axial.size(), series.lateral.size(), series.volumetric.size()});
@@ -684,6 +710,18 @@ RunData read_run_data(const H5File &f) {
     if (!series.cycle.empty()) {
         series.cycle.resize(n);
         series.loading.resize(n);
+    }
+    if (!series.confining_x.empty()) {
+        n = std::min({n, series.confining_x.size(), series.confining_y.size(), series.stage.size()});
+        series.time.resize(n);
+        series.strain.resize(n);
+        series.stress.resize(n);
+        series.confining_x.resize(n);
+        series.confining_y.resize(n);
+        series.stage.resize(n);
+        // the deviator: what a triaxial test's curves, modulus and onset are read on
+        series.axial = series.stress;
+        for (std::size_t k = 0; k < n; ++k) series.stress[k] -= 0.5 * (series.confining_x[k] + series.confining_y[k]);
     }
     if (!series.gauge_axial.empty()) {
         series.gauge_axial.resize(n);
@@ -702,6 +740,41 @@ RunData read_run_data(const H5File &f) {
     d.solid = f.exists("/parameters/derived/solid_fraction") ? f.read_scalar("/parameters/derived/solid_fraction") : 1.0;
     d.mean_diameter = f.read_scalar("/parameters/derived/mean_diameter");
     return d;
+}
+
+} // namespace
+
+namespace {
+
+AnalysisSummary::Confinement confinement_summary(const Series &series) {
+    AnalysisSummary::Confinement c;
+    if (series.confining_x.empty() || series.stress.empty()) return c;
+    c.present = true;
+    c.pressure = series.pressure;
+    const std::size_t n = series.stress.size();
+    std::size_t start = 0;
+    while (start < n && series.stage[start] < 0.5) ++start;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (start == n) { // the hydrostatic stage never ended
+        c.hydrostatic_end_time = c.peak_axial_stress = c.peak_deviator = c.peak_strain = c.confining_at_peak = nan;
+        c.deviation_p95 = c.deviation_max = nan;
+        return c;
+    }
+    c.hydrostatic_end_time = series.time[start];
+    std::size_t peak = start;
+    for (std::size_t k = start; k < n; ++k)
+        if (series.stress[k] > series.stress[peak]) peak = k;
+    c.peak_deviator = series.stress[peak];
+    c.peak_axial_stress = series.axial[peak];
+    c.peak_strain = series.strain[peak];
+    c.confining_at_peak = 0.5 * (series.confining_x[peak] + series.confining_y[peak]);
+    std::vector<double> dev;
+    for (std::size_t k = start; k <= peak; ++k)
+        for (double v : {series.confining_x[k], series.confining_y[k]}) dev.push_back(std::abs(v - c.pressure) / c.pressure);
+    std::sort(dev.begin(), dev.end());
+    c.deviation_max = dev.back();
+    c.deviation_p95 = dev[static_cast<std::size_t>(std::floor(0.95 * static_cast<double>(dev.size() - 1)))];
+    return c;
 }
 
 } // namespace
@@ -749,6 +822,7 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     a.modulus = modulus;
     a.shear_wave_speed = vs;
     a.gauges = gauges;
+    a.confinement = confinement_summary(series);
     a.poisson_used = s.poisson;
     a.poisson_source = poisson_source;
     stop_if_asked(s, path, "after the event clustering");
@@ -849,9 +923,22 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
 
 void print_summary(const AnalysisSummary &a) {
     if (!a.catalogue) {
+        if (a.confinement.present) {
+            const AnalysisSummary::Confinement &c = a.confinement;
+            if (std::isfinite(c.hydrostatic_end_time))
+                say("confinement     {:.4g} MPa: hydrostatic stage to t = {:.4g} s; side walls within {:.2f} % of it "
+                    "(95 % of the samples), {:.2f} % at most, up to the peak\n",
+                    c.pressure / 1e6, c.hydrostatic_end_time, 100.0 * c.deviation_p95, 100.0 * c.deviation_max);
+            else
+                say("confinement     {:.4g} MPa: the hydrostatic stage did not end (no wall held the pressure long enough)\n",
+                    c.pressure / 1e6);
+            if (std::isfinite(c.peak_deviator))
+                say("peak            sigma1 {:.4g} MPa at strain {:.5f} (deviator {:.4g} MPa, sigma3 {:.4g} MPa)\n",
+                    c.peak_axial_stress / 1e6, c.peak_strain, c.peak_deviator / 1e6, c.confining_at_peak / 1e6);
+        }
         const GaugeReadings &g = a.gauges;
         if (std::isfinite(g.poisson_ratio))
-            say("gauges          Poisson ratio {:.3f}, modulus {:.4g} GPa (mid-height gauges; the platens give {:.4g} GPa)\n",
+            say("gauges          Poisson ratio {:.3f}, modulus {:.4g} GPa (interior gauges; the platens give {:.4g} GPa)\n",
                 g.poisson_ratio, g.modulus / 1e9, a.modulus / 1e9);
         if (std::isfinite(g.dilatancy_strain))
             say("dilatancy       from strain {:.5f} at {:.4g} MPa (the volumetric strain's reversal)\n", g.dilatancy_strain,

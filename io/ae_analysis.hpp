@@ -46,6 +46,15 @@ struct AnalysisSummary {
     double energy_magnitude_difference = 0.0; // both columns: largest |M(energy) - magnitude|
     std::vector<std::string> extra_columns; // kept under /catalogue/ in analysis.h5
     double lc = 0.0, tc = 0.0, shear_wave_speed = 0.0, modulus = 0.0;
+    // a confined (triaxial) test: the stress the analysis used is the deviator sigma1 - sigma3
+    struct Confinement {
+        bool present = false;
+        double pressure = 0.0;              // Pa, the target
+        double hydrostatic_end_time = 0.0;  // s, the first sample of the axial stage
+        double peak_axial_stress = 0.0, peak_deviator = 0.0, peak_strain = 0.0, confining_at_peak = 0.0;
+        // |sigma3 - p| / p of each side pair over the axial stage up to the peak
+        double deviation_p95 = 0.0, deviation_max = 0.0;
+    } confinement;
     // the specimen's gauges (NaN without them); the Poisson ratio behind Vs and where it came from
     GaugeReadings gauges;
     double poisson_used = 0.0;

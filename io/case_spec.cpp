@@ -122,6 +122,19 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     l.unload_velocity = c.real("loading.unload_velocity");
     if (l.end_time <= 0.0 && !(p.enabled && p.top_velocity + p.bottom_velocity > 0.0))
         c.fail("loading.end_time", "must be > 0 when the platens do not approach each other");
+    CaseSpec::Confinement &cf = s.confinement;
+    cf.pressure = c.real("confinement.pressure");
+    cf.tolerance = c.real("confinement.tolerance");
+    cf.servo_gain = c.real("confinement.servo_gain");
+    cf.max_wall_speed = c.real("confinement.max_wall_speed");
+    cf.hold_steps = c.integer("confinement.hold_steps");
+    if (cf.enabled()) {
+        if (!p.enabled) c.fail("confinement.pressure", "a confined test needs the platens");
+        if (l.protocol == Protocol::cyclic) c.fail("confinement.pressure", "confinement and a cyclic protocol are not combined");
+        if (l.end_time > 0.0) c.fail("loading.end_time", "a confined test ends at loading.final_strain");
+        if (!(p.top_velocity + p.bottom_velocity > 0.0))
+            c.fail("platens.top_velocity", "the platens must approach each other after the hydrostatic stage");
+    }
     if (l.protocol != Protocol::cyclic) return;
     if (!p.enabled) c.fail("loading.protocol", "\"cyclic\" needs the platens");
     if (l.end_time > 0.0) c.fail("loading.end_time", "a cyclic protocol ends at loading.final_strain");

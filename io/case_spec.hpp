@@ -53,6 +53,11 @@ struct CaseSpec {
         bool enabled = true;
         double friction = 0.0, top_velocity = 0.0, bottom_velocity = 0.0;
     };
+    struct Confinement {
+        double pressure = 0.0, tolerance = 0.0, servo_gain = 0.0, max_wall_speed = 0.0;
+        std::int64_t hold_steps = 0;
+        bool enabled() const { return pressure > 0.0; }
+    };
     struct Loading {
         double final_strain = 0.0, end_time = 0.0;
         enum class Protocol { monotonic, cyclic } protocol = Protocol::monotonic;
@@ -102,6 +107,7 @@ struct CaseSpec {
     Damage damage;
     Material material;
     Platens platens;
+    Confinement confinement;
     Loading loading;
     Integration integration;
     Ae ae;

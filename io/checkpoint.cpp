@@ -294,6 +294,7 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
                                                                  d.controller.unloading ? 1.0 : 0.0,
                                                                  d.controller.done ? 1.0 : 0.0,
                                                                  d.controller.leg_peak_stress}, "");
+        f.write_array("/driver/confinement", std::vector<std::int64_t>{d.confinement.stage, d.confinement.held}, "1");
         f.write_array("/driver/next_snapshot", std::vector<std::int64_t>{static_cast<std::int64_t>(d.next_snapshot)}, "1");
         std::string names;
         std::vector<std::int64_t> rows;
@@ -340,6 +341,14 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     if (!(ctl[0] >= 0.0 && ctl[0] < 1e9 && std::isfinite(ctl[3]))) throw H5Error("checkpoint: /driver/controller is invalid");
     d.energy = EnergyLedger::from({ledger[0], ledger[1], ledger[2], ledger[3], ledger[4], ledger[5]});
     d.controller = LoadController::State{static_cast<int>(ctl[0]), ctl[1] != 0.0, ctl[2] != 0.0, ctl[3]};
+    if (f.exists("/driver/confinement")) { // absent in checkpoints of unconfined tests made before confinement existed
+        const std::vector<std::int64_t> conf = f.read<std::int64_t>("/driver/confinement");
+        if (conf.size() != 2 || (conf[0] != 0 && conf[0] != 1) || conf[1] < 0)
+            throw H5Error("checkpoint: /driver/confinement is invalid");
+        d.confinement = ConfinementController::State{static_cast<int>(conf[0]), conf[1]};
+    } else {
+        d.confinement = ConfinementController::State{1, 0};
+    }
     d.next_snapshot = static_cast<std::uint64_t>(integer(f, "/driver/next_snapshot"));
     const std::string names = f.read_text("/driver/column_names");
     const std::vector<std::int64_t> rows = f.read<std::int64_t>("/driver/column_rows");

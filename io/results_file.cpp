@@ -224,6 +224,11 @@ void ResultsFile::open_columns() {
         for (const char *n : budget_names) series(observables_[n], std::string("/observables/") + n, "J");
     if (content_.gauges)
         for (const char *n : gauge_names) series(observables_[n], std::string("/observables/") + n, "1");
+    if (content_.confined) {
+        for (const char *n : {"confining_stress_x", "confining_stress_y"}) series(observables_[n], std::string("/observables/") + n, "Pa");
+        series(observables_["stage"], "/observables/stage", "1");
+        if (!reopen_) file_.set_attribute("/observables/stage/value", "legend", "0 hydrostatic, 1 axial loading");
+    }
     const std::string e = "/events/breaks/";
     column(b_step_, e + "step", "1");
     column(b_time_, e + "time", "s");
@@ -395,7 +400,8 @@ void ResultsFile::append(const Observables &o) {
         {"viscous_loss", o.viscous_loss}, {"friction_loss", o.friction_loss}, {"damage_loss", o.damage_loss},
         {"broken_bond_energy", o.broken_bond_energy}, {"energy_residual", o.energy_residual},
         {"gauge_axial_strain", o.gauge_axial_strain}, {"lateral_strain_x", o.lateral_strain_x},
-        {"lateral_strain_y", o.lateral_strain_y}, {"volumetric_strain", o.volumetric_strain}};
+        {"lateral_strain_y", o.lateral_strain_y}, {"volumetric_strain", o.volumetric_strain},
+        {"confining_stress_x", o.confining_stress_x}, {"confining_stress_y", o.confining_stress_y}, {"stage", o.stage}};
     for (const auto &[n, v] : values) {
         const auto it = observables_.find(n);
         if (it == observables_.end()) continue; // not asked for

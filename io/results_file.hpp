@@ -37,6 +37,7 @@ struct OutputContent {
     bool contacts = true;  // snapshots: contact series
     bool energy_budget = false; // observables: the losses and the energy-balance residual
     bool gauges = false;        // observables: the specimen's gauge strains (valid gauges only)
+    bool confined = false;      // observables: the side walls' stresses and the test's stage
     SensorLayout sensors;       // virtual sensors (none: no /sensors group)
     ae::PickerSettings picker;  // stored with the sensors for the analysis
     bool kinetic_magnitude = false; // /events/breaks_kinetic: the kinetic-energy rise after each break

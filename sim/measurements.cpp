@@ -27,6 +27,28 @@ double platen_strain_before_step(const Scene &s, const LoadFrame &f) {
     return strain_of(s, f, s.platen_position(bottom) - bottom.velocity * s.dt, s.platen_position(top) - top.velocity * s.dt);
 }
 
+namespace {
+int platen_of(const LoadFrame &f, int wall) { return wall < 4 ? f.sides[static_cast<std::size_t>(wall)] : wall == 4 ? f.bottom : f.top; }
+} // namespace
+
+double wall_separation(const Scene &s, int lo, int hi) {
+    const Platen &a = s.platens[static_cast<std::size_t>(lo)], &b = s.platens[static_cast<std::size_t>(hi)];
+    return dot(s.platen_position(b) - s.platen_position(a), a.normal);
+}
+
+double wall_area(const Scene &s, const LoadFrame &f, int wall) {
+    const double lx = wall_separation(s, f.sides[0], f.sides[1]), ly = wall_separation(s, f.sides[2], f.sides[3]);
+    const double lz = wall_separation(s, f.bottom, f.top);
+    return wall < 2 ? ly * lz : wall < 4 ? lx * lz : lx * ly;
+}
+
+double wall_stress(const Scene &s, const LoadFrame &f, int wall) {
+    const Platen &p = s.platens[static_cast<std::size_t>(platen_of(f, wall))];
+    return dot(p.force_on_particles, p.normal) / wall_area(s, f, wall);
+}
+
+Platen &wall_platen(Scene &s, const LoadFrame &f, int wall) { return s.platens[static_cast<std::size_t>(platen_of(f, wall))]; }
+
 double platen_stress(const Scene &s, const LoadFrame &f, int k) {
     if (!f.valid() || k < 0) return 0.0;
     const Platen &p = s.platens[static_cast<std::size_t>(k)];
@@ -47,6 +69,10 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
     for (const Platen &p : s.platens) o.platen_work += p.work;
     o.bond_count = static_cast<double>(s.bonds.size());
     o.contact_count = static_cast<double>(s.contacts.size());
+    if (f.confined()) {
+        o.confining_stress_x = 0.5 * (wall_stress(s, f, 0) + wall_stress(s, f, 1));
+        o.confining_stress_y = 0.5 * (wall_stress(s, f, 2) + wall_stress(s, f, 3));
+    }
     if (f.gauges.valid()) {
         const std::array<double, 3> e = gauge_strains(f.gauges, s.particles);
         // the two lateral gauges in axis order (loading along z: x, then y)

@@ -4,6 +4,7 @@
 #include "core/scene.hpp"
 #include "sim/strain_gauges.hpp"
 
+#include <array>
 #include <vector>
 
 namespace aedem {
@@ -13,7 +14,9 @@ struct LoadFrame {
     double initial_height = 0.0; // H0 (m)
     double area = 0.0;           // loaded area (m^2)
     StrainGauges gauges;         // on the specimen (not valid(): no gauge strains)
+    std::array<int, 4> sides{-1, -1, -1, -1}; // a confined test's side walls x-, x+, y-, y+ (platen indices)
     bool valid() const { return top >= 0 && bottom >= 0 && initial_height > 0.0 && area > 0.0; }
+    bool confined() const { return valid() && sides[0] >= 0; }
 };
 
 struct Observables {
@@ -32,6 +35,9 @@ struct Observables {
     // the specimen's own gauges (compression positive; NaN without valid gauges)
     double gauge_axial_strain = 0.0, lateral_strain_x = 0.0, lateral_strain_y = 0.0;
     double volumetric_strain = 0.0; // the three gauge strains summed
+    // a confined test: the side walls' mean stress per axis (Pa, compression positive) and the stage
+    double confining_stress_x = 0.0, confining_stress_y = 0.0;
+    double stage = 1.0; // 0 hydrostatic, 1 axial loading
     double cycle = 0.0;           // loading protocol: 0 first loading, n the n-th reload
     double loading = 1.0;         // +1 loading, -1 unloading
     // The energy budget (cumulative J; filled by the run driver when it keeps one):
@@ -49,6 +55,15 @@ double platen_strain_before_step(const Scene &scene, const LoadFrame &frame);
 // Compressive stress the particles put on platen k (force along its inward normal / area).
 double platen_stress(const Scene &scene, const LoadFrame &frame, int platen);
 
+// A confined test's walls: 0 to 3 the sides x-, x+, y-, y+, 4 the bottom and 5 the top platen.
+// Distance between two walls (platen indices lo, hi) along lo's inward normal.
+double wall_separation(const Scene &scene, int lo, int hi);
+// The face's current area (the other two pairs' separations, m^2).
+double wall_area(const Scene &scene, const LoadFrame &frame, int wall);
+// Compressive stress the particles put on the wall over its current area (Pa).
+double wall_stress(const Scene &scene, const LoadFrame &frame, int wall);
+Platen &wall_platen(Scene &scene, const LoadFrame &frame, int wall);
+
 // The state of the force evaluation of step `step` (which a kernel step has
 // just done; the scene's clock has moved on by one step since).
 Observables measure(const Scene &scene, const LoadFrame &frame, double kinetic_energy, std::int64_t step);
@@ -62,8 +77,8 @@ double linear_stage_slope(const std::vector<double> &x, const std::vector<double
 // if fewer than two samples qualify.
 double elastic_modulus(const std::vector<double> &strain, const std::vector<double> &stress);
 
-// The elastic constants and the dilatancy onset from the specimen's gauges
-// (model of a laboratory test: strain gauges at mid-height, compression positive).
+// The elastic constants and the dilatancy onset from the specimen's interior
+// gauges (sim/strain_gauges.hpp; compression positive).
 struct GaugeReadings {
     double poisson_ratio = 0.0; // -d(lateral strain) / d(axial gauge strain) over the linear stage
     double modulus = 0.0;       // d(stress) / d(axial gauge strain) over the linear stage (Pa)

@@ -45,6 +45,10 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     const bool cyclic = settings.cycles.has_value();
     LoadController controller(cyclic ? *settings.cycles : CyclicLoading{});
     controller.restore(state.controller);
+    const bool confined = settings.confinement.has_value();
+    ConfinementController servo(confined ? *settings.confinement : ConfinementSettings{});
+    servo.restore(state.confinement);
+    const bool protocol_ends = cyclic || confined;
     const auto sample = [&](const StepReport &r, std::int64_t step) {
         kernel.sync_contacts(s);
         Observables obs = measure(s, frame, r.motion.kinetic_energy, step);
@@ -56,12 +60,14 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             obs.energy_residual = energy.residual(s, r.motion.kinetic_energy);
         }
         obs.cycle = controller.cycle();
+        obs.stage = confined && servo.hydrostatic() ? 0.0 : 1.0;
         obs.loading = cyclic && controller.unloading() ? -1.0 : 1.0;
         observer.sample(s, obs);
     };
     const auto checkpoint = [&] {
         kernel.sync_contacts(s);
         state.controller = controller.state();
+        state.confinement = servo.state();
         state.recorder = KernelState{};
         if (kinetic) kinetic->save(state.recorder.reals, state.recorder.indices);
         observer.checkpoint(s, kernel, state);
@@ -84,7 +90,8 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     };
     // A run killed before its first timed checkpoint can still be resumed.
     if (s.step == 0 && observer.checkpoints_scheduled()) checkpoint();
-    while (cyclic ? !controller.done() && s.step < 20 * total : s.step < total) {
+    while (protocol_ends ? !controller.done() && !(confined && servo.done(s, frame)) && s.step < 20 * total
+                         : s.step < total) {
         // Step k evaluates forces at step k; energies are summed only when
         // step k is sampled (and audited then).
         const std::int64_t k = s.step;
@@ -95,6 +102,7 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
                 Vec3d{0, 0, -controller.speed(platen_strain(s, frame), stress)};
             if (controller.done()) break;
         }
+        if (confined) servo.update(s, frame);
         const std::size_t breaks_before = s.breaks.size();
         const auto started = std::chrono::steady_clock::now();
         const StepReport r = kernel.step(s, sampled);

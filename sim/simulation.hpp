@@ -6,6 +6,7 @@
 // watches, snapshot strains, checkpoints. It knows no file format: the results
 // file is one observer, a test's recorder another.
 #include "kernels/kernel.hpp"
+#include "sim/confinement.hpp"
 #include "sim/energy_ledger.hpp"
 #include "sim/kinetic_recorder.hpp"
 #include "sim/loading_protocol.hpp"
@@ -25,12 +26,15 @@ namespace aedem {
 inline constexpr double max_step_over_radius = 0.05;
 
 struct LoopSettings {
-    // Monotonic: the step to stop at. Cyclic: an estimate for the progress;
-    // the protocol ends the test, and 20 x this stops a runaway.
+    // Monotonic: the step to stop at. Cyclic or confined: an estimate for the
+    // progress; the protocol ends the test, and 20 x this stops a runaway.
     std::int64_t total_steps = 0;
     std::int64_t sample_interval = 1000; // and the last step
     bool energy_budget = true;           // the kernel sums losses: keep the ledger's losses
     std::optional<CyclicLoading> cycles; // a load-unload-reload protocol, else monotonic
+    // a confined (triaxial) test: a hydrostatic stage, then axial loading to the
+    // confinement's final strain with the side walls servo-controlled (the frame's sides)
+    std::optional<ConfinementSettings> confinement;
     std::vector<double> snapshot_strains; // ascending
     SensorLayout sensors;                 // none: no sensor rows
     std::int64_t sensor_interval = 10;
@@ -44,6 +48,7 @@ struct LoopSettings {
 struct LoopState {
     EnergyLedger energy;
     LoadController::State controller;
+    ConfinementController::State confinement;
     std::uint64_t next_snapshot = 0; // index into snapshot_strains
     KernelState recorder;            // the kinetic-energy watches
 };

@@ -64,23 +64,21 @@ StrainGauges place_strain_gauges(const ParticleStore &p, int axis) {
     }
     if (n == 0.0) return g;
     const double d = dsum / n;
-    const double h = hi[axis] - lo[axis];
-    const double band_low = lo[axis] + 0.25 * h, band_high = lo[axis] + 0.75 * h;
-    // in the middle half of the face's width too: a gauge at the face's centre, clear of the edges
-    const auto middle = [&](int b, double c) { return c >= lo[b] + 0.25 * (hi[b] - lo[b]) && c <= lo[b] + 0.75 * (hi[b] - lo[b]); };
+    const auto at = [&](int b, double f) { return lo[b] + f * (hi[b] - lo[b]); };
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (!is_free(p, i)) continue;
-        const double r = p.radius[i], along = coordinate(p, i, axis);
         for (int a = 0; a < 3; ++a) {
+            // the central column along a: the middle half of the other two extents
+            bool central = true;
+            for (int b = 0; b < 3; ++b) {
+                const double c = coordinate(p, i, b);
+                if (b != a) central = central && c >= at(b, 0.25) && c <= at(b, 0.75);
+            }
+            if (!central) continue;
             const std::size_t k = static_cast<std::size_t>(a);
             const double c = coordinate(p, i, a);
-            if (a == axis) {
-                if (std::abs(c - band_low) <= 0.5 * d) g.low[k].push_back(p.id[i]);
-                if (std::abs(c - band_high) <= 0.5 * d) g.high[k].push_back(p.id[i]);
-            } else if (along >= band_low && along <= band_high && middle(3 - axis - a, coordinate(p, i, 3 - axis - a))) {
-                if (c - r <= lo[a] + 0.5 * d) g.low[k].push_back(p.id[i]);
-                if (c + r >= hi[a] - 0.5 * d) g.high[k].push_back(p.id[i]);
-            }
+            if (std::abs(c - at(a, 0.25)) <= 0.5 * d) g.low[k].push_back(p.id[i]);
+            if (std::abs(c - at(a, 0.75)) <= 0.5 * d) g.high[k].push_back(p.id[i]);
         }
     }
     const auto mean = layer_means(g, p);

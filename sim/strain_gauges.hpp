@@ -1,12 +1,12 @@
 #pragma once
-// Strain measured on the specimen itself, as a laboratory measures it with
-// gauges at mid-height, away from the platens' end restraint: each gauge is
-// a pair of particle layers whose mean separation is followed during the
-// test. The axial gauge's layers lie at a quarter and three quarters of the
-// height; each lateral gauge's layers are the surface particles of two
-// opposite side faces in the middle half of the face's height and width,
-// clear of the specimen's edges (whose corners deform unlike the rest).
-// Particles are kept by id, so reordering does not matter.
+// Strain measured inside the specimen, away from the platens' end restraint
+// and from the free surfaces: a gauge along each axis is a pair of particle
+// layers, one mean diameter thick, at a quarter and three quarters of the
+// specimen's extent along that axis, within the middle half of the other two
+// extents (a central measurement region, clear of the surface layer whose
+// lower coordination makes it deform unlike the bulk). The layers' mean
+// separation is followed during the test; particles are kept by id, so
+// reordering does not matter.
 #include "core/particles.hpp"
 
 #include <array>
@@ -30,10 +30,8 @@ struct StrainGauges {
     static constexpr std::size_t min_layer = 3;
 };
 
-// Gauges on the free particles' bounding box. The layers are one mean
-// diameter thick: a lateral layer holds the particles whose surface lies
-// within half a mean diameter of the side face; an axial layer the particles
-// whose centres lie within half a mean diameter of its height. Too small a
+// Gauges on the free particles' bounding box: a layer holds the particles
+// whose centres lie within half a mean diameter of its plane. Too small a
 // specimen gives gauges that are not valid().
 StrainGauges place_strain_gauges(const ParticleStore &p, int axis = 2);
 

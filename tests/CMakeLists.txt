@@ -48,6 +48,11 @@ foreach(name stiff polydisperse tiny_particles impact critical_dt undamped_clust
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_stability.py $<TARGET_FILE:aedem> ${name}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
+foreach(name servo bulk_modulus resume)
+  add_test(NAME rock_${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_rock.py $<TARGET_FILE:aedem> ${name}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endforeach()
 add_subdirectory(layers)
 
 # the README's tables are what the committed results give

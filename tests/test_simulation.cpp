@@ -41,7 +41,7 @@ Test small_test(double top_speed = 0.5) {
     finish_bonds(s);
     s.platens = {Platen{"bottom", {0, 0, z_low}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
                  Platen{"top", {0, 0, z_high}, {0, 0, -1}, {0, 0, -top_speed}, 0.0, {}, {}, 0.0}};
-    t.frame = LoadFrame{1, 0, z_high - z_low, 0.03 * 0.03, {}};
+    t.frame = LoadFrame{1, 0, z_high - z_low, 0.03 * 0.03, {}, {-1, -1, -1, -1}};
     s.dt = 0.2 * estimate_critical_timestep(s).dt_critical;
     return t;
 }

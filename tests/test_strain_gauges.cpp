@@ -1,6 +1,6 @@
 // The specimen's strain gauges: the Poisson ratio of a bonded face-centred
 // cubic lattice loaded along a cube axis against its closed form, and the
-// gauges' layers and strains on a hand-placed specimen.
+// gauges' layers and strains on a hand-placed block.
 #include "core/bond_factory.hpp"
 #include "core/critical_timestep.hpp"
 #include "core/random.hpp"
@@ -52,7 +52,7 @@ Samples load_fcc(int cells, double ks_over_kn) {
     const double height = top + r, speed = 0.01;
     s.platens = {Platen{"bottom", {0, 0, -r}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
                  Platen{"top", {0, 0, top}, {0, 0, -1}, {0, 0, -speed}, 0.0, {}, {}, 0.0}};
-    LoadFrame frame{1, 0, height, height * height, place_strain_gauges(s.particles)};
+    LoadFrame frame{1, 0, height, height * height, place_strain_gauges(s.particles), {-1, -1, -1, -1}};
     REQUIRE(frame.gauges.valid());
     s.dt = 0.2 * estimate_critical_timestep(s).dt_critical;
     std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(s, fast::FastOptions{});
@@ -76,14 +76,14 @@ TEST_CASE("strain gauges: the Poisson ratio of a bonded FCC lattice along a cube
     // f = kn (n.e n) l + ks (e l - (n.e n) l) over the twelve neighbours gives
     // sigma_xx = (kn - ks)(2 e_xx + e_yy + e_zz) + 4 ks e_xx (over a), and
     // sigma_xx = sigma_yy = 0 the ratio above (1/3 without shear springs, 0
-    // with ks = kn). The free faces of a (100) cube are in equilibrium too.
+    // with ks = kn). The gauges lie inside, clear of the edges and faces
+    // whose own deformation a finite block adds (within 2 % at five cells).
     for (const double ratio : {0.1, 0.4}) {
         const Samples out = load_fcc(5, ratio);
         const GaugeReadings g = read_gauges(out.strain, out.stress, out.axial, out.lateral, out.volumetric);
         const double expected = (1.0 - ratio) / (3.0 + ratio);
         INFO("ks/kn = " << ratio << ": measured " << g.poisson_ratio << ", closed form " << expected);
-        // within 3 % at five cells a side (the edges' own deformation reaches into the faces: 4 % at four cells)
-        CHECK(std::abs(g.poisson_ratio - expected) < 0.03 * expected);
+        CHECK(std::abs(g.poisson_ratio - expected) < 0.02 * expected);
         CHECK(std::isnan(g.dilatancy_strain)); // an elastic lattice only compacts
         // the volumetric strain is the three gauges' sum, compaction positive: (1 - 2 nu) e_axial
         const double v = (1.0 - 2.0 * expected) * out.axial.back();
@@ -91,35 +91,36 @@ TEST_CASE("strain gauges: the Poisson ratio of a bonded FCC lattice along a cube
     }
 }
 
-TEST_CASE("strain gauges: layers at mid-height and a quarter of the height, strains from their mean separation") {
-    // a block of spheres 7 high and 4 x 4 across: the lateral layers are the
-    // outer columns at mid-height; a move of the +x layer by u gives -u / L0
+TEST_CASE("strain gauges: layers at a quarter and three quarters of each extent, inside the central region") {
+    // a block of spheres 5 x 5 across and 7 high (centres at odd mm): along
+    // x the layers are the columns x = 3 and 7 mm within y, z of the middle
+    // half; a move of the x = 7 mm layer by u gives -u / L0
     Scene s = test::empty_scene();
     const double r = 1e-3, d = 2.0 * r;
     for (int k = 0; k < 7; ++k)
-        for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j) test::add_sphere(s, {r + i * d, r + j * d, r + k * d}, r);
+        for (int i = 0; i < 5; ++i)
+            for (int j = 0; j < 5; ++j) test::add_sphere(s, {r + i * d, r + j * d, r + k * d}, r);
+    // a fixed sphere is no part of the specimen's gauges
+    test::add_sphere(s, {0.05, 0.05, 0.05}, r, Motion::fixed);
     const StrainGauges g = place_strain_gauges(s.particles);
     REQUIRE(g.valid());
-    // the middle half of the 14 mm height (3.5 to 10.5 mm) holds the rows at z = 5, 7, 9 mm,
-    // the middle half of the 8 mm width the columns at 3 and 5 mm
-    CHECK(g.low[0].size() == 2 * 3); // the x = r face
-    CHECK(g.high[1].size() == 2 * 3);
-    CHECK(std::abs(g.length[0] - 3 * d) < 1e-15);
-    // axial layers: centres within r of 3.5 mm and 10.5 mm: the rows at z = 3 and 11 mm
-    CHECK(g.low[2].size() == 16);
-    CHECK(g.high[2].size() == 16);
+    // x: y in [2.5, 7.5] mm (3, 5, 7), z in [3.5, 10.5] mm (5, 7, 9)
+    CHECK(g.low[0].size() == 9);
+    CHECK(g.high[0].size() == 9);
+    CHECK(std::abs(g.length[0] - 4e-3) < 1e-15);
+    // z: x, y in [2.5, 7.5] mm, the rows at z = 3 and 11 mm (within r of 3.5 and 10.5 mm)
+    CHECK(g.low[2].size() == 9);
+    CHECK(g.high[2].size() == 9);
     CHECK(std::abs(g.length[2] - 8e-3) < 1e-15);
     const double u = 1e-5;
     for (std::size_t i = 0; i < s.particles.size(); ++i)
-        if (s.particles.x[i] > 3 * d) s.particles.x[i] += u;
+        if (s.particles.x[i] > 5e-3 && s.particles.x[i] < 0.02) s.particles.x[i] += u;
     // reorder: the gauges follow ids
-    std::reverse(s.particles.x.begin(), s.particles.x.end());
-    std::reverse(s.particles.y.begin(), s.particles.y.end());
-    std::reverse(s.particles.z.begin(), s.particles.z.end());
+    for (auto *a : {&s.particles.x, &s.particles.y, &s.particles.z, &s.particles.radius}) std::reverse(a->begin(), a->end());
     std::reverse(s.particles.id.begin(), s.particles.id.end());
+    std::reverse(s.particles.motion.begin(), s.particles.motion.end());
     const std::array<double, 3> e = gauge_strains(g, s.particles);
-    CHECK(std::abs(e[0] + u / (3 * d)) < 1e-9 * u / (3 * d));
+    CHECK(std::abs(e[0] + u / 4e-3) < 1e-9 * u / 4e-3);
     CHECK(std::abs(e[1]) < 1e-12);
     CHECK(std::abs(e[2]) < 1e-12);
 }

@@ -162,7 +162,7 @@ def test_layout(binary, tmp):
         check(cum[-1] == ne and np.all(np.diff(cum) >= 0), "cumulative AE count")
         check(abs(f["analysis/ae_series/cumulative_energy"][-1] - f["events/ae/energy"][()].sum()) < 1e-12, "AE energy")
         check(unit(f["analysis/ae_series/energy_rate"]) == "J/s", "energy rate unit")
-        # the specimen's gauges: the printed Poisson ratio is the stored one, and the wave speeds used it
+        # the specimen's interior gauges: the printed Poisson ratio is the stored one, and the wave speeds used it
         nu = float(f["analysis/specimen/poisson_ratio"][0])
         printed = re.search(r"^gauges +Poisson ratio ([0-9.]+), modulus ([0-9.]+) GPa", out, re.M)
         check(printed is not None and abs(float(printed.group(1)) - nu) < 6e-4, f"Poisson ratio {nu} vs the log:\n{out}")

@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""Rock tests beyond uniaxial compression: the confining servo, the hydrostatic stage against the elastic constants.
+
+Usage: test_rock.py AEDEM_BINARY TEST_NAME   (run from the source folder)
+"""
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_runs import SMALL, check, compare_results, main, run  # noqa: E402
+
+QUIET = ("--threads", "1", "--set", "output.figures=false")
+UNBREAKABLE = ("--set", "bonds.tensile_strength_mean=1e12", "--set", "bonds.shear_strength_mean=1e12")
+# 700 spheres of the paper's size: enough for three interior gauges of a few tens of particles each
+MEDIUM = ("--set", "specimen.count=700", "--set", "specimen.box=[0.06, 0.06, 0.06]",
+          "--set", "bonds.contact_rest=bonded_distance")
+
+
+def scalar(f, path):
+    return float(f[path][0])
+
+
+def test_servo(binary, tmp):
+    """The side walls hold 10 MPa through the axial stage up to the peak: within 1 % in 95 % of the samples and
+    within 5 % at the bursts of breaks; the confined specimen is stronger than the unconfined one."""
+    p = 10e6
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, *QUIET, "--set", f"confinement.pressure={p}",
+                         "--set", "loading.final_strain=0.01")
+    check(code == 0, err)
+    code, _, err = run(binary, "run", SMALL, "--out", tmp + "_uniaxial", *QUIET, "--set", "loading.final_strain=0.01")
+    check(code == 0, err)
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        o = f["observables"]
+        stage = o["stage/value"][()]
+        check(stage[0] == 0 and stage[-1] == 1, "the test starts hydrostatic and ends loading")
+        start = int(np.argmax(stage > 0.5))
+        sx, sy = o["confining_stress_x/value"][()], o["confining_stress_y/value"][()]
+        axial = 0.5 * (o["stress_top/value"][()] + o["stress_bottom/value"][()])
+        # independent of the analysis: the peak of sigma1 - sigma3 from the raw series
+        deviator = axial - 0.5 * (sx + sy)
+        peak = start + int(np.argmax(deviator[start:]))
+        dev = np.abs(np.concatenate([sx[start:peak + 1], sy[start:peak + 1]]) / p - 1)
+        check(np.percentile(dev, 95) < 0.01, f"95th percentile deviation {np.percentile(dev, 95):.4f}")
+        check(dev.max() < 0.05, f"largest deviation {dev.max():.4f}")
+        c = f["analysis/confinement"]
+        check(abs(scalar(f, "analysis/confinement/pressure") - p) < 1e-6, "pressure stored")
+        check(abs(c["peak_deviator_stress"][0] - deviator[peak]) < 1e-6 * p, "peak deviator")
+        check(abs(c["wall_deviation_max"][0] - dev.max()) < 1e-12, "largest deviation stored")
+        printed = re.search(r"^confinement +([0-9.]+) MPa: hydrostatic stage to t = ([0-9.e-]+) s; side walls within "
+                            r"([0-9.]+) % of it \(95 % of the samples\), ([0-9.]+) % at most", out, re.M)
+        check(printed is not None, f"no confinement line:\n{out}")
+        check(abs(float(printed.group(4)) - 100 * dev.max()) < 0.006, "printed largest deviation")
+        check(abs(float(printed.group(2)) - o["stage/time"][start]) <= 1e-3 * o["stage/time"][start], "printed stage end")
+        peak_line = re.search(r"^peak +sigma1 ([0-9.]+) MPa", out, re.M)
+        check(peak_line and abs(float(peak_line.group(1)) - axial[peak] / 1e6) < 0.06, "printed sigma1")
+        sigma1 = axial[peak]
+    with h5py.File(os.path.join(tmp + "_uniaxial", "results.h5"), "r") as f:
+        ucs = (0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()])).max()
+    check(sigma1 > ucs + p, f"sigma1 {sigma1 / 1e6:.1f} MPa at 10 MPa confinement against UCS {ucs / 1e6:.1f} MPa")
+    print(f"servo: 10 MPa held within {100 * np.percentile(dev, 95):.2f} % (95 %), {100 * dev.max():.2f} % at most; "
+          f"hydrostatic stage {start} samples; sigma1 {sigma1 / 1e6:.1f} MPa, "
+          f"UCS {ucs / 1e6:.1f} MPa")
+
+
+def test_bulk_modulus(binary, tmp):
+    """A hydrostatic stage of an unbreakable specimen gives K = p / e_vol within 5 % of E / (3 (1 - 2 nu)), E and nu
+    measured by the same interior gauges in uniaxial compression of the same specimen."""
+    p = 10e6
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, *QUIET, *UNBREAKABLE, *MEDIUM,
+                         "--set", f"confinement.pressure={p}", "--set", "loading.final_strain=1e-6",
+                         "--set", "confinement.hold_steps=10000", "--set", "output.interval_steps=100")
+    check(code == 0, err)
+    code, _, err = run(binary, "run", SMALL, "--out", tmp + "_uniaxial", *QUIET, *UNBREAKABLE, *MEDIUM)
+    check(code == 0, err)
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        o = f["observables"]
+        check(o["stage/value"][-1] == 0, "the run ends with the hydrostatic stage")
+        vol = o["volumetric_strain/value"][()]
+        k_hydro = p / np.mean(vol[-10:])
+        mean_wall = np.mean([o[f"confining_stress_{a}/value"][-10:] for a in "xy"])
+        check(abs(mean_wall / p - 1) < 0.01, f"walls at {mean_wall / 1e6:.3f} MPa")
+    with h5py.File(os.path.join(tmp + "_uniaxial", "results.h5"), "r") as f:
+        e = scalar(f, "analysis/specimen/gauge_modulus")
+        nu = scalar(f, "analysis/specimen/poisson_ratio")
+    k_elastic = e / (3 * (1 - 2 * nu))
+    check(abs(k_hydro / k_elastic - 1) < 0.05, f"K {k_hydro / 1e9:.3f} GPa hydrostatic, {k_elastic / 1e9:.3f} GPa from E, nu")
+    print(f"bulk modulus: {k_hydro / 1e9:.3f} GPa hydrostatic, {k_elastic / 1e9:.3f} GPa = E / (3 (1 - 2 nu)) with "
+          f"E {e / 1e9:.3f} GPa, nu {nu:.3f}")
+
+
+def checkpoint_step(path):
+    try:
+        with h5py.File(path, "r") as f:
+            return int(f["identity/step"][0])
+    except (OSError, KeyError):
+        return -1
+
+
+def test_resume(binary, tmp):
+    """A confined run killed (SIGKILL) during its hydrostatic stage, resumed, killed again in the axial stage and
+    resumed ends bitwise equal to the uninterrupted run: the stage and its hold count come back from the checkpoint."""
+    args = ("--threads", "1", "--set", "confinement.pressure=10e6", "--set", "loading.final_strain=0.003",
+            "--set", "output.checkpoint_interval_steps=600", "--set", "output.interval_steps=100",
+            "--set", "output.figures=false")
+    straight, cut = tmp + "_straight", tmp + "_cut"
+    code, out, err = run(binary, "run", SMALL, "--out", straight, *args)
+    check(code == 0, err)
+    with h5py.File(os.path.join(straight, "results.h5"), "r") as f:
+        stage = f["observables/stage/value"][()]
+        end = int(f["observables/stage/step"][int(np.argmax(stage > 0.5))])
+    check(end > 1800, f"the hydrostatic stage ends at step {end}: too early for a kill inside it")
+    kills = []
+    for target in (1200, end + 3000):  # inside the hydrostatic stage (its hold count running), then in the loading
+        cmd = [binary, "run", SMALL, "--out", cut, *args] if not kills else [binary, "resume", cut]
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        deadline = time.time() + 300
+        while checkpoint_step(os.path.join(cut, "checkpoint.h5")) < target and p.poll() is None and time.time() < deadline:
+            time.sleep(0.005)
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        kills.append(checkpoint_step(os.path.join(cut, "checkpoint.h5")))
+    code, out, err = run(binary, "resume", cut)
+    check(code == 0, err)
+    bad = compare_results(os.path.join(straight, "results.h5"), os.path.join(cut, "results.h5"))
+    check(not bad, f"killed at checkpoints {kills} (stage ends at {end}): differs in {bad}")
+    check(kills[0] < end < kills[1], f"kills at {kills}, the stage ends at step {end}")
+    print(f"confined run killed at its checkpoints of steps {kills} (hydrostatic stage to step {end}), resumed twice: "
+          "every series identical to the straight run")
+
+
+if __name__ == "__main__":
+    sys.exit(main({name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}))
