@@ -57,7 +57,10 @@ FIELDS = [("modulus_GPa", "elastic modulus (GPa)"), ("tangent_initial_GPa", "tan
           ("matched_pick_fraction", "picks matched to an event"),
           ("isolated_events", "events alone in time"), ("located", "events located"),
           ("location_error_median_mm", "location error, median (mm)"),
-          ("location_error_p90_mm", "location error, 90th percentile (mm)")]
+          ("location_error_p90_mm", "location error, 90th percentile (mm)"),
+          ("poisson_ratio", "Poisson ratio (interior gauges)"), ("gauge_modulus_GPa", "modulus, interior gauges (GPa)"),
+          ("dilatancy_strain", "onset of dilatancy, strain"), ("dilatancy_MPa", "onset of dilatancy, stress (MPa)"),
+          ("confining_MPa", "confining stress at the peak (MPa)"), ("peak_axial_MPa", "sigma1 at the peak (MPa)")]
 
 
 def t95(dof):

@@ -1,10 +1,14 @@
 #!/usr/bin/python3
-"""Summary of a uniaxial run for the README: counts, modulus, peak, break onset.
+"""Summary of a uniaxial or triaxial run for the README: counts, modulus, peak, break onset.
 
 Usage: summarize.py OUT/results.h5 [--json]
 
 Rules (stated so the numbers can be checked):
 - stress = mean of the top and bottom platen stresses (compression positive);
+  a triaxial test's stress is the deviator, minus the side walls' mean stress
+  (sigma3), and its summary adds sigma3 and sigma1 at the peak;
+- the interior gauges' Poisson ratio, modulus and onset of dilatancy as the
+  analysis wrote them;
 - elastic modulus = least-squares slope of stress against strain over the
   samples before the peak whose stress lies between 10 % and 50 % of the peak;
 - tangent moduli: least-squares slopes over strains [0, 0.0015] (initial) and
@@ -38,6 +42,11 @@ def summarize(path):
         strain = series(f, "strain")
         time = f["observables/strain/time"][()]
         stress = 0.5 * (series(f, "stress_top") + series(f, "stress_bottom"))
+        confined = "observables/confining_stress_x" in f
+        if confined:  # a triaxial test: the curve is the deviator sigma1 - sigma3
+            sigma3 = 0.5 * (series(f, "confining_stress_x") + series(f, "confining_stress_y"))
+            sigma1 = stress
+            stress = sigma1 - sigma3
         breaks_t = f["events/breaks/time"][()]
         mode = f["events/breaks/mode"][()]
         d = f["parameters/derived"]
@@ -50,6 +59,8 @@ def summarize(path):
         }
     k = int(np.argmax(stress))
     peak = stress[k]
+    if confined:
+        out.update({"confining_MPa": float(sigma3[k]) / 1e6, "peak_axial_MPa": float(sigma1[k]) / 1e6})
     sel = (np.arange(len(stress)) < k) & (stress >= 0.1 * peak) & (stress <= 0.5 * peak)
     modulus = np.polyfit(strain[sel], stress[sel], 1)[0] if sel.sum() >= 2 else float("nan")
     strain_at = lambda t: float(np.interp(t, time, strain))
@@ -84,10 +95,21 @@ def summarize(path):
         out.update(inside_box(f))
         out.update(ae_summary(f))
         out.update(ae_science(f))
+        out.update(gauges(f))
         if "observables/energy_residual" in f and f["observables/platen_work/value"][-1] > 0:
             out["energy_residual_over_work"] = (abs(float(f["observables/energy_residual/value"][-1])) /
                                                 float(f["observables/platen_work/value"][-1]))
     return out
+
+
+def gauges(f):
+    """The interior gauges' Poisson ratio and modulus, and the onset of dilatancy, as the analysis wrote them."""
+    g = "analysis/specimen/"
+    if g + "poisson_ratio" not in f:
+        return {}
+    value = lambda name: float(f[g + name][0])
+    return {"poisson_ratio": value("poisson_ratio"), "gauge_modulus_GPa": value("gauge_modulus") / 1e9,
+            "dilatancy_strain": value("dilatancy_onset_strain"), "dilatancy_MPa": value("dilatancy_onset_stress") / 1e6}
 
 
 def inside_box(f):
