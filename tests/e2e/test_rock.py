@@ -95,6 +95,28 @@ def test_bulk_modulus(binary, tmp):
           f"E {e / 1e9:.3f} GPa, nu {nu:.3f}")
 
 
+def test_envelope(binary, tmp):
+    """The Mohr-Coulomb fit of tools/triaxial.py recovers c and phi from peaks made with them, and its standard
+    errors match the spread of repeated noisy fits."""
+    sys.path.insert(0, os.path.join(os.getcwd(), "tools"))
+    from triaxial import envelope
+    c, phi = 20.0, np.radians(35.0)
+    k = (1 + np.sin(phi)) / (1 - np.sin(phi))
+    sigma_c = 2 * c * np.cos(phi) / (1 - np.sin(phi))  # the closed forms inverted by the fit
+    sigma3 = np.array([0, 0, 5, 5, 10, 10, 20, 20], float)
+    exact = envelope(sigma3, sigma_c + k * sigma3)
+    check(abs(exact["c_MPa"] - c) < 1e-9 and abs(exact["phi_deg"] - 35.0) < 1e-9, f"exact peaks: {exact}")
+    rng = np.random.default_rng(1)
+    fits = [envelope(sigma3, sigma_c + k * sigma3 + rng.normal(0, 3.0, len(sigma3))) for _ in range(400)]
+    for key in ("c", "phi"):
+        unit = "MPa" if key == "c" else "deg"
+        spread = np.std([f[f"{key}_{unit}"] for f in fits])
+        stated = np.median([f[f"{key}_se_{unit}"] for f in fits])
+        check(abs(stated / spread - 1) < 0.2, f"{key}: stated standard error {stated:.3f}, spread {spread:.3f}")
+    print(f"envelope: c {exact['c_MPa']:.3f} MPa and phi {exact['phi_deg']:.3f} deg recovered; standard errors "
+          "within 20 % of the spread of 400 noisy fits")
+
+
 def checkpoint_step(path):
     try:
         with h5py.File(path, "r") as f:
