@@ -87,7 +87,14 @@ void print_derived(const Prepared &p) {
         say("overlaps        largest {:.3g} m after the final shrink (relaxed: {:.3g} of the mean diameter, shrink factor {:.8f})\n",
                    g.largest_overlap, g.largest_overlap_relaxed, g.shrink_factor);
     }
-    if (!b.scene.platens.empty())
+    if (b.frame.tension)
+        say("grips           {} fixed at the bottom, {} pulled up at {:.4g} m/s at the top\n", b.touching_bottom,
+            b.touching_top, b.frame.grip_velocity);
+    else if (b.confined)
+        say("on the walls    {} bottom, {} top, {} {} {} {} at the sides (within the bond gap); confined at {:.4g} MPa\n",
+            b.touching_bottom, b.touching_top, b.touching_sides[0], b.touching_sides[1], b.touching_sides[2],
+            b.touching_sides[3], b.confinement.pressure / 1e6);
+    else if (!b.scene.platens.empty())
         say("on platens      {} bottom, {} top (within the bond gap)\n", b.touching_bottom, b.touching_top);
     say("damping ratio   {:.6f}\n", b.scene.material.damping_ratio);
     say("critical dt     {:.4g} s (omega_max {:.4g} rad/s, damping factor {:.4f}, {} springs)\n",
@@ -155,6 +162,10 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.derived["loaded_area"] = {b.frame.area, "m^2"};
     m.derived["particles_touching_bottom"] = {static_cast<double>(b.touching_bottom), "1"};
     m.derived["particles_touching_top"] = {static_cast<double>(b.touching_top), "1"};
+    if (b.frame.tension) {
+        m.derived["direct_tension"] = {1.0, "1"};
+        m.derived["grip_velocity"] = {b.frame.grip_velocity, "m/s"};
+    }
     if (b.confined) {
         m.derived["confining_pressure"] = {b.confinement.pressure, "Pa"};
         m.derived["confining_tolerance"] = {b.confinement.tolerance, "1"};

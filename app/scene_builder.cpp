@@ -239,6 +239,34 @@ void add_side_walls(const CaseSpec &spec, BuiltScene &b) {
     for (int k : {b.frame.bottom, b.frame.top}) s.platens[static_cast<std::size_t>(k)].velocity = Vec3d{};
 }
 
+// Direct tension: the particles whose centres lie within grip_layer_ratio
+// mean diameters of the specimen's bottom are fixed, those near its top are
+// driven upwards; the frame measures the grips' separation and forces.
+void add_grips(const CaseSpec &spec, BuiltScene &b) {
+    ParticleStore &p = b.scene.particles;
+    double lo = 1e300, hi = -1e300, dsum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        lo = std::min(lo, p.z[i] - p.radius[i]);
+        hi = std::max(hi, p.z[i] + p.radius[i]);
+        dsum += 2.0 * p.radius[i];
+    }
+    const double layer = spec.loading.grip_layer_ratio * dsum / static_cast<double>(std::max<std::size_t>(p.size(), 1));
+    const double v = spec.loading.grip_velocity;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const bool bottom = p.z[i] - lo <= layer, top = hi - p.z[i] <= layer;
+        if (!bottom && !top) continue;
+        p.motion[i] = static_cast<std::uint8_t>(bottom ? Motion::fixed : Motion::driven);
+        p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
+        p.vz[i] = bottom ? 0.0 : v;
+        p.refresh_inverse(i); // fixed and driven: no inverse mass
+        (bottom ? b.touching_bottom : b.touching_top) += 1;
+    }
+    b.frame.tension = true;
+    b.frame.grip_velocity = v;
+    b.frame.initial_height = hi - lo;
+    b.frame.area = spec.specimen.box[0] * spec.specimen.box[1];
+}
+
 void set_cycles(const CaseSpec &spec, BuiltScene &b) {
     const CaseSpec::Loading &l = spec.loading;
     CyclicLoading &c = b.cycles;
@@ -263,7 +291,9 @@ void set_end(const CaseSpec &spec, BuiltScene &b) {
     const double dt = b.scene.dt;
     b.final_strain = spec.loading.final_strain;
     b.end_time = spec.loading.end_time;
-    if (b.end_time <= 0.0) // the binding checked that the platens approach each other
+    if (b.end_time <= 0.0 && b.frame.tension)
+        b.end_time = b.final_strain * b.frame.initial_height / spec.loading.grip_velocity;
+    else if (b.end_time <= 0.0) // the binding checked that the platens approach each other
         b.end_time = b.final_strain * b.frame.initial_height / (spec.platens.top_velocity + spec.platens.bottom_velocity);
     if (spec.loading.protocol == CaseSpec::Loading::Protocol::cyclic) set_cycles(spec, b);
     // a confined test's estimate: the hydrostatic stage's hold (and about as long again to reach the
@@ -327,6 +357,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
         b.frame.area = box[0] * box[1];
     }
     if (spec.confinement.enabled()) add_side_walls(spec, b);
+    if (spec.loading.mode == CaseSpec::Loading::Mode::direct_tension) add_grips(spec, b);
     // placed on the specimen as built: a resumed run rebuilds it, so its gauges are the run's
     b.frame.gauges = place_strain_gauges(s.particles);
 

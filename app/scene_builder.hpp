@@ -20,7 +20,7 @@ struct BuiltScene {
     double mean_diameter = 0.0;      // m, of the particles actually present
     double mean_coordination = 0.0;  // bonds per particle x 2
     std::array<double, 3> fabric{};  // bond fabric eigenvalues, 1/3 each when isotropic
-    std::size_t touching_bottom = 0, touching_top = 0; // particles within the bond gap of each platen
+    std::size_t touching_bottom = 0, touching_top = 0; // particles within the bond gap of each platen (direct tension: in each grip)
     std::array<std::size_t, 4> touching_sides{};       // a confined test: of each side wall (x-, x+, y-, y+)
     double final_strain = 0.0;
     double end_time = 0.0;           // s

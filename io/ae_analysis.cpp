@@ -33,6 +33,7 @@ struct Series {
     // a confined test: the axial stress (stress holds the deviator), the side walls' stresses and the stage
     std::vector<double> axial, confining_x, confining_y, stage;
     double pressure = 0.0;
+    bool tension = false; // direct tension: strain is the elongation, stress the tension
 };
 
 // Events, magnitudes, G-R and Kaiser point from breaks (or catalogue events).
@@ -115,6 +116,12 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     f.set_attribute(sp + "dilatancy_onset_strain", "meaning",
                     "platen strain where the volumetric strain stops growing before the peak; NaN if it grows to the peak");
     write_scalar(f, sp + "poisson_ratio_for_wave_speeds", a.poisson_used, "1");
+    if (a.tension) {
+        write_scalar(f, "/analysis/tension/tensile_strength", a.tensile_strength, "Pa");
+        write_scalar(f, "/analysis/tension/peak_strain", a.tensile_peak_strain, "1");
+        f.set_attribute("/analysis/tension/tensile_strength", "meaning",
+                        "direct tension: the largest mean grip force over the cross-section");
+    }
     if (a.confinement.present) {
         const AnalysisSummary::Confinement &c = a.confinement;
         const std::string g = "/analysis/confinement/";
@@ -693,6 +700,7 @@ RunData read_run_data(const H5File &f) {
         series.lateral.resize(std::min(lx.size(), ly.size()));
         for (std::size_t k = 0; k < series.lateral.size(); ++k) series.lateral[k] = 0.5 * (lx[k] + ly[k]);
     }
+    series.tension = f.exists("/parameters/derived/direct_tension") && f.read_scalar("/parameters/derived/direct_tension") != 0.0;
     if (f.exists("/observables/confining_stress_x/value")) {
         series.confining_x = f.read<double>("/observables/confining_stress_x/value");
         series.confining_y = f.read<double>("/observables/confining_stress_y/value");
@@ -805,7 +813,7 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     const double modulus = elastic_modulus(series.strain, series.stress);
     const double density = d.density, solid = d.solid;
     const GaugeReadings gauges =
-        read_gauges(series.strain, series.stress, series.gauge_axial, series.lateral, series.volumetric);
+        read_gauges(series.strain, series.stress, series.gauge_axial, series.lateral, series.volumetric, series.tension);
     std::string poisson_source = "given";
     if (!std::isfinite(s.poisson)) {
         const bool measured = gauges.poisson_ratio > 0.0 && gauges.poisson_ratio < 0.5;
@@ -823,6 +831,12 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     a.shear_wave_speed = vs;
     a.gauges = gauges;
     a.confinement = confinement_summary(series);
+    a.tension = series.tension;
+    if (a.tension && !series.stress.empty()) {
+        const std::size_t k = static_cast<std::size_t>(std::max_element(series.stress.begin(), series.stress.end()) - series.stress.begin());
+        a.tensile_strength = series.stress[k];
+        a.tensile_peak_strain = series.strain[k];
+    }
     a.poisson_used = s.poisson;
     a.poisson_source = poisson_source;
     stop_if_asked(s, path, "after the event clustering");
@@ -936,14 +950,17 @@ void print_summary(const AnalysisSummary &a) {
                 say("peak            sigma1 {:.4g} MPa at strain {:.5f} (deviator {:.4g} MPa, sigma3 {:.4g} MPa)\n",
                     c.peak_axial_stress / 1e6, c.peak_strain, c.peak_deviator / 1e6, c.confining_at_peak / 1e6);
         }
+        if (a.tension)
+            say("tension         tensile strength {:.4g} MPa at elongation {:.5f} (direct, the grips' mean force)\n",
+                a.tensile_strength / 1e6, a.tensile_peak_strain);
         const GaugeReadings &g = a.gauges;
         if (std::isfinite(g.poisson_ratio))
-            say("gauges          Poisson ratio {:.3f}, modulus {:.4g} GPa (interior gauges; the platens give {:.4g} GPa)\n",
-                g.poisson_ratio, g.modulus / 1e9, a.modulus / 1e9);
+            say("gauges          Poisson ratio {:.3f}, modulus {:.4g} GPa (interior gauges; the {} give {:.4g} GPa)\n",
+                g.poisson_ratio, g.modulus / 1e9, a.tension ? "grips" : "platens", a.modulus / 1e9);
         if (std::isfinite(g.dilatancy_strain))
             say("dilatancy       from strain {:.5f} at {:.4g} MPa (the volumetric strain's reversal)\n", g.dilatancy_strain,
                 g.dilatancy_stress / 1e6);
-        else if (std::isfinite(g.poisson_ratio))
+        else if (std::isfinite(g.poisson_ratio) && !a.tension)
             say("dilatancy       none before the peak (the volumetric strain grows to it)\n");
         say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa, "
             "nu = {:.3f} {})\n",

@@ -55,6 +55,9 @@ struct AnalysisSummary {
         // |sigma3 - p| / p of each side pair over the axial stage up to the peak
         double deviation_p95 = 0.0, deviation_max = 0.0;
     } confinement;
+    // direct tension: the peak of the grips' mean tension and the elongation there
+    bool tension = false;
+    double tensile_strength = 0.0, tensile_peak_strain = 0.0;
     // the specimen's gauges (NaN without them); the Poisson ratio behind Vs and where it came from
     GaugeReadings gauges;
     double poisson_used = 0.0;

@@ -120,14 +120,23 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     l.cycle_peaks = c.reals("loading.cycle_peaks");
     l.unload_stress_ratio = c.real("loading.unload_stress_ratio");
     l.unload_velocity = c.real("loading.unload_velocity");
-    if (l.end_time <= 0.0 && !(p.enabled && p.top_velocity + p.bottom_velocity > 0.0))
+    using Mode = CaseSpec::Loading::Mode;
+    l.mode = choice<Mode>(c, "loading.mode", {{"compression", Mode::compression}, {"direct_tension", Mode::direct_tension}});
+    l.grip_velocity = c.real("loading.grip_velocity");
+    l.grip_layer_ratio = c.real("loading.grip_layer_ratio");
+    if (l.mode == Mode::direct_tension) {
+        if (p.enabled) c.fail("loading.mode", "direct tension grips the end layers: set platens.enabled = false");
+        if (l.protocol == Protocol::cyclic) c.fail("loading.mode", "direct tension and a cyclic protocol are not combined");
+    } else if (l.end_time <= 0.0 && !(p.enabled && p.top_velocity + p.bottom_velocity > 0.0)) {
         c.fail("loading.end_time", "must be > 0 when the platens do not approach each other");
+    }
     CaseSpec::Confinement &cf = s.confinement;
     cf.pressure = c.real("confinement.pressure");
     cf.tolerance = c.real("confinement.tolerance");
     cf.servo_gain = c.real("confinement.servo_gain");
     cf.max_wall_speed = c.real("confinement.max_wall_speed");
     cf.hold_steps = c.integer("confinement.hold_steps");
+    if (cf.enabled() && l.mode == Mode::direct_tension) c.fail("confinement.pressure", "direct tension is not confined");
     if (cf.enabled()) {
         if (!p.enabled) c.fail("confinement.pressure", "a confined test needs the platens");
         if (l.protocol == Protocol::cyclic) c.fail("confinement.pressure", "confinement and a cyclic protocol are not combined");

@@ -64,6 +64,8 @@ struct CaseSpec {
         enum class CycleControl { strain, stress } cycle_control = CycleControl::strain;
         std::vector<double> cycle_peaks;
         double unload_stress_ratio = 0.0, unload_velocity = 0.0;
+        enum class Mode { compression, direct_tension } mode = Mode::compression;
+        double grip_velocity = 0.0, grip_layer_ratio = 0.0;
     };
     struct Integration {
         double dt = 0.0, dt_ratio = 0.0, dt_safety = 0.0;

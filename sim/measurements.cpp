@@ -15,6 +15,7 @@ double strain_of(const Scene &s, const LoadFrame &f, const Vec3d &bottom_pos, co
 
 double platen_strain(const Scene &s, const LoadFrame &f) {
     if (!f.valid()) return 0.0;
+    if (f.tension) return f.grip_velocity * s.time / f.initial_height;
     const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
     const Platen &top = s.platens[static_cast<std::size_t>(f.top)];
     return strain_of(s, f, s.platen_position(bottom), s.platen_position(top));
@@ -22,6 +23,7 @@ double platen_strain(const Scene &s, const LoadFrame &f) {
 
 double platen_strain_before_step(const Scene &s, const LoadFrame &f) {
     if (!f.valid()) return 0.0;
+    if (f.tension) return f.grip_velocity * (s.time - s.dt) / f.initial_height;
     const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
     const Platen &top = s.platens[static_cast<std::size_t>(f.top)];
     return strain_of(s, f, s.platen_position(bottom) - bottom.velocity * s.dt, s.platen_position(top) - top.velocity * s.dt);
@@ -60,8 +62,20 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
     o.step = step;
     o.time = static_cast<double>(step) * s.dt;
     o.strain = platen_strain_before_step(s, f);
-    o.stress_top = platen_stress(s, f, f.top);
-    o.stress_bottom = platen_stress(s, f, f.bottom);
+    if (f.tension) {
+        // the specimen pulls the top grip down and the bottom grip up
+        const ParticleStore &p = s.particles;
+        double top = 0.0, bottom = 0.0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (p.motion[i] == static_cast<std::uint8_t>(Motion::driven)) top -= p.fz[i];
+            else if (p.motion[i] == static_cast<std::uint8_t>(Motion::fixed)) bottom += p.fz[i];
+        }
+        o.stress_top = top / f.area;
+        o.stress_bottom = bottom / f.area;
+    } else {
+        o.stress_top = platen_stress(s, f, f.top);
+        o.stress_bottom = platen_stress(s, f, f.bottom);
+    }
     o.bonds_broken = static_cast<double>(s.breaks.size());
     o.bond_strain_energy = s.totals.bond_strain_energy;
     o.contact_strain_energy = s.totals.contact_strain_energy;
@@ -111,12 +125,13 @@ double elastic_modulus(const std::vector<double> &strain, const std::vector<doub
 
 GaugeReadings read_gauges(const std::vector<double> &strain, const std::vector<double> &stress,
                           const std::vector<double> &axial_gauge, const std::vector<double> &lateral,
-                          const std::vector<double> &volumetric) {
+                          const std::vector<double> &volumetric, bool tension) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     GaugeReadings g{nan, nan, nan, nan};
     if (axial_gauge.empty() || stress.empty()) return g;
     g.poisson_ratio = -linear_stage_slope(axial_gauge, lateral, stress);
-    g.modulus = linear_stage_slope(axial_gauge, stress, stress);
+    g.modulus = (tension ? -1.0 : 1.0) * linear_stage_slope(axial_gauge, stress, stress);
+    if (tension) return g;
     const std::size_t n = std::min({strain.size(), stress.size(), volumetric.size()});
     if (n == 0) return g;
     const std::size_t peak = static_cast<std::size_t>(std::max_element(stress.begin(), stress.begin() + static_cast<std::ptrdiff_t>(n)) -

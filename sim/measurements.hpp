@@ -15,16 +15,20 @@ struct LoadFrame {
     double area = 0.0;           // loaded area (m^2)
     StrainGauges gauges;         // on the specimen (not valid(): no gauge strains)
     std::array<int, 4> sides{-1, -1, -1, -1}; // a confined test's side walls x-, x+, y-, y+ (platen indices)
-    bool valid() const { return top >= 0 && bottom >= 0 && initial_height > 0.0 && area > 0.0; }
+    // direct tension: no platens; the specimen's driven particles (the top grip, pulled up at grip_velocity)
+    // and fixed ones (the bottom grip); strain is the elongation and stress the tension, both positive
+    bool tension = false;
+    double grip_velocity = 0.0;
+    bool valid() const { return (tension || (top >= 0 && bottom >= 0)) && initial_height > 0.0 && area > 0.0; }
     bool confined() const { return valid() && sides[0] >= 0; }
 };
 
 struct Observables {
     std::int64_t step = 0;
     double time = 0.0;
-    double strain = 0.0;          // platen approach / H0
-    double stress_top = 0.0;      // Pa, compression positive
-    double stress_bottom = 0.0;   // Pa, compression positive
+    double strain = 0.0;          // platen approach / H0 (direct tension: the grips' separation's growth / H0)
+    double stress_top = 0.0;      // Pa, compression positive (direct tension: the grip's tension, positive)
+    double stress_bottom = 0.0;   // Pa, compression positive (direct tension: as the top)
     double bonds_broken = 0.0;    // cumulative count
     double bond_strain_energy = 0.0;    // J (paper eq. 3, intact bonds)
     double contact_strain_energy = 0.0; // J
@@ -87,10 +91,12 @@ struct GaugeReadings {
     // volumetric strain still grows at the peak.
     double dilatancy_strain = 0.0, dilatancy_stress = 0.0;
 };
-// NaN everywhere for empty gauge series; lateral: the mean of the two lateral gauges.
+// NaN everywhere for empty gauge series; lateral: the mean of the two lateral gauges. `tension`: the
+// stress is a tension (positive), so the modulus is -d(stress)/d(axial gauge strain) and a
+// dilatancy onset has no meaning (NaN).
 GaugeReadings read_gauges(const std::vector<double> &strain, const std::vector<double> &stress,
                           const std::vector<double> &axial_gauge, const std::vector<double> &lateral,
-                          const std::vector<double> &volumetric);
+                          const std::vector<double> &volumetric, bool tension = false);
 
 struct Momentum {
     Vec3d linear, angular; // angular about the origin, spin included

@@ -29,11 +29,16 @@ struct Samples final : LoopObserver {
     }
 };
 
+// between frictionless platens, or held by rigid end layers (the grips: the
+// bottom fixed, the top driven) which pull or push
+enum class Load { compression, tension, grip_compression };
+
 // Bonded FCC lattice of `cells` cubic cells a side (every lattice point of the
 // closed cube), neighbours bonded across a gap of 5e-4 of their diameter so
 // that no contact ever touches: the bonds' springs alone carry the load.
-// Loaded along z between frictionless platens, slowly, with local damping.
-Samples load_fcc(int cells, double ks_over_kn) {
+// Loaded along z between frictionless platens, or pulled by its end layers
+// (bottom fixed, top driven), slowly, with local damping.
+Samples load_fcc(int cells, double ks_over_kn, Load load = Load::compression) {
     const double r = 1e-3, a = 2.0 * std::sqrt(2.0) * r * (1.0 + 5e-4), h = 0.5 * a;
     Scene s = test::empty_scene(30e9, 0.5);
     s.material.ks_over_kn = ks_over_kn;
@@ -50,9 +55,23 @@ Samples load_fcc(int cells, double ks_over_kn) {
     finish_bonds(s);
     const double top = 2 * cells * h + r;
     const double height = top + r, speed = 0.01;
-    s.platens = {Platen{"bottom", {0, 0, -r}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
-                 Platen{"top", {0, 0, top}, {0, 0, -1}, {0, 0, -speed}, 0.0, {}, {}, 0.0}};
-    LoadFrame frame{1, 0, height, height * height, place_strain_gauges(s.particles), {-1, -1, -1, -1}};
+    LoadFrame frame{1, 0, height, height * height, {}, {-1, -1, -1, -1}};
+    if (load == Load::compression) {
+        s.platens = {Platen{"bottom", {0, 0, -r}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
+                     Platen{"top", {0, 0, top}, {0, 0, -1}, {0, 0, -speed}, 0.0, {}, {}, 0.0}};
+    } else {
+        ParticleStore &p = s.particles;
+        for (std::size_t i = 0; i < p.size(); ++i) { // the end layers of lattice sites
+            if (p.z[i] > 0.5 * h && p.z[i] < top - r - 0.5 * h) continue;
+            p.motion[i] = static_cast<std::uint8_t>(p.z[i] < 0.5 * h ? Motion::fixed : Motion::driven);
+            p.vz[i] = p.z[i] < 0.5 * h ? 0.0 : load == Load::tension ? speed : -speed;
+            p.refresh_inverse(i);
+        }
+        frame.top = frame.bottom = -1;
+        frame.tension = true;
+        frame.grip_velocity = load == Load::tension ? speed : -speed; // negative: the grips push
+    }
+    frame.gauges = place_strain_gauges(s.particles);
     REQUIRE(frame.gauges.valid());
     s.dt = 0.2 * estimate_critical_timestep(s).dt_critical;
     std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(s, fast::FastOptions{});
@@ -60,8 +79,10 @@ Samples load_fcc(int cells, double ks_over_kn) {
     settings.total_steps = static_cast<std::int64_t>(2e-4 * height / speed / s.dt); // to a strain of 2e-4
     settings.sample_interval = settings.total_steps / 40;
     LoopState state;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) state.energy.initial += s.particles.kinetic_energy(i); // the grip's
     Samples out;
     const LoopOutcome end = run_loop(s, *kernel, frame, settings, 1.0, state, out);
+    INFO(end.why);
     REQUIRE(end.end == LoopEnd::completed);
     REQUIRE(s.breaks.size() == 0);
     REQUIRE(s.contacts.size() == 0);
@@ -89,6 +110,31 @@ TEST_CASE("strain gauges: the Poisson ratio of a bonded FCC lattice along a cube
         const double v = (1.0 - 2.0 * expected) * out.axial.back();
         CHECK(std::abs(out.volumetric.back() - v) < 0.05 * v);
     }
+}
+
+TEST_CASE("direct tension: a bonded FCC lattice pulled by its grips deforms as when pushed by them") {
+    // linear springs and no contact touching: tension is compression reversed, for the same rigid end
+    // layers (which hold the ends' width, so nu is below the free lattice's (kn - ks) / (3 kn + ks))
+    const double ratio = 0.4;
+    const Samples pulled = load_fcc(5, ratio, Load::tension), pushed = load_fcc(5, ratio, Load::grip_compression);
+    const GaugeReadings t = read_gauges(pulled.strain, pulled.stress, pulled.axial, pulled.lateral, pulled.volumetric, true);
+    // the grips' strain and stress are elongation and tension: pushing makes both negative
+    std::vector<double> shortening, compression;
+    for (double e : pushed.strain) shortening.push_back(-e);
+    for (double v : pushed.stress) compression.push_back(-v);
+    const GaugeReadings c = read_gauges(shortening, compression, pushed.axial, pushed.lateral, pushed.volumetric);
+    INFO("pulled: nu " << t.poisson_ratio << ", E " << t.modulus << "; pushed: nu " << c.poisson_ratio << ", E " << c.modulus);
+    REQUIRE(pulled.strain.back() > 0.0);
+    CHECK(pulled.stress.back() > 0.0);   // a tension
+    CHECK(pulled.axial.back() < 0.0);    // an elongation, compression positive
+    CHECK(pulled.lateral.back() > 0.0);  // a contraction
+    CHECK(std::abs(t.poisson_ratio / c.poisson_ratio - 1.0) < 0.01);
+    CHECK(std::abs(t.modulus / c.modulus - 1.0) < 0.01);
+    // the grips' secant: tension over elongation as compression over shortening
+    const double secant_t = pulled.stress.back() / pulled.strain.back(), secant_c = pushed.stress.back() / pushed.strain.back();
+    CHECK(std::abs(secant_t / secant_c - 1.0) < 0.01);
+    const double free_lattice = (1.0 - ratio) / (3.0 + ratio);
+    CHECK(t.poisson_ratio < free_lattice);
 }
 
 TEST_CASE("strain gauges: layers at a quarter and three quarters of each extent, inside the central region") {

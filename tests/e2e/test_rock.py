@@ -95,6 +95,42 @@ def test_bulk_modulus(binary, tmp):
           f"E {e / 1e9:.3f} GPa, nu {nu:.3f}")
 
 
+def test_direct_tension(binary, tmp):
+    """Direct tension of the small pack: the grips' forces balance before the peak, the strength is the mean grip
+    stress's largest value, the breaks are tensile, the specimen narrows, and it is weaker than in compression."""
+    tension = ("--set", "loading.mode=direct_tension", "--set", "platens.enabled=false",
+               "--set", "loading.final_strain=0.004")
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, *QUIET, *tension)
+    check(code == 0, err)
+    grips = re.search(r"^grips +(\d+) fixed at the bottom, (\d+) pulled up", out, re.M)
+    check(grips and int(grips.group(1)) > 10 and int(grips.group(2)) > 10, f"grips:\n{out}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        o = f["observables"]
+        top, bottom = o["stress_top/value"][()], o["stress_bottom/value"][()]
+        stress, strain = 0.5 * (top + bottom), o["strain/value"][()]
+        k = int(np.argmax(stress))
+        check(abs(scalar(f, "analysis/tension/tensile_strength") - stress[k]) < 1e-6 * stress[k], "tensile strength")
+        check(abs(scalar(f, "analysis/tension/peak_strain") - strain[k]) < 1e-12, "peak strain")
+        loaded = (np.arange(len(stress)) < k) & (stress > 0.5 * stress[k])
+        check(loaded.sum() >= 3 and np.all(np.abs(top[loaded] / bottom[loaded] - 1) < 0.05),
+              f"grip forces differ by {np.abs(top[loaded] / bottom[loaded] - 1).max():.3f} before the peak")
+        check(f["parameters/derived/grip_velocity"][0] == 0.03 and np.all(np.diff(strain) > 0), "elongation grows")
+        mode = f["events/breaks/mode"][()]
+        check(len(mode) > 10 and np.mean(mode == 0) > 0.7, f"{np.mean(mode == 0):.2f} of {len(mode)} breaks tensile")
+        lateral = 0.5 * (o["lateral_strain_x/value"][k] + o["lateral_strain_y/value"][k])
+        check(o["gauge_axial_strain/value"][k] < 0 < lateral, "the specimen lengthens and narrows")
+        nu, strength = scalar(f, "analysis/specimen/poisson_ratio"), stress[k]
+    printed = re.search(r"^tension +tensile strength ([0-9.]+) MPa at elongation ([0-9.]+)", out, re.M)
+    check(printed and abs(float(printed.group(1)) - strength / 1e6) < 0.006, f"printed strength:\n{out}")
+    code, _, err = run(binary, "run", SMALL, "--out", tmp + "_compression", *QUIET, "--set", "loading.final_strain=0.01")
+    check(code == 0, err)
+    with h5py.File(os.path.join(tmp + "_compression", "results.h5"), "r") as f:
+        ucs = (0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()])).max()
+    check(ucs > 2 * strength, f"UCS {ucs / 1e6:.1f} MPa against tensile {strength / 1e6:.1f} MPa")
+    print(f"direct tension: {strength / 1e6:.2f} MPa at elongation {strain[k]:.5f} ({np.mean(mode == 0):.2f} of "
+          f"{len(mode)} breaks tensile), nu {nu:.3f}; UCS {ucs / 1e6:.1f} MPa, ratio {ucs / strength:.2f}")
+
+
 def test_envelope(binary, tmp):
     """The Mohr-Coulomb fit of tools/triaxial.py recovers c and phi from peaks made with them, and its standard
     errors match the spread of repeated noisy fits."""
