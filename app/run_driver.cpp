@@ -162,6 +162,10 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.derived["loaded_area"] = {b.frame.area, "m^2"};
     m.derived["particles_touching_bottom"] = {static_cast<double>(b.touching_bottom), "1"};
     m.derived["particles_touching_top"] = {static_cast<double>(b.touching_top), "1"};
+    if (p.spec.specimen.shape == CaseSpec::Specimen::Shape::disc) {
+        m.derived["disc_diameter"] = {p.spec.specimen.box[0], "m"};
+        m.derived["disc_thickness"] = {p.spec.specimen.box[1], "m"};
+    }
     if (b.frame.tension) {
         m.derived["direct_tension"] = {1.0, "1"};
         m.derived["grip_velocity"] = {b.frame.grip_velocity, "m/s"};

@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <filesystem>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 namespace aedem {
@@ -141,6 +142,8 @@ GeneratorSettings generator_settings(const CaseSpec &spec) {
     const CaseSpec::Specimen &sp = spec.specimen;
     GeneratorSettings g;
     g.box = {sp.box[0], sp.box[1], sp.box[2]};
+    if (sp.shape != CaseSpec::Specimen::Shape::box)
+        g.shape = SpecimenShape{SpecimenShape::Kind::cylinder, sp.shape == CaseSpec::Specimen::Shape::disc ? 1 : 2};
     g.diameter_mean = sp.diameter_mean;
     g.diameter_sd_ratio = sp.diameter_sd_ratio;
     g.diameter_min_ratio = sp.diameter_min_ratio;
@@ -152,6 +155,14 @@ GeneratorSettings generator_settings(const CaseSpec &spec) {
     g.overlap_tolerance = sp.overlap_tolerance;
     g.contact_gap_ratio = spec.bonds.gap_ratio;
     return g;
+}
+
+// The loaded area: the box's or a core's cross-section; a disc's D t, so that
+// stress x area is the force of the Brazilian formula (sigma_t = 2 F / (pi D t)).
+double loaded_area(const CaseSpec &spec) {
+    const auto &box = spec.specimen.box;
+    return spec.specimen.shape == CaseSpec::Specimen::Shape::cylinder ? std::numbers::pi * 0.25 * box[0] * box[1]
+                                                                      : box[0] * box[1];
 }
 
 void add_platens(const CaseSpec &spec, BuiltScene &b) {
@@ -177,7 +188,7 @@ void add_platens(const CaseSpec &spec, BuiltScene &b) {
     b.frame.bottom = 0;
     b.frame.top = 1;
     b.frame.initial_height = z_high - z_low;
-    b.frame.area = box[0] * box[1];
+    b.frame.area = loaded_area(spec);
 }
 
 // A confined test's side walls: frictionless planes touching the specimen's
@@ -264,7 +275,7 @@ void add_grips(const CaseSpec &spec, BuiltScene &b) {
     b.frame.tension = true;
     b.frame.grip_velocity = v;
     b.frame.initial_height = hi - lo;
-    b.frame.area = spec.specimen.box[0] * spec.specimen.box[1];
+    b.frame.area = loaded_area(spec);
 }
 
 void set_cycles(const CaseSpec &spec, BuiltScene &b) {
@@ -354,7 +365,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
     else {
         const auto &box = spec.specimen.box;
         b.frame.initial_height = box[2];
-        b.frame.area = box[0] * box[1];
+        b.frame.area = loaded_area(spec);
     }
     if (spec.confinement.enabled()) add_side_walls(spec, b);
     if (spec.loading.mode == CaseSpec::Loading::Mode::direct_tension) add_grips(spec, b);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <numbers>
 
 namespace aedem {
@@ -15,7 +16,7 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-double box_volume(const Vec3d &b) { return b.x * b.y * b.z; }
+double component(const Vec3d &v, int a) { return a == 0 ? v.x : a == 1 ? v.y : v.z; }
 
 double sphere_volume_sum(const std::vector<double> &radius, double scale) {
     double v = 0.0;
@@ -28,6 +29,7 @@ double sphere_volume_sum(const std::vector<double> &radius, double scale) {
 struct OverlapSystem {
     ParticleStore &p;
     Vec3d box;
+    SpecimenShape shape;
     double skin;
     CellGrid grid;
     PairList pairs;
@@ -68,19 +70,64 @@ struct OverlapSystem {
             p.add_force(a, -f);
         }
         const double lim[3] = {box.x, box.y, box.z};
+        const bool cylinder = shape.kind == SpecimenShape::Kind::cylinder;
         for (std::size_t i = 0; i < p.size(); ++i) {
             const double c[3] = {p.x[i], p.y[i], p.z[i]};
             AlignedVector<double> *f[3] = {&p.fx, &p.fy, &p.fz};
-            for (int d = 0; d < 3; ++d) {
-                const double r = p.radius[i];
+            const double r = p.radius[i];
+            for (int d = 0; d < 3; ++d) { // a cylinder's box faces too: its ends, and flats where the box cuts it
                 const double lo = r - c[d], hi = c[d] + r - lim[d];
                 if (lo > 0.0) { (*f[d])[i] += lo; worst = std::max(worst, lo); }
                 if (hi > 0.0) { (*f[d])[i] -= hi; worst = std::max(worst, hi); }
+            }
+            if (!cylinder) continue;
+            Vec3d n;
+            const double out = shape.outside(box, p.position(i), r, n);
+            if (out > 0.0) {
+                p.add_force(i, n * -out);
+                worst = std::max(worst, out);
             }
         }
         return worst;
     }
 };
+
+} // namespace
+
+double SpecimenShape::diameter(const Vec3d &box) const { return axis == 0 ? box.y : box.x; }
+
+double SpecimenShape::volume(const Vec3d &box) const {
+    if (kind == Kind::box) return box.x * box.y * box.z;
+    const double big_r = 0.5 * diameter(box), length = component(box, axis);
+    // the cross-section cut by the box across the axis (a flattened disc: two circular segments off)
+    const double half = 0.5 * (axis == 2 ? box.y : axis == 1 ? box.z : box.z); // the box's half-width on the other side
+    if (half >= big_r) return std::numbers::pi * big_r * big_r * length;
+    const double segment = big_r * big_r * std::acos(half / big_r) - half * std::sqrt(big_r * big_r - half * half);
+    return (std::numbers::pi * big_r * big_r - 2.0 * segment) * length;
+}
+
+double SpecimenShape::outside(const Vec3d &box, const Vec3d &c, double r, Vec3d &normal) const {
+    if (kind == Kind::box) { // the nearest face
+        double worst = -1e300;
+        for (int a = 0; a < 3; ++a) {
+            const double lo = r - component(c, a), hi = component(c, a) + r - component(box, a);
+            Vec3d e{a == 0 ? 1.0 : 0.0, a == 1 ? 1.0 : 0.0, a == 2 ? 1.0 : 0.0};
+            if (lo > worst) { worst = lo; normal = e * -1.0; }
+            if (hi > worst) { worst = hi; normal = e; }
+        }
+        return worst;
+    }
+    const Vec3d centre = box * 0.5;
+    Vec3d radial = c - centre;
+    if (axis == 0) radial.x = 0.0;
+    else if (axis == 1) radial.y = 0.0;
+    else radial.z = 0.0;
+    const double rho = norm(radial), big_r = 0.5 * diameter(box);
+    normal = rho > 0.0 ? radial * (1.0 / rho) : Vec3d{axis == 0 ? 0.0 : 1.0, axis == 0 ? 1.0 : 0.0, 0.0};
+    return rho + r - big_r;
+}
+
+namespace {
 
 // FIRE minimisation (Bitzek et al. 2006) of the overlap energy, unit masses
 // and stiffness. Stops when the largest overlap or the largest net force is
@@ -145,7 +192,7 @@ std::vector<double> draw_diameters(const GeneratorSettings &s, std::uint64_t see
         }
     };
     if (s.solid_fraction > 0.0) {
-        const double target = s.solid_fraction * box_volume(s.box);
+        const double target = s.solid_fraction * s.shape.volume(s.box);
         double vol = 0.0;
         while (vol < target) {
             d.push_back(draw());
@@ -166,20 +213,25 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     Random rng(s.seed ^ 0x5bd1e995ULL);
     for (std::size_t i = 0; i < n; ++i) p.radius[i] = 0.5 * diameters[i];
     const std::vector<double> full_radius(p.radius.begin(), p.radius.end());
-    const double full_fraction = sphere_volume_sum(full_radius, 1.0) / box_volume(s.box);
+    const double full_fraction = sphere_volume_sum(full_radius, 1.0) / s.shape.volume(s.box);
     if (full_fraction > 0.74)
-        throw std::invalid_argument("the spheres fill more than 74% of the box: no packing exists");
+        throw std::invalid_argument(std::string("the spheres fill more than 74% of the ") +
+                                    (s.shape.kind == SpecimenShape::Kind::box ? "box" : "cylinder") + ": no packing exists");
     // Start dilute (solid fraction 0.2) at random places, grow to full size.
     double scale = std::min(1.0, std::cbrt(0.2 / full_fraction));
     for (std::size_t i = 0; i < n; ++i) {
         const double r = full_radius[i] * scale;
-        p.x[i] = rng.uniform(r, s.box.x - r);
-        p.y[i] = rng.uniform(r, s.box.y - r);
-        p.z[i] = rng.uniform(r, s.box.z - r);
+        Vec3d normal;
+        for (int tries = 0; tries < 1000; ++tries) { // a cylinder: inside it, by rejection
+            p.x[i] = rng.uniform(r, s.box.x - r);
+            p.y[i] = rng.uniform(r, s.box.y - r);
+            p.z[i] = rng.uniform(r, s.box.z - r);
+            if (s.shape.outside(s.box, p.position(i), r, normal) <= 0.0) break;
+        }
     }
     GeneratorReport rep;
     const double tol = s.overlap_tolerance * s.diameter_mean;
-    OverlapSystem sys{p, s.box, 0.2 * s.diameter_mean, {}, {}, {}};
+    OverlapSystem sys{p, s.box, s.shape, 0.2 * s.diameter_mean, {}, {}, {}};
     // Grow in a few stages (a fast quench from random positions at full size
     // leaves large overlaps to resolve at once), then relax at full size.
     int iterations = 0;
@@ -259,10 +311,15 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     // Shrink every radius by the same factor so that nothing overlaps: the
     // bonds are then made at rest and the specimen holds no locked-in stress.
     const double lim[3] = {s.box.x, s.box.y, s.box.z};
+    const bool cylinder = s.shape.kind == SpecimenShape::Kind::cylinder;
     for (std::size_t i = 0; i < n; ++i) {
         const double c[3] = {p.x[i], p.y[i], p.z[i]};
-        for (int d = 0; d < 3; ++d)
-            shrink = std::min({shrink, c[d] / p.radius[i], (lim[d] - c[d]) / p.radius[i]});
+        for (int d = 0; d < 3; ++d) shrink = std::min({shrink, c[d] / p.radius[i], (lim[d] - c[d]) / p.radius[i]});
+        if (cylinder) { // the curved wall: rho + shrink r <= R
+            Vec3d normal;
+            const double rho_minus_big_r = s.shape.outside(s.box, p.position(i), 0.0, normal);
+            shrink = std::min(shrink, -rho_minus_big_r / p.radius[i]);
+        }
     }
     shrink *= 1.0 - 1e-12; // round-off margin
 
@@ -273,7 +330,7 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     for (std::size_t i = 0; i < n; ++i) out.radius[i] = p.radius[i] * shrink;
     rep.shrink_factor = n ? out.radius[0] / full_radius[0] : 1.0;
     rep.count = n;
-    rep.solid_fraction = sphere_volume_sum(out.radius, 1.0) / box_volume(s.box);
+    rep.solid_fraction = sphere_volume_sum(out.radius, 1.0) / s.shape.volume(s.box);
     rep.porosity = 1.0 - rep.solid_fraction;
     double final_worst = 0.0;
     for (std::size_t k = 0; k < sys.pairs.size(); ++k) {

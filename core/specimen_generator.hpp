@@ -1,5 +1,5 @@
 #pragma once
-// Seeded random dense packing inside a box, against its six faces (model.md §1):
+// Seeded random dense packing inside a box (or a cylinder), against its faces (model.md §1):
 // radius expansion with geometric relaxation of overlaps, then a final
 // uniform shrink so that no pair overlaps (zero locked-in stress).
 #include "core/particles.hpp"
@@ -10,8 +10,23 @@
 
 namespace aedem {
 
+// The container the spheres are packed against: a box, or a cylinder along
+// `axis` whose diameter is the box's x width (y for an axis along x), cut by
+// the box's faces: a core along z (box [D, D, H]), a disc along y (box
+// [D, t, H], H <= D: below D the box cuts two flats for the platens).
+struct SpecimenShape {
+    enum class Kind { box, cylinder } kind = Kind::box;
+    int axis = 2;
+    double diameter(const Vec3d &box) const;
+    double volume(const Vec3d &box) const;
+    // How far the sphere at c with radius r reaches out of the container (<= 0 inside), and the
+    // outward unit normal of the nearest container wall.
+    double outside(const Vec3d &box, const Vec3d &c, double r, Vec3d &normal) const;
+};
+
 struct GeneratorSettings {
     Vec3d box{0.1, 0.1, 0.1};     // edge lengths (m); the box spans [0, box]
+    SpecimenShape shape;
     double diameter_mean = 7e-3;  // m
     double diameter_sd_ratio = 0.1;
     double diameter_min_ratio = 0.8, diameter_max_ratio = 1.2;

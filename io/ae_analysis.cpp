@@ -34,6 +34,7 @@ struct Series {
     std::vector<double> axial, confining_x, confining_y, stage;
     double pressure = 0.0;
     bool tension = false; // direct tension: strain is the elongation, stress the tension
+    double disc_diameter = 0.0, disc_thickness = 0.0, loaded_area = 0.0; // a Brazilian disc
 };
 
 // Events, magnitudes, G-R and Kaiser point from breaks (or catalogue events).
@@ -116,6 +117,12 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     f.set_attribute(sp + "dilatancy_onset_strain", "meaning",
                     "platen strain where the volumetric strain stops growing before the peak; NaN if it grows to the peak");
     write_scalar(f, sp + "poisson_ratio_for_wave_speeds", a.poisson_used, "1");
+    if (a.brazilian) {
+        write_scalar(f, "/analysis/brazilian/tensile_strength", a.brazilian_strength, "Pa");
+        write_scalar(f, "/analysis/brazilian/peak_force", a.brazilian_force, "N");
+        write_scalar(f, "/analysis/brazilian/peak_strain", a.brazilian_strain, "1");
+        f.set_attribute("/analysis/brazilian/tensile_strength", "meaning", "2 F / (pi D t), F the largest mean platen force");
+    }
     if (a.tension) {
         write_scalar(f, "/analysis/tension/tensile_strength", a.tensile_strength, "Pa");
         write_scalar(f, "/analysis/tension/peak_strain", a.tensile_peak_strain, "1");
@@ -700,6 +707,11 @@ RunData read_run_data(const H5File &f) {
         series.lateral.resize(std::min(lx.size(), ly.size()));
         for (std::size_t k = 0; k < series.lateral.size(); ++k) series.lateral[k] = 0.5 * (lx[k] + ly[k]);
     }
+    if (f.exists("/parameters/derived/disc_diameter")) {
+        series.disc_diameter = f.read_scalar("/parameters/derived/disc_diameter");
+        series.disc_thickness = f.read_scalar("/parameters/derived/disc_thickness");
+        series.loaded_area = f.read_scalar("/parameters/derived/loaded_area");
+    }
     series.tension = f.exists("/parameters/derived/direct_tension") && f.read_scalar("/parameters/derived/direct_tension") != 0.0;
     if (f.exists("/observables/confining_stress_x/value")) {
         series.confining_x = f.read<double>("/observables/confining_stress_x/value");
@@ -832,6 +844,13 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     a.gauges = gauges;
     a.confinement = confinement_summary(series);
     a.tension = series.tension;
+    if (series.disc_diameter > 0.0 && !series.stress.empty()) {
+        const std::size_t k = static_cast<std::size_t>(std::max_element(series.stress.begin(), series.stress.end()) - series.stress.begin());
+        a.brazilian = true;
+        a.brazilian_force = series.stress[k] * series.loaded_area;
+        a.brazilian_strength = 2.0 * a.brazilian_force / (std::numbers::pi * series.disc_diameter * series.disc_thickness);
+        a.brazilian_strain = series.strain[k];
+    }
     if (a.tension && !series.stress.empty()) {
         const std::size_t k = static_cast<std::size_t>(std::max_element(series.stress.begin(), series.stress.end()) - series.stress.begin());
         a.tensile_strength = series.stress[k];
@@ -950,6 +969,9 @@ void print_summary(const AnalysisSummary &a) {
                 say("peak            sigma1 {:.4g} MPa at strain {:.5f} (deviator {:.4g} MPa, sigma3 {:.4g} MPa)\n",
                     c.peak_axial_stress / 1e6, c.peak_strain, c.peak_deviator / 1e6, c.confining_at_peak / 1e6);
         }
+        if (a.brazilian)
+            say("Brazilian       tensile strength {:.4g} MPa = 2 F / (pi D t), F = {:.4g} kN at platen strain {:.5f}\n",
+                a.brazilian_strength / 1e6, a.brazilian_force / 1e3, a.brazilian_strain);
         if (a.tension)
             say("tension         tensile strength {:.4g} MPa at elongation {:.5f} (direct, the grips' mean force)\n",
                 a.tensile_strength / 1e6, a.tensile_peak_strain);

@@ -55,6 +55,9 @@ struct AnalysisSummary {
         // |sigma3 - p| / p of each side pair over the axial stage up to the peak
         double deviation_p95 = 0.0, deviation_max = 0.0;
     } confinement;
+    // a Brazilian disc: sigma_t = 2 F / (pi D t) from the peak platen force F
+    bool brazilian = false;
+    double brazilian_strength = 0.0, brazilian_force = 0.0, brazilian_strain = 0.0;
     // direct tension: the peak of the grips' mean tension and the elongation there
     bool tension = false;
     double tensile_strength = 0.0, tensile_peak_strain = 0.0;

@@ -39,6 +39,9 @@ std::vector<KeyDef> make_schema() {
         text("specimen.source", "\"generate\"", {"generate", "csv"}, "generated packing or particles from CSV"),
         text("specimen.csv", "\"\"", {}, "particle CSV (x,y,z,radius[,motion,vx,vy,vz,wx,wy,wz]), relative to the case file"),
         vec3("specimen.box", "m", 1e-9, 1e6, "[0.1, 0.1, 0.1]", "box edge lengths; the box spans [0, box]"),
+        text("specimen.shape", "\"box\"", {"box", "cylinder", "disc"},
+             "a generated specimen fills the box, the cylinder inscribed along z (a core: box = [D, D, H]) or along y "
+             "(a Brazilian disc: box = [D, t, H], H <= D cutting two flats for the platens)"),
         positive("specimen.diameter_mean", "m", 1e3, "7e-3", "mean sphere diameter"),
         real("specimen.diameter_sd_ratio", "1", 0.0, 1.0, "0.1", "diameter standard deviation / mean"),
         positive("specimen.diameter_min_ratio", "1", 1.0, "0.8", "truncation of the diameter distribution / mean"),

@@ -38,6 +38,8 @@ void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
     s.source = choice<Source>(c, "specimen.source", {{"generate", Source::generate}, {"csv", Source::csv}});
     s.csv = c.text("specimen.csv");
     s.box = triple(c.reals("specimen.box"));
+    using Shape = CaseSpec::Specimen::Shape;
+    s.shape = choice<Shape>(c, "specimen.shape", {{"box", Shape::box}, {"cylinder", Shape::cylinder}, {"disc", Shape::disc}});
     s.diameter_mean = c.real("specimen.diameter_mean");
     s.diameter_sd_ratio = c.real("specimen.diameter_sd_ratio");
     s.diameter_min_ratio = c.real("specimen.diameter_min_ratio");
@@ -50,6 +52,7 @@ void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
     s.overlap_tolerance = c.real("specimen.overlap_tolerance");
     if (s.source == Source::csv) {
         if (s.csv.empty()) c.fail("specimen.source", "\"csv\" needs specimen.csv");
+        if (s.shape != Shape::box) c.fail("specimen.shape", "a CSV specimen is what its file holds: only \"box\" (the platens' frame)");
         s.csv = c.resolve_path(s.csv);
         refuse_unusable_csv_path(c, "specimen.csv", s.csv);
     } else {
@@ -58,6 +61,11 @@ void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
         const double d_max = s.diameter_max_ratio * s.diameter_mean;
         if (std::min({s.box[0], s.box[1], s.box[2]}) < 2.0 * d_max)
             c.fail("specimen.box", fmt::format("every edge must hold at least two of the largest spheres ({} m)", d_max));
+        if (s.shape == Shape::cylinder && s.box[0] != s.box[1])
+            c.fail("specimen.box", "a cylinder (a core along z) needs box = [D, D, H]: equal x and y");
+        if (s.shape == Shape::disc && !(s.box[2] <= s.box[0] && s.box[2] >= 0.9 * s.box[0]))
+            c.fail("specimen.box", "a disc (along y, loaded across a diameter) needs box = [D, t, H] with 0.9 D <= H <= D "
+                                   "(below D the box cuts two flats for the platens)");
     }
 }
 

@@ -25,6 +25,7 @@ struct CaseSpec {
         enum class Source { generate, csv } source = Source::generate;
         std::string csv; // resolved against the case file's folder
         std::array<double, 3> box{};
+        enum class Shape { box, cylinder, disc } shape = Shape::box;
         double diameter_mean = 0.0, diameter_sd_ratio = 0.0, diameter_min_ratio = 0.0, diameter_max_ratio = 0.0;
         std::int64_t count = 0;
         double solid_fraction = 0.0;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 using namespace aedem;
@@ -114,4 +115,65 @@ TEST_CASE("fabric: a chain along x is fully anisotropic") {
     const auto e = bond_fabric_eigenvalues(s);
     CHECK(std::abs(e[2] - 1.0) < 1e-12);
     CHECK(std::abs(e[0]) < 1e-12);
+}
+
+#include "core/random.hpp"
+
+namespace {
+// The fraction of uniform random points of the box inside the flattened cylinder, times the box's volume:
+// a Monte Carlo volume, independent of the closed form.
+double monte_carlo_volume(const SpecimenShape &shape, const Vec3d &box, std::uint64_t seed, int samples) {
+    Random rng(seed);
+    int inside = 0;
+    Vec3d n;
+    for (int k = 0; k < samples; ++k) {
+        const Vec3d c{rng.uniform(0.0, box.x), rng.uniform(0.0, box.y), rng.uniform(0.0, box.z)};
+        if (shape.outside(box, c, 0.0, n) <= 0.0) ++inside;
+    }
+    return static_cast<double>(inside) / samples * box.x * box.y * box.z;
+}
+} // namespace
+
+TEST_CASE("generator: cylinders and flattened discs: the volume's closed form, every sphere inside, the faces touched") {
+    struct Case {
+        SpecimenShape shape;
+        Vec3d box;
+    };
+    // a core along z (50 x 100 mm) and a disc along y with flats at 0.985 D (loading arc 2 x 10 degrees)
+    for (const Case &c : {Case{{SpecimenShape::Kind::cylinder, 2}, {0.05, 0.05, 0.1}},
+                          Case{{SpecimenShape::Kind::cylinder, 1}, {0.08, 0.04, 0.08 * std::cos(10.0 * std::numbers::pi / 180)}}}) {
+        const double mc = monte_carlo_volume(c.shape, c.box, 3, 400000);
+        CHECK(std::abs(c.shape.volume(c.box) / mc - 1.0) < 0.005);
+        GeneratorSettings g;
+        g.box = c.box;
+        g.shape = c.shape;
+        g.solid_fraction = 0.58;
+        g.seed = 11;
+        const GeneratedSpecimen s = generate_specimen(g);
+        REQUIRE(s.x.size() > 100);
+        const double big_r = 0.5 * c.shape.diameter(c.box);
+        double reach_wall = 0.0, low = 1e9, high = -1e9;
+        std::size_t on_flat = 0;
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+            const Vec3d x{s.x[i], s.y[i], s.z[i]};
+            const double r = s.radius[i];
+            Vec3d n;
+            CHECK(c.shape.outside(c.box, x, r, n) <= 1e-12 * big_r); // inside the curved wall
+            for (int a = 0; a < 3; ++a) {
+                const double v = a == 0 ? x.x : a == 1 ? x.y : x.z, lim = a == 0 ? c.box.x : a == 1 ? c.box.y : c.box.z;
+                CHECK(v - r >= -1e-12);
+                CHECK(v + r <= lim + 1e-12);
+            }
+            reach_wall = std::max(reach_wall, c.shape.outside(c.box, x, r, n) + big_r); // farthest reach from the axis
+            low = std::min(low, x.z - r);
+            high = std::max(high, x.z + r);
+            if (c.shape.axis == 1 && x.z - r < 1e-3 * r) ++on_flat;
+        }
+        // packed against its walls: the outermost spheres touch the curved wall and the flat ends
+        CHECK(reach_wall > (1.0 - 1e-3) * big_r);
+        CHECK(low < 1e-3 * c.box.z);
+        CHECK(high > (1.0 - 1e-3) * c.box.z);
+        if (c.shape.axis == 1) CHECK(on_flat >= 4); // the flat carries several spheres, not one point
+        CHECK(std::abs(s.report.solid_fraction - 0.58) < 0.02);
+    }
 }

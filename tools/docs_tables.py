@@ -366,6 +366,44 @@ def ae_location_table(e, undamped):
     return "\n".join(out)
 
 
+def rock_table(triaxial, tension):
+    """The paper's rock in the standard tests: strengths, elastic constants, envelope, b against confinement."""
+    per = {round(p["pressure_MPa"]): p for p in triaxial["per_pressure"]}
+    env, ts = triaxial["envelope"], tension["statistics"]
+    ms = lambda v, f="{:.3g}": f"{f.format(v['mean'])} +- {f.format(v['sd'])}"
+    ucs, t = per[0]["peak_axial_MPa"], ts["peak_MPa"]
+    ratio = ucs["mean"] / t["mean"]
+    ratio_sd = ratio * math.hypot(ucs["sd"] / ucs["mean"], t["sd"] / t["mean"])
+    confined = sorted(p for p in per if p > 0)
+    seeds = lambda p: len(per[p]["seeds"])
+    rows = [
+        ("uniaxial compressive strength (UCS)", f"{ms(ucs, '{:.0f}')} MPa ({seeds(0)} seeds)", "largest stress, no confinement"),
+        ("elastic modulus: platens / interior gauges", f"{ms(per[0]['modulus_GPa'], '{:.2f}')} / "
+         f"{ms(per[0]['gauge_modulus_GPa'], '{:.2f}')} GPa", "linear stage (10-50 % of the peak) of the uniaxial test"),
+        ("Poisson ratio", ms(per[0]["poisson_ratio"], "{:.3f}"), "interior gauges, the same stage (docs/rock_tests.md)"),
+        ("onset of dilatancy / UCS", ms(per[0]["dilatancy_over_peak"], "{:.2f}"), "where the volumetric strain turns"),
+        ("tensile strength, direct", f"{ms(t, '{:.1f}')} MPa ({len(tension['seeds'])} seeds)",
+         "largest mean grip stress, end layers gripped"),
+        ("UCS / tensile strength", f"{ratio:.1f} +- {ratio_sd:.1f}", "laboratory rock: about 10-20"),
+        ("tensile strength, Brazilian", "not built", "a disc specimen is not generated yet"),
+        ("sigma1 at the peak, sigma3 = " + " / ".join(f"{p} MPa" for p in confined),
+         " / ".join(ms(per[p]["peak_axial_MPa"], "{:.0f}") for p in confined) + " MPa",
+         f"side walls servo-controlled to sigma3, {seeds(confined[0])} seeds each"),
+        ("cohesion c, friction angle phi", f"{env['c_MPa']:.1f} +- {env['c_se_MPa']:.1f} MPa, "
+         f"{env['phi_deg']:.1f} +- {env['phi_se_deg']:.1f} degrees",
+         f"Mohr-Coulomb least squares over the {env['runs']} runs' peaks (standard errors)"),
+        ("b (maximum likelihood), sigma3 = " + " / ".join(f"{p}" for p in sorted(per)) + " MPa",
+         " / ".join(ms(per[p]["b_mle"], "{:.2f}") for p in sorted(per)), "the paper case's b rules at each pressure"),
+        ("b (least squares), the same pressures", " / ".join(ms(per[p]["b_lsq"], "{:.2f}") for p in sorted(per)),
+         "the paper's rule"),
+    ]
+    out = ["| quantity | aedem, mean +- sd over seeds | how |", "| --- | --- | --- |"]
+    out += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    out += ["", f"Compression made with {triaxial['made_with']['version']} by `cases/studies/triaxial.sh`, tension with "
+            f"`{tension['command']}`."]
+    return "\n".join(out)
+
+
 def replace_tables(text, tables):
     for name, table in tables:
         pattern = re.compile(f"(<!-- {name}:begin -->\n)(?:.*?\n)?(<!-- {name}:end -->)", re.S)
@@ -386,7 +424,9 @@ def main():
     files = {
         "README.md": [("paper-table", paper_table(ensemble)), ("speed-table", speed_table(bench)),
                       ("paper-run-line", paper_run_table(paper_run)),
-                      ("ae-science-table", ae_science_table(load("cases/results/ji2013_ae_science/ensemble.json")))],
+                      ("ae-science-table", ae_science_table(load("cases/results/ji2013_ae_science/ensemble.json"))),
+                      ("rock-table", rock_table(load("cases/results/ji2013_triaxial/triaxial.json"),
+                                                load("cases/results/ji2013_tension/ensemble.json")))],
         "docs/calibration.md": [("readings-table", markdown_table("cases/results/ji2013_readings/summary.md")),
                                 ("calibration-trail", calibration_trail()),
                                 ("ensemble-table", markdown_table("cases/results/ji2013_ensemble/ensemble.md")),
@@ -397,6 +437,7 @@ def main():
                                 ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json"))),
                                 ("peers-yade-table", peers_yade_table(load("bench/results/peers_yade.json"))),
                                 ("recorder-table", recorder_table(load("bench/results/recorder_costs.json")))],
+        "docs/rock_tests.md": [("triaxial-table", markdown_table("cases/results/ji2013_triaxial/triaxial.md"))],
         "docs/ae.md": [("ae-location-table", ae_location_table(load("cases/results/ji2013_ae_science/ensemble.json"),
                                                             load("cases/results/ji2013_ae_science/undamped_prepeak.json")))],
         "docs/accuracy.md": [("precision-ensemble-table",
@@ -419,8 +460,8 @@ def main():
         if differ:
             print(f"{', '.join(differ)}: tables differ from the committed results: run /usr/bin/python3 tools/docs_tables.py")
             return 1
-        print("README.md, docs/calibration.md, docs/performance.md, docs/ae.md and docs/accuracy.md tables match the "
-              "committed results")
+        print("README.md, docs/calibration.md, docs/performance.md, docs/rock_tests.md, docs/ae.md and docs/accuracy.md "
+              "tables match the committed results")
     return 0
 
 
