@@ -48,7 +48,7 @@ foreach(name stiff polydisperse tiny_particles impact critical_dt undamped_clust
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_stability.py $<TARGET_FILE:aedem> ${name}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
-foreach(name servo bulk_modulus resume envelope direct_tension)
+foreach(name servo bulk_modulus resume envelope direct_tension brazilian)
   add_test(NAME rock_${name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_rock.py $<TARGET_FILE:aedem> ${name}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -60,7 +60,8 @@ FIELDS = [("modulus_GPa", "elastic modulus (GPa)"), ("tangent_initial_GPa", "tan
           ("location_error_p90_mm", "location error, 90th percentile (mm)"),
           ("poisson_ratio", "Poisson ratio (interior gauges)"), ("gauge_modulus_GPa", "modulus, interior gauges (GPa)"),
           ("dilatancy_strain", "onset of dilatancy, strain"), ("dilatancy_MPa", "onset of dilatancy, stress (MPa)"),
-          ("confining_MPa", "confining stress at the peak (MPa)"), ("peak_axial_MPa", "sigma1 at the peak (MPa)")]
+          ("confining_MPa", "confining stress at the peak (MPa)"), ("peak_axial_MPa", "sigma1 at the peak (MPa)"),
+          ("brazilian_MPa", "Brazilian tensile strength 2 F / (pi D t) (MPa)")]
 
 
 def t95(dof):

@@ -103,13 +103,18 @@ def summarize(path):
 
 
 def gauges(f):
-    """The interior gauges' Poisson ratio and modulus, and the onset of dilatancy, as the analysis wrote them."""
+    """The interior gauges' Poisson ratio and modulus, the onset of dilatancy, and a Brazilian disc's tensile
+    strength, as the analysis wrote them."""
+    out = {}
+    if "analysis/brazilian/tensile_strength" in f:
+        out["brazilian_MPa"] = float(f["analysis/brazilian/tensile_strength"][0]) / 1e6
     g = "analysis/specimen/"
     if g + "poisson_ratio" not in f:
-        return {}
+        return out
     value = lambda name: float(f[g + name][0])
-    return {"poisson_ratio": value("poisson_ratio"), "gauge_modulus_GPa": value("gauge_modulus") / 1e9,
-            "dilatancy_strain": value("dilatancy_onset_strain"), "dilatancy_MPa": value("dilatancy_onset_stress") / 1e6}
+    out.update({"poisson_ratio": value("poisson_ratio"), "gauge_modulus_GPa": value("gauge_modulus") / 1e9,
+                "dilatancy_strain": value("dilatancy_onset_strain"), "dilatancy_MPa": value("dilatancy_onset_stress") / 1e6})
+    return out
 
 
 def inside_box(f):

@@ -131,6 +131,35 @@ def test_direct_tension(binary, tmp):
           f"{len(mode)} breaks tensile), nu {nu:.3f}; UCS {ucs / 1e6:.1f} MPa, ratio {ucs / strength:.2f}")
 
 
+def test_brazilian(binary, tmp):
+    """A small flattened disc between the platens: packed inside its cylinder, several spheres on each flat, and the
+    Brazilian tensile strength is 2 F / (pi D t) of the peak platen force."""
+    d, t = 0.06, 0.03
+    h = round(d * np.cos(np.radians(10)), 6)
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, *QUIET, "--set", "specimen.shape=disc",
+                         "--set", f"specimen.box=[{d}, {t}, {h:.6f}]", "--set", "specimen.solid_fraction=0.59",
+                         "--set", "loading.final_strain=0.02")
+    check(code == 0, err)
+    on = re.search(r"^on platens +(\d+) bottom, (\d+) top", out, re.M)
+    check(on and min(int(on.group(1)), int(on.group(2))) >= 3, f"the flats carry too few spheres:\n{out}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        x = f["particles/specimen/initial_position"][()]
+        r = f["particles/specimen/radius"][()]
+        rho = np.hypot(x[:, 0] - d / 2, x[:, 2] - h / 2)
+        check(np.all(rho + r <= d / 2 * (1 + 1e-9)) and np.all(x[:, 1] - r >= -1e-12) and np.all(x[:, 1] + r <= t + 1e-12),
+              "a sphere outside the disc")
+        check(np.all(x[:, 2] - r >= -1e-12) and np.all(x[:, 2] + r <= h + 1e-12), "a sphere beyond a flat")
+        o = f["observables"]
+        force = 0.5 * (o["stress_top/value"][()] + o["stress_bottom/value"][()]) * f["parameters/derived/loaded_area"][0]
+        check(abs(f["parameters/derived/loaded_area"][0] - d * t) < 1e-15, "the disc's loaded area is D t")
+        expected = 2 * force.max() / (np.pi * d * t)
+        got = scalar(f, "analysis/brazilian/tensile_strength")
+        check(abs(got / expected - 1) < 1e-9, f"Brazilian strength {got} against 2 F / (pi D t) = {expected}")
+    printed = re.search(r"^Brazilian +tensile strength ([0-9.]+) MPa", out, re.M)
+    check(printed and abs(float(printed.group(1)) - got / 1e6) < 0.006, f"printed Brazilian strength:\n{out}")
+    print(f"Brazilian disc: {len(r)} spheres, {on.group(1)} and {on.group(2)} on the flats, sigma_t {got / 1e6:.2f} MPa")
+
+
 def test_envelope(binary, tmp):
     """The Mohr-Coulomb fit of tools/triaxial.py recovers c and phi from peaks made with them, and its standard
     errors match the spread of repeated noisy fits."""
