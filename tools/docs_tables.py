@@ -366,7 +366,7 @@ def ae_location_table(e, undamped):
     return "\n".join(out)
 
 
-def rock_table(triaxial, tension):
+def rock_table(triaxial, tension, brazilian, core):
     """The paper's rock in the standard tests: strengths, elastic constants, envelope, b against confinement."""
     per = {round(p["pressure_MPa"]): p for p in triaxial["per_pressure"]}
     env, ts = triaxial["envelope"], tension["statistics"]
@@ -385,7 +385,12 @@ def rock_table(triaxial, tension):
         ("tensile strength, direct", f"{ms(t, '{:.1f}')} MPa ({len(tension['seeds'])} seeds)",
          "largest mean grip stress, end layers gripped"),
         ("UCS / tensile strength", f"{ratio:.1f} +- {ratio_sd:.1f}", "laboratory rock: about 10-20"),
-        ("tensile strength, Brazilian", "not built", "a disc specimen is not generated yet"),
+        ("tensile strength, Brazilian disc 100 x 50 mm", f"{ms(brazilian['statistics']['brazilian_MPa'], '{:.1f}')} MPa "
+         f"({len(brazilian['seeds'])} seeds)", "2 F / (pi D t), flats at 2 x 10 degrees; Brazilian / direct "
+         f"{brazilian['statistics']['brazilian_MPa']['mean'] / t['mean']:.2f}"),
+        ("UCS of a 50 x 100 mm core", f"{ms(core['statistics']['peak_MPa'], '{:.0f}')} MPa, E "
+         f"{ms(core['statistics']['modulus_GPa'], '{:.2f}')} GPa ({len(core['seeds'])} seeds)",
+         "the cube's material and grain size, about 630 spheres"),
         ("sigma1 at the peak, sigma3 = " + " / ".join(f"{p} MPa" for p in confined),
          " / ".join(ms(per[p]["peak_axial_MPa"], "{:.0f}") for p in confined) + " MPa",
          f"side walls servo-controlled to sigma3, {seeds(confined[0])} seeds each"),
@@ -399,8 +404,8 @@ def rock_table(triaxial, tension):
     ]
     out = ["| quantity | aedem, mean +- sd over seeds | how |", "| --- | --- | --- |"]
     out += [f"| {a} | {b} | {c} |" for a, b, c in rows]
-    out += ["", f"Compression made with {triaxial['made_with']['version']} by `cases/studies/triaxial.sh`, tension with "
-            f"`{tension['command']}`."]
+    out += ["", f"Cube compression made with {triaxial['made_with']['version']} by `cases/studies/triaxial.sh`; "
+            f"`{tension['command']}`; `{brazilian['command']}`; `{core['command']}`."]
     return "\n".join(out)
 
 
@@ -426,7 +431,9 @@ def main():
                       ("paper-run-line", paper_run_table(paper_run)),
                       ("ae-science-table", ae_science_table(load("cases/results/ji2013_ae_science/ensemble.json"))),
                       ("rock-table", rock_table(load("cases/results/ji2013_triaxial/triaxial.json"),
-                                                load("cases/results/ji2013_tension/ensemble.json")))],
+                                                load("cases/results/ji2013_tension/ensemble.json"),
+                                                load("cases/results/ji2013_brazilian/ensemble.json"),
+                                                load("cases/results/ji2013_core/ensemble.json")))],
         "docs/calibration.md": [("readings-table", markdown_table("cases/results/ji2013_readings/summary.md")),
                                 ("calibration-trail", calibration_trail()),
                                 ("ensemble-table", markdown_table("cases/results/ji2013_ensemble/ensemble.md")),

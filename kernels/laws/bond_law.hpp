@@ -42,11 +42,15 @@ template <class T, class S = T> struct BondResult {
     bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
 };
 
+// The strain energy of the effective (undamaged) state: paper eq. 3 with
+// A Mn^2/(J Ks) = Mn^2 / k_twist and A |Ms|^2/(I Kn) = |Ms|^2 / k_bend.
+template <class T>
+AEDEM_INLINE T undamaged_bond_energy(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend) {
+    return T(0.5) * (s.fn * s.fn / kn + norm2(s.fs) / ks + s.mn * s.mn / k_twist + norm2(s.ms) / k_bend);
+}
+
 template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const BondState<T> &s, T damage) {
-    // Paper eq. 3 with A Mn^2/(J Ks) = Mn^2 / k_twist and A |Ms|^2/(I Kn) = |Ms|^2 / k_bend.
-    return T(0.5) * (T(1) - damage) *
-           (s.fn * s.fn / c.kn + norm2(s.fs) / c.ks + s.mn * s.mn / c.k_twist +
-            norm2(s.ms) / c.k_bend);
+    return (T(1) - damage) * undamaged_bond_energy(s, c.kn, c.ks, c.k_twist, c.k_bend);
 }
 
 // `compression` is rest distance - centre distance; the mixed-precision
@@ -114,7 +118,7 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
 // break releases the stored elastic force only.
 template <class T>
 Vec3<T> released_force_on_b(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend, T energy_before, const Vec3<T> &normal) {
-    const T undamaged = T(0.5) * (s.fn * s.fn / kn + norm2(s.fs) / ks + s.mn * s.mn / k_twist + norm2(s.ms) / k_bend);
+    const T undamaged = undamaged_bond_energy(s, kn, ks, k_twist, k_bend);
     const T keep = undamaged > T(0) ? energy_before / undamaged : T(0);
     return (normal * s.fn + s.fs) * keep;
 }
