@@ -79,6 +79,13 @@ def envelope(sigma3, sigma1):
             "rms_residual_MPa": math.sqrt(s2) if dof > 0 else float("nan"), "runs": len(x)}
 
 
+def target_pressure(run_folder):
+    """The confinement the run was made with (MPa; 0 without)."""
+    with h5py.File(os.path.join(run_folder, "results.h5"), "r") as f:
+        d = f["parameters/derived"]
+        return float(d["confining_pressure"][0]) / 1e6 if "confining_pressure" in d else 0.0
+
+
 def made_with(folder):
     path = sorted(glob.glob(os.path.join(folder, "runs", "seed_*", "results.h5")))[0]
     with h5py.File(path, "r") as f:
@@ -139,7 +146,7 @@ def main():
     groups = []
     for folder in a.ensembles:
         rows = read_runs(folder)
-        groups.append((round(stats([r["confining_MPa"] for r in rows])["mean"], 1), rows))
+        groups.append((target_pressure(rows[0]["folder"]), rows))
     groups.sort(key=lambda g: g[0])
     everyone = [r for _, rows in groups for r in rows]
     env = envelope([r["confining_MPa"] for r in everyone], [r["peak_axial_MPa"] for r in everyone])
