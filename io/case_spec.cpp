@@ -145,6 +145,9 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     cf.max_wall_speed = c.real("confinement.max_wall_speed");
     cf.hold_steps = c.integer("confinement.hold_steps");
     if (cf.enabled() && l.mode == Mode::direct_tension) c.fail("confinement.pressure", "direct tension is not confined");
+    if (cf.enabled() && s.specimen.shape != CaseSpec::Specimen::Shape::box)
+        c.fail("confinement.pressure", "the confining walls are planes for a box specimen: a membrane for cylinders and "
+                                       "discs is not built (specimen.shape = \"box\")");
     if (cf.enabled()) {
         if (!p.enabled) c.fail("confinement.pressure", "a confined test needs the platens");
         if (l.protocol == Protocol::cyclic) c.fail("confinement.pressure", "confinement and a cyclic protocol are not combined");
