@@ -193,7 +193,10 @@ def checkpoint_step(path):
 def test_resume(binary, tmp):
     """A confined run killed (SIGKILL) during its hydrostatic stage, resumed, killed again in the axial stage and
     resumed ends bitwise equal to the uninterrupted run: the stage and its hold count come back from the checkpoint."""
+    # a long hold keeps the hydrostatic stage going for thousands of steps after the first kill's checkpoint,
+    # however late a loaded machine delivers the kill
     args = ("--threads", "1", "--set", "confinement.pressure=10e6", "--set", "loading.final_strain=0.003",
+            "--set", "confinement.hold_steps=8000",
             "--set", "output.checkpoint_interval_steps=600", "--set", "output.interval_steps=100",
             "--set", "output.figures=false")
     straight, cut = tmp + "_straight", tmp + "_cut"
@@ -202,7 +205,7 @@ def test_resume(binary, tmp):
     with h5py.File(os.path.join(straight, "results.h5"), "r") as f:
         stage = f["observables/stage/value"][()]
         end = int(f["observables/stage/step"][int(np.argmax(stage > 0.5))])
-    check(end > 1800, f"the hydrostatic stage ends at step {end}: too early for a kill inside it")
+    check(end > 6000, f"the hydrostatic stage ends at step {end}: too early for a kill inside it")
     kills = []
     for target in (1200, end + 3000):  # inside the hydrostatic stage (its hold count running), then in the loading
         cmd = [binary, "run", SMALL, "--out", cut, *args] if not kills else [binary, "resume", cut]
@@ -213,8 +216,9 @@ def test_resume(binary, tmp):
         p.send_signal(signal.SIGKILL)
         p.wait()
         kills.append(checkpoint_step(os.path.join(cut, "checkpoint.h5")))
+        check(kills[-1] >= 0, f"no checkpoint before the kill ({cmd[1]}): {p.stderr.read() if p.stderr else ''}")
     code, out, err = run(binary, "resume", cut)
-    check(code == 0, err)
+    check(code == 0, f"resume after kills at checkpoints {kills} (stage ends at {end}): {err}")
     bad = compare_results(os.path.join(straight, "results.h5"), os.path.join(cut, "results.h5"))
     check(not bad, f"killed at checkpoints {kills} (stage ends at {end}): differs in {bad}")
     check(kills[0] < end < kills[1], f"kills at {kills}, the stage ends at step {end}")
