@@ -220,9 +220,8 @@ void add_side_walls(const CaseSpec &spec, BuiltScene &b) {
     const double layer = 0.5 * dsum / static_cast<double>(std::max<std::size_t>(p.size(), 1)); // half a mean diameter
     ConfinementSettings &c = b.confinement;
     for (int w = 0; w < 6; ++w) {
-        const Platen &pl = s.platens[static_cast<std::size_t>(w < 4 ? b.frame.sides[static_cast<std::size_t>(w)] : w == 4 ? b.frame.bottom : b.frame.top)];
+        const Platen &pl = wall_platen(s, b.frame, w);
         double k = 0.0, damping = 0.0;
-        std::size_t touching = 0;
         for (std::size_t i = 0; i < p.size(); ++i) {
             const double gap = dot(p.position(i) - pl.point, pl.normal) - p.radius[i];
             if (gap <= layer) {
@@ -230,11 +229,9 @@ void add_side_walls(const CaseSpec &spec, BuiltScene &b) {
                 k += cp.kn;
                 damping += cp.cn;
             }
-            if (w < 4 && gap <= spec.bonds.gap_ratio * 2.0 * p.radius[i]) ++touching;
         }
         c.stiffness[static_cast<std::size_t>(w)] = k;
         c.damping[static_cast<std::size_t>(w)] = damping;
-        if (w < 4) b.touching_sides[static_cast<std::size_t>(w)] = touching;
     }
     const CaseSpec::Confinement &cf = spec.confinement;
     c.pressure = cf.pressure;
@@ -392,14 +389,19 @@ BuiltScene build_scene(const CaseSpec &spec) {
     b.mean_diameter = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
     b.mean_coordination = s.particles.size() ? 2.0 * static_cast<double>(s.bonds.size()) / static_cast<double>(s.particles.size()) : 0.0;
     b.fabric = bond_fabric_eigenvalues(s);
-    for (const Platen &pl : s.platens) {
+    const auto touching_of = [&](int k) {
+        const Platen &pl = s.platens[static_cast<std::size_t>(k)];
         std::size_t touching = 0;
         for (std::size_t i = 0; i < s.particles.size(); ++i) {
             const double gap = dot(s.particles.position(i) - pl.point, pl.normal) - s.particles.radius[i];
             if (gap <= gap_ratio * 2.0 * s.particles.radius[i]) ++touching;
         }
-        if (pl.name == "top" || pl.name == "bottom") (pl.name == "top" ? b.touching_top : b.touching_bottom) = touching;
-    }
+        return touching;
+    };
+    if (b.frame.bottom >= 0) b.touching_bottom = touching_of(b.frame.bottom);
+    if (b.frame.top >= 0) b.touching_top = touching_of(b.frame.top);
+    for (std::size_t w = 0; w < 4; ++w) // a confined test's side walls
+        if (b.frame.sides[w] >= 0) b.touching_sides[w] = touching_of(b.frame.sides[w]);
     set_end(spec, b);
     return b;
 }

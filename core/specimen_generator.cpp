@@ -100,7 +100,7 @@ double SpecimenShape::volume(const Vec3d &box) const {
     if (kind == Kind::box) return box.x * box.y * box.z;
     const double big_r = 0.5 * diameter(box), length = component(box, axis);
     // the cross-section cut by the box across the axis (a flattened disc: two circular segments off)
-    const double half = 0.5 * (axis == 2 ? box.y : axis == 1 ? box.z : box.z); // the box's half-width on the other side
+    const double half = 0.5 * (axis == 2 ? box.y : box.z); // the box's half-width across the axis and the diameter
     if (half >= big_r) return std::numbers::pi * big_r * big_r * length;
     const double segment = big_r * big_r * std::acos(half / big_r) - half * std::sqrt(big_r * big_r - half * half);
     return (std::numbers::pi * big_r * big_r - 2.0 * segment) * length;

@@ -724,29 +724,15 @@ RunData read_run_data(const H5File &f) {
     std::size_t n = std::min({series.time.size(), series.strain.size(), series.stress.size()});
     if (!series.cycle.empty()) n = std::min({n, series.cycle.size(), series.loading.size()});
     if (!series.gauge_axial.empty()) n = std::min({n, series.gauge_axial.size(), series.lateral.size(), series.volumetric.size()});
-    series.time.resize(n);
-    series.strain.resize(n);
-    series.stress.resize(n);
-    if (!series.cycle.empty()) {
-        series.cycle.resize(n);
-        series.loading.resize(n);
-    }
+    if (!series.confining_x.empty()) n = std::min({n, series.confining_x.size(), series.confining_y.size(), series.stage.size()});
+    for (std::vector<double> *v : {&series.time, &series.strain, &series.stress, &series.cycle, &series.loading,
+                                   &series.gauge_axial, &series.lateral, &series.volumetric, &series.confining_x,
+                                   &series.confining_y, &series.stage})
+        if (!v->empty()) v->resize(n);
     if (!series.confining_x.empty()) {
-        n = std::min({n, series.confining_x.size(), series.confining_y.size(), series.stage.size()});
-        series.time.resize(n);
-        series.strain.resize(n);
-        series.stress.resize(n);
-        series.confining_x.resize(n);
-        series.confining_y.resize(n);
-        series.stage.resize(n);
         // the deviator: what a triaxial test's curves, modulus and onset are read on
         series.axial = series.stress;
         for (std::size_t k = 0; k < n; ++k) series.stress[k] -= 0.5 * (series.confining_x[k] + series.confining_y[k]);
-    }
-    if (!series.gauge_axial.empty()) {
-        series.gauge_axial.resize(n);
-        series.lateral.resize(n);
-        series.volumetric.resize(n);
     }
 
     // sphere density from the stored specimen (mass / volume of the first sphere)
@@ -844,17 +830,17 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     a.gauges = gauges;
     a.confinement = confinement_summary(series);
     a.tension = series.tension;
-    if (series.disc_diameter > 0.0 && !series.stress.empty()) {
+    if (!series.stress.empty() && (series.disc_diameter > 0.0 || a.tension)) {
         const std::size_t k = static_cast<std::size_t>(std::max_element(series.stress.begin(), series.stress.end()) - series.stress.begin());
-        a.brazilian = true;
-        a.brazilian_force = series.stress[k] * series.loaded_area;
-        a.brazilian_strength = 2.0 * a.brazilian_force / (std::numbers::pi * series.disc_diameter * series.disc_thickness);
-        a.brazilian_strain = series.strain[k];
-    }
-    if (a.tension && !series.stress.empty()) {
-        const std::size_t k = static_cast<std::size_t>(std::max_element(series.stress.begin(), series.stress.end()) - series.stress.begin());
-        a.tensile_strength = series.stress[k];
-        a.tensile_peak_strain = series.strain[k];
+        if (a.tension) {
+            a.tensile_strength = series.stress[k];
+            a.tensile_peak_strain = series.strain[k];
+        } else {
+            a.brazilian = true;
+            a.brazilian_force = series.stress[k] * series.loaded_area;
+            a.brazilian_strength = 2.0 * a.brazilian_force / (std::numbers::pi * series.disc_diameter * series.disc_thickness);
+            a.brazilian_strain = series.strain[k];
+        }
     }
     a.poisson_used = s.poisson;
     a.poisson_source = poisson_source;
