@@ -19,6 +19,10 @@ if(AEDEM_SANITIZE)
   add_link_options(-fsanitize=${AEDEM_SANITIZE})
 endif()
 
+# Position-independent throughout: the Python module links the same static
+# layers as the binary (Debian builds executables as PIE anyway).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -130,14 +134,37 @@ aedem_layer(io EXPOSE io
   LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
 target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
 aedem_layer(app EXPOSE app
-  SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
+  SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/run_session.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
   LINKS aedem_io)
-# `aedem plot` and `aedem study` run the scripts of tools/ from the source tree
-target_compile_definitions(aedem_app PRIVATE AEDEM_PYTHON_DIR="${CMAKE_SOURCE_DIR}/tools")
+# `aedem plot` and `aedem study` run the scripts of tools/: installed beside
+# the binary, else the source tree's; with the Python found here unless told
+# otherwise (app/figures.hpp)
+# Debian's Python (with python3-h5py, -numpy, -matplotlib) before any other python3 on PATH
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+set(AEDEM_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE FILEPATH "the Python that draws the figures (AEDEM_PYTHON overrides it at run time)")
+set(AEDEM_INSTALL_TOOLS share/aedem/tools)
+target_compile_definitions(aedem_app PRIVATE AEDEM_SOURCE_TOOLS="${CMAKE_SOURCE_DIR}/tools"
+                           AEDEM_TOOLS_FROM_BINARY="../${AEDEM_INSTALL_TOOLS}"
+                           AEDEM_CONFIGURED_PYTHON="${AEDEM_PYTHON_EXECUTABLE}")
 
 add_executable(aedem app/main.cpp)
 target_link_libraries(aedem PRIVATE aedem_app CLI11::CLI11 aedem_warnings)
 set_target_properties(aedem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The Python module (build/python/aedem; not in sanitizer builds, whose
+# runtime a plain Python cannot load)
+option(AEDEM_PYTHON "Build the Python module" ON)
+if(AEDEM_PYTHON AND NOT AEDEM_SANITIZE)
+  add_subdirectory(python)
+endif()
+
+install(TARGETS aedem RUNTIME DESTINATION bin)
+install(FILES tools/plot.py tools/study.py tools/ensemble.py tools/calibrate.py tools/summarize.py tools/compare_runs.py
+              tools/triaxial.py
+        DESTINATION ${AEDEM_INSTALL_TOOLS})
 
 if(AEDEM_BUILD_TESTS)
   enable_testing()

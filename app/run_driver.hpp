@@ -1,6 +1,8 @@
 #pragma once
 // `aedem run` and `aedem validate`: case -> scene -> checks -> stepping loop
 // -> results.h5. Returns the process exit code.
+#include "app/figures.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,6 +20,13 @@ struct RunOptions {
     bool force = false;             // accept a dt above the stable limit
     bool overwrite = false;         // replace an existing results.h5
     std::string argv;
+    // The case as text (a script's dictionary), `case_path` naming it in
+    // messages; the run writes it into its folder as case.toml and runs that.
+    std::string case_text;
+    // Installs the stop handlers for the process (the command line); a host
+    // with its own (Python) scopes them around each call instead.
+    bool own_signals = true;
+    ScriptHost scripts; // the figures' Python and scripts (empty: app/figures.hpp's rules)
 };
 
 int run_case(const RunOptions &options);

@@ -12,16 +12,27 @@ namespace {
 std::atomic<bool> flag{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
 extern "C" void on_stop_signal(int) { flag.store(true); }
-} // namespace
 
-void install_stop_handlers() {
+constexpr int stop_signals[4] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+
+void install(struct sigaction *saved) {
     struct sigaction action{};
     action.sa_handler = on_stop_signal;
     sigemptyset(&action.sa_mask);
     action.sa_flags = SA_RESTART;
     // a closed stdout (`aedem run CASE | head -1`) is a request to stop, not a silent death
-    for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) sigaction(s, &action, nullptr);
+    for (int k = 0; k < 4; ++k) sigaction(stop_signals[k], &action, saved ? &saved[k] : nullptr);
 }
+} // namespace
+
+void install_stop_handlers() { install(nullptr); }
+
+ScopedStopHandlers::ScopedStopHandlers() { install(saved_); }
+ScopedStopHandlers::~ScopedStopHandlers() {
+    for (int k = 0; k < 4; ++k) sigaction(stop_signals[k], &saved_[k], nullptr);
+}
+
+void clear_stop_request() { flag.store(false); }
 
 bool stop_requested() { return flag.load(); }
 

@@ -6,6 +6,7 @@
 // the one thing a process gets from outside without asking, so the flag is
 // the process's one piece of global state.
 #include <atomic>
+#include <csignal>
 
 namespace aedem {
 
@@ -18,5 +19,21 @@ bool stop_requested();
 // reader has closed it.
 bool stdout_reader_gone();
 const std::atomic<bool> &stop_flag();
+// Forgets a stop request that has been acted on (a host process, such as a Python
+// interpreter, that goes on after its run was interrupted).
+void clear_stop_request();
+
+// The handlers for a scope only: a host process with its own (Python's SIGINT
+// raising KeyboardInterrupt) gets them back when the scope ends.
+class ScopedStopHandlers {
+  public:
+    ScopedStopHandlers();
+    ~ScopedStopHandlers();
+    ScopedStopHandlers(const ScopedStopHandlers &) = delete;
+    ScopedStopHandlers &operator=(const ScopedStopHandlers &) = delete;
+
+  private:
+    struct sigaction saved_[4];
+};
 
 } // namespace aedem

@@ -170,8 +170,6 @@ struct CaseLoader {
 };
 
 CaseConfig CaseConfig::load(const std::string &path, const std::vector<std::string> &overrides) {
-    CaseConfig cfg;
-    cfg.path_ = path;
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
@@ -187,7 +185,13 @@ CaseConfig CaseConfig::load(const std::string &path, const std::vector<std::stri
     if (!in) throw CaseError(fmt::format("{}: cannot open the case file", path));
     std::stringstream buf;
     buf << in.rdbuf();
-    cfg.case_text_ = buf.str();
+    return parse(buf.str(), path, overrides);
+}
+
+CaseConfig CaseConfig::parse(const std::string &text, const std::string &path, const std::vector<std::string> &overrides) {
+    CaseConfig cfg;
+    cfg.path_ = path;
+    cfg.case_text_ = text;
     toml::table root;
     try {
         root = toml::parse(cfg.case_text_, path);

@@ -31,6 +31,10 @@ struct ConfigValue {
 class CaseConfig {
   public:
     static CaseConfig load(const std::string &path, const std::vector<std::string> &overrides = {});
+    // A case given as text (a script's dictionary): `path` names it in messages,
+    // its folder is where relative paths start, and its stem is the default name.
+    static CaseConfig parse(const std::string &text, const std::string &path,
+                            const std::vector<std::string> &overrides = {});
 
     double real(const std::string &key) const;
     std::int64_t integer(const std::string &key) const;

@@ -250,4 +250,8 @@ CaseSpec CaseSpec::load(const std::string &path, const std::vector<std::string> 
     return bind(std::make_shared<const CaseConfig>(CaseConfig::load(path, overrides)));
 }
 
+CaseSpec CaseSpec::parse(const std::string &text, const std::string &path, const std::vector<std::string> &overrides) {
+    return bind(std::make_shared<const CaseConfig>(CaseConfig::parse(text, path, overrides)));
+}
+
 } // namespace aedem

@@ -120,6 +120,7 @@ struct CaseSpec {
     // The key table's values bound once (the checks across keys included).
     static CaseSpec bind(std::shared_ptr<const CaseConfig> config);
     static CaseSpec load(const std::string &path, const std::vector<std::string> &overrides = {});
+    static CaseSpec parse(const std::string &text, const std::string &path, const std::vector<std::string> &overrides = {});
     // The key table behind the values: for the stored configuration and for
     // locating an error found later (while the scene is built) in the case file.
     const CaseConfig &config() const { return *config_; }

@@ -76,11 +76,11 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     const auto snapshot_due = [&] {
         return state.next_snapshot < snapshots.size() && platen_strain(s, frame) >= snapshots[state.next_snapshot];
     };
-    std::optional<ThreadGovernor> governor;
     if (settings.adapt_threads > 1) {
-        governor.emplace(settings.adapt_threads);
-        omp_set_num_threads(governor->threads());
+        if (!state.governor) state.governor = std::make_shared<ThreadGovernor>(settings.adapt_threads);
+        omp_set_num_threads(state.governor->threads());
     }
+    ThreadGovernor *const governor = settings.adapt_threads > 1 ? state.governor.get() : nullptr;
     const auto ended = [&](LoopOutcome o) {
         if (governor) {
             o.threads = governor->summary();
@@ -134,6 +134,15 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             return ended({LoopEnd::interrupted, {}, {}});
         }
         if (observer.checkpoint_due(s.step)) checkpoint();
+        if (s.step >= settings.pause_step || s.time >= settings.pause_time ||
+            platen_strain(s, frame) >= settings.pause_strain) {
+            // what the next call restores, as a checkpoint would keep it
+            state.controller = controller.state();
+            state.confinement = servo.state();
+            state.recorder = KernelState{};
+            if (kinetic) kinetic->save(state.recorder.reals, state.recorder.indices);
+            return ended({LoopEnd::paused, {}, {}});
+        }
     }
     if (kinetic) observer.kinetic(kinetic->finish()); // watches cut short by the end of the test
     return ended({LoopEnd::completed, {}, {}});

@@ -14,6 +14,7 @@
 #include "sim/sensors.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,7 +43,15 @@ struct LoopSettings {
     // Above 1: the step's thread count is chosen while the run goes, at most
     // this many (ThreadGovernor); otherwise the OpenMP setting is kept.
     int adapt_threads = 0;
+    // A run in parts (a script's `run(until_...)`): the loop returns paused
+    // after the first step at or past any of these, its state kept for the
+    // next call, which goes on exactly as if it had not returned.
+    std::int64_t pause_step = std::numeric_limits<std::int64_t>::max();
+    double pause_strain = std::numeric_limits<double>::infinity();
+    double pause_time = std::numeric_limits<double>::infinity();
 };
+
+class ThreadGovernor;
 
 // What the loop carries across a checkpoint.
 struct LoopState {
@@ -51,6 +60,8 @@ struct LoopState {
     ConfinementController::State confinement;
     std::uint64_t next_snapshot = 0; // index into snapshot_strains
     KernelState recorder;            // the kinetic-energy watches
+    // the thread choice, kept across the calls of a run in parts (not checkpointed: a resumed run starts afresh)
+    std::shared_ptr<ThreadGovernor> governor;
 };
 
 class LoopObserver {
@@ -74,7 +85,7 @@ class LoopObserver {
     virtual void checkpoint(const Scene &, const Kernel &, const LoopState &) {}
 };
 
-enum class LoopEnd { completed, instability, interrupted };
+enum class LoopEnd { completed, instability, interrupted, paused };
 struct LoopOutcome {
     LoopEnd end = LoopEnd::completed;
     std::string why; // instability: the cause, with step, time and dt
