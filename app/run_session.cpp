@@ -700,6 +700,13 @@ int RunSession::finish() {
     return after_run(r.p, folder_, code_, r.options.scripts);
 }
 
+void RunSession::release() {
+    Parts &r = *parts_;
+    r.out.reset();
+    r.results.reset();
+    r.lock.reset();
+}
+
 const Scene &RunSession::scene() const { return parts_->p.built.scene; }
 Scene &RunSession::scene() { return parts_->p.built.scene; }
 const LoadFrame &RunSession::frame() const { return parts_->p.built.frame; }

@@ -64,6 +64,8 @@ class RunSession {
     // A paused run given up (a script that stops early): a checkpoint, the
     // status "interrupted", so `aedem resume` continues it. Then finish().
     void interrupt();
+    // Lets go of OUT (files closed, lock released); the scene stays readable.
+    void release();
 
     bool ended() const { return ended_; }
     const Scene &scene() const;

@@ -82,11 +82,14 @@ struct PyCase {
 };
 
 // One run; the session is made lazily so that a Simulation can be described before it is claimed.
+// Closing releases the folder but keeps the scene's memory until the object
+// goes: a view a script still holds reads stale values, never freed memory.
 struct PySimulation {
     std::unique_ptr<RunSession> session;
+    bool closed = false;
     int exit_code = -1;
     RunSession &s() {
-        if (!session) throw std::runtime_error("the simulation was closed");
+        if (closed) throw std::runtime_error("the simulation was closed");
         return *session;
     }
 };
@@ -249,8 +252,12 @@ PYBIND11_MODULE(_core, m) {
             py::gil_scoped_release unlocked;
             sim.s().interrupt();
         })
-        .def("close", [](PySimulation &sim) { sim.session.reset(); })
-        .def_property_readonly("closed", [](const PySimulation &sim) { return !sim.session; })
+        .def("close", [](PySimulation &sim) {
+            if (sim.closed) return;
+            sim.session->release();
+            sim.closed = true;
+        })
+        .def_property_readonly("closed", [](const PySimulation &sim) { return sim.closed; })
         .def_property_readonly("ended", [](PySimulation &sim) { return sim.s().ended(); })
         .def_property_readonly("exit_code", [](const PySimulation &sim) { return sim.exit_code; })
         .def_property_readonly("folder", [](PySimulation &sim) { return sim.s().folder(); })

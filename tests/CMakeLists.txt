@@ -57,3 +57,14 @@ add_subdirectory(layers)
 
 # the README's tables are what the committed results give
 add_test(NAME docs_tables COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/docs_tables.py --check)
+
+# the Python module (pytest): the same runs as the binary, views, Ctrl-C, statistics, install, examples
+if(TARGET aedem_python)
+  foreach(name module install)
+    add_test(NAME python_${name}
+             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;AEDEM_BINARY=$<TARGET_FILE:aedem>;AEDEM_BUILD=${CMAKE_BINARY_DIR}")
+  endforeach()
+endif()

@@ -32,7 +32,7 @@ def main():
     status = sim.run(every=200, callback=lambda s: len(s.breaks) < wanted)
     breaks = sim.breaks.copy()  # a view of the engine's log: copied before anything steps again
     damage = sim.bond_damage()
-    print(f"{status} at step {sim.step}, strain {sim.strain:.5f}: {len(breaks)} of {bonds} bonds broken "
+    print(f"{status} at step {sim.step_count}, strain {sim.strain:.5f}: {len(breaks)} of {bonds} bonds broken "
           f"({100 * len(breaks) / bonds:.1f} %)")
     if len(breaks):
         print(f"  first break at t = {breaks['time'][0] * 1e3:.4f} ms; tensile {np.mean(breaks['mode'] == 0) * 100:.0f} %; "

@@ -97,7 +97,7 @@ class Case:
         derived = dict(self._case.validate())
         error = derived.pop("dt_error")
         if error:
-            raise CaseError(error)
+            raise _core.CaseError(error)
         return {name: Derived(*value) for name, value in derived.items()}
 
     @property

@@ -103,20 +103,22 @@ class Simulation:
             raise ValueError("a callback needs every=N (steps between calls)")
         strain = math.inf if until_strain is None else float(until_strain)
         time = math.inf if until_time is None else float(until_time)
-        last = None if steps is None else self.step + int(steps)
+        last = None if steps is None else self.step_count + int(steps)
         try:
             while True:
-                chunk = -1 if last is None else last - self.step
+                chunk = -1 if last is None else last - self.step_count
                 if every:
                     chunk = int(every) if chunk < 0 else min(chunk, int(every))
                 if chunk == 0:
                     return "paused"
+                before = self.step_count
                 end, signalled = self._sim.advance(chunk, strain, time)
                 if end != "paused":
                     return self._ended(end, signalled)
-                if every and callback is not None and self.step % int(every) == 0 and callback(self) is False:
+                whole = self.step_count - before == int(every or 0)  # the callback's `every` steps are done
+                if whole and callback is not None and callback(self) is False:
                     return "paused"
-                if self.strain >= strain or self.time >= time or (last is not None and self.step >= last):
+                if self.strain >= strain or self.time >= time or (last is not None and self.step_count >= last):
                     return "paused"
         except KeyboardInterrupt:
             # Ctrl-C in Python code (a callback): the checkpoint the engine writes at a stop
@@ -132,7 +134,7 @@ class Simulation:
     def _ended(self, end, signalled):
         code, signalled_after = self._sim.finish()
         if end == "interrupted" and signalled:
-            raise KeyboardInterrupt(f"aedem: interrupted at step {self.step}; checkpoint written in {self.folder}")
+            raise KeyboardInterrupt(f"aedem: interrupted at step {self.step_count}; checkpoint written in {self.folder}")
         if end == "instability":
             raise InstabilityError(f"{self.folder}: {self.status}")
         if end == "interrupted":
@@ -180,7 +182,7 @@ class Simulation:
         return s.decode() if isinstance(s, bytes) else str(s)
 
     folder = property(lambda self: self._sim.folder, doc="the output folder")
-    step = property(lambda self: self._sim.step, doc="steps done")
+    step_count = property(lambda self: self._sim.step, doc="steps done (the engine's step index)")
     time = property(lambda self: self._sim.time, doc="simulated time (s)")
     dt = property(lambda self: self._sim.dt, doc="time step (s)")
     strain = property(lambda self: self._sim.strain, doc="platen strain (compression positive)")
@@ -250,4 +252,4 @@ class Simulation:
         return open_results(self.folder)
 
     def __repr__(self):
-        return f"aedem.Simulation({self.folder!r}, step {self.step} of {self.steps_to_end}, strain {self.strain:.5f})"
+        return f"aedem.Simulation({self.folder!r}, step {self.step_count} of {self.steps_to_end}, strain {self.strain:.5f})"
