@@ -36,6 +36,21 @@ template <class T> py::array_t<T> view(const T *data, std::size_t n, py::handle 
     return a;
 }
 
+// The store's real array `name` (ParticleStore, BondStore: their named_reals lists).
+template <class Store> py::array named_real(const Store &store, const std::string &name, py::handle owner, const char *what) {
+    py::array found;
+    store.for_each_named_real([&](const char *n, const auto &a) {
+        if (name == n) found = view(a.data(), a.size(), owner);
+    });
+    if (!found) throw py::key_error(std::string("no ") + what + " array '" + name + "'");
+    return found;
+}
+
+template <class Store> std::vector<std::string> names_of(const Store &store, std::vector<std::string> names) {
+    store.for_each_named_real([&](const char *n, const auto &) { names.emplace_back(n); });
+    return names;
+}
+
 py::dtype break_dtype() {
     using R = BreakRecord;
     py::list names, formats, offsets;
@@ -291,36 +306,18 @@ PYBIND11_MODULE(_core, m) {
             const ParticleStore &p = sim.s().scene().particles;
             if (name == "id") return view(p.id.data(), p.size(), self);
             if (name == "motion") return view(p.motion.data(), p.size(), self);
-            py::array found;
-            p.for_each_named_real([&](const char *n, const auto &a) {
-                if (name == n) found = view(a.data(), a.size(), self);
-            });
-            if (!found) throw py::key_error("no particle array '" + name + "'");
-            return found;
+            return named_real(p, name, self, "particle");
         })
-        .def("particle_names", [](PySimulation &sim) {
-            std::vector<std::string> names{"id", "motion"};
-            sim.s().scene().particles.for_each_named_real([&](const char *n, const auto &) { names.emplace_back(n); });
-            return names;
-        })
+        .def("particle_names", [](PySimulation &sim) { return names_of(sim.s().scene().particles, {"id", "motion"}); })
         .def("bond_array", [](py::object self, const std::string &name) -> py::array {
             PySimulation &sim = self.cast<PySimulation &>();
             const BondStore &b = sim.s().scene().bonds;
             if (name == "id") return view(b.id.data(), b.size(), self);
             if (name == "i") return view(b.i.data(), b.size(), self);
             if (name == "j") return view(b.j.data(), b.size(), self);
-            py::array found;
-            b.for_each_named_real([&](const char *n, const auto &a) {
-                if (name == n) found = view(a.data(), a.size(), self);
-            });
-            if (!found) throw py::key_error("no bond array '" + name + "'");
-            return found;
+            return named_real(b, name, self, "bond");
         })
-        .def("bond_names", [](PySimulation &sim) {
-            std::vector<std::string> names{"id", "i", "j"};
-            sim.s().scene().bonds.for_each_named_real([&](const char *n, const auto &) { names.emplace_back(n); });
-            return names;
-        })
+        .def("bond_names", [](PySimulation &sim) { return names_of(sim.s().scene().bonds, {"id", "i", "j"}); })
         // the damage law's D of each bond's history kappa (a new array)
         .def("bond_damage", [](PySimulation &sim) {
             const Scene &s = sim.s().scene();
