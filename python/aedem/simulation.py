@@ -78,6 +78,8 @@ class Simulation:
             case = Case.load(case)
         if threads is None:
             threads = len(os.sched_getaffinity(0))
+        if isinstance(threads, bool) or int(threads) != threads or not 1 <= threads <= 4096:
+            raise ValueError(f"threads = {threads!r}: a whole number from 1 to 4096")
         argv = f"python: aedem.Simulation({case.path!r}, out={out!r}, threads={threads})"
         self._sim = _core._Simulation(case._case, os.fspath(out) if out else "", int(threads), bool(fixed_threads),
                                       bool(overwrite), bool(force), python or sys.executable, TOOLS, argv)
@@ -103,6 +105,11 @@ class Simulation:
             raise ValueError("a callback needs every=N (steps between calls)")
         strain = math.inf if until_strain is None else float(until_strain)
         time = math.inf if until_time is None else float(until_time)
+        if math.isnan(strain) or math.isnan(time):
+            raise ValueError("until_strain and until_time must be numbers, not NaN")
+        for name, n in (("steps", steps), ("every", every)):
+            if n is not None and (isinstance(n, bool) or int(n) != n or n < (0 if name == "steps" else 1)):
+                raise ValueError(f"{name} = {n!r}: a whole number of steps ({'0 or more' if name == 'steps' else '1 or more'})")
         last = None if steps is None else self.step_count + int(steps)
         try:
             while True:

@@ -213,6 +213,21 @@ def test_ctrl_c_leaves_a_resumable_run(binary, tmp_path):
         signal.raise_signal(signal.SIGINT)
 
 
+def test_bad_arguments_are_refused_before_anything_runs(tmp_path):
+    with pytest.raises(ValueError, match="threads"):
+        aedem.Simulation(small_case(), out=tmp_path / "t0", threads=0)
+    assert not (tmp_path / "t0").exists()
+    with pytest.raises(aedem.CaseError, match="parent folder"):
+        aedem.Simulation(small_case(), out=tmp_path / "no" / "such", threads=1)
+    sim = aedem.Simulation(small_case(), out=tmp_path / "run", threads=1)
+    for kwargs in ({"every": 0, "callback": print}, {"steps": -3}, {"until_strain": float("nan")}, {"every": 2.5},
+                   {"callback": print}):
+        with pytest.raises(ValueError):
+            sim.run(**kwargs)
+    assert sim.step_count == 0
+    sim.close()
+
+
 def test_a_second_writer_is_refused(tmp_path):
     sim = aedem.Simulation(small_case(), out=tmp_path / "run", threads=1)
     with pytest.raises(aedem.CaseError, match=r"in use by PID \d+ \(python: aedem\.Simulation"):
