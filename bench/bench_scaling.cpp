@@ -58,7 +58,8 @@ void report(benchmark::State &state, const Scene &s) {
         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-// n = 15, 32, 64, 100: 3375, 32 768, 262 144, 1 000 000 spheres.
+// n = 3, 15, 32, 48, 64, 100: 27 (the tiny scene), 3375 (the paper's size), 32 768, 110 592, 262 144 and
+// 1 000 000 spheres.
 void lattice_step_fast(benchmark::State &state) {
     const int n = static_cast<int>(state.range(0));
     omp_set_num_threads(static_cast<int>(state.range(1)));
@@ -74,7 +75,7 @@ void lattice_step_fast(benchmark::State &state) {
     state.counters["bytes_per_particle"] = bytes / static_cast<double>(s.particles.size());
 }
 BENCHMARK(lattice_step_fast)
-    ->ArgsProduct({{15, 32, 64, 100}, {1, 2}})
+    ->ArgsProduct({{3, 15, 32, 48, 64, 100}, {1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(1.0)
     ->UseRealTime();

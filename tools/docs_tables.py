@@ -168,7 +168,7 @@ def scaling_table(scaling):
         return b["real_time"] * scale, b
     out = ["| spheres | bonds | fast, 1 thread (ms/step) | fast, 2 threads | 2 vs 1 | reference, 1 thread | fast (2 threads) vs reference | ns per bond-step (2 threads) |",
            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for n in (15, 32, 64, 100):
+    for n in (3, 15, 32, 48, 64, 100):
         one, b = ms(f"lattice_step_fast/{n}/1/min_time:1.000/real_time")
         two, _ = ms(f"lattice_step_fast/{n}/2/min_time:1.000/real_time")
         ref, _ = ms(f"lattice_step_reference/{n}/min_time:1.000/real_time")

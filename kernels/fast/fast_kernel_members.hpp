@@ -420,9 +420,11 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
             if (t == 0) stamp[k] = omp_get_wtime();
         }
     };
-#pragma omp parallel num_threads(threads) reduction(max : worst)
-    {
-        const int t = omp_get_thread_num();
+    // The step's body for thread t of `threads`: in a parallel region when
+    // there are several, called directly on one (a tiny scene, or a busy
+    // machine's governor), where a region's fork, join and barriers are all
+    // cost and no gain. Its barriers bind to the region it runs in, if any.
+    const auto body = [&](const int t) AEDEM_INLINE_LAMBDA {
         mark(t, 0);
         // consecutive chunks per thread: a thread then gathers mostly what it wrote itself
         const int first = chunks * t / threads, last = chunks * (t + 1) / threads;
@@ -489,7 +491,16 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
             }
         }
         mark(t, 6);
-        worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
+        return local_worst;
+    };
+    if (threads == 1) {
+        worst = body(0);
+    } else {
+#pragma omp parallel num_threads(threads) reduction(max : worst)
+        {
+            const double local_worst = body(omp_get_thread_num());
+            worst = !(local_worst <= worst) ? local_worst : worst; // NaN survives the max reduction
+        }
     }
     if constexpr (Profile) {
         times->zero = stamp[1] - stamp[0];
