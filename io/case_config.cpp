@@ -214,7 +214,8 @@ CaseConfig CaseConfig::parse(const std::string &text, const std::string &path, c
         if (!plain) cfg.fail("case.name", fmt::format("'{}' is not a plain name (letters, digits, '_', '-', '.'): it "
                                                       "names the output folder out/<name>", cfg.name_));
     }
-    if (cfg.name_.empty()) cfg.name_ = std::filesystem::path(path).stem().string();
+    // the file's stem; a case given as text under a label ("<dict>", a script's) is "case"
+    if (cfg.name_.empty()) cfg.name_ = !path.empty() && path[0] == '<' ? "case" : std::filesystem::path(path).stem().string();
     return cfg;
 }
 

@@ -20,6 +20,7 @@
 #include <pybind11/stl.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
@@ -217,6 +218,7 @@ PYBIND11_MODULE(_core, m) {
                  py::gil_scoped_release unlocked;
                  ScopedStopHandlers handlers;
                  sim->session = RunSession::start(o);
+                 std::fflush(stdout);
                  if (!sim->session) {
                      clear_stop_request();
                      throw CaseError("stopped before the run began; nothing written");
@@ -247,6 +249,7 @@ PYBIND11_MODULE(_core, m) {
                 py::gil_scoped_release unlocked;
                 ScopedStopHandlers handlers;
                 end = sim.s().advance(limits);
+                std::fflush(stdout);
                 signalled = stop_requested();
                 clear_stop_request();
             }
@@ -258,6 +261,7 @@ PYBIND11_MODULE(_core, m) {
                 py::gil_scoped_release unlocked;
                 ScopedStopHandlers handlers;
                 sim.exit_code = sim.s().finish();
+                std::fflush(stdout);
                 signalled = stop_requested();
                 clear_stop_request();
             }

@@ -171,7 +171,9 @@ def test_views_have_the_shapes_and_units_of_the_stores(tmp_path):
 def test_a_case_from_a_dictionary_runs_and_resumes(binary, tmp_path):
     table = {"case": {"seed": 11}, "specimen": {"box": [0.04, 0.04, 0.04], "count": 200},
              "loading": {"final_strain": 0.004}, "output": {"interval_steps": 200, "figures": False}}
-    sim = aedem.Simulation(aedem.Case(table), out=tmp_path / "dict", threads=1)
+    case = aedem.Case(table)
+    assert case.name == "case" and case.path == "<dict>", "a dictionary's case is named 'case' (out/case by default)"
+    sim = aedem.Simulation(case, out=tmp_path / "dict", threads=1)
     sim.run(until_strain=0.002)
     sim.close()  # not ended: checkpointed, resumable
     assert (tmp_path / "dict" / "checkpoint.h5").exists()
