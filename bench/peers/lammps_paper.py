@@ -10,7 +10,10 @@ aedem is timed twice: its kernel on the loaded specimen (bench_kernels, the kern
 the paper run from the specimen at rest (the whole run loop with the AE recorders on). Above 1 in the ratios, aedem is
 faster.
 
-Usage: bench/peers/lammps_paper.py [build dir]. Writes bench/results/peers_lammps.json.
+The same is then done, in the same run, on a specimen of the same grains with about 10^5 spheres (the paper's box
+scaled up; `--large N` sets the count, 0 leaves it out): LAMMPS and aedem's whole run loop at rest, fewer steps.
+
+Usage: bench/peers/lammps_paper.py [build dir] [--large N]. Writes bench/results/peers_lammps.json.
 """
 import json
 import os
@@ -31,10 +34,28 @@ KN = 3.3e8  # N/m, the order of the paper's contact stiffness; the cost does not
 BOND_K = 0.5 * KN  # LAMMPS' harmonic energy K (r - r0)^2: a spring of 2 K = KN
 
 
-def specimen(build, tmp):
-    out = os.path.join(tmp, "spec")
+PAPER_COUNT, PAPER_BOX = 3262, 0.1
+LARGE_STEPS = 500
+
+
+def size_sets(count):
+    """The paper's grains, `count` of them: the box scaled to keep the packing's density (none: the paper's)."""
+    if not count:
+        return []
+    edge = PAPER_BOX * (count / PAPER_COUNT) ** (1.0 / 3.0)
+    return ["--set", f"specimen.count={count}", "--set", f"specimen.box=[{edge:.6g}, {edge:.6g}, {edge:.6g}]"]
+
+
+def height_ratio(count):
+    """The paper's height over the specimen's: the strain a step's platen travel makes, relative to the paper's."""
+    return (PAPER_COUNT / count) ** (1.0 / 3.0) if count else 1.0
+
+
+def specimen(build, tmp, count=0):
+    out = os.path.join(tmp, f"spec{count}")
     subprocess.run([os.path.join(build, "aedem"), "run", "cases/ji2013_uniaxial.toml", "--out", out,
-                    "--set", "loading.final_strain=0.00001", "--set", "output.figures=false", "--threads", "1"],
+                    "--set", "loading.final_strain=0.00001", "--set", "output.figures=false",
+                    "--set", "output.ae_analysis=false", "--threads", "1", *size_sets(count)],
                    cwd=ROOT, check=True, capture_output=True)
     with h5py.File(os.path.join(out, "results.h5"), "r") as f:
         x = f["particles/specimen/initial_position"][()]
@@ -65,7 +86,7 @@ def write_data(path, x, r, ids, bonds, rest):
             f.write(f"{k + 1} {k + 1} {index[int(a)]} {index[int(b)]}\n")
 
 
-def run_lammps(tmp, rest):
+def run_lammps(tmp, rest, steps=STEPS, data="paper.data"):
     kn = KN
     script = f"""units si
 atom_style hybrid sphere bond
@@ -73,7 +94,7 @@ boundary f f f
 newton off
 comm_modify vel yes
 bond_style harmonic
-read_data {tmp}/paper.data
+read_data {tmp}/{data}
 pair_style gran/hooke {kn:.6g} NULL 0.0 NULL 0.5 0
 pair_coeff * *
 special_bonds lj 1 1 1
@@ -82,8 +103,8 @@ neighbor {0.1 * 7e-3:.6g} bin
 neigh_modify delay 0 every 1 check yes
 fix 1 all nve/sphere
 timestep {DT}
-thermo {STEPS}
-run {STEPS}
+thermo {steps}
+run {steps}
 """
     with open(os.path.join(tmp, "in.paper"), "w") as f:
         f.write(script)
@@ -97,12 +118,14 @@ run {STEPS}
             "version": p.stdout.splitlines()[0].strip()}
 
 
-def run_aedem_start(build, tmp):
-    """The first 5000 steps of the paper run, from the same specimen at rest (the state LAMMPS runs), 1 thread."""
-    out = os.path.join(tmp, "start")
+def run_aedem_start(build, tmp, count=0, steps=STEPS):
+    """The first `steps` steps of the paper run, from the same specimen at rest (the state LAMMPS runs), 1 thread."""
+    out = os.path.join(tmp, f"start{count}")
     p = subprocess.run([os.path.join(build, "aedem"), "run", "cases/ji2013_uniaxial.toml", "--out", out,
-                        "--set", f"loading.final_strain={0.025 * STEPS / 1111104:.9g}", "--set", "output.figures=false",
-                        "--threads", "1", "--fixed-threads"], cwd=ROOT, check=True, capture_output=True, text=True)
+                        "--set", f"loading.final_strain={0.025 * steps / 1111104 * height_ratio(count):.9g}",
+                        "--set", "output.figures=false",
+                        "--set", "output.ae_analysis=false", "--threads", "1", "--fixed-threads", *size_sets(count)],
+                       cwd=ROOT, check=True, capture_output=True, text=True)
     m = re.search(r"^wall time +[0-9.]+ s \(([0-9.]+) us per step over (\d+) steps", p.stdout, re.M)
     return {"us_per_step": float(m.group(1)), "steps": int(m.group(2))}
 
@@ -118,7 +141,13 @@ def run_aedem(build):
 
 
 def main():
-    build = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build"))
+    args = sys.argv[1:]
+    large = 100000
+    if "--large" in args:
+        k = args.index("--large")
+        large = int(args[k + 1])
+        del args[k:k + 2]
+    build = os.path.abspath(args[0] if args else os.path.join(ROOT, "build"))
     if shutil.which("lmp") is None:
         print("lmp not found: apt-get install lammps", file=sys.stderr)
         return 2
@@ -129,6 +158,16 @@ def main():
         lammps = run_lammps(tmp, rest)
         aedem = run_aedem(build)
         aedem_start = run_aedem_start(build, tmp)
+        big = None
+        if large:
+            xl, rl, idsl, bondsl, restl = specimen(build, tmp, large)
+            write_data(os.path.join(tmp, "large.data"), xl, rl, idsl, bondsl, restl)
+            lammps_large = run_lammps(tmp, restl, LARGE_STEPS, "large.data")
+            aedem_large = run_aedem_start(build, tmp, large, LARGE_STEPS)
+            big = {"spheres": int(len(xl)), "bonds": int(len(bondsl)),
+                   "lammps_harmonic_gran_hooke_1_rank_at_rest": lammps_large,
+                   "aedem_full_model_1_thread_at_rest_whole_run_loop": aedem_large,
+                   "lammps_over_aedem_at_rest": lammps_large["us_per_step"] / aedem_large["us_per_step"]}
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     result = {"spheres": int(len(x)), "bonds": int(len(bonds)),
@@ -138,6 +177,11 @@ def main():
               "lammps_over_aedem_at_rest": lammps["us_per_step"] / aedem_start["us_per_step"],
               "lammps_over_aedem_loaded_double": lammps["us_per_step"] / aedem["double_us_per_step"],
               "lammps_over_aedem_loaded_mixed": lammps["us_per_step"] / aedem["mixed_us_per_step"]}
+    if big:
+        result["large"] = big
+    result["date"] = subprocess.run(["date", "-u", "+%Y-%m-%dT%H:%M:%SZ"], capture_output=True, text=True).stdout.strip()
+    result["version"] = subprocess.run([os.path.join(build, "aedem"), "--version"], capture_output=True,
+                                       text=True).stdout.strip()
     with open(os.path.join(ROOT, "bench/results/peers_lammps.json"), "w") as f:
         json.dump(result, f, indent=1)
     print(json.dumps(result, indent=1))
