@@ -207,6 +207,11 @@ def wait_table():
     return "\n".join(head + rows)
 
 
+def grouped(n):
+    """12345 -> '12 345', as the tables write counts."""
+    return f"{n:,}".replace(",", " ")
+
+
 def peers_table(peers):
     """docs/performance.md: LAMMPS' simpler model and aedem on the paper specimen (bench/peers/lammps_paper.py)."""
     l = peers["lammps_harmonic_gran_hooke_1_rank_at_rest"]
@@ -218,7 +223,17 @@ def peers_table(peers):
            f"{peers['lammps_over_aedem_at_rest']:.2f} |",
            f"| aedem kernel alone, loaded specimen, double | {k['double_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_double']:.2f} |",
            f"| aedem kernel alone, loaded specimen, mixed | {k['mixed_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_mixed']:.2f} |"]
-    return "\n".join(out) + f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds."
+    tail = f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds."
+    if "large" in peers:
+        g = peers["large"]
+        lg, ag = g["lammps_harmonic_gran_hooke_1_rank_at_rest"], g["aedem_full_model_1_thread_at_rest_whole_run_loop"]
+        out += [f"| {grouped(g['spheres'])} spheres, {grouped(g['bonds'])} bonds: LAMMPS, harmonic + gran/hooke, 1 rank, "
+                f"at rest | {lg['us_per_step']:.0f} | |",
+                f"| {grouped(g['spheres'])} spheres: aedem, full model, 1 thread, the same run loop, {ag['steps']} steps | "
+                f"{ag['us_per_step']:.0f} | {g['lammps_over_aedem_at_rest']:.2f} |"]
+        tail = (f"\n\nThe paper specimen: {peers['spheres']} spheres, {peers['bonds']} bonds; the large one: the paper's "
+                f"grains in its box scaled up. Measured {peers['date'][:10]} with {peers['version']}.")
+    return "\n".join(out) + tail
 
 
 def peers_yade_table(peers):
@@ -235,8 +250,19 @@ def peers_yade_table(peers):
            f"{peers['yade_over_aedem_loaded_double']:.1f} |",
            f"| aedem kernel alone, loaded specimen, mixed | {k['mixed_us_per_step']:.0f} | | "
            f"{peers['yade_over_aedem_loaded_mixed']:.1f} |"]
-    return "\n".join(out) + (f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds (Yade holds the same "
-                             f"{y['cohesive_bonds']} as cohesive interactions).")
+    tail = (f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds (Yade holds the same "
+            f"{y['cohesive_bonds']} as cohesive interactions).")
+    if "large" in peers:
+        g = peers["large"]
+        yg, ag, ng = g["yade_jcfpm_1_thread_at_rest"], g["aedem_full_model_1_thread_at_rest_whole_run_loop"], g["ns_per_bond_step"]
+        out += [f"| {grouped(g['spheres'])} spheres, {grouped(g['bonds'])} bonds: Yade, JCFpm, 1 thread, at rest | "
+                f"{yg['us_per_step']:.0f} | {ng['yade']:.0f} | |",
+                f"| {grouped(g['spheres'])} spheres: aedem, full model, 1 thread, the same run loop, {ag['steps']} steps | "
+                f"{ag['us_per_step']:.0f} | {ng['aedem_at_rest']:.0f} | {g['yade_over_aedem_at_rest']:.1f} |"]
+        tail = (f"\n\nThe paper specimen: {peers['spheres']} spheres, {peers['bonds']} bonds (Yade holds the same "
+                f"{y['cohesive_bonds']} as cohesive interactions); the large one: the paper's grains in its box scaled "
+                f"up ({grouped(yg['cohesive_bonds'])} cohesive in Yade). Measured {peers['date'][:10]} with {peers['version']}.")
+    return "\n".join(out) + tail
 
 
 def recorder_table(costs):
