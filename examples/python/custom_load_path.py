@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""A custom load path: load, hold the platen (stress relaxation with AE), then load again.
+"""A custom load path: load, hold the platen still, then load again.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/custom_load_path.py [--out out/hold] [--case CASE]
 
-The top platen is stopped at `--hold-strain` for `--hold-steps` steps and then driven on at its speed
+The top platen is stopped at `--hold-strain` for `--hold-steps` steps (the breaks during the hold are counted; the
+elastic bonds keep the stress while no bond breaks) and then driven on at its speed
 until the case's end; a hold uses steps of the case's own end time, so the case ends at a smaller strain
 than it would without the hold. The figure OUT/load_path.png shows the stress and the breaks against time.
 """

@@ -1,10 +1,11 @@
 #!/usr/bin/python3
-"""A parameter sweep from Python: the bonds' mean tensile strength against the peak stress and the breaks.
+"""A parameter sweep from Python: the bonds' mean tensile strength against the largest stress and the breaks.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/parameter_sweep.py [--out out/sweep] [--case CASE]
 
 Each value is one run of the case (default: the 200-sphere pack, seconds each) into OUT/<value>; the
-figure OUT/sweep.png plots the peak stress and the number of breaks against the strength.
+figure OUT/sweep.png plots the largest stress reached (up to strain 0.008: for strong bonds that may be before their
+peak) and the number of breaks against the strength.
 """
 import argparse
 import os
@@ -42,11 +43,11 @@ def main():
         stress = res["observables/stress_top/value"]
         peaks.append(float(np.max(stress)))
         breaks.append(len(res.breaks))
-        print(f"tensile strength {sigma / 1e6:6.1f} MPa: peak {peaks[-1] / 1e6:6.1f} MPa, {breaks[-1]} breaks")
+        print(f"tensile strength {sigma / 1e6:6.1f} MPa: largest stress {peaks[-1] / 1e6:6.1f} MPa, {breaks[-1]} breaks")
     fig, ax = plt.subplots(figsize=(5, 3.5))
     ax.plot(np.array(strengths) / 1e6, np.array(peaks) / 1e6, "ko-")
     ax.set_xlabel("mean bond tensile strength (MPa)")
-    ax.set_ylabel("peak stress (MPa)")
+    ax.set_ylabel("largest stress to strain 0.008 (MPa)")
     ax2 = ax.twinx()
     ax2.plot(np.array(strengths) / 1e6, breaks, "rs--")
     ax2.set_ylabel("bond breaks", color="r")

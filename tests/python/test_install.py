@@ -75,7 +75,7 @@ def test_example_runs(example, args, tmp_path):
     assert p.returncode == 0, p.stderr[-2000:]
     if example == "parameter_sweep.py":
         assert (tmp_path / "out" / "sweep.png").stat().st_size > 10000
-        assert p.stdout.count("MPa: peak") == 2
+        assert p.stdout.count("MPa: largest stress") == 2
     elif example == "stop_at_onset.py":
         assert "paused at step" in p.stdout and "status: interrupted at step" in p.stdout
         assert (tmp_path / "out" / "checkpoint.h5").exists()
