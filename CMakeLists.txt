@@ -134,7 +134,7 @@ aedem_layer(io EXPOSE io
   LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
 target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
 aedem_layer(app EXPOSE app
-  SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/run_session.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
+  SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
   LINKS aedem_io)
 # `aedem plot` and `aedem study` run the scripts of tools/: installed beside
 # the binary, else the source tree's; with the Python found here unless told

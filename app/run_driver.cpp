@@ -2,7 +2,7 @@
 
 #include "app/figures.hpp"
 #include "app/output_lock.hpp"
-#include "app/run_session.hpp"
+#include "app/case_run.hpp"
 #include "app/stop_signal.hpp"
 #include "io/ae_analysis.hpp"
 #include "io/case_config.hpp"
@@ -49,13 +49,13 @@ template <class F> int guarded(F &&f) {
 }
 
 // The run to its end, then what follows it (both run and resume).
-int run_whole(std::unique_ptr<RunSession> session) {
-    if (!session) {
+int run_whole(std::unique_ptr<CaseRun> run) {
+    if (!run) {
         say_to(stderr, "aedem: stopped before the run began; nothing written\n");
         return static_cast<int>(exit_interrupted);
     }
-    (void)session->advance();
-    return session->finish();
+    (void)run->advance();
+    return run->finish();
 }
 
 } // namespace
@@ -72,11 +72,11 @@ int validate_case(const RunOptions &o) {
 }
 
 int run_case(const RunOptions &o) {
-    return guarded([&] { return run_whole(RunSession::start(o)); });
+    return guarded([&] { return run_whole(CaseRun::start(o)); });
 }
 
 int resume_run(const std::string &folder, int threads_override, bool fixed_threads) {
-    return guarded([&] { return run_whole(RunSession::resume(folder, threads_override, fixed_threads)); });
+    return guarded([&] { return run_whole(CaseRun::resume(folder, threads_override, fixed_threads)); });
 }
 
 int analyze(const std::string &input, const std::string &out_dir, const AnalysisSettings &settings) {

@@ -1,11 +1,11 @@
 // aedem._core: the engine for Python. A case, a run stepped in parts through
-// the command line's own RunSession, zero-copy views of the scene, and the AE
+// the command line's own CaseRun, zero-copy views of the scene, and the AE
 // statistics on a script's arrays. The pure-Python package around it
 // (python/aedem/__init__.py) adds the run loop with callbacks and results
 // reading; everything here is what needs the C++ side.
 #include "app/figures.hpp"
 #include "app/run_driver.hpp"
-#include "app/run_session.hpp"
+#include "app/case_run.hpp"
 #include "app/stop_signal.hpp"
 #include "ae/gutenberg_richter.hpp"
 #include "core/break_log.hpp"
@@ -97,16 +97,16 @@ struct PyCase {
     }
 };
 
-// One run; the session is made lazily so that a Simulation can be described before it is claimed.
+// One run; the run is made lazily so that a Simulation can be described before it is claimed.
 // Closing releases the folder but keeps the scene's memory until the object
 // goes: a view a script still holds reads stale values, never freed memory.
 struct PySimulation {
-    std::unique_ptr<RunSession> session;
+    std::unique_ptr<CaseRun> run;
     bool closed = false;
     int exit_code = -1;
-    RunSession &s() {
+    CaseRun &s() {
         if (closed) throw std::runtime_error("the simulation was closed");
-        return *session;
+        return *run;
     }
 };
 
@@ -217,9 +217,9 @@ PYBIND11_MODULE(_core, m) {
                  auto sim = std::make_unique<PySimulation>();
                  py::gil_scoped_release unlocked;
                  ScopedStopHandlers handlers;
-                 sim->session = RunSession::start(o);
+                 sim->run = CaseRun::start(o);
                  std::fflush(stdout);
-                 if (!sim->session) {
+                 if (!sim->run) {
                      clear_stop_request();
                      throw CaseError("stopped before the run began; nothing written");
                  }
@@ -232,7 +232,7 @@ PYBIND11_MODULE(_core, m) {
             auto sim = std::make_unique<PySimulation>();
             py::gil_scoped_release unlocked;
             ScopedStopHandlers handlers;
-            sim->session = RunSession::resume(folder, threads, fixed_threads, false, ScriptHost{python, tools});
+            sim->run = CaseRun::resume(folder, threads, fixed_threads, false, ScriptHost{python, tools});
             return sim;
         })
         // Steps; returns (how it ended, whether a stop signal ended it). The
@@ -273,7 +273,7 @@ PYBIND11_MODULE(_core, m) {
         })
         .def("close", [](PySimulation &sim) {
             if (sim.closed) return;
-            sim.session->release();
+            sim.run->release();
             sim.closed = true;
         })
         .def_property_readonly("closed", [](const PySimulation &sim) { return sim.closed; })

@@ -153,7 +153,7 @@ class Simulation:
         return "completed"
 
     def close(self):
-        """Ends the session: a run that has not ended is checkpointed and marked interrupted (resumable); the
+        """Ends the simulation: a run that has not ended is checkpointed and marked interrupted (resumable); the
         folder's lock is released."""
         if self._sim.closed:
             return

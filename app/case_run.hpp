@@ -41,18 +41,18 @@ struct AdvanceLimits {
     double time = std::numeric_limits<double>::infinity();          // the simulated time reached (s)
 };
 
-class RunSession {
+class CaseRun {
   public:
     // A fresh run: the case prepared and its step size checked, OUT claimed
     // (created, locked, results.h5 begun). Throws CaseError on bad input;
     // nullptr when a stop signal came first (nothing written).
-    static std::unique_ptr<RunSession> start(const RunOptions &options);
+    static std::unique_ptr<CaseRun> start(const RunOptions &options);
     // The run whose checkpoint is OUT/checkpoint.h5 (threads 0: as it was started).
-    static std::unique_ptr<RunSession> resume(const std::string &folder, int threads, bool fixed_threads,
+    static std::unique_ptr<CaseRun> resume(const std::string &folder, int threads, bool fixed_threads,
                                               bool own_signals = true, const ScriptHost &scripts = {});
-    ~RunSession();
-    RunSession(const RunSession &) = delete;
-    RunSession &operator=(const RunSession &) = delete;
+    ~CaseRun();
+    CaseRun(const CaseRun &) = delete;
+    CaseRun &operator=(const CaseRun &) = delete;
 
     // Steps until a limit, the end of the test, a stop request (a checkpoint
     // is written) or an instability. Returns paused while the test can go on.
@@ -80,7 +80,7 @@ class RunSession {
     struct Parts; // what a run holds (defined where it is built)
 
   private:
-    RunSession() = default;
+    CaseRun() = default;
     void open_outputs(double wall_before);
     std::unique_ptr<Parts> parts_;
     std::string folder_;

@@ -1,4 +1,4 @@
-#include "app/run_session.hpp"
+#include "app/case_run.hpp"
 
 #include "app/disk_space.hpp"
 #include "app/figures.hpp"
@@ -426,7 +426,7 @@ CaseReport check_case(const RunOptions &o, bool print) {
     return r;
 }
 
-struct RunSession::Parts {
+struct CaseRun::Parts {
     RunOptions options;
     Prepared p;
     std::optional<OutputLock> lock;
@@ -453,10 +453,10 @@ static void write_case_text(RunOptions &o, const std::string &folder) {
     o.case_text.clear();
 }
 
-std::unique_ptr<RunSession> RunSession::start(const RunOptions &options) {
-    std::unique_ptr<RunSession> session(new RunSession);
-    session->parts_ = std::make_unique<Parts>();
-    Parts &r = *session->parts_;
+std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
+    std::unique_ptr<CaseRun> run(new CaseRun);
+    run->parts_ = std::make_unique<Parts>();
+    Parts &r = *run->parts_;
     RunOptions &o = r.options;
     o = options;
     std::string folder;
@@ -485,7 +485,7 @@ std::unique_ptr<RunSession> RunSession::start(const RunOptions &options) {
         // held until the analysis and figures are done: the existence check below cannot race
         r.lock.emplace(folder, o.argv);
     }
-    session->folder_ = folder;
+    run->folder_ = folder;
     if (o.own_signals) install_stop_handlers();
     check_writable(folder);
     const std::string path = folder + "/results.h5";
@@ -509,16 +509,16 @@ std::unique_ptr<RunSession> RunSession::start(const RunOptions &options) {
     r.disk.emplace(folder, checkpoint_estimate(s));
     r.disk->require("a run of this case");
     r.results.emplace(path, meta, s, output_content(p.spec, s, p.built.frame));
-    session->open_outputs(0.0);
-    return session;
+    run->open_outputs(0.0);
+    return run;
 }
 
-std::unique_ptr<RunSession> RunSession::resume(const std::string &folder, int threads_override, bool fixed_threads,
+std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_override, bool fixed_threads,
                                                bool own_signals, const ScriptHost &scripts) {
-    std::unique_ptr<RunSession> session(new RunSession);
-    session->parts_ = std::make_unique<Parts>();
-    session->folder_ = folder;
-    Parts &r = *session->parts_;
+    std::unique_ptr<CaseRun> run(new CaseRun);
+    run->parts_ = std::make_unique<Parts>();
+    run->folder_ = folder;
+    Parts &r = *run->parts_;
     const std::string cpath = checkpoint_path(folder);
     const std::string path = folder + "/results.h5";
     if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("{}: no such folder", folder));
@@ -588,11 +588,11 @@ std::unique_ptr<RunSession> RunSession::resume(const std::string &folder, int th
     r.state = c.state;
     r.identity = c.identity;
     r.results.emplace(path, s, output_content(p.spec, s, p.built.frame), c.state.columns);
-    session->open_outputs(c.identity.wall_seconds);
-    return session;
+    run->open_outputs(c.identity.wall_seconds);
+    return run;
 }
 
-void RunSession::open_outputs(double wall_before) {
+void CaseRun::open_outputs(double wall_before) {
     Parts &r = *parts_;
     const CaseSpec::Output &o_spec = r.p.spec.output;
     const RunOutputs::Schedule schedule{o_spec.xdmf, o_spec.checkpoint_interval_steps, 60.0 * o_spec.checkpoint_minutes};
@@ -604,10 +604,10 @@ void RunSession::open_outputs(double wall_before) {
     wall_before_ = wall_before;
 }
 
-RunSession::~RunSession() = default;
+CaseRun::~CaseRun() = default;
 
-LoopEnd RunSession::advance(const AdvanceLimits &limits) {
-    if (ended_) throw std::logic_error("RunSession::advance after the run ended");
+LoopEnd CaseRun::advance(const AdvanceLimits &limits) {
+    if (ended_) throw std::logic_error("CaseRun::advance after the run ended");
     Parts &r = *parts_;
     Scene &s = r.p.built.scene;
     const LoadFrame &frame = r.p.built.frame;
@@ -663,7 +663,7 @@ LoopEnd RunSession::advance(const AdvanceLimits &limits) {
     return end.end;
 }
 
-void RunSession::interrupt() {
+void CaseRun::interrupt() {
     if (ended_) return;
     Parts &r = *parts_;
     Scene &s = r.p.built.scene;
@@ -677,8 +677,8 @@ void RunSession::interrupt() {
     ended_ = true;
 }
 
-int RunSession::finish() {
-    if (!ended_) throw std::logic_error("RunSession::finish before the run ended");
+int CaseRun::finish() {
+    if (!ended_) throw std::logic_error("CaseRun::finish before the run ended");
     Parts &r = *parts_;
     if (!r.results) return code_; // finished already
     Scene &s = r.p.built.scene;
@@ -700,19 +700,19 @@ int RunSession::finish() {
     return after_run(r.p, folder_, code_, r.options.scripts);
 }
 
-void RunSession::release() {
+void CaseRun::release() {
     Parts &r = *parts_;
     r.out.reset();
     r.results.reset();
     r.lock.reset();
 }
 
-const Scene &RunSession::scene() const { return parts_->p.built.scene; }
-Scene &RunSession::scene() { return parts_->p.built.scene; }
-const LoadFrame &RunSession::frame() const { return parts_->p.built.frame; }
-double RunSession::strain() const { return platen_strain(parts_->p.built.scene, parts_->p.built.frame); }
-std::int64_t RunSession::steps_to_end() const { return parts_->p.built.steps_to_end; }
-const std::string &RunSession::kernel_name() const { return parts_->identity.kernel; }
-const CaseSpec &RunSession::spec() const { return parts_->p.spec; }
+const Scene &CaseRun::scene() const { return parts_->p.built.scene; }
+Scene &CaseRun::scene() { return parts_->p.built.scene; }
+const LoadFrame &CaseRun::frame() const { return parts_->p.built.frame; }
+double CaseRun::strain() const { return platen_strain(parts_->p.built.scene, parts_->p.built.frame); }
+std::int64_t CaseRun::steps_to_end() const { return parts_->p.built.steps_to_end; }
+const std::string &CaseRun::kernel_name() const { return parts_->identity.kernel; }
+const CaseSpec &CaseRun::spec() const { return parts_->p.spec; }
 
 } // namespace aedem
