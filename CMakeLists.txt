@@ -129,7 +129,7 @@ aedem_layer(sim EXPOSE sim
   LINKS aedem_kernels)
 target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io
-  SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/h5_writer.cpp
+  SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/h5_writer.cpp io/h5_rebuild.cpp
           io/results_file.cpp io/xdmf_writer.cpp io/checkpoint.cpp io/sha256.cpp io/ae_analysis.cpp
   LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
 target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})

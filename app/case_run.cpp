@@ -274,7 +274,7 @@ class RunOutputs final : public LoopObserver {
         // `state_` is the loop's state: the loop has just filled it
         results_.append_breaks(s.breaks);
         results_.flush();
-        state_.columns = results_.sizes();
+        state_.columns = results_.marks();
         Checkpoint c{identity_, state_, kernel.save_state()};
         c.identity.wall_seconds =
             wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -297,13 +297,16 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         f.write_array("/driver/confinement", std::vector<std::int64_t>{d.confinement.stage, d.confinement.held}, "1");
         f.write_array("/driver/next_snapshot", std::vector<std::int64_t>{static_cast<std::int64_t>(d.next_snapshot)}, "1");
         std::string names;
-        std::vector<std::int64_t> rows;
-        for (const auto &[name, size] : d.columns) {
+        std::vector<std::int64_t> rows, digests;
+        for (const auto &[name, mark] : d.columns) {
             names += name + "\n";
-            rows.push_back(static_cast<std::int64_t>(size));
+            rows.push_back(static_cast<std::int64_t>(mark.rows));
+            digests.push_back(static_cast<std::int64_t>(mark.digest)); // the bits, as HDF5 has no unsigned 64 here
         }
         f.write_text("/driver/column_names", names);
         f.write_array("/driver/column_rows", rows, "1");
+        f.write_array("/driver/column_digests", digests, "1");
+        f.set_attribute("/driver/column_digests", "meaning", "digest of each column's rows (io/row_digest.hpp), bits of a uint64");
         write_scene(f, scene);
         write_named_arrays(f, "/kernel", c.kernel);
         write_named_arrays(f, "/recorder", c.state.recorder);
@@ -352,11 +355,18 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     d.next_snapshot = static_cast<std::uint64_t>(integer(f, "/driver/next_snapshot"));
     const std::string names = f.read_text("/driver/column_names");
     const std::vector<std::int64_t> rows = f.read<std::int64_t>("/driver/column_rows");
+    // checkpoints written before digests existed have none: their rows are kept unchecked
+    const bool digests_known = f.exists("/driver/column_digests");
+    const std::vector<std::int64_t> digests = digests_known ? f.read<std::int64_t>("/driver/column_digests")
+                                                            : std::vector<std::int64_t>(rows.size(), 0);
+    if (digests.size() != rows.size()) throw H5Error("checkpoint: /driver/column_* are malformed");
     std::size_t start = 0, k = 0;
     while (start < names.size()) {
         const std::size_t end = names.find('\n', start);
         if (end == std::string::npos || k >= rows.size() || rows[k] < 0) throw H5Error("checkpoint: /driver/column_* are malformed");
-        d.columns[names.substr(start, end - start)] = static_cast<std::size_t>(rows[k++]);
+        d.columns[names.substr(start, end - start)] =
+            ColumnMark{static_cast<std::size_t>(rows[k]), static_cast<std::uint64_t>(digests[k]), digests_known};
+        ++k;
         start = end + 1;
     }
     if (k != rows.size()) throw H5Error("checkpoint: /driver/column_* are malformed");

@@ -22,9 +22,9 @@
 namespace aedem {
 
 // The run's own state besides the scene: the stepping loop's, and how many
-// rows each results.h5 column held at the checkpoint.
+// rows each results.h5 column held at the checkpoint, with their digest.
 struct DriverState : LoopState {
-    ColumnSizes columns;
+    ColumnMarks columns;
 };
 
 // What a resumed run checks it is continuing.

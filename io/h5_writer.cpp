@@ -1,20 +1,36 @@
 #include "io/h5_writer.hpp"
 
+#include "io/row_digest.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 namespace aedem {
 
 namespace {
 
+// The innermost description on HDF5's error stack: what went wrong, where
+// the outer entries only say which call failed.
+herr_t innermost(unsigned, const H5E_error2_t *e, void *out) {
+    auto &reason = *static_cast<std::string *>(out);
+    if (reason.empty() && e->desc && *e->desc) reason = e->desc;
+    return 0;
+}
+std::string failure(const std::string &what) {
+    if (std::getenv("AEDEM_HDF5_TRACE")) H5Eprint2(H5E_DEFAULT, stderr);
+    std::string reason;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &reason);
+    return reason.empty() ? "HDF5: " + what : "HDF5: " + what + " (" + reason + ")";
+}
 void check(herr_t status, const std::string &what) {
-    if (status < 0) throw H5Error("HDF5: " + what);
+    if (status < 0) throw H5Error(failure(what));
 }
 hid_t check_id(hid_t id, const std::string &what) {
-    if (id < 0) throw H5Error("HDF5: " + what);
+    if (id < 0) throw H5Error(failure(what));
     return id;
 }
 
@@ -41,6 +57,9 @@ std::string parent_of(const std::string &path) {
 }
 
 } // namespace
+
+void h5_check(herr_t status, const std::string &what) { check(status, what); }
+hid_t h5_check_id(hid_t id, const std::string &what) { return check_id(id, what); }
 
 namespace {
 
@@ -280,7 +299,8 @@ H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &
     write_unit(set_, unit);
 }
 
-template <class T> H5Column<T> H5Column<T>::reopen(H5File &file, const std::string &path, std::size_t rows) {
+template <class T>
+H5Column<T> H5Column<T>::reopen(H5File &file, const std::string &path, std::size_t rows, std::uint64_t digest) {
     if (!file.exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
     H5Column c;
     c.set_ = check_id(H5Dopen2(file.id(), path.c_str(), H5P_DEFAULT), "open " + path);
@@ -294,6 +314,7 @@ template <class T> H5Column<T> H5Column<T>::reopen(H5File &file, const std::stri
     dims[0] = rows;
     check(H5Dset_extent(c.set_, dims.data()), "truncate " + path);
     c.size_ = rows;
+    c.digest_ = digest;
     return c;
 }
 
@@ -307,6 +328,7 @@ template <class T> H5Column<T> &H5Column<T>::operator=(H5Column &&o) noexcept {
         set_ = o.set_;
         size_ = o.size_;
         row_elements_ = o.row_elements_;
+        digest_ = o.digest_;
         o.set_ = -1;
     }
     return *this;
@@ -328,6 +350,7 @@ template <class T> void H5Column<T>::append(const T *values, std::size_t n) {
     Handle mem{check_id(H5Screate_simple(rank, count.data(), nullptr), "memory space"), H5Sclose};
     check(H5Dwrite(set_, h5_type<T>(), mem.id, file_space.id, H5P_DEFAULT, values), "append");
     size_ += n;
+    digest_ = digest_rows(digest_, values, n, row_elements_ * sizeof(T));
 }
 
 template class H5Column<double>;

@@ -14,6 +14,10 @@ struct H5Error : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// Throw H5Error("HDF5: what (HDF5's innermost reason)") on a failed call.
+void h5_check(herr_t status, const std::string &what);
+hid_t h5_check_id(hid_t id, const std::string &what);
+
 template <class T> hid_t h5_type();
 template <> inline hid_t h5_type<double>() { return H5T_NATIVE_DOUBLE; }
 template <> inline hid_t h5_type<std::int64_t>() { return H5T_NATIVE_INT64; }
@@ -77,10 +81,12 @@ template <class T> class H5Column {
   public:
     H5Column() = default;
     H5Column(H5File &file, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
-    // Opens an existing column and cuts it back to `rows` rows (resuming a run).
-    static H5Column reopen(H5File &file, const std::string &path, std::size_t rows);
+    // Opens an existing column and cuts it back to `rows` rows (resuming a
+    // run); `digest` is what digest_rows gave for those rows.
+    static H5Column reopen(H5File &file, const std::string &path, std::size_t rows, std::uint64_t digest);
     ~H5Column();
-    H5Column(H5Column &&o) noexcept : set_(o.set_), size_(o.size_), row_elements_(o.row_elements_) { o.set_ = -1; }
+    H5Column(H5Column &&o) noexcept
+        : set_(o.set_), size_(o.size_), row_elements_(o.row_elements_), digest_(o.digest_) { o.set_ = -1; }
     H5Column &operator=(H5Column &&o) noexcept;
     H5Column(const H5Column &) = delete;
     // Appends n rows (n x row_elements values).
@@ -88,11 +94,14 @@ template <class T> class H5Column {
     void append(T v) { append(&v, 1); }
     std::size_t size() const { return size_; }
     std::size_t row_elements() const { return row_elements_; }
+    // The digest of every row appended so far (io/row_digest.hpp).
+    std::uint64_t digest() const { return digest_; }
 
   private:
     hid_t set_ = -1;
     std::size_t size_ = 0;
     std::size_t row_elements_ = 1;
+    std::uint64_t digest_ = 0;
 };
 
 extern template class H5Column<double>;

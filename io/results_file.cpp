@@ -75,15 +75,22 @@ ResultsFile::ResultsFile(const std::string &path, const RunMetadata &meta, const
     file_.flush();
 }
 
+namespace {
+H5File rebuilt(const std::string &path, const ColumnMarks &marks) {
+    rebuild_cut_back(path, marks);
+    return H5File::open_existing(path);
+}
+} // namespace
+
 ResultsFile::ResultsFile(const std::string &path, const Scene &scene, const OutputContent &content,
-                         const ColumnSizes &sizes)
-    : file_(H5File::open_existing(path)), content_(content), reopen_(&sizes) {
+                         const ColumnMarks &marks)
+    : file_(rebuilt(path, marks)), content_(content), reopen_(&marks) {
     particle_count_ = file_.read<std::uint32_t>("/particles/specimen/id").size();
     bond_count_ = file_.read<std::uint32_t>("/bonds/id").size();
     if (particle_count_ != scene.particles.size())
         throw H5Error(fmt::format("{}: holds {} particles, the checkpoint {}", path, particle_count_, scene.particles.size()));
     open_columns();
-    for (const auto &[name, rows] : sizes)
+    for (const auto &[name, mark] : marks)
         if (!registry_.count(name)) throw H5Error(fmt::format("{}: the checkpoint names {}, which the run does not write", path, name));
     reopen_ = nullptr;
     breaks_written_ = b_step_.size();
@@ -109,11 +116,11 @@ void ResultsFile::column(H5Column<T> &c, const std::string &path, const std::str
     if (reopen_) {
         const auto it = reopen_->find(path);
         if (it == reopen_->end()) throw H5Error(fmt::format("the checkpoint does not record the column {}", path));
-        c = H5Column<T>::reopen(file_, path, it->second);
+        c = H5Column<T>::reopen(file_, path, it->second.rows, it->second.digest);
     } else {
         c = H5Column<T>(file_, path, unit, std::move(row));
     }
-    registry_[path] = [&c] { return c.size(); };
+    registry_[path] = [&c] { return ColumnMark{c.size(), c.digest(), true}; };
 }
 
 template <class T>
@@ -302,9 +309,9 @@ void ResultsFile::open_columns() {
     }
 }
 
-ColumnSizes ResultsFile::sizes() const {
-    ColumnSizes out;
-    for (const auto &[path, size] : registry_) out[path] = size();
+ColumnMarks ResultsFile::marks() const {
+    ColumnMarks out;
+    for (const auto &[path, mark] : registry_) out[path] = mark();
     return out;
 }
 

@@ -11,6 +11,7 @@
 #include "ae/picking.hpp"
 #include "sim/measurements.hpp"
 #include "sim/sensors.hpp"
+#include "io/h5_rebuild.hpp"
 #include "io/h5_writer.hpp"
 
 #include <functional>
@@ -50,16 +51,15 @@ struct SnapshotEntry {
     std::size_t contact_offset = 0, contact_count = 0;
 };
 
-// Rows held by every column, by dataset path.
-using ColumnSizes = std::map<std::string, std::size_t>;
 
 class ResultsFile {
   public:
     // Creates the file (the caller has checked it may).
     ResultsFile(const std::string &path, const RunMetadata &meta, const Scene &scene, const OutputContent &content);
-    // Reopens the results of an interrupted run and cuts every column back to
-    // `sizes` (what the checkpoint recorded).
-    ResultsFile(const std::string &path, const Scene &scene, const OutputContent &content, const ColumnSizes &sizes);
+    // Reopens the results of an interrupted run with every column cut back to
+    // `marks` (what the checkpoint recorded): the file is rebuilt from its
+    // intact rows first (io/h5_rebuild.hpp).
+    ResultsFile(const std::string &path, const Scene &scene, const OutputContent &content, const ColumnMarks &marks);
     ResultsFile(const ResultsFile &) = delete;
     ResultsFile &operator=(const ResultsFile &) = delete;
 
@@ -78,7 +78,8 @@ class ResultsFile {
     // Writes what is buffered (sensor rows) and flushes the file.
     void flush();
 
-    ColumnSizes sizes() const;
+    // Every column's rows and their digest, by dataset path.
+    ColumnMarks marks() const;
     const std::vector<SnapshotEntry> &snapshots() const { return snapshots_; }
     const OutputContent &content() const { return content_; }
     std::size_t particle_count() const { return particle_count_; }
@@ -99,8 +100,8 @@ class ResultsFile {
 
     H5File file_;
     OutputContent content_;
-    const ColumnSizes *reopen_ = nullptr; // set while reopening
-    std::map<std::string, std::function<std::size_t()>> registry_;
+    const ColumnMarks *reopen_ = nullptr; // set while reopening
+    std::map<std::string, std::function<ColumnMark()>> registry_;
     std::size_t particle_count_ = 0, bond_count_ = 0;
     std::vector<SnapshotEntry> snapshots_;
 

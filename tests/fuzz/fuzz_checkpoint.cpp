@@ -45,7 +45,7 @@ const Template &make_template() {
         kernel->sync_contacts(b.scene);
         Checkpoint c;
         c.identity.version = "fuzz";
-        c.state.columns["/observables/strain/value"] = 3;
+        c.state.columns["/observables/strain/value"] = ColumnMark{3, 0x9e3779b97f4a7c15ull, true};
         c.kernel = kernel->save_state();
         write_checkpoint(out.path, b.scene, c);
         out.datasets = H5File::open_read_only(out.path).datasets();
