@@ -194,13 +194,12 @@ def test_resume(binary, tmp):
     """A confined run killed (SIGKILL) during its hydrostatic stage, resumed, killed again in the axial stage and
     resumed ends bitwise equal to the uninterrupted run: the stage and its hold count come back from the checkpoint."""
     # a long hold keeps the hydrostatic stage going for thousands of steps after the first kill's checkpoint,
-    # however late a loaded machine delivers the kill. Samples (and so flushes of results.h5) only at the
-    # checkpoints: a kill that lands inside a flush can leave a chunk index the resume cannot cut back
-    # (docs/reliability.md), and this test kills right after a checkpoint, where flushes every 100 steps made
-    # that likely (2 failures in about 20 runs); what it tests is the confinement state across the resumes.
+    # however late a loaded machine delivers the kill. It kills right after a checkpoint while results.h5 is
+    # flushed every 100 steps, so a kill often lands inside a flush: the resume has to rebuild the file from its
+    # intact rows (io/h5_rebuild.hpp).
     args = ("--threads", "1", "--set", "confinement.pressure=10e6", "--set", "loading.final_strain=0.003",
             "--set", "confinement.hold_steps=8000",
-            "--set", "output.checkpoint_interval_steps=600", "--set", "output.interval_steps=600",
+            "--set", "output.checkpoint_interval_steps=600", "--set", "output.interval_steps=100",
             "--set", "output.figures=false")
     straight, cut = tmp + "_straight", tmp + "_cut"
     code, out, err = run(binary, "run", SMALL, "--out", straight, *args)
