@@ -35,9 +35,10 @@ template <class Real> struct alignas(64) BondBlock {
     SideRecords<pair_block> side_a, side_b; // the fields of particles i and j, field by field
     Real fx[pair_block], fy[pair_block], fz[pair_block];
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
-    Real sigma[pair_block], tau[pair_block], energy_before[pair_block], stored[pair_block];
-    Real viscous[pair_block], damage[pair_block];
+    Real keep[pair_block], stored[pair_block], viscous[pair_block], damage[pair_block];
+    double kappa_before[pair_block];    // the loading history before this step: a break's released energy needs it
     std::uint8_t tensile[pair_block];
+    std::uint8_t damage_grew[pair_block]; // the damage of an intact bond grew this step: it dissipated energy
 };
 
 // One block of contact candidates: the touching ones compacted with their
@@ -157,6 +158,12 @@ class FastKernel final : public Kernel {
     std::size_t log_mark_ = 0;
     AlignedVector<double> pos_, mot_; // packed particle fields (pack_particles)
     AlignedVector<std::uint8_t> bbroken_; // per bond: broke this step (read by finish_breaks)
+    // Per bond, in the scene's bond order: the dashpots of the pair's contact
+    // (constants of the pair; their square roots and divisions were a fifth
+    // of the bond law). Made again after every reorder of the bonds, moved
+    // with them when broken bonds are removed.
+    AlignedVector<Real> bond_cn_, bond_cs_;
+    void set_bond_dashpots(const Scene &s);
     std::vector<std::uint32_t> removed_; // this step's broken bonds, by decreasing index
     // per chunk: the scratch of its current block
     std::vector<BondBlock<Real>, AlignedAllocator<BondBlock<Real>>> bond_blocks_;

@@ -87,7 +87,6 @@ template <bool Energy, bool Budget>
 void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1,
                                              double &energy, Losses &losses, BondBlock<Real> &blk) {
     BondStore &bd = s.bonds;
-    const MaterialParams m = s.material;
     const DamageLaw law = s.damage;
     const double dt = s.dt;
     // `GCC ivdep`, not `omp simd`: GCC 12 vectorises this body under ivdep
@@ -106,10 +105,11 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
     // indexed by the bond's place q in the block
     Real *ofx = blk.fx, *ofy = blk.fy, *ofz = blk.fz;
     Real *tax = blk.tax, *tay = blk.tay, *taz = blk.taz, *tbx = blk.tbx, *tby = blk.tby, *tbz = blk.tbz;
-    Real *osig = blk.sigma, *otau = blk.tau, *oe = blk.energy_before, *ostored = blk.stored;
-    Real *oviscous = blk.viscous, *odamage = blk.damage;
-    std::uint8_t *otensile = blk.tensile;
+    Real *okeep = blk.keep, *ostored = blk.stored, *oviscous = blk.viscous, *odamage = blk.damage;
+    double *okappa = blk.kappa_before;
+    std::uint8_t *otensile = blk.tensile, *ogrew = blk.damage_grew;
     std::uint8_t *obroken = bbroken_.data(); // by bond: finish_breaks reads it
+    const Real *bcn = bond_cn_.data(), *bcs = bond_cs_.data();
     // the contact of a bonded pair reaches to its bonded distance when the case measures it from there
     const bool at_rest = !s.bonded_rest.empty();
     const double(*const xa)[pair_block] = blk.side_a.pos, (*const xc)[pair_block] = blk.side_b.pos;
@@ -134,26 +134,17 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
                                            field3<double>(mc, 0, q), wa, wc, ra, rc);
             }();
             // the bond's dashpots are the contact's (model.md §4: they act on bonded pairs at all times)
-            Real cn = Real(0), cs = Real(0);
-            if constexpr (D) {
-                const ContactParams<Real> damp = ContactParams<Real>::pair(
-                    m, ra, rc,
-                    effective_mass(static_cast<Real>(ma[6][q]), static_cast<Real>(mc[6][q]),
-                                   static_cast<Real>(ma[7][q]), static_cast<Real>(mc[7][q])),
-                    Real(0));
-                cn = damp.cn;
-                cs = damp.cs;
-            }
+            const Real cn = D ? bcn[b] : Real(0), cs = D ? bcs[b] : Real(0);
             const BondConstants<Real> constants{static_cast<Real>(rest[b]), static_cast<Real>(disk[b]), static_cast<Real>(kn[b]),
                                                 static_cast<Real>(ks[b]),   static_cast<Real>(kt[b]),   static_cast<Real>(kb[b]),
                                                 static_cast<Real>(sig_c[b]), static_cast<Real>(tau_c[b]), cn, cs};
             const BondState<double> old{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa[b]};
-            const BondResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
+            const BondStep<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
                 if constexpr (is_mixed<Real>)
-                    return bond_law(k, constants, old, law, static_cast<Real>(dt), split_compression(rest[b], d2, k.distance),
-                                    touching);
+                    return bond_step(k, constants, old, law, static_cast<Real>(dt), split_compression(rest[b], d2, k.distance),
+                                     touching);
                 else
-                    return bond_law(k, constants, old, law, dt, touching);
+                    return bond_step(k, constants, old, law, dt, constants.rest_distance - k.distance, touching);
             }();
             fn[b] = r.state.fn;
             fsx[b] = r.state.fs.x; fsy[b] = r.state.fs.y; fsz[b] = r.state.fs.z;
@@ -169,20 +160,42 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             }
             obroken[b] = r.broken ? 1 : 0;
             otensile[q] = r.tensile ? 1 : 0;
-            osig[q] = r.sigma;
-            otau[q] = r.tau;
-            oe[q] = r.energy_before;
-            if constexpr (Energy) ostored[q] = r.energy;
+            okappa[q] = old.kappa;
+            okeep[q] = r.keep;
             if constexpr (Budget) {
                 oviscous[q] = r.dashpot_power * static_cast<Real>(dt);
-                odamage[q] = r.damage_loss;
+                ogrew[q] = (!r.broken && r.state.kappa > old.kappa && r.state.kappa > 1.0) ? 1 : 0;
+            }
+        }
+        // The energies (bond_law's, from the new state just stored): on a
+        // sampled step for every bond, for the budget only in a block where an
+        // intact bond's damage grew (elsewhere its damage loss is zero).
+        bool damage_grew = false;
+        if constexpr (Budget)
+            for (std::size_t q = 0; q < count; ++q) damage_grew |= ogrew[q] != 0;
+        if (Energy || damage_grew) {
+#pragma GCC ivdep
+            for (std::size_t b = s0; b < s1; ++b) {
+                const std::size_t q = b - s0;
+                const BondState<Real> st{static_cast<Real>(fn[b]),
+                                         {static_cast<Real>(fsx[b]), static_cast<Real>(fsy[b]), static_cast<Real>(fsz[b])},
+                                         static_cast<Real>(mn[b]),
+                                         {static_cast<Real>(msx[b]), static_cast<Real>(msy[b]), static_cast<Real>(msz[b])},
+                                         Real(0)};
+                const Real undamaged = undamaged_bond_energy(st, static_cast<Real>(kn[b]), static_cast<Real>(ks[b]),
+                                                             static_cast<Real>(kt[b]), static_cast<Real>(kb[b]));
+                if constexpr (Energy) ostored[q] = okeep[q] * undamaged;
+                if constexpr (Budget) {
+                    const Real loss = ((Real(1) - okeep[q]) - law.damage(static_cast<Real>(okappa[q]))) * undamaged;
+                    odamage[q] = obroken[b] ? Real(0) : loss;
+                }
             }
         }
         // in bond order, the running totals carried from block to block
         if constexpr (Energy) add_in_order(energy, ostored, 0, count);
         if constexpr (Budget) {
             add_in_order(losses.viscous, oviscous, 0, count);
-            add_in_order(losses.damage, odamage, 0, count);
+            if (damage_grew) add_in_order(losses.damage, odamage, 0, count);
         }
         log_breaks(s, s0, s1, blk);
         f.touch_block(bi + s0, bj + s0, count);
@@ -204,14 +217,18 @@ void FastKernel<Real, B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::siz
         const PairKinematics<double> k = pair_kinematics(p.position(a), p.position(c), p.velocity(a), p.velocity(c),
                                                          spin_of<R>(p, a), spin_of<R>(p, c), p.radius[a], p.radius[c]);
         const Vec3d centre = p.position(a) + k.lever_a;
-        // the bond's arrays hold its effective state at the break
+        // the bond's arrays hold its effective state at the break; its stresses
+        // and released energy as bond_law has them
         const BondState<double> at_break{bd.fn[b], {bd.fsx[b], bd.fsy[b], bd.fsz[b]}, bd.mn[b],
                                          {bd.msx[b], bd.msy[b], bd.msz[b]}, bd.kappa[b]};
+        const BondStress<double> stress = bond_stress(at_break, bd.disk_radius[b]);
+        const double energy_before = (1.0 - s.damage.damage(blk.kappa_before[q])) *
+                                     undamaged_bond_energy(at_break, bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b]);
         const Vec3d released = released_force_on_b(at_break, bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
-                                                   static_cast<double>(blk.energy_before[q]), k.normal);
+                                                   energy_before, k.normal);
         s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x, centre.y, centre.z,
-                                    blk.tensile[q] ? BreakMode::tensile : BreakMode::shear, blk.sigma[q], blk.tau[q],
-                                    blk.energy_before[q], released, p.position(c) - p.position(a)});
+                                    blk.tensile[q] ? BreakMode::tensile : BreakMode::shear, stress.sigma, stress.tau,
+                                    energy_before, released, p.position(c) - p.position(a)});
     });
 }
 
@@ -393,6 +410,8 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     const std::size_t nchunks = static_cast<std::size_t>(chunks);
     if constexpr (B) {
         grow(bbroken_, nb);
+        if constexpr (D)
+            if (bond_cn_.size() != nb) set_bond_dashpots(s); // a new kernel, or one restored from a checkpoint
         if (bond_blocks_.size() < nchunks) bond_blocks_.resize(nchunks);
     }
     if (contact_blocks_.size() < nchunks) contact_blocks_.resize(nchunks);
@@ -543,6 +562,25 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
 }
 
 template <class Real, bool B, bool R, bool F, bool D>
+void FastKernel<Real, B, R, F, D>::set_bond_dashpots(const Scene &s) {
+    const ParticleStore &p = s.particles;
+    const BondStore &bd = s.bonds;
+    bond_cn_.resize(bd.size());
+    bond_cs_.resize(bd.size());
+    for (std::size_t b = 0; b < bd.size(); ++b) {
+        const std::size_t a = bd.i[b], c = bd.j[b];
+        // in Real from the same fields as the pair's contact
+        const ContactParams<Real> damp = ContactParams<Real>::pair(
+            s.material, p.radius[a], p.radius[c],
+            effective_mass(static_cast<Real>(p.inv_mass[a]), static_cast<Real>(p.inv_mass[c]),
+                           static_cast<Real>(p.mass[a]), static_cast<Real>(p.mass[c])),
+            Real(0));
+        bond_cn_[b] = damp.cn;
+        bond_cs_[b] = damp.cs;
+    }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
 std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
     const std::size_t fresh = s.breaks.size() - log_mark_;
     s.totals.breaks_this_step = fresh;
@@ -554,6 +592,16 @@ std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
                       [this](std::size_t b) { removed_.push_back(static_cast<std::uint32_t>(b)); });
     std::reverse(removed_.begin(), removed_.end());
     s.bonds.swap_remove(removed_);
+    if constexpr (D) {
+        std::size_t n = bond_cn_.size();
+        for (const std::size_t b : removed_) { // as swap_remove moves the bonds
+            --n;
+            bond_cn_[b] = bond_cn_[n];
+            bond_cs_[b] = bond_cs_[n];
+        }
+        bond_cn_.resize(n);
+        bond_cs_.resize(n);
+    }
     log_mark_ = s.breaks.size();
     return fresh;
 }
@@ -569,6 +617,7 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
         double r_max = 0.0;
         for (double r : p.radius) r_max = std::max(r_max, r);
         const std::vector<std::uint32_t> new_index = reorder_scene(s, morton_order(p, 2.0 * r_max));
+        if constexpr (B && D) set_bond_dashpots(s);
         remap_contacts(verlet_.pairs(), new_index);
         for (PlatenCandidates &pc : platens_)
             for (auto &q : pc.particle) q = new_index[q];

@@ -53,6 +53,39 @@ template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const B
     return (T(1) - damage) * undamaged_bond_energy(s, c.kn, c.ks, c.k_twist, c.k_bend);
 }
 
+// What every step needs of a bond: its new effective state and what it
+// transmits. The stresses and energies (bond_law below) are wanted on sampled
+// steps, by the energy budget and at a break only, and hold most of the law's
+// divisions, so a kernel may compute them apart, for the bonds that need them.
+template <class T, class S = T> struct BondStep {
+    BondState<S> state;  // new effective state
+    Vec3<T> force_on_b;  // transmitted + dashpot force on B (on A: the negative)
+    Vec3<T> moment_on_b; // transmitted moment on B (on A: the negative), excluding lever torque
+    T keep;              // 1 - D after this step (0 once broken)
+    T dashpot_power;     // W dissipated by the bond's dashpots this step (>= 0)
+    bool broken;
+    bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
+};
+
+// sigma and tau (paper eqs. 1, 2) times pi R^3: sigma = -Fn/A + |Ms| R / I
+// and tau = |Fs|/A + |Mn| R / J with A = pi R^2, I = pi R^4/4, J = pi R^4/2.
+template <class T> struct StressNumerators {
+    T tensile, shear;
+};
+template <class T> AEDEM_INLINE StressNumerators<T> stress_numerators(const BondState<T> &s, T R) {
+    return {T(4) * std::sqrt(norm2(s.ms)) - s.fn * R, std::sqrt(norm2(s.fs)) * R + T(2) * std::abs(s.mn)};
+}
+template <class T> AEDEM_INLINE T stress_denominator(T R) { return disk_area(R) * R; }
+
+template <class T> struct BondStress {
+    T sigma, tau; // effective max normal (tensile +) and shear stress (Pa)
+};
+template <class T> AEDEM_INLINE BondStress<T> bond_stress(const BondState<T> &s, T R) {
+    const StressNumerators<T> num = stress_numerators(s, R);
+    const T d = stress_denominator(R);
+    return {num.tensile / d, num.shear / d};
+}
+
 // `compression` is rest distance - centre distance; the mixed-precision
 // kernel passes it formed from double positions (a difference of squares),
 // since in single precision the difference of two nearly equal distances
@@ -60,10 +93,10 @@ template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const B
 // pair's contact law acts this step (contact_touches on the same d^2 and
 // reach as the contact loop), so the contact applies the dashpots, not the bond.
 template <class T, class S>
-AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
-                                       const BondState<S> &old, const DamageLaw &law, T dt, T compression,
-                                       bool contact_touching) {
-    BondResult<T, S> r;
+AEDEM_INLINE BondStep<T, S> bond_step(const PairKinematics<T> &k, const BondConstants<T> &c,
+                                      const BondState<S> &old, const DamageLaw &law, T dt, T compression,
+                                      bool contact_touching) {
+    BondStep<T, S> r;
     BondState<S> &s = r.state;
     // Normal force from the total change of centre distance: it cannot drift.
     s.fn = S(c.kn * compression);
@@ -76,38 +109,53 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
     // the rest of the law in T
     const BondState<T> st{T(s.fn), vec_cast<T>(s.fs), T(s.mn), vec_cast<T>(s.ms), T(0)};
     const T kappa_old = T(old.kappa);
-
-    const T R = c.disk_radius;
-    const T area = disk_area(R);
-    const T r3 = area * R;
-    // sigma = -Fn/A + |Ms| R / I with I = pi R^4/4; tau = |Fs|/A + |Mn| R / J with J = pi R^4/2.
-    r.sigma = -st.fn / area + std::sqrt(norm2(st.ms)) * T(4) / r3;
-    r.tau = std::sqrt(norm2(st.fs)) / area + std::abs(st.mn) * T(2) / r3;
-    const T ratio_t = r.sigma / c.tensile_strength;
-    const T ratio_s = r.tau / c.shear_strength;
-    const T load = ratio_t > ratio_s ? ratio_t : ratio_s;
+    // the loading ratio max(sigma/sigma_c, tau/tau_c) with one division:
+    // the two ratios compared across (the strengths are positive)
+    const StressNumerators<T> num = stress_numerators(st, c.disk_radius);
+    r.tensile = num.tensile * c.shear_strength >= num.shear * c.tensile_strength;
+    const T load = (r.tensile ? num.tensile : num.shear) /
+                   (stress_denominator(c.disk_radius) * (r.tensile ? c.tensile_strength : c.shear_strength));
     const T kappa = kappa_old > load ? kappa_old : load;
     s.kappa = S(kappa);
-    r.tensile = ratio_t >= ratio_s;
-    // One undamaged energy for the three energies below (its four divisions
-    // are the costliest arithmetic of the law).
-    const T undamaged = bond_energy(c, st, T(0));
-    const T damage_before = law.damage(kappa_old);
-    r.energy_before = (T(1) - damage_before) * undamaged;
     r.broken = law.broken(kappa);
     // A broken bond transmits nothing; selects instead of an early return keep
     // the loop vectorisable.
-    r.damage = r.broken ? T(1) : law.damage(kappa);
-    const T keep = T(1) - r.damage;
-    r.energy = keep * undamaged;
-    r.damage_loss = r.broken ? T(0) : (r.damage - damage_before) * undamaged;
-    r.force_on_b = (k.normal * st.fn + st.fs) * keep;
-    r.moment_on_b = (k.normal * st.mn + st.ms) * keep;
+    r.keep = r.broken ? T(0) : law.keep(kappa);
+    r.force_on_b = (k.normal * st.fn + st.fs) * r.keep;
+    r.moment_on_b = (k.normal * st.mn + st.ms) * r.keep;
     // model.md §4: the dashpots act on a bonded pair at all times; while its
     // contact touches the contact law applies them, otherwise the bond does.
     const T dashpot = (!contact_touching && !r.broken) ? T(1) : T(0);
     r.force_on_b -= (k.v_normal_part * c.cn + k.v_tangent * c.cs) * dashpot;
     r.dashpot_power = (c.cn * k.v_normal * k.v_normal + c.cs * norm2(k.v_tangent)) * dashpot;
+    return r;
+}
+
+// The whole law: the step, then its stresses and energies.
+template <class T, class S>
+AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
+                                       const BondState<S> &old, const DamageLaw &law, T dt, T compression,
+                                       bool contact_touching) {
+    const BondStep<T, S> step = bond_step(k, c, old, law, dt, compression, contact_touching);
+    BondResult<T, S> r;
+    r.state = step.state;
+    r.force_on_b = step.force_on_b;
+    r.moment_on_b = step.moment_on_b;
+    r.broken = step.broken;
+    r.tensile = step.tensile;
+    r.dashpot_power = step.dashpot_power;
+    const BondState<T> st{T(step.state.fn), vec_cast<T>(step.state.fs), T(step.state.mn), vec_cast<T>(step.state.ms), T(0)};
+    const BondStress<T> stress = bond_stress(st, c.disk_radius);
+    r.sigma = stress.sigma;
+    r.tau = stress.tau;
+    r.damage = T(1) - step.keep;
+    // One undamaged energy for the three energies below (its four divisions
+    // are the costliest arithmetic here).
+    const T undamaged = bond_energy(c, st, T(0));
+    const T damage_before = law.damage(T(old.kappa));
+    r.energy_before = (T(1) - damage_before) * undamaged;
+    r.energy = step.keep * undamaged;
+    r.damage_loss = r.broken ? T(0) : (r.damage - damage_before) * undamaged;
     return r;
 }
 

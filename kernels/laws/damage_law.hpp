@@ -13,15 +13,18 @@ struct DamageLaw {
 
     // Normalised stress-strain curve; valid for kappa <= alpha. Written with
     // selects rather than branches so that it vectorises inside bond loops.
+    // The slope is a constant of the law: inside a bond loop its division is
+    // hoisted out of the loop.
     template <class T> AEDEM_INLINE T g(T kappa) const {
-        const T softening = T(1) - T(1 - beta) * (kappa - T(1)) / T(eps_r_ratio - 1);
+        const T softening = T(1) - (kappa - T(1)) * (T(1 - beta) / T(eps_r_ratio - 1));
         const T residual_or_softening = kappa <= T(eps_r_ratio) ? softening : T(beta);
         return kappa <= T(1) ? kappa : residual_or_softening;
     }
-    // D = 1 - g(kappa)/kappa, so the bond transmits (1 - D) of its effective force.
-    template <class T> AEDEM_INLINE T damage(T kappa) const {
-        return kappa <= T(1) ? T(0) : T(1) - g(kappa) / kappa;
+    // 1 - D = g(kappa)/kappa: the share of its effective force the bond transmits.
+    template <class T> AEDEM_INLINE T keep(T kappa) const {
+        return kappa <= T(1) ? T(1) : g(kappa) / kappa;
     }
+    template <class T> AEDEM_INLINE T damage(T kappa) const { return T(1) - keep(kappa); }
     template <class T> AEDEM_INLINE bool broken(T kappa) const { return kappa > T(alpha); }
 };
 
