@@ -1,6 +1,6 @@
 // The fast kernel's record transpose against the records themselves: every
 // field of every gathered particle, for counts that are and are not multiples
-// of the eight-record transpose, with repeated and out-of-order indices.
+// of the four- and eight-record transposes, with repeated and out-of-order indices.
 #include "kernels/fast/record_gather.hpp"
 
 #include <doctest/doctest.h>

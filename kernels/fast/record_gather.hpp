@@ -4,11 +4,12 @@
 // contiguous lanes instead of gathering each field. With AVX-512 eight records
 // are loaded whole and transposed in registers: on the machines measured
 // (AMD Zen 4/5) a hardware gather costs about a cycle per element, several
-// times the loads and shuffles of a transpose. Without AVX-512, plain copies.
+// times the loads and shuffles of a transpose. With AVX (and no AVX-512) four
+// records at a time, by 4 x 4 transposes; otherwise plain copies.
 #include <cstddef>
 #include <cstdint>
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || defined(__AVX__)
 #include <immintrin.h>
 #endif
 
@@ -65,6 +66,30 @@ inline void gather_records(const double *pos, const double *mot, const std::uint
         _mm512_storeu_pd(out_mot[5] + q, _mm512_permutex2var_pd(t[2], hi4, t[6]));
         _mm512_storeu_pd(out_mot[3] + q, _mm512_permutex2var_pd(t[3], lo4, t[7]));
         _mm512_storeu_pd(out_mot[7] + q, _mm512_permutex2var_pd(t[3], hi4, t[7]));
+    }
+#elif defined(__AVX__)
+    // rows a, b, c, d of four doubles each -> columns 0..3
+    const auto transpose = [](__m256d a, __m256d b, __m256d c, __m256d d, double *o0, double *o1, double *o2,
+                              double *o3) {
+        const __m256d ab0 = _mm256_unpacklo_pd(a, b), ab1 = _mm256_unpackhi_pd(a, b); // a0 b0 a2 b2 | a1 b1 a3 b3
+        const __m256d cd0 = _mm256_unpacklo_pd(c, d), cd1 = _mm256_unpackhi_pd(c, d);
+        _mm256_storeu_pd(o0, _mm256_permute2f128_pd(ab0, cd0, 0x20));
+        _mm256_storeu_pd(o1, _mm256_permute2f128_pd(ab1, cd1, 0x20));
+        _mm256_storeu_pd(o2, _mm256_permute2f128_pd(ab0, cd0, 0x31));
+        _mm256_storeu_pd(o3, _mm256_permute2f128_pd(ab1, cd1, 0x31));
+    };
+    for (; q + 4 <= count; q += 4) {
+        const std::uint32_t *j = idx + q;
+        const double *p0 = pos + 4 * std::size_t(j[0]), *p1 = pos + 4 * std::size_t(j[1]),
+                     *p2 = pos + 4 * std::size_t(j[2]), *p3 = pos + 4 * std::size_t(j[3]);
+        transpose(_mm256_loadu_pd(p0), _mm256_loadu_pd(p1), _mm256_loadu_pd(p2), _mm256_loadu_pd(p3),
+                  out_pos[0] + q, out_pos[1] + q, out_pos[2] + q, out_pos[3] + q);
+        const double *m0 = mot + 8 * std::size_t(j[0]), *m1 = mot + 8 * std::size_t(j[1]),
+                     *m2 = mot + 8 * std::size_t(j[2]), *m3 = mot + 8 * std::size_t(j[3]);
+        transpose(_mm256_loadu_pd(m0), _mm256_loadu_pd(m1), _mm256_loadu_pd(m2), _mm256_loadu_pd(m3),
+                  out_mot[0] + q, out_mot[1] + q, out_mot[2] + q, out_mot[3] + q);
+        transpose(_mm256_loadu_pd(m0 + 4), _mm256_loadu_pd(m1 + 4), _mm256_loadu_pd(m2 + 4), _mm256_loadu_pd(m3 + 4),
+                  out_mot[4] + q, out_mot[5] + q, out_mot[6] + q, out_mot[7] + q);
     }
 #endif
     for (; q < count; ++q) {
