@@ -25,34 +25,6 @@ template <class T> struct BondState {
     T kappa;       // running max of the loading ratio
 };
 
-// Damage dissipates energy_before - energy in a step (the damage grew at the
-// new deformation); a break releases energy_before. The state is stored in S
-// (double in both kernels' storage), the rest computed in T.
-template <class T, class S = T> struct BondResult {
-    BondState<S> state;  // new effective state
-    Vec3<T> force_on_b;  // transmitted + dashpot force on B (on A: the negative)
-    Vec3<T> moment_on_b; // transmitted moment on B (on A: the negative), excluding lever torque
-    T sigma, tau;        // effective max normal (tensile +) and shear stress (paper eqs. 1, 2)
-    T damage;            // D after this step
-    T energy;            // strain energy with the damaged stiffness (paper eq. 3)
-    T energy_before;     // same with the damage of the previous step (released on a break)
-    T dashpot_power;     // W dissipated by the bond's dashpots this step (>= 0)
-    T damage_loss;       // J dissipated by the growth of the damage this step (energy_before - energy; 0 on a break)
-    bool broken;
-    bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
-};
-
-// The strain energy of the effective (undamaged) state: paper eq. 3 with
-// A Mn^2/(J Ks) = Mn^2 / k_twist and A |Ms|^2/(I Kn) = |Ms|^2 / k_bend.
-template <class T>
-AEDEM_INLINE T undamaged_bond_energy(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend) {
-    return T(0.5) * (s.fn * s.fn / kn + norm2(s.fs) / ks + s.mn * s.mn / k_twist + norm2(s.ms) / k_bend);
-}
-
-template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const BondState<T> &s, T damage) {
-    return (T(1) - damage) * undamaged_bond_energy(s, c.kn, c.ks, c.k_twist, c.k_bend);
-}
-
 // What every step needs of a bond: its new effective state and what it
 // transmits. The stresses and energies (bond_law below) are wanted on sampled
 // steps, by the energy budget and at a break only, and hold most of the law's
@@ -66,6 +38,29 @@ template <class T, class S = T> struct BondStep {
     bool broken;
     bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
 };
+
+// The whole law's results: the step's, with its stresses and energies.
+// Damage dissipates energy_before - energy in a step (the damage grew at the
+// new deformation); a break releases energy_before. The state is stored in S
+// (double in both kernels' storage), the rest computed in T.
+template <class T, class S = T> struct BondResult : BondStep<T, S> {
+    T sigma, tau;        // effective max normal (tensile +) and shear stress (paper eqs. 1, 2)
+    T damage;            // D after this step
+    T energy;            // strain energy with the damaged stiffness (paper eq. 3)
+    T energy_before;     // same with the damage of the previous step (released on a break)
+    T damage_loss;       // J dissipated by the growth of the damage this step (energy_before - energy; 0 on a break)
+};
+
+// The strain energy of the effective (undamaged) state: paper eq. 3 with
+// A Mn^2/(J Ks) = Mn^2 / k_twist and A |Ms|^2/(I Kn) = |Ms|^2 / k_bend.
+template <class T>
+AEDEM_INLINE T undamaged_bond_energy(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend) {
+    return T(0.5) * (s.fn * s.fn / kn + norm2(s.fs) / ks + s.mn * s.mn / k_twist + norm2(s.ms) / k_bend);
+}
+
+template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const BondState<T> &s, T damage) {
+    return (T(1) - damage) * undamaged_bond_energy(s, c.kn, c.ks, c.k_twist, c.k_bend);
+}
 
 // sigma and tau (paper eqs. 1, 2) times pi R^3: sigma = -Fn/A + |Ms| R / I
 // and tau = |Fs|/A + |Mn| R / J with A = pi R^2, I = pi R^4/4, J = pi R^4/2.
@@ -136,14 +131,9 @@ template <class T, class S>
 AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
                                        const BondState<S> &old, const DamageLaw &law, T dt, T compression,
                                        bool contact_touching) {
-    const BondStep<T, S> step = bond_step(k, c, old, law, dt, compression, contact_touching);
     BondResult<T, S> r;
-    r.state = step.state;
-    r.force_on_b = step.force_on_b;
-    r.moment_on_b = step.moment_on_b;
-    r.broken = step.broken;
-    r.tensile = step.tensile;
-    r.dashpot_power = step.dashpot_power;
+    BondStep<T, S> &step = r;
+    step = bond_step(k, c, old, law, dt, compression, contact_touching);
     const BondState<T> st{T(step.state.fn), vec_cast<T>(step.state.fs), T(step.state.mn), vec_cast<T>(step.state.ms), T(0)};
     const BondStress<T> stress = bond_stress(st, c.disk_radius);
     r.sigma = stress.sigma;
