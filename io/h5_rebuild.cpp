@@ -177,6 +177,14 @@ void rebuild_cut_back(const std::string &path, const ColumnMarks &marks) {
     const std::string fresh = path + ".rebuilding";
     std::error_code ec;
     std::filesystem::remove(fresh, ec); // a rebuild killed earlier
+    // the copy is about the size of the file (less what the cut drops)
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
+    const std::filesystem::space_info space = std::filesystem::space(folder, ec);
+    if (!ec && space.available < bytes)
+        throw H5Error(fmt::format("{}: resuming writes it anew, which needs {:.0f} MB free in {}; {:.0f} MB are", path,
+                                  static_cast<double>(bytes) / 1e6, folder.string(),
+                                  static_cast<double>(space.available) / 1e6));
     try {
         {
             const H5File from = H5File::open_read_only(path);

@@ -5,7 +5,8 @@
 // file is written anew from what it holds: every group, dataset and attribute
 // copied, each column cut to the rows the checkpoint recorded and checked
 // against the checkpoint's digest of them, then renamed over the old file.
-// A kill during the rebuild leaves the old file as it was.
+// A kill during the rebuild leaves the old file as it was. It needs free disk
+// space for one more copy of the file, checked before it starts.
 #include <cstddef>
 #include <cstdint>
 #include <map>
