@@ -9,7 +9,7 @@ SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SMALL = os.path.join(SOURCE, "cases", "scenes", "small_pack.toml")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture
 def binary():
     path = os.environ.get("AEDEM_BINARY", os.path.join(SOURCE, "build", "aedem"))
     assert os.path.exists(path), f"no aedem binary at {path} (set AEDEM_BINARY)"
