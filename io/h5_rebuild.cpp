@@ -13,14 +13,6 @@ namespace aedem {
 
 namespace {
 
-struct Id {
-    hid_t id = -1;
-    herr_t (*close)(hid_t) = nullptr;
-    ~Id() {
-        if (id >= 0 && close) close(id);
-    }
-};
-
 struct AttributeCopy {
     hid_t to;
     std::string object;
@@ -29,13 +21,13 @@ struct AttributeCopy {
 herr_t copy_attribute(hid_t from, const char *name, const H5A_info_t *, void *data) {
     const auto &c = *static_cast<AttributeCopy *>(data);
     const std::string what = fmt::format("attribute {} of {}", name, c.object);
-    Id attr{h5_check_id(H5Aopen(from, name, H5P_DEFAULT), "open " + what), H5Aclose};
-    Id type{h5_check_id(H5Aget_type(attr.id), "type of " + what), H5Tclose};
-    Id space{h5_check_id(H5Aget_space(attr.id), "space of " + what), H5Sclose};
+    H5Handle attr{h5_check_id(H5Aopen(from, name, H5P_DEFAULT), "open " + what), H5Aclose};
+    H5Handle type{h5_check_id(H5Aget_type(attr.id), "type of " + what), H5Tclose};
+    H5Handle space{h5_check_id(H5Aget_space(attr.id), "space of " + what), H5Sclose};
     const hssize_t n = H5Sget_simple_extent_npoints(space.id);
     std::vector<unsigned char> bytes(static_cast<std::size_t>(std::max<hssize_t>(n, 0)) * H5Tget_size(type.id) + 1);
     h5_check(H5Aread(attr.id, type.id, bytes.data()), "read " + what);
-    Id out{h5_check_id(H5Acreate2(c.to, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), "create " + what), H5Aclose};
+    H5Handle out{h5_check_id(H5Acreate2(c.to, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), "create " + what), H5Aclose};
     h5_check(H5Awrite(out.id, type.id, bytes.data()), "write " + what);
     return 0;
 }
@@ -53,8 +45,8 @@ class Rebuild {
     void object(const std::string &name, H5O_type_t type) {
         const std::string path = name == "." ? "/" : "/" + name;
         if (type == H5O_TYPE_GROUP) {
-            Id in{h5_check_id(H5Gopen2(from_, path.c_str(), H5P_DEFAULT), "open " + path), H5Gclose};
-            Id out{path == "/" ? h5_check_id(H5Gopen2(to_, "/", H5P_DEFAULT), "open /")
+            H5Handle in{h5_check_id(H5Gopen2(from_, path.c_str(), H5P_DEFAULT), "open " + path), H5Gclose};
+            H5Handle out{path == "/" ? h5_check_id(H5Gopen2(to_, "/", H5P_DEFAULT), "open /")
                                : h5_check_id(H5Gcreate2(to_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                                              "group " + path),
                    H5Gclose};
@@ -68,11 +60,11 @@ class Rebuild {
 
   private:
     void dataset(const std::string &path) {
-        Id in{h5_check_id(H5Dopen2(from_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
-        Id file_type{h5_check_id(H5Dget_type(in.id), "type of " + path), H5Tclose};
-        Id type{h5_check_id(H5Tget_native_type(file_type.id, H5T_DIR_ASCEND), "native type of " + path), H5Tclose};
-        Id space{h5_check_id(H5Dget_space(in.id), "space of " + path), H5Sclose};
-        Id dcpl{h5_check_id(H5Dget_create_plist(in.id), "creation list of " + path), H5Pclose};
+        H5Handle in{h5_check_id(H5Dopen2(from_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+        H5Handle file_type{h5_check_id(H5Dget_type(in.id), "type of " + path), H5Tclose};
+        H5Handle type{h5_check_id(H5Tget_native_type(file_type.id, H5T_DIR_ASCEND), "native type of " + path), H5Tclose};
+        H5Handle space{h5_check_id(H5Dget_space(in.id), "space of " + path), H5Sclose};
+        H5Handle dcpl{h5_check_id(H5Dget_create_plist(in.id), "creation list of " + path), H5Pclose};
         const int rank = H5Sget_simple_extent_ndims(space.id);
         h5_check(rank, "rank of " + path);
         std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)), 1), maxdims = dims;
@@ -85,10 +77,10 @@ class Rebuild {
                                           dims[0], mark->second.rows));
             dims[0] = mark->second.rows;
         }
-        Id out_space{rank > 0 ? h5_check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space " + path)
+        H5Handle out_space{rank > 0 ? h5_check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space " + path)
                               : h5_check_id(H5Screate(H5S_SCALAR), "space " + path),
                      H5Sclose};
-        Id out{h5_check_id(H5Dcreate2(to_, path.c_str(), file_type.id, out_space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+        H5Handle out{h5_check_id(H5Dcreate2(to_, path.c_str(), file_type.id, out_space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
                            "dataset " + path),
                H5Dclose};
         copy_attributes(in.id, out.id, path);
@@ -117,7 +109,7 @@ class Rebuild {
     // Copies the rows [0, dims[0]) in blocks of at most 64 MB; returns their digest.
     static std::uint64_t copy_rows(hid_t in, hid_t out, hid_t type, int rank, const std::vector<hsize_t> &dims,
                                    bool checksums, const std::string &path) {
-        Id dxpl{h5_check_id(H5Pcreate(H5P_DATASET_XFER), "transfer list"), H5Pclose};
+        H5Handle dxpl{h5_check_id(H5Pcreate(H5P_DATASET_XFER), "transfer list"), H5Pclose};
         h5_check(H5Pset_edc_check(dxpl.id, checksums ? H5Z_ENABLE_EDC : H5Z_DISABLE_EDC), "checksum setting");
         const std::size_t element = H5Tget_size(type);
         if (rank == 0) {
@@ -132,14 +124,14 @@ class Rebuild {
         if (rows == 0 || row_bytes == 0) return 0;
         const hsize_t block = std::max<hsize_t>(1, (std::size_t(64) << 20) / row_bytes);
         std::vector<unsigned char> bytes(static_cast<std::size_t>(std::min(block, rows)) * row_bytes);
-        Id in_space{h5_check_id(H5Dget_space(in), "space of " + path), H5Sclose};
-        Id out_space{h5_check_id(H5Dget_space(out), "space of " + path), H5Sclose};
+        H5Handle in_space{h5_check_id(H5Dget_space(in), "space of " + path), H5Sclose};
+        H5Handle out_space{h5_check_id(H5Dget_space(out), "space of " + path), H5Sclose};
         std::uint64_t digest = 0;
         std::vector<hsize_t> start(dims.size(), 0), count = dims;
         for (hsize_t r = 0; r < rows; r += block) {
             start[0] = r;
             count[0] = std::min(block, rows - r);
-            Id mem{h5_check_id(H5Screate_simple(rank, count.data(), nullptr), "memory space"), H5Sclose};
+            H5Handle mem{h5_check_id(H5Screate_simple(rank, count.data(), nullptr), "memory space"), H5Sclose};
             h5_check(H5Sselect_hyperslab(in_space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
                      "select " + path);
             h5_check(H5Sselect_hyperslab(out_space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),

@@ -34,20 +34,15 @@ hid_t check_id(hid_t id, const std::string &what) {
     return id;
 }
 
-struct Handle {
-    hid_t id;
-    herr_t (*close)(hid_t);
-    ~Handle() { if (id >= 0) close(id); }
-};
 
 void write_unit(hid_t obj, const std::string &unit) {
     const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
     H5Tset_size(type, unit.size() + 1);
     H5Tset_strpad(type, H5T_STR_NULLTERM);
-    Handle t{type, H5Tclose};
-    Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    H5Handle t{type, H5Tclose};
+    H5Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
     if (H5Aexists(obj, "unit") > 0) H5Adelete(obj, "unit");
-    Handle attr{check_id(H5Acreate2(obj, "unit", type, space.id, H5P_DEFAULT, H5P_DEFAULT), "unit attribute"), H5Aclose};
+    H5Handle attr{check_id(H5Acreate2(obj, "unit", type, space.id, H5P_DEFAULT, H5P_DEFAULT), "unit attribute"), H5Aclose};
     check(H5Awrite(attr.id, type, unit.c_str()), "write unit");
 }
 
@@ -85,7 +80,7 @@ void metadata_written_at_flush_only(hid_t fapl) {
 
 H5File::H5File(const std::string &path) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
+    H5Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
     metadata_written_at_flush_only(fapl.id);
     path_ = path;
@@ -97,7 +92,7 @@ H5File::H5File(const std::string &path) {
 
 H5File H5File::open(const std::string &path, unsigned flags, const char *what) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
+    H5Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
     if (flags & H5F_ACC_RDWR) metadata_written_at_flush_only(fapl.id);
     H5File f;
@@ -126,11 +121,11 @@ std::vector<std::string> H5File::datasets() const {
 
 std::string H5File::read_text(const std::string &path) const {
     if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
-    Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
-    Handle type{check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
+    H5Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    H5Handle type{check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
     if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
         throw H5Error(fmt::format("HDF5: {} is not a fixed-length string", path));
-    Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    H5Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
     if (H5Sget_simple_extent_npoints(space.id) != 1) throw H5Error(fmt::format("HDF5: {} is not a scalar string", path));
     const std::size_t size = H5Tget_size(type.id);
     if (size == 0 || size > (std::size_t(1) << 30)) throw H5Error(fmt::format("HDF5: {} has an implausible size", path));
@@ -154,8 +149,8 @@ void H5File::remove(const std::string &path) {
 
 template <class T> std::vector<T> H5File::read(const std::string &path) const {
     if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
-    Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
-    Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    H5Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    H5Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
     const hssize_t n = H5Sget_simple_extent_npoints(space.id);
     std::vector<T> out(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
     if (!out.empty()) check(H5Dread(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path);
@@ -175,7 +170,7 @@ void H5File::ensure_group(const std::string &path) {
     if (path == "/" || path.empty()) return;
     if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) > 0) return;
     ensure_group(parent_of(path));
-    Handle g{check_id(H5Gcreate2(file_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group " + path), H5Gclose};
+    H5Handle g{check_id(H5Gcreate2(file_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group " + path), H5Gclose};
 }
 
 void H5File::write_text(const std::string &path, const std::string &text) {
@@ -183,9 +178,9 @@ void H5File::write_text(const std::string &path, const std::string &text) {
     const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
     H5Tset_size(type, text.size() + 1);
     H5Tset_cset(type, H5T_CSET_UTF8);
-    Handle t{type, H5Tclose};
-    Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
-    Handle set{check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    H5Handle t{type, H5Tclose};
+    H5Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    H5Handle set{check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
     check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()), "write " + path);
     write_unit(set.id, "text");
 }
@@ -199,21 +194,21 @@ void H5File::write_text_list(const std::string &path, const std::vector<std::str
     const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
     H5Tset_size(type, width);
     H5Tset_cset(type, H5T_CSET_UTF8);
-    Handle t{type, H5Tclose};
+    H5Handle t{type, H5Tclose};
     const hsize_t dims[1] = {static_cast<hsize_t>(items.size())};
-    Handle space{check_id(H5Screate_simple(1, dims, nullptr), "list space"), H5Sclose};
-    Handle set{check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    H5Handle space{check_id(H5Screate_simple(1, dims, nullptr), "list space"), H5Sclose};
+    H5Handle set{check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
     if (!items.empty()) check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "write " + path);
     write_unit(set.id, "text");
 }
 
 std::vector<std::string> H5File::read_text_list(const std::string &path) const {
     if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
-    Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
-    Handle type{check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
+    H5Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    H5Handle type{check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
     if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
         throw H5Error(fmt::format("HDF5: {} is not a list of fixed-length strings", path));
-    Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    H5Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
     if (H5Sget_simple_extent_ndims(space.id) != 1) throw H5Error(fmt::format("HDF5: {} is not a list", path));
     const std::size_t n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id));
     const std::size_t width = H5Tget_size(type.id);
@@ -235,14 +230,14 @@ void H5File::write_array(const std::string &path, const std::vector<T> &data, co
                          std::size_t columns) {
     ensure_group(parent_of(path));
     const hsize_t dims[2] = {static_cast<hsize_t>(data.size() / columns), static_cast<hsize_t>(columns)};
-    Handle space{check_id(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), "space"), H5Sclose};
+    H5Handle space{check_id(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), "space"), H5Sclose};
     // one checksummed chunk (HDF5 filters need chunks; an empty array has none to check)
-    Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
+    H5Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
     if (!data.empty()) {
         check(H5Pset_chunk(dcpl.id, columns == 1 ? 1 : 2, dims), "chunk");
         check(H5Pset_fletcher32(dcpl.id), "checksum");
     }
-    Handle set{check_id(H5Dcreate2(file_, path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    H5Handle set{check_id(H5Dcreate2(file_, path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), "dataset " + path), H5Dclose};
     if (!data.empty()) check(H5Dwrite(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + path);
     write_unit(set.id, unit);
 }
@@ -253,21 +248,21 @@ template void H5File::write_array(const std::string &, const std::vector<std::ui
 template void H5File::write_array(const std::string &, const std::vector<std::uint8_t> &, const std::string &, std::size_t);
 
 void H5File::set_attribute(const std::string &object, const std::string &name, const std::string &value) {
-    Handle obj{check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
+    H5Handle obj{check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
     if (H5Aexists(obj.id, name.c_str()) > 0) H5Adelete(obj.id, name.c_str());
     const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
     H5Tset_size(type, value.size() + 1);
-    Handle t{type, H5Tclose};
-    Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
-    Handle attr{check_id(H5Acreate2(obj.id, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
+    H5Handle t{type, H5Tclose};
+    H5Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    H5Handle attr{check_id(H5Acreate2(obj.id, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
     check(H5Awrite(attr.id, type, value.c_str()), "write attribute " + name);
 }
 
 void H5File::set_attribute(const std::string &object, const std::string &name, double value) {
-    Handle obj{check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
+    H5Handle obj{check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
     if (H5Aexists(obj.id, name.c_str()) > 0) H5Adelete(obj.id, name.c_str());
-    Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
-    Handle attr{check_id(H5Acreate2(obj.id, name.c_str(), H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
+    H5Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    H5Handle attr{check_id(H5Acreate2(obj.id, name.c_str(), H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
     check(H5Awrite(attr.id, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
 }
 
@@ -289,8 +284,8 @@ H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &
     }
     // about 8 k values per chunk: one row of a snapshot series, hundreds of rows of a sensor record
     if (!row.empty()) chunk[0] = std::max<hsize_t>(1, 8192 / row_elements_);
-    Handle space{check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space"), H5Sclose};
-    Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
+    H5Handle space{check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space"), H5Sclose};
+    H5Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
     check(H5Pset_chunk(dcpl.id, rank, chunk.data()), "chunk");
     // a checksum per chunk: damaged bytes make the read fail instead of returning wrong numbers
     check(H5Pset_fletcher32(dcpl.id), "checksum");
@@ -304,7 +299,7 @@ H5Column<T> H5Column<T>::reopen(H5File &file, const std::string &path, std::size
     if (!file.exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
     H5Column c;
     c.set_ = check_id(H5Dopen2(file.id(), path.c_str(), H5P_DEFAULT), "open " + path);
-    Handle space{check_id(H5Dget_space(c.set_), "space"), H5Sclose};
+    H5Handle space{check_id(H5Dget_space(c.set_), "space"), H5Sclose};
     const int rank = H5Sget_simple_extent_ndims(space.id);
     std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)));
     H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
@@ -336,7 +331,7 @@ template <class T> H5Column<T> &H5Column<T>::operator=(H5Column &&o) noexcept {
 
 template <class T> void H5Column<T>::append(const T *values, std::size_t n) {
     if (n == 0) return;
-    Handle old_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
+    H5Handle old_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
     const int rank = H5Sget_simple_extent_ndims(old_space.id);
     std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(dims.size(), 0);
     H5Sget_simple_extent_dims(old_space.id, dims.data(), nullptr);
@@ -345,9 +340,9 @@ template <class T> void H5Column<T>::append(const T *values, std::size_t n) {
     start[0] = size_;
     dims[0] = size_ + n;
     check(H5Dset_extent(set_, dims.data()), "extend");
-    Handle file_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
+    H5Handle file_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
     check(H5Sselect_hyperslab(file_space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select");
-    Handle mem{check_id(H5Screate_simple(rank, count.data(), nullptr), "memory space"), H5Sclose};
+    H5Handle mem{check_id(H5Screate_simple(rank, count.data(), nullptr), "memory space"), H5Sclose};
     check(H5Dwrite(set_, h5_type<T>(), mem.id, file_space.id, H5P_DEFAULT, values), "append");
     size_ += n;
     digest_ = digest_rows(digest_, values, n, row_elements_ * sizeof(T));

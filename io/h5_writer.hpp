@@ -18,6 +18,15 @@ struct H5Error : std::runtime_error {
 void h5_check(herr_t status, const std::string &what);
 hid_t h5_check_id(hid_t id, const std::string &what);
 
+// An HDF5 id closed with its own close function when it goes out of scope.
+struct H5Handle {
+    hid_t id = -1;
+    herr_t (*close)(hid_t) = nullptr;
+    ~H5Handle() {
+        if (id >= 0 && close) close(id);
+    }
+};
+
 template <class T> hid_t h5_type();
 template <> inline hid_t h5_type<double>() { return H5T_NATIVE_DOUBLE; }
 template <> inline hid_t h5_type<std::int64_t>() { return H5T_NATIVE_INT64; }
