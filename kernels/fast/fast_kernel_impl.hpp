@@ -33,7 +33,19 @@ inline constexpr std::size_t pair_block = 64;
 // The bond law's results for one block.
 template <class Real> struct alignas(64) BondBlock {
     SideRecords<pair_block> side_a, side_b; // the fields of particles i and j, field by field
+    // the pair's kinematics, from the first of the law's loops to the others
+    Real nx[pair_block], ny[pair_block], nz[pair_block];    // unit normal
+    Real vtx[pair_block], vty[pair_block], vtz[pair_block]; // tangential relative velocity
+    Real vn[pair_block];                                    // normal relative velocity
+    Real wx[pair_block], wy[pair_block], wz[pair_block];    // relative spin
+    Real spin[pair_block];                                  // mean spin about the normal
+    Real compression[pair_block];                           // rest distance - centre distance
+    Real lax[pair_block], lay[pair_block], laz[pair_block], lbx[pair_block], lby[pair_block], lbz[pair_block]; // levers
+    // the pair's contact acts; the bond broke, broke in tension, its damage grew
+    // (1 or 0, as wide as the arithmetic: see the bond loop)
+    Real touching[pair_block], broken_flag[pair_block], tensile_flag[pair_block], grew_flag[pair_block];
     Real fx[pair_block], fy[pair_block], fz[pair_block];
+    Real mx[pair_block], my[pair_block], mz[pair_block]; // the bond's moment on j (torques below)
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
     Real keep[pair_block], stored[pair_block], viscous[pair_block], damage[pair_block];
     double kappa_before[pair_block];    // the loading history before this step: a break's released energy needs it

@@ -103,11 +103,12 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
     double *fn = bd.fn.data(), *fsx = bd.fsx.data(), *fsy = bd.fsy.data(), *fsz = bd.fsz.data(), *mn = bd.mn.data(),
            *msx = bd.msx.data(), *msy = bd.msy.data(), *msz = bd.msz.data(), *kappa = bd.kappa.data();
     // indexed by the bond's place q in the block
-    Real *ofx = blk.fx, *ofy = blk.fy, *ofz = blk.fz;
+    Real *ofx = blk.fx, *ofy = blk.fy, *ofz = blk.fz, *omx = blk.mx, *omy = blk.my, *omz = blk.mz;
     Real *tax = blk.tax, *tay = blk.tay, *taz = blk.taz, *tbx = blk.tbx, *tby = blk.tby, *tbz = blk.tbz;
     Real *okeep = blk.keep, *ostored = blk.stored, *oviscous = blk.viscous, *odamage = blk.damage;
     double *okappa = blk.kappa_before;
     std::uint8_t *otensile = blk.tensile, *ogrew = blk.damage_grew;
+    Real *fbroken = blk.broken_flag, *ftensile = blk.tensile_flag, *fgrew = blk.grew_flag;
     std::uint8_t *obroken = bbroken_.data(); // by bond: finish_breaks reads it
     const Real *bcn = bond_cn_.data(), *bcs = bond_cs_.data();
     // the contact of a bonded pair reaches to its bonded distance when the case measures it from there
@@ -118,6 +119,14 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
         const std::size_t s1 = std::min(b1, s0 + pair_block), count = s1 - s0;
         blk.side_a.fill(pos, mot, bi + s0, count);
         blk.side_b.fill(pos, mot, bj + s0, count);
+        // The law in three loops over the block (kinematics; the advanced
+        // state; what it transmits), each keeping few enough values alive for
+        // the vector registers: as one loop, half its instructions were
+        // stack spills and reloads.
+        Real *knx = blk.nx, *kny = blk.ny, *knz = blk.nz, *kvtx = blk.vtx, *kvty = blk.vty, *kvtz = blk.vtz,
+             *kvn = blk.vn, *kwx = blk.wx, *kwy = blk.wy, *kwz = blk.wz, *kspin = blk.spin, *kcomp = blk.compression,
+             *klax = blk.lax, *klay = blk.lay, *klaz = blk.laz, *klbx = blk.lbx, *klby = blk.lby, *klbz = blk.lbz;
+        Real *ktouch = blk.touching;
 #pragma GCC ivdep
         for (std::size_t b = s0; b < s1; ++b) {
             const std::size_t q = b - s0;
@@ -125,7 +134,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             const Vec3<Real> wa = R ? field3<Real>(ma, 3, q) : Vec3<Real>{}, wc = R ? field3<Real>(mc, 3, q) : Vec3<Real>{};
             const double dx = xc[0][q] - xa[0][q], dy = xc[1][q] - xa[1][q], dz = xc[2][q] - xa[2][q],
                          d2 = dx * dx + dy * dy + dz * dz;
-            const bool touching = contact_touches(dx, dy, dz, at_rest ? rest[b] : ra + rc);
+            ktouch[q] = contact_touches(dx, dy, dz, at_rest ? rest[b] : ra + rc) ? Real(1) : Real(0);
             const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
                 if constexpr (is_mixed<Real>)
                     return split_kinematics(dx, dy, dz, d2, field3<Real>(ma, 0, q), field3<Real>(mc, 0, q), wa, wc, ra, rc);
@@ -133,38 +142,82 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
                     return pair_kinematics(field3<double>(xa, 0, q), field3<double>(xc, 0, q), field3<double>(ma, 0, q),
                                            field3<double>(mc, 0, q), wa, wc, ra, rc);
             }();
+            if constexpr (is_mixed<Real>) kcomp[q] = split_compression(rest[b], d2, k.distance);
+            else kcomp[q] = rest[b] - k.distance;
+            knx[q] = k.normal.x; kny[q] = k.normal.y; knz[q] = k.normal.z;
+            kvtx[q] = k.v_tangent.x; kvty[q] = k.v_tangent.y; kvtz[q] = k.v_tangent.z;
+            kvn[q] = k.v_normal;
+            if constexpr (R) {
+                kwx[q] = k.w_rel.x; kwy[q] = k.w_rel.y; kwz[q] = k.w_rel.z;
+                kspin[q] = k.mean_spin_normal;
+                klax[q] = k.lever_a.x; klay[q] = k.lever_a.y; klaz[q] = k.lever_a.z;
+                klbx[q] = k.lever_b.x; klby[q] = k.lever_b.y; klbz[q] = k.lever_b.z;
+            }
+        }
+#pragma GCC ivdep
+        for (std::size_t b = s0; b < s1; ++b) {
+            const std::size_t q = b - s0;
+            const BondConstants<Real> constants{Real(0), Real(0), static_cast<Real>(kn[b]), static_cast<Real>(ks[b]),
+                                                Real(0), Real(0), Real(0), Real(0), Real(0), Real(0)};
+            const BondForces<Real, double> st =
+                bond_advance_forces(Vec3<Real>{knx[q], kny[q], knz[q]}, Vec3<Real>{kvtx[q], kvty[q], kvtz[q]},
+                                    R ? kspin[q] : Real(0), constants, Vec3d{fsx[b], fsy[b], fsz[b]},
+                                    static_cast<Real>(dt), kcomp[q]);
+            fn[b] = st.fn;
+            fsx[b] = st.fs.x; fsy[b] = st.fs.y; fsz[b] = st.fs.z;
+        }
+#pragma GCC ivdep
+        for (std::size_t b = s0; b < s1; ++b) {
+            const std::size_t q = b - s0;
+            const BondConstants<Real> constants{Real(0), Real(0), Real(0), Real(0), static_cast<Real>(kt[b]),
+                                                static_cast<Real>(kb[b]), Real(0), Real(0), Real(0), Real(0)};
+            // without rotation the moments only turn with the plane
+            const BondMoments<Real, double> st = bond_advance_moments(
+                Vec3<Real>{knx[q], kny[q], knz[q]}, R ? Vec3<Real>{kwx[q], kwy[q], kwz[q]} : Vec3<Real>{},
+                R ? kspin[q] : Real(0), constants, mn[b], Vec3d{msx[b], msy[b], msz[b]}, static_cast<Real>(dt));
+            mn[b] = st.mn;
+            msx[b] = st.ms.x; msy[b] = st.ms.y; msz[b] = st.ms.z;
+        }
+#pragma GCC ivdep
+        for (std::size_t b = s0; b < s1; ++b) {
+            const std::size_t q = b - s0;
             // the bond's dashpots are the contact's (model.md §4: they act on bonded pairs at all times)
             const Real cn = D ? bcn[b] : Real(0), cs = D ? bcs[b] : Real(0);
-            const BondConstants<Real> constants{static_cast<Real>(rest[b]), static_cast<Real>(disk[b]), static_cast<Real>(kn[b]),
-                                                static_cast<Real>(ks[b]),   static_cast<Real>(kt[b]),   static_cast<Real>(kb[b]),
+            const BondConstants<Real> constants{Real(0), static_cast<Real>(disk[b]), Real(0), Real(0), Real(0), Real(0),
                                                 static_cast<Real>(sig_c[b]), static_cast<Real>(tau_c[b]), cn, cs};
-            const BondState<double> old{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa[b]};
-            const BondStep<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
-                if constexpr (is_mixed<Real>)
-                    return bond_step(k, constants, old, law, static_cast<Real>(dt), split_compression(rest[b], d2, k.distance),
-                                     touching);
-                else
-                    return bond_step(k, constants, old, law, dt, constants.rest_distance - k.distance, touching);
-            }();
-            fn[b] = r.state.fn;
-            fsx[b] = r.state.fs.x; fsy[b] = r.state.fs.y; fsz[b] = r.state.fs.z;
-            mn[b] = r.state.mn;
-            msx[b] = r.state.ms.x; msy[b] = r.state.ms.y; msz[b] = r.state.ms.z;
+            const double kappa_old = kappa[b];
+            const BondState<double> advanced{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa_old};
+            const Vec3<Real> normal{knx[q], kny[q], knz[q]};
+            const BondStep<Real, double> r =
+                bond_transmit(normal, kvn[q], {kvtx[q], kvty[q], kvtz[q]}, constants, advanced, law, ktouch[q] != Real(0));
             kappa[b] = r.state.kappa;
             ofx[q] = r.force_on_b.x; ofy[q] = r.force_on_b.y; ofz[q] = r.force_on_b.z;
-            if constexpr (R) {
-                const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b) - r.moment_on_b;
-                const Vec3<Real> tb = cross(k.lever_b, r.force_on_b) + r.moment_on_b;
-                tax[q] = ta.x; tay[q] = ta.y; taz[q] = ta.z;
-                tbx[q] = tb.x; tby[q] = tb.y; tbz[q] = tb.z;
-            }
-            obroken[b] = r.broken ? 1 : 0;
-            otensile[q] = r.tensile ? 1 : 0;
-            okappa[q] = old.kappa;
+            if constexpr (R) { omx[q] = r.moment_on_b.x; omy[q] = r.moment_on_b.y; omz[q] = r.moment_on_b.z; }
+            fbroken[q] = r.broken ? Real(1) : Real(0);
+            ftensile[q] = r.tensile ? Real(1) : Real(0);
+            okappa[q] = kappa_old;
             okeep[q] = r.keep;
             if constexpr (Budget) {
                 oviscous[q] = r.dashpot_power * static_cast<Real>(dt);
-                ogrew[q] = (!r.broken && r.state.kappa > old.kappa && r.state.kappa > 1.0) ? 1 : 0;
+                fgrew[q] = (!r.broken && r.state.kappa > kappa_old && r.state.kappa > 1.0) ? Real(1) : Real(0);
+            }
+        }
+        // the flags to bytes in a loop of their own: a byte stored in the law's
+        // loop makes GCC vectorise it 32 lanes wide, each double value then
+        // held in eight registers (most of them spilled)
+        for (std::size_t q = 0; q < count; ++q) {
+            obroken[s0 + q] = fbroken[q] != Real(0) ? 1 : 0;
+            otensile[q] = ftensile[q] != Real(0) ? 1 : 0;
+            if constexpr (Budget) ogrew[q] = fgrew[q] != Real(0) ? 1 : 0;
+        }
+        if constexpr (R) {
+#pragma GCC ivdep
+            for (std::size_t q = 0; q < count; ++q) {
+                const Vec3<Real> force{ofx[q], ofy[q], ofz[q]}, moment{omx[q], omy[q], omz[q]};
+                const Vec3<Real> ta = cross(Vec3<Real>{klax[q], klay[q], klaz[q]}, -force) - moment;
+                const Vec3<Real> tb = cross(Vec3<Real>{klbx[q], klby[q], klbz[q]}, force) + moment;
+                tax[q] = ta.x; tay[q] = ta.y; taz[q] = ta.z;
+                tbx[q] = tb.x; tby[q] = tb.y; tbz[q] = tb.z;
             }
         }
         // The energies (bond_law's, from the new state just stored): on a

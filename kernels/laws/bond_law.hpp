@@ -81,29 +81,61 @@ template <class T> AEDEM_INLINE BondStress<T> bond_stress(const BondState<T> &s,
     return {num.tensile / d, num.shear / d};
 }
 
+// A step of the law is two stages, which a kernel may run as separate loops
+// (each keeps fewer values alive than the whole): the state advanced by the
+// pair's motion, then what the advanced state transmits and does to the damage.
+
+// The new effective state (kappa carried over; bond_transmit raises it), in
+// two halves: the forces, then the moments.
 // `compression` is rest distance - centre distance; the mixed-precision
 // kernel passes it formed from double positions (a difference of squares),
 // since in single precision the difference of two nearly equal distances
-// would keep only a few digits of the normal force. `contact_touching`: the
-// pair's contact law acts this step (contact_touches on the same d^2 and
-// reach as the contact loop), so the contact applies the dashpots, not the bond.
+// would keep only a few digits of the normal force.
+template <class T, class S> struct BondForces {
+    S fn;
+    Vec3<S> fs;
+};
 template <class T, class S>
-AEDEM_INLINE BondStep<T, S> bond_step(const PairKinematics<T> &k, const BondConstants<T> &c,
-                                      const BondState<S> &old, const DamageLaw &law, T dt, T compression,
-                                      bool contact_touching) {
-    BondStep<T, S> r;
-    BondState<S> &s = r.state;
+AEDEM_INLINE BondForces<T, S> bond_advance_forces(const Vec3<T> &normal, const Vec3<T> &v_tangent, T mean_spin_normal,
+                                                  const BondConstants<T> &c, const Vec3<S> &old_fs, T dt, T compression) {
     // Normal force from the total change of centre distance: it cannot drift.
-    s.fn = S(c.kn * compression);
-    const T spin = k.mean_spin_normal * dt;
-    s.fs = carry_tangential(old.fs, k.normal, spin, k.v_tangent * (c.ks * dt));
-    const T w_twist = dot(k.w_rel, k.normal);
-    const Vec3<T> w_bend = k.w_rel - k.normal * w_twist;
-    s.mn = old.mn - S(c.k_twist * w_twist * dt);
-    s.ms = carry_tangential(old.ms, k.normal, spin, w_bend * (c.k_bend * dt));
+    return {S(c.kn * compression), carry_tangential(old_fs, normal, mean_spin_normal * dt, v_tangent * (c.ks * dt))};
+}
+template <class T, class S> struct BondMoments {
+    S mn;
+    Vec3<S> ms;
+};
+template <class T, class S>
+AEDEM_INLINE BondMoments<T, S> bond_advance_moments(const Vec3<T> &normal, const Vec3<T> &w_rel, T mean_spin_normal,
+                                                    const BondConstants<T> &c, S old_mn, const Vec3<S> &old_ms, T dt) {
+    const T w_twist = dot(w_rel, normal);
+    const Vec3<T> w_bend = w_rel - normal * w_twist;
+    return {old_mn - S(c.k_twist * w_twist * dt),
+            carry_tangential(old_ms, normal, mean_spin_normal * dt, w_bend * (c.k_bend * dt))};
+}
+template <class T, class S>
+AEDEM_INLINE BondState<S> bond_advance(const Vec3<T> &normal, const Vec3<T> &v_tangent, const Vec3<T> &w_rel,
+                                       T mean_spin_normal, const BondConstants<T> &c, const BondState<S> &old, T dt,
+                                       T compression) {
+    const BondForces<T, S> f = bond_advance_forces(normal, v_tangent, mean_spin_normal, c, old.fs, dt, compression);
+    const BondMoments<T, S> m = bond_advance_moments(normal, w_rel, mean_spin_normal, c, old.mn, old.ms, dt);
+    return {f.fn, f.fs, m.mn, m.ms, old.kappa};
+}
+
+// The loading ratio, damage, break and transmitted force and moment of the
+// advanced state `advanced` (its kappa the one before this step).
+// `contact_touching`: the pair's contact law acts this step (contact_touches
+// on the same d^2 and reach as the contact loop), so the contact applies the
+// dashpots, not the bond.
+template <class T, class S>
+AEDEM_INLINE BondStep<T, S> bond_transmit(const Vec3<T> &normal, T v_normal, const Vec3<T> &v_tangent,
+                                          const BondConstants<T> &c, const BondState<S> &advanced, const DamageLaw &law,
+                                          bool contact_touching) {
+    BondStep<T, S> r;
+    r.state = advanced;
     // the rest of the law in T
-    const BondState<T> st{T(s.fn), vec_cast<T>(s.fs), T(s.mn), vec_cast<T>(s.ms), T(0)};
-    const T kappa_old = T(old.kappa);
+    const BondState<T> st{T(advanced.fn), vec_cast<T>(advanced.fs), T(advanced.mn), vec_cast<T>(advanced.ms), T(0)};
+    const T kappa_old = T(advanced.kappa);
     // the loading ratio max(sigma/sigma_c, tau/tau_c) with one division:
     // the two ratios compared across (the strengths are positive)
     const StressNumerators<T> num = stress_numerators(st, c.disk_radius);
@@ -111,19 +143,28 @@ AEDEM_INLINE BondStep<T, S> bond_step(const PairKinematics<T> &k, const BondCons
     const T load = (r.tensile ? num.tensile : num.shear) /
                    (stress_denominator(c.disk_radius) * (r.tensile ? c.tensile_strength : c.shear_strength));
     const T kappa = kappa_old > load ? kappa_old : load;
-    s.kappa = S(kappa);
+    r.state.kappa = S(kappa);
     r.broken = law.broken(kappa);
     // A broken bond transmits nothing; selects instead of an early return keep
     // the loop vectorisable.
     r.keep = r.broken ? T(0) : law.keep(kappa);
-    r.force_on_b = (k.normal * st.fn + st.fs) * r.keep;
-    r.moment_on_b = (k.normal * st.mn + st.ms) * r.keep;
+    r.force_on_b = (normal * st.fn + st.fs) * r.keep;
+    r.moment_on_b = (normal * st.mn + st.ms) * r.keep;
     // model.md §4: the dashpots act on a bonded pair at all times; while its
     // contact touches the contact law applies them, otherwise the bond does.
     const T dashpot = (!contact_touching && !r.broken) ? T(1) : T(0);
-    r.force_on_b -= (k.v_normal_part * c.cn + k.v_tangent * c.cs) * dashpot;
-    r.dashpot_power = (c.cn * k.v_normal * k.v_normal + c.cs * norm2(k.v_tangent)) * dashpot;
+    r.force_on_b -= ((normal * v_normal) * c.cn + v_tangent * c.cs) * dashpot;
+    r.dashpot_power = (c.cn * v_normal * v_normal + c.cs * norm2(v_tangent)) * dashpot;
     return r;
+}
+
+// Both stages for one bond.
+template <class T, class S>
+AEDEM_INLINE BondStep<T, S> bond_step(const PairKinematics<T> &k, const BondConstants<T> &c,
+                                      const BondState<S> &old, const DamageLaw &law, T dt, T compression,
+                                      bool contact_touching) {
+    const BondState<S> advanced = bond_advance(k.normal, k.v_tangent, k.w_rel, k.mean_spin_normal, c, old, dt, compression);
+    return bond_transmit(k.normal, k.v_normal, k.v_tangent, c, advanced, law, contact_touching);
 }
 
 // The whole law: the step, then its stresses and energies.
