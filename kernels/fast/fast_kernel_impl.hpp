@@ -58,6 +58,7 @@ template <class Real> struct alignas(64) BondBlock {
 template <class Real> struct alignas(64) ContactBlock {
     SideRecords<pair_block> side_a, side_b;
     std::uint32_t candidate[pair_block], a[pair_block], b[pair_block];
+    std::uint8_t touching[pair_block]; // by place in the block of candidates
     double sx[pair_block], sy[pair_block], sz[pair_block], reach[pair_block];
     Real fx[pair_block], fy[pair_block], fz[pair_block];
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
@@ -77,6 +78,7 @@ class FastKernel final : public Kernel {
         verlet_.set_skin(o.skin_ratio * mean_d);
         verlet_.seed(s.contacts);
         set_reach(verlet_.pairs(), s.particles, s.bonded_rest);
+        mark_live_springs();
         platens_.resize(s.platens.size());
         for (std::size_t k = 0; k < s.platens.size(); ++k) {
             const WallContactStore &w = s.platens[k].contacts;
@@ -175,6 +177,16 @@ class FastKernel final : public Kernel {
     // of the bond law). Made again after every reorder of the bonds, moved
     // with them when broken bonds are removed.
     AlignedVector<Real> bond_cn_, bond_cs_;
+    // By Verlet candidate: 0 when its tangential spring is zero (it was apart
+    // at its last step), so a pair that stays apart costs a byte, not the
+    // three stores of clearing its spring again.
+    AlignedVector<std::uint8_t> spring_live_;
+    void mark_live_springs() {
+        const ContactStore &cp = verlet_.pairs();
+        spring_live_.resize(cp.size());
+        for (std::size_t c = 0; c < cp.size(); ++c)
+            spring_live_[c] = (cp.fsx[c] != 0.0 || cp.fsy[c] != 0.0 || cp.fsz[c] != 0.0) ? 1 : 0;
+    }
     void set_bond_dashpots(const Scene &s);
     std::vector<std::uint32_t> removed_; // this step's broken bonds, by decreasing index
     // per chunk: the scratch of its current block

@@ -310,6 +310,7 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
     Real *tax = blk.tax, *tay = blk.tay, *taz = blk.taz, *tbx = blk.tbx, *tby = blk.tby, *tbz = blk.tbz;
     Real *oe = blk.energy, *oviscous = blk.viscous, *ofriction = blk.friction;
     std::uint32_t *touching_list = blk.candidate, *ta_list = blk.a, *tb_list = blk.b;
+    std::uint8_t *tnow = blk.touching, *live = spring_live_.data();
     double *tsx = blk.sx, *tsy = blk.sy, *tsz = blk.sz, *treach = blk.reach;
     const double(*const xa)[pair_block] = blk.side_a.pos, (*const xb)[pair_block] = blk.side_b.pos;
     const double(*const ma)[pair_block] = blk.side_a.mot, (*const mb)[pair_block] = blk.side_b.mot;
@@ -327,15 +328,13 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             ta_list[touching_count] = a;
             tb_list[touching_count] = b;
             touching_count += touching ? 1 : 0;
+            if constexpr (F) tnow[c - s0] = touching ? 1 : 0;
         }
-        if constexpr (F) { // the springs of the pairs apart are cleared
-            std::size_t next = 0;
+        if constexpr (F) { // the springs of the pairs that came apart are cleared
             for (std::size_t c = s0; c < s1; ++c) {
-                if (next < touching_count && touching_list[next] == c) {
-                    ++next;
-                    continue;
-                }
-                fsx[c] = fsy[c] = fsz[c] = 0.0;
+                const std::uint8_t now = tnow[c - s0];
+                if (live[c] > now) fsx[c] = fsy[c] = fsz[c] = 0.0;
+                live[c] = now;
             }
         }
         for (std::size_t t = 0; t < touching_count; ++t) {
@@ -677,6 +676,7 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
         forces_.clear();
     }
     verlet_.build(p, s.bonded_rest);
+    mark_live_springs();
     const double skin = verlet_.skin();
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         const Platen &pl = s.platens[k];
@@ -771,6 +771,7 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
     copy(field(k.reals, "verlet_y0", np, true), v.y0);
     copy(field(k.reals, "verlet_z0", np, true), v.z0);
     verlet_.restore(v);
+    mark_live_springs();
     for (std::size_t q = 0; q < platens_.size(); ++q) {
         PlatenCandidates &pc = platens_[q];
         const std::string g = "platen" + std::to_string(q) + "_";
