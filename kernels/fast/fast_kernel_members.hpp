@@ -159,12 +159,11 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             const std::size_t q = b - s0;
             const BondConstants<Real> constants{Real(0), Real(0), static_cast<Real>(kn[b]), static_cast<Real>(ks[b]),
                                                 Real(0), Real(0), Real(0), Real(0), Real(0), Real(0)};
-            const BondForces<Real, double> st =
-                bond_advance_forces(Vec3<Real>{knx[q], kny[q], knz[q]}, Vec3<Real>{kvtx[q], kvty[q], kvtz[q]},
-                                    R ? kspin[q] : Real(0), constants, Vec3d{fsx[b], fsy[b], fsz[b]},
-                                    static_cast<Real>(dt), kcomp[q]);
-            fn[b] = st.fn;
-            fsx[b] = st.fs.x; fsy[b] = st.fs.y; fsz[b] = st.fs.z;
+            const Vec3d fs = bond_shear_force(Vec3<Real>{knx[q], kny[q], knz[q]}, Vec3<Real>{kvtx[q], kvty[q], kvtz[q]},
+                                              R ? kspin[q] : Real(0), constants, Vec3d{fsx[b], fsy[b], fsz[b]},
+                                              static_cast<Real>(dt));
+            fn[b] = bond_normal_force<Real, double>(constants, kcomp[q]);
+            fsx[b] = fs.x; fsy[b] = fs.y; fsz[b] = fs.z;
         }
 #pragma GCC ivdep
         for (std::size_t b = s0; b < s1; ++b) {
@@ -172,11 +171,12 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             const BondConstants<Real> constants{Real(0), Real(0), Real(0), Real(0), static_cast<Real>(kt[b]),
                                                 static_cast<Real>(kb[b]), Real(0), Real(0), Real(0), Real(0)};
             // without rotation the moments only turn with the plane
-            const BondMoments<Real, double> st = bond_advance_moments(
-                Vec3<Real>{knx[q], kny[q], knz[q]}, R ? Vec3<Real>{kwx[q], kwy[q], kwz[q]} : Vec3<Real>{},
-                R ? kspin[q] : Real(0), constants, mn[b], Vec3d{msx[b], msy[b], msz[b]}, static_cast<Real>(dt));
-            mn[b] = st.mn;
-            msx[b] = st.ms.x; msy[b] = st.ms.y; msz[b] = st.ms.z;
+            const Vec3<Real> normal{knx[q], kny[q], knz[q]};
+            const Vec3<Real> w = R ? Vec3<Real>{kwx[q], kwy[q], kwz[q]} : Vec3<Real>{};
+            const Vec3d ms = bond_bending_moment(normal, w, R ? kspin[q] : Real(0), constants,
+                                                 Vec3d{msx[b], msy[b], msz[b]}, static_cast<Real>(dt));
+            mn[b] = bond_twisting_moment(normal, w, constants, mn[b], static_cast<Real>(dt));
+            msx[b] = ms.x; msy[b] = ms.y; msz[b] = ms.z;
         }
 #pragma GCC ivdep
         for (std::size_t b = s0; b < s1; ++b) {
@@ -188,9 +188,9 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             const double kappa_old = kappa[b];
             const BondState<double> advanced{fn[b], {fsx[b], fsy[b], fsz[b]}, mn[b], {msx[b], msy[b], msz[b]}, kappa_old};
             const Vec3<Real> normal{knx[q], kny[q], knz[q]};
-            const BondStep<Real, double> r =
-                bond_transmit(normal, kvn[q], {kvtx[q], kvty[q], kvtz[q]}, constants, advanced, law, ktouch[q] != Real(0));
-            kappa[b] = r.state.kappa;
+            BondTransmission<Real> r;
+            bond_transmit(r, normal, kvn[q], {kvtx[q], kvty[q], kvtz[q]}, constants, advanced, law, ktouch[q] != Real(0));
+            kappa[b] = static_cast<double>(r.kappa);
             ofx[q] = r.force_on_b.x; ofy[q] = r.force_on_b.y; ofz[q] = r.force_on_b.z;
             if constexpr (R) { omx[q] = r.moment_on_b.x; omy[q] = r.moment_on_b.y; omz[q] = r.moment_on_b.z; }
             fbroken[q] = r.broken ? Real(1) : Real(0);
@@ -199,7 +199,8 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             okeep[q] = r.keep;
             if constexpr (Budget) {
                 oviscous[q] = r.dashpot_power * static_cast<Real>(dt);
-                fgrew[q] = (!r.broken && r.state.kappa > kappa_old && r.state.kappa > 1.0) ? Real(1) : Real(0);
+                const double kappa_new = static_cast<double>(r.kappa);
+                fgrew[q] = (!r.broken && kappa_new > kappa_old && kappa_new > 1.0) ? Real(1) : Real(0);
             }
         }
         // the flags to bytes in a loop of their own: a byte stored in the law's

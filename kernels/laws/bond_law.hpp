@@ -29,14 +29,19 @@ template <class T> struct BondState {
 // transmits. The stresses and energies (bond_law below) are wanted on sampled
 // steps, by the energy budget and at a break only, and hold most of the law's
 // divisions, so a kernel may compute them apart, for the bonds that need them.
-template <class T, class S = T> struct BondStep {
-    BondState<S> state;  // new effective state
+// What an advanced state transmits, and the damage it does.
+template <class T> struct BondTransmission {
     Vec3<T> force_on_b;  // transmitted + dashpot force on B (on A: the negative)
     Vec3<T> moment_on_b; // transmitted moment on B (on A: the negative), excluding lever torque
+    T kappa;             // running max of the loading ratio after this step
     T keep;              // 1 - D after this step (0 once broken)
     T dashpot_power;     // W dissipated by the bond's dashpots this step (>= 0)
     bool broken;
     bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
+};
+
+template <class T, class S = T> struct BondStep : BondTransmission<T> {
+    BondState<S> state; // new effective state
 };
 
 // The whole law's results: the step's, with its stresses and energies.
@@ -83,88 +88,92 @@ template <class T> AEDEM_INLINE BondStress<T> bond_stress(const BondState<T> &s,
 
 // A step of the law is two stages, which a kernel may run as separate loops
 // (each keeps fewer values alive than the whole): the state advanced by the
-// pair's motion, then what the advanced state transmits and does to the damage.
+// pair's motion (bond_advance, or its four parts), then what the advanced
+// state transmits and does to the damage (bond_transmit). Both write into
+// their caller's objects: a struct copied whole inside a loop keeps GCC from
+// vectorising it.
 
-// The new effective state (kappa carried over; bond_transmit raises it), in
-// two halves: the forces, then the moments.
-// `compression` is rest distance - centre distance; the mixed-precision
-// kernel passes it formed from double positions (a difference of squares),
-// since in single precision the difference of two nearly equal distances
-// would keep only a few digits of the normal force.
-template <class T, class S> struct BondForces {
-    S fn;
-    Vec3<S> fs;
-};
-template <class T, class S>
-AEDEM_INLINE BondForces<T, S> bond_advance_forces(const Vec3<T> &normal, const Vec3<T> &v_tangent, T mean_spin_normal,
-                                                  const BondConstants<T> &c, const Vec3<S> &old_fs, T dt, T compression) {
-    // Normal force from the total change of centre distance: it cannot drift.
-    return {S(c.kn * compression), carry_tangential(old_fs, normal, mean_spin_normal * dt, v_tangent * (c.ks * dt))};
-}
-template <class T, class S> struct BondMoments {
-    S mn;
-    Vec3<S> ms;
-};
-template <class T, class S>
-AEDEM_INLINE BondMoments<T, S> bond_advance_moments(const Vec3<T> &normal, const Vec3<T> &w_rel, T mean_spin_normal,
-                                                    const BondConstants<T> &c, S old_mn, const Vec3<S> &old_ms, T dt) {
-    const T w_twist = dot(w_rel, normal);
-    const Vec3<T> w_bend = w_rel - normal * w_twist;
-    return {old_mn - S(c.k_twist * w_twist * dt),
-            carry_tangential(old_ms, normal, mean_spin_normal * dt, w_bend * (c.k_bend * dt))};
+// The normal force from the total change of centre distance: it cannot
+// drift. `compression` is rest distance - centre distance; the
+// mixed-precision kernel passes it formed from double positions (a
+// difference of squares), since in single precision the difference of two
+// nearly equal distances would keep only a few digits of the normal force.
+template <class T, class S> AEDEM_INLINE S bond_normal_force(const BondConstants<T> &c, T compression) {
+    return S(c.kn * compression);
 }
 template <class T, class S>
-AEDEM_INLINE BondState<S> bond_advance(const Vec3<T> &normal, const Vec3<T> &v_tangent, const Vec3<T> &w_rel,
-                                       T mean_spin_normal, const BondConstants<T> &c, const BondState<S> &old, T dt,
-                                       T compression) {
-    const BondForces<T, S> f = bond_advance_forces(normal, v_tangent, mean_spin_normal, c, old.fs, dt, compression);
-    const BondMoments<T, S> m = bond_advance_moments(normal, w_rel, mean_spin_normal, c, old.mn, old.ms, dt);
-    return {f.fn, f.fs, m.mn, m.ms, old.kappa};
+AEDEM_INLINE Vec3<S> bond_shear_force(const Vec3<T> &normal, const Vec3<T> &v_tangent, T mean_spin_normal,
+                                      const BondConstants<T> &c, const Vec3<S> &old_fs, T dt) {
+    return carry_tangential(old_fs, normal, mean_spin_normal * dt, v_tangent * (c.ks * dt));
+}
+template <class T, class S>
+AEDEM_INLINE S bond_twisting_moment(const Vec3<T> &normal, const Vec3<T> &w_rel, const BondConstants<T> &c, S old_mn,
+                                    T dt) {
+    return old_mn - S(c.k_twist * dot(w_rel, normal) * dt);
+}
+template <class T, class S>
+AEDEM_INLINE Vec3<S> bond_bending_moment(const Vec3<T> &normal, const Vec3<T> &w_rel, T mean_spin_normal,
+                                         const BondConstants<T> &c, const Vec3<S> &old_ms, T dt) {
+    const Vec3<T> w_bend = w_rel - normal * dot(w_rel, normal);
+    return carry_tangential(old_ms, normal, mean_spin_normal * dt, w_bend * (c.k_bend * dt));
+}
+
+// The new effective state into `s` (kappa carried over; bond_transmit raises it).
+template <class T, class S>
+AEDEM_INLINE void bond_advance(BondState<S> &s, const PairKinematics<T> &k, const BondConstants<T> &c,
+                               const BondState<S> &old, T dt, T compression) {
+    s.fn = bond_normal_force<T, S>(c, compression);
+    s.fs = bond_shear_force(k.normal, k.v_tangent, k.mean_spin_normal, c, old.fs, dt);
+    s.mn = bond_twisting_moment(k.normal, k.w_rel, c, old.mn, dt);
+    s.ms = bond_bending_moment(k.normal, k.w_rel, k.mean_spin_normal, c, old.ms, dt);
+    s.kappa = old.kappa;
 }
 
 // The loading ratio, damage, break and transmitted force and moment of the
-// advanced state `advanced` (its kappa the one before this step).
+// advanced state `a` (its kappa the one before this step), into `r`.
 // `contact_touching`: the pair's contact law acts this step (contact_touches
 // on the same d^2 and reach as the contact loop), so the contact applies the
 // dashpots, not the bond.
 template <class T, class S>
-AEDEM_INLINE BondStep<T, S> bond_transmit(const Vec3<T> &normal, T v_normal, const Vec3<T> &v_tangent,
-                                          const BondConstants<T> &c, const BondState<S> &advanced, const DamageLaw &law,
-                                          bool contact_touching) {
-    BondStep<T, S> r;
-    r.state = advanced;
+AEDEM_INLINE void bond_transmit(BondTransmission<T> &r, const Vec3<T> &normal, T v_normal, const Vec3<T> &v_tangent,
+                                const BondConstants<T> &c, const BondState<S> &a, const DamageLaw &law,
+                                bool contact_touching) {
     // the rest of the law in T
-    const BondState<T> st{T(advanced.fn), vec_cast<T>(advanced.fs), T(advanced.mn), vec_cast<T>(advanced.ms), T(0)};
-    const T kappa_old = T(advanced.kappa);
+    const T fn = T(a.fn), mn = T(a.mn);
+    const Vec3<T> fs = vec_cast<T>(a.fs), ms = vec_cast<T>(a.ms);
+    const BondState<T> st{fn, fs, mn, ms, T(0)};
+    const T kappa_old = T(a.kappa);
     // the loading ratio max(sigma/sigma_c, tau/tau_c) with one division:
     // the two ratios compared across (the strengths are positive)
     const StressNumerators<T> num = stress_numerators(st, c.disk_radius);
-    r.tensile = num.tensile * c.shear_strength >= num.shear * c.tensile_strength;
-    const T load = (r.tensile ? num.tensile : num.shear) /
-                   (stress_denominator(c.disk_radius) * (r.tensile ? c.tensile_strength : c.shear_strength));
+    const bool tensile = num.tensile * c.shear_strength >= num.shear * c.tensile_strength;
+    const T load = (tensile ? num.tensile : num.shear) /
+                   (stress_denominator(c.disk_radius) * (tensile ? c.tensile_strength : c.shear_strength));
     const T kappa = kappa_old > load ? kappa_old : load;
-    r.state.kappa = S(kappa);
-    r.broken = law.broken(kappa);
+    const bool broken = law.broken(kappa);
     // A broken bond transmits nothing; selects instead of an early return keep
     // the loop vectorisable.
-    r.keep = r.broken ? T(0) : law.keep(kappa);
-    r.force_on_b = (normal * st.fn + st.fs) * r.keep;
-    r.moment_on_b = (normal * st.mn + st.ms) * r.keep;
+    const T keep = broken ? T(0) : law.keep(kappa);
     // model.md §4: the dashpots act on a bonded pair at all times; while its
     // contact touches the contact law applies them, otherwise the bond does.
-    const T dashpot = (!contact_touching && !r.broken) ? T(1) : T(0);
-    r.force_on_b -= ((normal * v_normal) * c.cn + v_tangent * c.cs) * dashpot;
+    const T dashpot = (!contact_touching && !broken) ? T(1) : T(0);
+    // each member written once, none read back: GCC then keeps `r` in registers
+    r.tensile = tensile;
+    r.kappa = kappa;
+    r.broken = broken;
+    r.keep = keep;
+    r.force_on_b = (normal * fn + fs) * keep - ((normal * v_normal) * c.cn + v_tangent * c.cs) * dashpot;
+    r.moment_on_b = (normal * mn + ms) * keep;
     r.dashpot_power = (c.cn * v_normal * v_normal + c.cs * norm2(v_tangent)) * dashpot;
-    return r;
 }
 
-// Both stages for one bond.
+// Both stages for one bond, into `r`.
 template <class T, class S>
-AEDEM_INLINE BondStep<T, S> bond_step(const PairKinematics<T> &k, const BondConstants<T> &c,
-                                      const BondState<S> &old, const DamageLaw &law, T dt, T compression,
-                                      bool contact_touching) {
-    const BondState<S> advanced = bond_advance(k.normal, k.v_tangent, k.w_rel, k.mean_spin_normal, c, old, dt, compression);
-    return bond_transmit(k.normal, k.v_normal, k.v_tangent, c, advanced, law, contact_touching);
+AEDEM_INLINE void bond_step(BondStep<T, S> &r, const PairKinematics<T> &k, const BondConstants<T> &c,
+                            const BondState<S> &old, const DamageLaw &law, T dt, T compression, bool contact_touching) {
+    bond_advance(r.state, k, c, old, dt, compression);
+    bond_transmit(r, k.normal, k.v_normal, k.v_tangent, c, r.state, law, contact_touching);
+    r.state.kappa = S(r.kappa);
 }
 
 // The whole law: the step, then its stresses and energies.
@@ -173,8 +182,8 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
                                        const BondState<S> &old, const DamageLaw &law, T dt, T compression,
                                        bool contact_touching) {
     BondResult<T, S> r;
-    BondStep<T, S> &step = r;
-    step = bond_step(k, c, old, law, dt, compression, contact_touching);
+    bond_step(r, k, c, old, law, dt, compression, contact_touching);
+    const BondStep<T, S> &step = r;
     const BondState<T> st{T(step.state.fn), vec_cast<T>(step.state.fs), T(step.state.mn), vec_cast<T>(step.state.ms), T(0)};
     const BondStress<T> stress = bond_stress(st, c.disk_radius);
     r.sigma = stress.sigma;
