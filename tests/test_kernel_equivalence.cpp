@@ -451,3 +451,87 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
     CHECK(specialisations == 20);
 }
 
+
+TEST_CASE("fast kernel = reference: a frictional contact that parts and touches again starts from a zero spring, also "
+          "after a restore") {
+    // B (1.3 mm), pressed onto a fixed A (2 mm), slides and spins on it; mid-contact, with its
+    // tangential spring loaded, B is lifted clear for ten steps (still a
+    // Verlet candidate) and put back. Its second contact must start from a
+    // zero spring, as the reference (contacts found afresh) has it, in the
+    // kernel that stepped through the parting and in one restored from a
+    // state saved during the first contact.
+    const double ra = 2e-3, rb = 1.3e-3, reach = ra + rb, lift = 2e-6;
+    const auto make = [&] {
+        Scene s = test::empty_scene(30e9, 0.5);
+        test::add_sphere(s, {0, 0, 0}, ra, Motion::fixed);
+        test::add_sphere(s, {reach - 1e-7, 0, 0}, rb, Motion::free, {0.0, 0.05, 0.02}, {0, 20, 40});
+        s.gravity = {-2e5, 0, 0}; // presses B onto A (about 5 N)
+        s.dt = 2e-8;
+        return s;
+    };
+    Scene ref = make(), opt = make(), restored;
+    reference::ReferenceKernel rk;
+    omp_set_num_threads(1);
+    const fast::Features features{false, true, true, true};
+    std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, features, fast::FastOptions{});
+    std::unique_ptr<Kernel> rfk;
+    const auto b_of = [](const Scene &s) { return s.particles.id[0] == 1 ? std::size_t{0} : std::size_t{1}; };
+    const auto move_b = [&](Scene &s, double along_normal) {
+        ParticleStore &p = s.particles;
+        const std::size_t b = b_of(s), a = 1 - b;
+        const Vec3d d = p.position(b) - p.position(a);
+        const Vec3d x = p.position(b) + d * (along_normal / norm(d));
+        p.x[b] = x.x; p.y[b] = x.y; p.z[b] = x.z;
+    };
+    const auto touching = [&](const Scene &s) {
+        const std::size_t b = b_of(s), a = 1 - b;
+        return norm(s.particles.position(b) - s.particles.position(a)) < reach;
+    };
+    const auto force_of_b = [&](const Scene &s) {
+        const std::size_t b = b_of(s);
+        return std::array<double, 6>{s.particles.fx[b], s.particles.fy[b], s.particles.fz[b],
+                                     s.particles.tx[b], s.particles.ty[b], s.particles.tz[b]};
+    };
+    int contacts = 0, steps_apart = 0;
+    bool was_touching = false;
+    double spring_at_lift = 0.0, largest_force = 0.0, worst = 0.0, worst_restored = 0.0;
+    for (int n = 0; n < 100; ++n) {
+        std::vector<Scene *> scenes{&ref, &opt};
+        if (rfk) scenes.push_back(&restored);
+        if (n == 50) {
+            REQUIRE(ref.contacts.size() == 1);
+            spring_at_lift = norm(Vec3d{ref.contacts.fsx[0], ref.contacts.fsy[0], ref.contacts.fsz[0]});
+            for (Scene *s : scenes) move_b(*s, lift);
+        }
+        if (n == 60)
+            for (Scene *s : scenes) move_b(*s, -lift);
+        rk.step(ref, false);
+        fk->step(opt, false);
+        if (rfk) rfk->step(restored, false);
+        const bool now = touching(ref);
+        REQUIRE(now == touching(opt));
+        if (now && !was_touching) ++contacts;
+        steps_apart += now ? 0 : 1;
+        was_touching = now;
+        if (n == 30) { // mid-contact: a loaded spring goes into the saved state
+            restored = opt;
+            rfk = fast::make_fast_kernel(restored, features, fast::FastOptions{});
+            rfk->restore_state(restored, fk->save_state());
+        }
+        const auto fr = force_of_b(ref), fo = force_of_b(opt);
+        for (int c = 0; c < 6; ++c) {
+            largest_force = std::max(largest_force, std::abs(fr[c]));
+            worst = std::max(worst, std::abs(fr[c] - fo[c]));
+            if (rfk) worst_restored = std::max(worst_restored, std::abs(fr[c] - force_of_b(restored)[c]));
+        }
+    }
+    MESSAGE("contacts " << contacts << ", steps apart " << steps_apart << ", spring at the lift " << spring_at_lift
+                        << " N, largest force " << largest_force << " N, worst difference " << worst
+                        << " N, restored kernel " << worst_restored << " N");
+    REQUIRE(contacts == 2);
+    CHECK(steps_apart == 10);
+    CHECK(touching(ref)); // the second contact lasted to the end
+    CHECK(spring_at_lift > 0.01 * largest_force); // the spring this test is about is there
+    CHECK(worst <= 1e-9 * largest_force);
+    CHECK(worst_restored <= 1e-9 * largest_force);
+}
