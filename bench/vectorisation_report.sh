@@ -22,7 +22,8 @@ done
 wait
 {
     echo "# g++ -fopt-info-vec-optimized on kernels/fast/fast_kernel_{double,mixed}.cpp ($(g++ --version | head -1))"
-    echo "# count, file:line:column of the loop, width; loops that matter: the bond law loop and the contact law loop (listed below)"
+    echo "# -march=native on $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(grep -q avx512f /proc/cpuinfo && echo with || echo without) AVX-512"
+    echo "# count, file:line:column of the loop, width; loops that matter: the pair-law loops (listed below)"
     for v in double mixed; do
         echo "## $v"
         grep "fast_kernel_members.hpp" "$tmp/$v.txt" | grep -v "basic block" | sed 's/^.*kernels\///; s/: optimized: / /' |
