@@ -119,10 +119,10 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
         const std::size_t s1 = std::min(b1, s0 + pair_block), count = s1 - s0;
         blk.side_a.fill(pos, mot, bi + s0, count);
         blk.side_b.fill(pos, mot, bj + s0, count);
-        // The law in three loops over the block (kinematics; the advanced
-        // state; what it transmits), each keeping few enough values alive for
-        // the vector registers: as one loop, half its instructions were
-        // stack spills and reloads.
+        // The law in five passes over the block (kinematics; forces; moments;
+        // what the advanced state transmits; torques), each keeping few enough
+        // values alive for the vector registers: as one loop, half its vector
+        // instructions were stack spills and reloads.
         Real *knx = blk.nx, *kny = blk.ny, *knz = blk.nz, *kvtx = blk.vtx, *kvty = blk.vty, *kvtz = blk.vtz,
              *kvn = blk.vn, *kwx = blk.wx, *kwy = blk.wy, *kwz = blk.wz, *kspin = blk.spin, *kcomp = blk.compression,
              *klax = blk.lax, *klay = blk.lay, *klaz = blk.laz, *klbx = blk.lbx, *klby = blk.lby, *klbz = blk.lbz;
