@@ -26,24 +26,16 @@ std::string failure(const std::string &what) {
     H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &reason);
     return reason.empty() ? "HDF5: " + what : "HDF5: " + what + " (" + reason + ")";
 }
-void check(herr_t status, const std::string &what) {
-    if (status < 0) throw H5Error(failure(what));
-}
-hid_t check_id(hid_t id, const std::string &what) {
-    if (id < 0) throw H5Error(failure(what));
-    return id;
-}
-
 
 void write_unit(hid_t obj, const std::string &unit) {
-    const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
+    const hid_t type = h5_check_id(H5Tcopy(H5T_C_S1), "string type");
     H5Tset_size(type, unit.size() + 1);
     H5Tset_strpad(type, H5T_STR_NULLTERM);
     H5Handle t{type, H5Tclose};
-    H5Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    H5Handle space{h5_check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
     if (H5Aexists(obj, "unit") > 0) H5Adelete(obj, "unit");
-    H5Handle attr{check_id(H5Acreate2(obj, "unit", type, space.id, H5P_DEFAULT, H5P_DEFAULT), "unit attribute"), H5Aclose};
-    check(H5Awrite(attr.id, type, unit.c_str()), "write unit");
+    H5Handle attr{h5_check_id(H5Acreate2(obj, "unit", type, space.id, H5P_DEFAULT, H5P_DEFAULT), "unit attribute"), H5Aclose};
+    h5_check(H5Awrite(attr.id, type, unit.c_str()), "write unit");
 }
 
 std::string parent_of(const std::string &path) {
@@ -53,8 +45,13 @@ std::string parent_of(const std::string &path) {
 
 } // namespace
 
-void h5_check(herr_t status, const std::string &what) { check(status, what); }
-hid_t h5_check_id(hid_t id, const std::string &what) { return check_id(id, what); }
+void h5_check(herr_t status, const std::string &what) {
+    if (status < 0) throw H5Error(failure(what));
+}
+hid_t h5_check_id(hid_t id, const std::string &what) {
+    if (id < 0) throw H5Error(failure(what));
+    return id;
+}
 
 namespace {
 
@@ -80,7 +77,7 @@ void metadata_written_at_flush_only(hid_t fapl) {
 
 H5File::H5File(const std::string &path) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    H5Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
+    H5Handle fapl{h5_check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
     metadata_written_at_flush_only(fapl.id);
     path_ = path;
@@ -92,7 +89,7 @@ H5File::H5File(const std::string &path) {
 
 H5File H5File::open(const std::string &path, unsigned flags, const char *what) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    H5Handle fapl{check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
+    H5Handle fapl{h5_check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose};
     H5Pset_file_locking(fapl.id, false, true);
     if (flags & H5F_ACC_RDWR) metadata_written_at_flush_only(fapl.id);
     H5File f;
@@ -115,22 +112,22 @@ herr_t collect_dataset(hid_t, const char *name, const H5O_info_t *info, void *ou
 
 std::vector<std::string> H5File::datasets() const {
     std::vector<std::string> out;
-    check(H5Ovisit2(file_, H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &out, H5O_INFO_BASIC), "list datasets");
+    h5_check(H5Ovisit2(file_, H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &out, H5O_INFO_BASIC), "list datasets");
     return out;
 }
 
 std::string H5File::read_text(const std::string &path) const {
     if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
-    H5Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
-    H5Handle type{check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
+    H5Handle set{h5_check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    H5Handle type{h5_check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
     if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
         throw H5Error(fmt::format("HDF5: {} is not a fixed-length string", path));
-    H5Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    H5Handle space{h5_check_id(H5Dget_space(set.id), "space"), H5Sclose};
     if (H5Sget_simple_extent_npoints(space.id) != 1) throw H5Error(fmt::format("HDF5: {} is not a scalar string", path));
     const std::size_t size = H5Tget_size(type.id);
     if (size == 0 || size > (std::size_t(1) << 30)) throw H5Error(fmt::format("HDF5: {} has an implausible size", path));
     std::string out(size, '\0');
-    check(H5Dread(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path);
+    h5_check(H5Dread(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path);
     out.resize(out.find('\0') == std::string::npos ? out.size() : out.find('\0'));
     return out;
 }
@@ -144,16 +141,16 @@ bool H5File::exists(const std::string &path) const {
 }
 
 void H5File::remove(const std::string &path) {
-    if (exists(path)) check(H5Ldelete(file_, path.c_str(), H5P_DEFAULT), "delete " + path);
+    if (exists(path)) h5_check(H5Ldelete(file_, path.c_str(), H5P_DEFAULT), "delete " + path);
 }
 
 template <class T> std::vector<T> H5File::read(const std::string &path) const {
     if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
-    H5Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
-    H5Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    H5Handle set{h5_check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    H5Handle space{h5_check_id(H5Dget_space(set.id), "space"), H5Sclose};
     const hssize_t n = H5Sget_simple_extent_npoints(space.id);
     std::vector<T> out(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
-    if (!out.empty()) check(H5Dread(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path);
+    if (!out.empty()) h5_check(H5Dread(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path);
     return out;
 }
 
@@ -170,18 +167,18 @@ void H5File::ensure_group(const std::string &path) {
     if (path == "/" || path.empty()) return;
     if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) > 0) return;
     ensure_group(parent_of(path));
-    H5Handle g{check_id(H5Gcreate2(file_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group " + path), H5Gclose};
+    H5Handle g{h5_check_id(H5Gcreate2(file_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group " + path), H5Gclose};
 }
 
 void H5File::write_text(const std::string &path, const std::string &text) {
     ensure_group(parent_of(path));
-    const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
+    const hid_t type = h5_check_id(H5Tcopy(H5T_C_S1), "string type");
     H5Tset_size(type, text.size() + 1);
     H5Tset_cset(type, H5T_CSET_UTF8);
     H5Handle t{type, H5Tclose};
-    H5Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
-    H5Handle set{check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
-    check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()), "write " + path);
+    H5Handle space{h5_check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    H5Handle set{h5_check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    h5_check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()), "write " + path);
     write_unit(set.id, "text");
 }
 
@@ -191,31 +188,31 @@ void H5File::write_text_list(const std::string &path, const std::vector<std::str
     for (const std::string &x : items) width = std::max(width, x.size() + 1);
     std::string packed(items.size() * width, '\0');
     for (std::size_t k = 0; k < items.size(); ++k) packed.replace(k * width, items[k].size(), items[k]);
-    const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
+    const hid_t type = h5_check_id(H5Tcopy(H5T_C_S1), "string type");
     H5Tset_size(type, width);
     H5Tset_cset(type, H5T_CSET_UTF8);
     H5Handle t{type, H5Tclose};
     const hsize_t dims[1] = {static_cast<hsize_t>(items.size())};
-    H5Handle space{check_id(H5Screate_simple(1, dims, nullptr), "list space"), H5Sclose};
-    H5Handle set{check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
-    if (!items.empty()) check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "write " + path);
+    H5Handle space{h5_check_id(H5Screate_simple(1, dims, nullptr), "list space"), H5Sclose};
+    H5Handle set{h5_check_id(H5Dcreate2(file_, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    if (!items.empty()) h5_check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "write " + path);
     write_unit(set.id, "text");
 }
 
 std::vector<std::string> H5File::read_text_list(const std::string &path) const {
     if (!exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
-    H5Handle set{check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
-    H5Handle type{check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
+    H5Handle set{h5_check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
+    H5Handle type{h5_check_id(H5Dget_type(set.id), "type of " + path), H5Tclose};
     if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
         throw H5Error(fmt::format("HDF5: {} is not a list of fixed-length strings", path));
-    H5Handle space{check_id(H5Dget_space(set.id), "space"), H5Sclose};
+    H5Handle space{h5_check_id(H5Dget_space(set.id), "space"), H5Sclose};
     if (H5Sget_simple_extent_ndims(space.id) != 1) throw H5Error(fmt::format("HDF5: {} is not a list", path));
     const std::size_t n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id));
     const std::size_t width = H5Tget_size(type.id);
     if (width == 0 || width > (std::size_t(1) << 24) || n > (std::size_t(1) << 20))
         throw H5Error(fmt::format("HDF5: {} has an implausible size", path));
     std::string packed(n * width, '\0');
-    if (n) check(H5Dread(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "read " + path);
+    if (n) h5_check(H5Dread(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "read " + path);
     std::vector<std::string> out;
     for (std::size_t k = 0; k < n; ++k) {
         std::string item = packed.substr(k * width, width);
@@ -230,15 +227,15 @@ void H5File::write_array(const std::string &path, const std::vector<T> &data, co
                          std::size_t columns) {
     ensure_group(parent_of(path));
     const hsize_t dims[2] = {static_cast<hsize_t>(data.size() / columns), static_cast<hsize_t>(columns)};
-    H5Handle space{check_id(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), "space"), H5Sclose};
+    H5Handle space{h5_check_id(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), "space"), H5Sclose};
     // one checksummed chunk (HDF5 filters need chunks; an empty array has none to check)
-    H5Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
+    H5Handle dcpl{h5_check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
     if (!data.empty()) {
-        check(H5Pset_chunk(dcpl.id, columns == 1 ? 1 : 2, dims), "chunk");
-        check(H5Pset_fletcher32(dcpl.id), "checksum");
+        h5_check(H5Pset_chunk(dcpl.id, columns == 1 ? 1 : 2, dims), "chunk");
+        h5_check(H5Pset_fletcher32(dcpl.id), "checksum");
     }
-    H5Handle set{check_id(H5Dcreate2(file_, path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), "dataset " + path), H5Dclose};
-    if (!data.empty()) check(H5Dwrite(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + path);
+    H5Handle set{h5_check_id(H5Dcreate2(file_, path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), "dataset " + path), H5Dclose};
+    if (!data.empty()) h5_check(H5Dwrite(set.id, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + path);
     write_unit(set.id, unit);
 }
 
@@ -248,22 +245,22 @@ template void H5File::write_array(const std::string &, const std::vector<std::ui
 template void H5File::write_array(const std::string &, const std::vector<std::uint8_t> &, const std::string &, std::size_t);
 
 void H5File::set_attribute(const std::string &object, const std::string &name, const std::string &value) {
-    H5Handle obj{check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
+    H5Handle obj{h5_check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
     if (H5Aexists(obj.id, name.c_str()) > 0) H5Adelete(obj.id, name.c_str());
-    const hid_t type = check_id(H5Tcopy(H5T_C_S1), "string type");
+    const hid_t type = h5_check_id(H5Tcopy(H5T_C_S1), "string type");
     H5Tset_size(type, value.size() + 1);
     H5Handle t{type, H5Tclose};
-    H5Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
-    H5Handle attr{check_id(H5Acreate2(obj.id, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
-    check(H5Awrite(attr.id, type, value.c_str()), "write attribute " + name);
+    H5Handle space{h5_check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    H5Handle attr{h5_check_id(H5Acreate2(obj.id, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
+    h5_check(H5Awrite(attr.id, type, value.c_str()), "write attribute " + name);
 }
 
 void H5File::set_attribute(const std::string &object, const std::string &name, double value) {
-    H5Handle obj{check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
+    H5Handle obj{h5_check_id(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object), H5Oclose};
     if (H5Aexists(obj.id, name.c_str()) > 0) H5Adelete(obj.id, name.c_str());
-    H5Handle space{check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
-    H5Handle attr{check_id(H5Acreate2(obj.id, name.c_str(), H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
-    check(H5Awrite(attr.id, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+    H5Handle space{h5_check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose};
+    H5Handle attr{h5_check_id(H5Acreate2(obj.id, name.c_str(), H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose};
+    h5_check(H5Awrite(attr.id, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
 }
 
 void H5File::flush() {
@@ -284,12 +281,12 @@ H5Column<T>::H5Column(H5File &file, const std::string &path, const std::string &
     }
     // about 8 k values per chunk: one row of a snapshot series, hundreds of rows of a sensor record
     if (!row.empty()) chunk[0] = std::max<hsize_t>(1, 8192 / row_elements_);
-    H5Handle space{check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space"), H5Sclose};
-    H5Handle dcpl{check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
-    check(H5Pset_chunk(dcpl.id, rank, chunk.data()), "chunk");
+    H5Handle space{h5_check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space"), H5Sclose};
+    H5Handle dcpl{h5_check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose};
+    h5_check(H5Pset_chunk(dcpl.id, rank, chunk.data()), "chunk");
     // a checksum per chunk: damaged bytes make the read fail instead of returning wrong numbers
-    check(H5Pset_fletcher32(dcpl.id), "checksum");
-    set_ = check_id(H5Dcreate2(file.id(), path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+    h5_check(H5Pset_fletcher32(dcpl.id), "checksum");
+    set_ = h5_check_id(H5Dcreate2(file.id(), path.c_str(), h5_type<T>(), space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
                     "dataset " + path);
     write_unit(set_, unit);
 }
@@ -298,8 +295,8 @@ template <class T>
 H5Column<T> H5Column<T>::reopen(H5File &file, const std::string &path, std::size_t rows, std::uint64_t digest) {
     if (!file.exists(path)) throw H5Error(fmt::format("HDF5: {} is missing", path));
     H5Column c;
-    c.set_ = check_id(H5Dopen2(file.id(), path.c_str(), H5P_DEFAULT), "open " + path);
-    H5Handle space{check_id(H5Dget_space(c.set_), "space"), H5Sclose};
+    c.set_ = h5_check_id(H5Dopen2(file.id(), path.c_str(), H5P_DEFAULT), "open " + path);
+    H5Handle space{h5_check_id(H5Dget_space(c.set_), "space"), H5Sclose};
     const int rank = H5Sget_simple_extent_ndims(space.id);
     std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)));
     H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
@@ -307,7 +304,7 @@ H5Column<T> H5Column<T>::reopen(H5File &file, const std::string &path, std::size
     if (dims[0] < rows)
         throw H5Error(fmt::format("HDF5: {} has {} rows, fewer than the {} the checkpoint expects", path, dims[0], rows));
     dims[0] = rows;
-    check(H5Dset_extent(c.set_, dims.data()), "truncate " + path);
+    h5_check(H5Dset_extent(c.set_, dims.data()), "truncate " + path);
     c.size_ = rows;
     c.digest_ = digest;
     return c;
@@ -331,7 +328,7 @@ template <class T> H5Column<T> &H5Column<T>::operator=(H5Column &&o) noexcept {
 
 template <class T> void H5Column<T>::append(const T *values, std::size_t n) {
     if (n == 0) return;
-    H5Handle old_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
+    H5Handle old_space{h5_check_id(H5Dget_space(set_), "space"), H5Sclose};
     const int rank = H5Sget_simple_extent_ndims(old_space.id);
     std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(dims.size(), 0);
     H5Sget_simple_extent_dims(old_space.id, dims.data(), nullptr);
@@ -339,11 +336,11 @@ template <class T> void H5Column<T>::append(const T *values, std::size_t n) {
     count[0] = n;
     start[0] = size_;
     dims[0] = size_ + n;
-    check(H5Dset_extent(set_, dims.data()), "extend");
-    H5Handle file_space{check_id(H5Dget_space(set_), "space"), H5Sclose};
-    check(H5Sselect_hyperslab(file_space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select");
-    H5Handle mem{check_id(H5Screate_simple(rank, count.data(), nullptr), "memory space"), H5Sclose};
-    check(H5Dwrite(set_, h5_type<T>(), mem.id, file_space.id, H5P_DEFAULT, values), "append");
+    h5_check(H5Dset_extent(set_, dims.data()), "extend");
+    H5Handle file_space{h5_check_id(H5Dget_space(set_), "space"), H5Sclose};
+    h5_check(H5Sselect_hyperslab(file_space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select");
+    H5Handle mem{h5_check_id(H5Screate_simple(rank, count.data(), nullptr), "memory space"), H5Sclose};
+    h5_check(H5Dwrite(set_, h5_type<T>(), mem.id, file_space.id, H5P_DEFAULT, values), "append");
     size_ += n;
     digest_ = digest_rows(digest_, values, n, row_elements_ * sizeof(T));
 }
