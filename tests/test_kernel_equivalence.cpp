@@ -519,10 +519,11 @@ TEST_CASE("fast kernel = reference: a frictional contact that parts and touches 
             rfk->restore_state(restored, fk->save_state());
         }
         const auto fr = force_of_b(ref), fo = force_of_b(opt);
+        const auto fq = rfk ? force_of_b(restored) : fr;
         for (int c = 0; c < 6; ++c) {
             largest_force = std::max(largest_force, std::abs(fr[c]));
             worst = std::max(worst, std::abs(fr[c] - fo[c]));
-            if (rfk) worst_restored = std::max(worst_restored, std::abs(fr[c] - force_of_b(restored)[c]));
+            worst_restored = std::max(worst_restored, std::abs(fr[c] - fq[c]));
         }
     }
     MESSAGE("contacts " << contacts << ", steps apart " << steps_apart << ", spring at the lift " << spring_at_lift

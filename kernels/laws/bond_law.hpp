@@ -25,10 +25,6 @@ template <class T> struct BondState {
     T kappa;       // running max of the loading ratio
 };
 
-// What every step needs of a bond: its new effective state and what it
-// transmits. The stresses and energies (bond_law below) are wanted on sampled
-// steps, by the energy budget and at a break only, and hold most of the law's
-// divisions, so a kernel may compute them apart, for the bonds that need them.
 // What an advanced state transmits, and the damage it does.
 template <class T> struct BondTransmission {
     Vec3<T> force_on_b;  // transmitted + dashpot force on B (on A: the negative)
@@ -40,6 +36,10 @@ template <class T> struct BondTransmission {
     bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
 };
 
+// What every step needs of a bond: its new effective state and what it
+// transmits. The stresses and energies (bond_law below) are wanted on sampled
+// steps, by the energy budget and at a break only, and hold most of the law's
+// divisions, so a kernel may compute them apart, for the bonds that need them.
 template <class T, class S = T> struct BondStep : BondTransmission<T> {
     BondState<S> state; // new effective state
 };
