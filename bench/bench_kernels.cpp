@@ -15,7 +15,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <vector>
 
 namespace {
 
@@ -38,10 +41,24 @@ aedem::Scene granular(const aedem::Scene &bonded) {
     return s;
 }
 
+// Touching contacts whose pair is an intact bond (the fast kernel computes
+// them in its bond loop).
+std::size_t bonded_contacts(const aedem::Scene &s) {
+    const auto key = [](std::uint64_t a, std::uint64_t b) { return a < b ? (a << 32) | b : (b << 32) | a; };
+    std::vector<std::uint64_t> bonded;
+    for (std::size_t b = 0; b < s.bonds.size(); ++b) bonded.push_back(key(s.bonds.i[b], s.bonds.j[b]));
+    std::sort(bonded.begin(), bonded.end());
+    std::size_t n = 0;
+    for (std::size_t c = 0; c < s.contacts.size(); ++c)
+        n += std::binary_search(bonded.begin(), bonded.end(), key(s.contacts.i[c], s.contacts.j[c])) ? 1 : 0;
+    return n;
+}
+
 void report(benchmark::State &state, const aedem::Scene &s) {
     state.counters["particles"] = static_cast<double>(s.particles.size());
     state.counters["bonds"] = static_cast<double>(s.bonds.size());
     state.counters["contacts"] = static_cast<double>(s.contacts.size());
+    state.counters["bonded_contacts"] = static_cast<double>(bonded_contacts(s));
     state.counters["particle_steps_per_s"] =
         benchmark::Counter(static_cast<double>(s.particles.size()) * static_cast<double>(state.iterations()),
                            benchmark::Counter::kIsRate);

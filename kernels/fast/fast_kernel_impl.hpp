@@ -44,6 +44,14 @@ template <class Real> struct alignas(64) BondBlock {
     // the pair's contact acts; the bond broke, broke in tension, its damage grew
     // (1 or 0, as wide as the arithmetic: see the bond loop)
     Real touching[pair_block], broken_flag[pair_block], tensile_flag[pair_block], grew_flag[pair_block];
+    // the pair's contact (bonded pairs' contacts are computed with their bond:
+    // same particles, same kinematics): overlap from the contact's reach,
+    // whether the pair is a Verlet candidate (1 or 0), its spring, its force
+    // on j and its energies
+    Real overlap[pair_block], candidate[pair_block];
+    double sx[pair_block], sy[pair_block], sz[pair_block];
+    Real cfx[pair_block], cfy[pair_block], cfz[pair_block];
+    Real contact_energy[pair_block], contact_viscous[pair_block], contact_friction[pair_block];
     Real fx[pair_block], fy[pair_block], fz[pair_block];
     Real mx[pair_block], my[pair_block], mz[pair_block]; // the bond's moment on j (torques below)
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
@@ -78,7 +86,7 @@ class FastKernel final : public Kernel {
         verlet_.set_skin(o.skin_ratio * mean_d);
         verlet_.seed(s.contacts);
         set_reach(verlet_.pairs(), s.particles, s.bonded_rest);
-        mark_live_springs();
+        candidates_changed();
         platens_.resize(s.platens.size());
         for (std::size_t k = 0; k < s.platens.size(); ++k) {
             const WallContactStore &w = s.platens[k].contacts;
@@ -147,9 +155,10 @@ class FastKernel final : public Kernel {
     // force records: force and torque side by side with rotation, force alone without
     static constexpr std::size_t record = Rotation ? 8 : 4;
     using Forces = ThreadForces<record>;
+    // `contact_energy` and `losses` also take the bonded pairs' contacts
     template <bool Energy, bool Budget>
-    void bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1, double &energy, Losses &losses,
-                   BondBlock<Real> &blk);
+    void bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1, double &energy,
+                   double &contact_energy, Losses &losses, BondBlock<Real> &blk);
     template <bool Energy, bool Budget>
     void contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1, double &energy,
                       Losses &losses, ContactBlock<Real> &blk);
@@ -172,22 +181,34 @@ class FastKernel final : public Kernel {
     std::size_t log_mark_ = 0;
     AlignedVector<double> pos_, mot_; // packed particle fields (pack_particles)
     AlignedVector<std::uint8_t> bbroken_; // per bond: broke this step (read by finish_breaks)
-    // Per bond, in the scene's bond order: the dashpots of the pair's contact
-    // (constants of the pair; their square roots and divisions were a fifth
-    // of the bond law). Made again after every reorder of the bonds, moved
-    // with them when broken bonds are removed.
-    AlignedVector<Real> bond_cn_, bond_cs_;
+    // Per bond, in the scene's bond order: the normal stiffness and dashpots
+    // of the pair's contact (constants of the pair; the dashpots' square
+    // roots and divisions were a fifth of the bond law). Made again after
+    // every reorder of the bonds, moved with them when broken bonds are removed.
+    AlignedVector<Real> bond_ckn_, bond_cn_, bond_cs_;
+    // Per bond: the Verlet candidate of its pair (no_candidate if the pair is
+    // not one), whose contact the bond loop computes, as its spring lives
+    // there. The contact loop runs over the other candidates (`free_`,
+    // ascending); a broken bond's candidate joins them. Made again whenever
+    // the list or the bonds' order changes (`bonds_mapped_` false).
+    static constexpr std::uint32_t no_candidate = 0xffffffffu;
+    AlignedVector<std::uint32_t> bond_candidate_, free_;
+    bool bonds_mapped_ = false;
+    void map_bonded_candidates(const Scene &s);
     // By Verlet candidate: 0 when its tangential spring is zero (it was apart
     // at its last step), so a pair that stays apart costs a byte, not the
     // three stores of clearing its spring again.
     AlignedVector<std::uint8_t> spring_live_;
-    void mark_live_springs() {
+    // After the list was built, seeded or restored: its live bytes from the
+    // springs, and the bonds mapped to it again before the next step.
+    void candidates_changed() {
+        bonds_mapped_ = false;
         const ContactStore &cp = verlet_.pairs();
         spring_live_.resize(cp.size());
         for (std::size_t c = 0; c < cp.size(); ++c)
             spring_live_[c] = (cp.fsx[c] != 0.0 || cp.fsy[c] != 0.0 || cp.fsz[c] != 0.0) ? 1 : 0;
     }
-    void set_bond_dashpots(const Scene &s);
+    void set_bond_contacts(const Scene &s);
     std::vector<std::uint32_t> removed_; // this step's broken bonds, by decreasing index
     // per chunk: the scratch of its current block
     std::vector<BondBlock<Real>, AlignedAllocator<BondBlock<Real>>> bond_blocks_;

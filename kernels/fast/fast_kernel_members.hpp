@@ -85,8 +85,10 @@ void FastKernel<Real, B, R, F, D>::pack_particles(const ParticleStore &p, std::s
 template <class Real, bool B, bool R, bool F, bool D>
 template <bool Energy, bool Budget>
 void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1,
-                                             double &energy, Losses &losses, BondBlock<Real> &blk) {
+                                             double &energy, double &contact_energy, Losses &losses,
+                                             BondBlock<Real> &blk) {
     BondStore &bd = s.bonds;
+    const MaterialParams m = s.material;
     const DamageLaw law = s.damage;
     const double dt = s.dt;
     // `GCC ivdep`, not `omp simd`: GCC 12 vectorises this body under ivdep
@@ -110,7 +112,15 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
     std::uint8_t *otensile = blk.tensile, *ogrew = blk.damage_grew;
     Real *fbroken = blk.broken_flag, *ftensile = blk.tensile_flag, *fgrew = blk.grew_flag;
     std::uint8_t *obroken = bbroken_.data(); // by bond: finish_breaks reads it
-    const Real *bcn = bond_cn_.data(), *bcs = bond_cs_.data();
+    const Real *bcn = bond_cn_.data(), *bcs = bond_cs_.data(), *bckn = bond_ckn_.data();
+    // the springs of the bonded pairs' contacts, where the contact loop keeps the others'
+    ContactStore &cp = verlet_.pairs();
+    double *csx = cp.fsx.data(), *csy = cp.fsy.data(), *csz = cp.fsz.data();
+    const std::uint32_t *bcand = bond_candidate_.data();
+    std::uint8_t *live = spring_live_.data();
+    Real *kover = blk.overlap, *khas = blk.candidate, *kcfx = blk.cfx, *kcfy = blk.cfy, *kcfz = blk.cfz;
+    Real *kce = blk.contact_energy, *kcv = blk.contact_viscous, *kcf = blk.contact_friction;
+    double *ksx = blk.sx, *ksy = blk.sy, *ksz = blk.sz;
     // the contact of a bonded pair reaches to its bonded distance when the case measures it from there
     const bool at_rest = !s.bonded_rest.empty();
     const double(*const xa)[pair_block] = blk.side_a.pos, (*const xc)[pair_block] = blk.side_b.pos;
@@ -119,6 +129,14 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
         const std::size_t s1 = std::min(b1, s0 + pair_block), count = s1 - s0;
         blk.side_a.fill(pos, mot, bi + s0, count);
         blk.side_b.fill(pos, mot, bj + s0, count);
+        // a candidate's spring is the force on its larger index: on the bond's j, negated if that is the smaller
+        for (std::size_t q = 0; q < count; ++q) {
+            const std::uint32_t c = bcand[s0 + q];
+            const bool has = c != no_candidate;
+            const double sign = bi[s0 + q] < bj[s0 + q] ? 1.0 : -1.0;
+            khas[q] = has ? Real(1) : Real(0);
+            ksx[q] = has ? sign * csx[c] : 0.0; ksy[q] = has ? sign * csy[c] : 0.0; ksz[q] = has ? sign * csz[c] : 0.0;
+        }
         // The law in five passes over the block (kinematics; forces; moments;
         // what the advanced state transmits; torques), each keeping few enough
         // values alive for the vector registers: as one loop, half its vector
@@ -144,6 +162,8 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             }();
             if constexpr (is_mixed<Real>) kcomp[q] = split_compression(rest[b], d2, k.distance);
             else kcomp[q] = rest[b] - k.distance;
+            // the contact is compressed from the same reach as the touching test
+            kover[q] = at_rest ? kcomp[q] : k.overlap;
             knx[q] = k.normal.x; kny[q] = k.normal.y; knz[q] = k.normal.z;
             kvtx[q] = k.v_tangent.x; kvty[q] = k.v_tangent.y; kvtz[q] = k.v_tangent.z;
             kvn[q] = k.v_normal;
@@ -152,6 +172,46 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
                 kspin[q] = k.mean_spin_normal;
                 klax[q] = k.lever_a.x; klay[q] = k.lever_a.y; klaz[q] = k.lever_a.z;
                 klbx[q] = k.lever_b.x; klby[q] = k.lever_b.y; klbz[q] = k.lever_b.z;
+            }
+        }
+        // The pair's contact, where it touches and its pair is a candidate (a
+        // pair that is not cannot touch before the list is rebuilt): the
+        // contact law on the bond's kinematics, whose levers equal the
+        // contact's (the contact point mid-overlap), so the torques below
+        // take the contact's force with the bond's.
+#pragma GCC ivdep
+        for (std::size_t q = 0; q < count; ++q) {
+            const Real touch = ktouch[q] * khas[q];
+            ktouch[q] = touch;
+            const bool on = touch != Real(0);
+            const PairKinematics<Real> k{{knx[q], kny[q], knz[q]}, Real(0), kover[q], {}, {}, {}, {},
+                                         {kvtx[q], kvty[q], kvtz[q]}, kvn[q], {}, R ? kspin[q] : Real(0)};
+            const Real ckn = bckn[s0 + q];
+            const ContactParams<Real> cpar{ckn, static_cast<Real>(m.ks_over_kn) * ckn, D ? bcn[s0 + q] : Real(0),
+                                           D ? bcs[s0 + q] : Real(0), static_cast<Real>(m.friction)};
+            const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (F) return contact_law(k, cpar, Vec3d{ksx[q], ksy[q], ksz[q]}, static_cast<Real>(dt));
+                else return frictionless_contact_law<Real, double>(k, cpar);
+            }();
+            kcfx[q] = on ? r.force_on_b.x : Real(0); kcfy[q] = on ? r.force_on_b.y : Real(0);
+            kcfz[q] = on ? r.force_on_b.z : Real(0);
+            if constexpr (F) {
+                ksx[q] = on ? r.shear_spring.x : 0.0; ksy[q] = on ? r.shear_spring.y : 0.0;
+                ksz[q] = on ? r.shear_spring.z : 0.0;
+            }
+            if constexpr (Energy) kce[q] = on ? r.strain_energy : Real(0);
+            if constexpr (Budget) {
+                kcv[q] = on ? r.viscous_power * static_cast<Real>(dt) : Real(0);
+                kcf[q] = on ? r.friction_loss : Real(0);
+            }
+        }
+        if constexpr (F) { // the springs back; one of a pair apart is zero
+            for (std::size_t q = 0; q < count; ++q) {
+                const std::uint32_t c = bcand[s0 + q];
+                if (c == no_candidate) continue;
+                const double sign = bi[s0 + q] < bj[s0 + q] ? 1.0 : -1.0;
+                csx[c] = sign * ksx[q]; csy[c] = sign * ksy[q]; csz[c] = sign * ksz[q];
+                live[c] = ktouch[q] != Real(0) ? 1 : 0;
             }
         }
 #pragma GCC ivdep
@@ -191,7 +251,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             BondTransmission<Real> r;
             bond_transmit(r, normal, kvn[q], {kvtx[q], kvty[q], kvtz[q]}, constants, advanced, law, ktouch[q] != Real(0));
             kappa[b] = static_cast<double>(r.kappa);
-            ofx[q] = r.force_on_b.x; ofy[q] = r.force_on_b.y; ofz[q] = r.force_on_b.z;
+            ofx[q] = r.force_on_b.x + kcfx[q]; ofy[q] = r.force_on_b.y + kcfy[q]; ofz[q] = r.force_on_b.z + kcfz[q];
             if constexpr (R) { omx[q] = r.moment_on_b.x; omy[q] = r.moment_on_b.y; omz[q] = r.moment_on_b.z; }
             fbroken[q] = r.broken ? Real(1) : Real(0);
             ftensile[q] = r.tensile ? Real(1) : Real(0);
@@ -246,9 +306,14 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             }
         }
         // in bond order, the running totals carried from block to block
-        if constexpr (Energy) add_in_order(energy, ostored, 0, count);
+        if constexpr (Energy) {
+            add_in_order(energy, ostored, 0, count);
+            add_in_order(contact_energy, kce, 0, count);
+        }
         if constexpr (Budget) {
             add_in_order(losses.viscous, oviscous, 0, count);
+            add_in_order(losses.viscous, kcv, 0, count);
+            add_in_order(losses.friction, kcf, 0, count);
             if (damage_grew) add_in_order(losses.damage, odamage, 0, count);
         }
         log_breaks(s, s0, s1, blk);
@@ -293,6 +358,8 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
     ContactStore &cp = verlet_.pairs();
     const MaterialParams m = s.material;
     const double dt = s.dt;
+    // [c0, c1) indexes the candidates no intact bond holds (`free_`): the
+    // bonded pairs' contacts are computed in the bond loop.
     // Per block of candidates, three passes: a distance test compacts the
     // touching candidates (most are apart: their springs are cleared) with
     // their particle indices and springs; the law runs vectorised over the
@@ -301,7 +368,7 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
     // used to gather or scatter keeps GCC 12 from vectorising the
     // single-precision loop at all); a scalar pass writes the springs back and
     // scatters the forces.
-    const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data();
+    const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data(), *fr = free_.data();
     const double *pos = pos_.data(), *mot = mot_.data();
     double *fsx = cp.fsx.data(), *fsy = cp.fsy.data(), *fsz = cp.fsz.data();
     // a scene without bonds has no bonded rest distances: its reach is rA + rB
@@ -320,20 +387,21 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
         std::size_t touching_count = 0;
         // the compaction stores only the candidate and its particles (few
         // live pointers: nothing spills); springs and reach follow for the touching
-        for (std::size_t c = s0; c < s1; ++c) {
-            const std::uint32_t a = ci[c], b = cj[c];
+        for (std::size_t k = s0; k < s1; ++k) {
+            const std::uint32_t c = fr[k], a = ci[c], b = cj[c];
             const double *qa = pos + 4 * static_cast<std::size_t>(a), *qb = pos + 4 * static_cast<std::size_t>(b);
             const double dx = qb[0] - qa[0], dy = qb[1] - qa[1], dz = qb[2] - qa[2];
             const bool touching = contact_touches(dx, dy, dz, B ? creach[c] : qa[3] + qb[3]);
-            touching_list[touching_count] = static_cast<std::uint32_t>(c);
+            touching_list[touching_count] = c;
             ta_list[touching_count] = a;
             tb_list[touching_count] = b;
             touching_count += touching ? 1 : 0;
-            if constexpr (F) tnow[c - s0] = touching ? 1 : 0;
+            if constexpr (F) tnow[k - s0] = touching ? 1 : 0;
         }
         if constexpr (F) { // the springs of the pairs that came apart are cleared
-            for (std::size_t c = s0; c < s1; ++c) {
-                const std::uint8_t now = tnow[c - s0];
+            for (std::size_t k = s0; k < s1; ++k) {
+                const std::uint32_t c = fr[k];
+                const std::uint8_t now = tnow[k - s0];
                 if (live[c] > now) fsx[c] = fsy[c] = fsz[c] = 0.0;
                 live[c] = now;
             }
@@ -463,14 +531,14 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     const std::size_t nchunks = static_cast<std::size_t>(chunks);
     if constexpr (B) {
         grow(bbroken_, nb);
-        if constexpr (D)
-            if (bond_cn_.size() != nb) set_bond_dashpots(s); // a new kernel, or one restored from a checkpoint
+        if (bond_ckn_.size() != nb) set_bond_contacts(s); // a new kernel, or one restored from a checkpoint
         if (bond_blocks_.size() < nchunks) bond_blocks_.resize(nchunks);
     }
+    if (!bonds_mapped_ || bond_candidate_.size() != nb) map_bonded_candidates(s);
     if (contact_blocks_.size() < nchunks) contact_blocks_.resize(nchunks);
     grow(pos_, 4 * n + 4); // a spare record: gather_records reads whole lines
     grow(mot_, 8 * n);
-    const std::size_t nc = verlet_.pairs().size();
+    const std::size_t nc = free_.size(); // the contact loop's candidates
     const std::size_t np = s.platens.size();
     // per-step scratch kept in the kernel: assign reuses the capacity, so the hot path does not allocate
     std::vector<Vec3d> &platen_force = platen_force_;
@@ -510,14 +578,14 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
         double part[3] = {}; // bonds, contacts, platens of this thread's chunks (profile only)
         for (int c = first; c < last; ++c) {
             const typename Forces::View f = forces_.view(c);
-            double e_b = 0.0, e_c = 0.0;
+            double e_b = 0.0, e_c = 0.0; // bonds; contacts, the bonded pairs' first
             Losses losses;
             std::size_t c0, c1;
             double clock0 = 0.0, clock1 = 0.0, clock2 = 0.0;
             if constexpr (Profile) clock0 = omp_get_wtime();
             if constexpr (B) {
                 chunk(nb, c, chunks, c0, c1);
-                bond_loop<Energy, Budget>(s, f, c0, c1, e_b, losses, bond_blocks_[static_cast<std::size_t>(c)]);
+                bond_loop<Energy, Budget>(s, f, c0, c1, e_b, e_c, losses, bond_blocks_[static_cast<std::size_t>(c)]);
             }
             if constexpr (Profile) clock1 = omp_get_wtime();
             chunk(nc, c, chunks, c0, c1);
@@ -615,22 +683,51 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
 }
 
 template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::set_bond_dashpots(const Scene &s) {
+void FastKernel<Real, B, R, F, D>::set_bond_contacts(const Scene &s) {
     const ParticleStore &p = s.particles;
     const BondStore &bd = s.bonds;
+    bond_ckn_.resize(bd.size());
     bond_cn_.resize(bd.size());
     bond_cs_.resize(bd.size());
     for (std::size_t b = 0; b < bd.size(); ++b) {
         const std::size_t a = bd.i[b], c = bd.j[b];
-        // in Real from the same fields as the pair's contact
-        const ContactParams<Real> damp = ContactParams<Real>::pair(
+        // in Real from the same fields as the contact loop's
+        const ContactParams<Real> cpar = ContactParams<Real>::template pair<D>(
             s.material, p.radius[a], p.radius[c],
             effective_mass(static_cast<Real>(p.inv_mass[a]), static_cast<Real>(p.inv_mass[c]),
                            static_cast<Real>(p.mass[a]), static_cast<Real>(p.mass[c])),
             Real(0));
-        bond_cn_[b] = damp.cn;
-        bond_cs_[b] = damp.cs;
+        bond_ckn_[b] = cpar.kn;
+        bond_cn_[b] = cpar.cn;
+        bond_cs_[b] = cpar.cs;
     }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+void FastKernel<Real, B, R, F, D>::map_bonded_candidates(const Scene &s) {
+    const ContactStore &cp = verlet_.pairs();
+    const std::size_t nc = cp.size(), nb = B ? s.bonds.size() : 0;
+    const auto key = [](std::uint64_t a, std::uint64_t b) { return a < b ? (a << 32) | b : (b << 32) | a; };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> by_pair(nc);
+    for (std::size_t c = 0; c < nc; ++c) by_pair[c] = {key(cp.i[c], cp.j[c]), static_cast<std::uint32_t>(c)};
+    std::sort(by_pair.begin(), by_pair.end());
+    std::vector<std::uint8_t> held(nc, 0);
+    bond_candidate_.assign(nb, no_candidate);
+    for (std::size_t b = 0; b < nb; ++b) {
+        const std::uint64_t k = key(s.bonds.i[b], s.bonds.j[b]);
+        const auto it = std::lower_bound(by_pair.begin(), by_pair.end(), std::pair<std::uint64_t, std::uint32_t>{k, 0});
+        if (it == by_pair.end() || it->first != k) continue;
+        if (held[it->second])
+            throw std::logic_error("fast kernel: two bonds join particles " + std::to_string(s.bonds.i[b]) + " and " +
+                                   std::to_string(s.bonds.j[b]));
+        held[it->second] = 1;
+        bond_candidate_[b] = it->second;
+    }
+    free_.clear();
+    free_.reserve(nc); // broken bonds add theirs without allocating
+    for (std::size_t c = 0; c < nc; ++c)
+        if (!held[c]) free_.push_back(static_cast<std::uint32_t>(c));
+    bonds_mapped_ = true;
 }
 
 template <class Real, bool B, bool R, bool F, bool D>
@@ -645,15 +742,22 @@ std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
                       [this](std::size_t b) { removed_.push_back(static_cast<std::uint32_t>(b)); });
     std::reverse(removed_.begin(), removed_.end());
     s.bonds.swap_remove(removed_);
-    if constexpr (D) {
-        std::size_t n = bond_cn_.size();
+    if constexpr (B) {
+        std::size_t n = bond_ckn_.size();
         for (const std::size_t b : removed_) { // as swap_remove moves the bonds
+            // the broken bond's contact joins the contact loop's, spring and all
+            const std::uint32_t c = bond_candidate_[b];
+            if (c != no_candidate) free_.insert(std::upper_bound(free_.begin(), free_.end(), c), c);
             --n;
+            bond_ckn_[b] = bond_ckn_[n];
             bond_cn_[b] = bond_cn_[n];
             bond_cs_[b] = bond_cs_[n];
+            bond_candidate_[b] = bond_candidate_[n];
         }
+        bond_ckn_.resize(n);
         bond_cn_.resize(n);
         bond_cs_.resize(n);
+        bond_candidate_.resize(n);
     }
     log_mark_ = s.breaks.size();
     return fresh;
@@ -670,14 +774,14 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
         double r_max = 0.0;
         for (double r : p.radius) r_max = std::max(r_max, r);
         const std::vector<std::uint32_t> new_index = reorder_scene(s, morton_order(p, 2.0 * r_max));
-        if constexpr (B && D) set_bond_dashpots(s);
+        if constexpr (B) set_bond_contacts(s);
         remap_contacts(verlet_.pairs(), new_index);
         for (PlatenCandidates &pc : platens_)
             for (auto &q : pc.particle) q = new_index[q];
         forces_.clear();
     }
     verlet_.build(p, s.bonded_rest);
-    mark_live_springs();
+    candidates_changed();
     const double skin = verlet_.skin();
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         const Platen &pl = s.platens[k];
@@ -772,7 +876,7 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
     copy(field(k.reals, "verlet_y0", np, true), v.y0);
     copy(field(k.reals, "verlet_z0", np, true), v.z0);
     verlet_.restore(v);
-    mark_live_springs();
+    candidates_changed();
     for (std::size_t q = 0; q < platens_.size(); ++q) {
         PlatenCandidates &pc = platens_[q];
         const std::string g = "platen" + std::to_string(q) + "_";
