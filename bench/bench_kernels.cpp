@@ -44,7 +44,7 @@ aedem::Scene granular(const aedem::Scene &bonded) {
 // Touching contacts whose pair is an intact bond (the fast kernel computes
 // them in its bond loop).
 std::size_t bonded_contacts(const aedem::Scene &s) {
-    const auto key = [](std::uint64_t a, std::uint64_t b) { return a < b ? (a << 32) | b : (b << 32) | a; };
+    const auto key = aedem::BondedRest::key_of; // a key of any two indices
     std::vector<std::uint64_t> bonded;
     for (std::size_t b = 0; b < s.bonds.size(); ++b) bonded.push_back(key(s.bonds.i[b], s.bonds.j[b]));
     std::sort(bonded.begin(), bonded.end());

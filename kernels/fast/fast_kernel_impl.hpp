@@ -188,8 +188,8 @@ class FastKernel final : public Kernel {
     AlignedVector<Real> bond_ckn_, bond_cn_, bond_cs_;
     // Per bond: the Verlet candidate of its pair (no_candidate if the pair is
     // not one), whose contact the bond loop computes, as its spring lives
-    // there. The contact loop runs over the other candidates (`free_`,
-    // ascending); a broken bond's candidate joins them. Made again whenever
+    // there. With bonds the contact loop runs over the other candidates
+    // (`free_`, ascending); a broken bond's candidate joins them. Made again whenever
     // the list or the bonds' order changes (`bonds_mapped_` false).
     static constexpr std::uint32_t no_candidate = 0xffffffffu;
     AlignedVector<std::uint32_t> bond_candidate_, free_;

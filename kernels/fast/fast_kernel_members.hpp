@@ -121,6 +121,8 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
     Real *kover = blk.overlap, *khas = blk.candidate, *kcfx = blk.cfx, *kcfy = blk.cfy, *kcfz = blk.cfz;
     Real *kce = blk.contact_energy, *kcv = blk.contact_viscous, *kcf = blk.contact_friction;
     double *ksx = blk.sx, *ksy = blk.sy, *ksz = blk.sz;
+    // a candidate's spring is the force on its larger index: on the bond's j, negated if that is the smaller
+    const auto spring_sign = [bi, bj](std::size_t b) { return bi[b] < bj[b] ? 1.0 : -1.0; };
     // the contact of a bonded pair reaches to its bonded distance when the case measures it from there
     const bool at_rest = !s.bonded_rest.empty();
     const double(*const xa)[pair_block] = blk.side_a.pos, (*const xc)[pair_block] = blk.side_b.pos;
@@ -129,13 +131,15 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
         const std::size_t s1 = std::min(b1, s0 + pair_block), count = s1 - s0;
         blk.side_a.fill(pos, mot, bi + s0, count);
         blk.side_b.fill(pos, mot, bj + s0, count);
-        // a candidate's spring is the force on its larger index: on the bond's j, negated if that is the smaller
         for (std::size_t q = 0; q < count; ++q) {
             const std::uint32_t c = bcand[s0 + q];
             const bool has = c != no_candidate;
-            const double sign = bi[s0 + q] < bj[s0 + q] ? 1.0 : -1.0;
             khas[q] = has ? Real(1) : Real(0);
-            ksx[q] = has ? sign * csx[c] : 0.0; ksy[q] = has ? sign * csy[c] : 0.0; ksz[q] = has ? sign * csz[c] : 0.0;
+            if constexpr (F) {
+                const double sign = spring_sign(s0 + q);
+                ksx[q] = has ? sign * csx[c] : 0.0; ksy[q] = has ? sign * csy[c] : 0.0;
+                ksz[q] = has ? sign * csz[c] : 0.0;
+            }
         }
         // The law in five passes over the block (kinematics; forces; moments;
         // what the advanced state transmits; torques), each keeping few enough
@@ -209,7 +213,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             for (std::size_t q = 0; q < count; ++q) {
                 const std::uint32_t c = bcand[s0 + q];
                 if (c == no_candidate) continue;
-                const double sign = bi[s0 + q] < bj[s0 + q] ? 1.0 : -1.0;
+                const double sign = spring_sign(s0 + q);
                 csx[c] = sign * ksx[q]; csy[c] = sign * ksy[q]; csz[c] = sign * ksz[q];
                 live[c] = ktouch[q] != Real(0) ? 1 : 0;
             }
@@ -358,8 +362,9 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
     ContactStore &cp = verlet_.pairs();
     const MaterialParams m = s.material;
     const double dt = s.dt;
-    // [c0, c1) indexes the candidates no intact bond holds (`free_`): the
-    // bonded pairs' contacts are computed in the bond loop.
+    // With bonds, [c0, c1) indexes the candidates no intact bond holds
+    // (`free_`): the bonded pairs' contacts are computed in the bond loop.
+    // Without, it is the candidates themselves.
     // Per block of candidates, three passes: a distance test compacts the
     // touching candidates (most are apart: their springs are cleared) with
     // their particle indices and springs; the law runs vectorised over the
@@ -388,7 +393,7 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
         // the compaction stores only the candidate and its particles (few
         // live pointers: nothing spills); springs and reach follow for the touching
         for (std::size_t k = s0; k < s1; ++k) {
-            const std::uint32_t c = fr[k], a = ci[c], b = cj[c];
+            const std::uint32_t c = B ? fr[k] : static_cast<std::uint32_t>(k), a = ci[c], b = cj[c];
             const double *qa = pos + 4 * static_cast<std::size_t>(a), *qb = pos + 4 * static_cast<std::size_t>(b);
             const double dx = qb[0] - qa[0], dy = qb[1] - qa[1], dz = qb[2] - qa[2];
             const bool touching = contact_touches(dx, dy, dz, B ? creach[c] : qa[3] + qb[3]);
@@ -400,7 +405,7 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
         }
         if constexpr (F) { // the springs of the pairs that came apart are cleared
             for (std::size_t k = s0; k < s1; ++k) {
-                const std::uint32_t c = fr[k];
+                const std::size_t c = B ? fr[k] : k;
                 const std::uint8_t now = tnow[k - s0];
                 if (live[c] > now) fsx[c] = fsy[c] = fsz[c] = 0.0;
                 live[c] = now;
@@ -534,11 +539,12 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
         if (bond_ckn_.size() != nb) set_bond_contacts(s); // a new kernel, or one restored from a checkpoint
         if (bond_blocks_.size() < nchunks) bond_blocks_.resize(nchunks);
     }
-    if (!bonds_mapped_ || bond_candidate_.size() != nb) map_bonded_candidates(s);
+    if constexpr (B)
+        if (!bonds_mapped_ || bond_candidate_.size() != nb) map_bonded_candidates(s);
     if (contact_blocks_.size() < nchunks) contact_blocks_.resize(nchunks);
     grow(pos_, 4 * n + 4); // a spare record: gather_records reads whole lines
     grow(mot_, 8 * n);
-    const std::size_t nc = free_.size(); // the contact loop's candidates
+    const std::size_t nc = B ? free_.size() : verlet_.pairs().size(); // the contact loop's candidates
     const std::size_t np = s.platens.size();
     // per-step scratch kept in the kernel: assign reuses the capacity, so the hot path does not allocate
     std::vector<Vec3d> &platen_force = platen_force_;
@@ -706,15 +712,14 @@ void FastKernel<Real, B, R, F, D>::set_bond_contacts(const Scene &s) {
 template <class Real, bool B, bool R, bool F, bool D>
 void FastKernel<Real, B, R, F, D>::map_bonded_candidates(const Scene &s) {
     const ContactStore &cp = verlet_.pairs();
-    const std::size_t nc = cp.size(), nb = B ? s.bonds.size() : 0;
-    const auto key = [](std::uint64_t a, std::uint64_t b) { return a < b ? (a << 32) | b : (b << 32) | a; };
+    const std::size_t nc = cp.size(), nb = s.bonds.size();
     std::vector<std::pair<std::uint64_t, std::uint32_t>> by_pair(nc);
-    for (std::size_t c = 0; c < nc; ++c) by_pair[c] = {key(cp.i[c], cp.j[c]), static_cast<std::uint32_t>(c)};
+    for (std::size_t c = 0; c < nc; ++c) by_pair[c] = {BondedRest::key_of(cp.i[c], cp.j[c]), static_cast<std::uint32_t>(c)};
     std::sort(by_pair.begin(), by_pair.end());
     std::vector<std::uint8_t> held(nc, 0);
     bond_candidate_.assign(nb, no_candidate);
     for (std::size_t b = 0; b < nb; ++b) {
-        const std::uint64_t k = key(s.bonds.i[b], s.bonds.j[b]);
+        const std::uint64_t k = BondedRest::key_of(s.bonds.i[b], s.bonds.j[b]);
         const auto it = std::lower_bound(by_pair.begin(), by_pair.end(), std::pair<std::uint64_t, std::uint32_t>{k, 0});
         if (it == by_pair.end() || it->first != k) continue;
         if (held[it->second])
