@@ -61,14 +61,16 @@ if(AEDEM_NATIVE)
   target_compile_options(aedem_warnings INTERFACE -march=native)
 endif()
 
-# Version string stored in every output file.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE AEDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT AEDEM_GIT)
-  set(AEDEM_GIT "unknown")
-endif()
-configure_file(core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/core/version.hpp @ONLY)
+# Version string stored in every output file: written at configure time and
+# refreshed before every build (a commit or an edit after configuring changes it).
+set(AEDEM_VERSION_HPP ${CMAKE_BINARY_DIR}/generated/core/version.hpp)
+set(AEDEM_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${AEDEM_VERSION_HPP}
+    -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${AEDEM_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/core/version.cmake)
+add_custom_target(aedem_version
+  COMMAND ${CMAKE_COMMAND} ${AEDEM_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/core/version.cmake
+  BYPRODUCTS ${AEDEM_VERSION_HPP}
+  COMMENT "version.hpp from git describe")
 
 # Layers. Each folder is a target whose links are the layers it may use, and
 # each target's include root holds links to its own folder only: a header of a
@@ -115,6 +117,7 @@ aedem_layer(core EXPOSE core
           core/specimen_generator.cpp core/fabric.cpp core/verlet_list.cpp core/morton.cpp
   LINKS aedem_laws OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_include_directories(aedem_core PUBLIC ${CMAKE_BINARY_DIR}/generated) # core/version.hpp
+add_dependencies(aedem_core aedem_version) # its dependents, which include the header, wait for it
 aedem_layer(kernels EXPOSE kernels
   SOURCES kernels/reference/reference_kernel.cpp kernels/fast/fast_kernel.cpp kernels/fast/fast_kernel_double.cpp
           kernels/fast/fast_kernel_mixed.cpp
