@@ -223,6 +223,12 @@ def peers_table(peers):
            f"{peers['lammps_over_aedem_at_rest']:.2f} |",
            f"| aedem kernel alone, loaded specimen, double | {k['double_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_double']:.2f} |",
            f"| aedem kernel alone, loaded specimen, mixed | {k['mixed_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_mixed']:.2f} |"]
+    floor = peers.get("aedem_laws_alone_1_thread_loaded")
+    if floor:
+        for name in ("double", "mixed"):
+            out.append(f"| aedem's laws alone, {name}: the bond law on every bond ({floor[name + '_ns_per_bond']:.1f} ns) "
+                       f"and the contact law on every touching pair ({floor[name + '_ns_per_contact']:.1f} ns), data in L1 "
+                       f"| {floor[name + '_us_per_step']:.0f} | {peers['lammps_over_aedem_laws_alone_' + name]:.2f} |")
     tail = f"\n\n{peers['spheres']} spheres, {peers['bonds']} bonds."
     if "large" in peers:
         g = peers["large"]
@@ -231,8 +237,19 @@ def peers_table(peers):
                 f"at rest | {lg['us_per_step']:.0f} | |",
                 f"| {grouped(g['spheres'])} spheres: aedem, full model, 1 thread, the same run loop, {ag['steps']} steps | "
                 f"{ag['us_per_step']:.0f} | {g['lammps_over_aedem_at_rest']:.2f} |"]
+        where = ""
+        if "cpu" in peers:
+            where = f" on {peers['cpu']['model']} ({'AVX-512' if peers['cpu']['avx512'] else 'AVX2, no AVX-512'})"
         tail = (f"\n\nThe paper specimen: {peers['spheres']} spheres, {peers['bonds']} bonds; the large one: the paper's "
-                f"grains in its box scaled up. Measured {peers['date'][:10]} with {peers['version']}.")
+                f"grains in its box scaled up. Measured {peers['date'][:10]} with {peers['version']}{where}.")
+    if floor:
+        half = 0.5 * peers["lammps_harmonic_gran_hooke_1_rank_at_rest"]["us_per_step"]
+        fastest = min(floor["double_us_per_step"], floor["mixed_us_per_step"])
+        verdict = ("beyond this CPU for aedem's model even if its step were nothing but its laws' arithmetic"
+                   if fastest > half else "within the reach of aedem's laws' arithmetic on this CPU")
+        tail += (f" A 2 x lead over LAMMPS' model on the paper specimen means {half:.0f} us per step; aedem's laws "
+                 f"alone take {floor['double_us_per_step']:.0f} (double) and {floor['mixed_us_per_step']:.0f} us "
+                 f"(mixed): such a lead is {verdict}.")
     return "\n".join(out) + tail
 
 

@@ -7,7 +7,9 @@ paper's time step, one MPI rank, one thread. aedem runs its full model on the sa
 paper_step_fast and paper_step_fast_mixed, 1 thread). Both take the specimen from one short aedem run's results.h5
 (initial positions, radii, bonds), so the packing and the bond list are the same. LAMMPS steps the specimen at rest;
 aedem is timed twice: its kernel on the loaded specimen (bench_kernels, the kernel alone) and the first 5000 steps of
-the paper run from the specimen at rest (the whole run loop with the AE recorders on). Above 1 in the ratios, aedem is
+the paper run from the specimen at rest (the whole run loop with the AE recorders on). Then aedem's laws alone: their
+arithmetic on data in L1 (bench_scaling's bond_law_l1, contact_law_l1) times the loaded specimen's bonds and touching
+contacts, the time its full model could not beat on this CPU with no overhead at all. Above 1 in the ratios, aedem is
 faster.
 
 The same is then done, in the same run, on a specimen of the same grains with about 10^5 spheres (the paper's box
@@ -130,14 +132,40 @@ def run_aedem_start(build, tmp, count=0, steps=STEPS):
     return {"us_per_step": float(m.group(1)), "steps": int(m.group(2))}
 
 
+def medians(build, bench, pattern):
+    out = subprocess.run([os.path.join(build, "bench", bench), f"--benchmark_filter={pattern}",
+                          "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true",
+                          "--benchmark_format=json"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    return {b["run_name"]: b for b in json.loads(out)["benchmarks"] if b.get("aggregate_name") == "median"}
+
+
 def run_aedem(build):
-    out = subprocess.run([os.path.join(build, "bench", "bench_kernels"),
-                          "--benchmark_filter=paper_step_fast(_mixed)?/1/", "--benchmark_repetitions=3",
-                          "--benchmark_report_aggregates_only=true", "--benchmark_format=json"],
-                         cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    med = {b["run_name"]: b["real_time"] for b in json.loads(out)["benchmarks"] if b.get("aggregate_name") == "median"}
-    return {"double_us_per_step": med["paper_step_fast/1/min_time:2.000/real_time"],
-            "mixed_us_per_step": med["paper_step_fast_mixed/1/min_time:2.000/real_time"]}
+    med = medians(build, "bench_kernels", "paper_step_fast(_mixed)?/1/")
+    d, m = med["paper_step_fast/1/min_time:2.000/real_time"], med["paper_step_fast_mixed/1/min_time:2.000/real_time"]
+    return {"double_us_per_step": d["real_time"], "mixed_us_per_step": m["real_time"],
+            "bonds": d["bonds"], "touching_contacts": d["contacts"]}
+
+
+def run_floor(build, kernel):
+    """aedem's laws alone: their arithmetic on data in L1 (bench_scaling's bond_law_l1 and contact_law_l1) times the
+    loaded specimen's bonds and touching contacts. No gathers, scatters, integration or neighbour search: what the
+    full model's step could not beat on this CPU even with no overhead at all."""
+    med = medians(build, "bench_scaling", "law_l1")
+    out = {}
+    for real, name in (("double", "double"), ("float", "mixed")):
+        bond_ns = med[f"bond_law_l1<{real}>/min_time:1.000"]["ns_per_bond"] * 1e9
+        contact_ns = med[f"contact_law_l1<{real}>/min_time:1.000"]["ns_per_contact"] * 1e9
+        out[f"{name}_ns_per_bond"] = bond_ns
+        out[f"{name}_ns_per_contact"] = contact_ns
+        out[f"{name}_us_per_step"] = 1e-3 * (bond_ns * kernel["bonds"] + contact_ns * kernel["touching_contacts"])
+    return out
+
+
+def cpu():
+    with open("/proc/cpuinfo") as f:
+        text = f.read()
+    name = re.search(r"^model name\s*:\s*(.*)$", text, re.M)
+    return {"model": name.group(1).strip() if name else "unknown", "avx512": " avx512f" in text}
 
 
 def main():
@@ -157,6 +185,7 @@ def main():
         write_data(os.path.join(tmp, "paper.data"), x, r, ids, bonds, rest)
         lammps = run_lammps(tmp, rest)
         aedem = run_aedem(build)
+        floor = run_floor(build, aedem)
         aedem_start = run_aedem_start(build, tmp)
         big = None
         if large:
@@ -176,7 +205,11 @@ def main():
               "aedem_full_model_1_thread_at_rest_whole_run_loop": aedem_start,
               "lammps_over_aedem_at_rest": lammps["us_per_step"] / aedem_start["us_per_step"],
               "lammps_over_aedem_loaded_double": lammps["us_per_step"] / aedem["double_us_per_step"],
-              "lammps_over_aedem_loaded_mixed": lammps["us_per_step"] / aedem["mixed_us_per_step"]}
+              "lammps_over_aedem_loaded_mixed": lammps["us_per_step"] / aedem["mixed_us_per_step"],
+              "aedem_laws_alone_1_thread_loaded": floor,
+              "lammps_over_aedem_laws_alone_double": lammps["us_per_step"] / floor["double_us_per_step"],
+              "lammps_over_aedem_laws_alone_mixed": lammps["us_per_step"] / floor["mixed_us_per_step"],
+              "cpu": cpu()}
     if big:
         result["large"] = big
     result["date"] = subprocess.run(["date", "-u", "+%Y-%m-%dT%H:%M:%SZ"], capture_output=True, text=True).stdout.strip()
