@@ -253,6 +253,29 @@ def peers_table(peers):
     return "\n".join(out) + tail
 
 
+def readme_peers_table(peers):
+    """README.md: LAMMPS' simpler model against aedem's kernel and its laws alone (bench/peers/lammps_paper.py)."""
+    l = peers["lammps_harmonic_gran_hooke_1_rank_at_rest"]
+    k = peers["aedem_full_model_1_thread_loaded_kernel_only"]
+    floor = peers["aedem_laws_alone_1_thread_loaded"]
+    half = 0.5 * l["us_per_step"]
+    out = ["| paper specimen, 1 core | us per step | LAMMPS / this |", "| --- | --- | --- |",
+           f"| LAMMPS: harmonic bonds (central springs) + gran/hooke contacts | {l['us_per_step']:.0f} | |",
+           f"| aedem: full model (parallel bonds with moments and damage, frictional contacts), double | "
+           f"{k['double_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_double']:.2f} |",
+           f"| aedem: full model, mixed precision | {k['mixed_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_mixed']:.2f} |",
+           f"| aedem's laws alone (their arithmetic on data in L1, no overhead), double | "
+           f"{floor['double_us_per_step']:.0f} | {peers['lammps_over_aedem_laws_alone_double']:.2f} |",
+           f"| aedem's laws alone, mixed precision | {floor['mixed_us_per_step']:.0f} | "
+           f"{peers['lammps_over_aedem_laws_alone_mixed']:.2f} |"]
+    cpu = peers.get("cpu", {})
+    verdict = ("more than half of LAMMPS' step: a 2 x lead over LAMMPS' simpler model is beyond aedem's model on "
+               "this CPU" if min(floor["double_us_per_step"], floor["mixed_us_per_step"]) > half else
+               "less than half of LAMMPS' step")
+    return ("\n".join(out) + f"\n\nMeasured {peers['date'][:10]} with {peers['version']} on {cpu.get('model', '?')} "
+            f"({'AVX-512' if cpu.get('avx512') else 'AVX2'}). The laws alone take {verdict}.")
+
+
 def peers_yade_table(peers):
     """docs/performance.md: Yade's JCFpm and aedem on the paper specimen (bench/peers/yade_paper.py)."""
     y = peers["yade_jcfpm_1_thread_at_rest"]
@@ -356,7 +379,8 @@ def floor_table(phases, bound):
             fs = f"{f:.0f}" if f else ""
             xs = f"{v / f:.1f} x" if f else ""
             out.append(f"| {part} | {label} | {v:.0f} | {fs} | {xs} | {why} |")
-    return "\n".join(out)
+    return "\n".join(out) + (f"\n\nThe step measured {phases['context']['date'][:10]}, the floors "
+                              f"{bound['context']['date'][:10]}, on the same machine.")
 
 
 def ae_science_table(e):
@@ -472,6 +496,8 @@ def main():
     files = {
         "README.md": [("paper-table", paper_table(ensemble)), ("speed-table", speed_table(bench)),
                       ("paper-run-line", paper_run_table(paper_run)),
+                      ("floor-table", floor_table(phases, bound)),
+                      ("peers-line", readme_peers_table(load("bench/results/peers_lammps.json"))),
                       ("ae-science-table", ae_science_table(load("cases/results/ji2013_ae_science/ensemble.json"))),
                       ("rock-table", rock_table(load("cases/results/ji2013_triaxial/triaxial.json"),
                                                 load("cases/results/ji2013_tension/ensemble.json"),
