@@ -115,6 +115,7 @@ aedem_layer(laws EXPOSE kernels/laws LINKS aedem_base)
 aedem_layer(core EXPOSE core
   SOURCES core/cell_grid.cpp core/leapfrog.cpp core/bond_factory.cpp core/critical_timestep.cpp
           core/specimen_generator.cpp core/fabric.cpp core/verlet_list.cpp core/morton.cpp
+          core/domain_decomposition.cpp
   LINKS aedem_laws OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_include_directories(aedem_core PUBLIC ${CMAKE_BINARY_DIR}/generated) # core/version.hpp
 add_dependencies(aedem_core aedem_version) # its dependents, which include the header, wait for it

@@ -7,3 +7,7 @@ foreach(name bench_cells bench_kernels bench_scaling bench_phases)
   # the O(N^2) neighbour oracle of the tests is the baseline of bench_cells
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()
+
+# not a timing: the ghost and neighbour counts of real decompositions (tools/comm_model.py)
+add_executable(comm_counts comm_counts.cpp)
+target_link_libraries(comm_counts PRIVATE aedem_core aedem_warnings)

@@ -12,6 +12,7 @@ add_executable(aedem_tests
   test_record_gather.cpp
   test_generator.cpp
   test_cells.cpp
+  test_domain_decomposition.cpp
   test_case_config.cpp
   test_kernel_equivalence.cpp
   test_ae.cpp

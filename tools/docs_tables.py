@@ -276,6 +276,37 @@ def readme_peers_table(peers):
             f"({'AVX-512' if cpu.get('avx512') else 'AVX2'}). The laws alone take {verdict}.")
 
 
+def comm_model_table(model):
+    """docs/performance.md: bytes and messages per rank per step across ranks, and projected scaling (tools/comm_model.py)."""
+    nets = list(model["inputs"]["interconnects"])
+    short = {n: n.split(" (")[0] for n in nets}
+    by = {(r["interconnect"], r["spheres"], r["ranks"]): r for r in model["strong"]}
+    out = ["| spheres | ranks | spheres per rank (most) | ghosts held (most) | partners (most) | kB sent per step | "
+           + " | ".join(f"strong efficiency, {short[n]}" for n in nets) + " |",
+           "| --- | --- | --- | --- | --- | --- | " + " | ".join("---" for _ in nets) + " |"]
+    sizes = sorted({r["spheres"] for r in model["strong"]})
+    for n in sizes:
+        if n < 10**6 * 0.9:
+            continue
+        for p in (2, 8, 64, 512, 1024):
+            rows = [by.get((net, n, p)) for net in nets]
+            if rows[0] is None:
+                continue
+            r = rows[0]
+            out.append(f"| {grouped(n)} | {p} | {grouped(r['owned_max'])} | {grouped(r['ghosts_held_max'])} | "
+                       f"{r['messages'] // 2} | {r['bytes'] / 1e3:.0f} | "
+                       + " | ".join(f"{x['efficiency']:.2f}" for x in rows) + " |")
+    weak = {(r["interconnect"], r["spheres_per_rank"], r["ranks"]): r for r in model["weak"]}
+    out += ["", "| spheres per rank | ranks | " + " | ".join(f"weak efficiency, {short[n]}" for n in nets) + " |",
+            "| --- | --- | " + " | ".join("---" for _ in nets) + " |"]
+    for per in sorted({r["spheres_per_rank"] for r in model["weak"]}):
+        for p in (8, 64, 1024):
+            rows = [weak[(net, per, p)] for net in nets]
+            out.append(f"| {grouped(per)} | {p} | " + " | ".join(f"{x['efficiency']:.2f}" for x in rows) + " |")
+    return "\n".join(out) + (f"\n\nCompute: the lattice step measured on one 2-core node on "
+                              f"{model['inputs']['node_steps_date'][:10]}; halo {model['inputs']['halo_m'] * 1e3:.2f} mm.")
+
+
 def peers_yade_table(peers):
     """docs/performance.md: Yade's JCFpm and aedem on the paper specimen (bench/peers/yade_paper.py)."""
     y = peers["yade_jcfpm_1_thread_at_rest"]
@@ -512,7 +543,8 @@ def main():
                                 ("scaling-table", scaling_table(scaling)), ("paper-run-table", paper_run_table(paper_run)),
                                 ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json"))),
                                 ("peers-yade-table", peers_yade_table(load("bench/results/peers_yade.json"))),
-                                ("recorder-table", recorder_table(load("bench/results/recorder_costs.json")))],
+                                ("recorder-table", recorder_table(load("bench/results/recorder_costs.json"))),
+                                ("comm-model-table", comm_model_table(load("bench/results/comm_model.json")))],
         "docs/rock_tests.md": [("triaxial-table", markdown_table("cases/results/ji2013_triaxial/triaxial.md"))],
         "docs/ae.md": [("ae-location-table", ae_location_table(load("cases/results/ji2013_ae_science/ensemble.json"),
                                                             load("cases/results/ji2013_ae_science/undamped_prepeak.json")))],
