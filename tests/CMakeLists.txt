@@ -70,3 +70,18 @@ if(TARGET aedem_python)
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;AEDEM_BINARY=$<TARGET_FILE:aedem>;AEDEM_BUILD=${CMAKE_BINARY_DIR}")
   endforeach()
 endif()
+
+# The MPI layer on 1 to 4 ranks (oversubscribed on a 2-core machine). Open MPI
+# refuses to run as root unless told, and in a container its shared-memory
+# transport cannot always map another process's memory: both set here.
+if(TARGET aedem_dist)
+  add_executable(mpi_tests mpi/test_halo_exchange.cpp)
+  target_link_libraries(mpi_tests PRIVATE aedem_dist doctest::doctest aedem_warnings)
+  foreach(np 1 2 3 4)
+    add_test(NAME mpi_halo_exchange_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:mpi_tests> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties(mpi_halo_exchange_np${np} PROPERTIES TIMEOUT 120
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMP_NUM_THREADS=1")
+  endforeach()
+endif()

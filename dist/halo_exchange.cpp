@@ -1,0 +1,190 @@
+#include "dist/halo_exchange.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <stdexcept>
+#include <string>
+
+namespace aedem {
+
+namespace {
+
+// A whole particle: every real field, its motion and its id (both exact in a double).
+void pack_whole(const ParticleStore &p, std::size_t i, std::vector<double> &out) {
+    p.for_each_named_real([&](const char *, const auto &a) { out.push_back(a[i]); });
+    out.push_back(static_cast<double>(p.motion[i]));
+    out.push_back(static_cast<double>(p.id[i]));
+}
+
+std::size_t whole_size() {
+    std::size_t n = 2;
+    ParticleStore{}.for_each_named_real([&n](const char *, const auto &) { ++n; });
+    return n;
+}
+
+void append_whole(ParticleStore &p, const double *v) {
+    const std::size_t k = p.append();
+    std::size_t f = 0;
+    p.for_each_named_real([&](const char *, auto &a) { a[k] = v[f++]; });
+    p.motion[k] = static_cast<std::uint8_t>(v[f++]);
+    p.id[k] = static_cast<std::uint32_t>(v[f]);
+}
+
+void truncate(ParticleStore &p, std::size_t n) {
+    p.for_each_real_array([n](auto &a) { a.resize(n); });
+    p.motion.resize(n);
+    p.id.resize(n);
+}
+
+// Moves particle `from` to place `to` (to < from), every field.
+void move_particle(ParticleStore &p, std::size_t from, std::size_t to) {
+    p.for_each_real_array([from, to](auto &a) { a[to] = a[from]; });
+    p.motion[to] = p.motion[from];
+    p.id[to] = p.id[from];
+}
+
+int count_of(std::size_t n) {
+    if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("halo exchange: a message of more than 2^31 values");
+    return static_cast<int>(n);
+}
+
+} // namespace
+
+HaloExchange::HaloExchange(MPI_Comm comm, const DomainDecomposition &d, double halo) : comm_(comm), d_(d), halo_(halo) {
+    MPI_Comm_rank(comm_, &rank_);
+    int size = 0;
+    MPI_Comm_size(comm_, &size);
+    if (size != d_.ranks())
+        throw std::invalid_argument("halo exchange: " + std::to_string(size) + " ranks, a decomposition for " +
+                                    std::to_string(d_.ranks()));
+    partners_ = d_.neighbours(rank_, halo_); // increasing; the relation is symmetric
+    send_.assign(partners_.size(), {});
+    recv_begin_.assign(partners_.size() + 1, 0);
+}
+
+void HaloExchange::exchange(std::vector<std::vector<double>> &out, std::vector<std::vector<double>> &in, bool sized,
+                            int tag) {
+    const std::size_t m = partners_.size();
+    std::vector<MPI_Request> req;
+    req.reserve(2 * m);
+    if (sized) {
+        std::vector<unsigned long long> out_n(m), in_n(m);
+        for (std::size_t k = 0; k < m; ++k) out_n[k] = out[k].size();
+        for (std::size_t k = 0; k < m; ++k)
+            MPI_Irecv(&in_n[k], 1, MPI_UNSIGNED_LONG_LONG, partners_[k], tag, comm_, &req.emplace_back());
+        for (std::size_t k = 0; k < m; ++k)
+            MPI_Isend(&out_n[k], 1, MPI_UNSIGNED_LONG_LONG, partners_[k], tag, comm_, &req.emplace_back());
+        MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+        req.clear();
+        for (std::size_t k = 0; k < m; ++k) in[k].resize(in_n[k]);
+    }
+    for (std::size_t k = 0; k < m; ++k)
+        MPI_Irecv(in[k].data(), count_of(in[k].size()), MPI_DOUBLE, partners_[k], tag + 1, comm_, &req.emplace_back());
+    for (std::size_t k = 0; k < m; ++k)
+        MPI_Isend(out[k].data(), count_of(out[k].size()), MPI_DOUBLE, partners_[k], tag + 1, comm_, &req.emplace_back());
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+}
+
+void HaloExchange::build(ParticleStore &p, std::size_t owned) {
+    truncate(p, owned);
+    const std::size_t m = partners_.size();
+    for (auto &s : send_) s.clear();
+    std::vector<int> near;
+    for (std::size_t i = 0; i < owned; ++i) {
+        d_.ranks_near(p.position(i), halo_, rank_, near);
+        for (int r : near) {
+            // a rank near a particle of this box is near the box: always a partner
+            const std::size_t k = static_cast<std::size_t>(std::lower_bound(partners_.begin(), partners_.end(), r) - partners_.begin());
+            send_[k].push_back(static_cast<std::uint32_t>(i));
+        }
+    }
+    std::vector<std::vector<double>> out(m), in(m);
+    for (std::size_t k = 0; k < m; ++k)
+        for (std::uint32_t i : send_[k]) pack_whole(p, i, out[k]);
+    exchange(out, in, true, 10);
+    const std::size_t w = whole_size();
+    for (std::size_t k = 0; k < m; ++k) {
+        recv_begin_[k] = p.size();
+        for (std::size_t at = 0; at + w <= in[k].size(); at += w) append_whole(p, in[k].data() + at);
+    }
+    recv_begin_[m] = p.size();
+    owned_ = owned;
+    ghosts_ = p.size() - owned;
+}
+
+void HaloExchange::refresh(ParticleStore &p) {
+    const std::size_t m = partners_.size();
+    std::vector<std::vector<double>> out(m), in(m);
+    for (std::size_t k = 0; k < m; ++k) {
+        for (std::uint32_t i : send_[k])
+            out[k].insert(out[k].end(), {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i]});
+        in[k].resize(9 * (recv_begin_[k + 1] - recv_begin_[k]));
+    }
+    exchange(out, in, false, 20);
+    for (std::size_t k = 0; k < m; ++k)
+        for (std::size_t g = recv_begin_[k], at = 0; g < recv_begin_[k + 1]; ++g, at += 9) {
+            const double *v = in[k].data() + at;
+            p.x[g] = v[0]; p.y[g] = v[1]; p.z[g] = v[2];
+            p.vx[g] = v[3]; p.vy[g] = v[4]; p.vz[g] = v[5];
+            p.wx[g] = v[6]; p.wy[g] = v[7]; p.wz[g] = v[8];
+        }
+}
+
+void HaloExchange::return_forces(ParticleStore &p) {
+    const std::size_t m = partners_.size();
+    std::vector<std::vector<double>> out(m), in(m);
+    for (std::size_t k = 0; k < m; ++k) {
+        for (std::size_t g = recv_begin_[k]; g < recv_begin_[k + 1]; ++g)
+            out[k].insert(out[k].end(), {p.fx[g], p.fy[g], p.fz[g], p.tx[g], p.ty[g], p.tz[g]});
+        in[k].resize(6 * send_[k].size());
+    }
+    exchange(out, in, false, 30);
+    for (std::size_t k = 0; k < m; ++k) // partners in increasing rank order: the sums do not depend on timing
+        for (std::size_t q = 0; q < send_[k].size(); ++q) {
+            const std::uint32_t i = send_[k][q];
+            const double *v = in[k].data() + 6 * q;
+            p.fx[i] += v[0]; p.fy[i] += v[1]; p.fz[i] += v[2];
+            p.tx[i] += v[3]; p.ty[i] += v[4]; p.tz[i] += v[5];
+        }
+}
+
+std::size_t HaloExchange::migrate(ParticleStore &p, std::size_t owned) {
+    truncate(p, owned);
+    const std::size_t m = partners_.size();
+    std::vector<std::vector<double>> out(m), in(m);
+    long stray = -1; // the id of a particle that left for a rank that is not a partner
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < owned; ++i) {
+        const int o = d_.owner(p.position(i));
+        if (o == rank_) {
+            if (kept != i) move_particle(p, i, kept);
+            ++kept;
+            continue;
+        }
+        const auto it = std::lower_bound(partners_.begin(), partners_.end(), o);
+        if (it == partners_.end() || *it != o) {
+            stray = static_cast<long>(p.id[i]);
+            continue;
+        }
+        pack_whole(p, i, out[static_cast<std::size_t>(it - partners_.begin())]);
+    }
+    // every rank learns of a stray before any waits for a message it will not get
+    long any = stray;
+    MPI_Allreduce(&stray, &any, 1, MPI_LONG, MPI_MAX, comm_);
+    if (any >= 0)
+        throw std::runtime_error("halo exchange: particle id " + std::to_string(any) +
+                                 " left for a rank that is not an exchange partner (it moved further than the halo since "
+                                 "the last exchange)");
+    truncate(p, kept);
+    exchange(out, in, true, 40);
+    const std::size_t w = whole_size();
+    for (std::size_t k = 0; k < m; ++k)
+        for (std::size_t at = 0; at + w <= in[k].size(); at += w) append_whole(p, in[k].data() + at);
+    for (auto &s : send_) s.clear();
+    std::fill(recv_begin_.begin(), recv_begin_.end(), p.size());
+    owned_ = p.size();
+    ghosts_ = 0;
+    return owned_;
+}
+
+} // namespace aedem

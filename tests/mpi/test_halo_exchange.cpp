@@ -1,0 +1,208 @@
+// The halo exchange on every rank of an mpirun, against brute force: each
+// rank builds the same global cloud of particles (same seed), keeps the ones
+// its box holds, exchanges, and checks what it got against a scan of the
+// global cloud (every field, bitwise). Run with any number of ranks; a
+// failure on any rank fails the whole run.
+#include "dist/halo_exchange.hpp"
+#include "core/random.hpp"
+
+#define DOCTEST_CONFIG_IMPLEMENT
+#include <doctest/doctest.h>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <map>
+#include <vector>
+
+using namespace aedem;
+
+namespace {
+
+int world_rank() { int r = 0; MPI_Comm_rank(MPI_COMM_WORLD, &r); return r; }
+int world_size() { int n = 0; MPI_Comm_size(MPI_COMM_WORLD, &n); return n; }
+
+const Box bounds{{0.0, 0.0, 0.0}, {0.06, 0.04, 0.1}};
+
+// The global cloud: unequal spheres with every field set, ids shuffled.
+ParticleStore cloud(std::size_t n, std::uint64_t seed) {
+    Random rng(seed);
+    ParticleStore p;
+    p.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        p.x[i] = rng.uniform(0.0, 0.06); p.y[i] = rng.uniform(0.0, 0.04); p.z[i] = rng.uniform(0.0, 0.1);
+        p.vx[i] = rng.uniform(-1, 1); p.vy[i] = rng.uniform(-1, 1); p.vz[i] = rng.uniform(-1, 1);
+        p.wx[i] = rng.uniform(-9, 9); p.wy[i] = rng.uniform(-9, 9); p.wz[i] = rng.uniform(-9, 9);
+        p.motion[i] = static_cast<std::uint8_t>(i % 7 == 0 ? Motion::fixed : Motion::free);
+        p.set_sphere(i, 1e-3 * rng.uniform(1.0, 2.0), 2650.0);
+        p.fx[i] = rng.uniform(-1, 1); p.tz[i] = rng.uniform(-1, 1);
+    }
+    for (std::size_t i = n - 1; i > 0; --i) std::swap(p.id[i], p.id[rng.next() % (i + 1)]);
+    return p;
+}
+
+// The particles of `g` whose positions `owner` gives to this rank, in g's order.
+ParticleStore owned_part(const ParticleStore &g, const DomainDecomposition &d) {
+    ParticleStore p;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        if (d.owner(g.position(i)) != world_rank()) continue;
+        const std::size_t k = p.append();
+        p.for_each_named_real([&](const char *name, auto &a) {
+            g.for_each_named_real([&](const char *gname, const auto &ga) { if (std::string(name) == gname) a[k] = ga[i]; });
+        });
+        p.motion[k] = g.motion[i];
+        p.id[k] = g.id[i];
+    }
+    return p;
+}
+
+// Every field of local particle k equals global particle i's, bitwise.
+void check_same(const ParticleStore &p, std::size_t k, const ParticleStore &g, std::size_t i) {
+    std::vector<double> a, b;
+    p.for_each_named_real([&](const char *, const auto &v) { a.push_back(v[k]); });
+    g.for_each_named_real([&](const char *, const auto &v) { b.push_back(v[i]); });
+    CHECK(a == b);
+    CHECK(p.motion[k] == g.motion[i]);
+    CHECK(p.id[k] == g.id[i]);
+}
+
+std::map<std::uint32_t, std::size_t> by_id(const ParticleStore &g) {
+    std::map<std::uint32_t, std::size_t> m;
+    for (std::size_t i = 0; i < g.size(); ++i) m[g.id[i]] = i;
+    return m;
+}
+
+} // namespace
+
+TEST_CASE("halo exchange: each rank receives exactly the particles within the halo of its box, whole") {
+    const ParticleStore g = cloud(4000, 21);
+    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
+    const double halo = 5e-3;
+    HaloExchange ex(MPI_COMM_WORLD, d, halo);
+    ParticleStore p = owned_part(g, d);
+    const std::size_t owned = p.size();
+    ex.build(p, owned);
+    CHECK(ex.owned() == owned);
+    CHECK(p.size() == owned + ex.ghosts());
+    // brute force: the particles other ranks own within the halo of this box, in (owner, global order)
+    std::vector<std::size_t> expected;
+    for (int r = 0; r < world_size(); ++r)
+        for (std::size_t i = 0; i < g.size(); ++i)
+            if (r != world_rank() && d.owner(g.position(i)) == r && distance_to_box(g.position(i), d.box(world_rank())) < halo)
+                expected.push_back(i);
+    REQUIRE(ex.ghosts() == expected.size());
+    for (std::size_t q = 0; q < expected.size(); ++q) check_same(p, owned + q, g, expected[q]);
+    if (world_size() > 1) CHECK(ex.ghosts() > 0);
+}
+
+TEST_CASE("halo exchange: forces on ghosts come back to their owners; refreshed ghosts carry their owners' new motion") {
+    ParticleStore g = cloud(3000, 5);
+    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
+    const double halo = 8e-3;
+    HaloExchange ex(MPI_COMM_WORLD, d, halo);
+    ParticleStore p = owned_part(g, d);
+    const std::size_t owned = p.size();
+    ex.build(p, owned);
+    // forces: a ghost on rank r pushes its owner by a value of (id, r); owners start from zero
+    const auto push = [](std::uint32_t id, int r) { return 1e-3 * id + 7.0 * r; };
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const bool ghost = k >= owned;
+        p.fx[k] = ghost ? push(p.id[k], world_rank()) : 0.0;
+        p.tz[k] = ghost ? -push(p.id[k], world_rank()) : 0.0;
+    }
+    ex.return_forces(p);
+    for (std::size_t k = 0; k < owned; ++k) {
+        // brute force: the ranks that hold this particle as a ghost, in increasing order (the order of the sum)
+        double fx = 0.0, tz = 0.0;
+        for (int r = 0; r < world_size(); ++r)
+            if (r != world_rank() && distance_to_box(p.position(k), d.box(r)) < halo) {
+                fx += push(p.id[k], r);
+                tz += -push(p.id[k], r);
+            }
+        CHECK(p.fx[k] == fx);
+        CHECK(p.tz[k] == tz);
+    }
+    // a step's motion, the same on every rank, applied by the owners only
+    const auto moved = [](std::uint32_t id) { return 1e-6 * (static_cast<double>(id % 13) - 6.0); };
+    for (std::size_t k = 0; k < owned; ++k) {
+        p.x[k] += moved(p.id[k]); p.vy[k] *= -0.5; p.wz[k] += 3.0;
+    }
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        g.x[i] += moved(g.id[i]); g.vy[i] *= -0.5; g.wz[i] += 3.0;
+    }
+    ex.refresh(p);
+    const auto index = by_id(g);
+    for (std::size_t k = owned; k < p.size(); ++k) {
+        const std::size_t i = index.at(p.id[k]);
+        CHECK(p.x[k] == g.x[i]);
+        CHECK(p.vy[k] == g.vy[i]);
+        CHECK(p.wz[k] == g.wz[i]);
+    }
+}
+
+TEST_CASE("halo exchange: particles that cross into another box move there with every field") {
+    ParticleStore g = cloud(3000, 9);
+    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
+    const double halo = 6e-3;
+    HaloExchange ex(MPI_COMM_WORLD, d, halo);
+    ParticleStore p = owned_part(g, d);
+    ex.build(p, p.size());
+    // every particle moves by less than the halo, along a direction that depends on its id
+    const auto shift = [](std::uint32_t id) { return Vec3d{4e-3 * ((id % 3) - 1.0), 3e-3 * ((id % 5) / 2.0 - 1.0), 2e-3}; };
+    const std::size_t owned = ex.owned();
+    for (std::size_t k = 0; k < owned; ++k) {
+        const Vec3d s = shift(p.id[k]);
+        p.x[k] += s.x; p.y[k] += s.y; p.z[k] += s.z;
+    }
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        const Vec3d s = shift(g.id[i]);
+        g.x[i] += s.x; g.y[i] += s.y; g.z[i] += s.z;
+    }
+    const std::size_t now = ex.migrate(p, owned);
+    CHECK(now == p.size());
+    // brute force: the particles whose new positions this box holds, whole
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) expected += d.owner(g.position(i)) == world_rank() ? 1 : 0;
+    CHECK(now == expected);
+    const auto index = by_id(g);
+    for (std::size_t k = 0; k < now; ++k) {
+        const std::size_t i = index.at(p.id[k]);
+        CHECK(d.owner(p.position(k)) == world_rank());
+        check_same(p, k, g, i);
+    }
+    long total = static_cast<long>(now), all = 0;
+    MPI_Allreduce(&total, &all, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    CHECK(all == static_cast<long>(g.size())); // none lost, none doubled
+    // and the ghosts can be built again from the new owners
+    ex.build(p, now);
+    CHECK(ex.owned() == now);
+}
+
+TEST_CASE("halo exchange: a particle that jumps further than the halo is refused on every rank, without a hang") {
+    if (world_size() < 3) return; // with two boxes every rank is a partner of every other
+    ParticleStore g = cloud(2000, 4);
+    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
+    HaloExchange ex(MPI_COMM_WORLD, d, 1e-3);
+    ParticleStore p = owned_part(g, d);
+    // rank 0 sends one of its particles to the far corner of the bounds
+    if (world_rank() == 0 && p.size() > 0) { p.x[0] = 0.0599; p.y[0] = 0.0399; p.z[0] = 0.0999; }
+    const bool far_is_partner = [&] {
+        const int far = d.owner({0.0599, 0.0399, 0.0999});
+        const auto nb = d.neighbours(0, 1e-3);
+        return far == 0 || std::find(nb.begin(), nb.end(), far) != nb.end();
+    }();
+    if (far_is_partner) return;
+    CHECK_THROWS_AS(ex.migrate(p, p.size()), std::runtime_error);
+}
+
+int main(int argc, char **argv) {
+    MPI_Init(&argc, &argv);
+    doctest::Context context(argc, argv);
+    if (world_rank() != 0) context.setOption("out", "/dev/null"); // one report; failures still counted on every rank
+    const int failed = context.run() != 0 ? 1 : 0;
+    int any = 0;
+    MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (world_rank() == 0 && any) std::printf("halo exchange: a check failed on some rank\n");
+    MPI_Finalize();
+    return any;
+}
