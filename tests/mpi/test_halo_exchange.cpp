@@ -4,6 +4,7 @@
 // global cloud (every field, bitwise). Run with any number of ranks; a
 // failure on any rank fails the whole run.
 #include "dist/halo_exchange.hpp"
+#include "dist/pair_ownership.hpp"
 #include "core/random.hpp"
 
 #define DOCTEST_CONFIG_IMPLEMENT
@@ -193,6 +194,37 @@ TEST_CASE("halo exchange: a particle that jumps further than the halo is refused
     }();
     if (far_is_partner) return;
     CHECK_THROWS_AS(ex.migrate(p, p.size()), std::runtime_error);
+}
+
+TEST_CASE("pair ownership: every pair shorter than the halo is computed by exactly one rank, which holds both ends") {
+    const ParticleStore g = cloud(2500, 13);
+    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
+    const double halo = 6e-3;
+    HaloExchange ex(MPI_COMM_WORLD, d, halo);
+    ParticleStore p = owned_part(g, d);
+    ex.build(p, p.size());
+    // the global pairs: every two particles closer than 5 mm (the same list on every rank), by brute force
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    for (std::size_t i = 0; i < g.size(); ++i)
+        for (std::size_t j = i + 1; j < g.size(); ++j)
+            if (norm(g.position(i) - g.position(j)) < 5e-3) pairs.emplace_back(g.id[i], g.id[j]);
+    REQUIRE(pairs.size() > 100);
+    const LocalIndex local(p.id.data(), p.size());
+    std::vector<int> mine(pairs.size(), 0);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::size_t a = local.find(pairs[k].first), b = local.find(pairs[k].second);
+        const std::uint32_t lower = std::min(pairs[k].first, pairs[k].second);
+        const std::size_t lower_at = local.find(lower);
+        if (lower_at != LocalIndex::npos && lower_at < ex.owned()) {
+            // the owner of the lower id holds the other end too (as its own or as a ghost)
+            CHECK(a != LocalIndex::npos);
+            CHECK(b != LocalIndex::npos);
+        }
+        if (a != LocalIndex::npos && b != LocalIndex::npos && computes_pair(a, b, p.id.data(), ex.owned())) mine[k] = 1;
+    }
+    std::vector<int> total(pairs.size(), 0);
+    MPI_Allreduce(mine.data(), total.data(), static_cast<int>(pairs.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    for (int t : total) CHECK(t == 1);
 }
 
 int main(int argc, char **argv) {
