@@ -73,14 +73,29 @@ std::map<std::uint32_t, std::size_t> by_id(const ParticleStore &g) {
     return m;
 }
 
+// The global cloud, its decomposition for this run's ranks, this rank's
+// exchange and its owned particles (with their ghosts once built).
+struct Split {
+    ParticleStore g;
+    DomainDecomposition d;
+    HaloExchange ex;
+    ParticleStore p;
+    Split(std::size_t n, std::uint64_t seed, double halo, bool build = true)
+        : g(cloud(n, seed)), d(DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds)),
+          ex(MPI_COMM_WORLD, d, halo), p(owned_part(g, d)) {
+        if (build) ex.build(p, p.size());
+    }
+};
+
 } // namespace
 
 TEST_CASE("halo exchange: each rank receives exactly the particles within the halo of its box, whole") {
-    const ParticleStore g = cloud(4000, 21);
-    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
     const double halo = 5e-3;
-    HaloExchange ex(MPI_COMM_WORLD, d, halo);
-    ParticleStore p = owned_part(g, d);
+    Split s(4000, 21, halo, false);
+    const ParticleStore &g = s.g;
+    const DomainDecomposition &d = s.d;
+    HaloExchange &ex = s.ex;
+    ParticleStore &p = s.p;
     const std::size_t owned = p.size();
     ex.build(p, owned);
     CHECK(ex.owned() == owned);
@@ -97,13 +112,12 @@ TEST_CASE("halo exchange: each rank receives exactly the particles within the ha
 }
 
 TEST_CASE("halo exchange: forces on ghosts come back to their owners; refreshed ghosts carry their owners' new motion") {
-    ParticleStore g = cloud(3000, 5);
-    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
     const double halo = 8e-3;
-    HaloExchange ex(MPI_COMM_WORLD, d, halo);
-    ParticleStore p = owned_part(g, d);
-    const std::size_t owned = p.size();
-    ex.build(p, owned);
+    Split s(3000, 5, halo);
+    ParticleStore &g = s.g, &p = s.p;
+    const DomainDecomposition &d = s.d;
+    HaloExchange &ex = s.ex;
+    const std::size_t owned = ex.owned();
     // forces: a ghost on rank r pushes its owner by a value of (id, r); owners start from zero
     const auto push = [](std::uint32_t id, int r) { return 1e-3 * id + 7.0 * r; };
     for (std::size_t k = 0; k < p.size(); ++k) {
@@ -142,22 +156,20 @@ TEST_CASE("halo exchange: forces on ghosts come back to their owners; refreshed 
 }
 
 TEST_CASE("halo exchange: particles that cross into another box move there with every field") {
-    ParticleStore g = cloud(3000, 9);
-    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
-    const double halo = 6e-3;
-    HaloExchange ex(MPI_COMM_WORLD, d, halo);
-    ParticleStore p = owned_part(g, d);
-    ex.build(p, p.size());
+    Split s(3000, 9, 6e-3);
+    ParticleStore &g = s.g, &p = s.p;
+    const DomainDecomposition &d = s.d;
+    HaloExchange &ex = s.ex;
     // every particle moves by less than the halo, along a direction that depends on its id
     const auto shift = [](std::uint32_t id) { return Vec3d{4e-3 * ((id % 3) - 1.0), 3e-3 * ((id % 5) / 2.0 - 1.0), 2e-3}; };
     const std::size_t owned = ex.owned();
     for (std::size_t k = 0; k < owned; ++k) {
-        const Vec3d s = shift(p.id[k]);
-        p.x[k] += s.x; p.y[k] += s.y; p.z[k] += s.z;
+        const Vec3d step = shift(p.id[k]);
+        p.x[k] += step.x; p.y[k] += step.y; p.z[k] += step.z;
     }
     for (std::size_t i = 0; i < g.size(); ++i) {
-        const Vec3d s = shift(g.id[i]);
-        g.x[i] += s.x; g.y[i] += s.y; g.z[i] += s.z;
+        const Vec3d step = shift(g.id[i]);
+        g.x[i] += step.x; g.y[i] += step.y; g.z[i] += step.z;
     }
     const std::size_t now = ex.migrate(p, owned);
     CHECK(now == p.size());
@@ -181,10 +193,10 @@ TEST_CASE("halo exchange: particles that cross into another box move there with 
 
 TEST_CASE("halo exchange: a particle that jumps further than the halo is refused on every rank, without a hang") {
     if (world_size() < 3) return; // with two boxes every rank is a partner of every other
-    ParticleStore g = cloud(2000, 4);
-    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
-    HaloExchange ex(MPI_COMM_WORLD, d, 1e-3);
-    ParticleStore p = owned_part(g, d);
+    Split s(2000, 4, 1e-3, false);
+    ParticleStore &p = s.p;
+    const DomainDecomposition &d = s.d;
+    HaloExchange &ex = s.ex;
     // rank 0 sends one of its particles to the far corner of the bounds
     if (world_rank() == 0 && p.size() > 0) { p.x[0] = 0.0599; p.y[0] = 0.0399; p.z[0] = 0.0999; }
     const bool far_is_partner = [&] {
@@ -197,12 +209,9 @@ TEST_CASE("halo exchange: a particle that jumps further than the halo is refused
 }
 
 TEST_CASE("pair ownership: every pair shorter than the halo is computed by exactly one rank, which holds both ends") {
-    const ParticleStore g = cloud(2500, 13);
-    const DomainDecomposition d = DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds);
-    const double halo = 6e-3;
-    HaloExchange ex(MPI_COMM_WORLD, d, halo);
-    ParticleStore p = owned_part(g, d);
-    ex.build(p, p.size());
+    Split s(2500, 13, 6e-3);
+    const ParticleStore &g = s.g, &p = s.p;
+    const HaloExchange &ex = s.ex;
     // the global pairs: every two particles closer than 5 mm (the same list on every rank), by brute force
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     for (std::size_t i = 0; i < g.size(); ++i)
