@@ -1,9 +1,12 @@
 #include "dist/halo_exchange.hpp"
+#include "dist/pair_ownership.hpp"
 
 #include <algorithm>
 #include <climits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace aedem {
 
@@ -46,6 +49,30 @@ void move_particle(ParticleStore &p, std::size_t from, std::size_t to) {
 int count_of(std::size_t n) {
     if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("halo exchange: a message of more than 2^31 values");
     return static_cast<int>(n);
+}
+
+void pack_bond(BondStore &b, std::size_t k, std::vector<double> &out) {
+    b.for_each_array([&](const auto &a) { out.push_back(static_cast<double>(a[k])); });
+}
+
+std::size_t bond_size() {
+    std::size_t n = 0;
+    BondStore{}.for_each_array([&n](const auto &) { ++n; });
+    return n;
+}
+
+void append_bond(BondStore &b, const double *v) {
+    const std::size_t k = b.size();
+    b.resize(k + 1);
+    std::size_t f = 0;
+    b.for_each_array([&](auto &a) { a[k] = static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++]); });
+}
+
+// Any rank's flag raised: every rank throws `what` (before any waits for a message that will not come).
+void refuse_everywhere(MPI_Comm comm, long local, const std::string &what_prefix, const std::string &what_suffix) {
+    long any = local;
+    MPI_Allreduce(&local, &any, 1, MPI_LONG, MPI_MAX, comm);
+    if (any >= 0) throw std::runtime_error(what_prefix + std::to_string(any) + what_suffix);
 }
 
 } // namespace
@@ -168,13 +195,9 @@ std::size_t HaloExchange::migrate(ParticleStore &p, std::size_t owned) {
         }
         pack_whole(p, i, out[static_cast<std::size_t>(it - partners_.begin())]);
     }
-    // every rank learns of a stray before any waits for a message it will not get
-    long any = stray;
-    MPI_Allreduce(&stray, &any, 1, MPI_LONG, MPI_MAX, comm_);
-    if (any >= 0)
-        throw std::runtime_error("halo exchange: particle id " + std::to_string(any) +
-                                 " left for a rank that is not an exchange partner (it moved further than the halo since "
-                                 "the last exchange)");
+    refuse_everywhere(comm_, stray, "halo exchange: particle id ",
+                      " left for a rank that is not an exchange partner (it moved further than the halo since the last "
+                      "exchange)");
     truncate(p, kept);
     exchange(out, in, true, 40);
     const std::size_t w = whole_size();
@@ -185,6 +208,58 @@ std::size_t HaloExchange::migrate(ParticleStore &p, std::size_t owned) {
     owned_ = p.size();
     ghosts_ = 0;
     return owned_;
+}
+
+void HaloExchange::move_bonds(BondStore &b, const ParticleStore &p) {
+    const LocalIndex local(p.id.data(), p.size());
+    const std::size_t m = partners_.size();
+    std::vector<std::vector<double>> out(m), in(m);
+    std::vector<std::uint8_t> keep(b.size(), 0);
+    long lost = -1; // a bond whose lower-id end this rank does not hold, or whose new rank is not a partner
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        const std::size_t at = local.find(std::min(b.i[k], b.j[k]));
+        if (at == LocalIndex::npos) {
+            lost = static_cast<long>(b.id[k]);
+            continue;
+        }
+        const int to = d_.owner(p.position(at));
+        if (to == rank_) {
+            keep[k] = 1;
+            continue;
+        }
+        const auto it = std::lower_bound(partners_.begin(), partners_.end(), to);
+        if (it == partners_.end() || *it != to) {
+            lost = static_cast<long>(b.id[k]);
+            continue;
+        }
+        pack_bond(b, k, out[static_cast<std::size_t>(it - partners_.begin())]);
+    }
+    refuse_everywhere(comm_, lost, "halo exchange: bond id ", " lost the end that decides its rank (longer than the halo?)");
+    b.compact(keep);
+    exchange(out, in, true, 50);
+    const std::size_t w = bond_size();
+    for (std::size_t k = 0; k < m; ++k)
+        for (std::size_t at = 0; at + w <= in[k].size(); at += w) append_bond(b, in[k].data() + at);
+    // ends from ids to local indices; bond id order, whatever the partners sent when
+    long missing = -1;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        const std::size_t a = local.find(b.i[k]), c = local.find(b.j[k]);
+        if (a == LocalIndex::npos || c == LocalIndex::npos) {
+            missing = static_cast<long>(b.id[k]);
+            continue;
+        }
+        b.i[k] = static_cast<std::uint32_t>(a);
+        b.j[k] = static_cast<std::uint32_t>(c);
+    }
+    refuse_everywhere(comm_, missing, "halo exchange: bond id ",
+                      " has an end this rank does not hold (a bond longer than the halo)");
+    std::vector<std::size_t> order(b.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&b](std::size_t x, std::size_t y) { return b.id[x] < b.id[y]; });
+    b.for_each_array([&order](auto &a) {
+        const auto was = a;
+        for (std::size_t k = 0; k < order.size(); ++k) a[k] = was[order[k]];
+    });
 }
 
 } // namespace aedem

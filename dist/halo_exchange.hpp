@@ -15,6 +15,7 @@
 // A rank's ParticleStore holds its owned particles first, then its ghosts.
 // Messages go to the exchange partners only (point to point), received in
 // increasing rank order, so the ghosts' order does not depend on timing.
+#include "core/bonds.hpp"
 #include "core/domain_decomposition.hpp"
 #include "core/particles.hpp"
 
@@ -47,6 +48,14 @@ class HaloExchange {
     // arrivals appended to the owned ones. Drops the ghosts: build again after.
     // Returns the new owned count.
     std::size_t migrate(ParticleStore &p, std::size_t owned);
+    // The bonds this rank computed, with their ends given by particle id (in
+    // i and j), each to the rank that computes it now (the owner of its
+    // lower-id end: dist/pair_ownership.hpp), with every field; after migrate
+    // and build, so that end is held here, owned or as a ghost. On return
+    // `b` holds the bonds this rank computes, ends as local indices of p, in
+    // bond id order. A bond whose other end this rank does not hold (longer
+    // than the halo) is refused on every rank.
+    void move_bonds(BondStore &b, const ParticleStore &p);
 
   private:
     // One message per partner: the doubles of `out[k]` to partners_[k], and

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <map>
+#include <type_traits>
 #include <vector>
 
 using namespace aedem;
@@ -233,6 +234,80 @@ TEST_CASE("pair ownership: every pair shorter than the halo is computed by exact
     }
     std::vector<int> total(pairs.size(), 0);
     MPI_Allreduce(mine.data(), total.data(), static_cast<int>(pairs.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    for (int t : total) CHECK(t == 1);
+}
+
+TEST_CASE("halo exchange: bonds move with their particles to the rank that computes them, every field kept") {
+    Split s(3000, 17, 6e-3);
+    ParticleStore &g = s.g, &p = s.p;
+    HaloExchange &ex = s.ex;
+    // the global bonds: every two particles closer than 3.5 mm, each with its own state (the same on every rank)
+    BondStore all;
+    Random rng(8);
+    for (std::size_t i = 0; i < g.size(); ++i)
+        for (std::size_t j = i + 1; j < g.size(); ++j) {
+            if (!(norm(g.position(i) - g.position(j)) < 3.5e-3)) continue;
+            const std::size_t k = all.size();
+            all.resize(k + 1);
+            all.i[k] = g.id[i];
+            all.j[k] = g.id[j];
+            all.id[k] = static_cast<std::uint32_t>(7 * k + 3); // ids unrelated to the order
+            all.for_each_named_real([&](const char *, auto &a) { a[k] = rng.uniform(-1, 1); });
+        }
+    REQUIRE(all.size() > 50);
+    // this rank's bonds: those whose lower-id end it owns, ends by id
+    const auto owns_id = [&](std::uint32_t id) {
+        for (std::size_t k = 0; k < ex.owned(); ++k)
+            if (p.id[k] == id) return true;
+        return false;
+    };
+    BondStore mine;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        if (!owns_id(std::min(all.i[k], all.j[k]))) continue;
+        const std::size_t q = mine.size();
+        mine.resize(q + 1);
+        std::size_t f = 0;
+        std::vector<double> v;
+        all.for_each_array([&](const auto &a) { v.push_back(static_cast<double>(a[k])); });
+        mine.for_each_array([&](auto &a) { a[q] = static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++]); });
+    }
+    // the particles move together (some into other boxes; the bonds keep about their lengths), migrate, and the
+    // ghosts are built again
+    const auto shift = [](std::uint32_t id) { return Vec3d{2.5e-3 + 1e-4 * (id % 3), -1.5e-3 + 1e-4 * (id % 5), 1e-3}; };
+    const std::size_t before = ex.owned();
+    for (std::size_t k = 0; k < before; ++k) {
+        const Vec3d step = shift(p.id[k]);
+        p.x[k] += step.x; p.y[k] += step.y; p.z[k] += step.z;
+    }
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        const Vec3d step = shift(g.id[i]);
+        g.x[i] += step.x; g.y[i] += step.y; g.z[i] += step.z;
+    }
+    ex.build(p, ex.migrate(p, before));
+    const std::vector<std::uint32_t> had(mine.id.begin(), mine.id.end());
+    ex.move_bonds(mine, p);
+    long arrived = 0, arrived_anywhere = 0; // bonds this rank did not compute before: the move is exercised
+    for (std::uint32_t id : mine.id) arrived += std::find(had.begin(), had.end(), id) == had.end() ? 1 : 0;
+    MPI_Allreduce(&arrived, &arrived_anywhere, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    if (world_size() > 1) CHECK(arrived_anywhere > 0);
+    // each bond on exactly one rank, the one that computes it, with its ends and every field
+    std::map<std::uint32_t, std::size_t> global;
+    for (std::size_t k = 0; k < all.size(); ++k) global[all.id[k]] = k;
+    std::vector<int> held(all.size(), 0);
+    for (std::size_t q = 0; q < mine.size(); ++q) {
+        CHECK((q == 0 || mine.id[q - 1] < mine.id[q])); // bond id order
+        const std::size_t k = global.at(mine.id[q]);
+        held[k] = 1;
+        CHECK(computes_pair(mine.i[q], mine.j[q], p.id.data(), ex.owned()));
+        CHECK(p.id[mine.i[q]] == all.i[k]);
+        CHECK(p.id[mine.j[q]] == all.j[k]);
+        std::vector<double> a, b;
+        mine.for_each_named_real([&](const char *, const auto &v) { a.push_back(v[q]); });
+        all.for_each_named_real([&](const char *, const auto &v) { b.push_back(v[k]); });
+        CHECK(a == b);
+    }
+    std::vector<int> total(all.size(), 0);
+    MPI_Allreduce(held.data(), total.data(), static_cast<int>(all.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
     for (int t : total) CHECK(t == 1);
 }
 
