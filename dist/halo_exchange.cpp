@@ -89,6 +89,11 @@ HaloExchange::HaloExchange(MPI_Comm comm, const DomainDecomposition &d, double h
     recv_begin_.assign(partners_.size() + 1, 0);
 }
 
+std::size_t HaloExchange::partner_index(int rank) const {
+    const auto it = std::lower_bound(partners_.begin(), partners_.end(), rank);
+    return it != partners_.end() && *it == rank ? static_cast<std::size_t>(it - partners_.begin()) : partners_.size();
+}
+
 void HaloExchange::exchange(std::vector<std::vector<double>> &out, std::vector<std::vector<double>> &in, bool sized,
                             int tag) {
     const std::size_t m = partners_.size();
@@ -119,11 +124,7 @@ void HaloExchange::build(ParticleStore &p, std::size_t owned) {
     std::vector<int> near;
     for (std::size_t i = 0; i < owned; ++i) {
         d_.ranks_near(p.position(i), halo_, rank_, near);
-        for (int r : near) {
-            // a rank near a particle of this box is near the box: always a partner
-            const std::size_t k = static_cast<std::size_t>(std::lower_bound(partners_.begin(), partners_.end(), r) - partners_.begin());
-            send_[k].push_back(static_cast<std::uint32_t>(i));
-        }
+        for (int r : near) send_[partner_index(r)].push_back(static_cast<std::uint32_t>(i)); // near the box: a partner
     }
     std::vector<std::vector<double>> out(m), in(m);
     for (std::size_t k = 0; k < m; ++k)
@@ -188,12 +189,12 @@ std::size_t HaloExchange::migrate(ParticleStore &p, std::size_t owned) {
             ++kept;
             continue;
         }
-        const auto it = std::lower_bound(partners_.begin(), partners_.end(), o);
-        if (it == partners_.end() || *it != o) {
+        const std::size_t k = partner_index(o);
+        if (k == partners_.size()) {
             stray = static_cast<long>(p.id[i]);
             continue;
         }
-        pack_whole(p, i, out[static_cast<std::size_t>(it - partners_.begin())]);
+        pack_whole(p, i, out[k]);
     }
     refuse_everywhere(comm_, stray, "halo exchange: particle id ",
                       " left for a rank that is not an exchange partner (it moved further than the halo since the last "
@@ -227,12 +228,12 @@ void HaloExchange::move_bonds(BondStore &b, const ParticleStore &p) {
             keep[k] = 1;
             continue;
         }
-        const auto it = std::lower_bound(partners_.begin(), partners_.end(), to);
-        if (it == partners_.end() || *it != to) {
+        const std::size_t q = partner_index(to);
+        if (q == m) {
             lost = static_cast<long>(b.id[k]);
             continue;
         }
-        pack_bond(b, k, out[static_cast<std::size_t>(it - partners_.begin())]);
+        pack_bond(b, k, out[q]);
     }
     refuse_everywhere(comm_, lost, "halo exchange: bond id ", " lost the end that decides its rank (longer than the halo?)");
     b.compact(keep);

@@ -58,6 +58,8 @@ class HaloExchange {
     void move_bonds(BondStore &b, const ParticleStore &p);
 
   private:
+    // The place of `rank` in partners_, or partners_.size() when it is not one.
+    std::size_t partner_index(int rank) const;
     // One message per partner: the doubles of `out[k]` to partners_[k], and
     // into `in[k]` from it (sizes exchanged first when `sized`).
     void exchange(std::vector<std::vector<double>> &out, std::vector<std::vector<double>> &in, bool sized, int tag);

@@ -74,6 +74,14 @@ std::map<std::uint32_t, std::size_t> by_id(const ParticleStore &g) {
     return m;
 }
 
+// Moves the first n particles of p by shift(id).
+template <class Shift> void move_by_id(ParticleStore &p, std::size_t n, const Shift &shift) {
+    for (std::size_t k = 0; k < n; ++k) {
+        const Vec3d step = shift(p.id[k]);
+        p.x[k] += step.x; p.y[k] += step.y; p.z[k] += step.z;
+    }
+}
+
 // The global cloud, its decomposition for this run's ranks, this rank's
 // exchange and its owned particles (with their ghosts once built).
 struct Split {
@@ -164,14 +172,8 @@ TEST_CASE("halo exchange: particles that cross into another box move there with 
     // every particle moves by less than the halo, along a direction that depends on its id
     const auto shift = [](std::uint32_t id) { return Vec3d{4e-3 * ((id % 3) - 1.0), 3e-3 * ((id % 5) / 2.0 - 1.0), 2e-3}; };
     const std::size_t owned = ex.owned();
-    for (std::size_t k = 0; k < owned; ++k) {
-        const Vec3d step = shift(p.id[k]);
-        p.x[k] += step.x; p.y[k] += step.y; p.z[k] += step.z;
-    }
-    for (std::size_t i = 0; i < g.size(); ++i) {
-        const Vec3d step = shift(g.id[i]);
-        g.x[i] += step.x; g.y[i] += step.y; g.z[i] += step.z;
-    }
+    move_by_id(p, owned, shift);
+    move_by_id(g, g.size(), shift);
     const std::size_t now = ex.migrate(p, owned);
     CHECK(now == p.size());
     // brute force: the particles whose new positions this box holds, whole
@@ -275,14 +277,8 @@ TEST_CASE("halo exchange: bonds move with their particles to the rank that compu
     // ghosts are built again
     const auto shift = [](std::uint32_t id) { return Vec3d{2.5e-3 + 1e-4 * (id % 3), -1.5e-3 + 1e-4 * (id % 5), 1e-3}; };
     const std::size_t before = ex.owned();
-    for (std::size_t k = 0; k < before; ++k) {
-        const Vec3d step = shift(p.id[k]);
-        p.x[k] += step.x; p.y[k] += step.y; p.z[k] += step.z;
-    }
-    for (std::size_t i = 0; i < g.size(); ++i) {
-        const Vec3d step = shift(g.id[i]);
-        g.x[i] += step.x; g.y[i] += step.y; g.z[i] += step.z;
-    }
+    move_by_id(p, before, shift);
+    move_by_id(g, g.size(), shift);
     ex.build(p, ex.migrate(p, before));
     const std::vector<std::uint32_t> had(mine.id.begin(), mine.id.end());
     ex.move_bonds(mine, p);
