@@ -51,21 +51,30 @@ int count_of(std::size_t n) {
     return static_cast<int>(n);
 }
 
-void pack_bond(BondStore &b, std::size_t k, std::vector<double> &out) {
-    b.for_each_array([&](const auto &a) { out.push_back(static_cast<double>(a[k])); });
+// One record of a pair store (BondStore, ContactStore): every array's entry k.
+template <class Store> void pack_record(Store &s, std::size_t k, std::vector<double> &out) {
+    s.for_each_array([&](const auto &a) { out.push_back(static_cast<double>(a[k])); });
 }
 
-std::size_t bond_size() {
+template <class Store> std::size_t record_size() {
     std::size_t n = 0;
-    BondStore{}.for_each_array([&n](const auto &) { ++n; });
+    Store{}.for_each_array([&n](const auto &) { ++n; });
     return n;
 }
 
-void append_bond(BondStore &b, const double *v) {
-    const std::size_t k = b.size();
-    b.resize(k + 1);
+template <class Store> void append_record(Store &s, const double *v) {
+    const std::size_t k = s.size();
+    s.resize(k + 1);
     std::size_t f = 0;
-    b.for_each_array([&](auto &a) { a[k] = static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++]); });
+    s.for_each_array([&](auto &a) { a[k] = static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++]); });
+}
+
+// Puts the records of s in the order `order` (a permutation).
+template <class Store> void permute(Store &s, const std::vector<std::size_t> &order) {
+    s.for_each_array([&order](auto &a) {
+        const auto was = a;
+        for (std::size_t k = 0; k < order.size(); ++k) a[k] = was[order[k]];
+    });
 }
 
 // Any rank's flag raised: every rank throws `what` (before any waits for a message that will not come).
@@ -211,56 +220,69 @@ std::size_t HaloExchange::migrate(ParticleStore &p, std::size_t owned) {
     return owned_;
 }
 
-void HaloExchange::move_bonds(BondStore &b, const ParticleStore &p) {
+template <class Store> void HaloExchange::move_pairs(Store &s, const ParticleStore &p, int tag, const char *what) {
     const LocalIndex local(p.id.data(), p.size());
     const std::size_t m = partners_.size();
     std::vector<std::vector<double>> out(m), in(m);
-    std::vector<std::uint8_t> keep(b.size(), 0);
-    long lost = -1; // a bond whose lower-id end this rank does not hold, or whose new rank is not a partner
-    for (std::size_t k = 0; k < b.size(); ++k) {
-        const std::size_t at = local.find(std::min(b.i[k], b.j[k]));
-        if (at == LocalIndex::npos) {
-            lost = static_cast<long>(b.id[k]);
-            continue;
-        }
-        const int to = d_.owner(p.position(at));
+    std::vector<std::uint8_t> keep(s.size(), 0);
+    long lost = -1; // the lower-id end of a pair this rank does not hold, or whose new rank is not a partner
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        const std::uint32_t lower = std::min(s.i[k], s.j[k]);
+        const std::size_t at = local.find(lower);
+        const int to = at == LocalIndex::npos ? -1 : d_.owner(p.position(at));
         if (to == rank_) {
             keep[k] = 1;
             continue;
         }
-        const std::size_t q = partner_index(to);
+        const std::size_t q = to < 0 ? m : partner_index(to);
         if (q == m) {
-            lost = static_cast<long>(b.id[k]);
+            lost = static_cast<long>(lower);
             continue;
         }
-        pack_bond(b, k, out[q]);
+        pack_record(s, k, out[q]);
     }
-    refuse_everywhere(comm_, lost, "halo exchange: bond id ", " lost the end that decides its rank (longer than the halo?)");
-    b.compact(keep);
-    exchange(out, in, true, 50);
-    const std::size_t w = bond_size();
+    refuse_everywhere(comm_, lost, std::string("halo exchange: a ") + what + " of particle id ",
+                      " cannot be handed over: this rank does not hold the particle, or its rank is not a partner");
+    s.compact(keep);
+    exchange(out, in, true, tag);
+    const std::size_t w = record_size<Store>();
     for (std::size_t k = 0; k < m; ++k)
-        for (std::size_t at = 0; at + w <= in[k].size(); at += w) append_bond(b, in[k].data() + at);
-    // ends from ids to local indices; bond id order, whatever the partners sent when
+        for (std::size_t at = 0; at + w <= in[k].size(); at += w) append_record(s, in[k].data() + at);
     long missing = -1;
-    for (std::size_t k = 0; k < b.size(); ++k) {
-        const std::size_t a = local.find(b.i[k]), c = local.find(b.j[k]);
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        const std::size_t a = local.find(s.i[k]), c = local.find(s.j[k]);
         if (a == LocalIndex::npos || c == LocalIndex::npos) {
-            missing = static_cast<long>(b.id[k]);
+            missing = static_cast<long>(std::min(s.i[k], s.j[k]));
             continue;
         }
-        b.i[k] = static_cast<std::uint32_t>(a);
-        b.j[k] = static_cast<std::uint32_t>(c);
+        s.i[k] = static_cast<std::uint32_t>(a);
+        s.j[k] = static_cast<std::uint32_t>(c);
     }
-    refuse_everywhere(comm_, missing, "halo exchange: bond id ",
-                      " has an end this rank does not hold (a bond longer than the halo)");
+    refuse_everywhere(comm_, missing, std::string("halo exchange: a ") + what + " of particle id ",
+                      " has an end this rank does not hold (longer than the halo)");
+}
+
+void HaloExchange::move_bonds(BondStore &b, const ParticleStore &p) {
+    move_pairs(b, p, 50, "bond");
+    // bond id order, whatever the partners sent when
     std::vector<std::size_t> order(b.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::sort(order.begin(), order.end(), [&b](std::size_t x, std::size_t y) { return b.id[x] < b.id[y]; });
-    b.for_each_array([&order](auto &a) {
-        const auto was = a;
-        for (std::size_t k = 0; k < order.size(); ++k) a[k] = was[order[k]];
-    });
+    permute(b, order);
+}
+
+void HaloExchange::move_springs(ContactStore &c, const ParticleStore &p) {
+    move_pairs(c, p, 60, "contact spring");
+    for (std::size_t k = 0; k < c.size(); ++k)
+        if (c.i[k] > c.j[k]) { // the contact list's order: i < j, the spring still the force on j
+            std::swap(c.i[k], c.j[k]);
+            c.fsx[k] = -c.fsx[k]; c.fsy[k] = -c.fsy[k]; c.fsz[k] = -c.fsz[k];
+        }
+    std::vector<std::size_t> order(c.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&c](std::size_t x, std::size_t y) { return c.i[x] < c.i[y] || (c.i[x] == c.i[y] && c.j[x] < c.j[y]); });
+    permute(c, order);
 }
 
 } // namespace aedem

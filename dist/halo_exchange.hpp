@@ -16,6 +16,7 @@
 // Messages go to the exchange partners only (point to point), received in
 // increasing rank order, so the ghosts' order does not depend on timing.
 #include "core/bonds.hpp"
+#include "core/contacts.hpp"
 #include "core/domain_decomposition.hpp"
 #include "core/particles.hpp"
 
@@ -56,8 +57,18 @@ class HaloExchange {
     // bond id order. A bond whose other end this rank does not hold (longer
     // than the halo) is refused on every rank.
     void move_bonds(BondStore &b, const ParticleStore &p);
+    // The same for contact springs: `c` holds this rank's pairs with their
+    // ends as particle ids (i and j; the spring is the force on j). On return
+    // the pairs this rank computes, ends as local indices with i < j (a
+    // spring whose ends swap is negated: it stays the force on j), sorted by
+    // (i, j) as the contact list keeps them.
+    void move_springs(ContactStore &c, const ParticleStore &p);
 
   private:
+    // Hands each pair of `s` (ends as ids) to the rank that computes it now and
+    // turns the ends of the pairs this rank keeps or receives into local
+    // indices; `what` names a pair in a refusal.
+    template <class Store> void move_pairs(Store &s, const ParticleStore &p, int tag, const char *what);
     // The place of `rank` in partners_, or partners_.size() when it is not one.
     std::size_t partner_index(int rank) const;
     // One message per partner: the doubles of `out[k]` to partners_[k], and

@@ -82,6 +82,22 @@ template <class Shift> void move_by_id(ParticleStore &p, std::size_t n, const Sh
     }
 }
 
+// Every two particles of g closer than `distance`, by brute force (global indices, i < j).
+std::vector<std::pair<std::size_t, std::size_t>> close_pairs(const ParticleStore &g, double distance) {
+    std::vector<std::pair<std::size_t, std::size_t>> out;
+    for (std::size_t i = 0; i < g.size(); ++i)
+        for (std::size_t j = i + 1; j < g.size(); ++j)
+            if (norm(g.position(i) - g.position(j)) < distance) out.emplace_back(i, j);
+    return out;
+}
+
+// held[k]: this rank has item k; every item must be on exactly one rank.
+void check_each_on_one_rank(const std::vector<int> &held) {
+    std::vector<int> total(held.size(), 0);
+    MPI_Allreduce(held.data(), total.data(), static_cast<int>(held.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    for (int t : total) CHECK(t == 1);
+}
+
 // The global cloud, its decomposition for this run's ranks, this rank's
 // exchange and its owned particles (with their ghosts once built).
 struct Split {
@@ -217,9 +233,7 @@ TEST_CASE("pair ownership: every pair shorter than the halo is computed by exact
     const HaloExchange &ex = s.ex;
     // the global pairs: every two particles closer than 5 mm (the same list on every rank), by brute force
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    for (std::size_t i = 0; i < g.size(); ++i)
-        for (std::size_t j = i + 1; j < g.size(); ++j)
-            if (norm(g.position(i) - g.position(j)) < 5e-3) pairs.emplace_back(g.id[i], g.id[j]);
+    for (const auto &[i, j] : close_pairs(g, 5e-3)) pairs.emplace_back(g.id[i], g.id[j]);
     REQUIRE(pairs.size() > 100);
     const LocalIndex local(p.id.data(), p.size());
     std::vector<int> mine(pairs.size(), 0);
@@ -234,9 +248,7 @@ TEST_CASE("pair ownership: every pair shorter than the halo is computed by exact
         }
         if (a != LocalIndex::npos && b != LocalIndex::npos && computes_pair(a, b, p.id.data(), ex.owned())) mine[k] = 1;
     }
-    std::vector<int> total(pairs.size(), 0);
-    MPI_Allreduce(mine.data(), total.data(), static_cast<int>(pairs.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-    for (int t : total) CHECK(t == 1);
+    check_each_on_one_rank(mine);
 }
 
 TEST_CASE("halo exchange: bonds move with their particles to the rank that computes them, every field kept") {
@@ -246,16 +258,14 @@ TEST_CASE("halo exchange: bonds move with their particles to the rank that compu
     // the global bonds: every two particles closer than 3.5 mm, each with its own state (the same on every rank)
     BondStore all;
     Random rng(8);
-    for (std::size_t i = 0; i < g.size(); ++i)
-        for (std::size_t j = i + 1; j < g.size(); ++j) {
-            if (!(norm(g.position(i) - g.position(j)) < 3.5e-3)) continue;
-            const std::size_t k = all.size();
-            all.resize(k + 1);
-            all.i[k] = g.id[i];
-            all.j[k] = g.id[j];
-            all.id[k] = static_cast<std::uint32_t>(7 * k + 3); // ids unrelated to the order
-            all.for_each_named_real([&](const char *, auto &a) { a[k] = rng.uniform(-1, 1); });
-        }
+    for (const auto &[i, j] : close_pairs(g, 3.5e-3)) {
+        const std::size_t k = all.size();
+        all.resize(k + 1);
+        all.i[k] = g.id[i];
+        all.j[k] = g.id[j];
+        all.id[k] = static_cast<std::uint32_t>(7 * k + 3); // ids unrelated to the order
+        all.for_each_named_real([&](const char *, auto &a) { a[k] = rng.uniform(-1, 1); });
+    }
     REQUIRE(all.size() > 50);
     // this rank's bonds: those whose lower-id end it owns, ends by id
     const auto owns_id = [&](std::uint32_t id) {
@@ -302,9 +312,49 @@ TEST_CASE("halo exchange: bonds move with their particles to the rank that compu
         all.for_each_named_real([&](const char *, const auto &v) { b.push_back(v[k]); });
         CHECK(a == b);
     }
-    std::vector<int> total(all.size(), 0);
-    MPI_Allreduce(held.data(), total.data(), static_cast<int>(all.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-    for (int t : total) CHECK(t == 1);
+    check_each_on_one_rank(held);
+}
+
+TEST_CASE("halo exchange: contact springs move with their pairs, still the force on the pair's second particle") {
+    Split s(3000, 23, 6e-3);
+    ParticleStore &g = s.g, &p = s.p;
+    HaloExchange &ex = s.ex;
+    // the global springs, ends by id in either order (a spring is the force on its j)
+    ContactStore all;
+    Random rng(12);
+    for (const auto &[i, j] : close_pairs(g, 3.5e-3)) {
+        const bool flip = rng.uniform(0, 1) < 0.5;
+        all.push(flip ? g.id[j] : g.id[i], flip ? g.id[i] : g.id[j], rng.uniform(-1, 1), rng.uniform(-1, 1),
+                 rng.uniform(-1, 1), rng.uniform(1e-3, 4e-3));
+    }
+    REQUIRE(all.size() > 50);
+    const LocalIndex before(p.id.data(), ex.owned());
+    ContactStore mine;
+    for (std::size_t k = 0; k < all.size(); ++k)
+        if (before.find(std::min(all.i[k], all.j[k])) != LocalIndex::npos)
+            mine.push(all.i[k], all.j[k], all.fsx[k], all.fsy[k], all.fsz[k], all.reach[k]);
+    const auto shift = [](std::uint32_t id) { return Vec3d{-2.5e-3 + 1e-4 * (id % 3), 1.5e-3, -1e-3 + 1e-4 * (id % 5)}; };
+    const std::size_t owned = ex.owned();
+    move_by_id(p, owned, shift);
+    move_by_id(g, g.size(), shift);
+    ex.build(p, ex.migrate(p, owned));
+    ex.move_springs(mine, p);
+    std::map<std::uint64_t, std::size_t> global;
+    for (std::size_t k = 0; k < all.size(); ++k) global[BondedRest::key_of(all.i[k], all.j[k])] = k;
+    std::vector<int> held(all.size(), 0);
+    for (std::size_t q = 0; q < mine.size(); ++q) {
+        CHECK(mine.i[q] < mine.j[q]);
+        if (q > 0) CHECK((mine.i[q - 1] < mine.i[q] || (mine.i[q - 1] == mine.i[q] && mine.j[q - 1] < mine.j[q])));
+        CHECK(computes_pair(mine.i[q], mine.j[q], p.id.data(), ex.owned()));
+        const std::size_t k = global.at(BondedRest::key_of(p.id[mine.i[q]], p.id[mine.j[q]]));
+        held[k] = 1;
+        const double sign = p.id[mine.j[q]] == all.j[k] ? 1.0 : -1.0; // the ends swapped: the force on the other one
+        CHECK(mine.fsx[q] == sign * all.fsx[k]);
+        CHECK(mine.fsy[q] == sign * all.fsy[k]);
+        CHECK(mine.fsz[q] == sign * all.fsz[k]);
+        CHECK(mine.reach[q] == all.reach[k]);
+    }
+    check_each_on_one_rank(held);
 }
 
 int main(int argc, char **argv) {
