@@ -142,7 +142,7 @@ target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
 option(AEDEM_MPI "Build the MPI layer and its mpirun tests (Open MPI: libopenmpi-dev)" ON)
 if(AEDEM_MPI AND NOT AEDEM_SANITIZE)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp LINKS aedem_core MPI::MPI_CXX)
+  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp dist/break_log_merge.cpp LINKS aedem_core MPI::MPI_CXX)
 endif()
 aedem_layer(app EXPOSE app
   SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp

@@ -3,6 +3,7 @@
 // its box holds, exchanges, and checks what it got against a scan of the
 // global cloud (every field, bitwise). Run with any number of ranks; a
 // failure on any rank fails the whole run.
+#include "dist/break_log_merge.hpp"
 #include "dist/halo_exchange.hpp"
 #include "dist/pair_ownership.hpp"
 #include "core/random.hpp"
@@ -355,6 +356,52 @@ TEST_CASE("halo exchange: contact springs move with their pairs, still the force
         CHECK(mine.reach[q] == all.reach[k]);
     }
     check_each_on_one_rank(held);
+}
+
+TEST_CASE("break log merge: every rank's breaks on the root, in (step, bond id) order, as one rank logs them") {
+    // the run's breaks (the same list on every rank): steps with several breaks, bond ids unrelated to the order
+    Random rng(31);
+    std::vector<BreakRecord> all;
+    for (std::uint32_t k = 0; k < 400; ++k) {
+        BreakRecord r{};
+        r.step = static_cast<std::int64_t>(rng.next() % 60);
+        r.time = 7.5e-8 * static_cast<double>(r.step);
+        r.bond = (k * 2654435761u) % 100003u;
+        r.i = k; r.j = k + 1;
+        r.x = rng.uniform(0, 1); r.sigma = rng.uniform(1e6, 1e7); r.energy = rng.uniform(0, 1e-3);
+        r.mode = k % 3 == 0 ? BreakMode::shear : BreakMode::tensile;
+        r.force = {rng.uniform(-1, 1), 0.0, 1.0};
+        all.push_back(r);
+    }
+    // a decomposition's share of them, appended in a rank's own order; two records left before `from`
+    BreakLog log;
+    log.reserve(all.size() + 2);
+    log.append(BreakRecord{});
+    log.append(BreakRecord{});
+    for (const BreakRecord &r : all)
+        if (static_cast<int>(r.bond % 7) % world_size() == world_rank()) log.append(r);
+    const std::vector<BreakRecord> merged = merge_break_logs(MPI_COMM_WORLD, log, 2, 0);
+    if (world_rank() != 0) {
+        CHECK(merged.empty());
+        return;
+    }
+    // brute force: one rank's log, step by step, a step's breaks by bond id
+    std::vector<BreakRecord> expected;
+    for (std::int64_t step = 0; step < 60; ++step) {
+        std::vector<BreakRecord> now;
+        for (const BreakRecord &r : all)
+            if (r.step == step) now.push_back(r);
+        std::sort(now.begin(), now.end(), [](const BreakRecord &a, const BreakRecord &b) { return a.bond < b.bond; });
+        expected.insert(expected.end(), now.begin(), now.end());
+    }
+    REQUIRE(merged.size() == expected.size());
+    const auto same = [](const BreakRecord &a, const BreakRecord &b) { // field by field (padding is not compared)
+        return a.step == b.step && a.time == b.time && a.bond == b.bond && a.i == b.i && a.j == b.j && a.x == b.x &&
+               a.y == b.y && a.z == b.z && a.mode == b.mode && a.sigma == b.sigma && a.tau == b.tau &&
+               a.energy == b.energy && a.force.x == b.force.x && a.force.y == b.force.y && a.force.z == b.force.z &&
+               a.branch.x == b.branch.x && a.branch.y == b.branch.y && a.branch.z == b.branch.z;
+    };
+    for (std::size_t k = 0; k < merged.size(); ++k) CHECK(same(merged[k], expected[k]));
 }
 
 int main(int argc, char **argv) {
