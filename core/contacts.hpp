@@ -21,16 +21,6 @@ struct ContactStore {
     template <class F> void for_each_array(F &&f) { f(i); f(j); f(fsx); f(fsy); f(fsz); f(reach); }
     void resize(std::size_t n) { for_each_array([n](auto &a) { a.resize(n); }); }
     void clear() { resize(0); }
-    // Keeps the pairs whose flag is set, preserving order.
-    template <class Keep> void compact(const Keep &keep) {
-        std::size_t out = 0;
-        for (std::size_t k = 0; k < size(); ++k) {
-            if (!keep[k]) continue;
-            if (out != k) for_each_array([k, out](auto &a) { a[out] = a[k]; });
-            ++out;
-        }
-        resize(out);
-    }
     void push(std::uint32_t a, std::uint32_t b, double sx, double sy, double sz, double r) {
         i.push_back(a); j.push_back(b); fsx.push_back(sx); fsy.push_back(sy); fsz.push_back(sz); reach.push_back(r);
     }

@@ -34,6 +34,12 @@ struct ParticleStore {
     template <class F> void for_each_real_array(F &&f) {
         for_each_named_real([&f](const char *, auto &a) { f(a); });
     }
+    // Every array, the real ones, the motion and the id.
+    template <class F> void for_each_array(F &&f) {
+        for_each_real_array(f);
+        f(motion);
+        f(id);
+    }
 
     void resize(std::size_t n) {
         for_each_real_array([n](auto &a) { a.assign(n, 0.0); });

@@ -12,46 +12,14 @@ namespace aedem {
 
 namespace {
 
-// A whole particle: every real field, its motion and its id (both exact in a double).
-void pack_whole(const ParticleStore &p, std::size_t i, std::vector<double> &out) {
-    p.for_each_named_real([&](const char *, const auto &a) { out.push_back(a[i]); });
-    out.push_back(static_cast<double>(p.motion[i]));
-    out.push_back(static_cast<double>(p.id[i]));
-}
-
-std::size_t whole_size() {
-    std::size_t n = 2;
-    ParticleStore{}.for_each_named_real([&n](const char *, const auto &) { ++n; });
-    return n;
-}
-
-void append_whole(ParticleStore &p, const double *v) {
-    const std::size_t k = p.append();
-    std::size_t f = 0;
-    p.for_each_named_real([&](const char *, auto &a) { a[k] = v[f++]; });
-    p.motion[k] = static_cast<std::uint8_t>(v[f++]);
-    p.id[k] = static_cast<std::uint32_t>(v[f]);
-}
-
-void truncate(ParticleStore &p, std::size_t n) {
-    p.for_each_real_array([n](auto &a) { a.resize(n); });
-    p.motion.resize(n);
-    p.id.resize(n);
-}
-
-// Moves particle `from` to place `to` (to < from), every field.
-void move_particle(ParticleStore &p, std::size_t from, std::size_t to) {
-    p.for_each_real_array([from, to](auto &a) { a[to] = a[from]; });
-    p.motion[to] = p.motion[from];
-    p.id[to] = p.id[from];
-}
-
 int count_of(std::size_t n) {
     if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("halo exchange: a message of more than 2^31 values");
     return static_cast<int>(n);
 }
 
-// One record of a pair store (BondStore, ContactStore): every array's entry k.
+// The stores the exchange moves (ParticleStore, BondStore, ContactStore)
+// list their arrays with for_each_array; a record is every array's entry k,
+// sent as doubles (the integer fields, ids and motion, are exact in one).
 template <class Store> void pack_record(Store &s, std::size_t k, std::vector<double> &out) {
     s.for_each_array([&](const auto &a) { out.push_back(static_cast<double>(a[k])); });
 }
@@ -63,10 +31,29 @@ template <class Store> std::size_t record_size() {
 }
 
 template <class Store> void append_record(Store &s, const double *v) {
-    const std::size_t k = s.size();
-    s.resize(k + 1);
     std::size_t f = 0;
-    s.for_each_array([&](auto &a) { a[k] = static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++]); });
+    s.for_each_array([&](auto &a) { a.push_back(static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++])); });
+}
+
+// Every record of `in` appended to s.
+template <class Store> void append_records(Store &s, const std::vector<double> &in) {
+    const std::size_t w = record_size<Store>();
+    for (std::size_t at = 0; at + w <= in.size(); at += w) append_record(s, in.data() + at);
+}
+
+template <class Store> void truncate(Store &s, std::size_t n) {
+    s.for_each_array([n](auto &a) { a.resize(n); });
+}
+
+// Keeps the first `keep.size()` records whose flag is set, in order (and drops any after them).
+template <class Store> void keep_records(Store &s, const std::vector<std::uint8_t> &keep) {
+    std::size_t out = 0;
+    for (std::size_t k = 0; k < keep.size(); ++k) {
+        if (!keep[k]) continue;
+        if (out != k) s.for_each_array([k, out](auto &a) { a[out] = a[k]; });
+        ++out;
+    }
+    truncate(s, out);
 }
 
 // Puts the records of s in the order `order` (a permutation).
@@ -137,12 +124,11 @@ void HaloExchange::build(ParticleStore &p, std::size_t owned) {
     }
     std::vector<std::vector<double>> out(m), in(m);
     for (std::size_t k = 0; k < m; ++k)
-        for (std::uint32_t i : send_[k]) pack_whole(p, i, out[k]);
+        for (std::uint32_t i : send_[k]) pack_record(p, i, out[k]);
     exchange(out, in, true, 10);
-    const std::size_t w = whole_size();
     for (std::size_t k = 0; k < m; ++k) {
         recv_begin_[k] = p.size();
-        for (std::size_t at = 0; at + w <= in[k].size(); at += w) append_whole(p, in[k].data() + at);
+        append_records(p, in[k]);
     }
     recv_begin_[m] = p.size();
     owned_ = owned;
@@ -190,12 +176,11 @@ std::size_t HaloExchange::migrate(ParticleStore &p, std::size_t owned) {
     const std::size_t m = partners_.size();
     std::vector<std::vector<double>> out(m), in(m);
     long stray = -1; // the id of a particle that left for a rank that is not a partner
-    std::size_t kept = 0;
+    std::vector<std::uint8_t> keep(owned, 0);
     for (std::size_t i = 0; i < owned; ++i) {
         const int o = d_.owner(p.position(i));
         if (o == rank_) {
-            if (kept != i) move_particle(p, i, kept);
-            ++kept;
+            keep[i] = 1;
             continue;
         }
         const std::size_t k = partner_index(o);
@@ -203,16 +188,14 @@ std::size_t HaloExchange::migrate(ParticleStore &p, std::size_t owned) {
             stray = static_cast<long>(p.id[i]);
             continue;
         }
-        pack_whole(p, i, out[k]);
+        pack_record(p, i, out[k]);
     }
     refuse_everywhere(comm_, stray, "halo exchange: particle id ",
                       " left for a rank that is not an exchange partner (it moved further than the halo since the last "
                       "exchange)");
-    truncate(p, kept);
+    keep_records(p, keep);
     exchange(out, in, true, 40);
-    const std::size_t w = whole_size();
-    for (std::size_t k = 0; k < m; ++k)
-        for (std::size_t at = 0; at + w <= in[k].size(); at += w) append_whole(p, in[k].data() + at);
+    for (std::size_t k = 0; k < m; ++k) append_records(p, in[k]);
     for (auto &s : send_) s.clear();
     std::fill(recv_begin_.begin(), recv_begin_.end(), p.size());
     owned_ = p.size();
@@ -243,11 +226,9 @@ template <class Store> void HaloExchange::move_pairs(Store &s, const ParticleSto
     }
     refuse_everywhere(comm_, lost, std::string("halo exchange: a ") + what + " of particle id ",
                       " cannot be handed over: this rank does not hold the particle, or its rank is not a partner");
-    s.compact(keep);
+    keep_records(s, keep);
     exchange(out, in, true, tag);
-    const std::size_t w = record_size<Store>();
-    for (std::size_t k = 0; k < m; ++k)
-        for (std::size_t at = 0; at + w <= in[k].size(); at += w) append_record(s, in[k].data() + at);
+    for (std::size_t k = 0; k < m; ++k) append_records(s, in[k]);
     long missing = -1;
     for (std::size_t k = 0; k < s.size(); ++k) {
         const std::size_t a = local.find(s.i[k]), c = local.find(s.j[k]);
