@@ -137,12 +137,13 @@ aedem_layer(io EXPOSE io
           io/results_file.cpp io/xdmf_writer.cpp io/checkpoint.cpp io/sha256.cpp io/ae_analysis.cpp
   LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
 target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
-# dist: running one scene on many ranks over MPI (the halo exchange; the
-# decomposition itself is geometry, in core) -> core
+# dist: running one scene on many ranks over MPI (the halo exchange, the
+# distributed kernel; the decomposition itself is geometry, in core) -> kernels
 option(AEDEM_MPI "Build the MPI layer and its mpirun tests (Open MPI: libopenmpi-dev)" ON)
 if(AEDEM_MPI AND NOT AEDEM_SANITIZE)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp dist/break_log_merge.cpp LINKS aedem_core MPI::MPI_CXX)
+  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp dist/break_log_merge.cpp dist/distributed_kernel.cpp
+    LINKS aedem_kernels MPI::MPI_CXX)
 endif()
 aedem_layer(app EXPOSE app
   SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp

@@ -58,6 +58,14 @@ class BreakLog {
         std::copy(records.begin(), records.end(), records_.begin());
         cursor_.store(records.size(), std::memory_order_release);
     }
+    // Replaces the records from `from` on with `records` (a step's breaks
+    // merged from several logs); outside any parallel region.
+    void replace_since(std::size_t from, const std::vector<BreakRecord> &records) {
+        if (from > size() || from + records.size() > records_.size())
+            throw std::logic_error("break log: replacing beyond the records or the capacity");
+        std::copy(records.begin(), records.end(), records_.begin() + static_cast<std::ptrdiff_t>(from));
+        cursor_.store(from + records.size(), std::memory_order_release);
+    }
     std::size_t capacity() const { return records_.size(); }
     std::size_t size() const { return cursor_.load(std::memory_order_acquire); }
     const BreakRecord &operator[](std::size_t k) const { return records_[k]; }

@@ -1,5 +1,6 @@
 #include "dist/halo_exchange.hpp"
 #include "dist/pair_ownership.hpp"
+#include "dist/store_records.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -15,53 +16,6 @@ namespace {
 int count_of(std::size_t n) {
     if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("halo exchange: a message of more than 2^31 values");
     return static_cast<int>(n);
-}
-
-// The stores the exchange moves (ParticleStore, BondStore, ContactStore)
-// list their arrays with for_each_array; a record is every array's entry k,
-// sent as doubles (the integer fields, ids and motion, are exact in one).
-template <class Store> void pack_record(Store &s, std::size_t k, std::vector<double> &out) {
-    s.for_each_array([&](const auto &a) { out.push_back(static_cast<double>(a[k])); });
-}
-
-template <class Store> std::size_t record_size() {
-    std::size_t n = 0;
-    Store{}.for_each_array([&n](const auto &) { ++n; });
-    return n;
-}
-
-template <class Store> void append_record(Store &s, const double *v) {
-    std::size_t f = 0;
-    s.for_each_array([&](auto &a) { a.push_back(static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++])); });
-}
-
-// Every record of `in` appended to s.
-template <class Store> void append_records(Store &s, const std::vector<double> &in) {
-    const std::size_t w = record_size<Store>();
-    for (std::size_t at = 0; at + w <= in.size(); at += w) append_record(s, in.data() + at);
-}
-
-template <class Store> void truncate(Store &s, std::size_t n) {
-    s.for_each_array([n](auto &a) { a.resize(n); });
-}
-
-// Keeps the first `keep.size()` records whose flag is set, in order (and drops any after them).
-template <class Store> void keep_records(Store &s, const std::vector<std::uint8_t> &keep) {
-    std::size_t out = 0;
-    for (std::size_t k = 0; k < keep.size(); ++k) {
-        if (!keep[k]) continue;
-        if (out != k) s.for_each_array([k, out](auto &a) { a[out] = a[k]; });
-        ++out;
-    }
-    truncate(s, out);
-}
-
-// Puts the records of s in the order `order` (a permutation).
-template <class Store> void permute(Store &s, const std::vector<std::size_t> &order) {
-    s.for_each_array([&order](auto &a) {
-        const auto was = a;
-        for (std::size_t k = 0; k < order.size(); ++k) a[k] = was[order[k]];
-    });
 }
 
 // Any rank's flag raised: every rank throws `what` (before any waits for a message that will not come).

@@ -4,17 +4,14 @@
 // once whatever the decomposition, and its history (a bond's state, a
 // contact's spring) lives with it there. Its force on the other particle, a
 // ghost when another rank owns it, goes back through HaloExchange::return_forces.
+#include "core/pair_owner.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
 
 namespace aedem {
-
-// Local indices a and b of a store whose first `owned` particles are owned.
-inline bool computes_pair(std::size_t a, std::size_t b, const std::uint32_t *id, std::size_t owned) {
-    return (id[a] < id[b] ? a : b) < owned;
-}
 
 // The local index of every particle id a rank holds (owned and ghosts).
 class LocalIndex {

@@ -75,13 +75,13 @@ endif()
 # refuses to run as root unless told, and in a container its shared-memory
 # transport cannot always map another process's memory: both set here.
 if(TARGET aedem_dist)
-  add_executable(mpi_tests mpi/test_halo_exchange.cpp)
+  add_executable(mpi_tests mpi/mpi_main.cpp mpi/test_halo_exchange.cpp mpi/test_distributed_kernel.cpp)
   target_link_libraries(mpi_tests PRIVATE aedem_dist doctest::doctest aedem_warnings)
   foreach(np 1 2 3 4)
-    add_test(NAME mpi_halo_exchange_np${np}
+    add_test(NAME mpi_np${np}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:mpi_tests> ${MPIEXEC_POSTFLAGS})
-    set_tests_properties(mpi_halo_exchange_np${np} PROPERTIES TIMEOUT 120
+    set_tests_properties(mpi_np${np} PROPERTIES TIMEOUT 120
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMP_NUM_THREADS=1")
   endforeach()
 endif()

@@ -52,6 +52,17 @@ struct FastOptions {
     // cost more than another thread saves. The chunks stay as they are, so the
     // results do not change. 0: every thread always (tests of the threading).
     std::size_t pairs_per_thread = 4096;
+    // Under a domain decomposition (dist/): the scene's first `owned`
+    // particles are this rank's, the rest ghosts (copies of its neighbours'
+    // particles, refreshed from outside every step). The kernel then computes
+    // only the pairs whose lower-id particle is owned (core/pair_owner.hpp),
+    // lets only owned particles touch platens, and never reorders (the ghosts
+    // stay after the owned ones). `every`: no ghosts.
+    static constexpr std::size_t every = static_cast<std::size_t>(-1);
+    std::size_t owned = every;
+    // The Verlet skin in metres; 0: skin_ratio x the scene's mean diameter.
+    // Ranks set it from the whole specimen, so all of them rebuild alike.
+    double skin = 0.0;
 };
 
 // What a scene needs (a frictionless, unbonded, non-spinning scene needs neither

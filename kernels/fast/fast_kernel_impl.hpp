@@ -2,6 +2,7 @@
 // Implementation of the optimised kernel (see fast_kernel.hpp). Only
 // fast_kernel.cpp includes this file.
 #include "core/morton.hpp"
+#include "core/pair_owner.hpp"
 #include "core/verlet_list.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/fast/record_gather.hpp"
@@ -83,8 +84,10 @@ class FastKernel final : public Kernel {
         double dsum = 0.0;
         for (double r : s.particles.radius) dsum += 2.0 * r;
         const double mean_d = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
-        verlet_.set_skin(o.skin_ratio * mean_d);
+        verlet_.set_skin(o.skin > 0.0 ? o.skin : o.skin_ratio * mean_d);
+        if (o.owned != FastOptions::every) options_.reorder = false;
         verlet_.seed(s.contacts);
+        drop_pairs_of_others(s.particles);
         set_reach(verlet_.pairs(), s.particles, s.bonded_rest);
         candidates_changed();
         platens_.resize(s.platens.size());
@@ -99,12 +102,14 @@ class FastKernel final : public Kernel {
 
     void compute_forces(Scene &s, bool energy) override {
         maybe_rebuild(s);
+        log_mark_ = s.breaks.size(); // this step's breaks are those logged from here on
         dispatch<false>(s, energy);
         finish_breaks(s);
     }
 
     StepReport step(Scene &s, bool energy) override {
         maybe_rebuild(s);
+        log_mark_ = s.breaks.size();
         StepReport r;
         r.motion = dispatch<true>(s, energy);
         r.breaks = finish_breaks(s);
@@ -116,6 +121,7 @@ class FastKernel final : public Kernel {
         PhaseTimes t;
         const double t0 = omp_get_wtime();
         maybe_rebuild(s);
+        log_mark_ = s.breaks.size();
         const double t1 = omp_get_wtime();
         region<false, true, false, true>(s, &t);
         const double t2 = omp_get_wtime();
@@ -209,6 +215,12 @@ class FastKernel final : public Kernel {
             spring_live_[c] = (cp.fsx[c] != 0.0 || cp.fsy[c] != 0.0 || cp.fsz[c] != 0.0) ? 1 : 0;
     }
     void set_bond_contacts(const Scene &s);
+    // Under a decomposition: the particles a rank owns, and the Verlet
+    // candidates it does not compute (another rank does) dropped.
+    std::size_t owned_count(const ParticleStore &p) const {
+        return options_.owned == FastOptions::every ? p.size() : std::min(options_.owned, p.size());
+    }
+    void drop_pairs_of_others(const ParticleStore &p);
     std::vector<std::uint32_t> removed_; // this step's broken bonds, by decreasing index
     // per chunk: the scratch of its current block
     std::vector<BondBlock<Real>, AlignedAllocator<BondBlock<Real>>> bond_blocks_;

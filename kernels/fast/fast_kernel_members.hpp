@@ -786,6 +786,7 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
         forces_.clear();
     }
     verlet_.build(p, s.bonded_rest);
+    drop_pairs_of_others(p);
     candidates_changed();
     const double skin = verlet_.skin();
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
@@ -796,7 +797,7 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
         for (std::size_t q = 0; q < old.particle.size(); ++q) slot[old.particle[q]] = q;
         PlatenCandidates next;
         next.origin_at_build = s.platen_position(pl);
-        for (std::size_t i = 0; i < p.size(); ++i) {
+        for (std::size_t i = 0, owned = owned_count(p); i < owned; ++i) {
             const double gap = dot(p.position(i) - next.origin_at_build, pl.normal) - p.radius[i];
             if (gap >= skin) continue;
             const std::size_t q = slot[i];
@@ -807,6 +808,20 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
         }
         platens_[k] = std::move(next);
     }
+}
+
+template <class Real, bool B, bool R, bool F, bool D>
+void FastKernel<Real, B, R, F, D>::drop_pairs_of_others(const ParticleStore &p) {
+    if (options_.owned == FastOptions::every) return;
+    ContactStore &cp = verlet_.pairs();
+    const std::size_t owned = owned_count(p);
+    std::size_t out = 0;
+    for (std::size_t c = 0; c < cp.size(); ++c) {
+        if (!computes_pair(cp.i[c], cp.j[c], p.id.data(), owned)) continue;
+        if (out != c) cp.for_each_array([c, out](auto &a) { a[out] = a[c]; });
+        ++out;
+    }
+    cp.resize(out);
 }
 
 template <class Real, bool B, bool R, bool F, bool D>

@@ -8,7 +8,6 @@
 #include "dist/pair_ownership.hpp"
 #include "core/random.hpp"
 
-#define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 
 #include <mpi.h>
@@ -402,16 +401,4 @@ TEST_CASE("break log merge: every rank's breaks on the root, in (step, bond id) 
                a.branch.x == b.branch.x && a.branch.y == b.branch.y && a.branch.z == b.branch.z;
     };
     for (std::size_t k = 0; k < merged.size(); ++k) CHECK(same(merged[k], expected[k]));
-}
-
-int main(int argc, char **argv) {
-    MPI_Init(&argc, &argv);
-    doctest::Context context(argc, argv);
-    if (world_rank() != 0) context.setOption("out", "/dev/null"); // one report; failures still counted on every rank
-    const int failed = context.run() != 0 ? 1 : 0;
-    int any = 0;
-    MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    if (world_rank() == 0 && any) std::printf("halo exchange: a check failed on some rank\n");
-    MPI_Finalize();
-    return any;
 }

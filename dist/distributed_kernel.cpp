@@ -1,0 +1,400 @@
+#include "dist/distributed_kernel.hpp"
+
+#include "core/morton.hpp"
+#include "dist/pair_ownership.hpp"
+#include "dist/store_records.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace aedem {
+
+namespace {
+
+// A box holding every particle (the decomposition needs one), a little wider.
+Box bounds_of(const ParticleStore &p) {
+    Box b{{0, 0, 0}, {1, 1, 1}};
+    if (p.size() == 0) return b;
+    b.lo = b.hi = p.position(0);
+    for (std::size_t i = 1; i < p.size(); ++i) {
+        b.lo = {std::min(b.lo.x, p.x[i]), std::min(b.lo.y, p.y[i]), std::min(b.lo.z, p.z[i])};
+        b.hi = {std::max(b.hi.x, p.x[i]), std::max(b.hi.y, p.y[i]), std::max(b.hi.z, p.z[i])};
+    }
+    const double pad = 1e-6 * std::max({b.hi.x - b.lo.x, b.hi.y - b.lo.y, b.hi.z - b.lo.z, 1e-9});
+    b.lo = b.lo - Vec3d{pad, pad, pad};
+    b.hi = b.hi + Vec3d{pad, pad, pad};
+    return b;
+}
+
+// The longest centre distance at which two particles interact: a contact's
+// reach (the radii, or a bonded distance with its gap). An intact bond
+// stretches by less than a tenth of that before its damage law breaks it.
+double interaction_range(const Scene &s) {
+    double r_max = 0.0;
+    for (double r : s.particles.radius) r_max = std::max(r_max, r);
+    return 1.1 * (2.0 * r_max + s.bonded_rest.max_gap);
+}
+
+template <class Store> void ends_to_ids(Store &s, const ParticleStore &p) {
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        s.i[k] = p.id[s.i[k]];
+        s.j[k] = p.id[s.j[k]];
+    }
+}
+
+// A platen's contacts as pairs whose both ends are the particle's id, so they
+// travel as contact springs do (to the owner of the particle).
+ContactStore wall_as_pairs(const WallContactStore &w, const ParticleStore &p) {
+    ContactStore c;
+    for (std::size_t q = 0; q < w.size(); ++q) {
+        const std::uint32_t id = p.id[w.particle[q]];
+        c.push(id, id, w.fsx[q], w.fsy[q], w.fsz[q], 0.0);
+    }
+    return c;
+}
+
+void pairs_to_wall(const ContactStore &c, WallContactStore &w) {
+    w.clear();
+    for (std::size_t q = 0; q < c.size(); ++q) w.push(c.i[q], c.fsx[q], c.fsy[q], c.fsz[q]);
+}
+
+// Every rank's doubles on `root`, in rank order. A gather too large for one
+// MPI message is refused on every rank.
+std::vector<double> gather_doubles(MPI_Comm comm, const std::vector<double> &mine, int root, int rank, int size) {
+    unsigned long long n = mine.size(), total = 0;
+    MPI_Allreduce(&n, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+    if (total > static_cast<unsigned long long>(INT_MAX))
+        throw std::length_error("gathering the scene: " + std::to_string(total) + " values exceed one MPI message");
+    const int count = static_cast<int>(n);
+    std::vector<int> counts(rank == root ? static_cast<std::size_t>(size) : 0), offsets(counts.size());
+    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm);
+    std::vector<double> all;
+    if (rank == root) {
+        int at = 0;
+        for (std::size_t r = 0; r < counts.size(); ++r) {
+            offsets[r] = at;
+            at += counts[r];
+        }
+        all.resize(static_cast<std::size_t>(at));
+    }
+    MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, root, comm);
+    return all;
+}
+
+template <class Store> std::vector<double> records_of(Store &s, std::size_t n) {
+    std::vector<double> out;
+    out.reserve(n * record_size<Store>());
+    for (std::size_t k = 0; k < n; ++k) pack_record(s, k, out);
+    return out;
+}
+
+// Pair ends from ids to indices of `index` (index_by_id), i < j with the
+// spring kept the force on j, sorted by (i, j).
+void contacts_by_index(ContactStore &c, const std::vector<std::uint32_t> &index) {
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        c.i[k] = index[c.i[k]];
+        c.j[k] = index[c.j[k]];
+        if (c.i[k] > c.j[k]) {
+            std::swap(c.i[k], c.j[k]);
+            c.fsx[k] = -c.fsx[k]; c.fsy[k] = -c.fsy[k]; c.fsz[k] = -c.fsz[k];
+        }
+    }
+    std::vector<std::size_t> order(c.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&c](std::size_t x, std::size_t y) { return c.i[x] < c.i[y] || (c.i[x] == c.i[y] && c.j[x] < c.j[y]); });
+    permute(c, order);
+}
+
+} // namespace
+
+DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &local, const fast::FastOptions &options,
+                                     const fast::Features &features)
+    : comm_(comm), options_(options), features_(features) {
+    MPI_Comm_rank(comm_, &rank_);
+    int size = 1;
+    MPI_Comm_size(comm_, &size);
+    const ParticleStore &g = whole.particles;
+    decomposition_ = DomainDecomposition::bisect({g.x.data(), g.size()}, {g.y.data(), g.size()},
+                                                 {g.z.data(), g.size()}, size, bounds_of(g));
+    double dsum = 0.0;
+    for (double r : g.radius) dsum += 2.0 * r;
+    const double mean_d = g.size() ? dsum / static_cast<double>(g.size()) : 0.0;
+    skin_ = options.skin > 0.0 ? options.skin : options.skin_ratio * mean_d;
+    halo_width_ = interaction_range(whole) + skin_;
+    halo_ = std::make_unique<HaloExchange>(comm_, decomposition_, halo_width_);
+
+    local = whole;
+    ParticleStore &p = local.particles;
+    std::vector<std::uint8_t> mine(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) mine[i] = decomposition_.owner(g.position(i)) == rank_ ? 1 : 0;
+    // the pairs this rank computes (their lower-id particle is its), ends as ids
+    const auto computed_here = [&](std::size_t a, std::size_t b) { return mine[g.id[a] < g.id[b] ? a : b] != 0; };
+    std::vector<std::uint8_t> keep(local.bonds.size());
+    for (std::size_t k = 0; k < keep.size(); ++k) keep[k] = computed_here(local.bonds.i[k], local.bonds.j[k]);
+    keep_records(local.bonds, keep);
+    ends_to_ids(local.bonds, g);
+    keep.assign(local.contacts.size(), 0);
+    for (std::size_t k = 0; k < keep.size(); ++k) keep[k] = computed_here(local.contacts.i[k], local.contacts.j[k]);
+    keep_records(local.contacts, keep);
+    ends_to_ids(local.contacts, g);
+    for (Platen &pl : local.platens) {
+        WallContactStore w;
+        for (std::size_t q = 0; q < pl.contacts.size(); ++q) {
+            const std::uint32_t i = pl.contacts.particle[q];
+            if (mine[i]) w.push(g.id[i], pl.contacts.fsx[q], pl.contacts.fsy[q], pl.contacts.fsz[q]);
+        }
+        pl.contacts = w;
+    }
+    keep_records(p, mine);
+    owned_ = p.size();
+    settle(local);
+}
+
+DistributedKernel::~DistributedKernel() = default;
+
+void DistributedKernel::settle(Scene &s) {
+    ParticleStore &p = s.particles;
+    truncate(p, owned_);
+    if (owned_ > 1) { // nearby particles near in memory, as the one-rank kernel keeps them (ties by id)
+        double r_max = 0.0;
+        for (double r : p.radius) r_max = std::max(r_max, r);
+        const std::vector<std::uint32_t> order = morton_order(p, 2.0 * r_max);
+        permute(p, std::vector<std::size_t>(order.begin(), order.end()));
+    }
+    halo_->build(p, owned_);
+    halo_->move_bonds(s.bonds, p);
+    halo_->move_springs(s.contacts, p);
+    for (Platen &pl : s.platens) {
+        ContactStore c;
+        for (std::size_t q = 0; q < pl.contacts.size(); ++q) {
+            const std::uint32_t id = pl.contacts.particle[q];
+            c.push(id, id, pl.contacts.fsx[q], pl.contacts.fsy[q], pl.contacts.fsz[q], 0.0);
+        }
+        halo_->move_springs(c, p);
+        pairs_to_wall(c, pl.contacts);
+    }
+    x0_.assign(p.x.begin(), p.x.begin() + static_cast<std::ptrdiff_t>(owned_));
+    y0_.assign(p.y.begin(), p.y.begin() + static_cast<std::ptrdiff_t>(owned_));
+    z0_.assign(p.z.begin(), p.z.begin() + static_cast<std::ptrdiff_t>(owned_));
+    fast::FastOptions o = options_;
+    o.owned = owned_;
+    o.skin = skin_;
+    o.reorder = false;
+    inner_ = fast::make_fast_kernel(s, features_, o);
+    ++redistributions_;
+}
+
+void DistributedKernel::redistribute(Scene &s) {
+    ParticleStore &p = s.particles;
+    // the springs in canonical form (touching pairs), judged at the current
+    // positions of the ghosts too (their last refresh was a step ago)
+    halo_->refresh(p);
+    inner_->sync_contacts(s);
+    ends_to_ids(s.bonds, p);
+    ends_to_ids(s.contacts, p);
+    for (Platen &pl : s.platens)
+        for (auto &i : pl.contacts.particle) i = p.id[i];
+    owned_ = halo_->migrate(p, owned_);
+    settle(s);
+}
+
+bool DistributedKernel::moved_half_skin(const Scene &s) const {
+    const ParticleStore &p = s.particles;
+    double worst = 0.0; // squared; a NaN position is the stability guard's to report, not a reason to split
+    for (std::size_t i = 0; i < owned_; ++i) {
+        const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        worst = d2 > worst ? d2 : worst;
+    }
+    double all = 0.0;
+    MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    return std::sqrt(all) > 0.5 * skin_;
+}
+
+void DistributedKernel::forces(Scene &s, bool energy) {
+    const bool split = moved_half_skin(s) || redistribute_; // collective first: every rank agrees
+    redistribute_ = false;
+    if (split)
+        redistribute(s);
+    else
+        halo_->refresh(s.particles);
+    inner_->compute_forces(s, energy);
+    halo_->return_forces(s.particles);
+}
+
+LeapfrogResult DistributedKernel::reduce(Scene &s, const LeapfrogSums &sums, std::size_t mark, bool integrated) {
+    const std::size_t np = s.platens.size();
+    const std::size_t fresh = s.breaks.size() - mark;
+    const bool finite = std::isfinite(sums.worst) && std::isfinite(sums.ke2);
+    std::vector<double> &b = sums_;
+    b.assign(3 * np + 10, 0.0);
+    for (std::size_t k = 0; k < np; ++k) {
+        const Vec3d f = s.platens[k].force_on_particles;
+        b[3 * k] = f.x; b[3 * k + 1] = f.y; b[3 * k + 2] = f.z;
+    }
+    double *t = b.data() + 3 * np;
+    t[0] = s.totals.bond_strain_energy;
+    t[1] = s.totals.contact_strain_energy;
+    t[2] = s.totals.viscous_loss;
+    t[3] = s.totals.friction_loss;
+    t[4] = s.totals.damage_loss;
+    t[5] = sums.ke2;
+    t[6] = sums.work;
+    t[7] = sums.damped;
+    t[8] = finite ? 0.0 : 1.0;
+    t[9] = static_cast<double>(fresh);
+    MPI_Allreduce(MPI_IN_PLACE, b.data(), static_cast<int>(b.size()), MPI_DOUBLE, MPI_SUM, comm_);
+    double worst = finite ? sums.worst : std::numeric_limits<double>::infinity();
+    MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    for (std::size_t k = 0; k < np; ++k) {
+        Platen &pl = s.platens[k];
+        pl.force_on_particles = {b[3 * k], b[3 * k + 1], b[3 * k + 2]};
+        if (integrated) pl.work += dot(pl.force_on_particles, pl.velocity) * s.dt;
+    }
+    s.totals.bond_strain_energy = t[0];
+    s.totals.contact_strain_energy = t[1];
+    s.totals.viscous_loss = t[2] + (options_.energy_budget ? t[7] : 0.0); // local damping's loss, as one rank counts it
+    s.totals.friction_loss = t[3];
+    s.totals.damage_loss = t[4];
+    const std::size_t total = static_cast<std::size_t>(t[9]);
+    if (total > 0) { // every rank's breaks of this step, in bond id order, into every rank's log
+        int size = 1;
+        MPI_Comm_size(comm_, &size);
+        const int bytes = static_cast<int>(fresh * sizeof(BreakRecord));
+        std::vector<int> counts(static_cast<std::size_t>(size)), offsets(counts.size());
+        MPI_Allgather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+        int at = 0;
+        for (std::size_t r = 0; r < counts.size(); ++r) {
+            offsets[r] = at;
+            at += counts[r];
+        }
+        std::vector<BreakRecord> mine(fresh), merged(total);
+        for (std::size_t k = 0; k < fresh; ++k) mine[k] = s.breaks[mark + k];
+        MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, merged.data(), counts.data(), offsets.data(), MPI_BYTE, comm_);
+        std::sort(merged.begin(), merged.end(), [](const BreakRecord &x, const BreakRecord &y) { return x.bond < y.bond; });
+        s.breaks.replace_since(mark, merged);
+    }
+    s.totals.breaks_this_step = total;
+    LeapfrogResult r;
+    r.kinetic_energy = 0.5 * t[5];
+    r.external_work = t[6];
+    r.max_step_over_radius = t[8] > 0.0 ? std::numeric_limits<double>::quiet_NaN() : worst;
+    r.finite = t[8] == 0.0;
+    return r;
+}
+
+void DistributedKernel::compute_forces(Scene &s, bool energy) {
+    const std::size_t mark = s.breaks.size();
+    forces(s, energy);
+    reduce(s, LeapfrogSums{}, mark, false);
+}
+
+StepReport DistributedKernel::step(Scene &s, bool energy) {
+    const std::size_t mark = s.breaks.size();
+    forces(s, energy);
+    // the owned particles, in pieces combined in order (the sums do not depend on the threads)
+    ParticleStore &p = s.particles;
+    const int pieces = std::max(1, options_.deterministic ? options_.chunks : omp_get_max_threads());
+    std::vector<LeapfrogSums> part(static_cast<std::size_t>(pieces));
+    const bool rotation = features_.rotation || features_.bonds || features_.friction;
+    const Vec3d gravity = s.gravity;
+    const double dt = s.dt, alpha = s.local_damping;
+    const std::size_t n = owned_;
+#pragma omp parallel for schedule(static) if (n > 4096)
+    for (int c = 0; c < pieces; ++c) {
+        const std::size_t i0 = n * static_cast<std::size_t>(c) / static_cast<std::size_t>(pieces);
+        const std::size_t i1 = n * static_cast<std::size_t>(c + 1) / static_cast<std::size_t>(pieces);
+        if (rotation)
+            leapfrog_range<true>(p, i0, i1, gravity, dt, alpha, part[static_cast<std::size_t>(c)]);
+        else
+            leapfrog_range<false>(p, i0, i1, gravity, dt, alpha, part[static_cast<std::size_t>(c)]);
+    }
+    LeapfrogSums sums;
+    for (const LeapfrogSums &q : part) {
+        sums.ke2 += q.ke2;
+        sums.work += q.work;
+        sums.damped += q.damped;
+        if (!(q.worst <= sums.worst)) sums.worst = q.worst;
+    }
+    StepReport r;
+    r.motion = reduce(s, sums, mark, true);
+    r.breaks = s.totals.breaks_this_step;
+    s.advance_clock();
+    return r;
+}
+
+PhaseTimes DistributedKernel::profile_step(Scene &s) {
+    PhaseTimes t;
+    const double t0 = omp_get_wtime();
+    step(s, false);
+    t.total = omp_get_wtime() - t0;
+    return t;
+}
+
+void DistributedKernel::sync_contacts(Scene &s) {
+    halo_->refresh(s.particles); // collective: every rank syncs at the same points of the run
+    inner_->sync_contacts(s);
+}
+
+std::string DistributedKernel::name() const {
+    return inner_->name() + " on " + std::to_string(ranks()) + " ranks";
+}
+
+void DistributedKernel::gather(Scene &local, Scene &whole, int root) {
+    int size = 1;
+    MPI_Comm_size(comm_, &size);
+    halo_->refresh(local.particles); // the touching test below sees the ghosts where their owners have them now
+    inner_->sync_contacts(local);
+    ParticleStore &p = local.particles;
+    const std::vector<double> particles = gather_doubles(comm_, records_of(p, owned_), root, rank_, size);
+    BondStore bonds = local.bonds;
+    ends_to_ids(bonds, p);
+    const std::vector<double> bond_records = gather_doubles(comm_, records_of(bonds, bonds.size()), root, rank_, size);
+    ContactStore contacts = local.contacts;
+    ends_to_ids(contacts, p);
+    const std::vector<double> contact_records =
+        gather_doubles(comm_, records_of(contacts, contacts.size()), root, rank_, size);
+    std::vector<std::vector<double>> walls;
+    for (const Platen &pl : local.platens) {
+        ContactStore w = wall_as_pairs(pl.contacts, p);
+        walls.push_back(gather_doubles(comm_, records_of(w, w.size()), root, rank_, size));
+    }
+    if (rank_ != root) return;
+    whole = local;
+    ParticleStore all;
+    append_records(all, particles);
+    std::vector<std::size_t> order(all.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&all](std::size_t a, std::size_t b) { return all.id[a] < all.id[b]; });
+    permute(all, order);
+    whole.particles = std::move(all);
+    const std::vector<std::uint32_t> index = index_by_id(whole.particles);
+    whole.bonds = BondStore{};
+    append_records(whole.bonds, bond_records);
+    for (std::size_t k = 0; k < whole.bonds.size(); ++k) {
+        whole.bonds.i[k] = index[whole.bonds.i[k]];
+        whole.bonds.j[k] = index[whole.bonds.j[k]];
+    }
+    order.resize(whole.bonds.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&whole](std::size_t a, std::size_t b) { return whole.bonds.id[a] < whole.bonds.id[b]; });
+    permute(whole.bonds, order);
+    whole.contacts = ContactStore{};
+    append_records(whole.contacts, contact_records);
+    contacts_by_index(whole.contacts, index);
+    for (std::size_t k = 0; k < whole.platens.size(); ++k) {
+        ContactStore w;
+        append_records(w, walls[k]);
+        contacts_by_index(w, index);
+        pairs_to_wall(w, whole.platens[k].contacts);
+    }
+}
+
+} // namespace aedem
