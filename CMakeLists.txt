@@ -142,12 +142,17 @@ target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
 option(AEDEM_MPI "Build the MPI layer and its mpirun tests (Open MPI: libopenmpi-dev)" ON)
 if(AEDEM_MPI AND NOT AEDEM_SANITIZE)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp dist/break_log_merge.cpp dist/distributed_kernel.cpp
+  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp dist/break_log_merge.cpp dist/distributed_kernel.cpp dist/mirrored_kernel.cpp
     LINKS aedem_kernels MPI::MPI_CXX)
 endif()
 aedem_layer(app EXPOSE app
   SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
+          app/mpi_launch.cpp
   LINKS aedem_io)
+if(TARGET aedem_dist) # `mpirun -np N aedem run CASE`
+  target_link_libraries(aedem_app PUBLIC aedem_dist)
+  target_compile_definitions(aedem_app PRIVATE AEDEM_HAVE_MPI)
+endif()
 # `aedem plot` and `aedem study` run the scripts of tools/: installed beside
 # the binary, else the source tree's; with the Python found here unless told
 # otherwise (app/figures.hpp)

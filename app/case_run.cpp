@@ -2,6 +2,7 @@
 
 #include "app/disk_space.hpp"
 #include "app/figures.hpp"
+#include "app/mpi_launch.hpp"
 #include "app/output_lock.hpp"
 #include "app/progress.hpp"
 #include "app/scene_builder.hpp"
@@ -302,9 +303,15 @@ class RunOutputs final : public LoopObserver {
 
 // The kernel the case asks for; resuming, specialised as the saved one was
 // (a scene whose bonds have all broken still continues on the bonded variant).
-std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved = nullptr) {
+// Under mpirun (ranks > 1) the fast kernel's physics split over the ranks.
+std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved = nullptr, int ranks = 1) {
     const CaseSpec::Integration &i = spec.integration;
-    if (i.kernel == CaseSpec::Integration::Kernel::reference) return std::make_unique<reference::ReferenceKernel>();
+    if (i.kernel == CaseSpec::Integration::Kernel::reference) {
+        if (ranks > 1)
+            throw CaseError(fmt::format("{}: the reference kernel runs on one rank; under mpirun use the fast kernel",
+                                        spec.locate("integration.kernel")));
+        return std::make_unique<reference::ReferenceKernel>();
+    }
     fast::FastOptions options;
     options.skin_ratio = i.verlet_skin_ratio;
     options.reorder = i.morton_reorder;
@@ -312,11 +319,60 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
     options.chunks = i.deterministic_chunks;
     options.energy_budget = spec.output.energy_budget;
     options.mixed_precision = i.precision == CaseSpec::Integration::Precision::mixed;
+    fast::Features features = fast::scene_features(s);
     if (saved && saved->indices.count("features") && saved->indices.at("features").size() == 4) {
         const std::vector<std::uint32_t> &f = saved->indices.at("features");
-        return fast::make_fast_kernel(s, fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0}, options);
+        features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0};
     }
-    return fast::make_fast_kernel(s, options);
+    if (ranks > 1) return make_distributed_kernel(s, features, options);
+    return fast::make_fast_kernel(s, features, options);
+}
+
+// A checkpoint written under mpirun holds no neighbour lists (each rank's
+// are made again from the scene): resumed on any rank count.
+bool saved_by_ranks(const KernelState &k) { return k.indices.count("ranks") != 0; }
+
+// Under mpirun every rank runs the loop on its part; rank 0's observer
+// writes. Its decisions that do not follow from the scene (a stop signal, a
+// checkpoint by wall time) are broadcast, so every rank takes the same path.
+class RankObserver final : public LoopObserver {
+  public:
+    explicit RankObserver(LoopObserver *root) : root_(root) {}
+    void sample(const Scene &s, const Observables &o) override {
+        if (root_) root_->sample(s, o);
+    }
+    void sensors(std::int64_t step, double time, const std::vector<double> &ke, const std::vector<double> &vn) override {
+        if (root_) root_->sensors(step, time, ke, vn);
+    }
+    void kinetic(const std::vector<ae::KineticResult> &done) override {
+        if (root_) root_->kinetic(done);
+    }
+    void snapshot(const Scene &s, double strain) override {
+        if (root_) root_->snapshot(s, strain);
+    }
+    void progress(std::int64_t step, double strain) override {
+        if (root_) root_->progress(step, strain);
+    }
+    bool stop_requested() override { return broadcast_from_root(root_ && root_->stop_requested() ? 1 : 0) != 0; }
+    bool checkpoints_scheduled() const override {
+        return broadcast_from_root(root_ && root_->checkpoints_scheduled() ? 1 : 0) != 0;
+    }
+    bool checkpoint_due(std::int64_t step) override {
+        return broadcast_from_root(root_ && root_->checkpoint_due(step) ? 1 : 0) != 0;
+    }
+    void checkpoint(const Scene &s, const Kernel &k, const LoopState &state) override {
+        if (root_) root_->checkpoint(s, k, state);
+    }
+
+  private:
+    LoopObserver *root_;
+};
+
+// The loop of a rank other than 0: no sensors or kinetic watches (rank 0's mirror has the particles they read).
+LoopSettings follower_settings(LoopSettings l) {
+    l.sensors = SensorLayout{};
+    l.kinetic.reset();
+    return l;
 }
 
 std::string file_sha256(const std::string &path) {
@@ -437,7 +493,9 @@ struct CaseRun::Parts {
     std::optional<ResultsFile> results;
     std::optional<Progress> progress;
     std::optional<RunOutputs> out;
+    std::optional<RankObserver> ranks; // under mpirun: what the loop reports to (rank 0: `out`)
     LoopSettings settings;
+    LoopObserver &observer() { return ranks ? static_cast<LoopObserver &>(*ranks) : *out; }
 };
 
 // A case given as text is written into the run's folder, and that file is the
@@ -454,142 +512,226 @@ static void write_case_text(RunOptions &o, const std::string &folder) {
 }
 
 std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
+    if (options.ranks > 1 && !options.case_text.empty())
+        throw CaseError(fmt::format("{}: a case given as text runs on one rank, not under mpirun", options.case_path));
+    if (options.rank > 0) return follow(options, {});
+    // under mpirun the other ranks wait for this one's word before their first collective call
+    bool told = options.ranks == 1;
+    const auto tell = [&told](int go) {
+        if (!told) broadcast_from_root(go);
+        told = true;
+    };
+    try {
+        std::unique_ptr<CaseRun> run(new CaseRun);
+        run->parts_ = std::make_unique<Parts>();
+        Parts &r = *run->parts_;
+        RunOptions &o = r.options;
+        o = options;
+        std::string folder;
+        if (!o.case_text.empty()) {
+            // every key checked before anything is written
+            const CaseSpec spec = CaseSpec::parse(o.case_text, o.case_path, o.sets);
+            folder = output_folder(o, spec);
+            r.lock.emplace(folder, o.argv);
+            if (std::filesystem::exists(folder + "/results.h5") && !o.overwrite)
+                throw CaseError(fmt::format("{}/results.h5: exists; pass overwrite to replace it", folder));
+            write_case_text(o, folder);
+        }
+        r.p = prepare(o);
+        Prepared &p = r.p;
+        if (p.built.scene.dt > p.dt_limit) {
+            const std::string msg = fmt::format(
+                "{}: dt = {:.4g} s is above the stable limit {:.4g} s (dt_safety {} x critical step {:.4g} s); "
+                "lower integration.dt or pass --force to run anyway",
+                p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit, p.spec.integration.dt_safety,
+                p.estimate.dt_critical);
+            if (!o.force) throw CaseError(msg);
+            say_to(stderr, "aedem: warning (--force): {}\n", msg);
+        }
+        if (folder.empty()) {
+            folder = output_folder(o, p.spec);
+            // held until the analysis and figures are done: the existence check below cannot race
+            r.lock.emplace(folder, o.argv);
+        }
+        run->folder_ = folder;
+        if (o.own_signals) install_stop_handlers();
+        check_writable(folder);
+        const std::string path = folder + "/results.h5";
+        if (std::filesystem::exists(path) && !o.overwrite)
+            throw CaseError(fmt::format("{}: exists; pass --overwrite to replace it", path));
+        if (stop_requested()) {
+            tell(0);
+            return nullptr;
+        }
+        std::filesystem::remove(checkpoint_path(folder)); // belongs to the results being replaced
+        warn_oversubscribed(o.threads);
+        omp_set_num_threads(o.threads);
+        print_derived(p);
+        say("output          {}\n", path);
+        std::fflush(stdout);
+        Scene &s = p.built.scene;
+        tell(1);
+        r.kernel = make_kernel(p.spec, s, nullptr, o.ranks);
+        say("kernel          {} on {} thread(s){}\n", r.kernel->name(), o.threads, o.ranks > 1 ? " per rank" : "");
+        std::fflush(stdout);
+        RunMetadata meta = metadata(p, o);
+        meta.kernel = r.kernel->name();
+        r.identity = identity_of(p, o, r.kernel->name());
+        r.state.energy.initial = rest_energy(s.particles);
+        r.disk.emplace(folder, checkpoint_estimate(s));
+        r.disk->require("a run of this case");
+        r.results.emplace(path, meta, s, output_content(p.spec, s, p.built.frame));
+        run->open_outputs(0.0);
+        return run;
+    } catch (...) {
+        tell(0);
+        throw;
+    }
+}
+
+std::unique_ptr<CaseRun> CaseRun::follow(const RunOptions &options, const std::string &resume_folder) {
     std::unique_ptr<CaseRun> run(new CaseRun);
     run->parts_ = std::make_unique<Parts>();
     Parts &r = *run->parts_;
     RunOptions &o = r.options;
     o = options;
-    std::string folder;
-    if (!o.case_text.empty()) {
-        // every key checked before anything is written
-        const CaseSpec spec = CaseSpec::parse(o.case_text, o.case_path, o.sets);
-        folder = output_folder(o, spec);
-        r.lock.emplace(folder, o.argv);
-        if (std::filesystem::exists(folder + "/results.h5") && !o.overwrite)
-            throw CaseError(fmt::format("{}/results.h5: exists; pass overwrite to replace it", folder));
-        write_case_text(o, folder);
+    std::optional<Checkpoint> saved;
+    if (!resume_folder.empty()) { // the case as the run was started; rank 0 checks the rest
+        saved = read_checkpoint(checkpoint_path(resume_folder), nullptr);
+        o.case_path = saved->identity.case_path;
+        o.sets = saved->identity.overrides;
+        if (o.threads <= 0) o.threads = static_cast<int>(saved->identity.threads);
+        o.force = true;
     }
     r.p = prepare(o);
     Prepared &p = r.p;
-    if (p.built.scene.dt > p.dt_limit) {
-        const std::string msg = fmt::format(
-            "{}: dt = {:.4g} s is above the stable limit {:.4g} s (dt_safety {} x critical step {:.4g} s); "
-            "lower integration.dt or pass --force to run anyway",
-            p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit, p.spec.integration.dt_safety,
-            p.estimate.dt_critical);
-        if (!o.force) throw CaseError(msg);
-        say_to(stderr, "aedem: warning (--force): {}\n", msg);
-    }
-    if (folder.empty()) {
-        folder = output_folder(o, p.spec);
-        // held until the analysis and figures are done: the existence check below cannot race
-        r.lock.emplace(folder, o.argv);
-    }
-    run->folder_ = folder;
-    if (o.own_signals) install_stop_handlers();
-    check_writable(folder);
-    const std::string path = folder + "/results.h5";
-    if (std::filesystem::exists(path) && !o.overwrite)
-        throw CaseError(fmt::format("{}: exists; pass --overwrite to replace it", path));
-    if (stop_requested()) return nullptr;
-    std::filesystem::remove(checkpoint_path(folder)); // belongs to the results being replaced
-    warn_oversubscribed(o.threads);
-    omp_set_num_threads(o.threads);
-    print_derived(p);
-    say("output          {}\n", path);
-    std::fflush(stdout);
+    if (p.built.scene.dt > p.dt_limit && !o.force) throw CaseError("dt above the stable limit (rank 0 says more)");
+    if (o.own_signals) install_stop_handlers(); // mpirun forwards a stop to every rank: rank 0 decides
     Scene &s = p.built.scene;
-    r.kernel = make_kernel(p.spec, s);
-    say("kernel          {} on {} thread(s)\n", r.kernel->name(), o.threads);
-    std::fflush(stdout);
-    RunMetadata meta = metadata(p, o);
-    meta.kernel = r.kernel->name();
-    r.identity = identity_of(p, o, r.kernel->name());
-    r.state.energy.initial = rest_energy(s.particles);
-    r.disk.emplace(folder, checkpoint_estimate(s));
-    r.disk->require("a run of this case");
-    r.results.emplace(path, meta, s, output_content(p.spec, s, p.built.frame));
-    run->open_outputs(0.0);
+    if (saved) saved = read_checkpoint(checkpoint_path(resume_folder), &s);
+    if (broadcast_from_root(0) == 0) throw CaseError("rank 0 did not start the run");
+    omp_set_num_threads(o.threads);
+    r.kernel = make_kernel(p.spec, s, saved ? &saved->kernel : nullptr, o.ranks);
+    if (saved)
+        r.state = saved->state;
+    else
+        r.state.energy.initial = rest_energy(s.particles);
+    r.settings = follower_settings(loop_settings(p, output_content(p.spec, s, p.built.frame)));
+    r.settings.adapt_threads = o.fixed_threads ? 0 : o.threads;
+    r.ranks.emplace(nullptr);
+    run->first_step_ = s.step;
     return run;
 }
 
+
+
 std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_override, bool fixed_threads,
                                                bool own_signals, const ScriptHost &scripts) {
-    std::unique_ptr<CaseRun> run(new CaseRun);
-    run->parts_ = std::make_unique<Parts>();
-    run->folder_ = folder;
-    Parts &r = *run->parts_;
-    const std::string cpath = checkpoint_path(folder);
-    const std::string path = folder + "/results.h5";
-    if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("{}: no such folder", folder));
-    r.lock.emplace(folder, "aedem resume " + folder);
-    if (own_signals) install_stop_handlers();
-    if (!std::filesystem::exists(cpath))
-        throw CaseError(fmt::format("{}: no checkpoint (the run finished, or never wrote one)", cpath));
-    if (!std::filesystem::exists(path)) throw CaseError(fmt::format("{}: missing; nothing to resume", path));
-    // A damaged checkpoint is bad input to `resume`, not an output error.
-    const auto checked = [&](Scene *scene) {
-        try {
-            return read_checkpoint(cpath, scene);
-        } catch (const H5Error &e) {
-            throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
-        }
+    const Ranks world = world_ranks();
+    if (world.rank > 0) {
+        RunOptions f;
+        f.threads = threads_override;
+        f.fixed_threads = fixed_threads;
+        f.own_signals = own_signals;
+        f.rank = world.rank;
+        f.ranks = world.size;
+        return follow(f, folder);
+    }
+    bool told = world.size == 1; // as in start(): the other ranks wait for this one's word
+    const auto tell = [&told](int go) {
+        if (!told) broadcast_from_root(go);
+        told = true;
     };
-    const Checkpoint saved = checked(nullptr);
-    RunOptions &o = r.options;
-    o.case_path = saved.identity.case_path;
-    o.sets = saved.identity.overrides;
-    o.own_signals = own_signals;
-    o.scripts = scripts;
-    if (!std::filesystem::exists(o.case_path))
-        throw CaseError(fmt::format("{}: the run's case file is gone (restore it to resume)", o.case_path));
-    o.threads = threads_override > 0 ? static_cast<int>(threads_override) : static_cast<int>(saved.identity.threads);
-    o.fixed_threads = fixed_threads;
-    o.argv = "aedem resume " + folder;
-    o.force = true; // the dt was accepted when the run started
-    // every file checked before the scene is built from them
-    if (file_sha256(o.case_path) != saved.identity.case_sha256)
-        throw CaseError(fmt::format("{}: the case file changed since the run started (sha256 differs); "
-                                    "restore it or start a new run", o.case_path));
-    for (std::size_t k = 0; k < saved.identity.inputs.size(); ++k) {
-        const std::string &input = saved.identity.inputs[k];
-        if (!std::filesystem::exists(input))
-            throw CaseError(fmt::format("{}: named by the case, gone since the run started; restore it to resume", input));
-        if (file_sha256(input) != saved.identity.input_sha256[k])
-            throw CaseError(fmt::format("{}: named by the case, changed since the run started (sha256 differs); "
-                                        "restore it or start a new run", input));
-    }
-    r.p = prepare(o);
-    Prepared &p = r.p;
-    if (saved.identity.version != version_string)
-        say_to(stderr, "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
-                       "guaranteed to be bitwise identical\n", saved.identity.version, version_string);
-    if (o.threads != saved.identity.threads && !p.spec.integration.deterministic)
-        say_to(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only "
-                       "(integration.deterministic = true makes it bitwise)\n", saved.identity.threads, o.threads);
-    Scene &s = p.built.scene;
-    Checkpoint c = checked(&s);
-    warn_oversubscribed(o.threads);
-    omp_set_num_threads(o.threads);
-    r.kernel = make_kernel(p.spec, s, &c.kernel);
     try {
-        r.kernel->restore_state(s, c.kernel);
-    } catch (const std::invalid_argument &e) {
-        throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
+        std::unique_ptr<CaseRun> run(new CaseRun);
+        run->parts_ = std::make_unique<Parts>();
+        run->folder_ = folder;
+        Parts &r = *run->parts_;
+        r.options.rank = 0;
+        r.options.ranks = world.size;
+        const std::string cpath = checkpoint_path(folder);
+        const std::string path = folder + "/results.h5";
+        if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("{}: no such folder", folder));
+        r.lock.emplace(folder, "aedem resume " + folder);
+        if (own_signals) install_stop_handlers();
+        if (!std::filesystem::exists(cpath))
+            throw CaseError(fmt::format("{}: no checkpoint (the run finished, or never wrote one)", cpath));
+        if (!std::filesystem::exists(path)) throw CaseError(fmt::format("{}: missing; nothing to resume", path));
+        // A damaged checkpoint is bad input to `resume`, not an output error.
+        const auto checked = [&](Scene *scene) {
+            try {
+                return read_checkpoint(cpath, scene);
+            } catch (const H5Error &e) {
+                throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
+            }
+        };
+        const Checkpoint saved = checked(nullptr);
+        RunOptions &o = r.options;
+        o.case_path = saved.identity.case_path;
+        o.sets = saved.identity.overrides;
+        o.own_signals = own_signals;
+        o.scripts = scripts;
+        if (!std::filesystem::exists(o.case_path))
+            throw CaseError(fmt::format("{}: the run's case file is gone (restore it to resume)", o.case_path));
+        o.threads = threads_override > 0 ? static_cast<int>(threads_override) : static_cast<int>(saved.identity.threads);
+        o.fixed_threads = fixed_threads;
+        o.argv = "aedem resume " + folder;
+        o.force = true; // the dt was accepted when the run started
+        // every file checked before the scene is built from them
+        if (file_sha256(o.case_path) != saved.identity.case_sha256)
+            throw CaseError(fmt::format("{}: the case file changed since the run started (sha256 differs); "
+                                        "restore it or start a new run", o.case_path));
+        for (std::size_t k = 0; k < saved.identity.inputs.size(); ++k) {
+            const std::string &input = saved.identity.inputs[k];
+            if (!std::filesystem::exists(input))
+                throw CaseError(fmt::format("{}: named by the case, gone since the run started; restore it to resume", input));
+            if (file_sha256(input) != saved.identity.input_sha256[k])
+                throw CaseError(fmt::format("{}: named by the case, changed since the run started (sha256 differs); "
+                                            "restore it or start a new run", input));
+        }
+        r.p = prepare(o);
+        Prepared &p = r.p;
+        if (saved.identity.version != version_string)
+            say_to(stderr, "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
+                           "guaranteed to be bitwise identical\n", saved.identity.version, version_string);
+        if (o.threads != saved.identity.threads && !p.spec.integration.deterministic)
+            say_to(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only "
+                           "(integration.deterministic = true makes it bitwise)\n", saved.identity.threads, o.threads);
+        Scene &s = p.built.scene;
+        Checkpoint c = checked(&s);
+        warn_oversubscribed(o.threads);
+        omp_set_num_threads(o.threads);
+        const std::size_t saved_ranks = saved_by_ranks(c.kernel) ? c.kernel.indices.at("ranks").at(0) : 1;
+        if (saved_ranks != static_cast<std::size_t>(world.size))
+            say_to(stderr, "aedem: warning: the run went on {} rank(s), resuming on {}: identical up to round-off only\n",
+                   saved_ranks, world.size);
+        tell(1);
+        r.kernel = make_kernel(p.spec, s, &c.kernel, world.size);
+        // lists saved by one rank are restored; under mpirun, or from a checkpoint written under it, made again
+        if (world.size == 1 && !saved_by_ranks(c.kernel)) {
+            try {
+                r.kernel->restore_state(s, c.kernel);
+            } catch (const std::invalid_argument &e) {
+                throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
+            }
+        }
+        say("resuming        {} at step {} of {} ({} breaks so far)\n", folder, s.step, p.built.steps_to_end, s.breaks.size());
+        say("kernel          {} on {} thread(s){}\n", r.kernel->name(), o.threads, world.size > 1 ? " per rank" : "");
+        std::fflush(stdout);
+        // results.h5 is cut back to the checkpoint only when the run can go on writing
+        std::error_code ec;
+        const std::uintmax_t saved_bytes = std::filesystem::file_size(cpath, ec);
+        r.disk.emplace(folder, ec ? checkpoint_estimate(s) : static_cast<std::uint64_t>(saved_bytes));
+        r.disk->require("resuming");
+        r.state = c.state;
+        r.identity = c.identity;
+        r.results.emplace(path, s, output_content(p.spec, s, p.built.frame), c.state.columns);
+        run->open_outputs(c.identity.wall_seconds);
+        return run;
+    } catch (...) {
+        tell(0);
+        throw;
     }
-    say("resuming        {} at step {} of {} ({} breaks so far)\n", folder, s.step, p.built.steps_to_end, s.breaks.size());
-    say("kernel          {} on {} thread(s)\n", r.kernel->name(), o.threads);
-    std::fflush(stdout);
-    // results.h5 is cut back to the checkpoint only when the run can go on writing
-    std::error_code ec;
-    const std::uintmax_t saved_bytes = std::filesystem::file_size(cpath, ec);
-    r.disk.emplace(folder, ec ? checkpoint_estimate(s) : static_cast<std::uint64_t>(saved_bytes));
-    r.disk->require("resuming");
-    r.state = c.state;
-    r.identity = c.identity;
-    r.results.emplace(path, s, output_content(p.spec, s, p.built.frame), c.state.columns);
-    run->open_outputs(c.identity.wall_seconds);
-    return run;
 }
 
 void CaseRun::open_outputs(double wall_before) {
@@ -600,6 +742,7 @@ void CaseRun::open_outputs(double wall_before) {
     r.out.emplace(*r.results, folder_, schedule, r.identity, wall_before, r.state, *r.progress, *r.disk);
     r.settings = loop_settings(r.p, r.results->content());
     r.settings.adapt_threads = r.options.fixed_threads ? 0 : r.options.threads;
+    if (r.options.ranks > 1) r.ranks.emplace(&*r.out);
     first_step_ = r.p.built.scene.step;
     wall_before_ = wall_before;
 }
@@ -616,9 +759,15 @@ LoopEnd CaseRun::advance(const AdvanceLimits &limits) {
     settings.pause_strain = limits.strain;
     settings.pause_time = limits.time;
     const auto start = std::chrono::steady_clock::now();
-    const LoopOutcome end = run_loop(s, *r.kernel, frame, settings, r.p.estimate.dt_critical, r.state, *r.out);
+    const LoopOutcome end = run_loop(s, *r.kernel, frame, settings, r.p.estimate.dt_critical, r.state, r.observer());
     wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     threads_used_ = end.threads;
+    if (!r.results) { // a rank other than 0 under mpirun: rank 0 reports and writes
+        if (end.end == LoopEnd::paused) return end.end;
+        code_ = end.end == LoopEnd::completed ? exit_ok : end.end == LoopEnd::instability ? exit_instability : exit_interrupted;
+        ended_ = true;
+        return end.end;
+    }
     ResultsFile &results = *r.results;
     switch (end.end) {
     case LoopEnd::paused: return end.end;

@@ -81,6 +81,9 @@ class CaseRun {
 
   private:
     CaseRun() = default;
+    // A rank other than 0 under mpirun: the scene (from the case, or from
+    // the checkpoint in `resume_folder`) and the loop, no outputs.
+    static std::unique_ptr<CaseRun> follow(const RunOptions &options, const std::string &resume_folder);
     void open_outputs(double wall_before);
     std::unique_ptr<Parts> parts_;
     std::string folder_;

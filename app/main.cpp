@@ -4,20 +4,48 @@
 #include "app/figures.hpp"
 #include "app/run_driver.hpp"
 #include "app/stop_signal.hpp"
+#include "app/mpi_launch.hpp"
 
 #include <CLI/CLI.hpp>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <csignal>
 #include <map>
 #include <omp.h>
 #include <fmt/format.h>
 
+namespace {
+
+int run_command(int argc, char **argv, const aedem::Ranks &ranks);
+
+} // namespace
+
 int main(int argc, char **argv) {
     // HDF5's exit handler closes files still open and crashes on one whose
     // flush failed (a full disk); aedem closes its files itself.
     H5dont_atexit();
+    aedem::Ranks ranks;
+    try {
+        ranks = aedem::start_ranks(argc, argv);
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "aedem: %s\n", e.what());
+        return aedem::exit_bad_input;
+    }
+    // rank 0 speaks for the run: the others would print the same lines again
+    if (ranks.rank > 0) {
+        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return aedem::exit_io_error;
+    }
+    const int code = run_command(argc, argv, ranks);
+    aedem::end_ranks();
+    return code;
+}
+
+namespace {
+
+int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
     CLI::App app{"aedem: discrete element simulation of acoustic emission in rock fracture"};
     app.set_version_flag("--version", aedem::version_string);
     app.require_subcommand(1);
@@ -31,7 +59,10 @@ int main(int argc, char **argv) {
     CLI::App *run = app.add_subcommand("run", "run a case; writes OUT/results.h5");
     add_common(run);
     run->add_option("--out", options.out_dir, "output folder (default out/<case name>)");
-    options.threads = omp_get_num_procs();
+    options.rank = ranks.rank;
+    options.ranks = ranks.size;
+    // the cores shared by the ranks on this machine
+    options.threads = std::max(1, omp_get_num_procs() / std::max(1, ranks.local_size));
     run->add_option("--threads", options.threads,
                     "OpenMP threads at most (default: every core this process may use); fewer are used while they "
                     "step faster, as on a busy machine")
@@ -97,6 +128,11 @@ int main(int argc, char **argv) {
         const int code = app.exit(e);
         return code == 0 ? 0 : aedem::exit_bad_input;
     }
+    if (ranks.size > 1 && !app.got_subcommand("run") && !app.got_subcommand("resume")) {
+        std::fprintf(stderr, "aedem: under mpirun only `run` and `resume` are split over ranks; run `%s` without mpirun\n",
+                     app.get_subcommands().front()->get_name().c_str());
+        return aedem::exit_bad_input;
+    }
     if (app.got_subcommand("keys")) {
         aedem::print_keys();
         return 0;
@@ -118,3 +154,5 @@ int main(int argc, char **argv) {
     if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);
     return aedem::run_case(options);
 }
+
+} // namespace

@@ -27,6 +27,8 @@ struct RunOptions {
     // with its own (Python) scopes them around each call instead.
     bool own_signals = true;
     ScriptHost scripts; // the figures' Python and scripts (empty: app/figures.hpp's rules)
+    // Under mpirun (app/mpi_launch.hpp): this process's rank and the count.
+    int rank = 0, ranks = 1;
 };
 
 int run_case(const RunOptions &options);

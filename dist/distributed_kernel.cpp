@@ -120,6 +120,8 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
     MPI_Comm_rank(comm_, &rank_);
     int size = 1;
     MPI_Comm_size(comm_, &size);
+    // fixed now, as the fast kernel fixes its chunks: the sums do not change when the thread count does
+    pieces_ = std::max(1, options.deterministic ? options.chunks : omp_get_max_threads());
     const ParticleStore &g = whole.particles;
     decomposition_ = DomainDecomposition::bisect({g.x.data(), g.size()}, {g.y.data(), g.size()},
                                                  {g.z.data(), g.size()}, size, bounds_of(g));
@@ -301,7 +303,7 @@ StepReport DistributedKernel::step(Scene &s, bool energy) {
     forces(s, energy);
     // the owned particles, in pieces combined in order (the sums do not depend on the threads)
     ParticleStore &p = s.particles;
-    const int pieces = std::max(1, options_.deterministic ? options_.chunks : omp_get_max_threads());
+    const int pieces = pieces_;
     std::vector<LeapfrogSums> part(static_cast<std::size_t>(pieces));
     const bool rotation = features_.rotation || features_.bonds || features_.friction;
     const Vec3d gravity = s.gravity;

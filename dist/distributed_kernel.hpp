@@ -92,6 +92,7 @@ class DistributedKernel final : public Kernel {
     std::unique_ptr<HaloExchange> halo_;
     std::unique_ptr<Kernel> inner_;
     std::size_t owned_ = 0;
+    int pieces_ = 1; // the integration's pieces, summed in order
     std::vector<double> x0_, y0_, z0_; // owned positions at the last split
     bool redistribute_ = false;
     std::size_t redistributions_ = 0;

@@ -1,0 +1,125 @@
+#include "dist/mirrored_kernel.hpp"
+
+#include <omp.h>
+
+#include <stdexcept>
+
+namespace aedem {
+
+namespace {
+constexpr std::size_t motion_fields = 10; // id, x, v, w
+}
+
+MirroredKernel::MirroredKernel(MPI_Comm comm, Scene &whole, const fast::FastOptions &options,
+                               const fast::Features &features, int root)
+    : comm_(comm), root_(root), features_(features) {
+    MPI_Comm_rank(comm_, &rank_);
+    kernel_ = std::make_unique<DistributedKernel>(comm_, whole, local_, options, features);
+    index_ = index_by_id(whole.particles);
+}
+
+void MirroredKernel::push_controls(const Scene &whole) {
+    for (std::size_t k = 0; k < whole.platens.size(); ++k) {
+        local_.platens[k].velocity = whole.platens[k].velocity;
+        local_.platens[k].friction = whole.platens[k].friction;
+    }
+}
+
+void MirroredKernel::pull_results(Scene &whole, std::size_t mark) {
+    for (std::size_t k = 0; k < whole.platens.size(); ++k) {
+        Platen &to = whole.platens[k];
+        const Platen &from = local_.platens[k];
+        to.force_on_particles = from.force_on_particles;
+        to.work = from.work;
+        to.travel = from.travel;
+    }
+    whole.totals = local_.totals;
+    whole.step = local_.step;
+    whole.time = local_.time;
+    if (local_.breaks.size() > mark) {
+        std::vector<BreakRecord> fresh;
+        for (std::size_t k = mark; k < local_.breaks.size(); ++k) fresh.push_back(local_.breaks[k]);
+        whole.breaks.replace_since(mark, fresh);
+    }
+    // every particle's motion on the root
+    const ParticleStore &p = local_.particles;
+    const std::size_t n = kernel_->owned();
+    send_.resize(motion_fields * n);
+    for (std::size_t i = 0; i < n; ++i) {
+        double *v = send_.data() + motion_fields * i;
+        v[0] = p.id[i];
+        v[1] = p.x[i]; v[2] = p.y[i]; v[3] = p.z[i];
+        v[4] = p.vx[i]; v[5] = p.vy[i]; v[6] = p.vz[i];
+        v[7] = p.wx[i]; v[8] = p.wy[i]; v[9] = p.wz[i];
+    }
+    int size = 1;
+    MPI_Comm_size(comm_, &size);
+    const int count = static_cast<int>(send_.size());
+    counts_.resize(static_cast<std::size_t>(size));
+    offsets_.resize(counts_.size());
+    MPI_Gather(&count, 1, MPI_INT, counts_.data(), 1, MPI_INT, root_, comm_);
+    if (rank_ == root_) {
+        int at = 0;
+        for (std::size_t r = 0; r < counts_.size(); ++r) {
+            offsets_[r] = at;
+            at += counts_[r];
+        }
+        recv_.resize(static_cast<std::size_t>(at));
+    }
+    MPI_Gatherv(send_.data(), count, MPI_DOUBLE, recv_.data(), counts_.data(), offsets_.data(), MPI_DOUBLE, root_,
+                comm_);
+    if (rank_ != root_) return;
+    ParticleStore &q = whole.particles;
+    for (std::size_t at = 0; at + motion_fields <= recv_.size(); at += motion_fields) {
+        const double *v = recv_.data() + at;
+        const std::size_t i = index_[static_cast<std::uint32_t>(v[0])];
+        q.x[i] = v[1]; q.y[i] = v[2]; q.z[i] = v[3];
+        q.vx[i] = v[4]; q.vy[i] = v[5]; q.vz[i] = v[6];
+        q.wx[i] = v[7]; q.wy[i] = v[8]; q.wz[i] = v[9];
+    }
+}
+
+void MirroredKernel::compute_forces(Scene &whole, bool energy) {
+    const std::size_t mark = local_.breaks.size();
+    push_controls(whole);
+    kernel_->compute_forces(local_, energy);
+    pull_results(whole, mark);
+}
+
+StepReport MirroredKernel::step(Scene &whole, bool energy) {
+    const std::size_t mark = local_.breaks.size();
+    if (whole.breaks.size() != mark || whole.step != local_.step)
+        throw std::logic_error("mirrored kernel: the mirror and the ranks' scenes have come apart");
+    push_controls(whole);
+    const StepReport r = kernel_->step(local_, energy);
+    pull_results(whole, mark);
+    return r;
+}
+
+PhaseTimes MirroredKernel::profile_step(Scene &whole) {
+    PhaseTimes t;
+    const double t0 = omp_get_wtime();
+    step(whole, false);
+    t.total = omp_get_wtime() - t0;
+    return t;
+}
+
+void MirroredKernel::sync_contacts(Scene &whole) {
+    Scene gathered;
+    kernel_->gather(local_, gathered, root_);
+    if (rank_ != root_) return;
+    whole.particles = std::move(gathered.particles);
+    whole.bonds = std::move(gathered.bonds);
+    whole.contacts = std::move(gathered.contacts);
+    for (std::size_t k = 0; k < whole.platens.size(); ++k) whole.platens[k].contacts = gathered.platens[k].contacts;
+    index_ = index_by_id(whole.particles);
+}
+
+KernelState MirroredKernel::save_state() const {
+    KernelState k;
+    k.indices["features"] = {features_.bonds, features_.rotation, features_.friction, features_.damping};
+    k.indices["ranks"] = {static_cast<std::uint32_t>(kernel_->ranks())};
+    return k;
+}
+
+} // namespace aedem

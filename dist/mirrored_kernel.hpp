@@ -1,0 +1,56 @@
+#pragma once
+// The distributed kernel behind the one-scene interface the stepping loop,
+// its recorders and the output writers use: every rank keeps a copy of the
+// whole scene (the mirror) whose shared state (platens, clock, totals, the
+// merged break log) follows every step, and one rank's mirror also gets every
+// particle's position, velocity and spin each step (a gather), and the bonds
+// and contacts whenever the loop syncs contacts (samples, snapshots,
+// checkpoints). So on that rank the loop, the sensors, gauges, kinetic
+// magnitudes, results.h5 and checkpoints work on the whole scene as on one
+// rank. The gather is the part of an mpirun step that grows with the
+// specimen on one rank; the physics is split.
+#include "dist/distributed_kernel.hpp"
+
+#include <mpi.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace aedem {
+
+class MirroredKernel final : public Kernel {
+  public:
+    // Collective. `whole`: the same scene on every rank; it becomes the mirror.
+    MirroredKernel(MPI_Comm comm, Scene &whole, const fast::FastOptions &options, const fast::Features &features,
+                   int root = 0);
+
+    void compute_forces(Scene &whole, bool energy) override;
+    StepReport step(Scene &whole, bool energy) override;
+    PhaseTimes profile_step(Scene &whole) override;
+    // Collective: the root's mirror gets the bonds, contacts and platen contacts.
+    void sync_contacts(Scene &whole) override;
+    std::string name() const override { return kernel_->name(); }
+    // The features (a resumed run keeps the bonded variant) and the rank
+    // count; the lists are made again from the scene on resume.
+    KernelState save_state() const override;
+    void restore_state(const Scene &, const KernelState &) override {}
+
+    const DistributedKernel &distributed() const { return *kernel_; }
+
+  private:
+    // the loop's controls (platen velocities) to the ranks' scenes, and the step's results back
+    void push_controls(const Scene &whole);
+    void pull_results(Scene &whole, std::size_t mark);
+
+    MPI_Comm comm_;
+    int root_ = 0, rank_ = 0;
+    fast::Features features_;
+    Scene local_;
+    std::unique_ptr<DistributedKernel> kernel_;
+    std::vector<std::uint32_t> index_; // the mirror's index of each particle id
+    std::vector<double> send_, recv_;
+    std::vector<int> counts_, offsets_;
+};
+
+} // namespace aedem
