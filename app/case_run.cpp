@@ -324,7 +324,7 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
         const std::vector<std::uint32_t> &f = saved->indices.at("features");
         features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0};
     }
-    if (ranks > 1) return make_distributed_kernel(s, features, options);
+    if (ranks > 1) return make_distributed_kernel(s, features, options, saved);
     return fast::make_fast_kernel(s, features, options);
 }
 

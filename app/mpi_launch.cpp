@@ -95,15 +95,16 @@ int max_over_ranks(int v) {
 }
 
 std::unique_ptr<Kernel> make_distributed_kernel(Scene &whole, const fast::Features &features,
-                                                const fast::FastOptions &options) {
+                                                const fast::FastOptions &options, const KernelState *saved) {
 #ifdef AEDEM_HAVE_MPI
     fast::Features f = features;
     f.rotation = f.rotation || f.bonds || f.friction;
-    return std::make_unique<MirroredKernel>(MPI_COMM_WORLD, whole, options, f);
+    return std::make_unique<MirroredKernel>(MPI_COMM_WORLD, whole, options, f, saved);
 #else
     (void)whole;
     (void)features;
     (void)options;
+    (void)saved;
     throw std::logic_error("make_distributed_kernel: built without MPI");
 #endif
 }

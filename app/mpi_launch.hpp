@@ -30,8 +30,9 @@ int broadcast_from_root(int v);
 int max_over_ranks(int v);
 // The fast kernel's physics split over the ranks, the whole scene mirrored on
 // rank 0 (dist/mirrored_kernel.hpp). Collective.
+// `saved`: a checkpoint's kernel state (its decomposition, if made for this many ranks).
 std::unique_ptr<Kernel> make_distributed_kernel(Scene &whole, const fast::Features &features,
-                                                const fast::FastOptions &options);
+                                                const fast::FastOptions &options, const KernelState *saved);
 // Whether this build can run on several ranks.
 bool mpi_built();
 

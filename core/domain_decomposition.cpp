@@ -133,4 +133,49 @@ std::vector<int> DomainDecomposition::neighbours(int rank, double halo) const {
     return out;
 }
 
+std::vector<double> DomainDecomposition::to_values() const {
+    std::vector<double> v{static_cast<double>(boxes_.size()), static_cast<double>(nodes_.size())};
+    for (const Node &n : nodes_) v.insert(v.end(), {double(n.axis), n.cut, double(n.lower), double(n.upper), double(n.rank)});
+    for (const Box &b : boxes_) v.insert(v.end(), {b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z});
+    return v;
+}
+
+DomainDecomposition DomainDecomposition::from_values(std::span<const double> v) {
+    const auto bad = [](const char *why) { return std::invalid_argument(std::string("decomposition: ") + why); };
+    if (v.size() < 2 || !(v[0] >= 1 && v[1] >= 1) || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))
+        throw bad("no rank or node count");
+    const std::size_t ranks = static_cast<std::size_t>(v[0]), nodes = static_cast<std::size_t>(v[1]);
+    if (nodes != 2 * ranks - 1 || v.size() != 2 + 5 * nodes + 6 * ranks) throw bad("the lengths do not match the counts");
+    DomainDecomposition d;
+    std::vector<int> leaves(ranks, 0);
+    const auto index = [&](double x, std::size_t n) {
+        if (!(x >= 0 && x < static_cast<double>(n)) || x != std::floor(x)) throw bad("an index out of range");
+        return static_cast<int>(x);
+    };
+    for (std::size_t k = 0; k < nodes; ++k) {
+        const double *n = v.data() + 2 + 5 * k;
+        Node node;
+        if (!(n[0] == -1 || n[0] == 0 || n[0] == 1 || n[0] == 2)) throw bad("an axis that is not -1, 0, 1 or 2");
+        node.axis = static_cast<int>(n[0]);
+        node.cut = n[1];
+        if (node.axis < 0) {
+            node.rank = index(n[4], ranks);
+            ++leaves[static_cast<std::size_t>(node.rank)];
+        } else {
+            if (!std::isfinite(node.cut)) throw bad("a cut that is not finite");
+            node.lower = index(n[2], nodes);
+            node.upper = index(n[3], nodes);
+            if (node.lower <= static_cast<int>(k) || node.upper <= static_cast<int>(k)) throw bad("a node whose child comes first");
+        }
+        d.nodes_.push_back(node);
+    }
+    for (int c : leaves)
+        if (c != 1) throw bad("a rank without exactly one box");
+    for (std::size_t r = 0; r < ranks; ++r) {
+        const double *b = v.data() + 2 + 5 * nodes + 6 * r;
+        d.boxes_.push_back(Box{{b[0], b[1], b[2]}, {b[3], b[4], b[5]}});
+    }
+    return d;
+}
+
 } // namespace aedem

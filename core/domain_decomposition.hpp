@@ -34,6 +34,12 @@ class DomainDecomposition {
     static DomainDecomposition bisect(std::span<const double> x, std::span<const double> y,
                                       std::span<const double> z, int ranks, const Box &bounds);
 
+    // The cuts and boxes as numbers (a checkpoint keeps them, so a resumed
+    // run splits the scene as the interrupted one did), and back; a list
+    // that is not one throws std::invalid_argument.
+    std::vector<double> to_values() const;
+    static DomainDecomposition from_values(std::span<const double> values);
+
     int ranks() const { return static_cast<int>(boxes_.size()); }
     const Box &box(int rank) const { return boxes_[static_cast<std::size_t>(rank)]; }
     // The rank whose box holds p (a point on a cut belongs to the upper side;

@@ -12,6 +12,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace aedem {
 
@@ -115,7 +116,7 @@ void contacts_by_index(ContactStore &c, const std::vector<std::uint32_t> &index)
 } // namespace
 
 DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &local, const fast::FastOptions &options,
-                                     const fast::Features &features)
+                                     const fast::Features &features, const DomainDecomposition *given)
     : comm_(comm), options_(options), features_(features) {
     MPI_Comm_rank(comm_, &rank_);
     int size = 1;
@@ -123,8 +124,12 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
     // fixed now, as the fast kernel fixes its chunks: the sums do not change when the thread count does
     pieces_ = std::max(1, options.deterministic ? options.chunks : omp_get_max_threads());
     const ParticleStore &g = whole.particles;
-    decomposition_ = DomainDecomposition::bisect({g.x.data(), g.size()}, {g.y.data(), g.size()},
-                                                 {g.z.data(), g.size()}, size, bounds_of(g));
+    if (given && given->ranks() != size)
+        throw std::invalid_argument("distributed kernel: a decomposition for " + std::to_string(given->ranks()) +
+                                    " ranks on " + std::to_string(size));
+    decomposition_ = given ? *given
+                           : DomainDecomposition::bisect({g.x.data(), g.size()}, {g.y.data(), g.size()},
+                                                         {g.z.data(), g.size()}, size, bounds_of(g));
     double dsum = 0.0;
     for (double r : g.radius) dsum += 2.0 * r;
     const double mean_d = g.size() ? dsum / static_cast<double>(g.size()) : 0.0;

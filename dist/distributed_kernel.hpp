@@ -37,9 +37,10 @@ class DistributedKernel final : public Kernel {
     // Collective. Every rank passes the same whole scene (built from the same
     // case and seed, or read from the same checkpoint); `local` becomes this
     // rank's part of it. The decomposition is made from the whole scene's
-    // positions, balanced by count, and kept for the run.
+    // positions, balanced by count, and kept for the run; or `given` (a
+    // resumed run's, so it splits the scene as the interrupted run did).
     DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &local, const fast::FastOptions &options,
-                      const fast::Features &features);
+                      const fast::Features &features, const DomainDecomposition *given = nullptr);
     ~DistributedKernel() override;
 
     void compute_forces(Scene &s, bool energy) override;
@@ -63,6 +64,7 @@ class DistributedKernel final : public Kernel {
     // The next step splits the scene afresh, as a run resumed here would.
     void redistribute_next() { redistribute_ = true; }
 
+    const DomainDecomposition &decomposition() const { return decomposition_; }
     int rank() const { return rank_; }
     int ranks() const { return decomposition_.ranks(); }
     std::size_t owned() const { return owned_; }

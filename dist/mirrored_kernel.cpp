@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <optional>
 #include <stdexcept>
 
 namespace aedem {
@@ -11,10 +12,18 @@ constexpr std::size_t motion_fields = 10; // id, x, v, w
 }
 
 MirroredKernel::MirroredKernel(MPI_Comm comm, Scene &whole, const fast::FastOptions &options,
-                               const fast::Features &features, int root)
+                               const fast::Features &features, const KernelState *saved, int root)
     : comm_(comm), root_(root), features_(features) {
     MPI_Comm_rank(comm_, &rank_);
-    kernel_ = std::make_unique<DistributedKernel>(comm_, whole, local_, options, features);
+    int size = 1;
+    MPI_Comm_size(comm_, &size);
+    std::optional<DomainDecomposition> given;
+    if (saved) {
+        const auto it = saved->reals.find("decomposition");
+        if (it != saved->reals.end() && !it->second.empty() && it->second[0] == static_cast<double>(size))
+            given = DomainDecomposition::from_values(it->second);
+    }
+    kernel_ = std::make_unique<DistributedKernel>(comm_, whole, local_, options, features, given ? &*given : nullptr);
     index_ = index_by_id(whole.particles);
 }
 
@@ -107,6 +116,7 @@ PhaseTimes MirroredKernel::profile_step(Scene &whole) {
 void MirroredKernel::sync_contacts(Scene &whole) {
     Scene gathered;
     kernel_->gather(local_, gathered, root_);
+    kernel_->redistribute_next();
     if (rank_ != root_) return;
     whole.particles = std::move(gathered.particles);
     whole.bonds = std::move(gathered.bonds);
@@ -119,6 +129,7 @@ KernelState MirroredKernel::save_state() const {
     KernelState k;
     k.indices["features"] = {features_.bonds, features_.rotation, features_.friction, features_.damping};
     k.indices["ranks"] = {static_cast<std::uint32_t>(kernel_->ranks())};
+    k.reals["decomposition"] = kernel_->decomposition().to_values();
     return k;
 }
 

@@ -21,18 +21,22 @@ namespace aedem {
 
 class MirroredKernel final : public Kernel {
   public:
-    // Collective. `whole`: the same scene on every rank; it becomes the mirror.
+    // Collective. `whole`: the same scene on every rank; it becomes the
+    // mirror. `saved`: a checkpoint's state (its decomposition is used when
+    // it was made for this many ranks).
     MirroredKernel(MPI_Comm comm, Scene &whole, const fast::FastOptions &options, const fast::Features &features,
-                   int root = 0);
+                   const KernelState *saved = nullptr, int root = 0);
 
     void compute_forces(Scene &whole, bool energy) override;
     StepReport step(Scene &whole, bool energy) override;
     PhaseTimes profile_step(Scene &whole) override;
-    // Collective: the root's mirror gets the bonds, contacts and platen contacts.
+    // Collective: the root's mirror gets the bonds, contacts and platen
+    // contacts; the next step splits the scene afresh from that state, as a
+    // run resumed from a checkpoint written now does, so the two continue alike.
     void sync_contacts(Scene &whole) override;
     std::string name() const override { return kernel_->name(); }
-    // The features (a resumed run keeps the bonded variant) and the rank
-    // count; the lists are made again from the scene on resume.
+    // The features (a resumed run keeps the bonded variant), the rank count
+    // and the decomposition; the lists are made again from the scene on resume.
     KernelState save_state() const override;
     void restore_state(const Scene &, const KernelState &) override {}
 

@@ -84,4 +84,12 @@ if(TARGET aedem_dist)
     set_tests_properties(mpi_np${np} PROPERTIES TIMEOUT 120
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMP_NUM_THREADS=1")
   endforeach()
+  # `mpirun -np N aedem run` against the one-rank run
+  foreach(name equal_before_breaking through_failure restart_equal kill_resume refusals)
+    add_test(NAME mpi_run_${name}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_mpi.py $<TARGET_FILE:aedem> ${MPIEXEC_EXECUTABLE} ${name}
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(mpi_run_${name} PROPERTIES TIMEOUT 900
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
+  endforeach()
 endif()

@@ -1,0 +1,218 @@
+#!/usr/bin/python3
+"""`mpirun -np N aedem run` against the one-rank run (2 cores: 2 and 4 ranks are oversubscribed).
+
+Usage: test_mpi.py AEDEM_BINARY MPIEXEC TEST_NAME   (run from the source folder)
+"""
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_runs import SMALL, RESTART_ARGS, check, compare_results, last_sample  # noqa: E402
+
+MPIEXEC = "mpirun"
+QUIET = ("--set", "output.figures=false", "--set", "sensors.count=6", "--set", "ae.kinetic_magnitude=true",
+         "--set", "output.interval_steps=100", "--fixed-threads")
+
+
+def launch(ranks, binary, *args):
+    """The command line of aedem on `ranks` ranks (one: no mpirun at all)."""
+    if ranks == 1:
+        return [binary, *args]
+    return [MPIEXEC, "-np", str(ranks), "--oversubscribe", binary, *args]
+
+
+def run(ranks, binary, *args, timeout=900):
+    p = subprocess.run(launch(ranks, binary, *args), capture_output=True, text=True, timeout=timeout)
+    return p.returncode, p.stdout, p.stderr
+
+
+def breaks_of(out):
+    return int(re.search(r"(\d+) breaks\n", out).group(1))
+
+
+def series(path):
+    """Every float dataset of the run outside /parameters and /analysis; contacts keyed by their pair."""
+    got = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset) and obj.dtype.kind == "f" and not name.startswith(("parameters", "analysis")) \
+                    and not name.startswith("contacts/"):
+                got[name] = obj[()]
+        f.visititems(visit)
+        if "contacts/pairs" in f:  # a snapshot's contacts, in whatever order the ranks' lists gave them
+            pairs = np.sort(f["contacts/pairs"][()], axis=1)
+            order = np.lexsort((pairs[:, 1], pairs[:, 0]))
+            got["contacts/pairs"] = pairs[order].astype(float)
+            for name in ("normal_force", "tangential_force"):
+                got["contacts/" + name] = f["contacts/" + name][()][order]
+    return got
+
+
+def difference(a, b):
+    """Largest difference of each series relative to its largest magnitude."""
+    out = {}
+    for name, x in a.items():
+        y = b.get(name)
+        if y is None or y.shape != x.shape:
+            out[name] = np.inf
+            continue
+        scale = np.nanmax(np.abs(x)) if x.size and np.isfinite(x).any() else 0.0
+        d = np.nanmax(np.abs(x - y)) if x.size else 0.0
+        out[name] = d / scale if scale > 0 else d
+    return out
+
+
+def test_equal_before_breaking(binary, tmp):
+    """Before the first break 2 and 4 ranks give every series of the one-rank run to round-off: within 100 x the
+    one-rank run's own difference between 1 and 2 threads (which adds forces in another order), and 1e-10."""
+    args = ("run", SMALL, "--set", "loading.final_strain=0.002", *QUIET)
+    runs = {}
+    for name, ranks, threads in (("1x1", 1, "1"), ("1x2", 1, "2"), ("2x1", 2, "1"), ("4x1", 4, "1")):
+        code, out, err = run(ranks, binary, *args, "--out", f"{tmp}_{name}", "--threads", threads)
+        check(code == 0, f"{name}: exit {code}\n{err}")
+        check(breaks_of(out) == 0, f"{name}: the premise is a run without breaks: {out}")
+        if ranks > 1:
+            check(f"on {ranks} ranks" in out, f"{name}: the kernel line names the ranks: {out}")
+        runs[name] = series(f"{tmp}_{name}/results.h5")
+    one = runs["1x1"]
+    threads = difference(one, runs["1x2"])
+    check(len(one) > 20, f"only {len(one)} series")
+    for name in ("2x1", "4x1"):
+        d = difference(one, runs[name])
+        over = {k: (v, threads[k]) for k, v in d.items() if not v <= max(100 * threads[k], 1e-10)}
+        check(not over, f"{name}: beyond round-off (difference, 1-vs-2-thread difference): {over}")
+        worst = max(d, key=d.get)
+        print(f"{name} ranks x threads against 1 x 1, {len(d)} series: worst {d[worst]:.2e} ({worst}; 1 vs 2 threads "
+              f"{threads[worst]:.2e} there), stress_top {d['observables/stress_top/value']:.2e}")
+
+
+def test_through_failure(binary, tmp):
+    """Through failure (weak bonds, 0.5 % strain) 2 and 4 ranks agree with the one-rank runs within the seed
+    spread: breaks and AE events within the range of five one-rank seeds widened by their sd; a run on a given
+    rank count is reproducible bit for bit."""
+    weak = ("--set", "loading.final_strain=0.005", "--set", "bonds.tensile_strength_mean=40e6",
+            "--set", "bonds.shear_strength_mean=40e6", *QUIET, "--threads", "1")
+
+    def outcome(path, out):
+        with h5py.File(path, "r") as f:
+            events = len(f["events/ae/id"][()]) if "events/ae/id" in f else 0
+        return breaks_of(out), events
+
+    seeds = []
+    for seed in (7, 8, 9, 10, 11):
+        code, out, err = run(1, binary, "run", SMALL, *weak, "--set", f"case.seed={seed}", "--out", f"{tmp}_s{seed}")
+        check(code == 0, err)
+        seeds.append(outcome(f"{tmp}_s{seed}/results.h5", out))
+    seeds = np.array(seeds, dtype=float)
+    lo, hi, sd = seeds.min(axis=0), seeds.max(axis=0), seeds.std(axis=0, ddof=1)
+    for ranks in (2, 4):
+        code, out, err = run(ranks, binary, "run", SMALL, *weak, "--out", f"{tmp}_r{ranks}")
+        check(code == 0, f"{ranks} ranks: {err}")
+        got = np.array(outcome(f"{tmp}_r{ranks}/results.h5", out), dtype=float)
+        check(np.all(got >= lo - sd) and np.all(got <= hi + sd),
+              f"{ranks} ranks: breaks, events {got} outside the seeds' {lo} - {hi} (sd {sd})")
+        print(f"{ranks} ranks: {int(got[0])} breaks, {int(got[1])} AE events; one rank over 5 seeds: breaks "
+              f"{int(lo[0])}-{int(hi[0])} (sd {sd[0]:.1f}), events {int(lo[1])}-{int(hi[1])} (sd {sd[1]:.1f})")
+    code, out, err = run(2, binary, "run", SMALL, *weak, "--out", f"{tmp}_r2_again")
+    check(code == 0, err)
+    bad = compare_results(f"{tmp}_r2/results.h5", f"{tmp}_r2_again/results.h5")
+    check(not bad, f"two 2-rank runs differ in {bad}")
+    print("2 ranks twice: every series identical")
+
+
+def test_restart_equal(binary, tmp):
+    """A 2-rank run stopped (SIGINT to mpirun, which passes the stop to every rank: rank 0 checkpoints) and
+    resumed on 2 ranks equals the straight 2-rank run bit for bit; resumed on 1 or 4 ranks, it finishes."""
+    straight = f"{tmp}_straight"
+    code, out, err = run(2, binary, "run", SMALL, "--out", straight, "--threads", "1", *RESTART_ARGS)
+    check(code == 0, err)
+    wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
+    for resume_ranks in (2, 1, 4):
+        cut = f"{tmp}_cut_{resume_ranks}"
+        p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", cut, "--threads", "1", *RESTART_ARGS),
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.time() + 120
+        while not os.path.exists(f"{cut}/checkpoint.h5") and p.poll() is None and time.time() < deadline:
+            time.sleep(0.02)
+        time.sleep(0.4 * wall)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate()
+        check("interrupted at step" in err and "aedem resume" in err, f"SIGINT: exit {p.returncode}\n{err}")
+        code, out, err = run(resume_ranks, binary, "resume", cut)
+        check(code == 0, f"resume on {resume_ranks}: {err}")
+        at = int(re.search(r"at step (\d+)", out).group(1))
+        if resume_ranks == 2:
+            bad = compare_results(f"{straight}/results.h5", f"{cut}/results.h5")
+            check(not bad, f"resumed at step {at} on 2 ranks, differs in {bad}")
+            print(f"2 ranks: interrupted and resumed at step {at}; every series identical to the straight run")
+        else:
+            check("round-off only" in err, f"resuming on {resume_ranks} ranks must say what it costs: {err}")
+            print(f"2 ranks interrupted at step {at}, resumed on {resume_ranks}: finished, with the round-off warning")
+
+
+def test_kill_resume(binary, tmp):
+    """kill -9 of every process of a 2-rank run at 6 random moments, then resume on 2 ranks: all finish, lose at
+    most one checkpoint interval, and end bitwise equal to the uninterrupted 2-rank run."""
+    ref = f"{tmp}_ref"
+    code, out, err = run(2, binary, "run", SMALL, "--out", ref, "--threads", "1", *RESTART_ARGS)
+    check(code == 0, err)
+    wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
+    rng = np.random.default_rng(5)
+    lost = []
+    for k in range(6):
+        out_dir = f"{tmp}_{k}"
+        p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", out_dir, "--threads", "1", *RESTART_ARGS),
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.time() + 120
+        while not os.path.exists(f"{out_dir}/checkpoint.h5") and p.poll() is None and time.time() < deadline:
+            time.sleep(0.02)
+        time.sleep(rng.random() * 0.9 * wall)
+        # every rank (mpirun's children) and mpirun, as a lost node would lose them
+        ranks = subprocess.run(["ps", "-o", "pid=", "--ppid", str(p.pid)], capture_output=True, text=True).stdout.split()
+        for pid in [int(r) for r in ranks] + [p.pid]:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        p.wait()
+        time.sleep(0.2)
+        sampled = last_sample(f"{out_dir}/results.h5")
+        code, out, err = run(2, binary, "resume", out_dir)
+        check(code == 0, f"kill {k}: resume exit {code}: {err}")
+        at = int(re.search(r"at step (\d+)", out).group(1))
+        lost.append(max(sampled - at, 0))
+        bad = compare_results(f"{ref}/results.h5", f"{out_dir}/results.h5")
+        check(not bad, f"kill {k}: differs in {bad}")
+        check(lost[-1] <= 4000, f"kill {k}: {lost[-1]} steps lost, more than one checkpoint interval")
+    print(f"kill -9 of a 2-rank run at 6 random moments: all resumed on 2 ranks, bitwise identical to the "
+          f"uninterrupted run; steps recomputed median {int(np.median(lost))} max {max(lost)} (checkpoint interval 4000)")
+
+
+def test_refusals(binary, tmp):
+    """Under mpirun: the reference kernel and commands other than run and resume are refused with a message."""
+    code, out, err = run(2, binary, "run", SMALL, "--out", tmp, "--set", "integration.kernel=\"reference\"")
+    check(code != 0 and "reference kernel runs on one rank" in err, f"reference kernel: {code} {err}")
+    code, out, err = run(2, binary, "validate", SMALL)
+    check(code != 0 and "only `run` and `resume`" in err, f"validate: {code} {err}")
+    print("mpirun: the reference kernel and `validate` refused with a message")
+
+
+def main():
+    global MPIEXEC
+    binary, MPIEXEC, name = os.path.abspath(sys.argv[1]), sys.argv[2], sys.argv[3]
+    tests = {n[5:]: fn for n, fn in globals().items() if n.startswith("test_")}
+    with tempfile.TemporaryDirectory() as tmp:
+        tests[name](binary, os.path.join(tmp, "out"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
