@@ -304,7 +304,8 @@ class RunOutputs final : public LoopObserver {
 // The kernel the case asks for; resuming, specialised as the saved one was
 // (a scene whose bonds have all broken still continues on the bonded variant).
 // Under mpirun (ranks > 1) the fast kernel's physics split over the ranks.
-std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved = nullptr, int ranks = 1) {
+std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved = nullptr, int ranks = 1,
+                                    const LoopSettings *loop = nullptr) {
     const CaseSpec::Integration &i = spec.integration;
     if (i.kernel == CaseSpec::Integration::Kernel::reference) {
         if (ranks > 1)
@@ -324,7 +325,17 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
         const std::vector<std::uint32_t> &f = saved->indices.at("features");
         features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0};
     }
-    if (ranks > 1) return make_distributed_kernel(s, features, options, saved);
+    if (ranks > 1) {
+        ParticleReads reads; // what the loop's recorders read, and when (none given: every step)
+        if (loop) {
+            reads.sensor_interval = loop->sensors.id.empty() ? 0 : loop->sensor_interval;
+            reads.kinetic_interval = loop->kinetic ? loop->kinetic->interval_steps : 0;
+            reads.kinetic_window = loop->kinetic ? loop->kinetic->window : 0.0;
+        } else {
+            reads.sensor_interval = 1;
+        }
+        return make_distributed_kernel(s, features, options, saved, reads);
+    }
     return fast::make_fast_kernel(s, features, options);
 }
 
@@ -571,7 +582,8 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
         std::fflush(stdout);
         Scene &s = p.built.scene;
         tell(1);
-        r.kernel = make_kernel(p.spec, s, nullptr, o.ranks);
+        const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame));
+        r.kernel = make_kernel(p.spec, s, nullptr, o.ranks, &loop);
         say("kernel          {} on {} thread(s){}\n", r.kernel->name(), o.threads, o.ranks > 1 ? " per rank" : "");
         std::fflush(stdout);
         RunMetadata meta = metadata(p, o);
@@ -611,12 +623,13 @@ std::unique_ptr<CaseRun> CaseRun::follow(const RunOptions &options, const std::s
     if (saved) saved = read_checkpoint(checkpoint_path(resume_folder), &s);
     if (broadcast_from_root(0) == 0) throw CaseError("rank 0 did not start the run");
     omp_set_num_threads(o.threads);
-    r.kernel = make_kernel(p.spec, s, saved ? &saved->kernel : nullptr, o.ranks);
+    const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame)); // rank 0's
+    r.kernel = make_kernel(p.spec, s, saved ? &saved->kernel : nullptr, o.ranks, &loop);
     if (saved)
         r.state = saved->state;
     else
         r.state.energy.initial = rest_energy(s.particles);
-    r.settings = follower_settings(loop_settings(p, output_content(p.spec, s, p.built.frame)));
+    r.settings = follower_settings(loop);
     r.settings.adapt_threads = o.fixed_threads ? 0 : o.threads;
     r.ranks.emplace(nullptr);
     run->first_step_ = s.step;
@@ -706,7 +719,8 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
             say_to(stderr, "aedem: warning: the run went on {} rank(s), resuming on {}: identical up to round-off only\n",
                    saved_ranks, world.size);
         tell(1);
-        r.kernel = make_kernel(p.spec, s, &c.kernel, world.size);
+        const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame));
+        r.kernel = make_kernel(p.spec, s, &c.kernel, world.size, &loop);
         // lists saved by one rank are restored; under mpirun, or from a checkpoint written under it, made again
         if (world.size == 1 && !saved_by_ranks(c.kernel)) {
             try {

@@ -95,16 +95,20 @@ int max_over_ranks(int v) {
 }
 
 std::unique_ptr<Kernel> make_distributed_kernel(Scene &whole, const fast::Features &features,
-                                                const fast::FastOptions &options, const KernelState *saved) {
+                                                const fast::FastOptions &options, const KernelState *saved,
+                                                const ParticleReads &reads) {
 #ifdef AEDEM_HAVE_MPI
     fast::Features f = features;
     f.rotation = f.rotation || f.bonds || f.friction;
-    return std::make_unique<MirroredKernel>(MPI_COMM_WORLD, whole, options, f, saved);
+    auto k = std::make_unique<MirroredKernel>(MPI_COMM_WORLD, whole, options, f, saved);
+    k->set_particle_reads({reads.sensor_interval, reads.kinetic_interval, reads.kinetic_window});
+    return k;
 #else
     (void)whole;
     (void)features;
     (void)options;
     (void)saved;
+    (void)reads;
     throw std::logic_error("make_distributed_kernel: built without MPI");
 #endif
 }

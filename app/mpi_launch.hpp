@@ -8,6 +8,7 @@
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/kernel.hpp"
 
+#include <cstdint>
 #include <memory>
 
 namespace aedem {
@@ -30,9 +31,16 @@ int broadcast_from_root(int v);
 int max_over_ranks(int v);
 // The fast kernel's physics split over the ranks, the whole scene mirrored on
 // rank 0 (dist/mirrored_kernel.hpp). Collective.
+// The steps the loop's recorders read particles on (dist/mirrored_kernel.hpp:
+// the mirror gathers them then); 0: that recorder is off.
+struct ParticleReads {
+    std::int64_t sensor_interval = 0, kinetic_interval = 0;
+    double kinetic_window = 0.0;
+};
 // `saved`: a checkpoint's kernel state (its decomposition, if made for this many ranks).
 std::unique_ptr<Kernel> make_distributed_kernel(Scene &whole, const fast::Features &features,
-                                                const fast::FastOptions &options, const KernelState *saved);
+                                                const fast::FastOptions &options, const KernelState *saved,
+                                                const ParticleReads &reads);
 // Whether this build can run on several ranks.
 bool mpi_built();
 

@@ -50,6 +50,7 @@ void MirroredKernel::pull_results(Scene &whole, std::size_t mark) {
         for (std::size_t k = mark; k < local_.breaks.size(); ++k) fresh.push_back(local_.breaks[k]);
         whole.breaks.replace_since(mark, fresh);
     }
+    if (!read_after_step(mark)) return;
     // every particle's motion on the root
     const ParticleStore &p = local_.particles;
     const std::size_t n = kernel_->owned();
@@ -86,6 +87,22 @@ void MirroredKernel::pull_results(Scene &whole, std::size_t mark) {
         q.vx[i] = v[4]; q.vy[i] = v[5]; q.vz[i] = v[6];
         q.wx[i] = v[7]; q.wy[i] = v[8]; q.wz[i] = v[9];
     }
+}
+
+bool MirroredKernel::read_after_step(std::size_t mark) const {
+    if (!reads_known_) return true;
+    const std::int64_t step = local_.step;
+    const ParticleReads &r = reads_;
+    if (r.sensor_interval > 0 && step % r.sensor_interval == 0) return true;
+    if (r.kinetic_interval > 0) {
+        if (local_.breaks.size() > mark) return true; // the recorder gathers the particles around each new break
+        // a watch is read every interval while its break is younger than the window, and once more when it closes
+        const std::size_t n = local_.breaks.size();
+        if (n > 0 && step % r.kinetic_interval == 0 &&
+            local_.breaks[n - 1].time + r.kinetic_window + static_cast<double>(r.kinetic_interval) * local_.dt >= local_.time)
+            return true;
+    }
+    return false;
 }
 
 void MirroredKernel::compute_forces(Scene &whole, bool energy) {

@@ -40,6 +40,22 @@ class MirroredKernel final : public Kernel {
     KernelState save_state() const override;
     void restore_state(const Scene &, const KernelState &) override {}
 
+    // The steps the loop's recorders read particles on, after which the
+    // root's mirror must have every particle's motion: every
+    // `sensor_interval`-th step (virtual sensors), and for the kinetic
+    // recorder the steps that broke bonds and, while a break is watched
+    // (`kinetic_window` after it), every `kinetic_interval`-th. 0: that
+    // recorder is off. Until this is set, every step is gathered. The same
+    // on every rank (the gather is collective; the break log is whole on each).
+    struct ParticleReads {
+        std::int64_t sensor_interval = 0, kinetic_interval = 0;
+        double kinetic_window = 0.0;
+    };
+    void set_particle_reads(const ParticleReads &r) {
+        reads_ = r;
+        reads_known_ = true;
+    }
+
     const DistributedKernel &distributed() const { return *kernel_; }
 
   private:
@@ -53,6 +69,9 @@ class MirroredKernel final : public Kernel {
     Scene local_;
     std::unique_ptr<DistributedKernel> kernel_;
     std::vector<std::uint32_t> index_; // the mirror's index of each particle id
+    bool read_after_step(std::size_t mark) const;
+    ParticleReads reads_;
+    bool reads_known_ = false;
     std::vector<double> send_, recv_;
     std::vector<int> counts_, offsets_;
 };

@@ -70,6 +70,21 @@ def difference(a, b):
     return out
 
 
+def common_breaks(a, b):
+    """How many breaks the two runs' logs share from the start (same step, same bond), and the relative difference
+    of the kinetic magnitudes of those breaks, in log order."""
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        sa, sb = fa["events/breaks/step"][()], fb["events/breaks/step"][()]
+        ba, bb = fa["events/breaks/bond"][()], fb["events/breaks/bond"][()]
+        n = 0
+        while n < min(len(sa), len(sb)) and sa[n] == sb[n] and ba[n] == bb[n]:
+            n += 1
+        ka = dict(zip(fa["events/breaks_kinetic/break"][()], fa["events/breaks_kinetic/energy"][()]))
+        kb = dict(zip(fb["events/breaks_kinetic/break"][()], fb["events/breaks_kinetic/energy"][()]))
+    rows = [r for r in range(n) if r in ka and r in kb]
+    return n, np.array([abs(ka[r] - kb[r]) / max(abs(ka[r]), 1e-30) for r in rows])
+
+
 def test_equal_before_breaking(binary, tmp):
     """Before the first break 2 and 4 ranks give every series of the one-rank run to round-off: within 100 x the
     one-rank run's own difference between 1 and 2 threads (which adds forces in another order), and 1e-10."""
@@ -121,6 +136,14 @@ def test_through_failure(binary, tmp):
               f"{ranks} ranks: breaks, events {got} outside the seeds' {lo} - {hi} (sd {sd})")
         print(f"{ranks} ranks: {int(got[0])} breaks, {int(got[1])} AE events; one rank over 5 seeds: breaks "
               f"{int(lo[0])}-{int(hi[0])} (sd {sd[0]:.1f}), events {int(lo[1])}-{int(hi[1])} (sd {sd[1]:.1f})")
+        # while the break logs agree (the same bonds on the same steps) the kinetic magnitudes are the one-rank
+        # run's to round-off: rank 0's mirror had the particles on every step the recorder read them
+        prefix, kinetic = common_breaks(f"{tmp}_s7/results.h5", f"{tmp}_r{ranks}/results.h5")
+        check(prefix >= 30, f"{ranks} ranks: only {prefix} breaks in common with the one-rank run")
+        first = kinetic[:50]
+        check(len(first) >= 30 and first.max() < 1e-4, f"{ranks} ranks: kinetic magnitudes off by {first.max():.2e}")
+        print(f"{ranks} ranks: the first {prefix} breaks as on one rank; their first {len(first)} kinetic magnitudes "
+              f"within {first.max():.1e} (median {np.median(kinetic):.1e})")
     code, out, err = run(2, binary, "run", SMALL, *weak, "--out", f"{tmp}_r2_again")
     check(code == 0, err)
     bad = compare_results(f"{tmp}_r2/results.h5", f"{tmp}_r2_again/results.h5")
