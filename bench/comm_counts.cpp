@@ -7,7 +7,7 @@
 // decompositions, not estimated; tools/comm_model.py turns them into bytes,
 // messages and projected scaling.
 //
-// Usage: comm_counts [--edges 22,47,100,216] [--ranks 1,2,4,...,1024] > counts.json
+// Usage: comm_counts [--edges 22,47,100,216,464] [--ranks 1,2,4,...,1024] > counts.json (2 minutes)
 #include "core/domain_decomposition.hpp"
 #include "core/random.hpp"
 
@@ -44,7 +44,7 @@ std::vector<int> parse_list(const char *text) {
 } // namespace
 
 int main(int argc, char **argv) {
-    std::vector<int> edges{22, 47, 100, 216}, ranks{1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024};
+    std::vector<int> edges{22, 47, 100, 216, 464}, ranks{1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024};
     for (int a = 1; a < argc; ++a) {
         const std::string arg = argv[a];
         if ((arg == "--edges" || arg == "--ranks") && a + 1 < argc) (arg == "--edges" ? edges : ranks) = parse_list(argv[++a]);
@@ -56,7 +56,7 @@ int main(int argc, char **argv) {
     const double d = 7e-3;               // spacing and diameter
     const double r_max = 0.5 * d * 1.01; // the lattice specimens' radii vary by 1 %
     const double skin = 0.1 * d;         // the fast kernel's Verlet skin: 0.1 of the mean diameter
-    const double halo = 2.0 * r_max + skin;
+    const double halo = halo_width(r_max, 0.0, skin); // as the distributed kernel sets it
     std::printf("{\n \"spacing\": %.6g,\n \"halo\": %.6g,\n \"cases\": [", d, halo);
     bool first = true;
     std::vector<int> near;

@@ -7,7 +7,9 @@
 //   split:     the distributed kernel's step (halo refresh or re-split, forces,
 //              force return, integration, sums over the ranks, merged breaks);
 //   mirrored:  what `mpirun aedem run` steps: split plus the gather of every
-//              particle's motion onto rank 0 for the recorders.
+//              particle's motion onto rank 0 for the recorders, here after
+//              every step (the bound: a run gathers only on the steps its
+//              recorders read particles).
 // Scenes: the paper specimen after 20 000 loading steps, and a bonded
 // lattice of 46^3 = 97 336 spheres (bench/lattice_specimen.hpp).
 // Not Google Benchmark: its iteration counts are chosen per process, and
@@ -23,6 +25,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -103,6 +106,8 @@ int main(int argc, char **argv) {
         if (n <= world) counts.push_back(n);
     // results[case][kind][ranks] = us per step, one per round
     std::map<std::string, std::map<std::string, std::map<int, std::vector<double>>>> results;
+    std::map<std::string, std::map<int, std::array<double, 2>>> held; // owned, ghosts (the most on a rank)
+    std::map<std::string, double> halo;
     fast::FastOptions options;
     for (int round = 0; round < rounds; ++round)
         for (Case &c : cases) {
@@ -122,6 +127,13 @@ int main(int argc, char **argv) {
                         DistributedKernel k(sub, c.scene, local, options, f);
                         const double us = time_steps(sub, c.steps, [&] { k.step(local, false); });
                         if (rank == 0) results[c.name]["split"][n].push_back(us);
+                        // what a rank holds: the most owned and ghost particles over the ranks
+                        unsigned long long mine[2] = {k.owned(), k.ghosts()}, most[2] = {0, 0};
+                        MPI_Allreduce(mine, most, 2, MPI_UNSIGNED_LONG_LONG, MPI_MAX, sub);
+                        if (rank == 0) {
+                            held[c.name][n] = {static_cast<double>(most[0]), static_cast<double>(most[1])};
+                            halo[c.name] = k.halo();
+                        }
                     }
                     {
                         Scene whole = c.scene;
@@ -144,7 +156,13 @@ int main(int argc, char **argv) {
             const Case &c = cases[q];
             json += "    {\"name\": \"" + c.name + "\", \"particles\": " + std::to_string(c.scene.particles.size()) +
                     ", \"bonds\": " + std::to_string(c.scene.bonds.size()) + ", \"steps_per_trial\": " +
-                    std::to_string(c.steps) + ", \"us_per_step_median\": {";
+                    std::to_string(c.steps) + fmt::format(", \"halo_m\": {:.6g}", halo[c.name]) + ", \"held_most\": {";
+            bool first_held = true;
+            for (const auto &[n, h] : held[c.name]) {
+                json += fmt::format("{}\"{}\": {{\"owned\": {:.0f}, \"ghosts\": {:.0f}}}", first_held ? "" : ", ", n, h[0], h[1]);
+                first_held = false;
+            }
+            json += "}, \"us_per_step_median\": {";
             bool first = true;
             for (const auto &[kind, by_ranks] : results[c.name])
                 for (const auto &[n, v] : by_ranks) {

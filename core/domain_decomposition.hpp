@@ -25,6 +25,14 @@ struct Box {
 // Distance from p to the box (0 inside it).
 double distance_to_box(const Vec3d &p, const Box &b);
 
+// The halo a decomposition needs: the longest centre distance at which two
+// particles interact (a contact's reach, 2 r_max plus the largest gap of a
+// pair bonded at rest, widened by a tenth for an intact bond's stretch
+// before its damage law breaks it) plus the Verlet skin. A pair that can
+// interact before the next re-split then has both particles on the rank
+// that computes it.
+inline double halo_width(double r_max, double max_gap, double skin) { return 1.1 * (2.0 * r_max + max_gap) + skin; }
+
 class DomainDecomposition {
   public:
     // Bisects `bounds` (which must hold every particle) for `ranks` ranks,

@@ -33,14 +33,6 @@ Box bounds_of(const ParticleStore &p) {
     return b;
 }
 
-// The longest centre distance at which two particles interact: a contact's
-// reach (the radii, or a bonded distance with its gap). An intact bond
-// stretches by less than a tenth of that before its damage law breaks it.
-double interaction_range(const Scene &s) {
-    double r_max = 0.0;
-    for (double r : s.particles.radius) r_max = std::max(r_max, r);
-    return 1.1 * (2.0 * r_max + s.bonded_rest.max_gap);
-}
 
 template <class Store> void ends_to_ids(Store &s, const ParticleStore &p) {
     for (std::size_t k = 0; k < s.size(); ++k) {
@@ -134,7 +126,9 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
     for (double r : g.radius) dsum += 2.0 * r;
     const double mean_d = g.size() ? dsum / static_cast<double>(g.size()) : 0.0;
     skin_ = options.skin > 0.0 ? options.skin : options.skin_ratio * mean_d;
-    halo_width_ = interaction_range(whole) + skin_;
+    double r_max = 0.0;
+    for (double r : g.radius) r_max = std::max(r_max, r);
+    halo_width_ = halo_width(r_max, whole.bonded_rest.max_gap, skin_);
     halo_ = std::make_unique<HaloExchange>(comm_, decomposition_, halo_width_);
 
     local = whole;

@@ -15,7 +15,11 @@ The model of one step of the worst rank (no overlap of communication with comput
   exchange = 2 messages per partner (positions and velocities out, forces back) x latency
              + (ghosts sent x 80 B + ghosts held x 48 B) / bandwidth
              (id and position, velocity, spin in double out; force and torque in double back);
-  reduce   = the step's observables summed over ranks: 2 ceil(log2 P) x latency (recursive doubling).
+  reduce   = the collectives of a step of `mpirun aedem run`, each ceil(log2 P) rounds at the latency (recursive
+             doubling): three all-reductions in the distributed kernel (the largest displacement, the step's sums,
+             the largest step over radius) and two broadcasts of rank 0's stop and checkpoint decisions; the
+             merge of a step's break records and rank 0's gathers of particles for its recorders are left out
+             (a few steps in ten gather: not modelled).
 Strong scaling: efficiency = t(N, 1) / (P t(N, P)). Weak scaling at n spheres per rank: the decomposition measured
 with the nearest count per rank, its ghosts scaled by (n / count)^(2/3) (they fill a surface).
 
@@ -28,6 +32,7 @@ import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+COLLECTIVES_PER_STEP = 5  # dist/distributed_kernel.cpp: 3 all-reductions; app/case_run.cpp RankObserver: 2 broadcasts
 GHOST_OUT_BYTES = 8 + 9 * 8  # id, position, velocity, spin
 GHOST_BACK_BYTES = 6 * 8     # force, torque
 INTERCONNECTS = {
@@ -63,7 +68,7 @@ def step(case, node, latency, bandwidth, ghost_scale=1.0, owned=None):
     messages = 2 * case["neighbours_max"]
     bytes_out = sent * GHOST_OUT_BYTES + held * GHOST_BACK_BYTES
     exchange = messages * latency + bytes_out / bandwidth if p > 1 else 0.0
-    reduce = 2 * math.ceil(math.log2(p)) * latency if p > 1 else 0.0
+    reduce = COLLECTIVES_PER_STEP * math.ceil(math.log2(p)) * latency if p > 1 else 0.0
     return {"compute_s": compute, "exchange_s": exchange, "reduce_s": reduce, "total_s": compute + exchange + reduce,
             "messages": messages, "bytes": bytes_out}
 

@@ -307,6 +307,54 @@ def comm_model_table(model):
                               f"{model['inputs']['node_steps_date'][:10]}; halo {model['inputs']['halo_m'] * 1e3:.2f} mm.")
 
 
+def mpi_rows(scaling):
+    """The paper specimen's and the lattice's steps on 1, 2 and 4 ranks (bench/mpi_scaling.cpp)."""
+    rows = []
+    for c in scaling["cases"]:
+        m = c["us_per_step_median"]
+        rows.append((c, m))
+    return rows
+
+
+def readme_mpi_table(scaling, model):
+    """README.md: measured steps on 1, 2 and 4 ranks, and the projected scaling from the communication model."""
+    ctx = scaling["context"]
+    out = ["| one step, 1 thread per rank | 1 rank (fast kernel) | 2 ranks | 4 ranks (oversubscribed) |",
+           "| --- | --- | --- | --- |"]
+    for c, m in mpi_rows(scaling):
+        unit, f = ("ms", 1e-3) if m["fast_1"] > 5000 else ("us", 1.0)
+        out.append(f"| {c['name']} | {m['fast_1'] * f:.3g} {unit} | {m['split_2'] * f:.3g} {unit} "
+                   f"({m['fast_1'] / m['split_2']:.2f} x) | {m['split_4'] * f:.3g} {unit} ({m['fast_1'] / m['split_4']:.2f} x) |")
+    strong = {(r["interconnect"], r["spheres"], r["ranks"]): r["efficiency"] for r in model["strong"]}
+    weak = {(r["interconnect"], r["spheres_per_rank"], r["ranks"]): r["efficiency"] for r in model["weak"]}
+    nets = list(model["inputs"]["interconnects"])
+    big = max(r["spheres"] for r in model["strong"])
+    e_strong = " / ".join(f"{strong[(n, big, 1024)]:.2f}" for n in nets)
+    e_weak = " / ".join(f"{weak[(n, 100000, 1024)]:.2f}" for n in nets)
+    names = " / ".join(n.split(" (")[0] for n in nets)
+    return ("\n".join(out) + f"\n\nMedians of {ctx['rounds']} alternated rounds in one `mpirun -np {ctx['world_ranks']}` "
+            f"job on {ctx['cpu']} ({ctx['cores']} cores; `bench/run_mpi_scaling.sh`). Projected by the communication "
+            f"model (`docs/performance.md`: counted ghosts and partners of real decompositions, the measured node "
+            f"step, no overlap of communication and computation, {names}): {grouped(big)} spheres on 1024 ranks "
+            f"{e_strong} strong-scaling efficiency; 10^5 spheres per rank on 1024 ranks {e_weak} weak.")
+
+
+def mpi_table(scaling):
+    """docs/performance.md: the steps on 1, 2 and 4 ranks part by part, with what each rank holds."""
+    out = ["| specimen | ranks | fast kernel | distributed kernel | speed-up over the fast kernel | "
+           "+ rank 0's gather after every step | owned (most) | ghosts (most) |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for c, m in mpi_rows(scaling):
+        for n in (1, 2, 4):
+            held = c["held_most"].get(str(n), {})
+            fast = f"{m['fast_1']:.0f}" if n == 1 else ""
+            out.append(f"| {c['name']} | {n} | {fast} | {m[f'split_{n}']:.0f} | {m['fast_1'] / m[f'split_{n}']:.2f} x | "
+                       f"{m[f'mirrored_{n}']:.0f} | {grouped(held.get('owned', 0))} | {grouped(held.get('ghosts', 0))} |")
+    return "\n".join(out) + (f"\n\nus per step, medians of {scaling['context']['rounds']} rounds alternated in one job; "
+                              f"halo {scaling['cases'][0]['halo_m'] * 1e3:.2f} mm (paper specimen), "
+                              f"{scaling['cases'][-1]['halo_m'] * 1e3:.2f} mm (lattice).")
+
+
 def peers_yade_table(peers):
     """docs/performance.md: Yade's JCFpm and aedem on the paper specimen (bench/peers/yade_paper.py)."""
     y = peers["yade_jcfpm_1_thread_at_rest"]
@@ -527,7 +575,8 @@ def main():
     files = {
         "README.md": [("paper-table", paper_table(ensemble)), ("speed-table", speed_table(bench)),
                       ("paper-run-line", paper_run_table(paper_run)),
-                      ("peers-line", readme_peers_table(load("bench/results/peers_lammps.json")))],
+                      ("peers-line", readme_peers_table(load("bench/results/peers_lammps.json"))),
+                      ("mpi-line", readme_mpi_table(load("bench/results/mpi_scaling.json"), load("bench/results/comm_model.json")))],
         "docs/calibration.md": [("readings-table", markdown_table("cases/results/ji2013_readings/summary.md")),
                                 ("calibration-trail", calibration_trail()),
                                 ("ensemble-table", markdown_table("cases/results/ji2013_ensemble/ensemble.md")),
@@ -538,7 +587,8 @@ def main():
                                 ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json"))),
                                 ("peers-yade-table", peers_yade_table(load("bench/results/peers_yade.json"))),
                                 ("recorder-table", recorder_table(load("bench/results/recorder_costs.json"))),
-                                ("comm-model-table", comm_model_table(load("bench/results/comm_model.json")))],
+                                ("comm-model-table", comm_model_table(load("bench/results/comm_model.json"))),
+                                ("mpi-table", mpi_table(load("bench/results/mpi_scaling.json")))],
         "docs/rock_tests.md": [("rock-table", rock_table(load("cases/results/ji2013_triaxial/triaxial.json"),
                                                        load("cases/results/ji2013_tension/ensemble.json"),
                                                        load("cases/results/ji2013_brazilian/ensemble.json"),
