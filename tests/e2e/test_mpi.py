@@ -111,15 +111,18 @@ def test_equal_before_breaking(binary, tmp):
 
 def test_through_failure(binary, tmp):
     """Through failure (weak bonds, 0.5 % strain) 2 and 4 ranks agree with the one-rank runs within the seed
-    spread: breaks and AE events within the range of five one-rank seeds widened by their sd; a run on a given
-    rank count is reproducible bit for bit."""
+    spread: breaks, AE events, their median magnitude and the released strain energy within the range of five
+    one-rank seeds widened by their sd (the pack's ~20 events above Mc leave b undetermined: not compared here);
+    a run on a given rank count is reproducible bit for bit."""
     weak = ("--set", "loading.final_strain=0.005", "--set", "bonds.tensile_strength_mean=40e6",
             "--set", "bonds.shear_strength_mean=40e6", *QUIET, "--threads", "1")
 
     def outcome(path, out):
         with h5py.File(path, "r") as f:
             events = len(f["events/ae/id"][()]) if "events/ae/id" in f else 0
-        return breaks_of(out), events
+            magnitude = float(np.median(f["events/ae/magnitude"][()])) if events else np.nan
+            released = float(np.sum(f["events/breaks/energy"][()]))
+        return breaks_of(out), events, magnitude, released
 
     seeds = []
     for seed in (7, 8, 9, 10, 11):
@@ -132,10 +135,13 @@ def test_through_failure(binary, tmp):
         code, out, err = run(ranks, binary, "run", SMALL, *weak, "--out", f"{tmp}_r{ranks}")
         check(code == 0, f"{ranks} ranks: {err}")
         got = np.array(outcome(f"{tmp}_r{ranks}/results.h5", out), dtype=float)
-        check(np.all(got >= lo - sd) and np.all(got <= hi + sd),
-              f"{ranks} ranks: breaks, events {got} outside the seeds' {lo} - {hi} (sd {sd})")
-        print(f"{ranks} ranks: {int(got[0])} breaks, {int(got[1])} AE events; one rank over 5 seeds: breaks "
-              f"{int(lo[0])}-{int(hi[0])} (sd {sd[0]:.1f}), events {int(lo[1])}-{int(hi[1])} (sd {sd[1]:.1f})")
+        check(np.all(np.isfinite(seeds)) and np.all(got >= lo - sd) and np.all(got <= hi + sd),
+              f"{ranks} ranks: breaks, events, median magnitude, released energy {got} outside the seeds' {lo} - {hi} "
+              f"(sd {sd})")
+        print(f"{ranks} ranks: {int(got[0])} breaks, {int(got[1])} AE events, median magnitude {got[2]:.2f}, "
+              f"{got[3] * 1e3:.3f} mJ released; one rank over 5 seeds: breaks {int(lo[0])}-{int(hi[0])} "
+              f"(sd {sd[0]:.1f}), events {int(lo[1])}-{int(hi[1])} (sd {sd[1]:.1f}), median magnitude "
+              f"{lo[2]:.2f}-{hi[2]:.2f} (sd {sd[2]:.2f}), released {lo[3] * 1e3:.3f}-{hi[3] * 1e3:.3f} mJ")
         # while the break logs agree (the same bonds on the same steps) the kinetic magnitudes are the one-rank
         # run's to round-off: rank 0's mirror had the particles on every step the recorder read them
         prefix, kinetic = common_breaks(f"{tmp}_s7/results.h5", f"{tmp}_r{ranks}/results.h5")
@@ -190,6 +196,7 @@ def test_kill_resume(binary, tmp):
     wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
     rng = np.random.default_rng(5)
     lost = []
+    after_end = 0
     for k in range(6):
         out_dir = f"{tmp}_{k}"
         p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", out_dir, "--threads", "1", *RESTART_ARGS),
@@ -197,7 +204,7 @@ def test_kill_resume(binary, tmp):
         deadline = time.time() + 120
         while not os.path.exists(f"{out_dir}/checkpoint.h5") and p.poll() is None and time.time() < deadline:
             time.sleep(0.02)
-        time.sleep(rng.random() * 0.9 * wall)
+        time.sleep(rng.random() * 0.7 * wall)
         # every rank (mpirun's children) and mpirun, as a lost node would lose them
         ranks = subprocess.run(["ps", "-o", "pid=", "--ppid", str(p.pid)], capture_output=True, text=True).stdout.split()
         for pid in [int(r) for r in ranks] + [p.pid]:
@@ -208,6 +215,15 @@ def test_kill_resume(binary, tmp):
         p.wait()
         time.sleep(0.2)
         sampled = last_sample(f"{out_dir}/results.h5")
+        with h5py.File(f"{out_dir}/results.h5", "r") as f:
+            finished = f.attrs["status"].decode() == "completed" and not os.path.exists(f"{out_dir}/checkpoint.h5")
+        if finished:  # on a busy machine the kill can come after the end: nothing to resume
+            code, out, err = run(2, binary, "resume", out_dir)
+            check(code != 0 and "no checkpoint" in err, f"resume of a finished run: exit {code} {err}")
+            bad = compare_results(f"{ref}/results.h5", f"{out_dir}/results.h5")
+            check(not bad, f"kill {k} after the end: differs in {bad}")
+            after_end += 1
+            continue
         code, out, err = run(2, binary, "resume", out_dir)
         check(code == 0, f"kill {k}: resume exit {code}: {err}")
         at = int(re.search(r"at step (\d+)", out).group(1))
@@ -215,8 +231,10 @@ def test_kill_resume(binary, tmp):
         bad = compare_results(f"{ref}/results.h5", f"{out_dir}/results.h5")
         check(not bad, f"kill {k}: differs in {bad}")
         check(lost[-1] <= 4000, f"kill {k}: {lost[-1]} steps lost, more than one checkpoint interval")
-    print(f"kill -9 of a 2-rank run at 6 random moments: all resumed on 2 ranks, bitwise identical to the "
-          f"uninterrupted run; steps recomputed median {int(np.median(lost))} max {max(lost)} (checkpoint interval 4000)")
+    check(len(lost) >= 3, f"only {len(lost)} of 6 kills came before the run ended")
+    print(f"kill -9 of a 2-rank run at 6 random moments: {len(lost)} resumed on 2 ranks and {after_end} after the "
+          f"end, all bitwise identical to the uninterrupted run; steps recomputed median {int(np.median(lost))} max "
+          f"{max(lost)} (checkpoint interval 4000)")
 
 
 def test_refusals(binary, tmp):
