@@ -379,6 +379,20 @@ class RankObserver final : public LoopObserver {
     LoopObserver *root_;
 };
 
+// Under mpirun the other ranks wait for rank 0's word (go on: 1, or not: 0)
+// before their first collective call; said once (a second call is ignored).
+class RootWord {
+  public:
+    explicit RootWord(int ranks) : told_(ranks == 1) {}
+    void operator()(int go) {
+        if (!told_) broadcast_from_root(go);
+        told_ = true;
+    }
+
+  private:
+    bool told_;
+};
+
 // The loop of a rank other than 0: no sensors or kinetic watches (rank 0's mirror has the particles they read).
 LoopSettings follower_settings(LoopSettings l) {
     l.sensors = SensorLayout{};
@@ -526,12 +540,7 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
     if (options.ranks > 1 && !options.case_text.empty())
         throw CaseError(fmt::format("{}: a case given as text runs on one rank, not under mpirun", options.case_path));
     if (options.rank > 0) return follow(options, {});
-    // under mpirun the other ranks wait for this one's word before their first collective call
-    bool told = options.ranks == 1;
-    const auto tell = [&told](int go) {
-        if (!told) broadcast_from_root(go);
-        told = true;
-    };
+    RootWord tell(options.ranks);
     try {
         std::unique_ptr<CaseRun> run(new CaseRun);
         run->parts_ = std::make_unique<Parts>();
@@ -650,11 +659,7 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
         f.ranks = world.size;
         return follow(f, folder);
     }
-    bool told = world.size == 1; // as in start(): the other ranks wait for this one's word
-    const auto tell = [&told](int go) {
-        if (!told) broadcast_from_root(go);
-        told = true;
-    };
+    RootWord tell(world.size);
     try {
         std::unique_ptr<CaseRun> run(new CaseRun);
         run->parts_ = std::make_unique<Parts>();

@@ -1,6 +1,7 @@
 #include "dist/distributed_kernel.hpp"
 
 #include "core/morton.hpp"
+#include "dist/gather.hpp"
 #include "dist/pair_ownership.hpp"
 #include "dist/store_records.hpp"
 
@@ -59,24 +60,14 @@ void pairs_to_wall(const ContactStore &c, WallContactStore &w) {
 
 // Every rank's doubles on `root`, in rank order. A gather too large for one
 // MPI message is refused on every rank.
-std::vector<double> gather_doubles(MPI_Comm comm, const std::vector<double> &mine, int root, int rank, int size) {
+std::vector<double> gather_checked(MPI_Comm comm, const std::vector<double> &mine, int root) {
     unsigned long long n = mine.size(), total = 0;
     MPI_Allreduce(&n, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
     if (total > static_cast<unsigned long long>(INT_MAX))
         throw std::length_error("gathering the scene: " + std::to_string(total) + " values exceed one MPI message");
-    const int count = static_cast<int>(n);
-    std::vector<int> counts(rank == root ? static_cast<std::size_t>(size) : 0), offsets(counts.size());
-    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm);
     std::vector<double> all;
-    if (rank == root) {
-        int at = 0;
-        for (std::size_t r = 0; r < counts.size(); ++r) {
-            offsets[r] = at;
-            at += counts[r];
-        }
-        all.resize(static_cast<std::size_t>(at));
-    }
-    MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, root, comm);
+    std::vector<int> counts, offsets;
+    gather_doubles(comm, mine, root, all, counts, offsets);
     return all;
 }
 
@@ -87,22 +78,13 @@ template <class Store> std::vector<double> records_of(Store &s, std::size_t n) {
     return out;
 }
 
-// Pair ends from ids to indices of `index` (index_by_id), i < j with the
-// spring kept the force on j, sorted by (i, j).
+// Pair ends from ids to indices of `index` (index_by_id), in the contact list's order.
 void contacts_by_index(ContactStore &c, const std::vector<std::uint32_t> &index) {
     for (std::size_t k = 0; k < c.size(); ++k) {
         c.i[k] = index[c.i[k]];
         c.j[k] = index[c.j[k]];
-        if (c.i[k] > c.j[k]) {
-            std::swap(c.i[k], c.j[k]);
-            c.fsx[k] = -c.fsx[k]; c.fsy[k] = -c.fsy[k]; c.fsz[k] = -c.fsz[k];
-        }
     }
-    std::vector<std::size_t> order(c.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(),
-              [&c](std::size_t x, std::size_t y) { return c.i[x] < c.i[y] || (c.i[x] == c.i[y] && c.j[x] < c.j[y]); });
-    permute(c, order);
+    order_contact_pairs(c);
 }
 
 } // namespace
@@ -331,13 +313,15 @@ StepReport DistributedKernel::step(Scene &s, bool energy) {
     return r;
 }
 
-PhaseTimes DistributedKernel::profile_step(Scene &s) {
+PhaseTimes time_whole_step(Kernel &k, Scene &s) {
     PhaseTimes t;
     const double t0 = omp_get_wtime();
-    step(s, false);
+    k.step(s, false);
     t.total = omp_get_wtime() - t0;
     return t;
 }
+
+PhaseTimes DistributedKernel::profile_step(Scene &s) { return time_whole_step(*this, s); }
 
 void DistributedKernel::sync_contacts(Scene &s) {
     halo_->refresh(s.particles); // collective: every rank syncs at the same points of the run
@@ -349,23 +333,21 @@ std::string DistributedKernel::name() const {
 }
 
 void DistributedKernel::gather(Scene &local, Scene &whole, int root) {
-    int size = 1;
-    MPI_Comm_size(comm_, &size);
     halo_->refresh(local.particles); // the touching test below sees the ghosts where their owners have them now
     inner_->sync_contacts(local);
     ParticleStore &p = local.particles;
-    const std::vector<double> particles = gather_doubles(comm_, records_of(p, owned_), root, rank_, size);
+    const std::vector<double> particles = gather_checked(comm_, records_of(p, owned_), root);
     BondStore bonds = local.bonds;
     ends_to_ids(bonds, p);
-    const std::vector<double> bond_records = gather_doubles(comm_, records_of(bonds, bonds.size()), root, rank_, size);
+    const std::vector<double> bond_records = gather_checked(comm_, records_of(bonds, bonds.size()), root);
     ContactStore contacts = local.contacts;
     ends_to_ids(contacts, p);
     const std::vector<double> contact_records =
-        gather_doubles(comm_, records_of(contacts, contacts.size()), root, rank_, size);
+        gather_checked(comm_, records_of(contacts, contacts.size()), root);
     std::vector<std::vector<double>> walls;
     for (const Platen &pl : local.platens) {
         ContactStore w = wall_as_pairs(pl.contacts, p);
-        walls.push_back(gather_doubles(comm_, records_of(w, w.size()), root, rank_, size));
+        walls.push_back(gather_checked(comm_, records_of(w, w.size()), root));
     }
     if (rank_ != root) return;
     whole = local;

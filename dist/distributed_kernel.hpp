@@ -32,6 +32,10 @@
 
 namespace aedem {
 
+// One step timed whole (the distributed kernels' profile: its parts run on
+// several ranks, so only the total is one rank's to report).
+PhaseTimes time_whole_step(Kernel &k, Scene &s);
+
 class DistributedKernel final : public Kernel {
   public:
     // Collective. Every rank passes the same whole scene (built from the same

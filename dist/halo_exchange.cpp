@@ -206,10 +206,9 @@ void HaloExchange::move_bonds(BondStore &b, const ParticleStore &p) {
     permute(b, order);
 }
 
-void HaloExchange::move_springs(ContactStore &c, const ParticleStore &p) {
-    move_pairs(c, p, 60, "contact spring");
+void order_contact_pairs(ContactStore &c) {
     for (std::size_t k = 0; k < c.size(); ++k)
-        if (c.i[k] > c.j[k]) { // the contact list's order: i < j, the spring still the force on j
+        if (c.i[k] > c.j[k]) {
             std::swap(c.i[k], c.j[k]);
             c.fsx[k] = -c.fsx[k]; c.fsy[k] = -c.fsy[k]; c.fsz[k] = -c.fsz[k];
         }
@@ -218,6 +217,11 @@ void HaloExchange::move_springs(ContactStore &c, const ParticleStore &p) {
     std::sort(order.begin(), order.end(),
               [&c](std::size_t x, std::size_t y) { return c.i[x] < c.i[y] || (c.i[x] == c.i[y] && c.j[x] < c.j[y]); });
     permute(c, order);
+}
+
+void HaloExchange::move_springs(ContactStore &c, const ParticleStore &p) {
+    move_pairs(c, p, 60, "contact spring");
+    order_contact_pairs(c);
 }
 
 } // namespace aedem

@@ -28,6 +28,10 @@
 
 namespace aedem {
 
+// Contact pairs in the contact list's order: i < j (a spring whose ends swap
+// is negated: it stays the force on j), sorted by (i, j).
+void order_contact_pairs(ContactStore &c);
+
 class HaloExchange {
   public:
     HaloExchange(MPI_Comm comm, const DomainDecomposition &d, double halo);

@@ -1,9 +1,10 @@
 #include "dist/mirrored_kernel.hpp"
+#include "dist/gather.hpp"
 
-#include <omp.h>
-
+#include <climits>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace aedem {
 
@@ -23,6 +24,9 @@ MirroredKernel::MirroredKernel(MPI_Comm comm, Scene &whole, const fast::FastOpti
         if (it != saved->reals.end() && !it->second.empty() && it->second[0] == static_cast<double>(size))
             given = DomainDecomposition::from_values(it->second);
     }
+    if (motion_fields * whole.particles.size() > static_cast<std::size_t>(INT_MAX))
+        throw std::length_error("mirrored kernel: " + std::to_string(whole.particles.size()) +
+                                " particles are more than one MPI message gathers");
     kernel_ = std::make_unique<DistributedKernel>(comm_, whole, local_, options, features, given ? &*given : nullptr);
     index_ = index_by_id(whole.particles);
 }
@@ -62,22 +66,7 @@ void MirroredKernel::pull_results(Scene &whole, std::size_t mark) {
         v[4] = p.vx[i]; v[5] = p.vy[i]; v[6] = p.vz[i];
         v[7] = p.wx[i]; v[8] = p.wy[i]; v[9] = p.wz[i];
     }
-    int size = 1;
-    MPI_Comm_size(comm_, &size);
-    const int count = static_cast<int>(send_.size());
-    counts_.resize(static_cast<std::size_t>(size));
-    offsets_.resize(counts_.size());
-    MPI_Gather(&count, 1, MPI_INT, counts_.data(), 1, MPI_INT, root_, comm_);
-    if (rank_ == root_) {
-        int at = 0;
-        for (std::size_t r = 0; r < counts_.size(); ++r) {
-            offsets_[r] = at;
-            at += counts_[r];
-        }
-        recv_.resize(static_cast<std::size_t>(at));
-    }
-    MPI_Gatherv(send_.data(), count, MPI_DOUBLE, recv_.data(), counts_.data(), offsets_.data(), MPI_DOUBLE, root_,
-                comm_);
+    gather_doubles(comm_, send_, root_, recv_, counts_, offsets_);
     if (rank_ != root_) return;
     ParticleStore &q = whole.particles;
     for (std::size_t at = 0; at + motion_fields <= recv_.size(); at += motion_fields) {
@@ -122,13 +111,7 @@ StepReport MirroredKernel::step(Scene &whole, bool energy) {
     return r;
 }
 
-PhaseTimes MirroredKernel::profile_step(Scene &whole) {
-    PhaseTimes t;
-    const double t0 = omp_get_wtime();
-    step(whole, false);
-    t.total = omp_get_wtime() - t0;
-    return t;
-}
+PhaseTimes MirroredKernel::profile_step(Scene &whole) { return time_whole_step(*this, whole); }
 
 void MirroredKernel::sync_contacts(Scene &whole) {
     Scene gathered;

@@ -15,7 +15,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from test_runs import SMALL, RESTART_ARGS, check, compare_results, last_sample  # noqa: E402
+from test_runs import SMALL, RESTART_ARGS, check, compare_results, last_sample, wait_for_checkpoint  # noqa: E402
 
 MPIEXEC = "mpirun"
 QUIET = ("--set", "output.figures=false", "--set", "sensors.count=6", "--set", "ae.kinetic_magnitude=true",
@@ -168,9 +168,7 @@ def test_restart_equal(binary, tmp):
         cut = f"{tmp}_cut_{resume_ranks}"
         p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", cut, "--threads", "1", *RESTART_ARGS),
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        deadline = time.time() + 120
-        while not os.path.exists(f"{cut}/checkpoint.h5") and p.poll() is None and time.time() < deadline:
-            time.sleep(0.02)
+        wait_for_checkpoint(p, cut)
         time.sleep(0.4 * wall)
         p.send_signal(signal.SIGINT)
         _, err = p.communicate()
@@ -201,9 +199,7 @@ def test_kill_resume(binary, tmp):
         out_dir = f"{tmp}_{k}"
         p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", out_dir, "--threads", "1", *RESTART_ARGS),
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        deadline = time.time() + 120
-        while not os.path.exists(f"{out_dir}/checkpoint.h5") and p.poll() is None and time.time() < deadline:
-            time.sleep(0.02)
+        wait_for_checkpoint(p, out_dir)
         time.sleep(rng.random() * 0.7 * wall)
         # every rank (mpirun's children) and mpirun, as a lost node would lose them
         ranks = subprocess.run(["ps", "-o", "pid=", "--ppid", str(p.pid)], capture_output=True, text=True).stdout.split()

@@ -755,6 +755,14 @@ def last_sample(path):
         return int(f["observables/strain/step"][-1]) if len(f["observables/strain/step"]) else 0
 
 
+def wait_for_checkpoint(p, folder):
+    """Until the run `p` writes its step-0 checkpoint: its signal handlers are in place then (a fixed sleep raced
+    with slow scene setup on a loaded machine)."""
+    deadline = time.time() + 120
+    while not os.path.exists(f"{folder}/checkpoint.h5") and p.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
+
+
 def test_restart_equal(binary, tmp):
     """SIGINT halfway (finish the step, checkpoint, exit 4) then `aedem resume`: every series equals the straight
     run's bit for bit, on 1 and on 2 threads."""
@@ -765,11 +773,7 @@ def test_restart_equal(binary, tmp):
         wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
         p = subprocess.Popen([binary, "run", SMALL, "--out", cut, "--threads", threads, *RESTART_ARGS],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        # the step-0 checkpoint appears once the signal handler is in place;
-        # a fixed sleep raced with slow scene setup on a loaded machine
-        deadline = time.time() + 120
-        while not os.path.exists(f"{cut}/checkpoint.h5") and p.poll() is None and time.time() < deadline:
-            time.sleep(0.02)
+        wait_for_checkpoint(p, cut)
         time.sleep(0.4 * wall)
         p.send_signal(signal.SIGINT)
         _, err = p.communicate()
