@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <stdexcept>
 
 namespace aedem {
 
@@ -45,6 +46,12 @@ template <class F> int guarded(F &&f) {
     } catch (const std::bad_alloc &) {
         say_to(stderr, "aedem: error: out of memory (is the scene or an input far larger than intended?)\n");
         return exit_bad_input;
+    } catch (const std::length_error &e) { // a scene too large for a message between ranks
+        say_to(stderr, "aedem: error: {}\n", e.what());
+        return exit_bad_input;
+    } catch (const std::runtime_error &e) { // the run cannot go on (under mpirun: refused on every rank alike)
+        say_to(stderr, "aedem: stopped: {}\n", e.what());
+        return exit_instability;
     }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -131,6 +132,24 @@ std::vector<int> DomainDecomposition::neighbours(int rank, double halo) const {
         if (std::sqrt(gx * gx + gy * gy + gz * gz) < halo) out.push_back(s);
     }
     return out;
+}
+
+DomainDecomposition DomainDecomposition::open_outer_faces() const {
+    DomainDecomposition d = *this;
+    if (boxes_.empty()) return d;
+    Box all = boxes_[0];
+    for (const Box &b : boxes_)
+        for (int a = 0; a < 3; ++a) {
+            component(all.lo, a) = std::min(component(all.lo, a), component(b.lo, a));
+            component(all.hi, a) = std::max(component(all.hi, a), component(b.hi, a));
+        }
+    const double inf = std::numeric_limits<double>::infinity();
+    for (Box &b : d.boxes_)
+        for (int a = 0; a < 3; ++a) {
+            if (component(b.lo, a) == component(all.lo, a)) component(b.lo, a) = -inf;
+            if (component(b.hi, a) == component(all.hi, a)) component(b.hi, a) = inf;
+        }
+    return d;
 }
 
 std::vector<double> DomainDecomposition::to_values() const {

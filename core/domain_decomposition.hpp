@@ -48,6 +48,12 @@ class DomainDecomposition {
     std::vector<double> to_values() const;
     static DomainDecomposition from_values(std::span<const double> values);
 
+    // The same cuts with the outer faces of the boxes (those on the bounds)
+    // moved to infinity: a particle that leaves the bounds (a fragment
+    // flying off) then still lies in its owner's box, so the halo keeps
+    // holding every particle it can interact with. For a run; idempotent.
+    DomainDecomposition open_outer_faces() const;
+
     int ranks() const { return static_cast<int>(boxes_.size()); }
     const Box &box(int rank) const { return boxes_[static_cast<std::size_t>(rank)]; }
     // The rank whose box holds p (a point on a cut belongs to the upper side;

@@ -101,9 +101,10 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
     if (given && given->ranks() != size)
         throw std::invalid_argument("distributed kernel: a decomposition for " + std::to_string(given->ranks()) +
                                     " ranks on " + std::to_string(size));
-    decomposition_ = given ? *given
-                           : DomainDecomposition::bisect({g.x.data(), g.size()}, {g.y.data(), g.size()},
-                                                         {g.z.data(), g.size()}, size, bounds_of(g));
+    decomposition_ = (given ? *given
+                            : DomainDecomposition::bisect({g.x.data(), g.size()}, {g.y.data(), g.size()},
+                                                          {g.z.data(), g.size()}, size, bounds_of(g)))
+                         .open_outer_faces();
     double dsum = 0.0;
     for (double r : g.radius) dsum += 2.0 * r;
     const double mean_d = g.size() ? dsum / static_cast<double>(g.size()) : 0.0;

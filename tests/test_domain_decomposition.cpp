@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -177,6 +178,37 @@ TEST_CASE("decomposition: a lattice with ties at the cuts, and more ranks than p
     double total = 0.0;
     for (int r = 0; r < 8; ++r) total += volume(d.box(r));
     CHECK(total == doctest::Approx(1.0));
+}
+
+TEST_CASE("decomposition: with the outer faces open, a particle far outside the bounds lies in its owner's box") {
+    const Box bounds{{0.0, 0.0, 0.0}, {1.0, 1.0, 2.0}};
+    const Points p = random_points(500, bounds, 9);
+    const DomainDecomposition closed = bisect(p, 6, bounds), open = closed.open_outer_faces();
+    Random rng(3);
+    for (int k = 0; k < 200; ++k) {
+        // a fragment flown off up to 5 box lengths, and a neighbour of it within 0.05
+        const Vec3d a{rng.uniform(-5.0, 6.0), rng.uniform(-5.0, 6.0), rng.uniform(-5.0, 7.0)};
+        const Vec3d b = a + Vec3d{rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03)};
+        CHECK(open.owner(a) == closed.owner(a)); // the same cuts
+        CHECK(distance_to_box(a, open.box(open.owner(a))) == 0.0);
+        // the halo argument: b is within 0.1 of the box that owns a, so a ghost there
+        CHECK(distance_to_box(b, open.box(open.owner(a))) < 0.1);
+    }
+    // inner faces kept, outer ones at infinity, and opening twice changes nothing
+    for (int r = 0; r < 6; ++r) {
+        const Box &c = closed.box(r), &o = open.box(r);
+        CHECK((o.lo.x == c.lo.x || (c.lo.x == bounds.lo.x && o.lo.x == -std::numeric_limits<double>::infinity())));
+        CHECK((o.hi.z == c.hi.z || (c.hi.z == bounds.hi.z && o.hi.z == std::numeric_limits<double>::infinity())));
+        CHECK(open.open_outer_faces().box(r).lo.y == o.lo.y);
+    }
+    // the closed boxes fail it: some fragment's neighbour is far from the box that owns the fragment
+    bool closed_fails = false;
+    for (double x = -3.0; x < 4.0 && !closed_fails; x += 0.25)
+        for (double y = -3.0; y < 4.0 && !closed_fails; y += 0.25) {
+            const Vec3d a{x, y, 3.5};
+            closed_fails = distance_to_box(a, closed.box(closed.owner(a))) > 0.1;
+        }
+    CHECK(closed_fails);
 }
 
 TEST_CASE("decomposition: bad input is refused, naming what is wrong") {

@@ -256,8 +256,13 @@ def test_disk_full(binary, tmp):
         p = start(binary, "run", SMALL, "--out", f"{disk}/filled", "--threads", "1", "--set", "output.figures=false",
                   "--set", "loading.final_strain=0.2")
         wait_for_samples(f"{disk}/filled/results.h5")
-        free = os.statvfs(disk).f_bavail * os.statvfs(disk).f_frsize
-        subprocess.run(["fallocate", "-l", str(free), f"{disk}/filler"], check=True)
+        # all that is free now; the run writes meanwhile, so a size measured a moment ago may no longer fit
+        for _ in range(20):
+            free = os.statvfs(disk).f_bavail * os.statvfs(disk).f_frsize
+            if subprocess.run(["fallocate", "-l", str(free), f"{disk}/filler"], capture_output=True).returncode == 0:
+                break
+        else:
+            check(False, "could not fill the disk")
         _, err = p.communicate(timeout=120)
         check(p.returncode == 5, f"disk filled mid-run: exit {p.returncode} (a crash is 139)\n{err}")
         check(f"{disk}/filled" in err and ("No space" in err or "nearly full" in err), f"no path or cause: {err}")

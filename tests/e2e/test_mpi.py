@@ -70,6 +70,20 @@ def difference(a, b):
     return out
 
 
+def rank_processes(p):
+    """The ranks mpirun (the process p) started: its children."""
+    out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(p.pid)], capture_output=True, text=True).stdout
+    return [int(pid) for pid in out.split()]
+
+
+def sampled_step(path):
+    """The last sampled step of a results.h5 being written (0 while it cannot be read yet)."""
+    try:
+        return last_sample(path)
+    except Exception:
+        return 0
+
+
 def common_breaks(a, b):
     """How many breaks the two runs' logs share from the start (same step, same bond), and the relative difference
     of the kinetic magnitudes of those breaks, in log order."""
@@ -158,18 +172,26 @@ def test_through_failure(binary, tmp):
 
 
 def test_restart_equal(binary, tmp):
-    """A 2-rank run stopped (SIGINT to mpirun, which passes the stop to every rank: rank 0 checkpoints) and
-    resumed on 2 ranks equals the straight 2-rank run bit for bit; resumed on 1 or 4 ranks, it finishes."""
+    """A 2-rank run stopped (SIGINT to mpirun, which passes it to every rank: rank 0 checkpoints, its decision
+    broadcast) and resumed on 2 ranks equals the straight 2-rank run bit for bit; resumed on 1 or 4 ranks, it
+    finishes."""
+    longer = (*RESTART_ARGS, "--set", "loading.final_strain=0.02")  # mpirun passes a signal on a second or two late
     straight = f"{tmp}_straight"
-    code, out, err = run(2, binary, "run", SMALL, "--out", straight, "--threads", "1", *RESTART_ARGS)
+    code, out, err = run(2, binary, "run", SMALL, "--out", straight, "--threads", "1", *longer)
     check(code == 0, err)
-    wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
     for resume_ranks in (2, 1, 4):
         cut = f"{tmp}_cut_{resume_ranks}"
-        p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", cut, "--threads", "1", *RESTART_ARGS),
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        wait_for_checkpoint(p, cut)
-        time.sleep(0.4 * wall)
+        # SIGINT as a terminal's Ctrl-C gives it: a test runner may start its children with it ignored, and
+        # mpirun then keeps ignoring it
+        p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", cut, "--threads", "1", *longer),
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+        # stopped early, judged by the samples written (a time would race the machine's load)
+        deadline = time.time() + 300
+        while sampled_step(f"{cut}/results.h5") < 30000 and p.poll() is None and time.time() < deadline:
+            time.sleep(0.05)
+        if p.poll() is not None:
+            check(False, f"the run ended before it could be stopped: {p.communicate()[1]}")
         p.send_signal(signal.SIGINT)
         _, err = p.communicate()
         check("interrupted at step" in err and "aedem resume" in err, f"SIGINT: exit {p.returncode}\n{err}")
@@ -201,9 +223,8 @@ def test_kill_resume(binary, tmp):
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         wait_for_checkpoint(p, out_dir)
         time.sleep(rng.random() * 0.7 * wall)
-        # every rank (mpirun's children) and mpirun, as a lost node would lose them
-        ranks = subprocess.run(["ps", "-o", "pid=", "--ppid", str(p.pid)], capture_output=True, text=True).stdout.split()
-        for pid in [int(r) for r in ranks] + [p.pid]:
+        # every rank and mpirun, as a lost node would lose them
+        for pid in rank_processes(p) + [p.pid]:
             try:
                 os.kill(pid, signal.SIGKILL)
             except ProcessLookupError:
