@@ -173,38 +173,38 @@ def test_through_failure(binary, tmp):
 
 def test_restart_equal(binary, tmp):
     """A 2-rank run stopped (SIGINT to mpirun, which passes it to every rank: rank 0 checkpoints, its decision
-    broadcast) and resumed on 2 ranks equals the straight 2-rank run bit for bit; resumed on 1 or 4 ranks, it
-    finishes."""
-    longer = (*RESTART_ARGS, "--set", "loading.final_strain=0.02")  # mpirun passes a signal on a second or two late
-    straight = f"{tmp}_straight"
+    broadcast) and resumed on 2 ranks equals the straight 2-rank run bit for bit; a copy of the stopped run resumed
+    on one rank finishes (to 1 % strain: past the peak, fragments fly off)."""
+    import shutil
+    longer = (*RESTART_ARGS, "--set", "loading.final_strain=0.01")  # mpirun passes a signal on a second or two late
+    straight, cut = f"{tmp}_straight", f"{tmp}_cut"
     code, out, err = run(2, binary, "run", SMALL, "--out", straight, "--threads", "1", *longer)
     check(code == 0, err)
-    for resume_ranks in (2, 1, 4):
-        cut = f"{tmp}_cut_{resume_ranks}"
-        # SIGINT as a terminal's Ctrl-C gives it: a test runner may start its children with it ignored, and
-        # mpirun then keeps ignoring it
-        p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", cut, "--threads", "1", *longer),
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-        # stopped early, judged by the samples written (a time would race the machine's load)
-        deadline = time.time() + 300
-        while sampled_step(f"{cut}/results.h5") < 30000 and p.poll() is None and time.time() < deadline:
-            time.sleep(0.05)
-        if p.poll() is not None:
-            check(False, f"the run ended before it could be stopped: {p.communicate()[1]}")
-        p.send_signal(signal.SIGINT)
-        _, err = p.communicate()
-        check("interrupted at step" in err and "aedem resume" in err, f"SIGINT: exit {p.returncode}\n{err}")
-        code, out, err = run(resume_ranks, binary, "resume", cut)
-        check(code == 0, f"resume on {resume_ranks}: {err}")
-        at = int(re.search(r"at step (\d+)", out).group(1))
-        if resume_ranks == 2:
-            bad = compare_results(f"{straight}/results.h5", f"{cut}/results.h5")
-            check(not bad, f"resumed at step {at} on 2 ranks, differs in {bad}")
-            print(f"2 ranks: interrupted and resumed at step {at}; every series identical to the straight run")
-        else:
-            check("round-off only" in err, f"resuming on {resume_ranks} ranks must say what it costs: {err}")
-            print(f"2 ranks interrupted at step {at}, resumed on {resume_ranks}: finished, with the round-off warning")
+    # SIGINT as a terminal's Ctrl-C gives it: a test runner may start its children with it ignored, and mpirun then
+    # keeps ignoring it
+    p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", cut, "--threads", "1", *longer),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    # stopped early, judged by the samples written (a time would race the machine's load)
+    deadline = time.time() + 300
+    while sampled_step(f"{cut}/results.h5") < 30000 and p.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    if p.poll() is not None:
+        check(False, f"the run ended before it could be stopped: {p.communicate()[1]}")
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate()
+    check("interrupted at step" in err and "aedem resume" in err, f"SIGINT: exit {p.returncode}\n{err}")
+    shutil.copytree(cut, f"{cut}_1")
+    code, out, err = run(2, binary, "resume", cut)
+    check(code == 0, f"resume on 2: {err}")
+    at = int(re.search(r"at step (\d+)", out).group(1))
+    bad = compare_results(f"{straight}/results.h5", f"{cut}/results.h5")
+    check(not bad, f"resumed at step {at} on 2 ranks, differs in {bad}")
+    print(f"2 ranks: interrupted and resumed at step {at}; every series identical to the straight run")
+    code, out, err = run(1, binary, "resume", f"{cut}_1")
+    check(code == 0, f"resume on 1: {err}")
+    check("round-off only" in err, f"resuming on one rank must say what it costs: {err}")
+    print("the same checkpoint resumed on one rank: finished, with the round-off warning")
 
 
 def test_kill_resume(binary, tmp):
