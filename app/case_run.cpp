@@ -304,8 +304,9 @@ class RunOutputs final : public LoopObserver {
 // The kernel the case asks for; resuming, specialised as the saved one was
 // (a scene whose bonds have all broken still continues on the bonded variant).
 // Under mpirun (ranks > 1) the fast kernel's physics split over the ranks.
-std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved = nullptr, int ranks = 1,
-                                    const LoopSettings *loop = nullptr) {
+// `loop`: the loop it will run in (under mpirun, when its recorders read particles).
+std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved, int ranks,
+                                    const LoopSettings &loop) {
     const CaseSpec::Integration &i = spec.integration;
     if (i.kernel == CaseSpec::Integration::Kernel::reference) {
         if (ranks > 1)
@@ -326,14 +327,10 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
         features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0};
     }
     if (ranks > 1) {
-        ParticleReads reads; // what the loop's recorders read, and when (none given: every step)
-        if (loop) {
-            reads.sensor_interval = loop->sensors.id.empty() ? 0 : loop->sensor_interval;
-            reads.kinetic_interval = loop->kinetic ? loop->kinetic->interval_steps : 0;
-            reads.kinetic_window = loop->kinetic ? loop->kinetic->window : 0.0;
-        } else {
-            reads.sensor_interval = 1;
-        }
+        ParticleReads reads; // what the loop's recorders read, and when
+        reads.sensor_interval = loop.sensors.id.empty() ? 0 : loop.sensor_interval;
+        reads.kinetic_interval = loop.kinetic ? loop.kinetic->interval_steps : 0;
+        reads.kinetic_window = loop.kinetic ? loop.kinetic->window : 0.0;
         return make_distributed_kernel(s, features, options, saved, reads);
     }
     return fast::make_fast_kernel(s, features, options);
@@ -592,7 +589,7 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
         Scene &s = p.built.scene;
         tell(1);
         const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame));
-        r.kernel = make_kernel(p.spec, s, nullptr, o.ranks, &loop);
+        r.kernel = make_kernel(p.spec, s, nullptr, o.ranks, loop);
         say("kernel          {} on {} thread(s){}\n", r.kernel->name(), o.threads, o.ranks > 1 ? " per rank" : "");
         std::fflush(stdout);
         RunMetadata meta = metadata(p, o);
@@ -633,7 +630,7 @@ std::unique_ptr<CaseRun> CaseRun::follow(const RunOptions &options, const std::s
     if (broadcast_from_root(0) == 0) throw CaseError("rank 0 did not start the run");
     omp_set_num_threads(o.threads);
     const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame)); // rank 0's
-    r.kernel = make_kernel(p.spec, s, saved ? &saved->kernel : nullptr, o.ranks, &loop);
+    r.kernel = make_kernel(p.spec, s, saved ? &saved->kernel : nullptr, o.ranks, loop);
     if (saved)
         r.state = saved->state;
     else
@@ -725,7 +722,7 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
                    saved_ranks, world.size);
         tell(1);
         const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame));
-        r.kernel = make_kernel(p.spec, s, &c.kernel, world.size, &loop);
+        r.kernel = make_kernel(p.spec, s, &c.kernel, world.size, loop);
         // lists saved by one rank are restored; under mpirun, or from a checkpoint written under it, made again
         if (world.size == 1 && !saved_by_ranks(c.kernel)) {
             try {

@@ -98,9 +98,7 @@ std::unique_ptr<Kernel> make_distributed_kernel(Scene &whole, const fast::Featur
                                                 const fast::FastOptions &options, const KernelState *saved,
                                                 const ParticleReads &reads) {
 #ifdef AEDEM_HAVE_MPI
-    fast::Features f = features;
-    f.rotation = f.rotation || f.bonds || f.friction;
-    auto k = std::make_unique<MirroredKernel>(MPI_COMM_WORLD, whole, options, f, saved);
+    auto k = std::make_unique<MirroredKernel>(MPI_COMM_WORLD, whole, options, features, saved);
     k->set_particle_reads({reads.sensor_interval, reads.kinetic_interval, reads.kinetic_window});
     return k;
 #else

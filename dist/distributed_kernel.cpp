@@ -42,14 +42,11 @@ template <class Store> void ends_to_ids(Store &s, const ParticleStore &p) {
     }
 }
 
-// A platen's contacts as pairs whose both ends are the particle's id, so they
-// travel as contact springs do (to the owner of the particle).
-ContactStore wall_as_pairs(const WallContactStore &w, const ParticleStore &p) {
+// A platen's contacts, their particles given by id, as pairs whose both ends
+// are that id, so they travel as contact springs do (to the particle's owner).
+ContactStore wall_as_pairs(const WallContactStore &w) {
     ContactStore c;
-    for (std::size_t q = 0; q < w.size(); ++q) {
-        const std::uint32_t id = p.id[w.particle[q]];
-        c.push(id, id, w.fsx[q], w.fsy[q], w.fsz[q], 0.0);
-    }
+    for (std::size_t q = 0; q < w.size(); ++q) c.push(w.particle[q], w.particle[q], w.fsx[q], w.fsy[q], w.fsz[q], 0.0);
     return c;
 }
 
@@ -92,6 +89,7 @@ void contacts_by_index(ContactStore &c, const std::vector<std::uint32_t> &index)
 DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &local, const fast::FastOptions &options,
                                      const fast::Features &features, const DomainDecomposition *given)
     : comm_(comm), options_(options), features_(features) {
+    features_.rotation = features_.rotation || features_.bonds || features_.friction; // as make_fast_kernel makes it
     MPI_Comm_rank(comm_, &rank_);
     int size = 1;
     MPI_Comm_size(comm_, &size);
@@ -156,11 +154,7 @@ void DistributedKernel::settle(Scene &s) {
     halo_->move_bonds(s.bonds, p);
     halo_->move_springs(s.contacts, p);
     for (Platen &pl : s.platens) {
-        ContactStore c;
-        for (std::size_t q = 0; q < pl.contacts.size(); ++q) {
-            const std::uint32_t id = pl.contacts.particle[q];
-            c.push(id, id, pl.contacts.fsx[q], pl.contacts.fsy[q], pl.contacts.fsz[q], 0.0);
-        }
+        ContactStore c = wall_as_pairs(pl.contacts);
         halo_->move_springs(c, p);
         pairs_to_wall(c, pl.contacts);
     }
@@ -287,7 +281,7 @@ StepReport DistributedKernel::step(Scene &s, bool energy) {
     ParticleStore &p = s.particles;
     const int pieces = pieces_;
     std::vector<LeapfrogSums> part(static_cast<std::size_t>(pieces));
-    const bool rotation = features_.rotation || features_.bonds || features_.friction;
+    const bool rotation = features_.rotation;
     const Vec3d gravity = s.gravity;
     const double dt = s.dt, alpha = s.local_damping;
     const std::size_t n = owned_;
@@ -347,18 +341,16 @@ void DistributedKernel::gather(Scene &local, Scene &whole, int root) {
         gather_checked(comm_, records_of(contacts, contacts.size()), root);
     std::vector<std::vector<double>> walls;
     for (const Platen &pl : local.platens) {
-        ContactStore w = wall_as_pairs(pl.contacts, p);
+        WallContactStore by_id = pl.contacts;
+        for (auto &i : by_id.particle) i = p.id[i];
+        ContactStore w = wall_as_pairs(by_id);
         walls.push_back(gather_checked(comm_, records_of(w, w.size()), root));
     }
     if (rank_ != root) return;
     whole = local;
-    ParticleStore all;
-    append_records(all, particles);
-    std::vector<std::size_t> order(all.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&all](std::size_t a, std::size_t b) { return all.id[a] < all.id[b]; });
-    permute(all, order);
-    whole.particles = std::move(all);
+    whole.particles = ParticleStore{};
+    append_records(whole.particles, particles);
+    sort_by_id(whole.particles);
     const std::vector<std::uint32_t> index = index_by_id(whole.particles);
     whole.bonds = BondStore{};
     append_records(whole.bonds, bond_records);
@@ -366,10 +358,7 @@ void DistributedKernel::gather(Scene &local, Scene &whole, int root) {
         whole.bonds.i[k] = index[whole.bonds.i[k]];
         whole.bonds.j[k] = index[whole.bonds.j[k]];
     }
-    order.resize(whole.bonds.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&whole](std::size_t a, std::size_t b) { return whole.bonds.id[a] < whole.bonds.id[b]; });
-    permute(whole.bonds, order);
+    sort_by_id(whole.bonds);
     whole.contacts = ContactStore{};
     append_records(whole.contacts, contact_records);
     contacts_by_index(whole.contacts, index);

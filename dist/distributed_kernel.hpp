@@ -69,6 +69,7 @@ class DistributedKernel final : public Kernel {
     void redistribute_next() { redistribute_ = true; }
 
     const DomainDecomposition &decomposition() const { return decomposition_; }
+    const fast::Features &features() const { return features_; }
     int rank() const { return rank_; }
     int ranks() const { return decomposition_.ranks(); }
     std::size_t owned() const { return owned_; }

@@ -199,11 +199,7 @@ template <class Store> void HaloExchange::move_pairs(Store &s, const ParticleSto
 
 void HaloExchange::move_bonds(BondStore &b, const ParticleStore &p) {
     move_pairs(b, p, 50, "bond");
-    // bond id order, whatever the partners sent when
-    std::vector<std::size_t> order(b.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&b](std::size_t x, std::size_t y) { return b.id[x] < b.id[y]; });
-    permute(b, order);
+    sort_by_id(b); // bond id order, whatever the partners sent when
 }
 
 void order_contact_pairs(ContactStore &c) {

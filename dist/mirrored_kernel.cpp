@@ -14,7 +14,7 @@ constexpr std::size_t motion_fields = 10; // id, x, v, w
 
 MirroredKernel::MirroredKernel(MPI_Comm comm, Scene &whole, const fast::FastOptions &options,
                                const fast::Features &features, const KernelState *saved, int root)
-    : comm_(comm), root_(root), features_(features) {
+    : comm_(comm), root_(root) {
     MPI_Comm_rank(comm_, &rank_);
     int size = 1;
     MPI_Comm_size(comm_, &size);
@@ -127,7 +127,8 @@ void MirroredKernel::sync_contacts(Scene &whole) {
 
 KernelState MirroredKernel::save_state() const {
     KernelState k;
-    k.indices["features"] = {features_.bonds, features_.rotation, features_.friction, features_.damping};
+    const fast::Features &f = kernel_->features();
+    k.indices["features"] = {f.bonds, f.rotation, f.friction, f.damping};
     k.indices["ranks"] = {static_cast<std::uint32_t>(kernel_->ranks())};
     k.reals["decomposition"] = kernel_->decomposition().to_values();
     return k;

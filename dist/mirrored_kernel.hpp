@@ -65,7 +65,6 @@ class MirroredKernel final : public Kernel {
 
     MPI_Comm comm_;
     int root_ = 0, rank_ = 0;
-    fast::Features features_;
     Scene local_;
     std::unique_ptr<DistributedKernel> kernel_;
     std::vector<std::uint32_t> index_; // the mirror's index of each particle id

@@ -3,8 +3,10 @@
 // ContactStore all list their arrays with for_each_array): a record is every
 // array's entry k, sent as doubles (the integer fields, ids and motion, are
 // exact in one).
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <numeric>
 #include <type_traits>
 #include <vector>
 
@@ -52,6 +54,14 @@ template <class Store> void permute(Store &s, const std::vector<std::size_t> &or
         const auto was = a;
         for (std::size_t k = 0; k < order.size(); ++k) a[k] = was[order[k]];
     });
+}
+
+// The records in increasing order of their `id` (particles and bonds: their permanent ids).
+template <class Store> void sort_by_id(Store &s) {
+    std::vector<std::size_t> order(s.id.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&s](std::size_t a, std::size_t b) { return s.id[a] < s.id[b]; });
+    permute(s, order);
 }
 
 } // namespace aedem

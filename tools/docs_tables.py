@@ -307,21 +307,12 @@ def comm_model_table(model):
                               f"{model['inputs']['node_steps_date'][:10]}; halo {model['inputs']['halo_m'] * 1e3:.2f} mm.")
 
 
-def mpi_rows(scaling):
-    """The paper specimen's and the lattice's steps on 1, 2 and 4 ranks (bench/mpi_scaling.cpp)."""
-    rows = []
-    for c in scaling["cases"]:
-        m = c["us_per_step_median"]
-        rows.append((c, m))
-    return rows
-
-
 def readme_mpi_table(scaling, model):
     """README.md: measured steps on 1, 2 and 4 ranks, and the projected scaling from the communication model."""
     ctx = scaling["context"]
     out = ["| one step, 1 thread per rank | 1 rank (fast kernel) | 2 ranks | 4 ranks (oversubscribed) |",
            "| --- | --- | --- | --- |"]
-    for c, m in mpi_rows(scaling):
+    for c, m in ((c, c["us_per_step_median"]) for c in scaling["cases"]):
         unit, f = ("ms", 1e-3) if m["fast_1"] > 5000 else ("us", 1.0)
         out.append(f"| {c['name']} | {m['fast_1'] * f:.3g} {unit} | {m['split_2'] * f:.3g} {unit} "
                    f"({m['fast_1'] / m['split_2']:.2f} x) | {m['split_4'] * f:.3g} {unit} ({m['fast_1'] / m['split_4']:.2f} x) |")
@@ -344,7 +335,7 @@ def mpi_table(scaling):
     out = ["| specimen | ranks | fast kernel | distributed kernel | speed-up over the fast kernel | "
            "+ rank 0's gather after every step | owned (most) | ghosts (most) |",
            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for c, m in mpi_rows(scaling):
+    for c, m in ((c, c["us_per_step_median"]) for c in scaling["cases"]):
         for n in (1, 2, 4):
             held = c["held_most"].get(str(n), {})
             fast = f"{m['fast_1']:.0f}" if n == 1 else ""

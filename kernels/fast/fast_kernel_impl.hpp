@@ -80,7 +80,7 @@ template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping>
 class FastKernel final : public Kernel {
   public:
     FastKernel(Scene &s, const FastOptions &o)
-        : options_(o), chunks_(o.deterministic ? o.chunks : omp_get_max_threads()), log_mark_(s.breaks.size()) {
+        : options_(o), chunks_(o.deterministic ? o.chunks : omp_get_max_threads()) {
         double dsum = 0.0;
         for (double r : s.particles.radius) dsum += 2.0 * r;
         const double mean_d = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;

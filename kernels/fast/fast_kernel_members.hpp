@@ -764,7 +764,6 @@ std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
         bond_cs_.resize(n);
         bond_candidate_.resize(n);
     }
-    log_mark_ = s.breaks.size();
     return fresh;
 }
 
