@@ -142,7 +142,7 @@ target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
 option(AEDEM_MPI "Build the MPI layer and its mpirun tests (Open MPI: libopenmpi-dev)" ON)
 if(AEDEM_MPI AND NOT AEDEM_SANITIZE)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp dist/break_log_merge.cpp dist/distributed_kernel.cpp dist/mirrored_kernel.cpp dist/gather.cpp
+  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp dist/break_log_merge.cpp dist/distributed_kernel.cpp dist/mirrored_kernel.cpp dist/gather.cpp dist/kernel_state_records.cpp
     LINKS aedem_kernels MPI::MPI_CXX)
 endif()
 aedem_layer(app EXPOSE app

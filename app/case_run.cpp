@@ -722,8 +722,13 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
                    saved_ranks, world.size);
         tell(1);
         const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame));
-        r.kernel = make_kernel(p.spec, s, &c.kernel, world.size, loop);
-        // lists saved by one rank are restored; under mpirun, or from a checkpoint written under it, made again
+        try { // under mpirun each rank takes its saved part back here (refused alike on every rank)
+            r.kernel = make_kernel(p.spec, s, &c.kernel, world.size, loop);
+        } catch (const std::invalid_argument &e) {
+            throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
+        }
+        // lists saved by one rank are restored; a checkpoint written under mpirun holds the ranks' parts (taken
+        // back by the distributed kernel on as many ranks), and on one rank its lists are made again
         if (world.size == 1 && !saved_by_ranks(c.kernel)) {
             try {
                 r.kernel->restore_state(s, c.kernel);
@@ -834,6 +839,7 @@ void CaseRun::interrupt() {
     Scene &s = r.p.built.scene;
     // the loop paused with its state saved: the checkpoint a stop request would have written
     r.kernel->sync_contacts(s);
+    r.kernel->capture_state();
     r.out->checkpoint(s, *r.kernel, r.state);
     r.results->set_status(fmt::format("interrupted at step {}", s.step));
     r.results->flush();

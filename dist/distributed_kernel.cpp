@@ -2,6 +2,7 @@
 
 #include "core/morton.hpp"
 #include "dist/gather.hpp"
+#include "dist/kernel_state_records.hpp"
 #include "dist/pair_ownership.hpp"
 #include "dist/store_records.hpp"
 
@@ -14,6 +15,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace aedem {
 
@@ -55,19 +57,6 @@ void pairs_to_wall(const ContactStore &c, WallContactStore &w) {
     for (std::size_t q = 0; q < c.size(); ++q) w.push(c.i[q], c.fsx[q], c.fsy[q], c.fsz[q]);
 }
 
-// Every rank's doubles on `root`, in rank order. A gather too large for one
-// MPI message is refused on every rank.
-std::vector<double> gather_checked(MPI_Comm comm, const std::vector<double> &mine, int root) {
-    unsigned long long n = mine.size(), total = 0;
-    MPI_Allreduce(&n, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
-    if (total > static_cast<unsigned long long>(INT_MAX))
-        throw std::length_error("gathering the scene: " + std::to_string(total) + " values exceed one MPI message");
-    std::vector<double> all;
-    std::vector<int> counts, offsets;
-    gather_doubles(comm, mine, root, all, counts, offsets);
-    return all;
-}
-
 template <class Store> std::vector<double> records_of(Store &s, std::size_t n) {
     std::vector<double> out;
     out.reserve(n * record_size<Store>());
@@ -84,10 +73,41 @@ void contacts_by_index(ContactStore &c, const std::vector<std::uint32_t> &index)
     order_contact_pairs(c);
 }
 
+// A problem found on any rank (an empty `problem`: none here) refused on every
+// rank, before any of them waits for a message that will not come.
+void refuse_anywhere(MPI_Comm comm, const std::string &problem) {
+    int bad = problem.empty() ? 0 : 1, any = 0;
+    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, comm);
+    if (any) throw std::invalid_argument(problem.empty() ? "distributed kernel: another rank's saved layout does not fit the scene" : problem);
+}
+
+const std::string inner_prefix = "inner.";
+
+// A saved layout's owned ids and split positions, checked against the scene:
+// the problem, or an empty string.
+std::string check_layout(const KernelState &k, const ParticleStore &p, const std::vector<std::uint32_t> &index) {
+    const auto ids = k.indices.find("owned_ids");
+    if (ids == k.indices.end()) return "distributed kernel: the saved layout has no owned_ids";
+    if (!k.indices.count("bond_ids")) return "distributed kernel: the saved layout has no bond_ids";
+    for (const char *axis : {"split_x", "split_y", "split_z"}) {
+        const auto it = k.reals.find(axis);
+        if (it == k.reals.end() || it->second.size() != ids->second.size())
+            return std::string("distributed kernel: the saved layout's ") + axis + " does not match its owned_ids";
+    }
+    std::vector<std::uint8_t> seen(index.size(), 0);
+    for (std::uint32_t id : ids->second) {
+        if (id >= index.size() || p.size() == 0 || p.id[index[id]] != id)
+            return "distributed kernel: the saved layout names particle id " + std::to_string(id) + ", not in the scene";
+        if (seen[id]++) return "distributed kernel: the saved layout names particle id " + std::to_string(id) + " twice";
+    }
+    return {};
+}
+
 } // namespace
 
 DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &local, const fast::FastOptions &options,
-                                     const fast::Features &features, const DomainDecomposition *given)
+                                     const fast::Features &features, const DomainDecomposition *given,
+                                     const KernelState *layout)
     : comm_(comm), options_(options), features_(features) {
     features_.rotation = features_.rotation || features_.bonds || features_.friction; // as make_fast_kernel makes it
     MPI_Comm_rank(comm_, &rank_);
@@ -114,8 +134,24 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
 
     local = whole;
     ParticleStore &p = local.particles;
-    std::vector<std::uint8_t> mine(g.size());
-    for (std::size_t i = 0; i < g.size(); ++i) mine[i] = decomposition_.owner(g.position(i)) == rank_ ? 1 : 0;
+    std::vector<std::uint8_t> mine(g.size(), 0);
+    if (layout) { // the particles the saved split gave this rank; every particle owned once over the ranks
+        if (!given) throw std::invalid_argument("distributed kernel: a saved layout without its decomposition");
+        const std::vector<std::uint32_t> index = index_by_id(g);
+        const std::string problem = check_layout(*layout, g, index);
+        refuse_anywhere(comm_, problem);
+        for (std::uint32_t id : layout->indices.at("owned_ids")) mine[index[id]] = 1;
+        std::vector<int> owners(g.size());
+        for (std::size_t i = 0; i < g.size(); ++i) owners[i] = mine[i];
+        MPI_Allreduce(MPI_IN_PLACE, owners.data(), static_cast<int>(owners.size()), MPI_INT, MPI_SUM, comm_);
+        const auto odd = std::find_if(owners.begin(), owners.end(), [](int n) { return n != 1; });
+        refuse_anywhere(comm_, odd == owners.end() ? std::string{}
+                                                   : "distributed kernel: the saved layouts own particle id " +
+                                                         std::to_string(g.id[static_cast<std::size_t>(odd - owners.begin())]) +
+                                                         " " + std::to_string(*odd) + " times");
+    } else {
+        for (std::size_t i = 0; i < g.size(); ++i) mine[i] = decomposition_.owner(g.position(i)) == rank_ ? 1 : 0;
+    }
     // the pairs this rank computes (their lower-id particle is its), ends as ids
     const auto computed_here = [&](std::size_t a, std::size_t b) { return mine[g.id[a] < g.id[b] ? a : b] != 0; };
     std::vector<std::uint8_t> keep(local.bonds.size());
@@ -136,15 +172,30 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
     }
     keep_records(p, mine);
     owned_ = p.size();
-    settle(local);
+    settle(local, layout);
 }
 
 DistributedKernel::~DistributedKernel() = default;
 
-void DistributedKernel::settle(Scene &s) {
+void DistributedKernel::settle(Scene &s, const KernelState *layout) {
     ParticleStore &p = s.particles;
     truncate(p, owned_);
-    if (owned_ > 1) { // nearby particles near in memory, as the one-rank kernel keeps them (ties by id)
+    AlignedVector<double> x, y, z; // with a layout: the positions now, while the split's choose as they did then
+    if (layout) {
+        const std::vector<std::uint32_t> index = index_by_id(p);
+        const std::vector<std::uint32_t> &ids = layout->indices.at("owned_ids");
+        std::vector<std::size_t> order(ids.size());
+        for (std::size_t k = 0; k < ids.size(); ++k) order[k] = index[ids[k]];
+        permute(p, order);
+        x = p.x; y = p.y; z = p.z;
+        const auto at_split = [&](const char *axis, AlignedVector<double> &to) {
+            const std::vector<double> &v = layout->reals.at(axis);
+            std::copy(v.begin(), v.end(), to.begin());
+        };
+        at_split("split_x", p.x);
+        at_split("split_y", p.y);
+        at_split("split_z", p.z);
+    } else if (owned_ > 1) { // nearby particles near in memory, as the one-rank kernel keeps them (ties by id)
         double r_max = 0.0;
         for (double r : p.radius) r_max = std::max(r_max, r);
         const std::vector<std::uint32_t> order = morton_order(p, 2.0 * r_max);
@@ -152,6 +203,7 @@ void DistributedKernel::settle(Scene &s) {
     }
     halo_->build(p, owned_);
     halo_->move_bonds(s.bonds, p);
+    if (layout) restore_bond_order(s.bonds, layout->indices.at("bond_ids"));
     halo_->move_springs(s.contacts, p);
     for (Platen &pl : s.platens) {
         ContactStore c = wall_as_pairs(pl.contacts);
@@ -161,12 +213,64 @@ void DistributedKernel::settle(Scene &s) {
     x0_.assign(p.x.begin(), p.x.begin() + static_cast<std::ptrdiff_t>(owned_));
     y0_.assign(p.y.begin(), p.y.begin() + static_cast<std::ptrdiff_t>(owned_));
     z0_.assign(p.z.begin(), p.z.begin() + static_cast<std::ptrdiff_t>(owned_));
+    owned_ids_.assign(p.id.begin(), p.id.begin() + static_cast<std::ptrdiff_t>(owned_));
+    if (layout) { // back to now, the ghosts too
+        std::copy(x.begin(), x.end(), p.x.begin());
+        std::copy(y.begin(), y.end(), p.y.begin());
+        std::copy(z.begin(), z.end(), p.z.begin());
+        halo_->refresh(p);
+    }
     fast::FastOptions o = options_;
     o.owned = owned_;
     o.skin = skin_;
     o.reorder = false;
     inner_ = fast::make_fast_kernel(s, features_, o);
+    if (layout) {
+        KernelState lists;
+        for (const auto &[name, v] : layout->indices)
+            if (name.rfind(inner_prefix, 0) == 0) lists.indices[name.substr(inner_prefix.size())] = v;
+        for (const auto &[name, v] : layout->reals)
+            if (name.rfind(inner_prefix, 0) == 0) lists.reals[name.substr(inner_prefix.size())] = v;
+        std::string problem;
+        try {
+            inner_->restore_state(s, lists);
+        } catch (const std::invalid_argument &e) {
+            problem = std::string("distributed kernel: the saved layout's lists: ") + e.what();
+        }
+        refuse_anywhere(comm_, problem);
+    }
     ++redistributions_;
+}
+
+void DistributedKernel::restore_bond_order(BondStore &b, const std::vector<std::uint32_t> &ids) const {
+    std::unordered_map<std::uint32_t, std::size_t> at;
+    at.reserve(b.size());
+    for (std::size_t k = 0; k < b.size(); ++k) at.emplace(b.id[k], k);
+    std::vector<std::size_t> order;
+    order.reserve(ids.size());
+    for (std::uint32_t id : ids) {
+        const auto it = at.find(id);
+        if (it == at.end()) break;
+        order.push_back(it->second);
+        at.erase(it);
+    }
+    const bool fits = order.size() == ids.size() && at.empty();
+    refuse_anywhere(comm_, fits ? std::string{} : "distributed kernel: the saved layout's bonds are not the ones this rank computes");
+    permute(b, order);
+}
+
+KernelState DistributedKernel::layout_state(const Scene &s) const {
+    KernelState k = inner_->save_state();
+    KernelState out;
+    for (auto &[name, v] : k.indices) out.indices[inner_prefix + name] = std::move(v);
+    for (auto &[name, v] : k.reals) out.reals[inner_prefix + name] = std::move(v);
+    out.indices["owned_ids"].assign(owned_ids_.begin(), owned_ids_.end());
+    // the bonds as their breaks left them (each removed by swapping in the last), in the order forces add up
+    out.indices["bond_ids"].assign(s.bonds.id.begin(), s.bonds.id.end());
+    out.reals["split_x"].assign(x0_.begin(), x0_.end());
+    out.reals["split_y"].assign(y0_.begin(), y0_.end());
+    out.reals["split_z"].assign(z0_.begin(), z0_.end());
+    return out;
 }
 
 void DistributedKernel::redistribute(Scene &s) {
@@ -197,8 +301,7 @@ bool DistributedKernel::moved_half_skin(const Scene &s) const {
 }
 
 void DistributedKernel::forces(Scene &s, bool energy) {
-    const bool split = moved_half_skin(s) || redistribute_; // collective first: every rank agrees
-    redistribute_ = false;
+    const bool split = moved_half_skin(s); // collective first: every rank agrees
     if (split)
         redistribute(s);
     else

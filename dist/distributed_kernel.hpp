@@ -42,9 +42,14 @@ class DistributedKernel final : public Kernel {
     // case and seed, or read from the same checkpoint); `local` becomes this
     // rank's part of it. The decomposition is made from the whole scene's
     // positions, balanced by count, and kept for the run; or `given` (a
-    // resumed run's, so it splits the scene as the interrupted run did).
+    // resumed run's). With `given`, `layout` may be this rank's layout_state
+    // from that run: the part is then the one the run held (its particles in
+    // its order, the ghosts and pairs its last split made, its lists), so the
+    // resumed run goes on bit for bit; a layout that does not fit the scene is
+    // refused on every rank (std::invalid_argument).
     DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &local, const fast::FastOptions &options,
-                      const fast::Features &features, const DomainDecomposition *given = nullptr);
+                      const fast::Features &features, const DomainDecomposition *given = nullptr,
+                      const KernelState *layout = nullptr);
     ~DistributedKernel() override;
 
     void compute_forces(Scene &s, bool energy) override;
@@ -55,18 +60,21 @@ class DistributedKernel final : public Kernel {
     // refreshed first, so the touching test sees them where they are).
     void sync_contacts(Scene &s) override;
     std::string name() const override;
-    // The whole scene is the state: a run resumed from a gathered checkpoint
-    // splits it again (redistribute_next makes the uninterrupted run do the same).
+    // A rank's state is its layout (layout_state), which only the
+    // constructor can put back.
     KernelState save_state() const override { return {}; }
     void restore_state(const Scene &, const KernelState &) override {}
+    // This rank's part `s` as its last split made it, besides the scene: its
+    // owned particles' ids in their order, their positions at that split (the
+    // ghosts and the pairs' ranks follow from them), its bonds' order, the
+    // inner kernel's lists.
+    KernelState layout_state(const Scene &s) const;
 
     // Collective: the whole scene on `root` from every rank's part (particles
     // in id order, bonds in id order, contacts and platen contacts with their
     // springs, from sync_contacts), the rest copied from the root's part.
     // `whole` is left alone on the other ranks.
     void gather(Scene &local, Scene &whole, int root);
-    // The next step splits the scene afresh, as a run resumed here would.
-    void redistribute_next() { redistribute_ = true; }
 
     const DomainDecomposition &decomposition() const { return decomposition_; }
     const fast::Features &features() const { return features_; }
@@ -79,10 +87,14 @@ class DistributedKernel final : public Kernel {
 
   private:
     // From owned particles [0, owned_) (ghosts gone) and pair stores whose
-    // ends are particle ids: ghosts built, pairs to their computing ranks,
-    // ends made local, owned particles in Morton order, a fresh kernel.
-    void settle(Scene &s);
+    // ends are particle ids: owned particles in Morton order, ghosts built,
+    // pairs to their computing ranks, ends made local, a fresh kernel. With
+    // `layout`, the split it records made again: its order, the ghosts and
+    // ranks its positions chose, its kernel's lists.
+    void settle(Scene &s, const KernelState *layout = nullptr);
     void redistribute(Scene &s);
+    // `b` (the bonds this rank computes) in the order of `ids`; refused on every rank when they are other bonds.
+    void restore_bond_order(BondStore &b, const std::vector<std::uint32_t> &ids) const;
     bool moved_half_skin(const Scene &s) const;
     // The ghosts refreshed, the forces of this rank's pairs, the ghosts'
     // shares returned (the breaks logged on this rank since `mark` kept).
@@ -101,7 +113,7 @@ class DistributedKernel final : public Kernel {
     std::size_t owned_ = 0;
     int pieces_ = 1; // the integration's pieces, summed in order
     std::vector<double> x0_, y0_, z0_; // owned positions at the last split
-    bool redistribute_ = false;
+    std::vector<std::uint32_t> owned_ids_; // in their order then (the inner kernel never reorders)
     std::size_t redistributions_ = 0;
     std::vector<double> sums_; // scratch of reduce
 };

@@ -1,5 +1,6 @@
 #include "dist/mirrored_kernel.hpp"
 #include "dist/gather.hpp"
+#include "dist/kernel_state_records.hpp"
 
 #include <climits>
 #include <optional>
@@ -19,15 +20,37 @@ MirroredKernel::MirroredKernel(MPI_Comm comm, Scene &whole, const fast::FastOpti
     int size = 1;
     MPI_Comm_size(comm_, &size);
     std::optional<DomainDecomposition> given;
+    std::optional<KernelState> layout;
     if (saved) {
         const auto it = saved->reals.find("decomposition");
         if (it != saved->reals.end() && !it->second.empty() && it->second[0] == static_cast<double>(size))
             given = DomainDecomposition::from_values(it->second);
+        const auto states = saved->reals.find("rank_states");
+        const auto sizes = saved->indices.find("rank_state_sizes");
+        if (given && states != saved->reals.end() && sizes != saved->indices.end()) {
+            // the same checkpoint on every rank: each reaches the same verdict on its shape
+            std::size_t at = 0, total = 0;
+            for (std::size_t r = 0; r < sizes->second.size(); ++r) (r < static_cast<std::size_t>(rank_) ? at : total) += sizes->second[r];
+            total += at;
+            if (sizes->second.size() != static_cast<std::size_t>(size) || total != states->second.size())
+                throw std::invalid_argument("mirrored kernel: the saved ranks' states do not match their sizes");
+            const double *first = states->second.data() + at;
+            std::string problem;
+            try {
+                layout = unpack_state(first, first + sizes->second[static_cast<std::size_t>(rank_)]);
+            } catch (const std::invalid_argument &e) {
+                problem = e.what();
+            }
+            int bad = problem.empty() ? 0 : 1, any = 0;
+            MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, comm_);
+            if (any) throw std::invalid_argument(problem.empty() ? "mirrored kernel: another rank's saved state is malformed" : problem);
+        }
     }
     if (motion_fields * whole.particles.size() > static_cast<std::size_t>(INT_MAX))
         throw std::length_error("mirrored kernel: " + std::to_string(whole.particles.size()) +
                                 " particles are more than one MPI message gathers");
-    kernel_ = std::make_unique<DistributedKernel>(comm_, whole, local_, options, features, given ? &*given : nullptr);
+    kernel_ = std::make_unique<DistributedKernel>(comm_, whole, local_, options, features, given ? &*given : nullptr,
+                                                  layout ? &*layout : nullptr);
     index_ = index_by_id(whole.particles);
 }
 
@@ -116,7 +139,6 @@ PhaseTimes MirroredKernel::profile_step(Scene &whole) { return time_whole_step(*
 void MirroredKernel::sync_contacts(Scene &whole) {
     Scene gathered;
     kernel_->gather(local_, gathered, root_);
-    kernel_->redistribute_next();
     if (rank_ != root_) return;
     whole.particles = std::move(gathered.particles);
     whole.bonds = std::move(gathered.bonds);
@@ -125,12 +147,23 @@ void MirroredKernel::sync_contacts(Scene &whole) {
     index_ = index_by_id(whole.particles);
 }
 
+void MirroredKernel::capture_state() {
+    std::vector<double> mine;
+    pack_state(kernel_->layout_state(local_), mine);
+    rank_states_ = gather_checked(comm_, mine, root_, &rank_state_sizes_);
+    captured_step_ = local_.step;
+}
+
 KernelState MirroredKernel::save_state() const {
+    if (rank_ == root_ && captured_step_ != local_.step)
+        throw std::logic_error("mirrored kernel: save_state without capture_state at this step");
     KernelState k;
     const fast::Features &f = kernel_->features();
     k.indices["features"] = {f.bonds, f.rotation, f.friction, f.damping};
     k.indices["ranks"] = {static_cast<std::uint32_t>(kernel_->ranks())};
     k.reals["decomposition"] = kernel_->decomposition().to_values();
+    k.reals["rank_states"] = rank_states_;
+    k.indices["rank_state_sizes"].assign(rank_state_sizes_.begin(), rank_state_sizes_.end());
     return k;
 }
 

@@ -31,12 +31,15 @@ class MirroredKernel final : public Kernel {
     StepReport step(Scene &whole, bool energy) override;
     PhaseTimes profile_step(Scene &whole) override;
     // Collective: the root's mirror gets the bonds, contacts and platen
-    // contacts; the next step splits the scene afresh from that state, as a
-    // run resumed from a checkpoint written now does, so the two continue alike.
+    // contacts (the ranks' parts are left as they are).
     void sync_contacts(Scene &whole) override;
     std::string name() const override { return kernel_->name(); }
-    // The features (a resumed run keeps the bonded variant), the rank count
-    // and the decomposition; the lists are made again from the scene on resume.
+    // Collective: every rank's layout (DistributedKernel::layout_state) to the root.
+    void capture_state() override;
+    // The features (a resumed run keeps the bonded variant), the rank count,
+    // the decomposition and every rank's layout as capture_state took it at
+    // this step: resumed on as many ranks, each takes its part back and the
+    // run goes on bit for bit; on another count the scene is split afresh.
     KernelState save_state() const override;
     void restore_state(const Scene &, const KernelState &) override {}
 
@@ -72,6 +75,9 @@ class MirroredKernel final : public Kernel {
     ParticleReads reads_;
     bool reads_known_ = false;
     std::vector<double> send_, recv_;
+    std::vector<double> rank_states_;      // the root's: every rank's layout, packed, in rank order
+    std::vector<int> rank_state_sizes_;
+    std::int64_t captured_step_ = -1;
     std::vector<int> counts_, offsets_;
 };
 

@@ -57,6 +57,10 @@ class Kernel {
     // Checkpoints: what the kernel keeps between steps besides the scene, and
     // putting it back into a kernel made for the restored scene.
     virtual KernelState save_state() const { return {}; }
+    // Called on every rank of a distributed run before a checkpoint's
+    // save_state (collective there: the ranks' states go to the one that
+    // writes). A kernel whose save_state reads its own lists needs nothing.
+    virtual void capture_state() {}
     virtual void restore_state(const Scene &, const KernelState &) {}
 };
 

@@ -66,6 +66,7 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     };
     const auto checkpoint = [&] {
         kernel.sync_contacts(s);
+        kernel.capture_state();
         state.controller = controller.state();
         state.confinement = servo.state();
         state.recorder = KernelState{};

@@ -75,7 +75,8 @@ endif()
 # refuses to run as root unless told, and in a container its shared-memory
 # transport cannot always map another process's memory: both set here.
 if(TARGET aedem_dist)
-  add_executable(mpi_tests mpi/mpi_main.cpp mpi/test_halo_exchange.cpp mpi/test_distributed_kernel.cpp)
+  add_executable(mpi_tests mpi/mpi_main.cpp mpi/test_halo_exchange.cpp mpi/test_distributed_kernel.cpp
+                         mpi/test_kernel_state_records.cpp)
   target_link_libraries(mpi_tests PRIVATE aedem_dist doctest::doctest aedem_warnings)
   foreach(np 1 2 3 4)
     add_test(NAME mpi_np${np}

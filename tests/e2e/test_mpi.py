@@ -172,14 +172,23 @@ def test_through_failure(binary, tmp):
 
 
 def test_restart_equal(binary, tmp):
-    """A 2-rank run stopped (SIGINT to mpirun, which passes it to every rank: rank 0 checkpoints, its decision
-    broadcast) and resumed on 2 ranks equals the straight 2-rank run bit for bit; a copy of the stopped run resumed
-    on one rank finishes (to 1 % strain: past the peak, fragments fly off)."""
+    """Checkpoints do not change a 2-rank run; one stopped (SIGINT to mpirun, which passes it to every rank: rank 0
+    checkpoints, its decision broadcast) and resumed on 2 ranks equals the straight 2-rank run bit for bit; a copy of
+    the stopped run resumed on one rank finishes (to 1 % strain: past the peak, fragments fly off)."""
     import shutil
     longer = (*RESTART_ARGS, "--set", "loading.final_strain=0.01")  # mpirun passes a signal on a second or two late
     straight, cut = f"{tmp}_straight", f"{tmp}_cut"
     code, out, err = run(2, binary, "run", SMALL, "--out", straight, "--threads", "1", *longer)
     check(code == 0, err)
+    # checkpoints between samples (as a stop makes them) leave the run as it was: each rank's part stays as its last
+    # split made it, and the checkpoint keeps that layout for the resume
+    odd = f"{tmp}_odd_checkpoints"
+    code, out, err = run(2, binary, "run", SMALL, "--out", odd, "--threads", "1", *longer,
+                         "--set", "output.checkpoint_interval_steps=1733")
+    check(code == 0, err)
+    bad = compare_results(f"{straight}/results.h5", f"{odd}/results.h5")
+    check(not bad, f"checkpoints every 1733 steps instead of 4000 change the 2-rank run in {bad}")
+    print("2 ranks: checkpoints every 1733 steps (between samples) or every 4000: every series identical")
     # SIGINT as a terminal's Ctrl-C gives it: a test runner may start its children with it ignored, and mpirun then
     # keeps ignoring it
     p = subprocess.Popen(launch(2, binary, "run", SMALL, "--out", cut, "--threads", "1", *longer),

@@ -237,3 +237,95 @@ TEST_CASE("distributed kernel: through failure the merged break log is the one-r
     MPI_Allreduce(&bonds, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
     CHECK(total == run.reference.bonds.size());
 }
+
+TEST_CASE("distributed kernel: a part made again from the gathered scene and its layout goes on bit for bit") {
+    fast::FastOptions o;
+    o.energy_budget = true;
+    Run run(pack(6e6, 1.0, 30.0, 6.0), o); // drifting across the cuts (new splits) and breaking
+    const fast::Features f = fast::scene_features(run.whole);
+    for (int k = 0; k < 700; ++k) run.many->step(run.local, k % 50 == 0);
+    // what a checkpoint holds: the whole scene (here gathered on every rank, as every rank reads the file) and each
+    // rank's layout; a sync of contacts on the way, as the checkpoint makes one
+    run.many->sync_contacts(run.local);
+    Scene whole;
+    for (int r = 0; r < world_size(); ++r) {
+        Scene got;
+        run.many->gather(run.local, got, r);
+        if (r == run.many->rank()) whole = std::move(got);
+    }
+    const KernelState layout = run.many->layout_state(run.local);
+    Scene local;
+    DistributedKernel again(MPI_COMM_WORLD, whole, local, o, f, &run.many->decomposition(), &layout);
+    CHECK(again.owned() == run.many->owned());
+    CHECK(again.ghosts() == run.many->ghosts());
+    const std::size_t splits = run.many->redistributions();
+    int differ = 0;
+    for (int k = 0; k < 900; ++k) {
+        const bool energy = k % 50 == 0;
+        const StepReport a = run.many->step(run.local, energy);
+        const StepReport b = again.step(local, energy);
+        differ += a.motion.kinetic_energy != b.motion.kinetic_energy || a.motion.external_work != b.motion.external_work ||
+                  run.local.totals.bond_strain_energy != local.totals.bond_strain_energy ||
+                  run.local.platens[1].force_on_particles.z != local.platens[1].force_on_particles.z;
+    }
+    CHECK(differ == 0);
+    CHECK(run.many->redistributions() > splits); // a new split came after the copy was made
+    REQUIRE(run.local.breaks.size() > 5);         // and bonds broke
+    REQUIRE(local.breaks.size() == run.local.breaks.size());
+    for (std::size_t k = 0; k < local.breaks.size(); ++k) {
+        CHECK(local.breaks[k].bond == run.local.breaks[k].bond);
+        CHECK(local.breaks[k].energy == run.local.breaks[k].energy);
+    }
+    Scene a, b;
+    run.many->gather(run.local, a, 0);
+    again.gather(local, b, 0);
+    if (run.many->rank() == 0) {
+        CHECK(scene_difference(a, b) == 0.0);
+        const auto sa = springs(a), sb = springs(b);
+        REQUIRE(sa.size() == sb.size());
+        int unequal = 0;
+        for (const auto &[pair, fa] : sa) {
+            const auto it = sb.find(pair);
+            unequal += it == sb.end() || fa.x != it->second.x || fa.y != it->second.y || fa.z != it->second.z;
+        }
+        CHECK(unequal == 0);
+    }
+}
+
+TEST_CASE("distributed kernel: a layout that does not fit the scene is refused on every rank") {
+    fast::FastOptions o;
+    Run run(pack(2e9, 0.05, 1.0, 0.0), o);
+    const fast::Features f = fast::scene_features(run.whole);
+    for (int k = 0; k < 5; ++k) run.many->step(run.local, false); // the lists built
+    KernelState layout = run.many->layout_state(run.local);
+    Scene local;
+    const auto claim = [&](std::uint32_t id) {
+        layout.indices["owned_ids"].push_back(id);
+        for (const char *a : {"split_x", "split_y", "split_z"}) layout.reals[a].push_back(0.0);
+    };
+    SUBCASE("an id twice on one rank") {
+        if (run.many->rank() == 0) claim(layout.indices["owned_ids"].front());
+        CHECK_THROWS_AS(DistributedKernel(MPI_COMM_WORLD, run.whole, local, o, f, &run.many->decomposition(), &layout),
+                        std::invalid_argument);
+    }
+    SUBCASE("an id owned by two ranks") {
+        if (world_size() < 2) return;
+        std::uint32_t theirs = run.many->rank() == 1 ? layout.indices["owned_ids"].front() : 0;
+        MPI_Bcast(&theirs, 1, MPI_UINT32_T, 1, MPI_COMM_WORLD);
+        if (run.many->rank() == 0) claim(theirs);
+        CHECK_THROWS_AS(DistributedKernel(MPI_COMM_WORLD, run.whole, local, o, f, &run.many->decomposition(), &layout),
+                        std::invalid_argument);
+    }
+    SUBCASE("split positions cut short") {
+        if (run.many->rank() == world_size() - 1) layout.reals["split_y"].pop_back();
+        CHECK_THROWS_AS(DistributedKernel(MPI_COMM_WORLD, run.whole, local, o, f, &run.many->decomposition(), &layout),
+                        std::invalid_argument);
+    }
+    SUBCASE("a list naming a particle the part does not hold") {
+        std::vector<std::uint32_t> &j = layout.indices["inner.verlet_j"];
+        REQUIRE(!j.empty());
+        if (run.many->rank() == 0) j.back() = 1000000;
+        CHECK_THROWS_AS(DistributedKernel(MPI_COMM_WORLD, run.whole, local, o, f, &run.many->decomposition(), &layout),
+                        std::invalid_argument);
+    }
+}
