@@ -3,12 +3,13 @@
 // its recorders and the output writers use: every rank keeps a copy of the
 // whole scene (the mirror) whose shared state (platens, clock, totals, the
 // merged break log) follows every step, and one rank's mirror also gets every
-// particle's position, velocity and spin each step (a gather), and the bonds
-// and contacts whenever the loop syncs contacts (samples, snapshots,
-// checkpoints). So on that rank the loop, the sensors, gauges, kinetic
-// magnitudes, results.h5 and checkpoints work on the whole scene as on one
-// rank. The gather is the part of an mpirun step that grows with the
-// specimen on one rank; the physics is split.
+// particle's position, velocity and spin after the steps its recorders read
+// them (a gather: set_particle_reads), and the bonds and contacts whenever
+// the loop syncs contacts (samples, snapshots, checkpoints). So on that rank
+// the loop, the sensors, gauges, kinetic magnitudes, results.h5 and
+// checkpoints work on the whole scene as on one rank. The gathers are the part
+// of an mpirun run that grows with the specimen on one rank; the physics is
+// split.
 #include "dist/distributed_kernel.hpp"
 
 #include <mpi.h>
