@@ -4,6 +4,7 @@
 #include "dist/gather.hpp"
 #include "dist/kernel_state_records.hpp"
 #include "dist/pair_ownership.hpp"
+#include "dist/refuse.hpp"
 #include "dist/store_records.hpp"
 
 #include <omp.h>
@@ -73,18 +74,16 @@ void contacts_by_index(ContactStore &c, const std::vector<std::uint32_t> &index)
     order_contact_pairs(c);
 }
 
-// A problem found on any rank (an empty `problem`: none here) refused on every
-// rank, before any of them waits for a message that will not come.
-void refuse_anywhere(MPI_Comm comm, const std::string &problem) {
-    int bad = problem.empty() ? 0 : 1, any = 0;
-    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, comm);
-    if (any) throw std::invalid_argument(problem.empty() ? "distributed kernel: another rank's saved layout does not fit the scene" : problem);
+// A saved layout's problem on some rank, refused on every rank.
+void refuse_layout(MPI_Comm comm, const std::string &problem) {
+    refuse_anywhere(comm, problem, "distributed kernel: another rank's saved layout does not fit the scene");
 }
 
 const std::string inner_prefix = "inner.";
 
 // A saved layout's owned ids and split positions, checked against the scene:
-// the problem, or an empty string.
+// the problem, or an empty string. (An id on two ranks is the constructor's
+// count over the ranks to find.)
 std::string check_layout(const KernelState &k, const ParticleStore &p, const std::vector<std::uint32_t> &index) {
     const auto ids = k.indices.find("owned_ids");
     if (ids == k.indices.end()) return "distributed kernel: the saved layout has no owned_ids";
@@ -139,13 +138,13 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
         if (!given) throw std::invalid_argument("distributed kernel: a saved layout without its decomposition");
         const std::vector<std::uint32_t> index = index_by_id(g);
         const std::string problem = check_layout(*layout, g, index);
-        refuse_anywhere(comm_, problem);
+        refuse_layout(comm_, problem);
         for (std::uint32_t id : layout->indices.at("owned_ids")) mine[index[id]] = 1;
         std::vector<int> owners(g.size());
         for (std::size_t i = 0; i < g.size(); ++i) owners[i] = mine[i];
         MPI_Allreduce(MPI_IN_PLACE, owners.data(), static_cast<int>(owners.size()), MPI_INT, MPI_SUM, comm_);
         const auto odd = std::find_if(owners.begin(), owners.end(), [](int n) { return n != 1; });
-        refuse_anywhere(comm_, odd == owners.end() ? std::string{}
+        refuse_layout(comm_, odd == owners.end() ? std::string{}
                                                    : "distributed kernel: the saved layouts own particle id " +
                                                          std::to_string(g.id[static_cast<std::size_t>(odd - owners.begin())]) +
                                                          " " + std::to_string(*odd) + " times");
@@ -237,7 +236,7 @@ void DistributedKernel::settle(Scene &s, const KernelState *layout) {
         } catch (const std::invalid_argument &e) {
             problem = std::string("distributed kernel: the saved layout's lists: ") + e.what();
         }
-        refuse_anywhere(comm_, problem);
+        refuse_layout(comm_, problem);
     }
     ++redistributions_;
 }
@@ -255,7 +254,7 @@ void DistributedKernel::restore_bond_order(BondStore &b, const std::vector<std::
         at.erase(it);
     }
     const bool fits = order.size() == ids.size() && at.empty();
-    refuse_anywhere(comm_, fits ? std::string{} : "distributed kernel: the saved layout's bonds are not the ones this rank computes");
+    refuse_layout(comm_, fits ? std::string{} : "distributed kernel: the saved layout's bonds are not the ones this rank computes");
     permute(b, order);
 }
 

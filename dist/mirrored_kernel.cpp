@@ -1,8 +1,10 @@
 #include "dist/mirrored_kernel.hpp"
 #include "dist/gather.hpp"
 #include "dist/kernel_state_records.hpp"
+#include "dist/refuse.hpp"
 
 #include <climits>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -29,21 +31,18 @@ MirroredKernel::MirroredKernel(MPI_Comm comm, Scene &whole, const fast::FastOpti
         const auto sizes = saved->indices.find("rank_state_sizes");
         if (given && states != saved->reals.end() && sizes != saved->indices.end()) {
             // the same checkpoint on every rank: each reaches the same verdict on its shape
-            std::size_t at = 0, total = 0;
-            for (std::size_t r = 0; r < sizes->second.size(); ++r) (r < static_cast<std::size_t>(rank_) ? at : total) += sizes->second[r];
-            total += at;
-            if (sizes->second.size() != static_cast<std::size_t>(size) || total != states->second.size())
+            const std::vector<std::uint32_t> &n = sizes->second;
+            if (n.size() != static_cast<std::size_t>(size) ||
+                std::accumulate(n.begin(), n.end(), std::size_t{0}) != states->second.size())
                 throw std::invalid_argument("mirrored kernel: the saved ranks' states do not match their sizes");
-            const double *first = states->second.data() + at;
+            const double *first = states->second.data() + std::accumulate(n.begin(), n.begin() + rank_, std::size_t{0});
             std::string problem;
             try {
-                layout = unpack_state(first, first + sizes->second[static_cast<std::size_t>(rank_)]);
+                layout = unpack_state(first, first + n[static_cast<std::size_t>(rank_)]);
             } catch (const std::invalid_argument &e) {
                 problem = e.what();
             }
-            int bad = problem.empty() ? 0 : 1, any = 0;
-            MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, comm_);
-            if (any) throw std::invalid_argument(problem.empty() ? "mirrored kernel: another rank's saved state is malformed" : problem);
+            refuse_anywhere(comm_, problem, "mirrored kernel: another rank's saved state is malformed");
         }
     }
     if (motion_fields * whole.particles.size() > static_cast<std::size_t>(INT_MAX))
