@@ -77,7 +77,7 @@ add_custom_target(aedem_version
 # layer that is not linked (an upward include) is not found and the build
 # fails (tests/layers checks that it does).
 #   base:    core/{vec3,inline,aligned,random}.hpp, the math every layer uses
-#   laws:    kernels/laws, the pure per-pair laws and their parameters -> base
+#   laws:    laws/, the pure per-pair laws and their parameters -> base
 #   core:    stores, scene, cells, Verlet list, Morton order, integrator,
 #            bonds, generator, critical time step                     -> laws
 #   kernels: the Kernel interface, reference/ and fast/                 -> core
@@ -111,7 +111,7 @@ function(aedem_layer name)
 endfunction()
 
 aedem_layer(base EXPOSE core/vec3.hpp core/inline.hpp core/aligned.hpp core/random.hpp)
-aedem_layer(laws EXPOSE kernels/laws LINKS aedem_base)
+aedem_layer(laws EXPOSE laws LINKS aedem_base)
 aedem_layer(core EXPOSE core
   SOURCES core/cell_grid.cpp core/leapfrog.cpp core/bond_factory.cpp core/critical_timestep.cpp
           core/specimen_generator.cpp core/fabric.cpp core/verlet_list.cpp core/morton.cpp
@@ -135,22 +135,24 @@ target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io
   SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/h5_writer.cpp io/h5_rebuild.cpp
           io/results_file.cpp io/xdmf_writer.cpp io/checkpoint.cpp io/sha256.cpp io/ae_analysis.cpp
+          io/analysis_write.cpp io/analysis_sensors.cpp io/analysis_moments.cpp
   LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
 target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
-# dist: running one scene on many ranks over MPI (the halo exchange, the
+# mpi: running one scene on many ranks over MPI (the halo exchange, the
 # distributed kernel; the decomposition itself is geometry, in core) -> kernels
 option(AEDEM_MPI "Build the MPI layer and its mpirun tests (Open MPI: libopenmpi-dev)" ON)
 if(AEDEM_MPI AND NOT AEDEM_SANITIZE)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  aedem_layer(dist EXPOSE dist SOURCES dist/halo_exchange.cpp dist/break_log_merge.cpp dist/distributed_kernel.cpp dist/mirrored_kernel.cpp dist/gather.cpp dist/kernel_state_records.cpp
+  aedem_layer(mpi EXPOSE mpi SOURCES mpi/halo_exchange.cpp mpi/break_log_merge.cpp mpi/distributed_kernel.cpp mpi/mirrored_kernel.cpp mpi/gather.cpp mpi/kernel_state_records.cpp
     LINKS aedem_kernels MPI::MPI_CXX)
 endif()
 aedem_layer(app EXPOSE app
-  SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
+  SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/run_setup.cpp
+          app/run_report.cpp app/kernel_factory.cpp app/resume_checks.cpp app/analysis_console.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
           app/mpi_launch.cpp
   LINKS aedem_io)
-if(TARGET aedem_dist) # `mpirun -np N aedem run CASE`
-  target_link_libraries(aedem_app PUBLIC aedem_dist)
+if(TARGET aedem_mpi) # `mpirun -np N aedem run CASE`
+  target_link_libraries(aedem_app PUBLIC aedem_mpi)
   target_compile_definitions(aedem_app PRIVATE AEDEM_HAVE_MPI)
 endif()
 # `aedem plot` and `aedem study` run the scripts of tools/: installed beside

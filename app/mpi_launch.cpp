@@ -5,7 +5,7 @@
 #include <string>
 
 #ifdef AEDEM_HAVE_MPI
-#include "dist/mirrored_kernel.hpp"
+#include "mpi/mirrored_kernel.hpp"
 
 #include <mpi.h>
 #endif

@@ -3,7 +3,7 @@
 // mpirun (its environment says so) with more than one rank sets MPI up; any
 // other is rank 0 of 1 and never touches MPI, so a plain `aedem run` behaves
 // as it always has. Rank 0 reads the case, writes every output and prints;
-// the others step their parts of the scene (dist/) and follow its decisions
+// the others step their parts of the scene (mpi/) and follow its decisions
 // (stop, checkpoint), which these helpers broadcast.
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/kernel.hpp"
@@ -30,8 +30,8 @@ int broadcast_from_root(int v);
 // Every rank's value's largest.
 int max_over_ranks(int v);
 // The fast kernel's physics split over the ranks, the whole scene mirrored on
-// rank 0 (dist/mirrored_kernel.hpp). Collective.
-// The steps the loop's recorders read particles on (dist/mirrored_kernel.hpp:
+// rank 0 (mpi/mirrored_kernel.hpp). Collective.
+// The steps the loop's recorders read particles on (mpi/mirrored_kernel.hpp:
 // the mirror gathers them then); 0: that recorder is off.
 struct ParticleReads {
     std::int64_t sensor_interval = 0, kinetic_interval = 0;

@@ -4,6 +4,7 @@
 #include "app/output_lock.hpp"
 #include "app/case_run.hpp"
 #include "app/stop_signal.hpp"
+#include "app/analysis_console.hpp"
 #include "io/ae_analysis.hpp"
 #include "io/case_config.hpp"
 #include "io/console.hpp"

@@ -4,7 +4,7 @@
 #include "core/damping.hpp"
 #include "core/fabric.hpp"
 #include "io/csv_reader.hpp"
-#include "kernels/laws/contact_law.hpp"
+#include "laws/contact_law.hpp"
 
 #include <fmt/format.h>
 

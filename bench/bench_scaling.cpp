@@ -16,8 +16,8 @@
 #include "io/case_config.hpp"
 #include "app/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
-#include "kernels/laws/bond_law.hpp"
-#include "kernels/laws/contact_law.hpp"
+#include "laws/bond_law.hpp"
+#include "laws/contact_law.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 
 #include <benchmark/benchmark.h>

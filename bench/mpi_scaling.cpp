@@ -16,8 +16,8 @@
 // ranks must step together. Run: mpirun -np 4 --oversubscribe
 // build/bench/mpi_scaling bench/results/mpi_scaling.json (bench/run_mpi_scaling.sh).
 #include "lattice_specimen.hpp"
-#include "dist/distributed_kernel.hpp"
-#include "dist/mirrored_kernel.hpp"
+#include "mpi/distributed_kernel.hpp"
+#include "mpi/mirrored_kernel.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 
 #include <fmt/format.h>

@@ -7,8 +7,8 @@
 #include "core/break_log.hpp"
 #include "core/contacts.hpp"
 #include "core/particles.hpp"
-#include "kernels/laws/damage_law.hpp"
-#include "kernels/laws/material.hpp"
+#include "laws/damage_law.hpp"
+#include "laws/material.hpp"
 
 #include <cstdint>
 #include <string>

@@ -98,6 +98,5 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
 // optional strain, stress; any other column kept) into OUT_DIR/analysis.h5.
 AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir, const AnalysisSettings &settings);
 
-void print_summary(const AnalysisSummary &s);
 
 } // namespace aedem

@@ -30,8 +30,48 @@ KeyDef vec3(std::string path, std::string unit, double lo, double hi, std::strin
                   std::move(help)};
 }
 
-std::vector<KeyDef> make_schema() {
+// The keys of what is recorded and analysed: AE, sensors, outputs.
+std::vector<KeyDef> recording_keys() {
     return {
+        flag("output.ae_analysis", "true", "after the run: AE events, magnitudes, b values, Kaiser point into results.h5"),
+        real("ae.length_window", "m", 0.0, 1e6, "0", "Lc; 0: the mean particle diameter"),
+        real("ae.time_window", "s", 0.0, 1e6, "0", "Tc; 0: Lc / (0.5 Vs), Vs from the measured modulus"),
+        real("ae.poisson_ratio", "1", 0.0, 0.5, "0.25",
+             "for Vs = sqrt(E / (2 (1 + nu)) / rho_bulk) and Vp; not given: the ratio the specimen's gauges "
+             "measure, this default where they measure none"),
+        text("ae.magnitude_energy", "\"largest_break\"", {"largest_break", "event_sum"},
+             "paper eq. 5's energy: the event's largest single-break energy (the paper's dE_Kmax) or its summed energy"),
+        positive("ae.onset_fraction", "1", 1.0, "0.01", "AE onset: cumulative count (energy) reaches this fraction of the total"),
+        flag("ae.kinetic_magnitude", "false", "record the Hazzard & Young kinetic-energy magnitude of every break and event (in-run)"),
+        real("ae.kinetic_radius", "m", 0.0, 1e6, "0", "kinetic magnitude: particles within this of a break; 0: ae.length_window, else the mean diameter"),
+        real("ae.kinetic_window", "s", 0.0, 1e6, "0", "kinetic magnitude: how long a break is watched; 0: ae.time_window, else radius / (0.5 Vs0), Vs0 from the contact modulus"),
+        integer("ae.kinetic_interval_steps", 1, 1e9, "5", "kinetic magnitude: steps between two readings of a watch"),
+        integer("sensors.count", 0, 1e6, "0", "virtual sensors: surface particles on the lateral faces whose kinetic energy is recorded (paper Fig. 9)"),
+        integer("sensors.interval_steps", 1, 1e9, "10", "steps between two sensor samples"),
+        real("sensors.face_diameter", "m", 0.0, 1e6, "0",
+             "transducer face: the normal velocity is the mean over the surface particles within it; 0: two mean particle diameters"),
+        integer("sensors.sta_samples", 1, 1e6, "5", "picker: short-term window (samples)"),
+        integer("sensors.lta_samples", 1, 1e8, "200", "picker: long-term window (samples) before the short one"),
+        positive("sensors.trigger_ratio", "1", 1e12, "4", "picker: a pulse starts where STA/LTA reaches this"),
+        positive("sensors.detrigger_ratio", "1", 1e12, "1.5", "picker: re-armed once STA/LTA falls below this (< trigger_ratio)"),
+        integer("output.interval_steps", 1, 1e12, "1000", "steps between samples and flushes of results.h5"),
+        KeyDef{"output.snapshot_strains", KeyType::real_array, "1", 0.0, 10.0, false, "[0.001, 0.005, 0.010, 0.015, 0.025]", {}, 0,
+               "platen strains at which particles (and bonds, contacts) are written; [] for none"},
+        flag("output.snapshot_bonds", "true", "snapshots hold every bond's force, damage and state"),
+        flag("output.snapshot_contacts", "true", "snapshots hold the touching contacts and their forces (force chains)"),
+        flag("output.energy_budget", "true", "sum the dashpot, friction and damage losses every step and write the energy balance (/observables)"),
+        flag("output.figures", "true", "after the run: the paper's figures into OUT/figures/ (aedem plot)"),
+        flag("output.xdmf", "true", "write results.xdmf beside results.h5 so ParaView opens the snapshots"),
+        integer("output.checkpoint_interval_steps", 0, 1e15, "0", "steps between checkpoints (OUT/checkpoint.h5); 0: by time only"),
+        real("output.checkpoint_minutes", "min", 0.0, 1e9, "5", "wall minutes between checkpoints; 0: by steps only"),
+        positive("output.progress_seconds", "s", 1e6, "10", "seconds between progress lines when not on a terminal"),
+    };
+}
+
+// The model's keys (case, specimen, material, bonds, platens, loading,
+// integration), then the recording keys.
+std::vector<KeyDef> make_schema() {
+    std::vector<KeyDef> keys{
         text("case.name", "\"\"", {}, "run name; default: the case file's stem"),
         text("case.description", "\"\"", {}, "free text"),
         integer("case.seed", 0, 9.007e15, "1", "seed of every random draw (packing, strengths)"),
@@ -120,40 +160,9 @@ std::vector<KeyDef> make_schema() {
         real("integration.local_damping", "1", 0.0, 0.99, "0.0",
              "alpha of local damping: each force and torque component times 1 - alpha sign(F v) (PFC, Yade; 0: none)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
-
-        flag("output.ae_analysis", "true", "after the run: AE events, magnitudes, b values, Kaiser point into results.h5"),
-        real("ae.length_window", "m", 0.0, 1e6, "0", "Lc; 0: the mean particle diameter"),
-        real("ae.time_window", "s", 0.0, 1e6, "0", "Tc; 0: Lc / (0.5 Vs), Vs from the measured modulus"),
-        real("ae.poisson_ratio", "1", 0.0, 0.5, "0.25",
-             "for Vs = sqrt(E / (2 (1 + nu)) / rho_bulk) and Vp; not given: the ratio the specimen's gauges "
-             "measure, this default where they measure none"),
-        text("ae.magnitude_energy", "\"largest_break\"", {"largest_break", "event_sum"},
-             "paper eq. 5's energy: the event's largest single-break energy (the paper's dE_Kmax) or its summed energy"),
-        positive("ae.onset_fraction", "1", 1.0, "0.01", "AE onset: cumulative count (energy) reaches this fraction of the total"),
-        flag("ae.kinetic_magnitude", "false", "record the Hazzard & Young kinetic-energy magnitude of every break and event (in-run)"),
-        real("ae.kinetic_radius", "m", 0.0, 1e6, "0", "kinetic magnitude: particles within this of a break; 0: ae.length_window, else the mean diameter"),
-        real("ae.kinetic_window", "s", 0.0, 1e6, "0", "kinetic magnitude: how long a break is watched; 0: ae.time_window, else radius / (0.5 Vs0), Vs0 from the contact modulus"),
-        integer("ae.kinetic_interval_steps", 1, 1e9, "5", "kinetic magnitude: steps between two readings of a watch"),
-        integer("sensors.count", 0, 1e6, "0", "virtual sensors: surface particles on the lateral faces whose kinetic energy is recorded (paper Fig. 9)"),
-        integer("sensors.interval_steps", 1, 1e9, "10", "steps between two sensor samples"),
-        real("sensors.face_diameter", "m", 0.0, 1e6, "0",
-             "transducer face: the normal velocity is the mean over the surface particles within it; 0: two mean particle diameters"),
-        integer("sensors.sta_samples", 1, 1e6, "5", "picker: short-term window (samples)"),
-        integer("sensors.lta_samples", 1, 1e8, "200", "picker: long-term window (samples) before the short one"),
-        positive("sensors.trigger_ratio", "1", 1e12, "4", "picker: a pulse starts where STA/LTA reaches this"),
-        positive("sensors.detrigger_ratio", "1", 1e12, "1.5", "picker: re-armed once STA/LTA falls below this (< trigger_ratio)"),
-        integer("output.interval_steps", 1, 1e12, "1000", "steps between samples and flushes of results.h5"),
-        KeyDef{"output.snapshot_strains", KeyType::real_array, "1", 0.0, 10.0, false, "[0.001, 0.005, 0.010, 0.015, 0.025]", {}, 0,
-               "platen strains at which particles (and bonds, contacts) are written; [] for none"},
-        flag("output.snapshot_bonds", "true", "snapshots hold every bond's force, damage and state"),
-        flag("output.snapshot_contacts", "true", "snapshots hold the touching contacts and their forces (force chains)"),
-        flag("output.energy_budget", "true", "sum the dashpot, friction and damage losses every step and write the energy balance (/observables)"),
-        flag("output.figures", "true", "after the run: the paper's figures into OUT/figures/ (aedem plot)"),
-        flag("output.xdmf", "true", "write results.xdmf beside results.h5 so ParaView opens the snapshots"),
-        integer("output.checkpoint_interval_steps", 0, 1e15, "0", "steps between checkpoints (OUT/checkpoint.h5); 0: by time only"),
-        real("output.checkpoint_minutes", "min", 0.0, 1e9, "5", "wall minutes between checkpoints; 0: by steps only"),
-        positive("output.progress_seconds", "s", 1e6, "10", "seconds between progress lines when not on a terminal"),
     };
+    for (KeyDef &k : recording_keys()) keys.push_back(std::move(k));
+    return keys;
 }
 
 } // namespace

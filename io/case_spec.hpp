@@ -5,7 +5,7 @@
 // together (a cyclic protocol's peaks against its end strain, ...) run when
 // the case is bound; errors name file:line:column and key as the key table does.
 #include "io/case_config.hpp"
-#include "kernels/laws/material.hpp"
+#include "laws/material.hpp"
 
 #include <array>
 #include <cstdint>

@@ -30,32 +30,33 @@ add_test(NAME unit COMMAND aedem_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 
 add_test(NAME bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/run_bad_inputs.sh $<TARGET_FILE:aedem>)
 
-foreach(name instability refusal layout two_spheres sphere_rests_on_platen killed_run_is_readable lab_catalogue
-             determinism deterministic_mode recorders_leave_physics kaiser_cyclic snapshots paraview_xdmf plots reduced_study restart_equal
-             resume_refusals energy_balance paper_specimen_balance
-             kill_resume ensemble calibrate)
-  add_test(NAME e2e_${name}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_runs.py $<TARGET_FILE:aedem> ${name}
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-endforeach()
-
-foreach(name one_writer simultaneous_runs signals stop_during_figures newline_override resume_anywhere figures_without_data disk_full damaged_results surprises)
-  add_test(NAME faults_${name}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_faults.py $<TARGET_FILE:aedem> ${name}
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-endforeach()
-
-foreach(name stiff polydisperse tiny_particles impact critical_dt undamped_cluster zero_strength large_overlaps leaving_domain)
-  add_test(NAME stability_${name}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_stability.py $<TARGET_FILE:aedem> ${name}
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-endforeach()
-foreach(name servo bulk_modulus resume envelope direct_tension brazilian)
-  add_test(NAME rock_${name}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_rock.py $<TARGET_FILE:aedem> ${name}
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# The end-to-end scripts name their tests themselves (`--list`): one test_NAME
+# function is one ctest test PREFIX_NAME; an edited script reconfigures.
+function(aedem_e2e_names script out)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${script})
+  execute_process(COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${script} --list
+                  OUTPUT_VARIABLE names RESULT_VARIABLE failed OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(failed OR names STREQUAL "")
+    message(FATAL_ERROR "tests/e2e/${script} --list named no tests")
+  endif()
+  string(REPLACE "\n" ";" names "${names}")
+  set(${out} ${names} PARENT_SCOPE)
+endfunction()
+foreach(pair runs:e2e faults:faults stability:stability rock:rock)
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 script)
+  list(GET pair 1 prefix)
+  aedem_e2e_names(test_${script}.py names)
+  foreach(name IN LISTS names)
+    add_test(NAME ${prefix}_${name}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_${script}.py $<TARGET_FILE:aedem> ${name}
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  endforeach()
 endforeach()
 add_subdirectory(layers)
+
+# the sources' size rules (files, and functions in app/ io/ sim/)
+add_test(NAME source_sizes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_sizes.py ${CMAKE_SOURCE_DIR})
 
 # the README's tables are what the committed results give
 add_test(NAME docs_tables COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/docs_tables.py --check)
@@ -74,10 +75,10 @@ endif()
 # The MPI layer on 1 to 4 ranks (oversubscribed on a 2-core machine). Open MPI
 # refuses to run as root unless told, and in a container its shared-memory
 # transport cannot always map another process's memory: both set here.
-if(TARGET aedem_dist)
+if(TARGET aedem_mpi)
   add_executable(mpi_tests mpi/mpi_main.cpp mpi/test_halo_exchange.cpp mpi/test_distributed_kernel.cpp
                          mpi/test_kernel_state_records.cpp)
-  target_link_libraries(mpi_tests PRIVATE aedem_dist doctest::doctest aedem_warnings)
+  target_link_libraries(mpi_tests PRIVATE aedem_mpi doctest::doctest aedem_warnings)
   foreach(np 1 2 3 4)
     add_test(NAME mpi_np${np}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe ${MPIEXEC_PREFLAGS}
@@ -86,7 +87,8 @@ if(TARGET aedem_dist)
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMP_NUM_THREADS=1")
   endforeach()
   # `mpirun -np N aedem run` against the one-rank run
-  foreach(name equal_before_breaking through_failure restart_equal kill_resume refusals)
+  aedem_e2e_names(test_mpi.py mpi_names)
+  foreach(name IN LISTS mpi_names)
     add_test(NAME mpi_run_${name}
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_mpi.py $<TARGET_FILE:aedem> ${MPIEXEC_EXECUTABLE} ${name}
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

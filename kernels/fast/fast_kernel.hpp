@@ -52,7 +52,7 @@ struct FastOptions {
     // cost more than another thread saves. The chunks stay as they are, so the
     // results do not change. 0: every thread always (tests of the threading).
     std::size_t pairs_per_thread = 4096;
-    // Under a domain decomposition (dist/): the scene's first `owned`
+    // Under a domain decomposition (mpi/): the scene's first `owned`
     // particles are this rank's, the rest ghosts (copies of its neighbours'
     // particles, refreshed from outside every step). The kernel then computes
     // only the pairs whose lower-id particle is owned (core/pair_owner.hpp),

@@ -7,8 +7,8 @@
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/fast/record_gather.hpp"
 #include "kernels/fast/thread_forces.hpp"
-#include "kernels/laws/bond_law.hpp"
-#include "kernels/laws/contact_law.hpp"
+#include "laws/bond_law.hpp"
+#include "laws/contact_law.hpp"
 
 #include <omp.h>
 

@@ -1,7 +1,7 @@
 #include "kernels/reference/reference_kernel.hpp"
 
-#include "kernels/laws/bond_law.hpp"
-#include "kernels/laws/contact_law.hpp"
+#include "laws/bond_law.hpp"
+#include "laws/contact_law.hpp"
 
 #include <algorithm>
 #include <chrono>

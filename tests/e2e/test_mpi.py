@@ -274,8 +274,11 @@ def test_refusals(binary, tmp):
 
 def main():
     global MPIEXEC
-    binary, MPIEXEC, name = os.path.abspath(sys.argv[1]), sys.argv[2], sys.argv[3]
     tests = {n[5:]: fn for n, fn in globals().items() if n.startswith("test_")}
+    if sys.argv[1:] == ["--list"]:  # the tests' names, one a line (tests/CMakeLists.txt reads them)
+        print("\n".join(tests))
+        return 0
+    binary, MPIEXEC, name = os.path.abspath(sys.argv[1]), sys.argv[2], sys.argv[3]
     with tempfile.TemporaryDirectory() as tmp:
         tests[name](binary, os.path.join(tmp, "out"))
     return 0

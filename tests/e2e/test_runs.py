@@ -945,7 +945,11 @@ def test_calibrate(binary, tmp):
 
 
 def main(tests):
-    """Runs tests[argv[2]] with the binary argv[1] in a scratch folder (also used by test_stability.py)."""
+    """Runs tests[argv[2]] with the binary argv[1] in a scratch folder (also used by test_stability.py);
+    `--list` prints the tests' names, one a line (tests/CMakeLists.txt reads them)."""
+    if sys.argv[1:] == ["--list"]:
+        print("\n".join(tests))
+        return 0
     binary, name = os.path.abspath(sys.argv[1]), sys.argv[2]
     with tempfile.TemporaryDirectory() as tmp:
         tests[name](binary, os.path.join(tmp, "out"))

@@ -8,7 +8,7 @@
 #include "core/specimen_generator.hpp"
 #include "core/bond_factory.hpp"
 #include "core/random.hpp"
-#include "dist/distributed_kernel.hpp"
+#include "mpi/distributed_kernel.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "../scene_helpers.hpp"
 

@@ -3,9 +3,9 @@
 // its box holds, exchanges, and checks what it got against a scan of the
 // global cloud (every field, bitwise). Run with any number of ranks; a
 // failure on any rank fails the whole run.
-#include "dist/break_log_merge.hpp"
-#include "dist/halo_exchange.hpp"
-#include "dist/pair_ownership.hpp"
+#include "mpi/break_log_merge.hpp"
+#include "mpi/halo_exchange.hpp"
+#include "mpi/pair_ownership.hpp"
 #include "core/random.hpp"
 
 #include <doctest/doctest.h>

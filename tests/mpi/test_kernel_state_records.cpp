@@ -1,6 +1,6 @@
 // A kernel state packed into doubles and back: equal entry for entry, and a
 // cut or garbled record refused rather than read wrongly.
-#include "dist/kernel_state_records.hpp"
+#include "mpi/kernel_state_records.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,7 +1,7 @@
-#include "dist/mirrored_kernel.hpp"
-#include "dist/gather.hpp"
-#include "dist/kernel_state_records.hpp"
-#include "dist/refuse.hpp"
+#include "mpi/mirrored_kernel.hpp"
+#include "mpi/gather.hpp"
+#include "mpi/kernel_state_records.hpp"
+#include "mpi/refuse.hpp"
 
 #include <climits>
 #include <numeric>

@@ -20,7 +20,7 @@
 // Particle-level outputs (snapshots, checkpoints) gather the whole scene on
 // one rank (gather).
 #include "core/domain_decomposition.hpp"
-#include "dist/halo_exchange.hpp"
+#include "mpi/halo_exchange.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/kernel.hpp"
 

@@ -55,7 +55,7 @@ class HaloExchange {
     std::size_t migrate(ParticleStore &p, std::size_t owned);
     // The bonds this rank computed, with their ends given by particle id (in
     // i and j), each to the rank that computes it now (the owner of its
-    // lower-id end: dist/pair_ownership.hpp), with every field; after migrate
+    // lower-id end: mpi/pair_ownership.hpp), with every field; after migrate
     // and build, so that end is held here, owned or as a ghost. On return
     // `b` holds the bonds this rank computes, ends as local indices of p, in
     // bond id order. A bond whose other end this rank does not hold (longer

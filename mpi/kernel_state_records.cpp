@@ -1,4 +1,4 @@
-#include "dist/kernel_state_records.hpp"
+#include "mpi/kernel_state_records.hpp"
 
 #include <cmath>
 #include <limits>

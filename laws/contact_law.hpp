@@ -2,8 +2,8 @@
 #include "core/inline.hpp"
 // Linear spring-dashpot contact with Mohr-Coulomb friction (model.md §3, paper
 // Fig. 1a). Pure function: kinematics and history in, force and new history out.
-#include "kernels/laws/material.hpp"
-#include "kernels/laws/pair_kinematics.hpp"
+#include "laws/material.hpp"
+#include "laws/pair_kinematics.hpp"
 
 namespace aedem {
 

@@ -1,11 +1,11 @@
-#include "dist/distributed_kernel.hpp"
+#include "mpi/distributed_kernel.hpp"
 
 #include "core/morton.hpp"
-#include "dist/gather.hpp"
-#include "dist/kernel_state_records.hpp"
-#include "dist/pair_ownership.hpp"
-#include "dist/refuse.hpp"
-#include "dist/store_records.hpp"
+#include "mpi/gather.hpp"
+#include "mpi/kernel_state_records.hpp"
+#include "mpi/pair_ownership.hpp"
+#include "mpi/refuse.hpp"
+#include "mpi/store_records.hpp"
 
 #include <omp.h>
 

@@ -10,7 +10,7 @@
 // checkpoints work on the whole scene as on one rank. The gathers are the part
 // of an mpirun run that grows with the specimen on one rank; the physics is
 // split.
-#include "dist/distributed_kernel.hpp"
+#include "mpi/distributed_kernel.hpp"
 
 #include <mpi.h>
 

@@ -1,4 +1,4 @@
-#include "dist/gather.hpp"
+#include "mpi/gather.hpp"
 
 #include <climits>
 #include <stdexcept>

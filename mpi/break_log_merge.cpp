@@ -1,4 +1,4 @@
-#include "dist/break_log_merge.hpp"
+#include "mpi/break_log_merge.hpp"
 
 #include <algorithm>
 #include <climits>

@@ -1,6 +1,6 @@
-#include "dist/halo_exchange.hpp"
-#include "dist/pair_ownership.hpp"
-#include "dist/store_records.hpp"
+#include "mpi/halo_exchange.hpp"
+#include "mpi/pair_ownership.hpp"
+#include "mpi/store_records.hpp"
 
 #include <algorithm>
 #include <climits>

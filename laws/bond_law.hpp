@@ -2,8 +2,8 @@
 #include "core/inline.hpp"
 // Parallel bond with the elastic-damage law (model.md §4, paper Fig. 1b and
 // eqs. 1-3; Potyondy & Cundall 2004). Pure function over one bond.
-#include "kernels/laws/damage_law.hpp"
-#include "kernels/laws/pair_kinematics.hpp"
+#include "laws/damage_law.hpp"
+#include "laws/pair_kinematics.hpp"
 
 namespace aedem {
 

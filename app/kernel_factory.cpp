@@ -1,0 +1,46 @@
+#include "app/kernel_factory.hpp"
+
+#include "app/mpi_launch.hpp"
+#include "kernels/fast/fast_kernel.hpp"
+#include "kernels/reference/reference_kernel.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace aedem {
+
+std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved, int ranks,
+                                    const LoopSettings &loop) {
+    const CaseSpec::Integration &i = spec.integration;
+    if (i.kernel == CaseSpec::Integration::Kernel::reference) {
+        if (ranks > 1)
+            throw CaseError(fmt::format("{}: the reference kernel runs on one rank; under mpirun use the fast kernel",
+                                        spec.locate("integration.kernel")));
+        return std::make_unique<reference::ReferenceKernel>();
+    }
+    fast::FastOptions options;
+    options.skin_ratio = i.verlet_skin_ratio;
+    options.reorder = i.morton_reorder;
+    options.deterministic = i.deterministic;
+    options.chunks = i.deterministic_chunks;
+    options.energy_budget = spec.output.energy_budget;
+    options.mixed_precision = i.precision == CaseSpec::Integration::Precision::mixed;
+    fast::Features features = fast::scene_features(s);
+    if (saved && saved->indices.count("features") && saved->indices.at("features").size() == 4) {
+        const std::vector<std::uint32_t> &f = saved->indices.at("features");
+        features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0};
+    }
+    if (ranks > 1) {
+        ParticleReads reads; // what the loop's recorders read, and when
+        reads.sensor_interval = loop.sensors.id.empty() ? 0 : loop.sensor_interval;
+        reads.kinetic_interval = loop.kinetic ? loop.kinetic->interval_steps : 0;
+        reads.kinetic_window = loop.kinetic ? loop.kinetic->window : 0.0;
+        return make_distributed_kernel(s, features, options, saved, reads);
+    }
+    return fast::make_fast_kernel(s, features, options);
+}
+
+bool saved_by_ranks(const KernelState &k) { return k.indices.count("ranks") != 0; }
+
+} // namespace aedem

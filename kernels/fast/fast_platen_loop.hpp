@@ -1,0 +1,49 @@
+#pragma once
+// The fast kernel's platen loop (a part of fast_kernel_members.hpp, which
+// includes every part into the two precisions' translation units).
+#include "kernels/fast/fast_kernel_helpers.hpp"
+
+namespace aedem::fast {
+
+template <class Real, bool B, bool R, bool F, bool D>
+template <bool Energy, bool Budget>
+void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typename Forces::View f, int piece,
+                                               int pieces, double &energy, Losses &losses, Vec3d &total) {
+    ParticleStore &p = s.particles;
+    const Platen &pl = s.platens[pk];
+    PlatenCandidates &pc = platens_[pk];
+    const Vec3d origin = s.platen_position(pl);
+    const MaterialParams m = s.material;
+    std::size_t q0, q1;
+    chunk(pc.particle.size(), piece, pieces, q0, q1);
+    for (std::size_t q = q0; q < q1; ++q) {
+        const std::size_t i = pc.particle[q];
+        const double gap = dot(p.position(i) - origin, pl.normal);
+        if (gap >= p.radius[i]) {
+            pc.fsx[q] = pc.fsy[q] = pc.fsz[q] = 0.0;
+            continue;
+        }
+        const PairKinematics<double> k = wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), spin_of<R>(p, i), p.radius[i]);
+        const ContactParams<double> cpar = ContactParams<double>::template wall<D>(m, p.radius[i], p.mass[i], pl.friction);
+        ContactResult<double> r;
+        if constexpr (F) {
+            r = contact_law(k, cpar, Vec3d{pc.fsx[q], pc.fsy[q], pc.fsz[q]}, s.dt);
+            pc.fsx[q] = r.shear_spring.x; pc.fsy[q] = r.shear_spring.y; pc.fsz[q] = r.shear_spring.z;
+        } else {
+            r = frictionless_contact_law(k, cpar);
+        }
+        f.add_force(i, r.force_on_b.x, r.force_on_b.y, r.force_on_b.z);
+        if constexpr (R) {
+            const Vec3d t = cross(k.lever_b, r.force_on_b);
+            f.add_torque(i, t.x, t.y, t.z);
+        }
+        total += r.force_on_b;
+        if constexpr (Energy) energy += r.strain_energy;
+        if constexpr (Budget) {
+            losses.viscous += r.viscous_power * s.dt;
+            losses.friction += r.friction_loss;
+        }
+    }
+}
+
+} // namespace aedem::fast
