@@ -14,14 +14,16 @@ struct UnionFind {
     std::vector<std::size_t> parent;
     explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
     std::size_t find(std::size_t a) {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];
+        while (parent[a] != a)
+            a = parent[a] = parent[parent[a]];
         return a;
     }
     // The smaller root wins, so the labelling does not depend on the union order.
     void unite(std::size_t a, std::size_t b) {
         a = find(a);
         b = find(b);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        if (a != b)
+            parent[std::max(a, b)] = std::min(a, b);
     }
 };
 
@@ -64,7 +66,8 @@ EventCatalog collect(const BreakCatalog &c, const std::vector<std::size_t> &orde
     }
     // growth rows: group the time-ordered breaks by event
     std::vector<std::vector<std::size_t>> members(out.events.size());
-    for (std::size_t k : order) members[static_cast<std::size_t>(out.event_of_break[k])].push_back(k);
+    for (std::size_t k : order)
+        members[static_cast<std::size_t>(out.event_of_break[k])].push_back(k);
     for (std::size_t ev = 0; ev < members.size(); ++ev) {
         std::set<std::uint32_t> seen;
         std::int64_t broken = 0;
@@ -126,16 +129,21 @@ EventCatalog cluster_breaks(const BreakCatalog &c, const ClusteringParams &p) {
             for (std::int64_t dy = -1; dy <= 1; ++dy)
                 for (std::int64_t dx = -1; dx <= 1; ++dx) {
                     auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
-                    if (it == grid.end()) continue;
+                    if (it == grid.end())
+                        continue;
                     for (Bucket &b : it->second) {
-                        if (b.cx != cx + dx || b.cy != cy + dy || b.cz != cz + dz) continue; // hash collision
-                        while (b.first < b.items.size() && c.time[k] - c.time[b.items[b.first]] > p.duration) ++b.first;
+                        if (b.cx != cx + dx || b.cy != cy + dy || b.cz != cz + dz)
+                            continue; // hash collision
+                        while (b.first < b.items.size() && c.time[k] - c.time[b.items[b.first]] > p.duration)
+                            ++b.first;
                         for (std::size_t q = b.first; q < b.items.size(); ++q)
-                            if (linked(c, k, b.items[q], p)) uf.unite(k, b.items[q]);
+                            if (linked(c, k, b.items[q], p))
+                                uf.unite(k, b.items[q]);
                     }
                 }
         std::vector<Bucket> &slot = grid[key(cx, cy, cz)];
-        auto own = std::find_if(slot.begin(), slot.end(), [&](const Bucket &b) { return b.cx == cx && b.cy == cy && b.cz == cz; });
+        auto own = std::find_if(slot.begin(), slot.end(),
+                                [&](const Bucket &b) { return b.cx == cx && b.cy == cy && b.cz == cz; });
         if (own == slot.end()) {
             slot.push_back(Bucket{{}, 0, cx, cy, cz});
             own = slot.end() - 1;

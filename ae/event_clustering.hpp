@@ -10,9 +10,9 @@
 namespace aedem::ae {
 
 struct BreakCatalog {
-    std::vector<double> time, x, y, z, energy;  // s, m, J
-    std::vector<std::uint8_t> mode;             // 0 tensile, 1 shear
-    std::vector<std::uint32_t> i, j;            // particle ids (empty for lab catalogues)
+    std::vector<double> time, x, y, z, energy; // s, m, J
+    std::vector<std::uint8_t> mode;            // 0 tensile, 1 shear
+    std::vector<std::uint32_t> i, j;           // particle ids (empty for lab catalogues)
     // released force on j and x_j - x_i per break (empty for lab catalogues
     // and for runs of versions that did not record them)
     std::vector<double> fx, fy, fz, dx, dy, dz; // N, m
@@ -28,10 +28,10 @@ struct AeEvent {
     std::int64_t id = 0;
     double start_time = 0.0, end_time = 0.0;
     std::int64_t break_count = 0;
-    std::int64_t particle_count = 0; // distinct particles of its bonds
+    std::int64_t particle_count = 0;  // distinct particles of its bonds
     double x = 0.0, y = 0.0, z = 0.0; // centroid of its breaks
-    double energy = 0.0;      // summed released strain energy (J)
-    double energy_max = 0.0;  // largest single-break energy (J)
+    double energy = 0.0;              // summed released strain energy (J)
+    double energy_max = 0.0;          // largest single-break energy (J)
     std::int64_t tensile = 0, shear = 0;
 };
 
@@ -58,9 +58,9 @@ inline const char *magnitude_energy_definition(MagnitudeEnergy m) {
 }
 
 struct EventCatalog {
-    std::vector<AeEvent> events;          // ordered by start time (ties: first break index)
+    std::vector<AeEvent> events;              // ordered by start time (ties: first break index)
     std::vector<std::int64_t> event_of_break; // per input break
-    EventGrowth growth;                   // rows grouped by event id, ascending
+    EventGrowth growth;                       // rows grouped by event id, ascending
 };
 
 EventCatalog cluster_breaks(const BreakCatalog &breaks, const ClusteringParams &params);

@@ -15,19 +15,20 @@ double magnitude_from_energy(double joules);
 struct GutenbergRichter {
     static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     double bin_width = 0.1;
-    std::vector<double> magnitude;         // bin centres, ascending
-    std::vector<std::int64_t> count;       // events per bin
-    std::vector<std::int64_t> cumulative;  // events with M >= bin centre - half a bin
+    std::vector<double> magnitude;        // bin centres, ascending
+    std::vector<std::int64_t> count;      // events per bin
+    std::vector<std::int64_t> cumulative; // events with M >= bin centre - half a bin
     // Magnitude of completeness: maximum curvature (the fullest bin of the 1-2-1 smoothed histogram) + 0.2,
     // and by goodness of fit (Wiemer & Wyss 2000: the smallest Mc whose GR
     // model explains 90 % of the observed distribution above it, else the best one).
-    // NaN where a value cannot be computed (no events, too few above Mc, fewer than two bins): never a 0 that reads like one
+    // NaN where a value cannot be computed (no events, too few above Mc, fewer than two bins): never a 0 that reads
+    // like one
     double mc_max_curvature = nan, mc = nan, mc_goodness_of_fit = nan, goodness_of_fit = nan;
     bool goodness_of_fit_valid = false; // false: no Mc had the 10 events a fit needs (mc_goodness_of_fit = mc, NaN %)
     std::int64_t events_above_mc = 0;
     // Aki-Utsu b with the binning correction: b = lg e / (mean M - (Mc - dM/2)).
-    double b_mle = nan, a_mle = nan;       // from 2 events above Mc on (valid: 10)
-    double b_shi_bolt = nan;               // 1-sigma uncertainty of b_mle
+    double b_mle = nan, a_mle = nan;                      // from 2 events above Mc on (valid: 10)
+    double b_shi_bolt = nan;                              // 1-sigma uncertainty of b_mle
     double b_bootstrap_low = nan, b_bootstrap_high = nan; // 2.5 and 97.5 percentiles
     // The paper's least-squares fit of lg N(>=M) against M over the
     // high-magnitude portion: bins from the maximum-curvature magnitude up to

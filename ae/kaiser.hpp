@@ -31,17 +31,18 @@ KaiserPoint kaiser_point(const std::vector<double> &event_time, const std::vecto
 // effect has broken down (damage lets AE start before the previous maximum).
 struct FelicityRatio {
     int cycle = 0;
-    double reload_time = 0.0;        // start of the reload leg (s)
-    double previous_max_stress = 0.0; // Pa
+    double reload_time = 0.0;                                       // start of the reload leg (s)
+    double previous_max_stress = 0.0;                               // Pa
     double onset_stress = std::numeric_limits<double>::quiet_NaN(); // Pa; NaN if AE did not resume on the leg
     double ratio = std::numeric_limits<double>::quiet_NaN();        // onset / previous max; NaN if AE did not resume
     int events_on_leg = 0;
 };
 
 // The series (time, stress, cycle, loading = +1 / -1) are the sampled observables.
-std::vector<FelicityRatio> felicity_ratios(const std::vector<double> &event_time, const std::vector<double> &series_time,
-                                           const std::vector<double> &stress, const std::vector<double> &cycle,
-                                           const std::vector<double> &loading, int events_to_resume = 3);
+std::vector<FelicityRatio> felicity_ratios(const std::vector<double> &event_time,
+                                           const std::vector<double> &series_time, const std::vector<double> &stress,
+                                           const std::vector<double> &cycle, const std::vector<double> &loading,
+                                           int events_to_resume = 3);
 
 // Linear interpolation of y(x) at x0 (x ascending; clamped at the ends; NaN for an empty x).
 double interpolate(const std::vector<double> &x, const std::vector<double> &y, double x0);

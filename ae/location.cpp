@@ -42,7 +42,8 @@ SourceLocation solve_from(const std::vector<Arrival> &a, const LocationSettings 
         Eigen::Vector4d step = Eigen::Vector4d::Zero();
         for (int tries = 0; tries < 30 && !improved; ++tries) {
             Eigen::Matrix4d damped = jtj;
-            for (int c = 0; c < 4; ++c) damped(c, c) *= 1.0 + lambda;
+            for (int c = 0; c < 4; ++c)
+                damped(c, c) *= 1.0 + lambda;
             step = damped.ldlt().solve(jtr);
             Eigen::Vector4d trial = u;
             trial.head<3>() += step.head<3>();
@@ -72,14 +73,17 @@ SourceLocation solve_from(const std::vector<Arrival> &a, const LocationSettings 
 
 SourceLocation locate(const std::vector<Arrival> &a, const LocationSettings &s) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    if (a.size() < 4 || !(s.speed > 0.0)) return SourceLocation{{nan, nan, nan}, nan, nan, 0, false};
+    if (a.size() < 4 || !(s.speed > 0.0))
+        return SourceLocation{{nan, nan, nan}, nan, nan, 0, false};
     Vec3d centre{};
-    for (const Arrival &k : a) centre += k.sensor;
+    for (const Arrival &k : a)
+        centre += k.sensor;
     centre = centre * (1.0 / static_cast<double>(a.size()));
     // starts: the sensors' centroid and, between it and each of the two
     // earliest sensors, the midpoint (the source is nearest the first sensors)
     std::vector<std::size_t> order(a.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    for (std::size_t k = 0; k < order.size(); ++k)
+        order[k] = k;
     std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return a[p].time < a[q].time; });
     std::vector<Vec3d> starts{centre, 0.5 * (centre + a[order[0]].sensor), 0.5 * (centre + a[order[1]].sensor)};
     SourceLocation best;
@@ -87,7 +91,8 @@ SourceLocation locate(const std::vector<Arrival> &a, const LocationSettings &s) 
     for (const Vec3d &x0 : starts) {
         const double t0 = a[order[0]].time - norm(a[order[0]].sensor - x0) / s.speed;
         const SourceLocation l = solve_from(a, s, Eigen::Vector4d{x0.x, x0.y, x0.z, t0});
-        if (l.rms < best.rms) best = l;
+        if (l.rms < best.rms)
+            best = l;
     }
     return best;
 }

@@ -15,17 +15,17 @@ struct Arrival {
 };
 
 struct SourceLocation {
-    Vec3d x{};               // m
+    Vec3d x{};                // m
     double origin_time = 0.0; // s
-    double rms = 0.0;        // root mean square of the time residuals (s)
+    double rms = 0.0;         // root mean square of the time residuals (s)
     int iterations = 0;
-    bool converged = false;  // the step fell below the tolerance before the iteration limit
+    bool converged = false; // the step fell below the tolerance before the iteration limit
 };
 
 struct LocationSettings {
-    double speed = 0.0;          // wave speed (m/s), > 0
+    double speed = 0.0; // wave speed (m/s), > 0
     int max_iterations = 100;
-    double tolerance = 1e-9;     // m: converged when a step moves the source less
+    double tolerance = 1e-9; // m: converged when a step moves the source less
 };
 
 // Needs four arrivals or more (four unknowns); fewer: converged = false and x NaN.

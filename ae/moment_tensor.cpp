@@ -10,11 +10,17 @@ namespace aedem::ae {
 
 MomentTensor break_moment_tensor(const Vec3d &f, const Vec3d &d) {
     // the removed pair: -F on j at x_j, +F on i at x_i; M_kl = sum f_k x_l = -F_k d_l, symmetrised
-    return {-f.x * d.x, -f.y * d.y, -f.z * d.z, -0.5 * (f.x * d.y + f.y * d.x), -0.5 * (f.x * d.z + f.z * d.x),
+    return {-f.x * d.x,
+            -f.y * d.y,
+            -f.z * d.z,
+            -0.5 * (f.x * d.y + f.y * d.x),
+            -0.5 * (f.x * d.z + f.z * d.x),
             -0.5 * (f.y * d.z + f.z * d.y)};
 }
 
-double moment_magnitude(double m0) { return 2.0 / 3.0 * (std::log10(m0) - 9.1); }
+double moment_magnitude(double m0) {
+    return 2.0 / 3.0 * (std::log10(m0) - 9.1);
+}
 
 namespace {
 
@@ -23,7 +29,8 @@ namespace {
 Vec3d oriented(const Eigen::Vector3d &v) {
     int big = 0;
     for (int k = 1; k < 3; ++k)
-        if (std::abs(v[k]) > std::abs(v[big])) big = k;
+        if (std::abs(v[k]) > std::abs(v[big]))
+            big = k;
     const double s = v[big] < 0.0 ? -1.0 : 1.0;
     return {s * v[0], s * v[1], s * v[2]};
 }

@@ -22,21 +22,24 @@ using MomentTensor = std::array<double, 6>;
 MomentTensor break_moment_tensor(const Vec3d &force_on_j, const Vec3d &branch);
 
 inline void accumulate(MomentTensor &sum, const MomentTensor &m) {
-    for (int k = 0; k < 6; ++k) sum[k] += m[k];
+    for (int k = 0; k < 6; ++k)
+        sum[k] += m[k];
 }
 
 // Tensile (opening) / shear / mixed after Ohtsu (1991): a double-couple share
 // of at least 60 % is shear, at most 40 % tensile (or closing, when the
 // isotropic part is negative), mixed in between.
 enum class SourceType : std::uint8_t { tensile = 0, shear = 1, mixed = 2, closing = 3 };
-inline const char *source_type_legend() { return "0 tensile (opening), 1 shear, 2 mixed, 3 closing (implosive)"; }
+inline const char *source_type_legend() {
+    return "0 tensile (opening), 1 shear, 2 mixed, 3 closing (implosive)";
+}
 
 struct SourceDecomposition {
-    double m0 = 0.0;                      // scalar moment |M_ISO| + |M_CLVD| + M_DC (N m)
-    double mw = 0.0;                      // Hanks & Kanamori: 2/3 (log10 M0 - 9.1)
+    double m0 = 0.0;                        // scalar moment |M_ISO| + |M_CLVD| + M_DC (N m)
+    double mw = 0.0;                        // Hanks & Kanamori: 2/3 (log10 M0 - 9.1)
     double iso = 0.0, clvd = 0.0, dc = 0.0; // percentages: |iso| + |clvd| + dc = 100
-    std::array<double, 3> eigenvalue{};   // descending (N m)
-    Vec3d t_axis{}, b_axis{}, p_axis{};   // eigenvectors of the largest, middle and smallest eigenvalue
+    std::array<double, 3> eigenvalue{};     // descending (N m)
+    Vec3d t_axis{}, b_axis{}, p_axis{};     // eigenvectors of the largest, middle and smallest eigenvalue
     SourceType type = SourceType::mixed;
 };
 

@@ -7,11 +7,14 @@ namespace aedem::ae {
 
 std::vector<std::size_t> sta_lta_picks(const std::vector<double> &r, const PickerSettings &s) {
     std::vector<std::size_t> picks;
-    const std::size_t sta = static_cast<std::size_t>(std::max(s.sta, 1)), lta = static_cast<std::size_t>(std::max(s.lta, 1));
-    if (r.size() < sta + lta) return picks;
+    const std::size_t sta = static_cast<std::size_t>(std::max(s.sta, 1)),
+                      lta = static_cast<std::size_t>(std::max(s.lta, 1));
+    if (r.size() < sta + lta)
+        return picks;
     // prefix sums: every window mean in O(1)
     std::vector<double> sum(r.size() + 1, 0.0);
-    for (std::size_t k = 0; k < r.size(); ++k) sum[k + 1] = sum[k] + r[k];
+    for (std::size_t k = 0; k < r.size(); ++k)
+        sum[k + 1] = sum[k] + r[k];
     bool armed = true;
     for (std::size_t k = sta + lta - 1; k < r.size(); ++k) {
         const double short_mean = (sum[k + 1] - sum[k + 1 - sta]) / static_cast<double>(sta);
@@ -30,7 +33,8 @@ std::vector<std::size_t> sta_lta_picks(const std::vector<double> &r, const Picke
 
 std::size_t aic_onset(const std::vector<double> &x, std::size_t from, std::size_t to) {
     to = std::min(to, x.size());
-    if (to < from + 6) return to;
+    if (to < from + 6)
+        return to;
     const std::size_t n = to - from;
     // prefix sums of x and x^2 give every variance in O(1)
     std::vector<double> s1(n + 1, 0.0), s2(n + 1, 0.0);
@@ -60,8 +64,10 @@ std::vector<std::int64_t> match_picks(const std::vector<double> &pick_time, doub
                                       const std::vector<EventWindow> &events, const MatchRule &rule) {
     // events by start time; a pick looks back over those that started before it
     std::vector<std::size_t> order(events.size());
-    for (std::size_t e = 0; e < order.size(); ++e) order[e] = e;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return events[a].start < events[b].start; });
+    for (std::size_t e = 0; e < order.size(); ++e)
+        order[e] = e;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return events[a].start < events[b].start; });
     std::vector<double> starts, distance(events.size());
     double reach = 0.0; // the longest an event can still be matched after its start
     for (std::size_t e = 0; e < events.size(); ++e) {
@@ -69,14 +75,16 @@ std::vector<std::int64_t> match_picks(const std::vector<double> &pick_time, doub
         distance[e] = std::sqrt((w.x - sx) * (w.x - sx) + (w.y - sy) * (w.y - sy) + (w.z - sz) * (w.z - sz));
         reach = std::max(reach, w.end - w.start + distance[e] / rule.speed + rule.slack);
     }
-    for (std::size_t e : order) starts.push_back(events[e].start);
+    for (std::size_t e : order)
+        starts.push_back(events[e].start);
     std::vector<std::int64_t> match(pick_time.size(), -1);
     for (std::size_t q = 0; q < pick_time.size(); ++q) {
         const double t = pick_time[q];
         std::size_t k = static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), t) - starts.begin());
         while (k-- > 0) {
             const EventWindow &e = events[order[k]];
-            if (t - e.start > reach) break; // nothing earlier can qualify
+            if (t - e.start > reach)
+                break; // nothing earlier can qualify
             if (t <= e.end + distance[order[k]] / rule.speed + rule.slack) {
                 match[q] = static_cast<std::int64_t>(order[k]);
                 break;
@@ -94,10 +102,12 @@ std::vector<double> detection_rate(const std::vector<std::vector<std::uint8_t>> 
     for (std::size_t k : sensor_counts) {
         std::size_t seen = 0, total = 0;
         for (std::size_t e = 0; e < events; ++e) {
-            if (!counted[e]) continue;
+            if (!counted[e])
+                continue;
             ++total;
             bool any = false;
-            for (std::size_t s = 0; s < std::min(k, detected.size()) && !any; ++s) any = detected[s][e] != 0;
+            for (std::size_t s = 0; s < std::min(k, detected.size()) && !any; ++s)
+                any = detected[s][e] != 0;
             seen += any ? 1 : 0;
         }
         rate.push_back(total ? static_cast<double>(seen) / static_cast<double>(total) : 0.0);

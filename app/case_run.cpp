@@ -1,15 +1,15 @@
 #include "app/case_run.hpp"
 
+#include "app/disk_space.hpp"
 #include "app/kernel_factory.hpp"
+#include "app/mpi_launch.hpp"
+#include "app/output_lock.hpp"
+#include "app/progress.hpp"
 #include "app/rank_follower.hpp"
 #include "app/resume_checks.hpp"
 #include "app/run_outputs.hpp"
 #include "app/run_report.hpp"
 #include "app/run_setup.hpp"
-#include "app/disk_space.hpp"
-#include "app/mpi_launch.hpp"
-#include "app/output_lock.hpp"
-#include "app/progress.hpp"
 #include "app/stop_signal.hpp"
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
@@ -40,30 +40,34 @@ std::string create_out_folder(const std::string &out_dir) {
         throw CaseError(fmt::format("--out {}: exists and is not a folder", out_dir));
     std::error_code ec;
     fs::create_directory(out, ec);
-    if (ec) throw CaseError(fmt::format("--out {}: cannot create the folder: {}", out_dir, ec.message()));
+    if (ec)
+        throw CaseError(fmt::format("--out {}: cannot create the folder: {}", out_dir, ec.message()));
     return out.string();
 }
-
 
 AnalysisSettings analysis_settings(const CaseSpec &spec) {
     AnalysisSettings a;
     a.lc = spec.ae.length_window;
     a.tc = spec.ae.time_window;
-    if (spec.ae.poisson_ratio_given) a.poisson = spec.ae.poisson_ratio; // else measured
+    if (spec.ae.poisson_ratio_given)
+        a.poisson = spec.ae.poisson_ratio; // else measured
     a.onset_fraction = spec.ae.onset_fraction;
-    a.magnitude_energy = spec.ae.magnitude_from_largest_break ? ae::MagnitudeEnergy::largest_break : ae::MagnitudeEnergy::event_sum;
+    a.magnitude_energy =
+        spec.ae.magnitude_from_largest_break ? ae::MagnitudeEnergy::largest_break : ae::MagnitudeEnergy::event_sum;
     return a;
 }
 
 CaseReport check_case(const RunOptions &o, bool print) {
     const Prepared p = prepare(o);
-    if (print) print_derived(p);
+    if (print)
+        print_derived(p);
     CaseReport r;
-    for (const auto &[name, q] : metadata(p, o).derived) r.derived[name] = DerivedQuantity{q.first, q.second};
+    for (const auto &[name, q] : metadata(p, o).derived)
+        r.derived[name] = DerivedQuantity{q.first, q.second};
     r.derived["dt_limit"] = {p.dt_limit, "s"};
     if (p.built.scene.dt > p.dt_limit)
-        r.dt_error = fmt::format("{}: dt = {:.4g} s is above the stable limit {:.4g} s", p.spec.locate("integration.dt"),
-                                 p.built.scene.dt, p.dt_limit);
+        r.dt_error = fmt::format("{}: dt = {:.4g} s is above the stable limit {:.4g} s",
+                                 p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit);
     return r;
 }
 
@@ -90,7 +94,8 @@ static void write_case_text(RunOptions &o, const std::string &folder) {
     {
         std::ofstream f(path, std::ios::binary | std::ios::trunc);
         f << o.case_text;
-        if (!f) throw CaseError(fmt::format("{}: cannot write the case", path));
+        if (!f)
+            throw CaseError(fmt::format("{}: cannot write the case", path));
     }
     o.case_path = path;
     o.case_text.clear();
@@ -99,7 +104,8 @@ static void write_case_text(RunOptions &o, const std::string &folder) {
 std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
     if (options.ranks > 1 && !options.case_text.empty())
         throw CaseError(fmt::format("{}: a case given as text runs on one rank, not under mpirun", options.case_path));
-    if (options.rank > 0) return follow(options, {});
+    if (options.rank > 0)
+        return follow(options, {});
     RootWord tell(options.ranks);
     try {
         std::unique_ptr<CaseRun> run(new CaseRun);
@@ -125,7 +131,8 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
                 "lower integration.dt or pass --force to run anyway",
                 p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit, p.spec.integration.dt_safety,
                 p.estimate.dt_critical);
-            if (!o.force) throw CaseError(msg);
+            if (!o.force)
+                throw CaseError(msg);
             say_to(stderr, "aedem: warning (--force): {}\n", msg);
         }
         if (folder.empty()) {
@@ -134,7 +141,8 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
             r.lock.emplace(folder, o.argv);
         }
         run->folder_ = folder;
-        if (o.own_signals) install_stop_handlers();
+        if (o.own_signals)
+            install_stop_handlers();
         check_writable(folder);
         const std::string path = folder + "/results.h5";
         if (std::filesystem::exists(path) && !o.overwrite)
@@ -181,16 +189,21 @@ std::unique_ptr<CaseRun> CaseRun::follow(const RunOptions &options, const std::s
         saved = read_checkpoint(checkpoint_path(resume_folder), nullptr);
         o.case_path = saved->identity.case_path;
         o.sets = saved->identity.overrides;
-        if (o.threads <= 0) o.threads = static_cast<int>(saved->identity.threads);
+        if (o.threads <= 0)
+            o.threads = static_cast<int>(saved->identity.threads);
         o.force = true;
     }
     r.p = prepare(o);
     Prepared &p = r.p;
-    if (p.built.scene.dt > p.dt_limit && !o.force) throw CaseError("dt above the stable limit (rank 0 says more)");
-    if (o.own_signals) install_stop_handlers(); // mpirun forwards a stop to every rank: rank 0 decides
+    if (p.built.scene.dt > p.dt_limit && !o.force)
+        throw CaseError("dt above the stable limit (rank 0 says more)");
+    if (o.own_signals)
+        install_stop_handlers(); // mpirun forwards a stop to every rank: rank 0 decides
     Scene &s = p.built.scene;
-    if (saved) saved = read_checkpoint(checkpoint_path(resume_folder), &s);
-    if (broadcast_from_root(0) == 0) throw CaseError("rank 0 did not start the run");
+    if (saved)
+        saved = read_checkpoint(checkpoint_path(resume_folder), &s);
+    if (broadcast_from_root(0) == 0)
+        throw CaseError("rank 0 did not start the run");
     omp_set_num_threads(o.threads);
     const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame)); // rank 0's
     r.kernel = make_kernel(p.spec, s, saved ? &saved->kernel : nullptr, o.ranks, loop);
@@ -205,10 +218,8 @@ std::unique_ptr<CaseRun> CaseRun::follow(const RunOptions &options, const std::s
     return run;
 }
 
-
-
 std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_override, bool fixed_threads,
-                                               bool own_signals, const ScriptHost &scripts) {
+                                         bool own_signals, const ScriptHost &scripts) {
     const Ranks world = world_ranks();
     if (world.rank > 0) {
         RunOptions f;
@@ -229,12 +240,15 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
         r.options.ranks = world.size;
         const std::string cpath = checkpoint_path(folder);
         const std::string path = folder + "/results.h5";
-        if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("{}: no such folder", folder));
+        if (!std::filesystem::is_directory(folder))
+            throw CaseError(fmt::format("{}: no such folder", folder));
         r.lock.emplace(folder, "aedem resume " + folder);
-        if (own_signals) install_stop_handlers();
+        if (own_signals)
+            install_stop_handlers();
         if (!std::filesystem::exists(cpath))
             throw CaseError(fmt::format("{}: no checkpoint (the run finished, or never wrote one)", cpath));
-        if (!std::filesystem::exists(path)) throw CaseError(fmt::format("{}: missing; nothing to resume", path));
+        if (!std::filesystem::exists(path))
+            throw CaseError(fmt::format("{}: missing; nothing to resume", path));
         // A damaged checkpoint is bad input to `resume`, not an output error.
         const auto checked = [&](Scene *scene) {
             try {
@@ -249,7 +263,8 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
         o.sets = saved.identity.overrides;
         o.own_signals = own_signals;
         o.scripts = scripts;
-        o.threads = threads_override > 0 ? static_cast<int>(threads_override) : static_cast<int>(saved.identity.threads);
+        o.threads =
+            threads_override > 0 ? static_cast<int>(threads_override) : static_cast<int>(saved.identity.threads);
         o.fixed_threads = fixed_threads;
         o.argv = "aedem resume " + folder;
         o.force = true; // the dt was accepted when the run started
@@ -258,18 +273,23 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
         r.p = prepare(o);
         Prepared &p = r.p;
         if (saved.identity.version != version_string)
-            say_to(stderr, "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
-                           "guaranteed to be bitwise identical\n", saved.identity.version, version_string);
+            say_to(stderr,
+                   "aedem: warning: the run started with aedem {}, this is {}; the continuation is not "
+                   "guaranteed to be bitwise identical\n",
+                   saved.identity.version, version_string);
         if (o.threads != saved.identity.threads && !p.spec.integration.deterministic)
-            say_to(stderr, "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only "
-                           "(integration.deterministic = true makes it bitwise)\n", saved.identity.threads, o.threads);
+            say_to(stderr,
+                   "aedem: warning: the run used {} thread(s), resuming on {}: identical up to round-off only "
+                   "(integration.deterministic = true makes it bitwise)\n",
+                   saved.identity.threads, o.threads);
         Scene &s = p.built.scene;
         Checkpoint c = checked(&s);
         warn_oversubscribed(o.threads);
         omp_set_num_threads(o.threads);
         const std::size_t saved_ranks = saved_by_ranks(c.kernel) ? c.kernel.indices.at("ranks").at(0) : 1;
         if (saved_ranks != static_cast<std::size_t>(world.size))
-            say_to(stderr, "aedem: warning: the run went on {} rank(s), resuming on {}: identical up to round-off only\n",
+            say_to(stderr,
+                   "aedem: warning: the run went on {} rank(s), resuming on {}: identical up to round-off only\n",
                    saved_ranks, world.size);
         tell(1);
         const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame));
@@ -287,7 +307,8 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
                 throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
             }
         }
-        say("resuming        {} at step {} of {} ({} breaks so far)\n", folder, s.step, p.built.steps_to_end, s.breaks.size());
+        say("resuming        {} at step {} of {} ({} breaks so far)\n", folder, s.step, p.built.steps_to_end,
+            s.breaks.size());
         say("kernel          {} on {} thread(s){}\n", r.kernel->name(), o.threads, world.size > 1 ? " per rank" : "");
         std::fflush(stdout);
         // results.h5 is cut back to the checkpoint only when the run can go on writing
@@ -309,12 +330,14 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
 void CaseRun::open_outputs(double wall_before) {
     Parts &r = *parts_;
     const CaseSpec::Output &o_spec = r.p.spec.output;
-    const RunOutputs::Schedule schedule{o_spec.xdmf, o_spec.checkpoint_interval_steps, 60.0 * o_spec.checkpoint_minutes};
+    const RunOutputs::Schedule schedule{o_spec.xdmf, o_spec.checkpoint_interval_steps,
+                                        60.0 * o_spec.checkpoint_minutes};
     r.progress.emplace(r.p.built.steps_to_end, o_spec.progress_seconds);
     r.out.emplace(*r.results, folder_, schedule, r.identity, wall_before, r.state, *r.progress, *r.disk);
     r.settings = loop_settings(r.p, r.results->content());
     r.settings.adapt_threads = r.options.fixed_threads ? 0 : r.options.threads;
-    if (r.options.ranks > 1) r.ranks.emplace(&*r.out);
+    if (r.options.ranks > 1)
+        r.ranks.emplace(&*r.out);
     first_step_ = r.p.built.scene.step;
     wall_before_ = wall_before;
 }
@@ -322,12 +345,14 @@ void CaseRun::open_outputs(double wall_before) {
 CaseRun::~CaseRun() = default;
 
 LoopEnd CaseRun::advance(const AdvanceLimits &limits) {
-    if (ended_) throw std::logic_error("CaseRun::advance after the run ended");
+    if (ended_)
+        throw std::logic_error("CaseRun::advance after the run ended");
     Parts &r = *parts_;
     Scene &s = r.p.built.scene;
     const LoadFrame &frame = r.p.built.frame;
     LoopSettings settings = r.settings;
-    if (limits.steps != std::numeric_limits<std::int64_t>::max()) settings.pause_step = s.step + limits.steps;
+    if (limits.steps != std::numeric_limits<std::int64_t>::max())
+        settings.pause_step = s.step + limits.steps;
     settings.pause_strain = limits.strain;
     settings.pause_time = limits.time;
     const auto start = std::chrono::steady_clock::now();
@@ -335,14 +360,18 @@ LoopEnd CaseRun::advance(const AdvanceLimits &limits) {
     wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     threads_used_ = end.threads;
     if (!r.results) { // a rank other than 0 under mpirun: rank 0 reports and writes
-        if (end.end == LoopEnd::paused) return end.end;
-        code_ = end.end == LoopEnd::completed ? exit_ok : end.end == LoopEnd::instability ? exit_instability : exit_interrupted;
+        if (end.end == LoopEnd::paused)
+            return end.end;
+        code_ = end.end == LoopEnd::completed     ? exit_ok
+                : end.end == LoopEnd::instability ? exit_instability
+                                                  : exit_interrupted;
         ended_ = true;
         return end.end;
     }
     ResultsFile &results = *r.results;
     switch (end.end) {
-    case LoopEnd::paused: return end.end;
+    case LoopEnd::paused:
+        return end.end;
     case LoopEnd::instability: {
         const std::string why = end.why + (r.options.force ? " (dt forced with --force)" : "");
         say_to(stderr, "\naedem: {}. Stopped; results.h5 holds everything up to the last sample.\n", why);
@@ -354,14 +383,15 @@ LoopEnd CaseRun::advance(const AdvanceLimits &limits) {
     case LoopEnd::interrupted:
         if (r.out->disk().low() && !stop_requested()) {
             const DiskReserve &disk = r.out->disk();
-            const std::string why = fmt::format("the disk is nearly full ({:.2f} MB free, {:.2f} MB kept for the "
-                                                "checkpoint and the next samples)",
-                                                static_cast<double>(disk.last_free()) / 1e6,
-                                                static_cast<double>(disk.reserve()) / 1e6);
+            const std::string why =
+                fmt::format("the disk is nearly full ({:.2f} MB free, {:.2f} MB kept for the "
+                            "checkpoint and the next samples)",
+                            static_cast<double>(disk.last_free()) / 1e6, static_cast<double>(disk.reserve()) / 1e6);
             results.set_status(fmt::format("stopped at step {}: {}", s.step, why));
             results.flush();
-            say_to(stderr, "\naedem: {}: stopped at step {}: {}; results.h5 holds every sample so far and a checkpoint "
-                           "was written: free some space, then continue with: aedem resume {}\n",
+            say_to(stderr,
+                   "\naedem: {}: stopped at step {}: {}; results.h5 holds every sample so far and a checkpoint "
+                   "was written: free some space, then continue with: aedem resume {}\n",
                    folder_, s.step, why, folder_);
             code_ = exit_io_error;
             break;
@@ -385,7 +415,8 @@ LoopEnd CaseRun::advance(const AdvanceLimits &limits) {
 }
 
 void CaseRun::interrupt() {
-    if (ended_) return;
+    if (ended_)
+        return;
     Parts &r = *parts_;
     Scene &s = r.p.built.scene;
     // the loop paused with its state saved: the checkpoint a stop request would have written
@@ -400,22 +431,27 @@ void CaseRun::interrupt() {
 }
 
 int CaseRun::finish() {
-    if (!ended_) throw std::logic_error("CaseRun::finish before the run ended");
+    if (!ended_)
+        throw std::logic_error("CaseRun::finish before the run ended");
     Parts &r = *parts_;
-    if (!r.results) return code_; // finished already
+    if (!r.results)
+        return code_; // finished already
     Scene &s = r.p.built.scene;
     ResultsFile &results = *r.results;
     const std::int64_t steps = s.step - first_step_;
     say("wall time       {:.2f} s ({:.1f} us per step over {} steps){}, {} breaks\n", wall_,
         steps ? 1e6 * wall_ / static_cast<double>(steps) : 0.0, steps,
-        wall_before_ > 0.0 ? fmt::format(", {:.2f} s before the resume", wall_before_) : std::string(), s.breaks.size());
-    results.file().write_array("/parameters/wall_seconds_" + std::to_string(first_step_), std::vector<double>{wall_}, "s");
+        wall_before_ > 0.0 ? fmt::format(", {:.2f} s before the resume", wall_before_) : std::string(),
+        s.breaks.size());
+    results.file().write_array("/parameters/wall_seconds_" + std::to_string(first_step_), std::vector<double>{wall_},
+                               "s");
     if (!threads_used_.empty()) {
         say("threads         {}\n", threads_used_);
         results.file().write_text("/parameters/threads_used_" + std::to_string(first_step_), threads_used_);
     }
     const CaseSpec::Output &o_spec = r.p.spec.output;
-    if (o_spec.xdmf && results.content().enabled) write_xdmf(folder_ + "/results.xdmf", "results.h5", results);
+    if (o_spec.xdmf && results.content().enabled)
+        write_xdmf(folder_ + "/results.xdmf", "results.h5", results);
     results.flush();
     r.out.reset();
     r.results.reset(); // closed: the analysis opens it again
@@ -429,12 +465,26 @@ void CaseRun::release() {
     r.lock.reset();
 }
 
-const Scene &CaseRun::scene() const { return parts_->p.built.scene; }
-Scene &CaseRun::scene() { return parts_->p.built.scene; }
-const LoadFrame &CaseRun::frame() const { return parts_->p.built.frame; }
-double CaseRun::strain() const { return platen_strain(parts_->p.built.scene, parts_->p.built.frame); }
-std::int64_t CaseRun::steps_to_end() const { return parts_->p.built.steps_to_end; }
-const std::string &CaseRun::kernel_name() const { return parts_->identity.kernel; }
-const CaseSpec &CaseRun::spec() const { return parts_->p.spec; }
+const Scene &CaseRun::scene() const {
+    return parts_->p.built.scene;
+}
+Scene &CaseRun::scene() {
+    return parts_->p.built.scene;
+}
+const LoadFrame &CaseRun::frame() const {
+    return parts_->p.built.frame;
+}
+double CaseRun::strain() const {
+    return platen_strain(parts_->p.built.scene, parts_->p.built.frame);
+}
+std::int64_t CaseRun::steps_to_end() const {
+    return parts_->p.built.steps_to_end;
+}
+const std::string &CaseRun::kernel_name() const {
+    return parts_->identity.kernel;
+}
+const CaseSpec &CaseRun::spec() const {
+    return parts_->p.spec;
+}
 
 } // namespace aedem

@@ -37,8 +37,8 @@ CaseReport check_case(const RunOptions &options, bool print);
 // Where a call to advance() stops at the latest (the run's end comes first).
 struct AdvanceLimits {
     std::int64_t steps = std::numeric_limits<std::int64_t>::max(); // this many more steps
-    double strain = std::numeric_limits<double>::infinity();        // the platen strain reached
-    double time = std::numeric_limits<double>::infinity();          // the simulated time reached (s)
+    double strain = std::numeric_limits<double>::infinity();       // the platen strain reached
+    double time = std::numeric_limits<double>::infinity();         // the simulated time reached (s)
 };
 
 class CaseRun {
@@ -49,7 +49,7 @@ class CaseRun {
     static std::unique_ptr<CaseRun> start(const RunOptions &options);
     // The run whose checkpoint is OUT/checkpoint.h5 (threads 0: as it was started).
     static std::unique_ptr<CaseRun> resume(const std::string &folder, int threads, bool fixed_threads,
-                                              bool own_signals = true, const ScriptHost &scripts = {});
+                                           bool own_signals = true, const ScriptHost &scripts = {});
     ~CaseRun();
     CaseRun(const CaseRun &) = delete;
     CaseRun &operator=(const CaseRun &) = delete;

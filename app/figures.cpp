@@ -22,13 +22,16 @@ namespace aedem {
 
 namespace {
 
-bool executable(const std::string &path) { return !path.empty() && access(path.c_str(), X_OK) == 0; }
+bool executable(const std::string &path) {
+    return !path.empty() && access(path.c_str(), X_OK) == 0;
+}
 
 int run_python(std::vector<std::string> args, const ScriptHost &host = {}) {
     const std::string python = python_interpreter(host);
     args.insert(args.begin(), python);
     std::vector<char *> argv;
-    for (std::string &a : args) argv.push_back(a.data());
+    for (std::string &a : args)
+        argv.push_back(a.data());
     argv.push_back(nullptr);
     std::fflush(stdout);
     pid_t pid = 0;
@@ -42,35 +45,43 @@ int run_python(std::vector<std::string> args, const ScriptHost &host = {}) {
     bool stopped = false;
     for (;;) {
         const pid_t done = waitpid(pid, &status, WNOHANG);
-        if (done == pid) break;
-        if (done < 0) return 127;
+        if (done == pid)
+            break;
+        if (done < 0)
+            return 127;
         if (!stopped && stop_requested()) {
             kill(pid, SIGTERM);
             stopped = true;
         }
         usleep(20000);
     }
-    if (stopped) return script_stopped;
+    if (stopped)
+        return script_stopped;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
 } // namespace
 
 std::string scripts_folder(const ScriptHost &host) {
-    if (!host.tools.empty()) return host.tools;
+    if (!host.tools.empty())
+        return host.tools;
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (!ec) {
         const std::filesystem::path installed = self.parent_path() / AEDEM_TOOLS_FROM_BINARY;
-        if (std::filesystem::is_regular_file(installed / "plot.py", ec)) return installed.lexically_normal().string();
+        if (std::filesystem::is_regular_file(installed / "plot.py", ec))
+            return installed.lexically_normal().string();
     }
     return AEDEM_SOURCE_TOOLS;
 }
 
 std::string python_interpreter(const ScriptHost &host) {
-    if (!host.python.empty()) return host.python;
-    if (const char *env = std::getenv("AEDEM_PYTHON"); env && *env) return env;
-    if (executable(AEDEM_CONFIGURED_PYTHON)) return AEDEM_CONFIGURED_PYTHON;
+    if (!host.python.empty())
+        return host.python;
+    if (const char *env = std::getenv("AEDEM_PYTHON"); env && *env)
+        return env;
+    if (executable(AEDEM_CONFIGURED_PYTHON))
+        return AEDEM_CONFIGURED_PYTHON;
     return "python3";
 }
 

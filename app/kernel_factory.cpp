@@ -41,6 +41,8 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
     return fast::make_fast_kernel(s, features, options);
 }
 
-bool saved_by_ranks(const KernelState &k) { return k.indices.count("ranks") != 0; }
+bool saved_by_ranks(const KernelState &k) {
+    return k.indices.count("ranks") != 0;
+}
 
 } // namespace aedem

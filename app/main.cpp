@@ -1,23 +1,60 @@
 // aedem command line: run, validate, keys.
-#include "core/version.hpp"
-#include "io/ae_analysis.hpp"
 #include "app/figures.hpp"
+#include "app/mpi_launch.hpp"
 #include "app/run_driver.hpp"
 #include "app/stop_signal.hpp"
-#include "app/mpi_launch.hpp"
+#include "core/version.hpp"
+#include "io/ae_analysis.hpp"
 
 #include <CLI/CLI.hpp>
 #include <hdf5.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <csignal>
+#include <cstdio>
+#include <fmt/format.h>
 #include <map>
 #include <omp.h>
-#include <fmt/format.h>
 
 namespace {
+
+// `aedem analyze INPUT [--out] [--lc] [--tc] ...` into `input`, `out` and `analysis`.
+CLI::App *add_analyze_command(CLI::App &app, std::string &input, std::string &out, aedem::AnalysisSettings &analysis) {
+    CLI::App *analyze = app.add_subcommand(
+        "analyze", "AE events, magnitudes, b values, Kaiser point of a results.h5 or a lab catalogue CSV");
+    analyze
+        ->add_option("input", input, "OUT/results.h5, or a CSV catalogue (time,x,y,z,energy|magnitude[,strain,stress])")
+        ->required();
+    analyze->add_option("--out", out, "folder for analysis.h5 (catalogues)");
+    // nan passes CLI11's range checks (every comparison with it is false)
+    const CLI::Validator finite(
+        [](std::string &text) {
+            try {
+                std::size_t used = 0;
+                const double v = std::stod(text, &used);
+                if (used == text.size() && std::isfinite(v))
+                    return std::string();
+            } catch (const std::exception &) {
+            }
+            return "must be a finite number, got '" + text + "'";
+        },
+        "FINITE");
+    analyze->add_option("--lc", analysis.lc, "length window Lc (m); default: mean diameter (catalogue: no clustering)")
+        ->check(finite & CLI::NonNegativeNumber);
+    analyze->add_option("--tc", analysis.tc, "time window Tc (s); default: Lc / (0.5 Vs)")
+        ->check(finite & CLI::NonNegativeNumber);
+    analyze->add_option("--onset-fraction", analysis.onset_fraction, "AE onset rule fraction")
+        ->check(finite & CLI::Range(1e-9, 1.0));
+    analyze->add_flag("--overwrite", analysis.overwrite, "replace an existing OUT/analysis.h5 (catalogues)");
+    analyze
+        ->add_option("--magnitude-energy", analysis.magnitude_energy,
+                     "eq. 5's energy: largest_break (the paper's dE_Kmax, default) or event_sum")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, aedem::ae::MagnitudeEnergy>{
+            {"largest_break", aedem::ae::MagnitudeEnergy::largest_break},
+            {"event_sum", aedem::ae::MagnitudeEnergy::event_sum}}));
+    return analyze;
+}
 
 int run_command(int argc, char **argv, const aedem::Ranks &ranks);
 
@@ -36,7 +73,8 @@ int main(int argc, char **argv) {
     }
     // rank 0 speaks for the run: the others would print the same lines again
     if (ranks.rank > 0) {
-        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return aedem::exit_io_error;
+        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr))
+            return aedem::exit_io_error;
     }
     const int code = run_command(argc, argv, ranks);
     aedem::end_ranks();
@@ -50,7 +88,8 @@ int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
     app.set_version_flag("--version", aedem::version_string);
     app.require_subcommand(1);
     aedem::RunOptions options;
-    for (int i = 0; i < argc; ++i) options.argv += (i ? " " : "") + std::string(argv[i]);
+    for (int i = 0; i < argc; ++i)
+        options.argv += (i ? " " : "") + std::string(argv[i]);
 
     auto add_common = [&](CLI::App *cmd) {
         cmd->add_option("case", options.case_path, "case file (TOML)")->required();
@@ -67,27 +106,32 @@ int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
                     "OpenMP threads at most (default: every core this process may use); fewer are used while they "
                     "step faster, as on a busy machine")
         ->check(CLI::Range(1, 4096));
-    run->add_flag("--fixed-threads", options.fixed_threads, "run every step on --threads threads, however busy the machine");
+    run->add_flag("--fixed-threads", options.fixed_threads,
+                  "run every step on --threads threads, however busy the machine");
     run->add_flag("--force", options.force, "run even if dt is above the stable limit");
     run->add_flag("--overwrite", options.overwrite, "replace an existing results.h5");
     CLI::App *resume = app.add_subcommand("resume", "continue an interrupted run from OUT/checkpoint.h5");
     std::string resume_dir;
     int resume_threads = 0;
     resume->add_option("out", resume_dir, "the run's output folder")->required();
-    resume->add_option("--threads", resume_threads, "OpenMP threads at most (default: as the run was started)")->check(CLI::Range(1, 4096));
+    resume->add_option("--threads", resume_threads, "OpenMP threads at most (default: as the run was started)")
+        ->check(CLI::Range(1, 4096));
     bool resume_fixed = false;
     resume->add_flag("--fixed-threads", resume_fixed, "run every step on --threads threads");
     CLI::App *plot = app.add_subcommand("plot", "draw the run's figures into OUT/figures/ (Python 3, matplotlib)");
     std::string plot_dir, plot_only;
     plot->add_option("out", plot_dir, "the run's output folder")->required();
-    plot->add_option("--only", plot_only, "one figure: fig4 fig5 fig6 fig7 fig8 fig9 b_series energy moment_tensors location (a catalogue: fig8 b_series ae_series)");
+    plot->add_option("--only", plot_only,
+                     "one figure: fig4 fig5 fig6 fig7 fig8 fig9 b_series energy moment_tensors location (a catalogue: "
+                     "fig8 b_series ae_series)");
     CLI::App *study = app.add_subcommand("study", "run a study's variants: error against run time (table and plot)");
     std::string study_file, study_out;
     study->add_option("study", study_file, "study file (TOML), e.g. cases/studies/ji2013_accuracy.toml")->required();
     study->add_option("--out", study_out, "output folder (default out/study_<name>)");
     // Both forward their arguments to the scripts, which print their usage when called without.
     CLI::App *ensemble = app.add_subcommand(
-        "ensemble", "run a case over N seeds: every figure with mean, sd and 95 % interval (CASE --seeds N [--set ...])");
+        "ensemble",
+        "run a case over N seeds: every figure with mean, sd and 95 % interval (CASE --seeds N [--set ...])");
     ensemble->prefix_command();
     CLI::App *calibrate = app.add_subcommand(
         "calibrate", "search open keys for stated targets (CASE --vary KEY=LO:HI --target FIELD=VALUE ...)");
@@ -95,32 +139,9 @@ int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
     CLI::App *validate = app.add_subcommand("validate", "check a case and print what it derives");
     add_common(validate);
     app.add_subcommand("keys", "list every case key with type, unit and default");
-    CLI::App *analyze = app.add_subcommand("analyze", "AE events, magnitudes, b values, Kaiser point of a results.h5 or a lab catalogue CSV");
     std::string analyze_input, analyze_out;
     aedem::AnalysisSettings analysis;
-    analyze->add_option("input", analyze_input, "OUT/results.h5, or a CSV catalogue (time,x,y,z,energy|magnitude[,strain,stress])")->required();
-    analyze->add_option("--out", analyze_out, "folder for analysis.h5 (catalogues)");
-    // nan passes CLI11's range checks (every comparison with it is false)
-    const CLI::Validator finite(
-        [](std::string &text) {
-            try {
-                std::size_t used = 0;
-                const double v = std::stod(text, &used);
-                if (used == text.size() && std::isfinite(v)) return std::string();
-            } catch (const std::exception &) {
-            }
-            return "must be a finite number, got '" + text + "'";
-        },
-        "FINITE");
-    analyze->add_option("--lc", analysis.lc, "length window Lc (m); default: mean diameter (catalogue: no clustering)")
-        ->check(finite & CLI::NonNegativeNumber);
-    analyze->add_option("--tc", analysis.tc, "time window Tc (s); default: Lc / (0.5 Vs)")->check(finite & CLI::NonNegativeNumber);
-    analyze->add_option("--onset-fraction", analysis.onset_fraction, "AE onset rule fraction")->check(finite & CLI::Range(1e-9, 1.0));
-    analyze->add_flag("--overwrite", analysis.overwrite, "replace an existing OUT/analysis.h5 (catalogues)");
-    analyze->add_option("--magnitude-energy", analysis.magnitude_energy,
-                        "eq. 5's energy: largest_break (the paper's dE_Kmax, default) or event_sum")
-        ->transform(CLI::CheckedTransformer(std::map<std::string, aedem::ae::MagnitudeEnergy>{
-            {"largest_break", aedem::ae::MagnitudeEnergy::largest_break}, {"event_sum", aedem::ae::MagnitudeEnergy::event_sum}}));
+    add_analyze_command(app, analyze_input, analyze_out, analysis);
 
     try {
         app.parse(argc, argv);
@@ -129,7 +150,8 @@ int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
         return code == 0 ? 0 : aedem::exit_bad_input;
     }
     if (ranks.size > 1 && !app.got_subcommand("run") && !app.got_subcommand("resume")) {
-        std::fprintf(stderr, "aedem: under mpirun only `run` and `resume` are split over ranks; run `%s` without mpirun\n",
+        std::fprintf(stderr,
+                     "aedem: under mpirun only `run` and `resume` are split over ranks; run `%s` without mpirun\n",
                      app.get_subcommands().front()->get_name().c_str());
         return aedem::exit_bad_input;
     }
@@ -142,16 +164,24 @@ int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
     if (!app.got_subcommand("run") && !app.got_subcommand("resume") && !app.got_subcommand("validate"))
         aedem::install_stop_handlers();
     const auto script = [](int code) { return code == aedem::script_stopped ? int(aedem::exit_interrupted) : code; };
-    if (app.got_subcommand("plot")) return aedem::plot_run(plot_dir, plot_only);
+    if (app.got_subcommand("plot"))
+        return aedem::plot_run(plot_dir, plot_only);
     if (app.got_subcommand("study")) {
         const int code = aedem::run_study(study_file, study_out);
-        return code == 0 ? 0 : code == aedem::script_stopped ? int(aedem::exit_interrupted) : int(aedem::exit_bad_input);
+        return code == 0                       ? 0
+               : code == aedem::script_stopped ? int(aedem::exit_interrupted)
+                                               : int(aedem::exit_bad_input);
     }
-    if (app.got_subcommand("ensemble")) return script(aedem::run_with_self("ensemble.py", ensemble->remaining()));
-    if (app.got_subcommand("calibrate")) return script(aedem::run_with_self("calibrate.py", calibrate->remaining()));
-    if (app.got_subcommand("resume")) return aedem::resume_run(resume_dir, resume_threads, resume_fixed);
-    if (app.got_subcommand("validate")) return aedem::validate_case(options);
-    if (app.got_subcommand("analyze")) return aedem::analyze(analyze_input, analyze_out, analysis);
+    if (app.got_subcommand("ensemble"))
+        return script(aedem::run_with_self("ensemble.py", ensemble->remaining()));
+    if (app.got_subcommand("calibrate"))
+        return script(aedem::run_with_self("calibrate.py", calibrate->remaining()));
+    if (app.got_subcommand("resume"))
+        return aedem::resume_run(resume_dir, resume_threads, resume_fixed);
+    if (app.got_subcommand("validate"))
+        return aedem::validate_case(options);
+    if (app.got_subcommand("analyze"))
+        return aedem::analyze(analyze_input, analyze_out, analysis);
     return aedem::run_case(options);
 }
 

@@ -19,7 +19,8 @@ int announced(const char *const *names) {
     for (const char *const *n = names; *n; ++n)
         if (const char *v = std::getenv(*n)) {
             const int k = std::atoi(v);
-            if (k > 0) return k;
+            if (k > 0)
+                return k;
         }
     return 1;
 }
@@ -41,7 +42,8 @@ bool mpi_built() {
 
 Ranks start_ranks(int &argc, char **&argv) {
     Ranks r;
-    if (announced(world_size_vars) <= 1) return r;
+    if (announced(world_size_vars) <= 1)
+        return r;
 #ifdef AEDEM_HAVE_MPI
     MPI_Init(&argc, &argv);
     initialised = true;
@@ -72,14 +74,16 @@ Ranks world_ranks() {
 
 void end_ranks() {
 #ifdef AEDEM_HAVE_MPI
-    if (initialised) MPI_Finalize();
+    if (initialised)
+        MPI_Finalize();
     initialised = false;
 #endif
 }
 
 int broadcast_from_root(int v) {
 #ifdef AEDEM_HAVE_MPI
-    if (initialised) MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (initialised)
+        MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
 #endif
     return v;
 }
@@ -87,7 +91,8 @@ int broadcast_from_root(int v) {
 int max_over_ranks(int v) {
 #ifdef AEDEM_HAVE_MPI
     int all = v;
-    if (initialised) MPI_Allreduce(&v, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (initialised)
+        MPI_Allreduce(&v, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
     return all;
 #else
     return v;

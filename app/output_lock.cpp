@@ -19,7 +19,8 @@ std::string read_holder(int fd) {
     char buffer[512] = {};
     const ssize_t n = pread(fd, buffer, sizeof buffer - 1, 0);
     std::string s = n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : std::string();
-    while (!s.empty() && (s.back() == '\n' || s.back() == '\0')) s.pop_back();
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\0'))
+        s.pop_back();
     return s.empty() ? "another aedem process" : s;
 }
 
@@ -28,15 +29,16 @@ std::string read_holder(int fd) {
 OutputLock::OutputLock(const std::string &folder, const std::string &what) {
     const std::string path = folder + "/.aedem.lock";
     fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw CaseError(fmt::format("{}: cannot open the folder's lock file: {}", path, std::strerror(errno)));
+    if (fd_ < 0)
+        throw CaseError(fmt::format("{}: cannot open the folder's lock file: {}", path, std::strerror(errno)));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
         const int err = errno;
         const std::string holder = err == EWOULDBLOCK ? read_holder(fd_) : std::string();
         ::close(fd_);
         fd_ = -1;
         if (err == EWOULDBLOCK)
-            throw CaseError(fmt::format("{}: in use by {}; wait for it to end or stop it (one writer per output folder)",
-                                        folder, holder));
+            throw CaseError(fmt::format(
+                "{}: in use by {}; wait for it to end or stop it (one writer per output folder)", folder, holder));
         throw CaseError(fmt::format("{}: cannot lock: {}", path, std::strerror(err)));
     }
     const std::string line = fmt::format("PID {} ({})\n", ::getpid(), what);
@@ -46,7 +48,8 @@ OutputLock::OutputLock(const std::string &folder, const std::string &what) {
 }
 
 OutputLock::~OutputLock() {
-    if (fd_ >= 0) ::close(fd_);
+    if (fd_ >= 0)
+        ::close(fd_);
 }
 
 } // namespace aedem

@@ -12,19 +12,25 @@ class RankObserver final : public LoopObserver {
   public:
     explicit RankObserver(LoopObserver *root) : root_(root) {}
     void sample(const Scene &s, const Observables &o) override {
-        if (root_) root_->sample(s, o);
+        if (root_)
+            root_->sample(s, o);
     }
-    void sensors(std::int64_t step, double time, const std::vector<double> &ke, const std::vector<double> &vn) override {
-        if (root_) root_->sensors(step, time, ke, vn);
+    void sensors(std::int64_t step, double time, const std::vector<double> &ke,
+                 const std::vector<double> &vn) override {
+        if (root_)
+            root_->sensors(step, time, ke, vn);
     }
     void kinetic(const std::vector<ae::KineticResult> &done) override {
-        if (root_) root_->kinetic(done);
+        if (root_)
+            root_->kinetic(done);
     }
     void snapshot(const Scene &s, double strain) override {
-        if (root_) root_->snapshot(s, strain);
+        if (root_)
+            root_->snapshot(s, strain);
     }
     void progress(std::int64_t step, double strain) override {
-        if (root_) root_->progress(step, strain);
+        if (root_)
+            root_->progress(step, strain);
     }
     bool stop_requested() override { return broadcast_from_root(root_ && root_->stop_requested() ? 1 : 0) != 0; }
     bool checkpoints_scheduled() const override {
@@ -34,7 +40,8 @@ class RankObserver final : public LoopObserver {
         return broadcast_from_root(root_ && root_->checkpoint_due(step) ? 1 : 0) != 0;
     }
     void checkpoint(const Scene &s, const Kernel &k, const LoopState &state) override {
-        if (root_) root_->checkpoint(s, k, state);
+        if (root_)
+            root_->checkpoint(s, k, state);
     }
 
   private:
@@ -47,7 +54,8 @@ class RootWord {
   public:
     explicit RootWord(int ranks) : told_(ranks == 1) {}
     void operator()(int go) {
-        if (!told_) broadcast_from_root(go);
+        if (!told_)
+            broadcast_from_root(go);
         told_ = true;
     }
 

@@ -12,7 +12,8 @@ namespace aedem {
 
 std::string file_sha256(const std::string &path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw CaseError(fmt::format("{}: cannot read", path));
+    if (!in)
+        throw CaseError(fmt::format("{}: cannot read", path));
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     return sha256_hex(text);
 }
@@ -26,9 +27,11 @@ CheckpointIdentity identity_of(const setup::Prepared &p, const RunOptions &o, co
     id.kernel = kernel;
     id.threads = o.threads;
     id.seed = p.built.seed;
-    for (const std::string &csv : {p.spec.specimen.source == CaseSpec::Specimen::Source::csv ? p.spec.specimen.csv : std::string(),
-                                   p.spec.bonds.source == CaseSpec::Bonds::Source::csv ? p.spec.bonds.csv : std::string()}) {
-        if (csv.empty()) continue;
+    for (const std::string &csv :
+         {p.spec.specimen.source == CaseSpec::Specimen::Source::csv ? p.spec.specimen.csv : std::string(),
+          p.spec.bonds.source == CaseSpec::Bonds::Source::csv ? p.spec.bonds.csv : std::string()}) {
+        if (csv.empty())
+            continue;
         id.inputs.push_back(std::filesystem::weakly_canonical(std::filesystem::absolute(csv)).string());
         id.input_sha256.push_back(file_sha256(csv));
     }
@@ -40,14 +43,17 @@ void check_inputs_unchanged(const CheckpointIdentity &saved, const std::string &
         throw CaseError(fmt::format("{}: the run's case file is gone (restore it to resume)", case_path));
     if (file_sha256(case_path) != saved.case_sha256)
         throw CaseError(fmt::format("{}: the case file changed since the run started (sha256 differs); "
-                                    "restore it or start a new run", case_path));
+                                    "restore it or start a new run",
+                                    case_path));
     for (std::size_t k = 0; k < saved.inputs.size(); ++k) {
         const std::string &input = saved.inputs[k];
         if (!std::filesystem::exists(input))
-            throw CaseError(fmt::format("{}: named by the case, gone since the run started; restore it to resume", input));
+            throw CaseError(
+                fmt::format("{}: named by the case, gone since the run started; restore it to resume", input));
         if (file_sha256(input) != saved.input_sha256[k])
             throw CaseError(fmt::format("{}: named by the case, changed since the run started (sha256 differs); "
-                                        "restore it or start a new run", input));
+                                        "restore it or start a new run",
+                                        input));
     }
 }
 

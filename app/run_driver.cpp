@@ -1,10 +1,10 @@
 #include "app/run_driver.hpp"
 
+#include "app/analysis_console.hpp"
+#include "app/case_run.hpp"
 #include "app/figures.hpp"
 #include "app/output_lock.hpp"
-#include "app/case_run.hpp"
 #include "app/stop_signal.hpp"
-#include "app/analysis_console.hpp"
 #include "io/ae_analysis.hpp"
 #include "io/case_config.hpp"
 #include "io/console.hpp"
@@ -90,31 +90,39 @@ int resume_run(const std::string &folder, int threads_override, bool fixed_threa
 int analyze(const std::string &input, const std::string &out_dir, const AnalysisSettings &settings) {
     return guarded([&] {
         const bool csv = input.size() > 4 && input.substr(input.size() - 4) == ".csv";
-        if (!std::filesystem::exists(input)) throw CaseError(fmt::format("{}: no such file", input));
+        if (!std::filesystem::exists(input))
+            throw CaseError(fmt::format("{}: no such file", input));
         const std::string folder = csv ? (out_dir.empty() ? std::string(".") : out_dir)
                                        : std::filesystem::absolute(input).parent_path().string();
-        if (csv && !out_dir.empty()) (void)create_out_folder(out_dir); // as `run` makes its --out
-        if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("--out {}: no such folder", folder));
+        if (csv && !out_dir.empty())
+            (void)create_out_folder(out_dir); // as `run` makes its --out
+        if (!std::filesystem::is_directory(folder))
+            throw CaseError(fmt::format("--out {}: no such folder", folder));
         // analysing a results.h5 writes into it: not while its run (or another analysis) writes
         const OutputLock lock(folder, "aedem analyze " + input);
         AnalysisSettings s = settings;
         s.cancel = &stop_flag();
         print_summary(csv ? analyze_catalogue(input, folder, s) : analyze_results_file(input, s));
-        if (!csv) return static_cast<int>(exit_ok);
+        if (!csv)
+            return static_cast<int>(exit_ok);
         // a catalogue's figures (a run's come with `aedem plot`); the analysis stands if they fail
         const int figures = plot_figures(folder);
-        if (figures == script_stopped) return static_cast<int>(exit_interrupted);
-        if (figures != 0) say_to(stderr, "aedem: the catalogue's figures could not all be drawn; analysis.h5 is complete\n");
+        if (figures == script_stopped)
+            return static_cast<int>(exit_interrupted);
+        if (figures != 0)
+            say_to(stderr, "aedem: the catalogue's figures could not all be drawn; analysis.h5 is complete\n");
         return static_cast<int>(exit_ok);
     });
 }
 
 int plot_run(const std::string &folder, const std::string &only) {
     return guarded([&] {
-        if (!std::filesystem::is_directory(folder)) throw CaseError(fmt::format("{}: no such folder", folder));
+        if (!std::filesystem::is_directory(folder))
+            throw CaseError(fmt::format("{}: no such folder", folder));
         const OutputLock lock(folder, "aedem plot " + folder);
         const int code = plot_figures(folder, only);
-        if (code == script_stopped) return static_cast<int>(exit_interrupted);
+        if (code == script_stopped)
+            return static_cast<int>(exit_interrupted);
         return code == 0 ? static_cast<int>(exit_ok) : static_cast<int>(exit_bad_input);
     });
 }

@@ -13,12 +13,12 @@ enum ExitCode : int { exit_ok = 0, exit_bad_input = 1, exit_instability = 3, exi
 
 struct RunOptions {
     std::string case_path;
-    std::string out_dir;            // empty: out/<case name>
-    int threads = 1;                // at most; the count is chosen while the run goes unless fixed
-    bool fixed_threads = false;     // run every step on `threads` threads
-    std::vector<std::string> sets;  // key=value overrides
-    bool force = false;             // accept a dt above the stable limit
-    bool overwrite = false;         // replace an existing results.h5
+    std::string out_dir;           // empty: out/<case name>
+    int threads = 1;               // at most; the count is chosen while the run goes unless fixed
+    bool fixed_threads = false;    // run every step on `threads` threads
+    std::vector<std::string> sets; // key=value overrides
+    bool force = false;            // accept a dt above the stable limit
+    bool overwrite = false;        // replace an existing results.h5
     std::string argv;
     // The case as text (a script's dictionary), `case_path` naming it in
     // messages; the run writes it into its folder as case.toml and runs that.

@@ -3,15 +3,15 @@
 #include "app/progress.hpp"
 #include "app/run_setup.hpp"
 #include "app/stop_signal.hpp"
-#include "io/console.hpp"
-#include "io/xdmf_writer.hpp"
 #include "io/checkpoint.hpp"
+#include "io/console.hpp"
 #include "io/results_file.hpp"
+#include "io/xdmf_writer.hpp"
 #include "sim/simulation.hpp"
 
 #include <chrono>
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 namespace aedem {
@@ -44,12 +44,14 @@ class RunOutputs final : public LoopObserver {
     void kinetic(const std::vector<ae::KineticResult> &done) override { results_.append_kinetic(done); }
     void snapshot(const Scene &s, double strain) override {
         results_.append_snapshot(s, strain);
-        if (schedule_.xdmf) write_xdmf(folder_ + "/results.xdmf", "results.h5", results_);
+        if (schedule_.xdmf)
+            write_xdmf(folder_ + "/results.xdmf", "results.h5", results_);
         results_.flush();
     }
     void progress(std::int64_t step, double strain) override {
         progress_.update(step, strain);
-        if (step % 4096 == 0) (void)stdout_reader_gone(); // one poll(2) per 4096 steps
+        if (step % 4096 == 0)
+            (void)stdout_reader_gone(); // one poll(2) per 4096 steps
     }
     // a signal, or the disk about to fill up: either way the loop checkpoints and stops
     bool stop_requested() override { return aedem::stop_requested() || disk_.low(); }
@@ -58,9 +60,10 @@ class RunOutputs final : public LoopObserver {
     }
     bool checkpoint_due(std::int64_t step) override {
         const bool by_steps = schedule_.checkpoint_steps > 0 && step % schedule_.checkpoint_steps == 0;
-        const bool by_time = schedule_.checkpoint_seconds > 0.0 &&
-                             std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
-                                 schedule_.checkpoint_seconds;
+        const bool by_time =
+            schedule_.checkpoint_seconds > 0.0 &&
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
+                schedule_.checkpoint_seconds;
         return by_steps || by_time;
     }
     void checkpoint(const Scene &s, const Kernel &kernel, const LoopState &) override {

@@ -17,27 +17,21 @@ namespace aedem::setup {
 
 Prepared prepare(const RunOptions &o) {
     // every value checked when bound, before the (possibly long) scene build
-    Prepared p{o.case_text.empty() ? CaseSpec::load(o.case_path, o.sets) : CaseSpec::parse(o.case_text, o.case_path, o.sets),
-               {}, {}, 0.0};
+    Prepared p{o.case_text.empty() ? CaseSpec::load(o.case_path, o.sets)
+                                   : CaseSpec::parse(o.case_text, o.case_path, o.sets),
+               {},
+               {},
+               0.0};
     p.built = build_scene(p.spec);
     if (const std::size_t wanted = p.spec.sensors.count; wanted > 0) {
         const std::size_t found = choose_sensors(p.built.scene.particles, wanted).id.size();
         if (found < wanted)
             p.spec.fail("sensors.count", fmt::format("{} sensors asked, but the specimen has only {} free particles on "
-                                                     "its side faces to carry them", wanted, found));
+                                                     "its side faces to carry them",
+                                                     wanted, found));
     }
-    p.estimate = estimate_critical_timestep(p.built.scene);
-    if (!std::isfinite(p.estimate.dt_critical) || p.estimate.dt_critical <= 0.0)
-        throw CaseError(fmt::format("{}: the critical time step is {} (coincident spheres, or a stiffness or mass that is "
-                                    "not finite?); the scene cannot be integrated", p.spec.config().path(),
-                                    p.estimate.dt_critical));
+    p.estimate = p.built.estimate;
     p.dt_limit = p.spec.integration.dt_safety * p.estimate.dt_critical;
-    const double ratio = p.spec.integration.dt_ratio;
-    if (ratio > 0.0) {
-        BuiltScene &b = p.built;
-        b.scene.dt = ratio * p.estimate.dt_critical;
-        b.steps_to_end = static_cast<std::int64_t>(std::ceil(b.end_time / b.scene.dt - 1e-9));
-    }
     return p;
 }
 
@@ -53,7 +47,8 @@ std::string output_folder(const RunOptions &o, const CaseSpec &spec) {
 void check_writable(const std::string &folder) {
     const std::string probe = folder + "/.aedem_write_test";
     std::ofstream f(probe);
-    if (!f) throw CaseError(fmt::format("--out {}: the folder is not writable", folder));
+    if (!f)
+        throw CaseError(fmt::format("--out {}: the folder is not writable", folder));
     f.close();
     std::filesystem::remove(probe);
 }
@@ -97,7 +92,8 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
         m.derived["confining_tolerance"] = {b.confinement.tolerance, "1"};
         const char *sides[4] = {"x_low", "x_high", "y_low", "y_high"};
         for (int w = 0; w < 4; ++w)
-            m.derived[std::string("particles_touching_") + sides[w]] = {static_cast<double>(b.touching_sides[static_cast<std::size_t>(w)]), "1"};
+            m.derived[std::string("particles_touching_") + sides[w]] = {
+                static_cast<double>(b.touching_sides[static_cast<std::size_t>(w)]), "1"};
     }
     if (b.generated) {
         m.derived["solid_fraction"] = {b.generator.solid_fraction, "1"};
@@ -111,7 +107,8 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
 
 double rest_energy(const ParticleStore &p) {
     double e = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) e += p.kinetic_energy(i);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        e += p.kinetic_energy(i);
     return e;
 }
 
@@ -119,11 +116,15 @@ double rest_energy(const ParticleStore &p) {
 void warn_oversubscribed(int threads) {
     const int cores = omp_get_num_procs();
     if (threads > cores)
-        say_to(stderr, "aedem: warning: {} threads on {} cores: the threads share cores and wait for each other at every "
-                       "step (many times slower); use --threads {} or fewer\n", threads, cores, cores);
+        say_to(stderr,
+               "aedem: warning: {} threads on {} cores: the threads share cores and wait for each other at every "
+               "step (many times slower); use --threads {} or fewer\n",
+               threads, cores, cores);
 }
 
-std::string checkpoint_path(const std::string &folder) { return folder + "/checkpoint.h5"; }
+std::string checkpoint_path(const std::string &folder) {
+    return folder + "/checkpoint.h5";
+}
 
 // A checkpoint's size before one is written: the particles', bonds' and contacts' state in doubles.
 std::uint64_t checkpoint_estimate(const Scene &s) {
@@ -136,15 +137,16 @@ ae::KineticSettings kinetic_settings(const Prepared &p) {
     const Scene &s = p.built.scene;
     ae::KineticSettings k;
     k.interval_steps = a.kinetic_interval_steps;
-    k.radius = a.kinetic_radius > 0.0   ? a.kinetic_radius
+    k.radius = a.kinetic_radius > 0.0  ? a.kinetic_radius
                : a.length_window > 0.0 ? a.length_window
-                                        : p.built.mean_diameter;
+                                       : p.built.mean_diameter;
     if (a.kinetic_window > 0.0 || a.time_window > 0.0) {
         k.window = a.kinetic_window > 0.0 ? a.kinetic_window : a.time_window;
     } else {
         // the modulus is measured only after the run: the contact modulus E0 bounds it from above
         const ParticleStore &ps = s.particles;
-        const double density = ps.size() ? ps.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[0], 3)) : 1.0;
+        const double density =
+            ps.size() ? ps.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[0], 3)) : 1.0;
         const double solid = p.built.generated ? p.built.generator.solid_fraction : 1.0;
         const double g = s.material.youngs_modulus / (2.0 * (1.0 + a.poisson_ratio));
         k.window = k.radius / (0.5 * std::sqrt(g / (density * solid)));
@@ -157,12 +159,15 @@ LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
     l.total_steps = p.built.steps_to_end;
     l.sample_interval = p.spec.output.interval_steps;
     l.energy_budget = content.energy_budget;
-    if (p.built.cyclic) l.cycles = p.built.cycles;
-    if (p.built.confined) l.confinement = p.built.confinement;
+    if (p.built.cyclic)
+        l.cycles = p.built.cycles;
+    if (p.built.confined)
+        l.confinement = p.built.confinement;
     l.snapshot_strains = p.spec.output.snapshot_strains;
     l.sensors = content.sensors;
     l.sensor_interval = p.spec.sensors.interval_steps;
-    if (content.kinetic_magnitude) l.kinetic = kinetic_settings(p);
+    if (content.kinetic_magnitude)
+        l.kinetic = kinetic_settings(p);
     return l;
 }
 

@@ -1,5 +1,7 @@
 #include "app/scene_builder.hpp"
 
+#include "core/critical_timestep.hpp"
+
 #include "core/bond_factory.hpp"
 #include "core/damping.hpp"
 #include "core/fabric.hpp"
@@ -10,12 +12,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdint>
-#include <unordered_map>
-#include <filesystem>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <numbers>
 #include <set>
+#include <unordered_map>
 
 namespace aedem {
 
@@ -23,9 +25,12 @@ namespace {
 
 Motion parse_motion(const CsvTable &t, std::size_t r, int c) {
     const std::string &v = t.rows[r][static_cast<std::size_t>(c)];
-    if (v == "free" || v == "0") return Motion::free;
-    if (v == "fixed" || v == "1") return Motion::fixed;
-    if (v == "driven" || v == "2") return Motion::driven;
+    if (v == "free" || v == "0")
+        return Motion::free;
+    if (v == "fixed" || v == "1")
+        return Motion::fixed;
+    if (v == "driven" || v == "2")
+        return Motion::driven;
     throw CsvError(fmt::format("{}: '{}' is not free, fixed or driven", t.where(r, c), v));
 }
 
@@ -34,9 +39,11 @@ Motion parse_motion(const CsvTable &t, std::size_t r, int c) {
 // size of the tolerance finds them in O(n), lattices included.
 void reject_coincident(const CsvTable &t, const ParticleStore &p, int cx) {
     double r_max = 0.0;
-    for (double r : p.radius) r_max = std::max(r_max, r);
+    for (double r : p.radius)
+        r_max = std::max(r_max, r);
     const double h = 2e-6 * r_max; // the largest tolerance 1e-6 (ra + rb)
-    if (!(h > 0.0)) return;
+    if (!(h > 0.0))
+        return;
     struct KeyHash {
         std::size_t operator()(const std::array<std::int64_t, 3> &k) const { // unsigned: wraps, never overflows
             return static_cast<std::size_t>(static_cast<std::uint64_t>(k[0]) * 73856093u ^
@@ -58,14 +65,16 @@ void reject_coincident(const CsvTable &t, const ParticleStore &p, int cx) {
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dz = -1; dz <= 1; ++dz) {
                     const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
-                    if (it == cells.end()) continue;
+                    if (it == cells.end())
+                        continue;
                     for (std::size_t a : it->second) {
                         const double tolerance = 1e-6 * (p.radius[a] + p.radius[b]);
                         const double ex = p.x[b] - p.x[a], ey = p.y[b] - p.y[a], ez = p.z[b] - p.z[a];
                         if (ex * ex + ey * ey + ez * ez <= tolerance * tolerance)
-                            throw CsvError(fmt::format("{}: the sphere has the centre of the one on line {} (closer than "
-                                                       "1e-6 of their radii): two spheres cannot share a centre",
-                                                       t.where(b, cx), t.line_of_row[a]));
+                            throw CsvError(
+                                fmt::format("{}: the sphere has the centre of the one on line {} (closer than "
+                                            "1e-6 of their radii): two spheres cannot share a centre",
+                                            t.where(b, cx), t.line_of_row[a]));
                     }
                 }
         cells[c].push_back(b);
@@ -86,12 +95,16 @@ void load_particles_csv(const CaseSpec &spec, Scene &s, double density) {
         p.y[r] = t.number(r, cy);
         p.z[r] = t.number(r, cz);
         const double radius = t.number(r, cr);
-        if (!(radius > 0.0)) throw CsvError(fmt::format("{}: radius must be > 0, got {}", t.where(r, cr), radius));
-        if (cm >= 0) p.motion[r] = static_cast<std::uint8_t>(parse_motion(t, r, cm));
+        if (!(radius > 0.0))
+            throw CsvError(fmt::format("{}: radius must be > 0, got {}", t.where(r, cr), radius));
+        if (cm >= 0)
+            p.motion[r] = static_cast<std::uint8_t>(parse_motion(t, r, cm));
         for (int k = 0; k < 6; ++k)
-            if (cv[k] >= 0) (*vel[k])[r] = t.number(r, cv[k]);
+            if (cv[k] >= 0)
+                (*vel[k])[r] = t.number(r, cv[k]);
         if (p.motion[r] == static_cast<std::uint8_t>(Motion::fixed))
-            for (int k = 0; k < 6; ++k) (*vel[k])[r] = 0.0;
+            for (int k = 0; k < 6; ++k)
+                (*vel[k])[r] = 0.0;
         p.set_sphere(r, radius, density);
         if (!std::isfinite(p.mass[r]) || !(p.mass[r] > 0.0))
             throw CsvError(fmt::format("{}: radius {} gives a sphere mass of {} kg, not a finite positive number",
@@ -105,9 +118,14 @@ void load_particles_csv(const CaseSpec &spec, Scene &s, double density) {
             const double c[3] = {p.x[r], p.y[r], p.z[r]};
             for (int a = 0; a < 3; ++a)
                 if (c[a] < 0.0 || c[a] > box[a])
-                    throw CsvError(fmt::format("{}: the centre ({:.6g}, {:.6g}, {:.6g}) m lies outside specimen.box "
-                                               "[0, {:.6g}] x [0, {:.6g}] x [0, {:.6g}] m, between whose faces the platens "
-                                               "load the specimen", t.where(r, a == 0 ? cx : a == 1 ? cy : cz), c[0], c[1], c[2], box[0], box[1], box[2]));
+                    throw CsvError(
+                        fmt::format("{}: the centre ({:.6g}, {:.6g}, {:.6g}) m lies outside specimen.box "
+                                    "[0, {:.6g}] x [0, {:.6g}] x [0, {:.6g}] m, between whose faces the platens "
+                                    "load the specimen",
+                                    t.where(r, a == 0   ? cx
+                                               : a == 1 ? cy
+                                                        : cz),
+                                    c[0], c[1], c[2], box[0], box[1], box[2]));
         }
     }
 }
@@ -124,16 +142,21 @@ void load_bonds_csv(const CaseSpec &spec, Scene &s, const BondRecipe &recipe, Ra
         for (auto [v, c] : {std::pair{a, ci}, std::pair{b, cj}})
             if (v < 0 || v >= n || v != std::floor(v))
                 throw CsvError(fmt::format("{}: {} is not a particle row (0 to {})", t.where(r, c), v, n - 1));
-        if (a == b) throw CsvError(fmt::format("{}: a particle cannot bond to itself", t.where(r, cj)));
+        if (a == b)
+            throw CsvError(fmt::format("{}: a particle cannot bond to itself", t.where(r, cj)));
         const auto ia = static_cast<std::uint32_t>(a), ib = static_cast<std::uint32_t>(b);
         if (!seen.insert({std::min(ia, ib), std::max(ia, ib)}).second)
             throw CsvError(fmt::format("{}: duplicate bond {}-{}", t.where(r, ci), ia, ib));
         double ts = draw_positive_strength(rng, recipe.tensile_mean, recipe.tensile_sd);
         double ss = draw_positive_strength(rng, recipe.shear_mean, recipe.shear_sd);
-        if (ct >= 0) ts = t.number(r, ct);
-        if (cs >= 0) ss = t.number(r, cs);
-        if (!(ts > 0.0)) throw CsvError(fmt::format("{}: strength must be > 0", t.where(r, ct)));
-        if (!(ss > 0.0)) throw CsvError(fmt::format("{}: strength must be > 0", t.where(r, cs)));
+        if (ct >= 0)
+            ts = t.number(r, ct);
+        if (cs >= 0)
+            ss = t.number(r, cs);
+        if (!(ts > 0.0))
+            throw CsvError(fmt::format("{}: strength must be > 0", t.where(r, ct)));
+        if (!(ss > 0.0))
+            throw CsvError(fmt::format("{}: strength must be > 0", t.where(r, cs)));
         add_bond(s, ia, ib, recipe, ts, ss);
     }
 }
@@ -244,7 +267,8 @@ void add_side_walls(const CaseSpec &spec, BuiltScene &b) {
     c.final_strain = spec.loading.final_strain;
     b.confined = true;
     // the platens wait for the hydrostatic stage
-    for (int k : {b.frame.bottom, b.frame.top}) s.platens[static_cast<std::size_t>(k)].velocity = Vec3d{};
+    for (int k : {b.frame.bottom, b.frame.top})
+        s.platens[static_cast<std::size_t>(k)].velocity = Vec3d{};
 }
 
 // Direct tension: the particles whose centres lie within grip_layer_ratio
@@ -262,7 +286,8 @@ void add_grips(const CaseSpec &spec, BuiltScene &b) {
     const double v = spec.loading.grip_velocity;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const bool bottom = p.z[i] - lo <= layer, top = hi - p.z[i] <= layer;
-        if (!bottom && !top) continue;
+        if (!bottom && !top)
+            continue;
         p.motion[i] = static_cast<std::uint8_t>(bottom ? Motion::fixed : Motion::driven);
         p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
         p.vz[i] = bottom ? 0.0 : v;
@@ -279,7 +304,7 @@ void set_cycles(const CaseSpec &spec, BuiltScene &b) {
     const CaseSpec::Loading &l = spec.loading;
     CyclicLoading &c = b.cycles;
     c.control = l.cycle_control == CaseSpec::Loading::CycleControl::stress ? CyclicLoading::Control::stress
-                                                                         : CyclicLoading::Control::strain;
+                                                                           : CyclicLoading::Control::strain;
     c.peaks = l.cycle_peaks;
     c.final_strain = b.final_strain;
     c.unload_stress_ratio = l.unload_stress_ratio;
@@ -289,7 +314,8 @@ void set_cycles(const CaseSpec &spec, BuiltScene &b) {
     // estimate for progress: every strain peak loaded and about unloaded again
     double travel = b.final_strain;
     if (c.control == CyclicLoading::Control::strain)
-        for (double peak : c.peaks) travel += 2.0 * peak * (c.load_speed / c.unload_speed + 1.0) / 2.0;
+        for (double peak : c.peaks)
+            travel += 2.0 * peak * (c.load_speed / c.unload_speed + 1.0) / 2.0;
     else
         travel *= 2.0;
     b.end_time = travel * b.frame.initial_height / c.load_speed;
@@ -302,13 +328,17 @@ void set_end(const CaseSpec &spec, BuiltScene &b) {
     if (b.end_time <= 0.0 && b.frame.tension)
         b.end_time = b.final_strain * b.frame.initial_height / spec.loading.grip_velocity;
     else if (b.end_time <= 0.0) // the binding checked that the platens approach each other
-        b.end_time = b.final_strain * b.frame.initial_height / (spec.platens.top_velocity + spec.platens.bottom_velocity);
-    if (spec.loading.protocol == CaseSpec::Loading::Protocol::cyclic) set_cycles(spec, b);
+        b.end_time =
+            b.final_strain * b.frame.initial_height / (spec.platens.top_velocity + spec.platens.bottom_velocity);
+    if (spec.loading.protocol == CaseSpec::Loading::Protocol::cyclic)
+        set_cycles(spec, b);
     // a confined test's estimate: the hydrostatic stage's hold (and about as long again to reach the
     // pressure), then the loading
-    if (b.confined) b.end_time += 2.0 * static_cast<double>(spec.confinement.hold_steps) * dt;
+    if (b.confined)
+        b.end_time += 2.0 * static_cast<double>(spec.confinement.hold_steps) * dt;
     const double steps = std::ceil(b.end_time / dt - 1e-9);
-    if (steps > 1e13) spec.fail("integration.dt", fmt::format("{:.3g} steps to the end: dt is too small", steps));
+    if (steps > 1e13)
+        spec.fail("integration.dt", fmt::format("{:.3g} steps to the end: dt is too small", steps));
     b.steps_to_end = static_cast<std::int64_t>(steps);
 }
 
@@ -331,9 +361,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
     s.material.damping_ratio = spec.material.damping_rule == CaseSpec::Material::DampingRule::closed_form
                                    ? damping_ratio_closed_form(e)
                                    : damping_ratio_no_tension(e);
-    s.damage.alpha = spec.damage.alpha;
-    s.damage.beta = spec.damage.beta;
-    s.damage.eps_r_ratio = spec.damage.eps_r_ratio;
+    s.damage = spec.damage;
 
     const double density = spec.specimen.density;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> packing_contacts;
@@ -358,14 +386,17 @@ BuiltScene build_scene(const CaseSpec &spec) {
     } else {
         load_particles_csv(spec, s, density);
     }
-    if (spec.platens.enabled) add_platens(spec, b);
+    if (spec.platens.enabled)
+        add_platens(spec, b);
     else {
         const auto &box = spec.specimen.box;
         b.frame.initial_height = box[2];
         b.frame.area = loaded_area(spec);
     }
-    if (spec.confinement.enabled()) add_side_walls(spec, b);
-    if (spec.loading.mode == CaseSpec::Loading::Mode::direct_tension) add_grips(spec, b);
+    if (spec.confinement.enabled())
+        add_side_walls(spec, b);
+    if (spec.loading.mode == CaseSpec::Loading::Mode::direct_tension)
+        add_grips(spec, b);
     // placed on the specimen as built: a resumed run rebuilds it, so its gauges are the run's
     b.frame.gauges = place_strain_gauges(s.particles);
 
@@ -378,30 +409,48 @@ BuiltScene build_scene(const CaseSpec &spec) {
     Random strength_rng(b.seed * 0x9e3779b97f4a7c15ULL + 7);
     using BondSource = CaseSpec::Bonds::Source;
     const double gap_ratio = spec.bonds.gap_ratio;
-    if (spec.bonds.source == BondSource::contacts && b.generated) bond_pairs(s, packing_contacts, recipe, strength_rng);
-    else if (spec.bonds.source == BondSource::contacts) bond_touching_pairs(s, gap_ratio, recipe, strength_rng);
-    else if (spec.bonds.source == BondSource::csv) load_bonds_csv(spec, s, recipe, strength_rng);
+    if (spec.bonds.source == BondSource::contacts && b.generated)
+        bond_pairs(s, packing_contacts, recipe, strength_rng);
+    else if (spec.bonds.source == BondSource::contacts)
+        bond_touching_pairs(s, gap_ratio, recipe, strength_rng);
+    else if (spec.bonds.source == BondSource::csv)
+        load_bonds_csv(spec, s, recipe, strength_rng);
     finish_bonds(s);
-    if (spec.bonds.contact_rest == CaseSpec::Bonds::ContactRest::bonded_distance) rest_contacts_at_bonds(s);
+    if (spec.bonds.contact_rest == CaseSpec::Bonds::ContactRest::bonded_distance)
+        rest_contacts_at_bonds(s);
 
     double dsum = 0.0;
-    for (double r : s.particles.radius) dsum += 2.0 * r;
+    for (double r : s.particles.radius)
+        dsum += 2.0 * r;
     b.mean_diameter = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
-    b.mean_coordination = s.particles.size() ? 2.0 * static_cast<double>(s.bonds.size()) / static_cast<double>(s.particles.size()) : 0.0;
+    b.mean_coordination =
+        s.particles.size() ? 2.0 * static_cast<double>(s.bonds.size()) / static_cast<double>(s.particles.size()) : 0.0;
     b.fabric = bond_fabric_eigenvalues(s);
     const auto touching_of = [&](int k) {
         const Platen &pl = s.platens[static_cast<std::size_t>(k)];
         std::size_t touching = 0;
         for (std::size_t i = 0; i < s.particles.size(); ++i) {
             const double gap = dot(s.particles.position(i) - pl.point, pl.normal) - s.particles.radius[i];
-            if (gap <= gap_ratio * 2.0 * s.particles.radius[i]) ++touching;
+            if (gap <= gap_ratio * 2.0 * s.particles.radius[i])
+                ++touching;
         }
         return touching;
     };
-    if (b.frame.bottom >= 0) b.touching_bottom = touching_of(b.frame.bottom);
-    if (b.frame.top >= 0) b.touching_top = touching_of(b.frame.top);
+    if (b.frame.bottom >= 0)
+        b.touching_bottom = touching_of(b.frame.bottom);
+    if (b.frame.top >= 0)
+        b.touching_top = touching_of(b.frame.top);
     for (std::size_t w = 0; w < 4; ++w) // a confined test's side walls
-        if (b.frame.sides[w] >= 0) b.touching_sides[w] = touching_of(b.frame.sides[w]);
+        if (b.frame.sides[w] >= 0)
+            b.touching_sides[w] = touching_of(b.frame.sides[w]);
+    // dt is decided here, once: the case's integration.dt, or dt_ratio x the critical step
+    b.estimate = estimate_critical_timestep(s);
+    if (!std::isfinite(b.estimate.dt_critical) || b.estimate.dt_critical <= 0.0)
+        throw CaseError(fmt::format("{}: the critical time step is {} (coincident spheres, or a stiffness or mass that "
+                                    "is not finite?); the scene cannot be integrated",
+                                    spec.config().path(), b.estimate.dt_critical));
+    if (spec.integration.dt_ratio > 0.0)
+        s.dt = spec.integration.dt_ratio * b.estimate.dt_critical;
     set_end(spec, b);
     return b;
 }

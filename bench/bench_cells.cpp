@@ -17,7 +17,10 @@ aedem::ParticleStore packing(std::int64_t count) {
     aedem::ParticleStore p;
     p.resize(s.x.size());
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-        p.x[i] = s.x[i]; p.y[i] = s.y[i]; p.z[i] = s.z[i]; p.radius[i] = s.radius[i];
+        p.x[i] = s.x[i];
+        p.y[i] = s.y[i];
+        p.z[i] = s.z[i];
+        p.radius[i] = s.radius[i];
     }
     return p;
 }
@@ -27,7 +30,8 @@ void cell_grid_pairs(benchmark::State &state) {
     aedem::CellGrid grid;
     aedem::PairList pairs;
     double r_max = 0;
-    for (double r : p.radius) r_max = std::max(r_max, r);
+    for (double r : p.radius)
+        r_max = std::max(r_max, r);
     for (auto _ : state) {
         grid.build(p, 2 * r_max);
         grid.find_pairs(p, 0.0, pairs);

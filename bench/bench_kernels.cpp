@@ -2,8 +2,8 @@
 // 1 and 2 threads; feature specialisation (granular scene with and without
 // bond code), energy sums on sampled steps and the energy budget's losses on
 // every step, on and off; double against mixed-precision pair arithmetic.
-#include "io/case_spec.hpp"
 #include "app/scene_builder.hpp"
+#include "io/case_spec.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 
@@ -28,7 +28,8 @@ const aedem::Scene &loaded_paper_specimen() {
         aedem::BuiltScene b = aedem::build_scene(aedem::CaseSpec::load(AEDEM_SOURCE_DIR "/cases/ji2013_uniaxial.toml"));
         omp_set_num_threads(2);
         auto k = aedem::fast::make_fast_kernel(b.scene);
-        for (int n = 0; n < 20000; ++n) k->step(b.scene, false);
+        for (int n = 0; n < 20000; ++n)
+            k->step(b.scene, false);
         k->sync_contacts(b.scene);
         return b.scene;
     }();
@@ -46,7 +47,8 @@ aedem::Scene granular(const aedem::Scene &bonded) {
 std::size_t bonded_contacts(const aedem::Scene &s) {
     const auto key = aedem::BondedRest::key_of; // a key of any two indices
     std::vector<std::uint64_t> bonded;
-    for (std::size_t b = 0; b < s.bonds.size(); ++b) bonded.push_back(key(s.bonds.i[b], s.bonds.j[b]));
+    for (std::size_t b = 0; b < s.bonds.size(); ++b)
+        bonded.push_back(key(s.bonds.i[b], s.bonds.j[b]));
     std::sort(bonded.begin(), bonded.end());
     std::size_t n = 0;
     for (std::size_t c = 0; c < s.contacts.size(); ++c)
@@ -59,15 +61,15 @@ void report(benchmark::State &state, const aedem::Scene &s) {
     state.counters["bonds"] = static_cast<double>(s.bonds.size());
     state.counters["contacts"] = static_cast<double>(s.contacts.size());
     state.counters["bonded_contacts"] = static_cast<double>(bonded_contacts(s));
-    state.counters["particle_steps_per_s"] =
-        benchmark::Counter(static_cast<double>(s.particles.size()) * static_cast<double>(state.iterations()),
-                           benchmark::Counter::kIsRate);
+    state.counters["particle_steps_per_s"] = benchmark::Counter(
+        static_cast<double>(s.particles.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void paper_step_reference(benchmark::State &state) {
     aedem::Scene s = loaded_paper_specimen();
     aedem::reference::ReferenceKernel k;
-    for (auto _ : state) k.step(s, false);
+    for (auto _ : state)
+        k.step(s, false);
     report(state, s);
 }
 BENCHMARK(paper_step_reference)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
@@ -76,7 +78,8 @@ void paper_step_fast(benchmark::State &state) {
     omp_set_num_threads(static_cast<int>(state.range(0)));
     aedem::Scene s = loaded_paper_specimen();
     auto k = aedem::fast::make_fast_kernel(s);
-    for (auto _ : state) k->step(s, false);
+    for (auto _ : state)
+        k->step(s, false);
     k->sync_contacts(s);
     report(state, s);
 }
@@ -89,7 +92,8 @@ void paper_step_fast_mixed(benchmark::State &state) {
     aedem::fast::FastOptions o;
     o.mixed_precision = true;
     auto k = aedem::fast::make_fast_kernel(s, o);
-    for (auto _ : state) k->step(s, false);
+    for (auto _ : state)
+        k->step(s, false);
     k->sync_contacts(s);
     report(state, s);
 }
@@ -99,7 +103,8 @@ void paper_step_fast_with_energy(benchmark::State &state) {
     omp_set_num_threads(static_cast<int>(state.range(0)));
     aedem::Scene s = loaded_paper_specimen();
     auto k = aedem::fast::make_fast_kernel(s);
-    for (auto _ : state) k->step(s, true);
+    for (auto _ : state)
+        k->step(s, true);
     report(state, s);
 }
 BENCHMARK(paper_step_fast_with_energy)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
@@ -112,7 +117,8 @@ void paper_step_fast_with_budget(benchmark::State &state) {
     aedem::fast::FastOptions o;
     o.energy_budget = true;
     auto k = aedem::fast::make_fast_kernel(s, o);
-    for (auto _ : state) k->step(s, false);
+    for (auto _ : state)
+        k->step(s, false);
     report(state, s);
 }
 BENCHMARK(paper_step_fast_with_budget)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
@@ -123,7 +129,8 @@ void granular_step_specialised(benchmark::State &state) {
     omp_set_num_threads(1);
     aedem::Scene s = granular(loaded_paper_specimen());
     auto k = aedem::fast::make_fast_kernel(s);
-    for (auto _ : state) k->step(s, false);
+    for (auto _ : state)
+        k->step(s, false);
     report(state, s);
 }
 BENCHMARK(granular_step_specialised)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
@@ -132,7 +139,8 @@ void granular_step_with_bond_code(benchmark::State &state) {
     omp_set_num_threads(1);
     aedem::Scene s = granular(loaded_paper_specimen());
     auto k = aedem::fast::make_fast_kernel(s, aedem::fast::Features{true, true, true, true}, {});
-    for (auto _ : state) k->step(s, false);
+    for (auto _ : state)
+        k->step(s, false);
     report(state, s);
 }
 BENCHMARK(granular_step_with_bond_code)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
@@ -142,7 +150,8 @@ void granular_frictionless_step(benchmark::State &state) {
     aedem::Scene s = granular(loaded_paper_specimen());
     s.material.friction = 0.0;
     auto k = aedem::fast::make_fast_kernel(s);
-    for (auto _ : state) k->step(s, false);
+    for (auto _ : state)
+        k->step(s, false);
     report(state, s);
 }
 BENCHMARK(granular_frictionless_step)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
@@ -159,20 +168,25 @@ void paper_step_busy(benchmark::State &state) {
     auto k = aedem::fast::make_fast_kernel(s);
     const pid_t spinner = fork();
     if (spinner == 0) { // the busy neighbour: spins until killed
-        for (;;) asm volatile("");
+        for (;;)
+            asm volatile("");
     }
     aedem::ThreadGovernor governor(2);
-    if (mode == 0) omp_set_num_threads(governor.threads());
+    if (mode == 0)
+        omp_set_num_threads(governor.threads());
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
         k->step(s, false);
-        if (mode == 0) aedem::record_step(governor, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        if (mode == 0)
+            aedem::record_step(governor, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     kill(spinner, SIGKILL);
     waitpid(spinner, nullptr, 0);
     report(state, s);
-    if (mode == 0) state.counters["one_thread_share"] = static_cast<double>(governor.steps_with()[1]) /
-                                                        static_cast<double>(std::max<std::int64_t>(1, governor.steps_with()[0] + governor.steps_with()[1]));
+    if (mode == 0)
+        state.counters["one_thread_share"] =
+            static_cast<double>(governor.steps_with()[1]) /
+            static_cast<double>(std::max<std::int64_t>(1, governor.steps_with()[0] + governor.steps_with()[1]));
 }
 BENCHMARK(paper_step_busy)->Arg(1)->Arg(2)->Arg(0)->Unit(benchmark::kMicrosecond)->MinTime(4.0)->UseRealTime();
 

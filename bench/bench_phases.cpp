@@ -6,13 +6,13 @@
 // 10^6 spheres; and the pieces that run rarely, timed directly: the Verlet
 // build against the reference kernel's per-step cell-grid search, the Morton
 // reorder of every array, and break-log appends from every thread.
-#include "lattice_specimen.hpp"
 #include "core/break_log.hpp"
 #include "core/cell_grid.hpp"
 #include "core/morton.hpp"
 #include "core/verlet_list.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
+#include "lattice_specimen.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -27,7 +27,8 @@ using namespace aedem;
 const Scene &specimen(int n) {
     static std::map<int, Scene> cache;
     auto it = cache.find(n);
-    if (it == cache.end()) it = cache.emplace(n, lattice(n)).first;
+    if (it == cache.end())
+        it = cache.emplace(n, lattice(n)).first;
     return it->second;
 }
 
@@ -58,14 +59,22 @@ void report(benchmark::State &state, const Scene &s, const PhaseTimes &sum) {
                                     sum.wait - sum.integrate - sum.topology);
     // per item: thread 0's share of the items is 1 / threads of them
     const double share = static_cast<double>(state.range(1));
-    state.counters["ns_per_bond"] = 1e3 * us(sum.bonds) * share / std::max<double>(1.0, static_cast<double>(s.bonds.size()));
+    state.counters["ns_per_bond"] =
+        1e3 * us(sum.bonds) * share / std::max<double>(1.0, static_cast<double>(s.bonds.size()));
     state.counters["particle_steps_per_s"] =
         benchmark::Counter(static_cast<double>(s.particles.size()) * n, benchmark::Counter::kIsRate);
 }
 
 PhaseTimes add(PhaseTimes a, const PhaseTimes &b) {
-    a.rebuild += b.rebuild; a.zero += b.zero; a.bonds += b.bonds; a.contacts += b.contacts; a.platens += b.platens;
-    a.wait += b.wait; a.integrate += b.integrate; a.topology += b.topology; a.total += b.total;
+    a.rebuild += b.rebuild;
+    a.zero += b.zero;
+    a.bonds += b.bonds;
+    a.contacts += b.contacts;
+    a.platens += b.platens;
+    a.wait += b.wait;
+    a.integrate += b.integrate;
+    a.topology += b.topology;
+    a.total += b.total;
     return a;
 }
 
@@ -76,18 +85,24 @@ void phases(benchmark::State &state, bool mixed) {
     fast::FastOptions o;
     o.mixed_precision = mixed;
     auto k = fast::make_fast_kernel(s, o);
-    for (int w = 0; w < 20; ++w) k->step(s, false); // lists built, caches warm
+    for (int w = 0; w < 20; ++w)
+        k->step(s, false); // lists built, caches warm
     PhaseTimes sum;
-    for (auto _ : state) sum = add(sum, k->profile_step(s));
+    for (auto _ : state)
+        sum = add(sum, k->profile_step(s));
     k->sync_contacts(s);
     report(state, s, sum);
     state.counters["contacts"] = static_cast<double>(touching(s));
-    state.counters["ns_per_contact"] =
-        1e9 * sum.contacts * static_cast<double>(state.range(1)) / static_cast<double>(state.iterations()) /
-        std::max<double>(1.0, static_cast<double>(touching(s)));
+    state.counters["ns_per_contact"] = 1e9 * sum.contacts * static_cast<double>(state.range(1)) /
+                                       static_cast<double>(state.iterations()) /
+                                       std::max<double>(1.0, static_cast<double>(touching(s)));
 }
-void phases_fast(benchmark::State &state) { phases(state, false); }
-void phases_fast_mixed(benchmark::State &state) { phases(state, true); }
+void phases_fast(benchmark::State &state) {
+    phases(state, false);
+}
+void phases_fast_mixed(benchmark::State &state) {
+    phases(state, true);
+}
 // 3: the tiny scene (27 spheres); 15: the paper's size; 48: 110 592 spheres; 100: 10^6
 BENCHMARK(phases_fast)
     ->ArgsProduct({{3, 15, 32, 48, 64, 100}, {1, 2}})
@@ -105,13 +120,18 @@ void phases_reference(benchmark::State &state) {
     reference::ReferenceKernel k;
     k.step(s, false);
     PhaseTimes sum;
-    for (auto _ : state) sum = add(sum, k.profile_step(s));
+    for (auto _ : state)
+        sum = add(sum, k.profile_step(s));
     report(state, s, sum);
     state.counters["contacts"] = static_cast<double>(touching(s));
-    state.counters["ns_per_contact"] =
-        1e9 * sum.contacts / static_cast<double>(state.iterations()) / std::max<double>(1.0, static_cast<double>(touching(s)));
+    state.counters["ns_per_contact"] = 1e9 * sum.contacts / static_cast<double>(state.iterations()) /
+                                       std::max<double>(1.0, static_cast<double>(touching(s)));
 }
-BENCHMARK(phases_reference)->ArgsProduct({{15, 32, 64}, {1}})->Unit(benchmark::kMicrosecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(phases_reference)
+    ->ArgsProduct({{15, 32, 64}, {1}})
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(1.0)
+    ->UseRealTime();
 
 // The neighbour search: the fast kernel's Verlet build (with its skin, run
 // once every few hundred steps) against the reference kernel's cell-grid
@@ -143,7 +163,13 @@ void neighbour_cell_grid_reference(benchmark::State &state) {
         benchmark::Counter(static_cast<double>(s.particles.size()) * static_cast<double>(state.iterations()),
                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(neighbour_cell_grid_reference)->Arg(15)->Arg(32)->Arg(64)->Arg(100)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(neighbour_cell_grid_reference)
+    ->Arg(15)
+    ->Arg(32)
+    ->Arg(64)
+    ->Arg(100)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(1.0);
 
 // Morton order and the permutation of every particle array and bond endpoint
 // (what each Verlet rebuild does), on a shuffled copy so there is work to do.
@@ -179,8 +205,9 @@ void break_log_append(benchmark::State &state) {
             log.append(r);
         }
     }
-    state.counters["ns_per_append"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
-                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["ns_per_append"] =
+        benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(break_log_append)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(1.0)->UseRealTime();
 

@@ -35,7 +35,8 @@ std::vector<int> parse_list(const char *text) {
             std::exit(2);
         }
         out.push_back(static_cast<int>(v));
-        if (comma == std::string::npos) break;
+        if (comma == std::string::npos)
+            break;
         at = comma + 1;
     }
     return out;
@@ -47,15 +48,16 @@ int main(int argc, char **argv) {
     std::vector<int> edges{22, 47, 100, 216, 464}, ranks{1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024};
     for (int a = 1; a < argc; ++a) {
         const std::string arg = argv[a];
-        if ((arg == "--edges" || arg == "--ranks") && a + 1 < argc) (arg == "--edges" ? edges : ranks) = parse_list(argv[++a]);
+        if ((arg == "--edges" || arg == "--ranks") && a + 1 < argc)
+            (arg == "--edges" ? edges : ranks) = parse_list(argv[++a]);
         else {
             std::fprintf(stderr, "usage: comm_counts [--edges n,n,...] [--ranks p,p,...]\n");
             return 2;
         }
     }
-    const double d = 7e-3;               // spacing and diameter
-    const double r_max = 0.5 * d * 1.01; // the lattice specimens' radii vary by 1 %
-    const double skin = 0.1 * d;         // the fast kernel's Verlet skin: 0.1 of the mean diameter
+    const double d = 7e-3;                            // spacing and diameter
+    const double r_max = 0.5 * d * 1.01;              // the lattice specimens' radii vary by 1 %
+    const double skin = 0.1 * d;                      // the fast kernel's Verlet skin: 0.1 of the mean diameter
     const double halo = halo_width(r_max, 0.0, skin); // as the distributed kernel sets it
     std::printf("{\n \"spacing\": %.6g,\n \"halo\": %.6g,\n \"cases\": [", d, halo);
     bool first = true;
@@ -85,17 +87,21 @@ int main(int argc, char **argv) {
                 ++owned[static_cast<std::size_t>(o)];
                 dd.ranks_near(at, halo, o, near);
                 sent[static_cast<std::size_t>(o)] += static_cast<long>(near.size());
-                for (int s : near) ++held[static_cast<std::size_t>(s)];
+                for (int s : near)
+                    ++held[static_cast<std::size_t>(s)];
             }
-            // the lattice's bonds (6 neighbours) whose ends two ranks own: each computed once, by the owner of its lower index
+            // the lattice's bonds (6 neighbours) whose ends two ranks own: each computed once, by the owner of its
+            // lower index
             for (int i = 0; i < n; ++i)
                 for (int j = 0; j < n; ++j)
                     for (int k = 0; k < n; ++k) {
                         const std::size_t q = (static_cast<std::size_t>(i) * n + j) * n + k;
                         const std::size_t next[3] = {i + 1 < n ? q + static_cast<std::size_t>(n) * n : q,
-                                                     j + 1 < n ? q + static_cast<std::size_t>(n) : q, k + 1 < n ? q + 1 : q};
+                                                     j + 1 < n ? q + static_cast<std::size_t>(n) : q,
+                                                     k + 1 < n ? q + 1 : q};
                         for (std::size_t m : next)
-                            if (m != q && owner[m] != owner[q]) ++shared_bonds[static_cast<std::size_t>(owner[q])];
+                            if (m != q && owner[m] != owner[q])
+                                ++shared_bonds[static_cast<std::size_t>(owner[q])];
                     }
             long most_neighbours = 0, sum_neighbours = 0;
             for (int r = 0; r < p; ++r) {
@@ -104,7 +110,12 @@ int main(int argc, char **argv) {
                 sum_neighbours += nb;
             }
             const auto most = [](const std::vector<long> &v) { return *std::max_element(v.begin(), v.end()); };
-            const auto total = [](const std::vector<long> &v) { long t = 0; for (long e : v) t += e; return t; };
+            const auto total = [](const std::vector<long> &v) {
+                long t = 0;
+                for (long e : v)
+                    t += e;
+                return t;
+            };
             std::printf("%s\n  {\"spheres\": %zu, \"ranks\": %d, \"owned_max\": %ld, \"ghosts_held_max\": %ld, "
                         "\"ghosts_held_total\": %ld, \"ghosts_sent_max\": %ld, \"neighbours_max\": %ld, "
                         "\"neighbours_mean\": %.4g, \"shared_bonds_max\": %ld, \"shared_bonds_total\": %ld}",

@@ -5,10 +5,10 @@
 // contacts are loaded, with the paper's material, damage law and time step.
 // Built directly: the packing generator is not what is measured and would
 // take minutes at 10^6 spheres.
+#include "app/scene_builder.hpp"
 #include "core/bond_factory.hpp"
 #include "core/random.hpp"
 #include "io/case_spec.hpp"
-#include "app/scene_builder.hpp"
 
 #include <utility>
 #include <vector>
@@ -41,13 +41,18 @@ inline Scene lattice(int n) {
             }
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     pairs.reserve(3 * count);
-    const auto at = [n](int i, int j, int k) { return static_cast<std::uint32_t>((static_cast<std::size_t>(i) * n + j) * n + k); };
+    const auto at = [n](int i, int j, int k) {
+        return static_cast<std::uint32_t>((static_cast<std::size_t>(i) * n + j) * n + k);
+    };
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
             for (int k = 0; k < n; ++k) {
-                if (i + 1 < n) pairs.emplace_back(at(i, j, k), at(i + 1, j, k));
-                if (j + 1 < n) pairs.emplace_back(at(i, j, k), at(i, j + 1, k));
-                if (k + 1 < n) pairs.emplace_back(at(i, j, k), at(i, j, k + 1));
+                if (i + 1 < n)
+                    pairs.emplace_back(at(i, j, k), at(i + 1, j, k));
+                if (j + 1 < n)
+                    pairs.emplace_back(at(i, j, k), at(i, j + 1, k));
+                if (k + 1 < n)
+                    pairs.emplace_back(at(i, j, k), at(i, j, k + 1));
             }
     bond_pairs(s, pairs, BondRecipe{}, rng);
     finish_bonds(s);

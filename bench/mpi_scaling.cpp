@@ -15,10 +15,10 @@
 // Not Google Benchmark: its iteration counts are chosen per process, and
 // ranks must step together. Run: mpirun -np 4 --oversubscribe
 // build/bench/mpi_scaling bench/results/mpi_scaling.json (bench/run_mpi_scaling.sh).
+#include "kernels/fast/fast_kernel.hpp"
 #include "lattice_specimen.hpp"
 #include "mpi/distributed_kernel.hpp"
 #include "mpi/mirrored_kernel.hpp"
-#include "kernels/fast/fast_kernel.hpp"
 
 #include <fmt/format.h>
 #include <mpi.h>
@@ -41,7 +41,8 @@ namespace {
 Scene loaded_paper_specimen() {
     Scene s = build_scene(CaseSpec::load(AEDEM_SOURCE_DIR "/cases/ji2013_uniaxial.toml")).scene;
     auto k = fast::make_fast_kernel(s);
-    for (int n = 0; n < 20000; ++n) k->step(s, false);
+    for (int n = 0; n < 20000; ++n)
+        k->step(s, false);
     k->sync_contacts(s);
     return s;
 }
@@ -53,17 +54,20 @@ void idle_barrier() {
     int done = 0;
     while (true) {
         MPI_Test(&r, &done, MPI_STATUS_IGNORE);
-        if (done) return;
+        if (done)
+            return;
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
 }
 
 // us per step of `steps` steps on the ranks of `comm` (the slowest rank's time).
 template <class Step> double time_steps(MPI_Comm comm, int steps, Step &&step) {
-    for (int k = 0; k < 3; ++k) step(); // warm: lists built, buffers sized
+    for (int k = 0; k < 3; ++k)
+        step(); // warm: lists built, buffers sized
     MPI_Barrier(comm);
     const double t0 = MPI_Wtime();
-    for (int k = 0; k < steps; ++k) step();
+    for (int k = 0; k < steps; ++k)
+        step();
     double mine = MPI_Wtime() - t0, slowest = 0.0;
     MPI_Allreduce(&mine, &slowest, 1, MPI_DOUBLE, MPI_MAX, comm);
     return 1e6 * slowest / steps;
@@ -79,7 +83,8 @@ std::string cpu_name() {
     std::ifstream f("/proc/cpuinfo");
     std::string line;
     while (std::getline(f, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+        if (line.rfind("model name", 0) == 0)
+            return line.substr(line.find(':') + 2);
     return "unknown";
 }
 
@@ -103,7 +108,8 @@ int main(int argc, char **argv) {
     cases.push_back({"lattice 46^3 (97 336 spheres)", lattice(46), 20});
     std::vector<int> counts;
     for (int n : {1, 2, 4})
-        if (n <= world) counts.push_back(n);
+        if (n <= world)
+            counts.push_back(n);
     // results[case][kind][ranks] = us per step, one per round
     std::map<std::string, std::map<std::string, std::map<int, std::vector<double>>>> results;
     std::map<std::string, std::map<int, std::array<double, 2>>> held; // owned, ghosts (the most on a rank)
@@ -126,7 +132,8 @@ int main(int argc, char **argv) {
                         Scene local;
                         DistributedKernel k(sub, c.scene, local, options, f);
                         const double us = time_steps(sub, c.steps, [&] { k.step(local, false); });
-                        if (rank == 0) results[c.name]["split"][n].push_back(us);
+                        if (rank == 0)
+                            results[c.name]["split"][n].push_back(us);
                         // what a rank holds: the most owned and ghost particles over the ranks
                         unsigned long long mine[2] = {k.owned(), k.ghosts()}, most[2] = {0, 0};
                         MPI_Allreduce(mine, most, 2, MPI_UNSIGNED_LONG_LONG, MPI_MAX, sub);
@@ -139,27 +146,32 @@ int main(int argc, char **argv) {
                         Scene whole = c.scene;
                         MirroredKernel k(sub, whole, options, f);
                         const double us = time_steps(sub, c.steps, [&] { k.step(whole, false); });
-                        if (rank == 0) results[c.name]["mirrored"][n].push_back(us);
+                        if (rank == 0)
+                            results[c.name]["mirrored"][n].push_back(us);
                     }
                     MPI_Comm_free(&sub);
                 }
                 idle_barrier();
             }
-            if (rank == 0) std::fprintf(stderr, "round %d: %s done\n", round + 1, c.name.c_str());
+            if (rank == 0)
+                std::fprintf(stderr, "round %d: %s done\n", round + 1, c.name.c_str());
         }
     if (rank == 0) {
-        std::string json = "{\n  \"context\": {\"cpu\": \"" + cpu_name() + "\", \"cores\": " +
-                           std::to_string(std::thread::hardware_concurrency()) + ", \"world_ranks\": " +
-                           std::to_string(world) + ", \"threads_per_rank\": 1, \"rounds\": " + std::to_string(rounds) +
+        std::string json = "{\n  \"context\": {\"cpu\": \"" + cpu_name() +
+                           "\", \"cores\": " + std::to_string(std::thread::hardware_concurrency()) +
+                           ", \"world_ranks\": " + std::to_string(world) +
+                           ", \"threads_per_rank\": 1, \"rounds\": " + std::to_string(rounds) +
                            ", \"note\": \"ranks beyond the cores are oversubscribed\"},\n  \"cases\": [\n";
         for (std::size_t q = 0; q < cases.size(); ++q) {
             const Case &c = cases[q];
             json += "    {\"name\": \"" + c.name + "\", \"particles\": " + std::to_string(c.scene.particles.size()) +
-                    ", \"bonds\": " + std::to_string(c.scene.bonds.size()) + ", \"steps_per_trial\": " +
-                    std::to_string(c.steps) + fmt::format(", \"halo_m\": {:.6g}", halo[c.name]) + ", \"held_most\": {";
+                    ", \"bonds\": " + std::to_string(c.scene.bonds.size()) +
+                    ", \"steps_per_trial\": " + std::to_string(c.steps) +
+                    fmt::format(", \"halo_m\": {:.6g}", halo[c.name]) + ", \"held_most\": {";
             bool first_held = true;
             for (const auto &[n, h] : held[c.name]) {
-                json += fmt::format("{}\"{}\": {{\"owned\": {:.0f}, \"ghosts\": {:.0f}}}", first_held ? "" : ", ", n, h[0], h[1]);
+                json += fmt::format("{}\"{}\": {{\"owned\": {:.0f}, \"ghosts\": {:.0f}}}", first_held ? "" : ", ", n,
+                                    h[0], h[1]);
                 first_held = false;
             }
             json += "}, \"us_per_step_median\": {";
@@ -174,7 +186,8 @@ int main(int argc, char **argv) {
             for (const auto &[kind, by_ranks] : results[c.name])
                 for (const auto &[n, v] : by_ranks) {
                     json += fmt::format("{}\"{}_{}\": [", first ? "" : ", ", kind, n);
-                    for (std::size_t k = 0; k < v.size(); ++k) json += fmt::format("{}{:.1f}", k ? ", " : "", v[k]);
+                    for (std::size_t k = 0; k < v.size(); ++k)
+                        json += fmt::format("{}{:.1f}", k ? ", " : "", v[k]);
                     json += "]";
                     first = false;
                 }

@@ -16,15 +16,15 @@ template <class T, std::size_t Alignment = 64> struct AlignedAllocator {
 
     T *allocate(std::size_t n) {
         std::size_t bytes = ((n * sizeof(T) + Alignment - 1) / Alignment) * Alignment;
-        if (bytes == 0) bytes = Alignment;
+        if (bytes == 0)
+            bytes = Alignment;
         void *p = std::aligned_alloc(Alignment, bytes);
-        if (!p) throw std::bad_alloc();
+        if (!p)
+            throw std::bad_alloc();
         return static_cast<T *>(p);
     }
     void deallocate(T *p, std::size_t) noexcept { std::free(p); }
-    template <class U> bool operator==(const AlignedAllocator<U, Alignment> &) const noexcept {
-        return true;
-    }
+    template <class U> bool operator==(const AlignedAllocator<U, Alignment> &) const noexcept { return true; }
 };
 
 template <class T> using AlignedVector = std::vector<T, AlignedAllocator<T>>;

@@ -10,13 +10,14 @@ namespace aedem {
 double draw_positive_strength(Random &rng, double mean, double sd) {
     for (int attempt = 0; attempt < 1000; ++attempt) {
         const double v = rng.normal(mean, sd);
-        if (v > 0.0) return v;
+        if (v > 0.0)
+            return v;
     }
     return mean > 0.0 ? mean : 1.0; // unreachable for sane input; the case table rejects mean <= 0
 }
 
-void add_bond(Scene &s, std::uint32_t a, std::uint32_t b, const BondRecipe &recipe,
-              double tensile_strength, double shear_strength) {
+void add_bond(Scene &s, std::uint32_t a, std::uint32_t b, const BondRecipe &recipe, double tensile_strength,
+              double shear_strength) {
     const ParticleStore &p = s.particles;
     BondStore &bd = s.bonds;
     const BondStiffness k = bond_stiffness(s.material, recipe.radius_ratio, p.radius[a], p.radius[b]);
@@ -41,7 +42,8 @@ void add_bond(Scene &s, std::uint32_t a, std::uint32_t b, const BondRecipe &reci
 std::size_t bond_touching_pairs(Scene &s, double gap_ratio, const BondRecipe &recipe, Random &rng) {
     const ParticleStore &p = s.particles;
     double r_max = 0.0;
-    for (double r : p.radius) r_max = std::max(r_max, r);
+    for (double r : p.radius)
+        r_max = std::max(r_max, r);
     CellGrid grid;
     const double margin = gap_ratio * 2.0 * r_max;
     grid.build(p, 2.0 * r_max + margin);
@@ -51,7 +53,8 @@ std::size_t bond_touching_pairs(Scene &s, double gap_ratio, const BondRecipe &re
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         const std::uint32_t a = pairs.i[k], b = pairs.j[k];
         const double gap = norm(p.position(b) - p.position(a)) - p.radius[a] - p.radius[b];
-        if (gap > gap_ratio * (p.radius[a] + p.radius[b])) continue;
+        if (gap > gap_ratio * (p.radius[a] + p.radius[b]))
+            continue;
         const double t = draw_positive_strength(rng, recipe.tensile_mean, recipe.tensile_sd);
         const double sh = draw_positive_strength(rng, recipe.shear_mean, recipe.shear_sd);
         add_bond(s, a, b, recipe, t, sh);

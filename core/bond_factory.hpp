@@ -9,7 +9,7 @@
 namespace aedem {
 
 struct BondRecipe {
-    double radius_ratio = 1.0;        // lambda
+    double radius_ratio = 1.0;                      // lambda
     double tensile_mean = 100e6, tensile_sd = 10e6; // Pa
     double shear_mean = 100e6, shear_sd = 10e6;     // Pa
 };
@@ -18,12 +18,11 @@ struct BondRecipe {
 double draw_positive_strength(Random &rng, double mean, double sd);
 
 // Adds one bond between particle indices a and b, at rest at their current distance.
-void add_bond(Scene &scene, std::uint32_t a, std::uint32_t b, const BondRecipe &recipe,
-              double tensile_strength, double shear_strength);
+void add_bond(Scene &scene, std::uint32_t a, std::uint32_t b, const BondRecipe &recipe, double tensile_strength,
+              double shear_strength);
 
 // Bonds every pair whose gap is at most gap_ratio * (rA + rB). Returns the count.
-std::size_t bond_touching_pairs(Scene &scene, double gap_ratio, const BondRecipe &recipe,
-                                Random &rng);
+std::size_t bond_touching_pairs(Scene &scene, double gap_ratio, const BondRecipe &recipe, Random &rng);
 
 // Bonds the given pairs (particle indices).
 std::size_t bond_pairs(Scene &scene, const std::vector<std::pair<std::uint32_t, std::uint32_t>> &pairs,

@@ -10,13 +10,13 @@ namespace aedem {
 
 struct BondStore {
     // topology
-    AlignedVector<std::uint32_t> i, j;   // particle indices (i < j not required)
-    AlignedVector<std::uint32_t> id;     // permanent bond id
+    AlignedVector<std::uint32_t> i, j; // particle indices (i < j not required)
+    AlignedVector<std::uint32_t> id;   // permanent bond id
     // constants
-    AlignedVector<double> rest_distance; // centre distance when bonded (m)
-    AlignedVector<double> disk_radius;   // R = lambda min(rA, rB) (m)
-    AlignedVector<double> kn, ks;        // normal, shear stiffness (N/m)
-    AlignedVector<double> k_twist, k_bend; // twisting, bending stiffness (N m/rad)
+    AlignedVector<double> rest_distance;                    // centre distance when bonded (m)
+    AlignedVector<double> disk_radius;                      // R = lambda min(rA, rB) (m)
+    AlignedVector<double> kn, ks;                           // normal, shear stiffness (N/m)
+    AlignedVector<double> k_twist, k_bend;                  // twisting, bending stiffness (N m/rad)
     AlignedVector<double> tensile_strength, shear_strength; // Pa
     // effective state (undamaged)
     AlignedVector<double> fn;            // normal force, compression positive (N)
@@ -31,7 +31,9 @@ struct BondStore {
     template <class F> void for_each_named_real(F &&f) { named_reals(*this, f); }
     template <class F> void for_each_named_real(F &&f) const { named_reals(*this, f); }
     template <class F> void for_each_array(F &&f) {
-        f(i); f(j); f(id);
+        f(i);
+        f(j);
+        f(id);
         for_each_named_real([&f](const char *, auto &a) { f(a); });
     }
 
@@ -47,7 +49,8 @@ struct BondStore {
         std::size_t n = size();
         for (const std::size_t b : descending) {
             --n;
-            if (b != n) for_each_array([b, n](auto &a) { a[b] = a[n]; });
+            if (b != n)
+                for_each_array([b, n](auto &a) { a[b] = a[n]; });
         }
         resize(n);
     }
@@ -57,8 +60,10 @@ struct BondStore {
         std::size_t out = 0;
         const std::size_t n = size();
         for (std::size_t b = 0; b < n; ++b) {
-            if (!keep[b]) continue;
-            if (out != b) for_each_array([b, out](auto &a) { a[out] = a[b]; });
+            if (!keep[b])
+                continue;
+            if (out != b)
+                for_each_array([b, out](auto &a) { a[out] = a[b]; });
             ++out;
         }
         resize(out);
@@ -66,11 +71,23 @@ struct BondStore {
 
   private:
     template <class S, class F> static void named_reals(S &s, F &f) {
-        f("rest_distance", s.rest_distance); f("disk_radius", s.disk_radius);
-        f("kn", s.kn); f("ks", s.ks); f("k_twist", s.k_twist); f("k_bend", s.k_bend);
-        f("tensile_strength", s.tensile_strength); f("shear_strength", s.shear_strength);
-        f("fn", s.fn); f("fsx", s.fsx); f("fsy", s.fsy); f("fsz", s.fsz);
-        f("mn", s.mn); f("msx", s.msx); f("msy", s.msy); f("msz", s.msz); f("kappa", s.kappa);
+        f("rest_distance", s.rest_distance);
+        f("disk_radius", s.disk_radius);
+        f("kn", s.kn);
+        f("ks", s.ks);
+        f("k_twist", s.k_twist);
+        f("k_bend", s.k_bend);
+        f("tensile_strength", s.tensile_strength);
+        f("shear_strength", s.shear_strength);
+        f("fn", s.fn);
+        f("fsx", s.fsx);
+        f("fsy", s.fsy);
+        f("fsz", s.fsz);
+        f("mn", s.mn);
+        f("msx", s.msx);
+        f("msy", s.msy);
+        f("msz", s.msz);
+        f("kappa", s.kappa);
     }
 };
 

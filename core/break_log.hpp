@@ -16,15 +16,15 @@ enum class BreakMode : std::uint8_t { tensile = 0, shear = 1 };
 
 struct BreakRecord {
     std::int64_t step;
-    double time;            // s
-    std::uint32_t bond;     // permanent bond id
-    std::uint32_t i, j;     // permanent particle ids
-    double x, y, z;         // bond centre (m)
+    double time;        // s
+    std::uint32_t bond; // permanent bond id
+    std::uint32_t i, j; // permanent particle ids
+    double x, y, z;     // bond centre (m)
     BreakMode mode;
-    double sigma, tau;      // effective stresses at the break (Pa)
-    double energy;          // strain energy released: bond energy just before the break (J)
-    Vec3d force;            // force the bond exerted on j just before the break, dashpots excluded (N)
-    Vec3d branch;           // x_j - x_i at the break (m): with `force`, the force dipole the break removes
+    double sigma, tau; // effective stresses at the break (Pa)
+    double energy;     // strain energy released: bond energy just before the break (J)
+    Vec3d force;       // force the bond exerted on j just before the break, dashpots excluded (N)
+    Vec3d branch;      // x_j - x_i at the break (m): with `force`, the force dipole the break removes
 };
 
 class BreakLog {
@@ -42,7 +42,8 @@ class BreakLog {
     }
     void append(const BreakRecord &r) {
         const std::size_t slot = cursor_.fetch_add(1, std::memory_order_relaxed);
-        if (slot >= records_.size()) throw std::logic_error("break log overflow: more breaks than bonds");
+        if (slot >= records_.size())
+            throw std::logic_error("break log overflow: more breaks than bonds");
         records_[slot] = r;
     }
     // Orders the records appended since `from` by bond id, so that the log
@@ -54,7 +55,8 @@ class BreakLog {
     }
     // Replaces the log with `records` (restoring a checkpoint); capacity unchanged.
     void restore(const std::vector<BreakRecord> &records) {
-        if (records.size() > records_.size()) throw std::logic_error("break log restore: more records than capacity");
+        if (records.size() > records_.size())
+            throw std::logic_error("break log restore: more records than capacity");
         std::copy(records.begin(), records.end(), records_.begin());
         cursor_.store(records.size(), std::memory_order_release);
     }

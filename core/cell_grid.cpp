@@ -17,9 +17,12 @@ void CellGrid::build(const ParticleStore &p, double range) {
         lo[2] = hi[2] = p.z[0];
     }
     for (std::size_t i = 0; i < n; ++i) {
-        lo[0] = std::min(lo[0], p.x[i]); hi[0] = std::max(hi[0], p.x[i]);
-        lo[1] = std::min(lo[1], p.y[i]); hi[1] = std::max(hi[1], p.y[i]);
-        lo[2] = std::min(lo[2], p.z[i]); hi[2] = std::max(hi[2], p.z[i]);
+        lo[0] = std::min(lo[0], p.x[i]);
+        hi[0] = std::max(hi[0], p.x[i]);
+        lo[1] = std::min(lo[1], p.y[i]);
+        hi[1] = std::max(hi[1], p.y[i]);
+        lo[2] = std::min(lo[2], p.z[i]);
+        hi[2] = std::max(hi[2], p.z[i]);
     }
     // Cap the cell count at ~2 per particle: a particle that flew far away
     // must not make the grid explode; wider cells stay correct, just slower.
@@ -27,8 +30,10 @@ void CellGrid::build(const ParticleStore &p, double range) {
     cell_ = std::max(range, 1e-300);
     for (;;) {
         double cells = 1.0;
-        for (int d = 0; d < 3; ++d) cells *= std::floor((hi[d] - lo[d]) / cell_) + 1.0;
-        if (cells <= max_cells) break;
+        for (int d = 0; d < 3; ++d)
+            cells *= std::floor((hi[d] - lo[d]) / cell_) + 1.0;
+        if (cells <= max_cells)
+            break;
         cell_ *= 1.25;
     }
     nx_ = static_cast<int>(std::floor((hi[0] - lo[0]) / cell_)) + 1;
@@ -46,7 +51,8 @@ void CellGrid::build(const ParticleStore &p, double range) {
     std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
     cell_items_.resize(n);
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i)
+        cell_items_[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 int CellGrid::cell_coord(double v, double lo, int n) const {
@@ -55,8 +61,7 @@ int CellGrid::cell_coord(double v, double lo, int n) const {
 }
 
 std::size_t CellGrid::cell_of(double x, double y, double z) const {
-    const int cx = cell_coord(x, lo_[0], nx_), cy = cell_coord(y, lo_[1], ny_),
-              cz = cell_coord(z, lo_[2], nz_);
+    const int cx = cell_coord(x, lo_[0], nx_), cy = cell_coord(y, lo_[1], ny_), cz = cell_coord(z, lo_[2], nz_);
     return (static_cast<std::size_t>(cz) * ny_ + cy) * nx_ + cx;
 }
 
@@ -74,11 +79,12 @@ void CellGrid::find_pairs(const ParticleStore &p, double margin, PairList &out) 
                     const std::size_t c = (static_cast<std::size_t>(z) * ny_ + y) * nx_ + x;
                     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
                         const std::uint32_t b = cell_items_[k];
-                        if (b <= a) continue;
-                        const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a],
-                                     dz = p.z[b] - p.z[a];
+                        if (b <= a)
+                            continue;
+                        const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a], dz = p.z[b] - p.z[a];
                         const double reach = p.radius[a] + p.radius[b] + margin;
-                        if (dx * dx + dy * dy + dz * dz < reach * reach) found.push_back(b);
+                        if (dx * dx + dy * dy + dz * dz < reach * reach)
+                            found.push_back(b);
                     }
                 }
         std::sort(found.begin(), found.end());
@@ -96,7 +102,8 @@ void carry_springs(const ContactStore &old, const PairList &pairs, const Particl
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         const std::uint32_t a = pairs.i[k], b = pairs.j[k];
         const double reach = rest.reach(p.id[a], p.id[b], p.radius[a] + p.radius[b]);
-        while (o < old.size() && (old.i[o] < a || (old.i[o] == a && old.j[o] < b))) ++o;
+        while (o < old.size() && (old.i[o] < a || (old.i[o] == a && old.j[o] < b)))
+            ++o;
         if (o < old.size() && old.i[o] == a && old.j[o] == b)
             out.push(a, b, old.fsx[o], old.fsy[o], old.fsz[o], reach);
         else

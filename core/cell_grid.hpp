@@ -15,7 +15,10 @@ struct ParticleStore;
 struct PairList {
     std::vector<std::uint32_t> i, j; // i < j, sorted by (i, j)
     std::size_t size() const { return i.size(); }
-    void clear() { i.clear(); j.clear(); }
+    void clear() {
+        i.clear();
+        j.clear();
+    }
 };
 
 class CellGrid {
@@ -50,6 +53,5 @@ void carry_springs(const ContactStore &old, const PairList &pairs, const Particl
                    ContactStore &out);
 // Each pair's reach set again from `rest` (after a checkpoint is read).
 void set_reach(ContactStore &c, const ParticleStore &p, const BondedRest &rest);
-
 
 } // namespace aedem

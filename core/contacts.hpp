@@ -18,11 +18,25 @@ struct ContactStore {
     AlignedVector<double> reach;
 
     std::size_t size() const { return i.size(); }
-    template <class F> void for_each_array(F &&f) { f(i); f(j); f(fsx); f(fsy); f(fsz); f(reach); }
-    void resize(std::size_t n) { for_each_array([n](auto &a) { a.resize(n); }); }
+    template <class F> void for_each_array(F &&f) {
+        f(i);
+        f(j);
+        f(fsx);
+        f(fsy);
+        f(fsz);
+        f(reach);
+    }
+    void resize(std::size_t n) {
+        for_each_array([n](auto &a) { a.resize(n); });
+    }
     void clear() { resize(0); }
     void push(std::uint32_t a, std::uint32_t b, double sx, double sy, double sz, double r) {
-        i.push_back(a); j.push_back(b); fsx.push_back(sx); fsy.push_back(sy); fsz.push_back(sz); reach.push_back(r);
+        i.push_back(a);
+        j.push_back(b);
+        fsx.push_back(sx);
+        fsy.push_back(sy);
+        fsz.push_back(sz);
+        reach.push_back(r);
     }
 };
 
@@ -44,7 +58,8 @@ struct BondedRest {
     bool empty() const { return key.empty(); }
     // The pair's reach: its bonded distance if it has one, else `radii_sum`.
     double reach(std::uint32_t id_a, std::uint32_t id_b, double radii_sum) const {
-        if (key.empty()) return radii_sum;
+        if (key.empty())
+            return radii_sum;
         const std::uint64_t k = key_of(id_a, id_b);
         const auto it = std::lower_bound(key.begin(), key.end(), k);
         return it != key.end() && *it == k ? distance[static_cast<std::size_t>(it - key.begin())] : radii_sum;
@@ -57,9 +72,17 @@ struct WallContactStore {
     AlignedVector<double> fsx, fsy, fsz; // tangential spring force on the particle (N)
 
     std::size_t size() const { return particle.size(); }
-    void clear() { particle.clear(); fsx.clear(); fsy.clear(); fsz.clear(); }
+    void clear() {
+        particle.clear();
+        fsx.clear();
+        fsy.clear();
+        fsz.clear();
+    }
     void push(std::uint32_t p, double sx, double sy, double sz) {
-        particle.push_back(p); fsx.push_back(sx); fsy.push_back(sy); fsz.push_back(sz);
+        particle.push_back(p);
+        fsx.push_back(sx);
+        fsy.push_back(sy);
+        fsz.push_back(sz);
     }
 };
 

@@ -14,7 +14,7 @@ namespace {
 struct Spring {
     std::int64_t a; // -1: a platen
     std::int64_t b;
-    Vec3d normal;   // from a to b
+    Vec3d normal; // from a to b
     double lever_a, lever_b;
     double kn, ks, k_twist, k_bend;
 };
@@ -25,15 +25,15 @@ struct Dofs {
 };
 
 // y = M^-1/2 K M^-1/2 z, matrix-free.
-void apply_operator(const ParticleStore &p, const std::vector<Spring> &springs, const Dofs &z,
-                    Dofs &y) {
+void apply_operator(const ParticleStore &p, const std::vector<Spring> &springs, const Dofs &z, Dofs &y) {
     const std::size_t n = p.size();
     Dofs u(n);
     for (std::size_t i = 0; i < n; ++i) {
         u.u[i] = z.u[i] * std::sqrt(p.inv_mass[i]);
         u.theta[i] = z.theta[i] * std::sqrt(p.inv_inertia[i]);
     }
-    for (std::size_t i = 0; i < n; ++i) y.u[i] = y.theta[i] = Vec3d{};
+    for (std::size_t i = 0; i < n; ++i)
+        y.u[i] = y.theta[i] = Vec3d{};
     for (const Spring &s : springs) {
         const Vec3d la = s.normal * s.lever_a, lb = s.normal * (-s.lever_b);
         Vec3d rel = u.u[s.b] + cross(u.theta[s.b], lb);
@@ -61,7 +61,8 @@ void apply_operator(const ParticleStore &p, const std::vector<Spring> &springs, 
 
 double dofs_dot(const Dofs &a, const Dofs &b) {
     double s = 0.0;
-    for (std::size_t i = 0; i < a.u.size(); ++i) s += dot(a.u[i], b.u[i]) + dot(a.theta[i], b.theta[i]);
+    for (std::size_t i = 0; i < a.u.size(); ++i)
+        s += dot(a.u[i], b.u[i]) + dot(a.theta[i], b.theta[i]);
     return s;
 }
 
@@ -77,9 +78,13 @@ double largest_eigenvalue(const ParticleStore &p, const std::vector<Spring> &spr
     iterations = 0;
     for (int it = 0; it < 2000; ++it) {
         const double zz = dofs_dot(z, z);
-        if (zz <= 0.0) return 0.0;
+        if (zz <= 0.0)
+            return 0.0;
         const double scale = 1.0 / std::sqrt(zz);
-        for (std::size_t i = 0; i < n; ++i) { z.u[i] *= scale; z.theta[i] *= scale; }
+        for (std::size_t i = 0; i < n; ++i) {
+            z.u[i] *= scale;
+            z.theta[i] *= scale;
+        }
         apply_operator(p, springs, z, y);
         const double next = dofs_dot(z, y); // Rayleigh quotient
         iterations = it + 1;
@@ -89,15 +94,18 @@ double largest_eigenvalue(const ParticleStore &p, const std::vector<Spring> &spr
         // residual makes the estimate err on the stable side.
         const double residual = std::sqrt(std::max(dofs_dot(y, y) - next * next, 0.0));
         std::swap(z, y);
-        if (it > 50 && std::abs(next - lambda) <= 1e-7 * next) { lambda = next + residual; break; }
+        if (it > 50 && std::abs(next - lambda) <= 1e-7 * next) {
+            lambda = next + residual;
+            break;
+        }
         lambda = next;
-        if (it == 1999) lambda = next + residual;
+        if (it == 1999)
+            lambda = next + residual;
     }
     return lambda;
 }
 
-Spring pair_spring(const Scene &s, std::int64_t a, std::int64_t b, const Vec3d &normal, double ra,
-                   double rb) {
+Spring pair_spring(const Scene &s, std::int64_t a, std::int64_t b, const Vec3d &normal, double ra, double rb) {
     const double kn = contact_normal_stiffness(s.material, ra, rb);
     return Spring{a, b, normal, ra, rb, kn, s.material.ks_over_kn * kn, 0.0, 0.0};
 }
@@ -125,7 +133,10 @@ TimestepEstimate estimate_critical_timestep(const Scene &s, double gap_ratio) {
     std::size_t lightest = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         r_max = std::max(r_max, p.radius[i]);
-        if (p.radius[i] < r_min) { r_min = p.radius[i]; lightest = i; }
+        if (p.radius[i] < r_min) {
+            r_min = p.radius[i];
+            lightest = i;
+        }
     }
     if (p.size() > 0) {
         CellGrid grid;
@@ -135,16 +146,18 @@ TimestepEstimate estimate_critical_timestep(const Scene &s, double gap_ratio) {
         grid.find_pairs(p, margin, pairs);
         for (std::size_t k = 0; k < pairs.size(); ++k) {
             const auto key = std::make_pair(pairs.i[k], pairs.j[k]);
-            if (std::binary_search(bonded.begin(), bonded.end(), key)) continue;
+            if (std::binary_search(bonded.begin(), bonded.end(), key))
+                continue;
             const Vec3d d = p.position(key.second) - p.position(key.first);
-            springs.push_back(pair_spring(s, key.first, key.second, d * (1.0 / norm(d)),
-                                          p.radius[key.first], p.radius[key.second]));
+            springs.push_back(
+                pair_spring(s, key.first, key.second, d * (1.0 / norm(d)), p.radius[key.first], p.radius[key.second]));
         }
         for (const Platen &pl : s.platens) {
             const Vec3d origin = s.platen_position(pl);
             for (std::size_t i = 0; i < p.size(); ++i) {
                 const double gap = dot(p.position(i) - origin, pl.normal) - p.radius[i];
-                if (gap > gap_ratio * 2.0 * p.radius[i]) continue;
+                if (gap > gap_ratio * 2.0 * p.radius[i])
+                    continue;
                 const double kn = wall_normal_stiffness(s.material, p.radius[i]);
                 springs.push_back(Spring{-1, static_cast<std::int64_t>(i), pl.normal, p.radius[i], p.radius[i], kn,
                                          s.material.ks_over_kn * kn, 0.0, 0.0});

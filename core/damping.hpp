@@ -15,7 +15,8 @@ inline double damping_ratio_closed_form(double e) {
 // zero, so the spheres separate when kn d + cn d' = 0, before the overlap is
 // gone). Closed form of the damped oscillator, omega = 1.
 inline double restitution_no_tension(double zeta) {
-    if (zeta <= 0.0) return 1.0;
+    if (zeta <= 0.0)
+        return 1.0;
     const double wd = std::sqrt(1.0 - zeta * zeta);
     const double phase = std::numbers::pi - std::atan2(2.0 * zeta * wd, 1.0 - 2.0 * zeta * zeta);
     const double t = phase / wd;
@@ -28,7 +29,8 @@ inline constexpr double min_restitution_no_tension = 0.1353352832366127;
 // The damping ratio whose no-tension collision gives restitution e exactly,
 // found by bisection (restitution falls monotonically with zeta).
 inline double damping_ratio_no_tension(double e) {
-    if (e >= 1.0) return 0.0;
+    if (e >= 1.0)
+        return 0.0;
     double lo = 0.0, hi = 0.999999;
     for (int it = 0; it < 200; ++it) {
         const double mid = 0.5 * (lo + hi);

@@ -31,7 +31,9 @@ double distance_to_box(const Vec3d &p, const Box &b);
 // before its damage law breaks it) plus the Verlet skin. A pair that can
 // interact before the next re-split then has both particles on the rank
 // that computes it.
-inline double halo_width(double r_max, double max_gap, double skin) { return 1.1 * (2.0 * r_max + max_gap) + skin; }
+inline double halo_width(double r_max, double max_gap, double skin) {
+    return 1.1 * (2.0 * r_max + max_gap) + skin;
+}
 
 class DomainDecomposition {
   public:
@@ -39,8 +41,8 @@ class DomainDecomposition {
     // balanced by the count of the particles x, y, z (equal lengths).
     // Throws std::invalid_argument for fewer than one rank or a particle
     // outside `bounds`.
-    static DomainDecomposition bisect(std::span<const double> x, std::span<const double> y,
-                                      std::span<const double> z, int ranks, const Box &bounds);
+    static DomainDecomposition bisect(std::span<const double> x, std::span<const double> y, std::span<const double> z,
+                                      int ranks, const Box &bounds);
 
     // The cuts and boxes as numbers (a checkpoint keeps them, so a resumed
     // run splits the scene as the interrupted one did), and back; a list
@@ -68,10 +70,10 @@ class DomainDecomposition {
 
   private:
     struct Node {
-        int axis = -1;         // -1: a leaf
-        double cut = 0.0;      // below: `lower`, at or above: `upper`
+        int axis = -1;              // -1: a leaf
+        double cut = 0.0;           // below: `lower`, at or above: `upper`
         int lower = -1, upper = -1; // child nodes
-        int rank = -1;         // a leaf's rank
+        int rank = -1;              // a leaf's rank
     };
     int split(std::vector<std::uint32_t> &order, std::size_t begin, std::size_t end, int rank0, int rank1,
               const Box &box, std::span<const double> x, std::span<const double> y, std::span<const double> z);

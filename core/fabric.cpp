@@ -12,7 +12,8 @@ std::array<double, 3> bond_fabric_eigenvalues(const Scene &s) {
         const Eigen::Vector3d n = Eigen::Vector3d(d.x, d.y, d.z).normalized();
         fabric += n * n.transpose();
     }
-    if (s.bonds.size() == 0) return {0.0, 0.0, 0.0};
+    if (s.bonds.size() == 0)
+        return {0.0, 0.0, 0.0};
     fabric /= static_cast<double>(s.bonds.size());
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(fabric);
     const Eigen::Vector3d v = solver.eigenvalues(); // ascending

@@ -13,7 +13,8 @@ LeapfrogResult leapfrog_update(ParticleStore &p, const Vec3d &gravity, double dt
         ke2 += t.ke2;
         work += t.work;
         damped += t.damped;
-        if (!(t.ratio <= worst)) worst = t.ratio; // also takes NaN
+        if (!(t.ratio <= worst))
+            worst = t.ratio; // also takes NaN
     }
     r.damping_loss = damped;
     r.kinetic_energy = 0.5 * ke2;

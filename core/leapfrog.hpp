@@ -13,10 +13,10 @@
 namespace aedem {
 
 struct LeapfrogResult {
-    double kinetic_energy = 0.0;   // at the whole step, from the mean of the two half-step velocities
+    double kinetic_energy = 0.0;       // at the whole step, from the mean of the two half-step velocities
     double max_step_over_radius = 0.0; // largest |v| dt / r: the instability detector's input
-    double external_work = 0.0;    // this step's work of gravity and of the agents driving particles (J)
-    double damping_loss = 0.0;     // this step's work taken by local damping (J)
+    double external_work = 0.0;        // this step's work of gravity and of the agents driving particles (J)
+    double damping_loss = 0.0;         // this step's work taken by local damping (J)
     bool finite = true;
 };
 
@@ -71,7 +71,8 @@ AEDEM_INLINE LeapfrogTerms leapfrog_particle(const LeapfrogArrays &p, std::size_
     const double vx0 = p.vx[i], vy0 = p.vy[i], vz0 = p.vz[i];
     const double wx0 = p.wx[i], wy0 = p.wy[i], wz0 = p.wz[i];
     // accelerations before damping; the factors act on a free particle's whole force
-    const double ax = p.fx[i] * im + g * gravity.x, ay = p.fy[i] * im + g * gravity.y, az = p.fz[i] * im + g * gravity.z;
+    const double ax = p.fx[i] * im + g * gravity.x, ay = p.fy[i] * im + g * gravity.y,
+                 az = p.fz[i] * im + g * gravity.z;
     const double cx = local_damping_factor(alpha, ax, vx0), cy = local_damping_factor(alpha, ay, vy0),
                  cz = local_damping_factor(alpha, az, vz0);
     const double vx1 = vx0 + ax * cx * dt, vy1 = vy0 + ay * cy * dt, vz1 = vz0 + az * cz * dt;
@@ -102,8 +103,9 @@ AEDEM_INLINE LeapfrogTerms leapfrog_particle(const LeapfrogArrays &p, std::size_
     t.ke2 = m * (mvx * mvx + mvy * mvy + mvz * mvz) + inertia * (mwx * mwx + mwy * mwy + mwz * mwz);
     // Energy put in from outside: gravity on free particles; whatever holds a
     // driven particle (held = 1) on its path does work against the contact forces.
-    t.work = g * m * (gravity.x * mvx + gravity.y * mvy + gravity.z * mvz) * dt -
-             held * (p.fx[i] * mvx + p.fy[i] * mvy + p.fz[i] * mvz + p.tx[i] * mwx + p.ty[i] * mwy + p.tz[i] * mwz) * dt;
+    t.work =
+        g * m * (gravity.x * mvx + gravity.y * mvy + gravity.z * mvz) * dt -
+        held * (p.fx[i] * mvx + p.fy[i] * mvy + p.fz[i] * mvz + p.tx[i] * mwx + p.ty[i] * mwy + p.tz[i] * mwz) * dt;
     // the damping force is (c - 1) m a per component; its negative work is the loss
     const double inertia_free = g * inertia;
     t.damped = g * m * ((1.0 - cx) * ax * mvx + (1.0 - cy) * ay * mvy + (1.0 - cz) * az * mvz) * dt +
@@ -125,12 +127,15 @@ struct LaneSums {
     AEDEM_INLINE void add(const double *a, std::size_t n) {
         std::size_t q = 0;
         for (; q + 8 <= n; q += 8)
-            for (std::size_t j = 0; j < 8; ++j) lane[j] += a[q + j];
-        for (std::size_t j = 0; q < n; ++q, ++j) lane[j] += a[q];
+            for (std::size_t j = 0; j < 8; ++j)
+                lane[j] += a[q + j];
+        for (std::size_t j = 0; q < n; ++q, ++j)
+            lane[j] += a[q];
     }
     double total() const {
         double t = 0.0;
-        for (double v : lane) t += v;
+        for (double v : lane)
+            t += v;
         return t;
     }
 };
@@ -154,7 +159,8 @@ inline void leapfrog_range(ParticleStore &store, std::size_t i0, std::size_t i1,
     int nan = 0;
     for (std::size_t s0 = i0; s0 < i1; s0 += block) {
         const std::size_t n = std::min(block, i1 - s0);
-        for (std::size_t q = 0; q < n; ++q) held[q] = held_on_path(p, s0 + q);
+        for (std::size_t q = 0; q < n; ++q)
+            held[q] = held_on_path(p, s0 + q);
 #if !defined(__clang__) // (clang has no ivdep and warns; its vectoriser decides alone)
 #pragma GCC ivdep
 #endif
@@ -177,7 +183,8 @@ inline void leapfrog_range(ParticleStore &store, std::size_t i0, std::size_t i1,
     sums.work += work_sum.total();
     sums.damped += damped_sum.total();
     const double w = nan > 0 ? std::numeric_limits<double>::quiet_NaN() : worst;
-    if (!(w <= sums.worst)) sums.worst = w; // also takes NaN
+    if (!(w <= sums.worst))
+        sums.worst = w; // also takes NaN
 }
 
 } // namespace aedem

@@ -20,7 +20,8 @@ std::uint64_t spread_bits(std::uint32_t v) {
 
 template <class V> void permute(V &a, const std::vector<std::uint32_t> &order) {
     V out(a.size());
-    for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
+    for (std::size_t k = 0; k < order.size(); ++k)
+        out[k] = a[order[k]];
     a.swap(out);
 }
 
@@ -34,7 +35,8 @@ std::vector<std::uint32_t> morton_order(const ParticleStore &p, double cell) {
     const std::size_t n = p.size();
     std::vector<std::uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
-    if (n == 0) return order;
+    if (n == 0)
+        return order;
     double lo[3] = {p.x[0], p.y[0], p.z[0]};
     for (std::size_t i = 0; i < n; ++i) {
         lo[0] = std::min(lo[0], p.x[i]);
@@ -49,9 +51,8 @@ std::vector<std::uint32_t> morton_order(const ParticleStore &p, double cell) {
     for (std::size_t i = 0; i < n; ++i)
         key[i] = morton_key(coord(p.x[i], lo[0]), coord(p.y[i], lo[1]), coord(p.z[i], lo[2]));
     // ties (same cell) keep id order, so the result does not depend on the current order
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return key[a] != key[b] ? key[a] < key[b] : p.id[a] < p.id[b];
-    });
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return key[a] != key[b] ? key[a] < key[b] : p.id[a] < p.id[b]; });
     return order;
 }
 
@@ -70,9 +71,8 @@ void remap_contacts(ContactStore &c, const std::vector<std::uint32_t> &new_index
     }
     std::vector<std::uint32_t> order(m);
     std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-        return c.i[x] != c.i[y] ? c.i[x] < c.i[y] : c.j[x] < c.j[y];
-    });
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t x, std::uint32_t y) { return c.i[x] != c.i[y] ? c.i[x] < c.i[y] : c.j[x] < c.j[y]; });
     permute(c.i, order);
     permute(c.j, order);
     permute(c.fsx, order);
@@ -85,7 +85,8 @@ std::vector<std::uint32_t> reorder_scene(Scene &s, const std::vector<std::uint32
     ParticleStore &p = s.particles;
     const std::size_t n = p.size();
     std::vector<std::uint32_t> new_index(n);
-    for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < n; ++k)
+        new_index[order[k]] = static_cast<std::uint32_t>(k);
     p.for_each_real_array([&](auto &a) { permute(a, order); });
     permute(p.motion, order);
     permute(p.id, order);
@@ -106,7 +107,8 @@ std::vector<std::uint32_t> reorder_scene(Scene &s, const std::vector<std::uint32
     remap_contacts(s.contacts, new_index);
     for (Platen &pl : s.platens) {
         WallContactStore &w = pl.contacts;
-        for (auto &q : w.particle) q = new_index[q];
+        for (auto &q : w.particle)
+            q = new_index[q];
         std::vector<std::uint32_t> o(w.size());
         std::iota(o.begin(), o.end(), 0u);
         std::sort(o.begin(), o.end(), [&](std::uint32_t x, std::uint32_t y) { return w.particle[x] < w.particle[y]; });

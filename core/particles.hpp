@@ -6,25 +6,25 @@
 #include "core/vec3.hpp"
 
 #include <cstdint>
-#include <vector>
 #include <numbers>
+#include <vector>
 
 namespace aedem {
 
 enum class Motion : std::uint8_t { free = 0, fixed = 1, driven = 2 };
 
 struct ParticleStore {
-    AlignedVector<double> x, y, z;        // position at step n (m)
-    AlignedVector<double> vx, vy, vz;     // velocity at step n - 1/2 (m/s)
-    AlignedVector<double> wx, wy, wz;     // angular velocity at n - 1/2 (rad/s)
-    AlignedVector<double> fx, fy, fz;     // force at step n (N)
-    AlignedVector<double> tx, ty, tz;     // torque at step n (N m)
-    AlignedVector<double> radius;         // m
-    AlignedVector<double> mass;           // kg
-    AlignedVector<double> inv_mass;       // 1/kg, 0 for fixed and driven
-    AlignedVector<double> inv_inertia;    // 1/(kg m^2), 0 for fixed and driven
-    AlignedVector<std::uint8_t> motion;   // Motion
-    AlignedVector<std::uint32_t> id;      // permanent identity
+    AlignedVector<double> x, y, z;      // position at step n (m)
+    AlignedVector<double> vx, vy, vz;   // velocity at step n - 1/2 (m/s)
+    AlignedVector<double> wx, wy, wz;   // angular velocity at n - 1/2 (rad/s)
+    AlignedVector<double> fx, fy, fz;   // force at step n (N)
+    AlignedVector<double> tx, ty, tz;   // torque at step n (N m)
+    AlignedVector<double> radius;       // m
+    AlignedVector<double> mass;         // kg
+    AlignedVector<double> inv_mass;     // 1/kg, 0 for fixed and driven
+    AlignedVector<double> inv_inertia;  // 1/(kg m^2), 0 for fixed and driven
+    AlignedVector<std::uint8_t> motion; // Motion
+    AlignedVector<std::uint32_t> id;    // permanent identity
 
     std::size_t size() const { return x.size(); }
 
@@ -45,7 +45,8 @@ struct ParticleStore {
         for_each_real_array([n](auto &a) { a.assign(n, 0.0); });
         motion.assign(n, static_cast<std::uint8_t>(Motion::free));
         id.resize(n);
-        for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
+        for (std::size_t i = 0; i < n; ++i)
+            id[i] = static_cast<std::uint32_t>(i);
     }
 
     // Appends a zeroed free particle; returns its index (and id).
@@ -61,8 +62,16 @@ struct ParticleStore {
     Vec3d velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
     Vec3d spin(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
 
-    void add_force(std::size_t i, const Vec3d &f) { fx[i] += f.x; fy[i] += f.y; fz[i] += f.z; }
-    void add_torque(std::size_t i, const Vec3d &t) { tx[i] += t.x; ty[i] += t.y; tz[i] += t.z; }
+    void add_force(std::size_t i, const Vec3d &f) {
+        fx[i] += f.x;
+        fy[i] += f.y;
+        fz[i] += f.z;
+    }
+    void add_torque(std::size_t i, const Vec3d &t) {
+        tx[i] += t.x;
+        ty[i] += t.y;
+        tz[i] += t.z;
+    }
 
     // Mass and inertia of a solid sphere (model.md §2: I = 2/5 m r^2).
     void set_sphere(std::size_t i, double r, double density) {
@@ -83,12 +92,25 @@ struct ParticleStore {
 
   private:
     template <class S, class F> static void named_reals(S &s, F &f) {
-        f("x", s.x); f("y", s.y); f("z", s.z);
-        f("vx", s.vx); f("vy", s.vy); f("vz", s.vz);
-        f("wx", s.wx); f("wy", s.wy); f("wz", s.wz);
-        f("fx", s.fx); f("fy", s.fy); f("fz", s.fz);
-        f("tx", s.tx); f("ty", s.ty); f("tz", s.tz);
-        f("radius", s.radius); f("mass", s.mass); f("inv_mass", s.inv_mass); f("inv_inertia", s.inv_inertia);
+        f("x", s.x);
+        f("y", s.y);
+        f("z", s.z);
+        f("vx", s.vx);
+        f("vy", s.vy);
+        f("vz", s.vz);
+        f("wx", s.wx);
+        f("wy", s.wy);
+        f("wz", s.wz);
+        f("fx", s.fx);
+        f("fy", s.fy);
+        f("fz", s.fz);
+        f("tx", s.tx);
+        f("ty", s.ty);
+        f("tz", s.tz);
+        f("radius", s.radius);
+        f("mass", s.mass);
+        f("inv_mass", s.inv_mass);
+        f("inv_inertia", s.inv_inertia);
     }
 };
 
@@ -97,9 +119,11 @@ struct ParticleStore {
 // id across Morton reorders.
 inline std::vector<std::uint32_t> index_by_id(const ParticleStore &p) {
     std::uint32_t top = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) top = top > p.id[i] ? top : p.id[i];
+    for (std::size_t i = 0; i < p.size(); ++i)
+        top = top > p.id[i] ? top : p.id[i];
     std::vector<std::uint32_t> index(static_cast<std::size_t>(top) + 1, 0);
-    for (std::size_t i = 0; i < p.size(); ++i) index[p.id[i]] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        index[p.id[i]] = static_cast<std::uint32_t>(i);
     return index;
 }
 

@@ -37,7 +37,8 @@ class Random {
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
     double normal(double mean, double sd) {
         double u1 = uniform();
-        while (u1 <= 0.0) u1 = uniform();
+        while (u1 <= 0.0)
+            u1 = uniform();
         const double u2 = uniform();
         return mean + sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
     }

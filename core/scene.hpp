@@ -3,9 +3,9 @@
 // parameters and the running counters. Built by io/ from a case file; stepped
 // by a kernel. No file formats here.
 #include "core/bonds.hpp"
-#include "core/inline.hpp"
 #include "core/break_log.hpp"
 #include "core/contacts.hpp"
+#include "core/inline.hpp"
 #include "core/particles.hpp"
 #include "laws/damage_law.hpp"
 #include "laws/material.hpp"
@@ -63,7 +63,8 @@ struct Scene {
     Vec3d platen_position(const Platen &p) const { return p.point + p.travel; }
     // Called once per step, after the integrator: the platens move and the clock advances.
     void advance_clock() {
-        for (Platen &p : platens) p.travel += p.velocity * dt;
+        for (Platen &p : platens)
+            p.travel += p.velocity * dt;
         ++step;
         time = static_cast<double>(step) * dt;
     }

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
-#include <numbers>
 
 namespace aedem {
 
@@ -16,11 +16,14 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-double component(const Vec3d &v, int a) { return a == 0 ? v.x : a == 1 ? v.y : v.z; }
+double component(const Vec3d &v, int a) {
+    return a == 0 ? v.x : a == 1 ? v.y : v.z;
+}
 
 double sphere_volume_sum(const std::vector<double> &radius, double scale) {
     double v = 0.0;
-    for (double r : radius) v += 4.0 / 3.0 * pi * std::pow(r * scale, 3);
+    for (double r : radius)
+        v += 4.0 / 3.0 * pi * std::pow(r * scale, 3);
     return v;
 }
 
@@ -37,16 +40,20 @@ struct OverlapSystem {
 
     void rebuild() {
         double r_max = 0.0;
-        for (double r : p.radius) r_max = std::max(r_max, r);
+        for (double r : p.radius)
+            r_max = std::max(r_max, r);
         grid.build(p, 2.0 * r_max + skin);
         grid.find_pairs(p, skin, pairs);
         at_build.resize(p.size());
-        for (std::size_t i = 0; i < p.size(); ++i) at_build[i] = p.position(i);
+        for (std::size_t i = 0; i < p.size(); ++i)
+            at_build[i] = p.position(i);
     }
     void maybe_rebuild() {
         double worst = 0.0;
-        for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, norm2(p.position(i) - at_build[i]));
-        if (4.0 * worst > 0.25 * skin * skin) rebuild(); // moved more than skin/2... conservatively skin/4 each
+        for (std::size_t i = 0; i < p.size(); ++i)
+            worst = std::max(worst, norm2(p.position(i) - at_build[i]));
+        if (4.0 * worst > 0.25 * skin * skin)
+            rebuild(); // moved more than skin/2... conservatively skin/4 each
     }
     double forces_fresh() {
         rebuild();
@@ -63,7 +70,8 @@ struct OverlapSystem {
             const Vec3d d = p.position(b) - p.position(a);
             const double dist = norm(d);
             const double overlap = p.radius[a] + p.radius[b] - dist;
-            if (overlap <= 0.0 || dist <= 0.0) continue;
+            if (overlap <= 0.0 || dist <= 0.0)
+                continue;
             worst = std::max(worst, overlap);
             const Vec3d f = d * (overlap / dist);
             p.add_force(b, f);
@@ -77,10 +85,17 @@ struct OverlapSystem {
             const double r = p.radius[i];
             for (int d = 0; d < 3; ++d) { // a cylinder's box faces too: its ends, and flats where the box cuts it
                 const double lo = r - c[d], hi = c[d] + r - lim[d];
-                if (lo > 0.0) { (*f[d])[i] += lo; worst = std::max(worst, lo); }
-                if (hi > 0.0) { (*f[d])[i] -= hi; worst = std::max(worst, hi); }
+                if (lo > 0.0) {
+                    (*f[d])[i] += lo;
+                    worst = std::max(worst, lo);
+                }
+                if (hi > 0.0) {
+                    (*f[d])[i] -= hi;
+                    worst = std::max(worst, hi);
+                }
             }
-            if (!cylinder) continue;
+            if (!cylinder)
+                continue;
             Vec3d n;
             const double out = shape.outside(box, p.position(i), r, n);
             if (out > 0.0) {
@@ -94,14 +109,18 @@ struct OverlapSystem {
 
 } // namespace
 
-double SpecimenShape::diameter(const Vec3d &box) const { return axis == 0 ? box.y : box.x; }
+double SpecimenShape::diameter(const Vec3d &box) const {
+    return axis == 0 ? box.y : box.x;
+}
 
 double SpecimenShape::volume(const Vec3d &box) const {
-    if (kind == Kind::box) return box.x * box.y * box.z;
+    if (kind == Kind::box)
+        return box.x * box.y * box.z;
     const double big_r = 0.5 * diameter(box), length = component(box, axis);
     // the cross-section cut by the box across the axis (a flattened disc: two circular segments off)
     const double half = 0.5 * (axis == 2 ? box.y : box.z); // the box's half-width across the axis and the diameter
-    if (half >= big_r) return std::numbers::pi * big_r * big_r * length;
+    if (half >= big_r)
+        return std::numbers::pi * big_r * big_r * length;
     const double segment = big_r * big_r * std::acos(half / big_r) - half * std::sqrt(big_r * big_r - half * half);
     return (std::numbers::pi * big_r * big_r - 2.0 * segment) * length;
 }
@@ -112,16 +131,25 @@ double SpecimenShape::outside(const Vec3d &box, const Vec3d &c, double r, Vec3d 
         for (int a = 0; a < 3; ++a) {
             const double lo = r - component(c, a), hi = component(c, a) + r - component(box, a);
             Vec3d e{a == 0 ? 1.0 : 0.0, a == 1 ? 1.0 : 0.0, a == 2 ? 1.0 : 0.0};
-            if (lo > worst) { worst = lo; normal = e * -1.0; }
-            if (hi > worst) { worst = hi; normal = e; }
+            if (lo > worst) {
+                worst = lo;
+                normal = e * -1.0;
+            }
+            if (hi > worst) {
+                worst = hi;
+                normal = e;
+            }
         }
         return worst;
     }
     const Vec3d centre = box * 0.5;
     Vec3d radial = c - centre;
-    if (axis == 0) radial.x = 0.0;
-    else if (axis == 1) radial.y = 0.0;
-    else radial.z = 0.0;
+    if (axis == 0)
+        radial.x = 0.0;
+    else if (axis == 1)
+        radial.y = 0.0;
+    else
+        radial.z = 0.0;
     const double rho = norm(radial), big_r = 0.5 * diameter(box);
     normal = rho > 0.0 ? radial * (1.0 / rho) : Vec3d{axis == 0 ? 0.0 : 1.0, axis == 0 ? 1.0 : 0.0, 0.0};
     return rho + r - big_r;
@@ -136,7 +164,8 @@ namespace {
 int fire_relax(OverlapSystem &sys, double tol, int max_iterations, double &worst_overlap) {
     ParticleStore &p = sys.p;
     const std::size_t n = p.size();
-    for (auto *a : {&p.vx, &p.vy, &p.vz}) std::fill(a->begin(), a->end(), 0.0);
+    for (auto *a : {&p.vx, &p.vy, &p.vz})
+        std::fill(a->begin(), a->end(), 0.0);
     double dt = 0.05, alpha = 0.1;
     const double dt_max = 0.2;
     int positive = 0, it = 0;
@@ -152,7 +181,8 @@ int fire_relax(OverlapSystem &sys, double tol, int max_iterations, double &worst
             f2 += norm2(f);
         }
         // Overlap-free, or jammed: net forces far below the overlaps they balance.
-        if (worst_overlap < tol || std::sqrt(fmax2) < 1e-3 * tol) break;
+        if (worst_overlap < tol || std::sqrt(fmax2) < 1e-3 * tol)
+            break;
         const double mix = f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0;
         if (power > 0.0) {
             for (std::size_t i = 0; i < n; ++i) {
@@ -160,17 +190,25 @@ int fire_relax(OverlapSystem &sys, double tol, int max_iterations, double &worst
                 p.vy[i] = (1.0 - alpha) * p.vy[i] + mix * p.fy[i];
                 p.vz[i] = (1.0 - alpha) * p.vz[i] + mix * p.fz[i];
             }
-            if (++positive > 5) { dt = std::min(dt * 1.1, dt_max); alpha *= 0.99; }
+            if (++positive > 5) {
+                dt = std::min(dt * 1.1, dt_max);
+                alpha *= 0.99;
+            }
         } else {
             positive = 0;
             dt *= 0.5;
             alpha = 0.1;
-            for (auto *a : {&p.vx, &p.vy, &p.vz}) std::fill(a->begin(), a->end(), 0.0);
+            for (auto *a : {&p.vx, &p.vy, &p.vz})
+                std::fill(a->begin(), a->end(), 0.0);
         }
         // semi-implicit Euler step with unit mass
         for (std::size_t i = 0; i < n; ++i) {
-            p.vx[i] += dt * p.fx[i]; p.vy[i] += dt * p.fy[i]; p.vz[i] += dt * p.fz[i];
-            p.x[i] += dt * p.vx[i]; p.y[i] += dt * p.vy[i]; p.z[i] += dt * p.vz[i];
+            p.vx[i] += dt * p.fx[i];
+            p.vy[i] += dt * p.fy[i];
+            p.vz[i] += dt * p.fz[i];
+            p.x[i] += dt * p.vx[i];
+            p.y[i] += dt * p.vy[i];
+            p.z[i] += dt * p.vz[i];
         }
         sys.maybe_rebuild();
         worst_overlap = sys.forces();
@@ -188,7 +226,8 @@ std::vector<double> draw_diameters(const GeneratorSettings &s, std::uint64_t see
     auto draw = [&] {
         for (;;) {
             const double v = sd > 0.0 ? rng.normal(s.diameter_mean, sd) : s.diameter_mean;
-            if (v >= lo && v <= hi) return v;
+            if (v >= lo && v <= hi)
+                return v;
         }
     };
     if (s.solid_fraction > 0.0) {
@@ -199,7 +238,8 @@ std::vector<double> draw_diameters(const GeneratorSettings &s, std::uint64_t see
             vol += pi / 6.0 * std::pow(d.back(), 3);
         }
     } else {
-        for (std::int64_t k = 0; k < s.count; ++k) d.push_back(draw());
+        for (std::int64_t k = 0; k < s.count; ++k)
+            d.push_back(draw());
     }
     return d;
 }
@@ -211,12 +251,14 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     ParticleStore p;
     p.resize(n);
     Random rng(s.seed ^ 0x5bd1e995ULL);
-    for (std::size_t i = 0; i < n; ++i) p.radius[i] = 0.5 * diameters[i];
+    for (std::size_t i = 0; i < n; ++i)
+        p.radius[i] = 0.5 * diameters[i];
     const std::vector<double> full_radius(p.radius.begin(), p.radius.end());
     const double full_fraction = sphere_volume_sum(full_radius, 1.0) / s.shape.volume(s.box);
     if (full_fraction > 0.74)
         throw std::invalid_argument(std::string("the spheres fill more than 74% of the ") +
-                                    (s.shape.kind == SpecimenShape::Kind::box ? "box" : "cylinder") + ": no packing exists");
+                                    (s.shape.kind == SpecimenShape::Kind::box ? "box" : "cylinder") +
+                                    ": no packing exists");
     // Start dilute (solid fraction 0.2) at random places, grow to full size.
     double scale = std::min(1.0, std::cbrt(0.2 / full_fraction));
     for (std::size_t i = 0; i < n; ++i) {
@@ -226,7 +268,8 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
             p.x[i] = rng.uniform(r, s.box.x - r);
             p.y[i] = rng.uniform(r, s.box.y - r);
             p.z[i] = rng.uniform(r, s.box.z - r);
-            if (s.shape.outside(s.box, p.position(i), r, normal) <= 0.0) break;
+            if (s.shape.outside(s.box, p.position(i), r, normal) <= 0.0)
+                break;
         }
     }
     GeneratorReport rep;
@@ -240,7 +283,8 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     const int stage_budget = std::max(1, s.max_sweeps / (4 * stages));
     for (int stage = 1; stage <= stages; ++stage) {
         const double f = scale + (1.0 - scale) * stage / stages;
-        for (std::size_t i = 0; i < n; ++i) p.radius[i] = full_radius[i] * f;
+        for (std::size_t i = 0; i < n; ++i)
+            p.radius[i] = full_radius[i] * f;
         const int budget = stage == stages ? std::max(1, s.max_sweeps - iterations) : stage_budget;
         iterations += fire_relax(sys, stage == stages ? tol : 1e-3 * s.diameter_mean, budget, worst);
     }
@@ -257,13 +301,18 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
         std::vector<double> keep_x, keep_y, keep_z;
         bool have_lo = false;
         const auto relax_at = [&](double f) {
-            for (std::size_t i = 0; i < n; ++i) p.radius[i] = full_radius[i] * f;
+            for (std::size_t i = 0; i < n; ++i)
+                p.radius[i] = full_radius[i] * f;
             iterations += fire_relax(sys, tol, std::max(1, s.max_sweeps / 4), worst);
             return worst < tol;
         };
         for (int attempt = 0; attempt < 6 && !have_lo; ++attempt) {
-            if (relax_at(lo)) have_lo = true;
-            else { hi = lo; lo = std::max(0.5, 1.0 - 2.0 * (1.0 - lo)); }
+            if (relax_at(lo))
+                have_lo = true;
+            else {
+                hi = lo;
+                lo = std::max(0.5, 1.0 - 2.0 * (1.0 - lo));
+            }
         }
         if (have_lo) {
             keep_x.assign(p.x.begin(), p.x.end());
@@ -283,7 +332,8 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
                     std::copy(keep_z.begin(), keep_z.end(), p.z.begin());
                 }
             }
-            for (std::size_t i = 0; i < n; ++i) p.radius[i] = full_radius[i] * lo;
+            for (std::size_t i = 0; i < n; ++i)
+                p.radius[i] = full_radius[i] * lo;
             std::copy(keep_x.begin(), keep_x.end(), p.x.begin());
             std::copy(keep_y.begin(), keep_y.end(), p.y.begin());
             std::copy(keep_z.begin(), keep_z.end(), p.z.begin());
@@ -296,7 +346,8 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     // these pairs are the ones the paper bonds.
     GeneratedSpecimen out;
     double r_max = 0.0;
-    for (double r : p.radius) r_max = std::max(r_max, r);
+    for (double r : p.radius)
+        r_max = std::max(r_max, r);
     const double margin = s.contact_gap_ratio * 2.0 * r_max;
     sys.grid.build(p, 2.0 * r_max + margin);
     sys.grid.find_pairs(p, margin, sys.pairs);
@@ -306,7 +357,8 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
         const double dist = norm(p.position(b) - p.position(a));
         const double reach = p.radius[a] + p.radius[b];
         shrink = std::min(shrink, dist / reach);
-        if (dist - reach <= s.contact_gap_ratio * reach) out.contacts.emplace_back(a, b);
+        if (dist - reach <= s.contact_gap_ratio * reach)
+            out.contacts.emplace_back(a, b);
     }
     // Shrink every radius by the same factor so that nothing overlaps: the
     // bonds are then made at rest and the specimen holds no locked-in stress.
@@ -314,7 +366,8 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     const bool cylinder = s.shape.kind == SpecimenShape::Kind::cylinder;
     for (std::size_t i = 0; i < n; ++i) {
         const double c[3] = {p.x[i], p.y[i], p.z[i]};
-        for (int d = 0; d < 3; ++d) shrink = std::min({shrink, c[d] / p.radius[i], (lim[d] - c[d]) / p.radius[i]});
+        for (int d = 0; d < 3; ++d)
+            shrink = std::min({shrink, c[d] / p.radius[i], (lim[d] - c[d]) / p.radius[i]});
         if (cylinder) { // the curved wall: rho + shrink r <= R
             Vec3d normal;
             const double rho_minus_big_r = s.shape.outside(s.box, p.position(i), 0.0, normal);
@@ -327,7 +380,8 @@ GeneratedSpecimen generate_specimen(const GeneratorSettings &s) {
     out.y.assign(p.y.begin(), p.y.end());
     out.z.assign(p.z.begin(), p.z.end());
     out.radius.resize(n);
-    for (std::size_t i = 0; i < n; ++i) out.radius[i] = p.radius[i] * shrink;
+    for (std::size_t i = 0; i < n; ++i)
+        out.radius[i] = p.radius[i] * shrink;
     rep.shrink_factor = n ? out.radius[0] / full_radius[0] : 1.0;
     rep.count = n;
     rep.solid_fraction = sphere_volume_sum(out.radius, 1.0) / s.shape.volume(s.box);

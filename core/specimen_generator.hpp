@@ -25,26 +25,26 @@ struct SpecimenShape {
 };
 
 struct GeneratorSettings {
-    Vec3d box{0.1, 0.1, 0.1};     // edge lengths (m); the box spans [0, box]
+    Vec3d box{0.1, 0.1, 0.1}; // edge lengths (m); the box spans [0, box]
     SpecimenShape shape;
-    double diameter_mean = 7e-3;  // m
+    double diameter_mean = 7e-3; // m
     double diameter_sd_ratio = 0.1;
     double diameter_min_ratio = 0.8, diameter_max_ratio = 1.2;
-    std::int64_t count = 3262;    // used when solid_fraction <= 0
-    double solid_fraction = 0.0;  // > 0: draw spheres until this fraction is reached
+    std::int64_t count = 3262;   // used when solid_fraction <= 0
+    double solid_fraction = 0.0; // > 0: draw spheres until this fraction is reached
     std::uint64_t seed = 1;
-    int max_sweeps = 20000;       // FIRE iteration budget
+    int max_sweeps = 20000;          // FIRE iteration budget
     double overlap_tolerance = 1e-5; // stop relaxing below max overlap / mean diameter
     double contact_gap_ratio = 1e-3; // pairs with gap <= this x (rA + rB) before the shrink are contacts
 };
 
 struct GeneratorReport {
     std::size_t count = 0;
-    double solid_fraction = 0.0;     // after the final shrink
+    double solid_fraction = 0.0; // after the final shrink
     double porosity = 0.0;
     double largest_overlap_relaxed = 0.0; // of the first relaxation at full size, / mean diameter
-    double largest_overlap = 0.0;    // after the shrink (m); 0 unless limited by round-off
-    double shrink_factor = 1.0;      // final radii / drawn radii (jamming bisection and overlap removal)
+    double largest_overlap = 0.0;         // after the shrink (m); 0 unless limited by round-off
+    double shrink_factor = 1.0;           // final radii / drawn radii (jamming bisection and overlap removal)
     int sweeps = 0;
     double seconds = 0.0;
 };

@@ -6,7 +6,8 @@
 namespace aedem {
 
 double VerletList::max_displacement(const ParticleStore &p) const {
-    if (!built_ || x0_.size() != p.size()) return 1e300;
+    if (!built_ || x0_.size() != p.size())
+        return 1e300;
     const std::size_t n = p.size();
     double worst = 0.0;
 #pragma omp simd reduction(max : worst)
@@ -25,7 +26,8 @@ bool VerletList::needs_rebuild(const ParticleStore &p) const {
 
 void VerletList::build(const ParticleStore &p, const BondedRest &rest) {
     double r_max = 0.0;
-    for (double r : p.radius) r_max = std::max(r_max, r);
+    for (double r : p.radius)
+        r_max = std::max(r_max, r);
     const double margin = skin_ + rest.max_gap;
     grid_.build(p, 2.0 * r_max + margin);
     grid_.find_pairs(p, margin, found_);

@@ -2,15 +2,15 @@
 
 #include "io/analysis_parts.hpp"
 
-#include "core/version.hpp"
 #include "ae/location.hpp"
 #include "ae/moment_tensor.hpp"
 #include "ae/picking.hpp"
+#include "core/version.hpp"
 
-#include "sim/measurements.hpp"
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
 #include "io/h5_writer.hpp"
+#include "sim/measurements.hpp"
 
 #include "io/console.hpp"
 
@@ -31,8 +31,10 @@ using namespace analysis;
 
 static void stop_if_asked(const AnalysisSettings &s, const std::string &path, const char *where) {
     if (s.cancel && s.cancel->load())
-        throw AnalysisInterrupted(fmt::format("{}: the AE analysis was stopped {}; the run's data are intact, redo it with: "
-                                              "aedem analyze {}", path, where, path));
+        throw AnalysisInterrupted(
+            fmt::format("{}: the AE analysis was stopped {}; the run's data are intact, redo it with: "
+                        "aedem analyze {}",
+                        path, where, path));
 }
 
 namespace {
@@ -64,28 +66,37 @@ RunData read_run_data(const H5File &f) {
         b.dx = f.read<double>(br + "branch_x");
         b.dy = f.read<double>(br + "branch_y");
         b.dz = f.read<double>(br + "branch_z");
-        for (const auto &[name, n] : {std::pair<const char *, std::size_t>{"force_x", b.fx.size()}, {"force_y", b.fy.size()},
-                                      {"force_z", b.fz.size()}, {"branch_x", b.dx.size()}, {"branch_y", b.dy.size()},
+        for (const auto &[name, n] : {std::pair<const char *, std::size_t>{"force_x", b.fx.size()},
+                                      {"force_y", b.fy.size()},
+                                      {"force_z", b.fz.size()},
+                                      {"branch_x", b.dx.size()},
+                                      {"branch_y", b.dy.size()},
                                       {"branch_z", b.dz.size()}})
             if (n != b.time.size())
-                throw H5Error(fmt::format("{}{} holds {} rows, {}time {}: the break columns must be equally long", br, name,
-                                          n, br, b.time.size()));
+                throw H5Error(fmt::format("{}{} holds {} rows, {}time {}: the break columns must be equally long", br,
+                                          name, n, br, b.time.size()));
     }
-    for (const auto &[name, n] : {std::pair<const char *, std::size_t>{"x", b.x.size()}, {"y", b.y.size()}, {"z", b.z.size()},
-                                  {"energy", b.energy.size()}, {"mode", b.mode.size()}, {"i", b.i.size()}, {"j", b.j.size()}})
+    for (const auto &[name, n] : {std::pair<const char *, std::size_t>{"x", b.x.size()},
+                                  {"y", b.y.size()},
+                                  {"z", b.z.size()},
+                                  {"energy", b.energy.size()},
+                                  {"mode", b.mode.size()},
+                                  {"i", b.i.size()},
+                                  {"j", b.j.size()}})
         if (n != b.time.size())
-            throw H5Error(fmt::format("{}{} holds {} rows, {}time {}: the break columns must be equally long", br, name, n,
-                                      br, b.time.size()));
+            throw H5Error(fmt::format("{}{} holds {} rows, {}time {}: the break columns must be equally long", br, name,
+                                      n, br, b.time.size()));
     for (std::size_t k = 0; k < b.time.size(); ++k)
-        if (!std::isfinite(b.time[k]) || !std::isfinite(b.energy[k]) || !(b.energy[k] >= 0.0) || !std::isfinite(b.x[k]) ||
-            !std::isfinite(b.y[k]) || !std::isfinite(b.z[k]))
+        if (!std::isfinite(b.time[k]) || !std::isfinite(b.energy[k]) || !(b.energy[k] >= 0.0) ||
+            !std::isfinite(b.x[k]) || !std::isfinite(b.y[k]) || !std::isfinite(b.z[k]))
             throw H5Error(fmt::format("{}: row {} is not finite (or its energy is negative)", br, k));
     series.time = f.read<double>("/observables/strain/time");
     series.strain = f.read<double>("/observables/strain/value");
     const std::vector<double> top = f.read<double>("/observables/stress_top/value");
     const std::vector<double> bottom = f.read<double>("/observables/stress_bottom/value");
     series.stress.resize(top.size());
-    for (std::size_t k = 0; k < top.size(); ++k) series.stress[k] = 0.5 * (top[k] + bottom[k]);
+    for (std::size_t k = 0; k < top.size(); ++k)
+        series.stress[k] = 0.5 * (top[k] + bottom[k]);
     if (f.exists("/observables/cycle/value")) {
         series.cycle = f.read<double>("/observables/cycle/value");
         series.loading = f.read<double>("/observables/loading/value");
@@ -96,14 +107,16 @@ RunData read_run_data(const H5File &f) {
         const std::vector<double> ly = f.read<double>("/observables/lateral_strain_y/value");
         series.volumetric = f.read<double>("/observables/volumetric_strain/value");
         series.lateral.resize(std::min(lx.size(), ly.size()));
-        for (std::size_t k = 0; k < series.lateral.size(); ++k) series.lateral[k] = 0.5 * (lx[k] + ly[k]);
+        for (std::size_t k = 0; k < series.lateral.size(); ++k)
+            series.lateral[k] = 0.5 * (lx[k] + ly[k]);
     }
     if (f.exists("/parameters/derived/disc_diameter")) {
         series.disc_diameter = f.read_scalar("/parameters/derived/disc_diameter");
         series.disc_thickness = f.read_scalar("/parameters/derived/disc_thickness");
         series.loaded_area = f.read_scalar("/parameters/derived/loaded_area");
     }
-    series.tension = f.exists("/parameters/derived/direct_tension") && f.read_scalar("/parameters/derived/direct_tension") != 0.0;
+    series.tension =
+        f.exists("/parameters/derived/direct_tension") && f.read_scalar("/parameters/derived/direct_tension") != 0.0;
     if (f.exists("/observables/confining_stress_x/value")) {
         series.confining_x = f.read<double>("/observables/confining_stress_x/value");
         series.confining_y = f.read<double>("/observables/confining_stress_y/value");
@@ -113,28 +126,36 @@ RunData read_run_data(const H5File &f) {
         series.pressure = f.read_scalar("/parameters/derived/confining_pressure");
     }
     std::size_t n = std::min({series.time.size(), series.strain.size(), series.stress.size()});
-    if (!series.cycle.empty()) n = std::min({n, series.cycle.size(), series.loading.size()});
-    if (!series.gauge_axial.empty()) n = std::min({n, series.gauge_axial.size(), series.lateral.size(), series.volumetric.size()});
-    if (!series.confining_x.empty()) n = std::min({n, series.confining_x.size(), series.confining_y.size(), series.stage.size()});
-    for (std::vector<double> *v : {&series.time, &series.strain, &series.stress, &series.cycle, &series.loading,
-                                   &series.gauge_axial, &series.lateral, &series.volumetric, &series.confining_x,
-                                   &series.confining_y, &series.stage})
-        if (!v->empty()) v->resize(n);
+    if (!series.cycle.empty())
+        n = std::min({n, series.cycle.size(), series.loading.size()});
+    if (!series.gauge_axial.empty())
+        n = std::min({n, series.gauge_axial.size(), series.lateral.size(), series.volumetric.size()});
+    if (!series.confining_x.empty())
+        n = std::min({n, series.confining_x.size(), series.confining_y.size(), series.stage.size()});
+    for (std::vector<double> *v :
+         {&series.time, &series.strain, &series.stress, &series.cycle, &series.loading, &series.gauge_axial,
+          &series.lateral, &series.volumetric, &series.confining_x, &series.confining_y, &series.stage})
+        if (!v->empty())
+            v->resize(n);
     if (!series.confining_x.empty()) {
         // the deviator: what a triaxial test's curves, modulus and onset are read on
         series.axial = series.stress;
-        for (std::size_t k = 0; k < n; ++k) series.stress[k] -= 0.5 * (series.confining_x[k] + series.confining_y[k]);
+        for (std::size_t k = 0; k < n; ++k)
+            series.stress[k] -= 0.5 * (series.confining_x[k] + series.confining_y[k]);
     }
 
     // sphere density from the stored specimen (mass / volume of the first sphere)
-    const std::vector<double> masses = f.read<double>("/particles/specimen/mass"), radii = f.read<double>("/particles/specimen/radius");
-    if (masses.empty() || radii.empty()) throw H5Error("/particles/specimen/mass and radius must hold the specimen's spheres");
+    const std::vector<double> masses = f.read<double>("/particles/specimen/mass"),
+                              radii = f.read<double>("/particles/specimen/radius");
+    if (masses.empty() || radii.empty())
+        throw H5Error("/particles/specimen/mass and radius must hold the specimen's spheres");
     const double mass0 = masses[0], r0 = radii[0];
     if (!(mass0 > 0.0) || !(r0 > 0.0) || !std::isfinite(mass0) || !std::isfinite(r0))
-        throw H5Error(fmt::format("/particles/specimen: the first sphere's mass {} kg and radius {} m must be finite and > 0",
-                                  mass0, r0));
+        throw H5Error(fmt::format(
+            "/particles/specimen: the first sphere's mass {} kg and radius {} m must be finite and > 0", mass0, r0));
     d.density = mass0 / (4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0);
-    d.solid = f.exists("/parameters/derived/solid_fraction") ? f.read_scalar("/parameters/derived/solid_fraction") : 1.0;
+    d.solid =
+        f.exists("/parameters/derived/solid_fraction") ? f.read_scalar("/parameters/derived/solid_fraction") : 1.0;
     d.mean_diameter = f.read_scalar("/parameters/derived/mean_diameter");
     return d;
 }
@@ -145,12 +166,14 @@ namespace {
 
 AnalysisSummary::Confinement confinement_summary(const Series &series) {
     AnalysisSummary::Confinement c;
-    if (series.confining_x.empty() || series.stress.empty()) return c;
+    if (series.confining_x.empty() || series.stress.empty())
+        return c;
     c.present = true;
     c.pressure = series.pressure;
     const std::size_t n = series.stress.size();
     std::size_t start = 0;
-    while (start < n && series.stage[start] < 0.5) ++start;
+    while (start < n && series.stage[start] < 0.5)
+        ++start;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     if (start == n) { // the hydrostatic stage never ended
         c.hydrostatic_end_time = c.peak_axial_stress = c.peak_deviator = c.peak_strain = c.confining_at_peak = nan;
@@ -160,14 +183,16 @@ AnalysisSummary::Confinement confinement_summary(const Series &series) {
     c.hydrostatic_end_time = series.time[start];
     std::size_t peak = start;
     for (std::size_t k = start; k < n; ++k)
-        if (series.stress[k] > series.stress[peak]) peak = k;
+        if (series.stress[k] > series.stress[peak])
+            peak = k;
     c.peak_deviator = series.stress[peak];
     c.peak_axial_stress = series.axial[peak];
     c.peak_strain = series.strain[peak];
     c.confining_at_peak = 0.5 * (series.confining_x[peak] + series.confining_y[peak]);
     std::vector<double> dev;
     for (std::size_t k = start; k <= peak; ++k)
-        for (double v : {series.confining_x[k], series.confining_y[k]}) dev.push_back(std::abs(v - c.pressure) / c.pressure);
+        for (double v : {series.confining_x[k], series.confining_y[k]})
+            dev.push_back(std::abs(v - c.pressure) / c.pressure);
     std::sort(dev.begin(), dev.end());
     c.deviation_max = dev.back();
     c.deviation_p95 = dev[static_cast<std::size_t>(std::floor(0.95 * static_cast<double>(dev.size() - 1)))];
@@ -201,8 +226,8 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     AnalysisSettings s = settings;
     const double modulus = elastic_modulus(series.strain, series.stress);
     const double density = d.density, solid = d.solid;
-    const GaugeReadings gauges =
-        read_gauges(series.strain, series.stress, series.gauge_axial, series.lateral, series.volumetric, series.tension);
+    const GaugeReadings gauges = read_gauges(series.strain, series.stress, series.gauge_axial, series.lateral,
+                                             series.volumetric, series.tension);
     std::string poisson_source = "given";
     if (!std::isfinite(s.poisson)) {
         const bool measured = gauges.poisson_ratio > 0.0 && gauges.poisson_ratio < 0.5;
@@ -211,8 +236,10 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     }
     // model.md §6: Vs = sqrt(G / rho_bulk), G from the measured modulus and the Poisson ratio.
     const double vs = modulus > 0.0 ? std::sqrt(modulus / (2.0 * (1.0 + s.poisson)) / (density * solid)) : 0.0;
-    if (s.lc <= 0.0) s.lc = d.mean_diameter;
-    if (s.tc <= 0.0) s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0;
+    if (s.lc <= 0.0)
+        s.lc = d.mean_diameter;
+    if (s.tc <= 0.0)
+        s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0;
     ae::EventCatalog events;
     stop_if_asked(s, path, "after reading the break log");
     AnalysisSummary a = analyse(b, series, s, events);
@@ -222,14 +249,16 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     a.confinement = confinement_summary(series);
     a.tension = series.tension;
     if (!series.stress.empty() && (series.disc_diameter > 0.0 || a.tension)) {
-        const std::size_t k = static_cast<std::size_t>(std::max_element(series.stress.begin(), series.stress.end()) - series.stress.begin());
+        const std::size_t k = static_cast<std::size_t>(std::max_element(series.stress.begin(), series.stress.end()) -
+                                                       series.stress.begin());
         if (a.tension) {
             a.tensile_strength = series.stress[k];
             a.tensile_peak_strain = series.strain[k];
         } else {
             a.brazilian = true;
             a.brazilian_force = series.stress[k] * series.loaded_area;
-            a.brazilian_strength = 2.0 * a.brazilian_force / (std::numbers::pi * series.disc_diameter * series.disc_thickness);
+            a.brazilian_strength =
+                2.0 * a.brazilian_force / (std::numbers::pi * series.disc_diameter * series.disc_thickness);
             a.brazilian_strain = series.strain[k];
         }
     }
@@ -241,24 +270,29 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     analyse_moment_tensors(f, a, b, events, s.bin_width);
     stop_if_asked(s, path, "after the moment tensors");
     // model.md §6: the P-wave speed of an isotropic solid from E, nu and the bulk density
-    const double vp = modulus > 0.0 ? std::sqrt(modulus * (1.0 - s.poisson) / ((1.0 + s.poisson) * (1.0 - 2.0 * s.poisson)) /
-                                                (density * solid))
-                                    : 0.0;
+    const double vp =
+        modulus > 0.0
+            ? std::sqrt(modulus * (1.0 - s.poisson) / ((1.0 + s.poisson) * (1.0 - 2.0 * s.poisson)) / (density * solid))
+            : 0.0;
     analyse_sensors(f, a, events, vp);
     stop_if_asked(s, path, "after the sensors");
     analyse_kinetic(f, a, events, s.bin_width);
     stop_if_asked(s, path, "after the kinetic magnitudes");
     f.set_attribute("/", "analysis", "complete");
     f.flush();
-    write_event_csv((std::filesystem::path(path).parent_path() / "ae_events.csv").string(), events, series, a.magnitude_energy);
+    write_event_csv((std::filesystem::path(path).parent_path() / "ae_events.csv").string(), events, series,
+                    a.magnitude_energy);
     return a;
 }
 
-AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir, const AnalysisSettings &settings) {
-    const CsvTable t = read_csv(csv, {"time", "x", "y", "z"}, {"energy", "magnitude", "strain", "stress"}, ExtraColumns::keep);
+AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir,
+                                  const AnalysisSettings &settings) {
+    const CsvTable t =
+        read_csv(csv, {"time", "x", "y", "z"}, {"energy", "magnitude", "strain", "stress"}, ExtraColumns::keep);
     const int ce = t.column("energy"), cm = t.column("magnitude"), cs = t.column("strain"), cst = t.column("stress");
     if (ce < 0 && cm < 0)
-        throw CsvError(fmt::format("{}:1: give a column 'energy' (J) or 'magnitude' (or both: the magnitude is used)", csv));
+        throw CsvError(
+            fmt::format("{}:1: give a column 'energy' (J) or 'magnitude' (or both: the magnitude is used)", csv));
     ae::BreakCatalog b;
     Series series;
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -271,12 +305,15 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
         // eq. 5 inverted for a catalogue of magnitudes: E = 10^(1.5 M + 4.8)
         const double e = cm >= 0 ? std::pow(10.0, 1.5 * t.number(r, cm) + 4.8) : t.number(r, ce);
         if (!(e > 0.0) || !std::isfinite(e))
-            throw CsvError(cm < 0 ? fmt::format("{}: energy must be finite and > 0", t.where(r, ce))
-                                  : fmt::format("{}: magnitude {} gives the energy 10^(1.5 M + 4.8) = {} J, outside the "
-                                                "range of a double", t.where(r, cm), t.number(r, cm), e));
+            throw CsvError(cm < 0
+                               ? fmt::format("{}: energy must be finite and > 0", t.where(r, ce))
+                               : fmt::format("{}: magnitude {} gives the energy 10^(1.5 M + 4.8) = {} J, outside the "
+                                             "range of a double",
+                                             t.where(r, cm), t.number(r, cm), e));
         if (cm >= 0 && ce >= 0) { // both: the energy column cross-checks the magnitudes
             const double given = t.number(r, ce);
-            if (!(given > 0.0)) throw CsvError(fmt::format("{}: energy must be finite and > 0", t.where(r, ce)));
+            if (!(given > 0.0))
+                throw CsvError(fmt::format("{}: energy must be finite and > 0", t.where(r, ce)));
             difference = std::max(difference, std::abs(ae::magnitude_from_energy(given) - t.number(r, cm)));
         }
         if (r > 0 && b.time[r] < b.time[r - 1])
@@ -299,7 +336,8 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
     a.extra_columns = t.extra;
     a.modulus = a.shear_wave_speed = nan;
     namespace fs = std::filesystem;
-    if (!fs::is_directory(out_dir)) throw CaseError(fmt::format("--out {}: the folder does not exist", out_dir));
+    if (!fs::is_directory(out_dir))
+        throw CaseError(fmt::format("--out {}: the folder does not exist", out_dir));
     const std::string target = (fs::path(out_dir) / "analysis.h5").string();
     if (fs::exists(target) && !settings.overwrite)
         throw CaseError(fmt::format("{}: exists; pass --overwrite to replace it (or --out another folder)", target));
@@ -310,22 +348,27 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
     write_analysis(f, a, events, series);
     if (cm >= 0 && ce >= 0) {
         write_scalar(f, "/catalogue/energy_magnitude_difference", difference, "1");
-        f.set_attribute("/catalogue/energy_magnitude_difference", "rule",
-                        "largest |2/3 (log10 energy - 4.8) - magnitude| over the rows: how far the energy column is from "
-                        "the magnitudes used");
+        f.set_attribute(
+            "/catalogue/energy_magnitude_difference", "rule",
+            "largest |2/3 (log10 energy - 4.8) - magnitude| over the rows: how far the energy column is from "
+            "the magnitudes used");
     }
     for (std::size_t k = 0; k < t.extra.size(); ++k) {
         const std::string &name = t.extra[k];
         std::vector<std::string> cells;
         const int c = t.column(name);
-        for (const auto &row : t.rows) cells.push_back(row[static_cast<std::size_t>(c)]);
+        for (const auto &row : t.rows)
+            cells.push_back(row[static_cast<std::size_t>(c)]);
         // an HDF5 name of its own: what is not a letter, digit, '_', '-' or '.' becomes '_', and a
         // name taken already (or a leading '.') gets the column's number
         std::string safe;
-        for (char ch : name) safe += std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' ? ch : '_';
-        if (safe.empty() || safe[0] == '.' || f.exists("/catalogue/" + safe)) safe = fmt::format("column_{}_{}", c + 1, safe);
+        for (char ch : name)
+            safe += std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' ? ch : '_';
+        if (safe.empty() || safe[0] == '.' || f.exists("/catalogue/" + safe))
+            safe = fmt::format("column_{}_{}", c + 1, safe);
         f.write_text_list("/catalogue/" + safe, cells);
-        f.set_attribute("/catalogue/" + safe, "meaning", "a column of the catalogue aedem does not read, kept as given (text)");
+        f.set_attribute("/catalogue/" + safe, "meaning",
+                        "a column of the catalogue aedem does not read, kept as given (text)");
         f.set_attribute("/catalogue/" + safe, "column", name);
     }
     return a;

@@ -19,8 +19,8 @@ namespace aedem {
 inline constexpr double assumed_poisson_ratio = 0.25;
 
 struct AnalysisSettings {
-    double lc = 0.0;          // 0: the mean particle diameter (model.md §6)
-    double tc = 0.0;          // 0: Lc / (0.5 Vs) with Vs from the measured modulus
+    double lc = 0.0; // 0: the mean particle diameter (model.md §6)
+    double tc = 0.0; // 0: Lc / (0.5 Vs) with Vs from the measured modulus
     // for G = E / (2 (1 + nu)); NaN: the ratio the specimen's gauges measured, or
     // assumed_poisson_ratio where they measured none
     double poisson = std::numeric_limits<double>::quiet_NaN();
@@ -42,15 +42,15 @@ struct AnalysisSummary {
     // a laboratory catalogue: what it held and which of its columns were used
     bool catalogue = false;
     bool catalogue_strain = false, catalogue_stress = false;
-    std::string magnitude_source;           // which column the magnitudes came from
+    std::string magnitude_source;             // which column the magnitudes came from
     double energy_magnitude_difference = 0.0; // both columns: largest |M(energy) - magnitude|
-    std::vector<std::string> extra_columns; // kept under /catalogue/ in analysis.h5
+    std::vector<std::string> extra_columns;   // kept under /catalogue/ in analysis.h5
     double lc = 0.0, tc = 0.0, shear_wave_speed = 0.0, modulus = 0.0;
     // a confined (triaxial) test: the stress the analysis used is the deviator sigma1 - sigma3
     struct Confinement {
         bool present = false;
-        double pressure = 0.0;              // Pa, the target
-        double hydrostatic_end_time = 0.0;  // s, the first sample of the axial stage
+        double pressure = 0.0;             // Pa, the target
+        double hydrostatic_end_time = 0.0; // s, the first sample of the axial stage
         double peak_axial_stress = 0.0, peak_deviator = 0.0, peak_strain = 0.0, confining_at_peak = 0.0;
         // |sigma3 - p| / p of each side pair over the axial stage up to the peak
         double deviation_p95 = 0.0, deviation_max = 0.0;
@@ -97,6 +97,5 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
 // A laboratory catalogue (CSV: time,x,y,z and energy or magnitude or both;
 // optional strain, stress; any other column kept) into OUT_DIR/analysis.h5.
 AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir, const AnalysisSettings &settings);
-
 
 } // namespace aedem

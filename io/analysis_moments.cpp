@@ -1,14 +1,14 @@
 #include "io/analysis_parts.hpp"
 
-#include "core/version.hpp"
 #include "ae/location.hpp"
 #include "ae/moment_tensor.hpp"
 #include "ae/picking.hpp"
+#include "core/version.hpp"
 
-#include "sim/measurements.hpp"
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
 #include "io/h5_writer.hpp"
+#include "sim/measurements.hpp"
 
 #include "io/console.hpp"
 
@@ -29,12 +29,14 @@ namespace aedem::analysis {
 // decomposed (ae/moment_tensor.hpp); Mw and its own Gutenberg-Richter fit.
 void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalog &b, const ae::EventCatalog &events,
                             double bin_width) {
-    if (b.fx.size() != b.size()) return;
+    if (b.fx.size() != b.size())
+        return;
     const std::size_t ne = events.events.size();
     std::vector<ae::MomentTensor> tensor(ne, ae::MomentTensor{});
     for (std::size_t k = 0; k < b.size(); ++k) {
         const std::int64_t e = events.event_of_break[k];
-        if (e < 0) continue;
+        if (e < 0)
+            continue;
         ae::accumulate(tensor[static_cast<std::size_t>(e)],
                        ae::break_moment_tensor({b.fx[k], b.fy[k], b.fz[k]}, {b.dx[k], b.dy[k], b.dz[k]}));
     }
@@ -62,10 +64,11 @@ void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalo
     const std::string e = "/events/ae/";
     f.write_array(e + "moment_tensor", flat, "N m", 6);
     f.set_attribute(e + "moment_tensor", "components", "xx, yy, zz, xy, xz, yz");
-    f.set_attribute(e + "moment_tensor", "rule",
-                    "sum over the event's breaks of -sym(F (x) d): F the force the bond exerted on j just before it broke, "
-                    "d = x_j - x_i (the force dipole the break removes, applied at the sphere centres; bond moments and the "
-                    "redistribution of the neighbouring forces are not part of it)");
+    f.set_attribute(
+        e + "moment_tensor", "rule",
+        "sum over the event's breaks of -sym(F (x) d): F the force the bond exerted on j just before it broke, "
+        "d = x_j - x_i (the force dipole the break removes, applied at the sphere centres; bond moments and the "
+        "redistribution of the neighbouring forces are not part of it)");
     f.write_array(e + "m0", m0, "N m");
     f.set_attribute(e + "m0", "rule", "|M_ISO| + |M_CLVD| + M_DC (Vavrycuk 2015)");
     f.write_array(e + "mw", mw, "1");
@@ -73,21 +76,25 @@ void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalo
     f.write_array(e + "iso", iso, "%");
     f.write_array(e + "clvd", clvd, "%");
     f.write_array(e + "dc", dc, "%");
-    f.set_attribute(e + "iso", "rule", "Vavrycuk (2015): 100 M_ISO / M0, signed (opening positive); |iso| + |clvd| + dc = 100");
+    f.set_attribute(e + "iso", "rule",
+                    "Vavrycuk (2015): 100 M_ISO / M0, signed (opening positive); |iso| + |clvd| + dc = 100");
     f.write_array(e + "eigenvalues", eigen, "N m", 3);
     f.set_attribute(e + "eigenvalues", "order", "descending");
     f.write_array(e + "t_axis", t_axis, "1", 3);
     f.write_array(e + "b_axis", b_axis, "1", 3);
     f.write_array(e + "p_axis", p_axis, "1", 3);
-    f.set_attribute(e + "t_axis", "meaning", "unit eigenvector of the largest eigenvalue (tension axis), largest component positive");
+    f.set_attribute(e + "t_axis", "meaning",
+                    "unit eigenvector of the largest eigenvalue (tension axis), largest component positive");
     f.write_array(e + "source_type", type, "1");
     f.set_attribute(e + "source_type", "legend", ae::source_type_legend());
-    f.set_attribute(e + "source_type", "rule", "Ohtsu (1991): dc >= 60 % shear, dc <= 40 % tensile (closing when iso < 0), mixed between");
+    f.set_attribute(e + "source_type", "rule",
+                    "Ohtsu (1991): dc >= 60 % shear, dc <= 40 % tensile (closing when iso < 0), mixed between");
     a.moment_tensors = true;
     a.gr_mw = ae::gutenberg_richter(finite, bin_width);
     a.mw_min = finite.empty() ? std::nan("") : *std::min_element(finite.begin(), finite.end());
     a.mw_max = finite.empty() ? std::nan("") : *std::max_element(finite.begin(), finite.end());
-    write_gutenberg_richter(f, a.gr_mw, "/analysis/gutenberg_richter_mw/", "moment magnitudes: /events/ae/mw (Hanks & Kanamori)");
+    write_gutenberg_richter(f, a.gr_mw, "/analysis/gutenberg_richter_mw/",
+                            "moment magnitudes: /events/ae/mw (Hanks & Kanamori)");
     const std::string st = "/analysis/source_types/";
     std::vector<std::int64_t> counts(a.source_types.begin(), a.source_types.end());
     f.write_array(st + "count", counts, "1");
@@ -97,25 +104,29 @@ void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalo
 // Kinetic-energy magnitudes: an event's kinetic energy is the largest rise
 // recorded after any of its breaks.
 void analyse_kinetic(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, double bin_width) {
-    if (!f.exists("/events/breaks_kinetic/energy")) return;
+    if (!f.exists("/events/breaks_kinetic/energy"))
+        return;
     const std::vector<std::int64_t> row = f.read<std::int64_t>("/events/breaks_kinetic/break");
     const std::vector<double> energy = f.read<double>("/events/breaks_kinetic/energy");
     std::vector<double> ek(events.events.size(), 0.0);
     for (std::size_t q = 0; q < std::min(row.size(), energy.size()); ++q) {
-        if (row[q] < 0 || static_cast<std::size_t>(row[q]) >= events.event_of_break.size()) continue;
+        if (row[q] < 0 || static_cast<std::size_t>(row[q]) >= events.event_of_break.size())
+            continue;
         const std::int64_t e = events.event_of_break[static_cast<std::size_t>(row[q])];
         ek[static_cast<std::size_t>(e)] = std::max(ek[static_cast<std::size_t>(e)], energy[q]);
     }
     std::vector<double> magnitude, positive;
     for (double e : ek) {
         magnitude.push_back(e > 0.0 ? ae::magnitude_from_energy(e) : std::nan(""));
-        if (e > 0.0) positive.push_back(magnitude.back());
+        if (e > 0.0)
+            positive.push_back(magnitude.back());
     }
     f.write_array("/events/ae/kinetic_energy", ek, "J");
     f.write_array("/events/ae/magnitude_kinetic", magnitude, "1");
-    f.set_attribute("/events/ae/magnitude_kinetic", "definition",
-                    "eq. 5 with E = the event's kinetic energy (Hazzard & Young 2000: the largest rise of the kinetic energy "
-                    "of the particles around any of its breaks, /events/breaks_kinetic); NaN where the energy did not rise");
+    f.set_attribute(
+        "/events/ae/magnitude_kinetic", "definition",
+        "eq. 5 with E = the event's kinetic energy (Hazzard & Young 2000: the largest rise of the kinetic energy "
+        "of the particles around any of its breaks, /events/breaks_kinetic); NaN where the energy did not rise");
     a.kinetic = true;
     a.gr_kinetic = ae::gutenberg_richter(positive, bin_width);
     write_gutenberg_richter(f, a.gr_kinetic, "/analysis/gutenberg_richter_kinetic/",
@@ -133,7 +144,8 @@ void write_event_csv(const std::string &path, const ae::EventCatalog &events, co
                            e.start_time, e.end_time, ae::interpolate(series.time, series.strain, e.start_time),
                            e.break_count, e.particle_count, e.x, e.y, e.z, e.energy, e.energy_max, e.tensile, e.shear,
                            ae::magnitude_from_energy(ae::magnitude_energy(e, magnitude_energy)));
-    if (!out) throw H5Error(fmt::format("{}: could not be written", path));
+    if (!out)
+        throw H5Error(fmt::format("{}: could not be written", path));
 }
 
 } // namespace aedem::analysis

@@ -28,14 +28,16 @@ AnalysisSummary analyse(const ae::BreakCatalog &breaks, const Series &series, co
 
 template <class T> std::vector<T> column(const std::vector<ae::AeEvent> &ev, T ae::AeEvent::*field) {
     std::vector<T> out;
-    for (const ae::AeEvent &e : ev) out.push_back(e.*field);
+    for (const ae::AeEvent &e : ev)
+        out.push_back(e.*field);
     return out;
 }
 
 void write_scalar(H5File &f, const std::string &path, double v, const std::string &unit);
 // One G-R fit under `gr` ("/analysis/gutenberg_richter/" or its kinetic twin);
 // `definition` names the magnitudes it fitted.
-void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std::string &gr, const std::string &definition);
+void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std::string &gr,
+                             const std::string &definition);
 // The events, the fit, the series, the Kaiser point and the Felicity ratios.
 void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &events, const Series &series);
 // Picks on every sensor, matched to the events (paper Fig. 9), the detection

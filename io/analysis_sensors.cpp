@@ -1,14 +1,14 @@
 #include "io/analysis_parts.hpp"
 
-#include "core/version.hpp"
 #include "ae/location.hpp"
 #include "ae/moment_tensor.hpp"
 #include "ae/picking.hpp"
+#include "core/version.hpp"
 
-#include "sim/measurements.hpp"
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
 #include "io/h5_writer.hpp"
+#include "sim/measurements.hpp"
 
 #include "io/console.hpp"
 
@@ -45,7 +45,8 @@ SensorPicks pick_and_match(const std::vector<std::vector<double>> &records, cons
     SensorPicks out;
     out.detected.assign(records.size(), std::vector<std::uint8_t>(windows.size(), 0));
     // the AIC window: 8 STA windows of noise before the trigger, one STA window after it
-    const std::size_t before = 8 * static_cast<std::size_t>(std::max(pk.sta, 1)), after = static_cast<std::size_t>(std::max(pk.sta, 1));
+    const std::size_t before = 8 * static_cast<std::size_t>(std::max(pk.sta, 1)),
+                      after = static_cast<std::size_t>(std::max(pk.sta, 1));
     for (std::size_t s = 0; s < records.size(); ++s) {
         std::vector<double> times;
         std::size_t previous = 0;
@@ -56,7 +57,8 @@ SensorPicks pick_and_match(const std::vector<std::vector<double>> &records, cons
             times.push_back(time[onset]);
             previous = k + 1;
         }
-        const std::vector<std::int64_t> m = ae::match_picks(times, xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2], windows, rule);
+        const std::vector<std::int64_t> m =
+            ae::match_picks(times, xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2], windows, rule);
         for (std::size_t q = 0; q < times.size(); ++q) {
             out.sensor.push_back(static_cast<std::int64_t>(s));
             out.time.push_back(times[q]);
@@ -85,7 +87,8 @@ std::vector<double> normal_acceleration(const std::vector<double> &vn, const std
 }
 
 double quantile(std::vector<double> v, double q) {
-    if (v.empty()) return std::nan("");
+    if (v.empty())
+        return std::nan("");
     std::sort(v.begin(), v.end());
     const double pos = q * static_cast<double>(v.size() - 1);
     const std::size_t lo = static_cast<std::size_t>(pos);
@@ -117,7 +120,8 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
     }
     const double alone = norm(hi - lo) / vp + picker_window;
     std::vector<double> starts;
-    for (const ae::AeEvent &ev : events.events) starts.push_back(ev.start_time);
+    for (const ae::AeEvent &ev : events.events)
+        starts.push_back(ev.start_time);
     std::sort(starts.begin(), starts.end());
     const auto isolated = [&](const ae::AeEvent &ev) {
         const auto from = std::lower_bound(starts.begin(), starts.end(), ev.start_time - alone);
@@ -129,12 +133,15 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
     std::vector<double> x, y, z, error, origin, rms, error_inside;
     a.isolated_events = 0;
     for (std::size_t e = 0; e < ne; ++e) {
-        if (!isolated(events.events[e])) continue;
+        if (!isolated(events.events[e]))
+            continue;
         ++a.isolated_events;
         std::vector<ae::Arrival> arrivals;
         for (std::size_t s = 0; s < ns; ++s)
-            if (std::isfinite(first[e][s])) arrivals.push_back({{xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2]}, first[e][s]});
-        if (arrivals.size() < 4) continue;
+            if (std::isfinite(first[e][s]))
+                arrivals.push_back({{xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2]}, first[e][s]});
+        if (arrivals.size() < 4)
+            continue;
         ae::SourceLocation l = ae::locate(arrivals, ae::LocationSettings{vp});
         // a pick of another wave (a neighbouring event's, a reflection) spoils the fit: while the
         // residuals exceed two sample intervals and five arrivals or more remain, the worst one goes
@@ -143,7 +150,10 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
             double largest = -1.0;
             for (std::size_t q = 0; q < arrivals.size(); ++q) {
                 const double r = std::abs(arrivals[q].time - l.origin_time - norm(l.x - arrivals[q].sensor) / vp);
-                if (r > largest) { largest = r; worst = q; }
+                if (r > largest) {
+                    largest = r;
+                    worst = q;
+                }
             }
             arrivals.erase(arrivals.begin() + static_cast<std::ptrdiff_t>(worst));
             l = ae::locate(arrivals, ae::LocationSettings{vp});
@@ -161,7 +171,8 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
         const bool in = l.x.x >= box_lo.x && l.x.x <= box_hi.x && l.x.y >= box_lo.y && l.x.y <= box_hi.y &&
                         l.x.z >= box_lo.z && l.x.z <= box_hi.z;
         inside.push_back(in ? 1 : 0);
-        if (in) error_inside.push_back(error.back());
+        if (in)
+            error_inside.push_back(error.back());
     }
     a.located = error_inside.size();
     a.p_wave_speed = vp;
@@ -177,23 +188,28 @@ void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events
     f.write_array(g + "origin_time", origin, "s");
     f.write_array(g + "rms_residual", rms, "s");
     f.write_array(g + "inside", inside, "1");
-    f.set_attribute(g + "inside", "rule", "1: the source lies inside the specimen's initial bounding box (the only ones "
+    f.set_attribute(g + "inside", "rule",
+                    "1: the source lies inside the specimen's initial bounding box (the only ones "
                     "counted as located; error_median and error_p90 are over these)");
     write_scalar(f, g + "located_inside", static_cast<double>(a.located), "1");
     write_scalar(f, g + "p_wave_speed", vp, "m/s");
     write_scalar(f, g + "isolated_events", static_cast<double>(a.isolated_events), "1");
     write_scalar(f, g + "isolation_window", alone, "s");
-    f.set_attribute(g + "isolated_events", "rule", "events with no other event starting within isolation_window (the "
-                    "longest travel across the sensor array at the P-wave speed plus the STA window) of their start and end; "
-                    "only these are located");
+    f.set_attribute(
+        g + "isolated_events", "rule",
+        "events with no other event starting within isolation_window (the "
+        "longest travel across the sensor array at the P-wave speed plus the STA window) of their start and end; "
+        "only these are located");
     write_scalar(f, g + "error_median", a.location_error_median, "m");
     write_scalar(f, g + "error_p90", a.location_error_p90, "m");
     f.set_attribute(g + "error", "meaning", "distance from the located source to the centroid of the event's breaks");
-    f.set_attribute(g + "x", "rule",
-                    "Geiger's method (damped Gauss-Newton on x, y, z and the origin time) on the first acceleration pick "
-                    "(AIC onset) of each sensor matched to the event, events with 4 sensors or more; while the rms residual "
-                    "exceeds two sample intervals and 5 arrivals or more remain, the worst arrival is dropped; P-wave speed "
-                    "from the measured modulus, the Poisson ratio (/analysis/specimen/poisson_ratio_for_wave_speeds) and the bulk density");
+    f.set_attribute(
+        g + "x", "rule",
+        "Geiger's method (damped Gauss-Newton on x, y, z and the origin time) on the first acceleration pick "
+        "(AIC onset) of each sensor matched to the event, events with 4 sensors or more; while the rms residual "
+        "exceeds two sample intervals and 5 arrivals or more remain, the worst arrival is dropped; P-wave speed "
+        "from the measured modulus, the Poisson ratio (/analysis/specimen/poisson_ratio_for_wave_speeds) and the bulk "
+        "density");
 }
 
 // Picks on every sensor, matched to the events (paper Fig. 9), the detection
@@ -203,7 +219,8 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
     const std::string g = "/sensors/";
     f.remove(g + "picks");
     f.remove(g + "picks_kinetic_energy");
-    if (!f.exists(g + "kinetic_energy/value")) return;
+    if (!f.exists(g + "kinetic_energy/value"))
+        return;
     const std::vector<std::uint32_t> ids = f.read<std::uint32_t>(g + "particle");
     const std::vector<double> xyz = f.read<double>(g + "position");
     const std::vector<double> time = f.read<double>(g + "kinetic_energy/time");
@@ -212,8 +229,10 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
     const std::vector<double> vn = velocity ? f.read<double>(g + "normal_velocity/value") : std::vector<double>{};
     const std::size_t ns = ids.size();
     std::size_t nt = std::min(time.size(), ns ? ke.size() / ns : 0);
-    if (velocity) nt = std::min(nt, vn.size() / std::max<std::size_t>(ns, 1));
-    if (ns == 0 || nt < 2 || xyz.size() != 3 * ns) return;
+    if (velocity)
+        nt = std::min(nt, vn.size() / std::max<std::size_t>(ns, 1));
+    if (ns == 0 || nt < 2 || xyz.size() != 3 * ns)
+        return;
     ae::PickerSettings pk;
     pk.sta = static_cast<int>(f.read_integer(g + "picker/sta_samples"));
     pk.lta = static_cast<int>(f.read_integer(g + "picker/lta_samples"));
@@ -223,36 +242,43 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
     // slowest accepted wave: half the shear-wave speed (the speed behind the default Tc)
     const ae::MatchRule rule{a.shear_wave_speed > 0.0 ? 0.5 * a.shear_wave_speed : 1e300, pk.sta * sample_dt};
     std::vector<ae::EventWindow> windows;
-    for (const ae::AeEvent &e : events.events) windows.push_back({e.start_time, e.end_time, e.x, e.y, e.z});
+    for (const ae::AeEvent &e : events.events)
+        windows.push_back({e.start_time, e.end_time, e.x, e.y, e.z});
     const std::size_t ne = windows.size();
     std::vector<std::vector<double>> energy_records(ns, std::vector<double>(nt)), acceleration, squared;
     for (std::size_t s = 0; s < ns; ++s)
-        for (std::size_t t = 0; t < nt; ++t) energy_records[s][t] = ke[t * ns + s];
+        for (std::size_t t = 0; t < nt; ++t)
+            energy_records[s][t] = ke[t * ns + s];
     for (std::size_t s = 0; s < ns && velocity; ++s) {
         acceleration.push_back(normal_acceleration(vn, time, ns, s, nt));
         squared.push_back(acceleration.back());
-        for (double &v : squared.back()) v *= v;
+        for (double &v : squared.back())
+            v *= v;
     }
     const SensorPicks by_energy = pick_and_match(energy_records, nullptr, time, xyz, windows, pk, rule);
-    const SensorPicks picks = velocity ? pick_and_match(squared, &acceleration, time, xyz, windows, pk, rule) : by_energy;
+    const SensorPicks picks =
+        velocity ? pick_and_match(squared, &acceleration, time, xyz, windows, pk, rule) : by_energy;
     std::vector<std::int64_t> hits(ne, 0);
     for (std::size_t s = 0; s < ns; ++s)
-        for (std::size_t e = 0; e < ne; ++e) hits[e] += picks.detected[s][e];
+        for (std::size_t e = 0; e < ne; ++e)
+            hits[e] += picks.detected[s][e];
     a.sensors = ns;
     a.picks = picks.time.size();
     a.matched_picks = picks.matched;
     a.picks_kinetic = by_energy.time.size();
     a.matched_picks_kinetic = by_energy.matched;
-    for (std::size_t k = 1; k < ns; k = k < 5 ? k + 1 : 2 * k) a.sensor_counts.push_back(k);
+    for (std::size_t k = 1; k < ns; k = k < 5 ? k + 1 : 2 * k)
+        a.sensor_counts.push_back(k);
     a.sensor_counts.push_back(ns);
     std::vector<std::uint8_t> all(ne, 1), large(ne, 0);
     for (std::size_t e = 0; e < ne; ++e)
-        large[e] = ae::magnitude_from_energy(ae::magnitude_energy(events.events[e], a.magnitude_energy)) >= a.gr.mc ? 1 : 0;
+        large[e] =
+            ae::magnitude_from_energy(ae::magnitude_energy(events.events[e], a.magnitude_energy)) >= a.gr.mc ? 1 : 0;
     a.detection_rate = ae::detection_rate(picks.detected, a.sensor_counts, all);
     a.detection_rate_above_mc = ae::detection_rate(picks.detected, a.sensor_counts, large);
     a.detection_rate_kinetic = ae::detection_rate(by_energy.detected, a.sensor_counts, all);
-    const char *match_rule =
-        "STA/LTA pick at t matches the latest event with start <= t <= end + distance / (0.5 Vs) + STA window; -1: none";
+    const char *match_rule = "STA/LTA pick at t matches the latest event with start <= t <= end + distance / (0.5 Vs) "
+                             "+ STA window; -1: none";
     const auto write_picks = [&](const std::string &group, const SensorPicks &p, const char *record) {
         f.write_array(group + "sensor", p.sensor, "1");
         f.write_array(group + "time", p.time, "s");
@@ -271,19 +297,26 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
     f.write_array(an + "detection_rate", a.detection_rate, "1");
     f.write_array(an + "detection_rate_above_mc", a.detection_rate_above_mc, "1");
     f.write_array(an + "detection_rate_kinetic_energy", a.detection_rate_kinetic, "1");
-    f.set_attribute(an + "detection_rate", "rule", "fraction of the AE events matched by a pick on at least one of the first k sensors");
-    f.set_attribute(an + "detection_rate_kinetic_energy", "rule", "the same with the picker on the sensors' kinetic energy");
-    write_scalar(f, an + "matched_pick_fraction", a.picks ? static_cast<double>(a.matched_picks) / static_cast<double>(a.picks) : std::nan(""), "1");
+    f.set_attribute(an + "detection_rate", "rule",
+                    "fraction of the AE events matched by a pick on at least one of the first k sensors");
+    f.set_attribute(an + "detection_rate_kinetic_energy", "rule",
+                    "the same with the picker on the sensors' kinetic energy");
+    write_scalar(f, an + "matched_pick_fraction",
+                 a.picks ? static_cast<double>(a.matched_picks) / static_cast<double>(a.picks) : std::nan(""), "1");
     write_scalar(f, an + "matched_pick_fraction_kinetic_energy",
-                 a.picks_kinetic ? static_cast<double>(a.matched_picks_kinetic) / static_cast<double>(a.picks_kinetic) : std::nan(""), "1");
+                 a.picks_kinetic ? static_cast<double>(a.matched_picks_kinetic) / static_cast<double>(a.picks_kinetic)
+                                 : std::nan(""),
+                 "1");
     if (velocity && vp > 0.0) {
         // the specimen's initial bounding box (sphere surfaces included)
         const std::vector<double> x0 = f.read<double>("/particles/specimen/initial_position");
         const std::vector<double> r0 = f.read<double>("/particles/specimen/radius");
         Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
         for (std::size_t i = 0; i < r0.size() && 3 * i + 2 < x0.size(); ++i) {
-            lo = {std::min(lo.x, x0[3 * i] - r0[i]), std::min(lo.y, x0[3 * i + 1] - r0[i]), std::min(lo.z, x0[3 * i + 2] - r0[i])};
-            hi = {std::max(hi.x, x0[3 * i] + r0[i]), std::max(hi.y, x0[3 * i + 1] + r0[i]), std::max(hi.z, x0[3 * i + 2] + r0[i])};
+            lo = {std::min(lo.x, x0[3 * i] - r0[i]), std::min(lo.y, x0[3 * i + 1] - r0[i]),
+                  std::min(lo.z, x0[3 * i + 2] - r0[i])};
+            hi = {std::max(hi.x, x0[3 * i] + r0[i]), std::max(hi.y, x0[3 * i + 1] + r0[i]),
+                  std::max(hi.z, x0[3 * i + 2] + r0[i])};
         }
         locate_events(f, a, events, picks, xyz, vp, sample_dt, pk.sta * sample_dt, lo, hi);
     }

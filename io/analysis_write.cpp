@@ -1,14 +1,14 @@
 #include "io/analysis_parts.hpp"
 
-#include "core/version.hpp"
 #include "ae/location.hpp"
 #include "ae/moment_tensor.hpp"
 #include "ae/picking.hpp"
+#include "core/version.hpp"
 
-#include "sim/measurements.hpp"
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
 #include "io/h5_writer.hpp"
+#include "sim/measurements.hpp"
 
 #include "io/console.hpp"
 
@@ -44,7 +44,8 @@ AnalysisSummary analyse(const ae::BreakCatalog &breaks, const Series &series, co
     out.gr = ae::gutenberg_richter(magnitudes, s.bin_width);
     out.b_series = ae::b_value_series(start, magnitudes, 200, 50, s.bin_width);
     out.kaiser = ae::kaiser_point(start, energy, series.time, series.strain, series.stress, s.onset_fraction);
-    if (!series.cycle.empty()) out.felicity = ae::felicity_ratios(start, series.time, series.stress, series.cycle, series.loading);
+    if (!series.cycle.empty())
+        out.felicity = ae::felicity_ratios(start, series.time, series.stress, series.cycle, series.loading);
     return out;
 }
 
@@ -59,7 +60,8 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     f.write_array(e + "start_time", column(ev, &ae::AeEvent::start_time), "s");
     f.write_array(e + "end_time", column(ev, &ae::AeEvent::end_time), "s");
     std::vector<double> strain;
-    for (const ae::AeEvent &x : ev) strain.push_back(ae::interpolate(series.time, series.strain, x.start_time));
+    for (const ae::AeEvent &x : ev)
+        strain.push_back(ae::interpolate(series.time, series.strain, x.start_time));
     f.write_array(e + "start_strain", strain, "1");
     f.write_array(e + "break_count", column(ev, &ae::AeEvent::break_count), "1");
     f.write_array(e + "particle_count", column(ev, &ae::AeEvent::particle_count), "1");
@@ -71,7 +73,8 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     f.write_array(e + "tensile", column(ev, &ae::AeEvent::tensile), "1");
     f.write_array(e + "shear", column(ev, &ae::AeEvent::shear), "1");
     std::vector<double> magnitude;
-    for (const ae::AeEvent &x : ev) magnitude.push_back(ae::magnitude_from_energy(ae::magnitude_energy(x, a.magnitude_energy)));
+    for (const ae::AeEvent &x : ev)
+        magnitude.push_back(ae::magnitude_from_energy(ae::magnitude_energy(x, a.magnitude_energy)));
     f.write_array(e + "magnitude", magnitude, "1");
     f.set_attribute(e + "magnitude", "definition", ae::magnitude_energy_definition(a.magnitude_energy));
     f.set_attribute(e + "magnitude", "energy",
@@ -87,23 +90,27 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     write_scalar(f, e + "time_window", a.tc, "s");
     write_scalar(f, "/analysis/specimen/elastic_modulus", a.modulus, "Pa");
     write_scalar(f, "/analysis/specimen/shear_wave_speed", a.shear_wave_speed, "m/s");
-    if (a.catalogue) return;
+    if (a.catalogue)
+        return;
     const std::string sp = "/analysis/specimen/";
     write_scalar(f, sp + "poisson_ratio", a.gauges.poisson_ratio, "1");
-    f.set_attribute(sp + "poisson_ratio", "meaning",
-                    "-d(lateral strain) / d(axial strain) of the interior gauges over the linear stage; NaN without gauges");
+    f.set_attribute(
+        sp + "poisson_ratio", "meaning",
+        "-d(lateral strain) / d(axial strain) of the interior gauges over the linear stage; NaN without gauges");
     write_scalar(f, sp + "gauge_modulus", a.gauges.modulus, "Pa");
     f.set_attribute(sp + "gauge_modulus", "meaning", "d(stress) / d(axial gauge strain) over the linear stage");
     write_scalar(f, sp + "dilatancy_onset_strain", a.gauges.dilatancy_strain, "1");
     write_scalar(f, sp + "dilatancy_onset_stress", a.gauges.dilatancy_stress, "Pa");
-    f.set_attribute(sp + "dilatancy_onset_strain", "meaning",
-                    "platen strain where the volumetric strain stops growing before the peak; NaN if it grows to the peak");
+    f.set_attribute(
+        sp + "dilatancy_onset_strain", "meaning",
+        "platen strain where the volumetric strain stops growing before the peak; NaN if it grows to the peak");
     write_scalar(f, sp + "poisson_ratio_for_wave_speeds", a.poisson_used, "1");
     if (a.brazilian) {
         write_scalar(f, "/analysis/brazilian/tensile_strength", a.brazilian_strength, "Pa");
         write_scalar(f, "/analysis/brazilian/peak_force", a.brazilian_force, "N");
         write_scalar(f, "/analysis/brazilian/peak_strain", a.brazilian_strain, "1");
-        f.set_attribute("/analysis/brazilian/tensile_strength", "meaning", "2 F / (pi D t), F the largest mean platen force");
+        f.set_attribute("/analysis/brazilian/tensile_strength", "meaning",
+                        "2 F / (pi D t), F the largest mean platen force");
     }
     if (a.tension) {
         write_scalar(f, "/analysis/tension/tensile_strength", a.tensile_strength, "Pa");
@@ -123,7 +130,8 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
         write_scalar(f, g + "wall_deviation_p95", c.deviation_p95, "1");
         write_scalar(f, g + "wall_deviation_max", c.deviation_max, "1");
         f.set_attribute(g + "wall_deviation_p95", "meaning",
-                        "|side wall stress - pressure| / pressure over the axial stage up to the peak, both side pairs: 95th percentile");
+                        "|side wall stress - pressure| / pressure over the axial stage up to the peak, both side "
+                        "pairs: 95th percentile");
         f.set_attribute("/analysis/specimen/elastic_modulus", "stress", "the deviator sigma1 - sigma3");
     }
     f.set_attribute(sp + "poisson_ratio_for_wave_speeds", "source", a.poisson_source);
@@ -131,7 +139,8 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
 
 // One G-R fit under `gr` ("/analysis/gutenberg_richter/" or its kinetic twin);
 // `definition` names the magnitudes it fitted.
-void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std::string &gr, const std::string &definition) {
+void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std::string &gr,
+                             const std::string &definition) {
     f.write_array(gr + "magnitude", g.magnitude, "1");
     f.write_array(gr + "count", g.count, "1");
     f.write_array(gr + "cumulative_count", g.cumulative, "1");
@@ -152,12 +161,15 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std
     write_scalar(f, gr + "b_lsq_from", g.lsq_from, "1");
     write_scalar(f, gr + "b_lsq_to", g.lsq_to, "1");
     write_scalar(f, gr + "valid", g.valid ? 1.0 : 0.0, "1");
-    f.set_attribute(gr + "valid", "rule",
-                    g.valid ? "at least 10 events above Mc"
-                            : fmt::format("{} events above Mc: below the 10 a b value needs (NaN where not computable at all)",
-                                          g.events_above_mc));
-    f.set_attribute(gr + "b_lsq", "rule", "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
-    f.set_attribute(gr + "b_mle", "rule", "Aki-Utsu with binning correction over M >= mc = maximum curvature (1-2-1 smoothed) + 0.2");
+    f.set_attribute(
+        gr + "valid", "rule",
+        g.valid ? "at least 10 events above Mc"
+                : fmt::format("{} events above Mc: below the 10 a b value needs (NaN where not computable at all)",
+                              g.events_above_mc));
+    f.set_attribute(gr + "b_lsq", "rule",
+                    "least squares of log10 N(>=M) over bins from the fullest bin up to the last with N >= 2");
+    f.set_attribute(gr + "b_mle", "rule",
+                    "Aki-Utsu with binning correction over M >= mc = maximum curvature (1-2-1 smoothed) + 0.2");
     f.set_attribute(gr + "magnitude", "definition", definition);
 }
 
@@ -166,12 +178,17 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std
 void write_ae_series(H5File &f, const std::vector<ae::AeEvent> &ev, const Series &series) {
     std::vector<double> count(series.time.size(), 0.0), energy(series.time.size(), 0.0), rate(series.time.size(), 0.0);
     std::vector<std::pair<double, double>> starts;
-    for (const ae::AeEvent &x : ev) starts.emplace_back(x.start_time, x.energy);
+    for (const ae::AeEvent &x : ev)
+        starts.emplace_back(x.start_time, x.energy);
     std::sort(starts.begin(), starts.end());
     std::size_t q = 0;
     double c = 0.0, en = 0.0;
     for (std::size_t k = 0; k < series.time.size(); ++k) {
-        while (q < starts.size() && starts[q].first <= series.time[k]) { c += 1.0; en += starts[q].second; ++q; }
+        while (q < starts.size() && starts[q].first <= series.time[k]) {
+            c += 1.0;
+            en += starts[q].second;
+            ++q;
+        }
         count[k] = c;
         energy[k] = en;
         if (k > 0 && series.time[k] > series.time[k - 1])
@@ -183,11 +200,13 @@ void write_ae_series(H5File &f, const std::vector<ae::AeEvent> &ev, const Series
     f.write_array(ts + "cumulative_count", count, "1");
     f.write_array(ts + "cumulative_energy", energy, "J");
     f.write_array(ts + "energy_rate", rate, "J/s");
-    f.set_attribute(ts + "energy_rate", "meaning", "AE energy of the events starting in each sample interval / its length");
+    f.set_attribute(ts + "energy_rate", "meaning",
+                    "AE energy of the events starting in each sample interval / its length");
 }
 
 void write_felicity(H5File &f, const std::vector<ae::FelicityRatio> &felicity) {
-    if (felicity.empty()) return;
+    if (felicity.empty())
+        return;
     const std::string fr = "/analysis/felicity/";
     std::vector<std::int64_t> cyc, count;
     std::vector<double> t0, prev, onset, ratio;
@@ -205,20 +224,24 @@ void write_felicity(H5File &f, const std::vector<ae::FelicityRatio> &felicity) {
     f.write_array(fr + "onset_stress", onset, "Pa");
     f.write_array(fr + "ratio", ratio, "1");
     f.write_array(fr + "events_on_leg", count, "1");
-    f.set_attribute(fr + "ratio", "rule", "stress at the 3rd AE event of the reload leg / largest stress before the leg; NaN: AE did not resume");
+    f.set_attribute(
+        fr + "ratio", "rule",
+        "stress at the 3rd AE event of the reload leg / largest stress before the leg; NaN: AE did not resume");
 }
 
 void write_b_series(H5File &f, const ae::BValueSeries &bt, const Series &series) {
     const std::string bs = "/analysis/b_value_series/";
     std::vector<double> bt_strain;
-    for (double t : bt.time) bt_strain.push_back(ae::interpolate(series.time, series.strain, t));
+    for (double t : bt.time)
+        bt_strain.push_back(ae::interpolate(series.time, series.strain, t));
     f.write_array(bs + "time", bt.time, "s");
     f.write_array(bs + "strain", bt_strain, "1");
     f.write_array(bs + "b", bt.b, "1");
     f.write_array(bs + "sigma", bt.sigma, "1");
     f.write_array(bs + "mc", bt.mc, "1");
     f.write_array(bs + "events_above_mc", bt.events_above_mc, "1");
-    f.set_attribute(bs + "b", "rule", "Aki-Utsu b over windows of 200 consecutive events advanced by 50, Mc per window");
+    f.set_attribute(bs + "b", "rule",
+                    "Aki-Utsu b over windows of 200 consecutive events advanced by 50, Mc per window");
 }
 
 void write_kaiser(H5File &f, const ae::KaiserPoint &k) {
@@ -232,15 +255,18 @@ void write_kaiser(H5File &f, const ae::KaiserPoint &k) {
     write_scalar(f, kp + "time_by_energy", k.time_by_energy, "s");
     write_scalar(f, kp + "valid", k.valid ? 1.0 : 0.0, "1");
     f.set_attribute(kp + "valid", "rule", "at least one AE event (else every onset value is NaN)");
-    f.set_attribute(kp + "strain_by_count", "rule", "first event start at which the cumulative AE count reaches `fraction` of the total");
-    f.set_attribute(kp + "strain_by_energy", "rule", "first event start at which the cumulative AE energy reaches `fraction` of the total");
+    f.set_attribute(kp + "strain_by_count", "rule",
+                    "first event start at which the cumulative AE count reaches `fraction` of the total");
+    f.set_attribute(kp + "strain_by_energy", "rule",
+                    "first event start at which the cumulative AE energy reaches `fraction` of the total");
 }
 
 void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &events, const Series &series) {
     f.remove("/events/ae");
     f.remove("/analysis");
     write_events(f, a, events, series);
-    write_gutenberg_richter(f, a.gr, "/analysis/gutenberg_richter/", "strain-energy magnitudes: /events/ae/magnitude (paper eq. 5)");
+    write_gutenberg_richter(f, a.gr, "/analysis/gutenberg_richter/",
+                            "strain-energy magnitudes: /events/ae/magnitude (paper eq. 5)");
     write_ae_series(f, events.events, series);
     write_felicity(f, a.felicity);
     write_b_series(f, a.b_series, series);

@@ -20,15 +20,20 @@ std::string where_of(const std::string &file, const toml::source_region &r) {
 
 std::string format_real(double v) {
     std::string s = fmt::format("{:.17g}", v);
-    if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
+    if (s.find_first_of(".eEni") == std::string::npos)
+        s += ".0";
     return s;
 }
 
 std::string quote(const std::string &s) {
     std::string out = "\"";
     for (char c : s) {
-        if (c == '"' || c == '\\') out += '\\';
-        if (c == '\n') { out += "\\n"; continue; }
+        if (c == '"' || c == '\\')
+            out += '\\';
+        if (c == '\n') {
+            out += "\\n";
+            continue;
+        }
         out += c;
     }
     return out + "\"";
@@ -44,30 +49,40 @@ struct CaseLoader {
     }
 
     static double as_number(const toml::node &n, const KeyDef &def, const std::string &where) {
-        if (auto v = n.value_exact<std::int64_t>()) return static_cast<double>(*v);
-        if (auto v = n.value_exact<double>()) return *v;
+        if (auto v = n.value_exact<std::int64_t>())
+            return static_cast<double>(*v);
+        if (auto v = n.value_exact<double>())
+            return *v;
         error(where, def.path, fmt::format("expected {}, got {}", type_name(def.type), toml_type(n)));
     }
 
     static std::string toml_type(const toml::node &n) {
         switch (n.type()) {
-        case toml::node_type::string: return "a string";
-        case toml::node_type::integer: return "an integer";
-        case toml::node_type::floating_point: return "a number";
-        case toml::node_type::boolean: return "a boolean";
-        case toml::node_type::array: return "an array";
-        case toml::node_type::table: return "a table";
-        default: return "a date or time";
+        case toml::node_type::string:
+            return "a string";
+        case toml::node_type::integer:
+            return "an integer";
+        case toml::node_type::floating_point:
+            return "a number";
+        case toml::node_type::boolean:
+            return "a boolean";
+        case toml::node_type::array:
+            return "an array";
+        case toml::node_type::table:
+            return "a table";
+        default:
+            return "a date or time";
         }
     }
 
     static void check_range(double v, const KeyDef &def, const std::string &where) {
-        if (!std::isfinite(v)) error(where, def.path, fmt::format("{} is not a finite number", v));
+        if (!std::isfinite(v))
+            error(where, def.path, fmt::format("{} is not a finite number", v));
         const bool low = def.min_exclusive ? v <= def.min : v < def.min;
         if (low || v > def.max)
             error(where, def.path,
-                  fmt::format("{} is out of range {}{}, {}] ({})", format_real(v),
-                              def.min_exclusive ? "(" : "[", format_real(def.min), format_real(def.max),
+                  fmt::format("{} is out of range {}{}, {}] ({})", format_real(v), def.min_exclusive ? "(" : "[",
+                              format_real(def.min), format_real(def.max),
                               def.unit.empty() ? "no unit" : "unit " + def.unit));
     }
 
@@ -83,26 +98,31 @@ struct CaseLoader {
             break;
         case KeyType::integer: {
             auto i = n.value_exact<std::int64_t>();
-            if (!i) error(where, def.path, fmt::format("expected an integer, got {}", toml_type(n)));
+            if (!i)
+                error(where, def.path, fmt::format("expected an integer, got {}", toml_type(n)));
             check_range(static_cast<double>(*i), def, where);
             v.integer = *i;
             break;
         }
         case KeyType::boolean: {
             auto b = n.value_exact<bool>();
-            if (!b) error(where, def.path, fmt::format("expected true or false, got {}", toml_type(n)));
+            if (!b)
+                error(where, def.path, fmt::format("expected true or false, got {}", toml_type(n)));
             v.boolean = *b;
             break;
         }
         case KeyType::string: {
             auto s = n.value_exact<std::string>();
-            if (!s) error(where, def.path, fmt::format("expected a string, got {}", toml_type(n)));
+            if (!s)
+                error(where, def.path, fmt::format("expected a string, got {}", toml_type(n)));
             if (!def.choices.empty()) {
                 bool ok = false;
-                for (const auto &c : def.choices) ok = ok || c == *s;
+                for (const auto &c : def.choices)
+                    ok = ok || c == *s;
                 if (!ok) {
                     std::string list;
-                    for (const auto &c : def.choices) list += fmt::format("{}{}", list.empty() ? "" : ", ", quote(c));
+                    for (const auto &c : def.choices)
+                        list += fmt::format("{}{}", list.empty() ? "" : ", ", quote(c));
                     error(where, def.path, fmt::format("\"{}\" is not one of {}", *s, list));
                 }
             }
@@ -111,7 +131,8 @@ struct CaseLoader {
         }
         case KeyType::real_array: {
             const toml::array *a = n.as_array();
-            if (!a) error(where, def.path, fmt::format("expected an array of numbers, got {}", toml_type(n)));
+            if (!a)
+                error(where, def.path, fmt::format("expected an array of numbers, got {}", toml_type(n)));
             if (def.array_length && a->size() != def.array_length)
                 error(where, def.path, fmt::format("expected {} numbers, got {}", def.array_length, a->size()));
             for (const toml::node &e : *a) {
@@ -130,12 +151,14 @@ struct CaseLoader {
             const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
             const std::string where = where_of(cfg.path_, key.source());
             if (node.is_table()) {
-                if (!is_section(path)) error(where, path, "unknown section (see `aedem keys`)");
+                if (!is_section(path))
+                    error(where, path, "unknown section (see `aedem keys`)");
                 walk(*node.as_table(), path);
                 continue;
             }
             const KeyDef *def = find_key(path);
-            if (!def) error(where, path, is_section(path) ? "is a section, not a key" : "unknown key (see `aedem keys`)");
+            if (!def)
+                error(where, path, is_section(path) ? "is a section, not a key" : "unknown key (see `aedem keys`)");
             cfg.values_[path] = convert(node, *def, where_of(cfg.path_, node.source()));
         }
     }
@@ -143,15 +166,18 @@ struct CaseLoader {
     void apply_override(const std::string &assignment) {
         const auto eq = assignment.find('=');
         const std::string where = fmt::format("--set '{}'", assignment);
-        if (eq == std::string::npos || eq == 0) error(where, assignment, "expected --set key=value");
+        if (eq == std::string::npos || eq == 0)
+            error(where, assignment, "expected --set key=value");
         const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
         const KeyDef *def = find_key(key);
-        if (!def) error(where, key, "unknown key (see `aedem keys`)");
+        if (!def)
+            error(where, key, "unknown key (see `aedem keys`)");
         toml::table parsed;
         try {
             parsed = toml::parse(std::string_view(fmt::format("v = {}", value)), std::string_view("--set"));
         } catch (const toml::parse_error &) {
-            if (def->type != KeyType::string) error(where, key, fmt::format("cannot read '{}' as {}", value, type_name(def->type)));
+            if (def->type != KeyType::string)
+                error(where, key, fmt::format("cannot read '{}' as {}", value, type_name(def->type)));
             parsed = toml::table{{"v", value}}; // a bare word for a string key
         }
         ConfigValue v = convert(*parsed.get("v"), *def, where);
@@ -160,8 +186,10 @@ struct CaseLoader {
 
     void fill_defaults() {
         for (const KeyDef &def : case_schema()) {
-            if (cfg.values_.count(def.path)) continue;
-            toml::table parsed = toml::parse(std::string_view(fmt::format("v = {}", def.default_toml)), std::string_view("default"));
+            if (cfg.values_.count(def.path))
+                continue;
+            toml::table parsed =
+                toml::parse(std::string_view(fmt::format("v = {}", def.default_toml)), std::string_view("default"));
             ConfigValue v = convert(*parsed.get("v"), def, "default");
             v.given = false;
             cfg.values_[def.path] = v;
@@ -173,22 +201,26 @@ CaseConfig CaseConfig::load(const std::string &path, const std::vector<std::stri
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
-    if (fs::is_directory(st)) throw CaseError(fmt::format("{}: is a folder, not a case file (give the .toml inside it)", path));
+    if (fs::is_directory(st))
+        throw CaseError(fmt::format("{}: is a folder, not a case file (give the .toml inside it)", path));
     if (fs::exists(st) && !fs::is_regular_file(st))
         throw CaseError(fmt::format("{}: not a regular file (a case is a TOML text file)", path));
     // a case is a few kilobytes of text; anything far larger is not one
     constexpr std::uintmax_t largest = 16u << 20;
     if (fs::is_regular_file(st) && fs::file_size(path, ec) > largest)
         throw CaseError(fmt::format("{}: {} bytes, larger than any case file can be (16 MiB); particle and bond "
-                                    "tables belong in CSV files the case names", path, fs::file_size(path, ec)));
+                                    "tables belong in CSV files the case names",
+                                    path, fs::file_size(path, ec)));
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw CaseError(fmt::format("{}: cannot open the case file", path));
+    if (!in)
+        throw CaseError(fmt::format("{}: cannot open the case file", path));
     std::stringstream buf;
     buf << in.rdbuf();
     return parse(buf.str(), path, overrides);
 }
 
-CaseConfig CaseConfig::parse(const std::string &text, const std::string &path, const std::vector<std::string> &overrides) {
+CaseConfig CaseConfig::parse(const std::string &text, const std::string &path,
+                             const std::vector<std::string> &overrides) {
     CaseConfig cfg;
     cfg.path_ = path;
     cfg.case_text_ = text;
@@ -196,13 +228,14 @@ CaseConfig CaseConfig::parse(const std::string &text, const std::string &path, c
     try {
         root = toml::parse(cfg.case_text_, path);
     } catch (const toml::parse_error &e) {
-        throw CaseError(fmt::format("{}:{}:{}: syntax error: {}", path, e.source().begin.line,
-                                    e.source().begin.column, e.description()));
+        throw CaseError(fmt::format("{}:{}:{}: syntax error: {}", path, e.source().begin.line, e.source().begin.column,
+                                    e.description()));
     }
     cfg.sets_nothing_ = root.empty() && overrides.empty();
     CaseLoader loader{cfg};
     loader.walk(root, "");
-    for (const std::string &o : overrides) loader.apply_override(o);
+    for (const std::string &o : overrides)
+        loader.apply_override(o);
     loader.fill_defaults();
     cfg.name_ = cfg.text("case.name");
     // the name becomes the folder out/<name>: one plain path component
@@ -211,11 +244,14 @@ CaseConfig CaseConfig::parse(const std::string &text, const std::string &path, c
                            std::all_of(cfg.name_.begin(), cfg.name_.end(), [](unsigned char ch) {
                                return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.';
                            });
-        if (!plain) cfg.fail("case.name", fmt::format("'{}' is not a plain name (letters, digits, '_', '-', '.'): it "
-                                                      "names the output folder out/<name>", cfg.name_));
+        if (!plain)
+            cfg.fail("case.name", fmt::format("'{}' is not a plain name (letters, digits, '_', '-', '.'): it "
+                                              "names the output folder out/<name>",
+                                              cfg.name_));
     }
     // the file's stem; a case given as text under a label ("<dict>", a script's) is "case"
-    if (cfg.name_.empty()) cfg.name_ = !path.empty() && path[0] == '<' ? "case" : std::filesystem::path(path).stem().string();
+    if (cfg.name_.empty())
+        cfg.name_ = !path.empty() && path[0] == '<' ? "case" : std::filesystem::path(path).stem().string();
     return cfg;
 }
 
@@ -227,10 +263,18 @@ const ConfigValue &CaseConfig::get(const std::string &key, KeyType type) const {
     return it->second;
 }
 
-double CaseConfig::real(const std::string &k) const { return get(k, KeyType::real).real; }
-std::int64_t CaseConfig::integer(const std::string &k) const { return get(k, KeyType::integer).integer; }
-bool CaseConfig::boolean(const std::string &k) const { return get(k, KeyType::boolean).boolean; }
-const std::string &CaseConfig::text(const std::string &k) const { return get(k, KeyType::string).text; }
+double CaseConfig::real(const std::string &k) const {
+    return get(k, KeyType::real).real;
+}
+std::int64_t CaseConfig::integer(const std::string &k) const {
+    return get(k, KeyType::integer).integer;
+}
+bool CaseConfig::boolean(const std::string &k) const {
+    return get(k, KeyType::boolean).boolean;
+}
+const std::string &CaseConfig::text(const std::string &k) const {
+    return get(k, KeyType::string).text;
+}
 const std::vector<double> &CaseConfig::reals(const std::string &k) const {
     return get(k, KeyType::real_array).reals;
 }
@@ -251,14 +295,16 @@ void CaseConfig::fail(const std::string &key, const std::string &message) const 
 
 std::string CaseConfig::resolve_path(const std::string &relative) const {
     std::filesystem::path p(relative);
-    if (p.is_absolute()) return p.string();
+    if (p.is_absolute())
+        return p.string();
     return (std::filesystem::path(path_).parent_path() / p).lexically_normal().string();
 }
 
 std::vector<std::string> CaseConfig::unread_keys() const {
     std::vector<std::string> out;
     for (const KeyDef &def : case_schema())
-        if (!read_.count(def.path)) out.push_back(def.path);
+        if (!read_.count(def.path))
+            out.push_back(def.path);
     return out;
 }
 
@@ -267,14 +313,16 @@ std::string CaseConfig::resolved_toml() const {
     std::vector<std::string> sections;
     for (const KeyDef &def : case_schema()) {
         const std::string sec = def.path.substr(0, def.path.find('.'));
-        if (std::find(sections.begin(), sections.end(), sec) == sections.end()) sections.push_back(sec);
+        if (std::find(sections.begin(), sections.end(), sec) == sections.end())
+            sections.push_back(sec);
     }
     std::string out;
     for (const std::string &sec : sections) {
         out += fmt::format("{}[{}]\n", out.empty() ? "" : "\n", sec);
         for (const KeyDef &def : case_schema()) {
             const auto dot = def.path.find('.');
-            if (def.path.substr(0, dot) != sec) continue;
+            if (def.path.substr(0, dot) != sec)
+                continue;
             const std::string key = def.path.substr(dot + 1);
             const ConfigValue &v = values_.at(def.path);
             std::string lit;
@@ -283,13 +331,22 @@ std::string CaseConfig::resolved_toml() const {
                 continue;
             }
             switch (def.type) {
-            case KeyType::real: lit = format_real(v.real); break;
-            case KeyType::integer: lit = std::to_string(v.integer); break;
-            case KeyType::boolean: lit = v.boolean ? "true" : "false"; break;
-            case KeyType::string: lit = quote(v.text); break;
+            case KeyType::real:
+                lit = format_real(v.real);
+                break;
+            case KeyType::integer:
+                lit = std::to_string(v.integer);
+                break;
+            case KeyType::boolean:
+                lit = v.boolean ? "true" : "false";
+                break;
+            case KeyType::string:
+                lit = quote(v.text);
+                break;
             case KeyType::real_array:
                 lit = "[";
-                for (std::size_t i = 0; i < v.reals.size(); ++i) lit += fmt::format("{}{}", i ? ", " : "", format_real(v.reals[i]));
+                for (std::size_t i = 0; i < v.reals.size(); ++i)
+                    lit += fmt::format("{}{}", i ? ", " : "", format_real(v.reals[i]));
                 lit += "]";
                 break;
             }

@@ -24,8 +24,8 @@ struct ConfigValue {
     bool boolean = false;
     std::string text;
     std::vector<double> reals;
-    std::string where;      // "file:line:column", "--set", or "default"
-    bool given = false;     // set by the case or the command line
+    std::string where;  // "file:line:column", "--set", or "default"
+    bool given = false; // set by the case or the command line
 };
 
 class CaseConfig {

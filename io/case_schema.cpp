@@ -19,8 +19,8 @@ KeyDef integer(std::string path, double lo, double hi, std::string def, std::str
     return KeyDef{std::move(path), KeyType::integer, "1", lo, hi, false, std::move(def), {}, 0, std::move(help)};
 }
 KeyDef text(std::string path, std::string def, std::vector<std::string> choices, std::string help) {
-    return KeyDef{std::move(path), KeyType::string, "", -inf, inf, false, std::move(def),
-                  std::move(choices), 0, std::move(help)};
+    return KeyDef{std::move(path), KeyType::string,    "", -inf,           inf, false,
+                  std::move(def),  std::move(choices), 0,  std::move(help)};
 }
 KeyDef flag(std::string path, std::string def, std::string help) {
     return KeyDef{std::move(path), KeyType::boolean, "", -inf, inf, false, std::move(def), {}, 0, std::move(help)};
@@ -33,36 +33,58 @@ KeyDef vec3(std::string path, std::string unit, double lo, double hi, std::strin
 // The keys of what is recorded and analysed: AE, sensors, outputs.
 std::vector<KeyDef> recording_keys() {
     return {
-        flag("output.ae_analysis", "true", "after the run: AE events, magnitudes, b values, Kaiser point into results.h5"),
+        flag("output.ae_analysis", "true",
+             "after the run: AE events, magnitudes, b values, Kaiser point into results.h5"),
         real("ae.length_window", "m", 0.0, 1e6, "0", "Lc; 0: the mean particle diameter"),
         real("ae.time_window", "s", 0.0, 1e6, "0", "Tc; 0: Lc / (0.5 Vs), Vs from the measured modulus"),
         real("ae.poisson_ratio", "1", 0.0, 0.5, "0.25",
              "for Vs = sqrt(E / (2 (1 + nu)) / rho_bulk) and Vp; not given: the ratio the specimen's gauges "
              "measure, this default where they measure none"),
-        text("ae.magnitude_energy", "\"largest_break\"", {"largest_break", "event_sum"},
-             "paper eq. 5's energy: the event's largest single-break energy (the paper's dE_Kmax) or its summed energy"),
-        positive("ae.onset_fraction", "1", 1.0, "0.01", "AE onset: cumulative count (energy) reaches this fraction of the total"),
-        flag("ae.kinetic_magnitude", "false", "record the Hazzard & Young kinetic-energy magnitude of every break and event (in-run)"),
-        real("ae.kinetic_radius", "m", 0.0, 1e6, "0", "kinetic magnitude: particles within this of a break; 0: ae.length_window, else the mean diameter"),
-        real("ae.kinetic_window", "s", 0.0, 1e6, "0", "kinetic magnitude: how long a break is watched; 0: ae.time_window, else radius / (0.5 Vs0), Vs0 from the contact modulus"),
+        text(
+            "ae.magnitude_energy", "\"largest_break\"", {"largest_break", "event_sum"},
+            "paper eq. 5's energy: the event's largest single-break energy (the paper's dE_Kmax) or its summed energy"),
+        positive("ae.onset_fraction", "1", 1.0, "0.01",
+                 "AE onset: cumulative count (energy) reaches this fraction of the total"),
+        flag("ae.kinetic_magnitude", "false",
+             "record the Hazzard & Young kinetic-energy magnitude of every break and event (in-run)"),
+        real("ae.kinetic_radius", "m", 0.0, 1e6, "0",
+             "kinetic magnitude: particles within this of a break; 0: ae.length_window, else the mean diameter"),
+        real("ae.kinetic_window", "s", 0.0, 1e6, "0",
+             "kinetic magnitude: how long a break is watched; 0: ae.time_window, else radius / (0.5 Vs0), Vs0 from the "
+             "contact modulus"),
         integer("ae.kinetic_interval_steps", 1, 1e9, "5", "kinetic magnitude: steps between two readings of a watch"),
-        integer("sensors.count", 0, 1e6, "0", "virtual sensors: surface particles on the lateral faces whose kinetic energy is recorded (paper Fig. 9)"),
+        integer(
+            "sensors.count", 0, 1e6, "0",
+            "virtual sensors: surface particles on the lateral faces whose kinetic energy is recorded (paper Fig. 9)"),
         integer("sensors.interval_steps", 1, 1e9, "10", "steps between two sensor samples"),
         real("sensors.face_diameter", "m", 0.0, 1e6, "0",
-             "transducer face: the normal velocity is the mean over the surface particles within it; 0: two mean particle diameters"),
+             "transducer face: the normal velocity is the mean over the surface particles within it; 0: two mean "
+             "particle diameters"),
         integer("sensors.sta_samples", 1, 1e6, "5", "picker: short-term window (samples)"),
         integer("sensors.lta_samples", 1, 1e8, "200", "picker: long-term window (samples) before the short one"),
         positive("sensors.trigger_ratio", "1", 1e12, "4", "picker: a pulse starts where STA/LTA reaches this"),
-        positive("sensors.detrigger_ratio", "1", 1e12, "1.5", "picker: re-armed once STA/LTA falls below this (< trigger_ratio)"),
+        positive("sensors.detrigger_ratio", "1", 1e12, "1.5",
+                 "picker: re-armed once STA/LTA falls below this (< trigger_ratio)"),
         integer("output.interval_steps", 1, 1e12, "1000", "steps between samples and flushes of results.h5"),
-        KeyDef{"output.snapshot_strains", KeyType::real_array, "1", 0.0, 10.0, false, "[0.001, 0.005, 0.010, 0.015, 0.025]", {}, 0,
+        KeyDef{"output.snapshot_strains",
+               KeyType::real_array,
+               "1",
+               0.0,
+               10.0,
+               false,
+               "[0.001, 0.005, 0.010, 0.015, 0.025]",
+               {},
+               0,
                "platen strains at which particles (and bonds, contacts) are written; [] for none"},
         flag("output.snapshot_bonds", "true", "snapshots hold every bond's force, damage and state"),
-        flag("output.snapshot_contacts", "true", "snapshots hold the touching contacts and their forces (force chains)"),
-        flag("output.energy_budget", "true", "sum the dashpot, friction and damage losses every step and write the energy balance (/observables)"),
+        flag("output.snapshot_contacts", "true",
+             "snapshots hold the touching contacts and their forces (force chains)"),
+        flag("output.energy_budget", "true",
+             "sum the dashpot, friction and damage losses every step and write the energy balance (/observables)"),
         flag("output.figures", "true", "after the run: the paper's figures into OUT/figures/ (aedem plot)"),
         flag("output.xdmf", "true", "write results.xdmf beside results.h5 so ParaView opens the snapshots"),
-        integer("output.checkpoint_interval_steps", 0, 1e15, "0", "steps between checkpoints (OUT/checkpoint.h5); 0: by time only"),
+        integer("output.checkpoint_interval_steps", 0, 1e15, "0",
+                "steps between checkpoints (OUT/checkpoint.h5); 0: by time only"),
         real("output.checkpoint_minutes", "min", 0.0, 1e9, "5", "wall minutes between checkpoints; 0: by steps only"),
         positive("output.progress_seconds", "s", 1e6, "10", "seconds between progress lines when not on a terminal"),
     };
@@ -77,7 +99,8 @@ std::vector<KeyDef> make_schema() {
         integer("case.seed", 0, 9.007e15, "1", "seed of every random draw (packing, strengths)"),
 
         text("specimen.source", "\"generate\"", {"generate", "csv"}, "generated packing or particles from CSV"),
-        text("specimen.csv", "\"\"", {}, "particle CSV (x,y,z,radius[,motion,vx,vy,vz,wx,wy,wz]), relative to the case file"),
+        text("specimen.csv", "\"\"", {},
+             "particle CSV (x,y,z,radius[,motion,vx,vy,vz,wx,wy,wz]), relative to the case file"),
         vec3("specimen.box", "m", 1e-9, 1e6, "[0.1, 0.1, 0.1]", "box edge lengths; the box spans [0, box]"),
         text("specimen.shape", "\"box\"", {"box", "cylinder", "disc"},
              "a generated specimen fills the box, the cylinder inscribed along z (a core: box = [D, D, H]) or along y "
@@ -87,16 +110,19 @@ std::vector<KeyDef> make_schema() {
         positive("specimen.diameter_min_ratio", "1", 1.0, "0.8", "truncation of the diameter distribution / mean"),
         real("specimen.diameter_max_ratio", "1", 1.0, 100.0, "1.2", "truncation of the diameter distribution / mean"),
         integer("specimen.count", 1, 1e9, "3262", "number of spheres (when solid_fraction = 0)"),
-        real("specimen.solid_fraction", "1", 0.0, 0.74, "0", "> 0: fill the box to this solid fraction instead of count"),
+        real("specimen.solid_fraction", "1", 0.0, 0.74, "0",
+             "> 0: fill the box to this solid fraction instead of count"),
         positive("specimen.density", "kg/m^3", 1e6, "2500", "sphere density"),
         integer("specimen.relax_sweeps", 1, 1e8, "20000", "relaxation budget of the packing generator"),
         positive("specimen.overlap_tolerance", "1", 1.0, "1e-5", "relaxation target: largest overlap / mean diameter"),
 
-        text("bonds.source", "\"contacts\"", {"contacts", "csv", "none"}, "bond every touching pair, list them, or none"),
+        text("bonds.source", "\"contacts\"", {"contacts", "csv", "none"},
+             "bond every touching pair, list them, or none"),
         text("bonds.csv", "\"\"", {}, "bond CSV (i,j: particle rows, 0-based), relative to the case file"),
         real("bonds.gap_ratio", "1", 0.0, 1.0, "1e-3", "pairs with gap <= gap_ratio (rA + rB) are bonded"),
         text("bonds.contact_rest", "\"radii\"", {"radii", "bonded_distance"},
-             "a bonded pair's contact is compressed below rA + rB, or below its bonded distance (stress-free start, the contact engaged with the bond; kept after the break)"),
+             "a bonded pair's contact is compressed below rA + rB, or below its bonded distance (stress-free start, "
+             "the contact engaged with the bond; kept after the break)"),
         positive("bonds.radius_ratio", "1", 10.0, "1.0", "lambda: bond disk radius / min(rA, rB)"),
         positive("bonds.tensile_strength_mean", "Pa", 1e15, "100e6", "mean tensile strength"),
         real("bonds.tensile_strength_sd", "Pa", 0.0, 1e15, "10e6", "tensile strength standard deviation"),
@@ -110,7 +136,8 @@ std::vector<KeyDef> make_schema() {
         positive("material.youngs_modulus", "Pa", 1e16, "30e9", "E0 of contacts and bonds"),
         positive("material.ks_over_kn", "1", 100.0, "0.4", "shear / normal stiffness"),
         text("material.contact_stiffness", "\"pair\"", {"pair", "series"},
-             "contact kn from E0: pair, pi (rA + rB) E0 / 4; series, each sphere a spring pi D E0 / 4 and the two in series"),
+             "contact kn from E0: pair, pi (rA + rB) E0 / 4; series, each sphere a spring pi D E0 / 4 and the two in "
+             "series"),
         text("material.bond_stiffness", "\"pair\"", {"pair", "series"},
              "bond Kn from E0: pair, E0 A / (rA + rB); series, each sphere a bar E0 A / D and the two in series"),
         real("material.friction", "1", 0.0, 100.0, "0.5", "particle-particle Coulomb coefficient"),
@@ -124,29 +151,45 @@ std::vector<KeyDef> make_schema() {
         real("platens.bottom_velocity", "m/s", -1e5, 1e5, "0.0", "upward speed of the bottom platen"),
 
         real("confinement.pressure", "Pa", 0.0, 1e12, "0",
-             "> 0: a triaxial test: four frictionless side walls servo-controlled to this stress, after a hydrostatic stage"),
-        real("confinement.tolerance", "1", 0.0, 1.0, "0.02", "each wall held within this fraction of the pressure", true),
+             "> 0: a triaxial test: four frictionless side walls servo-controlled to this stress, after a hydrostatic "
+             "stage"),
+        real("confinement.tolerance", "1", 0.0, 1.0, "0.02", "each wall held within this fraction of the pressure",
+             true),
         real("confinement.servo_gain", "1", 0.0, 1.0, "0.5",
              "fraction of a wall's stress error corrected per step were all its face layer touching", true),
         positive("confinement.max_wall_speed", "m/s", 1e5, "1.0", "the servo's speed limit"),
         integer("confinement.hold_steps", 1, 1e12, "2000",
                 "the hydrostatic stage ends after this many steps with all six walls within the tolerance"),
-        text("loading.mode", "\"compression\"", {"compression", "direct_tension"},
-             "compression between the platens, or direct tension: the end layers gripped (bottom fixed, top pulled up)"),
+        text(
+            "loading.mode", "\"compression\"", {"compression", "direct_tension"},
+            "compression between the platens, or direct tension: the end layers gripped (bottom fixed, top pulled up)"),
         positive("loading.grip_velocity", "m/s", 1e5, "0.03", "direct tension: the top grip's upward speed"),
         positive("loading.grip_layer_ratio", "1", 100.0, "1.0",
-                 "direct tension: the grips hold the particles whose centres lie within this many mean diameters of each end"),
-        real("loading.final_strain", "1", 0.0, 1.0, "0.025", "stop at this platen strain (platens enabled; direct tension: this elongation)"),
+                 "direct tension: the grips hold the particles whose centres lie within this many mean diameters of "
+                 "each end"),
+        real("loading.final_strain", "1", 0.0, 1.0, "0.025",
+             "stop at this platen strain (platens enabled; direct tension: this elongation)"),
         real("loading.end_time", "s", 0.0, 1e9, "0", "> 0: stop at this time instead of the strain"),
-        text("loading.protocol", "\"monotonic\"", {"monotonic", "cyclic"}, "monotonic, or load-unload-reload cycles (then to final_strain)"),
+        text("loading.protocol", "\"monotonic\"", {"monotonic", "cyclic"},
+             "monotonic, or load-unload-reload cycles (then to final_strain)"),
         text("loading.cycle_control", "\"strain\"", {"strain", "stress"}, "the cycle peaks are strains or stresses"),
-        KeyDef{"loading.cycle_peaks", KeyType::real_array, "1 or Pa", 0.0, 1e12, true, "[]", {}, 0,
+        KeyDef{"loading.cycle_peaks",
+               KeyType::real_array,
+               "1 or Pa",
+               0.0,
+               1e12,
+               true,
+               "[]",
+               {},
+               0,
                "increasing peak levels of the cycles (strain, or stress in Pa)"},
-        real("loading.unload_stress_ratio", "1", 0.0, 1.0, "0.1", "unload until the stress falls to this fraction of the cycle's peak"),
+        real("loading.unload_stress_ratio", "1", 0.0, 1.0, "0.1",
+             "unload until the stress falls to this fraction of the cycle's peak"),
         positive("loading.unload_velocity", "m/s", 1e5, "0.03", "upward speed of the top platen while unloading"),
 
         positive("integration.dt", "s", 1.0, "7.5e-8", "time step"),
-        real("integration.dt_ratio", "1", 0.0, 10.0, "0", "> 0: dt = dt_ratio x the estimated critical step (instead of integration.dt)"),
+        real("integration.dt_ratio", "1", 0.0, 10.0, "0",
+             "> 0: dt = dt_ratio x the estimated critical step (instead of integration.dt)"),
         positive("integration.dt_safety", "1", 1.0, "0.8", "refuse dt above dt_safety x the critical step"),
         text("integration.kernel", "\"fast\"", {"fast", "reference"},
              "fast: Verlet list, Morton order, vectorised OpenMP loops; reference: the serial oracle"),
@@ -155,13 +198,16 @@ std::vector<KeyDef> make_schema() {
         text("integration.precision", "\"double\"", {"double", "mixed"},
              "fast kernel's pair arithmetic: double, or mixed (single-precision pair arithmetic; positions, forces and "
              "accumulated bond and spring state double)"),
-        flag("integration.deterministic", "false", "fast kernel: results bitwise identical for any thread count (fixed work chunks)"),
-        integer("integration.deterministic_chunks", 1, 4096, "8", "work chunks of the deterministic mode (more threads than chunks do not help)"),
+        flag("integration.deterministic", "false",
+             "fast kernel: results bitwise identical for any thread count (fixed work chunks)"),
+        integer("integration.deterministic_chunks", 1, 4096, "8",
+                "work chunks of the deterministic mode (more threads than chunks do not help)"),
         real("integration.local_damping", "1", 0.0, 0.99, "0.0",
              "alpha of local damping: each force and torque component times 1 - alpha sign(F v) (PFC, Yade; 0: none)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
     };
-    for (KeyDef &k : recording_keys()) keys.push_back(std::move(k));
+    for (KeyDef &k : recording_keys())
+        keys.push_back(std::move(k));
     return keys;
 }
 
@@ -174,23 +220,30 @@ const std::vector<KeyDef> &case_schema() {
 
 const KeyDef *find_key(const std::string &path) {
     for (const KeyDef &k : case_schema())
-        if (k.path == path) return &k;
+        if (k.path == path)
+            return &k;
     return nullptr;
 }
 
 bool is_section(const std::string &prefix) {
     for (const KeyDef &k : case_schema())
-        if (k.path.rfind(prefix + ".", 0) == 0) return true;
+        if (k.path.rfind(prefix + ".", 0) == 0)
+            return true;
     return false;
 }
 
 const char *type_name(KeyType t) {
     switch (t) {
-    case KeyType::real: return "a number";
-    case KeyType::integer: return "an integer";
-    case KeyType::boolean: return "true or false";
-    case KeyType::string: return "a string";
-    case KeyType::real_array: return "an array of numbers";
+    case KeyType::real:
+        return "a number";
+    case KeyType::integer:
+        return "an integer";
+    case KeyType::boolean:
+        return "true or false";
+    case KeyType::string:
+        return "a string";
+    case KeyType::real_array:
+        return "an array of numbers";
     }
     return "?";
 }

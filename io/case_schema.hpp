@@ -9,12 +9,12 @@ namespace aedem {
 enum class KeyType { real, integer, boolean, string, real_array };
 
 struct KeyDef {
-    std::string path;          // "section.key"
+    std::string path; // "section.key"
     KeyType type;
-    std::string unit;          // SI unit, "1" for dimensionless, "" for none
+    std::string unit; // SI unit, "1" for dimensionless, "" for none
     double min = -1e308, max = 1e308;
     bool min_exclusive = false;
-    std::string default_toml;  // default value as a TOML literal
+    std::string default_toml;         // default value as a TOML literal
     std::vector<std::string> choices; // allowed strings (string keys), empty = any
     std::size_t array_length = 0;     // real_array: required length, 0 = any
     std::string help;

@@ -21,17 +21,22 @@ void refuse_unusable_csv_path(const CaseConfig &c, const char *key, const std::s
     const bool folder = std::filesystem::is_directory(path, ec);
     if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
         c.fail(key, fmt::format("'{}' cannot be looked at: {}", path, ec.message()));
-    if (folder) c.fail(key, fmt::format("'{}' is a folder, not a CSV file", path));
+    if (folder)
+        c.fail(key, fmt::format("'{}' is a folder, not a CSV file", path));
 }
 
-template <class E> E choice(const CaseConfig &c, const std::string &key, std::initializer_list<std::pair<const char *, E>> map) {
+template <class E>
+E choice(const CaseConfig &c, const std::string &key, std::initializer_list<std::pair<const char *, E>> map) {
     const std::string &v = c.text(key);
     for (const auto &[name, value] : map)
-        if (v == name) return value;
+        if (v == name)
+            return value;
     c.fail(key, fmt::format("\"{}\" is not a known choice", v)); // the key table checked the choices already
 }
 
-std::array<double, 3> triple(const std::vector<double> &v) { return {v[0], v[1], v[2]}; }
+std::array<double, 3> triple(const std::vector<double> &v) {
+    return {v[0], v[1], v[2]};
+}
 
 void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
     using Source = CaseSpec::Specimen::Source;
@@ -39,7 +44,8 @@ void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
     s.csv = c.text("specimen.csv");
     s.box = triple(c.reals("specimen.box"));
     using Shape = CaseSpec::Specimen::Shape;
-    s.shape = choice<Shape>(c, "specimen.shape", {{"box", Shape::box}, {"cylinder", Shape::cylinder}, {"disc", Shape::disc}});
+    s.shape =
+        choice<Shape>(c, "specimen.shape", {{"box", Shape::box}, {"cylinder", Shape::cylinder}, {"disc", Shape::disc}});
     s.diameter_mean = c.real("specimen.diameter_mean");
     s.diameter_sd_ratio = c.real("specimen.diameter_sd_ratio");
     s.diameter_min_ratio = c.real("specimen.diameter_min_ratio");
@@ -51,8 +57,10 @@ void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
     s.relax_sweeps = static_cast<int>(c.integer("specimen.relax_sweeps"));
     s.overlap_tolerance = c.real("specimen.overlap_tolerance");
     if (s.source == Source::csv) {
-        if (s.csv.empty()) c.fail("specimen.source", "\"csv\" needs specimen.csv");
-        if (s.shape != Shape::box) c.fail("specimen.shape", "a CSV specimen is what its file holds: only \"box\" (the platens' frame)");
+        if (s.csv.empty())
+            c.fail("specimen.source", "\"csv\" needs specimen.csv");
+        if (s.shape != Shape::box)
+            c.fail("specimen.shape", "a CSV specimen is what its file holds: only \"box\" (the platens' frame)");
         s.csv = c.resolve_path(s.csv);
         refuse_unusable_csv_path(c, "specimen.csv", s.csv);
     } else {
@@ -60,30 +68,35 @@ void bind_specimen(const CaseConfig &c, CaseSpec::Specimen &s) {
             c.fail("specimen.diameter_min_ratio", "must be below specimen.diameter_max_ratio");
         const double d_max = s.diameter_max_ratio * s.diameter_mean;
         if (std::min({s.box[0], s.box[1], s.box[2]}) < 2.0 * d_max)
-            c.fail("specimen.box", fmt::format("every edge must hold at least two of the largest spheres ({} m)", d_max));
+            c.fail("specimen.box",
+                   fmt::format("every edge must hold at least two of the largest spheres ({} m)", d_max));
         if (s.shape == Shape::cylinder && s.box[0] != s.box[1])
             c.fail("specimen.box", "a cylinder (a core along z) needs box = [D, D, H]: equal x and y");
         if (s.shape == Shape::disc && !(s.box[2] <= s.box[0] && s.box[2] >= 0.9 * s.box[0]))
-            c.fail("specimen.box", "a disc (along y, loaded across a diameter) needs box = [D, t, H] with 0.9 D <= H <= D "
-                                   "(below D the box cuts two flats for the platens)");
+            c.fail("specimen.box",
+                   "a disc (along y, loaded across a diameter) needs box = [D, t, H] with 0.9 D <= H <= D "
+                   "(below D the box cuts two flats for the platens)");
     }
 }
 
 void bind_bonds(const CaseConfig &c, CaseSpec::Bonds &b) {
     using Source = CaseSpec::Bonds::Source;
-    b.source = choice<Source>(c, "bonds.source", {{"contacts", Source::contacts}, {"csv", Source::csv}, {"none", Source::none}});
+    b.source = choice<Source>(c, "bonds.source",
+                              {{"contacts", Source::contacts}, {"csv", Source::csv}, {"none", Source::none}});
     b.csv = c.text("bonds.csv");
     b.gap_ratio = c.real("bonds.gap_ratio");
-    b.contact_rest = choice<CaseSpec::Bonds::ContactRest>(c, "bonds.contact_rest",
-                                                {{"radii", CaseSpec::Bonds::ContactRest::radii},
-                                                 {"bonded_distance", CaseSpec::Bonds::ContactRest::bonded_distance}});
+    b.contact_rest =
+        choice<CaseSpec::Bonds::ContactRest>(c, "bonds.contact_rest",
+                                             {{"radii", CaseSpec::Bonds::ContactRest::radii},
+                                              {"bonded_distance", CaseSpec::Bonds::ContactRest::bonded_distance}});
     b.radius_ratio = c.real("bonds.radius_ratio");
     b.tensile_strength_mean = c.real("bonds.tensile_strength_mean");
     b.tensile_strength_sd = c.real("bonds.tensile_strength_sd");
     b.shear_strength_mean = c.real("bonds.shear_strength_mean");
     b.shear_strength_sd = c.real("bonds.shear_strength_sd");
     if (b.source == Source::csv) {
-        if (b.csv.empty()) c.fail("bonds.source", "\"csv\" needs bonds.csv");
+        if (b.csv.empty())
+            c.fail("bonds.source", "\"csv\" needs bonds.csv");
         b.csv = c.resolve_path(b.csv);
         refuse_unusable_csv_path(c, "bonds.csv", b.csv);
     }
@@ -101,15 +114,18 @@ void bind_laws(const CaseConfig &c, CaseSpec &s) {
     m.restitution = c.real("material.restitution");
     m.damping_rule = choice<Rule>(c, "material.damping_rule",
                                   {{"no_tension_exact", Rule::no_tension_exact}, {"closed_form", Rule::closed_form}});
-    const std::initializer_list<std::pair<const char *, StiffnessReading>> readings{{"pair", StiffnessReading::pair},
-                                                                                   {"series", StiffnessReading::series}};
+    const std::initializer_list<std::pair<const char *, StiffnessReading>> readings{
+        {"pair", StiffnessReading::pair}, {"series", StiffnessReading::series}};
     m.contact_stiffness = choice<StiffnessReading>(c, "material.contact_stiffness", readings);
     m.bond_stiffness = choice<StiffnessReading>(c, "material.bond_stiffness", readings);
     if (m.damping_rule == Rule::no_tension_exact && m.restitution <= min_restitution_no_tension)
         c.fail("material.restitution", fmt::format("must be above e^-2 = {:.4f} for the no_tension_exact rule "
-                                                   "(the dashpot would be overdamped)", min_restitution_no_tension));
-    if (s.damage.eps_r_ratio <= 1.0) c.fail("damage.eps_r_ratio", "must be > 1");
-    if (s.damage.alpha < s.damage.eps_r_ratio) c.fail("damage.alpha", "must be >= damage.eps_r_ratio");
+                                                   "(the dashpot would be overdamped)",
+                                                   min_restitution_no_tension));
+    if (s.damage.eps_r_ratio <= 1.0)
+        c.fail("damage.eps_r_ratio", "must be > 1");
+    if (s.damage.alpha < s.damage.eps_r_ratio)
+        c.fail("damage.alpha", "must be >= damage.eps_r_ratio");
 }
 
 void bind_loading(const CaseConfig &c, CaseSpec &s) {
@@ -123,18 +139,23 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     using Control = CaseSpec::Loading::CycleControl;
     l.final_strain = c.real("loading.final_strain");
     l.end_time = c.real("loading.end_time");
-    l.protocol = choice<Protocol>(c, "loading.protocol", {{"monotonic", Protocol::monotonic}, {"cyclic", Protocol::cyclic}});
-    l.cycle_control = choice<Control>(c, "loading.cycle_control", {{"strain", Control::strain}, {"stress", Control::stress}});
+    l.protocol =
+        choice<Protocol>(c, "loading.protocol", {{"monotonic", Protocol::monotonic}, {"cyclic", Protocol::cyclic}});
+    l.cycle_control =
+        choice<Control>(c, "loading.cycle_control", {{"strain", Control::strain}, {"stress", Control::stress}});
     l.cycle_peaks = c.reals("loading.cycle_peaks");
     l.unload_stress_ratio = c.real("loading.unload_stress_ratio");
     l.unload_velocity = c.real("loading.unload_velocity");
     using Mode = CaseSpec::Loading::Mode;
-    l.mode = choice<Mode>(c, "loading.mode", {{"compression", Mode::compression}, {"direct_tension", Mode::direct_tension}});
+    l.mode =
+        choice<Mode>(c, "loading.mode", {{"compression", Mode::compression}, {"direct_tension", Mode::direct_tension}});
     l.grip_velocity = c.real("loading.grip_velocity");
     l.grip_layer_ratio = c.real("loading.grip_layer_ratio");
     if (l.mode == Mode::direct_tension) {
-        if (p.enabled) c.fail("loading.mode", "direct tension grips the end layers: set platens.enabled = false");
-        if (l.protocol == Protocol::cyclic) c.fail("loading.mode", "direct tension and a cyclic protocol are not combined");
+        if (p.enabled)
+            c.fail("loading.mode", "direct tension grips the end layers: set platens.enabled = false");
+        if (l.protocol == Protocol::cyclic)
+            c.fail("loading.mode", "direct tension and a cyclic protocol are not combined");
     } else if (l.end_time <= 0.0 && !(p.enabled && p.top_velocity + p.bottom_velocity > 0.0)) {
         c.fail("loading.end_time", "must be > 0 when the platens do not approach each other");
     }
@@ -144,27 +165,39 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     cf.servo_gain = c.real("confinement.servo_gain");
     cf.max_wall_speed = c.real("confinement.max_wall_speed");
     cf.hold_steps = c.integer("confinement.hold_steps");
-    if (cf.enabled() && l.mode == Mode::direct_tension) c.fail("confinement.pressure", "direct tension is not confined");
+    if (cf.enabled() && l.mode == Mode::direct_tension)
+        c.fail("confinement.pressure", "direct tension is not confined");
     if (cf.enabled() && s.specimen.shape != CaseSpec::Specimen::Shape::box)
-        c.fail("confinement.pressure", "the confining walls are planes for a box specimen: a membrane for cylinders and "
-                                       "discs is not built (specimen.shape = \"box\")");
+        c.fail("confinement.pressure",
+               "the confining walls are planes for a box specimen: a membrane for cylinders and "
+               "discs is not built (specimen.shape = \"box\")");
     if (cf.enabled()) {
-        if (!p.enabled) c.fail("confinement.pressure", "a confined test needs the platens");
-        if (l.protocol == Protocol::cyclic) c.fail("confinement.pressure", "confinement and a cyclic protocol are not combined");
-        if (l.end_time > 0.0) c.fail("loading.end_time", "a confined test ends at loading.final_strain");
+        if (!p.enabled)
+            c.fail("confinement.pressure", "a confined test needs the platens");
+        if (l.protocol == Protocol::cyclic)
+            c.fail("confinement.pressure", "confinement and a cyclic protocol are not combined");
+        if (l.end_time > 0.0)
+            c.fail("loading.end_time", "a confined test ends at loading.final_strain");
         if (!(p.top_velocity + p.bottom_velocity > 0.0))
             c.fail("platens.top_velocity", "the platens must approach each other after the hydrostatic stage");
     }
-    if (l.protocol != Protocol::cyclic) return;
-    if (!p.enabled) c.fail("loading.protocol", "\"cyclic\" needs the platens");
-    if (l.end_time > 0.0) c.fail("loading.end_time", "a cyclic protocol ends at loading.final_strain");
-    if (l.cycle_peaks.empty()) c.fail("loading.protocol", "\"cyclic\" needs loading.cycle_peaks with at least one peak");
+    if (l.protocol != Protocol::cyclic)
+        return;
+    if (!p.enabled)
+        c.fail("loading.protocol", "\"cyclic\" needs the platens");
+    if (l.end_time > 0.0)
+        c.fail("loading.end_time", "a cyclic protocol ends at loading.final_strain");
+    if (l.cycle_peaks.empty())
+        c.fail("loading.protocol", "\"cyclic\" needs loading.cycle_peaks with at least one peak");
     for (std::size_t k = 1; k < l.cycle_peaks.size(); ++k)
-        if (!(l.cycle_peaks[k] > l.cycle_peaks[k - 1])) c.fail("loading.cycle_peaks", "the peaks must increase");
+        if (!(l.cycle_peaks[k] > l.cycle_peaks[k - 1]))
+            c.fail("loading.cycle_peaks", "the peaks must increase");
     if (l.cycle_control == Control::strain && l.cycle_peaks.back() >= l.final_strain)
         c.fail("loading.cycle_peaks", "strain peaks must stay below loading.final_strain");
-    if (!(p.top_velocity > 0.0)) c.fail("platens.top_velocity", "must be > 0 for a cyclic protocol");
-    if (p.bottom_velocity != 0.0) c.fail("platens.bottom_velocity", "must be 0 for a cyclic protocol");
+    if (!(p.top_velocity > 0.0))
+        c.fail("platens.top_velocity", "must be > 0 for a cyclic protocol");
+    if (p.bottom_velocity != 0.0)
+        c.fail("platens.bottom_velocity", "must be 0 for a cyclic protocol");
 }
 
 void bind_integration(const CaseConfig &c, CaseSpec::Integration &i) {
@@ -177,7 +210,8 @@ void bind_integration(const CaseConfig &c, CaseSpec::Integration &i) {
     i.kernel = choice<Kernel>(c, "integration.kernel", {{"fast", Kernel::fast}, {"reference", Kernel::reference}});
     i.verlet_skin_ratio = c.real("integration.verlet_skin_ratio");
     i.morton_reorder = c.boolean("integration.morton_reorder");
-    i.precision = choice<Precision>(c, "integration.precision", {{"double", Precision::double_}, {"mixed", Precision::mixed}});
+    i.precision =
+        choice<Precision>(c, "integration.precision", {{"double", Precision::double_}, {"mixed", Precision::mixed}});
     i.deterministic = c.boolean("integration.deterministic");
     i.deterministic_chunks = static_cast<int>(c.integer("integration.deterministic_chunks"));
     i.gravity = triple(c.reals("integration.gravity"));

@@ -5,6 +5,7 @@
 // together (a cyclic protocol's peaks against its end strain, ...) run when
 // the case is bound; errors name file:line:column and key as the key table does.
 #include "io/case_config.hpp"
+#include "laws/damage_law.hpp"
 #include "laws/material.hpp"
 
 #include <array>
@@ -42,9 +43,6 @@ struct CaseSpec {
         double tensile_strength_mean = 0.0, tensile_strength_sd = 0.0;
         double shear_strength_mean = 0.0, shear_strength_sd = 0.0;
     };
-    struct Damage {
-        double alpha = 0.0, beta = 0.0, eps_r_ratio = 0.0;
-    };
     struct Material {
         double youngs_modulus = 0.0, ks_over_kn = 0.0, friction = 0.0, restitution = 0.0;
         enum class DampingRule { no_tension_exact, closed_form } damping_rule = DampingRule::no_tension_exact;
@@ -81,7 +79,7 @@ struct CaseSpec {
     };
     struct Ae {
         double length_window = 0.0, time_window = 0.0, poisson_ratio = 0.0, onset_fraction = 0.0;
-        bool poisson_ratio_given = false; // else the analysis uses the measured ratio
+        bool poisson_ratio_given = false;         // else the analysis uses the measured ratio
         bool magnitude_from_largest_break = true; // else from the event's summed energy
         bool kinetic_magnitude = false;
         double kinetic_radius = 0.0, kinetic_window = 0.0;
@@ -107,7 +105,7 @@ struct CaseSpec {
     Case case_;
     Specimen specimen;
     Bonds bonds;
-    Damage damage;
+    DamageLaw damage; // the law's own parameters, bound once (laws/damage_law.hpp)
     Material material;
     Platens platens;
     Confinement confinement;
@@ -120,7 +118,8 @@ struct CaseSpec {
     // The key table's values bound once (the checks across keys included).
     static CaseSpec bind(std::shared_ptr<const CaseConfig> config);
     static CaseSpec load(const std::string &path, const std::vector<std::string> &overrides = {});
-    static CaseSpec parse(const std::string &text, const std::string &path, const std::vector<std::string> &overrides = {});
+    static CaseSpec parse(const std::string &text, const std::string &path,
+                          const std::vector<std::string> &overrides = {});
     // The key table behind the values: for the stored configuration and for
     // locating an error found later (while the scene is built) in the case file.
     const CaseConfig &config() const { return *config_; }

@@ -16,7 +16,9 @@ namespace aedem {
 
 namespace {
 
-template <class V> std::vector<typename V::value_type> plain(const V &v) { return {v.begin(), v.end()}; }
+template <class V> std::vector<typename V::value_type> plain(const V &v) {
+    return {v.begin(), v.end()};
+}
 
 template <class T, class V> void load(const H5File &f, const std::string &path, V &out, std::size_t expected) {
     const std::vector<T> data = f.read<T>(path);
@@ -27,18 +29,24 @@ template <class T, class V> void load(const H5File &f, const std::string &path, 
 
 template <class T> T single(const H5File &f, const std::string &path) {
     const std::vector<T> v = f.read<T>(path);
-    if (v.size() != 1) throw H5Error(fmt::format("checkpoint: {} is not a scalar", path));
+    if (v.size() != 1)
+        throw H5Error(fmt::format("checkpoint: {} is not a scalar", path));
     return v[0];
 }
-double scalar(const H5File &f, const std::string &path) { return single<double>(f, path); }
-std::int64_t integer(const H5File &f, const std::string &path) { return single<std::int64_t>(f, path); }
+double scalar(const H5File &f, const std::string &path) {
+    return single<double>(f, path);
+}
+std::int64_t integer(const H5File &f, const std::string &path) {
+    return single<std::int64_t>(f, path);
+}
 
 std::vector<std::string> lines(const std::string &text) {
     std::vector<std::string> out;
     std::size_t start = 0;
     while (start < text.size()) {
         const std::size_t end = text.find('\n', start);
-        if (end == std::string::npos) throw H5Error("checkpoint: a name list does not end with a newline");
+        if (end == std::string::npos)
+            throw H5Error("checkpoint: a name list does not end with a newline");
         const std::string name = text.substr(start, end - start);
         if (name.empty() || name.find('/') != std::string::npos || name.find('.') == 0)
             throw H5Error("checkpoint: a name list holds an invalid name");
@@ -50,19 +58,23 @@ std::vector<std::string> lines(const std::string &text) {
 
 void fsync_path(const std::string &path, bool directory) {
     const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-    if (fd < 0) throw H5Error(fmt::format("{}: cannot open to sync", path));
+    if (fd < 0)
+        throw H5Error(fmt::format("{}: cannot open to sync", path));
     const int rc = ::fsync(fd);
     ::close(fd);
-    if (rc != 0 && !directory) throw H5Error(fmt::format("{}: fsync failed", path));
+    if (rc != 0 && !directory)
+        throw H5Error(fmt::format("{}: fsync failed", path));
 }
 
 void write_scene(H5File &f, const Scene &s) {
     const ParticleStore &p = s.particles;
-    p.for_each_named_real([&f](const char *name, const auto &a) { f.write_array(std::string("/particles/") + name, plain(a), ""); });
+    p.for_each_named_real(
+        [&f](const char *name, const auto &a) { f.write_array(std::string("/particles/") + name, plain(a), ""); });
     f.write_array("/particles/motion", plain(p.motion), "1");
     f.write_array("/particles/id", plain(p.id), "1");
     const BondStore &b = s.bonds;
-    b.for_each_named_real([&f](const char *name, const auto &a) { f.write_array(std::string("/bonds/") + name, plain(a), ""); });
+    b.for_each_named_real(
+        [&f](const char *name, const auto &a) { f.write_array(std::string("/bonds/") + name, plain(a), ""); });
     f.write_array("/bonds/i", plain(b.i), "1");
     f.write_array("/bonds/j", plain(b.j), "1");
     f.write_array("/bonds/id", plain(b.id), "1");
@@ -77,7 +89,9 @@ void write_scene(H5File &f, const Scene &s) {
         const std::string g = fmt::format("/platens/{}/", k);
         f.write_array(g + "velocity", std::vector<double>{pl.velocity.x, pl.velocity.y, pl.velocity.z}, "m/s");
         f.write_array(g + "travel", std::vector<double>{pl.travel.x, pl.travel.y, pl.travel.z}, "m");
-        f.write_array(g + "force", std::vector<double>{pl.force_on_particles.x, pl.force_on_particles.y, pl.force_on_particles.z}, "N");
+        f.write_array(g + "force",
+                      std::vector<double>{pl.force_on_particles.x, pl.force_on_particles.y, pl.force_on_particles.z},
+                      "N");
         f.write_array(g + "work", std::vector<double>{pl.work}, "J");
         f.write_array(g + "contact_particle", plain(pl.contacts.particle), "1");
         f.write_array(g + "contact_fsx", plain(pl.contacts.fsx), "N");
@@ -94,11 +108,24 @@ void write_scene(H5File &f, const Scene &s) {
     std::vector<std::uint8_t> mode(n);
     for (std::size_t k = 0; k < n; ++k) {
         const BreakRecord &r = s.breaks[k];
-        step[k] = r.step; time[k] = r.time; bond[k] = r.bond; bi[k] = r.i; bj[k] = r.j;
-        x[k] = r.x; y[k] = r.y; z[k] = r.z; mode[k] = static_cast<std::uint8_t>(r.mode);
-        sigma[k] = r.sigma; tau[k] = r.tau; energy[k] = r.energy;
-        force[3 * k] = r.force.x; force[3 * k + 1] = r.force.y; force[3 * k + 2] = r.force.z;
-        branch[3 * k] = r.branch.x; branch[3 * k + 1] = r.branch.y; branch[3 * k + 2] = r.branch.z;
+        step[k] = r.step;
+        time[k] = r.time;
+        bond[k] = r.bond;
+        bi[k] = r.i;
+        bj[k] = r.j;
+        x[k] = r.x;
+        y[k] = r.y;
+        z[k] = r.z;
+        mode[k] = static_cast<std::uint8_t>(r.mode);
+        sigma[k] = r.sigma;
+        tau[k] = r.tau;
+        energy[k] = r.energy;
+        force[3 * k] = r.force.x;
+        force[3 * k + 1] = r.force.y;
+        force[3 * k + 2] = r.force.z;
+        branch[3 * k] = r.branch.x;
+        branch[3 * k + 1] = r.branch.y;
+        branch[3 * k + 2] = r.branch.z;
     }
     f.write_array("/breaks/step", step, "1");
     f.write_array("/breaks/time", time, "s");
@@ -116,32 +143,43 @@ void write_scene(H5File &f, const Scene &s) {
     f.write_array("/breaks/branch", branch, "m");
 }
 
-void read_scene(const H5File &f, Scene &s) {
+// The particles; returns their count.
+std::size_t read_particles(const H5File &f, Scene &s) {
     ParticleStore &p = s.particles;
     const std::size_t n = f.read<std::uint32_t>("/particles/id").size();
-    if (n != p.size()) throw H5Error(fmt::format("checkpoint: {} particles, the case builds {}", n, p.size()));
+    if (n != p.size())
+        throw H5Error(fmt::format("checkpoint: {} particles, the case builds {}", n, p.size()));
     p.for_each_named_real([&](const char *name, auto &a) { load<double>(f, std::string("/particles/") + name, a, n); });
     load<std::uint8_t>(f, "/particles/motion", p.motion, n);
     load<std::uint32_t>(f, "/particles/id", p.id, n);
     for (std::size_t i = 0; i < n; ++i) {
-        const double values[] = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i],
-                                 p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i], p.inv_mass[i], p.inv_inertia[i]};
+        const double values[] = {p.x[i],  p.y[i],  p.z[i],  p.vx[i],       p.vy[i],         p.vz[i],
+                                 p.wx[i], p.wy[i], p.wz[i], p.fx[i],       p.fy[i],         p.fz[i],
+                                 p.tx[i], p.ty[i], p.tz[i], p.inv_mass[i], p.inv_inertia[i]};
         for (double v : values)
-            if (!std::isfinite(v)) throw H5Error("checkpoint: a particle holds a non-finite value");
+            if (!std::isfinite(v))
+                throw H5Error("checkpoint: a particle holds a non-finite value");
         if (!(p.radius[i] > 0.0 && std::isfinite(p.radius[i]) && p.mass[i] > 0.0 && std::isfinite(p.mass[i])) ||
             p.motion[i] > 2)
             throw H5Error("checkpoint: a particle has a non-positive radius or mass, or an unknown motion");
     }
     std::vector<char> seen(n, 0);
     for (std::uint32_t id : p.id) {
-        if (id >= n || seen[id]) throw H5Error("checkpoint: /particles/id is not a permutation of 0..N-1");
+        if (id >= n || seen[id])
+            throw H5Error("checkpoint: /particles/id is not a permutation of 0..N-1");
         seen[id] = 1;
     }
+    return n;
+}
+
+// The intact bonds; returns the count of breaks the checkpoint holds.
+std::size_t read_bonds(const H5File &f, Scene &s, std::size_t n) {
     BondStore &b = s.bonds;
     const std::size_t nb = f.read<std::uint32_t>("/bonds/id").size();
     const std::size_t breaks = f.read<std::int64_t>("/breaks/step").size();
     if (nb + breaks != s.breaks.capacity())
-        throw H5Error(fmt::format("checkpoint: {} bonds + {} breaks, the case builds {} bonds", nb, breaks, s.breaks.capacity()));
+        throw H5Error(
+            fmt::format("checkpoint: {} bonds + {} breaks, the case builds {} bonds", nb, breaks, s.breaks.capacity()));
     b.for_each_named_real([&](const char *name, auto &a) { load<double>(f, std::string("/bonds/") + name, a, nb); });
     load<std::uint32_t>(f, "/bonds/i", b.i, nb);
     load<std::uint32_t>(f, "/bonds/j", b.j, nb);
@@ -149,12 +187,31 @@ void read_scene(const H5File &f, Scene &s) {
     for (std::size_t k = 0; k < nb; ++k) {
         if (b.i[k] >= n || b.j[k] >= n || b.i[k] == b.j[k] || b.id[k] >= s.breaks.capacity())
             throw H5Error("checkpoint: a bond refers to a particle or id out of range");
-        const double values[] = {b.rest_distance[k], b.disk_radius[k], b.kn[k], b.ks[k], b.k_twist[k], b.k_bend[k],
-                                 b.tensile_strength[k], b.shear_strength[k], b.fn[k], b.fsx[k], b.fsy[k], b.fsz[k],
-                                 b.mn[k], b.msx[k], b.msy[k], b.msz[k], b.kappa[k]};
+        const double values[] = {b.rest_distance[k],
+                                 b.disk_radius[k],
+                                 b.kn[k],
+                                 b.ks[k],
+                                 b.k_twist[k],
+                                 b.k_bend[k],
+                                 b.tensile_strength[k],
+                                 b.shear_strength[k],
+                                 b.fn[k],
+                                 b.fsx[k],
+                                 b.fsy[k],
+                                 b.fsz[k],
+                                 b.mn[k],
+                                 b.msx[k],
+                                 b.msy[k],
+                                 b.msz[k],
+                                 b.kappa[k]};
         for (double v : values)
-            if (!std::isfinite(v)) throw H5Error("checkpoint: a bond holds a non-finite value");
+            if (!std::isfinite(v))
+                throw H5Error("checkpoint: a bond holds a non-finite value");
     }
+    return breaks;
+}
+
+void read_contacts(const H5File &f, Scene &s, std::size_t n) {
     ContactStore &c = s.contacts;
     const std::size_t nc = f.read<std::uint32_t>("/contacts/i").size();
     load<std::uint32_t>(f, "/contacts/i", c.i, nc);
@@ -163,11 +220,15 @@ void read_scene(const H5File &f, Scene &s) {
     load<double>(f, "/contacts/fsy", c.fsy, nc);
     load<double>(f, "/contacts/fsz", c.fsz, nc);
     for (std::size_t k = 0; k < nc; ++k) {
-        if (c.i[k] >= n || c.j[k] >= n || c.i[k] >= c.j[k]) throw H5Error("checkpoint: a contact pair is out of range or unordered");
+        if (c.i[k] >= n || c.j[k] >= n || c.i[k] >= c.j[k])
+            throw H5Error("checkpoint: a contact pair is out of range or unordered");
         if (!std::isfinite(c.fsx[k]) || !std::isfinite(c.fsy[k]) || !std::isfinite(c.fsz[k]))
             throw H5Error("checkpoint: a contact spring is non-finite");
     }
     set_reach(c, s.particles, s.bonded_rest); // a constant of the case, rebuilt with the scene
+}
+
+void read_platens(const H5File &f, Scene &s, std::size_t n) {
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         Platen &pl = s.platens[k];
         const std::string g = fmt::format("/platens/{}/", k);
@@ -179,24 +240,33 @@ void read_scene(const H5File &f, Scene &s) {
         load<double>(f, g + "force", v, 3);
         pl.force_on_particles = {v[0], v[1], v[2]};
         pl.work = scalar(f, g + "work");
-        const double values[] = {pl.velocity.x, pl.velocity.y, pl.velocity.z, pl.travel.x, pl.travel.y, pl.travel.z,
-                                 pl.force_on_particles.x, pl.force_on_particles.y, pl.force_on_particles.z, pl.work};
+        const double values[] = {pl.velocity.x,
+                                 pl.velocity.y,
+                                 pl.velocity.z,
+                                 pl.travel.x,
+                                 pl.travel.y,
+                                 pl.travel.z,
+                                 pl.force_on_particles.x,
+                                 pl.force_on_particles.y,
+                                 pl.force_on_particles.z,
+                                 pl.work};
         for (double x : values)
-            if (!std::isfinite(x)) throw H5Error("checkpoint: a platen holds a non-finite value");
+            if (!std::isfinite(x))
+                throw H5Error("checkpoint: a platen holds a non-finite value");
         const std::size_t m = f.read<std::uint32_t>(g + "contact_particle").size();
         load<std::uint32_t>(f, g + "contact_particle", pl.contacts.particle, m);
         load<double>(f, g + "contact_fsx", pl.contacts.fsx, m);
         load<double>(f, g + "contact_fsy", pl.contacts.fsy, m);
         load<double>(f, g + "contact_fsz", pl.contacts.fsz, m);
         for (std::uint32_t q : pl.contacts.particle)
-            if (q >= n) throw H5Error("checkpoint: a platen contact refers to a particle out of range");
+            if (q >= n)
+                throw H5Error("checkpoint: a platen contact refers to a particle out of range");
     }
     if (f.exists(fmt::format("/platens/{}", s.platens.size())))
         throw H5Error("checkpoint: more platens than the case builds");
-    s.step = integer(f, "/clock/step");
-    s.time = scalar(f, "/clock/time");
-    if (s.step < 0 || !std::isfinite(s.time)) throw H5Error("checkpoint: the clock is invalid");
-    if (scalar(f, "/clock/dt") != s.dt) throw H5Error("checkpoint: the time step differs from the case's");
+}
+
+void read_breaks(const H5File &f, Scene &s, std::size_t n, std::size_t breaks) {
     std::vector<std::int64_t> step;
     std::vector<double> time, x, y, z, sigma, tau, energy;
     std::vector<std::uint32_t> bond, bi, bj;
@@ -222,13 +292,38 @@ void read_scene(const H5File &f, Scene &s) {
     }
     std::vector<BreakRecord> records(breaks);
     for (std::size_t k = 0; k < breaks; ++k) {
-        if (bi[k] >= n || bj[k] >= n || mode[k] > 1) throw H5Error("checkpoint: a break record is out of range");
-        records[k] = BreakRecord{step[k], time[k], bond[k], bi[k], bj[k], x[k], y[k], z[k],
-                                 static_cast<BreakMode>(mode[k]), sigma[k], tau[k], energy[k],
+        if (bi[k] >= n || bj[k] >= n || mode[k] > 1)
+            throw H5Error("checkpoint: a break record is out of range");
+        records[k] = BreakRecord{step[k],
+                                 time[k],
+                                 bond[k],
+                                 bi[k],
+                                 bj[k],
+                                 x[k],
+                                 y[k],
+                                 z[k],
+                                 static_cast<BreakMode>(mode[k]),
+                                 sigma[k],
+                                 tau[k],
+                                 energy[k],
                                  {force[3 * k], force[3 * k + 1], force[3 * k + 2]},
                                  {branch[3 * k], branch[3 * k + 1], branch[3 * k + 2]}};
     }
     s.breaks.restore(records);
+}
+
+void read_scene(const H5File &f, Scene &s) {
+    const std::size_t n = read_particles(f, s);
+    const std::size_t breaks = read_bonds(f, s, n);
+    read_contacts(f, s, n);
+    read_platens(f, s, n);
+    s.step = integer(f, "/clock/step");
+    s.time = scalar(f, "/clock/time");
+    if (s.step < 0 || !std::isfinite(s.time))
+        throw H5Error("checkpoint: the clock is invalid");
+    if (scalar(f, "/clock/dt") != s.dt)
+        throw H5Error("checkpoint: the time step differs from the case's");
+    read_breaks(f, s, n, breaks);
 }
 
 } // namespace
@@ -270,7 +365,8 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         bool done = false;
         ~RemoveOnFailure() {
             std::error_code ec;
-            if (!done) std::filesystem::remove(tmp, ec);
+            if (!done)
+                std::filesystem::remove(tmp, ec);
         }
     } guard{tmp};
     {
@@ -290,12 +386,13 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         const DriverState &d = c.state;
         const std::array<double, 6> ledger = d.energy.values();
         f.write_array("/driver/energy", std::vector<double>(ledger.begin(), ledger.end()), "J");
-        f.write_array("/driver/controller", std::vector<double>{static_cast<double>(d.controller.cycle),
-                                                                 d.controller.unloading ? 1.0 : 0.0,
-                                                                 d.controller.done ? 1.0 : 0.0,
-                                                                 d.controller.leg_peak_stress}, "");
+        f.write_array("/driver/controller",
+                      std::vector<double>{static_cast<double>(d.controller.cycle), d.controller.unloading ? 1.0 : 0.0,
+                                          d.controller.done ? 1.0 : 0.0, d.controller.leg_peak_stress},
+                      "");
         f.write_array("/driver/confinement", std::vector<std::int64_t>{d.confinement.stage, d.confinement.held}, "1");
-        f.write_array("/driver/next_snapshot", std::vector<std::int64_t>{static_cast<std::int64_t>(d.next_snapshot)}, "1");
+        f.write_array("/driver/next_snapshot", std::vector<std::int64_t>{static_cast<std::int64_t>(d.next_snapshot)},
+                      "1");
         std::string names;
         std::vector<std::int64_t> rows, digests;
         for (const auto &[name, mark] : d.columns) {
@@ -306,7 +403,8 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         f.write_text("/driver/column_names", names);
         f.write_array("/driver/column_rows", rows, "1");
         f.write_array("/driver/column_digests", digests, "1");
-        f.set_attribute("/driver/column_digests", "meaning", "digest of each column's rows (io/row_digest.hpp), bits of a uint64");
+        f.set_attribute("/driver/column_digests", "meaning",
+                        "digest of each column's rows (io/row_digest.hpp), bits of a uint64");
         write_scene(f, scene);
         write_named_arrays(f, "/kernel", c.kernel);
         write_named_arrays(f, "/recorder", c.state.recorder);
@@ -315,7 +413,9 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
     fsync_path(tmp, false);
     std::filesystem::rename(tmp, path);
     guard.done = true;
-    fsync_path(std::filesystem::path(path).parent_path().empty() ? "." : std::filesystem::path(path).parent_path().string(), true);
+    fsync_path(std::filesystem::path(path).parent_path().empty() ? "."
+                                                                 : std::filesystem::path(path).parent_path().string(),
+               true);
 }
 
 Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
@@ -328,20 +428,25 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     id.overrides = f.read_text_list("/identity/overrides");
     id.inputs = f.read_text_list("/identity/inputs");
     id.input_sha256 = f.read_text_list("/identity/input_sha256");
-    if (id.inputs.size() != id.input_sha256.size()) throw H5Error("checkpoint: /identity/inputs and input_sha256 differ in length");
+    if (id.inputs.size() != id.input_sha256.size())
+        throw H5Error("checkpoint: /identity/inputs and input_sha256 differ in length");
     id.kernel = f.read_text("/identity/kernel");
     id.threads = integer(f, "/identity/threads");
-    if (id.threads < 1 || id.threads > 4096) throw H5Error("checkpoint: /identity/threads is out of range");
+    if (id.threads < 1 || id.threads > 4096)
+        throw H5Error("checkpoint: /identity/threads is out of range");
     id.seed = static_cast<std::uint64_t>(integer(f, "/identity/seed"));
     id.step = integer(f, "/identity/step");
     id.wall_seconds = scalar(f, "/identity/wall_seconds");
     DriverState &d = c.state;
     const std::vector<double> ledger = f.read<double>("/driver/energy");
     const std::vector<double> ctl = f.read<double>("/driver/controller");
-    if (ledger.size() != 6 || ctl.size() != 4) throw H5Error("checkpoint: /driver is malformed");
+    if (ledger.size() != 6 || ctl.size() != 4)
+        throw H5Error("checkpoint: /driver is malformed");
     for (double v : ledger)
-        if (!std::isfinite(v)) throw H5Error("checkpoint: /driver/energy is non-finite");
-    if (!(ctl[0] >= 0.0 && ctl[0] < 1e9 && std::isfinite(ctl[3]))) throw H5Error("checkpoint: /driver/controller is invalid");
+        if (!std::isfinite(v))
+            throw H5Error("checkpoint: /driver/energy is non-finite");
+    if (!(ctl[0] >= 0.0 && ctl[0] < 1e9 && std::isfinite(ctl[3])))
+        throw H5Error("checkpoint: /driver/controller is invalid");
     d.energy = EnergyLedger::from({ledger[0], ledger[1], ledger[2], ledger[3], ledger[4], ledger[5]});
     d.controller = LoadController::State{static_cast<int>(ctl[0]), ctl[1] != 0.0, ctl[2] != 0.0, ctl[3]};
     if (f.exists("/driver/confinement")) { // absent in checkpoints of unconfined tests made before confinement existed
@@ -357,22 +462,26 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     const std::vector<std::int64_t> rows = f.read<std::int64_t>("/driver/column_rows");
     // checkpoints written before digests existed have none: their rows are kept unchecked
     const bool digests_known = f.exists("/driver/column_digests");
-    const std::vector<std::int64_t> digests = digests_known ? f.read<std::int64_t>("/driver/column_digests")
-                                                            : std::vector<std::int64_t>(rows.size(), 0);
-    if (digests.size() != rows.size()) throw H5Error("checkpoint: /driver/column_* are malformed");
+    const std::vector<std::int64_t> digests =
+        digests_known ? f.read<std::int64_t>("/driver/column_digests") : std::vector<std::int64_t>(rows.size(), 0);
+    if (digests.size() != rows.size())
+        throw H5Error("checkpoint: /driver/column_* are malformed");
     std::size_t start = 0, k = 0;
     while (start < names.size()) {
         const std::size_t end = names.find('\n', start);
-        if (end == std::string::npos || k >= rows.size() || rows[k] < 0) throw H5Error("checkpoint: /driver/column_* are malformed");
+        if (end == std::string::npos || k >= rows.size() || rows[k] < 0)
+            throw H5Error("checkpoint: /driver/column_* are malformed");
         d.columns[names.substr(start, end - start)] =
             ColumnMark{static_cast<std::size_t>(rows[k]), static_cast<std::uint64_t>(digests[k]), digests_known};
         ++k;
         start = end + 1;
     }
-    if (k != rows.size()) throw H5Error("checkpoint: /driver/column_* are malformed");
+    if (k != rows.size())
+        throw H5Error("checkpoint: /driver/column_* are malformed");
     c.kernel = read_named_arrays(f, "/kernel");
     c.state.recorder = read_named_arrays(f, "/recorder");
-    if (scene) read_scene(f, *scene);
+    if (scene)
+        read_scene(f, *scene);
     return c;
 }
 

@@ -9,15 +9,15 @@
 // The kernel's own state (its neighbour list with the springs, in its order)
 // is saved too, so writing a checkpoint does not perturb the run: a run with
 // checkpoints is bitwise the run without them.
-#include "sim/loading_protocol.hpp"
 #include "core/scene.hpp"
 #include "io/results_file.hpp"
-#include "sim/simulation.hpp"
 #include "kernels/kernel.hpp"
+#include "sim/loading_protocol.hpp"
+#include "sim/simulation.hpp"
 
 #include <cstdint>
-#include <vector>
 #include <string>
+#include <vector>
 
 namespace aedem {
 

@@ -16,7 +16,8 @@ namespace {
 
 std::string trim(const std::string &s) {
     const auto b = s.find_first_not_of(" \t\r");
-    if (b == std::string::npos) return "";
+    if (b == std::string::npos)
+        return "";
     const auto e = s.find_last_not_of(" \t\r");
     return s.substr(b, e - b + 1);
 }
@@ -25,8 +26,11 @@ std::vector<std::string> split(const std::string &line) {
     std::vector<std::string> out;
     std::string cell;
     for (char c : line) {
-        if (c == ',') { out.push_back(trim(cell)); cell.clear(); }
-        else cell += c;
+        if (c == ',') {
+            out.push_back(trim(cell));
+            cell.clear();
+        } else
+            cell += c;
     }
     out.push_back(trim(cell));
     return out;
@@ -36,7 +40,8 @@ std::vector<std::string> split(const std::string &line) {
 
 int CsvTable::column(const std::string &name) const {
     for (std::size_t i = 0; i < header.size(); ++i)
-        if (header[i] == name) return static_cast<int>(i);
+        if (header[i] == name)
+            return static_cast<int>(i);
     return -1;
 }
 
@@ -46,13 +51,15 @@ std::string CsvTable::where(std::size_t r, int c) const {
 
 double CsvTable::number(std::size_t r, int c) const {
     const std::string &cell = rows[r][static_cast<std::size_t>(c)];
-    if (cell.empty()) throw CsvError(fmt::format("{}: empty value", where(r, c)));
+    if (cell.empty())
+        throw CsvError(fmt::format("{}: empty value", where(r, c)));
     char *end = nullptr;
     errno = 0;
     const double v = std::strtod(cell.c_str(), &end);
     if (end != cell.c_str() + cell.size() || errno == ERANGE)
         throw CsvError(fmt::format("{}: '{}' is not a number", where(r, c), cell));
-    if (!std::isfinite(v)) throw CsvError(fmt::format("{}: '{}' is not a finite number", where(r, c), cell));
+    if (!std::isfinite(v))
+        throw CsvError(fmt::format("{}: '{}' is not a finite number", where(r, c), cell));
     return v;
 }
 
@@ -64,7 +71,8 @@ CsvTable read_csv(const std::string &path, const std::vector<std::string> &requi
     if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
         throw CsvError(fmt::format("{}: cannot open the CSV file: not a regular file", path));
     std::ifstream in(path);
-    if (!in) throw CsvError(fmt::format("{}: cannot open the CSV file", path));
+    if (!in)
+        throw CsvError(fmt::format("{}: cannot open the CSV file", path));
     CsvTable t;
     t.path = path;
     std::string line;
@@ -73,19 +81,23 @@ CsvTable read_csv(const std::string &path, const std::vector<std::string> &requi
     while (std::getline(in, line)) {
         ++line_no;
         // a UTF-8 byte order mark (spreadsheet exports) is not part of the first column's name
-        if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+        if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
+            line.erase(0, 3);
         const std::string s = trim(line);
-        if (s.empty() || s[0] == '#') continue;
+        if (s.empty() || s[0] == '#')
+            continue;
         if (!have_header) {
             t.header = split(s);
             for (std::size_t c = 0; c < t.header.size(); ++c) {
                 const std::string &h = t.header[c];
-                const bool known = std::count(required.begin(), required.end(), h) ||
-                                   std::count(optional.begin(), optional.end(), h);
+                const bool known =
+                    std::count(required.begin(), required.end(), h) || std::count(optional.begin(), optional.end(), h);
                 if (!known && extra == ExtraColumns::refuse)
                     throw CsvError(fmt::format("{}:{}: unknown column '{}'", path, line_no, h));
-                if (h.empty()) throw CsvError(fmt::format("{}:{}: column {} has no name", path, line_no, c + 1));
-                if (!known) t.extra.push_back(h);
+                if (h.empty())
+                    throw CsvError(fmt::format("{}:{}: column {} has no name", path, line_no, c + 1));
+                if (!known)
+                    t.extra.push_back(h);
                 if (std::count(t.header.begin(), t.header.end(), h) > 1)
                     throw CsvError(fmt::format("{}:{}: duplicate column '{}'", path, line_no, h));
             }
@@ -97,13 +109,15 @@ CsvTable read_csv(const std::string &path, const std::vector<std::string> &requi
         }
         std::vector<std::string> cells = split(s);
         if (cells.size() != t.header.size())
-            throw CsvError(fmt::format("{}:{}: {} values, the header has {} columns", path, line_no,
-                                       cells.size(), t.header.size()));
+            throw CsvError(fmt::format("{}:{}: {} values, the header has {} columns", path, line_no, cells.size(),
+                                       t.header.size()));
         t.rows.push_back(std::move(cells));
         t.line_of_row.push_back(line_no);
     }
-    if (!have_header) throw CsvError(fmt::format("{}: no header row", path));
-    if (t.rows.empty()) throw CsvError(fmt::format("{}: no data rows", path));
+    if (!have_header)
+        throw CsvError(fmt::format("{}: no header row", path));
+    if (t.rows.empty())
+        throw CsvError(fmt::format("{}: no data rows", path));
     return t;
 }
 

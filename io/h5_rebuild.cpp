@@ -27,7 +27,8 @@ herr_t copy_attribute(hid_t from, const char *name, const H5A_info_t *, void *da
     const hssize_t n = H5Sget_simple_extent_npoints(space.id);
     std::vector<unsigned char> bytes(static_cast<std::size_t>(std::max<hssize_t>(n, 0)) * H5Tget_size(type.id) + 1);
     h5_check(H5Aread(attr.id, type.id, bytes.data()), "read " + what);
-    H5Handle out{h5_check_id(H5Acreate2(c.to, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), "create " + what), H5Aclose};
+    H5Handle out{h5_check_id(H5Acreate2(c.to, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), "create " + what),
+                 H5Aclose};
     h5_check(H5Awrite(out.id, type.id, bytes.data()), "write " + what);
     return 0;
 }
@@ -47,9 +48,9 @@ class Rebuild {
         if (type == H5O_TYPE_GROUP) {
             H5Handle in{h5_check_id(H5Gopen2(from_, path.c_str(), H5P_DEFAULT), "open " + path), H5Gclose};
             H5Handle out{path == "/" ? h5_check_id(H5Gopen2(to_, "/", H5P_DEFAULT), "open /")
-                               : h5_check_id(H5Gcreate2(to_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                                             "group " + path),
-                   H5Gclose};
+                                     : h5_check_id(H5Gcreate2(to_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                                                   "group " + path),
+                         H5Gclose};
             copy_attributes(in.id, out.id, path);
         } else if (type == H5O_TYPE_DATASET) {
             dataset(path);
@@ -62,27 +63,31 @@ class Rebuild {
     void dataset(const std::string &path) {
         H5Handle in{h5_check_id(H5Dopen2(from_, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose};
         H5Handle file_type{h5_check_id(H5Dget_type(in.id), "type of " + path), H5Tclose};
-        H5Handle type{h5_check_id(H5Tget_native_type(file_type.id, H5T_DIR_ASCEND), "native type of " + path), H5Tclose};
+        H5Handle type{h5_check_id(H5Tget_native_type(file_type.id, H5T_DIR_ASCEND), "native type of " + path),
+                      H5Tclose};
         H5Handle space{h5_check_id(H5Dget_space(in.id), "space of " + path), H5Sclose};
         H5Handle dcpl{h5_check_id(H5Dget_create_plist(in.id), "creation list of " + path), H5Pclose};
         const int rank = H5Sget_simple_extent_ndims(space.id);
         h5_check(rank, "rank of " + path);
         std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)), 1), maxdims = dims;
-        if (rank > 0) H5Sget_simple_extent_dims(space.id, dims.data(), maxdims.data());
+        if (rank > 0)
+            H5Sget_simple_extent_dims(space.id, dims.data(), maxdims.data());
         const auto mark = marks_.find(path);
         if (mark != marks_.end()) {
-            if (rank < 1) throw H5Error(fmt::format("HDF5: {} is a scalar, the checkpoint records rows of it", path));
+            if (rank < 1)
+                throw H5Error(fmt::format("HDF5: {} is a scalar, the checkpoint records rows of it", path));
             if (dims[0] < mark->second.rows)
                 throw H5Error(fmt::format("HDF5: {} has {} rows, fewer than the {} the checkpoint expects", path,
                                           dims[0], mark->second.rows));
             dims[0] = mark->second.rows;
         }
         H5Handle out_space{rank > 0 ? h5_check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), "space " + path)
-                              : h5_check_id(H5Screate(H5S_SCALAR), "space " + path),
-                     H5Sclose};
-        H5Handle out{h5_check_id(H5Dcreate2(to_, path.c_str(), file_type.id, out_space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
-                           "dataset " + path),
-               H5Dclose};
+                                    : h5_check_id(H5Screate(H5S_SCALAR), "space " + path),
+                           H5Sclose};
+        H5Handle out{
+            h5_check_id(H5Dcreate2(to_, path.c_str(), file_type.id, out_space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+                        "dataset " + path),
+            H5Dclose};
         copy_attributes(in.id, out.id, path);
         if (mark == marks_.end()) {
             copy_rows(in.id, out.id, type.id, rank, dims, true, path);
@@ -96,10 +101,12 @@ class Rebuild {
         } catch (const H5Error &) {
             // a chunk whose checksum fails may still hold the kept rows intact:
             // the digest, not the checksum, then says whether they are
-            if (!m.digest_known) throw;
+            if (!m.digest_known)
+                throw;
             read = false;
         }
-        if (!read) digest = copy_rows(in.id, out.id, type.id, rank, dims, false, path);
+        if (!read)
+            digest = copy_rows(in.id, out.id, type.id, rank, dims, false, path);
         if (m.digest_known && digest != m.digest)
             throw H5Error(fmt::format("HDF5: {}: its first {} rows are not the rows the run wrote (their digest "
                                       "differs from the checkpoint's): the file is damaged",
@@ -119,9 +126,11 @@ class Rebuild {
             return digest_rows(0, bytes.data(), 1, element);
         }
         std::size_t row_bytes = element;
-        for (int d = 1; d < rank; ++d) row_bytes *= dims[static_cast<std::size_t>(d)];
+        for (int d = 1; d < rank; ++d)
+            row_bytes *= dims[static_cast<std::size_t>(d)];
         const hsize_t rows = dims[0];
-        if (rows == 0 || row_bytes == 0) return 0;
+        if (rows == 0 || row_bytes == 0)
+            return 0;
         const hsize_t block = std::max<hsize_t>(1, (std::size_t(64) << 20) / row_bytes);
         std::vector<unsigned char> bytes(static_cast<std::size_t>(std::min(block, rows)) * row_bytes);
         H5Handle in_space{h5_check_id(H5Dget_space(in), "space of " + path), H5Sclose};
@@ -183,7 +192,8 @@ void rebuild_cut_back(const std::string &path, const ColumnMarks &marks) {
             H5File to(fresh);
             for (const auto &[name, mark] : marks)
                 if (!from.exists(name))
-                    throw H5Error(fmt::format("HDF5: {} is missing (the checkpoint records {} rows of it)", name, mark.rows));
+                    throw H5Error(
+                        fmt::format("HDF5: {} is missing (the checkpoint records {} rows of it)", name, mark.rows));
             Rebuild rebuild(from.id(), to.id(), marks);
             Visit v{&rebuild, {}};
             if (H5Ovisit2(from.id(), H5_INDEX_NAME, H5_ITER_INC, visit_object, &v, H5O_INFO_BASIC) < 0)

@@ -23,15 +23,24 @@ struct H5Handle {
     hid_t id = -1;
     herr_t (*close)(hid_t) = nullptr;
     ~H5Handle() {
-        if (id >= 0 && close) close(id);
+        if (id >= 0 && close)
+            close(id);
     }
 };
 
 template <class T> hid_t h5_type();
-template <> inline hid_t h5_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> inline hid_t h5_type<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> inline hid_t h5_type<std::uint32_t>() { return H5T_NATIVE_UINT32; }
-template <> inline hid_t h5_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+template <> inline hid_t h5_type<double>() {
+    return H5T_NATIVE_DOUBLE;
+}
+template <> inline hid_t h5_type<std::int64_t>() {
+    return H5T_NATIVE_INT64;
+}
+template <> inline hid_t h5_type<std::uint32_t>() {
+    return H5T_NATIVE_UINT32;
+}
+template <> inline hid_t h5_type<std::uint8_t>() {
+    return H5T_NATIVE_UINT8;
+}
 
 class H5File {
   public:
@@ -63,12 +72,14 @@ class H5File {
     template <class T> std::vector<T> read(const std::string &path) const;
     std::int64_t read_integer(const std::string &path) const {
         const std::vector<std::int64_t> v = read<std::int64_t>(path);
-        if (v.empty()) throw H5Error("HDF5: " + path + " is empty (a value was expected)");
+        if (v.empty())
+            throw H5Error("HDF5: " + path + " is empty (a value was expected)");
         return v[0];
     }
     double read_scalar(const std::string &path) const {
         const std::vector<double> v = read<double>(path);
-        if (v.empty()) throw H5Error("HDF5: " + path + " is empty (a value was expected)");
+        if (v.empty())
+            throw H5Error("HDF5: " + path + " is empty (a value was expected)");
         return v[0];
     }
     // Paths of every dataset in the file.
@@ -94,8 +105,9 @@ template <class T> class H5Column {
     // run); `digest` is what digest_rows gave for those rows.
     static H5Column reopen(H5File &file, const std::string &path, std::size_t rows, std::uint64_t digest);
     ~H5Column();
-    H5Column(H5Column &&o) noexcept
-        : set_(o.set_), size_(o.size_), row_elements_(o.row_elements_), digest_(o.digest_) { o.set_ = -1; }
+    H5Column(H5Column &&o) noexcept : set_(o.set_), size_(o.size_), row_elements_(o.row_elements_), digest_(o.digest_) {
+        o.set_ = -1;
+    }
     H5Column &operator=(H5Column &&o) noexcept;
     H5Column(const H5Column &) = delete;
     // Appends n rows (n x row_elements values).

@@ -55,7 +55,8 @@ void write_specimen(H5File &f, const Scene &s) {
     f.write_array("/connectivity/bonds", ends, "1", 2);
     f.set_attribute("/connectivity/bonds", "meaning", "particle ids of each bond, row = bond id");
     f.write_array("/bonds/id", bid, "1");
-    f.write_array("/bonds/tensile_strength", std::vector<double>(b.tensile_strength.begin(), b.tensile_strength.end()), "Pa");
+    f.write_array("/bonds/tensile_strength", std::vector<double>(b.tensile_strength.begin(), b.tensile_strength.end()),
+                  "Pa");
     f.write_array("/bonds/shear_strength", std::vector<double>(b.shear_strength.begin(), b.shear_strength.end()), "Pa");
     f.write_array("/bonds/disk_radius", std::vector<double>(b.disk_radius.begin(), b.disk_radius.end()), "m");
     f.write_array("/bonds/rest_distance", std::vector<double>(b.rest_distance.begin(), b.rest_distance.end()), "m");
@@ -88,10 +89,12 @@ ResultsFile::ResultsFile(const std::string &path, const Scene &scene, const Outp
     particle_count_ = file_.read<std::uint32_t>("/particles/specimen/id").size();
     bond_count_ = file_.read<std::uint32_t>("/bonds/id").size();
     if (particle_count_ != scene.particles.size())
-        throw H5Error(fmt::format("{}: holds {} particles, the checkpoint {}", path, particle_count_, scene.particles.size()));
+        throw H5Error(
+            fmt::format("{}: holds {} particles, the checkpoint {}", path, particle_count_, scene.particles.size()));
     open_columns();
     for (const auto &[name, mark] : marks)
-        if (!registry_.count(name)) throw H5Error(fmt::format("{}: the checkpoint names {}, which the run does not write", path, name));
+        if (!registry_.count(name))
+            throw H5Error(fmt::format("{}: the checkpoint names {}, which the run does not write", path, name));
     reopen_ = nullptr;
     breaks_written_ = b_step_.size();
     if (content_.enabled) {
@@ -99,7 +102,8 @@ ResultsFile::ResultsFile(const std::string &path, const Scene &scene, const Outp
         const auto time = file_.read<double>("/particles/specimen/position/time");
         const auto strain = file_.read<double>("/particles/specimen/strain/value");
         std::vector<std::uint32_t> count;
-        if (content_.contacts) count = file_.read<std::uint32_t>("/contacts/count");
+        if (content_.contacts)
+            count = file_.read<std::uint32_t>("/contacts/count");
         std::size_t offset = 0;
         for (std::size_t k = 0; k < step.size(); ++k) {
             SnapshotEntry e{step[k], time[k], strain[k], offset, content_.contacts ? count.at(k) : 0};
@@ -112,10 +116,12 @@ ResultsFile::ResultsFile(const std::string &path, const Scene &scene, const Outp
 }
 
 template <class T>
-void ResultsFile::column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row) {
+void ResultsFile::column(H5Column<T> &c, const std::string &path, const std::string &unit,
+                         std::vector<std::size_t> row) {
     if (reopen_) {
         const auto it = reopen_->find(path);
-        if (it == reopen_->end()) throw H5Error(fmt::format("the checkpoint does not record the column {}", path));
+        if (it == reopen_->end())
+            throw H5Error(fmt::format("the checkpoint does not record the column {}", path));
         c = H5Column<T>::reopen(file_, path, it->second.rows, it->second.digest);
     } else {
         c = H5Column<T>(file_, path, unit, std::move(row));
@@ -124,7 +130,8 @@ void ResultsFile::column(H5Column<T> &c, const std::string &path, const std::str
 }
 
 template <class T>
-void ResultsFile::series(Series<T> &s, const std::string &group, const std::string &unit, std::vector<std::size_t> row) {
+void ResultsFile::series(Series<T> &s, const std::string &group, const std::string &unit,
+                         std::vector<std::size_t> row) {
     column(s.step, group + "/step", "1");
     column(s.time, group + "/time", "s");
     column(s.value, group + "/value", unit, std::move(row));
@@ -147,35 +154,42 @@ void ResultsFile::open_sensor_columns() {
         l.id = file_.read<std::uint32_t>(g + "particle");
         const std::vector<double> xyz = file_.read<double>(g + "position");
         l.position.clear();
-        for (std::size_t k = 0; k + 2 < xyz.size(); k += 3) l.position.push_back({xyz[k], xyz[k + 1], xyz[k + 2]});
+        for (std::size_t k = 0; k + 2 < xyz.size(); k += 3)
+            l.position.push_back({xyz[k], xyz[k + 1], xyz[k + 2]});
         if (file_.exists(g + "normal")) {
             const std::vector<double> n = file_.read<double>(g + "normal");
             l.normal.clear();
-            for (std::size_t k = 0; k + 2 < n.size(); k += 3) l.normal.push_back({n[k], n[k + 1], n[k + 2]});
+            for (std::size_t k = 0; k + 2 < n.size(); k += 3)
+                l.normal.push_back({n[k], n[k + 1], n[k + 2]});
             l.face_start = file_.read<std::uint32_t>(g + "face_start");
             l.face_id = file_.read<std::uint32_t>(g + "face_particle");
         }
     }
     const SensorLayout &l = content_.sensors;
-    if (l.id.empty()) return;
+    if (l.id.empty())
+        return;
     if (!reopen_) {
         file_.write_array(g + "particle", l.id, "1");
         std::vector<double> xyz;
-        for (const Vec3d &x : l.position) xyz.insert(xyz.end(), {x.x, x.y, x.z});
+        for (const Vec3d &x : l.position)
+            xyz.insert(xyz.end(), {x.x, x.y, x.z});
         file_.write_array(g + "position", xyz, "m", 3);
         std::vector<double> normal;
-        for (const Vec3d &x : l.normal) normal.insert(normal.end(), {x.x, x.y, x.z});
+        for (const Vec3d &x : l.normal)
+            normal.insert(normal.end(), {x.x, x.y, x.z});
         file_.write_array(g + "normal", normal, "1", 3);
         file_.set_attribute(g + "normal", "meaning", "outward unit normal of the lateral face each sensor sits on");
         file_.write_array(g + "face_start", l.face_start, "1");
         file_.write_array(g + "face_particle", l.face_id, "1");
         file_.write_array(g + "face_diameter", std::vector<double>{l.face_diameter}, "m");
-        file_.set_attribute(g + "face_particle", "meaning",
-                            "particle ids of sensor k's transducer face: rows face_start[k] to face_start[k + 1] - 1 (surface "
-                            "particles of its face within face_diameter / 2 in the face's plane)");
-        file_.set_attribute(g + "particle", "rule",
-                            "free particles on the lateral faces (outer surface within half a mean radius of the bounding box), "
-                            "farthest-point order from the middle of the +x face: every prefix is spread out");
+        file_.set_attribute(
+            g + "face_particle", "meaning",
+            "particle ids of sensor k's transducer face: rows face_start[k] to face_start[k + 1] - 1 (surface "
+            "particles of its face within face_diameter / 2 in the face's plane)");
+        file_.set_attribute(
+            g + "particle", "rule",
+            "free particles on the lateral faces (outer surface within half a mean radius of the bounding box), "
+            "farthest-point order from the middle of the +x face: every prefix is spread out");
         const ae::PickerSettings &pk = content_.picker;
         file_.write_array(g + "picker/sta_samples", std::vector<std::int64_t>{pk.sta}, "1");
         file_.write_array(g + "picker/lta_samples", std::vector<std::int64_t>{pk.lta}, "1");
@@ -185,8 +199,9 @@ void ResultsFile::open_sensor_columns() {
     series(sensor_ke_, g + "kinetic_energy", "J", {l.id.size()});
     series(sensor_vn_, g + "normal_velocity", "m/s", {l.id.size()});
     if (!reopen_)
-        file_.set_attribute(g + "normal_velocity/value", "meaning",
-                            "mass-weighted mean velocity of each sensor's face particles along the outward normal (/sensors/normal)");
+        file_.set_attribute(
+            g + "normal_velocity/value", "meaning",
+            "mass-weighted mean velocity of each sensor's face particles along the outward normal (/sensors/normal)");
 }
 
 void ResultsFile::append_sensors(std::int64_t step, double time, const std::vector<double> &kinetic_energy,
@@ -222,19 +237,32 @@ void ResultsFile::append_kinetic(const std::vector<ae::KineticResult> &done) {
 
 void ResultsFile::open_columns() {
     content_.bonds = content_.bonds && bond_count_ > 0; // a granular scene has no bond series
-    const std::pair<const char *, const char *> names[] = {
-        {"strain", "1"}, {"stress_top", "Pa"}, {"stress_bottom", "Pa"}, {"bonds_broken", "1"},
-        {"bond_strain_energy", "J"}, {"contact_strain_energy", "J"}, {"kinetic_energy", "J"},
-        {"platen_work", "J"}, {"bond_count", "1"}, {"contact_count", "1"}, {"cycle", "1"}, {"loading", "1"}};
-    for (const auto &[n, u] : names) series(observables_[n], std::string("/observables/") + n, u);
+    const std::pair<const char *, const char *> names[] = {{"strain", "1"},
+                                                           {"stress_top", "Pa"},
+                                                           {"stress_bottom", "Pa"},
+                                                           {"bonds_broken", "1"},
+                                                           {"bond_strain_energy", "J"},
+                                                           {"contact_strain_energy", "J"},
+                                                           {"kinetic_energy", "J"},
+                                                           {"platen_work", "J"},
+                                                           {"bond_count", "1"},
+                                                           {"contact_count", "1"},
+                                                           {"cycle", "1"},
+                                                           {"loading", "1"}};
+    for (const auto &[n, u] : names)
+        series(observables_[n], std::string("/observables/") + n, u);
     if (content_.energy_budget)
-        for (const char *n : budget_names) series(observables_[n], std::string("/observables/") + n, "J");
+        for (const char *n : budget_names)
+            series(observables_[n], std::string("/observables/") + n, "J");
     if (content_.gauges)
-        for (const char *n : gauge_names) series(observables_[n], std::string("/observables/") + n, "1");
+        for (const char *n : gauge_names)
+            series(observables_[n], std::string("/observables/") + n, "1");
     if (content_.confined) {
-        for (const char *n : {"confining_stress_x", "confining_stress_y"}) series(observables_[n], std::string("/observables/") + n, "Pa");
+        for (const char *n : {"confining_stress_x", "confining_stress_y"})
+            series(observables_[n], std::string("/observables/") + n, "Pa");
         series(observables_["stage"], "/observables/stage", "1");
-        if (!reopen_) file_.set_attribute("/observables/stage/value", "legend", "0 hydrostatic, 1 axial loading");
+        if (!reopen_)
+            file_.set_attribute("/observables/stage/value", "legend", "0 hydrostatic, 1 axial loading");
     }
     const std::string e = "/events/breaks/";
     column(b_step_, e + "step", "1");
@@ -246,7 +274,8 @@ void ResultsFile::open_columns() {
     column(b_y_, e + "y", "m");
     column(b_z_, e + "z", "m");
     column(b_mode_, e + "mode", "1");
-    if (!reopen_) file_.set_attribute(e + "mode", "legend", "0 tensile, 1 shear");
+    if (!reopen_)
+        file_.set_attribute(e + "mode", "legend", "0 tensile, 1 shear");
     column(b_sigma_, e + "sigma", "Pa");
     column(b_tau_, e + "tau", "Pa");
     column(b_energy_, e + "energy", "J");
@@ -257,7 +286,8 @@ void ResultsFile::open_columns() {
     column(b_dy_, e + "branch_y", "m");
     column(b_dz_, e + "branch_z", "m");
     if (!reopen_) {
-        file_.set_attribute(e + "force_x", "meaning", "force the bond exerted on particle j just before it broke (dashpots excluded)");
+        file_.set_attribute(e + "force_x", "meaning",
+                            "force the bond exerted on particle j just before it broke (dashpots excluded)");
         file_.set_attribute(e + "branch_x", "meaning", "centre of j minus centre of i at the break");
     }
     open_sensor_columns();
@@ -265,11 +295,13 @@ void ResultsFile::open_columns() {
         column(k_row_, "/events/breaks_kinetic/break", "1");
         column(k_energy_, "/events/breaks_kinetic/energy", "J");
         if (!reopen_)
-            file_.set_attribute("/events/breaks_kinetic/energy", "definition",
-                                "Hazzard & Young (2000): largest rise of the summed kinetic energy of the free particles within "
-                                "ae.kinetic_radius of the break, over ae.kinetic_window after it; rows in the order the watches ended");
+            file_.set_attribute(
+                "/events/breaks_kinetic/energy", "definition",
+                "Hazzard & Young (2000): largest rise of the summed kinetic energy of the free particles within "
+                "ae.kinetic_radius of the break, over ae.kinetic_window after it; rows in the order the watches ended");
     }
-    if (!content_.enabled) return;
+    if (!content_.enabled)
+        return;
     const std::size_t n = particle_count_, b = bond_count_;
     const std::string ps = "/particles/specimen/";
     series(s_position_, ps + "position", "m", {n, 3});
@@ -299,19 +331,23 @@ void ResultsFile::open_columns() {
             file_.set_attribute("/contacts/pairs", "meaning",
                                 "particle ids of the touching pairs of every snapshot, concatenated; snapshot k holds "
                                 "rows sum(count[:k]) .. sum(count[:k+1])");
-            file_.set_attribute("/contacts/normal_force", "meaning", "elastic normal force kn x overlap (dashpot excluded)");
+            file_.set_attribute("/contacts/normal_force", "meaning",
+                                "elastic normal force kn x overlap (dashpot excluded)");
             file_.set_attribute("/contacts/tangential_force", "meaning", "magnitude of the tangential spring force");
         }
         if (content_.bonds) {
-            file_.set_attribute("/bonds/normal_force/value", "meaning", "transmitted normal force (1 - D) fn, compression positive; 0 once broken");
-            file_.set_attribute("/bonds/shear_force/value", "meaning", "magnitude of the transmitted shear force (1 - D) |fs|");
+            file_.set_attribute("/bonds/normal_force/value", "meaning",
+                                "transmitted normal force (1 - D) fn, compression positive; 0 once broken");
+            file_.set_attribute("/bonds/shear_force/value", "meaning",
+                                "magnitude of the transmitted shear force (1 - D) |fs|");
         }
     }
 }
 
 ColumnMarks ResultsFile::marks() const {
     ColumnMarks out;
-    for (const auto &[path, mark] : registry_) out[path] = mark();
+    for (const auto &[path, mark] : registry_)
+        out[path] = mark();
     return out;
 }
 
@@ -323,17 +359,25 @@ void ResultsFile::append_frame(Series<T> &s, std::int64_t step, double time, con
 }
 
 void ResultsFile::append_snapshot(const Scene &scene, double strain) {
-    if (!content_.enabled) return;
+    if (!content_.enabled)
+        return;
     const ParticleStore &p = scene.particles;
     const std::size_t n = p.size();
     std::vector<std::size_t> index_of(n);
-    for (std::size_t i = 0; i < n; ++i) index_of[p.id[i]] = i;
+    for (std::size_t i = 0; i < n; ++i)
+        index_of[p.id[i]] = i;
     std::vector<double> pos(3 * n), vel(3 * n), spin(3 * n), damage(n);
     for (std::size_t id = 0; id < n; ++id) {
         const std::size_t i = index_of[id];
-        pos[3 * id] = p.x[i]; pos[3 * id + 1] = p.y[i]; pos[3 * id + 2] = p.z[i];
-        vel[3 * id] = p.vx[i]; vel[3 * id + 1] = p.vy[i]; vel[3 * id + 2] = p.vz[i];
-        spin[3 * id] = p.wx[i]; spin[3 * id + 1] = p.wy[i]; spin[3 * id + 2] = p.wz[i];
+        pos[3 * id] = p.x[i];
+        pos[3 * id + 1] = p.y[i];
+        pos[3 * id + 2] = p.z[i];
+        vel[3 * id] = p.vx[i];
+        vel[3 * id + 1] = p.vy[i];
+        vel[3 * id + 2] = p.vz[i];
+        spin[3 * id] = p.wx[i];
+        spin[3 * id + 1] = p.wy[i];
+        spin[3 * id + 2] = p.wz[i];
     }
     std::vector<std::uint32_t> broken(n, 0), live(n, 0);
     for (std::size_t k = 0; k < scene.breaks.size(); ++k) {
@@ -372,7 +416,8 @@ void ResultsFile::append_snapshot(const Scene &scene, double strain) {
         append_frame(s_bond_damage_, step, time, d);
         append_frame(s_bond_broken_, step, time, gone);
     }
-    SnapshotEntry entry{step, time, strain, snapshots_.empty() ? 0 : snapshots_.back().contact_offset + snapshots_.back().contact_count, 0};
+    SnapshotEntry entry{step, time, strain,
+                        snapshots_.empty() ? 0 : snapshots_.back().contact_offset + snapshots_.back().contact_count, 0};
     if (content_.contacts) {
         const ContactStore &c = scene.contacts;
         std::vector<std::uint32_t> pairs;
@@ -380,7 +425,8 @@ void ResultsFile::append_snapshot(const Scene &scene, double strain) {
         for (std::size_t k = 0; k < c.size(); ++k) {
             const std::size_t i = c.i[k], j = c.j[k];
             const double overlap = c.reach[k] - norm(p.position(j) - p.position(i));
-            if (overlap <= 0.0) continue;
+            if (overlap <= 0.0)
+                continue;
             pairs.push_back(p.id[i]);
             pairs.push_back(p.id[j]);
             fn.push_back(contact_normal_stiffness(scene.material, p.radius[i], p.radius[j]) * overlap);
@@ -398,20 +444,34 @@ void ResultsFile::append_snapshot(const Scene &scene, double strain) {
 }
 
 void ResultsFile::append(const Observables &o) {
-    const std::pair<const char *, double> values[] = {
-        {"strain", o.strain}, {"stress_top", o.stress_top}, {"stress_bottom", o.stress_bottom},
-        {"bonds_broken", o.bonds_broken}, {"bond_strain_energy", o.bond_strain_energy},
-        {"contact_strain_energy", o.contact_strain_energy}, {"kinetic_energy", o.kinetic_energy},
-        {"platen_work", o.platen_work}, {"bond_count", o.bond_count}, {"contact_count", o.contact_count},
-        {"cycle", o.cycle}, {"loading", o.loading},
-        {"viscous_loss", o.viscous_loss}, {"friction_loss", o.friction_loss}, {"damage_loss", o.damage_loss},
-        {"broken_bond_energy", o.broken_bond_energy}, {"energy_residual", o.energy_residual},
-        {"gauge_axial_strain", o.gauge_axial_strain}, {"lateral_strain_x", o.lateral_strain_x},
-        {"lateral_strain_y", o.lateral_strain_y}, {"volumetric_strain", o.volumetric_strain},
-        {"confining_stress_x", o.confining_stress_x}, {"confining_stress_y", o.confining_stress_y}, {"stage", o.stage}};
+    const std::pair<const char *, double> values[] = {{"strain", o.strain},
+                                                      {"stress_top", o.stress_top},
+                                                      {"stress_bottom", o.stress_bottom},
+                                                      {"bonds_broken", o.bonds_broken},
+                                                      {"bond_strain_energy", o.bond_strain_energy},
+                                                      {"contact_strain_energy", o.contact_strain_energy},
+                                                      {"kinetic_energy", o.kinetic_energy},
+                                                      {"platen_work", o.platen_work},
+                                                      {"bond_count", o.bond_count},
+                                                      {"contact_count", o.contact_count},
+                                                      {"cycle", o.cycle},
+                                                      {"loading", o.loading},
+                                                      {"viscous_loss", o.viscous_loss},
+                                                      {"friction_loss", o.friction_loss},
+                                                      {"damage_loss", o.damage_loss},
+                                                      {"broken_bond_energy", o.broken_bond_energy},
+                                                      {"energy_residual", o.energy_residual},
+                                                      {"gauge_axial_strain", o.gauge_axial_strain},
+                                                      {"lateral_strain_x", o.lateral_strain_x},
+                                                      {"lateral_strain_y", o.lateral_strain_y},
+                                                      {"volumetric_strain", o.volumetric_strain},
+                                                      {"confining_stress_x", o.confining_stress_x},
+                                                      {"confining_stress_y", o.confining_stress_y},
+                                                      {"stage", o.stage}};
     for (const auto &[n, v] : values) {
         const auto it = observables_.find(n);
-        if (it == observables_.end()) continue; // not asked for
+        if (it == observables_.end())
+            continue; // not asked for
         Series<double> &s = it->second;
         s.step.append(o.step);
         s.time.append(o.time);
@@ -421,30 +481,58 @@ void ResultsFile::append(const Observables &o) {
 
 void ResultsFile::append_breaks(const BreakLog &log) {
     const std::size_t end = log.size();
-    if (end == breaks_written_) return;
+    if (end == breaks_written_)
+        return;
     const std::size_t n = end - breaks_written_;
     std::vector<std::int64_t> step(n);
-    std::vector<double> time(n), x(n), y(n), z(n), sigma(n), tau(n), energy(n), fx(n), fy(n), fz(n), dx(n), dy(n), dz(n);
+    std::vector<double> time(n), x(n), y(n), z(n), sigma(n), tau(n), energy(n), fx(n), fy(n), fz(n), dx(n), dy(n),
+        dz(n);
     std::vector<std::uint32_t> bond(n), i(n), j(n);
     std::vector<std::uint8_t> mode(n);
     for (std::size_t k = 0; k < n; ++k) {
         const BreakRecord &r = log[breaks_written_ + k];
-        step[k] = r.step; time[k] = r.time; bond[k] = r.bond; i[k] = r.i; j[k] = r.j;
-        x[k] = r.x; y[k] = r.y; z[k] = r.z; mode[k] = static_cast<std::uint8_t>(r.mode);
-        sigma[k] = r.sigma; tau[k] = r.tau; energy[k] = r.energy;
-        fx[k] = r.force.x; fy[k] = r.force.y; fz[k] = r.force.z;
-        dx[k] = r.branch.x; dy[k] = r.branch.y; dz[k] = r.branch.z;
+        step[k] = r.step;
+        time[k] = r.time;
+        bond[k] = r.bond;
+        i[k] = r.i;
+        j[k] = r.j;
+        x[k] = r.x;
+        y[k] = r.y;
+        z[k] = r.z;
+        mode[k] = static_cast<std::uint8_t>(r.mode);
+        sigma[k] = r.sigma;
+        tau[k] = r.tau;
+        energy[k] = r.energy;
+        fx[k] = r.force.x;
+        fy[k] = r.force.y;
+        fz[k] = r.force.z;
+        dx[k] = r.branch.x;
+        dy[k] = r.branch.y;
+        dz[k] = r.branch.z;
     }
-    b_step_.append(step.data(), n); b_time_.append(time.data(), n);
-    b_bond_.append(bond.data(), n); b_i_.append(i.data(), n); b_j_.append(j.data(), n);
-    b_x_.append(x.data(), n); b_y_.append(y.data(), n); b_z_.append(z.data(), n);
-    b_mode_.append(mode.data(), n); b_sigma_.append(sigma.data(), n); b_tau_.append(tau.data(), n);
+    b_step_.append(step.data(), n);
+    b_time_.append(time.data(), n);
+    b_bond_.append(bond.data(), n);
+    b_i_.append(i.data(), n);
+    b_j_.append(j.data(), n);
+    b_x_.append(x.data(), n);
+    b_y_.append(y.data(), n);
+    b_z_.append(z.data(), n);
+    b_mode_.append(mode.data(), n);
+    b_sigma_.append(sigma.data(), n);
+    b_tau_.append(tau.data(), n);
     b_energy_.append(energy.data(), n);
-    b_fx_.append(fx.data(), n); b_fy_.append(fy.data(), n); b_fz_.append(fz.data(), n);
-    b_dx_.append(dx.data(), n); b_dy_.append(dy.data(), n); b_dz_.append(dz.data(), n);
+    b_fx_.append(fx.data(), n);
+    b_fy_.append(fy.data(), n);
+    b_fz_.append(fz.data(), n);
+    b_dx_.append(dx.data(), n);
+    b_dy_.append(dy.data(), n);
+    b_dz_.append(dz.data(), n);
     breaks_written_ = end;
 }
 
-void ResultsFile::set_status(const std::string &status) { file_.set_attribute("/", "status", status); }
+void ResultsFile::set_status(const std::string &status) {
+    file_.set_attribute("/", "status", status);
+}
 
 } // namespace aedem

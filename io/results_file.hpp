@@ -7,12 +7,12 @@
 //
 // Every appendable column is registered by path, so a checkpoint can record
 // how many rows each held and a resumed run can cut the file back to them.
-#include "sim/kinetic_recorder.hpp"
 #include "ae/picking.hpp"
-#include "sim/measurements.hpp"
-#include "sim/sensors.hpp"
 #include "io/h5_rebuild.hpp"
 #include "io/h5_writer.hpp"
+#include "sim/kinetic_recorder.hpp"
+#include "sim/measurements.hpp"
+#include "sim/sensors.hpp"
 
 #include <functional>
 #include <map>
@@ -33,14 +33,14 @@ struct RunMetadata {
 // What the file holds beyond the always-written series (SPEC: only what the
 // case asks for).
 struct OutputContent {
-    bool enabled = false;  // any snapshot strains at all
-    bool bonds = true;     // snapshots: bond series
-    bool contacts = true;  // snapshots: contact series
-    bool energy_budget = false; // observables: the losses and the energy-balance residual
-    bool gauges = false;        // observables: the specimen's gauge strains (valid gauges only)
-    bool confined = false;      // observables: the side walls' stresses and the test's stage
-    SensorLayout sensors;       // virtual sensors (none: no /sensors group)
-    ae::PickerSettings picker;  // stored with the sensors for the analysis
+    bool enabled = false;           // any snapshot strains at all
+    bool bonds = true;              // snapshots: bond series
+    bool contacts = true;           // snapshots: contact series
+    bool energy_budget = false;     // observables: the losses and the energy-balance residual
+    bool gauges = false;            // observables: the specimen's gauge strains (valid gauges only)
+    bool confined = false;          // observables: the side walls' stresses and the test's stage
+    SensorLayout sensors;           // virtual sensors (none: no /sensors group)
+    ae::PickerSettings picker;      // stored with the sensors for the analysis
     bool kinetic_magnitude = false; // /events/breaks_kinetic: the kinetic-energy rise after each break
 };
 
@@ -50,7 +50,6 @@ struct SnapshotEntry {
     double time = 0.0, strain = 0.0;
     std::size_t contact_offset = 0, contact_count = 0;
 };
-
 
 class ResultsFile {
   public:
@@ -94,8 +93,10 @@ class ResultsFile {
     };
     void open_columns();
     void open_sensor_columns();
-    template <class T> void column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
-    template <class T> void series(Series<T> &s, const std::string &group, const std::string &unit, std::vector<std::size_t> row = {});
+    template <class T>
+    void column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
+    template <class T>
+    void series(Series<T> &s, const std::string &group, const std::string &unit, std::vector<std::size_t> row = {});
     template <class T> void append_frame(Series<T> &s, std::int64_t step, double time, const std::vector<T> &v);
 
     H5File file_;

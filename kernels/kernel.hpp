@@ -28,10 +28,10 @@ struct StepReport {
 // the fast kernel the parallel parts are thread 0's: `wait` is its time at the
 // barrier for the other threads (load imbalance and their late start).
 struct PhaseTimes {
-    double rebuild = 0.0;   // fast: displacement check, Verlet build, Morton reorder; reference: contact detection
-    double zero = 0.0;      // fast: packing the particle fields the pair loops read; reference: clearing the forces
-    double bonds = 0.0;     // bond law, scatter and break logging
-    double contacts = 0.0;  // contact law and scatter
+    double rebuild = 0.0;  // fast: displacement check, Verlet build, Morton reorder; reference: contact detection
+    double zero = 0.0;     // fast: packing the particle fields the pair loops read; reference: clearing the forces
+    double bonds = 0.0;    // bond law, scatter and break logging
+    double contacts = 0.0; // contact law and scatter
     double platens = 0.0;
     double wait = 0.0;
     double integrate = 0.0; // gathering the force buffers and the leapfrog update

@@ -8,21 +8,21 @@
 namespace aedem {
 
 template <class T> struct BondConstants {
-    T rest_distance;  // centre distance at bonding: the normal force is zero there
-    T disk_radius;    // R
-    T kn, ks;         // N/m
-    T k_twist, k_bend;// N m / rad
+    T rest_distance;                    // centre distance at bonding: the normal force is zero there
+    T disk_radius;                      // R
+    T kn, ks;                           // N/m
+    T k_twist, k_bend;                  // N m / rad
     T tensile_strength, shear_strength; // Pa
-    T cn, cs;         // dashpot coefficients acting while the pair's contact does not touch
+    T cn, cs;                           // dashpot coefficients acting while the pair's contact does not touch
 };
 
 // Effective (undamaged) state plus the damage history.
 template <class T> struct BondState {
-    T fn;          // normal force, compression positive (N)
-    Vec3<T> fs;    // shear force on B (N)
-    T mn;          // twisting moment on B about n (N m)
-    Vec3<T> ms;    // bending moment on B (N m)
-    T kappa;       // running max of the loading ratio
+    T fn;       // normal force, compression positive (N)
+    Vec3<T> fs; // shear force on B (N)
+    T mn;       // twisting moment on B about n (N m)
+    Vec3<T> ms; // bending moment on B (N m)
+    T kappa;    // running max of the loading ratio
 };
 
 // What an advanced state transmits, and the damage it does.
@@ -33,7 +33,7 @@ template <class T> struct BondTransmission {
     T keep;              // 1 - D after this step (0 once broken)
     T dashpot_power;     // W dissipated by the bond's dashpots this step (>= 0)
     bool broken;
-    bool tensile;        // break mode: sigma/sigma_c >= tau/tau_c
+    bool tensile; // break mode: sigma/sigma_c >= tau/tau_c
 };
 
 // What every step needs of a bond: its new effective state and what it
@@ -49,17 +49,16 @@ template <class T, class S = T> struct BondStep : BondTransmission<T> {
 // new deformation); a break releases energy_before. The state is stored in S
 // (double in both kernels' storage), the rest computed in T.
 template <class T, class S = T> struct BondResult : BondStep<T, S> {
-    T sigma, tau;        // effective max normal (tensile +) and shear stress (paper eqs. 1, 2)
-    T damage;            // D after this step
-    T energy;            // strain energy with the damaged stiffness (paper eq. 3)
-    T energy_before;     // same with the damage of the previous step (released on a break)
-    T damage_loss;       // J dissipated by the growth of the damage this step (energy_before - energy; 0 on a break)
+    T sigma, tau;    // effective max normal (tensile +) and shear stress (paper eqs. 1, 2)
+    T damage;        // D after this step
+    T energy;        // strain energy with the damaged stiffness (paper eq. 3)
+    T energy_before; // same with the damage of the previous step (released on a break)
+    T damage_loss;   // J dissipated by the growth of the damage this step (energy_before - energy; 0 on a break)
 };
 
 // The strain energy of the effective (undamaged) state: paper eq. 3 with
 // A Mn^2/(J Ks) = Mn^2 / k_twist and A |Ms|^2/(I Kn) = |Ms|^2 / k_bend.
-template <class T>
-AEDEM_INLINE T undamaged_bond_energy(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend) {
+template <class T> AEDEM_INLINE T undamaged_bond_energy(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend) {
     return T(0.5) * (s.fn * s.fn / kn + norm2(s.fs) / ks + s.mn * s.mn / k_twist + norm2(s.ms) / k_bend);
 }
 
@@ -69,13 +68,13 @@ template <class T> AEDEM_INLINE T bond_energy(const BondConstants<T> &c, const B
 
 // sigma and tau (paper eqs. 1, 2) times pi R^3: sigma = -Fn/A + |Ms| R / I
 // and tau = |Fs|/A + |Mn| R / J with A = pi R^2, I = pi R^4/4, J = pi R^4/2.
-template <class T> struct StressNumerators {
-    T tensile, shear;
-};
+template <class T> struct StressNumerators { T tensile, shear; };
 template <class T> AEDEM_INLINE StressNumerators<T> stress_numerators(const BondState<T> &s, T R) {
     return {T(4) * std::sqrt(norm2(s.ms)) - s.fn * R, std::sqrt(norm2(s.fs)) * R + T(2) * std::abs(s.mn)};
 }
-template <class T> AEDEM_INLINE T stress_denominator(T R) { return disk_area(R) * R; }
+template <class T> AEDEM_INLINE T stress_denominator(T R) {
+    return disk_area(R) * R;
+}
 
 template <class T> struct BondStress {
     T sigma, tau; // effective max normal (tensile +) and shear stress (Pa)
@@ -178,13 +177,13 @@ AEDEM_INLINE void bond_step(BondStep<T, S> &r, const PairKinematics<T> &k, const
 
 // The whole law: the step, then its stresses and energies.
 template <class T, class S>
-AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c,
-                                       const BondState<S> &old, const DamageLaw &law, T dt, T compression,
-                                       bool contact_touching) {
+AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondConstants<T> &c, const BondState<S> &old,
+                                       const DamageLaw &law, T dt, T compression, bool contact_touching) {
     BondResult<T, S> r;
     bond_step(r, k, c, old, law, dt, compression, contact_touching);
     const BondStep<T, S> &step = r;
-    const BondState<T> st{T(step.state.fn), vec_cast<T>(step.state.fs), T(step.state.mn), vec_cast<T>(step.state.ms), T(0)};
+    const BondState<T> st{T(step.state.fn), vec_cast<T>(step.state.fs), T(step.state.mn), vec_cast<T>(step.state.ms),
+                          T(0)};
     const BondStress<T> stress = bond_stress(st, c.disk_radius);
     r.sigma = stress.sigma;
     r.tau = stress.tau;
@@ -205,7 +204,8 @@ AEDEM_INLINE BondResult<T, S> bond_law(const PairKinematics<T> &k, const BondCon
 // the kernels need not keep the old damage. Dashpots are not part of it: a
 // break releases the stored elastic force only.
 template <class T>
-Vec3<T> released_force_on_b(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend, T energy_before, const Vec3<T> &normal) {
+Vec3<T> released_force_on_b(const BondState<T> &s, T kn, T ks, T k_twist, T k_bend, T energy_before,
+                            const Vec3<T> &normal) {
     const T undamaged = undamaged_bond_energy(s, kn, ks, k_twist, k_bend);
     const T keep = undamaged > T(0) ? energy_before / undamaged : T(0);
     return (normal * s.fn + s.fs) * keep;

@@ -16,11 +16,11 @@ template <class T> AEDEM_INLINE T effective_mass(T inv_mass_a, T inv_mass_b, T m
 }
 
 template <class T> struct ContactParams {
-    T kn;            // normal stiffness (N/m)
-    T ks;            // tangential stiffness (N/m)
-    T cn;            // normal dashpot (N s/m), 0 for none
-    T cs;            // tangential dashpot (N s/m)
-    T friction;      // Coulomb coefficient mu
+    T kn;       // normal stiffness (N/m)
+    T ks;       // tangential stiffness (N/m)
+    T cn;       // normal dashpot (N s/m), 0 for none
+    T cs;       // tangential dashpot (N s/m)
+    T friction; // Coulomb coefficient mu
 
     // The one place a contact's parameters come from the material: the
     // stiffness in double from the radii, the rest in T; dashpots
@@ -53,14 +53,14 @@ template <class T> struct ContactParams {
 
 // The spring history is stored in S (double), the rest computed in T.
 template <class T, class S = T> struct ContactResult {
-    Vec3<T> force_on_b;     // total contact force on B (on A: the negative)
-    Vec3<S> shear_spring;   // new tangential spring history
-    T normal_force;         // >= 0, compression
-    T strain_energy;        // 1/2 kn overlap^2 + 1/2 |Fs|^2 / ks
+    Vec3<T> force_on_b;   // total contact force on B (on A: the negative)
+    Vec3<S> shear_spring; // new tangential spring history
+    T normal_force;       // >= 0, compression
+    T strain_energy;      // 1/2 kn overlap^2 + 1/2 |Fs|^2 / ks
     // The energy budget's sinks (kernels read them only when a case asks for
     // the budget; otherwise the inlined arithmetic is dead code):
-    T viscous_power;        // W dissipated by the dashpots (>= 0)
-    T friction_loss;        // J dissipated by Coulomb slip this step (>= 0)
+    T viscous_power; // W dissipated by the dashpots (>= 0)
+    T friction_loss; // J dissipated by Coulomb slip this step (>= 0)
     bool sliding;
 };
 
@@ -90,8 +90,7 @@ AEDEM_INLINE ContactResult<T, S> contact_law(const PairKinematics<T> &k, const C
     r.shear_spring = {r.sliding ? static_cast<S>(spring.x) : stuck.x, r.sliding ? static_cast<S>(spring.y) : stuck.y,
                       r.sliding ? static_cast<S>(spring.z) : stuck.z};
     r.force_on_b = k.normal * fn + tangential;
-    r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap +
-                      (p.ks > T(0) ? T(0.5) * norm2(spring) / p.ks : T(0));
+    r.strain_energy = T(0.5) * p.kn * k.overlap * k.overlap + (p.ks > T(0) ? T(0.5) * norm2(spring) / p.ks : T(0));
     // The normal dashpot dissipates (kn overlap - fn) v_n: cn v_n^2 while the
     // force is not clamped, the spring's whole power when it is.
     r.viscous_power = (p.kn * k.overlap - fn) * k.v_normal + (r.sliding ? T(0) : p.cs * norm2(k.v_tangent));

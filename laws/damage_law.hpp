@@ -21,9 +21,7 @@ struct DamageLaw {
         return kappa <= T(1) ? kappa : residual_or_softening;
     }
     // 1 - D = g(kappa)/kappa: the share of its effective force the bond transmits.
-    template <class T> AEDEM_INLINE T keep(T kappa) const {
-        return kappa <= T(1) ? T(1) : g(kappa) / kappa;
-    }
+    template <class T> AEDEM_INLINE T keep(T kappa) const { return kappa <= T(1) ? T(1) : g(kappa) / kappa; }
     template <class T> AEDEM_INLINE T damage(T kappa) const { return T(1) - keep(kappa); }
     template <class T> AEDEM_INLINE bool broken(T kappa) const { return kappa > T(alpha); }
 };

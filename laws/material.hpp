@@ -21,8 +21,8 @@ enum class StiffnessReading : std::uint8_t {
 struct MaterialParams {
     double youngs_modulus = 30e9; // E0 (Pa)
     double ks_over_kn = 0.4;
-    double friction = 0.5;        // particle-particle
-    double damping_ratio = 0.0;   // zeta of the contact dashpots
+    double friction = 0.5;      // particle-particle
+    double damping_ratio = 0.0; // zeta of the contact dashpots
     StiffnessReading contact_reading = StiffnessReading::pair;
     StiffnessReading bond_reading = StiffnessReading::pair;
 };
@@ -43,11 +43,15 @@ AEDEM_INLINE double wall_normal_stiffness(const MaterialParams &m, double r) {
 }
 
 // Cross-section of the bond disk of radius R (model.md §4).
-template <class T> AEDEM_INLINE T disk_area(T radius) { return std::numbers::pi_v<T> * radius * radius; }
+template <class T> AEDEM_INLINE T disk_area(T radius) {
+    return std::numbers::pi_v<T> * radius * radius;
+}
 template <class T> AEDEM_INLINE T disk_bending_inertia(T radius) {
     return std::numbers::pi_v<T> * radius * radius * radius * radius / T(4);
 }
-template <class T> AEDEM_INLINE T disk_polar_inertia(T radius) { return T(2) * disk_bending_inertia(radius); }
+template <class T> AEDEM_INLINE T disk_polar_inertia(T radius) {
+    return T(2) * disk_bending_inertia(radius);
+}
 
 // The springs of a parallel bond between spheres of radii ra and rb
 // (model.md §4): disk radius R = lambda min(ra, rb), Kn = E0 A / L with

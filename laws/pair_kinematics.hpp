@@ -8,12 +8,12 @@
 namespace aedem {
 
 template <class T> struct PairKinematics {
-    Vec3<T> normal;   // unit vector from A to B
-    T distance;       // centre distance
-    T overlap;        // rA + rB - distance (negative: gap)
-    Vec3<T> lever_a;  // contact point minus centre of A
-    Vec3<T> lever_b;  // contact point minus centre of B
-    Vec3<T> v_rel;    // velocity of B's contact point relative to A's
+    Vec3<T> normal;        // unit vector from A to B
+    T distance;            // centre distance
+    T overlap;             // rA + rB - distance (negative: gap)
+    Vec3<T> lever_a;       // contact point minus centre of A
+    Vec3<T> lever_b;       // contact point minus centre of B
+    Vec3<T> v_rel;         // velocity of B's contact point relative to A's
     Vec3<T> v_normal_part; // normal part of v_rel
     Vec3<T> v_tangent;     // tangential part of v_rel
     T v_normal;            // v_rel . n, positive when separating
@@ -27,7 +27,8 @@ template <class T> struct PairKinematics {
 // it is rounded) and the rest in single precision.
 template <class T>
 AEDEM_INLINE PairKinematics<T> relative_kinematics(const Vec3<T> &d, T distance, T overlap, const Vec3<T> &va,
-                                                   const Vec3<T> &vb, const Vec3<T> &wa, const Vec3<T> &wb, T ra, T rb) {
+                                                   const Vec3<T> &vb, const Vec3<T> &wa, const Vec3<T> &wb, T ra,
+                                                   T rb) {
     PairKinematics<T> k;
     k.distance = distance;
     k.normal = d * (T(1) / k.distance);
@@ -46,9 +47,8 @@ AEDEM_INLINE PairKinematics<T> relative_kinematics(const Vec3<T> &d, T distance,
 }
 
 template <class T>
-AEDEM_INLINE PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> &xb,
-                                         const Vec3<T> &va, const Vec3<T> &vb,
-                                         const Vec3<T> &wa, const Vec3<T> &wb, T ra, T rb) {
+AEDEM_INLINE PairKinematics<T> pair_kinematics(const Vec3<T> &xa, const Vec3<T> &xb, const Vec3<T> &va,
+                                               const Vec3<T> &vb, const Vec3<T> &wa, const Vec3<T> &wb, T ra, T rb) {
     const Vec3<T> d = xb - xa;
     const T distance = norm(d);
     return relative_kinematics(d, distance, ra + rb - distance, va, vb, wa, wb, ra, rb);
@@ -109,8 +109,7 @@ template <class T> AEDEM_INLINE T split_compression(double rest, double d2, T di
 // contact plane: drop its normal part, keep its length, then turn it with the
 // pair's rigid spin about n. The spin angle per step is ~1e-6 rad, so the
 // second-order rotation is exact to round-off and avoids sin/cos in the loop.
-template <class T>
-AEDEM_INLINE Vec3<T> rotate_into_plane(const Vec3<T> &s, const Vec3<T> &n, T spin_angle) {
+template <class T> AEDEM_INLINE Vec3<T> rotate_into_plane(const Vec3<T> &s, const Vec3<T> &n, T spin_angle) {
     const T len2 = norm2(s);
     Vec3<T> p = s - n * dot(s, n);
     const T plen2 = norm2(p);
@@ -145,8 +144,10 @@ template <class U, class T> AEDEM_INLINE constexpr Vec3<U> vec_cast(const Vec3<T
 // in double and T's round-off is relative to one step's change.
 template <class T, class S>
 AEDEM_INLINE Vec3<S> carry_tangential(const Vec3<S> &old, const Vec3<T> &n, T spin_angle, const Vec3<T> &decrement) {
-    if constexpr (std::is_same_v<T, S>) return rotate_into_plane(old, n, spin_angle) - decrement;
-    else return old + vec_cast<S>(turn_increment(vec_cast<T>(old), n, spin_angle) - decrement);
+    if constexpr (std::is_same_v<T, S>)
+        return rotate_into_plane(old, n, spin_angle) - decrement;
+    else
+        return old + vec_cast<S>(turn_increment(vec_cast<T>(old), n, spin_angle) - decrement);
 }
 
 } // namespace aedem
@@ -156,9 +157,8 @@ namespace aedem {
 // A sphere (as B) against a plane (as A) whose unit normal points towards the
 // sphere; the plane moves rigidly with `plane_velocity` and does not spin.
 template <class T>
-AEDEM_INLINE PairKinematics<T> wall_kinematics(const Vec3<T> &normal, T gap_to_centre,
-                                         const Vec3<T> &plane_velocity, const Vec3<T> &v,
-                                         const Vec3<T> &w, T r) {
+AEDEM_INLINE PairKinematics<T> wall_kinematics(const Vec3<T> &normal, T gap_to_centre, const Vec3<T> &plane_velocity,
+                                               const Vec3<T> &v, const Vec3<T> &w, T r) {
     PairKinematics<T> k;
     k.normal = normal;
     k.distance = gap_to_centre;

@@ -16,7 +16,8 @@ std::vector<BreakRecord> merge_break_logs(MPI_Comm comm, const BreakLog &log, st
     MPI_Comm_size(comm, &size);
     const std::size_t n = log.size() > from ? log.size() - from : 0;
     std::vector<BreakRecord> mine(n);
-    for (std::size_t k = 0; k < n; ++k) mine[k] = log[from + k];
+    for (std::size_t k = 0; k < n; ++k)
+        mine[k] = log[from + k];
     // every rank learns the total before any sends: one that is too large is refused everywhere
     unsigned long long count = n, total = 0;
     MPI_Allreduce(&count, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);

@@ -25,7 +25,8 @@ namespace {
 // A box holding every particle (the decomposition needs one), a little wider.
 Box bounds_of(const ParticleStore &p) {
     Box b{{0, 0, 0}, {1, 1, 1}};
-    if (p.size() == 0) return b;
+    if (p.size() == 0)
+        return b;
     b.lo = b.hi = p.position(0);
     for (std::size_t i = 1; i < p.size(); ++i) {
         b.lo = {std::min(b.lo.x, p.x[i]), std::min(b.lo.y, p.y[i]), std::min(b.lo.z, p.z[i])};
@@ -36,7 +37,6 @@ Box bounds_of(const ParticleStore &p) {
     b.hi = b.hi + Vec3d{pad, pad, pad};
     return b;
 }
-
 
 template <class Store> void ends_to_ids(Store &s, const ParticleStore &p) {
     for (std::size_t k = 0; k < s.size(); ++k) {
@@ -49,19 +49,22 @@ template <class Store> void ends_to_ids(Store &s, const ParticleStore &p) {
 // are that id, so they travel as contact springs do (to the particle's owner).
 ContactStore wall_as_pairs(const WallContactStore &w) {
     ContactStore c;
-    for (std::size_t q = 0; q < w.size(); ++q) c.push(w.particle[q], w.particle[q], w.fsx[q], w.fsy[q], w.fsz[q], 0.0);
+    for (std::size_t q = 0; q < w.size(); ++q)
+        c.push(w.particle[q], w.particle[q], w.fsx[q], w.fsy[q], w.fsz[q], 0.0);
     return c;
 }
 
 void pairs_to_wall(const ContactStore &c, WallContactStore &w) {
     w.clear();
-    for (std::size_t q = 0; q < c.size(); ++q) w.push(c.i[q], c.fsx[q], c.fsy[q], c.fsz[q]);
+    for (std::size_t q = 0; q < c.size(); ++q)
+        w.push(c.i[q], c.fsx[q], c.fsy[q], c.fsz[q]);
 }
 
 template <class Store> std::vector<double> records_of(Store &s, std::size_t n) {
     std::vector<double> out;
     out.reserve(n * record_size<Store>());
-    for (std::size_t k = 0; k < n; ++k) pack_record(s, k, out);
+    for (std::size_t k = 0; k < n; ++k)
+        pack_record(s, k, out);
     return out;
 }
 
@@ -86,8 +89,10 @@ const std::string inner_prefix = "inner.";
 // count over the ranks to find.)
 std::string check_layout(const KernelState &k, const ParticleStore &p, const std::vector<std::uint32_t> &index) {
     const auto ids = k.indices.find("owned_ids");
-    if (ids == k.indices.end()) return "distributed kernel: the saved layout has no owned_ids";
-    if (!k.indices.count("bond_ids")) return "distributed kernel: the saved layout has no bond_ids";
+    if (ids == k.indices.end())
+        return "distributed kernel: the saved layout has no owned_ids";
+    if (!k.indices.count("bond_ids"))
+        return "distributed kernel: the saved layout has no bond_ids";
     for (const char *axis : {"split_x", "split_y", "split_z"}) {
         const auto it = k.reals.find(axis);
         if (it == k.reals.end() || it->second.size() != ids->second.size())
@@ -96,8 +101,10 @@ std::string check_layout(const KernelState &k, const ParticleStore &p, const std
     std::vector<std::uint8_t> seen(index.size(), 0);
     for (std::uint32_t id : ids->second) {
         if (id >= index.size() || p.size() == 0 || p.id[index[id]] != id)
-            return "distributed kernel: the saved layout names particle id " + std::to_string(id) + ", not in the scene";
-        if (seen[id]++) return "distributed kernel: the saved layout names particle id " + std::to_string(id) + " twice";
+            return "distributed kernel: the saved layout names particle id " + std::to_string(id) +
+                   ", not in the scene";
+        if (seen[id]++)
+            return "distributed kernel: the saved layout names particle id " + std::to_string(id) + " twice";
     }
     return {};
 }
@@ -123,11 +130,13 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
                                                           {g.z.data(), g.size()}, size, bounds_of(g)))
                          .open_outer_faces();
     double dsum = 0.0;
-    for (double r : g.radius) dsum += 2.0 * r;
+    for (double r : g.radius)
+        dsum += 2.0 * r;
     const double mean_d = g.size() ? dsum / static_cast<double>(g.size()) : 0.0;
     skin_ = options.skin > 0.0 ? options.skin : options.skin_ratio * mean_d;
     double r_max = 0.0;
-    for (double r : g.radius) r_max = std::max(r_max, r);
+    for (double r : g.radius)
+        r_max = std::max(r_max, r);
     halo_width_ = halo_width(r_max, whole.bonded_rest.max_gap, skin_);
     halo_ = std::make_unique<HaloExchange>(comm_, decomposition_, halo_width_);
 
@@ -135,37 +144,45 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
     ParticleStore &p = local.particles;
     std::vector<std::uint8_t> mine(g.size(), 0);
     if (layout) { // the particles the saved split gave this rank; every particle owned once over the ranks
-        if (!given) throw std::invalid_argument("distributed kernel: a saved layout without its decomposition");
+        if (!given)
+            throw std::invalid_argument("distributed kernel: a saved layout without its decomposition");
         const std::vector<std::uint32_t> index = index_by_id(g);
         const std::string problem = check_layout(*layout, g, index);
         refuse_layout(comm_, problem);
-        for (std::uint32_t id : layout->indices.at("owned_ids")) mine[index[id]] = 1;
+        for (std::uint32_t id : layout->indices.at("owned_ids"))
+            mine[index[id]] = 1;
         std::vector<int> owners(g.size());
-        for (std::size_t i = 0; i < g.size(); ++i) owners[i] = mine[i];
+        for (std::size_t i = 0; i < g.size(); ++i)
+            owners[i] = mine[i];
         MPI_Allreduce(MPI_IN_PLACE, owners.data(), static_cast<int>(owners.size()), MPI_INT, MPI_SUM, comm_);
         const auto odd = std::find_if(owners.begin(), owners.end(), [](int n) { return n != 1; });
-        refuse_layout(comm_, odd == owners.end() ? std::string{}
-                                                   : "distributed kernel: the saved layouts own particle id " +
-                                                         std::to_string(g.id[static_cast<std::size_t>(odd - owners.begin())]) +
-                                                         " " + std::to_string(*odd) + " times");
+        refuse_layout(comm_, odd == owners.end()
+                                 ? std::string{}
+                                 : "distributed kernel: the saved layouts own particle id " +
+                                       std::to_string(g.id[static_cast<std::size_t>(odd - owners.begin())]) + " " +
+                                       std::to_string(*odd) + " times");
     } else {
-        for (std::size_t i = 0; i < g.size(); ++i) mine[i] = decomposition_.owner(g.position(i)) == rank_ ? 1 : 0;
+        for (std::size_t i = 0; i < g.size(); ++i)
+            mine[i] = decomposition_.owner(g.position(i)) == rank_ ? 1 : 0;
     }
     // the pairs this rank computes (their lower-id particle is its), ends as ids
     const auto computed_here = [&](std::size_t a, std::size_t b) { return mine[g.id[a] < g.id[b] ? a : b] != 0; };
     std::vector<std::uint8_t> keep(local.bonds.size());
-    for (std::size_t k = 0; k < keep.size(); ++k) keep[k] = computed_here(local.bonds.i[k], local.bonds.j[k]);
+    for (std::size_t k = 0; k < keep.size(); ++k)
+        keep[k] = computed_here(local.bonds.i[k], local.bonds.j[k]);
     keep_records(local.bonds, keep);
     ends_to_ids(local.bonds, g);
     keep.assign(local.contacts.size(), 0);
-    for (std::size_t k = 0; k < keep.size(); ++k) keep[k] = computed_here(local.contacts.i[k], local.contacts.j[k]);
+    for (std::size_t k = 0; k < keep.size(); ++k)
+        keep[k] = computed_here(local.contacts.i[k], local.contacts.j[k]);
     keep_records(local.contacts, keep);
     ends_to_ids(local.contacts, g);
     for (Platen &pl : local.platens) {
         WallContactStore w;
         for (std::size_t q = 0; q < pl.contacts.size(); ++q) {
             const std::uint32_t i = pl.contacts.particle[q];
-            if (mine[i]) w.push(g.id[i], pl.contacts.fsx[q], pl.contacts.fsy[q], pl.contacts.fsz[q]);
+            if (mine[i])
+                w.push(g.id[i], pl.contacts.fsx[q], pl.contacts.fsy[q], pl.contacts.fsz[q]);
         }
         pl.contacts = w;
     }
@@ -184,9 +201,12 @@ void DistributedKernel::settle(Scene &s, const KernelState *layout) {
         const std::vector<std::uint32_t> index = index_by_id(p);
         const std::vector<std::uint32_t> &ids = layout->indices.at("owned_ids");
         std::vector<std::size_t> order(ids.size());
-        for (std::size_t k = 0; k < ids.size(); ++k) order[k] = index[ids[k]];
+        for (std::size_t k = 0; k < ids.size(); ++k)
+            order[k] = index[ids[k]];
         permute(p, order);
-        x = p.x; y = p.y; z = p.z;
+        x = p.x;
+        y = p.y;
+        z = p.z;
         const auto at_split = [&](const char *axis, AlignedVector<double> &to) {
             const std::vector<double> &v = layout->reals.at(axis);
             std::copy(v.begin(), v.end(), to.begin());
@@ -196,13 +216,15 @@ void DistributedKernel::settle(Scene &s, const KernelState *layout) {
         at_split("split_z", p.z);
     } else if (owned_ > 1) { // nearby particles near in memory, as the one-rank kernel keeps them (ties by id)
         double r_max = 0.0;
-        for (double r : p.radius) r_max = std::max(r_max, r);
+        for (double r : p.radius)
+            r_max = std::max(r_max, r);
         const std::vector<std::uint32_t> order = morton_order(p, 2.0 * r_max);
         permute(p, std::vector<std::size_t>(order.begin(), order.end()));
     }
     halo_->build(p, owned_);
     halo_->move_bonds(s.bonds, p);
-    if (layout) restore_bond_order(s.bonds, layout->indices.at("bond_ids"));
+    if (layout)
+        restore_bond_order(s.bonds, layout->indices.at("bond_ids"));
     halo_->move_springs(s.contacts, p);
     for (Platen &pl : s.platens) {
         ContactStore c = wall_as_pairs(pl.contacts);
@@ -227,9 +249,11 @@ void DistributedKernel::settle(Scene &s, const KernelState *layout) {
     if (layout) {
         KernelState lists;
         for (const auto &[name, v] : layout->indices)
-            if (name.rfind(inner_prefix, 0) == 0) lists.indices[name.substr(inner_prefix.size())] = v;
+            if (name.rfind(inner_prefix, 0) == 0)
+                lists.indices[name.substr(inner_prefix.size())] = v;
         for (const auto &[name, v] : layout->reals)
-            if (name.rfind(inner_prefix, 0) == 0) lists.reals[name.substr(inner_prefix.size())] = v;
+            if (name.rfind(inner_prefix, 0) == 0)
+                lists.reals[name.substr(inner_prefix.size())] = v;
         std::string problem;
         try {
             inner_->restore_state(s, lists);
@@ -244,25 +268,30 @@ void DistributedKernel::settle(Scene &s, const KernelState *layout) {
 void DistributedKernel::restore_bond_order(BondStore &b, const std::vector<std::uint32_t> &ids) const {
     std::unordered_map<std::uint32_t, std::size_t> at;
     at.reserve(b.size());
-    for (std::size_t k = 0; k < b.size(); ++k) at.emplace(b.id[k], k);
+    for (std::size_t k = 0; k < b.size(); ++k)
+        at.emplace(b.id[k], k);
     std::vector<std::size_t> order;
     order.reserve(ids.size());
     for (std::uint32_t id : ids) {
         const auto it = at.find(id);
-        if (it == at.end()) break;
+        if (it == at.end())
+            break;
         order.push_back(it->second);
         at.erase(it);
     }
     const bool fits = order.size() == ids.size() && at.empty();
-    refuse_layout(comm_, fits ? std::string{} : "distributed kernel: the saved layout's bonds are not the ones this rank computes");
+    refuse_layout(comm_, fits ? std::string{}
+                              : "distributed kernel: the saved layout's bonds are not the ones this rank computes");
     permute(b, order);
 }
 
 KernelState DistributedKernel::layout_state(const Scene &s) const {
     KernelState k = inner_->save_state();
     KernelState out;
-    for (auto &[name, v] : k.indices) out.indices[inner_prefix + name] = std::move(v);
-    for (auto &[name, v] : k.reals) out.reals[inner_prefix + name] = std::move(v);
+    for (auto &[name, v] : k.indices)
+        out.indices[inner_prefix + name] = std::move(v);
+    for (auto &[name, v] : k.reals)
+        out.reals[inner_prefix + name] = std::move(v);
     out.indices["owned_ids"].assign(owned_ids_.begin(), owned_ids_.end());
     // the bonds as their breaks left them (each removed by swapping in the last), in the order forces add up
     out.indices["bond_ids"].assign(s.bonds.id.begin(), s.bonds.id.end());
@@ -281,7 +310,8 @@ void DistributedKernel::redistribute(Scene &s) {
     ends_to_ids(s.bonds, p);
     ends_to_ids(s.contacts, p);
     for (Platen &pl : s.platens)
-        for (auto &i : pl.contacts.particle) i = p.id[i];
+        for (auto &i : pl.contacts.particle)
+            i = p.id[i];
     owned_ = halo_->migrate(p, owned_);
     settle(s);
 }
@@ -317,7 +347,9 @@ LeapfrogResult DistributedKernel::reduce(Scene &s, const LeapfrogSums &sums, std
     b.assign(3 * np + 10, 0.0);
     for (std::size_t k = 0; k < np; ++k) {
         const Vec3d f = s.platens[k].force_on_particles;
-        b[3 * k] = f.x; b[3 * k + 1] = f.y; b[3 * k + 2] = f.z;
+        b[3 * k] = f.x;
+        b[3 * k + 1] = f.y;
+        b[3 * k + 2] = f.z;
     }
     double *t = b.data() + 3 * np;
     t[0] = s.totals.bond_strain_energy;
@@ -336,7 +368,8 @@ LeapfrogResult DistributedKernel::reduce(Scene &s, const LeapfrogSums &sums, std
     for (std::size_t k = 0; k < np; ++k) {
         Platen &pl = s.platens[k];
         pl.force_on_particles = {b[3 * k], b[3 * k + 1], b[3 * k + 2]};
-        if (integrated) pl.work += dot(pl.force_on_particles, pl.velocity) * s.dt;
+        if (integrated)
+            pl.work += dot(pl.force_on_particles, pl.velocity) * s.dt;
     }
     s.totals.bond_strain_energy = t[0];
     s.totals.contact_strain_energy = t[1];
@@ -356,9 +389,11 @@ LeapfrogResult DistributedKernel::reduce(Scene &s, const LeapfrogSums &sums, std
             at += counts[r];
         }
         std::vector<BreakRecord> mine(fresh), merged(total);
-        for (std::size_t k = 0; k < fresh; ++k) mine[k] = s.breaks[mark + k];
+        for (std::size_t k = 0; k < fresh; ++k)
+            mine[k] = s.breaks[mark + k];
         MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, merged.data(), counts.data(), offsets.data(), MPI_BYTE, comm_);
-        std::sort(merged.begin(), merged.end(), [](const BreakRecord &x, const BreakRecord &y) { return x.bond < y.bond; });
+        std::sort(merged.begin(), merged.end(),
+                  [](const BreakRecord &x, const BreakRecord &y) { return x.bond < y.bond; });
         s.breaks.replace_since(mark, merged);
     }
     s.totals.breaks_this_step = total;
@@ -401,7 +436,8 @@ StepReport DistributedKernel::step(Scene &s, bool energy) {
         sums.ke2 += q.ke2;
         sums.work += q.work;
         sums.damped += q.damped;
-        if (!(q.worst <= sums.worst)) sums.worst = q.worst;
+        if (!(q.worst <= sums.worst))
+            sums.worst = q.worst;
     }
     StepReport r;
     r.motion = reduce(s, sums, mark, true);
@@ -418,7 +454,9 @@ PhaseTimes time_whole_step(Kernel &k, Scene &s) {
     return t;
 }
 
-PhaseTimes DistributedKernel::profile_step(Scene &s) { return time_whole_step(*this, s); }
+PhaseTimes DistributedKernel::profile_step(Scene &s) {
+    return time_whole_step(*this, s);
+}
 
 void DistributedKernel::sync_contacts(Scene &s) {
     halo_->refresh(s.particles); // collective: every rank syncs at the same points of the run
@@ -439,16 +477,17 @@ void DistributedKernel::gather(Scene &local, Scene &whole, int root) {
     const std::vector<double> bond_records = gather_checked(comm_, records_of(bonds, bonds.size()), root);
     ContactStore contacts = local.contacts;
     ends_to_ids(contacts, p);
-    const std::vector<double> contact_records =
-        gather_checked(comm_, records_of(contacts, contacts.size()), root);
+    const std::vector<double> contact_records = gather_checked(comm_, records_of(contacts, contacts.size()), root);
     std::vector<std::vector<double>> walls;
     for (const Platen &pl : local.platens) {
         WallContactStore by_id = pl.contacts;
-        for (auto &i : by_id.particle) i = p.id[i];
+        for (auto &i : by_id.particle)
+            i = p.id[i];
         ContactStore w = wall_as_pairs(by_id);
         walls.push_back(gather_checked(comm_, records_of(w, w.size()), root));
     }
-    if (rank_ != root) return;
+    if (rank_ != root)
+        return;
     whole = local;
     whole.particles = ParticleStore{};
     append_records(whole.particles, particles);

@@ -20,9 +20,9 @@
 // Particle-level outputs (snapshots, checkpoints) gather the whole scene on
 // one rank (gather).
 #include "core/domain_decomposition.hpp"
-#include "mpi/halo_exchange.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/kernel.hpp"
+#include "mpi/halo_exchange.hpp"
 
 #include <mpi.h>
 
@@ -111,8 +111,8 @@ class DistributedKernel final : public Kernel {
     std::unique_ptr<HaloExchange> halo_;
     std::unique_ptr<Kernel> inner_;
     std::size_t owned_ = 0;
-    int pieces_ = 1; // the integration's pieces, summed in order
-    std::vector<double> x0_, y0_, z0_; // owned positions at the last split
+    int pieces_ = 1;                       // the integration's pieces, summed in order
+    std::vector<double> x0_, y0_, z0_;     // owned positions at the last split
     std::vector<std::uint32_t> owned_ids_; // in their order then (the inner kernel never reorders)
     std::size_t redistributions_ = 0;
     std::vector<double> sums_; // scratch of reduce

@@ -14,7 +14,8 @@ namespace aedem {
 namespace {
 
 int count_of(std::size_t n) {
-    if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("halo exchange: a message of more than 2^31 values");
+    if (n > static_cast<std::size_t>(INT_MAX))
+        throw std::length_error("halo exchange: a message of more than 2^31 values");
     return static_cast<int>(n);
 }
 
@@ -22,7 +23,8 @@ int count_of(std::size_t n) {
 void refuse_everywhere(MPI_Comm comm, long local, const std::string &what_prefix, const std::string &what_suffix) {
     long any = local;
     MPI_Allreduce(&local, &any, 1, MPI_LONG, MPI_MAX, comm);
-    if (any >= 0) throw std::runtime_error(what_prefix + std::to_string(any) + what_suffix);
+    if (any >= 0)
+        throw std::runtime_error(what_prefix + std::to_string(any) + what_suffix);
 }
 
 } // namespace
@@ -51,34 +53,40 @@ void HaloExchange::exchange(std::vector<std::vector<double>> &out, std::vector<s
     req.reserve(2 * m);
     if (sized) {
         std::vector<unsigned long long> out_n(m), in_n(m);
-        for (std::size_t k = 0; k < m; ++k) out_n[k] = out[k].size();
+        for (std::size_t k = 0; k < m; ++k)
+            out_n[k] = out[k].size();
         for (std::size_t k = 0; k < m; ++k)
             MPI_Irecv(&in_n[k], 1, MPI_UNSIGNED_LONG_LONG, partners_[k], tag, comm_, &req.emplace_back());
         for (std::size_t k = 0; k < m; ++k)
             MPI_Isend(&out_n[k], 1, MPI_UNSIGNED_LONG_LONG, partners_[k], tag, comm_, &req.emplace_back());
         MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
         req.clear();
-        for (std::size_t k = 0; k < m; ++k) in[k].resize(in_n[k]);
+        for (std::size_t k = 0; k < m; ++k)
+            in[k].resize(in_n[k]);
     }
     for (std::size_t k = 0; k < m; ++k)
         MPI_Irecv(in[k].data(), count_of(in[k].size()), MPI_DOUBLE, partners_[k], tag + 1, comm_, &req.emplace_back());
     for (std::size_t k = 0; k < m; ++k)
-        MPI_Isend(out[k].data(), count_of(out[k].size()), MPI_DOUBLE, partners_[k], tag + 1, comm_, &req.emplace_back());
+        MPI_Isend(out[k].data(), count_of(out[k].size()), MPI_DOUBLE, partners_[k], tag + 1, comm_,
+                  &req.emplace_back());
     MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
 }
 
 void HaloExchange::build(ParticleStore &p, std::size_t owned) {
     truncate(p, owned);
     const std::size_t m = partners_.size();
-    for (auto &s : send_) s.clear();
+    for (auto &s : send_)
+        s.clear();
     std::vector<int> near;
     for (std::size_t i = 0; i < owned; ++i) {
         d_.ranks_near(p.position(i), halo_, rank_, near);
-        for (int r : near) send_[partner_index(r)].push_back(static_cast<std::uint32_t>(i)); // near the box: a partner
+        for (int r : near)
+            send_[partner_index(r)].push_back(static_cast<std::uint32_t>(i)); // near the box: a partner
     }
     std::vector<std::vector<double>> out(m), in(m);
     for (std::size_t k = 0; k < m; ++k)
-        for (std::uint32_t i : send_[k]) pack_record(p, i, out[k]);
+        for (std::uint32_t i : send_[k])
+            pack_record(p, i, out[k]);
     exchange(out, in, true, 10);
     for (std::size_t k = 0; k < m; ++k) {
         recv_begin_[k] = p.size();
@@ -101,9 +109,15 @@ void HaloExchange::refresh(ParticleStore &p) {
     for (std::size_t k = 0; k < m; ++k)
         for (std::size_t g = recv_begin_[k], at = 0; g < recv_begin_[k + 1]; ++g, at += 9) {
             const double *v = in[k].data() + at;
-            p.x[g] = v[0]; p.y[g] = v[1]; p.z[g] = v[2];
-            p.vx[g] = v[3]; p.vy[g] = v[4]; p.vz[g] = v[5];
-            p.wx[g] = v[6]; p.wy[g] = v[7]; p.wz[g] = v[8];
+            p.x[g] = v[0];
+            p.y[g] = v[1];
+            p.z[g] = v[2];
+            p.vx[g] = v[3];
+            p.vy[g] = v[4];
+            p.vz[g] = v[5];
+            p.wx[g] = v[6];
+            p.wy[g] = v[7];
+            p.wz[g] = v[8];
         }
 }
 
@@ -120,8 +134,12 @@ void HaloExchange::return_forces(ParticleStore &p) {
         for (std::size_t q = 0; q < send_[k].size(); ++q) {
             const std::uint32_t i = send_[k][q];
             const double *v = in[k].data() + 6 * q;
-            p.fx[i] += v[0]; p.fy[i] += v[1]; p.fz[i] += v[2];
-            p.tx[i] += v[3]; p.ty[i] += v[4]; p.tz[i] += v[5];
+            p.fx[i] += v[0];
+            p.fy[i] += v[1];
+            p.fz[i] += v[2];
+            p.tx[i] += v[3];
+            p.ty[i] += v[4];
+            p.tz[i] += v[5];
         }
 }
 
@@ -149,8 +167,10 @@ std::size_t HaloExchange::migrate(ParticleStore &p, std::size_t owned) {
                       "exchange)");
     keep_records(p, keep);
     exchange(out, in, true, 40);
-    for (std::size_t k = 0; k < m; ++k) append_records(p, in[k]);
-    for (auto &s : send_) s.clear();
+    for (std::size_t k = 0; k < m; ++k)
+        append_records(p, in[k]);
+    for (auto &s : send_)
+        s.clear();
     std::fill(recv_begin_.begin(), recv_begin_.end(), p.size());
     owned_ = p.size();
     ghosts_ = 0;
@@ -182,7 +202,8 @@ template <class Store> void HaloExchange::move_pairs(Store &s, const ParticleSto
                       " cannot be handed over: this rank does not hold the particle, or its rank is not a partner");
     keep_records(s, keep);
     exchange(out, in, true, tag);
-    for (std::size_t k = 0; k < m; ++k) append_records(s, in[k]);
+    for (std::size_t k = 0; k < m; ++k)
+        append_records(s, in[k]);
     long missing = -1;
     for (std::size_t k = 0; k < s.size(); ++k) {
         const std::size_t a = local.find(s.i[k]), c = local.find(s.j[k]);
@@ -206,7 +227,9 @@ void order_contact_pairs(ContactStore &c) {
     for (std::size_t k = 0; k < c.size(); ++k)
         if (c.i[k] > c.j[k]) {
             std::swap(c.i[k], c.j[k]);
-            c.fsx[k] = -c.fsx[k]; c.fsy[k] = -c.fsy[k]; c.fsz[k] = -c.fsz[k];
+            c.fsx[k] = -c.fsx[k];
+            c.fsy[k] = -c.fsy[k];
+            c.fsz[k] = -c.fsz[k];
         }
     std::vector<std::size_t> order(c.size());
     std::iota(order.begin(), order.end(), std::size_t{0});

@@ -85,7 +85,7 @@ class HaloExchange {
     int rank_ = 0;
     std::vector<int> partners_;
     std::vector<std::vector<std::uint32_t>> send_; // per partner: the owned particles it holds as ghosts
-    std::vector<std::size_t> recv_begin_;          // per partner: where its ghosts start in the store (and one past the last)
+    std::vector<std::size_t> recv_begin_; // per partner: where its ghosts start in the store (and one past the last)
     std::size_t owned_ = 0, ghosts_ = 0;
 };
 

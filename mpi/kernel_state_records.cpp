@@ -14,9 +14,11 @@ template <class T> void pack_map(const std::map<std::string, std::vector<T>> &m,
     out.push_back(static_cast<double>(m.size()));
     for (const auto &[name, values] : m) {
         out.push_back(static_cast<double>(name.size()));
-        for (char c : name) out.push_back(static_cast<double>(static_cast<unsigned char>(c)));
+        for (char c : name)
+            out.push_back(static_cast<double>(static_cast<unsigned char>(c)));
         out.push_back(static_cast<double>(values.size()));
-        for (T v : values) out.push_back(static_cast<double>(v));
+        for (T v : values)
+            out.push_back(static_cast<double>(v));
     }
 }
 
@@ -24,7 +26,8 @@ class Reader {
   public:
     Reader(const double *at, const double *end) : at_(at), end_(end) {}
     double next() {
-        if (at_ == end_) throw std::invalid_argument("kernel state record: cut short");
+        if (at_ == end_)
+            throw std::invalid_argument("kernel state record: cut short");
         return *at_++;
     }
     // a count of at most what is left to read
@@ -46,7 +49,8 @@ template <class T> void unpack_map(Reader &r, std::map<std::string, std::vector<
         std::string name(r.count(), ' ');
         for (char &c : name) {
             const double v = r.next();
-            if (!(v >= 0.0 && v < 256.0) || v != std::floor(v)) throw std::invalid_argument("kernel state record: a malformed name");
+            if (!(v >= 0.0 && v < 256.0) || v != std::floor(v))
+                throw std::invalid_argument("kernel state record: a malformed name");
             c = static_cast<char>(static_cast<unsigned char>(v));
         }
         std::vector<T> &values = m[name];
@@ -74,7 +78,8 @@ KernelState unpack_state(const double *at, const double *end) {
     Reader r(at, end);
     unpack_map(r, k.indices);
     unpack_map(r, k.reals);
-    if (!r.done()) throw std::invalid_argument("kernel state record: values left over");
+    if (!r.done())
+        throw std::invalid_argument("kernel state record: values left over");
     return k;
 }
 

@@ -73,10 +73,12 @@ void MirroredKernel::pull_results(Scene &whole, std::size_t mark) {
     whole.time = local_.time;
     if (local_.breaks.size() > mark) {
         std::vector<BreakRecord> fresh;
-        for (std::size_t k = mark; k < local_.breaks.size(); ++k) fresh.push_back(local_.breaks[k]);
+        for (std::size_t k = mark; k < local_.breaks.size(); ++k)
+            fresh.push_back(local_.breaks[k]);
         whole.breaks.replace_since(mark, fresh);
     }
-    if (!read_after_step(mark)) return;
+    if (!read_after_step(mark))
+        return;
     // every particle's motion on the root
     const ParticleStore &p = local_.particles;
     const std::size_t n = kernel_->owned();
@@ -84,33 +86,50 @@ void MirroredKernel::pull_results(Scene &whole, std::size_t mark) {
     for (std::size_t i = 0; i < n; ++i) {
         double *v = send_.data() + motion_fields * i;
         v[0] = p.id[i];
-        v[1] = p.x[i]; v[2] = p.y[i]; v[3] = p.z[i];
-        v[4] = p.vx[i]; v[5] = p.vy[i]; v[6] = p.vz[i];
-        v[7] = p.wx[i]; v[8] = p.wy[i]; v[9] = p.wz[i];
+        v[1] = p.x[i];
+        v[2] = p.y[i];
+        v[3] = p.z[i];
+        v[4] = p.vx[i];
+        v[5] = p.vy[i];
+        v[6] = p.vz[i];
+        v[7] = p.wx[i];
+        v[8] = p.wy[i];
+        v[9] = p.wz[i];
     }
     gather_doubles(comm_, send_, root_, recv_, counts_, offsets_);
-    if (rank_ != root_) return;
+    if (rank_ != root_)
+        return;
     ParticleStore &q = whole.particles;
     for (std::size_t at = 0; at + motion_fields <= recv_.size(); at += motion_fields) {
         const double *v = recv_.data() + at;
         const std::size_t i = index_[static_cast<std::uint32_t>(v[0])];
-        q.x[i] = v[1]; q.y[i] = v[2]; q.z[i] = v[3];
-        q.vx[i] = v[4]; q.vy[i] = v[5]; q.vz[i] = v[6];
-        q.wx[i] = v[7]; q.wy[i] = v[8]; q.wz[i] = v[9];
+        q.x[i] = v[1];
+        q.y[i] = v[2];
+        q.z[i] = v[3];
+        q.vx[i] = v[4];
+        q.vy[i] = v[5];
+        q.vz[i] = v[6];
+        q.wx[i] = v[7];
+        q.wy[i] = v[8];
+        q.wz[i] = v[9];
     }
 }
 
 bool MirroredKernel::read_after_step(std::size_t mark) const {
-    if (!reads_known_) return true;
+    if (!reads_known_)
+        return true;
     const std::int64_t step = local_.step;
     const ParticleReads &r = reads_;
-    if (r.sensor_interval > 0 && step % r.sensor_interval == 0) return true;
+    if (r.sensor_interval > 0 && step % r.sensor_interval == 0)
+        return true;
     if (r.kinetic_interval > 0) {
-        if (local_.breaks.size() > mark) return true; // the recorder gathers the particles around each new break
+        if (local_.breaks.size() > mark)
+            return true; // the recorder gathers the particles around each new break
         // a watch is read every interval while its break is younger than the window, and once more when it closes
         const std::size_t n = local_.breaks.size();
         if (n > 0 && step % r.kinetic_interval == 0 &&
-            local_.breaks[n - 1].time + r.kinetic_window + static_cast<double>(r.kinetic_interval) * local_.dt >= local_.time)
+            local_.breaks[n - 1].time + r.kinetic_window + static_cast<double>(r.kinetic_interval) * local_.dt >=
+                local_.time)
             return true;
     }
     return false;
@@ -133,16 +152,20 @@ StepReport MirroredKernel::step(Scene &whole, bool energy) {
     return r;
 }
 
-PhaseTimes MirroredKernel::profile_step(Scene &whole) { return time_whole_step(*this, whole); }
+PhaseTimes MirroredKernel::profile_step(Scene &whole) {
+    return time_whole_step(*this, whole);
+}
 
 void MirroredKernel::sync_contacts(Scene &whole) {
     Scene gathered;
     kernel_->gather(local_, gathered, root_);
-    if (rank_ != root_) return;
+    if (rank_ != root_)
+        return;
     whole.particles = std::move(gathered.particles);
     whole.bonds = std::move(gathered.bonds);
     whole.contacts = std::move(gathered.contacts);
-    for (std::size_t k = 0; k < whole.platens.size(); ++k) whole.platens[k].contacts = gathered.platens[k].contacts;
+    for (std::size_t k = 0; k < whole.platens.size(); ++k)
+        whole.platens[k].contacts = gathered.platens[k].contacts;
     index_ = index_by_id(whole.particles);
 }
 

@@ -76,7 +76,7 @@ class MirroredKernel final : public Kernel {
     ParticleReads reads_;
     bool reads_known_ = false;
     std::vector<double> send_, recv_;
-    std::vector<double> rank_states_;      // the root's: every rank's layout, packed, in rank order
+    std::vector<double> rank_states_; // the root's: every rank's layout, packed, in rank order
     std::vector<int> rank_state_sizes_;
     std::int64_t captured_step_ = -1;
     std::vector<int> counts_, offsets_;

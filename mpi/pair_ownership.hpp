@@ -18,7 +18,8 @@ class LocalIndex {
   public:
     LocalIndex(const std::uint32_t *id, std::size_t n) {
         at_.reserve(n);
-        for (std::size_t i = 0; i < n; ++i) at_.emplace(id[i], i);
+        for (std::size_t i = 0; i < n; ++i)
+            at_.emplace(id[i], i);
     }
     // npos when this rank does not hold the particle
     std::size_t find(std::uint32_t id) const {

@@ -14,7 +14,8 @@ namespace aedem {
 inline void refuse_anywhere(MPI_Comm comm, const std::string &problem, const char *elsewhere) {
     int bad = problem.empty() ? 0 : 1, any = 0;
     MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, comm);
-    if (any) throw std::invalid_argument(problem.empty() ? elsewhere : problem);
+    if (any)
+        throw std::invalid_argument(problem.empty() ? elsewhere : problem);
 }
 
 } // namespace aedem

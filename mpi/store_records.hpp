@@ -24,13 +24,15 @@ template <class Store> std::size_t record_size() {
 
 template <class Store> void append_record(Store &s, const double *v) {
     std::size_t f = 0;
-    s.for_each_array([&](auto &a) { a.push_back(static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++])); });
+    s.for_each_array(
+        [&](auto &a) { a.push_back(static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++])); });
 }
 
 // Every record of `in` appended to s.
 template <class Store> void append_records(Store &s, const std::vector<double> &in) {
     const std::size_t w = record_size<Store>();
-    for (std::size_t at = 0; at + w <= in.size(); at += w) append_record(s, in.data() + at);
+    for (std::size_t at = 0; at + w <= in.size(); at += w)
+        append_record(s, in.data() + at);
 }
 
 template <class Store> void truncate(Store &s, std::size_t n) {
@@ -41,8 +43,10 @@ template <class Store> void truncate(Store &s, std::size_t n) {
 template <class Store> void keep_records(Store &s, const std::vector<std::uint8_t> &keep) {
     std::size_t out = 0;
     for (std::size_t k = 0; k < keep.size(); ++k) {
-        if (!keep[k]) continue;
-        if (out != k) s.for_each_array([k, out](auto &a) { a[out] = a[k]; });
+        if (!keep[k])
+            continue;
+        if (out != k)
+            s.for_each_array([k, out](auto &a) { a[out] = a[k]; });
         ++out;
     }
     truncate(s, out);
@@ -52,7 +56,8 @@ template <class Store> void keep_records(Store &s, const std::vector<std::uint8_
 template <class Store> void permute(Store &s, const std::vector<std::size_t> &order) {
     s.for_each_array([&order](auto &a) {
         const auto was = a;
-        for (std::size_t k = 0; k < order.size(); ++k) a[k] = was[order[k]];
+        for (std::size_t k = 0; k < order.size(); ++k)
+            a[k] = was[order[k]];
     });
 }
 

@@ -3,11 +3,11 @@
 // statistics on a script's arrays. The pure-Python package around it
 // (python/aedem/__init__.py) adds the run loop with callbacks and results
 // reading; everything here is what needs the C++ side.
+#include "ae/gutenberg_richter.hpp"
+#include "app/case_run.hpp"
 #include "app/figures.hpp"
 #include "app/run_driver.hpp"
-#include "app/case_run.hpp"
 #include "app/stop_signal.hpp"
-#include "ae/gutenberg_richter.hpp"
 #include "core/break_log.hpp"
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
@@ -38,12 +38,15 @@ template <class T> py::array_t<T> view(const T *data, std::size_t n, py::handle 
 }
 
 // The store's real array `name` (ParticleStore, BondStore: their named_reals lists).
-template <class Store> py::array named_real(const Store &store, const std::string &name, py::handle owner, const char *what) {
+template <class Store>
+py::array named_real(const Store &store, const std::string &name, py::handle owner, const char *what) {
     py::array found;
     store.for_each_named_real([&](const char *n, const auto &a) {
-        if (name == n) found = view(a.data(), a.size(), owner);
+        if (name == n)
+            found = view(a.data(), a.size(), owner);
     });
-    if (!found) throw py::key_error(std::string("no ") + what + " array '" + name + "'");
+    if (!found)
+        throw py::key_error(std::string("no ") + what + " array '" + name + "'");
     return found;
 }
 
@@ -83,8 +86,8 @@ py::dtype break_dtype() {
 }
 
 struct PyCase {
-    std::string path;             // the file, or "<dict>" for a script's case
-    std::string text;             // set for a script's case
+    std::string path; // the file, or "<dict>" for a script's case
+    std::string text; // set for a script's case
     std::vector<std::string> sets;
 
     CaseSpec spec() const { return text.empty() ? CaseSpec::load(path, sets) : CaseSpec::parse(text, path, sets); }
@@ -105,17 +108,22 @@ struct PySimulation {
     bool closed = false;
     int exit_code = -1;
     CaseRun &s() {
-        if (closed) throw std::runtime_error("the simulation was closed");
+        if (closed)
+            throw std::runtime_error("the simulation was closed");
         return *run;
     }
 };
 
 const char *end_name(LoopEnd e) {
     switch (e) {
-    case LoopEnd::completed: return "completed";
-    case LoopEnd::instability: return "instability";
-    case LoopEnd::interrupted: return "interrupted";
-    case LoopEnd::paused: return "paused";
+    case LoopEnd::completed:
+        return "completed";
+    case LoopEnd::instability:
+        return "instability";
+    case LoopEnd::interrupted:
+        return "interrupted";
+    case LoopEnd::paused:
+        return "paused";
     }
     return "?";
 }
@@ -154,7 +162,8 @@ PYBIND11_MODULE(_core, m) {
     static py::exception<H5Error> output_error(m, "OutputError", PyExc_OSError);
     py::register_exception_translator([](std::exception_ptr p) {
         try {
-            if (p) std::rethrow_exception(p);
+            if (p)
+                std::rethrow_exception(p);
         } catch (const CaseError &e) {
             case_error(e.what());
         } catch (const CsvError &e) {
@@ -165,25 +174,28 @@ PYBIND11_MODULE(_core, m) {
     });
 
     py::class_<PyCase>(m, "_Case")
-        .def_static("load", [](const std::string &path) {
-            PyCase c{path, {}, {}};
-            (void)c.spec(); // every key checked now, errors naming file:line
-            return c;
-        })
-        .def_static("parse", [](const std::string &text, const std::string &label) {
-            PyCase c{label, text, {}};
-            (void)c.spec();
-            return c;
-        })
-        .def("set", [](PyCase &c, const std::string &key, const std::string &value_toml) {
-            c.sets.push_back(key + "=" + value_toml);
-            try {
-                (void)c.spec();
-            } catch (...) {
-                c.sets.pop_back();
-                throw;
-            }
-        })
+        .def_static("load",
+                    [](const std::string &path) {
+                        PyCase c{path, {}, {}};
+                        (void)c.spec(); // every key checked now, errors naming file:line
+                        return c;
+                    })
+        .def_static("parse",
+                    [](const std::string &text, const std::string &label) {
+                        PyCase c{label, text, {}};
+                        (void)c.spec();
+                        return c;
+                    })
+        .def("set",
+             [](PyCase &c, const std::string &key, const std::string &value_toml) {
+                 c.sets.push_back(key + "=" + value_toml);
+                 try {
+                     (void)c.spec();
+                 } catch (...) {
+                     c.sets.pop_back();
+                     throw;
+                 }
+             })
         .def_readonly("path", &PyCase::path)
         .def_readonly("text", &PyCase::text)
         .def_readonly("overrides", &PyCase::sets)
@@ -197,7 +209,8 @@ PYBIND11_MODULE(_core, m) {
                 r = check_case(o, false);
             }
             py::dict d;
-            for (const auto &[name, q] : r.derived) d[py::str(name)] = py::make_tuple(q.value, q.unit);
+            for (const auto &[name, q] : r.derived)
+                d[py::str(name)] = py::make_tuple(q.value, q.unit);
             d["dt_error"] = r.dt_error;
             return d;
         });
@@ -227,55 +240,62 @@ PYBIND11_MODULE(_core, m) {
              }),
              py::arg("case"), py::arg("out"), py::arg("threads"), py::arg("fixed_threads"), py::arg("overwrite"),
              py::arg("force"), py::arg("python"), py::arg("tools"), py::arg("argv"))
-        .def_static("_resume", [](const std::string &folder, int threads, bool fixed_threads, const std::string &python,
-                                  const std::string &tools) {
-            auto sim = std::make_unique<PySimulation>();
-            py::gil_scoped_release unlocked;
-            ScopedStopHandlers handlers;
-            sim->run = CaseRun::resume(folder, threads, fixed_threads, false, ScriptHost{python, tools});
-            return sim;
-        })
+        .def_static("_resume",
+                    [](const std::string &folder, int threads, bool fixed_threads, const std::string &python,
+                       const std::string &tools) {
+                        auto sim = std::make_unique<PySimulation>();
+                        py::gil_scoped_release unlocked;
+                        ScopedStopHandlers handlers;
+                        sim->run = CaseRun::resume(folder, threads, fixed_threads, false, ScriptHost{python, tools});
+                        return sim;
+                    })
         // Steps; returns (how it ended, whether a stop signal ended it). The
         // signals are aedem's while it steps (a stop writes a checkpoint), the
         // host's again after.
-        .def("advance", [](PySimulation &sim, std::int64_t steps, double strain, double time) {
-            AdvanceLimits limits;
-            if (steps >= 0) limits.steps = steps;
-            limits.strain = strain;
-            limits.time = time;
-            LoopEnd end;
-            bool signalled = false;
-            {
-                py::gil_scoped_release unlocked;
-                ScopedStopHandlers handlers;
-                end = sim.s().advance(limits);
-                std::fflush(stdout);
-                signalled = stop_requested();
-                clear_stop_request();
-            }
-            return py::make_tuple(end_name(end), signalled);
-        })
-        .def("finish", [](PySimulation &sim) {
-            bool signalled = false;
-            {
-                py::gil_scoped_release unlocked;
-                ScopedStopHandlers handlers;
-                sim.exit_code = sim.s().finish();
-                std::fflush(stdout);
-                signalled = stop_requested();
-                clear_stop_request();
-            }
-            return py::make_tuple(sim.exit_code, signalled);
-        })
-        .def("interrupt", [](PySimulation &sim) {
-            py::gil_scoped_release unlocked;
-            sim.s().interrupt();
-        })
-        .def("close", [](PySimulation &sim) {
-            if (sim.closed) return;
-            sim.run->release();
-            sim.closed = true;
-        })
+        .def("advance",
+             [](PySimulation &sim, std::int64_t steps, double strain, double time) {
+                 AdvanceLimits limits;
+                 if (steps >= 0)
+                     limits.steps = steps;
+                 limits.strain = strain;
+                 limits.time = time;
+                 LoopEnd end;
+                 bool signalled = false;
+                 {
+                     py::gil_scoped_release unlocked;
+                     ScopedStopHandlers handlers;
+                     end = sim.s().advance(limits);
+                     std::fflush(stdout);
+                     signalled = stop_requested();
+                     clear_stop_request();
+                 }
+                 return py::make_tuple(end_name(end), signalled);
+             })
+        .def("finish",
+             [](PySimulation &sim) {
+                 bool signalled = false;
+                 {
+                     py::gil_scoped_release unlocked;
+                     ScopedStopHandlers handlers;
+                     sim.exit_code = sim.s().finish();
+                     std::fflush(stdout);
+                     signalled = stop_requested();
+                     clear_stop_request();
+                 }
+                 return py::make_tuple(sim.exit_code, signalled);
+             })
+        .def("interrupt",
+             [](PySimulation &sim) {
+                 py::gil_scoped_release unlocked;
+                 sim.s().interrupt();
+             })
+        .def("close",
+             [](PySimulation &sim) {
+                 if (sim.closed)
+                     return;
+                 sim.run->release();
+                 sim.closed = true;
+             })
         .def_property_readonly("closed", [](const PySimulation &sim) { return sim.closed; })
         .def_property_readonly("ended", [](PySimulation &sim) { return sim.s().ended(); })
         .def_property_readonly("exit_code", [](const PySimulation &sim) { return sim.exit_code; })
@@ -287,49 +307,69 @@ PYBIND11_MODULE(_core, m) {
         .def_property_readonly("strain", [](PySimulation &sim) { return sim.s().strain(); })
         .def_property_readonly("steps_to_end", [](PySimulation &sim) { return sim.s().steps_to_end(); })
         .def_property_readonly("breaks_count", [](PySimulation &sim) { return sim.s().scene().breaks.size(); })
-        .def("platen_names", [](PySimulation &sim) {
-            std::vector<std::string> names;
-            for (const Platen &p : sim.s().scene().platens) names.push_back(p.name);
-            return names;
-        })
-        .def("platen_velocity", [](PySimulation &sim, std::size_t k) {
-            const Vec3d v = sim.s().scene().platens.at(k).velocity;
-            return py::make_tuple(v.x, v.y, v.z);
-        })
-        .def("set_platen_velocity", [](PySimulation &sim, std::size_t k, double x, double y, double z) {
-            sim.s().scene().platens.at(k).velocity = Vec3d{x, y, z};
-        })
-        .def("platen_force", [](PySimulation &sim, std::size_t k) {
-            const Vec3d f = sim.s().scene().platens.at(k).force_on_particles;
-            return py::make_tuple(f.x, f.y, f.z);
-        })
+        .def("platen_names",
+             [](PySimulation &sim) {
+                 std::vector<std::string> names;
+                 for (const Platen &p : sim.s().scene().platens)
+                     names.push_back(p.name);
+                 return names;
+             })
+        .def("platen_velocity",
+             [](PySimulation &sim, std::size_t k) {
+                 const Vec3d v = sim.s().scene().platens.at(k).velocity;
+                 return py::make_tuple(v.x, v.y, v.z);
+             })
+        .def("set_platen_velocity",
+             [](PySimulation &sim, std::size_t k, double x, double y, double z) {
+                 sim.s().scene().platens.at(k).velocity = Vec3d{x, y, z};
+             })
+        .def("platen_force",
+             [](PySimulation &sim, std::size_t k) {
+                 const Vec3d f = sim.s().scene().platens.at(k).force_on_particles;
+                 return py::make_tuple(f.x, f.y, f.z);
+             })
         .def_property_readonly("top_platen", [](PySimulation &sim) { return sim.s().frame().top; })
         .def_property_readonly("bottom_platen", [](PySimulation &sim) { return sim.s().frame().bottom; })
-        .def("particle_array", [](py::object self, const std::string &name) -> py::array {
-            PySimulation &sim = self.cast<PySimulation &>();
-            const ParticleStore &p = sim.s().scene().particles;
-            if (name == "id") return view(p.id.data(), p.size(), self);
-            if (name == "motion") return view(p.motion.data(), p.size(), self);
-            return named_real(p, name, self, "particle");
-        })
-        .def("particle_names", [](PySimulation &sim) { return names_of(sim.s().scene().particles, {"id", "motion"}); })
-        .def("bond_array", [](py::object self, const std::string &name) -> py::array {
-            PySimulation &sim = self.cast<PySimulation &>();
-            const BondStore &b = sim.s().scene().bonds;
-            if (name == "id") return view(b.id.data(), b.size(), self);
-            if (name == "i") return view(b.i.data(), b.size(), self);
-            if (name == "j") return view(b.j.data(), b.size(), self);
-            return named_real(b, name, self, "bond");
-        })
-        .def("bond_names", [](PySimulation &sim) { return names_of(sim.s().scene().bonds, {"id", "i", "j"}); })
+        .def("particle_array",
+             [](py::object self, const std::string &name) -> py::array {
+                 PySimulation &sim = self.cast<PySimulation &>();
+                 const ParticleStore &p = sim.s().scene().particles;
+                 if (name == "id")
+                     return view(p.id.data(), p.size(), self);
+                 if (name == "motion")
+                     return view(p.motion.data(), p.size(), self);
+                 return named_real(p, name, self, "particle");
+             })
+        .def("particle_names",
+             [](PySimulation &sim) {
+                 return names_of(sim.s().scene().particles, {"id", "motion"});
+             })
+        .def("bond_array",
+             [](py::object self, const std::string &name) -> py::array {
+                 PySimulation &sim = self.cast<PySimulation &>();
+                 const BondStore &b = sim.s().scene().bonds;
+                 if (name == "id")
+                     return view(b.id.data(), b.size(), self);
+                 if (name == "i")
+                     return view(b.i.data(), b.size(), self);
+                 if (name == "j")
+                     return view(b.j.data(), b.size(), self);
+                 return named_real(b, name, self, "bond");
+             })
+        .def("bond_names",
+             [](PySimulation &sim) {
+                 return names_of(sim.s().scene().bonds, {"id", "i", "j"});
+             })
         // the damage law's D of each bond's history kappa (a new array)
-        .def("bond_damage", [](PySimulation &sim) {
-            const Scene &s = sim.s().scene();
-            py::array_t<double> d(static_cast<py::ssize_t>(s.bonds.size()));
-            auto w = d.mutable_unchecked<1>();
-            for (std::size_t k = 0; k < s.bonds.size(); ++k) w(static_cast<py::ssize_t>(k)) = s.damage.damage(s.bonds.kappa[k]);
-            return d;
-        })
+        .def("bond_damage",
+             [](PySimulation &sim) {
+                 const Scene &s = sim.s().scene();
+                 py::array_t<double> d(static_cast<py::ssize_t>(s.bonds.size()));
+                 auto w = d.mutable_unchecked<1>();
+                 for (std::size_t k = 0; k < s.bonds.size(); ++k)
+                     w(static_cast<py::ssize_t>(k)) = s.damage.damage(s.bonds.kappa[k]);
+                 return d;
+             })
         .def("breaks", [](py::object self) {
             PySimulation &sim = self.cast<PySimulation &>();
             const BreakLog &log = sim.s().scene().breaks;
@@ -341,14 +381,17 @@ PYBIND11_MODULE(_core, m) {
             return a;
         });
 
-    m.def("gutenberg_richter", [](const std::vector<double> &magnitudes, double bin_width, int bootstrap, std::uint64_t seed) {
-        ae::GutenbergRichter g;
-        {
-            py::gil_scoped_release unlocked;
-            g = ae::gutenberg_richter(magnitudes, bin_width, bootstrap, seed);
-        }
-        return gutenberg_richter_dict(g);
-    }, py::arg("magnitudes"), py::arg("bin_width") = 0.1, py::arg("bootstrap") = 1000, py::arg("seed") = 1);
+    m.def(
+        "gutenberg_richter",
+        [](const std::vector<double> &magnitudes, double bin_width, int bootstrap, std::uint64_t seed) {
+            ae::GutenbergRichter g;
+            {
+                py::gil_scoped_release unlocked;
+                g = ae::gutenberg_richter(magnitudes, bin_width, bootstrap, seed);
+            }
+            return gutenberg_richter_dict(g);
+        },
+        py::arg("magnitudes"), py::arg("bin_width") = 0.1, py::arg("bootstrap") = 1000, py::arg("seed") = 1);
 
     m.def("analyze_catalogue", [](const std::string &csv, const std::string &out, double lc, double tc,
                                   double onset_fraction, bool overwrite) {

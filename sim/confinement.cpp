@@ -12,14 +12,17 @@ void ConfinementController::update(Scene &s, const LoadFrame &f) {
         all_held = all_held && std::abs(sigma - p_.pressure) <= p_.tolerance * p_.pressure;
         const double area = wall_area(s, f, w);
         const std::size_t k = static_cast<std::size_t>(w);
-        const double inward = std::clamp(p_.gain * (p_.pressure - sigma) * area / (p_.stiffness[k] * s.dt + p_.damping[k]),
-                                         -p_.max_speed, p_.max_speed);
+        const double inward =
+            std::clamp(p_.gain * (p_.pressure - sigma) * area / (p_.stiffness[k] * s.dt + p_.damping[k]), -p_.max_speed,
+                       p_.max_speed);
         Platen &pl = wall_platen(s, f, w);
         pl.velocity = pl.normal * inward;
     }
-    if (stage_ != 0) return;
+    if (stage_ != 0)
+        return;
     held_ = all_held ? held_ + 1 : 0;
-    if (held_ < p_.hold_steps) return;
+    if (held_ < p_.hold_steps)
+        return;
     stage_ = 1;
     Platen &top = s.platens[static_cast<std::size_t>(f.top)], &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
     top.velocity = top.normal * p_.top_speed;

@@ -24,15 +24,15 @@
 namespace aedem {
 
 struct ConfinementSettings {
-    double pressure = 0.0;           // Pa
-    double tolerance = 0.02;         // each wall within this fraction of the pressure
-    double gain = 0.5;               // see above
-    double max_speed = 1.0;          // m/s
-    std::int64_t hold_steps = 2000;  // the hydrostatic stage's end: all six walls within tolerance this long
+    double pressure = 0.0;                      // Pa
+    double tolerance = 0.02;                    // each wall within this fraction of the pressure
+    double gain = 0.5;                          // see above
+    double max_speed = 1.0;                     // m/s
+    std::int64_t hold_steps = 2000;             // the hydrostatic stage's end: all six walls within tolerance this long
     double top_speed = 0.0, bottom_speed = 0.0; // the platens' loading speeds after it (m/s, towards each other)
-    double final_strain = 0.0;       // the test ends at this platen strain
-    std::array<double, 6> stiffness{}; // K of the walls x-, x+, y-, y+, bottom, top (N/m)
-    std::array<double, 6> damping{};   // C of the same walls (N s/m)
+    double final_strain = 0.0;                  // the test ends at this platen strain
+    std::array<double, 6> stiffness{};          // K of the walls x-, x+, y-, y+, bottom, top (N/m)
+    std::array<double, 6> damping{};            // C of the same walls (N s/m)
 };
 
 class ConfinementController {
@@ -41,11 +41,13 @@ class ConfinementController {
     // Sets the walls' velocities for the next step from their measured stresses.
     void update(Scene &s, const LoadFrame &f);
     bool hydrostatic() const { return stage_ == 0; }
-    bool done(const Scene &s, const LoadFrame &f) const { return stage_ == 1 && platen_strain(s, f) >= p_.final_strain; }
+    bool done(const Scene &s, const LoadFrame &f) const {
+        return stage_ == 1 && platen_strain(s, f) >= p_.final_strain;
+    }
 
     struct State {
-        int stage = 0;           // 0 hydrostatic, 1 axial loading
-        std::int64_t held = 0;   // hydrostatic: consecutive steps with every wall within tolerance
+        int stage = 0;         // 0 hydrostatic, 1 axial loading
+        std::int64_t held = 0; // hydrostatic: consecutive steps with every wall within tolerance
     };
     State state() const { return {stage_, held_}; }
     void restore(const State &s) {

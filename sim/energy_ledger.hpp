@@ -11,14 +11,15 @@
 namespace aedem {
 
 struct EnergyLedger {
-    double initial = 0.0;  // kinetic + stored energy at step 0 (J)
-    double external = 0.0; // gravity and the agents driving particles (J)
+    double initial = 0.0;                               // kinetic + stored energy at step 0 (J)
+    double external = 0.0;                              // gravity and the agents driving particles (J)
     double viscous = 0.0, friction = 0.0, damage = 0.0; // cumulative losses (J)
-    double broken = 0.0;   // strain energy of the bonds at their break (J)
+    double broken = 0.0;                                // strain energy of the bonds at their break (J)
 
     double input(const Scene &s) const {
         double w = initial + external;
-        for (const Platen &pl : s.platens) w += pl.work;
+        for (const Platen &pl : s.platens)
+            w += pl.work;
         return w;
     }
     static double held(const Scene &s, double kinetic) {
@@ -33,7 +34,8 @@ struct EnergyLedger {
         viscous += s.totals.viscous_loss;
         friction += s.totals.friction_loss;
         damage += s.totals.damage_loss;
-        for (std::size_t k = first_break; k < s.breaks.size(); ++k) broken += s.breaks[k].energy;
+        for (std::size_t k = first_break; k < s.breaks.size(); ++k)
+            broken += s.breaks[k].energy;
     }
 
     std::array<double, 6> values() const { return {initial, external, viscous, friction, damage, broken}; }

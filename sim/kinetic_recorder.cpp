@@ -33,9 +33,13 @@ double KineticRecorder::kinetic(const ParticleStore &p, Watch &w) {
     for (std::size_t k = 0; k < w.ids.size(); ++k) {
         // the particles may have been reordered since the last reading
         if (w.index[k] >= p.size() || p.id[w.index[k]] != w.ids[k]) {
-            const auto known = [&] { return w.ids[k] < index_of_id_.size() && p.id[index_of_id_[w.ids[k]]] == w.ids[k]; };
-            if (!known()) index_of_id_ = index_by_id(p);
-            if (!known()) throw std::invalid_argument("kinetic recorder: a watched particle id is not in the scene");
+            const auto known = [&] {
+                return w.ids[k] < index_of_id_.size() && p.id[index_of_id_[w.ids[k]]] == w.ids[k];
+            };
+            if (!known())
+                index_of_id_ = index_by_id(p);
+            if (!known())
+                throw std::invalid_argument("kinetic recorder: a watched particle id is not in the scene");
             w.index[k] = index_of_id_[w.ids[k]];
         }
         sum += p.kinetic_energy(w.index[k]);
@@ -56,18 +60,22 @@ std::vector<KineticResult> KineticRecorder::update(const Scene &s, std::size_t f
                 for (std::int64_t dy = -1; dy <= 1; ++dy)
                     for (std::int64_t dz = -1; dz <= 1; ++dz) {
                         const auto it = b.items.find(Buckets::key(cx + dx, cy + dy, cz + dz));
-                        if (it == b.items.end()) continue;
+                        if (it == b.items.end())
+                            continue;
                         for (std::uint32_t i : it->second) {
                             const double ex = p.x[i] - br.x, ey = p.y[i] - br.y, ez = p.z[i] - br.z;
-                            if (ex * ex + ey * ey + ez * ez > r2) continue;
-                            if (p.motion[i] != static_cast<std::uint8_t>(Motion::free)) continue;
+                            if (ex * ex + ey * ey + ez * ez > r2)
+                                continue;
+                            if (p.motion[i] != static_cast<std::uint8_t>(Motion::free))
+                                continue;
                             w.ids.push_back(p.id[i]);
                             w.index.push_back(i);
                         }
                     }
             // ids in ascending order: the sum does not depend on the storage order
             std::vector<std::size_t> order(w.ids.size());
-            for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+            for (std::size_t k = 0; k < order.size(); ++k)
+                order[k] = k;
             std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) { return w.ids[a] < w.ids[c]; });
             Watch sorted{row, br.time, 0.0, 0.0, {}, {}};
             for (std::size_t k : order) {
@@ -79,7 +87,8 @@ std::vector<KineticResult> KineticRecorder::update(const Scene &s, std::size_t f
         }
     }
     std::vector<KineticResult> done;
-    if (s.step % settings_.interval_steps != 0) return done;
+    if (s.step % settings_.interval_steps != 0)
+        return done;
     std::size_t kept = 0;
     for (std::size_t k = 0; k < watches_.size(); ++k) {
         Watch &w = watches_[k];
@@ -87,7 +96,8 @@ std::vector<KineticResult> KineticRecorder::update(const Scene &s, std::size_t f
         if (s.time - w.start_time >= settings_.window) {
             done.push_back({w.break_row, w.peak - w.baseline});
         } else {
-            if (kept != k) watches_[kept] = std::move(w);
+            if (kept != k)
+                watches_[kept] = std::move(w);
             ++kept;
         }
     }
@@ -97,7 +107,8 @@ std::vector<KineticResult> KineticRecorder::update(const Scene &s, std::size_t f
 
 std::vector<KineticResult> KineticRecorder::finish() {
     std::vector<KineticResult> done;
-    for (const Watch &w : watches_) done.push_back({w.break_row, w.peak - w.baseline});
+    for (const Watch &w : watches_)
+        done.push_back({w.break_row, w.peak - w.baseline});
     watches_.clear();
     return done;
 }
@@ -126,7 +137,8 @@ void KineticRecorder::restore(const std::map<std::string, std::vector<double>> &
                               const std::map<std::string, std::vector<std::uint32_t>> &ids) {
     const auto get = [](const auto &m, const char *name) -> const auto & {
         const auto it = m.find(name);
-        if (it == m.end()) throw std::invalid_argument(std::string("kinetic recorder state: ") + name + " is missing");
+        if (it == m.end())
+            throw std::invalid_argument(std::string("kinetic recorder state: ") + name + " is missing");
         return it->second;
     };
     const auto &row = get(reals, "kinetic_row");
@@ -141,11 +153,12 @@ void KineticRecorder::restore(const std::map<std::string, std::vector<double>> &
     watches_.clear();
     std::size_t at = 0;
     for (std::size_t k = 0; k < n; ++k) {
-        if (!(row[k] >= 0.0 && row[k] < 1e15) || !std::isfinite(start[k]) || !std::isfinite(base[k]) || !std::isfinite(peak[k]) ||
-            count[k] > members.size() - at)
+        if (!(row[k] >= 0.0 && row[k] < 1e15) || !std::isfinite(start[k]) || !std::isfinite(base[k]) ||
+            !std::isfinite(peak[k]) || count[k] > members.size() - at)
             throw std::invalid_argument("kinetic recorder state: a watch is malformed");
         Watch w{static_cast<std::uint64_t>(row[k]), start[k], base[k], peak[k], {}, {}};
-        w.ids.assign(members.begin() + static_cast<std::ptrdiff_t>(at), members.begin() + static_cast<std::ptrdiff_t>(at + count[k]));
+        w.ids.assign(members.begin() + static_cast<std::ptrdiff_t>(at),
+                     members.begin() + static_cast<std::ptrdiff_t>(at + count[k]));
         w.index.assign(w.ids.size(), 0xffffffffu); // looked up at the first reading
         at += count[k];
         watches_.push_back(std::move(w));

@@ -15,8 +15,8 @@
 namespace aedem::ae {
 
 struct KineticSettings {
-    double radius = 0.0;   // particles whose centres are within this of the break (m)
-    double window = 0.0;   // how long a break is watched (s)
+    double radius = 0.0;             // particles whose centres are within this of the break (m)
+    double window = 0.0;             // how long a break is watched (s)
     std::int64_t interval_steps = 5; // steps between two readings of a watch
 };
 
@@ -37,7 +37,8 @@ class KineticRecorder {
     std::size_t active() const { return watches_.size(); }
 
     // Checkpoints: the running watches as flat arrays.
-    void save(std::map<std::string, std::vector<double>> &reals, std::map<std::string, std::vector<std::uint32_t>> &ids) const;
+    void save(std::map<std::string, std::vector<double>> &reals,
+              std::map<std::string, std::vector<std::uint32_t>> &ids) const;
     void restore(const std::map<std::string, std::vector<double>> &reals,
                  const std::map<std::string, std::vector<std::uint32_t>> &ids);
 

@@ -5,7 +5,8 @@
 namespace aedem {
 
 double LoadController::speed(double strain, double stress) {
-    if (done_) return 0.0;
+    if (done_)
+        return 0.0;
     const std::size_t legs = p_.peaks.size();
     if (!unloading_) {
         leg_peak_stress_ = std::max(leg_peak_stress_, stress);

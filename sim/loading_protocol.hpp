@@ -24,7 +24,7 @@ class LoadController {
     // The top platen's downward speed for the next step (negative: unloading).
     double speed(double strain, double stress);
     bool done() const { return done_; }
-    int cycle() const { return cycle_; }          // 0 on first loading, n on the n-th reload
+    int cycle() const { return cycle_; } // 0 on first loading, n on the n-th reload
     bool unloading() const { return unloading_; }
 
     // Everything that changes during a test (checkpoints save and restore it).

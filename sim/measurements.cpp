@@ -14,23 +14,30 @@ double strain_of(const Scene &s, const LoadFrame &f, const Vec3d &bottom_pos, co
 } // namespace
 
 double platen_strain(const Scene &s, const LoadFrame &f) {
-    if (!f.valid()) return 0.0;
-    if (f.tension) return f.grip_velocity * s.time / f.initial_height;
+    if (!f.valid())
+        return 0.0;
+    if (f.tension)
+        return f.grip_velocity * s.time / f.initial_height;
     const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
     const Platen &top = s.platens[static_cast<std::size_t>(f.top)];
     return strain_of(s, f, s.platen_position(bottom), s.platen_position(top));
 }
 
 double platen_strain_before_step(const Scene &s, const LoadFrame &f) {
-    if (!f.valid()) return 0.0;
-    if (f.tension) return f.grip_velocity * (s.time - s.dt) / f.initial_height;
+    if (!f.valid())
+        return 0.0;
+    if (f.tension)
+        return f.grip_velocity * (s.time - s.dt) / f.initial_height;
     const Platen &bottom = s.platens[static_cast<std::size_t>(f.bottom)];
     const Platen &top = s.platens[static_cast<std::size_t>(f.top)];
-    return strain_of(s, f, s.platen_position(bottom) - bottom.velocity * s.dt, s.platen_position(top) - top.velocity * s.dt);
+    return strain_of(s, f, s.platen_position(bottom) - bottom.velocity * s.dt,
+                     s.platen_position(top) - top.velocity * s.dt);
 }
 
 namespace {
-int platen_of(const LoadFrame &f, int wall) { return wall < 4 ? f.sides[static_cast<std::size_t>(wall)] : wall == 4 ? f.bottom : f.top; }
+int platen_of(const LoadFrame &f, int wall) {
+    return wall < 4 ? f.sides[static_cast<std::size_t>(wall)] : wall == 4 ? f.bottom : f.top;
+}
 } // namespace
 
 double wall_separation(const Scene &s, int lo, int hi) {
@@ -49,10 +56,13 @@ double wall_stress(const Scene &s, const LoadFrame &f, int wall) {
     return dot(p.force_on_particles, p.normal) / wall_area(s, f, wall);
 }
 
-Platen &wall_platen(Scene &s, const LoadFrame &f, int wall) { return s.platens[static_cast<std::size_t>(platen_of(f, wall))]; }
+Platen &wall_platen(Scene &s, const LoadFrame &f, int wall) {
+    return s.platens[static_cast<std::size_t>(platen_of(f, wall))];
+}
 
 double platen_stress(const Scene &s, const LoadFrame &f, int k) {
-    if (!f.valid() || k < 0) return 0.0;
+    if (!f.valid() || k < 0)
+        return 0.0;
     const Platen &p = s.platens[static_cast<std::size_t>(k)];
     return dot(p.force_on_particles, p.normal) / f.area;
 }
@@ -67,8 +77,10 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
         const ParticleStore &p = s.particles;
         double top = 0.0, bottom = 0.0;
         for (std::size_t i = 0; i < p.size(); ++i) {
-            if (p.motion[i] == static_cast<std::uint8_t>(Motion::driven)) top -= p.fz[i];
-            else if (p.motion[i] == static_cast<std::uint8_t>(Motion::fixed)) bottom += p.fz[i];
+            if (p.motion[i] == static_cast<std::uint8_t>(Motion::driven))
+                top -= p.fz[i];
+            else if (p.motion[i] == static_cast<std::uint8_t>(Motion::fixed))
+                bottom += p.fz[i];
         }
         o.stress_top = top / f.area;
         o.stress_bottom = bottom / f.area;
@@ -80,7 +92,8 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
     o.bond_strain_energy = s.totals.bond_strain_energy;
     o.contact_strain_energy = s.totals.contact_strain_energy;
     o.kinetic_energy = kinetic_energy;
-    for (const Platen &p : s.platens) o.platen_work += p.work;
+    for (const Platen &p : s.platens)
+        o.platen_work += p.work;
     o.bond_count = static_cast<double>(s.bonds.size());
     o.contact_count = static_cast<double>(s.contacts.size());
     if (f.confined()) {
@@ -102,17 +115,25 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
     return o;
 }
 
-double linear_stage_slope(const std::vector<double> &x, const std::vector<double> &y, const std::vector<double> &stress) {
+double linear_stage_slope(const std::vector<double> &x, const std::vector<double> &y,
+                          const std::vector<double> &stress) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const std::size_t n_all = std::min({x.size(), y.size(), stress.size()});
-    if (n_all == 0) return nan;
-    const std::size_t peak = static_cast<std::size_t>(std::max_element(stress.begin(), stress.begin() + static_cast<std::ptrdiff_t>(n_all)) -
-                                                      stress.begin());
+    if (n_all == 0)
+        return nan;
+    const std::size_t peak = static_cast<std::size_t>(
+        std::max_element(stress.begin(), stress.begin() + static_cast<std::ptrdiff_t>(n_all)) - stress.begin());
     double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
     for (std::size_t k = 0; k < peak; ++k) {
-        if (stress[k] < 0.1 * stress[peak] || stress[k] > 0.5 * stress[peak]) continue;
-        if (!std::isfinite(x[k]) || !std::isfinite(y[k])) continue;
-        sx += x[k]; sy += y[k]; sxx += x[k] * x[k]; sxy += x[k] * y[k]; n += 1;
+        if (stress[k] < 0.1 * stress[peak] || stress[k] > 0.5 * stress[peak])
+            continue;
+        if (!std::isfinite(x[k]) || !std::isfinite(y[k]))
+            continue;
+        sx += x[k];
+        sy += y[k];
+        sxx += x[k] * x[k];
+        sxy += x[k] * y[k];
+        n += 1;
     }
     const double d = n * sxx - sx * sx;
     return n >= 2 && d > 0 ? (n * sxy - sx * sy) / d : nan;
@@ -128,17 +149,21 @@ GaugeReadings read_gauges(const std::vector<double> &strain, const std::vector<d
                           const std::vector<double> &volumetric, bool tension) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     GaugeReadings g{nan, nan, nan, nan};
-    if (axial_gauge.empty() || stress.empty()) return g;
+    if (axial_gauge.empty() || stress.empty())
+        return g;
     g.poisson_ratio = -linear_stage_slope(axial_gauge, lateral, stress);
     g.modulus = (tension ? -1.0 : 1.0) * linear_stage_slope(axial_gauge, stress, stress);
-    if (tension) return g;
+    if (tension)
+        return g;
     const std::size_t n = std::min({strain.size(), stress.size(), volumetric.size()});
-    if (n == 0) return g;
-    const std::size_t peak = static_cast<std::size_t>(std::max_element(stress.begin(), stress.begin() + static_cast<std::ptrdiff_t>(n)) -
-                                                      stress.begin());
+    if (n == 0)
+        return g;
+    const std::size_t peak = static_cast<std::size_t>(
+        std::max_element(stress.begin(), stress.begin() + static_cast<std::ptrdiff_t>(n)) - stress.begin());
     std::size_t top = 0;
     for (std::size_t k = 1; k <= peak; ++k)
-        if (std::isfinite(volumetric[k]) && volumetric[k] > volumetric[top]) top = k;
+        if (std::isfinite(volumetric[k]) && volumetric[k] > volumetric[top])
+            top = k;
     // a reversal, not the round-off of a curve still climbing at the peak
     if (top < peak && volumetric[peak] < volumetric[top] - 0.01 * std::abs(volumetric[top])) {
         g.dilatancy_strain = strain[top];

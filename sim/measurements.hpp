@@ -10,10 +10,10 @@
 namespace aedem {
 
 struct LoadFrame {
-    int top = -1, bottom = -1; // platen indices, -1 if absent
-    double initial_height = 0.0; // H0 (m)
-    double area = 0.0;           // loaded area (m^2)
-    StrainGauges gauges;         // on the specimen (not valid(): no gauge strains)
+    int top = -1, bottom = -1;                // platen indices, -1 if absent
+    double initial_height = 0.0;              // H0 (m)
+    double area = 0.0;                        // loaded area (m^2)
+    StrainGauges gauges;                      // on the specimen (not valid(): no gauge strains)
     std::array<int, 4> sides{-1, -1, -1, -1}; // a confined test's side walls x-, x+, y-, y+ (platen indices)
     // direct tension: no platens; the specimen's driven particles (the top grip, pulled up at grip_velocity)
     // and fixed ones (the bottom grip); strain is the elongation and stress the tension, both positive
@@ -26,14 +26,14 @@ struct LoadFrame {
 struct Observables {
     std::int64_t step = 0;
     double time = 0.0;
-    double strain = 0.0;          // platen approach / H0 (direct tension: the grips' separation's growth / H0)
-    double stress_top = 0.0;      // Pa, compression positive (direct tension: the grip's tension, positive)
-    double stress_bottom = 0.0;   // Pa, compression positive (direct tension: as the top)
-    double bonds_broken = 0.0;    // cumulative count
+    double strain = 0.0;                // platen approach / H0 (direct tension: the grips' separation's growth / H0)
+    double stress_top = 0.0;            // Pa, compression positive (direct tension: the grip's tension, positive)
+    double stress_bottom = 0.0;         // Pa, compression positive (direct tension: as the top)
+    double bonds_broken = 0.0;          // cumulative count
     double bond_strain_energy = 0.0;    // J (paper eq. 3, intact bonds)
     double contact_strain_energy = 0.0; // J
-    double kinetic_energy = 0.0;  // J, translational + rotational
-    double platen_work = 0.0;     // J, work done by the platens on the particles
+    double kinetic_energy = 0.0;        // J, translational + rotational
+    double platen_work = 0.0;           // J, work done by the platens on the particles
     double bond_count = 0.0;
     double contact_count = 0.0;
     // the specimen's own gauges (compression positive; NaN without valid gauges)
@@ -41,9 +41,9 @@ struct Observables {
     double volumetric_strain = 0.0; // the three gauge strains summed
     // a confined test: the side walls' mean stress per axis (Pa, compression positive) and the stage
     double confining_stress_x = 0.0, confining_stress_y = 0.0;
-    double stage = 1.0; // 0 hydrostatic, 1 axial loading
-    double cycle = 0.0;           // loading protocol: 0 first loading, n the n-th reload
-    double loading = 1.0;         // +1 loading, -1 unloading
+    double stage = 1.0;   // 0 hydrostatic, 1 axial loading
+    double cycle = 0.0;   // loading protocol: 0 first loading, n the n-th reload
+    double loading = 1.0; // +1 loading, -1 unloading
     // The energy budget (cumulative J; filled by the run driver when it keeps one):
     double viscous_loss = 0.0;       // dashpots
     double friction_loss = 0.0;      // Coulomb slip
@@ -75,7 +75,8 @@ Observables measure(const Scene &scene, const LoadFrame &frame, double kinetic_e
 // Least-squares slope of y against x over the linear stage: the samples
 // before the stress peak whose stress lies between 10 % and 50 % of the peak
 // (non-finite pairs left out). NaN if fewer than two samples qualify.
-double linear_stage_slope(const std::vector<double> &x, const std::vector<double> &y, const std::vector<double> &stress);
+double linear_stage_slope(const std::vector<double> &x, const std::vector<double> &y,
+                          const std::vector<double> &stress);
 
 // Elastic modulus of the linear stage: the slope of stress against strain. 0
 // if fewer than two samples qualify.

@@ -14,7 +14,7 @@ struct SensorLayout {
     std::vector<Vec3d> normal;     // outward unit normal of the face each sits on
     // the transducer face of sensor k: particle ids face_id[face_start[k] .. face_start[k + 1])
     std::vector<std::uint32_t> face_start, face_id;
-    double face_diameter = 0.0;    // m
+    double face_diameter = 0.0; // m
 };
 
 // `count` free particles on the faces parallel to `axis` (the loading axis:

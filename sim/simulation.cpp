@@ -1,5 +1,7 @@
 #include "sim/simulation.hpp"
 
+#include "sim/protocols/load_protocol.hpp"
+
 #include "sim/thread_governor.hpp"
 
 #include <fmt/format.h>
@@ -20,7 +22,8 @@ bool energy_created(const EnergyLedger &e, const Scene &s, double kinetic) {
 }
 
 std::string instability_cause(const StepReport &r, const EnergyLedger &e, const Scene &s) {
-    if (!r.motion.finite) return "non-finite velocity";
+    if (!r.motion.finite)
+        return "non-finite velocity";
     if (r.motion.max_step_over_radius > max_step_over_radius)
         return fmt::format("a particle moved {:.3g} radii in one step", r.motion.max_step_over_radius);
     return fmt::format("the energy grew to {:.4g} J, more than twice the {:.4g} J put in",
@@ -29,8 +32,8 @@ std::string instability_cause(const StepReport &r, const EnergyLedger &e, const 
 
 } // namespace
 
-LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const LoopSettings &settings,
-                     double dt_critical, LoopState &state, LoopObserver &observer) {
+LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const LoopSettings &settings, double dt_critical,
+                     LoopState &state, LoopObserver &observer) {
     const std::int64_t total = settings.total_steps;
     const std::int64_t interval = settings.sample_interval;
     EnergyLedger &energy = state.energy;
@@ -40,15 +43,17 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     std::unique_ptr<ae::KineticRecorder> kinetic;
     if (settings.kinetic) {
         kinetic = std::make_unique<ae::KineticRecorder>(*settings.kinetic);
-        if (!state.recorder.reals.empty()) kinetic->restore(state.recorder.reals, state.recorder.indices);
+        if (!state.recorder.reals.empty())
+            kinetic->restore(state.recorder.reals, state.recorder.indices);
     }
-    const bool cyclic = settings.cycles.has_value();
-    LoadController controller(cyclic ? *settings.cycles : CyclicLoading{});
-    controller.restore(state.controller);
-    const bool confined = settings.confinement.has_value();
-    ConfinementController servo(confined ? *settings.confinement : ConfinementSettings{});
-    servo.restore(state.confinement);
-    const bool protocol_ends = cyclic || confined;
+    const std::unique_ptr<LoadProtocol> protocol = make_load_protocol(settings, state);
+    // what the next call or a resume restores
+    const auto keep_state = [&] {
+        protocol->save(state);
+        state.recorder = KernelState{};
+        if (kinetic)
+            kinetic->save(state.recorder.reals, state.recorder.indices);
+    };
     const auto sample = [&](const StepReport &r, std::int64_t step) {
         kernel.sync_contacts(s);
         Observables obs = measure(s, frame, r.motion.kinetic_energy, step);
@@ -59,18 +64,13 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             obs.broken_bond_energy = energy.broken;
             obs.energy_residual = energy.residual(s, r.motion.kinetic_energy);
         }
-        obs.cycle = controller.cycle();
-        obs.stage = confined && servo.hydrostatic() ? 0.0 : 1.0;
-        obs.loading = cyclic && controller.unloading() ? -1.0 : 1.0;
+        protocol->label(obs);
         observer.sample(s, obs);
     };
     const auto checkpoint = [&] {
         kernel.sync_contacts(s);
         kernel.capture_state();
-        state.controller = controller.state();
-        state.confinement = servo.state();
-        state.recorder = KernelState{};
-        if (kinetic) kinetic->save(state.recorder.reals, state.recorder.indices);
+        keep_state();
         observer.checkpoint(s, kernel, state);
     };
     const std::vector<double> &snapshots = settings.snapshot_strains;
@@ -78,7 +78,8 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
         return state.next_snapshot < snapshots.size() && platen_strain(s, frame) >= snapshots[state.next_snapshot];
     };
     if (settings.adapt_threads > 1) {
-        if (!state.governor) state.governor = std::make_shared<ThreadGovernor>(settings.adapt_threads);
+        if (!state.governor)
+            state.governor = std::make_shared<ThreadGovernor>(settings.adapt_threads);
         omp_set_num_threads(state.governor->threads());
     }
     ThreadGovernor *const governor = settings.adapt_threads > 1 ? state.governor.get() : nullptr;
@@ -90,36 +91,38 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
         return o;
     };
     // A run killed before its first timed checkpoint can still be resumed.
-    if (s.step == 0 && observer.checkpoints_scheduled()) checkpoint();
-    while (protocol_ends ? !controller.done() && !(confined && servo.done(s, frame)) && s.step < 20 * total
-                         : s.step < total) {
+    if (s.step == 0 && observer.checkpoints_scheduled())
+        checkpoint();
+    while (protocol->going(s, frame, total)) {
         // Step k evaluates forces at step k; energies are summed only when
         // step k is sampled (and audited then).
         const std::int64_t k = s.step;
         const bool sampled = k % interval == 0 || k == total - 1;
-        if (cyclic) {
-            const double stress = 0.5 * (platen_stress(s, frame, frame.top) + platen_stress(s, frame, frame.bottom));
-            s.platens[static_cast<std::size_t>(frame.top)].velocity =
-                Vec3d{0, 0, -controller.speed(platen_strain(s, frame), stress)};
-            if (controller.done()) break;
-        }
-        if (confined) servo.update(s, frame);
+        if (!protocol->drive(s, frame))
+            break;
         const std::size_t breaks_before = s.breaks.size();
         const auto started = std::chrono::steady_clock::now();
         const StepReport r = kernel.step(s, sampled);
         if (governor && !sampled) // a sampled step also sums energies: not timed
             record_step(*governor, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
-        if (k == 0) energy.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
+        if (k == 0)
+            energy.initial += s.totals.bond_strain_energy + s.totals.contact_strain_energy;
         energy.external += r.motion.external_work;
-        if (budget) energy.add_losses(s, breaks_before);
+        if (budget)
+            energy.add_losses(s, breaks_before);
         const bool moved_too_far = r.motion.max_step_over_radius > max_step_over_radius;
         const bool created = sampled && energy_created(energy, s, r.motion.kinetic_energy);
         if (!r.motion.finite || moved_too_far || created)
-            return ended({LoopEnd::instability,
-                    fmt::format("numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s",
-                                k, static_cast<double>(k) * s.dt, instability_cause(r, energy, s), s.dt, dt_critical), {}});
-        if (sampled) sample(r, k);
-        if (kinetic) observer.kinetic(kinetic->update(s, breaks_before));
+            return ended(
+                {LoopEnd::instability,
+                 fmt::format(
+                     "numerical instability at step {} (t = {:.6g} s): {}; dt = {:.4g} s, critical estimate {:.4g} s",
+                     k, static_cast<double>(k) * s.dt, instability_cause(r, energy, s), s.dt, dt_critical),
+                 {}});
+        if (sampled)
+            sample(r, k);
+        if (kinetic)
+            observer.kinetic(kinetic->update(s, breaks_before));
         if (sensors.size() > 0 && s.step % settings.sensor_interval == 0) {
             sensors.record(s.particles, sensor_row, sensor_velocity);
             observer.sensors(s.step, s.time, sensor_row, sensor_velocity);
@@ -134,18 +137,16 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             checkpoint();
             return ended({LoopEnd::interrupted, {}, {}});
         }
-        if (observer.checkpoint_due(s.step)) checkpoint();
+        if (observer.checkpoint_due(s.step))
+            checkpoint();
         if (s.step >= settings.pause_step || s.time >= settings.pause_time ||
             platen_strain(s, frame) >= settings.pause_strain) {
-            // what the next call restores, as a checkpoint would keep it
-            state.controller = controller.state();
-            state.confinement = servo.state();
-            state.recorder = KernelState{};
-            if (kinetic) kinetic->save(state.recorder.reals, state.recorder.indices);
+            keep_state(); // as a checkpoint would keep it
             return ended({LoopEnd::paused, {}, {}});
         }
     }
-    if (kinetic) observer.kinetic(kinetic->finish()); // watches cut short by the end of the test
+    if (kinetic)
+        observer.kinetic(kinetic->finish()); // watches cut short by the end of the test
     return ended({LoopEnd::completed, {}, {}});
 }
 

@@ -88,7 +88,7 @@ class LoopObserver {
 enum class LoopEnd { completed, instability, interrupted, paused };
 struct LoopOutcome {
     LoopEnd end = LoopEnd::completed;
-    std::string why; // instability: the cause, with step, time and dt
+    std::string why;     // instability: the cause, with step, time and dt
     std::string threads; // with adapt_threads: how many steps ran on how many threads
 };
 

@@ -22,8 +22,8 @@ struct StrainGauges {
     std::array<double, 3> length{}; // the layers' mean separation when placed (m)
     bool valid() const {
         for (int k = 0; k < 3; ++k)
-            if (low[static_cast<std::size_t>(k)].size() < min_layer || high[static_cast<std::size_t>(k)].size() < min_layer ||
-                !(length[static_cast<std::size_t>(k)] > 0.0))
+            if (low[static_cast<std::size_t>(k)].size() < min_layer ||
+                high[static_cast<std::size_t>(k)].size() < min_layer || !(length[static_cast<std::size_t>(k)] > 0.0))
                 return false;
         return true;
     }

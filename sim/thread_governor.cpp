@@ -8,10 +8,12 @@
 
 namespace aedem {
 
-ThreadGovernor::ThreadGovernor(int max_threads, Settings settings) : settings_(settings), period_(settings.first_period) {
+ThreadGovernor::ThreadGovernor(int max_threads, Settings settings)
+    : settings_(settings), period_(settings.first_period) {
     for (int t = std::max(max_threads, 1);; t /= 2) {
         candidates_.push_back(t);
-        if (t == 1) break;
+        if (t == 1)
+            break;
     }
     steps_with_.assign(candidates_.size(), 0);
     trial_seconds_per_step_.assign(candidates_.size(), 0.0);
@@ -39,10 +41,13 @@ int ThreadGovernor::record(double seconds) {
     window_time_ += seconds;
     trials_time_ += seconds;
     ++window_count_;
-    if (window_time_ < settings_.window_seconds || window_count_ < settings_.window_steps) return current_;
+    if (window_time_ < settings_.window_seconds || window_count_ < settings_.window_steps)
+        return current_;
     trial_seconds_per_step_[trying_] = window_time_ / window_count_;
-    if (trying_ + 1 < candidates_.size()) start_window(trying_ + 1);
-    else end_trials();
+    if (trying_ + 1 < candidates_.size())
+        start_window(trying_ + 1);
+    else
+        end_trials();
     return current_;
 }
 
@@ -50,7 +55,8 @@ void ThreadGovernor::end_trials() {
     // the fastest count; the one kept so far unless another beats it by the margin
     std::size_t best = chosen_;
     for (std::size_t k = 0; k < candidates_.size(); ++k)
-        if (trial_seconds_per_step_[k] < trial_seconds_per_step_[best] * (1.0 - settings_.margin)) best = k;
+        if (trial_seconds_per_step_[k] < trial_seconds_per_step_[best] * (1.0 - settings_.margin))
+            best = k;
     if (best != chosen_) {
         ++switches_;
         period_ = settings_.first_period;
@@ -71,7 +77,8 @@ std::string ThreadGovernor::summary() const {
     const std::int64_t total = std::accumulate(steps_with_.begin(), steps_with_.end(), std::int64_t{0});
     std::string s;
     for (std::size_t k = 0; k < candidates_.size(); ++k) {
-        if (!s.empty()) s += ", ";
+        if (!s.empty())
+            s += ", ";
         s += fmt::format("{} thread{} {:.0f} %", candidates_[k], candidates_[k] == 1 ? "" : "s",
                          total ? 100.0 * static_cast<double>(steps_with_[k]) / static_cast<double>(total) : 0.0);
     }
@@ -81,7 +88,8 @@ std::string ThreadGovernor::summary() const {
 void record_step(ThreadGovernor &governor, double seconds) {
     const int before = governor.threads();
     const int next = governor.record(seconds);
-    if (next != before) omp_set_num_threads(next);
+    if (next != before)
+        omp_set_num_threads(next);
 }
 
 } // namespace aedem

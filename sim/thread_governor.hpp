@@ -22,8 +22,8 @@ class ThreadGovernor {
         int window_steps = 4;         // and at least this many steps
         double first_period = 2.0;    // seconds between trials; doubled each time the choice holds
         double max_period = 32.0;
-        double trial_share = 0.05;    // and at least 1 / this times the last trials' time (slow steps)
-        double margin = 0.05;         // switch only to a count at least this much faster
+        double trial_share = 0.05; // and at least 1 / this times the last trials' time (slow steps)
+        double margin = 0.05;      // switch only to a count at least this much faster
     };
     explicit ThreadGovernor(int max_threads) : ThreadGovernor(max_threads, Settings{}) {}
     ThreadGovernor(int max_threads, Settings settings);
@@ -49,8 +49,8 @@ class ThreadGovernor {
     std::vector<int> candidates_;
     std::vector<std::int64_t> steps_with_;
     std::vector<double> trial_seconds_per_step_;
-    std::size_t chosen_ = 0;  // index of the count kept between trials
-    std::size_t trying_ = 0;  // index being timed
+    std::size_t chosen_ = 0; // index of the count kept between trials
+    std::size_t trying_ = 0; // index being timed
     bool in_trials_ = true;
     int current_ = 1;
     int switches_ = 0;

@@ -55,7 +55,8 @@ foreach(pair runs:e2e faults:faults stability:stability rock:rock)
 endforeach()
 add_subdirectory(layers)
 
-# the sources' size rules (files, and functions in app/ io/ sim/)
+# the sources as clang-format writes them, and their size rules (files, and functions in app/ io/ sim/)
+add_test(NAME source_format COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_format.sh)
 add_test(NAME source_sizes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_sizes.py ${CMAKE_SOURCE_DIR})
 
 # the README's tables are what the committed results give

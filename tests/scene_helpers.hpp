@@ -15,21 +15,27 @@ inline Scene empty_scene(double youngs = 30e9, double restitution = 1.0) {
     return s;
 }
 
-inline std::size_t add_sphere(Scene &s, Vec3d x, double r, Motion motion = Motion::free,
-                              Vec3d v = {}, Vec3d w = {}, double density = 2500.0) {
+inline std::size_t add_sphere(Scene &s, Vec3d x, double r, Motion motion = Motion::free, Vec3d v = {}, Vec3d w = {},
+                              double density = 2500.0) {
     ParticleStore &p = s.particles;
     const std::size_t k = p.append();
     p.motion[k] = static_cast<std::uint8_t>(motion);
-    p.x[k] = x.x; p.y[k] = x.y; p.z[k] = x.z;
-    p.vx[k] = v.x; p.vy[k] = v.y; p.vz[k] = v.z;
-    p.wx[k] = w.x; p.wy[k] = w.y; p.wz[k] = w.z;
+    p.x[k] = x.x;
+    p.y[k] = x.y;
+    p.z[k] = x.z;
+    p.vx[k] = v.x;
+    p.vy[k] = v.y;
+    p.vz[k] = v.z;
+    p.wx[k] = w.x;
+    p.wy[k] = w.y;
+    p.wz[k] = w.z;
     p.set_sphere(k, r, density);
     return k;
 }
 
 // Two spheres of radius r along x, A at the origin, B at distance 2r + gap.
-inline Scene two_bonded_spheres(double r, Motion a, Motion b, double tensile = 100e6,
-                                double shear = 100e6, double gap = 0.0) {
+inline Scene two_bonded_spheres(double r, Motion a, Motion b, double tensile = 100e6, double shear = 100e6,
+                                double gap = 0.0) {
     Scene s = empty_scene();
     add_sphere(s, {0, 0, 0}, r, a);
     add_sphere(s, {2 * r + gap, 0, 0}, r, b);

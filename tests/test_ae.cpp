@@ -43,7 +43,8 @@ TEST_CASE("AE events: the swept hash finds the same connected components as brut
                 const BreakCatalog c = random_catalogue(1500, seed);
                 const EventCatalog fast = cluster_breaks(c, {lc, tc});
                 const std::vector<std::int64_t> brute = test::events_by_brute_force(c, {lc, tc});
-                CHECK(fast.events.size() == static_cast<std::size_t>(*std::max_element(brute.begin(), brute.end()) + 1));
+                CHECK(fast.events.size() ==
+                      static_cast<std::size_t>(*std::max_element(brute.begin(), brute.end()) + 1));
                 CHECK(fast.event_of_break == brute); // the same components, numbered by start time both ways
             }
 }
@@ -52,11 +53,23 @@ TEST_CASE("AE events: transitive chains, windows inclusive, per-event sums, orde
     BreakCatalog c;
     // a chain 0-1-2 (each 0.9 Lc and 0.9 Tc apart) and a lone break far away
     for (int k = 0; k < 3; ++k) {
-        c.time.push_back(0.9e-6 * k); c.x.push_back(0.009 * k); c.y.push_back(0); c.z.push_back(0);
-        c.energy.push_back(1.0 + k); c.mode.push_back(k == 2 ? 1 : 0); c.i.push_back(k); c.j.push_back(k + 1);
+        c.time.push_back(0.9e-6 * k);
+        c.x.push_back(0.009 * k);
+        c.y.push_back(0);
+        c.z.push_back(0);
+        c.energy.push_back(1.0 + k);
+        c.mode.push_back(k == 2 ? 1 : 0);
+        c.i.push_back(k);
+        c.j.push_back(k + 1);
     }
-    c.time.push_back(0.5e-6); c.x.push_back(0.5); c.y.push_back(0); c.z.push_back(0); c.energy.push_back(7.0);
-    c.mode.push_back(0); c.i.push_back(50); c.j.push_back(51);
+    c.time.push_back(0.5e-6);
+    c.x.push_back(0.5);
+    c.y.push_back(0);
+    c.z.push_back(0);
+    c.energy.push_back(7.0);
+    c.mode.push_back(0);
+    c.i.push_back(50);
+    c.j.push_back(51);
     const EventCatalog e = cluster_breaks(c, {0.01, 1e-6});
     REQUIRE(e.events.size() == 2);
     const AeEvent &chain = e.events[0];
@@ -77,7 +90,8 @@ TEST_CASE("AE events: transitive chains, windows inclusive, per-event sums, orde
     CHECK(e.growth.time[2] == doctest::Approx(1.8e-6));
     // reversed input order: same events
     BreakCatalog r = c;
-    for (auto *v : {&r.time, &r.x, &r.y, &r.z, &r.energy}) std::reverse(v->begin(), v->end());
+    for (auto *v : {&r.time, &r.x, &r.y, &r.z, &r.energy})
+        std::reverse(v->begin(), v->end());
     std::reverse(r.mode.begin(), r.mode.end());
     std::reverse(r.i.begin(), r.i.end());
     std::reverse(r.j.begin(), r.j.end());
@@ -120,7 +134,9 @@ TEST_CASE("Gutenberg-Richter: b recovered from a synthetic catalogue (b = 1.0 an
 namespace {
 
 // Standard normal CDF: the detection probability of a magnitude below completeness.
-double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+double normal_cdf(double z) {
+    return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
 
 // A G-R catalogue (b, magnitudes from mc_true - 1) seen through a detector
 // that misses small events with the usual normal-CDF detection curve
@@ -133,7 +149,8 @@ std::vector<double> incomplete_catalogue(double b, double mc_true, int complete,
     const double total = static_cast<double>(complete) * std::pow(10.0, b * (mc_true - 0.05 - m0));
     for (int k = 0; k < static_cast<int>(total); ++k) {
         const double v = m0 - 0.05 - std::log10(1.0 - rng.uniform()) / b;
-        if (rng.uniform() > normal_cdf((v - mc_true) / 0.1 + 2.326)) continue;
+        if (rng.uniform() > normal_cdf((v - mc_true) / 0.1 + 2.326))
+            continue;
         m.push_back(std::round(v * 10.0) / 10.0);
     }
     return m;
@@ -161,7 +178,8 @@ TEST_CASE("Gutenberg-Richter: 1000 incomplete catalogues per b: coverage, Shi-Bo
         }
         const double mean_b = std::accumulate(b_hat.begin(), b_hat.end(), 0.0) / runs;
         double var = 0.0;
-        for (double v : b_hat) var += (v - mean_b) * (v - mean_b);
+        for (double v : b_hat)
+            var += (v - mean_b) * (v - mean_b);
         const double spread = std::sqrt(var / (runs - 1));
         std::vector<double> sorted_sigma = sigma;
         std::sort(sorted_sigma.begin(), sorted_sigma.end());
@@ -201,8 +219,14 @@ TEST_CASE("Gutenberg-Richter: too few events give no b value") {
 
 TEST_CASE("Kaiser point: isolated early events do not count, the burst does") {
     std::vector<double> t, e;
-    for (int k = 0; k < 3; ++k) { t.push_back(1.0 + k); e.push_back(1.0); }         // a few early events
-    for (int k = 0; k < 997; ++k) { t.push_back(10.0 + 0.01 * k); e.push_back(1.0); } // the burst at t = 10
+    for (int k = 0; k < 3; ++k) {
+        t.push_back(1.0 + k);
+        e.push_back(1.0);
+    } // a few early events
+    for (int k = 0; k < 997; ++k) {
+        t.push_back(10.0 + 0.01 * k);
+        e.push_back(1.0);
+    } // the burst at t = 10
     const std::vector<double> st{0.0, 20.0}, strain{0.0, 0.02}, stress{0.0, 2e8};
     const KaiserPoint kp = kaiser_point(t, e, st, strain, stress, 0.01);
     REQUIRE(kp.valid);
@@ -220,8 +244,12 @@ TEST_CASE("AE events: far-off coordinates (found by fuzzing) neither overflow th
     BreakCatalog c;
     const double far[] = {0.0, 1.1e49, -3e300, 1.1e49 + 1e40, 2e30};
     for (int k = 0; k < 5; ++k) {
-        c.time.push_back(1e-7 * k); c.x.push_back(0); c.y.push_back(0); c.z.push_back(far[k]);
-        c.energy.push_back(1.0); c.mode.push_back(0);
+        c.time.push_back(1e-7 * k);
+        c.x.push_back(0);
+        c.y.push_back(0);
+        c.z.push_back(far[k]);
+        c.energy.push_back(1.0);
+        c.mode.push_back(0);
     }
     const EventCatalog e = cluster_breaks(c, {0.01, 1e-6});
     CHECK(e.events.size() == 5); // all more than Lc apart: five events, as brute force says

@@ -16,12 +16,16 @@ constexpr double r = 3.5e-3, E0 = 30e9;
 const double R = r, A = pi * R * R, I = pi * R * R * R * R / 4, J = pi * R * R * R * R / 2;
 const double L = 2 * r, Kn = E0 * A / L, Ks = 0.4 * Kn;
 
-double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double rel(double a, double b) {
+    return std::abs(a - b) / std::abs(b);
+}
 
 // Independent statement of paper Fig. 2 (not DamageLaw): alpha 2, beta 0.2, eps_r 1.2.
 double g_paper(double kappa) {
-    if (kappa <= 1.0) return kappa;
-    if (kappa <= 1.2) return 1.0 - 0.8 * (kappa - 1.0) / 0.2;
+    if (kappa <= 1.0)
+        return kappa;
+    if (kappa <= 1.2)
+        return 1.0 - 0.8 * (kappa - 1.0) / 0.2;
     return 0.2;
 }
 
@@ -57,7 +61,8 @@ TEST_CASE("bond: normal stiffness under pull") {
     s.dt = 1e-8;
     s.particles.vx[1] = 1e-3; // pull B away
     reference::ReferenceKernel k;
-    for (int n = 0; n < 10; ++n) k.step(s);
+    for (int n = 0; n < 10; ++n)
+        k.step(s);
     k.compute_forces(s);
     const double u = s.particles.x[1] - 2 * r;
     CHECK(rel(s.particles.fx[1], -Kn * u) < 1e-9);
@@ -69,7 +74,8 @@ TEST_CASE("bond: shear stiffness") {
     s.dt = 1e-8;
     s.particles.vy[1] = 1e-4;
     reference::ReferenceKernel k;
-    for (int n = 0; n < 10; ++n) k.step(s);
+    for (int n = 0; n < 10; ++n)
+        k.step(s);
     k.compute_forces(s); // the spring has seen 11 increments of v dt; B has moved 10
     const double u = 11 * 1e-4 * 1e-8;
     CHECK(rel(-s.bonds.fsy[0], Ks * u) < 1e-9);
@@ -82,7 +88,8 @@ TEST_CASE("bond: twisting stiffness") {
     s.particles.wx[1] = 0.5;
     s.particles.wx[0] = -0.5; // relative twist rate 1 rad/s about n
     reference::ReferenceKernel k;
-    for (int n = 0; n < 10; ++n) k.step(s);
+    for (int n = 0; n < 10; ++n)
+        k.step(s);
     const double theta = 10 * 1.0 * 1e-8;
     CHECK(rel(-s.bonds.mn[0], Ks * J / A * theta) < 1e-9);
     CHECK(rel(-s.particles.tx[1], Ks * J / A * theta) < 1e-9);
@@ -95,7 +102,8 @@ TEST_CASE("bond: bending stiffness") {
     s.particles.wz[1] = 0.5;
     s.particles.wz[0] = -0.5;
     reference::ReferenceKernel k;
-    for (int n = 0; n < 10; ++n) k.step(s);
+    for (int n = 0; n < 10; ++n)
+        k.step(s);
     const double theta = 10 * 1.0 * 1e-8;
     CHECK(rel(-s.bonds.msz[0], Kn * I / A * theta) < 1e-9);
     CHECK(std::abs(s.bonds.fsy[0]) < 1e-9 * Kn * I / A * theta / r);
@@ -113,7 +121,8 @@ TEST_CASE("bond: breaks in tension at the drawn strength, tensile mode, g(kappa)
     double worst = 0.0;
     for (int n = 0; n < 2000000 && s.breaks.size() == 0; ++n) {
         k.step(s);
-        if (s.breaks.size() != 0) break;
+        if (s.breaks.size() != 0)
+            break;
         const double transmitted = -s.particles.fx[1] / A; // tensile stress the bond carries
         worst = std::max(worst, std::abs(transmitted / sigma_c - g_paper(s.bonds.kappa[0])));
         ++checked;
@@ -136,7 +145,8 @@ TEST_CASE("bond: breaks in shear at the drawn strength, shear mode, g(kappa) poi
     for (int n = 0; n < 4000000 && s.breaks.size() == 0; ++n) {
         const Vec3d before = s.particles.position(1) - s.particles.position(0);
         k.step(s);
-        if (s.breaks.size() != 0) break;
+        if (s.breaks.size() != 0)
+            break;
         const Vec3d normal = before * (1.0 / norm(before));
         const Vec3d f = {s.particles.fx[1], s.particles.fy[1], s.particles.fz[1]};
         const Vec3d tangential = f - normal * dot(f, normal);
@@ -183,7 +193,8 @@ TEST_CASE("bond, unequal spheres and lambda 0.7: pull and twist follow Kn and Ks
     s.particles.vx[1] = 1e-3;
     s.particles.wx[1] = 1.0; // twist about the bond axis
     reference::ReferenceKernel k;
-    for (int n = 0; n < 10; ++n) k.step(s);
+    for (int n = 0; n < 10; ++n)
+        k.step(s);
     k.compute_forces(s);
     const double u = s.particles.x[1] - (ra + rb);
     CHECK(rel(s.particles.fx[1], -Kn2 * u) < 1e-9);
@@ -197,7 +208,8 @@ TEST_CASE("bond, unequal spheres and lambda 0.7: breaks in tension at alpha sigm
     const double speed = 1e-2;
     s.particles.vx[1] = speed;
     reference::ReferenceKernel k;
-    for (int n = 0; n < 2000000 && s.breaks.size() == 0; ++n) k.step(s);
+    for (int n = 0; n < 2000000 && s.breaks.size() == 0; ++n)
+        k.step(s);
     check_tensile_break(s, sigma_c, Kn2, A2, speed);
     // the break lies midway across the gap u = Fn / Kn that the pull opened beyond A's surface
     const double u = s.breaks[0].sigma * A2 / Kn2;
@@ -220,7 +232,8 @@ TEST_CASE("bond stiffness reading series, unequal spheres and lambda 0.7: Kn = E
     s.dt = 1e-8;
     s.particles.vx[1] = 1e-3;
     reference::ReferenceKernel k;
-    for (int n = 0; n < 10; ++n) k.step(s);
+    for (int n = 0; n < 10; ++n)
+        k.step(s);
     k.compute_forces(s);
     CHECK(rel(s.particles.fx[1], -kn_series * (s.particles.x[1] - (ra + rb))) < 1e-9);
 }

@@ -35,15 +35,20 @@ Scene gapped_pair(bool at_rest, double tensile = 100e6) {
     recipe.radius_ratio = lambda;
     add_bond(s, 0, 1, recipe, tensile, 100e6);
     finish_bonds(s);
-    if (at_rest) rest_contacts_at_bonds(s);
+    if (at_rest)
+        rest_contacts_at_bonds(s);
     s.dt = 1e-8;
     return s;
 }
 
 using MakeKernel = std::function<std::unique_ptr<Kernel>(Scene &)>;
 
-std::unique_ptr<Kernel> reference_kernel(Scene &) { return std::make_unique<reference::ReferenceKernel>(); }
-std::unique_ptr<Kernel> fast_double(Scene &s) { return fast::make_fast_kernel(s); }
+std::unique_ptr<Kernel> reference_kernel(Scene &) {
+    return std::make_unique<reference::ReferenceKernel>();
+}
+std::unique_ptr<Kernel> fast_double(Scene &s) {
+    return fast::make_fast_kernel(s);
+}
 std::unique_ptr<Kernel> fast_mixed(Scene &s) {
     fast::FastOptions o;
     o.mixed_precision = true;
@@ -65,9 +70,8 @@ TEST_CASE("bonded pair at rest: bond and contact engage together from d0; radii:
         MakeKernel make;
         double tolerance;
     };
-    const Variant variants[] = {{"reference", reference_kernel, 1e-9},
-                                {"fast double", fast_double, 1e-9},
-                                {"fast mixed", fast_mixed, 2e-4}};
+    const Variant variants[] = {
+        {"reference", reference_kernel, 1e-9}, {"fast double", fast_double, 1e-9}, {"fast mixed", fast_mixed, 2e-4}};
     for (const Variant &v : variants) {
         for (bool at_rest : {true, false}) {
             CAPTURE(v.name);
@@ -111,8 +115,8 @@ TEST_CASE("bonded rest table: keyed by particle ids, so it survives reordering; 
     Scene s = gapped_pair(true);
     REQUIRE(s.bonded_rest.key.size() == 1);
     CHECK(std::abs(s.bonded_rest.max_gap - gap) < 1e-15);
-    CHECK(s.bonded_rest.reach(1, 0, 1.0) == d0); // either order
-    CHECK(s.bonded_rest.reach(0, 2, 1.0) == 1.0);  // not bonded: the radii sum given
+    CHECK(s.bonded_rest.reach(1, 0, 1.0) == d0);  // either order
+    CHECK(s.bonded_rest.reach(0, 2, 1.0) == 1.0); // not bonded: the radii sum given
     // a pair bonded while overlapping rests below rA + rB, and adds no search margin
     Scene o = test::empty_scene();
     test::add_sphere(o, {0, 0, 0}, ra);
@@ -139,6 +143,7 @@ TEST_CASE("bonded pair at rest with dashpots: the contact applies them once it t
         CHECK(std::abs(force_at(s, *k, u_apart) - (kn_bond * u_apart + cn * -v)) <= 1e-9 * cn * -v);
         // compressed, short of rA + rB: contact and bond springs, one dashpot (the contact's)
         const double u = 0.5 * gap;
-        CHECK(std::abs(force_at(s, *k, u) - ((kn_bond + kn_contact) * u + cn * -v)) <= 1e-9 * (kn_bond + kn_contact) * u);
+        CHECK(std::abs(force_at(s, *k, u) - ((kn_bond + kn_contact) * u + cn * -v)) <=
+              1e-9 * (kn_bond + kn_contact) * u);
     }
 }

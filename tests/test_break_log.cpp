@@ -36,14 +36,16 @@ TEST_CASE("break log: concurrent appends from every thread lose and duplicate no
     }
     CHECK(writers.size() >= 2); // the appends did contend
     BreakRecord extra{};
-    CHECK_THROWS_AS(log.append(extra), std::logic_error); // capacity = bonds: an overflow is an error, not a write past the end
+    CHECK_THROWS_AS(log.append(extra),
+                    std::logic_error); // capacity = bonds: an overflow is an error, not a write past the end
 }
 
 TEST_CASE("break log: restore puts back a checkpoint's records") {
     BreakLog log;
     log.reserve(10);
     std::vector<BreakRecord> saved(4);
-    for (std::size_t k = 0; k < saved.size(); ++k) saved[k].bond = static_cast<std::uint32_t>(7 - k);
+    for (std::size_t k = 0; k < saved.size(); ++k)
+        saved[k].bond = static_cast<std::uint32_t>(7 - k);
     log.restore(saved);
     CHECK(log.size() == 4);
     CHECK(log[3].bond == 4);

@@ -33,18 +33,30 @@ TEST_CASE("case config: defaults, given values, overrides") {
 }
 
 TEST_CASE("case config: the resolved configuration reads back to the same values") {
-    const std::string path = write_case("resolved", "[specimen]\ncount = 123\nbox = [0.05, 0.06, 0.07]\n[integration]\ndt = 3.3e-8\n");
+    const std::string path =
+        write_case("resolved", "[specimen]\ncount = 123\nbox = [0.05, 0.06, 0.07]\n[integration]\ndt = 3.3e-8\n");
     const CaseConfig a = CaseConfig::load(path);
     const std::string again = write_case("resolved_again", a.resolved_toml());
     const CaseConfig b = CaseConfig::load(again);
     for (const KeyDef &k : case_schema()) {
-        if (k.path == "case.name") continue;
+        if (k.path == "case.name")
+            continue;
         switch (k.type) {
-        case KeyType::real: CHECK(a.real(k.path) == b.real(k.path)); break;
-        case KeyType::integer: CHECK(a.integer(k.path) == b.integer(k.path)); break;
-        case KeyType::boolean: CHECK(a.boolean(k.path) == b.boolean(k.path)); break;
-        case KeyType::string: CHECK(a.text(k.path) == b.text(k.path)); break;
-        case KeyType::real_array: CHECK(a.reals(k.path) == b.reals(k.path)); break;
+        case KeyType::real:
+            CHECK(a.real(k.path) == b.real(k.path));
+            break;
+        case KeyType::integer:
+            CHECK(a.integer(k.path) == b.integer(k.path));
+            break;
+        case KeyType::boolean:
+            CHECK(a.boolean(k.path) == b.boolean(k.path));
+            break;
+        case KeyType::string:
+            CHECK(a.text(k.path) == b.text(k.path));
+            break;
+        case KeyType::real_array:
+            CHECK(a.reals(k.path) == b.reals(k.path));
+            break;
         }
     }
     CHECK(b.text("case.name") == "aedem_test_resolved");
@@ -79,7 +91,8 @@ TEST_CASE("case spec: the binding reads every key of the table, typed, with the 
     auto config = std::make_shared<const CaseConfig>(CaseConfig::load(path, {"loading.final_strain=0.01"}));
     const CaseSpec spec = CaseSpec::bind(config);
     const std::vector<std::string> unread = config->unread_keys();
-    for (const std::string &k : unread) MESSAGE("not bound: " << k);
+    for (const std::string &k : unread)
+        MESSAGE("not bound: " << k);
     CHECK(unread.empty()); // a key added to the table but not to CaseSpec shows here
     CHECK(spec.specimen.count == 150);
     CHECK(spec.material.friction == 0.3);

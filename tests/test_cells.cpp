@@ -21,11 +21,13 @@ TEST_CASE("cells: same pairs as brute force on random polydisperse packings") {
             p.z[i] = rng.uniform(0, seed == 3 ? 0.5 : 0.05); // elongated box
             p.radius[i] = 1e-3 * rng.uniform(1.0, spread);
         }
-        if (seed == 2) p.x[0] = 1e3; // one particle far away
+        if (seed == 2)
+            p.x[0] = 1e3; // one particle far away
         for (double margin : {0.0, 5e-4}) {
             CellGrid grid;
             double r_max = 0;
-            for (double r : p.radius) r_max = std::max(r_max, r);
+            for (double r : p.radius)
+                r_max = std::max(r_max, r);
             grid.build(p, 2 * r_max + margin);
             PairList cells, brute;
             grid.find_pairs(p, margin, cells);

@@ -14,7 +14,8 @@ namespace {
 
 double collide(double restitution, bool closed_form) {
     Scene s = test::empty_scene(30e9, restitution);
-    if (closed_form) s.material.damping_ratio = damping_ratio_closed_form(restitution);
+    if (closed_form)
+        s.material.damping_ratio = damping_ratio_closed_form(restitution);
     const double r = 3.5e-3, v0 = 0.5;
     test::add_sphere(s, {0, 0, 0}, r, Motion::free, {v0, 0, 0});
     test::add_sphere(s, {2 * r + 1e-6, 0, 0}, 0.8 * r, Motion::free, {-v0, 0, 0}); // unequal masses
@@ -25,7 +26,8 @@ double collide(double restitution, bool closed_form) {
     for (int n = 0; n < 200000; ++n) {
         k.step(s);
         touched = touched || s.contacts.size() > 0;
-        if (touched && s.contacts.size() == 0) break;
+        if (touched && s.contacts.size() == 0)
+            break;
     }
     REQUIRE(touched);
     const double after = s.particles.vx[1] - s.particles.vx[0];
@@ -48,7 +50,8 @@ double restitution_by_integration(double zeta) {
         const double xn = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
         const double vn = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
         const double f0 = x + 2.0 * zeta * v, f1 = xn + 2.0 * zeta * vn;
-        if (n > 0 && f1 <= 0.0) return -(v + (vn - v) * f0 / (f0 - f1)); // linear to the crossing
+        if (n > 0 && f1 <= 0.0)
+            return -(v + (vn - v) * f0 / (f0 - f1)); // linear to the crossing
         x = xn;
         v = vn;
     }
@@ -98,7 +101,8 @@ TEST_CASE("contact: tangential spring loads at ks and slides at mu Fn") {
         const double fn = dot(f, normal);
         const double ft = norm(f - normal * fn);
         max_ratio = std::max(max_ratio, ft / (0.5 * std::abs(fn)));
-        if (!slid && n == 10) CHECK(std::abs(ft - ks * v * n * s.dt) < 1e-6 * ft + 1e-9 * kn * overlap);
+        if (!slid && n == 10)
+            CHECK(std::abs(ft - ks * v * n * s.dt) < 1e-6 * ft + 1e-9 * kn * overlap);
         slid = slid || ft >= 0.5 * fn * (1 - 1e-12);
     }
     CHECK(slid);
@@ -106,7 +110,8 @@ TEST_CASE("contact: tangential spring loads at ks and slides at mu Fn") {
     CHECK(max_ratio >= 1.0 - 1e-9);
 }
 
-TEST_CASE("contact stiffness readings, unequal spheres: pair pi (rA + rB) E0 / 4, series (pi E0 / 4) DA DB / (DA + DB)") {
+TEST_CASE(
+    "contact stiffness readings, unequal spheres: pair pi (rA + rB) E0 / 4, series (pi E0 / 4) DA DB / (DA + DB)") {
     const double ra = 3.0e-3, rb = 4.5e-3, overlap = 1e-6, E0 = 30e9;
     const double pair = std::numbers::pi * (ra + rb) * E0 / 4.0;
     const double da = 2 * ra, db = 2 * rb, series = std::numbers::pi * E0 / 4.0 * da * db / (da + db);

@@ -22,7 +22,11 @@ struct Points {
     std::vector<double> x, y, z;
     std::size_t size() const { return x.size(); }
     Vec3d at(std::size_t i) const { return {x[i], y[i], z[i]}; }
-    void add(const Vec3d &p) { x.push_back(p.x); y.push_back(p.y); z.push_back(p.z); }
+    void add(const Vec3d &p) {
+        x.push_back(p.x);
+        y.push_back(p.y);
+        z.push_back(p.z);
+    }
 };
 
 Points random_points(std::size_t n, const Box &b, std::uint64_t seed) {
@@ -39,15 +43,21 @@ DomainDecomposition bisect(const Points &p, int ranks, const Box &b) {
 
 bool inside(const Vec3d &p, const Box &b, const Box &bounds) {
     // a box holds its lower faces; its upper faces only where they are the bounds'
-    const auto in = [](double v, double lo, double hi, double outer_hi) { return v >= lo && (v < hi || (hi == outer_hi && v <= hi)); };
+    const auto in = [](double v, double lo, double hi, double outer_hi) {
+        return v >= lo && (v < hi || (hi == outer_hi && v <= hi));
+    };
     return in(p.x, b.lo.x, b.hi.x, bounds.hi.x) && in(p.y, b.lo.y, b.hi.y, bounds.hi.y) &&
            in(p.z, b.lo.z, b.hi.z, bounds.hi.z);
 }
 
-double volume(const Box &b) { return (b.hi.x - b.lo.x) * (b.hi.y - b.lo.y) * (b.hi.z - b.lo.z); }
+double volume(const Box &b) {
+    return (b.hi.x - b.lo.x) * (b.hi.y - b.lo.y) * (b.hi.z - b.lo.z);
+}
 
 double overlap_volume(const Box &a, const Box &b) {
-    const auto o = [](double alo, double ahi, double blo, double bhi) { return std::max(0.0, std::min(ahi, bhi) - std::max(alo, blo)); };
+    const auto o = [](double alo, double ahi, double blo, double bhi) {
+        return std::max(0.0, std::min(ahi, bhi) - std::max(alo, blo));
+    };
     return o(a.lo.x, a.hi.x, b.lo.x, b.hi.x) * o(a.lo.y, a.hi.y, b.lo.y, b.hi.y) * o(a.lo.z, a.hi.z, b.lo.z, b.hi.z);
 }
 
@@ -58,9 +68,12 @@ double box_distance(const Box &a, const Box &b) {
     // the point of b closest to a's centre, then the point of a closest to it, and back
     Vec3d q = centre;
     for (int it = 0; it < 4; ++it) {
-        const Vec3d on_b{std::clamp(q.x, b.lo.x, b.hi.x), std::clamp(q.y, b.lo.y, b.hi.y), std::clamp(q.z, b.lo.z, b.hi.z)};
-        q = {std::clamp(on_b.x, a.lo.x, a.hi.x), std::clamp(on_b.y, a.lo.y, a.hi.y), std::clamp(on_b.z, a.lo.z, a.hi.z)};
-        if (it == 3) return norm(on_b - q);
+        const Vec3d on_b{std::clamp(q.x, b.lo.x, b.hi.x), std::clamp(q.y, b.lo.y, b.hi.y),
+                         std::clamp(q.z, b.lo.z, b.hi.z)};
+        q = {std::clamp(on_b.x, a.lo.x, a.hi.x), std::clamp(on_b.y, a.lo.y, a.hi.y),
+             std::clamp(on_b.z, a.lo.z, a.hi.z)};
+        if (it == 3)
+            return norm(on_b - q);
     }
     return 0.0;
 }
@@ -77,7 +90,8 @@ TEST_CASE("decomposition: each particle owned by the one box that holds it, boxe
         double total = 0.0;
         for (int r = 0; r < ranks; ++r) {
             total += volume(d.box(r));
-            for (int s = r + 1; s < ranks; ++s) CHECK(overlap_volume(d.box(r), d.box(s)) == 0.0);
+            for (int s = r + 1; s < ranks; ++s)
+                CHECK(overlap_volume(d.box(r), d.box(s)) == 0.0);
         }
         CHECK(total == doctest::Approx(volume(bounds)).epsilon(1e-12));
         std::vector<std::size_t> count(static_cast<std::size_t>(ranks), 0);
@@ -87,13 +101,15 @@ TEST_CASE("decomposition: each particle owned by the one box that holds it, boxe
             REQUIRE(o < ranks);
             ++count[static_cast<std::size_t>(o)];
             int holders = 0; // brute force: the boxes that hold the point
-            for (int r = 0; r < ranks; ++r) holders += inside(p.at(i), d.box(r), bounds) ? 1 : 0;
+            for (int r = 0; r < ranks; ++r)
+                holders += inside(p.at(i), d.box(r), bounds) ? 1 : 0;
             CHECK(holders == 1);
             CHECK(inside(p.at(i), d.box(o), bounds));
         }
         // each level rounds its share down by less than one particle
         const double levels = std::ceil(std::log2(static_cast<double>(ranks)));
-        for (std::size_t c : count) CHECK(std::abs(static_cast<double>(c) - 5000.0 / ranks) <= levels + 1.0);
+        for (std::size_t c : count)
+            CHECK(std::abs(static_cast<double>(c) - 5000.0 / ranks) <= levels + 1.0);
     }
 }
 
@@ -104,14 +120,19 @@ TEST_CASE("decomposition: the same boxes whatever order the particles are stored
     std::vector<std::size_t> perm(p.size());
     std::iota(perm.begin(), perm.end(), std::size_t{0});
     Random rng(3);
-    for (std::size_t i = perm.size() - 1; i > 0; --i) std::swap(perm[i], perm[rng.next() % (i + 1)]);
+    for (std::size_t i = perm.size() - 1; i > 0; --i)
+        std::swap(perm[i], perm[rng.next() % (i + 1)]);
     Points q;
-    for (std::size_t i : perm) q.add(p.at(i));
+    for (std::size_t i : perm)
+        q.add(p.at(i));
     const DomainDecomposition b = bisect(q, 6, bounds);
     for (int r = 0; r < 6; ++r) {
-        CHECK(a.box(r).lo.x == b.box(r).lo.x); CHECK(a.box(r).hi.x == b.box(r).hi.x);
-        CHECK(a.box(r).lo.y == b.box(r).lo.y); CHECK(a.box(r).hi.y == b.box(r).hi.y);
-        CHECK(a.box(r).lo.z == b.box(r).lo.z); CHECK(a.box(r).hi.z == b.box(r).hi.z);
+        CHECK(a.box(r).lo.x == b.box(r).lo.x);
+        CHECK(a.box(r).hi.x == b.box(r).hi.x);
+        CHECK(a.box(r).lo.y == b.box(r).lo.y);
+        CHECK(a.box(r).hi.y == b.box(r).hi.y);
+        CHECK(a.box(r).lo.z == b.box(r).lo.z);
+        CHECK(a.box(r).hi.z == b.box(r).hi.z);
     }
 }
 
@@ -129,7 +150,8 @@ TEST_CASE("decomposition: ghost ranks and neighbour ranks as a scan over every b
                 neighbours[static_cast<std::size_t>(r)] = d.neighbours(r, halo);
                 std::vector<int> brute;
                 for (int s = 0; s < ranks; ++s)
-                    if (s != r && box_distance(d.box(r), d.box(s)) < halo) brute.push_back(s);
+                    if (s != r && box_distance(d.box(r), d.box(s)) < halo)
+                        brute.push_back(s);
                 CHECK(neighbours[static_cast<std::size_t>(r)] == brute);
             }
             std::size_t ghosts = 0;
@@ -138,7 +160,8 @@ TEST_CASE("decomposition: ghost ranks and neighbour ranks as a scan over every b
                 d.ranks_near(p.at(i), halo, o, near);
                 std::vector<int> brute;
                 for (int s = 0; s < ranks; ++s)
-                    if (s != o && distance_to_box(p.at(i), d.box(s)) < halo) brute.push_back(s);
+                    if (s != o && distance_to_box(p.at(i), d.box(s)) < halo)
+                        brute.push_back(s);
                 CHECK(near == brute);
                 ghosts += near.size();
                 // a ghost goes only to a rank its owner exchanges with
@@ -156,7 +179,8 @@ TEST_CASE("decomposition: a lattice with ties at the cuts, and more ranks than p
     Points lattice; // every coordinate repeated: ties everywhere
     for (int i = 0; i < 6; ++i)
         for (int j = 0; j < 6; ++j)
-            for (int k = 0; k < 6; ++k) lattice.add({i * 1.0, j * 1.0, k * 1.0});
+            for (int k = 0; k < 6; ++k)
+                lattice.add({i * 1.0, j * 1.0, k * 1.0});
     const Box bounds{{0.0, 0.0, 0.0}, {5.0, 5.0, 5.0}};
     for (int ranks : {2, 3, 8}) {
         const DomainDecomposition d = bisect(lattice, ranks, bounds);
@@ -167,7 +191,8 @@ TEST_CASE("decomposition: a lattice with ties at the cuts, and more ranks than p
             ++count[static_cast<std::size_t>(o)];
         }
         CHECK(std::accumulate(count.begin(), count.end(), 0) == 216);
-        for (int c : count) CHECK(c == 216 / ranks); // the cuts fall between whole planes here
+        for (int c : count)
+            CHECK(c == 216 / ranks); // the cuts fall between whole planes here
     }
     Points few;
     few.add({0.1, 0.2, 0.3});
@@ -176,7 +201,8 @@ TEST_CASE("decomposition: a lattice with ties at the cuts, and more ranks than p
     CHECK(d.ranks() == 8);
     CHECK(d.owner(few.at(0)) != d.owner(few.at(1)));
     double total = 0.0;
-    for (int r = 0; r < 8; ++r) total += volume(d.box(r));
+    for (int r = 0; r < 8; ++r)
+        total += volume(d.box(r));
     CHECK(total == doctest::Approx(1.0));
 }
 
@@ -215,9 +241,9 @@ TEST_CASE("decomposition: bad input is refused, naming what is wrong") {
     Points p = random_points(10, {{0, 0, 0}, {1, 1, 1}}, 2);
     CHECK_THROWS_WITH_AS(bisect(p, 0, {{0, 0, 0}, {1, 1, 1}}), "domain decomposition: 0 ranks", std::invalid_argument);
     p.x[4] = 1.5;
-    CHECK_THROWS_WITH_AS(bisect(p, 2, {{0, 0, 0}, {1, 1, 1}}), "domain decomposition: particle 4 lies outside the bounds",
-                         std::invalid_argument);
+    CHECK_THROWS_WITH_AS(bisect(p, 2, {{0, 0, 0}, {1, 1, 1}}),
+                         "domain decomposition: particle 4 lies outside the bounds", std::invalid_argument);
     p.x[4] = std::nan("");
-    CHECK_THROWS_WITH_AS(bisect(p, 2, {{0, 0, 0}, {1, 1, 1}}), "domain decomposition: particle 4 lies outside the bounds",
-                         std::invalid_argument);
+    CHECK_THROWS_WITH_AS(bisect(p, 2, {{0, 0, 0}, {1, 1, 1}}),
+                         "domain decomposition: particle 4 lies outside the bounds", std::invalid_argument);
 }

@@ -1,11 +1,11 @@
 // An undamped elastic bonded cluster: energy and momentum drift, Newton's
 // third law for forces and torques.
-#include "sim/measurements.hpp"
 #include "core/critical_timestep.hpp"
 #include "core/random.hpp"
 #include "core/specimen_generator.hpp"
 #include "kernels/reference/reference_kernel.hpp"
 #include "scene_helpers.hpp"
+#include "sim/measurements.hpp"
 
 #include <doctest/doctest.h>
 
@@ -43,7 +43,8 @@ TEST_CASE("elastic cluster: total force and torque vanish to round-off") {
     Scene s = elastic_cluster();
     REQUIRE(s.bonds.size() > 100);
     reference::ReferenceKernel k;
-    for (int n = 0; n < 200; ++n) k.step(s);
+    for (int n = 0; n < 200; ++n)
+        k.step(s);
     k.compute_forces(s);
     Vec3d force{}, torque{};
     double scale = 0.0;
@@ -66,15 +67,18 @@ TEST_CASE("elastic cluster: energy and momentum drift over 20000 undamped steps"
     for (int n = 0; n < 20000; ++n) {
         const StepReport r = k.step(s);
         const double e = r.motion.kinetic_energy + s.totals.bond_strain_energy + s.totals.contact_strain_energy;
-        if (n == 0) e0 = e;
+        if (n == 0)
+            e0 = e;
         emin = std::min(emin, e);
         emax = std::max(emax, e);
     }
     const Momentum m1 = total_momentum(s.particles);
     double p_scale = 0.0;
-    for (std::size_t i = 0; i < s.particles.size(); ++i) p_scale += s.particles.mass[i] * 1e-3;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+        p_scale += s.particles.mass[i] * 1e-3;
     const double drift = (emax - emin) / e0;
-    MESSAGE("energy band (max - min) / E0 = " << drift << ", E0 = " << e0 << " J; |dP| = " << norm(m1.linear - m0.linear)
+    MESSAGE("energy band (max - min) / E0 = "
+            << drift << ", E0 = " << e0 << " J; |dP| = " << norm(m1.linear - m0.linear)
             << " kg m/s; |dL| = " << norm(m1.angular - m0.angular) << " kg m^2/s; breaks " << s.breaks.size());
     CHECK(s.breaks.size() == 0);
     CHECK(drift < 1e-2);

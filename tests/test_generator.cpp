@@ -39,13 +39,15 @@ TEST_CASE("generator: count, diameter bounds, no overlaps, inside the box") {
     CHECK(s.report.largest_overlap <= 1e-12);
     for (std::size_t a = 0; a < s.x.size(); ++a)
         for (std::size_t b = a + 1; b < s.x.size(); ++b) {
-            const double d = std::sqrt(std::pow(s.x[a] - s.x[b], 2) + std::pow(s.y[a] - s.y[b], 2) + std::pow(s.z[a] - s.z[b], 2));
+            const double d =
+                std::sqrt(std::pow(s.x[a] - s.x[b], 2) + std::pow(s.y[a] - s.y[b], 2) + std::pow(s.z[a] - s.z[b], 2));
             REQUIRE(d >= (s.radius[a] + s.radius[b]) * (1 - 1e-12));
         }
     // the packing is dense: bonded contacts give a mechanically connected network
     CHECK(s.contacts.size() > 3 * s.x.size() / 2); // coordination > 3: near jamming at this count
-    MESSAGE("solid fraction " << s.report.solid_fraction << ", contacts/particle " << 2.0 * s.contacts.size() / s.x.size()
-            << ", relaxed overlap " << s.report.largest_overlap_relaxed << ", " << s.report.seconds << " s");
+    MESSAGE("solid fraction " << s.report.solid_fraction << ", contacts/particle "
+                              << 2.0 * s.contacts.size() / s.x.size() << ", relaxed overlap "
+                              << s.report.largest_overlap_relaxed << ", " << s.report.seconds << " s");
 }
 
 TEST_CASE("generator: the same seed gives the same specimen, another seed another") {
@@ -75,7 +77,8 @@ TEST_CASE("generator: truncated normal diameters") {
     g.count = 20000;
     const std::vector<double> d = draw_diameters(g, 3);
     double mean = 0.0;
-    for (double v : d) mean += v;
+    for (double v : d)
+        mean += v;
     mean /= d.size();
     CHECK(*std::min_element(d.begin(), d.end()) >= 0.8 * 7e-3);
     CHECK(*std::max_element(d.begin(), d.end()) <= 1.2 * 7e-3);
@@ -93,14 +96,16 @@ TEST_CASE("generator: the bonded network is isotropic (fabric eigenvalues near 1
     Scene s;
     s.particles.resize(spec.x.size());
     for (std::size_t i = 0; i < spec.x.size(); ++i) {
-        s.particles.x[i] = spec.x[i]; s.particles.y[i] = spec.y[i]; s.particles.z[i] = spec.z[i];
+        s.particles.x[i] = spec.x[i];
+        s.particles.y[i] = spec.y[i];
+        s.particles.z[i] = spec.z[i];
         s.particles.set_sphere(i, spec.radius[i], 2500.0);
     }
     Random rng(1);
     bond_pairs(s, spec.contacts, BondRecipe{}, rng);
     const auto e = bond_fabric_eigenvalues(s);
-    MESSAGE("paper-size packing: " << s.bonds.size() << " bonds, fabric eigenvalues " << e[0] << " " << e[1] << " " << e[2]
-            << ", " << spec.report.seconds << " s");
+    MESSAGE("paper-size packing: " << s.bonds.size() << " bonds, fabric eigenvalues " << e[0] << " " << e[1] << " "
+                                   << e[2] << ", " << spec.report.seconds << " s");
     CHECK(std::abs(e[0] + e[1] + e[2] - 1.0) < 1e-12);
     CHECK(e[0] > 0.30);
     CHECK(e[2] < 0.37);
@@ -109,7 +114,10 @@ TEST_CASE("generator: the bonded network is isotropic (fabric eigenvalues near 1
 TEST_CASE("fabric: a chain along x is fully anisotropic") {
     Scene s;
     s.particles.resize(3);
-    for (std::size_t i = 0; i < 3; ++i) { s.particles.x[i] = 0.002 * i; s.particles.set_sphere(i, 0.001, 2500.0); }
+    for (std::size_t i = 0; i < 3; ++i) {
+        s.particles.x[i] = 0.002 * i;
+        s.particles.set_sphere(i, 0.001, 2500.0);
+    }
     Random rng(1);
     bond_pairs(s, {{0, 1}, {1, 2}}, BondRecipe{}, rng);
     const auto e = bond_fabric_eigenvalues(s);
@@ -128,20 +136,23 @@ double monte_carlo_volume(const SpecimenShape &shape, const Vec3d &box, std::uin
     Vec3d n;
     for (int k = 0; k < samples; ++k) {
         const Vec3d c{rng.uniform(0.0, box.x), rng.uniform(0.0, box.y), rng.uniform(0.0, box.z)};
-        if (shape.outside(box, c, 0.0, n) <= 0.0) ++inside;
+        if (shape.outside(box, c, 0.0, n) <= 0.0)
+            ++inside;
     }
     return static_cast<double>(inside) / samples * box.x * box.y * box.z;
 }
 } // namespace
 
-TEST_CASE("generator: cylinders and flattened discs: the volume's closed form, every sphere inside, the faces touched") {
+TEST_CASE(
+    "generator: cylinders and flattened discs: the volume's closed form, every sphere inside, the faces touched") {
     struct Case {
         SpecimenShape shape;
         Vec3d box;
     };
     // a core along z (50 x 100 mm) and a disc along y with flats at 0.985 D (loading arc 2 x 10 degrees)
-    for (const Case &c : {Case{{SpecimenShape::Kind::cylinder, 2}, {0.05, 0.05, 0.1}},
-                          Case{{SpecimenShape::Kind::cylinder, 1}, {0.08, 0.04, 0.08 * std::cos(10.0 * std::numbers::pi / 180)}}}) {
+    for (const Case &c :
+         {Case{{SpecimenShape::Kind::cylinder, 2}, {0.05, 0.05, 0.1}},
+          Case{{SpecimenShape::Kind::cylinder, 1}, {0.08, 0.04, 0.08 * std::cos(10.0 * std::numbers::pi / 180)}}}) {
         const double mc = monte_carlo_volume(c.shape, c.box, 3, 400000);
         CHECK(std::abs(c.shape.volume(c.box) / mc - 1.0) < 0.005);
         GeneratorSettings g;
@@ -167,13 +178,15 @@ TEST_CASE("generator: cylinders and flattened discs: the volume's closed form, e
             reach_wall = std::max(reach_wall, c.shape.outside(c.box, x, r, n) + big_r); // farthest reach from the axis
             low = std::min(low, x.z - r);
             high = std::max(high, x.z + r);
-            if (c.shape.axis == 1 && x.z - r < 1e-3 * r) ++on_flat;
+            if (c.shape.axis == 1 && x.z - r < 1e-3 * r)
+                ++on_flat;
         }
         // packed against its walls: the outermost spheres touch the curved wall and the flat ends
         CHECK(reach_wall > (1.0 - 1e-3) * big_r);
         CHECK(low < 1e-3 * c.box.z);
         CHECK(high > (1.0 - 1e-3) * c.box.z);
-        if (c.shape.axis == 1) CHECK(on_flat >= 4); // the flat carries several spheres, not one point
+        if (c.shape.axis == 1)
+            CHECK(on_flat >= 4); // the flat carries several spheres, not one point
         CHECK(std::abs(s.report.solid_fraction - 0.58) < 0.02);
     }
 }

@@ -7,8 +7,8 @@
 #include "core/verlet_list.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
-#include "scene_helpers.hpp"
 #include "oracles/pair_oracle.hpp"
+#include "scene_helpers.hpp"
 
 #include <doctest/doctest.h>
 #include <omp.h>
@@ -54,7 +54,7 @@ Snapshot snapshot(const Scene &s) {
     Snapshot out;
     const ParticleStore &p = s.particles;
     for (std::size_t i = 0; i < p.size(); ++i)
-        out.particles[p.id[i]] = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i],
+        out.particles[p.id[i]] = {p.x[i],  p.y[i],  p.z[i],  p.vx[i], p.vy[i], p.vz[i],
                                   p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
     for (std::size_t b = 0; b < s.bonds.size(); ++b)
         out.bonds[s.bonds.id[b]] = {s.bonds.fn[b], s.bonds.fsx[b], s.bonds.fsy[b], s.bonds.fsz[b], s.bonds.kappa[b]};
@@ -84,7 +84,8 @@ double worst_difference(const Snapshot &a, const Snapshot &b, int particle_field
             scale = std::max(scale, std::abs(va[q]));
             diff = std::max(diff, std::abs(va[q] - vb[q]));
         }
-        if (scale > 0) worst = std::max(worst, diff / scale);
+        if (scale > 0)
+            worst = std::max(worst, diff / scale);
     }
     return worst;
 }
@@ -138,8 +139,10 @@ void check_against_reference(const fast::Features &features, const fast::FastOpt
             CHECK(loss_opt[q] == 0.0); // no budget asked for: nothing summed
         }
     }
-    if (features.damping) CHECK(loss_ref[0] > 0.0);
-    if (features.friction) CHECK(loss_ref[1] > 0.0);
+    if (features.damping)
+        CHECK(loss_ref[0] > 0.0);
+    if (features.friction)
+        CHECK(loss_ref[1] > 0.0);
     omp_set_num_threads(1);
 }
 
@@ -188,7 +191,8 @@ TEST_CASE("fast kernel: features are picked from the scene") {
     CHECK(f.damping);
     s.bonds.resize(0);
     s.material.friction = 0.0;
-    for (Platen &pl : s.platens) pl.friction = 0.0;
+    for (Platen &pl : s.platens)
+        pl.friction = 0.0;
     s.material.damping_ratio = 0.0;
     f = fast::scene_features(s);
     CHECK(!f.bonds);
@@ -204,9 +208,11 @@ TEST_CASE("fast kernel = reference: a frictionless, undamped, unbonded granular 
         s->bonds.resize(0);
         s->material.friction = 0.0;
         s->material.damping_ratio = 0.0;
-        for (Platen &pl : s->platens) pl.friction = 0.0;
+        for (Platen &pl : s->platens)
+            pl.friction = 0.0;
         s->breaks.reserve(0);
-        for (std::size_t i = 0; i < s->particles.size(); ++i) s->particles.wx[i] = s->particles.wy[i] = s->particles.wz[i] = 0.0;
+        for (std::size_t i = 0; i < s->particles.size(); ++i)
+            s->particles.wx[i] = s->particles.wy[i] = s->particles.wz[i] = 0.0;
     }
     reference::ReferenceKernel rk;
     std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt);
@@ -242,9 +248,11 @@ TEST_CASE("Morton order: keys interleave bits, reordering keeps every particle a
     const Snapshot before = snapshot(s);
     const std::size_t bonds = s.bonds.size();
     std::vector<std::pair<std::uint32_t, std::uint32_t>> ends_before;
-    for (std::size_t b = 0; b < bonds; ++b) ends_before.emplace_back(s.particles.id[s.bonds.i[b]], s.particles.id[s.bonds.j[b]]);
+    for (std::size_t b = 0; b < bonds; ++b)
+        ends_before.emplace_back(s.particles.id[s.bonds.i[b]], s.particles.id[s.bonds.j[b]]);
     std::map<std::uint32_t, std::pair<std::uint32_t, std::uint32_t>> by_bond;
-    for (std::size_t b = 0; b < bonds; ++b) by_bond[s.bonds.id[b]] = ends_before[b];
+    for (std::size_t b = 0; b < bonds; ++b)
+        by_bond[s.bonds.id[b]] = ends_before[b];
     reorder_scene(s, morton_order(s.particles, 0.01));
     CHECK(worst_difference(before, snapshot(s)) == 0.0);
     for (std::size_t b = 0; b < bonds; ++b)
@@ -262,7 +270,8 @@ TEST_CASE("fast kernel, deterministic mode: = reference, and 1, 2 and 3 threads 
         Scene s = loaded_pack();
         omp_set_num_threads(threads);
         std::unique_ptr<Kernel> k = fast::make_fast_kernel(s, fast::Features{true, true, true, true}, options);
-        for (int n = 0; n < 300; ++n) k->step(s, n % 50 == 0);
+        for (int n = 0; n < 300; ++n)
+            k->step(s, n % 50 == 0);
         runs.push_back(snapshot(s));
     }
     omp_set_num_threads(1);
@@ -302,7 +311,8 @@ std::vector<fast::Features> every_specialisation() {
     for (bool bonds : {false, true})
         for (bool friction : {false, true})
             for (bool damping : {false, true}) {
-                if (!bonds && !friction) out.push_back({bonds, false, friction, damping});
+                if (!bonds && !friction)
+                    out.push_back({bonds, false, friction, damping});
                 out.push_back({bonds, true, friction, damping});
             }
     return out;
@@ -330,11 +340,12 @@ Scene breaking_pack(const fast::Features &f) {
     s.local_damping = f.rotation ? 0.3 : 0.0;
     Random rng(8);
     for (std::size_t i = 0; i < spec.x.size(); ++i) {
-        const Vec3d spin = f.rotation ? Vec3d{rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)} : Vec3d{};
+        const Vec3d spin =
+            f.rotation ? Vec3d{rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)} : Vec3d{};
         // a specimen at rest has no overlaps pushing bonded pairs apart: faster motion breaks its bonds instead
         const double v = at_rest ? 2.0 : 0.05;
-        test::add_sphere(s, {spec.x[i], spec.y[i], spec.z[i]}, spec.radius[i] * (at_rest ? 0.9998 : 1.0002), Motion::free,
-                         {rng.uniform(-v, v), rng.uniform(-v, v), rng.uniform(-v, v)}, spin);
+        test::add_sphere(s, {spec.x[i], spec.y[i], spec.z[i]}, spec.radius[i] * (at_rest ? 0.9998 : 1.0002),
+                         Motion::free, {rng.uniform(-v, v), rng.uniform(-v, v), rng.uniform(-v, v)}, spin);
     }
     if (f.bonds) {
         BondRecipe weak;
@@ -352,7 +363,8 @@ Scene breaking_pack(const fast::Features &f) {
     }
     const double mu_platen = f.friction ? 0.3 : 0.0;
     s.material.friction = f.friction ? 0.5 : 0.0;
-    if (!f.damping) s.material.damping_ratio = 0.0;
+    if (!f.damping)
+        s.material.damping_ratio = 0.0;
     s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0.0}, mu_platen, {}, {}, 0.0},
                  Platen{"top", {0, 0, 0.04}, {0, 0, -1}, {0, 0, -0.5}, mu_platen, {}, {}, 0.0}};
     s.dt = 5e-8;
@@ -365,7 +377,8 @@ Scene breaking_pack(const fast::Features &f) {
 void check_same_breaks(const BreakLog &ref, const BreakLog &opt, double tolerance) {
     const auto sorted = [](const BreakLog &log) {
         std::vector<BreakRecord> v;
-        for (std::size_t k = 0; k < log.size(); ++k) v.push_back(log[k]);
+        for (std::size_t k = 0; k < log.size(); ++k)
+            v.push_back(log[k]);
         std::sort(v.begin(), v.end(), [](const BreakRecord &a, const BreakRecord &b) {
             return a.step != b.step ? a.step < b.step : a.bond < b.bond;
         });
@@ -409,7 +422,8 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
             // Local damping switches each force component by 2 alpha where the velocity changes sign, so
             // single-precision round-off in a velocity crossing zero becomes a force jump: the mixed kernel is
             // held to the reference without it (its closed form is tests/test_local_damping.cpp).
-            if (mixed) ref.local_damping = opt.local_damping = 0.0;
+            if (mixed)
+                ref.local_damping = opt.local_damping = 0.0;
             fast::FastOptions o;
             o.mixed_precision = mixed;
             o.energy_budget = true;
@@ -422,7 +436,8 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
                 rk.step(ref, n % 25 == 0);
                 fk->step(opt, n % 25 == 0);
                 std::size_t now = 0;
-                for (std::size_t b = 0; b < ref.bonds.size(); ++b) now += ref.bonds.kappa[b] > 1.0 ? 1 : 0;
+                for (std::size_t b = 0; b < ref.bonds.size(); ++b)
+                    now += ref.bonds.kappa[b] > 1.0 ? 1 : 0;
                 damaged = std::max(damaged, now);
             }
             rk.compute_forces(ref, true);
@@ -439,9 +454,10 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
             }
             check_same_breaks(ref.breaks, opt.breaks, tolerance);
             // torques only where the kernel integrates rotation (elsewhere the reference's are round-off)
-            const double worst = worst_difference(snapshot(ref), snapshot(opt), f.rotation && (f.bonds || f.friction) ? 12 : 9);
+            const double worst =
+                worst_difference(snapshot(ref), snapshot(opt), f.rotation && (f.bonds || f.friction) ? 12 : 9);
             MESSAGE(fk->name() << ": " << ref.breaks.size() << " breaks, up to " << damaged
-                                << " bonds softening at once, worst relative difference " << worst);
+                               << " bonds softening at once, worst relative difference " << worst);
             CHECK(worst < tolerance);
             CHECK(std::abs(ref.totals.bond_strain_energy + ref.totals.contact_strain_energy -
                            opt.totals.bond_strain_energy - opt.totals.contact_strain_energy) <=
@@ -450,7 +466,6 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
         }
     CHECK(specialisations == 20);
 }
-
 
 TEST_CASE("fast kernel = reference: a frictional contact that parts and touches again starts from a zero spring, also "
           "after a restore") {
@@ -481,7 +496,9 @@ TEST_CASE("fast kernel = reference: a frictional contact that parts and touches 
         const std::size_t b = b_of(s), a = 1 - b;
         const Vec3d d = p.position(b) - p.position(a);
         const Vec3d x = p.position(b) + d * (along_normal / norm(d));
-        p.x[b] = x.x; p.y[b] = x.y; p.z[b] = x.z;
+        p.x[b] = x.x;
+        p.y[b] = x.y;
+        p.z[b] = x.z;
     };
     const auto touching = [&](const Scene &s) {
         const std::size_t b = b_of(s), a = 1 - b;
@@ -497,20 +514,25 @@ TEST_CASE("fast kernel = reference: a frictional contact that parts and touches 
     double spring_at_lift = 0.0, largest_force = 0.0, worst = 0.0, worst_restored = 0.0;
     for (int n = 0; n < 100; ++n) {
         std::vector<Scene *> scenes{&ref, &opt};
-        if (rfk) scenes.push_back(&restored);
+        if (rfk)
+            scenes.push_back(&restored);
         if (n == 50) {
             REQUIRE(ref.contacts.size() == 1);
             spring_at_lift = norm(Vec3d{ref.contacts.fsx[0], ref.contacts.fsy[0], ref.contacts.fsz[0]});
-            for (Scene *s : scenes) move_b(*s, lift);
+            for (Scene *s : scenes)
+                move_b(*s, lift);
         }
         if (n == 60)
-            for (Scene *s : scenes) move_b(*s, -lift);
+            for (Scene *s : scenes)
+                move_b(*s, -lift);
         rk.step(ref, false);
         fk->step(opt, false);
-        if (rfk) rfk->step(restored, false);
+        if (rfk)
+            rfk->step(restored, false);
         const bool now = touching(ref);
         REQUIRE(now == touching(opt));
-        if (now && !was_touching) ++contacts;
+        if (now && !was_touching)
+            ++contacts;
         steps_apart += now ? 0 : 1;
         was_touching = now;
         if (n == 30) { // mid-contact: a loaded spring goes into the saved state
@@ -531,7 +553,7 @@ TEST_CASE("fast kernel = reference: a frictional contact that parts and touches 
                         << " N, restored kernel " << worst_restored << " N");
     REQUIRE(contacts == 2);
     CHECK(steps_apart == 10);
-    CHECK(touching(ref)); // the second contact lasted to the end
+    CHECK(touching(ref));                         // the second contact lasted to the end
     CHECK(spring_at_lift > 0.01 * largest_force); // the spring this test is about is there
     CHECK(worst <= 1e-9 * largest_force);
     CHECK(worst_restored <= 1e-9 * largest_force);

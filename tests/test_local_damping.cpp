@@ -40,7 +40,8 @@ void check_flight(Scene &s, Kernel &k) {
     }
     const double n = rising;
     CHECK(s.particles.vz[0] == doctest::Approx(v0 - n * (1 + alpha) * g * dt).epsilon(1e-12));
-    CHECK(s.particles.z[0] == doctest::Approx(z0 + n * v0 * dt - (1 + alpha) * g * dt * dt * n * (n + 1) / 2).epsilon(1e-12));
+    CHECK(s.particles.z[0] ==
+          doctest::Approx(z0 + n * v0 * dt - (1 + alpha) * g * dt * dt * n * (n + 1) / 2).epsilon(1e-12));
     CHECK(loss == doctest::Approx(alpha * m * g * dt * (n * v0 - (1 + alpha) * g * dt * n * n / 2)).epsilon(1e-10));
     // past the apex the pull is weakened: the sphere falls at (1 - alpha) g
     k.step(s, false); // the step across the apex (v changes sign within it)
@@ -77,7 +78,8 @@ TEST_CASE("local damping 0 leaves the free flight exact") {
     Scene s = thrown_sphere();
     s.local_damping = 0.0;
     reference::ReferenceKernel k;
-    for (int n = 0; n < 100; ++n) k.step(s, false);
+    for (int n = 0; n < 100; ++n)
+        k.step(s, false);
     CHECK(s.particles.vz[0] == doctest::Approx(v0 - 100 * g * dt).epsilon(1e-12));
     CHECK(s.totals.viscous_loss == 0.0);
 }

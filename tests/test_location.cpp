@@ -28,9 +28,11 @@ std::vector<Vec3d> sensors() {
     return s;
 }
 
-std::vector<Arrival> arrivals(const std::vector<Vec3d> &s, const Vec3d &x, double t0, double v, double noise, Random &rng) {
+std::vector<Arrival> arrivals(const std::vector<Vec3d> &s, const Vec3d &x, double t0, double v, double noise,
+                              Random &rng) {
     std::vector<Arrival> a;
-    for (const Vec3d &p : s) a.push_back({p, t0 + norm(p - x) / v + (noise > 0.0 ? rng.normal(0.0, noise) : 0.0)});
+    for (const Vec3d &p : s)
+        a.push_back({p, t0 + norm(p - x) / v + (noise > 0.0 ? rng.normal(0.0, noise) : 0.0)});
     return a;
 }
 
@@ -86,5 +88,6 @@ TEST_CASE("location: fewer than four arrivals or no speed cannot be located") {
     std::vector<Vec3d> s = sensors();
     s.resize(3);
     CHECK_FALSE(locate(arrivals(s, {0.02, 0.02, 0.05}, 0.0, 3000.0, 0.0, rng), LocationSettings{3000.0}).converged);
-    CHECK(std::isnan(locate(arrivals(sensors(), {0.02, 0.02, 0.05}, 0.0, 3000.0, 0.0, rng), LocationSettings{0.0}).x.x));
+    CHECK(
+        std::isnan(locate(arrivals(sensors(), {0.02, 0.02, 0.05}, 0.0, 3000.0, 0.0, rng), LocationSettings{0.0}).x.x));
 }

@@ -29,8 +29,8 @@ const Vec3d axis = Vec3d{2.0, 1.0, -1.5} * (1.0 / std::sqrt(4.0 + 1.0 + 2.25));
 std::array<double, 3> cubic_eigenvalues(const MomentTensor &m) {
     const double q = (m[0] + m[1] + m[2]) / 3.0;
     const double off = m[3] * m[3] + m[4] * m[4] + m[5] * m[5];
-    const double p = std::sqrt(((m[0] - q) * (m[0] - q) + (m[1] - q) * (m[1] - q) + (m[2] - q) * (m[2] - q) +
-                                2.0 * off) / 6.0);
+    const double p =
+        std::sqrt(((m[0] - q) * (m[0] - q) + (m[1] - q) * (m[1] - q) + (m[2] - q) * (m[2] - q) + 2.0 * off) / 6.0);
     const double b0 = (m[0] - q) / p, b1 = (m[1] - q) / p, b2 = (m[2] - q) / p;
     const double bxy = m[3] / p, bxz = m[4] / p, byz = m[5] / p;
     const double det = b0 * (b1 * b2 - byz * byz) - bxy * (bxy * b2 - byz * bxz) + bxz * (bxy * byz - b1 * bxz);
@@ -45,9 +45,13 @@ Scene oblique_pair(double sigma_c, double tau_c) {
 
 // The paper's damage law at a break: D = 1 - beta / kappa (beta 0.2), so the
 // bond held (1 - D) of its effective force just before.
-double kept_before_break(double kappa_old) { return 0.2 / kappa_old; }
+double kept_before_break(double kappa_old) {
+    return 0.2 / kappa_old;
+}
 
-double dot3(const Vec3d &a, const Vec3d &b) { return dot(a, b); }
+double dot3(const Vec3d &a, const Vec3d &b) {
+    return dot(a, b);
+}
 
 } // namespace
 
@@ -55,7 +59,9 @@ TEST_CASE("moment tensor: a bond broken in tension opens along the bond (ISO + C
     const double sigma_c = 64e6;
     Scene s = oblique_pair(sigma_c, 300e6);
     const Vec3d v = axis * 0.05;
-    s.particles.vx[1] = v.x; s.particles.vy[1] = v.y; s.particles.vz[1] = v.z;
+    s.particles.vx[1] = v.x;
+    s.particles.vy[1] = v.y;
+    s.particles.vz[1] = v.z;
     reference::ReferenceKernel k;
     double kappa_old = 0.0;
     for (int n = 0; n < 2000000 && s.breaks.size() == 0; ++n) {
@@ -88,9 +94,12 @@ TEST_CASE("moment tensor: a bond broken in shear is a double couple with P and T
     const Vec3d across = Vec3d{1.0, -2.0, 0.0} * (1.0 / std::sqrt(5.0));
     REQUIRE(std::abs(dot3(across, axis)) < 1e-12);
     const Vec3d v = across * 0.05;
-    s.particles.vx[1] = v.x; s.particles.vy[1] = v.y; s.particles.vz[1] = v.z;
+    s.particles.vx[1] = v.x;
+    s.particles.vy[1] = v.y;
+    s.particles.vz[1] = v.z;
     reference::ReferenceKernel k;
-    for (int n = 0; n < 4000000 && s.breaks.size() == 0; ++n) k.step(s);
+    for (int n = 0; n < 4000000 && s.breaks.size() == 0; ++n)
+        k.step(s);
     REQUIRE(s.breaks.size() == 1);
     const BreakRecord &b = s.breaks[0];
     CHECK(b.mode == BreakMode::shear);
@@ -110,7 +119,8 @@ TEST_CASE("moment tensor decomposition: percentages add to 100 and the parts reb
     Random rng(17);
     for (int trial = 0; trial < 200; ++trial) {
         MomentTensor m;
-        for (double &c : m) c = rng.uniform(-1.0, 1.0);
+        for (double &c : m)
+            c = rng.uniform(-1.0, 1.0);
         const SourceDecomposition d = decompose(m);
         CHECK(std::abs(d.iso) + std::abs(d.clvd) + d.dc == doctest::Approx(100.0).epsilon(1e-9));
         CHECK(d.dc >= -1e-12);
@@ -122,11 +132,14 @@ TEST_CASE("moment tensor decomposition: percentages add to 100 and the parts reb
         const double e_clvd[3] = {clvd_m >= 0 ? clvd_m : -0.5 * clvd_m, clvd_m >= 0 ? -0.5 * clvd_m : -0.5 * clvd_m,
                                   clvd_m >= 0 ? -0.5 * clvd_m : clvd_m};
         const double e_dc[3] = {dc_m, 0.0, -dc_m};
-        for (int k = 0; k < 3; ++k) CHECK(iso_m + e_clvd[k] + e_dc[k] == doctest::Approx(ev[static_cast<std::size_t>(k)]).epsilon(1e-9));
-        for (int k = 0; k < 3; ++k) CHECK(d.eigenvalue[static_cast<std::size_t>(k)] == doctest::Approx(ev[static_cast<std::size_t>(k)]).epsilon(1e-9));
+        for (int k = 0; k < 3; ++k)
+            CHECK(iso_m + e_clvd[k] + e_dc[k] == doctest::Approx(ev[static_cast<std::size_t>(k)]).epsilon(1e-9));
+        for (int k = 0; k < 3; ++k)
+            CHECK(d.eigenvalue[static_cast<std::size_t>(k)] ==
+                  doctest::Approx(ev[static_cast<std::size_t>(k)]).epsilon(1e-9));
     }
     // the three pure sources
-    const SourceDecomposition dc = decompose({0, 0, 0, 1, 0, 0});   // eigenvalues 1, 0, -1
+    const SourceDecomposition dc = decompose({0, 0, 0, 1, 0, 0}); // eigenvalues 1, 0, -1
     CHECK(dc.dc == doctest::Approx(100.0));
     const SourceDecomposition iso = decompose({2, 2, 2, 0, 0, 0});
     CHECK(iso.iso == doctest::Approx(100.0));

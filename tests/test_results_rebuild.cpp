@@ -24,8 +24,12 @@ namespace {
 constexpr std::size_t kept_rows = 1500, written_rows = 3000; // chunks of 1024 rows: the mark is inside chunk 1
 constexpr std::size_t grid_kept = 5, grid_written = 9;       // a [rows][4][3] column
 
-double value(std::size_t k) { return 0.25 * static_cast<double>(k) - 7.0 / (1.0 + static_cast<double>(k)); }
-std::uint32_t cell(std::size_t row, std::size_t e) { return static_cast<std::uint32_t>(1000 * row + 7 * e + 3); }
+double value(std::size_t k) {
+    return 0.25 * static_cast<double>(k) - 7.0 / (1.0 + static_cast<double>(k));
+}
+std::uint32_t cell(std::size_t row, std::size_t e) {
+    return static_cast<std::uint32_t>(1000 * row + 7 * e + 3);
+}
 
 std::string temp_path(const char *name) {
     return (std::filesystem::temp_directory_path() / (std::string("aedem_rebuild_") + name + ".h5")).string();
@@ -43,13 +47,16 @@ ColumnMarks write_file(const std::string &path) {
     H5Column<std::uint32_t> grid(f, "/particles/grid/value", "1", {4, 3});
     for (std::size_t k = 0; k < written_rows; ++k) {
         series.append(value(k));
-        if (k + 1 == kept_rows) marks["/observables/stress/value"] = ColumnMark{series.size(), series.digest(), true};
+        if (k + 1 == kept_rows)
+            marks["/observables/stress/value"] = ColumnMark{series.size(), series.digest(), true};
     }
     for (std::size_t r = 0; r < grid_written; ++r) {
         std::vector<std::uint32_t> row(12);
-        for (std::size_t e = 0; e < 12; ++e) row[e] = cell(r, e);
+        for (std::size_t e = 0; e < 12; ++e)
+            row[e] = cell(r, e);
         grid.append(row.data(), 1);
-        if (r + 1 == grid_kept) marks["/particles/grid/value"] = ColumnMark{grid.size(), grid.digest(), true};
+        if (r + 1 == grid_kept)
+            marks["/particles/grid/value"] = ColumnMark{grid.size(), grid.digest(), true};
     }
     f.set_attribute("/", "status", "running");
     f.flush();
@@ -86,7 +93,8 @@ std::string bytes_of(const std::string &path) {
 
 TEST_CASE("a row digest does not depend on how rows were grouped into appends, and sees one changed row") {
     std::vector<double> rows(24);
-    for (std::size_t k = 0; k < rows.size(); ++k) rows[k] = value(k);
+    for (std::size_t k = 0; k < rows.size(); ++k)
+        rows[k] = value(k);
     const std::size_t row_bytes = 3 * sizeof(double); // rows of 3 values
     const std::uint64_t whole = digest_rows(0, rows.data(), 8, row_bytes);
     std::uint64_t parts = digest_rows(0, rows.data(), 3, row_bytes);
@@ -116,12 +124,14 @@ TEST_CASE("a column whose checksum broke past the checkpoint is rebuilt from its
     const std::vector<double> series = f.read<double>("/observables/stress/value");
     REQUIRE(series.size() == kept_rows);
     bool equal = true;
-    for (std::size_t k = 0; k < kept_rows; ++k) equal = equal && series[k] == value(k);
+    for (std::size_t k = 0; k < kept_rows; ++k)
+        equal = equal && series[k] == value(k);
     CHECK(equal);
     const std::vector<std::uint32_t> grid = f.read<std::uint32_t>("/particles/grid/value");
     REQUIRE(grid.size() == grid_kept * 12);
     for (std::size_t r = 0; r < grid_kept; ++r)
-        for (std::size_t e = 0; e < 12; ++e) CHECK(grid[12 * r + e] == cell(r, e));
+        for (std::size_t e = 0; e < 12; ++e)
+            CHECK(grid[12 * r + e] == cell(r, e));
     CHECK(f.read_text("/parameters/case_text") == "[loading]\nfinal_strain = 0.01\n");
     CHECK(f.read<std::uint32_t>("/bonds/id") == std::vector<std::uint32_t>{4, 8, 15});
     std::filesystem::remove(path);
@@ -135,20 +145,23 @@ TEST_CASE("the rebuilt file keeps growing where the checkpoint left it, with the
         H5File f = H5File::open_existing(path);
         const ColumnMark m = marks.at("/observables/stress/value");
         H5Column<double> c = H5Column<double>::reopen(f, "/observables/stress/value", m.rows, m.digest);
-        for (std::size_t k = kept_rows; k < written_rows; ++k) c.append(value(k));
+        for (std::size_t k = kept_rows; k < written_rows; ++k)
+            c.append(value(k));
         marks["/observables/stress/value"] = ColumnMark{c.size(), c.digest(), true};
         f.flush();
     }
     // the whole column, written in two runs, has the digest of the rows written at once
     std::vector<double> all(written_rows);
-    for (std::size_t k = 0; k < written_rows; ++k) all[k] = value(k);
+    for (std::size_t k = 0; k < written_rows; ++k)
+        all[k] = value(k);
     CHECK(marks.at("/observables/stress/value").digest == digest_rows(0, all.data(), written_rows, sizeof(double)));
     rebuild_cut_back(path, marks);
     CHECK(H5File::open_read_only(path).read<double>("/observables/stress/value") == all);
     std::filesystem::remove(path);
 }
 
-TEST_CASE("damage to the rows the checkpoint vouches for is refused, naming the dataset, and the file is left as it was") {
+TEST_CASE(
+    "damage to the rows the checkpoint vouches for is refused, naming the dataset, and the file is left as it was") {
     const std::string path = temp_path("kept");
     const ColumnMarks marks = write_file(path);
     damage_row(path, 1200); // inside the kept rows
@@ -166,7 +179,8 @@ TEST_CASE("damage to the rows the checkpoint vouches for is refused, naming the 
 
     // a checkpoint without digests cannot vouch for rows a checksum rejects
     ColumnMarks unknown = marks;
-    for (auto &[name, m] : unknown) m.digest_known = false;
+    for (auto &[name, m] : unknown)
+        m.digest_known = false;
     const std::string past = temp_path("unknown");
     write_file(past);
     damage_row(past, 1800);
@@ -182,6 +196,7 @@ TEST_CASE("a checkpoint that expects more rows than the file holds is refused") 
     CHECK_THROWS_WITH_AS(rebuild_cut_back(path, marks), doctest::Contains("fewer than"), H5Error);
     marks["/observables/stress/value"].rows = kept_rows;
     marks["/observables/missing/value"] = ColumnMark{1, 0, true};
-    CHECK_THROWS_WITH_AS(rebuild_cut_back(path, marks), doctest::Contains("/observables/missing/value is missing"), H5Error);
+    CHECK_THROWS_WITH_AS(rebuild_cut_back(path, marks), doctest::Contains("/observables/missing/value is missing"),
+                         H5Error);
     std::filesystem::remove(path);
 }

@@ -1,11 +1,11 @@
 // Virtual sensors: the choice of surface particles, reading them by id, the
 // STA/LTA picker on synthetic pulses in noise, matching picks to events.
-#include "sim/kinetic_recorder.hpp"
 #include "ae/picking.hpp"
-#include "kernels/kernel.hpp"
 #include "core/random.hpp"
-#include "sim/sensors.hpp"
+#include "kernels/kernel.hpp"
 #include "scene_helpers.hpp"
+#include "sim/kinetic_recorder.hpp"
+#include "sim/sensors.hpp"
 
 #include <doctest/doctest.h>
 
@@ -25,9 +25,11 @@ Scene lattice() {
     for (int i = 0; i < 8; ++i)
         for (int j = 0; j < 8; ++j)
             for (int k = 0; k < 8; ++k)
-                test::add_sphere(s, {0.0035 + 0.007 * i + rng.uniform(-3e-4, 3e-4), 0.0035 + 0.007 * j + rng.uniform(-3e-4, 3e-4),
-                                     0.0035 + 0.007 * k},
-                                 0.0035 * rng.uniform(0.9, 1.0), Motion::free, {rng.uniform(-1, 1), 0, 0}, {0, 0, rng.uniform(-9, 9)});
+                test::add_sphere(s,
+                                 {0.0035 + 0.007 * i + rng.uniform(-3e-4, 3e-4),
+                                  0.0035 + 0.007 * j + rng.uniform(-3e-4, 3e-4), 0.0035 + 0.007 * k},
+                                 0.0035 * rng.uniform(0.9, 1.0), Motion::free, {rng.uniform(-1, 1), 0, 0},
+                                 {0, 0, rng.uniform(-9, 9)});
     return s;
 }
 
@@ -43,7 +45,8 @@ TEST_CASE("sensors: lateral-face particles, spread out, chosen by id whatever th
         const std::uint32_t id = a.id[q];
         const int i = static_cast<int>(id) / 64, j = (static_cast<int>(id) / 8) % 8;
         CHECK((i == 0 || i == 7 || j == 0 || j == 7)); // on an x or y face, never only on a platen face
-        for (std::size_t r = 0; r < q; ++r) closest = std::min(closest, norm(a.position[q] - a.position[r]));
+        for (std::size_t r = 0; r < q; ++r)
+            closest = std::min(closest, norm(a.position[q] - a.position[r]));
     }
     // 20 points spread over four 56 mm x 56 mm faces: none closer than two diameters
     MESSAGE("closest pair of sensors: " << closest * 1e3 << " mm");
@@ -61,7 +64,8 @@ TEST_CASE("sensors: lateral-face particles, spread out, chosen by id whatever th
     const SensorLayout b = choose_sensors(r.particles, 20, 2);
     CHECK(a.id == b.id);
     REQUIRE(a.normal.size() == b.normal.size());
-    for (std::size_t q = 0; q < a.normal.size(); ++q) CHECK(norm(a.normal[q] - b.normal[q]) == 0.0);
+    for (std::size_t q = 0; q < a.normal.size(); ++q)
+        CHECK(norm(a.normal[q] - b.normal[q]) == 0.0);
     SensorRecorder ra(a), rb(a);
     std::vector<double> ka, kb, va, vb;
     ra.record(s.particles, ka, va);
@@ -74,22 +78,29 @@ TEST_CASE("sensors: lateral-face particles, spread out, chosen by id whatever th
     double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
     for (std::size_t i = 0; i < s.particles.size(); ++i) {
         const ParticleStore &p = s.particles;
-        lo_x = std::min(lo_x, p.x[i] - p.radius[i]); hi_x = std::max(hi_x, p.x[i] + p.radius[i]);
-        lo_y = std::min(lo_y, p.y[i] - p.radius[i]); hi_y = std::max(hi_y, p.y[i] + p.radius[i]);
+        lo_x = std::min(lo_x, p.x[i] - p.radius[i]);
+        hi_x = std::max(hi_x, p.x[i] + p.radius[i]);
+        lo_y = std::min(lo_y, p.y[i] - p.radius[i]);
+        hi_y = std::max(hi_y, p.y[i] + p.radius[i]);
     }
     double mean_radius = 0.0;
-    for (std::size_t c = 0; c < s.particles.size(); ++c) mean_radius += s.particles.radius[c];
+    for (std::size_t c = 0; c < s.particles.size(); ++c)
+        mean_radius += s.particles.radius[c];
     mean_radius /= static_cast<double>(s.particles.size());
     std::size_t faces = 0;
     for (std::size_t q = 0; q < a.id.size(); ++q) {
         const Vec3d n = a.normal[q], x = a.position[q];
         std::size_t i = 0;
-        while (s.particles.id[i] != a.id[q]) ++i;
+        while (s.particles.id[i] != a.id[q])
+            ++i;
         const double ri = s.particles.radius[i];
         // gap between the sphere's surface and each lateral face of the bounding box
         const double to_face[4] = {x.x - ri - lo_x, hi_x - x.x - ri, x.y - ri - lo_y, hi_y - x.y - ri};
         const int nearest = static_cast<int>(std::min_element(to_face, to_face + 4) - to_face);
-        const Vec3d expected = nearest == 0 ? Vec3d{-1, 0, 0} : nearest == 1 ? Vec3d{1, 0, 0} : nearest == 2 ? Vec3d{0, -1, 0} : Vec3d{0, 1, 0};
+        const Vec3d expected = nearest == 0   ? Vec3d{-1, 0, 0}
+                               : nearest == 1 ? Vec3d{1, 0, 0}
+                               : nearest == 2 ? Vec3d{0, -1, 0}
+                                              : Vec3d{0, 1, 0};
         CHECK(n.x == expected.x);
         CHECK(n.y == expected.y);
         CHECK(n.z == 0.0);
@@ -100,10 +111,12 @@ TEST_CASE("sensors: lateral-face particles, spread out, chosen by id whatever th
         std::size_t members = 0;
         for (std::size_t c = 0; c < s.particles.size(); ++c) {
             const ParticleStore &p = s.particles;
-            const double gap = n.x > 0.5 ? hi_x - p.x[c] - p.radius[c] : n.x < -0.5 ? p.x[c] - p.radius[c] - lo_x
-                               : n.y > 0.5 ? hi_y - p.y[c] - p.radius[c] : p.y[c] - p.radius[c] - lo_y;
+            const double gap = n.x > 0.5    ? hi_x - p.x[c] - p.radius[c]
+                               : n.x < -0.5 ? p.x[c] - p.radius[c] - lo_x
+                               : n.y > 0.5  ? hi_y - p.y[c] - p.radius[c]
+                                            : p.y[c] - p.radius[c] - lo_y;
             const double in_plane2 = std::abs(n.x) > 0.5 ? std::pow(p.y[c] - x.y, 2) + std::pow(p.z[c] - x.z, 2)
-                                                          : std::pow(p.x[c] - x.x, 2) + std::pow(p.z[c] - x.z, 2);
+                                                         : std::pow(p.x[c] - x.x, 2) + std::pow(p.z[c] - x.z, 2);
             if (gap <= 0.5 * mean_radius && in_plane2 <= std::pow(0.5 * a.face_diameter, 2)) {
                 momentum += p.mass[c] * (p.vx[c] * n.x + p.vy[c] * n.y);
                 mass += p.mass[c];
@@ -128,16 +141,20 @@ TEST_CASE("STA/LTA picker: synthetic pulses in exponential noise, detection rate
         Random rng(11);
         const std::size_t n = 200000;
         std::vector<double> rec(n);
-        for (double &v : rec) v = -std::log(1.0 - rng.uniform()); // mean 1, like a particle's thermal KE
+        for (double &v : rec)
+            v = -std::log(1.0 - rng.uniform()); // mean 1, like a particle's thermal KE
         std::vector<std::size_t> onsets;
-        for (std::size_t t = 400; t + 400 < n; t += 400 + static_cast<std::size_t>(rng.uniform(0, 400))) onsets.push_back(t);
+        for (std::size_t t = 400; t + 400 < n; t += 400 + static_cast<std::size_t>(rng.uniform(0, 400)))
+            onsets.push_back(t);
         for (std::size_t t : onsets)
-            for (std::size_t k = 0; k < 40; ++k) rec[t + k] += amplitude * std::exp(-static_cast<double>(k) / 6.0);
+            for (std::size_t k = 0; k < 40; ++k)
+                rec[t + k] += amplitude * std::exp(-static_cast<double>(k) / 6.0);
         const std::vector<std::size_t> picks = sta_lta_picks(rec, PickerSettings{5, 200, 4.0, 1.5});
         std::size_t found = 0, q = 0;
         std::vector<double> delay;
         for (std::size_t t : onsets) {
-            while (q < picks.size() && picks[q] < t) ++q;
+            while (q < picks.size() && picks[q] < t)
+                ++q;
             if (q < picks.size() && picks[q] <= t + 10) {
                 ++found;
                 delay.push_back(static_cast<double>(picks[q] - t));
@@ -180,7 +197,8 @@ TEST_CASE("picks to events: travel-time window, latest qualifying event, detecti
 
 TEST_CASE("kinetic recorder: the rise of the kinetic energy around a break, by id, across a checkpoint") {
     Scene s = test::empty_scene();
-    for (int k = 0; k < 5; ++k) test::add_sphere(s, {0.007 * k, 0, 0}, 0.0035); // at rest
+    for (int k = 0; k < 5; ++k)
+        test::add_sphere(s, {0.007 * k, 0, 0}, 0.0035); // at rest
     s.breaks.reserve(4);
     s.dt = 1e-7;
     BreakRecord br{};
@@ -213,7 +231,7 @@ TEST_CASE("kinetic recorder: the rise of the kinetic energy around a break, by i
     CHECK(done[0].break_row == 0);
     CHECK(done[0].energy == doctest::Approx(0.5 * m * 4.0)); // the peak (2 m/s), not the last reading
     CHECK(back.active() == 0);
-    {   // a malformed checkpoint is refused, not read past its end
+    { // a malformed checkpoint is refused, not read past its end
         KernelState bad = saved;
         bad.indices["kinetic_count"] = {99};
         ae::KineticRecorder r2(ae::KineticSettings{0.008, 1e-6, 1});

@@ -91,7 +91,8 @@ TEST_CASE("simulation loop: samples every interval and the last step, snapshots 
     CHECK(end.end == LoopEnd::completed);
     CHECK(t.scene.step == 1003);
     std::vector<std::int64_t> expected;
-    for (std::int64_t k = 0; k < 1003; k += 100) expected.push_back(k);
+    for (std::int64_t k = 0; k < 1003; k += 100)
+        expected.push_back(k);
     expected.push_back(1002);
     CHECK(rec.sample_steps == expected);
     REQUIRE(rec.snapshot_strains.size() == 2);
@@ -106,7 +107,7 @@ TEST_CASE("simulation loop: samples every interval and the last step, snapshots 
     CHECK(rec.progress_calls == 1003);
     CHECK(rec.checkpoints == 0);
     CHECK(state.energy.input(t.scene) > 0.0); // the platen did work
-    CHECK(state.energy.viscous > 0.0);       // the budget's losses were kept
+    CHECK(state.energy.viscous > 0.0);        // the budget's losses were kept
 }
 
 TEST_CASE("simulation loop: a stop request writes a checkpoint and ends the run as interrupted") {

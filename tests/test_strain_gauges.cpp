@@ -47,7 +47,8 @@ Samples load_fcc(int cells, double ks_over_kn, Load load = Load::compression) {
     for (int i = 0; i <= 2 * cells; ++i)
         for (int j = 0; j <= 2 * cells; ++j)
             for (int k = 0; k <= 2 * cells; ++k)
-                if ((i + j + k) % 2 == 0) test::add_sphere(s, {i * h, j * h, k * h}, r);
+                if ((i + j + k) % 2 == 0)
+                    test::add_sphere(s, {i * h, j * h, k * h}, r);
     Random rng(1);
     BondRecipe recipe;
     recipe.radius_ratio = 0.7;
@@ -62,7 +63,8 @@ Samples load_fcc(int cells, double ks_over_kn, Load load = Load::compression) {
     } else {
         ParticleStore &p = s.particles;
         for (std::size_t i = 0; i < p.size(); ++i) { // the end layers of lattice sites
-            if (p.z[i] > 0.5 * h && p.z[i] < top - r - 0.5 * h) continue;
+            if (p.z[i] > 0.5 * h && p.z[i] < top - r - 0.5 * h)
+                continue;
             p.motion[i] = static_cast<std::uint8_t>(p.z[i] < 0.5 * h ? Motion::fixed : Motion::driven);
             p.vz[i] = p.z[i] < 0.5 * h ? 0.0 : load == Load::tension ? speed : -speed;
             p.refresh_inverse(i);
@@ -79,7 +81,8 @@ Samples load_fcc(int cells, double ks_over_kn, Load load = Load::compression) {
     settings.total_steps = static_cast<std::int64_t>(2e-4 * height / speed / s.dt); // to a strain of 2e-4
     settings.sample_interval = settings.total_steps / 40;
     LoopState state;
-    for (std::size_t i = 0; i < s.particles.size(); ++i) state.energy.initial += s.particles.kinetic_energy(i); // the grip's
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+        state.energy.initial += s.particles.kinetic_energy(i); // the grip's
     Samples out;
     const LoopOutcome end = run_loop(s, *kernel, frame, settings, 1.0, state, out);
     INFO(end.why);
@@ -117,21 +120,26 @@ TEST_CASE("direct tension: a bonded FCC lattice pulled by its grips deforms as w
     // layers (which hold the ends' width, so nu is below the free lattice's (kn - ks) / (3 kn + ks))
     const double ratio = 0.4;
     const Samples pulled = load_fcc(5, ratio, Load::tension), pushed = load_fcc(5, ratio, Load::grip_compression);
-    const GaugeReadings t = read_gauges(pulled.strain, pulled.stress, pulled.axial, pulled.lateral, pulled.volumetric, true);
+    const GaugeReadings t =
+        read_gauges(pulled.strain, pulled.stress, pulled.axial, pulled.lateral, pulled.volumetric, true);
     // the grips' strain and stress are elongation and tension: pushing makes both negative
     std::vector<double> shortening, compression;
-    for (double e : pushed.strain) shortening.push_back(-e);
-    for (double v : pushed.stress) compression.push_back(-v);
+    for (double e : pushed.strain)
+        shortening.push_back(-e);
+    for (double v : pushed.stress)
+        compression.push_back(-v);
     const GaugeReadings c = read_gauges(shortening, compression, pushed.axial, pushed.lateral, pushed.volumetric);
-    INFO("pulled: nu " << t.poisson_ratio << ", E " << t.modulus << "; pushed: nu " << c.poisson_ratio << ", E " << c.modulus);
+    INFO("pulled: nu " << t.poisson_ratio << ", E " << t.modulus << "; pushed: nu " << c.poisson_ratio << ", E "
+                       << c.modulus);
     REQUIRE(pulled.strain.back() > 0.0);
-    CHECK(pulled.stress.back() > 0.0);   // a tension
-    CHECK(pulled.axial.back() < 0.0);    // an elongation, compression positive
-    CHECK(pulled.lateral.back() > 0.0);  // a contraction
+    CHECK(pulled.stress.back() > 0.0);  // a tension
+    CHECK(pulled.axial.back() < 0.0);   // an elongation, compression positive
+    CHECK(pulled.lateral.back() > 0.0); // a contraction
     CHECK(std::abs(t.poisson_ratio / c.poisson_ratio - 1.0) < 0.01);
     CHECK(std::abs(t.modulus / c.modulus - 1.0) < 0.01);
     // the grips' secant: tension over elongation as compression over shortening
-    const double secant_t = pulled.stress.back() / pulled.strain.back(), secant_c = pushed.stress.back() / pushed.strain.back();
+    const double secant_t = pulled.stress.back() / pulled.strain.back(),
+                 secant_c = pushed.stress.back() / pushed.strain.back();
     CHECK(std::abs(secant_t / secant_c - 1.0) < 0.01);
     const double free_lattice = (1.0 - ratio) / (3.0 + ratio);
     CHECK(t.poisson_ratio < free_lattice);
@@ -145,7 +153,8 @@ TEST_CASE("strain gauges: layers at a quarter and three quarters of each extent,
     const double r = 1e-3, d = 2.0 * r;
     for (int k = 0; k < 7; ++k)
         for (int i = 0; i < 5; ++i)
-            for (int j = 0; j < 5; ++j) test::add_sphere(s, {r + i * d, r + j * d, r + k * d}, r);
+            for (int j = 0; j < 5; ++j)
+                test::add_sphere(s, {r + i * d, r + j * d, r + k * d}, r);
     // a fixed sphere is no part of the specimen's gauges
     test::add_sphere(s, {0.05, 0.05, 0.05}, r, Motion::fixed);
     const StrainGauges g = place_strain_gauges(s.particles);
@@ -160,9 +169,11 @@ TEST_CASE("strain gauges: layers at a quarter and three quarters of each extent,
     CHECK(std::abs(g.length[2] - 8e-3) < 1e-15);
     const double u = 1e-5;
     for (std::size_t i = 0; i < s.particles.size(); ++i)
-        if (s.particles.x[i] > 5e-3 && s.particles.x[i] < 0.02) s.particles.x[i] += u;
+        if (s.particles.x[i] > 5e-3 && s.particles.x[i] < 0.02)
+            s.particles.x[i] += u;
     // reorder: the gauges follow ids
-    for (auto *a : {&s.particles.x, &s.particles.y, &s.particles.z, &s.particles.radius}) std::reverse(a->begin(), a->end());
+    for (auto *a : {&s.particles.x, &s.particles.y, &s.particles.z, &s.particles.radius})
+        std::reverse(a->begin(), a->end());
     std::reverse(s.particles.id.begin(), s.particles.id.end());
     std::reverse(s.particles.motion.begin(), s.particles.motion.end());
     const std::array<double, 3> e = gauge_strains(g, s.particles);

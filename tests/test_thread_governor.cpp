@@ -38,13 +38,15 @@ TEST_CASE("thread governor: the candidates are the threads asked for, halved dow
     CHECK(ThreadGovernor(2).candidates() == std::vector<int>{2, 1});
     ThreadGovernor one(1);
     CHECK(one.candidates() == std::vector<int>{1});
-    for (int k = 0; k < 100; ++k) CHECK(one.record(1e-3) == 1);
+    for (int k = 0; k < 100; ++k)
+        CHECK(one.record(1e-3) == 1);
 }
 
 TEST_CASE("thread governor: a quiet machine keeps every thread; a busy one drops to the faster count") {
     SUBCASE("quiet: 2 threads step in 0.6 of the time of 1") {
         ThreadGovernor g(2, quick());
-        drive(g, [](int t) { return t == 2 ? 0.6e-3 : 1e-3; }, 20.0);
+        drive(
+            g, [](int t) { return t == 2 ? 0.6e-3 : 1e-3; }, 20.0);
         CHECK(g.threads() == 2);
         CHECK(g.switches() == 0);
         // the trials of 1 thread are a small part of the run
@@ -52,7 +54,8 @@ TEST_CASE("thread governor: a quiet machine keeps every thread; a busy one drops
     }
     SUBCASE("busy: 2 threads wait for a descheduled partner, 3 x slower") {
         ThreadGovernor g(2, quick());
-        drive(g, [](int t) { return t == 2 ? 3e-3 : 1e-3; }, 20.0);
+        drive(
+            g, [](int t) { return t == 2 ? 3e-3 : 1e-3; }, 20.0);
         CHECK(g.threads() == 1);
         CHECK(g.switches() == 1);
         CHECK(g.steps_with()[0] < g.steps_with()[1] / 20);
@@ -66,7 +69,8 @@ TEST_CASE("thread governor: with slow steps (a large scene) the trials stay a sm
     for (int n = 0; n < 3000; ++n) {
         const double dt = g.threads() == 2 ? 0.2 : 0.6;
         total += dt;
-        if (g.threads() == 1) spent_on_one += dt;
+        if (g.threads() == 1)
+            spent_on_one += dt;
         g.record(dt);
     }
     CHECK(g.threads() == 2);
@@ -75,7 +79,8 @@ TEST_CASE("thread governor: with slow steps (a large scene) the trials stay a sm
 
 TEST_CASE("thread governor: a count within the margin does not take over") {
     ThreadGovernor g(2, quick());
-    drive(g, [](int t) { return t == 2 ? 1.0e-3 : 0.97e-3; }, 10.0); // 3 % faster: below the 5 % margin
+    drive(
+        g, [](int t) { return t == 2 ? 1.0e-3 : 0.97e-3; }, 10.0); // 3 % faster: below the 5 % margin
     CHECK(g.threads() == 2);
     CHECK(g.switches() == 0);
 }

@@ -21,7 +21,8 @@ Scene pressed_pair_chain(double overlap) {
     double x = 0.0;
     for (int k = 0; k < 4; ++k) {
         const double rk = r * (1 - 0.1 * k);
-        if (k > 0) x += s.particles.radius[k - 1] + rk - overlap;
+        if (k > 0)
+            x += s.particles.radius[k - 1] + rk - overlap;
         test::add_sphere(s, {x, 0.0, 0.0}, rk);
     }
     for (std::uint32_t k = 0; k + 1 < 4; ++k) {
@@ -40,13 +41,16 @@ bool stable(Scene s, double dt, int steps) {
     Random rng(3);
     for (std::size_t i = 0; i < s.particles.size(); ++i) {
         // every degree of freedom: a mode that starts at exactly zero stays there
-        for (auto *v : {&s.particles.vx, &s.particles.vy, &s.particles.vz}) (*v)[i] = rng.uniform(-1e-7, 1e-7);
-        for (auto *w : {&s.particles.wx, &s.particles.wy, &s.particles.wz}) (*w)[i] = rng.uniform(-1e-4, 1e-4);
+        for (auto *v : {&s.particles.vx, &s.particles.vy, &s.particles.vz})
+            (*v)[i] = rng.uniform(-1e-7, 1e-7);
+        for (auto *w : {&s.particles.wx, &s.particles.wy, &s.particles.wz})
+            (*w)[i] = rng.uniform(-1e-4, 1e-4);
     }
     reference::ReferenceKernel k;
     for (int n = 0; n < steps; ++n) {
         const StepReport r = k.step(s);
-        if (!r.motion.finite || r.motion.max_step_over_radius > 1e-6) return false; // ~1e4 x the start
+        if (!r.motion.finite || r.motion.max_step_over_radius > 1e-6)
+            return false; // ~1e4 x the start
     }
     return true;
 }

@@ -7,7 +7,8 @@
 int main() {
     double sum = 0.0;
 #pragma omp parallel for num_threads(2)
-    for (int i = 0; i < 200000; ++i) sum += i;
+    for (int i = 0; i < 200000; ++i)
+        sum += i;
     std::printf("%g\n", sum);
     return 0;
 }

@@ -32,7 +32,7 @@ import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-COLLECTIVES_PER_STEP = 5  # mpi/distributed_kernel.cpp: 3 all-reductions; app/case_run.cpp RankObserver: 2 broadcasts
+COLLECTIVES_PER_STEP = 5  # mpi/distributed_kernel.cpp: 3 all-reductions; app/rank_follower.hpp RankObserver: 2 broadcasts
 GHOST_OUT_BYTES = 8 + 9 * 8  # id, position, velocity, spin
 GHOST_BACK_BYTES = 6 * 8     # force, torque
 INTERCONNECTS = {

@@ -51,21 +51,27 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             ta_list[touching_count] = a;
             tb_list[touching_count] = b;
             touching_count += touching ? 1 : 0;
-            if constexpr (F) tnow[k - s0] = touching ? 1 : 0;
+            if constexpr (F)
+                tnow[k - s0] = touching ? 1 : 0;
         }
         if constexpr (F) { // the springs of the pairs that came apart are cleared
             for (std::size_t k = s0; k < s1; ++k) {
                 const std::size_t c = B ? fr[k] : k;
                 const std::uint8_t now = tnow[k - s0];
-                if (live[c] > now) fsx[c] = fsy[c] = fsz[c] = 0.0;
+                if (live[c] > now)
+                    fsx[c] = fsy[c] = fsz[c] = 0.0;
                 live[c] = now;
             }
         }
         for (std::size_t t = 0; t < touching_count; ++t) {
             const std::size_t c = touching_list[t];
-            treach[t] = B ? creach[c] : pos[4 * static_cast<std::size_t>(ta_list[t]) + 3] + pos[4 * static_cast<std::size_t>(tb_list[t]) + 3];
+            treach[t] = B ? creach[c]
+                          : pos[4 * static_cast<std::size_t>(ta_list[t]) + 3] +
+                                pos[4 * static_cast<std::size_t>(tb_list[t]) + 3];
             if constexpr (F) {
-                tsx[t] = fsx[c]; tsy[t] = fsy[c]; tsz[t] = fsz[c];
+                tsx[t] = fsx[c];
+                tsy[t] = fsy[c];
+                tsz[t] = fsz[c];
             }
         }
         blk.side_a.fill(pos, mot, ta_list, touching_count);
@@ -73,7 +79,8 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
 #pragma GCC ivdep
         for (std::size_t t = 0; t < touching_count; ++t) {
             const double ra = xa[3][t], rb = xb[3][t];
-            const Vec3<Real> wa = R ? field3<Real>(ma, 3, t) : Vec3<Real>{}, wb = R ? field3<Real>(mb, 3, t) : Vec3<Real>{};
+            const Vec3<Real> wa = R ? field3<Real>(ma, 3, t) : Vec3<Real>{},
+                             wb = R ? field3<Real>(mb, 3, t) : Vec3<Real>{};
             // initialised, not assigned: an aggregate assignment blocks vectorisation
             const PairKinematics<Real> k = [&]() AEDEM_INLINE_LAMBDA {
                 if constexpr (is_mixed<Real>) {
@@ -81,8 +88,9 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
                     return split_kinematics(dx, dy, dz, dx * dx + dy * dy + dz * dz, field3<Real>(ma, 0, t),
                                             field3<Real>(mb, 0, t), wa, wb, ra, rb, treach[t]);
                 } else {
-                    return contact_kinematics(field3<double>(xa, 0, t), field3<double>(xb, 0, t), field3<double>(ma, 0, t),
-                                              field3<double>(mb, 0, t), wa, wb, ra, rb, treach[t]);
+                    return contact_kinematics(field3<double>(xa, 0, t), field3<double>(xb, 0, t),
+                                              field3<double>(ma, 0, t), field3<double>(mb, 0, t), wa, wb, ra, rb,
+                                              treach[t]);
                 }
             }();
             const Real m_eff = D ? effective_mass(static_cast<Real>(ma[6][t]), static_cast<Real>(mb[6][t]),
@@ -91,25 +99,37 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             const ContactParams<Real> cpar =
                 ContactParams<Real>::template pair<D>(m, ra, rb, m_eff, static_cast<Real>(m.friction));
             const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
-                if constexpr (F) return contact_law(k, cpar, Vec3d{tsx[t], tsy[t], tsz[t]}, static_cast<Real>(dt));
-                else return frictionless_contact_law<Real, double>(k, cpar);
+                if constexpr (F)
+                    return contact_law(k, cpar, Vec3d{tsx[t], tsy[t], tsz[t]}, static_cast<Real>(dt));
+                else
+                    return frictionless_contact_law<Real, double>(k, cpar);
             }();
             if constexpr (F) {
-                tsx[t] = r.shear_spring.x; tsy[t] = r.shear_spring.y; tsz[t] = r.shear_spring.z;
+                tsx[t] = r.shear_spring.x;
+                tsy[t] = r.shear_spring.y;
+                tsz[t] = r.shear_spring.z;
             }
-            ofx[t] = r.force_on_b.x; ofy[t] = r.force_on_b.y; ofz[t] = r.force_on_b.z;
+            ofx[t] = r.force_on_b.x;
+            ofy[t] = r.force_on_b.y;
+            ofz[t] = r.force_on_b.z;
             if constexpr (R) {
                 const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
-                tax[t] = ta.x; tay[t] = ta.y; taz[t] = ta.z;
-                tbx[t] = tb.x; tby[t] = tb.y; tbz[t] = tb.z;
+                tax[t] = ta.x;
+                tay[t] = ta.y;
+                taz[t] = ta.z;
+                tbx[t] = tb.x;
+                tby[t] = tb.y;
+                tbz[t] = tb.z;
             }
-            if constexpr (Energy) oe[t] = r.strain_energy;
+            if constexpr (Energy)
+                oe[t] = r.strain_energy;
             if constexpr (Budget) {
                 oviscous[t] = r.viscous_power * static_cast<Real>(dt);
                 ofriction[t] = r.friction_loss;
             }
         }
-        if constexpr (Energy) add_in_order(energy, oe, 0, touching_count);
+        if constexpr (Energy)
+            add_in_order(energy, oe, 0, touching_count);
         if constexpr (Budget) {
             add_in_order(losses.viscous, oviscous, 0, touching_count);
             add_in_order(losses.friction, ofriction, 0, touching_count);
@@ -118,10 +138,13 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
         for (std::size_t t = 0; t < touching_count; ++t) {
             if constexpr (F) {
                 const std::size_t c = touching_list[t];
-                fsx[c] = tsx[t]; fsy[c] = tsy[t]; fsz[c] = tsz[t];
+                fsx[c] = tsx[t];
+                fsy[c] = tsy[t];
+                fsz[c] = tsz[t];
             }
             f.add_pair_force(ta_list[t], tb_list[t], ofx[t], ofy[t], ofz[t]);
-            if constexpr (R) f.add_pair_torques(ta_list[t], tb_list[t], tax[t], tay[t], taz[t], tbx[t], tby[t], tbz[t]);
+            if constexpr (R)
+                f.add_pair_torques(ta_list[t], tb_list[t], tax[t], tay[t], taz[t], tbx[t], tby[t], tbz[t]);
         }
     }
 }

@@ -7,7 +7,8 @@ Features scene_features(const Scene &s) {
     Features f;
     f.bonds = s.bonds.size() > 0;
     bool platen_friction = false;
-    for (const Platen &pl : s.platens) platen_friction = platen_friction || pl.friction > 0.0;
+    for (const Platen &pl : s.platens)
+        platen_friction = platen_friction || pl.friction > 0.0;
     f.friction = s.material.friction > 0.0 || platen_friction;
     // Without bonds and friction nothing exerts a torque: spins never change.
     f.rotation = f.bonds || f.friction;

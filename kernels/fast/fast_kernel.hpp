@@ -28,8 +28,8 @@ struct Features {
 };
 
 struct FastOptions {
-    double skin_ratio = 0.1;  // Verlet skin / mean particle diameter
-    bool reorder = true;      // Morton reordering at each Verlet rebuild
+    double skin_ratio = 0.1; // Verlet skin / mean particle diameter
+    bool reorder = true;     // Morton reordering at each Verlet rebuild
     // The work is cut into chunks, each with its own force buffer and partial
     // sums, combined in chunk order; threads take consecutive chunks. By
     // default there is one chunk per thread the kernel was made with

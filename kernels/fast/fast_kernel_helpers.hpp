@@ -16,7 +16,8 @@ inline void chunk(std::size_t n, int t, int threads, std::size_t &begin, std::si
 }
 
 template <class A> inline void grow(A &a, std::size_t n) {
-    if (a.size() < n) a.resize(n);
+    if (a.size() < n)
+        a.resize(n);
 }
 
 template <class Real> inline constexpr bool is_mixed = !std::is_same_v<Real, double>;
@@ -37,7 +38,8 @@ template <class T> AEDEM_INLINE Vec3<T> vec_of(const double *rec, std::size_t o)
 // the reference (which may alias the array) every add would be a load and a store.
 template <class T> inline void add_in_order(double &total, const T *a, std::size_t i0, std::size_t i1) {
     double sum = total;
-    for (std::size_t i = i0; i < i1; ++i) sum += a[i];
+    for (std::size_t i = i0; i < i1; ++i)
+        sum += a[i];
     total = sum;
 }
 
@@ -48,16 +50,20 @@ template <class F> inline void for_each_set_flag(const std::uint8_t *flags, std:
     for (; i + 8 <= i1; i += 8) {
         std::uint64_t word;
         std::memcpy(&word, flags + i, 8);
-        if (word == 0) continue;
+        if (word == 0)
+            continue;
         for (std::size_t q = i; q < i + 8; ++q)
-            if (flags[q]) f(q);
+            if (flags[q])
+                f(q);
     }
     for (; i < i1; ++i)
-        if (flags[i]) f(i);
+        if (flags[i])
+            f(i);
 }
 
 template <bool Rotation> inline Vec3d spin_of(const ParticleStore &p, std::size_t i) {
-    if constexpr (Rotation) return {p.wx[i], p.wy[i], p.wz[i]};
+    if constexpr (Rotation)
+        return {p.wx[i], p.wy[i], p.wz[i]};
     return Vec3d{};
 }
 

@@ -57,7 +57,7 @@ template <class Real> struct alignas(64) BondBlock {
     Real mx[pair_block], my[pair_block], mz[pair_block]; // the bond's moment on j (torques below)
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
     Real keep[pair_block], stored[pair_block], viscous[pair_block], damage[pair_block];
-    double kappa_before[pair_block];    // the loading history before this step: a break's released energy needs it
+    double kappa_before[pair_block]; // the loading history before this step: a break's released energy needs it
     std::uint8_t tensile[pair_block];
     std::uint8_t damage_grew[pair_block]; // the damage of an intact bond grew this step: it dissipated energy
 };
@@ -76,16 +76,17 @@ template <class Real> struct alignas(64) ContactBlock {
 
 // Real: the type of the per-pair arithmetic and its result arrays (double,
 // or float for mixed precision).
-template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping>
-class FastKernel final : public Kernel {
+template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping> class FastKernel final : public Kernel {
   public:
     FastKernel(Scene &s, const FastOptions &o)
         : options_(o), chunks_(o.deterministic ? o.chunks : omp_get_max_threads()) {
         double dsum = 0.0;
-        for (double r : s.particles.radius) dsum += 2.0 * r;
+        for (double r : s.particles.radius)
+            dsum += 2.0 * r;
         const double mean_d = s.particles.size() ? dsum / static_cast<double>(s.particles.size()) : 0.0;
         verlet_.set_skin(o.skin > 0.0 ? o.skin : o.skin_ratio * mean_d);
-        if (o.owned != FastOptions::every) options_.reorder = false;
+        if (o.owned != FastOptions::every)
+            options_.reorder = false;
         verlet_.seed(s.contacts);
         drop_pairs_of_others(s.particles);
         set_reach(verlet_.pairs(), s.particles, s.bonded_rest);
@@ -166,8 +167,8 @@ class FastKernel final : public Kernel {
     void bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1, double &energy,
                    double &contact_energy, Losses &losses, BondBlock<Real> &blk);
     template <bool Energy, bool Budget>
-    void contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1, double &energy,
-                      Losses &losses, ContactBlock<Real> &blk);
+    void contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1, double &energy, Losses &losses,
+                      ContactBlock<Real> &blk);
     template <bool Energy, bool Budget>
     void platen_loop(Scene &s, std::size_t k, typename Forces::View f, int piece, int pieces, double &energy,
                      Losses &losses, Vec3d &force);
@@ -185,7 +186,7 @@ class FastKernel final : public Kernel {
     std::vector<PlatenCandidates> platens_;
     Forces forces_;
     std::size_t log_mark_ = 0;
-    AlignedVector<double> pos_, mot_; // packed particle fields (pack_particles)
+    AlignedVector<double> pos_, mot_;     // packed particle fields (pack_particles)
     AlignedVector<std::uint8_t> bbroken_; // per bond: broke this step (read by finish_breaks)
     // Per bond, in the scene's bond order: the normal stiffness and dashpots
     // of the pair's contact (constants of the pair; the dashpots' square
@@ -225,8 +226,8 @@ class FastKernel final : public Kernel {
     // per chunk: the scratch of its current block
     std::vector<BondBlock<Real>, AlignedAllocator<BondBlock<Real>>> bond_blocks_;
     std::vector<ContactBlock<Real>, AlignedAllocator<ContactBlock<Real>>> contact_blocks_;
-    std::vector<Vec3d> platen_force_;     // per chunk and platen
-    std::vector<double> partial_;         // per chunk: energies, kinetic energy, external work, losses
+    std::vector<Vec3d> platen_force_; // per chunk and platen
+    std::vector<double> partial_;     // per chunk: energies, kinetic energy, external work, losses
 };
 
 // The kernel for the scene's features with pair arithmetic in Real (defined in

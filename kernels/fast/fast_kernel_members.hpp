@@ -16,7 +16,8 @@ namespace {
 
 template <class Real, bool B, bool R, bool F>
 std::unique_ptr<Kernel> pick_damping(Scene &s, const Features &f, const FastOptions &o) {
-    if (f.damping) return std::make_unique<FastKernel<Real, B, R, F, true>>(s, o);
+    if (f.damping)
+        return std::make_unique<FastKernel<Real, B, R, F, true>>(s, o);
     return std::make_unique<FastKernel<Real, B, R, F, false>>(s, o);
 }
 template <class Real, bool B, bool R>

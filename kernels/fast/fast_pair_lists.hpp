@@ -1,6 +1,6 @@
 #pragma once
-// The fast kernel's pair lists: bonded contacts, candidates, breaks applied, Verlet rebuilds (a part of fast_kernel_members.hpp, which
-// includes every part into the two precisions' translation units).
+// The fast kernel's pair lists: bonded contacts, candidates, breaks applied, Verlet rebuilds (a part of
+// fast_kernel_members.hpp, which includes every part into the two precisions' translation units).
 #include "kernels/fast/fast_kernel_helpers.hpp"
 
 namespace aedem::fast {
@@ -31,14 +31,16 @@ void FastKernel<Real, B, R, F, D>::map_bonded_candidates(const Scene &s) {
     const ContactStore &cp = verlet_.pairs();
     const std::size_t nc = cp.size(), nb = s.bonds.size();
     std::vector<std::pair<std::uint64_t, std::uint32_t>> by_pair(nc);
-    for (std::size_t c = 0; c < nc; ++c) by_pair[c] = {BondedRest::key_of(cp.i[c], cp.j[c]), static_cast<std::uint32_t>(c)};
+    for (std::size_t c = 0; c < nc; ++c)
+        by_pair[c] = {BondedRest::key_of(cp.i[c], cp.j[c]), static_cast<std::uint32_t>(c)};
     std::sort(by_pair.begin(), by_pair.end());
     std::vector<std::uint8_t> held(nc, 0);
     bond_candidate_.assign(nb, no_candidate);
     for (std::size_t b = 0; b < nb; ++b) {
         const std::uint64_t k = BondedRest::key_of(s.bonds.i[b], s.bonds.j[b]);
         const auto it = std::lower_bound(by_pair.begin(), by_pair.end(), std::pair<std::uint64_t, std::uint32_t>{k, 0});
-        if (it == by_pair.end() || it->first != k) continue;
+        if (it == by_pair.end() || it->first != k)
+            continue;
         if (held[it->second])
             throw std::logic_error("fast kernel: two bonds join particles " + std::to_string(s.bonds.i[b]) + " and " +
                                    std::to_string(s.bonds.j[b]));
@@ -48,7 +50,8 @@ void FastKernel<Real, B, R, F, D>::map_bonded_candidates(const Scene &s) {
     free_.clear();
     free_.reserve(nc); // broken bonds add theirs without allocating
     for (std::size_t c = 0; c < nc; ++c)
-        if (!held[c]) free_.push_back(static_cast<std::uint32_t>(c));
+        if (!held[c])
+            free_.push_back(static_cast<std::uint32_t>(c));
     bonds_mapped_ = true;
 }
 
@@ -56,7 +59,8 @@ template <class Real, bool B, bool R, bool F, bool D>
 std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
     const std::size_t fresh = s.breaks.size() - log_mark_;
     s.totals.breaks_this_step = fresh;
-    if (fresh == 0) return 0;
+    if (fresh == 0)
+        return 0;
     s.breaks.sort_since(log_mark_);
     // The broken bonds, then removed by swapping in the last bond.
     removed_.clear();
@@ -69,7 +73,8 @@ std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
         for (const std::size_t b : removed_) { // as swap_remove moves the bonds
             // the broken bond's contact joins the contact loop's, spring and all
             const std::uint32_t c = bond_candidate_[b];
-            if (c != no_candidate) free_.insert(std::upper_bound(free_.begin(), free_.end(), c), c);
+            if (c != no_candidate)
+                free_.insert(std::upper_bound(free_.begin(), free_.end(), c), c);
             --n;
             bond_ckn_[b] = bond_ckn_[n];
             bond_cn_[b] = bond_cn_[n];
@@ -84,21 +89,24 @@ std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
     return fresh;
 }
 
-template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
+template <class Real, bool B, bool R, bool F, bool D> void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
     ParticleStore &p = s.particles;
     double travel = 0.0;
     for (std::size_t k = 0; k < s.platens.size(); ++k)
         travel = std::max(travel, norm(s.platen_position(s.platens[k]) - platens_[k].origin_at_build));
-    if (verlet_.max_displacement(p) + travel <= 0.5 * verlet_.skin()) return;
+    if (verlet_.max_displacement(p) + travel <= 0.5 * verlet_.skin())
+        return;
     if (options_.reorder && p.size() > 1) {
         double r_max = 0.0;
-        for (double r : p.radius) r_max = std::max(r_max, r);
+        for (double r : p.radius)
+            r_max = std::max(r_max, r);
         const std::vector<std::uint32_t> new_index = reorder_scene(s, morton_order(p, 2.0 * r_max));
-        if constexpr (B) set_bond_contacts(s);
+        if constexpr (B)
+            set_bond_contacts(s);
         remap_contacts(verlet_.pairs(), new_index);
         for (PlatenCandidates &pc : platens_)
-            for (auto &q : pc.particle) q = new_index[q];
+            for (auto &q : pc.particle)
+                q = new_index[q];
         forces_.clear();
     }
     verlet_.build(p, s.bonded_rest);
@@ -110,12 +118,14 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
         PlatenCandidates &old = platens_[k];
         // carry each candidate's spring by particle
         std::vector<std::size_t> slot(p.size(), static_cast<std::size_t>(-1));
-        for (std::size_t q = 0; q < old.particle.size(); ++q) slot[old.particle[q]] = q;
+        for (std::size_t q = 0; q < old.particle.size(); ++q)
+            slot[old.particle[q]] = q;
         PlatenCandidates next;
         next.origin_at_build = s.platen_position(pl);
         for (std::size_t i = 0, owned = owned_count(p); i < owned; ++i) {
             const double gap = dot(p.position(i) - next.origin_at_build, pl.normal) - p.radius[i];
-            if (gap >= skin) continue;
+            if (gap >= skin)
+                continue;
             const std::size_t q = slot[i];
             next.particle.push_back(static_cast<std::uint32_t>(i));
             next.fsx.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsx[q]);
@@ -128,13 +138,16 @@ void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
 
 template <class Real, bool B, bool R, bool F, bool D>
 void FastKernel<Real, B, R, F, D>::drop_pairs_of_others(const ParticleStore &p) {
-    if (options_.owned == FastOptions::every) return;
+    if (options_.owned == FastOptions::every)
+        return;
     ContactStore &cp = verlet_.pairs();
     const std::size_t owned = owned_count(p);
     std::size_t out = 0;
     for (std::size_t c = 0; c < cp.size(); ++c) {
-        if (!computes_pair(cp.i[c], cp.j[c], p.id.data(), owned)) continue;
-        if (out != c) cp.for_each_array([c, out](auto &a) { a[out] = a[c]; });
+        if (!computes_pair(cp.i[c], cp.j[c], p.id.data(), owned))
+            continue;
+        if (out != c)
+            cp.for_each_array([c, out](auto &a) { a[out] = a[c]; });
         ++out;
     }
     cp.resize(out);

@@ -7,8 +7,8 @@ namespace aedem::fast {
 
 template <class Real, bool B, bool R, bool F, bool D>
 template <bool Energy, bool Budget>
-void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typename Forces::View f, int piece,
-                                               int pieces, double &energy, Losses &losses, Vec3d &total) {
+void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typename Forces::View f, int piece, int pieces,
+                                               double &energy, Losses &losses, Vec3d &total) {
     ParticleStore &p = s.particles;
     const Platen &pl = s.platens[pk];
     PlatenCandidates &pc = platens_[pk];
@@ -23,12 +23,16 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typenam
             pc.fsx[q] = pc.fsy[q] = pc.fsz[q] = 0.0;
             continue;
         }
-        const PairKinematics<double> k = wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), spin_of<R>(p, i), p.radius[i]);
-        const ContactParams<double> cpar = ContactParams<double>::template wall<D>(m, p.radius[i], p.mass[i], pl.friction);
+        const PairKinematics<double> k =
+            wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), spin_of<R>(p, i), p.radius[i]);
+        const ContactParams<double> cpar =
+            ContactParams<double>::template wall<D>(m, p.radius[i], p.mass[i], pl.friction);
         ContactResult<double> r;
         if constexpr (F) {
             r = contact_law(k, cpar, Vec3d{pc.fsx[q], pc.fsy[q], pc.fsz[q]}, s.dt);
-            pc.fsx[q] = r.shear_spring.x; pc.fsy[q] = r.shear_spring.y; pc.fsz[q] = r.shear_spring.z;
+            pc.fsx[q] = r.shear_spring.x;
+            pc.fsy[q] = r.shear_spring.y;
+            pc.fsz[q] = r.shear_spring.z;
         } else {
             r = frictionless_contact_law(k, cpar);
         }
@@ -38,7 +42,8 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typenam
             f.add_torque(i, t.x, t.y, t.z);
         }
         total += r.force_on_b;
-        if constexpr (Energy) energy += r.strain_energy;
+        if constexpr (Energy)
+            energy += r.strain_energy;
         if constexpr (Budget) {
             losses.viscous += r.viscous_power * s.dt;
             losses.friction += r.friction_loss;

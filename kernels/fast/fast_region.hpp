@@ -1,6 +1,6 @@
 #pragma once
-// The fast kernel's parallel region: one step of every loop, summed in chunk order, then the leapfrog (a part of fast_kernel_members.hpp, which
-// includes every part into the two precisions' translation units).
+// The fast kernel's parallel region: one step of every loop, summed in chunk order, then the leapfrog (a part of
+// fast_kernel_members.hpp, which includes every part into the two precisions' translation units).
 #include "kernels/fast/fast_kernel_helpers.hpp"
 
 namespace aedem::fast {
@@ -17,19 +17,24 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     // results): below a few thousand pairs per thread the barriers cost more
     // than the second thread saves.
     const std::size_t pairs = nb + verlet_.pairs().size(), per = options_.pairs_per_thread;
-    const int by_work = per == 0 ? chunks : static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(pairs / per, 1), 4096));
+    const int by_work =
+        per == 0 ? chunks : static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(pairs / per, 1), 4096));
     const int threads = std::min({omp_get_max_threads(), chunks, by_work});
     forces_.prepare(p.size(), chunks);
     forces_.begin_step();
     const std::size_t nchunks = static_cast<std::size_t>(chunks);
     if constexpr (B) {
         grow(bbroken_, nb);
-        if (bond_ckn_.size() != nb) set_bond_contacts(s); // a new kernel, or one restored from a checkpoint
-        if (bond_blocks_.size() < nchunks) bond_blocks_.resize(nchunks);
+        if (bond_ckn_.size() != nb)
+            set_bond_contacts(s); // a new kernel, or one restored from a checkpoint
+        if (bond_blocks_.size() < nchunks)
+            bond_blocks_.resize(nchunks);
     }
     if constexpr (B)
-        if (!bonds_mapped_ || bond_candidate_.size() != nb) map_bonded_candidates(s);
-    if (contact_blocks_.size() < nchunks) contact_blocks_.resize(nchunks);
+        if (!bonds_mapped_ || bond_candidate_.size() != nb)
+            map_bonded_candidates(s);
+    if (contact_blocks_.size() < nchunks)
+        contact_blocks_.resize(nchunks);
     grow(pos_, 4 * n + 4); // a spare record: gather_records reads whole lines
     grow(mot_, 8 * n);
     const std::size_t nc = B ? free_.size() : verlet_.pairs().size(); // the contact loop's candidates
@@ -51,7 +56,8 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     double stamp[7] = {};
     const auto mark = [&stamp](int t, int k) {
         if constexpr (Profile) {
-            if (t == 0) stamp[k] = omp_get_wtime();
+            if (t == 0)
+                stamp[k] = omp_get_wtime();
         }
     };
     // The step's body for thread t of `threads`: in a parallel region when
@@ -76,15 +82,18 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
             Losses losses;
             std::size_t c0, c1;
             double clock0 = 0.0, clock1 = 0.0, clock2 = 0.0;
-            if constexpr (Profile) clock0 = omp_get_wtime();
+            if constexpr (Profile)
+                clock0 = omp_get_wtime();
             if constexpr (B) {
                 chunk(nb, c, chunks, c0, c1);
                 bond_loop<Energy, Budget>(s, f, c0, c1, e_b, e_c, losses, bond_blocks_[static_cast<std::size_t>(c)]);
             }
-            if constexpr (Profile) clock1 = omp_get_wtime();
+            if constexpr (Profile)
+                clock1 = omp_get_wtime();
             chunk(nc, c, chunks, c0, c1);
             contact_loop<Energy, Budget>(s, f, c0, c1, e_c, losses, contact_blocks_[static_cast<std::size_t>(c)]);
-            if constexpr (Profile) clock2 = omp_get_wtime();
+            if constexpr (Profile)
+                clock2 = omp_get_wtime();
             for (std::size_t k = 0; k < np; ++k)
                 platen_loop<Energy, Budget>(s, k, f, c, chunks, e_c, losses,
                                             platen_force[static_cast<std::size_t>(c) * np + k]);
@@ -121,7 +130,8 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
                 partial[static_cast<std::size_t>(c) * stride + 2] = sums.ke2;
                 partial[static_cast<std::size_t>(c) * stride + 3] = sums.work;
                 partial[static_cast<std::size_t>(c) * stride + 7] = sums.damped;
-                if (!(sums.worst <= local_worst)) local_worst = sums.worst; // also takes NaN
+                if (!(sums.worst <= local_worst))
+                    local_worst = sums.worst; // also takes NaN
             }
         }
         mark(t, 6);
@@ -156,8 +166,10 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     for (std::size_t k = 0; k < np; ++k) {
         Platen &pl = s.platens[k];
         pl.force_on_particles = Vec3d{};
-        for (std::size_t c = 0; c < nchunks; ++c) pl.force_on_particles += platen_force[c * np + k];
-        if constexpr (Integrate) pl.work += dot(pl.force_on_particles, pl.velocity) * dt;
+        for (std::size_t c = 0; c < nchunks; ++c)
+            pl.force_on_particles += platen_force[c * np + k];
+        if constexpr (Integrate)
+            pl.work += dot(pl.force_on_particles, pl.velocity) * dt;
     }
     if constexpr (Energy) {
         s.totals.bond_strain_energy = e_bond;

@@ -1,12 +1,11 @@
 #pragma once
-// The fast kernel's saved state (checkpoints) and the sync of springs into the scene (a part of fast_kernel_members.hpp, which
-// includes every part into the two precisions' translation units).
+// The fast kernel's saved state (checkpoints) and the sync of springs into the scene (a part of
+// fast_kernel_members.hpp, which includes every part into the two precisions' translation units).
 #include "kernels/fast/fast_kernel_helpers.hpp"
 
 namespace aedem::fast {
 
-template <class Real, bool B, bool R, bool F, bool D>
-KernelState FastKernel<Real, B, R, F, D>::save_state() const {
+template <class Real, bool B, bool R, bool F, bool D> KernelState FastKernel<Real, B, R, F, D>::save_state() const {
     KernelState k;
     const VerletList::State v = verlet_.state();
     k.indices["features"] = {B, R, F, D};
@@ -35,11 +34,13 @@ KernelState FastKernel<Real, B, R, F, D>::save_state() const {
 namespace {
 
 template <class T>
-const std::vector<T> &field(const std::map<std::string, std::vector<T>> &m, const std::string &name, std::size_t size = 0,
-                            bool sized = false) {
+const std::vector<T> &field(const std::map<std::string, std::vector<T>> &m, const std::string &name,
+                            std::size_t size = 0, bool sized = false) {
     const auto it = m.find(name);
-    if (it == m.end()) throw std::invalid_argument("kernel state: " + name + " is missing");
-    if (sized && it->second.size() != size) throw std::invalid_argument("kernel state: " + name + " has the wrong length");
+    if (it == m.end())
+        throw std::invalid_argument("kernel state: " + name + " is missing");
+    if (sized && it->second.size() != size)
+        throw std::invalid_argument("kernel state: " + name + " has the wrong length");
     return it->second;
 }
 
@@ -66,8 +67,11 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
     const auto &vj = field(k.indices, "verlet_j", n, true);
     v.pairs.j.assign(vj.begin(), vj.end());
     for (std::size_t c = 0; c < n; ++c)
-        if (!(vi[c] < vj[c] && vj[c] < particles)) throw std::invalid_argument("kernel state: a candidate pair is out of range");
-    const auto copy = [](const std::vector<double> &from, AlignedVector<double> &to) { to.assign(from.begin(), from.end()); };
+        if (!(vi[c] < vj[c] && vj[c] < particles))
+            throw std::invalid_argument("kernel state: a candidate pair is out of range");
+    const auto copy = [](const std::vector<double> &from, AlignedVector<double> &to) {
+        to.assign(from.begin(), from.end());
+    };
     copy(field(k.reals, "verlet_fsx", n, true), v.pairs.fsx);
     copy(field(k.reals, "verlet_fsy", n, true), v.pairs.fsy);
     copy(field(k.reals, "verlet_fsz", n, true), v.pairs.fsz);
@@ -85,7 +89,8 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
         const std::size_t m = part.size();
         pc.particle.assign(part.begin(), part.end());
         for (std::uint32_t i : part)
-            if (i >= particles) throw std::invalid_argument("kernel state: a platen candidate is out of range");
+            if (i >= particles)
+                throw std::invalid_argument("kernel state: a platen candidate is out of range");
         copy(field(k.reals, g + "fsx", m, true), pc.fsx);
         copy(field(k.reals, g + "fsy", m, true), pc.fsy);
         copy(field(k.reals, g + "fsz", m, true), pc.fsz);
@@ -94,8 +99,7 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
     }
 }
 
-template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::sync_contacts(Scene &s) {
+template <class Real, bool B, bool R, bool F, bool D> void FastKernel<Real, B, R, F, D>::sync_contacts(Scene &s) {
     const ParticleStore &p = s.particles;
     const ContactStore &cp = verlet_.pairs();
     s.contacts.clear();

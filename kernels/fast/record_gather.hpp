@@ -23,10 +23,13 @@ inline void gather_records(const double *pos, const double *mot, const std::uint
                            double (*out_pos)[Stride], double (*out_mot)[Stride]) {
     std::size_t q = 0;
 #if defined(__AVX512F__)
-    const __m512i lo4 = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), hi4 = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-    const __m512i even2 = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd2 = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    const __m512i lo4 = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11),
+                  hi4 = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+    const __m512i even2 = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13),
+                  odd2 = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
     // (permutes only: GCC 12's unpack and insert intrinsics trip -Wmaybe-uninitialized)
-    const __m512i evens = _mm512_setr_epi64(0, 8, 2, 10, 4, 12, 6, 14), odds = _mm512_setr_epi64(1, 9, 3, 11, 5, 13, 7, 15);
+    const __m512i evens = _mm512_setr_epi64(0, 8, 2, 10, 4, 12, 6, 14),
+                  odds = _mm512_setr_epi64(1, 9, 3, 11, 5, 13, 7, 15);
     const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), zr = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
     for (; q + 8 <= count; q += 8) {
         const std::uint32_t *j = idx + q;
@@ -45,10 +48,11 @@ inline void gather_records(const double *pos, const double *mot, const std::uint
         _mm512_storeu_pd(out_pos[3] + q, _mm512_permutex2var_pd(a1, hi4, b1));
         // motion: an 8 x 8 transpose
         __m512d r[8];
-        for (int k = 0; k < 8; ++k) r[k] = _mm512_loadu_pd(mot + 8 * std::size_t(j[k]));
+        for (int k = 0; k < 8; ++k)
+            r[k] = _mm512_loadu_pd(mot + 8 * std::size_t(j[k]));
         __m512d s[8];
         for (int k = 0; k < 8; k += 2) {
-            s[k] = _mm512_permutex2var_pd(r[k], evens, r[k + 1]);   // fields 0 2 4 6 of rows k, k+1
+            s[k] = _mm512_permutex2var_pd(r[k], evens, r[k + 1]);    // fields 0 2 4 6 of rows k, k+1
             s[k + 1] = _mm512_permutex2var_pd(r[k], odds, r[k + 1]); // fields 1 3 5 7
         }
         __m512d t[8];
@@ -82,20 +86,22 @@ inline void gather_records(const double *pos, const double *mot, const std::uint
         const std::uint32_t *j = idx + q;
         const double *p0 = pos + 4 * std::size_t(j[0]), *p1 = pos + 4 * std::size_t(j[1]),
                      *p2 = pos + 4 * std::size_t(j[2]), *p3 = pos + 4 * std::size_t(j[3]);
-        transpose(_mm256_loadu_pd(p0), _mm256_loadu_pd(p1), _mm256_loadu_pd(p2), _mm256_loadu_pd(p3),
-                  out_pos[0] + q, out_pos[1] + q, out_pos[2] + q, out_pos[3] + q);
+        transpose(_mm256_loadu_pd(p0), _mm256_loadu_pd(p1), _mm256_loadu_pd(p2), _mm256_loadu_pd(p3), out_pos[0] + q,
+                  out_pos[1] + q, out_pos[2] + q, out_pos[3] + q);
         const double *m0 = mot + 8 * std::size_t(j[0]), *m1 = mot + 8 * std::size_t(j[1]),
                      *m2 = mot + 8 * std::size_t(j[2]), *m3 = mot + 8 * std::size_t(j[3]);
-        transpose(_mm256_loadu_pd(m0), _mm256_loadu_pd(m1), _mm256_loadu_pd(m2), _mm256_loadu_pd(m3),
-                  out_mot[0] + q, out_mot[1] + q, out_mot[2] + q, out_mot[3] + q);
+        transpose(_mm256_loadu_pd(m0), _mm256_loadu_pd(m1), _mm256_loadu_pd(m2), _mm256_loadu_pd(m3), out_mot[0] + q,
+                  out_mot[1] + q, out_mot[2] + q, out_mot[3] + q);
         transpose(_mm256_loadu_pd(m0 + 4), _mm256_loadu_pd(m1 + 4), _mm256_loadu_pd(m2 + 4), _mm256_loadu_pd(m3 + 4),
                   out_mot[4] + q, out_mot[5] + q, out_mot[6] + q, out_mot[7] + q);
     }
 #endif
     for (; q < count; ++q) {
         const double *p = pos + 4 * std::size_t(idx[q]), *m = mot + 8 * std::size_t(idx[q]);
-        for (int k = 0; k < 4; ++k) out_pos[k][q] = p[k];
-        for (int k = 0; k < 8; ++k) out_mot[k][q] = m[k];
+        for (int k = 0; k < 4; ++k)
+            out_pos[k][q] = p[k];
+        for (int k = 0; k < 8; ++k)
+            out_mot[k][q] = m[k];
     }
 }
 

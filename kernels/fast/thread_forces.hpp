@@ -44,13 +44,18 @@ template <std::size_t W> class ThreadForces {
                 lo = std::min(lo, std::min(a, b));
                 hi = std::max(hi, std::max(a, b));
             }
-            if (n > 0) range->touch(lo, hi);
+            if (n > 0)
+                range->touch(lo, hi);
         }
         // A pair's force on b (on a its negative); its particles marked by touch_block.
         template <class Real> void add_pair_force(std::size_t a, std::size_t b, Real f_x, Real f_y, Real f_z) {
             double *ra = acc + W * a, *rb = acc + W * b;
-            rb[0] += f_x; rb[1] += f_y; rb[2] += f_z;
-            ra[0] -= f_x; ra[1] -= f_y; ra[2] -= f_z;
+            rb[0] += f_x;
+            rb[1] += f_y;
+            rb[2] += f_z;
+            ra[0] -= f_x;
+            ra[1] -= f_y;
+            ra[2] -= f_z;
         }
         // Its torques on a and on b.
         template <class Real>
@@ -58,25 +63,34 @@ template <std::size_t W> class ThreadForces {
                               Real tb_z) {
             static_assert(W == 8, "torques need the wide record");
             double *ra = acc + W * a, *rb = acc + W * b;
-            ra[3] += ta_x; ra[4] += ta_y; ra[5] += ta_z;
-            rb[3] += tb_x; rb[4] += tb_y; rb[5] += tb_z;
+            ra[3] += ta_x;
+            ra[4] += ta_y;
+            ra[5] += ta_z;
+            rb[3] += tb_x;
+            rb[4] += tb_y;
+            rb[5] += tb_z;
         }
         // One particle's force (and torque) from a wall.
         void add_force(std::size_t i, double f_x, double f_y, double f_z) {
             range->touch(i);
             double *r = acc + W * i;
-            r[0] += f_x; r[1] += f_y; r[2] += f_z;
+            r[0] += f_x;
+            r[1] += f_y;
+            r[2] += f_z;
         }
         void add_torque(std::size_t i, double t_x, double t_y, double t_z) {
             static_assert(W == 8, "torques need the wide record");
             double *r = acc + W * i;
-            r[3] += t_x; r[4] += t_y; r[5] += t_z;
+            r[3] += t_x;
+            r[4] += t_y;
+            r[5] += t_z;
         }
     };
 
     // Sizes the buffers for `chunks` chunks and n particles (cleared).
     void prepare(std::size_t n, int chunks) {
-        if (n == n_ && chunks == chunks_) return;
+        if (n == n_ && chunks == chunks_)
+            return;
         n_ = n;
         chunks_ = chunks;
         buffer_.assign(static_cast<std::size_t>(std::max(chunks, 1)) * W * n, 0.0);
@@ -84,7 +98,8 @@ template <std::size_t W> class ThreadForces {
     }
     // Before a step's scatter: no buffer written yet.
     void begin_step() {
-        for (Range &r : ranges_) r = Range{n_, 0};
+        for (Range &r : ranges_)
+            r = Range{n_, 0};
     }
 
     View view(int chunk) {
@@ -97,7 +112,8 @@ template <std::size_t W> class ThreadForces {
     template <bool Torques> void gather(ParticleStore &p, std::size_t i0, std::size_t i1) {
         double *fx = p.fx.data(), *fy = p.fy.data(), *fz = p.fz.data();
         double *tx = p.tx.data(), *ty = p.ty.data(), *tz = p.tz.data();
-        for (std::size_t i = i0; i < i1; ++i) fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0;
+        for (std::size_t i = i0; i < i1; ++i)
+            fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0;
         for (int c = 0; c < chunks_; ++c) {
             const Range &r = ranges_[static_cast<std::size_t>(c)];
             const std::size_t lo = std::max(i0, r.lo), hi = std::min(i1, r.hi);
@@ -105,16 +121,23 @@ template <std::size_t W> class ThreadForces {
 #pragma omp simd
             for (std::size_t i = lo; i < hi; ++i) {
                 double *q = b + W * i;
-                fx[i] += q[0]; fy[i] += q[1]; fz[i] += q[2];
+                fx[i] += q[0];
+                fy[i] += q[1];
+                fz[i] += q[2];
                 if constexpr (Torques) {
-                    tx[i] += q[3]; ty[i] += q[4]; tz[i] += q[5];
+                    tx[i] += q[3];
+                    ty[i] += q[4];
+                    tz[i] += q[5];
                 }
-                for (std::size_t k = 0; k < W; ++k) q[k] = 0.0;
+                for (std::size_t k = 0; k < W; ++k)
+                    q[k] = 0.0;
             }
         }
     }
     // Clears everything (after a reordering, before the next step).
-    void clear() { std::fill(buffer_.begin(), buffer_.end(), 0.0); }
+    void clear() {
+        std::fill(buffer_.begin(), buffer_.end(), 0.0);
+    }
 
   private:
     std::size_t n_ = static_cast<std::size_t>(-1);

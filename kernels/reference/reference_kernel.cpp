@@ -16,8 +16,8 @@ double pair_mass(const ParticleStore &p, std::size_t a, std::size_t b) {
 }
 
 PairKinematics<double> kinematics(const ParticleStore &p, std::size_t a, std::size_t b) {
-    return pair_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b), p.spin(a),
-                           p.spin(b), p.radius[a], p.radius[b]);
+    return pair_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b), p.spin(a), p.spin(b),
+                           p.radius[a], p.radius[b]);
 }
 
 void apply_pair(ParticleStore &p, std::size_t a, std::size_t b, const PairKinematics<double> &k,
@@ -33,7 +33,8 @@ void apply_pair(ParticleStore &p, std::size_t a, std::size_t b, const PairKinema
 void ReferenceKernel::detect_contacts(Scene &s) {
     const ParticleStore &p = s.particles;
     double r_max = 0.0;
-    for (double r : p.radius) r_max = std::max(r_max, r);
+    for (double r : p.radius)
+        r_max = std::max(r_max, r);
     // pairs bonded at rest with a gap touch up to rest.max_gap further apart
     const double margin = s.bonded_rest.max_gap;
     grid_.build(p, 2.0 * r_max + margin);
@@ -53,29 +54,31 @@ void ReferenceKernel::bond_forces(Scene &s) {
         // the bond's dashpots are the contact's (model.md §4: they act on bonded pairs at all times)
         const ContactParams<double> damp =
             ContactParams<double>::pair(s.material, p.radius[a], p.radius[c], pair_mass(p, a, c), 0.0);
-        const BondConstants<double> constants{bd.rest_distance[b], bd.disk_radius[b],
-                                              bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
-                                              bd.tensile_strength[b], bd.shear_strength[b],
-                                              damp.cn, damp.cs};
-        const BondState<double> old{bd.fn[b], {bd.fsx[b], bd.fsy[b], bd.fsz[b]}, bd.mn[b],
-                                    {bd.msx[b], bd.msy[b], bd.msz[b]}, bd.kappa[b]};
+        const BondConstants<double> constants{
+            bd.rest_distance[b],    bd.disk_radius[b],    bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
+            bd.tensile_strength[b], bd.shear_strength[b], damp.cn,  damp.cs};
+        const BondState<double> old{
+            bd.fn[b], {bd.fsx[b], bd.fsy[b], bd.fsz[b]}, bd.mn[b], {bd.msx[b], bd.msy[b], bd.msz[b]}, bd.kappa[b]};
         const Vec3d d = p.position(c) - p.position(a);
         const double reach = s.bonded_rest.empty() ? p.radius[a] + p.radius[c] : bd.rest_distance[b];
         const BondResult<double> r = bond_law(k, constants, old, s.damage, s.dt, contact_touches(d.x, d.y, d.z, reach));
         bd.fn[b] = r.state.fn;
-        bd.fsx[b] = r.state.fs.x; bd.fsy[b] = r.state.fs.y; bd.fsz[b] = r.state.fs.z;
+        bd.fsx[b] = r.state.fs.x;
+        bd.fsy[b] = r.state.fs.y;
+        bd.fsz[b] = r.state.fs.z;
         bd.mn[b] = r.state.mn;
-        bd.msx[b] = r.state.ms.x; bd.msy[b] = r.state.ms.y; bd.msz[b] = r.state.ms.z;
+        bd.msx[b] = r.state.ms.x;
+        bd.msy[b] = r.state.ms.y;
+        bd.msz[b] = r.state.ms.z;
         bd.kappa[b] = r.state.kappa;
         if (r.broken) {
             bond_alive_[b] = 0;
             const Vec3d centre = p.position(a) + k.lever_a;
             const Vec3d released = released_force_on_b(r.state, bd.kn[b], bd.ks[b], bd.k_twist[b], bd.k_bend[b],
                                                        r.energy_before, k.normal);
-            s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x,
-                                        centre.y, centre.z,
-                                        r.tensile ? BreakMode::tensile : BreakMode::shear, r.sigma,
-                                        r.tau, r.energy_before, released, d});
+            s.breaks.append(BreakRecord{s.step, s.time, bd.id[b], p.id[a], p.id[c], centre.x, centre.y, centre.z,
+                                        r.tensile ? BreakMode::tensile : BreakMode::shear, r.sigma, r.tau,
+                                        r.energy_before, released, d});
             ++breaks_this_step_;
             continue;
         }
@@ -96,12 +99,15 @@ void ReferenceKernel::contact_forces(Scene &s) {
             ct.fsx[n] = ct.fsy[n] = ct.fsz[n] = 0.0;
             continue;
         }
-        const PairKinematics<double> k = contact_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b),
-                                                            p.spin(a), p.spin(b), p.radius[a], p.radius[b], ct.reach[n]);
+        const PairKinematics<double> k =
+            contact_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b), p.spin(a), p.spin(b),
+                               p.radius[a], p.radius[b], ct.reach[n]);
         const ContactParams<double> cp =
             ContactParams<double>::pair(s.material, p.radius[a], p.radius[b], pair_mass(p, a, b), s.material.friction);
         const ContactResult<double> r = contact_law(k, cp, Vec3d{ct.fsx[n], ct.fsy[n], ct.fsz[n]}, s.dt);
-        ct.fsx[n] = r.shear_spring.x; ct.fsy[n] = r.shear_spring.y; ct.fsz[n] = r.shear_spring.z;
+        ct.fsx[n] = r.shear_spring.x;
+        ct.fsy[n] = r.shear_spring.y;
+        ct.fsz[n] = r.shear_spring.z;
         s.totals.contact_strain_energy += r.strain_energy;
         s.totals.viscous_loss += r.viscous_power * s.dt;
         s.totals.friction_loss += r.friction_loss;
@@ -119,14 +125,17 @@ void ReferenceKernel::platen_forces(Scene &s) {
         pl.force_on_particles = Vec3d{};
         for (std::size_t i = 0; i < p.size(); ++i) {
             const double gap = dot(p.position(i) - origin, pl.normal);
-            if (gap >= p.radius[i]) continue;
-            while (o < pl.contacts.size() && pl.contacts.particle[o] < i) ++o;
+            if (gap >= p.radius[i])
+                continue;
+            while (o < pl.contacts.size() && pl.contacts.particle[o] < i)
+                ++o;
             Vec3d history{};
             if (o < pl.contacts.size() && pl.contacts.particle[o] == i)
                 history = {pl.contacts.fsx[o], pl.contacts.fsy[o], pl.contacts.fsz[o]};
             const PairKinematics<double> k =
                 wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), p.spin(i), p.radius[i]);
-            const ContactParams<double> cp = ContactParams<double>::wall(s.material, p.radius[i], p.mass[i], pl.friction);
+            const ContactParams<double> cp =
+                ContactParams<double>::wall(s.material, p.radius[i], p.mass[i], pl.friction);
             const ContactResult<double> r = contact_law(k, cp, history, s.dt);
             next.push(static_cast<std::uint32_t>(i), r.shear_spring.x, r.shear_spring.y, r.shear_spring.z);
             s.totals.contact_strain_energy += r.strain_energy;
@@ -143,7 +152,8 @@ void ReferenceKernel::platen_forces(Scene &s) {
 
 void ReferenceKernel::compute_forces(Scene &s, bool) {
     ParticleStore &p = s.particles;
-    for (auto *a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(a->begin(), a->end(), 0.0);
+    for (auto *a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz})
+        std::fill(a->begin(), a->end(), 0.0);
     s.totals = StepTotals{};
     breaks_this_step_ = 0;
     detect_contacts(s);
@@ -156,7 +166,8 @@ void ReferenceKernel::compute_forces(Scene &s, bool) {
 }
 
 void ReferenceKernel::remove_broken_bonds(Scene &s) {
-    if (breaks_this_step_ == 0) return;
+    if (breaks_this_step_ == 0)
+        return;
     s.bonds.compact(bond_alive_);
 }
 
@@ -172,11 +183,14 @@ StepReport ReferenceKernel::step(Scene &s, bool) {
 
 PhaseTimes ReferenceKernel::profile_step(Scene &s) {
     using clock = std::chrono::steady_clock;
-    const auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    const auto seconds = [](clock::time_point a, clock::time_point b) {
+        return std::chrono::duration<double>(b - a).count();
+    };
     PhaseTimes t;
     ParticleStore &p = s.particles;
     const auto t0 = clock::now();
-    for (auto *a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(a->begin(), a->end(), 0.0);
+    for (auto *a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz})
+        std::fill(a->begin(), a->end(), 0.0);
     s.totals = StepTotals{};
     breaks_this_step_ = 0;
     const auto t1 = clock::now();

@@ -5,9 +5,9 @@
 // `restore_state` must either restore or refuse with an aedem error.
 // The HDF5 container bytes themselves are not mutated: that would fuzz
 // libhdf5's parser, not ours.
+#include "app/scene_builder.hpp"
 #include "fuzz_common.hpp"
 #include "io/checkpoint.hpp"
-#include "app/scene_builder.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 
 #include <cmath>
@@ -32,7 +32,10 @@ const Template &make_template() {
             std::ofstream csv(dir + "/chain.csv");
             csv << "x,y,z,radius,motion,vx,vy,vz\n";
             for (int k = 0; k < 8; ++k)
-                csv << 0.01 + 0.007 * k << ",0.05,0.05,0.0035," << (k == 0 ? "fixed" : k == 7 ? "driven" : "free")
+                csv << 0.01 + 0.007 * k << ",0.05,0.05,0.0035,"
+                    << (k == 0   ? "fixed"
+                        : k == 7 ? "driven"
+                                 : "free")
                     << ",0," << (k == 7 ? 0.05 : 0.0) << ",0\n";
             std::ofstream c(dir + "/chain.toml");
             c << "[specimen]\nsource = \"csv\"\ncsv = \"chain.csv\"\n[bonds]\nsource = \"contacts\"\n"
@@ -41,7 +44,8 @@ const Template &make_template() {
         Template out{dir + "/template_checkpoint.h5", {}, CaseSpec::load(dir + "/chain.toml")};
         BuiltScene b = build_scene(out.config);
         auto kernel = fast::make_fast_kernel(b.scene);
-        for (int k = 0; k < 300; ++k) kernel->step(b.scene, k % 50 == 0);
+        for (int k = 0; k < 300; ++k)
+            kernel->step(b.scene, k % 50 == 0);
         kernel->sync_contacts(b.scene);
         Checkpoint c;
         c.identity.version = "fuzz";
@@ -71,10 +75,20 @@ void apply_edit(H5File &f, const std::string &name, std::uint8_t op, std::uint16
         return; // a text dataset: leave it
     }
     switch (op % 6) {
-    case 0: if (!v.empty()) v[pos % v.size()] = value; break;
-    case 1: v.resize(std::min<std::size_t>(pos, v.size())); break;
-    case 2: v.resize(v.size() + 1 + pos % 8, value); break;
-    case 5: if (!v.empty()) v[pos % v.size()] = op & 8 ? std::numeric_limits<double>::quiet_NaN() : 4.3e9; break;
+    case 0:
+        if (!v.empty())
+            v[pos % v.size()] = value;
+        break;
+    case 1:
+        v.resize(std::min<std::size_t>(pos, v.size()));
+        break;
+    case 2:
+        v.resize(v.size() + 1 + pos % 8, value);
+        break;
+    case 5:
+        if (!v.empty())
+            v[pos % v.size()] = op & 8 ? std::numeric_limits<double>::quiet_NaN() : 4.3e9;
+        break;
     }
     f.remove(name);
     f.write_array(name, v, "");
@@ -88,8 +102,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     // libFuzzer's time-limit signal can interrupt the copy (EINTR): try again then
     for (std::error_code ec;;) {
         std::filesystem::copy_file(t.path, copy, std::filesystem::copy_options::overwrite_existing, ec);
-        if (!ec) break;
-        if (ec != std::errc::interrupted) throw std::filesystem::filesystem_error("copy of the template", ec);
+        if (!ec)
+            break;
+        if (ec != std::errc::interrupted)
+            throw std::filesystem::filesystem_error("copy of the template", ec);
     }
     {
         H5File f = H5File::open_existing(copy);

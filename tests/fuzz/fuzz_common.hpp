@@ -19,7 +19,8 @@ namespace aedem::fuzz {
 
 inline const std::string &scratch() {
     static const std::string dir = [] {
-        const std::string d = (std::filesystem::temp_directory_path() / ("aedem_fuzz_" + std::to_string(::getpid()))).string();
+        const std::string d =
+            (std::filesystem::temp_directory_path() / ("aedem_fuzz_" + std::to_string(::getpid()))).string();
         std::filesystem::create_directories(d);
         return d;
     }();

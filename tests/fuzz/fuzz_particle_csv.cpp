@@ -1,7 +1,7 @@
 // libFuzzer target: a particle CSV (x,y,z,radius[,motion,v...,w...]) read into
 // a scene with bonds from contacts, as `specimen.source = "csv"` does.
-#include "fuzz_common.hpp"
 #include "app/scene_builder.hpp"
+#include "fuzz_common.hpp"
 
 #include <fstream>
 

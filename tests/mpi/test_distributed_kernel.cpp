@@ -5,12 +5,12 @@
 // cuts between the ranks' boxes. Before any bond breaks the platen forces,
 // energies and the gathered particles, bonds and springs must equal the
 // one-rank run's to round-off; through failure the break logs must agree.
-#include "core/specimen_generator.hpp"
+#include "../scene_helpers.hpp"
 #include "core/bond_factory.hpp"
 #include "core/random.hpp"
-#include "mpi/distributed_kernel.hpp"
+#include "core/specimen_generator.hpp"
 #include "kernels/fast/fast_kernel.hpp"
-#include "../scene_helpers.hpp"
+#include "mpi/distributed_kernel.hpp"
 
 #include <doctest/doctest.h>
 
@@ -26,7 +26,11 @@ using namespace aedem;
 
 namespace {
 
-int world_size() { int n = 0; MPI_Comm_size(MPI_COMM_WORLD, &n); return n; }
+int world_size() {
+    int n = 0;
+    MPI_Comm_size(MPI_COMM_WORLD, &n);
+    return n;
+}
 
 // `drift` along x moves every particle across the cuts normal to x.
 Scene pack(double tensile, double shake, double spin, double drift) {
@@ -44,7 +48,8 @@ Scene pack(double tensile, double shake, double spin, double drift) {
                          {drift + rng.uniform(-shake, shake), rng.uniform(-shake, shake), rng.uniform(-shake, shake)},
                          {rng.uniform(-spin, spin), rng.uniform(-spin, spin), rng.uniform(-spin, spin)});
     // ids not in storage order: the pair owner rule must not lean on it
-    for (std::size_t i = s.particles.size() - 1; i > 0; --i) std::swap(s.particles.id[i], s.particles.id[rng.next() % (i + 1)]);
+    for (std::size_t i = s.particles.size() - 1; i > 0; --i)
+        std::swap(s.particles.id[i], s.particles.id[rng.next() % (i + 1)]);
     BondRecipe r;
     r.radius_ratio = 0.7;
     r.tensile_mean = tensile;
@@ -60,7 +65,9 @@ Scene pack(double tensile, double shake, double spin, double drift) {
     return s;
 }
 
-double relative(double a, double b, double scale) { return std::abs(a - b) / std::max(scale, 1e-300); }
+double relative(double a, double b, double scale) {
+    return std::abs(a - b) / std::max(scale, 1e-300);
+}
 
 struct Run {
     Scene whole, reference, local;
@@ -78,7 +85,8 @@ double scene_difference(const Scene &a, const Scene &b) {
     REQUIRE(a.particles.size() == b.particles.size());
     REQUIRE(a.bonds.size() == b.bonds.size());
     std::map<std::uint32_t, std::size_t> at;
-    for (std::size_t i = 0; i < b.particles.size(); ++i) at[b.particles.id[i]] = i;
+    for (std::size_t i = 0; i < b.particles.size(); ++i)
+        at[b.particles.id[i]] = i;
     double worst = 0.0;
     const auto compare = [&](const auto &fa, const auto &fb, const auto &index) {
         double scale = 0.0, diff = 0.0;
@@ -91,11 +99,18 @@ double scene_difference(const Scene &a, const Scene &b) {
     };
     const auto by_id = [&](std::size_t i) { return at.at(a.particles.id[i]); };
     const ParticleStore &p = a.particles, &q = b.particles;
-    compare(p.x, q.x, by_id); compare(p.y, q.y, by_id); compare(p.z, q.z, by_id);
-    compare(p.vx, q.vx, by_id); compare(p.vy, q.vy, by_id); compare(p.vz, q.vz, by_id);
-    compare(p.wx, q.wx, by_id); compare(p.wy, q.wy, by_id); compare(p.wz, q.wz, by_id);
+    compare(p.x, q.x, by_id);
+    compare(p.y, q.y, by_id);
+    compare(p.z, q.z, by_id);
+    compare(p.vx, q.vx, by_id);
+    compare(p.vy, q.vy, by_id);
+    compare(p.vz, q.vz, by_id);
+    compare(p.wx, q.wx, by_id);
+    compare(p.wy, q.wy, by_id);
+    compare(p.wz, q.wz, by_id);
     std::map<std::uint32_t, std::size_t> bond_at;
-    for (std::size_t k = 0; k < b.bonds.size(); ++k) bond_at[b.bonds.id[k]] = k;
+    for (std::size_t k = 0; k < b.bonds.size(); ++k)
+        bond_at[b.bonds.id[k]] = k;
     const auto by_bond = [&](std::size_t k) {
         const std::size_t m = bond_at.at(a.bonds.id[k]);
         // the same particles at the ends
@@ -104,7 +119,8 @@ double scene_difference(const Scene &a, const Scene &b) {
         return m;
     };
     compare(a.bonds.fn, b.bonds.fn, by_bond);
-    compare(a.bonds.fsx, b.bonds.fsx, by_bond); compare(a.bonds.fsy, b.bonds.fsy, by_bond);
+    compare(a.bonds.fsx, b.bonds.fsx, by_bond);
+    compare(a.bonds.fsy, b.bonds.fsy, by_bond);
     compare(a.bonds.kappa, b.bonds.kappa, by_bond);
     return worst;
 }
@@ -139,19 +155,24 @@ TEST_CASE("distributed kernel: before the first break every observable equals th
         const StepReport b = run.many->step(local, energy);
         for (std::size_t q = 0; q < ref.platens.size(); ++q) {
             const double scale = norm(ref.platens[q].force_on_particles);
-            worst_force = std::max(worst_force, norm(local.platens[q].force_on_particles - ref.platens[q].force_on_particles) /
-                                                    std::max(scale, 1e-300));
-            worst_energy = std::max(worst_energy, relative(local.platens[q].work, ref.platens[q].work, std::abs(ref.platens[q].work)));
+            worst_force =
+                std::max(worst_force, norm(local.platens[q].force_on_particles - ref.platens[q].force_on_particles) /
+                                          std::max(scale, 1e-300));
+            worst_energy = std::max(
+                worst_energy, relative(local.platens[q].work, ref.platens[q].work, std::abs(ref.platens[q].work)));
         }
         if (energy) {
-            worst_energy = std::max(worst_energy, relative(local.totals.bond_strain_energy, ref.totals.bond_strain_energy,
-                                                           ref.totals.bond_strain_energy));
-            worst_energy = std::max(worst_energy, relative(local.totals.contact_strain_energy,
-                                                           ref.totals.contact_strain_energy, ref.totals.contact_strain_energy));
+            worst_energy =
+                std::max(worst_energy, relative(local.totals.bond_strain_energy, ref.totals.bond_strain_energy,
+                                                ref.totals.bond_strain_energy));
+            worst_energy =
+                std::max(worst_energy, relative(local.totals.contact_strain_energy, ref.totals.contact_strain_energy,
+                                                ref.totals.contact_strain_energy));
         }
         worst_energy = std::max(worst_energy, relative(local.totals.viscous_loss, ref.totals.viscous_loss,
                                                        std::max(ref.totals.viscous_loss, 1e-12)));
-        worst_ke = std::max(worst_ke, relative(b.motion.kinetic_energy, a.motion.kinetic_energy, a.motion.kinetic_energy));
+        worst_ke =
+            std::max(worst_ke, relative(b.motion.kinetic_energy, a.motion.kinetic_energy, a.motion.kinetic_energy));
         CHECK(b.motion.max_step_over_radius == doctest::Approx(a.motion.max_step_over_radius).epsilon(1e-9));
         CHECK(b.breaks == a.breaks);
         CHECK(local.step == ref.step);
@@ -177,18 +198,21 @@ TEST_CASE("distributed kernel: before the first break every observable equals th
         }
         CHECK(scale > 0.0); // friction springs are loaded
         CHECK(diff / scale < 1e-9);
-        for (std::size_t q = 0; q < ref.platens.size(); ++q) CHECK(gathered.platens[q].contacts.size() == ref.platens[q].contacts.size());
+        for (std::size_t q = 0; q < ref.platens.size(); ++q)
+            CHECK(gathered.platens[q].contacts.size() == ref.platens[q].contacts.size());
     }
 }
 
 TEST_CASE("distributed kernel: a particle that crosses into another rank's box keeps its bonds and springs") {
-    if (world_size() < 2) return; // one rank: nothing to cross
+    if (world_size() < 2)
+        return; // one rank: nothing to cross
     fast::FastOptions o;
     Run run(pack(2e9, 0.05, 5.0, 6.0), o);
     // which rank holds each particle id at the start and at the end
     const auto owners = [&] {
         std::vector<double> mine(run.whole.particles.size() + 1, -1.0);
-        for (std::size_t i = 0; i < run.many->owned(); ++i) mine[run.local.particles.id[i]] = run.many->rank();
+        for (std::size_t i = 0; i < run.many->owned(); ++i)
+            mine[run.local.particles.id[i]] = run.many->rank();
         std::vector<double> all(mine.size());
         MPI_Allreduce(mine.data(), all.data(), static_cast<int>(mine.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
         return all;
@@ -200,7 +224,8 @@ TEST_CASE("distributed kernel: a particle that crosses into another rank's box k
     }
     const std::vector<double> after = owners();
     int crossed = 0;
-    for (std::size_t id = 0; id < run.whole.particles.size(); ++id) crossed += before[id] != after[id] ? 1 : 0;
+    for (std::size_t id = 0; id < run.whole.particles.size(); ++id)
+        crossed += before[id] != after[id] ? 1 : 0;
     CHECK(crossed > 0);
     REQUIRE(run.reference.breaks.size() == 0);
     // every bond on exactly one rank, with the state of the one-rank run's
@@ -243,7 +268,8 @@ TEST_CASE("distributed kernel: a part made again from the gathered scene and its
     o.energy_budget = true;
     Run run(pack(6e6, 1.0, 30.0, 6.0), o); // drifting across the cuts (new splits) and breaking
     const fast::Features f = fast::scene_features(run.whole);
-    for (int k = 0; k < 700; ++k) run.many->step(run.local, k % 50 == 0);
+    for (int k = 0; k < 700; ++k)
+        run.many->step(run.local, k % 50 == 0);
     // what a checkpoint holds: the whole scene (here gathered on every rank, as every rank reads the file) and each
     // rank's layout; a sync of contacts on the way, as the checkpoint makes one
     run.many->sync_contacts(run.local);
@@ -251,7 +277,8 @@ TEST_CASE("distributed kernel: a part made again from the gathered scene and its
     for (int r = 0; r < world_size(); ++r) {
         Scene got;
         run.many->gather(run.local, got, r);
-        if (r == run.many->rank()) whole = std::move(got);
+        if (r == run.many->rank())
+            whole = std::move(got);
     }
     const KernelState layout = run.many->layout_state(run.local);
     Scene local;
@@ -264,13 +291,14 @@ TEST_CASE("distributed kernel: a part made again from the gathered scene and its
         const bool energy = k % 50 == 0;
         const StepReport a = run.many->step(run.local, energy);
         const StepReport b = again.step(local, energy);
-        differ += a.motion.kinetic_energy != b.motion.kinetic_energy || a.motion.external_work != b.motion.external_work ||
+        differ += a.motion.kinetic_energy != b.motion.kinetic_energy ||
+                  a.motion.external_work != b.motion.external_work ||
                   run.local.totals.bond_strain_energy != local.totals.bond_strain_energy ||
                   run.local.platens[1].force_on_particles.z != local.platens[1].force_on_particles.z;
     }
     CHECK(differ == 0);
     CHECK(run.many->redistributions() > splits); // a new split came after the copy was made
-    REQUIRE(run.local.breaks.size() > 5);         // and bonds broke
+    REQUIRE(run.local.breaks.size() > 5);        // and bonds broke
     REQUIRE(local.breaks.size() == run.local.breaks.size());
     for (std::size_t k = 0; k < local.breaks.size(); ++k) {
         CHECK(local.breaks[k].bond == run.local.breaks[k].bond);
@@ -296,35 +324,42 @@ TEST_CASE("distributed kernel: a layout that does not fit the scene is refused o
     fast::FastOptions o;
     Run run(pack(2e9, 0.05, 1.0, 0.0), o);
     const fast::Features f = fast::scene_features(run.whole);
-    for (int k = 0; k < 5; ++k) run.many->step(run.local, false); // the lists built
+    for (int k = 0; k < 5; ++k)
+        run.many->step(run.local, false); // the lists built
     KernelState layout = run.many->layout_state(run.local);
     Scene local;
     const auto claim = [&](std::uint32_t id) {
         layout.indices["owned_ids"].push_back(id);
-        for (const char *a : {"split_x", "split_y", "split_z"}) layout.reals[a].push_back(0.0);
+        for (const char *a : {"split_x", "split_y", "split_z"})
+            layout.reals[a].push_back(0.0);
     };
     SUBCASE("an id twice on one rank") {
-        if (run.many->rank() == 0) claim(layout.indices["owned_ids"].front());
+        if (run.many->rank() == 0)
+            claim(layout.indices["owned_ids"].front());
         CHECK_THROWS_AS(DistributedKernel(MPI_COMM_WORLD, run.whole, local, o, f, &run.many->decomposition(), &layout),
                         std::invalid_argument);
     }
     SUBCASE("an id owned by two ranks") {
-        if (world_size() < 2) return;
+        if (world_size() < 2)
+            return;
         std::uint32_t theirs = run.many->rank() == 1 ? layout.indices["owned_ids"].front() : 0;
         MPI_Bcast(&theirs, 1, MPI_UINT32_T, 1, MPI_COMM_WORLD);
-        if (run.many->rank() == 0) claim(theirs);
+        if (run.many->rank() == 0)
+            claim(theirs);
         CHECK_THROWS_AS(DistributedKernel(MPI_COMM_WORLD, run.whole, local, o, f, &run.many->decomposition(), &layout),
                         std::invalid_argument);
     }
     SUBCASE("split positions cut short") {
-        if (run.many->rank() == world_size() - 1) layout.reals["split_y"].pop_back();
+        if (run.many->rank() == world_size() - 1)
+            layout.reals["split_y"].pop_back();
         CHECK_THROWS_AS(DistributedKernel(MPI_COMM_WORLD, run.whole, local, o, f, &run.many->decomposition(), &layout),
                         std::invalid_argument);
     }
     SUBCASE("a list naming a particle the part does not hold") {
         std::vector<std::uint32_t> &j = layout.indices["inner.verlet_j"];
         REQUIRE(!j.empty());
-        if (run.many->rank() == 0) j.back() = 1000000;
+        if (run.many->rank() == 0)
+            j.back() = 1000000;
         CHECK_THROWS_AS(DistributedKernel(MPI_COMM_WORLD, run.whole, local, o, f, &run.many->decomposition(), &layout),
                         std::invalid_argument);
     }

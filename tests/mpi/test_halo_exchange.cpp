@@ -3,10 +3,10 @@
 // its box holds, exchanges, and checks what it got against a scan of the
 // global cloud (every field, bitwise). Run with any number of ranks; a
 // failure on any rank fails the whole run.
+#include "core/random.hpp"
 #include "mpi/break_log_merge.hpp"
 #include "mpi/halo_exchange.hpp"
 #include "mpi/pair_ownership.hpp"
-#include "core/random.hpp"
 
 #include <doctest/doctest.h>
 
@@ -21,8 +21,16 @@ using namespace aedem;
 
 namespace {
 
-int world_rank() { int r = 0; MPI_Comm_rank(MPI_COMM_WORLD, &r); return r; }
-int world_size() { int n = 0; MPI_Comm_size(MPI_COMM_WORLD, &n); return n; }
+int world_rank() {
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+}
+int world_size() {
+    int n = 0;
+    MPI_Comm_size(MPI_COMM_WORLD, &n);
+    return n;
+}
 
 const Box bounds{{0.0, 0.0, 0.0}, {0.06, 0.04, 0.1}};
 
@@ -32,14 +40,22 @@ ParticleStore cloud(std::size_t n, std::uint64_t seed) {
     ParticleStore p;
     p.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        p.x[i] = rng.uniform(0.0, 0.06); p.y[i] = rng.uniform(0.0, 0.04); p.z[i] = rng.uniform(0.0, 0.1);
-        p.vx[i] = rng.uniform(-1, 1); p.vy[i] = rng.uniform(-1, 1); p.vz[i] = rng.uniform(-1, 1);
-        p.wx[i] = rng.uniform(-9, 9); p.wy[i] = rng.uniform(-9, 9); p.wz[i] = rng.uniform(-9, 9);
+        p.x[i] = rng.uniform(0.0, 0.06);
+        p.y[i] = rng.uniform(0.0, 0.04);
+        p.z[i] = rng.uniform(0.0, 0.1);
+        p.vx[i] = rng.uniform(-1, 1);
+        p.vy[i] = rng.uniform(-1, 1);
+        p.vz[i] = rng.uniform(-1, 1);
+        p.wx[i] = rng.uniform(-9, 9);
+        p.wy[i] = rng.uniform(-9, 9);
+        p.wz[i] = rng.uniform(-9, 9);
         p.motion[i] = static_cast<std::uint8_t>(i % 7 == 0 ? Motion::fixed : Motion::free);
         p.set_sphere(i, 1e-3 * rng.uniform(1.0, 2.0), 2650.0);
-        p.fx[i] = rng.uniform(-1, 1); p.tz[i] = rng.uniform(-1, 1);
+        p.fx[i] = rng.uniform(-1, 1);
+        p.tz[i] = rng.uniform(-1, 1);
     }
-    for (std::size_t i = n - 1; i > 0; --i) std::swap(p.id[i], p.id[rng.next() % (i + 1)]);
+    for (std::size_t i = n - 1; i > 0; --i)
+        std::swap(p.id[i], p.id[rng.next() % (i + 1)]);
     return p;
 }
 
@@ -47,10 +63,14 @@ ParticleStore cloud(std::size_t n, std::uint64_t seed) {
 ParticleStore owned_part(const ParticleStore &g, const DomainDecomposition &d) {
     ParticleStore p;
     for (std::size_t i = 0; i < g.size(); ++i) {
-        if (d.owner(g.position(i)) != world_rank()) continue;
+        if (d.owner(g.position(i)) != world_rank())
+            continue;
         const std::size_t k = p.append();
         p.for_each_named_real([&](const char *name, auto &a) {
-            g.for_each_named_real([&](const char *gname, const auto &ga) { if (std::string(name) == gname) a[k] = ga[i]; });
+            g.for_each_named_real([&](const char *gname, const auto &ga) {
+                if (std::string(name) == gname)
+                    a[k] = ga[i];
+            });
         });
         p.motion[k] = g.motion[i];
         p.id[k] = g.id[i];
@@ -70,7 +90,8 @@ void check_same(const ParticleStore &p, std::size_t k, const ParticleStore &g, s
 
 std::map<std::uint32_t, std::size_t> by_id(const ParticleStore &g) {
     std::map<std::uint32_t, std::size_t> m;
-    for (std::size_t i = 0; i < g.size(); ++i) m[g.id[i]] = i;
+    for (std::size_t i = 0; i < g.size(); ++i)
+        m[g.id[i]] = i;
     return m;
 }
 
@@ -78,7 +99,9 @@ std::map<std::uint32_t, std::size_t> by_id(const ParticleStore &g) {
 template <class Shift> void move_by_id(ParticleStore &p, std::size_t n, const Shift &shift) {
     for (std::size_t k = 0; k < n; ++k) {
         const Vec3d step = shift(p.id[k]);
-        p.x[k] += step.x; p.y[k] += step.y; p.z[k] += step.z;
+        p.x[k] += step.x;
+        p.y[k] += step.y;
+        p.z[k] += step.z;
     }
 }
 
@@ -87,7 +110,8 @@ std::vector<std::pair<std::size_t, std::size_t>> close_pairs(const ParticleStore
     std::vector<std::pair<std::size_t, std::size_t>> out;
     for (std::size_t i = 0; i < g.size(); ++i)
         for (std::size_t j = i + 1; j < g.size(); ++j)
-            if (norm(g.position(i) - g.position(j)) < distance) out.emplace_back(i, j);
+            if (norm(g.position(i) - g.position(j)) < distance)
+                out.emplace_back(i, j);
     return out;
 }
 
@@ -95,7 +119,8 @@ std::vector<std::pair<std::size_t, std::size_t>> close_pairs(const ParticleStore
 void check_each_on_one_rank(const std::vector<int> &held) {
     std::vector<int> total(held.size(), 0);
     MPI_Allreduce(held.data(), total.data(), static_cast<int>(held.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-    for (int t : total) CHECK(t == 1);
+    for (int t : total)
+        CHECK(t == 1);
 }
 
 // The global cloud, its decomposition for this run's ranks, this rank's
@@ -108,7 +133,8 @@ struct Split {
     Split(std::size_t n, std::uint64_t seed, double halo, bool build = true)
         : g(cloud(n, seed)), d(DomainDecomposition::bisect(g.x, g.y, g.z, world_size(), bounds)),
           ex(MPI_COMM_WORLD, d, halo), p(owned_part(g, d)) {
-        if (build) ex.build(p, p.size());
+        if (build)
+            ex.build(p, p.size());
     }
 };
 
@@ -129,14 +155,18 @@ TEST_CASE("halo exchange: each rank receives exactly the particles within the ha
     std::vector<std::size_t> expected;
     for (int r = 0; r < world_size(); ++r)
         for (std::size_t i = 0; i < g.size(); ++i)
-            if (r != world_rank() && d.owner(g.position(i)) == r && distance_to_box(g.position(i), d.box(world_rank())) < halo)
+            if (r != world_rank() && d.owner(g.position(i)) == r &&
+                distance_to_box(g.position(i), d.box(world_rank())) < halo)
                 expected.push_back(i);
     REQUIRE(ex.ghosts() == expected.size());
-    for (std::size_t q = 0; q < expected.size(); ++q) check_same(p, owned + q, g, expected[q]);
-    if (world_size() > 1) CHECK(ex.ghosts() > 0);
+    for (std::size_t q = 0; q < expected.size(); ++q)
+        check_same(p, owned + q, g, expected[q]);
+    if (world_size() > 1)
+        CHECK(ex.ghosts() > 0);
 }
 
-TEST_CASE("halo exchange: forces on ghosts come back to their owners; refreshed ghosts carry their owners' new motion") {
+TEST_CASE(
+    "halo exchange: forces on ghosts come back to their owners; refreshed ghosts carry their owners' new motion") {
     const double halo = 8e-3;
     Split s(3000, 5, halo);
     ParticleStore &g = s.g, &p = s.p;
@@ -165,10 +195,14 @@ TEST_CASE("halo exchange: forces on ghosts come back to their owners; refreshed 
     // a step's motion, the same on every rank, applied by the owners only
     const auto moved = [](std::uint32_t id) { return 1e-6 * (static_cast<double>(id % 13) - 6.0); };
     for (std::size_t k = 0; k < owned; ++k) {
-        p.x[k] += moved(p.id[k]); p.vy[k] *= -0.5; p.wz[k] += 3.0;
+        p.x[k] += moved(p.id[k]);
+        p.vy[k] *= -0.5;
+        p.wz[k] += 3.0;
     }
     for (std::size_t i = 0; i < g.size(); ++i) {
-        g.x[i] += moved(g.id[i]); g.vy[i] *= -0.5; g.wz[i] += 3.0;
+        g.x[i] += moved(g.id[i]);
+        g.vy[i] *= -0.5;
+        g.wz[i] += 3.0;
     }
     ex.refresh(p);
     const auto index = by_id(g);
@@ -186,7 +220,9 @@ TEST_CASE("halo exchange: particles that cross into another box move there with 
     const DomainDecomposition &d = s.d;
     HaloExchange &ex = s.ex;
     // every particle moves by less than the halo, along a direction that depends on its id
-    const auto shift = [](std::uint32_t id) { return Vec3d{4e-3 * ((id % 3) - 1.0), 3e-3 * ((id % 5) / 2.0 - 1.0), 2e-3}; };
+    const auto shift = [](std::uint32_t id) {
+        return Vec3d{4e-3 * ((id % 3) - 1.0), 3e-3 * ((id % 5) / 2.0 - 1.0), 2e-3};
+    };
     const std::size_t owned = ex.owned();
     move_by_id(p, owned, shift);
     move_by_id(g, g.size(), shift);
@@ -194,7 +230,8 @@ TEST_CASE("halo exchange: particles that cross into another box move there with 
     CHECK(now == p.size());
     // brute force: the particles whose new positions this box holds, whole
     std::size_t expected = 0;
-    for (std::size_t i = 0; i < g.size(); ++i) expected += d.owner(g.position(i)) == world_rank() ? 1 : 0;
+    for (std::size_t i = 0; i < g.size(); ++i)
+        expected += d.owner(g.position(i)) == world_rank() ? 1 : 0;
     CHECK(now == expected);
     const auto index = by_id(g);
     for (std::size_t k = 0; k < now; ++k) {
@@ -211,19 +248,25 @@ TEST_CASE("halo exchange: particles that cross into another box move there with 
 }
 
 TEST_CASE("halo exchange: a particle that jumps further than the halo is refused on every rank, without a hang") {
-    if (world_size() < 3) return; // with two boxes every rank is a partner of every other
+    if (world_size() < 3)
+        return; // with two boxes every rank is a partner of every other
     Split s(2000, 4, 1e-3, false);
     ParticleStore &p = s.p;
     const DomainDecomposition &d = s.d;
     HaloExchange &ex = s.ex;
     // rank 0 sends one of its particles to the far corner of the bounds
-    if (world_rank() == 0 && p.size() > 0) { p.x[0] = 0.0599; p.y[0] = 0.0399; p.z[0] = 0.0999; }
+    if (world_rank() == 0 && p.size() > 0) {
+        p.x[0] = 0.0599;
+        p.y[0] = 0.0399;
+        p.z[0] = 0.0999;
+    }
     const bool far_is_partner = [&] {
         const int far = d.owner({0.0599, 0.0399, 0.0999});
         const auto nb = d.neighbours(0, 1e-3);
         return far == 0 || std::find(nb.begin(), nb.end(), far) != nb.end();
     }();
-    if (far_is_partner) return;
+    if (far_is_partner)
+        return;
     CHECK_THROWS_AS(ex.migrate(p, p.size()), std::runtime_error);
 }
 
@@ -233,7 +276,8 @@ TEST_CASE("pair ownership: every pair shorter than the halo is computed by exact
     const HaloExchange &ex = s.ex;
     // the global pairs: every two particles closer than 5 mm (the same list on every rank), by brute force
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    for (const auto &[i, j] : close_pairs(g, 5e-3)) pairs.emplace_back(g.id[i], g.id[j]);
+    for (const auto &[i, j] : close_pairs(g, 5e-3))
+        pairs.emplace_back(g.id[i], g.id[j]);
     REQUIRE(pairs.size() > 100);
     const LocalIndex local(p.id.data(), p.size());
     std::vector<int> mine(pairs.size(), 0);
@@ -246,7 +290,8 @@ TEST_CASE("pair ownership: every pair shorter than the halo is computed by exact
             CHECK(a != LocalIndex::npos);
             CHECK(b != LocalIndex::npos);
         }
-        if (a != LocalIndex::npos && b != LocalIndex::npos && computes_pair(a, b, p.id.data(), ex.owned())) mine[k] = 1;
+        if (a != LocalIndex::npos && b != LocalIndex::npos && computes_pair(a, b, p.id.data(), ex.owned()))
+            mine[k] = 1;
     }
     check_each_on_one_rank(mine);
 }
@@ -270,22 +315,27 @@ TEST_CASE("halo exchange: bonds move with their particles to the rank that compu
     // this rank's bonds: those whose lower-id end it owns, ends by id
     const auto owns_id = [&](std::uint32_t id) {
         for (std::size_t k = 0; k < ex.owned(); ++k)
-            if (p.id[k] == id) return true;
+            if (p.id[k] == id)
+                return true;
         return false;
     };
     BondStore mine;
     for (std::size_t k = 0; k < all.size(); ++k) {
-        if (!owns_id(std::min(all.i[k], all.j[k]))) continue;
+        if (!owns_id(std::min(all.i[k], all.j[k])))
+            continue;
         const std::size_t q = mine.size();
         mine.resize(q + 1);
         std::size_t f = 0;
         std::vector<double> v;
         all.for_each_array([&](const auto &a) { v.push_back(static_cast<double>(a[k])); });
-        mine.for_each_array([&](auto &a) { a[q] = static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++]); });
+        mine.for_each_array(
+            [&](auto &a) { a[q] = static_cast<typename std::decay_t<decltype(a)>::value_type>(v[f++]); });
     }
     // the particles move together (some into other boxes; the bonds keep about their lengths), migrate, and the
     // ghosts are built again
-    const auto shift = [](std::uint32_t id) { return Vec3d{2.5e-3 + 1e-4 * (id % 3), -1.5e-3 + 1e-4 * (id % 5), 1e-3}; };
+    const auto shift = [](std::uint32_t id) {
+        return Vec3d{2.5e-3 + 1e-4 * (id % 3), -1.5e-3 + 1e-4 * (id % 5), 1e-3};
+    };
     const std::size_t before = ex.owned();
     move_by_id(p, before, shift);
     move_by_id(g, g.size(), shift);
@@ -293,12 +343,15 @@ TEST_CASE("halo exchange: bonds move with their particles to the rank that compu
     const std::vector<std::uint32_t> had(mine.id.begin(), mine.id.end());
     ex.move_bonds(mine, p);
     long arrived = 0, arrived_anywhere = 0; // bonds this rank did not compute before: the move is exercised
-    for (std::uint32_t id : mine.id) arrived += std::find(had.begin(), had.end(), id) == had.end() ? 1 : 0;
+    for (std::uint32_t id : mine.id)
+        arrived += std::find(had.begin(), had.end(), id) == had.end() ? 1 : 0;
     MPI_Allreduce(&arrived, &arrived_anywhere, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
-    if (world_size() > 1) CHECK(arrived_anywhere > 0);
+    if (world_size() > 1)
+        CHECK(arrived_anywhere > 0);
     // each bond on exactly one rank, the one that computes it, with its ends and every field
     std::map<std::uint32_t, std::size_t> global;
-    for (std::size_t k = 0; k < all.size(); ++k) global[all.id[k]] = k;
+    for (std::size_t k = 0; k < all.size(); ++k)
+        global[all.id[k]] = k;
     std::vector<int> held(all.size(), 0);
     for (std::size_t q = 0; q < mine.size(); ++q) {
         CHECK((q == 0 || mine.id[q - 1] < mine.id[q])); // bond id order
@@ -333,18 +386,22 @@ TEST_CASE("halo exchange: contact springs move with their pairs, still the force
     for (std::size_t k = 0; k < all.size(); ++k)
         if (before.find(std::min(all.i[k], all.j[k])) != LocalIndex::npos)
             mine.push(all.i[k], all.j[k], all.fsx[k], all.fsy[k], all.fsz[k], all.reach[k]);
-    const auto shift = [](std::uint32_t id) { return Vec3d{-2.5e-3 + 1e-4 * (id % 3), 1.5e-3, -1e-3 + 1e-4 * (id % 5)}; };
+    const auto shift = [](std::uint32_t id) {
+        return Vec3d{-2.5e-3 + 1e-4 * (id % 3), 1.5e-3, -1e-3 + 1e-4 * (id % 5)};
+    };
     const std::size_t owned = ex.owned();
     move_by_id(p, owned, shift);
     move_by_id(g, g.size(), shift);
     ex.build(p, ex.migrate(p, owned));
     ex.move_springs(mine, p);
     std::map<std::uint64_t, std::size_t> global;
-    for (std::size_t k = 0; k < all.size(); ++k) global[BondedRest::key_of(all.i[k], all.j[k])] = k;
+    for (std::size_t k = 0; k < all.size(); ++k)
+        global[BondedRest::key_of(all.i[k], all.j[k])] = k;
     std::vector<int> held(all.size(), 0);
     for (std::size_t q = 0; q < mine.size(); ++q) {
         CHECK(mine.i[q] < mine.j[q]);
-        if (q > 0) CHECK((mine.i[q - 1] < mine.i[q] || (mine.i[q - 1] == mine.i[q] && mine.j[q - 1] < mine.j[q])));
+        if (q > 0)
+            CHECK((mine.i[q - 1] < mine.i[q] || (mine.i[q - 1] == mine.i[q] && mine.j[q - 1] < mine.j[q])));
         CHECK(computes_pair(mine.i[q], mine.j[q], p.id.data(), ex.owned()));
         const std::size_t k = global.at(BondedRest::key_of(p.id[mine.i[q]], p.id[mine.j[q]]));
         held[k] = 1;
@@ -366,8 +423,11 @@ TEST_CASE("break log merge: every rank's breaks on the root, in (step, bond id) 
         r.step = static_cast<std::int64_t>(rng.next() % 60);
         r.time = 7.5e-8 * static_cast<double>(r.step);
         r.bond = (k * 2654435761u) % 100003u;
-        r.i = k; r.j = k + 1;
-        r.x = rng.uniform(0, 1); r.sigma = rng.uniform(1e6, 1e7); r.energy = rng.uniform(0, 1e-3);
+        r.i = k;
+        r.j = k + 1;
+        r.x = rng.uniform(0, 1);
+        r.sigma = rng.uniform(1e6, 1e7);
+        r.energy = rng.uniform(0, 1e-3);
         r.mode = k % 3 == 0 ? BreakMode::shear : BreakMode::tensile;
         r.force = {rng.uniform(-1, 1), 0.0, 1.0};
         all.push_back(r);
@@ -378,7 +438,8 @@ TEST_CASE("break log merge: every rank's breaks on the root, in (step, bond id) 
     log.append(BreakRecord{});
     log.append(BreakRecord{});
     for (const BreakRecord &r : all)
-        if (static_cast<int>(r.bond % 7) % world_size() == world_rank()) log.append(r);
+        if (static_cast<int>(r.bond % 7) % world_size() == world_rank())
+            log.append(r);
     const std::vector<BreakRecord> merged = merge_break_logs(MPI_COMM_WORLD, log, 2, 0);
     if (world_rank() != 0) {
         CHECK(merged.empty());
@@ -389,7 +450,8 @@ TEST_CASE("break log merge: every rank's breaks on the root, in (step, bond id) 
     for (std::int64_t step = 0; step < 60; ++step) {
         std::vector<BreakRecord> now;
         for (const BreakRecord &r : all)
-            if (r.step == step) now.push_back(r);
+            if (r.step == step)
+                now.push_back(r);
         std::sort(now.begin(), now.end(), [](const BreakRecord &a, const BreakRecord &b) { return a.bond < b.bond; });
         expected.insert(expected.end(), now.begin(), now.end());
     }
@@ -400,5 +462,6 @@ TEST_CASE("break log merge: every rank's breaks on the root, in (step, bond id) 
                a.energy == b.energy && a.force.x == b.force.x && a.force.y == b.force.y && a.force.z == b.force.z &&
                a.branch.x == b.branch.x && a.branch.y == b.branch.y && a.branch.z == b.branch.z;
     };
-    for (std::size_t k = 0; k < merged.size(); ++k) CHECK(same(merged[k], expected[k]));
+    for (std::size_t k = 0; k < merged.size(); ++k)
+        CHECK(same(merged[k], expected[k]));
 }

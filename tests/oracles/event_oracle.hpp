@@ -21,7 +21,8 @@ inline std::vector<std::int64_t> events_by_brute_force(const ae::BreakCatalog &c
     std::vector<std::int64_t> component(n, -1);
     std::int64_t count = 0;
     for (std::size_t seed = 0; seed < n; ++seed) {
-        if (component[seed] >= 0) continue;
+        if (component[seed] >= 0)
+            continue;
         std::vector<std::size_t> queue{seed};
         component[seed] = count;
         for (std::size_t q = 0; q < queue.size(); ++q)
@@ -37,15 +38,19 @@ inline std::vector<std::int64_t> events_by_brute_force(const ae::BreakCatalog &c
                                                       {std::numeric_limits<double>::infinity(), 0});
     for (std::size_t k = 0; k < n; ++k) {
         auto &f = first[static_cast<std::size_t>(component[k])];
-        if (c.time[k] < f.first || (c.time[k] == f.first && k < f.second)) f = {c.time[k], k};
+        if (c.time[k] < f.first || (c.time[k] == f.first && k < f.second))
+            f = {c.time[k], k};
     }
     std::vector<std::size_t> order(static_cast<std::size_t>(count));
-    for (std::size_t e = 0; e < order.size(); ++e) order[e] = e;
+    for (std::size_t e = 0; e < order.size(); ++e)
+        order[e] = e;
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return first[a] < first[b]; });
     std::vector<std::int64_t> id(static_cast<std::size_t>(count));
-    for (std::size_t r = 0; r < order.size(); ++r) id[order[r]] = static_cast<std::int64_t>(r);
+    for (std::size_t r = 0; r < order.size(); ++r)
+        id[order[r]] = static_cast<std::int64_t>(r);
     std::vector<std::int64_t> out(n);
-    for (std::size_t k = 0; k < n; ++k) out[k] = id[static_cast<std::size_t>(component[k])];
+    for (std::size_t k = 0; k < n; ++k)
+        out[k] = id[static_cast<std::size_t>(component[k])];
     return out;
 }
 
