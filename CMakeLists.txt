@@ -125,7 +125,7 @@ aedem_layer(kernels EXPOSE kernels
   LINKS aedem_core)
 aedem_layer(ae EXPOSE ae
   SOURCES ae/event_clustering.cpp ae/gutenberg_richter.cpp ae/kaiser.cpp ae/picking.cpp ae/moment_tensor.cpp
-          ae/location.cpp
+          ae/location.cpp ae/pipeline.cpp
   LINKS aedem_base Eigen3::Eigen)
 aedem_layer(sim EXPOSE sim
   SOURCES sim/measurements.cpp sim/strain_gauges.cpp sim/confinement.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp

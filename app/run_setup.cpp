@@ -53,6 +53,19 @@ void check_writable(const std::string &folder) {
     std::filesystem::remove(probe);
 }
 
+std::string test_kind(const Prepared &p) {
+    const BuiltScene &b = p.built;
+    if (p.spec.specimen.shape == CaseSpec::Specimen::Shape::disc)
+        return "brazilian";
+    if (b.frame.tension)
+        return "direct_tension";
+    if (b.confined)
+        return "confined_compression";
+    if (b.cyclic)
+        return "cyclic_compression";
+    return b.scene.platens.empty() ? "none" : "uniaxial_compression";
+}
+
 RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     RunMetadata m;
     m.case_path = p.spec.config().path();
@@ -63,6 +76,7 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.argv = o.argv;
     m.seed = p.built.seed;
     m.threads = o.threads;
+    m.test_kind = test_kind(p);
     const BuiltScene &b = p.built;
     m.derived["particle_count"] = {static_cast<double>(b.scene.particles.size()), "1"};
     m.derived["bond_count"] = {static_cast<double>(b.scene.bonds.size()), "1"};

@@ -27,6 +27,8 @@ Prepared prepare(const RunOptions &o);
 // --out, or out/<case name>; made if missing.
 std::string output_folder(const RunOptions &o, const CaseSpec &spec);
 void check_writable(const std::string &folder);
+// The test the case runs, as results.h5 names it (/parameters/test_kind).
+std::string test_kind(const Prepared &p);
 // What results.h5 stores of the run: the case, its text, version, seed and the derived quantities.
 RunMetadata metadata(const Prepared &p, const RunOptions &o);
 // The kinetic energy of the scene as built (the energy ledger's start).

@@ -110,13 +110,15 @@ RunData read_run_data(const H5File &f) {
         for (std::size_t k = 0; k < series.lateral.size(); ++k)
             series.lateral[k] = 0.5 * (lx[k] + ly[k]);
     }
-    if (f.exists("/parameters/derived/disc_diameter")) {
+    // the test as the run named it; files written before it was named: from the quantities only that test derives
+    const std::string kind = f.exists("/parameters/test_kind") ? f.read_text("/parameters/test_kind") : std::string();
+    if (kind == "brazilian" || (kind.empty() && f.exists("/parameters/derived/disc_diameter"))) {
         series.disc_diameter = f.read_scalar("/parameters/derived/disc_diameter");
         series.disc_thickness = f.read_scalar("/parameters/derived/disc_thickness");
         series.loaded_area = f.read_scalar("/parameters/derived/loaded_area");
     }
-    series.tension =
-        f.exists("/parameters/derived/direct_tension") && f.read_scalar("/parameters/derived/direct_tension") != 0.0;
+    series.tension = kind == "direct_tension" || (kind.empty() && f.exists("/parameters/derived/direct_tension") &&
+                                                  f.read_scalar("/parameters/derived/direct_tension") != 0.0);
     if (f.exists("/observables/confining_stress_x/value")) {
         series.confining_x = f.read<double>("/observables/confining_stress_x/value");
         series.confining_y = f.read<double>("/observables/confining_stress_y/value");

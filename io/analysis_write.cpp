@@ -3,6 +3,7 @@
 #include "ae/location.hpp"
 #include "ae/moment_tensor.hpp"
 #include "ae/picking.hpp"
+#include "ae/pipeline.hpp"
 #include "core/version.hpp"
 
 #include "io/case_config.hpp"
@@ -25,7 +26,7 @@
 
 namespace aedem::analysis {
 
-// Events, magnitudes, G-R and Kaiser point from breaks (or catalogue events).
+// The AE pipeline (ae/pipeline.hpp) on breaks (or catalogue events), into the summary.
 AnalysisSummary analyse(const ae::BreakCatalog &breaks, const Series &series, const AnalysisSettings &s,
                         ae::EventCatalog &events) {
     AnalysisSummary out;
@@ -33,19 +34,15 @@ AnalysisSummary analyse(const ae::BreakCatalog &breaks, const Series &series, co
     out.tc = s.tc;
     out.magnitude_energy = s.magnitude_energy;
     out.breaks = breaks.size();
-    events = ae::cluster_breaks(breaks, ae::ClusteringParams{out.lc, out.tc});
+    const ae::PipelineSettings settings{s.lc, s.tc, s.magnitude_energy, s.bin_width, s.onset_fraction};
+    ae::PipelineResult r = ae::run_pipeline(
+        breaks, ae::LoadingSeries{series.time, series.strain, series.stress, series.cycle, series.loading}, settings);
+    events = std::move(r.events);
     out.events = events.events.size();
-    std::vector<double> magnitudes, start, energy;
-    for (const ae::AeEvent &e : events.events) {
-        magnitudes.push_back(ae::magnitude_from_energy(ae::magnitude_energy(e, s.magnitude_energy)));
-        start.push_back(e.start_time);
-        energy.push_back(e.energy);
-    }
-    out.gr = ae::gutenberg_richter(magnitudes, s.bin_width);
-    out.b_series = ae::b_value_series(start, magnitudes, 200, 50, s.bin_width);
-    out.kaiser = ae::kaiser_point(start, energy, series.time, series.strain, series.stress, s.onset_fraction);
-    if (!series.cycle.empty())
-        out.felicity = ae::felicity_ratios(start, series.time, series.stress, series.cycle, series.loading);
+    out.gr = r.gr;
+    out.b_series = r.b_series;
+    out.kaiser = r.kaiser;
+    out.felicity = std::move(r.felicity);
     return out;
 }
 

@@ -40,6 +40,7 @@ def test_servo(binary, tmp):
         o = f["observables"]
         stage = o["stage/value"][()]
         check(stage[0] == 0 and stage[-1] == 1, "the test starts hydrostatic and ends loading")
+        check(f["parameters/test_kind"][()].decode() == "confined_compression", "test_kind of a confined test")
         start = int(np.argmax(stage > 0.5))
         sx, sy = o["confining_stress_x/value"][()], o["confining_stress_y/value"][()]
         axial = 0.5 * (o["stress_top/value"][()] + o["stress_bottom/value"][()])
@@ -115,6 +116,7 @@ def test_direct_tension(binary, tmp):
         check(loaded.sum() >= 3 and np.all(np.abs(top[loaded] / bottom[loaded] - 1) < 0.05),
               f"grip forces differ by {np.abs(top[loaded] / bottom[loaded] - 1).max():.3f} before the peak")
         check(f["parameters/derived/grip_velocity"][0] == 0.03 and np.all(np.diff(strain) > 0), "elongation grows")
+        check(f["parameters/test_kind"][()].decode() == "direct_tension", "test_kind of direct tension")
         mode = f["events/breaks/mode"][()]
         check(len(mode) > 10 and np.mean(mode == 0) > 0.7, f"{np.mean(mode == 0):.2f} of {len(mode)} breaks tensile")
         lateral = 0.5 * (o["lateral_strain_x/value"][k] + o["lateral_strain_y/value"][k])
@@ -152,6 +154,7 @@ def test_brazilian(binary, tmp):
         o = f["observables"]
         force = 0.5 * (o["stress_top/value"][()] + o["stress_bottom/value"][()]) * f["parameters/derived/loaded_area"][0]
         check(abs(f["parameters/derived/loaded_area"][0] - d * t) < 1e-15, "the disc's loaded area is D t")
+        check(f["parameters/test_kind"][()].decode() == "brazilian", "test_kind of a disc")
         expected = 2 * force.max() / (np.pi * d * t)
         got = scalar(f, "analysis/brazilian/tensile_strength")
         check(abs(got / expected - 1) < 1e-9, f"Brazilian strength {got} against 2 F / (pi D t) = {expected}")

@@ -73,6 +73,7 @@ def test_refusal(binary, tmp):
 DOCUMENTED = {
     "parameters/case_text": "text", "parameters/case_file": "text", "parameters/resolved_config": "text",
     "parameters/version": "text", "parameters/argv": "text", "parameters/kernel": "text",
+    "parameters/test_kind": "text",
     "parameters/seed": "1", "parameters/threads": "1", "parameters/case_sha256": "text",
     "parameters/derived/particle_count": "1", "parameters/derived/bond_count": "1",
     "parameters/derived/dt": "s", "parameters/derived/dt_critical": "s",
@@ -111,6 +112,7 @@ def test_layout(binary, tmp):
     check(abs(int(used.group(2)) + int(used.group(3)) - 100) <= 1, used.group(1))
     with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
         check(f["parameters/threads_used_0"][()].decode() == used.group(1), "threads_used_0 differs from the log")
+        check(f["parameters/test_kind"][()].decode() == "uniaxial_compression", "test_kind of a platen test")
         for path, u in DOCUMENTED.items():
             check(path in f, f"missing {path}")
             check(unit(f[path]) == u, f"{path}: unit {unit(f[path])}, expected {u}")
@@ -545,6 +547,7 @@ def test_kaiser_cyclic(binary, tmp):
         loading = f["observables/loading/value"][()]
         cycle = f["observables/cycle/value"][()]
         check(set(np.unique(cycle)) == {0.0, 1.0, 2.0}, f"cycles {np.unique(cycle)}")
+        check(f["parameters/test_kind"][()].decode() == "cyclic_compression", "test_kind of a cyclic test")
         down = loading < 0
         check(down.any() and np.all(np.diff(strain)[down[1:] & down[:-1]] < 0), "strain must fall while unloading")
         check(abs(strain.max() - 0.0012) < 1e-5, f"end strain {strain.max()}")
