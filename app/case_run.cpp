@@ -330,10 +330,10 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
 void CaseRun::open_outputs(double wall_before) {
     Parts &r = *parts_;
     const CaseSpec::Output &o_spec = r.p.spec.output;
-    const RunOutputs::Schedule schedule{o_spec.xdmf, o_spec.checkpoint_interval_steps,
-                                        60.0 * o_spec.checkpoint_minutes};
+    const Schedule checkpoints{o_spec.checkpoint_interval_steps, {}, 60.0 * o_spec.checkpoint_minutes};
     r.progress.emplace(r.p.built.steps_to_end, o_spec.progress_seconds);
-    r.out.emplace(*r.results, folder_, schedule, r.identity, wall_before, r.state, *r.progress, *r.disk);
+    r.out.emplace(*r.results, folder_, checkpoints, o_spec.xdmf, r.identity, wall_before, r.state, *r.progress,
+                  *r.disk);
     r.settings = loop_settings(r.p, r.results->content());
     r.settings.adapt_threads = r.options.fixed_threads ? 0 : r.options.threads;
     if (r.options.ranks > 1)

@@ -33,7 +33,7 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
     }
     if (ranks > 1) {
         ParticleReads reads; // what the loop's recorders read, and when
-        reads.sensor_interval = loop.sensors.id.empty() ? 0 : loop.sensor_interval;
+        reads.sensor_interval = loop.sensors.id.empty() ? 0 : loop.sensor_rows.every_steps;
         reads.kinetic_interval = loop.kinetic ? loop.kinetic->interval_steps : 0;
         reads.kinetic_window = loop.kinetic ? loop.kinetic->window : 0.0;
         return make_distributed_kernel(s, features, options, saved, reads);

@@ -20,15 +20,11 @@ namespace aedem {
 // progress line and the stop signal.
 class RunOutputs final : public LoopObserver {
   public:
-    struct Schedule {
-        bool xdmf = true;
-        std::int64_t checkpoint_steps = 0; // 0: by steps never
-        double checkpoint_seconds = 0.0;   // 0: by time never
-    };
-    RunOutputs(ResultsFile &results, std::string folder, Schedule schedule, CheckpointIdentity identity,
+    // `checkpoints`: by steps and wall time; `xdmf`: the sidecar rewritten at each snapshot
+    RunOutputs(ResultsFile &results, std::string folder, Schedule checkpoints, bool xdmf, CheckpointIdentity identity,
                double wall_before, DriverState &state, Progress &progress, DiskReserve &disk)
-        : results_(results), folder_(std::move(folder)), schedule_(schedule), identity_(std::move(identity)),
-          wall_before_(wall_before), state_(state), progress_(progress), disk_(disk) {}
+        : results_(results), folder_(std::move(folder)), checkpoint_due_(std::move(checkpoints)), xdmf_(xdmf),
+          identity_(std::move(identity)), wall_before_(wall_before), state_(state), progress_(progress), disk_(disk) {}
     const DiskReserve &disk() const { return disk_; }
 
     void sample(const Scene &s, const Observables &obs) override {
@@ -44,7 +40,7 @@ class RunOutputs final : public LoopObserver {
     void kinetic(const std::vector<ae::KineticResult> &done) override { results_.append_kinetic(done); }
     void snapshot(const Scene &s, double strain) override {
         results_.append_snapshot(s, strain);
-        if (schedule_.xdmf)
+        if (xdmf_)
             write_xdmf(folder_ + "/results.xdmf", "results.h5", results_);
         results_.flush();
     }
@@ -55,17 +51,8 @@ class RunOutputs final : public LoopObserver {
     }
     // a signal, or the disk about to fill up: either way the loop checkpoints and stops
     bool stop_requested() override { return aedem::stop_requested() || disk_.low(); }
-    bool checkpoints_scheduled() const override {
-        return schedule_.checkpoint_steps > 0 || schedule_.checkpoint_seconds > 0.0;
-    }
-    bool checkpoint_due(std::int64_t step) override {
-        const bool by_steps = schedule_.checkpoint_steps > 0 && step % schedule_.checkpoint_steps == 0;
-        const bool by_time =
-            schedule_.checkpoint_seconds > 0.0 &&
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
-                schedule_.checkpoint_seconds;
-        return by_steps || by_time;
-    }
+    bool checkpoints_scheduled() const override { return checkpoint_due_.scheduled(); }
+    bool checkpoint_due(std::int64_t step) override { return checkpoint_due_.due(step); }
     void checkpoint(const Scene &s, const Kernel &kernel, const LoopState &) override {
         // `state_` is the loop's state: the loop has just filled it
         results_.append_breaks(s.breaks);
@@ -76,13 +63,14 @@ class RunOutputs final : public LoopObserver {
             wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         write_checkpoint(setup::checkpoint_path(folder_), s, c);
         disk_.checkpoint_written(file_bytes(setup::checkpoint_path(folder_)));
-        last_checkpoint_ = std::chrono::steady_clock::now();
+        checkpoint_due_.fired();
     }
 
   private:
     ResultsFile &results_;
     std::string folder_;
-    Schedule schedule_;
+    Trigger checkpoint_due_;
+    bool xdmf_;
     CheckpointIdentity identity_;
     double wall_before_;
     DriverState &state_;
@@ -93,7 +81,7 @@ class RunOutputs final : public LoopObserver {
         const std::uintmax_t n = std::filesystem::file_size(path, ec);
         return ec ? 0 : static_cast<std::uint64_t>(n);
     }
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_checkpoint_ = start_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 } // namespace aedem

@@ -171,15 +171,15 @@ ae::KineticSettings kinetic_settings(const Prepared &p) {
 LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
     LoopSettings l;
     l.total_steps = p.built.steps_to_end;
-    l.sample_interval = p.spec.output.interval_steps;
+    l.samples = Schedule::steps(p.spec.output.interval_steps);
     l.energy_budget = content.energy_budget;
     if (p.built.cyclic)
         l.cycles = p.built.cycles;
     if (p.built.confined)
         l.confinement = p.built.confinement;
-    l.snapshot_strains = p.spec.output.snapshot_strains;
+    l.snapshots.at_strains = p.spec.output.snapshot_strains;
     l.sensors = content.sensors;
-    l.sensor_interval = p.spec.sensors.interval_steps;
+    l.sensor_rows = Schedule::steps(p.spec.sensors.interval_steps);
     if (content.kinetic_magnitude)
         l.kinetic = kinetic_settings(p);
     return l;

@@ -35,7 +35,8 @@ std::string instability_cause(const StepReport &r, const EnergyLedger &e, const 
 LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const LoopSettings &settings, double dt_critical,
                      LoopState &state, LoopObserver &observer) {
     const std::int64_t total = settings.total_steps;
-    const std::int64_t interval = settings.sample_interval;
+    Trigger sample_due(settings.samples), sensor_due(settings.sensor_rows),
+        snapshot_due(settings.snapshots, state.next_snapshot);
     EnergyLedger &energy = state.energy;
     const bool budget = settings.energy_budget;
     SensorRecorder sensors(settings.sensors);
@@ -73,10 +74,6 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
         keep_state();
         observer.checkpoint(s, kernel, state);
     };
-    const std::vector<double> &snapshots = settings.snapshot_strains;
-    const auto snapshot_due = [&] {
-        return state.next_snapshot < snapshots.size() && platen_strain(s, frame) >= snapshots[state.next_snapshot];
-    };
     if (settings.adapt_threads > 1) {
         if (!state.governor)
             state.governor = std::make_shared<ThreadGovernor>(settings.adapt_threads);
@@ -97,7 +94,7 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
         // Step k evaluates forces at step k; energies are summed only when
         // step k is sampled (and audited then).
         const std::int64_t k = s.step;
-        const bool sampled = k % interval == 0 || k == total - 1;
+        const bool sampled = sample_due.due(k) || k == total - 1;
         if (!protocol->drive(s, frame))
             break;
         const std::size_t breaks_before = s.breaks.size();
@@ -123,13 +120,14 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             sample(r, k);
         if (kinetic)
             observer.kinetic(kinetic->update(s, breaks_before));
-        if (sensors.size() > 0 && s.step % settings.sensor_interval == 0) {
+        if (sensors.size() > 0 && sensor_due.due(s.step)) {
             sensors.record(s.particles, sensor_row, sensor_velocity);
             observer.sensors(s.step, s.time, sensor_row, sensor_velocity);
         }
-        if (snapshot_due()) {
+        const bool snapshot = snapshot_due.due(s.step, platen_strain(s, frame));
+        state.next_snapshot = snapshot_due.next_strain();
+        if (snapshot) {
             kernel.sync_contacts(s);
-            ++state.next_snapshot;
             observer.snapshot(s, platen_strain(s, frame));
         }
         observer.progress(s.step, platen_strain(s, frame));

@@ -11,6 +11,7 @@
 #include "sim/kinetic_recorder.hpp"
 #include "sim/loading_protocol.hpp"
 #include "sim/measurements.hpp"
+#include "sim/schedule.hpp"
 #include "sim/sensors.hpp"
 
 #include <cstdint>
@@ -30,15 +31,15 @@ struct LoopSettings {
     // Monotonic: the step to stop at. Cyclic or confined: an estimate for the
     // progress; the protocol ends the test, and 20 x this stops a runaway.
     std::int64_t total_steps = 0;
-    std::int64_t sample_interval = 1000; // and the last step
-    bool energy_budget = true;           // the kernel sums losses: keep the ledger's losses
-    std::optional<CyclicLoading> cycles; // a load-unload-reload protocol, else monotonic
+    Schedule samples = Schedule::steps(1000); // by steps (and the last step); the observer's sample()
+    bool energy_budget = true;                // the kernel sums losses: keep the ledger's losses
+    std::optional<CyclicLoading> cycles;      // a load-unload-reload protocol, else monotonic
     // a confined (triaxial) test: a hydrostatic stage, then axial loading to the
     // confinement's final strain with the side walls servo-controlled (the frame's sides)
     std::optional<ConfinementSettings> confinement;
-    std::vector<double> snapshot_strains; // ascending
-    SensorLayout sensors;                 // none: no sensor rows
-    std::int64_t sensor_interval = 10;
+    Schedule snapshots;                         // at strains, or by steps; the observer's snapshot()
+    SensorLayout sensors;                       // none: no sensor rows
+    Schedule sensor_rows = Schedule::steps(10); // by steps
     std::optional<ae::KineticSettings> kinetic; // the kinetic-energy magnitude recorder, if asked for
     // Above 1: the step's thread count is chosen while the run goes, at most
     // this many (ThreadGovernor); otherwise the OpenMP setting is kept.
@@ -58,7 +59,7 @@ struct LoopState {
     EnergyLedger energy;
     LoadController::State controller;
     ConfinementController::State confinement;
-    std::uint64_t next_snapshot = 0; // index into snapshot_strains
+    std::uint64_t next_snapshot = 0; // the snapshot schedule's next strain (index into its at_strains)
     KernelState recorder;            // the kinetic-energy watches
     // the thread choice, kept across the calls of a run in parts (not checkpointed: a resumed run starts afresh)
     std::shared_ptr<ThreadGovernor> governor;

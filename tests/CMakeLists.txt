@@ -23,6 +23,7 @@ add_executable(aedem_tests
   test_location.cpp
   test_strain_gauges.cpp
   test_simulation.cpp
+  test_schedule.cpp
   test_results_rebuild.cpp
 )
 target_link_libraries(aedem_tests PRIVATE aedem_app doctest::doctest aedem_warnings)

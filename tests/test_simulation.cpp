@@ -80,11 +80,11 @@ TEST_CASE("simulation loop: samples every interval and the last step, snapshots 
     std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(t.scene, budget);
     LoopSettings settings;
     settings.total_steps = 1003;
-    settings.sample_interval = 100;
+    settings.samples = Schedule::steps(100);
     const double strain_per_step = 0.5 * t.scene.dt / t.frame.initial_height;
-    settings.snapshot_strains = {200.5 * strain_per_step, 700.5 * strain_per_step};
+    settings.snapshots.at_strains = {200.5 * strain_per_step, 700.5 * strain_per_step};
     settings.sensors = choose_sensors(t.scene.particles, 4);
-    settings.sensor_interval = 50;
+    settings.sensor_rows = Schedule::steps(50);
     LoopState state;
     Recorder rec;
     const LoopOutcome end = run_loop(t.scene, *kernel, t.frame, settings, 1.0, state, rec);
@@ -97,8 +97,8 @@ TEST_CASE("simulation loop: samples every interval and the last step, snapshots 
     CHECK(rec.sample_steps == expected);
     REQUIRE(rec.snapshot_strains.size() == 2);
     for (int q = 0; q < 2; ++q) { // the first step at or past each strain
-        CHECK(rec.snapshot_strains[q] >= settings.snapshot_strains[q]);
-        CHECK(rec.snapshot_strains[q] < settings.snapshot_strains[q] + 1.01 * strain_per_step);
+        CHECK(rec.snapshot_strains[q] >= settings.snapshots.at_strains[q]);
+        CHECK(rec.snapshot_strains[q] < settings.snapshots.at_strains[q] + 1.01 * strain_per_step);
     }
     CHECK(state.next_snapshot == 2);
     CHECK(rec.sensor_width == 4);
@@ -132,7 +132,7 @@ TEST_CASE("simulation loop: a time step far above the critical one stops with it
     std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(t.scene);
     LoopSettings settings;
     settings.total_steps = 100000;
-    settings.sample_interval = 10;
+    settings.samples = Schedule::steps(10);
     LoopState state;
     Recorder rec;
     const LoopOutcome end = run_loop(t.scene, *kernel, t.frame, settings, critical, state, rec);
@@ -154,7 +154,7 @@ TEST_CASE("simulation loop: a cyclic protocol unloads after its peak and ends at
     c.unload_stress_ratio = 0.5;
     settings.cycles = c;
     settings.total_steps = 2000;
-    settings.sample_interval = 1;
+    settings.samples = Schedule::steps(1);
     LoopState state;
     struct Legs final : LoopObserver {
         std::set<double> cycles;

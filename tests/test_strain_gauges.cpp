@@ -79,7 +79,7 @@ Samples load_fcc(int cells, double ks_over_kn, Load load = Load::compression) {
     std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(s, fast::FastOptions{});
     LoopSettings settings;
     settings.total_steps = static_cast<std::int64_t>(2e-4 * height / speed / s.dt); // to a strain of 2e-4
-    settings.sample_interval = settings.total_steps / 40;
+    settings.samples = Schedule::steps(settings.total_steps / 40);
     LoopState state;
     for (std::size_t i = 0; i < s.particles.size(); ++i)
         state.energy.initial += s.particles.kinetic_energy(i); // the grip's
