@@ -18,6 +18,7 @@
 #include "io/console.hpp"
 #include "io/results_file.hpp"
 #include "io/xdmf_writer.hpp"
+#include "sim/protocols/load_protocol.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -295,6 +296,7 @@ std::unique_ptr<CaseRun> CaseRun::resume(const std::string &folder, int threads_
         const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame));
         try { // under mpirun each rank takes its saved part back here (refused alike on every rank)
             r.kernel = make_kernel(p.spec, s, &c.kernel, world.size, loop);
+            (void)make_load_protocol(loop, c.state); // the protocol's saved state checked before the run goes on
         } catch (const std::invalid_argument &e) {
             throw CaseError(fmt::format("{}: not a usable checkpoint: {}", cpath, e.what()));
         }

@@ -355,6 +355,22 @@ KernelState read_named_arrays(const H5File &f, const std::string &group) {
     return k;
 }
 
+// The load protocol's named state (sim/protocols/; each protocol checks its own
+// arrays when the run is resumed). Checkpoints written before protocols named
+// their state kept the cyclic controller and the confinement under /driver.
+KernelState read_protocol_state(const H5File &f) {
+    if (f.exists("/protocol/real_names"))
+        return read_named_arrays(f, "/protocol");
+    KernelState k;
+    if (f.exists("/driver/controller"))
+        k.reals["controller"] = f.read<double>("/driver/controller");
+    if (f.exists("/driver/confinement")) {
+        const std::vector<std::int64_t> conf = f.read<std::int64_t>("/driver/confinement");
+        k.reals["confinement"] = std::vector<double>(conf.begin(), conf.end());
+    }
+    return k;
+}
+
 } // namespace
 
 void write_checkpoint(const std::string &path, const Scene &scene, const Checkpoint &c) {
@@ -386,11 +402,6 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         const DriverState &d = c.state;
         const std::array<double, 6> ledger = d.energy.values();
         f.write_array("/driver/energy", std::vector<double>(ledger.begin(), ledger.end()), "J");
-        f.write_array("/driver/controller",
-                      std::vector<double>{static_cast<double>(d.controller.cycle), d.controller.unloading ? 1.0 : 0.0,
-                                          d.controller.done ? 1.0 : 0.0, d.controller.leg_peak_stress},
-                      "");
-        f.write_array("/driver/confinement", std::vector<std::int64_t>{d.confinement.stage, d.confinement.held}, "1");
         f.write_array("/driver/next_snapshot", std::vector<std::int64_t>{static_cast<std::int64_t>(d.next_snapshot)},
                       "1");
         std::string names;
@@ -408,6 +419,7 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         write_scene(f, scene);
         write_named_arrays(f, "/kernel", c.kernel);
         write_named_arrays(f, "/recorder", c.state.recorder);
+        write_named_arrays(f, "/protocol", c.state.protocol);
         f.flush();
     }
     fsync_path(tmp, false);
@@ -439,24 +451,13 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     id.wall_seconds = scalar(f, "/identity/wall_seconds");
     DriverState &d = c.state;
     const std::vector<double> ledger = f.read<double>("/driver/energy");
-    const std::vector<double> ctl = f.read<double>("/driver/controller");
-    if (ledger.size() != 6 || ctl.size() != 4)
+    if (ledger.size() != 6)
         throw H5Error("checkpoint: /driver is malformed");
     for (double v : ledger)
         if (!std::isfinite(v))
             throw H5Error("checkpoint: /driver/energy is non-finite");
-    if (!(ctl[0] >= 0.0 && ctl[0] < 1e9 && std::isfinite(ctl[3])))
-        throw H5Error("checkpoint: /driver/controller is invalid");
     d.energy = EnergyLedger::from({ledger[0], ledger[1], ledger[2], ledger[3], ledger[4], ledger[5]});
-    d.controller = LoadController::State{static_cast<int>(ctl[0]), ctl[1] != 0.0, ctl[2] != 0.0, ctl[3]};
-    if (f.exists("/driver/confinement")) { // absent in checkpoints of unconfined tests made before confinement existed
-        const std::vector<std::int64_t> conf = f.read<std::int64_t>("/driver/confinement");
-        if (conf.size() != 2 || (conf[0] != 0 && conf[0] != 1) || conf[1] < 0)
-            throw H5Error("checkpoint: /driver/confinement is invalid");
-        d.confinement = ConfinementController::State{static_cast<int>(conf[0]), conf[1]};
-    } else {
-        d.confinement = ConfinementController::State{1, 0};
-    }
+    d.protocol = read_protocol_state(f);
     d.next_snapshot = static_cast<std::uint64_t>(integer(f, "/driver/next_snapshot"));
     const std::string names = f.read_text("/driver/column_names");
     const std::vector<std::int64_t> rows = f.read<std::int64_t>("/driver/column_rows");

@@ -57,8 +57,7 @@ class ThreadGovernor;
 // What the loop carries across a checkpoint.
 struct LoopState {
     EnergyLedger energy;
-    LoadController::State controller;
-    ConfinementController::State confinement;
+    KernelState protocol;            // the load protocol's state as named arrays (LoadProtocol::save)
     std::uint64_t next_snapshot = 0; // the snapshot schedule's next strain (index into its at_strains)
     KernelState recorder;            // the kinetic-energy watches
     // the thread choice, kept across the calls of a run in parts (not checkpointed: a resumed run starts afresh)

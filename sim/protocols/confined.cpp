@@ -3,6 +3,9 @@
 // the confinement's final strain (or at 20 x the estimated steps).
 #include "sim/protocols/load_protocol.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace aedem {
 
 namespace {
@@ -10,7 +13,13 @@ namespace {
 class Confined final : public LoadProtocol {
   public:
     Confined(const ConfinementSettings &settings, const LoopState &state) : servo_(settings) {
-        servo_.restore(state.confinement);
+        const auto it = state.protocol.reals.find("confinement");
+        if (it == state.protocol.reals.end())
+            return; // a fresh test
+        const std::vector<double> &c = it->second;
+        if (c.size() != 2 || (c[0] != 0.0 && c[0] != 1.0) || !(c[1] >= 0.0 && c[1] < 9e15 && c[1] == std::floor(c[1])))
+            throw std::invalid_argument("the confined protocol's state (confinement) is invalid");
+        servo_.restore(ConfinementController::State{static_cast<int>(c[0]), static_cast<std::int64_t>(c[1])});
     }
     bool drive(Scene &s, const LoadFrame &f) override {
         servo_.update(s, f);
@@ -19,7 +28,11 @@ class Confined final : public LoadProtocol {
     bool going(const Scene &s, const LoadFrame &f, std::int64_t total) const override {
         return !servo_.done(s, f) && s.step < 20 * total;
     }
-    void save(LoopState &state) const override { state.confinement = servo_.state(); }
+    // the stage (0 hydrostatic, 1 axial) and the steps the walls have held the pressure
+    void save(LoopState &state) const override {
+        const ConfinementController::State c = servo_.state();
+        state.protocol.reals["confinement"] = {static_cast<double>(c.stage), static_cast<double>(c.held)};
+    }
     void label(Observables &obs) const override { obs.stage = servo_.hydrostatic() ? 0.0 : 1.0; }
 
   private:

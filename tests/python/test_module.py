@@ -108,6 +108,22 @@ def test_a_python_run_in_parts_equals_the_command_line_run(binary, tmp_path):
         assert f.attrs["status"] in (b"completed", "completed") and f.attrs["analysis"] in (b"complete", "complete")
 
 
+def test_a_cyclic_run_in_parts_equals_the_command_line_run(binary, tmp_path):
+    """The cyclic protocol's state (cycle, direction, the leg's peak) is saved at every pause and taken back."""
+    cyclic = os.path.join(SOURCE, "cases", "scenes", "kaiser_cyclic_small.toml")
+    code, out, err = run_cli(binary, "run", cyclic, "--out", str(tmp_path / "cli"), "--threads", "1",
+                             "--set", "output.figures=false")
+    assert code == 0, err
+    sim = aedem.Simulation(aedem.Case.load(cyclic).set("output.figures", False), out=tmp_path / "py", threads=1)
+    calls = []
+    assert sim.run(every=2999, callback=lambda s: calls.append(s.step_count)) == "completed"
+    sim.close()
+    assert len(calls) > 10
+    cli, py = run_data(tmp_path / "cli"), run_data(tmp_path / "py")
+    assert set(np.unique(cli["observables/cycle/value"])) == {0.0, 1.0, 2.0}, "the comparison goes through reloads"
+    assert_bitwise_equal(cli, py)
+
+
 def test_callbacks_see_the_state_advance(tmp_path):
     sim = aedem.Simulation(small_case(), out=tmp_path / "run", threads=1)
     seen = []
