@@ -3,6 +3,7 @@
 #include "ae/event_clustering.hpp"
 #include "ae/gutenberg_richter.hpp"
 #include "ae/kaiser.hpp"
+#include "ae/pipeline.hpp"
 #include "core/random.hpp"
 #include "oracles/event_oracle.hpp"
 
@@ -255,4 +256,44 @@ TEST_CASE("AE events: far-off coordinates (found by fuzzing) neither overflow th
     CHECK(e.events.size() == 5); // all more than Lc apart: five events, as brute force says
     const std::vector<std::int64_t> brute = test::events_by_brute_force(c, {0.01, 1e-6});
     CHECK(*std::max_element(brute.begin(), brute.end()) == 4);
+}
+
+TEST_CASE("AE pipeline: isolated pairs of breaks make one event each, with eq. 5 of the chosen energy") {
+    // 40 events of two breaks each, far apart in space and time: the events are known without clustering
+    BreakCatalog c;
+    std::vector<double> largest, summed, start;
+    Random rng(11);
+    for (int e = 0; e < 40; ++e) {
+        const double t0 = 1e-3 * e, x0 = 0.01 * e;
+        const double e1 = std::pow(10.0, rng.uniform(-6.0, -3.0)), e2 = std::pow(10.0, rng.uniform(-6.0, -3.0));
+        for (const double energy : {e1, e2}) {
+            c.time.push_back(c.time.size() % 2 ? t0 + 1e-7 : t0);
+            c.x.push_back(x0);
+            c.y.push_back(c.time.size() % 2 ? 0.0 : 1e-4);
+            c.z.push_back(0.0);
+            c.energy.push_back(energy);
+            c.mode.push_back(0);
+            c.i.push_back(static_cast<std::uint32_t>(2 * e));
+            c.j.push_back(static_cast<std::uint32_t>(2 * e + 1));
+        }
+        largest.push_back(std::max(e1, e2));
+        summed.push_back(e1 + e2);
+        start.push_back(t0);
+    }
+    const std::vector<double> time{0.0, 0.02, 0.04}, strain{0.0, 0.01, 0.02}, stress{0.0, 5e7, 1e8}, none;
+    for (const MagnitudeEnergy m : {MagnitudeEnergy::largest_break, MagnitudeEnergy::event_sum}) {
+        const PipelineResult r = run_pipeline(c, LoadingSeries{time, strain, stress, none, none},
+                                              PipelineSettings{1e-3, 1e-5, m, 0.1, 0.01});
+        REQUIRE(r.events.events.size() == 40);
+        REQUIRE(r.magnitudes.size() == 40);
+        for (std::size_t e = 0; e < 40; ++e) {
+            CHECK(r.events.events[e].start_time == doctest::Approx(start[e]).epsilon(1e-12));
+            CHECK(r.events.events[e].break_count == 2);
+            // eq. 5, log10 E = 1.5 M + 11.8 (E in erg), from the energy the settings name
+            const double joules = m == MagnitudeEnergy::largest_break ? largest[e] : summed[e];
+            CHECK(r.magnitudes[e] == doctest::Approx((std::log10(joules * 1e7) - 11.8) / 1.5).epsilon(1e-12));
+        }
+        CHECK(r.felicity.empty()); // not a cyclic test
+        CHECK(r.kaiser.valid);
+    }
 }
