@@ -13,10 +13,10 @@ namespace {
 class Confined final : public LoadProtocol {
   public:
     Confined(const ConfinementSettings &settings, const LoopState &state) : servo_(settings) {
-        const auto it = state.protocol.reals.find("confinement");
-        if (it == state.protocol.reals.end())
+        const std::vector<double> *saved = saved_array(state, "confinement");
+        if (!saved)
             return; // a fresh test
-        const std::vector<double> &c = it->second;
+        const std::vector<double> &c = *saved;
         if (c.size() != 2 || (c[0] != 0.0 && c[0] != 1.0) || !(c[1] >= 0.0 && c[1] < 9e15 && c[1] == std::floor(c[1])))
             throw std::invalid_argument("the confined protocol's state (confinement) is invalid");
         servo_.restore(ConfinementController::State{static_cast<int>(c[0]), static_cast<std::int64_t>(c[1])});

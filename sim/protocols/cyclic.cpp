@@ -14,10 +14,10 @@ namespace {
 class Cyclic final : public LoadProtocol {
   public:
     Cyclic(const CyclicLoading &cycles, const LoopState &state) : controller_(cycles) {
-        const auto it = state.protocol.reals.find("controller");
-        if (it == state.protocol.reals.end())
+        const std::vector<double> *saved = saved_array(state, "controller");
+        if (!saved)
             return; // a fresh test
-        const std::vector<double> &c = it->second;
+        const std::vector<double> &c = *saved;
         if (c.size() != 4 || !(c[0] >= 0.0 && c[0] < 1e9 && c[0] == std::floor(c[0])) || !std::isfinite(c[3]))
             throw std::invalid_argument("the cyclic protocol's state (controller) is invalid");
         controller_.restore(LoadController::State{static_cast<int>(c[0]), c[1] != 0.0, c[2] != 0.0, c[3]});

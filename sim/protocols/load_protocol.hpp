@@ -8,6 +8,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace aedem {
 
@@ -24,6 +26,12 @@ class LoadProtocol {
     // The protocol's columns of a sample (cycle, loading direction, stage).
     virtual void label(Observables &) const {}
 };
+
+// The array `name` a protocol saved (a resumed run's state, or a paused one's), or null in a fresh test.
+inline const std::vector<double> *saved_array(const LoopState &state, const std::string &name) {
+    const auto it = state.protocol.reals.find(name);
+    return it == state.protocol.reals.end() ? nullptr : &it->second;
+}
 
 std::unique_ptr<LoadProtocol> make_monotonic_protocol();
 std::unique_ptr<LoadProtocol> make_cyclic_protocol(const CyclicLoading &cycles, const LoopState &state);
