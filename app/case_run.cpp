@@ -131,7 +131,7 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
                 "{}: dt = {:.4g} s is above the stable limit {:.4g} s (dt_safety {} x critical step {:.4g} s); "
                 "lower integration.dt or pass --force to run anyway",
                 p.spec.locate("integration.dt"), p.built.scene.dt, p.dt_limit, p.spec.integration.dt_safety,
-                p.estimate.dt_critical);
+                p.built.estimate.dt_critical);
             if (!o.force)
                 throw CaseError(msg);
             say_to(stderr, "aedem: warning (--force): {}\n", msg);
@@ -358,7 +358,8 @@ LoopEnd CaseRun::advance(const AdvanceLimits &limits) {
     settings.pause_strain = limits.strain;
     settings.pause_time = limits.time;
     const auto start = std::chrono::steady_clock::now();
-    const LoopOutcome end = run_loop(s, *r.kernel, frame, settings, r.p.estimate.dt_critical, r.state, r.observer());
+    const LoopOutcome end =
+        run_loop(s, *r.kernel, frame, settings, r.p.built.estimate.dt_critical, r.state, r.observer());
     wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     threads_used_ = end.threads;
     if (!r.results) { // a rank other than 0 under mpirun: rank 0 reports and writes

@@ -43,9 +43,9 @@ void print_derived(const setup::Prepared &p) {
         say("on platens      {} bottom, {} top (within the bond gap)\n", b.touching_bottom, b.touching_top);
     say("damping ratio   {:.6f}\n", b.scene.material.damping_ratio);
     say("critical dt     {:.4g} s (omega_max {:.4g} rad/s, damping factor {:.4f}, {} springs)\n",
-        p.estimate.dt_critical, p.estimate.omega_max, p.estimate.damping_factor, p.estimate.springs);
+        b.estimate.dt_critical, b.estimate.omega_max, b.estimate.damping_factor, b.estimate.springs);
     say("dt              {:.4g} s (limit {:.4g} s = dt_safety x critical; dt / critical = {:.3f})\n", b.scene.dt,
-        p.dt_limit, b.scene.dt / p.estimate.dt_critical);
+        p.dt_limit, b.scene.dt / b.estimate.dt_critical);
     say("end             t = {:.6g} s, {} steps\n", b.end_time, b.steps_to_end);
 }
 

@@ -20,7 +20,6 @@ Prepared prepare(const RunOptions &o) {
     Prepared p{o.case_text.empty() ? CaseSpec::load(o.case_path, o.sets)
                                    : CaseSpec::parse(o.case_text, o.case_path, o.sets),
                {},
-               {},
                0.0};
     p.built = build_scene(p.spec);
     if (const std::size_t wanted = p.spec.sensors.count; wanted > 0) {
@@ -30,8 +29,7 @@ Prepared prepare(const RunOptions &o) {
                                                      "its side faces to carry them",
                                                      wanted, found));
     }
-    p.estimate = p.built.estimate;
-    p.dt_limit = p.spec.integration.dt_safety * p.estimate.dt_critical;
+    p.dt_limit = p.spec.integration.dt_safety * p.built.estimate.dt_critical;
     return p;
 }
 
@@ -86,7 +84,7 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.derived["bond_fabric_min_eigenvalue"] = {b.fabric[0], "1"};
     m.derived["bond_fabric_max_eigenvalue"] = {b.fabric[2], "1"};
     m.derived["dt"] = {b.scene.dt, "s"};
-    m.derived["dt_critical"] = {p.estimate.dt_critical, "s"};
+    m.derived["dt_critical"] = {p.built.estimate.dt_critical, "s"};
     m.derived["damping_ratio"] = {b.scene.material.damping_ratio, "1"};
     m.derived["steps_to_end"] = {static_cast<double>(b.steps_to_end), "1"};
     m.derived["initial_height"] = {b.frame.initial_height, "m"};

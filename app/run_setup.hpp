@@ -16,8 +16,7 @@ namespace aedem::setup {
 
 struct Prepared {
     CaseSpec spec;
-    BuiltScene built;
-    TimestepEstimate estimate;
+    BuiltScene built; // its critical step: built.estimate
     double dt_limit = 0.0;
 };
 

@@ -1,7 +1,5 @@
 #include "app/scene_builder.hpp"
 
-#include "core/critical_timestep.hpp"
-
 #include "core/bond_factory.hpp"
 #include "core/damping.hpp"
 #include "core/fabric.hpp"
