@@ -124,21 +124,21 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             sensors.record(s.particles, sensor_row, sensor_velocity);
             observer.sensors(s.step, s.time, sensor_row, sensor_velocity);
         }
-        const bool snapshot = snapshot_due.due(s.step, platen_strain(s, frame));
+        const double strain = platen_strain(s, frame); // the step's; nothing below moves the platens
+        const bool snapshot = snapshot_due.due(s.step, strain);
         state.next_snapshot = snapshot_due.next_strain();
         if (snapshot) {
             kernel.sync_contacts(s);
-            observer.snapshot(s, platen_strain(s, frame));
+            observer.snapshot(s, strain);
         }
-        observer.progress(s.step, platen_strain(s, frame));
+        observer.progress(s.step, strain);
         if (observer.stop_requested()) {
             checkpoint();
             return ended({LoopEnd::interrupted, {}, {}});
         }
         if (observer.checkpoint_due(s.step))
             checkpoint();
-        if (s.step >= settings.pause_step || s.time >= settings.pause_time ||
-            platen_strain(s, frame) >= settings.pause_strain) {
+        if (s.step >= settings.pause_step || s.time >= settings.pause_time || strain >= settings.pause_strain) {
             keep_state(); // as a checkpoint would keep it
             return ended({LoopEnd::paused, {}, {}});
         }
