@@ -6,8 +6,6 @@
 
 #include <fmt/format.h>
 
-#include <stdexcept>
-
 namespace aedem {
 
 std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const KernelState *saved, int ranks,

@@ -1,28 +1,11 @@
 #include "io/analysis_parts.hpp"
 
-#include "ae/location.hpp"
-#include "ae/moment_tensor.hpp"
-#include "ae/picking.hpp"
 #include "ae/pipeline.hpp"
-#include "core/version.hpp"
-
-#include "io/case_config.hpp"
-#include "io/csv_reader.hpp"
-#include "io/h5_writer.hpp"
-#include "sim/measurements.hpp"
-
-#include "io/console.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <numbers>
-#include <optional>
 
 namespace aedem::analysis {
 

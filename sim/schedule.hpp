@@ -41,7 +41,6 @@ class Trigger {
     void fired() { last_ = Clock::now(); }
     bool scheduled() const { return !s_.empty(); }
     std::uint64_t next_strain() const { return next_strain_; }
-    const Schedule &schedule() const { return s_; }
 
   private:
     Schedule s_;

@@ -46,7 +46,9 @@ def functions(text):
             if kind == "function":
                 m = re.search(r"([~\w:]+(?:<[^()]*>)?)\s*\([^;{}]*$", head, re.S)
                 name = m.group(1) if m else "?"
-                first = line - head.rstrip().count("\n") + head[: len(head) - len(head.lstrip())].count("\n")
+                # the line the signature starts on: back over the head's lines, forward over its leading blank ones
+                leading = head[: len(head) - len(head.lstrip())]
+                first = line - head.count("\n") + leading.count("\n")
             else:
                 first = line
             stack.append((kind, name, first))
