@@ -97,6 +97,8 @@ void CellGrid::find_pairs(const ParticleStore &p, double margin, PairList &out) 
 
 void carry_springs(const ContactStore &old, const PairList &pairs, const ParticleStore &p, const BondedRest &rest,
                    ContactStore &out) {
+    if (!out.history.same_layout(old.history))
+        out.history.set_layout(old.history.columns, 0);
     out.clear();
     std::size_t o = 0;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -105,9 +107,9 @@ void carry_springs(const ContactStore &old, const PairList &pairs, const Particl
         while (o < old.size() && (old.i[o] < a || (old.i[o] == a && old.j[o] < b)))
             ++o;
         if (o < old.size() && old.i[o] == a && old.j[o] == b)
-            out.push(a, b, old.fsx[o], old.fsy[o], old.fsz[o], reach);
+            out.push(a, b, old.history, o, reach);
         else
-            out.push(a, b, 0.0, 0.0, 0.0, reach);
+            out.push(a, b, reach);
     }
 }
 

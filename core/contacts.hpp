@@ -1,8 +1,9 @@
 #pragma once
-// Structure-of-arrays contact list with tangential spring history. Pairs are
+// Structure-of-arrays contact list with the contact laws' history. Pairs are
 // kept sorted by (i, j), i < j, so the history of persisting contacts is
 // carried over by a linear merge when the list is rebuilt.
 #include "core/aligned.hpp"
+#include "laws/contact_history.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -10,32 +11,97 @@
 
 namespace aedem {
 
+// The history columns a store holds, in order: the shear spring, then the
+// columns of the scene's optional laws (laws/contact_history.hpp).
+using HistoryLayout = std::vector<HistoryColumn>;
+
+inline HistoryLayout shear_only_layout() {
+    return {shear_spring_columns.begin(), shear_spring_columns.end()};
+}
+
+// The history columns shared by both stores: one array per declared column.
+struct ContactHistory {
+    HistoryLayout columns = shear_only_layout();
+    std::vector<AlignedVector<double>> values = std::vector<AlignedVector<double>>(columns.size());
+
+    std::size_t width() const { return columns.size(); }
+    void set_layout(const HistoryLayout &layout, std::size_t rows) {
+        columns = layout;
+        values.assign(layout.size(), AlignedVector<double>(rows, 0.0));
+    }
+    bool same_layout(const ContactHistory &o) const {
+        if (o.width() != width())
+            return false;
+        for (std::size_t c = 0; c < width(); ++c)
+            if (columns[c].name != o.columns[c].name)
+                return false;
+        return true;
+    }
+    // Row k's history, negated: the pair's ends were swapped.
+    void flip(std::size_t k) {
+        for (auto &v : values)
+            v[k] = -v[k];
+    }
+    void clear_row(std::size_t k) {
+        for (auto &v : values)
+            v[k] = 0.0;
+    }
+    bool any(std::size_t k) const {
+        for (const auto &v : values)
+            if (v[k] != 0.0)
+                return true;
+        return false;
+    }
+    void push_row(const ContactHistory &from, std::size_t k) {
+        for (std::size_t c = 0; c < values.size(); ++c)
+            values[c].push_back(from.values[c][k]);
+    }
+    void push_zero() {
+        for (auto &v : values)
+            v.push_back(0.0);
+    }
+};
+
 struct ContactStore {
-    AlignedVector<std::uint32_t> i, j;   // particle indices, i < j
-    AlignedVector<double> fsx, fsy, fsz; // tangential spring force on j (N)
+    AlignedVector<std::uint32_t> i, j; // particle indices, i < j
+    ContactHistory history;            // column 0-2: tangential spring force on j (N)
     // Centre distance below which the pair is compressed: rA + rB, or the
     // bonded distance of a pair bonded at rest (BondedRest).
     AlignedVector<double> reach;
 
     std::size_t size() const { return i.size(); }
+    AlignedVector<double> &column(std::size_t c) { return history.values[c]; }
+    const AlignedVector<double> &column(std::size_t c) const { return history.values[c]; }
+    // Every array, in record order (MPI records, reorders).
     template <class F> void for_each_array(F &&f) {
         f(i);
         f(j);
-        f(fsx);
-        f(fsy);
-        f(fsz);
+        for (auto &v : history.values)
+            f(v);
         f(reach);
     }
     void resize(std::size_t n) {
         for_each_array([n](auto &a) { a.resize(n); });
     }
     void clear() { resize(0); }
-    void push(std::uint32_t a, std::uint32_t b, double sx, double sy, double sz, double r) {
+    // An empty store with o's history layout.
+    static ContactStore like(const ContactStore &o) {
+        ContactStore c;
+        c.history.set_layout(o.history.columns, 0);
+        return c;
+    }
+    // A pair with no history yet.
+    void push(std::uint32_t a, std::uint32_t b, double r) {
         i.push_back(a);
         j.push_back(b);
-        fsx.push_back(sx);
-        fsy.push_back(sy);
-        fsz.push_back(sz);
+        history.push_zero();
+        reach.push_back(r);
+    }
+    // A pair carrying row k of `from`'s history (same layout).
+    void push(std::uint32_t a, std::uint32_t b, const ContactHistory &from, std::size_t k, double r) {
+        i.push_back(a);
+        j.push_back(b);
+        history.push_row(from, k);
         reach.push_back(r);
     }
 };
@@ -66,23 +132,35 @@ struct BondedRest {
     }
 };
 
-// Particle against a platen: one entry per touching particle and platen.
+// Particle against a platen: one entry per touching particle and platen, its
+// history as a pair's (the platen is A, the particle B).
 struct WallContactStore {
     AlignedVector<std::uint32_t> particle;
-    AlignedVector<double> fsx, fsy, fsz; // tangential spring force on the particle (N)
+    ContactHistory history; // column 0-2: tangential spring force on the particle (N)
 
     std::size_t size() const { return particle.size(); }
-    void clear() {
-        particle.clear();
-        fsx.clear();
-        fsy.clear();
-        fsz.clear();
+    AlignedVector<double> &column(std::size_t c) { return history.values[c]; }
+    const AlignedVector<double> &column(std::size_t c) const { return history.values[c]; }
+    template <class F> void for_each_array(F &&f) {
+        f(particle);
+        for (auto &v : history.values)
+            f(v);
     }
-    void push(std::uint32_t p, double sx, double sy, double sz) {
+    void clear() {
+        for_each_array([](auto &a) { a.clear(); });
+    }
+    static WallContactStore like(const WallContactStore &o) {
+        WallContactStore w;
+        w.history.set_layout(o.history.columns, 0);
+        return w;
+    }
+    void push(std::uint32_t p) {
         particle.push_back(p);
-        fsx.push_back(sx);
-        fsy.push_back(sy);
-        fsz.push_back(sz);
+        history.push_zero();
+    }
+    void push(std::uint32_t p, const ContactHistory &from, std::size_t k) {
+        particle.push_back(p);
+        history.push_row(from, k);
     }
 };
 

@@ -62,9 +62,7 @@ void remap_contacts(ContactStore &c, const std::vector<std::uint32_t> &new_index
         std::uint32_t a = new_index[c.i[k]], b = new_index[c.j[k]];
         if (a > b) {
             std::swap(a, b);
-            c.fsx[k] = -c.fsx[k];
-            c.fsy[k] = -c.fsy[k];
-            c.fsz[k] = -c.fsz[k];
+            c.history.flip(k);
         }
         c.i[k] = a;
         c.j[k] = b;
@@ -73,12 +71,7 @@ void remap_contacts(ContactStore &c, const std::vector<std::uint32_t> &new_index
     std::iota(order.begin(), order.end(), 0u);
     std::sort(order.begin(), order.end(),
               [&](std::uint32_t x, std::uint32_t y) { return c.i[x] != c.i[y] ? c.i[x] < c.i[y] : c.j[x] < c.j[y]; });
-    permute(c.i, order);
-    permute(c.j, order);
-    permute(c.fsx, order);
-    permute(c.fsy, order);
-    permute(c.fsz, order);
-    permute(c.reach, order);
+    c.for_each_array([&](auto &a) { permute(a, order); });
 }
 
 std::vector<std::uint32_t> reorder_scene(Scene &s, const std::vector<std::uint32_t> &order) {
@@ -112,10 +105,7 @@ std::vector<std::uint32_t> reorder_scene(Scene &s, const std::vector<std::uint32
         std::vector<std::uint32_t> o(w.size());
         std::iota(o.begin(), o.end(), 0u);
         std::sort(o.begin(), o.end(), [&](std::uint32_t x, std::uint32_t y) { return w.particle[x] < w.particle[y]; });
-        permute(w.particle, o);
-        permute(w.fsx, o);
-        permute(w.fsy, o);
-        permute(w.fsz, o);
+        w.for_each_array([&](auto &a) { permute(a, o); });
     }
     return new_index;
 }

@@ -81,9 +81,9 @@ void write_scene(H5File &f, const Scene &s) {
     const ContactStore &c = s.contacts;
     f.write_array("/contacts/i", plain(c.i), "1");
     f.write_array("/contacts/j", plain(c.j), "1");
-    f.write_array("/contacts/fsx", plain(c.fsx), "N");
-    f.write_array("/contacts/fsy", plain(c.fsy), "N");
-    f.write_array("/contacts/fsz", plain(c.fsz), "N");
+    for (std::size_t h = 0; h < c.history.width(); ++h)
+        f.write_array(fmt::format("/contacts/{}", c.history.columns[h].name), plain(c.column(h)),
+                      std::string(c.history.columns[h].unit));
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         const Platen &pl = s.platens[k];
         const std::string g = fmt::format("/platens/{}/", k);
@@ -94,9 +94,10 @@ void write_scene(H5File &f, const Scene &s) {
                       "N");
         f.write_array(g + "work", std::vector<double>{pl.work}, "J");
         f.write_array(g + "contact_particle", plain(pl.contacts.particle), "1");
-        f.write_array(g + "contact_fsx", plain(pl.contacts.fsx), "N");
-        f.write_array(g + "contact_fsy", plain(pl.contacts.fsy), "N");
-        f.write_array(g + "contact_fsz", plain(pl.contacts.fsz), "N");
+        const ContactHistory &h = pl.contacts.history;
+        for (std::size_t q = 0; q < h.width(); ++q)
+            f.write_array(fmt::format("{}contact_{}", g, h.columns[q].name), plain(h.values[q]),
+                          std::string(h.columns[q].unit));
     }
     f.write_array("/clock/step", std::vector<std::int64_t>{s.step}, "1");
     f.write_array("/clock/time", std::vector<double>{s.time}, "s");
@@ -216,14 +217,15 @@ void read_contacts(const H5File &f, Scene &s, std::size_t n) {
     const std::size_t nc = f.read<std::uint32_t>("/contacts/i").size();
     load<std::uint32_t>(f, "/contacts/i", c.i, nc);
     load<std::uint32_t>(f, "/contacts/j", c.j, nc);
-    load<double>(f, "/contacts/fsx", c.fsx, nc);
-    load<double>(f, "/contacts/fsy", c.fsy, nc);
-    load<double>(f, "/contacts/fsz", c.fsz, nc);
+    // the case's laws decide the history columns; each must be in the file
+    for (std::size_t h = 0; h < c.history.width(); ++h)
+        load<double>(f, fmt::format("/contacts/{}", c.history.columns[h].name), c.column(h), nc);
     for (std::size_t k = 0; k < nc; ++k) {
         if (c.i[k] >= n || c.j[k] >= n || c.i[k] >= c.j[k])
             throw H5Error("checkpoint: a contact pair is out of range or unordered");
-        if (!std::isfinite(c.fsx[k]) || !std::isfinite(c.fsy[k]) || !std::isfinite(c.fsz[k]))
-            throw H5Error("checkpoint: a contact spring is non-finite");
+        for (std::size_t h = 0; h < c.history.width(); ++h)
+            if (!std::isfinite(c.column(h)[k]))
+                throw H5Error(fmt::format("checkpoint: a contact's {} is non-finite", c.history.columns[h].name));
     }
     set_reach(c, s.particles, s.bonded_rest); // a constant of the case, rebuilt with the scene
 }
@@ -255,9 +257,9 @@ void read_platens(const H5File &f, Scene &s, std::size_t n) {
                 throw H5Error("checkpoint: a platen holds a non-finite value");
         const std::size_t m = f.read<std::uint32_t>(g + "contact_particle").size();
         load<std::uint32_t>(f, g + "contact_particle", pl.contacts.particle, m);
-        load<double>(f, g + "contact_fsx", pl.contacts.fsx, m);
-        load<double>(f, g + "contact_fsy", pl.contacts.fsy, m);
-        load<double>(f, g + "contact_fsz", pl.contacts.fsz, m);
+        for (std::size_t h = 0; h < pl.contacts.history.width(); ++h)
+            load<double>(f, fmt::format("{}contact_{}", g, pl.contacts.history.columns[h].name), pl.contacts.column(h),
+                         m);
         for (std::uint32_t q : pl.contacts.particle)
             if (q >= n)
                 throw H5Error("checkpoint: a platen contact refers to a particle out of range");

@@ -431,7 +431,8 @@ void ResultsFile::append_snapshot(const Scene &scene, double strain) {
             pairs.push_back(p.id[i]);
             pairs.push_back(p.id[j]);
             fn.push_back(contact_normal_stiffness(scene.material, p.radius[i], p.radius[j]) * overlap);
-            ft.push_back(std::sqrt(c.fsx[k] * c.fsx[k] + c.fsy[k] * c.fsy[k] + c.fsz[k] * c.fsz[k]));
+            const double sx = c.column(0)[k], sy = c.column(1)[k], sz = c.column(2)[k]; // the shear spring
+            ft.push_back(std::sqrt(sx * sx + sy * sy + sz * sz));
         }
         entry.contact_count = fn.size();
         c_step_.append(step);

@@ -49,20 +49,21 @@ template <class Store> void ends_to_ids(Store &s, const ParticleStore &p) {
 // are that id, so they travel as contact springs do (to the particle's owner).
 ContactStore wall_as_pairs(const WallContactStore &w) {
     ContactStore c;
+    c.history.set_layout(w.history.columns, 0);
     for (std::size_t q = 0; q < w.size(); ++q)
-        c.push(w.particle[q], w.particle[q], w.fsx[q], w.fsy[q], w.fsz[q], 0.0);
+        c.push(w.particle[q], w.particle[q], w.history, q, 0.0);
     return c;
 }
 
 void pairs_to_wall(const ContactStore &c, WallContactStore &w) {
-    w.clear();
+    w = WallContactStore::like(w);
     for (std::size_t q = 0; q < c.size(); ++q)
-        w.push(c.i[q], c.fsx[q], c.fsy[q], c.fsz[q]);
+        w.push(c.i[q], c.history, q);
 }
 
 template <class Store> std::vector<double> records_of(Store &s, std::size_t n) {
     std::vector<double> out;
-    out.reserve(n * record_size<Store>());
+    out.reserve(n * record_size(s));
     for (std::size_t k = 0; k < n; ++k)
         pack_record(s, k, out);
     return out;
@@ -178,11 +179,11 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
     keep_records(local.contacts, keep);
     ends_to_ids(local.contacts, g);
     for (Platen &pl : local.platens) {
-        WallContactStore w;
+        WallContactStore w = WallContactStore::like(pl.contacts);
         for (std::size_t q = 0; q < pl.contacts.size(); ++q) {
             const std::uint32_t i = pl.contacts.particle[q];
             if (mine[i])
-                w.push(g.id[i], pl.contacts.fsx[q], pl.contacts.fsy[q], pl.contacts.fsz[q]);
+                w.push(g.id[i], pl.contacts.history, q);
         }
         pl.contacts = w;
     }
@@ -500,11 +501,12 @@ void DistributedKernel::gather(Scene &local, Scene &whole, int root) {
         whole.bonds.j[k] = index[whole.bonds.j[k]];
     }
     sort_by_id(whole.bonds);
-    whole.contacts = ContactStore{};
+    whole.contacts = ContactStore::like(local.contacts);
     append_records(whole.contacts, contact_records);
     contacts_by_index(whole.contacts, index);
     for (std::size_t k = 0; k < whole.platens.size(); ++k) {
-        ContactStore w;
+        ContactStore w = ContactStore::like(local.contacts);
+        w.history.set_layout(local.platens[k].contacts.history.columns, 0);
         append_records(w, walls[k]);
         contacts_by_index(w, index);
         pairs_to_wall(w, whole.platens[k].contacts);

@@ -227,9 +227,7 @@ void order_contact_pairs(ContactStore &c) {
     for (std::size_t k = 0; k < c.size(); ++k)
         if (c.i[k] > c.j[k]) {
             std::swap(c.i[k], c.j[k]);
-            c.fsx[k] = -c.fsx[k];
-            c.fsy[k] = -c.fsy[k];
-            c.fsz[k] = -c.fsz[k];
+            c.history.flip(k);
         }
     std::vector<std::size_t> order(c.size());
     std::iota(order.begin(), order.end(), std::size_t{0});

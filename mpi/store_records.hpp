@@ -16,9 +16,10 @@ template <class Store> void pack_record(Store &s, std::size_t k, std::vector<dou
     s.for_each_array([&](const auto &a) { out.push_back(static_cast<double>(a[k])); });
 }
 
-template <class Store> std::size_t record_size() {
+// A contact store's record is as wide as its history layout: the count is the store's, not its type's.
+template <class Store> std::size_t record_size(Store &s) {
     std::size_t n = 0;
-    Store{}.for_each_array([&n](const auto &) { ++n; });
+    s.for_each_array([&n](const auto &) { ++n; });
     return n;
 }
 
@@ -30,7 +31,7 @@ template <class Store> void append_record(Store &s, const double *v) {
 
 // Every record of `in` appended to s.
 template <class Store> void append_records(Store &s, const std::vector<double> &in) {
-    const std::size_t w = record_size<Store>();
+    const std::size_t w = record_size(s);
     for (std::size_t at = 0; at + w <= in.size(); at += w)
         append_record(s, in.data() + at);
 }

@@ -518,7 +518,8 @@ TEST_CASE("fast kernel = reference: a frictional contact that parts and touches 
             scenes.push_back(&restored);
         if (n == 50) {
             REQUIRE(ref.contacts.size() == 1);
-            spring_at_lift = norm(Vec3d{ref.contacts.fsx[0], ref.contacts.fsy[0], ref.contacts.fsz[0]});
+            spring_at_lift =
+                norm(Vec3d{ref.contacts.column(0)[0], ref.contacts.column(1)[0], ref.contacts.column(2)[0]});
             for (Scene *s : scenes)
                 move_b(*s, lift);
         }

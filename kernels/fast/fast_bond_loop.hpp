@@ -63,7 +63,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
     const Real *bcn = bond_cn_.data(), *bcs = bond_cs_.data(), *bckn = bond_ckn_.data();
     // the springs of the bonded pairs' contacts, where the contact loop keeps the others'
     ContactStore &cp = verlet_.pairs();
-    double *csx = cp.fsx.data(), *csy = cp.fsy.data(), *csz = cp.fsz.data();
+    double *csx = cp.column(0).data(), *csy = cp.column(1).data(), *csz = cp.column(2).data();
     const std::uint32_t *bcand = bond_candidate_.data();
     std::uint8_t *live = spring_live_.data();
     Real *kover = blk.overlap, *khas = blk.candidate, *kcfx = blk.cfx, *kcfy = blk.cfy, *kcfz = blk.cfz;

@@ -25,7 +25,7 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
     // scatters the forces.
     const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data(), *fr = free_.data();
     const double *pos = pos_.data(), *mot = mot_.data();
-    double *fsx = cp.fsx.data(), *fsy = cp.fsy.data(), *fsz = cp.fsz.data();
+    double *fsx = cp.column(0).data(), *fsy = cp.column(1).data(), *fsz = cp.column(2).data();
     // a scene without bonds has no bonded rest distances: its reach is rA + rB
     const double *creach = cp.reach.data();
     // indexed by the slot t of a touching candidate in the block

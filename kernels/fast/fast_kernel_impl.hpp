@@ -20,10 +20,8 @@
 
 namespace aedem::fast {
 
-// Particles that may touch a platen, with their tangential springs.
-struct PlatenCandidates {
-    AlignedVector<std::uint32_t> particle;
-    AlignedVector<double> fsx, fsy, fsz;
+// Particles that may touch a platen, with their contacts' history.
+struct PlatenCandidates : WallContactStore {
     Vec3d origin_at_build;
 };
 
@@ -93,11 +91,7 @@ template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping> cl
         candidates_changed();
         platens_.resize(s.platens.size());
         for (std::size_t k = 0; k < s.platens.size(); ++k) {
-            const WallContactStore &w = s.platens[k].contacts;
-            platens_[k].particle = w.particle;
-            platens_[k].fsx = w.fsx;
-            platens_[k].fsy = w.fsy;
-            platens_[k].fsz = w.fsz;
+            static_cast<WallContactStore &>(platens_[k]) = s.platens[k].contacts;
         }
     }
 
@@ -213,7 +207,7 @@ template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping> cl
         const ContactStore &cp = verlet_.pairs();
         spring_live_.resize(cp.size());
         for (std::size_t c = 0; c < cp.size(); ++c)
-            spring_live_[c] = (cp.fsx[c] != 0.0 || cp.fsy[c] != 0.0 || cp.fsz[c] != 0.0) ? 1 : 0;
+            spring_live_[c] = cp.history.any(c) ? 1 : 0;
     }
     void set_bond_contacts(const Scene &s);
     // Under a decomposition: the particles a rank owns, and the Verlet

@@ -121,16 +121,17 @@ template <class Real, bool B, bool R, bool F, bool D> void FastKernel<Real, B, R
         for (std::size_t q = 0; q < old.particle.size(); ++q)
             slot[old.particle[q]] = q;
         PlatenCandidates next;
+        static_cast<WallContactStore &>(next) = WallContactStore::like(old);
         next.origin_at_build = s.platen_position(pl);
         for (std::size_t i = 0, owned = owned_count(p); i < owned; ++i) {
             const double gap = dot(p.position(i) - next.origin_at_build, pl.normal) - p.radius[i];
             if (gap >= skin)
                 continue;
             const std::size_t q = slot[i];
-            next.particle.push_back(static_cast<std::uint32_t>(i));
-            next.fsx.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsx[q]);
-            next.fsy.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsy[q]);
-            next.fsz.push_back(q == static_cast<std::size_t>(-1) ? 0.0 : old.fsz[q]);
+            if (q == static_cast<std::size_t>(-1))
+                next.push(static_cast<std::uint32_t>(i));
+            else
+                next.push(static_cast<std::uint32_t>(i), old.history, q);
         }
         platens_[k] = std::move(next);
     }

@@ -14,13 +14,14 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typenam
     PlatenCandidates &pc = platens_[pk];
     const Vec3d origin = s.platen_position(pl);
     const MaterialParams m = s.material;
+    double *fsx = pc.column(0).data(), *fsy = pc.column(1).data(), *fsz = pc.column(2).data();
     std::size_t q0, q1;
     chunk(pc.particle.size(), piece, pieces, q0, q1);
     for (std::size_t q = q0; q < q1; ++q) {
         const std::size_t i = pc.particle[q];
         const double gap = dot(p.position(i) - origin, pl.normal);
         if (gap >= p.radius[i]) {
-            pc.fsx[q] = pc.fsy[q] = pc.fsz[q] = 0.0;
+            fsx[q] = fsy[q] = fsz[q] = 0.0;
             continue;
         }
         const PairKinematics<double> k =
@@ -29,10 +30,10 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typenam
             ContactParams<double>::template wall<D>(m, p.radius[i], p.mass[i], pl.friction);
         ContactResult<double> r;
         if constexpr (F) {
-            r = contact_law(k, cpar, Vec3d{pc.fsx[q], pc.fsy[q], pc.fsz[q]}, s.dt);
-            pc.fsx[q] = r.shear_spring.x;
-            pc.fsy[q] = r.shear_spring.y;
-            pc.fsz[q] = r.shear_spring.z;
+            r = contact_law(k, cpar, Vec3d{fsx[q], fsy[q], fsz[q]}, s.dt);
+            fsx[q] = r.shear_spring.x;
+            fsy[q] = r.shear_spring.y;
+            fsz[q] = r.shear_spring.z;
         } else {
             r = frictionless_contact_law(k, cpar);
         }

@@ -13,9 +13,9 @@ template <class Real, bool B, bool R, bool F, bool D> KernelState FastKernel<Rea
     k.indices["verlet_built"] = {v.built};
     k.indices["verlet_i"].assign(v.pairs.i.begin(), v.pairs.i.end());
     k.indices["verlet_j"].assign(v.pairs.j.begin(), v.pairs.j.end());
-    k.reals["verlet_fsx"].assign(v.pairs.fsx.begin(), v.pairs.fsx.end());
-    k.reals["verlet_fsy"].assign(v.pairs.fsy.begin(), v.pairs.fsy.end());
-    k.reals["verlet_fsz"].assign(v.pairs.fsz.begin(), v.pairs.fsz.end());
+    for (std::size_t c = 0; c < v.pairs.history.width(); ++c)
+        k.reals["verlet_" + std::string(v.pairs.history.columns[c].name)].assign(v.pairs.column(c).begin(),
+                                                                                 v.pairs.column(c).end());
     k.reals["verlet_x0"].assign(v.x0.begin(), v.x0.end());
     k.reals["verlet_y0"].assign(v.y0.begin(), v.y0.end());
     k.reals["verlet_z0"].assign(v.z0.begin(), v.z0.end());
@@ -23,9 +23,8 @@ template <class Real, bool B, bool R, bool F, bool D> KernelState FastKernel<Rea
         const PlatenCandidates &pc = platens_[q];
         const std::string g = "platen" + std::to_string(q) + "_";
         k.indices[g + "particle"].assign(pc.particle.begin(), pc.particle.end());
-        k.reals[g + "fsx"].assign(pc.fsx.begin(), pc.fsx.end());
-        k.reals[g + "fsy"].assign(pc.fsy.begin(), pc.fsy.end());
-        k.reals[g + "fsz"].assign(pc.fsz.begin(), pc.fsz.end());
+        for (std::size_t c = 0; c < pc.history.width(); ++c)
+            k.reals[g + std::string(pc.history.columns[c].name)].assign(pc.column(c).begin(), pc.column(c).end());
         k.reals[g + "origin"] = {pc.origin_at_build.x, pc.origin_at_build.y, pc.origin_at_build.z};
     }
     return k;
@@ -72,9 +71,9 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
     const auto copy = [](const std::vector<double> &from, AlignedVector<double> &to) {
         to.assign(from.begin(), from.end());
     };
-    copy(field(k.reals, "verlet_fsx", n, true), v.pairs.fsx);
-    copy(field(k.reals, "verlet_fsy", n, true), v.pairs.fsy);
-    copy(field(k.reals, "verlet_fsz", n, true), v.pairs.fsz);
+    v.pairs.history.set_layout(verlet_.pairs().history.columns, 0);
+    for (std::size_t c = 0; c < v.pairs.history.width(); ++c)
+        copy(field(k.reals, "verlet_" + std::string(v.pairs.history.columns[c].name), n, true), v.pairs.column(c));
     set_reach(v.pairs, s.particles, s.bonded_rest); // a constant of the case, not saved
     const std::size_t np = field(k.reals, "verlet_x0").size();
     copy(field(k.reals, "verlet_x0"), v.x0);
@@ -91,9 +90,8 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
         for (std::uint32_t i : part)
             if (i >= particles)
                 throw std::invalid_argument("kernel state: a platen candidate is out of range");
-        copy(field(k.reals, g + "fsx", m, true), pc.fsx);
-        copy(field(k.reals, g + "fsy", m, true), pc.fsy);
-        copy(field(k.reals, g + "fsz", m, true), pc.fsz);
+        for (std::size_t c = 0; c < pc.history.width(); ++c)
+            copy(field(k.reals, g + std::string(pc.history.columns[c].name), m, true), pc.column(c));
         const auto &o = field(k.reals, g + "origin", 3, true);
         pc.origin_at_build = {o[0], o[1], o[2]};
     }
@@ -102,22 +100,22 @@ void FastKernel<Real, B, R, F, D>::restore_state(const Scene &s, const KernelSta
 template <class Real, bool B, bool R, bool F, bool D> void FastKernel<Real, B, R, F, D>::sync_contacts(Scene &s) {
     const ParticleStore &p = s.particles;
     const ContactStore &cp = verlet_.pairs();
-    s.contacts.clear();
+    s.contacts = ContactStore::like(cp);
     for (std::size_t c = 0; c < cp.size(); ++c) {
         const std::size_t a = cp.i[c], b = cp.j[c];
         const Vec3d d = p.position(b) - p.position(a);
         if (contact_touches(d.x, d.y, d.z, cp.reach[c])) // the test the contact loop applies
-            s.contacts.push(cp.i[c], cp.j[c], cp.fsx[c], cp.fsy[c], cp.fsz[c], cp.reach[c]);
+            s.contacts.push(cp.i[c], cp.j[c], cp.history, c, cp.reach[c]);
     }
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         Platen &pl = s.platens[k];
         const PlatenCandidates &pc = platens_[k];
         const Vec3d origin = s.platen_position(pl);
-        pl.contacts.clear();
+        pl.contacts = WallContactStore::like(pc);
         for (std::size_t q = 0; q < pc.particle.size(); ++q) {
             const std::size_t i = pc.particle[q];
             if (dot(p.position(i) - origin, pl.normal) < p.radius[i])
-                pl.contacts.push(pc.particle[q], pc.fsx[q], pc.fsy[q], pc.fsz[q]);
+                pl.contacts.push(pc.particle[q], pc.history, q);
         }
     }
 }

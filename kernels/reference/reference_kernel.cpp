@@ -96,7 +96,7 @@ void ReferenceKernel::contact_forces(Scene &s) {
         const std::size_t a = ct.i[n], b = ct.j[n];
         const Vec3d d = p.position(b) - p.position(a);
         if (!contact_touches(d.x, d.y, d.z, ct.reach[n])) { // found within the search margin but apart
-            ct.fsx[n] = ct.fsy[n] = ct.fsz[n] = 0.0;
+            ct.history.clear_row(n);
             continue;
         }
         const PairKinematics<double> k =
@@ -104,10 +104,11 @@ void ReferenceKernel::contact_forces(Scene &s) {
                                p.radius[a], p.radius[b], ct.reach[n]);
         const ContactParams<double> cp =
             ContactParams<double>::pair(s.material, p.radius[a], p.radius[b], pair_mass(p, a, b), s.material.friction);
-        const ContactResult<double> r = contact_law(k, cp, Vec3d{ct.fsx[n], ct.fsy[n], ct.fsz[n]}, s.dt);
-        ct.fsx[n] = r.shear_spring.x;
-        ct.fsy[n] = r.shear_spring.y;
-        ct.fsz[n] = r.shear_spring.z;
+        double *fs[3] = {&ct.column(0)[n], &ct.column(1)[n], &ct.column(2)[n]};
+        const ContactResult<double> r = contact_law(k, cp, Vec3d{*fs[0], *fs[1], *fs[2]}, s.dt);
+        *fs[0] = r.shear_spring.x;
+        *fs[1] = r.shear_spring.y;
+        *fs[2] = r.shear_spring.z;
         s.totals.contact_strain_energy += r.strain_energy;
         s.totals.viscous_loss += r.viscous_power * s.dt;
         s.totals.friction_loss += r.friction_loss;
@@ -120,6 +121,8 @@ void ReferenceKernel::platen_forces(Scene &s) {
     for (Platen &pl : s.platens) {
         const Vec3d origin = s.platen_position(pl);
         WallContactStore &next = next_wall_contacts_;
+        if (!next.history.same_layout(pl.contacts.history))
+            next = WallContactStore::like(pl.contacts);
         next.clear();
         std::size_t o = 0;
         pl.force_on_particles = Vec3d{};
@@ -130,14 +133,18 @@ void ReferenceKernel::platen_forces(Scene &s) {
             while (o < pl.contacts.size() && pl.contacts.particle[o] < i)
                 ++o;
             Vec3d history{};
-            if (o < pl.contacts.size() && pl.contacts.particle[o] == i)
-                history = {pl.contacts.fsx[o], pl.contacts.fsy[o], pl.contacts.fsz[o]};
+            const bool had = o < pl.contacts.size() && pl.contacts.particle[o] == i;
+            if (had)
+                history = {pl.contacts.column(0)[o], pl.contacts.column(1)[o], pl.contacts.column(2)[o]};
             const PairKinematics<double> k =
                 wall_kinematics(pl.normal, gap, pl.velocity, p.velocity(i), p.spin(i), p.radius[i]);
             const ContactParams<double> cp =
                 ContactParams<double>::wall(s.material, p.radius[i], p.mass[i], pl.friction);
             const ContactResult<double> r = contact_law(k, cp, history, s.dt);
-            next.push(static_cast<std::uint32_t>(i), r.shear_spring.x, r.shear_spring.y, r.shear_spring.z);
+            next.push(static_cast<std::uint32_t>(i));
+            next.column(0).back() = r.shear_spring.x;
+            next.column(1).back() = r.shear_spring.y;
+            next.column(2).back() = r.shear_spring.z;
             s.totals.contact_strain_energy += r.strain_energy;
             s.totals.viscous_loss += r.viscous_power * s.dt;
             s.totals.friction_loss += r.friction_loss;

@@ -131,7 +131,7 @@ std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3d> springs(const Scene &s)
     const ContactStore &c = s.contacts;
     for (std::size_t k = 0; k < c.size(); ++k) {
         std::uint32_t a = s.particles.id[c.i[k]], b = s.particles.id[c.j[k]];
-        Vec3d f{c.fsx[k], c.fsy[k], c.fsz[k]};
+        Vec3d f{c.column(0)[k], c.column(1)[k], c.column(2)[k]};
         if (a > b) {
             std::swap(a, b);
             f = Vec3d{} - f;

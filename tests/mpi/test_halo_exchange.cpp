@@ -373,19 +373,25 @@ TEST_CASE("halo exchange: contact springs move with their pairs, still the force
     ParticleStore &g = s.g, &p = s.p;
     HaloExchange &ex = s.ex;
     // the global springs, ends by id in either order (a spring is the force on its j)
+    // a wider history than the shear spring's: every declared column travels and flips
     ContactStore all;
+    HistoryLayout layout = shear_only_layout();
+    layout.push_back({"extra_x", "1"});
+    layout.push_back({"extra_y", "1"});
+    all.history.set_layout(layout, 0);
     Random rng(12);
     for (const auto &[i, j] : close_pairs(g, 3.5e-3)) {
         const bool flip = rng.uniform(0, 1) < 0.5;
-        all.push(flip ? g.id[j] : g.id[i], flip ? g.id[i] : g.id[j], rng.uniform(-1, 1), rng.uniform(-1, 1),
-                 rng.uniform(-1, 1), rng.uniform(1e-3, 4e-3));
+        all.push(flip ? g.id[j] : g.id[i], flip ? g.id[i] : g.id[j], rng.uniform(1e-3, 4e-3));
+        for (std::size_t h = 0; h < all.history.width(); ++h)
+            all.column(h).back() = rng.uniform(-1, 1);
     }
     REQUIRE(all.size() > 50);
     const LocalIndex before(p.id.data(), ex.owned());
-    ContactStore mine;
+    ContactStore mine = ContactStore::like(all);
     for (std::size_t k = 0; k < all.size(); ++k)
         if (before.find(std::min(all.i[k], all.j[k])) != LocalIndex::npos)
-            mine.push(all.i[k], all.j[k], all.fsx[k], all.fsy[k], all.fsz[k], all.reach[k]);
+            mine.push(all.i[k], all.j[k], all.history, k, all.reach[k]);
     const auto shift = [](std::uint32_t id) {
         return Vec3d{-2.5e-3 + 1e-4 * (id % 3), 1.5e-3, -1e-3 + 1e-4 * (id % 5)};
     };
@@ -406,9 +412,9 @@ TEST_CASE("halo exchange: contact springs move with their pairs, still the force
         const std::size_t k = global.at(BondedRest::key_of(p.id[mine.i[q]], p.id[mine.j[q]]));
         held[k] = 1;
         const double sign = p.id[mine.j[q]] == all.j[k] ? 1.0 : -1.0; // the ends swapped: the force on the other one
-        CHECK(mine.fsx[q] == sign * all.fsx[k]);
-        CHECK(mine.fsy[q] == sign * all.fsy[k]);
-        CHECK(mine.fsz[q] == sign * all.fsz[k]);
+        REQUIRE(mine.history.width() == 5);
+        for (std::size_t h = 0; h < 5; ++h)
+            CHECK(mine.column(h)[q] == sign * all.column(h)[k]);
         CHECK(mine.reach[q] == all.reach[k]);
     }
     check_each_on_one_rank(held);
