@@ -25,9 +25,11 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
     options.energy_budget = spec.output.energy_budget;
     options.mixed_precision = i.precision == CaseSpec::Integration::Precision::mixed;
     fast::Features features = fast::scene_features(s);
-    if (saved && saved->indices.count("features") && saved->indices.at("features").size() == 4) {
+    // the features the run started with (4 values: saved before rolling resistance existed)
+    if (saved && saved->indices.count("features")) {
         const std::vector<std::uint32_t> &f = saved->indices.at("features");
-        features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0};
+        if (f.size() == 4 || f.size() == 5)
+            features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0, f.size() == 5 && f[4] != 0};
     }
     if (ranks > 1) {
         ParticleReads reads; // what the loop's recorders read, and when

@@ -360,6 +360,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
                                    ? damping_ratio_closed_form(e)
                                    : damping_ratio_no_tension(e);
     s.damage = spec.damage;
+    s.rolling = spec.rolling;
 
     const double density = spec.specimen.density;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> packing_contacts;
@@ -450,6 +451,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
     if (spec.integration.dt_ratio > 0.0)
         s.dt = spec.integration.dt_ratio * b.estimate.dt_critical;
     set_end(spec, b);
+    s.fit_contact_history(); // a resume reads the rolling spring's columns into these
     return b;
 }
 

@@ -4,6 +4,7 @@
 // carried over by a linear merge when the list is rebuilt.
 #include "core/aligned.hpp"
 #include "laws/contact_history.hpp"
+#include "laws/rolling_resistance.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -18,6 +19,14 @@ using HistoryLayout = std::vector<HistoryColumn>;
 inline HistoryLayout shear_only_layout() {
     return {shear_spring_columns.begin(), shear_spring_columns.end()};
 }
+// The layout of a scene's contacts: the rolling spring's columns when its
+// contacts resist rolling.
+inline HistoryLayout contact_layout(bool rolling) {
+    HistoryLayout l = shear_only_layout();
+    if (rolling)
+        l.insert(l.end(), rolling_spring_columns.begin(), rolling_spring_columns.end());
+    return l;
+}
 
 // The history columns shared by both stores: one array per declared column.
 struct ContactHistory {
@@ -28,6 +37,26 @@ struct ContactHistory {
     void set_layout(const HistoryLayout &layout, std::size_t rows) {
         columns = layout;
         values.assign(layout.size(), AlignedVector<double>(rows, 0.0));
+    }
+    // Takes `layout`: columns of the same name keep their values, new ones start at zero.
+    void adopt(const HistoryLayout &layout, std::size_t rows) {
+        std::vector<AlignedVector<double>> next(layout.size());
+        for (std::size_t c = 0; c < layout.size(); ++c) {
+            next[c].assign(rows, 0.0);
+            for (std::size_t o = 0; o < columns.size(); ++o)
+                if (columns[o].name == layout[c].name)
+                    next[c] = std::move(values[o]);
+        }
+        columns = layout;
+        values = std::move(next);
+    }
+    bool has_layout(const HistoryLayout &layout) const {
+        if (layout.size() != width())
+            return false;
+        for (std::size_t c = 0; c < width(); ++c)
+            if (columns[c].name != layout[c].name)
+                return false;
+        return true;
     }
     bool same_layout(const ContactHistory &o) const {
         if (o.width() != width())

@@ -105,9 +105,17 @@ double largest_eigenvalue(const ParticleStore &p, const std::vector<Spring> &spr
     return lambda;
 }
 
-Spring pair_spring(const Scene &s, std::int64_t a, std::int64_t b, const Vec3d &normal, double ra, double rb) {
-    const double kn = contact_normal_stiffness(s.material, ra, rb);
-    return Spring{a, b, normal, ra, rb, kn, s.material.ks_over_kn * kn, 0.0, 0.0};
+// Rolling resistance's spring acts on the relative rolling rotation as a
+// bond's bending spring does (laws/rolling_resistance.hpp).
+double rolling_stiffness(const Scene &s, double ks, double r_roll) {
+    return s.rolling.active() ? s.rolling.stiffness_ratio * ks * r_roll * r_roll : 0.0;
+}
+
+// An unbonded contact (a bonded pair's contact resists no rolling while its bond holds).
+Spring pair_spring(const Scene &s, std::int64_t a, std::int64_t b, const Vec3d &normal, double ra, double rb,
+                   bool rolling = true) {
+    const double kn = contact_normal_stiffness(s.material, ra, rb), ks = s.material.ks_over_kn * kn;
+    return Spring{a, b, normal, ra, rb, kn, ks, 0.0, rolling ? rolling_stiffness(s, ks, rolling_radius(ra, rb)) : 0.0};
 }
 
 } // namespace
@@ -120,7 +128,7 @@ TimestepEstimate estimate_critical_timestep(const Scene &s, double gap_ratio) {
     for (std::size_t b = 0; b < s.bonds.size(); ++b) {
         const std::uint32_t i = s.bonds.i[b], j = s.bonds.j[b];
         const Vec3d d = p.position(j) - p.position(i);
-        Spring sp = pair_spring(s, i, j, d * (1.0 / norm(d)), p.radius[i], p.radius[j]);
+        Spring sp = pair_spring(s, i, j, d * (1.0 / norm(d)), p.radius[i], p.radius[j], false);
         sp.kn += s.bonds.kn[b];
         sp.ks += s.bonds.ks[b];
         sp.k_twist = s.bonds.k_twist[b];
@@ -158,9 +166,9 @@ TimestepEstimate estimate_critical_timestep(const Scene &s, double gap_ratio) {
                 const double gap = dot(p.position(i) - origin, pl.normal) - p.radius[i];
                 if (gap > gap_ratio * 2.0 * p.radius[i])
                     continue;
-                const double kn = wall_normal_stiffness(s.material, p.radius[i]);
-                springs.push_back(Spring{-1, static_cast<std::int64_t>(i), pl.normal, p.radius[i], p.radius[i], kn,
-                                         s.material.ks_over_kn * kn, 0.0, 0.0});
+                const double kn = wall_normal_stiffness(s.material, p.radius[i]), ks = s.material.ks_over_kn * kn;
+                springs.push_back(Spring{-1, static_cast<std::int64_t>(i), pl.normal, p.radius[i], p.radius[i], kn, ks,
+                                         0.0, rolling_stiffness(s, ks, p.radius[i])});
             }
         }
     }

@@ -40,6 +40,7 @@ struct StepTotals {
     double viscous_loss = 0.0;  // contact and bond dashpots, platen contacts included, and local damping
     double friction_loss = 0.0; // Coulomb slip
     double damage_loss = 0.0;   // bonds whose damage grew (not the energy of breaking bonds: the break log has it)
+    double rolling_loss = 0.0;  // rolling resistance: its plastic limit and its dashpot
     std::size_t breaks_this_step = 0;
 };
 
@@ -51,6 +52,7 @@ struct Scene {
     std::vector<Platen> platens;
     MaterialParams material;
     DamageLaw damage;
+    RollingMaterial rolling; // off unless the case gives a rolling coefficient; then contacts carry its columns
     Vec3d gravity{0, 0, 0};
     double local_damping = 0.0; // alpha of the integrator's local damping (core/leapfrog.hpp), 0 for none
     double dt = 0.0;
@@ -59,6 +61,17 @@ struct Scene {
     BreakLog breaks;
     StepTotals totals;
 
+    // The contacts' history columns made to match the scene's laws (rolling
+    // resistance adds its spring's); cheap when they already do. Both kernels
+    // call it before they step.
+    void fit_contact_history() {
+        const HistoryLayout layout = contact_layout(rolling.active());
+        if (!contacts.history.has_layout(layout))
+            contacts.history.adopt(layout, contacts.size());
+        for (Platen &p : platens)
+            if (!p.contacts.history.has_layout(layout))
+                p.contacts.history.adopt(layout, p.contacts.size());
+    }
     // Where the platen is now (the velocity may have changed during the run).
     Vec3d platen_position(const Platen &p) const { return p.point + p.travel; }
     // Called once per step, after the integrator: the platens move and the clock advances.

@@ -133,6 +133,12 @@ std::vector<KeyDef> make_schema() {
         real("damage.beta", "1", 0.0, 1.0, "0.2", "residual strength ratio"),
         positive("damage.eps_r_ratio", "1", 1e6, "1.2", "end of softening eps_r / eps_0 (> 1, <= alpha)"),
 
+        real("rolling.coefficient", "1", 0.0, 10.0, "0.0",
+             "mu_r: rolling moment limit mu_r R_r Fn of unbonded contacts and platen contacts (0: no rolling "
+             "resistance)"),
+        positive("rolling.stiffness_ratio", "1", 1e6, "1.0", "rolling stiffness / (ks R_r^2), R_r = rA rB / (rA + rB)"),
+        real("rolling.damping_ratio", "1", 0.0, 10.0, "0.0", "zeta of the rolling dashpot, 2 zeta sqrt(I_r k_r)"),
+
         positive("material.youngs_modulus", "Pa", 1e16, "30e9", "E0 of contacts and bonds"),
         positive("material.ks_over_kn", "1", 100.0, "0.4", "shear / normal stiffness"),
         text("material.contact_stiffness", "\"pair\"", {"pair", "series"},

@@ -7,6 +7,7 @@
 #include "io/case_config.hpp"
 #include "laws/damage_law.hpp"
 #include "laws/material.hpp"
+#include "laws/rolling_resistance.hpp"
 
 #include <array>
 #include <cstdint>
@@ -105,7 +106,8 @@ struct CaseSpec {
     Case case_;
     Specimen specimen;
     Bonds bonds;
-    DamageLaw damage; // the law's own parameters, bound once (laws/damage_law.hpp)
+    DamageLaw damage;        // the law's own parameters, bound once (laws/damage_law.hpp)
+    RollingMaterial rolling; // laws/rolling_resistance.hpp; off unless rolling.coefficient > 0
     Material material;
     Platens platens;
     Confinement confinement;

@@ -143,8 +143,8 @@ namespace {
 constexpr const char *gauge_names[] = {"gauge_axial_strain", "lateral_strain_x", "lateral_strain_y",
                                        "volumetric_strain"};
 // The energy budget's cumulative series (J), written when the case asks for the budget.
-constexpr const char *budget_names[] = {"viscous_loss", "friction_loss", "damage_loss", "broken_bond_energy",
-                                        "energy_residual"};
+constexpr const char *budget_names[] = {"viscous_loss",       "friction_loss",   "damage_loss",
+                                        "broken_bond_energy", "energy_residual", "rolling_loss"};
 } // namespace
 
 void ResultsFile::open_sensor_columns() {
@@ -463,6 +463,7 @@ void ResultsFile::append(const Observables &o) {
                                                       {"damage_loss", o.damage_loss},
                                                       {"broken_bond_energy", o.broken_bond_energy},
                                                       {"energy_residual", o.energy_residual},
+                                                      {"rolling_loss", o.rolling_loss},
                                                       {"gauge_axial_strain", o.gauge_axial_strain},
                                                       {"lateral_strain_x", o.lateral_strain_x},
                                                       {"lateral_strain_y", o.lateral_strain_y},

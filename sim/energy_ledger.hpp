@@ -15,6 +15,7 @@ struct EnergyLedger {
     double external = 0.0;                              // gravity and the agents driving particles (J)
     double viscous = 0.0, friction = 0.0, damage = 0.0; // cumulative losses (J)
     double broken = 0.0;                                // strain energy of the bonds at their break (J)
+    double rolling = 0.0;                               // rolling resistance's plastic limit and dashpot (J)
 
     double input(const Scene &s) const {
         double w = initial + external;
@@ -25,7 +26,7 @@ struct EnergyLedger {
     static double held(const Scene &s, double kinetic) {
         return kinetic + s.totals.bond_strain_energy + s.totals.contact_strain_energy;
     }
-    double lost() const { return viscous + friction + damage + broken; }
+    double lost() const { return viscous + friction + damage + broken + rolling; }
     // Needs the stored energies of this step (a sampled step).
     double residual(const Scene &s, double kinetic) const { return input(s) - held(s, kinetic) - lost(); }
     // After every step when the kernel keeps the budget: this step's losses
@@ -34,12 +35,13 @@ struct EnergyLedger {
         viscous += s.totals.viscous_loss;
         friction += s.totals.friction_loss;
         damage += s.totals.damage_loss;
+        rolling += s.totals.rolling_loss;
         for (std::size_t k = first_break; k < s.breaks.size(); ++k)
             broken += s.breaks[k].energy;
     }
 
-    std::array<double, 6> values() const { return {initial, external, viscous, friction, damage, broken}; }
-    static EnergyLedger from(const std::array<double, 6> &v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
+    std::array<double, 7> values() const { return {initial, external, viscous, friction, damage, broken, rolling}; }
+    static EnergyLedger from(const std::array<double, 7> &v) { return {v[0], v[1], v[2], v[3], v[4], v[5], v[6]}; }
 };
 
 } // namespace aedem

@@ -47,6 +47,7 @@ struct Observables {
     // The energy budget (cumulative J; filled by the run driver when it keeps one):
     double viscous_loss = 0.0;       // dashpots
     double friction_loss = 0.0;      // Coulomb slip
+    double rolling_loss = 0.0;       // rolling resistance
     double damage_loss = 0.0;        // damage growth of intact bonds
     double broken_bond_energy = 0.0; // strain energy of the bonds when they broke
     // energy in (initial + platens + gravity) - kinetic - stored - losses - broken_bond_energy

@@ -314,6 +314,8 @@ std::vector<fast::Features> every_specialisation() {
                 if (!bonds && !friction)
                     out.push_back({bonds, false, friction, damping});
                 out.push_back({bonds, true, friction, damping});
+                if (friction) // rolling resistance: compiled with rotation and the shear spring
+                    out.push_back({bonds, true, true, damping, true});
             }
     return out;
 }
@@ -365,6 +367,12 @@ Scene breaking_pack(const fast::Features &f) {
     s.material.friction = f.friction ? 0.5 : 0.0;
     if (!f.damping)
         s.material.damping_ratio = 0.0;
+    // A limit low enough that spinning spheres reach it, and a dashpot where the scene damps. The dashpot
+    // switches off at the limit (the law's discontinuity, as sliding's for the shear dashpot): where single
+    // precision decides the limit otherwise than double, the moment jumps by cr |w|. With this pack's spins
+    // (50 rad/s) a ratio of 0.4 made that jump 9e-4 of the largest torque, 0.1 keeps it within the mixed tolerance.
+    if (f.rolling)
+        s.rolling = RollingMaterial{0.05, 1.5, f.damping ? 0.1 : 0.0};
     s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0.0}, mu_platen, {}, {}, 0.0},
                  Platen{"top", {0, 0, 0.04}, {0, 0, -1}, {0, 0, -0.5}, mu_platen, {}, {}, 0.0}};
     s.dt = 5e-8;
@@ -432,9 +440,12 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
             std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, f, o);
             reference::ReferenceKernel rk;
             std::size_t damaged = 0; // most bonds in softening at one time (intact, 1 < kappa <= alpha)
+            double rolling_ref = 0.0, rolling_opt = 0.0;
             for (int n = 0; n < 300; ++n) {
                 rk.step(ref, n % 25 == 0);
                 fk->step(opt, n % 25 == 0);
+                rolling_ref += ref.totals.rolling_loss;
+                rolling_opt += opt.totals.rolling_loss;
                 std::size_t now = 0;
                 for (std::size_t b = 0; b < ref.bonds.size(); ++b)
                     now += ref.bonds.kappa[b] > 1.0 ? 1 : 0;
@@ -447,6 +458,15 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
             INFO(fk->name());
             // the variant is the one asked for, and the scene exercises what it has
             CHECK(fk->name().find(f.bonds ? "bonds" : "[") != std::string::npos);
+            CHECK((fk->name().find("rolling") != std::string::npos) == f.rolling);
+            if (f.rolling) {
+                MESSAGE(fk->name() << ": rolling loss " << rolling_ref << " vs " << rolling_opt);
+                CHECK(rolling_ref > 0.0); // the limit was reached
+                CHECK(std::abs(rolling_ref - rolling_opt) <= tolerance * rolling_ref);
+            } else {
+                CHECK(rolling_ref == 0.0);
+                CHECK(rolling_opt == 0.0);
+            }
             if (f.bonds) {
                 CHECK(ref.breaks.size() >= 20);
                 CHECK(ref.bonds.size() > 0); // not everything broke: the survivors' states are compared too
@@ -464,7 +484,7 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
                   tolerance * (ref.totals.bond_strain_energy + ref.totals.contact_strain_energy));
             ++specialisations;
         }
-    CHECK(specialisations == 20);
+    CHECK(specialisations == 28);
 }
 
 TEST_CASE("fast kernel = reference: a frictional contact that parts and touches again starts from a zero spring, also "

@@ -5,8 +5,8 @@
 
 namespace aedem::fast {
 
-template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::pack_particles(const ParticleStore &p, std::size_t i0, std::size_t i1) {
+template <class Real, bool B, bool R, class C, bool D>
+void FastKernel<Real, B, R, C, D>::pack_particles(const ParticleStore &p, std::size_t i0, std::size_t i1) {
     const double *x = p.x.data(), *y = p.y.data(), *z = p.z.data(), *rad = p.radius.data();
     const double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
     const double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
@@ -30,9 +30,9 @@ void FastKernel<Real, B, R, F, D>::pack_particles(const ParticleStore &p, std::s
     }
 }
 
-template <class Real, bool B, bool R, bool F, bool D>
+template <class Real, bool B, bool R, class C, bool D>
 template <bool Energy, bool Budget>
-void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1,
+void FastKernel<Real, B, R, C, D>::bond_loop(Scene &s, typename Forces::View f, std::size_t b0, std::size_t b1,
                                              double &energy, double &contact_energy, Losses &losses,
                                              BondBlock<Real> &blk) {
     BondStore &bd = s.bonds;
@@ -83,7 +83,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             const std::uint32_t c = bcand[s0 + q];
             const bool has = c != no_candidate;
             khas[q] = has ? Real(1) : Real(0);
-            if constexpr (F) {
+            if constexpr (C::friction) {
                 const double sign = spring_sign(s0 + q);
                 ksx[q] = has ? sign * csx[c] : 0.0;
                 ksy[q] = has ? sign * csy[c] : 0.0;
@@ -158,7 +158,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             const ContactParams<Real> cpar{ckn, static_cast<Real>(m.ks_over_kn) * ckn, D ? bcn[s0 + q] : Real(0),
                                            D ? bcs[s0 + q] : Real(0), static_cast<Real>(m.friction)};
             const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
-                if constexpr (F)
+                if constexpr (C::friction)
                     return contact_law(k, cpar, Vec3d{ksx[q], ksy[q], ksz[q]}, static_cast<Real>(dt));
                 else
                     return frictionless_contact_law<Real, double>(k, cpar);
@@ -166,7 +166,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
             kcfx[q] = on ? r.force_on_b.x : Real(0);
             kcfy[q] = on ? r.force_on_b.y : Real(0);
             kcfz[q] = on ? r.force_on_b.z : Real(0);
-            if constexpr (F) {
+            if constexpr (C::friction) {
                 ksx[q] = on ? r.shear_spring.x : 0.0;
                 ksy[q] = on ? r.shear_spring.y : 0.0;
                 ksz[q] = on ? r.shear_spring.z : 0.0;
@@ -178,7 +178,7 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
                 kcf[q] = on ? r.friction_loss : Real(0);
             }
         }
-        if constexpr (F) { // the springs back; one of a pair apart is zero
+        if constexpr (C::friction) { // the springs back; one of a pair apart is zero
             for (std::size_t q = 0; q < count; ++q) {
                 const std::uint32_t c = bcand[s0 + q];
                 if (c == no_candidate)
@@ -341,8 +341,8 @@ void FastKernel<Real, B, R, F, D>::bond_loop(Scene &s, typename Forces::View f, 
     }
 }
 
-template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::log_breaks(Scene &s, std::size_t b0, std::size_t b1, const BondBlock<Real> &blk) {
+template <class Real, bool B, bool R, class C, bool D>
+void FastKernel<Real, B, R, C, D>::log_breaks(Scene &s, std::size_t b0, std::size_t b1, const BondBlock<Real> &blk) {
     const ParticleStore &p = s.particles;
     const BondStore &bd = s.bonds;
     for_each_set_flag(bbroken_.data(), b0, b1, [&](std::size_t b) {

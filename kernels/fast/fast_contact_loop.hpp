@@ -5,9 +5,9 @@
 
 namespace aedem::fast {
 
-template <class Real, bool B, bool R, bool F, bool D>
+template <class Real, bool B, bool R, class C, bool D>
 template <bool Energy, bool Budget>
-void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1,
+void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1,
                                                 double &energy, Losses &losses, ContactBlock<Real> &blk) {
     ContactStore &cp = verlet_.pairs();
     const MaterialParams m = s.material;
@@ -26,15 +26,20 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
     const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data(), *fr = free_.data();
     const double *pos = pos_.data(), *mot = mot_.data();
     double *fsx = cp.column(0).data(), *fsy = cp.column(1).data(), *fsz = cp.column(2).data();
+    // the rolling spring's columns (with rolling resistance; aliases of the shear spring's without, never read)
+    constexpr std::size_t rc = C::rolling ? C::rolling_column : 0;
+    double *frx = cp.column(rc).data(), *fry = cp.column(rc + 1).data(), *frz = cp.column(rc + 2).data();
+    const RollingMaterial rolling = s.rolling;
     // a scene without bonds has no bonded rest distances: its reach is rA + rB
     const double *creach = cp.reach.data();
     // indexed by the slot t of a touching candidate in the block
     Real *ofx = blk.fx, *ofy = blk.fy, *ofz = blk.fz;
     Real *tax = blk.tax, *tay = blk.tay, *taz = blk.taz, *tbx = blk.tbx, *tby = blk.tby, *tbz = blk.tbz;
-    Real *oe = blk.energy, *oviscous = blk.viscous, *ofriction = blk.friction;
+    Real *oe = blk.energy, *oviscous = blk.viscous, *ofriction = blk.friction, *orolling = blk.rolling;
     std::uint32_t *touching_list = blk.candidate, *ta_list = blk.a, *tb_list = blk.b;
     std::uint8_t *tnow = blk.touching, *live = spring_live_.data();
     double *tsx = blk.sx, *tsy = blk.sy, *tsz = blk.sz, *treach = blk.reach;
+    double *trx = blk.rx, *try_ = blk.ry, *trz = blk.rz;
     const double(*const xa)[pair_block] = blk.side_a.pos, (*const xb)[pair_block] = blk.side_b.pos;
     const double(*const ma)[pair_block] = blk.side_a.mot, (*const mb)[pair_block] = blk.side_b.mot;
     for (std::size_t s0 = c0; s0 < c1; s0 += pair_block) {
@@ -51,15 +56,18 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             ta_list[touching_count] = a;
             tb_list[touching_count] = b;
             touching_count += touching ? 1 : 0;
-            if constexpr (F)
+            if constexpr (C::friction)
                 tnow[k - s0] = touching ? 1 : 0;
         }
-        if constexpr (F) { // the springs of the pairs that came apart are cleared
+        if constexpr (C::friction) { // the springs of the pairs that came apart are cleared
             for (std::size_t k = s0; k < s1; ++k) {
                 const std::size_t c = B ? fr[k] : k;
                 const std::uint8_t now = tnow[k - s0];
-                if (live[c] > now)
+                if (live[c] > now) {
                     fsx[c] = fsy[c] = fsz[c] = 0.0;
+                    if constexpr (C::rolling)
+                        frx[c] = fry[c] = frz[c] = 0.0;
+                }
                 live[c] = now;
             }
         }
@@ -68,10 +76,15 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             treach[t] = B ? creach[c]
                           : pos[4 * static_cast<std::size_t>(ta_list[t]) + 3] +
                                 pos[4 * static_cast<std::size_t>(tb_list[t]) + 3];
-            if constexpr (F) {
+            if constexpr (C::friction) {
                 tsx[t] = fsx[c];
                 tsy[t] = fsy[c];
                 tsz[t] = fsz[c];
+            }
+            if constexpr (C::rolling) {
+                trx[t] = frx[c];
+                try_[t] = fry[c];
+                trz[t] = frz[c];
             }
         }
         blk.side_a.fill(pos, mot, ta_list, touching_count);
@@ -99,12 +112,12 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             const ContactParams<Real> cpar =
                 ContactParams<Real>::template pair<D>(m, ra, rb, m_eff, static_cast<Real>(m.friction));
             const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
-                if constexpr (F)
+                if constexpr (C::friction)
                     return contact_law(k, cpar, Vec3d{tsx[t], tsy[t], tsz[t]}, static_cast<Real>(dt));
                 else
                     return frictionless_contact_law<Real, double>(k, cpar);
             }();
-            if constexpr (F) {
+            if constexpr (C::friction) {
                 tsx[t] = r.shear_spring.x;
                 tsy[t] = r.shear_spring.y;
                 tsz[t] = r.shear_spring.z;
@@ -112,8 +125,30 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
             ofx[t] = r.force_on_b.x;
             ofy[t] = r.force_on_b.y;
             ofz[t] = r.force_on_b.z;
+            // rolling resistance: a moment on B (on A its negative), no force
+            const RollingResult<Real, double> rr = [&]() AEDEM_INLINE_LAMBDA {
+                if constexpr (C::rolling) {
+                    const Real r_roll = rolling_radius(static_cast<Real>(ra), static_cast<Real>(rb));
+                    const Real ia = contact_point_inertia(static_cast<Real>(ma[7][t]), static_cast<Real>(ra)),
+                               ib = contact_point_inertia(static_cast<Real>(mb[7][t]), static_cast<Real>(rb));
+                    const RollingParams<Real> rp =
+                        RollingParams<Real>::make(rolling, cpar.ks, r_roll, ia * ib / (ia + ib));
+                    return rolling_law(k, rp, r.normal_force, Vec3d{trx[t], try_[t], trz[t]}, static_cast<Real>(dt));
+                } else {
+                    return RollingResult<Real, double>{};
+                }
+            }();
+            if constexpr (C::rolling) {
+                trx[t] = rr.spring.x;
+                try_[t] = rr.spring.y;
+                trz[t] = rr.spring.z;
+            }
             if constexpr (R) {
-                const Vec3<Real> ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
+                Vec3<Real> ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
+                if constexpr (C::rolling) {
+                    ta -= rr.moment_on_b;
+                    tb += rr.moment_on_b;
+                }
                 tax[t] = ta.x;
                 tay[t] = ta.y;
                 taz[t] = ta.z;
@@ -122,10 +157,12 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
                 tbz[t] = tb.z;
             }
             if constexpr (Energy)
-                oe[t] = r.strain_energy;
+                oe[t] = C::rolling ? r.strain_energy + rr.strain_energy : r.strain_energy;
             if constexpr (Budget) {
                 oviscous[t] = r.viscous_power * static_cast<Real>(dt);
                 ofriction[t] = r.friction_loss;
+                if constexpr (C::rolling) // the rolling term takes the law's plastic loss and its dashpot's
+                    orolling[t] = rr.plastic_loss + rr.viscous_power * static_cast<Real>(dt);
             }
         }
         if constexpr (Energy)
@@ -133,14 +170,22 @@ void FastKernel<Real, B, R, F, D>::contact_loop(Scene &s, typename Forces::View 
         if constexpr (Budget) {
             add_in_order(losses.viscous, oviscous, 0, touching_count);
             add_in_order(losses.friction, ofriction, 0, touching_count);
+            if constexpr (C::rolling)
+                add_in_order(losses.rolling, orolling, 0, touching_count);
         }
         f.touch_block(ta_list, tb_list, touching_count);
         for (std::size_t t = 0; t < touching_count; ++t) {
-            if constexpr (F) {
+            if constexpr (C::friction) {
                 const std::size_t c = touching_list[t];
                 fsx[c] = tsx[t];
                 fsy[c] = tsy[t];
                 fsz[c] = tsz[t];
+            }
+            if constexpr (C::rolling) {
+                const std::size_t c = touching_list[t];
+                frx[c] = trx[t];
+                fry[c] = try_[t];
+                frz[c] = trz[t];
             }
             f.add_pair_force(ta_list[t], tb_list[t], ofx[t], ofy[t], ofz[t]);
             if constexpr (R)

@@ -13,12 +13,15 @@ Features scene_features(const Scene &s) {
     // Without bonds and friction nothing exerts a torque: spins never change.
     f.rotation = f.bonds || f.friction;
     f.damping = s.material.damping_ratio > 0.0;
+    f.rolling = s.rolling.active();
+    f.rotation = f.rotation || f.rolling;
     return f;
 }
 
 std::unique_ptr<Kernel> make_fast_kernel(Scene &s, const Features &f, const FastOptions &o) {
     // Friction and bonds exert torques: they cannot run without rotation.
     Features g = f;
+    g.friction = g.friction || g.rolling;
     g.rotation = g.rotation || g.bonds || g.friction;
     return o.mixed_precision ? make_fast_kernel_for<float>(s, g, o) : make_fast_kernel_for<double>(s, g, o);
 }

@@ -10,7 +10,7 @@
 //
 // The step is specialised at compile time on the pair arithmetic's precision
 // (double, or mixed: see FastOptions) and on what the scene has (bonds,
-// rotation, friction, damping) and whether this step must sum energies; the
+// rotation, friction, rolling resistance, damping) and whether this step must sum energies; the
 // combination is chosen once when the kernel is made. The energy budget's
 // losses (dashpots, friction, damage) are summed on every step only when the
 // kernel is made with `energy_budget`; without it they cost nothing.
@@ -25,6 +25,7 @@ struct Features {
     bool rotation = true; // torques and spins: needed by bonds and by friction
     bool friction = true; // tangential springs of contacts and platens
     bool damping = true;  // dashpots
+    bool rolling = false; // rolling resistance of unbonded contacts (needs rotation and the shear spring)
 };
 
 struct FastOptions {

@@ -9,6 +9,7 @@
 #include "kernels/fast/thread_forces.hpp"
 #include "laws/bond_law.hpp"
 #include "laws/contact_law.hpp"
+#include "laws/contact_model.hpp"
 
 #include <omp.h>
 
@@ -67,14 +68,15 @@ template <class Real> struct alignas(64) ContactBlock {
     std::uint32_t candidate[pair_block], a[pair_block], b[pair_block];
     std::uint8_t touching[pair_block]; // by place in the block of candidates
     double sx[pair_block], sy[pair_block], sz[pair_block], reach[pair_block];
+    double rx[pair_block], ry[pair_block], rz[pair_block]; // the rolling spring (with rolling resistance)
     Real fx[pair_block], fy[pair_block], fz[pair_block];
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
-    Real energy[pair_block], viscous[pair_block], friction[pair_block];
+    Real energy[pair_block], viscous[pair_block], friction[pair_block], rolling[pair_block];
 };
 
 // Real: the type of the per-pair arithmetic and its result arrays (double,
 // or float for mixed precision).
-template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping> class FastKernel final : public Kernel {
+template <class Real, bool Bonds, bool Rotation, class Contact, bool Damping> class FastKernel final : public Kernel {
   public:
     FastKernel(Scene &s, const FastOptions &o)
         : options_(o), chunks_(o.deterministic ? o.chunks : omp_get_max_threads()) {
@@ -85,6 +87,9 @@ template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping> cl
         verlet_.set_skin(o.skin > 0.0 ? o.skin : o.skin_ratio * mean_d);
         if (o.owned != FastOptions::every)
             options_.reorder = false;
+        s.fit_contact_history();
+        if (s.contacts.history.width() != Contact::width)
+            throw std::logic_error("fast kernel: the scene's contact history does not fit its laws");
         verlet_.seed(s.contacts);
         drop_pairs_of_others(s.particles);
         set_reach(verlet_.pairs(), s.particles, s.bonded_rest);
@@ -134,15 +139,14 @@ template <class Real, bool Bonds, bool Rotation, bool Friction, bool Damping> cl
     void restore_state(const Scene &s, const KernelState &state) override;
 
     std::string name() const override {
-        return std::string("fast[") + (Bonds ? "bonds," : "") + (Rotation ? "rotation," : "") +
-               (Friction ? "friction," : "") + (Damping ? "damping" : "") + "]" +
-               (std::is_same_v<Real, double> ? "" : "-mixed");
+        return std::string("fast[") + (Bonds ? "bonds," : "") + (Rotation ? "rotation," : "") + Contact::label +
+               (Damping ? "damping" : "") + "]" + (std::is_same_v<Real, double> ? "" : "-mixed");
     }
 
   private:
     // Losses of one chunk's pairs this step (J).
     struct Losses {
-        double viscous = 0.0, friction = 0.0, damage = 0.0;
+        double viscous = 0.0, friction = 0.0, damage = 0.0, rolling = 0.0;
     };
     template <bool Integrate> LeapfrogResult dispatch(Scene &s, bool energy) {
         if (options_.energy_budget)

@@ -14,18 +14,28 @@ namespace aedem::fast {
 
 namespace {
 
-template <class Real, bool B, bool R, bool F>
+template <class Real, bool B, bool R, class C>
 std::unique_ptr<Kernel> pick_damping(Scene &s, const Features &f, const FastOptions &o) {
     if (f.damping)
-        return std::make_unique<FastKernel<Real, B, R, F, true>>(s, o);
-    return std::make_unique<FastKernel<Real, B, R, F, false>>(s, o);
+        return std::make_unique<FastKernel<Real, B, R, C, true>>(s, o);
+    return std::make_unique<FastKernel<Real, B, R, C, false>>(s, o);
 }
+// Rolling resistance exerts torques: it is compiled only with rotation
+// (make_fast_kernel turns rotation on for it), and always with friction
+// (its contacts keep a shear spring; a frictionless scene's stays zero).
 template <class Real, bool B, bool R>
-std::unique_ptr<Kernel> pick_friction(Scene &s, const Features &f, const FastOptions &o) {
-    return f.friction ? pick_damping<Real, B, R, true>(s, f, o) : pick_damping<Real, B, R, false>(s, f, o);
+std::unique_ptr<Kernel> pick_contact(Scene &s, const Features &f, const FastOptions &o) {
+    if constexpr (R) {
+        if (f.rolling)
+            return pick_damping<Real, B, R, ContactModel<true, true>>(s, f, o);
+    } else if (f.rolling) {
+        throw std::logic_error("fast kernel: rolling resistance without rotation");
+    }
+    return f.friction ? pick_damping<Real, B, R, ContactModel<true, false>>(s, f, o)
+                      : pick_damping<Real, B, R, ContactModel<false, false>>(s, f, o);
 }
 template <class Real, bool B> std::unique_ptr<Kernel> pick_rotation(Scene &s, const Features &f, const FastOptions &o) {
-    return f.rotation ? pick_friction<Real, B, true>(s, f, o) : pick_friction<Real, B, false>(s, f, o);
+    return f.rotation ? pick_contact<Real, B, true>(s, f, o) : pick_contact<Real, B, false>(s, f, o);
 }
 
 } // namespace

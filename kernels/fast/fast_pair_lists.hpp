@@ -5,8 +5,8 @@
 
 namespace aedem::fast {
 
-template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::set_bond_contacts(const Scene &s) {
+template <class Real, bool B, bool R, class C, bool D>
+void FastKernel<Real, B, R, C, D>::set_bond_contacts(const Scene &s) {
     const ParticleStore &p = s.particles;
     const BondStore &bd = s.bonds;
     bond_ckn_.resize(bd.size());
@@ -26,8 +26,8 @@ void FastKernel<Real, B, R, F, D>::set_bond_contacts(const Scene &s) {
     }
 }
 
-template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::map_bonded_candidates(const Scene &s) {
+template <class Real, bool B, bool R, class C, bool D>
+void FastKernel<Real, B, R, C, D>::map_bonded_candidates(const Scene &s) {
     const ContactStore &cp = verlet_.pairs();
     const std::size_t nc = cp.size(), nb = s.bonds.size();
     std::vector<std::pair<std::uint64_t, std::uint32_t>> by_pair(nc);
@@ -55,8 +55,8 @@ void FastKernel<Real, B, R, F, D>::map_bonded_candidates(const Scene &s) {
     bonds_mapped_ = true;
 }
 
-template <class Real, bool B, bool R, bool F, bool D>
-std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
+template <class Real, bool B, bool R, class C, bool D>
+std::size_t FastKernel<Real, B, R, C, D>::finish_breaks(Scene &s) {
     const std::size_t fresh = s.breaks.size() - log_mark_;
     s.totals.breaks_this_step = fresh;
     if (fresh == 0)
@@ -89,7 +89,7 @@ std::size_t FastKernel<Real, B, R, F, D>::finish_breaks(Scene &s) {
     return fresh;
 }
 
-template <class Real, bool B, bool R, bool F, bool D> void FastKernel<Real, B, R, F, D>::maybe_rebuild(Scene &s) {
+template <class Real, bool B, bool R, class C, bool D> void FastKernel<Real, B, R, C, D>::maybe_rebuild(Scene &s) {
     ParticleStore &p = s.particles;
     double travel = 0.0;
     for (std::size_t k = 0; k < s.platens.size(); ++k)
@@ -137,8 +137,8 @@ template <class Real, bool B, bool R, bool F, bool D> void FastKernel<Real, B, R
     }
 }
 
-template <class Real, bool B, bool R, bool F, bool D>
-void FastKernel<Real, B, R, F, D>::drop_pairs_of_others(const ParticleStore &p) {
+template <class Real, bool B, bool R, class C, bool D>
+void FastKernel<Real, B, R, C, D>::drop_pairs_of_others(const ParticleStore &p) {
     if (options_.owned == FastOptions::every)
         return;
     ContactStore &cp = verlet_.pairs();

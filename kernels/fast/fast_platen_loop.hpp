@@ -5,9 +5,9 @@
 
 namespace aedem::fast {
 
-template <class Real, bool B, bool R, bool F, bool D>
+template <class Real, bool B, bool R, class C, bool D>
 template <bool Energy, bool Budget>
-void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typename Forces::View f, int piece, int pieces,
+void FastKernel<Real, B, R, C, D>::platen_loop(Scene &s, std::size_t pk, typename Forces::View f, int piece, int pieces,
                                                double &energy, Losses &losses, Vec3d &total) {
     ParticleStore &p = s.particles;
     const Platen &pl = s.platens[pk];
@@ -15,6 +15,8 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typenam
     const Vec3d origin = s.platen_position(pl);
     const MaterialParams m = s.material;
     double *fsx = pc.column(0).data(), *fsy = pc.column(1).data(), *fsz = pc.column(2).data();
+    constexpr std::size_t rc = C::rolling ? C::rolling_column : 0;
+    double *frx = pc.column(rc).data(), *fry = pc.column(rc + 1).data(), *frz = pc.column(rc + 2).data();
     std::size_t q0, q1;
     chunk(pc.particle.size(), piece, pieces, q0, q1);
     for (std::size_t q = q0; q < q1; ++q) {
@@ -22,6 +24,8 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typenam
         const double gap = dot(p.position(i) - origin, pl.normal);
         if (gap >= p.radius[i]) {
             fsx[q] = fsy[q] = fsz[q] = 0.0;
+            if constexpr (C::rolling)
+                frx[q] = fry[q] = frz[q] = 0.0;
             continue;
         }
         const PairKinematics<double> k =
@@ -29,7 +33,7 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typenam
         const ContactParams<double> cpar =
             ContactParams<double>::template wall<D>(m, p.radius[i], p.mass[i], pl.friction);
         ContactResult<double> r;
-        if constexpr (F) {
+        if constexpr (C::friction) {
             r = contact_law(k, cpar, Vec3d{fsx[q], fsy[q], fsz[q]}, s.dt);
             fsx[q] = r.shear_spring.x;
             fsy[q] = r.shear_spring.y;
@@ -39,7 +43,19 @@ void FastKernel<Real, B, R, F, D>::platen_loop(Scene &s, std::size_t pk, typenam
         }
         f.add_force(i, r.force_on_b.x, r.force_on_b.y, r.force_on_b.z);
         if constexpr (R) {
-            const Vec3d t = cross(k.lever_b, r.force_on_b);
+            Vec3d t = cross(k.lever_b, r.force_on_b);
+            if constexpr (C::rolling) {
+                const RollingResult<double> rr = platen_rolling(s.rolling, k, cpar.ks, r.normal_force, p.mass[i],
+                                                                p.radius[i], Vec3d{frx[q], fry[q], frz[q]}, s.dt);
+                frx[q] = rr.spring.x;
+                fry[q] = rr.spring.y;
+                frz[q] = rr.spring.z;
+                t += rr.moment_on_b;
+                if constexpr (Energy)
+                    energy += rr.strain_energy;
+                if constexpr (Budget)
+                    losses.rolling += rr.plastic_loss + rr.viscous_power * s.dt;
+            }
             f.add_torque(i, t.x, t.y, t.z);
         }
         total += r.force_on_b;

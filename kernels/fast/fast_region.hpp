@@ -5,9 +5,9 @@
 
 namespace aedem::fast {
 
-template <class Real, bool B, bool R, bool F, bool D>
+template <class Real, bool B, bool R, class C, bool D>
 template <bool Energy, bool Integrate, bool Budget, bool Profile>
-LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times) {
+LeapfrogResult FastKernel<Real, B, R, C, D>::region(Scene &s, PhaseTimes *times) {
     ParticleStore &p = s.particles;
     // The chunks are fixed when the kernel is made (see FastOptions): the
     // threads running them now may be fewer (or more).
@@ -45,7 +45,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
     // per chunk: bond energy, contact energy, 2 x kinetic energy, external work,
     // viscous, friction and damage losses, local damping's loss (padded to a cache line each: no
     // false sharing between threads)
-    constexpr std::size_t stride = 8;
+    constexpr std::size_t stride = 9;
     std::vector<double> &partial = partial_;
     partial.assign(nchunks * stride, 0.0);
     s.totals = StepTotals{};
@@ -108,6 +108,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
             mine[4] = losses.viscous;
             mine[5] = losses.friction;
             mine[6] = losses.damage;
+            mine[8] = losses.rolling;
         }
         if constexpr (Profile) {
             if (t == 0) {
@@ -162,6 +163,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
         losses.friction += partial[c * stride + 5];
         losses.damage += partial[c * stride + 6];
         losses.viscous += partial[c * stride + 7];
+        losses.rolling += partial[c * stride + 8];
     }
     for (std::size_t k = 0; k < np; ++k) {
         Platen &pl = s.platens[k];
@@ -179,6 +181,7 @@ LeapfrogResult FastKernel<Real, B, R, F, D>::region(Scene &s, PhaseTimes *times)
         s.totals.viscous_loss = losses.viscous;
         s.totals.friction_loss = losses.friction;
         s.totals.damage_loss = losses.damage;
+        s.totals.rolling_loss = losses.rolling;
     }
     LeapfrogResult r;
     r.kinetic_energy = 0.5 * ke2;

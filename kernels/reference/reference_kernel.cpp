@@ -2,6 +2,7 @@
 
 #include "laws/bond_law.hpp"
 #include "laws/contact_law.hpp"
+#include "laws/rolling_resistance.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -29,6 +30,21 @@ void apply_pair(ParticleStore &p, std::size_t a, std::size_t b, const PairKinema
 }
 
 } // namespace
+
+bool ReferenceKernel::bonded(std::size_t a, std::size_t b) const {
+    return std::binary_search(bonded_pairs_.begin(), bonded_pairs_.end(),
+                              BondedRest::key_of(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b)));
+}
+
+void ReferenceKernel::start_step(Scene &s) {
+    s.fit_contact_history();
+    bonded_pairs_.clear();
+    if (!s.rolling.active())
+        return;
+    for (std::size_t b = 0; b < s.bonds.size(); ++b)
+        bonded_pairs_.push_back(BondedRest::key_of(s.bonds.i[b], s.bonds.j[b]));
+    std::sort(bonded_pairs_.begin(), bonded_pairs_.end());
+}
 
 void ReferenceKernel::detect_contacts(Scene &s) {
     const ParticleStore &p = s.particles;
@@ -112,7 +128,22 @@ void ReferenceKernel::contact_forces(Scene &s) {
         s.totals.contact_strain_energy += r.strain_energy;
         s.totals.viscous_loss += r.viscous_power * s.dt;
         s.totals.friction_loss += r.friction_loss;
-        apply_pair(p, a, b, k, r.force_on_b, Vec3d{});
+        Vec3d moment{};
+        if (s.rolling.active() && !bonded(a, b)) {
+            double *mr[3] = {&ct.column(3)[n], &ct.column(4)[n], &ct.column(5)[n]};
+            const double ia = contact_point_inertia(p.mass[a], p.radius[a]),
+                         ib = contact_point_inertia(p.mass[b], p.radius[b]);
+            const RollingParams<double> rp = RollingParams<double>::make(
+                s.rolling, cp.ks, rolling_radius(p.radius[a], p.radius[b]), ia * ib / (ia + ib));
+            const RollingResult<double> rr = rolling_law(k, rp, r.normal_force, Vec3d{*mr[0], *mr[1], *mr[2]}, s.dt);
+            *mr[0] = rr.spring.x;
+            *mr[1] = rr.spring.y;
+            *mr[2] = rr.spring.z;
+            moment = rr.moment_on_b;
+            s.totals.contact_strain_energy += rr.strain_energy;
+            s.totals.rolling_loss += rr.plastic_loss + rr.viscous_power * s.dt;
+        }
+        apply_pair(p, a, b, k, r.force_on_b, moment);
     }
 }
 
@@ -149,7 +180,21 @@ void ReferenceKernel::platen_forces(Scene &s) {
             s.totals.viscous_loss += r.viscous_power * s.dt;
             s.totals.friction_loss += r.friction_loss;
             p.add_force(i, r.force_on_b);
-            p.add_torque(i, cross(k.lever_b, r.force_on_b));
+            Vec3d torque = cross(k.lever_b, r.force_on_b);
+            if (s.rolling.active()) {
+                Vec3d spring{};
+                if (had)
+                    spring = {pl.contacts.column(3)[o], pl.contacts.column(4)[o], pl.contacts.column(5)[o]};
+                const RollingResult<double> rr =
+                    platen_rolling(s.rolling, k, cp.ks, r.normal_force, p.mass[i], p.radius[i], spring, s.dt);
+                next.column(3).back() = rr.spring.x;
+                next.column(4).back() = rr.spring.y;
+                next.column(5).back() = rr.spring.z;
+                torque += rr.moment_on_b;
+                s.totals.contact_strain_energy += rr.strain_energy;
+                s.totals.rolling_loss += rr.plastic_loss + rr.viscous_power * s.dt;
+            }
+            p.add_torque(i, torque);
             pl.force_on_particles += r.force_on_b;
         }
         std::swap(pl.contacts, next);
@@ -163,6 +208,7 @@ void ReferenceKernel::compute_forces(Scene &s, bool) {
         std::fill(a->begin(), a->end(), 0.0);
     s.totals = StepTotals{};
     breaks_this_step_ = 0;
+    start_step(s);
     detect_contacts(s);
     bond_forces(s);
     contact_forces(s);
@@ -200,6 +246,7 @@ PhaseTimes ReferenceKernel::profile_step(Scene &s) {
         std::fill(a->begin(), a->end(), 0.0);
     s.totals = StepTotals{};
     breaks_this_step_ = 0;
+    start_step(s);
     const auto t1 = clock::now();
     detect_contacts(s);
     const auto t2 = clock::now();

@@ -21,6 +21,7 @@ class ReferenceKernel final : public Kernel {
     std::string name() const override { return "reference"; }
 
   private:
+    void start_step(Scene &scene); // the contacts' layout fitted, the bonded pairs listed
     void detect_contacts(Scene &scene);
     void bond_forces(Scene &scene);
     void contact_forces(Scene &scene);
@@ -32,6 +33,11 @@ class ReferenceKernel final : public Kernel {
     ContactStore next_contacts_;
     WallContactStore next_wall_contacts_;
     std::vector<std::uint8_t> bond_alive_;
+    // With rolling resistance: the pairs bonded at the start of the step, by
+    // (smaller, larger) particle index, sorted. Their contacts do not resist
+    // rolling (the bond carries the moment), including a bond breaking now.
+    std::vector<std::uint64_t> bonded_pairs_;
+    bool bonded(std::size_t a, std::size_t b) const;
     std::size_t breaks_this_step_ = 0;
 };
 

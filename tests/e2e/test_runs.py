@@ -750,7 +750,9 @@ def compare_results(a, b):
 RESTART_ARGS = ("--set", "loading.final_strain=0.005", "--set", "output.snapshot_strains=[0.001, 0.004]",
                 "--set", "bonds.tensile_strength_mean=40e6", "--set", "bonds.shear_strength_mean=40e6",
                 "--set", "output.checkpoint_interval_steps=4000", "--set", "output.interval_steps=100",
-                "--set", "output.figures=false", "--set", "sensors.count=6", "--set", "ae.kinetic_magnitude=true")
+                "--set", "output.figures=false", "--set", "sensors.count=6", "--set", "ae.kinetic_magnitude=true",
+                # rolling resistance: its springs travel through checkpoints and between ranks too
+                "--set", "rolling.coefficient=0.1", "--set", "rolling.damping_ratio=0.2")
 
 
 def last_sample(path):
