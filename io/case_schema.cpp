@@ -90,8 +90,19 @@ std::vector<KeyDef> recording_keys() {
     };
 }
 
+// Rolling resistance of unbonded contacts (laws/rolling_resistance.hpp).
+std::vector<KeyDef> rolling_keys() {
+    return {
+        real("rolling.coefficient", "1", 0.0, 10.0, "0.0",
+             "mu_r: rolling moment limit mu_r R_r Fn of unbonded contacts and platen contacts (0: no rolling "
+             "resistance)"),
+        positive("rolling.stiffness_ratio", "1", 1e6, "1.0", "rolling stiffness / (ks R_r^2), R_r = rA rB / (rA + rB)"),
+        real("rolling.damping_ratio", "1", 0.0, 10.0, "0.0", "zeta of the rolling dashpot, 2 zeta sqrt(I_r k_r)"),
+    };
+}
+
 // The model's keys (case, specimen, material, bonds, platens, loading,
-// integration), then the recording keys.
+// integration, rolling), then the recording keys.
 std::vector<KeyDef> make_schema() {
     std::vector<KeyDef> keys{
         text("case.name", "\"\"", {}, "run name; default: the case file's stem"),
@@ -132,12 +143,6 @@ std::vector<KeyDef> make_schema() {
         positive("damage.alpha", "1", 1e6, "2.0", "breaking strain ratio eps_b / eps_0"),
         real("damage.beta", "1", 0.0, 1.0, "0.2", "residual strength ratio"),
         positive("damage.eps_r_ratio", "1", 1e6, "1.2", "end of softening eps_r / eps_0 (> 1, <= alpha)"),
-
-        real("rolling.coefficient", "1", 0.0, 10.0, "0.0",
-             "mu_r: rolling moment limit mu_r R_r Fn of unbonded contacts and platen contacts (0: no rolling "
-             "resistance)"),
-        positive("rolling.stiffness_ratio", "1", 1e6, "1.0", "rolling stiffness / (ks R_r^2), R_r = rA rB / (rA + rB)"),
-        real("rolling.damping_ratio", "1", 0.0, 10.0, "0.0", "zeta of the rolling dashpot, 2 zeta sqrt(I_r k_r)"),
 
         positive("material.youngs_modulus", "Pa", 1e16, "30e9", "E0 of contacts and bonds"),
         positive("material.ks_over_kn", "1", 100.0, "0.4", "shear / normal stiffness"),
@@ -212,6 +217,8 @@ std::vector<KeyDef> make_schema() {
              "alpha of local damping: each force and torque component times 1 - alpha sign(F v) (PFC, Yade; 0: none)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
     };
+    for (KeyDef &k : rolling_keys())
+        keys.push_back(std::move(k));
     for (KeyDef &k : recording_keys())
         keys.push_back(std::move(k));
     return keys;
