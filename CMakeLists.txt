@@ -150,7 +150,7 @@ endif()
 aedem_layer(app EXPOSE app
   SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/run_setup.cpp
           app/run_report.cpp app/kernel_factory.cpp app/resume_checks.cpp app/analysis_console.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
-          app/mpi_launch.cpp
+          app/mpi_launch.cpp app/plausibility.cpp
   LINKS aedem_io)
 if(TARGET aedem_mpi) # `mpirun -np N aedem run CASE`
   target_link_libraries(aedem_app PUBLIC aedem_mpi)

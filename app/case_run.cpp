@@ -60,8 +60,10 @@ AnalysisSettings analysis_settings(const CaseSpec &spec) {
 
 CaseReport check_case(const RunOptions &o, bool print) {
     const Prepared p = prepare(o);
-    if (print)
+    if (print) {
+        print_warnings(p, o.quiet_warnings);
         print_derived(p);
+    }
     CaseReport r;
     for (const auto &[name, q] : metadata(p, o).derived)
         r.derived[name] = DerivedQuantity{q.first, q.second};
@@ -155,6 +157,7 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
         std::filesystem::remove(checkpoint_path(folder)); // belongs to the results being replaced
         warn_oversubscribed(o.threads);
         omp_set_num_threads(o.threads);
+        print_warnings(p, o.quiet_warnings || o.rank != 0);
         print_derived(p);
         say("output          {}\n", path);
         std::fflush(stdout);

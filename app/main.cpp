@@ -94,6 +94,8 @@ int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
     auto add_common = [&](CLI::App *cmd) {
         cmd->add_option("case", options.case_path, "case file (TOML)")->required();
         cmd->add_option("--set", options.sets, "override a case key: --set section.key=value")->take_all();
+        cmd->add_flag("--quiet-warnings", options.quiet_warnings,
+                      "do not print the warnings about implausible values (results.h5 keeps them)");
     };
     CLI::App *run = app.add_subcommand("run", "run a case; writes OUT/results.h5");
     add_common(run);

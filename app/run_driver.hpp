@@ -19,6 +19,7 @@ struct RunOptions {
     std::vector<std::string> sets; // key=value overrides
     bool force = false;            // accept a dt above the stable limit
     bool overwrite = false;        // replace an existing results.h5
+    bool quiet_warnings = false;   // the plausibility warnings only in /parameters/warnings, not on stderr
     std::string argv;
     // The case as text (a script's dictionary), `case_path` naming it in
     // messages; the run writes it into its folder as case.toml and runs that.

@@ -1,6 +1,7 @@
 #include "app/run_setup.hpp"
 
 #include "app/case_run.hpp"
+#include "app/plausibility.hpp"
 #include "core/version.hpp"
 #include "io/console.hpp"
 #include "io/sha256.hpp"
@@ -20,8 +21,10 @@ Prepared prepare(const RunOptions &o) {
     Prepared p{o.case_text.empty() ? CaseSpec::load(o.case_path, o.sets)
                                    : CaseSpec::parse(o.case_text, o.case_path, o.sets),
                {},
-               0.0};
+               0.0,
+               {}};
     p.built = build_scene(p.spec);
+    p.warnings = plausibility_warnings(p.spec, p.built); // refuses a scene that cannot be meant, before the rest
     if (const std::size_t wanted = p.spec.sensors.count; wanted > 0) {
         const std::size_t found = choose_sensors(p.built.scene.particles, wanted).id.size();
         if (found < wanted)
@@ -31,6 +34,13 @@ Prepared prepare(const RunOptions &o) {
     }
     p.dt_limit = p.spec.integration.dt_safety * p.built.estimate.dt_critical;
     return p;
+}
+
+void print_warnings(const Prepared &p, bool quiet) {
+    if (quiet)
+        return;
+    for (const std::string &w : p.warnings)
+        say_to(stderr, "aedem: warning: {}\n", w);
 }
 
 std::string output_folder(const RunOptions &o, const CaseSpec &spec) {
@@ -87,6 +97,9 @@ RunMetadata metadata(const Prepared &p, const RunOptions &o) {
     m.derived["dt_critical"] = {p.built.estimate.dt_critical, "s"};
     m.derived["damping_ratio"] = {b.scene.material.damping_ratio, "1"};
     m.derived["steps_to_end"] = {static_cast<double>(b.steps_to_end), "1"};
+    if (p.spec.platens.enabled)
+        m.derived["platen_speed_over_wave_speed"] = {loading_speed_over_wave(p.spec), "1"};
+    m.warnings = p.warnings;
     m.derived["initial_height"] = {b.frame.initial_height, "m"};
     m.derived["loaded_area"] = {b.frame.area, "m^2"};
     m.derived["particles_touching_bottom"] = {static_cast<double>(b.touching_bottom), "1"};

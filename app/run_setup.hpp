@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace aedem::setup {
 
@@ -18,7 +19,10 @@ struct Prepared {
     CaseSpec spec;
     BuiltScene built; // its critical step: built.estimate
     double dt_limit = 0.0;
+    std::vector<std::string> warnings; // app/plausibility.hpp: printed at the start, stored in /parameters/warnings
 };
+// The warnings on stderr (unless quiet).
+void print_warnings(const Prepared &p, bool quiet);
 
 // The case bound and checked, its scene built, dt decided (integration.dt_ratio
 // times the critical step when given) and its stable limit.

@@ -24,6 +24,10 @@ void write_parameters(H5File &f, const RunMetadata &m) {
     f.write_text("/parameters/argv", m.argv);
     f.write_text("/parameters/kernel", m.kernel);
     f.write_text("/parameters/test_kind", m.test_kind);
+    std::string warnings;
+    for (const std::string &w : m.warnings)
+        warnings += w + "\n";
+    f.write_text("/parameters/warnings", warnings);
     f.write_array("/parameters/seed", std::vector<std::int64_t>{static_cast<std::int64_t>(m.seed)}, "1");
     f.write_array("/parameters/threads", std::vector<std::int64_t>{m.threads}, "1");
     for (const auto &[name, vu] : m.derived)

@@ -29,6 +29,7 @@ struct RunMetadata {
     std::string test_kind;
     std::uint64_t seed = 0;
     int threads = 1;
+    std::vector<std::string> warnings; // the case's implausible values, one per line in /parameters/warnings
     // derived quantities, name -> (value, unit)
     std::map<std::string, std::pair<double, std::string>> derived;
 };

@@ -70,10 +70,43 @@ def test_refusal(binary, tmp):
     print(err.strip())
 
 
+def test_plausibility(binary, tmp):
+    """Valid values a user rarely means: a modulus and a strength given in GPa and MPa as Pa, a platen at 30 m/s,
+    a strength sd above a third of its mean each warn naming the key (and the likely unit); a box far too large for
+    its spheres is refused; the warnings are stored in /parameters/warnings, and --quiet-warnings keeps them off
+    stderr only; the case as shipped warns of nothing."""
+    wrong = [("material.youngs_modulus=30", "material.youngs_modulus", "meant 30 GPa"),
+             ("bonds.tensile_strength_mean=100", "bonds.tensile_strength_mean", "meant 100 MPa"),
+             ("platens.top_velocity=30", "platens.top_velocity", "wave crossings"),
+             ("bonds.shear_strength_sd=90e6", "bonds.shear_strength_sd", "drawn again")]
+    for setting, key, says in wrong:
+        code, out, err = run(binary, "validate", SMALL, "--set", setting)
+        check(code == 0, f"{setting}: a warning, not a refusal: {err}")
+        line = next((l for l in err.splitlines() if "warning" in l and key in l), "")
+        check(says in line and setting in line, f"{setting}: no warning naming {key} and '{says}': {err}")
+        print(line)
+    code, out, err = run(binary, "validate", SMALL, "--set", "specimen.box=[4, 4, 4]")
+    check(code == 1 and "specimen.box" in err and "solid fraction" in err, f"a 4 m box: {code} {err}")
+    print(err.strip())
+    code, out, err = run(binary, "validate", SMALL)
+    check(code == 0 and "warning" not in err, f"the small pack warns: {err}")
+    code, out, err = run(binary, "validate", "cases/ji2013_uniaxial.toml")
+    check(code == 0 and "warning" not in err, f"the paper case warns: {err}")
+    for quiet in (False, True):
+        code, out, err = run(binary, "run", SMALL, "--out", tmp, "--overwrite", "--set", "loading.final_strain=0.0002",
+                             "--set", "output.figures=false", "--set", "material.youngs_modulus=30",
+                             *(["--quiet-warnings"] if quiet else []))
+        check(code == 0, err)
+        check(("material.youngs_modulus" in err) != quiet, f"quiet {quiet}: {err}")
+        with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+            stored = f["parameters/warnings"][()].decode()
+        check("material.youngs_modulus" in stored and "meant 30 GPa" in stored, f"stored: {stored!r}")
+
+
 DOCUMENTED = {
     "parameters/case_text": "text", "parameters/case_file": "text", "parameters/resolved_config": "text",
     "parameters/version": "text", "parameters/argv": "text", "parameters/kernel": "text",
-    "parameters/test_kind": "text",
+    "parameters/test_kind": "text", "parameters/warnings": "text",
     "parameters/seed": "1", "parameters/threads": "1", "parameters/case_sha256": "text",
     "parameters/derived/particle_count": "1", "parameters/derived/bond_count": "1",
     "parameters/derived/dt": "s", "parameters/derived/dt_critical": "s",
@@ -85,7 +118,7 @@ DOCUMENTED = {
 OBSERVABLES = {"strain": "1", "stress_top": "Pa", "stress_bottom": "Pa", "bonds_broken": "1",
                "bond_strain_energy": "J", "contact_strain_energy": "J", "kinetic_energy": "J",
                "platen_work": "J", "bond_count": "1", "contact_count": "1",
-               "viscous_loss": "J", "friction_loss": "J", "damage_loss": "J", "broken_bond_energy": "J",
+               "viscous_loss": "J", "friction_loss": "J", "damage_loss": "J", "broken_bond_energy": "J", "rolling_loss": "J",
                "energy_residual": "J", "gauge_axial_strain": "1", "lateral_strain_x": "1", "lateral_strain_y": "1",
                "volumetric_strain": "1"}
 BREAKS = {"step": "1", "time": "s", "bond": "1", "i": "1", "j": "1", "x": "m", "y": "m", "z": "m",
