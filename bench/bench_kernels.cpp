@@ -1,7 +1,6 @@
-// Kernels on the paper specimen, optimised against reference in the same run,
-// 1 and 2 threads; feature specialisation (granular scene with and without
-// bond code), energy sums on sampled steps and the energy budget's losses on
-// every step, on and off; double against mixed-precision pair arithmetic.
+// Kernels on the paper specimen (the case as shipped: rolling resistance on), optimised against reference in the same
+// run, 1 and 2 threads; feature specialisation (granular scene with and without bond code), energy sums on sampled
+// steps and the energy budget's losses on every step, on and off; double against mixed-precision pair arithmetic.
 #include "app/scene_builder.hpp"
 #include "io/case_spec.hpp"
 #include "kernels/fast/fast_kernel.hpp"
@@ -84,6 +83,20 @@ void paper_step_fast(benchmark::State &state) {
     report(state, s);
 }
 BENCHMARK(paper_step_fast)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+// The same without rolling resistance (the case's [rolling] off): what the law costs. Early in the loading few
+// contacts are free of an intact bond, so this measures its fixed cost, not its cost in the debris after the peak.
+void paper_step_fast_without_rolling(benchmark::State &state) {
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    aedem::Scene s = loaded_paper_specimen();
+    s.rolling = aedem::RollingMaterial{};
+    auto k = aedem::fast::make_fast_kernel(s);
+    for (auto _ : state)
+        k->step(s, false);
+    k->sync_contacts(s);
+    report(state, s);
+}
+BENCHMARK(paper_step_fast_without_rolling)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
 
 // integration.precision = "mixed": single-precision pair arithmetic.
 void paper_step_fast_mixed(benchmark::State &state) {

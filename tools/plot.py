@@ -329,8 +329,11 @@ def energy_budget(f, out, written):
     if budget:
         names += [("viscous_loss", "dashpot loss", "--"), ("friction_loss", "friction loss", "--"),
                   ("damage_loss", "damage loss (intact bonds)", "--"),
-                  ("broken_bond_energy", "energy of broken bonds", "--"), ("energy_residual", "residual", ":")]
+                  ("broken_bond_energy", "energy of broken bonds", "--"), ("rolling_loss", "rolling resistance loss", "--"),
+                  ("energy_residual", "residual", ":")]
     for name, label, style in names:
+        if f"observables/{name}" not in f:  # rolling_loss: files written before rolling resistance existed
+            continue
         ax.plot(s, f[f"observables/{name}/value"][()], style, lw=1.2, label=label)
     ax.set_xlabel("axial strain")
     ax.set_ylabel("energy (J)")
