@@ -445,7 +445,7 @@ def test_energy_balance(binary, tmp):
 
 
 def test_paper_specimen_balance(binary, tmp):
-    """The paper specimen (its case file as it is: sensors, kinetic magnitudes, local damping) through its failure
+    """The paper specimen (its case file as it is: sensors, kinetic magnitudes, rolling resistance) through its failure
     to strain 0.0175, loaded ten times faster (a tenth of the steps): energy-balance residual under 1 % of the
     platen work, AE number and energy curves, b both ways."""
     code, out, err = run(binary, "run", "cases/ji2013_uniaxial.toml", "--out", tmp, "--set", "loading.final_strain=0.0175",
