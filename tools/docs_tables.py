@@ -497,7 +497,7 @@ def ae_location_table(e, undamped):
                              f"{100 * get('detection_20'):.0f} | {100 * get('matched_pick_fraction'):.0f} |")
     out = ["| run | events alone in time | located inside | error median (mm) | error 90 % (mm) | detected by 20 sensors (%) "
            "| picks matched (%) |", "| --- | --- | --- | --- | --- | --- | --- |",
-           row(f"the paper case (local damping 0.7), to strain 0.025, mean of {len(e['seeds'])} seeds",
+           row(f"the paper case (local damping 0.1, rolling resistance), to strain 0.025, mean of {len(e['seeds'])} seeds",
                lambda k: st[k]["mean"]),
            row("no local damping, to strain 0.012, seed 2013", lambda k: undamped[k])]
     return "\n".join(out)
