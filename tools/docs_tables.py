@@ -116,6 +116,22 @@ def medians(bench):
     return {b["run_name"]: b for b in bench["benchmarks"] if b.get("aggregate_name") == "median"}
 
 
+def rolling_cost_table(bench):
+    """The paper step with and without rolling resistance, medians of one interleaved run (bench_rolling.json)."""
+    m = medians(bench)
+    us = lambda name: m[f"{name}/min_time:2.000/real_time"]["real_time"]
+    out = ["| paper specimen, one step (loaded to strain 5e-4) | threads | us per step (median) | with / without |",
+           "| --- | --- | --- | --- |"]
+    for t in (1, 2):
+        on, off = us(f"paper_step_fast/{t}"), us(f"paper_step_fast_without_rolling/{t}")
+        out.append(f"| without rolling resistance | {t} | {off:.0f} | |")
+        out.append(f"| with rolling resistance (the case as shipped) | {t} | {on:.0f} | {on / off:.3f} |")
+    out.append("")
+    out.append(f"Medians of 5 repetitions, interleaved, {bench['context']['date'][:10]}, AMD EPYC (AVX-512), "
+               "`bench/results/bench_rolling.json`.")
+    return "\n".join(out)
+
+
 def speed_table(bench):
     med = medians(bench)
     def us(name):
@@ -574,7 +590,8 @@ def main():
                                 ("dashpot-fix-table", markdown_table("cases/results/ji2013_dashpot_fix/summary.md")),
                                 ("damping-table", markdown_table("cases/results/ji2013_local_damping/summary.md")),
                                 ("rolling-table", markdown_table("cases/results/ji2013_rolling/summary.md"))],
-        "docs/performance.md": [("phase-table", phase_table(phases)), ("floor-table", floor_table(phases, bound)),
+        "docs/performance.md": [("rolling-cost-table", rolling_cost_table(load("bench/results/bench_rolling.json"))),
+                                ("phase-table", phase_table(phases)), ("floor-table", floor_table(phases, bound)),
                                 ("scaling-table", scaling_table(scaling)), ("paper-run-table", paper_run_table(paper_run)),
                                 ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json"))),
                                 ("peers-yade-table", peers_yade_table(load("bench/results/peers_yade.json"))),
