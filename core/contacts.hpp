@@ -58,14 +58,7 @@ struct ContactHistory {
                 return false;
         return true;
     }
-    bool same_layout(const ContactHistory &o) const {
-        if (o.width() != width())
-            return false;
-        for (std::size_t c = 0; c < width(); ++c)
-            if (columns[c].name != o.columns[c].name)
-                return false;
-        return true;
-    }
+    bool same_layout(const ContactHistory &o) const { return has_layout(o.columns); }
     // Row k's history, negated: the pair's ends were swapped.
     void flip(std::size_t k) {
         for (auto &v : values)

@@ -108,7 +108,7 @@ double largest_eigenvalue(const ParticleStore &p, const std::vector<Spring> &spr
 // Rolling resistance's spring acts on the relative rolling rotation as a
 // bond's bending spring does (laws/rolling_resistance.hpp).
 double rolling_stiffness(const Scene &s, double ks, double r_roll) {
-    return s.rolling.active() ? s.rolling.stiffness_ratio * ks * r_roll * r_roll : 0.0;
+    return s.rolling.active() ? rolling_stiffness(s.rolling, ks, r_roll) : 0.0;
 }
 
 // An unbonded contact (a bonded pair's contact resists no rolling while its bond holds).

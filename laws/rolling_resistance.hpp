@@ -38,6 +38,17 @@ template <class T> AEDEM_INLINE T contact_point_inertia(T mass, T r) {
     return T(1.4) * mass * r * r;
 }
 
+// k_r = beta_r ks R_r^2 (N m / rad): the law's and the critical step's rolling stiffness.
+template <class T> AEDEM_INLINE T rolling_stiffness(const RollingMaterial &m, T ks, T r_roll) {
+    return static_cast<T>(m.stiffness_ratio) * ks * r_roll * r_roll;
+}
+
+// The inertia a pair's relative rolling works against, 1 / (1/I_A + 1/I_B) with each sphere's about its contact point.
+template <class T> AEDEM_INLINE T relative_rolling_inertia(T mass_a, T ra, T mass_b, T rb) {
+    const T ia = contact_point_inertia(mass_a, ra), ib = contact_point_inertia(mass_b, rb);
+    return ia * ib / (ia + ib);
+}
+
 template <class T> struct RollingParams {
     T kr;  // rolling stiffness beta_r ks R_r^2 (N m / rad)
     T cap; // mu_r R_r: the moment limit per newton of normal force (m)
@@ -47,7 +58,7 @@ template <class T> struct RollingParams {
     // rolling inertia 1 / (1/I_A + 1/I_B) about the contact point.
     AEDEM_INLINE static RollingParams make(const RollingMaterial &m, T ks, T r_roll, T i_rel) {
         RollingParams p;
-        p.kr = static_cast<T>(m.stiffness_ratio) * ks * r_roll * r_roll;
+        p.kr = rolling_stiffness(m, ks, r_roll);
         p.cap = static_cast<T>(m.coefficient) * r_roll;
         p.cr = m.damping_ratio > 0.0 ? T(2) * static_cast<T>(m.damping_ratio) * std::sqrt(i_rel * p.kr) : T(0);
         return p;

@@ -129,10 +129,10 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
             const RollingResult<Real, double> rr = [&]() AEDEM_INLINE_LAMBDA {
                 if constexpr (C::rolling) {
                     const Real r_roll = rolling_radius(static_cast<Real>(ra), static_cast<Real>(rb));
-                    const Real ia = contact_point_inertia(static_cast<Real>(ma[7][t]), static_cast<Real>(ra)),
-                               ib = contact_point_inertia(static_cast<Real>(mb[7][t]), static_cast<Real>(rb));
-                    const RollingParams<Real> rp =
-                        RollingParams<Real>::make(rolling, cpar.ks, r_roll, ia * ib / (ia + ib));
+                    const RollingParams<Real> rp = RollingParams<Real>::make(
+                        rolling, cpar.ks, r_roll,
+                        relative_rolling_inertia(static_cast<Real>(ma[7][t]), static_cast<Real>(ra),
+                                                 static_cast<Real>(mb[7][t]), static_cast<Real>(rb)));
                     return rolling_law(k, rp, r.normal_force, Vec3d{trx[t], try_[t], trz[t]}, static_cast<Real>(dt));
                 } else {
                     return RollingResult<Real, double>{};

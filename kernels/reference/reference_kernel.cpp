@@ -131,10 +131,9 @@ void ReferenceKernel::contact_forces(Scene &s) {
         Vec3d moment{};
         if (s.rolling.active() && !bonded(a, b)) {
             double *mr[3] = {&ct.column(3)[n], &ct.column(4)[n], &ct.column(5)[n]};
-            const double ia = contact_point_inertia(p.mass[a], p.radius[a]),
-                         ib = contact_point_inertia(p.mass[b], p.radius[b]);
-            const RollingParams<double> rp = RollingParams<double>::make(
-                s.rolling, cp.ks, rolling_radius(p.radius[a], p.radius[b]), ia * ib / (ia + ib));
+            const RollingParams<double> rp =
+                RollingParams<double>::make(s.rolling, cp.ks, rolling_radius(p.radius[a], p.radius[b]),
+                                            relative_rolling_inertia(p.mass[a], p.radius[a], p.mass[b], p.radius[b]));
             const RollingResult<double> rr = rolling_law(k, rp, r.normal_force, Vec3d{*mr[0], *mr[1], *mr[2]}, s.dt);
             *mr[0] = rr.spring.x;
             *mr[1] = rr.spring.y;
