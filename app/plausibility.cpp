@@ -18,11 +18,14 @@ std::string likely_unit(double v, double lo, double hi, const char *base) {
     return "";
 }
 
+double bar_wave_speed(const CaseSpec &spec) {
+    return std::sqrt(spec.material.youngs_modulus / spec.specimen.density);
+}
+
 } // namespace
 
 double loading_speed_over_wave(const CaseSpec &spec) {
-    const double wave = std::sqrt(spec.material.youngs_modulus / spec.specimen.density);
-    return std::max(std::abs(spec.platens.top_velocity), std::abs(spec.platens.bottom_velocity)) / wave;
+    return std::max(std::abs(spec.platens.top_velocity), std::abs(spec.platens.bottom_velocity)) / bar_wave_speed(spec);
 }
 
 std::vector<std::string> plausibility_warnings(const CaseSpec &spec, const BuiltScene &built,
@@ -65,8 +68,7 @@ std::vector<std::string> plausibility_warnings(const CaseSpec &spec, const Built
                              "0.01 takes {:.2g} wave crossings of the specimen (quasi-static loading needs about 10 or "
                              "more, a speed below {:g} of the wave speed)",
                              top ? spec.platens.top_velocity : spec.platens.bottom_velocity, ratio,
-                             std::sqrt(spec.material.youngs_modulus / spec.specimen.density), 0.01 / ratio,
-                             r.speed_over_wave));
+                             bar_wave_speed(spec), 0.01 / ratio, r.speed_over_wave));
         }
     }
     // what cannot be meant: refused
