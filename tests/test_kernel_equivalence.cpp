@@ -420,12 +420,12 @@ void check_same_breaks(const BreakLog &ref, const BreakLog &opt, double toleranc
 
 } // namespace
 
-TEST_CASE("fast kernel = reference through damage and breaks: every specialisation, both precisions, 2 threads") {
-    // Tolerances: double 1e-9 (round-off); mixed 2e-5 (single-precision
-    // round-off over 300 steps, as stated for the mixed kernel).
+// Tolerances: double 1e-9 (round-off); mixed 2e-5 (single-precision round-off over 300 steps, as stated for
+// the mixed kernel). Returns the number of specialisations held to the reference.
+static int check_every_specialisation(bool mixed) {
     int specialisations = 0;
-    for (const fast::Features &f : every_specialisation())
-        for (bool mixed : {false, true}) {
+    for (const fast::Features &f : every_specialisation()) {
+        {
             Scene ref = breaking_pack(f), opt = breaking_pack(f);
             // Local damping switches each force component by 2 alpha where the velocity changes sign, so
             // single-precision round-off in a velocity crossing zero becomes a force jump: the mixed kernel is
@@ -484,7 +484,18 @@ TEST_CASE("fast kernel = reference through damage and breaks: every specialisati
                   tolerance * (ref.totals.bond_strain_energy + ref.totals.contact_strain_energy));
             ++specialisations;
         }
-    CHECK(specialisations == 28);
+    }
+    return specialisations;
+}
+
+// Two test cases, so that the sanitizer stage can run the double one alone (the mixed one instantiates the same
+// code in float; .ci/sanitize says so).
+TEST_CASE("fast kernel = reference through damage and breaks: every specialisation, double, 2 threads") {
+    CHECK(check_every_specialisation(false) == 14);
+}
+
+TEST_CASE("fast kernel = reference through damage and breaks: every specialisation, mixed precision, 2 threads") {
+    CHECK(check_every_specialisation(true) == 14);
 }
 
 TEST_CASE("fast kernel = reference: a frictional contact that parts and touches again starts from a zero spring, also "
