@@ -134,7 +134,7 @@ aedem_layer(sim EXPOSE sim
   LINKS aedem_kernels)
 target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io
-  SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/h5_writer.cpp io/h5_rebuild.cpp
+  SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/catalogue_columns.cpp io/h5_writer.cpp io/h5_rebuild.cpp
           io/results_file.cpp io/xdmf_writer.cpp io/checkpoint.cpp io/sha256.cpp io/ae_analysis.cpp
           io/analysis_write.cpp io/analysis_sensors.cpp io/analysis_moments.cpp
   LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
@@ -150,7 +150,7 @@ endif()
 aedem_layer(app EXPOSE app
   SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/run_setup.cpp
           app/run_report.cpp app/kernel_factory.cpp app/resume_checks.cpp app/analysis_console.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
-          app/mpi_launch.cpp app/plausibility.cpp
+          app/mpi_launch.cpp app/plausibility.cpp app/run_status.cpp
   LINKS aedem_io)
 if(TARGET aedem_mpi) # `mpirun -np N aedem run CASE`
   target_link_libraries(aedem_app PUBLIC aedem_mpi)
@@ -185,6 +185,10 @@ install(TARGETS aedem RUNTIME DESTINATION bin)
 install(FILES tools/plot.py tools/study.py tools/ensemble.py tools/calibrate.py tools/summarize.py tools/compare_runs.py
               tools/triaxial.py
         DESTINATION ${AEDEM_INSTALL_TOOLS})
+# the cases (the paper's, the rock tests, the scenes, the stability and study cases) and the Python examples,
+# so an installed aedem runs them from any folder; the committed results stay in the source tree
+install(DIRECTORY cases/ DESTINATION share/aedem/cases PATTERN "results" EXCLUDE)
+install(DIRECTORY examples/ DESTINATION share/aedem/examples)
 
 if(AEDEM_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,17 @@ namespace aedem {
 
 namespace {
 
+// Whether the specimen failed at its peak, for the lines that read a strength there.
+std::string failure(const PeakReading &p) {
+    if (p.reached)
+        return fmt::format("failed: the stress fell {:.0f} % after it", 100.0 * p.drop);
+    return fmt::format(
+        "NOT REACHED: the largest stress sampled so far, a lower bound ({})",
+        p.drop < peak_drop_fraction
+            ? fmt::format("the stress fell {:.1f} % after it, not {:g} %", 100.0 * p.drop, 100.0 * peak_drop_fraction)
+            : fmt::format("in the run's last {:g} %", 100.0 * peak_tail_fraction));
+}
+
 // A run's specimen: the rock test's strength, the gauges, the events.
 void print_specimen(const AnalysisSummary &a) {
     if (a.confinement.present) {
@@ -23,15 +34,18 @@ void print_specimen(const AnalysisSummary &a) {
                 "enough)\n",
                 c.pressure / 1e6);
         if (std::isfinite(c.peak_deviator))
-            say("peak            sigma1 {:.4g} MPa at strain {:.5f} (deviator {:.4g} MPa, sigma3 {:.4g} MPa)\n",
-                c.peak_axial_stress / 1e6, c.peak_strain, c.peak_deviator / 1e6, c.confining_at_peak / 1e6);
-    }
-    if (a.brazilian)
-        say("Brazilian       tensile strength {:.4g} MPa = 2 F / (pi D t), F = {:.4g} kN at platen strain {:.5f}\n",
-            a.brazilian_strength / 1e6, a.brazilian_force / 1e3, a.brazilian_strain);
-    if (a.tension)
-        say("tension         tensile strength {:.4g} MPa at elongation {:.5f} (direct, the grips' mean force)\n",
-            a.tensile_strength / 1e6, a.tensile_peak_strain);
+            say("peak            sigma1 {:.4g} MPa at strain {:.5f} (deviator {:.4g} MPa, sigma3 {:.4g} MPa; {})\n",
+                c.peak_axial_stress / 1e6, c.peak_strain, c.peak_deviator / 1e6, c.confining_at_peak / 1e6,
+                failure(a.peak));
+    } else if (a.brazilian)
+        say("Brazilian       tensile strength {:.4g} MPa = 2 F / (pi D t), F = {:.4g} kN at platen strain {:.5f} "
+            "({})\n",
+            a.brazilian_strength / 1e6, a.brazilian_force / 1e3, a.brazilian_strain, failure(a.peak));
+    else if (a.tension)
+        say("tension         tensile strength {:.4g} MPa at elongation {:.5f} (direct, the grips' mean force; {})\n",
+            a.tensile_strength / 1e6, a.tensile_peak_strain, failure(a.peak));
+    else if (std::isfinite(a.peak.stress))
+        say("peak            {:.4g} MPa at strain {:.5f} ({})\n", a.peak.stress / 1e6, a.peak.strain, failure(a.peak));
     const GaugeReadings &g = a.gauges;
     if (std::isfinite(g.poisson_ratio))
         say("gauges          Poisson ratio {:.3f}, modulus {:.4g} GPa (interior gauges; the {} give {:.4g} GPa)\n",
@@ -41,9 +55,14 @@ void print_specimen(const AnalysisSummary &a) {
             g.dilatancy_stress / 1e6);
     else if (std::isfinite(g.poisson_ratio) && !a.tension)
         say("dilatancy       none before the peak (the volumetric strain grows to it)\n");
-    say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa, "
-        "nu = {:.3f} {})\n",
-        a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9, a.poisson_used, a.poisson_source);
+    if (std::isfinite(a.modulus))
+        say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s; Vs = {:.0f} m/s from E = {:.4g} GPa, "
+            "nu = {:.3f} {})\n",
+            a.events, a.breaks, a.lc, a.tc, a.shear_wave_speed, a.modulus / 1e9, a.poisson_used, a.poisson_source);
+    else
+        say("AE events       {} from {} breaks (Lc = {:.4g} m, Tc = {:.4g} s); E, Vs and the wave speeds not "
+            "measurable: the stress has no linear stage (stored as NaN; --tc gives Tc)\n",
+            a.events, a.breaks, a.lc, a.tc);
 }
 
 // A catalogue: its events and which columns gave the magnitudes.
@@ -53,7 +72,8 @@ void print_catalogue(const AnalysisSummary &a) {
             a.breaks, a.lc, a.tc);
     else
         say("AE events       {} catalogue rows, each one event (--lc and --tc cluster them)\n", a.events);
-    say("magnitudes      from the '{}' column{}\n", a.magnitude_source,
+    say("magnitudes      from the '{}' column ({}){}{}\n", a.magnitude_source, a.magnitude_rule,
+        a.energy_unit == "J" ? std::string() : fmt::format("; the events' energies are {}", a.energy_meaning),
         std::isfinite(a.energy_magnitude_difference)
             ? fmt::format("; the 'energy' column's eq. 5 magnitudes differ by {:.3g} at most",
                           a.energy_magnitude_difference)
@@ -134,7 +154,12 @@ void print_summary(const AnalysisSummary &a) {
     const ae::KaiserPoint &k = a.kaiser;
     if (!k.valid)
         say("AE onset        none: no AE events\n");
-    else if (!a.catalogue || (a.catalogue_strain && a.catalogue_stress))
+    else if (!a.catalogue)
+        say("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule{})\n",
+            k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6,
+            100.0 * k.fraction,
+            a.peak.reached ? "" : "; the specimen did not fail: a share of the events so far, not of its failure");
+    else if (a.catalogue_strain && a.catalogue_stress)
         say("AE onset        strain {:.5f} ({:.3g} MPa) by count, {:.5f} ({:.3g} MPa) by energy ({:.0f} % rule)\n",
             k.strain_by_count, k.stress_by_count / 1e6, k.strain_by_energy, k.stress_by_energy / 1e6,
             100.0 * k.fraction);

@@ -10,6 +10,7 @@
 #include "app/run_outputs.hpp"
 #include "app/run_report.hpp"
 #include "app/run_setup.hpp"
+#include "app/run_status.hpp"
 #include "app/stop_signal.hpp"
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
@@ -44,6 +45,20 @@ std::string create_out_folder(const std::string &out_dir) {
     if (ec)
         throw CaseError(fmt::format("--out {}: cannot create the folder: {}", out_dir, ec.message()));
     return out.string();
+}
+
+// An earlier run's files in OUT: its checkpoint, figures, event catalogue, status and ParaView sidecar, so that
+// an interrupted new run never sits beside the old run's figures. Only the names aedem writes.
+static void remove_old_run(const std::string &folder) {
+    namespace fs = std::filesystem;
+    fs::remove(checkpoint_path(folder));
+    if (!fs::exists(fs::path(folder) / "results.h5") && !fs::exists(fs::path(folder) / "status.toml"))
+        return; // no earlier run: a figures/ folder here is someone else's
+    for (const char *name : {"ae_events.csv", "results.xdmf", "status.toml"})
+        fs::remove(fs::path(folder) / name);
+    const fs::path figures = fs::path(folder) / "figures";
+    if (fs::is_directory(figures))
+        fs::remove_all(figures);
 }
 
 AnalysisSettings analysis_settings(const CaseSpec &spec) {
@@ -84,6 +99,7 @@ struct CaseRun::Parts {
     std::optional<DiskReserve> disk;
     std::optional<ResultsFile> results;
     std::optional<Progress> progress;
+    std::optional<StatusWriter> status; // OUT/status.toml, for `aedem status`
     std::optional<RunOutputs> out;
     std::optional<RankObserver> ranks; // under mpirun: what the loop reports to (rank 0: `out`)
     LoopSettings settings;
@@ -154,7 +170,7 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
             tell(0);
             return nullptr;
         }
-        std::filesystem::remove(checkpoint_path(folder)); // belongs to the results being replaced
+        remove_old_run(folder); // what an earlier run left belongs to the results being replaced
         warn_oversubscribed(o.threads);
         omp_set_num_threads(o.threads);
         print_warnings(p, o.quiet_warnings || o.rank != 0);
@@ -337,8 +353,19 @@ void CaseRun::open_outputs(double wall_before) {
     const CaseSpec::Output &o_spec = r.p.spec.output;
     const Schedule checkpoints{o_spec.checkpoint_interval_steps, {}, 60.0 * o_spec.checkpoint_minutes};
     r.progress.emplace(r.p.built.steps_to_end, o_spec.progress_seconds);
-    r.out.emplace(*r.results, folder_, checkpoints, o_spec.xdmf, r.identity, wall_before, r.state, *r.progress,
-                  *r.disk);
+    RunRecord record;
+    record.case_path = r.p.spec.config().path();
+    record.version = version_string;
+    record.command = r.options.argv;
+    record.step = r.p.built.scene.step;
+    record.steps_total = r.p.built.steps_to_end;
+    record.strain = platen_strain(r.p.built.scene, r.p.built.frame);
+    record.time = r.p.built.scene.time;
+    record.breaks = r.p.built.scene.breaks.size();
+    record.wall_before = wall_before;
+    r.status.emplace(folder_, record);
+    r.out.emplace(*r.results, folder_, checkpoints, o_spec.xdmf, r.identity, wall_before, r.state, *r.progress, *r.disk,
+                  *r.status);
     r.settings = loop_settings(r.p, r.results->content());
     r.settings.adapt_threads = r.options.fixed_threads ? 0 : r.options.threads;
     if (r.options.ranks > 1)
@@ -416,6 +443,7 @@ LoopEnd CaseRun::advance(const AdvanceLimits &limits) {
         code_ = exit_ok;
         break;
     }
+    r.status->ended(results.status(), s.step, platen_strain(s, frame), s.time, s.breaks.size());
     ended_ = true;
     return end.end;
 }
@@ -431,6 +459,7 @@ void CaseRun::interrupt() {
     r.out->checkpoint(s, *r.kernel, r.state);
     r.results->set_status(fmt::format("interrupted at step {}", s.step));
     r.results->flush();
+    r.status->ended(r.results->status(), s.step, platen_strain(s, r.p.built.frame), s.time, s.breaks.size());
     say_to(stderr, "aedem: stopped at step {}; checkpoint written, continue with: aedem resume {}\n", s.step, folder_);
     code_ = exit_interrupted;
     ended_ = true;

@@ -1,7 +1,8 @@
-// aedem command line: run, validate, keys.
+// aedem command line: run, resume, status, validate, keys, analyze, plot, study, ensemble, calibrate.
 #include "app/figures.hpp"
 #include "app/mpi_launch.hpp"
 #include "app/run_driver.hpp"
+#include "app/run_status.hpp"
 #include "app/stop_signal.hpp"
 #include "core/version.hpp"
 #include "io/ae_analysis.hpp"
@@ -24,7 +25,9 @@ CLI::App *add_analyze_command(CLI::App &app, std::string &input, std::string &ou
     CLI::App *analyze = app.add_subcommand(
         "analyze", "AE events, magnitudes, b values, Kaiser point of a results.h5 or a lab catalogue CSV");
     analyze
-        ->add_option("input", input, "OUT/results.h5, or a CSV catalogue (time,x,y,z,energy|magnitude[,strain,stress])")
+        ->add_option("input", input,
+                     "OUT/results.h5, or a catalogue (.csv or .txt in any case: time, x, y, z and energy, magnitude or "
+                     "amplitude; units in the headers, docs/ae.md)")
         ->required();
     analyze->add_option("--out", out, "folder for analysis.h5 (catalogues)");
     // nan passes CLI11's range checks (every comparison with it is false)
@@ -53,6 +56,14 @@ CLI::App *add_analyze_command(CLI::App &app, std::string &input, std::string &ou
         ->transform(CLI::CheckedTransformer(std::map<std::string, aedem::ae::MagnitudeEnergy>{
             {"largest_break", aedem::ae::MagnitudeEnergy::largest_break},
             {"event_sum", aedem::ae::MagnitudeEnergy::event_sum}}));
+    analyze
+        ->add_option("--magnitude-from", analysis.magnitude_source,
+                     "a catalogue's magnitudes: magnitude, energy (eq. 5), amplitude (M = A_dB / 20); default: the "
+                     "first of these columns the catalogue has")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, aedem::MagnitudeSource>{{"magnitude", aedem::MagnitudeSource::magnitude},
+                                                          {"energy", aedem::MagnitudeSource::energy},
+                                                          {"amplitude", aedem::MagnitudeSource::amplitude}}));
     return analyze;
 }
 
@@ -120,6 +131,11 @@ int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
         ->check(CLI::Range(1, 4096));
     bool resume_fixed = false;
     resume->add_flag("--fixed-threads", resume_fixed, "run every step on --threads threads");
+    CLI::App *status = app.add_subcommand("status", "how a run is doing: live, completed, interrupted or killed");
+    std::string status_dir;
+    bool status_json = false;
+    status->add_option("out", status_dir, "the run's output folder")->required();
+    status->add_flag("--json", status_json, "one JSON object instead of the report");
     CLI::App *plot = app.add_subcommand("plot", "draw the run's figures into OUT/figures/ (Python 3, matplotlib)");
     std::string plot_dir, plot_only;
     plot->add_option("out", plot_dir, "the run's output folder")->required();
@@ -163,9 +179,18 @@ int run_command(int argc, char **argv, const aedem::Ranks &ranks) {
     }
     // until a command installs its stop handlers: a closed stdout fails writes instead of killing
     std::signal(SIGPIPE, SIG_IGN);
-    if (!app.got_subcommand("run") && !app.got_subcommand("resume") && !app.got_subcommand("validate"))
+    if (!app.got_subcommand("run") && !app.got_subcommand("resume") && !app.got_subcommand("validate") &&
+        !app.got_subcommand("status"))
         aedem::install_stop_handlers();
     const auto script = [](int code) { return code == aedem::script_stopped ? int(aedem::exit_interrupted) : code; };
+    if (app.got_subcommand("status")) {
+        try {
+            return aedem::print_status(status_dir, status_json);
+        } catch (const std::exception &e) {
+            std::fprintf(stderr, "aedem: %s\n", e.what());
+            return aedem::exit_bad_input;
+        }
+    }
     if (app.got_subcommand("plot"))
         return aedem::plot_run(plot_dir, plot_only);
     if (app.got_subcommand("study")) {

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <filesystem>
 #include <stdexcept>
 
@@ -89,7 +90,11 @@ int resume_run(const std::string &folder, int threads_override, bool fixed_threa
 
 int analyze(const std::string &input, const std::string &out_dir, const AnalysisSettings &settings) {
     return guarded([&] {
-        const bool csv = input.size() > 4 && input.substr(input.size() - 4) == ".csv";
+        // a catalogue by its extension, in any case (B.CSV, events.txt); anything else is a results file
+        std::string ext = std::filesystem::path(input).extension().string();
+        for (char &c : ext)
+            c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        const bool csv = ext == ".csv" || ext == ".txt";
         if (!std::filesystem::exists(input))
             throw CaseError(fmt::format("{}: no such file", input));
         const std::string folder = csv ? (out_dir.empty() ? std::string(".") : out_dir)

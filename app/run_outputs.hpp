@@ -2,6 +2,7 @@
 #include "app/disk_space.hpp"
 #include "app/progress.hpp"
 #include "app/run_setup.hpp"
+#include "app/run_status.hpp"
 #include "app/stop_signal.hpp"
 #include "io/checkpoint.hpp"
 #include "io/console.hpp"
@@ -22,9 +23,10 @@ class RunOutputs final : public LoopObserver {
   public:
     // `checkpoints`: by steps and wall time; `xdmf`: the sidecar rewritten at each snapshot
     RunOutputs(ResultsFile &results, std::string folder, Schedule checkpoints, bool xdmf, CheckpointIdentity identity,
-               double wall_before, DriverState &state, Progress &progress, DiskReserve &disk)
+               double wall_before, DriverState &state, Progress &progress, DiskReserve &disk, StatusWriter &status)
         : results_(results), folder_(std::move(folder)), checkpoint_due_(std::move(checkpoints)), xdmf_(xdmf),
-          identity_(std::move(identity)), wall_before_(wall_before), state_(state), progress_(progress), disk_(disk) {}
+          identity_(std::move(identity)), wall_before_(wall_before), state_(state), progress_(progress), disk_(disk),
+          status_(status) {}
     const DiskReserve &disk() const { return disk_; }
 
     void sample(const Scene &s, const Observables &obs) override {
@@ -32,6 +34,7 @@ class RunOutputs final : public LoopObserver {
         results_.append_breaks(s.breaks);
         results_.flush();
         disk_.results_written(file_bytes(folder_ + "/results.h5"));
+        status_.update(obs.step, obs.strain, obs.time, s.breaks.size());
     }
     void sensors(std::int64_t step, double time, const std::vector<double> &row,
                  const std::vector<double> &normal_velocity) override {
@@ -76,6 +79,7 @@ class RunOutputs final : public LoopObserver {
     DriverState &state_;
     Progress &progress_;
     DiskReserve &disk_;
+    StatusWriter &status_;
     static std::uint64_t file_bytes(const std::string &path) {
         std::error_code ec;
         const std::uintmax_t n = std::filesystem::file_size(path, ec);

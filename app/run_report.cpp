@@ -2,6 +2,7 @@
 
 #include "app/analysis_console.hpp"
 #include "app/case_run.hpp"
+#include "app/run_status.hpp"
 #include "app/stop_signal.hpp"
 #include "io/ae_analysis.hpp"
 #include "io/console.hpp"
@@ -58,7 +59,9 @@ int after_run(const setup::Prepared &p, const std::string &folder, int code, con
     if (p.spec.output.ae_analysis) {
         AnalysisSettings settings = analysis_settings(p.spec);
         settings.cancel = &stop_flag();
-        print_summary(analyze_results_file(path, settings));
+        const AnalysisSummary a = analyze_results_file(path, settings);
+        record_events(folder, a.events);
+        print_summary(a);
     }
     if (!p.spec.output.figures)
         return code;

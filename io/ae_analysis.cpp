@@ -175,10 +175,8 @@ AnalysisSummary::Confinement confinement_summary(const Series &series) {
         return c;
     }
     c.hydrostatic_end_time = series.time[start];
-    std::size_t peak = start;
-    for (std::size_t k = start; k < n; ++k)
-        if (series.stress[k] > series.stress[peak])
-            peak = k;
+    c.axial_stage_start = start;
+    const std::size_t peak = read_peak(series.time, series.strain, series.stress, start).sample;
     c.peak_deviator = series.stress[peak];
     c.peak_axial_stress = series.axial[peak];
     c.peak_strain = series.strain[peak];
@@ -229,11 +227,11 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
         poisson_source = measured ? "measured" : "assumed";
     }
     // model.md §6: Vs = sqrt(G / rho_bulk), G from the measured modulus and the Poisson ratio.
-    const double vs = modulus > 0.0 ? std::sqrt(modulus / (2.0 * (1.0 + s.poisson)) / (density * solid)) : 0.0;
+    const double vs = std::sqrt(modulus / (2.0 * (1.0 + s.poisson)) / (density * solid)); // NaN without E
     if (s.lc <= 0.0)
         s.lc = d.mean_diameter;
     if (s.tc <= 0.0)
-        s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0;
+        s.tc = vs > 0.0 ? s.lc / (0.5 * vs) : 0.0; // no Vs: breaks of one step only (the summary says so)
     ae::EventCatalog events;
     stop_if_asked(s, path, "after reading the break log");
     AnalysisSummary a = analyse(b, series, s, events);
@@ -242,18 +240,18 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     a.gauges = gauges;
     a.confinement = confinement_summary(series);
     a.tension = series.tension;
-    if (!series.stress.empty() && (series.disc_diameter > 0.0 || a.tension)) {
-        const std::size_t k = static_cast<std::size_t>(std::max_element(series.stress.begin(), series.stress.end()) -
-                                                       series.stress.begin());
+    a.peak = read_peak(series.time, series.strain, series.stress,
+                       a.confinement.present ? a.confinement.axial_stage_start : 0);
+    if (std::isfinite(a.peak.stress) && (series.disc_diameter > 0.0 || a.tension)) {
         if (a.tension) {
-            a.tensile_strength = series.stress[k];
-            a.tensile_peak_strain = series.strain[k];
+            a.tensile_strength = a.peak.stress;
+            a.tensile_peak_strain = a.peak.strain;
         } else {
             a.brazilian = true;
-            a.brazilian_force = series.stress[k] * series.loaded_area;
+            a.brazilian_force = a.peak.stress * series.loaded_area;
             a.brazilian_strength =
                 2.0 * a.brazilian_force / (std::numbers::pi * series.disc_diameter * series.disc_thickness);
-            a.brazilian_strain = series.strain[k];
+            a.brazilian_strain = a.peak.strain;
         }
     }
     a.poisson_used = s.poisson;
@@ -267,7 +265,7 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     const double vp =
         modulus > 0.0
             ? std::sqrt(modulus * (1.0 - s.poisson) / ((1.0 + s.poisson) * (1.0 - 2.0 * s.poisson)) / (density * solid))
-            : 0.0;
+            : 0.0; // no location without a wave speed
     analyse_sensors(f, a, events, vp);
     stop_if_asked(s, path, "after the sensors");
     analyse_kinetic(f, a, events, s.bin_width);
@@ -281,42 +279,49 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
 
 AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out_dir,
                                   const AnalysisSettings &settings) {
-    const CsvTable t =
-        read_csv(csv, {"time", "x", "y", "z"}, {"energy", "magnitude", "strain", "stress"}, ExtraColumns::keep);
-    const int ce = t.column("energy"), cm = t.column("magnitude"), cs = t.column("strain"), cst = t.column("stress");
-    if (ce < 0 && cm < 0)
-        throw CsvError(
-            fmt::format("{}:1: give a column 'energy' (J) or 'magnitude' (or both: the magnitude is used)", csv));
+    const CsvTable t = read_csv(csv, {}, {}, ExtraColumns::keep);
+    const CatalogueLayout L = map_catalogue_columns(t, settings.magnitude_source);
+    using F = CatalogueField;
+    const auto value = [&](std::size_t r, F f) { return L[f].scale * t.number(r, L[f].column); };
+    const int ce = L[F::energy].column, cs = L[F::strain].column, cst = L[F::stress].column;
+    // an energy in a system's own units cannot cross-check magnitudes in eq. 5's joules
+    const bool cross_check = L.source == MagnitudeSource::magnitude && ce >= 0 && !L[F::energy].relative;
     ae::BreakCatalog b;
     Series series;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     double difference = 0.0;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
-        b.time.push_back(t.number(r, t.column("time")));
-        b.x.push_back(t.number(r, t.column("x")));
-        b.y.push_back(t.number(r, t.column("y")));
-        b.z.push_back(t.number(r, t.column("z")));
-        // eq. 5 inverted for a catalogue of magnitudes: E = 10^(1.5 M + 4.8)
-        const double e = cm >= 0 ? std::pow(10.0, 1.5 * t.number(r, cm) + 4.8) : t.number(r, ce);
+        b.time.push_back(value(r, F::time));
+        b.x.push_back(value(r, F::x));
+        b.y.push_back(value(r, F::y));
+        b.z.push_back(value(r, F::z));
+        // magnitudes (given, or A_dB / 20) enter the pipeline as eq. 5's energy 10^(1.5 M + 4.8): its magnitudes
+        // are then the catalogue's exactly; the energies written are 10^(1.5 M), relative, never joules
+        const F from = L.source == MagnitudeSource::energy      ? F::energy
+                       : L.source == MagnitudeSource::amplitude ? F::amplitude
+                                                                : F::magnitude;
+        const double m = from == F::amplitude ? value(r, from) / 20.0 : from == F::magnitude ? value(r, from) : nan;
+        const double e = from == F::energy ? value(r, from) : std::pow(10.0, 1.5 * m + 4.8);
+        const int c = L[from].column;
         if (!(e > 0.0) || !std::isfinite(e))
-            throw CsvError(cm < 0
-                               ? fmt::format("{}: energy must be finite and > 0", t.where(r, ce))
+            throw CsvError(from == F::energy
+                               ? fmt::format("{}: energy must be finite and > 0", t.where(r, c))
                                : fmt::format("{}: magnitude {} gives the energy 10^(1.5 M + 4.8) = {} J, outside the "
                                              "range of a double",
-                                             t.where(r, cm), t.number(r, cm), e));
-        if (cm >= 0 && ce >= 0) { // both: the energy column cross-checks the magnitudes
-            const double given = t.number(r, ce);
+                                             t.where(r, c), m, e));
+        if (cross_check) { // both: the energy column cross-checks the magnitudes
+            const double given = value(r, F::energy);
             if (!(given > 0.0))
                 throw CsvError(fmt::format("{}: energy must be finite and > 0", t.where(r, ce)));
-            difference = std::max(difference, std::abs(ae::magnitude_from_energy(given) - t.number(r, cm)));
+            difference = std::max(difference, std::abs(ae::magnitude_from_energy(given) - m));
         }
         if (r > 0 && b.time[r] < b.time[r - 1])
-            throw CsvError(fmt::format("{}: times must not decrease", t.where(r, t.column("time"))));
+            throw CsvError(fmt::format("{}: times must not decrease", t.where(r, L[F::time].column)));
         b.energy.push_back(e);
         series.time.push_back(b.time.back());
         // a catalogue without strain or stress has none: NaN, never a 0 that reads like a value
-        series.strain.push_back(cs >= 0 ? t.number(r, cs) : nan);
-        series.stress.push_back(cst >= 0 ? t.number(r, cst) : nan);
+        series.strain.push_back(cs >= 0 ? value(r, F::strain) : nan);
+        series.stress.push_back(cst >= 0 ? value(r, F::stress) : nan);
     }
     // A laboratory catalogue lists events already: cluster only when asked.
     AnalysisSettings s = settings;
@@ -325,9 +330,27 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
     a.catalogue = true;
     a.catalogue_strain = cs >= 0;
     a.catalogue_stress = cst >= 0;
-    a.magnitude_source = cm >= 0 ? "magnitude" : "energy";
-    a.energy_magnitude_difference = cm >= 0 && ce >= 0 ? difference : nan;
-    a.extra_columns = t.extra;
+    const CatalogueColumn &source = L[L.source == MagnitudeSource::energy      ? F::energy
+                                      : L.source == MagnitudeSource::amplitude ? F::amplitude
+                                                                               : F::magnitude];
+    a.magnitude_source = t.header[static_cast<std::size_t>(source.column)];
+    a.magnitude_rule = L.source == MagnitudeSource::magnitude   ? "as given"
+                       : L.source == MagnitudeSource::amplitude ? "M = A / 20 (A the amplitude in dB)"
+                       : source.relative ? fmt::format("eq. 5 of energies in the system's own unit ({}): relative "
+                                                       "magnitudes, b unaffected",
+                                                       source.unit)
+                                         : "eq. 5 of the energy in J";
+    if (L.source != MagnitudeSource::energy) {
+        a.energy_scale = std::pow(10.0, -4.8);
+        a.energy_unit.assign(1, '1'); // (GCC 12 mistakes `= "1"` here for an overlapping copy: -Wrestrict)
+        a.energy_meaning = "10^(1.5 M) of the catalogue's magnitudes: relative, not joules";
+    } else if (source.relative) {
+        a.energy_unit = source.unit;
+        a.energy_meaning =
+            fmt::format("energies as the catalogue gave them, in the system's own unit ({})", source.unit);
+    }
+    a.energy_magnitude_difference = cross_check ? difference : nan;
+    a.extra_columns = L.kept;
     a.modulus = a.shear_wave_speed = nan;
     namespace fs = std::filesystem;
     if (!fs::is_directory(out_dir))
@@ -339,16 +362,17 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
     f.write_text("/parameters/catalogue", csv);
     f.write_text("/parameters/version", version_string);
     f.write_text("/parameters/magnitude_source", a.magnitude_source);
+    f.write_text("/parameters/magnitude_rule", a.magnitude_rule);
     write_analysis(f, a, events, series);
-    if (cm >= 0 && ce >= 0) {
+    if (cross_check) {
         write_scalar(f, "/catalogue/energy_magnitude_difference", difference, "1");
         f.set_attribute(
             "/catalogue/energy_magnitude_difference", "rule",
             "largest |2/3 (log10 energy - 4.8) - magnitude| over the rows: how far the energy column is from "
             "the magnitudes used");
     }
-    for (std::size_t k = 0; k < t.extra.size(); ++k) {
-        const std::string &name = t.extra[k];
+    for (std::size_t k = 0; k < L.kept.size(); ++k) {
+        const std::string &name = L.kept[k];
         std::vector<std::string> cells;
         const int c = t.column(name);
         for (const auto &row : t.rows)

@@ -5,6 +5,7 @@
 #include "ae/event_clustering.hpp"
 #include "ae/gutenberg_richter.hpp"
 #include "ae/kaiser.hpp"
+#include "io/catalogue_columns.hpp"
 #include "sim/measurements.hpp"
 
 #include <array>
@@ -29,7 +30,8 @@ struct AnalysisSettings {
     ae::MagnitudeEnergy magnitude_energy = ae::MagnitudeEnergy::largest_break; // the paper's dE_Kmax
     // checked between the analysis's phases: set, it stops with AnalysisInterrupted
     const std::atomic<bool> *cancel = nullptr;
-    bool overwrite = false; // a catalogue's OUT/analysis.h5 may be replaced
+    bool overwrite = false;                                        // a catalogue's OUT/analysis.h5 may be replaced
+    MagnitudeSource magnitude_source = MagnitudeSource::automatic; // a catalogue's magnitudes
 };
 
 // The analysis was asked to stop; what it wrote is marked `running` and is
@@ -42,16 +44,25 @@ struct AnalysisSummary {
     // a laboratory catalogue: what it held and which of its columns were used
     bool catalogue = false;
     bool catalogue_strain = false, catalogue_stress = false;
-    std::string magnitude_source;             // which column the magnitudes came from
-    double energy_magnitude_difference = 0.0; // both columns: largest |M(energy) - magnitude|
-    std::vector<std::string> extra_columns;   // kept under /catalogue/ in analysis.h5
-    double lc = 0.0, tc = 0.0, shear_wave_speed = 0.0, modulus = 0.0;
+    std::string magnitude_source; // which column the magnitudes came from
+    std::string magnitude_rule;   // how: as given, M = A / 20, eq. 5 of the energy
+    // the events' energies as written: J, or relative where the catalogue gave magnitudes, amplitudes or a
+    // system's own energy units (the analysis's eq. 5 energies times energy_scale, in energy_unit)
+    double energy_scale = 1.0;
+    std::string energy_unit = "J", energy_meaning;
+    double energy_magnitude_difference = 0.0;                         // both columns: largest |M(energy) - magnitude|
+    std::vector<std::string> extra_columns;                           // kept under /catalogue/ in analysis.h5
+    double lc = 0.0, tc = 0.0, shear_wave_speed = 0.0, modulus = 0.0; // NaN: not measurable
+    // a run: the largest stress (the deviator when confined, the tension in direct tension, from the
+    // axial stage) and whether the specimen failed there; strengths below are read at this peak
+    PeakReading peak;
     // a confined (triaxial) test: the stress the analysis used is the deviator sigma1 - sigma3
     struct Confinement {
         bool present = false;
         double pressure = 0.0;             // Pa, the target
         double hydrostatic_end_time = 0.0; // s, the first sample of the axial stage
         double peak_axial_stress = 0.0, peak_deviator = 0.0, peak_strain = 0.0, confining_at_peak = 0.0;
+        std::size_t axial_stage_start = 0; // the first sample of the axial stage
         // |sigma3 - p| / p of each side pair over the axial stage up to the peak
         double deviation_p95 = 0.0, deviation_max = 0.0;
     } confinement;

@@ -33,6 +33,37 @@ void write_scalar(H5File &f, const std::string &path, double v, const std::strin
     f.write_array(path, std::vector<double>{v}, unit);
 }
 
+// The peak and whether the specimen failed there, beside every strength read at it.
+void write_peak(H5File &f, const AnalysisSummary &a) {
+    const std::string sp = "/analysis/specimen/";
+    const double reached = a.peak.reached ? 1.0 : 0.0;
+    write_scalar(f, sp + "peak_stress", a.peak.stress, "Pa");
+    write_scalar(f, sp + "peak_strain", a.peak.strain, "1");
+    write_scalar(f, sp + "peak_drop", a.peak.drop, "1");
+    write_scalar(f, sp + "peak_reached", reached, "1");
+    f.set_attribute(sp + "peak_stress", "meaning",
+                    a.tension ? "the largest tension of the grips"
+                              : "the largest platen stress (the deviator if confined)");
+    f.set_attribute(sp + "peak_drop", "meaning", "(peak - lowest stress after it) / peak");
+    f.set_attribute(
+        sp + "peak_reached", "rule",
+        fmt::format("1: the specimen failed: the peak lies before the last {:g} % of the run's time and the "
+                    "stress fell by at least {:g} % of it afterwards; 0: not reached, the peak values and "
+                    "every strength read at them are the largest sampled so far (lower bounds)",
+                    100.0 * peak_tail_fraction, 100.0 * peak_drop_fraction));
+    std::vector<std::string> read_at_peak{"/analysis/kaiser/"}; // the onset's 1 % counts the events so far
+    if (a.brazilian)
+        read_at_peak.push_back("/analysis/brazilian/");
+    if (a.tension)
+        read_at_peak.push_back("/analysis/tension/");
+    if (a.confinement.present)
+        read_at_peak.push_back("/analysis/confinement/");
+    for (const std::string &g : read_at_peak) {
+        write_scalar(f, g + "specimen_failed", reached, "1");
+        f.set_attribute(g + "specimen_failed", "rule", "as " + sp + "peak_reached");
+    }
+}
+
 void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &events, const Series &series) {
     const auto &ev = events.events;
     const std::string e = "/events/ae/";
@@ -48,8 +79,16 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
     f.write_array(e + "x", column(ev, &ae::AeEvent::x), "m");
     f.write_array(e + "y", column(ev, &ae::AeEvent::y), "m");
     f.write_array(e + "z", column(ev, &ae::AeEvent::z), "m");
-    f.write_array(e + "energy", column(ev, &ae::AeEvent::energy), "J");
-    f.write_array(e + "energy_max", column(ev, &ae::AeEvent::energy_max), "J");
+    std::vector<double> energy = column(ev, &ae::AeEvent::energy), energy_max = column(ev, &ae::AeEvent::energy_max);
+    for (std::size_t k = 0; k < energy.size(); ++k) {
+        energy[k] *= a.energy_scale;
+        energy_max[k] *= a.energy_scale;
+    }
+    f.write_array(e + "energy", energy, a.energy_unit);
+    f.write_array(e + "energy_max", energy_max, a.energy_unit);
+    if (a.energy_unit != "J")
+        for (const char *name : {"energy", "energy_max"})
+            f.set_attribute(e + name, "relative", a.energy_meaning);
     f.write_array(e + "tensile", column(ev, &ae::AeEvent::tensile), "1");
     f.write_array(e + "shear", column(ev, &ae::AeEvent::shear), "1");
     std::vector<double> magnitude;
@@ -85,6 +124,7 @@ void write_events(H5File &f, const AnalysisSummary &a, const ae::EventCatalog &e
         sp + "dilatancy_onset_strain", "meaning",
         "platen strain where the volumetric strain stops growing before the peak; NaN if it grows to the peak");
     write_scalar(f, sp + "poisson_ratio_for_wave_speeds", a.poisson_used, "1");
+    write_peak(f, a);
     if (a.brazilian) {
         write_scalar(f, "/analysis/brazilian/tensile_strength", a.brazilian_strength, "Pa");
         write_scalar(f, "/analysis/brazilian/peak_force", a.brazilian_force, "N");
@@ -155,7 +195,7 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std
 
 // Cumulative AE number and energy, and the AE energy rate, on the sample
 // times of the observables (paper Figs. 5 and 7).
-void write_ae_series(H5File &f, const std::vector<ae::AeEvent> &ev, const Series &series) {
+void write_ae_series(H5File &f, const AnalysisSummary &a, const std::vector<ae::AeEvent> &ev, const Series &series) {
     std::vector<double> count(series.time.size(), 0.0), energy(series.time.size(), 0.0), rate(series.time.size(), 0.0);
     std::vector<std::pair<double, double>> starts;
     for (const ae::AeEvent &x : ev)
@@ -166,7 +206,7 @@ void write_ae_series(H5File &f, const std::vector<ae::AeEvent> &ev, const Series
     for (std::size_t k = 0; k < series.time.size(); ++k) {
         while (q < starts.size() && starts[q].first <= series.time[k]) {
             c += 1.0;
-            en += starts[q].second;
+            en += a.energy_scale * starts[q].second;
             ++q;
         }
         count[k] = c;
@@ -178,8 +218,10 @@ void write_ae_series(H5File &f, const std::vector<ae::AeEvent> &ev, const Series
     f.write_array(ts + "time", series.time, "s");
     f.write_array(ts + "strain", series.strain, "1");
     f.write_array(ts + "cumulative_count", count, "1");
-    f.write_array(ts + "cumulative_energy", energy, "J");
-    f.write_array(ts + "energy_rate", rate, "J/s");
+    f.write_array(ts + "cumulative_energy", energy, a.energy_unit);
+    f.write_array(ts + "energy_rate", rate, a.energy_unit == "J" ? "J/s" : a.energy_unit + "/s");
+    if (a.energy_unit != "J")
+        f.set_attribute(ts + "cumulative_energy", "relative", a.energy_meaning);
     f.set_attribute(ts + "energy_rate", "meaning",
                     "AE energy of the events starting in each sample interval / its length");
 }
@@ -247,7 +289,7 @@ void write_analysis(H5File &f, const AnalysisSummary &a, const ae::EventCatalog 
     write_events(f, a, events, series);
     write_gutenberg_richter(f, a.gr, "/analysis/gutenberg_richter/",
                             "strain-energy magnitudes: /events/ae/magnitude (paper eq. 5)");
-    write_ae_series(f, events.events, series);
+    write_ae_series(f, a, events.events, series);
     write_felicity(f, a.felicity);
     write_b_series(f, a.b_series, series);
     write_kaiser(f, a.kaiser);

@@ -72,10 +72,14 @@ std::vector<KeyDef> recording_keys() {
                0.0,
                10.0,
                false,
-               "[0.001, 0.005, 0.010, 0.015, 0.025]",
+               "[]",
                {},
                0,
-               "platen strains at which particles (and bonds, contacts) are written; [] for none"},
+               "platen strains at which particles (and bonds, contacts) are written; not given (and no "
+               "snapshot_every): 0.04, 0.2, 0.4, 0.6 and 1 of loading.final_strain, the paper's 0.001 to 0.025 in "
+               "its case; [] for none"},
+        real("output.snapshot_every", "1", 0.0, 10.0, "0",
+             "a snapshot every this much platen strain as well (0: none); with it, snapshot_strains not given is []"),
         flag("output.snapshot_bonds", "true", "snapshots hold every bond's force, damage and state"),
         flag("output.snapshot_contacts", "true",
              "snapshots hold the touching contacts and their forces (force chains)"),
@@ -98,6 +102,18 @@ std::vector<KeyDef> rolling_keys() {
              "resistance)"),
         positive("rolling.stiffness_ratio", "1", 1e6, "1.0", "rolling stiffness / (ks R_r^2), R_r = rA rB / (rA + rB)"),
         real("rolling.damping_ratio", "1", 0.0, 10.0, "0.0", "zeta of the rolling dashpot, 2 zeta sqrt(I_r k_r)"),
+    };
+}
+
+// Published values a case is compared with: ensembles and figures draw them only where a case declares them.
+std::vector<KeyDef> reference_keys() {
+    return {
+        text("reference.source", "\"\"", {},
+             "where the reference values come from (e.g. \"Ji & Di 2013\"); \"\": none"),
+        real("reference.youngs_modulus", "Pa", 0.0, 1e15, "0", "reference elastic modulus (0: none)"),
+        real("reference.peak_strain", "1", 0.0, 10.0, "0", "reference strain at the peak stress (0: none)"),
+        real("reference.onset_strain", "1", 0.0, 10.0, "0", "reference AE onset strain (0: none)"),
+        real("reference.b_value", "1", 0.0, 100.0, "0", "reference Gutenberg-Richter b (0: none)"),
     };
 }
 
@@ -217,10 +233,9 @@ std::vector<KeyDef> make_schema() {
              "alpha of local damping: each force and torque component times 1 - alpha sign(F v) (PFC, Yade; 0: none)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
     };
-    for (KeyDef &k : rolling_keys())
-        keys.push_back(std::move(k));
-    for (KeyDef &k : recording_keys())
-        keys.push_back(std::move(k));
+    for (std::vector<KeyDef> (*group)() : {rolling_keys, reference_keys, recording_keys})
+        for (KeyDef &k : group())
+            keys.push_back(std::move(k));
     return keys;
 }
 

@@ -247,11 +247,35 @@ void bind_ae(const CaseConfig &c, CaseSpec::Ae &a, CaseSpec::Sensors &s) {
                                     c.locate("sensors.detrigger_ratio"), s.trigger_ratio));
 }
 
+void bind_reference(const CaseConfig &c, CaseSpec::Reference &r) {
+    r.source = c.text("reference.source");
+    r.youngs_modulus = c.real("reference.youngs_modulus");
+    r.peak_strain = c.real("reference.peak_strain");
+    r.onset_strain = c.real("reference.onset_strain");
+    r.b_value = c.real("reference.b_value");
+}
+
 void bind_output(const CaseConfig &c, CaseSpec::Output &o) {
     o.ae_analysis = c.boolean("output.ae_analysis");
     o.interval_steps = c.integer("output.interval_steps");
-    o.snapshot_strains = c.reals("output.snapshot_strains");
+    // snapshots follow the case's own end, not the paper's strains: fractions of the final strain unless told
+    const double every = c.real("output.snapshot_every"), final_strain = c.real("loading.final_strain");
+    const std::vector<double> named = c.reals("output.snapshot_strains");
+    if (c.given("output.snapshot_strains"))
+        o.snapshot_strains = named;
+    else if (every <= 0.0)
+        for (double fraction : default_snapshot_fractions)
+            o.snapshot_strains.push_back(fraction * final_strain);
+    if (every > 0.0) {
+        if (final_strain / every > 1000.0)
+            c.fail("output.snapshot_every", fmt::format("{} snapshots to loading.final_strain {}: at most 1000",
+                                                        final_strain / every, final_strain));
+        for (int k = 1; k * every <= final_strain * (1.0 + 1e-12); ++k)
+            o.snapshot_strains.push_back(k * every);
+    }
     std::sort(o.snapshot_strains.begin(), o.snapshot_strains.end());
+    o.snapshot_strains.erase(std::unique(o.snapshot_strains.begin(), o.snapshot_strains.end()),
+                             o.snapshot_strains.end());
     o.snapshot_bonds = c.boolean("output.snapshot_bonds");
     o.snapshot_contacts = c.boolean("output.snapshot_contacts");
     o.energy_budget = c.boolean("output.energy_budget");
@@ -280,6 +304,7 @@ CaseSpec CaseSpec::bind(std::shared_ptr<const CaseConfig> config) {
     bind_bonds(c, s.bonds);
     bind_loading(c, s);
     bind_output(c, s.output);
+    bind_reference(c, s.reference);
     return s;
 }
 

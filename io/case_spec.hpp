@@ -17,6 +17,10 @@
 
 namespace aedem {
 
+// Snapshots of a case that names no strains: these fractions of its final strain (the paper's 0.001, 0.005,
+// 0.010, 0.015 and 0.025 in the paper's case, which ends at 0.025).
+inline constexpr double default_snapshot_fractions[] = {0.04, 0.2, 0.4, 0.6, 1.0};
+
 struct CaseSpec {
     struct Case {
         std::string name; // the case file's stem unless given
@@ -96,11 +100,18 @@ struct CaseSpec {
     struct Output {
         bool ae_analysis = true;
         std::int64_t interval_steps = 1;
-        std::vector<double> snapshot_strains; // ascending
+        std::vector<double> snapshot_strains; // ascending, resolved (the fractions, snapshot_every)
         bool snapshot_bonds = true, snapshot_contacts = true, energy_budget = true, figures = true, xdmf = true;
         std::int64_t checkpoint_interval_steps = 0;
         double checkpoint_minutes = 0.0;
         double progress_seconds = 0.0;
+    };
+
+    // published values the case is compared with (0 / "": none); ensembles and figures read them from
+    // /parameters/resolved_config and draw only what is declared
+    struct Reference {
+        std::string source;
+        double youngs_modulus = 0.0, peak_strain = 0.0, onset_strain = 0.0, b_value = 0.0;
     };
 
     Case case_;
@@ -114,6 +125,7 @@ struct CaseSpec {
     Loading loading;
     Integration integration;
     Ae ae;
+    Reference reference;
     Sensors sensors;
     Output output;
 

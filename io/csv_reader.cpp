@@ -88,6 +88,7 @@ CsvTable read_csv(const std::string &path, const std::vector<std::string> &requi
             continue;
         if (!have_header) {
             t.header = split(s);
+            t.header_line = line_no;
             for (std::size_t c = 0; c < t.header.size(); ++c) {
                 const std::string &h = t.header[c];
                 const bool known =

@@ -17,6 +17,7 @@ struct CsvTable {
     std::vector<std::string> extra; // columns outside `required` and `optional` (ExtraColumns::keep), header order
     std::vector<std::vector<std::string>> rows;
     std::vector<std::size_t> line_of_row; // file line of each data row
+    std::size_t header_line = 0;
 
     // Index of a column, or -1.
     int column(const std::string &name) const;

@@ -540,6 +540,7 @@ void ResultsFile::append_breaks(const BreakLog &log) {
 
 void ResultsFile::set_status(const std::string &status) {
     file_.set_attribute("/", "status", status);
+    status_ = status;
 }
 
 } // namespace aedem

@@ -78,6 +78,7 @@ class ResultsFile {
     // Finished kinetic-energy watches (break-log row, energy rise in J).
     void append_kinetic(const std::vector<ae::KineticResult> &done);
     void set_status(const std::string &status);
+    const std::string &status() const { return status_; } // the last set_status ("" before any)
     // Writes what is buffered (sensor rows) and flushes the file.
     void flush();
 
@@ -117,6 +118,7 @@ class ResultsFile {
     H5Column<std::int64_t> k_row_;
     H5Column<double> k_energy_;
     std::size_t breaks_written_ = 0;
+    std::string status_;
     H5Column<std::int64_t> b_step_;
     H5Column<double> b_time_, b_x_, b_y_, b_z_, b_sigma_, b_tau_, b_energy_;
     H5Column<double> b_fx_, b_fy_, b_fz_, b_dx_, b_dy_, b_dz_; // released force and branch vector

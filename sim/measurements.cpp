@@ -141,7 +141,33 @@ double linear_stage_slope(const std::vector<double> &x, const std::vector<double
 
 double elastic_modulus(const std::vector<double> &strain, const std::vector<double> &stress) {
     const double e = linear_stage_slope(strain, stress, stress);
-    return std::isfinite(e) ? e : 0.0;
+    return e > 0.0 ? e : std::numeric_limits<double>::quiet_NaN();
+}
+
+PeakReading read_peak(const std::vector<double> &time, const std::vector<double> &strain,
+                      const std::vector<double> &stress, std::size_t from) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    PeakReading p;
+    const std::size_t n = std::min({time.size(), strain.size(), stress.size()});
+    p.stress = p.strain = p.time = p.drop = nan;
+    std::size_t peak = n;
+    for (std::size_t k = from; k < n; ++k)
+        if (std::isfinite(stress[k]) && (peak == n || stress[k] > stress[peak]))
+            peak = k;
+    if (peak == n)
+        return p;
+    p.sample = peak;
+    p.stress = stress[peak];
+    p.time = time[peak];
+    double lowest = stress[peak];
+    for (std::size_t k = peak + 1; k < n; ++k)
+        if (std::isfinite(stress[k]))
+            lowest = std::min(lowest, stress[k]);
+    p.drop = p.stress > 0.0 ? (p.stress - lowest) / p.stress : nan;
+    const double t0 = time[from], t1 = time[n - 1];
+    p.reached = p.stress > 0.0 && time[peak] < t1 - peak_tail_fraction * (t1 - t0) && p.drop >= peak_drop_fraction;
+    p.strain = strain[peak];
+    return p;
 }
 
 GaugeReadings read_gauges(const std::vector<double> &strain, const std::vector<double> &stress,

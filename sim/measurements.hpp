@@ -79,9 +79,26 @@ Observables measure(const Scene &scene, const LoadFrame &frame, double kinetic_e
 double linear_stage_slope(const std::vector<double> &x, const std::vector<double> &y,
                           const std::vector<double> &stress);
 
-// Elastic modulus of the linear stage: the slope of stress against strain. 0
-// if fewer than two samples qualify.
+// Elastic modulus of the linear stage: the slope of stress against strain.
+// NaN if fewer than two samples qualify or the slope is not positive: what
+// cannot be measured is never a 0 that reads like a value.
 double elastic_modulus(const std::vector<double> &strain, const std::vector<double> &stress);
+
+// The largest stress of a run and whether the specimen failed there. A peak is
+// reached when it lies before the last `peak_tail_fraction` of the run's time
+// and the stress falls by at least `peak_drop_fraction` of it afterwards; a
+// peak not reached is the largest stress sampled so far and its strain: lower
+// bounds of the strength and the peak strain, to be reported as such.
+inline constexpr double peak_tail_fraction = 0.1, peak_drop_fraction = 0.05;
+struct PeakReading {
+    double stress = 0.0, strain = 0.0, time = 0.0; // the largest stress sampled (Pa), its strain and time
+    std::size_t sample = 0;
+    bool reached = false;
+    double drop = 0.0; // (peak - lowest stress after it) / peak
+};
+// Samples [from, n) of equally long series; NaN stress everywhere without samples.
+PeakReading read_peak(const std::vector<double> &time, const std::vector<double> &strain,
+                      const std::vector<double> &stress, std::size_t from = 0);
 
 // The elastic constants and the dilatancy onset from the specimen's interior
 // gauges (sim/strain_gauges.hpp; compression positive).

@@ -100,7 +100,21 @@ TEST_CASE("case spec: the binding reads every key of the table, typed, with the 
     CHECK(spec.integration.precision == CaseSpec::Integration::Precision::mixed);
     CHECK(spec.integration.kernel == CaseSpec::Integration::Kernel::fast);
     CHECK(spec.case_.name == "aedem_test_spec");
-    CHECK(spec.output.snapshot_strains == std::vector<double>{0.001, 0.005, 0.010, 0.015, 0.025});
+    // snapshots follow the case's final strain (0.01 here), not the paper's 0.001 ... 0.025
+    const std::vector<double> expected{0.0004, 0.002, 0.004, 0.006, 0.01};
+    REQUIRE(spec.output.snapshot_strains.size() == expected.size());
+    for (std::size_t k = 0; k < expected.size(); ++k)
+        CHECK(spec.output.snapshot_strains[k] == doctest::Approx(expected[k]).epsilon(1e-12));
+    const auto snapshots = [&](std::vector<std::string> sets) {
+        sets.push_back("loading.final_strain=0.01");
+        return CaseSpec::bind(std::make_shared<const CaseConfig>(CaseConfig::load(path, sets))).output.snapshot_strains;
+    };
+    const std::vector<double> every = snapshots({"output.snapshot_every=0.003"});
+    REQUIRE(every.size() == 3);
+    CHECK(every[2] == doctest::Approx(0.009).epsilon(1e-12));
+    CHECK(snapshots({"output.snapshot_strains=[]"}).empty());
+    CHECK(snapshots({"output.snapshot_strains=[0.005]", "output.snapshot_every=0.004"}) ==
+          std::vector<double>{0.004, 0.005, 0.008});
 
     // a check across keys names the key and where it was set
     const std::string cyclic = write_case("spec_cyclic", "[loading]\nfinal_strain = 0.01\nprotocol = \"cyclic\"\n"

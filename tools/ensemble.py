@@ -13,7 +13,7 @@ version is reused, so an interrupted ensemble finishes where it stopped.
 Per seed: the summary of tools/summarize.py. Over the seeds, for every figure: n, mean, standard deviation
 (n - 1), the 95 % interval of the mean (Student t), min and max. Writes DIR/ensemble_runs.csv (one row per seed),
 DIR/ensemble.csv and DIR/ensemble.md (the statistics), DIR/ensemble.json (both), and figures:
-DIR/stress_strain_envelope.png (every seed, the mean and the min-max band, the paper's numbers marked) and
+DIR/stress_strain_envelope.png (every seed, the mean and the min-max band, the case's [reference] values marked, if it declares any) and
 DIR/gutenberg_richter_band.png (cumulative counts of every seed and their band).
 """
 import csv
@@ -201,10 +201,23 @@ def fmt(v):
     return f"{v:.0f}" if a >= 100 else f"{v:.3g}" if a >= 0.1 else f"{v:.4f}" if a >= 1e-3 else f"{v:.3g}"
 
 
-def paper_marks():
-    # Ji & Di 2013 as docs/paper.md quotes them: modulus, peak strain, AE onset, b
-    return {"modulus_GPa": 9.67, "peak_strain": 0.015, "onset_strain_count": 0.012, "onset_strain_energy": 0.012,
-            "b_lsq": 2.29}
+def reference_marks(path):
+    """The values the case declares under [reference] (tools read them from /parameters/resolved_config): the
+    source's name and {field: value}, empty when the case declares none."""
+    import tomllib
+    with h5py.File(path, "r") as f:
+        config = tomllib.loads(f["parameters/resolved_config"][()].decode())
+    r = config.get("reference", {})
+    marks = {}
+    if r.get("youngs_modulus", 0) > 0:
+        marks["modulus_GPa"] = r["youngs_modulus"] / 1e9
+    if r.get("peak_strain", 0) > 0:
+        marks["peak_strain"] = r["peak_strain"]
+    if r.get("onset_strain", 0) > 0:
+        marks["onset_strain_count"] = marks["onset_strain_energy"] = r["onset_strain"]
+    if r.get("b_value", 0) > 0:
+        marks["b_lsq"] = r["b_value"]
+    return (r.get("source") or "reference"), marks
 
 
 def figures(out, seeds, dirs, rows):
@@ -212,28 +225,40 @@ def figures(out, seeds, dirs, rows):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    grid = np.linspace(0.0, 0.025, 501)
-    curves = []
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    source, ref = reference_marks(os.path.join(dirs[seeds[0]], "results.h5"))
+    labels = {}
+    runs = []
     for seed in seeds:
         with h5py.File(os.path.join(dirs[seed], "results.h5"), "r") as f:
             strain = f["observables/strain/value"][()]
             stress = 0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()]) / 1e6
+        runs.append((strain, stress))
+    # the axis from the data: the largest strain any seed reached
+    top = max((float(np.nanmax(s)) for s, _ in runs if len(s)), default=0.0) or 1.0
+    grid = np.linspace(0.0, top, 501)
+    curves = []
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for strain, stress in runs:
         ax.plot(strain, stress, lw=0.6, color="0.6")
         curves.append(np.interp(grid, strain, stress, right=np.nan))
     c = np.array(curves)
     ax.fill_between(grid, np.nanmin(c, axis=0), np.nanmax(c, axis=0), color="C0", alpha=0.2, label="min-max of seeds")
     ax.plot(grid, np.nanmean(c, axis=0), color="C0", lw=1.6, label=f"mean of {len(seeds)} seeds")
-    p = paper_marks()
-    ax.axvline(p["peak_strain"], color="C3", ls="--", lw=1, label="paper: peak strain 0.015")
-    ax.axvline(p["onset_strain_count"], color="C2", ls=":", lw=1, label="paper: AE onset 0.012")
-    e = np.linspace(0, 0.006, 2)
-    ax.plot(e, p["modulus_GPa"] * 1e3 * e, color="C3", lw=1, label="paper: E = 9.67 GPa")
+    # reference lines only where the case declares them ([reference] in the case file)
+    if "peak_strain" in ref:
+        ax.axvline(ref["peak_strain"], color="C3", ls="--", lw=1, label=f"{source}: peak strain {ref['peak_strain']:g}")
+    if "onset_strain_count" in ref:
+        ax.axvline(ref["onset_strain_count"], color="C2", ls=":", lw=1,
+                   label=f"{source}: AE onset {ref['onset_strain_count']:g}")
+    if "modulus_GPa" in ref:
+        e = np.linspace(0, 0.25 * top, 2)
+        ax.plot(e, ref["modulus_GPa"] * 1e3 * e, color="C3", lw=1, label=f"{source}: E = {ref['modulus_GPa']:g} GPa")
     ax.set_xlabel("axial strain")
     ax.set_ylabel("axial stress (MPa)")
-    ax.set_xlim(0, 0.025)
+    ax.set_xlim(0, top)
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7)
+    labels["stress_strain_envelope.png"] = [t.get_text() for t in ax.get_legend().get_texts()]
     ax.set_title("Stress-strain curves over seeds", fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stress_strain_envelope.png"), dpi=130)
@@ -262,13 +287,15 @@ def figures(out, seeds, dirs, rows):
     b = [r.get("b_lsq") for r in rows]
     st = statistics(b)
     ax.set_title(f"Gutenberg-Richter over {len(seeds)} seeds: b (least squares) {fmt(st['mean'])} +- {fmt(st['sd'])}"
-                 f" (paper 2.29)", fontsize=9)
+                 + (f" ({source} {ref['b_lsq']:g})" if "b_lsq" in ref else ""), fontsize=9)
     ax.set_xlabel("magnitude M (eq. 5)")
     ax.set_ylabel("events with magnitude >= M")
     ax.legend(fontsize=7)
+    labels["gutenberg_richter_band.png"] = [t.get_text() for t in ax.get_legend().get_texts()] + [ax.get_title()]
     fig.tight_layout()
     fig.savefig(os.path.join(out, "gutenberg_richter_band.png"), dpi=130)
     plt.close(fig)
+    return labels
 
 
 def main(argv):
@@ -297,23 +324,25 @@ def main(argv):
             w.writerow([key, s["n"], s["mean"], s["sd"], s["ci_lo"], s["ci_hi"], s["min"], s["max"]])
     command = "aedem ensemble " + " ".join([a["case"], "--seeds", str(a["seeds"]), "--first-seed", str(a["first"]),
                                             "--threads", str(a["threads"])] + [f"--set {s}" for s in a["sets"]])
-    paper = paper_marks()
+    source, ref = reference_marks(os.path.join(dirs[seeds[0]], "results.h5"))
+    # a reference column only for a case that declares reference values
     lines = [f"# {a['title'] or 'Ensemble of ' + name}", "",
              f"{len(seeds)} seeds ({seeds[0]}-{seeds[-1]}), made with `{command}`", "",
-             "| figure | paper | mean | sd | 95 % interval of the mean | min - max | n |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
+             f"| figure |{f' {source} |' if ref else ''} mean | sd | 95 % interval of the mean | min - max | n |",
+             "| --- |" + (" --- |" if ref else "") + " --- | --- | --- | --- | --- |"]
     for key, label in FIELDS:
         s = stats[key]
-        lines.append(f"| {label} | {fmt(paper.get(key))} | {fmt(s['mean'])} | {fmt(s['sd'])} | "
+        lines.append(f"| {label} |{f' {fmt(ref.get(key))} |' if ref else ''} {fmt(s['mean'])} | {fmt(s['sd'])} | "
                      f"{fmt(s['ci_lo'])} - {fmt(s['ci_hi'])} | {fmt(s['min'])} - {fmt(s['max'])} | {s['n']} |")
     lines += ["", "Rules: tools/summarize.py (per seed); sd with n - 1; the interval is mean +- t(0.975, n - 1) sd / sqrt(n).",
               "", "Figures: stress_strain_envelope.png, gutenberg_richter_band.png.", ""]
     with open(os.path.join(out, "ensemble.md"), "w") as f:
         f.write("\n".join(lines))
+    labels = figures(out, seeds, dirs, rows)
     with open(os.path.join(out, "ensemble.json"), "w") as f:
-        json.dump({"command": command, "seeds": seeds, "statistics": stats, "runs": rows}, f, indent=1,
-                  sort_keys=True, allow_nan=True)
-    figures(out, seeds, dirs, rows)
+        json.dump({"command": command, "seeds": seeds, "statistics": stats, "runs": rows,
+                   "reference": {"source": source, "values": ref} if ref else {}, "figure_labels": labels}, f,
+                  indent=1, sort_keys=True, allow_nan=True)
     print("\n".join(lines))
     print(f"written: {out}/ensemble.md, ensemble.csv, ensemble_runs.csv, ensemble.json and the figures")
     return 0

@@ -36,8 +36,39 @@ def stress_of(f):
     return 0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()])
 
 
+def texts_cut_off(fig):
+    """The texts a reader needs that would not lie wholly inside the saved image (the figure's tight bounding box,
+    which bbox_inches="tight" saves): titles, axis labels (a colour bar's too), legend entries, texts placed on the
+    figure or in an axes. Tick labels are matplotlib's own and left out."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    box = fig.get_tightbbox(renderer).transformed(fig.dpi_scale_trans)  # inches -> display pixels
+    texts = list(fig.texts) + ([fig._suptitle] if fig._suptitle is not None else [])
+    for ax in fig.axes:
+        if not ax.get_visible():
+            continue
+        texts += list(ax.texts) + [ax.title, ax._left_title, ax._right_title]
+        if ax.axison:
+            texts += [ax.xaxis.label, ax.yaxis.label]
+        legend = ax.get_legend()
+        if legend is not None and legend.get_visible():
+            texts += list(legend.get_texts())
+    cut = []
+    for t in texts:
+        if not t.get_visible() or not t.get_text().strip():
+            continue
+        e = t.get_window_extent(renderer)
+        if e.x0 < box.x0 - 1 or e.x1 > box.x1 + 1 or e.y0 < box.y0 - 1 or e.y1 > box.y1 + 1:
+            cut.append(t.get_text())
+    return cut
+
+
 def save(fig, out, name, written):
     path = os.path.join(out, name)
+    cut = texts_cut_off(fig)
+    if cut:  # counted as a failed figure by main()
+        plt.close(fig)
+        raise RuntimeError(f"{name}: text cut off: {cut}")
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     written.append(path)
@@ -114,7 +145,7 @@ def fig6(f, out, written):
     shown = list(range(len(strains)))[:5]
     ncols = 3
     nrows = (len(shown) + 1 + ncols - 1) // ncols
-    fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 4.4 * nrows), squeeze=False)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 4.4 * nrows), squeeze=False, layout="constrained")
     p0 = pos_all[0]
     yc = 0.5 * (p0[:, 1].min() + p0[:, 1].max())
     fmax = 0.0
@@ -162,7 +193,7 @@ def fig6(f, out, written):
     if norm is not None:
         sm = matplotlib.cm.ScalarMappable(norm=norm, cmap="coolwarm")
         fig.colorbar(sm, ax=axes.ravel().tolist(), shrink=0.6,
-                     label="normal force (N): compression > 0 (bonds and contacts), tension < 0 (bonds)")
+                     label="normal force (N)\ncompression > 0 (bonds, contacts), tension < 0 (bonds)")
     ax = axes.flat[len(frames)]
     bx, bz, mode = f["events/breaks/x"][()], f["events/breaks/z"][()], f["events/breaks/mode"][()]
     ax.scatter(bx[mode == 0], bz[mode == 0], s=3, c="tab:orange", lw=0, label=f"tensile ({(mode == 0).sum()})")
@@ -170,13 +201,14 @@ def fig6(f, out, written):
     ax.set_aspect("equal")
     ax.set_xlim(axes.flat[0].get_xlim())
     ax.set_ylim(axes.flat[0].get_ylim())
-    ax.set_title("breakage pattern: every break (x-z projection)", fontsize=10)
+    ax.set_title("every break (x-z projection)", fontsize=10)
     ax.set_xlabel("x (m)")
     ax.legend(fontsize=7, loc="upper right", markerscale=3)
     for extra in list(axes.flat)[len(frames) + 1:]:
         extra.axis("off")
     axes.flat[0].legend(fontsize=7, loc="lower left", markerscale=3)
-    fig.suptitle(f"{title_of(f)}: force chains in the slab |y - y_c| < d (width and colour by force), paper Fig. 6")
+    fig.suptitle(f"{title_of(f)}: force chains in the slab |y - y_c| < d (width and colour by force), paper Fig. 6",
+                 fontsize=11)
     save(fig, out, "fig6_force_chains.png", written)
 
 
@@ -362,7 +394,10 @@ def ae_series(f, out, written):
     ax.set_ylabel("cumulative count")
     ax2 = ax.twinx()
     ax2.plot(t, e, "r-", lw=1.0, label="cumulative AE energy")
-    ax2.set_ylabel("cumulative energy (J)", color="r")
+    unit = f[g + "cumulative_energy"].attrs.get("unit", b"J")
+    unit = unit.decode() if isinstance(unit, bytes) else unit
+    ax2.set_ylabel("cumulative energy (J)" if unit == "J" else
+                   "cumulative relative energy, 10^(1.5 M)" if unit == "1" else f"cumulative energy ({unit})", color="r")
     onset = "analysis/kaiser/time_by_count"
     if onset in f and np.isfinite(f[onset][0]):
         ax.axvline(f[onset][0], color="0.5", ls=":", lw=0.8, label="AE onset (count)")
@@ -465,7 +500,15 @@ def main(argv):
         print(f"aedem plot: {path}: no such file", file=sys.stderr)
         return 1
     out = os.path.join(folder, "figures")
-    os.makedirs(out, exist_ok=True)
+    if os.path.exists(out) and not os.path.isdir(out):
+        print(f"aedem plot: {out}: exists and is not a folder (move it away; the figures go into {out}/)",
+              file=sys.stderr)
+        return 1
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        print(f"aedem plot: {out}: cannot create the folder ({e.strerror})", file=sys.stderr)
+        return 1
     written, failed = [], []
     try:
         f = h5py.File(path, "r")

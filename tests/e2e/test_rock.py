@@ -122,13 +122,34 @@ def test_direct_tension(binary, tmp):
         lateral = 0.5 * (o["lateral_strain_x/value"][k] + o["lateral_strain_y/value"][k])
         check(o["gauge_axial_strain/value"][k] < 0 < lateral, "the specimen lengthens and narrows")
         nu, strength = scalar(f, "analysis/specimen/poisson_ratio"), stress[k]
-    printed = re.search(r"^tension +tensile strength ([0-9.]+) MPa at elongation ([0-9.]+)", out, re.M)
+        check(scalar(f, "analysis/tension/specimen_failed") == 1 and scalar(f, "analysis/specimen/peak_reached") == 1,
+              "a tension past its peak is flagged as failed")
+    printed = re.search(r"^tension +tensile strength ([0-9.]+) MPa at elongation ([0-9.]+) .*; failed: the stress "
+                        r"fell ([0-9]+) % after it", out, re.M)
     check(printed and abs(float(printed.group(1)) - strength / 1e6) < 0.006, f"printed strength:\n{out}")
-    code, _, err = run(binary, "run", SMALL, "--out", tmp + "_compression", *QUIET, "--set", "loading.final_strain=0.01")
+    drop = 1 - stress[k:].min() / stress[k]
+    check(abs(float(printed.group(3)) - 100 * drop) <= 0.5, f"printed drop {printed.group(3)} % against {drop:.3f}")
+    code, out, err = run(binary, "run", SMALL, "--out", tmp + "_compression", *QUIET, "--set", "loading.final_strain=0.01")
     check(code == 0, err)
     with h5py.File(os.path.join(tmp + "_compression", "results.h5"), "r") as f:
-        ucs = (0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()])).max()
+        axial = 0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()])
+        ucs = axial.max()
+        check(scalar(f, "analysis/specimen/peak_stress") == ucs and scalar(f, "analysis/specimen/peak_reached") == 1,
+              "the uniaxial peak is the largest stress, reached")
+    check(re.search(r"^peak +[0-9.]+ MPa at strain [0-9.]+ \(failed", out, re.M), f"no peak line:\n{out}")
     check(ucs > 2 * strength, f"UCS {ucs / 1e6:.1f} MPa against tensile {strength / 1e6:.1f} MPa")
+    # stopped before the peak: the largest stress is the last one, and says so
+    code, out, err = run(binary, "run", SMALL, "--out", tmp + "_early", *QUIET, *tension[:-2],
+                         "--set", "loading.final_strain=0.0008")
+    check(code == 0, err)
+    with h5py.File(os.path.join(tmp + "_early", "results.h5"), "r") as f:
+        early = 0.5 * (f["observables/stress_top/value"][()] + f["observables/stress_bottom/value"][()])
+        check(scalar(f, "analysis/tension/specimen_failed") == 0 and scalar(f, "analysis/specimen/peak_reached") == 0
+              and scalar(f, "analysis/kaiser/specimen_failed") == 0, "a tension stopped before its peak: failed = 0")
+        check(scalar(f, "analysis/tension/tensile_strength") == early.max(), "the lower bound is the largest sample")
+    line = next((l for l in out.splitlines() if l.startswith("tension")), "")
+    check("NOT REACHED" in line and "lower bound" in line, f"stopped before the peak:\n{out}")
+    print(line)
     print(f"direct tension: {strength / 1e6:.2f} MPa at elongation {strain[k]:.5f} ({np.mean(mode == 0):.2f} of "
           f"{len(mode)} breaks tensile), nu {nu:.3f}; UCS {ucs / 1e6:.1f} MPa, ratio {ucs / strength:.2f}")
 

@@ -3,6 +3,7 @@
 
 Usage: test_runs.py AEDEM_BINARY TEST_NAME   (run from the source folder)
 """
+import json
 import os
 import re
 import signal
@@ -100,7 +101,10 @@ def test_plausibility(binary, tmp):
         check(("material.youngs_modulus" in err) != quiet, f"quiet {quiet}: {err}")
         with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
             stored = f["parameters/warnings"][()].decode()
+            modulus = f["analysis/specimen/elastic_modulus"][0]
         check("material.youngs_modulus" in stored and "meant 30 GPa" in stored, f"stored: {stored!r}")
+        # a specimen the platens never loaded has no modulus: NaN and said so, not 0 GPa
+        check(np.isnan(modulus) and "not measurable" in out and "0 GPa" not in out, f"E {modulus}:\n{out}")
 
 
 DOCUMENTED = {
@@ -329,6 +333,101 @@ def test_lab_catalogue(binary, tmp):
         for name in ("b_mle", "b_mle_shi_bolt_sigma", "b_mle_bootstrap_low", "b_mle_bootstrap_high", "a_mle"):
             check(np.isnan(g[name][0]), f"{name} = {g[name][0]} from one event above Mc")
     print("lab catalogue as exported: extra columns kept, magnitude used and energy cross-checked, NaN where uncomputable")
+
+
+def text_attr(obj, name):
+    v = obj.attrs[name]
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def test_lab_exports(binary, tmp):
+    """Catalogues as acquisition systems export them, each with a known b: a Mistras-style header in us, mm, dB and
+    aJ (energies whose eq. 5 magnitudes have b = 1.1), clustered by --lc in metres; an amplitude-only Vallen-style
+    export (M = A_dB / 20, b = 0.9); relative magnitudes from -1 (b = 1.3) in an upper-case B.CSV, whose energies
+    are written as 10^(1.5 M), never joules; a header without a time and a unit that is not a length refused
+    naming what was found and what is accepted."""
+    os.makedirs(tmp)
+    rng = np.random.default_rng(17)
+    n = 4000
+
+    def magnitudes(b, m0):  # exponential above m0, on the analysis's 0.1 bins
+        return np.round((m0 - 0.05 - np.log10(1 - rng.random(n)) / b) * 10) / 10
+
+    def b_of(folder):
+        with h5py.File(os.path.join(folder, "analysis.h5"), "r") as f:
+            g = f["analysis/gutenberg_richter"]
+            return g["b_mle"][0], g["b_mle_shi_bolt_sigma"][0], len(f["events/ae/id"])
+
+    t = np.sort(rng.random(n)) * 100.0  # s
+    # Mistras AEwin-like: every 10th hit recorded again 1 mm away at the same time with half the energy
+    m = magnitudes(1.1, -9.0)
+    e_aj = 10 ** (1.5 * m + 4.8) * 1e18
+    mistras = os.path.join(tmp, "mistras.csv")
+    with open(mistras, "w") as fh:
+        fh.write("Time(us),X(mm),Y(mm),Z(mm),Amp(dB),Energy(aJ),Counts,Channel\n")
+        for k in range(n):
+            x, y, z = rng.random(3) * 50
+            fh.write(f"{t[k] * 1e6:.3f},{x:.3f},{y:.3f},{z:.3f},{60 + k % 20},{e_aj[k]:.6e},{k % 50},{k % 8}\n")
+            if k % 10 == 0:
+                fh.write(f"{t[k] * 1e6:.3f},{x + 1:.3f},{y:.3f},{z:.3f},55,{e_aj[k] / 2:.6e},3,{(k + 1) % 8}\n")
+    out_dir = os.path.join(tmp, "mistras")
+    code, out, err = run(binary, "analyze", mistras, "--out", out_dir, "--lc", "0.002", "--tc", "1e-6")
+    check(code == 0, err)
+    b, sigma, events = b_of(out_dir)
+    check(events == n, f"{events} events: the 1 mm neighbours are one event only if mm became metres")
+    check(abs(b - 1.1) < 3 * sigma + 0.03, f"Mistras-style: b = {b} +- {sigma}, expected 1.1")
+    check("'Energy(aJ)' column (eq. 5 of the energy in J)" in out and "Amp(dB), Counts, Channel" in out, out)
+    with h5py.File(os.path.join(out_dir, "analysis.h5"), "r") as f:
+        check(f["analysis/kaiser/time_by_count"][0] < 100.0, "times in us read as seconds")
+        check(text_attr(f["events/ae/energy"], "unit") == "J", "energies in J")
+    print(f"Mistras-style export: b = {b:.3f} +- {sigma:.3f} (true 1.1), {events} events from {n + n // 10} hits")
+
+    # Vallen-like, amplitude only
+    m = magnitudes(0.9, 2.5)
+    vallen = os.path.join(tmp, "vallen.txt")
+    with open(vallen, "w") as fh:
+        fh.write("DSET,Time [s],A [dB],X [mm],Y [mm],Z [mm],Chan\n")
+        for k in range(n):
+            fh.write(f"{k + 1},{t[k]:.6f},{20 * m[k]:.1f},{rng.random() * 50:.2f},{rng.random() * 50:.2f},"
+                     f"{rng.random() * 100:.2f},{k % 6}\n")
+    out_dir = os.path.join(tmp, "vallen")
+    code, out, err = run(binary, "analyze", vallen, "--out", out_dir)
+    check(code == 0, err)
+    b, sigma, events = b_of(out_dir)
+    check(abs(b - 0.9) < 3 * sigma + 0.03, f"amplitudes: b = {b} +- {sigma}, expected 0.9")
+    check("'A [dB]' column (M = A / 20" in out and "relative, not joules" in out, out)
+    print(f"amplitude-only export: b = {b:.3f} +- {sigma:.3f} (true 0.9)")
+
+    # relative magnitudes, an upper-case extension
+    m = magnitudes(1.3, -1.0)
+    upper = os.path.join(tmp, "B.CSV")
+    with open(upper, "w") as fh:
+        fh.write("t,x,y,z,Mag\n")
+        for k in range(n):
+            fh.write(f"{t[k]},{rng.random()},{rng.random()},{rng.random()},{m[k]}\n")
+    out_dir = os.path.join(tmp, "relative")
+    code, out, err = run(binary, "analyze", upper, "--out", out_dir)
+    check(code == 0, err)
+    b, sigma, events = b_of(out_dir)
+    check(abs(b - 1.3) < 3 * sigma + 0.03, f"relative magnitudes: b = {b} +- {sigma}, expected 1.3")
+    with h5py.File(os.path.join(out_dir, "analysis.h5"), "r") as f:
+        energy, mags = f["events/ae/energy"][()], f["events/ae/magnitude"][()]
+        check(text_attr(f["events/ae/energy"], "unit") == "1" and
+              "not joules" in text_attr(f["events/ae/energy"], "relative"), "relative magnitudes give relative energies")
+        check(np.allclose(energy, 10 ** (1.5 * mags), rtol=1e-9) and energy.max() < 10 ** (1.5 * 3.5),
+              f"energies {energy.max():.3g} are 10^(1.5 M), not 10^(1.5 M + 4.8) J")
+        check(text_attr(f["analysis/ae_series/cumulative_energy"], "unit") == "1", "the cumulative energy is relative")
+
+    # refusals that say what was found and what is accepted
+    for header, says in (("Tijd,X,Y,Z,Energy", ["missing column 'time'", "found 'Tijd'", "arrival"]),
+                         ("time,X(ft),y,z,energy", ["'ft' is not a unit of the x", "mm"]),
+                         ("time,x,y,z,counts", ["no column for the magnitudes", "found 'time'", "amplitude"])):
+        bad = os.path.join(tmp, "bad.csv")
+        with open(bad, "w") as fh:
+            fh.write(header + "\n1,0,0,0,1\n")
+        code, out, err = run(binary, "analyze", bad, "--out", os.path.join(tmp, "bad"), "--overwrite")
+        check(code == 1 and all(w in err for w in says) and "bad.csv:1" in err, f"{header}: {code} {err}")
+        print(err.strip().splitlines()[0][:150])
 
 
 def test_energy_balance(binary, tmp):
@@ -850,6 +949,69 @@ def test_resume_refusals(binary, tmp):
     print("resume: refused a changed case file (exit 1), continued after it was restored")
 
 
+def status_of(binary, folder):
+    code, out, err = run(binary, "status", folder, "--json")
+    check(code == 0, f"aedem status {folder}: exit {code} {err}")
+    return json.loads(out)
+
+
+def wait_for(what, seconds=60):
+    end = time.time() + seconds
+    while time.time() < end:
+        if what():
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def test_status(binary, tmp):
+    """`aedem status OUT` on a live run (its PID, rate and ETA), an interrupted one and a killed one (each with the
+    resume command), a finished one (its events counted), as words and as JSON; `--overwrite` removes what the old
+    run left; a `figures` that is a file is refused by name."""
+    args = ("--threads", "1", "--set", "loading.final_strain=0.02", "--set", "output.figures=false")
+    p = subprocess.Popen([binary, "run", SMALL, "--out", tmp, *args], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    record = os.path.join(tmp, "status.toml")
+    check(wait_for(lambda: os.path.exists(record) and status_of(binary, tmp)["step"] > 0), "no live record")
+    live = status_of(binary, tmp)
+    code, out, err = run(binary, "status", tmp)
+    p.send_signal(signal.SIGINT)
+    p.wait()
+    check(live["state"] == "running" and f"PID {p.pid} " in live["detail"], f"live: {live}")
+    check(live["steps_per_second"] > 0 and live["eta_seconds"] > 0 and 0 < live["percent"] < 100, f"live: {live}")
+    check(code == 0 and re.search(r"^state +running: PID", out, re.M) and "ETA" in out, f"live:\n{out}")
+    print(out.strip())
+    stopped = status_of(binary, tmp)
+    check(stopped["state"] == "interrupted" and f"aedem resume {tmp}" in stopped["next"], f"interrupted: {stopped}")
+    q = subprocess.Popen([binary, "resume", tmp], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    check(wait_for(lambda: status_of(binary, tmp)["pid"] == q.pid and status_of(binary, tmp)["step"] >
+                   stopped["step"]), "the resumed run never recorded")
+    q.send_signal(signal.SIGKILL)
+    q.wait()
+    killed = status_of(binary, tmp)
+    code, out, err = run(binary, "status", tmp)
+    check(killed["state"] == "killed" and "checkpoint is at step" in killed["next"], f"killed: {killed}")
+    print(out.strip())
+    code, out, err = run(binary, "resume", tmp)
+    check(code == 0, err)
+    done = status_of(binary, tmp)
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        events, breaks = len(f["events/ae/id"]), len(f["events/breaks/time"])
+    check(done["state"] == "completed" and done["percent"] == 100 and done["events"] == events > 0 and
+          done["breaks"] == breaks, f"completed: {done} against {events} events, {breaks} breaks")
+    code, out, err = run(binary, "status", os.path.join(tmp, "nothing"))
+    check(code == 1 and "no such folder" in err, f"status of no folder: {code} {err}")
+    # the old run's figures and catalogue go before the new run starts
+    os.makedirs(os.path.join(tmp, "figures"), exist_ok=True)
+    open(os.path.join(tmp, "figures", "old.png"), "w").close()
+    code, out, err = run(binary, "run", SMALL, "--out", tmp, "--overwrite", "--threads", "1",
+                         "--set", "loading.final_strain=0.0002", "--set", "output.figures=false")
+    check(code == 0 and not os.path.exists(os.path.join(tmp, "figures")), f"old figures kept: {err}")
+    open(os.path.join(tmp, "figures"), "w").close()
+    code, out, err = run(binary, "plot", tmp)
+    check(code != 0 and "figures: exists and is not a folder" in err and "Traceback" not in err, f"plot: {err}")
+
+
 def test_kill_resume(binary, tmp):
     """kill -9 at 20 random moments, `aedem resume` each: all finish, lose at most one checkpoint interval, and end
     bitwise equal to the uninterrupted run."""
@@ -864,7 +1026,10 @@ def test_kill_resume(binary, tmp):
         out_dir = f"{tmp}_{k}"
         p = subprocess.Popen([binary, "run", SMALL, "--out", out_dir, *RESTART_ARGS],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(0.3 + rng.random() * (wall + 0.7))  # setup takes ~0.3 s, some kills land after the end
+        # from the step-0 checkpoint on (before it there is nothing to resume: the case is run again), some kills
+        # land after the end; a fixed allowance for the set-up raced with a loaded machine
+        wait_for_checkpoint(p, out_dir)
+        time.sleep(rng.random() * (wall + 0.4))
         p.send_signal(signal.SIGKILL)
         p.wait()
         try:
@@ -916,7 +1081,6 @@ def test_ensemble(binary, tmp):
             "--set", "loading.final_strain=0.008", "--set", "output.figures=false")
     code, out, err = run(binary, *args)
     check(code == 0, f"ensemble failed: {out} {err}")
-    import json
     with open(os.path.join(tmp, "ensemble.json")) as f:
         e = json.load(f)
     check(e["seeds"] == [11, 12, 13], f"seeds {e['seeds']}")
@@ -943,8 +1107,21 @@ def test_ensemble(binary, tmp):
         check(os.path.getsize(os.path.join(tmp, name)) > 0, f"{name} written")
     code, out, err = run(binary, *args)
     check(code == 0 and out.count("reused") == 3, f"rerun should reuse the three seeds: {out}")
-    code, out, err = run(binary, *args[:-2], "--set", "output.figures=false", "--set", "material.friction=0.4")
+    # a case without [reference] values: no reference lines, no reference column, the axis from the data
+    labels = [t for texts in e["figure_labels"].values() for t in texts]
+    check(e["reference"] == {} and not any("paper" in t or "reference" in t or "2.29" in t for t in labels),
+          f"reference lines for a case that declares none: {labels}")
+    with open(os.path.join(tmp, "ensemble.md")) as f:
+        check("| figure | mean |" in f.read(), "a reference column for a case that declares none")
+    code, out, err = run(binary, *args[:-2], "--set", "output.figures=false", "--set", "material.friction=0.4",
+                         "--set", "reference.source=lab", "--set", "reference.peak_strain=0.004")
     check(code == 0 and "reused" not in out, f"a changed override must run the seeds again: {out}")
+    with open(os.path.join(tmp, "ensemble.json")) as f:
+        e = json.load(f)
+    check(e["reference"] == {"source": "lab", "values": {"peak_strain": 0.004}} and
+          "lab: peak strain 0.004" in e["figure_labels"]["stress_strain_envelope.png"], f"declared: {e['reference']}")
+    with open(os.path.join(tmp, "ensemble.md")) as f:
+        check("| figure | lab | mean |" in f.read(), "the declared source names the reference column")
     code, out, err = run(binary, "ensemble", SMALL, "--seeds", "0")
     check(code != 0 and "--seeds 0 is out of range" in err, f"--seeds 0: {code} {err}")
     code, out, err = run(binary, "ensemble", SMALL, "--seeds", "2", "--set", "case.seed=3")
@@ -966,7 +1143,6 @@ def test_calibrate(binary, tmp):
                          "--target", f"modulus_GPa={target:.9g}", "--tolerance", "0.0005", "--threads", "1",
                          "--set", "output.figures=false", "--out", tmp)
     check(code == 0, f"calibrate failed ({code}): {out} {err}")
-    import json
     with open(os.path.join(tmp, "calibration.json")) as f:
         c = json.load(f)
     found = c["values"]["material.ks_over_kn"]

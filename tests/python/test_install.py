@@ -30,12 +30,19 @@ def installed_env(prefix):
 
 def test_installed_binary_runs_from_another_folder_with_its_own_scripts(prefix, tmp_path):
     binary = str(prefix / "bin" / "aedem")
-    assert (prefix / "share" / "aedem" / "tools" / "plot.py").exists()
+    share = prefix / "share" / "aedem"
+    assert (share / "tools" / "plot.py").exists()
+    # the cases and examples are installed, the committed results are not
+    for name in ("ji2013_uniaxial.toml", "scenes/small_pack.toml", "scenes/bonded_chain.csv", "studies"):
+        assert (share / "cases" / name).exists(), name
+    assert not (share / "cases" / "results").exists()
+    assert (share / "examples" / "python" / "parameter_sweep.py").exists()
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     env = dict(os.environ, PATH="/usr/bin:/bin")  # no build folder in sight
-    code, out, err = run_cli(binary, "run", SMALL, "--out", "run", "--threads", "1", "--set",
-                             "loading.final_strain=0.005", cwd=elsewhere, env=env)
+    # the installed small pack, run from a folder that is neither the source nor the prefix
+    code, out, err = run_cli(binary, "run", str(share / "cases" / "scenes" / "small_pack.toml"), "--out", "run",
+                             "--threads", "1", "--set", "loading.final_strain=0.005", cwd=elsewhere, env=env)
     assert code == 0, err
     assert (elsewhere / "run" / "figures" / "fig5_stress_strain_ae.png").stat().st_size > 10000
     # the figures came from the installed scripts: hide the source tree's and draw again
