@@ -14,6 +14,9 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -21,9 +24,23 @@ namespace aedem {
 
 namespace {
 
+// A report that could not be written (stdout on a full device) is said on stderr, never lost silently; the
+// run's files hold every value of it.
+int reported(int code) {
+    errno = 0;
+    if ((std::fflush(stdout) != 0 || std::ferror(stdout)) && errno != EPIPE) { // EPIPE: the reader chose to stop
+        say_to(stderr,
+               "aedem: warning: the report could not be written to stdout ({}); a run's results.h5 "
+               "holds every value of it\n",
+               std::strerror(errno ? errno : EIO));
+        return code == exit_ok ? static_cast<int>(exit_io_error) : code;
+    }
+    return code;
+}
+
 template <class F> int guarded(F &&f) {
     try {
-        return f();
+        return reported(f());
     } catch (const CaseError &e) {
         say_to(stderr, "aedem: error: {}\n", e.what());
         return exit_bad_input;

@@ -146,6 +146,12 @@ struct CaseLoader {
         return v;
     }
 
+    static std::string unknown_key(const std::string &path) {
+        const std::string near = did_you_mean(path);
+        return near.empty() ? "unknown key (see `aedem keys`)"
+                            : fmt::format("unknown key; did you mean '{}'? (see `aedem keys`)", near);
+    }
+
     void walk(const toml::table &t, const std::string &prefix) {
         for (auto &&[key, node] : t) {
             const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
@@ -158,7 +164,7 @@ struct CaseLoader {
             }
             const KeyDef *def = find_key(path);
             if (!def)
-                error(where, path, is_section(path) ? "is a section, not a key" : "unknown key (see `aedem keys`)");
+                error(where, path, is_section(path) ? "is a section, not a key" : unknown_key(path));
             cfg.values_[path] = convert(node, *def, where_of(cfg.path_, node.source()));
         }
     }
@@ -171,7 +177,7 @@ struct CaseLoader {
         const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
         const KeyDef *def = find_key(key);
         if (!def)
-            error(where, key, "unknown key (see `aedem keys`)");
+            error(where, key, unknown_key(key));
         toml::table parsed;
         try {
             parsed = toml::parse(std::string_view(fmt::format("v = {}", value)), std::string_view("--set"));

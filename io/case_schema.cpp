@@ -1,5 +1,8 @@
 #include "io/case_schema.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 namespace aedem {
 
 namespace {
@@ -251,6 +254,45 @@ const KeyDef *find_key(const std::string &path) {
         if (k.path == path)
             return &k;
     return nullptr;
+}
+
+namespace {
+
+// Levenshtein distance, case-insensitive: how many letters to change, add or drop.
+std::size_t edit_distance(const std::string &a, const std::string &b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                              std::tolower(static_cast<unsigned char>(b[j - 1]));
+            const std::size_t next = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+            diagonal = row[j];
+            row[j] = next;
+        }
+    }
+    return row[b.size()];
+}
+
+} // namespace
+
+std::string did_you_mean(const std::string &path) {
+    // the nearest key, or the key of the same name in another section; none when nothing is close
+    const std::string leaf = path.substr(path.rfind('.') + 1);
+    const KeyDef *best = nullptr;
+    std::size_t best_distance = 0;
+    for (const KeyDef &k : case_schema()) {
+        const std::size_t d = std::min(edit_distance(path, k.path),
+                                       leaf == k.path.substr(k.path.rfind('.') + 1) ? std::size_t{1} : path.size());
+        if (!best || d < best_distance) {
+            best = &k;
+            best_distance = d;
+        }
+    }
+    return best && best_distance <= std::max<std::size_t>(2, path.size() / 5) ? best->path : std::string();
 }
 
 bool is_section(const std::string &prefix) {

@@ -22,6 +22,8 @@ struct KeyDef {
 
 const std::vector<KeyDef> &case_schema();
 const KeyDef *find_key(const std::string &path);
+// The key a misspelt path most likely means ("" when none is close): for "did you mean".
+std::string did_you_mean(const std::string &path);
 // Whether `prefix` names a section (a table) of the schema.
 bool is_section(const std::string &prefix);
 const char *type_name(KeyType t);

@@ -354,6 +354,10 @@ def fig9(f, out, written):
 
 def energy_budget(f, out, written):
     s = f["observables/strain/value"][()]
+    if len(s) == 0:
+        notice(out, "energy_budget.png", "energy budget", "no sample recorded: the run ended before its first sample",
+               written)
+        return
     budget = "observables/energy_residual" in f
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     names = [("platen_work", "platen work (in)", "k-"), ("bond_strain_energy", "bond strain energy (eq. 3)", "-"),

@@ -386,10 +386,30 @@ FIGURE_FILES = ("fig4_event_growth.png", "fig5_stress_strain_ae.png", "fig6_forc
                 "fig8_frequency_magnitude.png", "fig9_sensors.png", "b_value_series.png", "energy_budget.png")
 
 
+def test_report_to_a_full_device(binary, tmp):
+    """stdout on a full device: the run completes, says on stderr that its report was lost (exit 5, an output
+    error), and results.h5 holds the analysis; a misspelt key is answered with the key it most likely means."""
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([binary, "run", SMALL, "--out", tmp, "--threads", "1", "--set", "loading.final_strain=0.002",
+                            "--set", "output.figures=false"], stdout=full, stderr=subprocess.PIPE, text=True,
+                           timeout=600)
+    check(p.returncode == 5 and "the report could not be written to stdout" in p.stderr, f"{p.returncode} {p.stderr}")
+    with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
+        check(f.attrs["status"].decode() == "completed" and f.attrs["analysis"].decode() == "complete", "results")
+    for wrong, meant in (("material.frction", "material.friction"), ("bonds.friction", "material.friction"),
+                         ("platen.top_velocity", "platens.top_velocity")):
+        code, out, err = run(binary, "validate", SMALL, "--set", f"{wrong}=0.3")
+        check(code == 1 and f"did you mean '{meant}'" in err, f"{wrong}: {err}")
+    code, out, err = run(binary, "validate", SMALL, "--set", "zzz.qqq=1")
+    check(code == 1 and "did you mean" not in err, f"nothing near zzz.qqq: {err}")
+    print(f"stdout on /dev/full: exit 5, {p.stderr.strip().splitlines()[-1][:120]}; misspelt keys answered")
+
+
 def test_figures_without_data(binary, tmp):
     """Runs that reach no snapshot strain, or break no bond, still get every figure, each saying what it lacks."""
     cases = {"two bonded spheres as shipped": ("cases/scenes/two_bonded_spheres.toml",),
-             "small pack to strain 0.0008": (SMALL, "--set", "loading.final_strain=0.0008")}
+             "small pack to strain 0.0008": (SMALL, "--set", "loading.final_strain=0.0008"),
+             "a run of no step": (SMALL, "--set", "loading.end_time=1e-20")}
     for k, (what, args) in enumerate(cases.items()):
         out_dir = f"{tmp}_{k}"
         code, out, err = run(binary, "run", *args, "--out", out_dir, "--threads", "1")
