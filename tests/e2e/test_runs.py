@@ -813,6 +813,18 @@ def test_plots(binary, tmp):
         os.remove(path)
     code, out, err = run(binary, "plot", tmp)
     check(code == 0 and all(os.path.getsize(os.path.join(tmp, "figures", n)) > 5000 for n in FIGURES), err)
+    check("text cut off" not in err, f"a figure cut a text off: {err}")
+    # every figure passed plot.py's check that the saved image holds each of its texts; the check itself sees a
+    # text that is cut (one clipped by its axes) and none in a plain figure
+    sys.path.insert(0, os.path.join(os.getcwd(), "tools"))
+    import plot
+    fig, ax = plot.plt.subplots()
+    ax.set_xlim(0, 1)
+    ax.set_title("a title")
+    check(plot.texts_cut_off(fig) == [], "a plain figure has no text cut off")
+    ax.text(0.9, 0.5, "a label that runs off its axes", clip_on=True)
+    check(plot.texts_cut_off(fig) == ["a label that runs off its axes"], "a clipped text is seen")
+    plot.plt.close(fig)
     code, out, err = run(binary, "plot", tmp + "_missing")
     check(code == 1 and "no such folder" in err, f"plot of a missing folder: exit {code} {err}")
     print(f"{len(FIGURES)} figures drawn by the run and again by aedem plot")
