@@ -37,7 +37,7 @@ T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8:
 
 FIELDS = [("modulus_GPa", "elastic modulus (GPa)"), ("tangent_initial_GPa", "tangent, strain 0-0.0015 (GPa)"),
           ("tangent_mid_GPa", "tangent, strain 0.004-0.006 (GPa)"), ("peak_MPa", "peak stress (MPa)"),
-          ("peak_strain", "peak strain"), ("stress_0.02_MPa", "stress at strain 0.02 (MPa)"),
+          ("peak_strain", "peak strain"), ("peak_reached", "peak reached: specimen failed (share of seeds)"), ("stress_0.02_MPa", "stress at strain 0.02 (MPa)"),
           ("stress_0.025_MPa", "stress at strain 0.025 (MPa)"),
           ("steepest_drop_over_peak", "largest drop within 0.001 / peak"),
           ("onset_strain_count", "AE onset strain, by number"), ("onset_strain_energy", "AE onset strain, by energy"),

@@ -109,6 +109,8 @@ def gauges(f):
     if "analysis/brazilian/tensile_strength" in f:
         out["brazilian_MPa"] = float(f["analysis/brazilian/tensile_strength"][0]) / 1e6
     g = "analysis/specimen/"
+    if g + "peak_reached" in f:  # 1: the specimen failed at its peak; 0: the peak is the largest stress so far
+        out["peak_reached"] = float(f[g + "peak_reached"][0])
     if g + "poisson_ratio" not in f:
         return out
     value = lambda name: float(f[g + name][0])

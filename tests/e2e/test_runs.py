@@ -1113,6 +1113,9 @@ def test_ensemble(binary, tmp):
                       ("min", m.min()), ("max", m.max())):
         check(abs(st[key] - want) <= 1e-12 * abs(want), f"modulus {key}: {st[key]} != {want}")
     check(st["n"] == 3, "n")
+    reached = [row["peak_reached"] for row in e["runs"]]
+    check(e["statistics"]["peak_reached"]["mean"] == np.mean(reached) and set(reached) <= {0.0, 1.0},
+          f"the share of seeds that failed: {reached}")
     with open(os.path.join(tmp, "ensemble_runs.csv")) as f:
         check(len(f.read().strip().splitlines()) == 4, "one CSV row per seed")
     for name in ("ensemble.md", "ensemble.csv", "stress_strain_envelope.png", "gutenberg_richter_band.png"):
