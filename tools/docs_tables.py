@@ -132,6 +132,21 @@ def rolling_cost_table(bench):
     return "\n".join(out)
 
 
+def profile_table(profile):
+    """A whole paper run's samples by part (bench/results/profile_paper_run.json, bench/profile_summary.py)."""
+    out = ["| part | share of the run | what it is | largest symbols |", "| --- | --- | --- | --- |"]
+    for p in sorted(profile["parts"], key=lambda p: -p["share"]):
+        # template arguments shortened: the kernel's specialisation is named once, below the table
+        names = ", ".join(f"`{re.sub(r'<.*>::', '::', s).replace('aedem::', '')}`" for s in p["top_symbols"][:2])
+        out.append(f"| {p['part']} | {100 * p['share']:.1f} % | {p['meaning']} | {names} |")
+    r, m = profile["run"], profile["machine"]
+    out += ["", f"{r['steps']} steps in {r['wall_seconds']:.0f} s ({r['us_per_step']:.0f} us per step under the "
+            f"profiler, {r['breaks']} breaks), {m['cpu']} ({'AVX-512' if m['avx512'] else 'AVX2'}), {m['cores']} "
+            f"cores, {profile.get('captured', '')}: `{profile['command']}`. The kernel: "
+            "`FastKernel<double, bonds, rotation, ContactModel<friction, rolling>, dashpots>`."]
+    return "\n".join(out)
+
+
 def speed_table(bench):
     med = medians(bench)
     def us(name):
@@ -591,6 +606,7 @@ def main():
                                 ("damping-table", markdown_table("cases/results/ji2013_local_damping/summary.md")),
                                 ("rolling-table", markdown_table("cases/results/ji2013_rolling/summary.md"))],
         "docs/performance.md": [("rolling-cost-table", rolling_cost_table(load("bench/results/bench_rolling.json"))),
+                                ("profile-table", profile_table(load("bench/results/profile_paper_run.json"))),
                                 ("phase-table", phase_table(phases)), ("floor-table", floor_table(phases, bound)),
                                 ("scaling-table", scaling_table(scaling)), ("paper-run-table", paper_run_table(paper_run)),
                                 ("wait-table", wait_table()), ("peers-table", peers_table(load("bench/results/peers_lammps.json"))),

@@ -458,7 +458,7 @@ def location(f, out, written):
     ev, err = f[g + "event"][()], f[g + "error"][()]
     x = np.c_[f[g + "x"][()], f[g + "y"][()], f[g + "z"][()]]
     true = np.c_[f["events/ae/x"][()][ev], f["events/ae/y"][()][ev], f["events/ae/z"][()][ev]]
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10.0, 4.2))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10.0, 4.2), layout="constrained")
     for k, (name, style) in enumerate([("x", "r."), ("y", "g."), ("z", "b.")]):
         ax.plot(true[:, k] * 1e3, x[:, k] * 1e3, style, ms=4, label=name)
     lo, hi = 1e3 * np.nanmin(true), 1e3 * np.nanmax(true)
@@ -472,7 +472,7 @@ def location(f, out, written):
     finite = err[np.isfinite(err)] * 1e3
     ax2.hist(np.minimum(finite, 100.0), bins=40, color="0.4")
     ax2.axvline(np.median(finite), color="r", ls="--", label=f"median {np.median(finite):.1f} mm")
-    ax2.set_xlabel("location error (mm, 100 and beyond in the last bin)")
+    ax2.set_xlabel("location error (mm; the last bin: 100 and beyond)")
     ax2.set_ylabel("events")
     ax2.legend(fontsize=8)
     fig.suptitle(f"{title_of(f)}: sources located from the virtual sensors' picks (P wave "
