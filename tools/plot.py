@@ -65,10 +65,11 @@ def texts_cut_off(fig):
 
 def save(fig, out, name, written):
     path = os.path.join(out, name)
+    # a figure whose label runs off is still drawn (better than none), and said to be wrong: the tests hold every
+    # figure they draw to no such warning
     cut = texts_cut_off(fig)
-    if cut:  # counted as a failed figure by main()
-        plt.close(fig)
-        raise RuntimeError(f"{name}: text cut off: {cut}")
+    if cut:
+        print(f"aedem plot: warning: {name}: text cut off: {cut}", file=sys.stderr)
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     written.append(path)

@@ -414,7 +414,8 @@ def test_figures_without_data(binary, tmp):
         out_dir = f"{tmp}_{k}"
         code, out, err = run(binary, "run", *args, "--out", out_dir, "--threads", "1")
         check(code == 0, f"{what}: exit {code}\n{err}")
-        check("could not be drawn" not in err and "Traceback" not in err, f"{what}: {err}")
+        check("could not be drawn" not in err and "Traceback" not in err and "text cut off" not in err,
+              f"{what}: {err}")
         missing = [n for n in FIGURE_FILES if not os.path.exists(os.path.join(out_dir, "figures", n))]
         check(not missing, f"{what}: figures missing: {missing}")
     print(f"every one of the {len(FIGURE_FILES)} figures written for: {', '.join(cases)}")

@@ -302,6 +302,7 @@ def test_lab_catalogue(binary, tmp):
     check("event_id, amplitude_dB, channel" in out, f"extra columns listed: {out}")
     check("from the 'magnitude' column" in out and "differ by 0.00" in out, f"which column the magnitudes came from: {out}")
     check("strain 0.0" not in out and "Vs = 0" not in out and "no strain column" in out, f"catalogue terms: {out}")
+    check("text cut off" not in err, f"a catalogue figure cut a text off: {err}")
     for name in ("fig8_frequency_magnitude.png", "b_value_series.png", "ae_series.png"):
         check(os.path.getsize(os.path.join(out_dir, "figures", name)) > 10000, f"catalogue figure {name}")
     with h5py.File(os.path.join(out_dir, "analysis.h5"), "r") as f:
