@@ -127,7 +127,9 @@ CatalogueLayout map_catalogue_columns(const CsvTable &t, MagnitudeSource source)
     CatalogueLayout layout;
     const std::string where = fmt::format("{}:{}", t.path, t.header_line);
     for (std::size_t c = 0; c < t.header.size(); ++c) {
-        const auto [name, unit] = name_and_unit(t.header[c]);
+        // (not a structured binding: clang 14 does not let the lambda below capture one)
+        const std::pair<std::string, std::string> parsed = name_and_unit(t.header[c]);
+        const std::string &name = parsed.first, &unit = parsed.second;
         const FieldRule *rule = nullptr;
         for (const FieldRule &r : rules)
             if (std::find_if(r.aliases.begin(), r.aliases.end(), [&](const char *a) { return name == a; }) !=
