@@ -47,6 +47,17 @@ OutputLock::OutputLock(const std::string &folder, const std::string &what) {
     }
 }
 
+std::string OutputLock::holder(const std::string &folder) {
+    const std::string path = folder + "/.aedem.lock";
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return {};
+    // a shared lock is refused while a writer holds its exclusive one; taken, it goes with the descriptor
+    const std::string who = ::flock(fd, LOCK_SH | LOCK_NB) != 0 ? read_holder(fd) : std::string();
+    ::close(fd);
+    return who;
+}
+
 OutputLock::~OutputLock() {
     if (fd_ >= 0)
         ::close(fd_);

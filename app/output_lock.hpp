@@ -14,6 +14,8 @@ class OutputLock {
     // `what` is this process's command, written into the lock file for the
     // next one to read.
     OutputLock(const std::string &folder, const std::string &what);
+    // The process holding OUT's lock ("PID n (command)"), or "" when none does (`aedem status`).
+    static std::string holder(const std::string &folder);
     ~OutputLock();
     OutputLock(const OutputLock &) = delete;
     OutputLock &operator=(const OutputLock &) = delete;

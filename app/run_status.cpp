@@ -1,5 +1,6 @@
 #include "app/run_status.hpp"
 
+#include "app/output_lock.hpp"
 #include "app/run_setup.hpp"
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
@@ -9,8 +10,6 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -95,24 +94,6 @@ std::optional<RunRecord> read_record(const std::string &folder) {
     r.eta_seconds = t["eta_seconds"].value_or(0.0);
     r.updated = t["updated"].value_or(std::int64_t{0});
     return r;
-}
-
-// The process holding OUT/.aedem.lock ("PID n (command)"), or "" when none does.
-std::string lock_holder(const std::string &folder) {
-    const std::string path = folder + "/.aedem.lock";
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0)
-        return {};
-    std::string holder;
-    if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {
-        char buffer[512] = {};
-        const ssize_t n = ::pread(fd, buffer, sizeof buffer - 1, 0);
-        holder = n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : "an aedem process";
-        while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\0'))
-            holder.pop_back();
-    }
-    ::close(fd); // a shared lock taken here goes with the descriptor
-    return holder;
 }
 
 std::string duration(double s) {
@@ -223,7 +204,7 @@ int print_status(const std::string &folder, bool json) {
                                     "aedem recorded its status; its results.h5 holds the status attribute)",
                                     folder));
     const RunRecord &r = *found;
-    const std::string holder = lock_holder(folder);
+    const std::string holder = OutputLock::holder(folder);
     const Verdict v = judge(folder, r, holder);
     const double pct =
         r.steps_total > 0 ? 100.0 * static_cast<double>(r.step) / static_cast<double>(r.steps_total) : 100.0;
