@@ -158,16 +158,24 @@ RunData read_run_data(const H5File &f) {
 
 namespace {
 
-AnalysisSummary::Confinement confinement_summary(const Series &series) {
+// The first sample of a confined test's axial stage (the series' length if the hydrostatic stage never
+// ended); 0 for a test without confinement.
+std::size_t axial_stage_start(const Series &series) {
+    std::size_t start = 0;
+    if (!series.confining_x.empty())
+        while (start < series.stress.size() && series.stage[start] < 0.5)
+            ++start;
+    return start;
+}
+
+// `start` from axial_stage_start, `peak` the deviator's peak read from it.
+AnalysisSummary::Confinement confinement_summary(const Series &series, std::size_t start, const PeakReading &peak_at) {
     AnalysisSummary::Confinement c;
     if (series.confining_x.empty() || series.stress.empty())
         return c;
     c.present = true;
     c.pressure = series.pressure;
     const std::size_t n = series.stress.size();
-    std::size_t start = 0;
-    while (start < n && series.stage[start] < 0.5)
-        ++start;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     if (start == n) { // the hydrostatic stage never ended
         c.hydrostatic_end_time = c.peak_axial_stress = c.peak_deviator = c.peak_strain = c.confining_at_peak = nan;
@@ -175,8 +183,7 @@ AnalysisSummary::Confinement confinement_summary(const Series &series) {
         return c;
     }
     c.hydrostatic_end_time = series.time[start];
-    c.axial_stage_start = start;
-    const std::size_t peak = read_peak(series.time, series.strain, series.stress, start).sample;
+    const std::size_t peak = peak_at.sample;
     c.peak_deviator = series.stress[peak];
     c.peak_axial_stress = series.axial[peak];
     c.peak_strain = series.strain[peak];
@@ -238,10 +245,11 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     a.modulus = modulus;
     a.shear_wave_speed = vs;
     a.gauges = gauges;
-    a.confinement = confinement_summary(series);
     a.tension = series.tension;
-    a.peak = read_peak(series.time, series.strain, series.stress,
-                       a.confinement.present ? a.confinement.axial_stage_start : 0);
+    // a confined test's peak is the deviator's over the axial stage (over every sample if that never began)
+    const std::size_t start = axial_stage_start(series);
+    a.peak = read_peak(series.time, series.strain, series.stress, start < series.stress.size() ? start : 0);
+    a.confinement = confinement_summary(series, start, a.peak);
     if (std::isfinite(a.peak.stress) && (series.disc_diameter > 0.0 || a.tension)) {
         if (a.tension) {
             a.tensile_strength = a.peak.stress;
@@ -286,6 +294,7 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
     const int ce = L[F::energy].column, cs = L[F::strain].column, cst = L[F::stress].column;
     // an energy in a system's own units cannot cross-check magnitudes in eq. 5's joules
     const bool cross_check = L.source == MagnitudeSource::magnitude && ce >= 0 && !L[F::energy].relative;
+    const F from = L.source_field;
     ae::BreakCatalog b;
     Series series;
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -297,9 +306,6 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
         b.z.push_back(value(r, F::z));
         // magnitudes (given, or A_dB / 20) enter the pipeline as eq. 5's energy 10^(1.5 M + 4.8): its magnitudes
         // are then the catalogue's exactly; the energies written are 10^(1.5 M), relative, never joules
-        const F from = L.source == MagnitudeSource::energy      ? F::energy
-                       : L.source == MagnitudeSource::amplitude ? F::amplitude
-                                                                : F::magnitude;
         const double m = from == F::amplitude ? value(r, from) / 20.0 : from == F::magnitude ? value(r, from) : nan;
         const double e = from == F::energy ? value(r, from) : std::pow(10.0, 1.5 * m + 4.8);
         const int c = L[from].column;
@@ -330,9 +336,7 @@ AnalysisSummary analyze_catalogue(const std::string &csv, const std::string &out
     a.catalogue = true;
     a.catalogue_strain = cs >= 0;
     a.catalogue_stress = cst >= 0;
-    const CatalogueColumn &source = L[L.source == MagnitudeSource::energy      ? F::energy
-                                      : L.source == MagnitudeSource::amplitude ? F::amplitude
-                                                                               : F::magnitude];
+    const CatalogueColumn &source = L[from];
     a.magnitude_source = t.header[static_cast<std::size_t>(source.column)];
     a.magnitude_rule = L.source == MagnitudeSource::magnitude   ? "as given"
                        : L.source == MagnitudeSource::amplitude ? "M = A / 20 (A the amplitude in dB)"

@@ -62,7 +62,6 @@ struct AnalysisSummary {
         double pressure = 0.0;             // Pa, the target
         double hydrostatic_end_time = 0.0; // s, the first sample of the axial stage
         double peak_axial_stress = 0.0, peak_deviator = 0.0, peak_strain = 0.0, confining_at_peak = 0.0;
-        std::size_t axial_stage_start = 0; // the first sample of the axial stage
         // |sigma3 - p| / p of each side pair over the axial stage up to the peak
         double deviation_p95 = 0.0, deviation_max = 0.0;
     } confinement;

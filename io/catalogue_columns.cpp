@@ -176,6 +176,7 @@ CatalogueLayout map_catalogue_columns(const CsvTable &t, MagnitudeSource source)
                                    "'amplitude' (dB, with M = A / 20) (found {}); the names accepted:{}",
                                    where, found_names, catalogue_names_accepted()));
     layout.source = source;
+    layout.source_field = wanted;
     // a magnitude-like column not used is kept as given (an energy beside the magnitudes cross-checks them)
     for (CatalogueField f : {CatalogueField::energy, CatalogueField::magnitude, CatalogueField::amplitude}) {
         const bool used = f == wanted || (f == CatalogueField::energy && source == MagnitudeSource::magnitude);

@@ -28,8 +28,9 @@ struct CatalogueColumn {
 
 struct CatalogueLayout {
     std::array<CatalogueColumn, catalogue_field_count> field;
-    MagnitudeSource source = MagnitudeSource::magnitude; // resolved: never `automatic`
-    std::vector<std::string> kept;                       // the columns read as text only, in header order
+    MagnitudeSource source = MagnitudeSource::magnitude;     // resolved: never `automatic`
+    CatalogueField source_field = CatalogueField::magnitude; // the column `source` reads
+    std::vector<std::string> kept;                           // the columns read as text only, in header order
     const CatalogueColumn &operator[](CatalogueField f) const { return field[static_cast<std::size_t>(f)]; }
 };
 
