@@ -220,12 +220,11 @@ def reference_marks(path):
     return (r.get("source") or "reference"), marks
 
 
-def figures(out, seeds, dirs, rows):
+def figures(out, seeds, dirs, rows, source, ref):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    source, ref = reference_marks(os.path.join(dirs[seeds[0]], "results.h5"))
     labels = {}
     runs = []
     for seed in seeds:
@@ -338,7 +337,7 @@ def main(argv):
               "", "Figures: stress_strain_envelope.png, gutenberg_richter_band.png.", ""]
     with open(os.path.join(out, "ensemble.md"), "w") as f:
         f.write("\n".join(lines))
-    labels = figures(out, seeds, dirs, rows)
+    labels = figures(out, seeds, dirs, rows, source, ref)
     with open(os.path.join(out, "ensemble.json"), "w") as f:
         json.dump({"command": command, "seeds": seeds, "statistics": stats, "runs": rows,
                    "reference": {"source": source, "values": ref} if ref else {}, "figure_labels": labels}, f,
