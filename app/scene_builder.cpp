@@ -353,6 +353,8 @@ BuiltScene build_scene(const CaseSpec &spec) {
     s.material.youngs_modulus = spec.material.youngs_modulus;
     s.material.ks_over_kn = spec.material.ks_over_kn;
     s.material.friction = spec.material.friction;
+    const bool faces_apart = spec.material.residual_friction >= 0.0;
+    s.material.residual_friction = faces_apart ? spec.material.residual_friction : spec.material.friction;
     s.material.contact_reading = spec.material.contact_stiffness;
     s.material.bond_reading = spec.material.bond_stiffness;
     const double e = spec.material.restitution;
@@ -417,6 +419,8 @@ BuiltScene build_scene(const CaseSpec &spec) {
     finish_bonds(s);
     if (spec.bonds.contact_rest == CaseSpec::Bonds::ContactRest::bonded_distance)
         rest_contacts_at_bonds(s);
+    if (faces_apart)
+        keep_bonded_faces(s);
 
     double dsum = 0.0;
     for (double r : s.particles.radius)

@@ -83,7 +83,9 @@ void rest_contacts_at_bonds(Scene &s) {
     std::vector<std::pair<std::uint64_t, double>> rows;
     rows.reserve(bd.size());
     BondedRest &rest = s.bonded_rest;
-    rest = BondedRest{};
+    rest.key.clear();
+    rest.distance.clear();
+    rest.max_gap = 0.0;
     for (std::size_t b = 0; b < bd.size(); ++b) {
         const std::uint32_t a = bd.i[b], c = bd.j[b];
         rows.emplace_back(BondedRest::key_of(p.id[a], p.id[c]), bd.rest_distance[b]);
@@ -95,6 +97,17 @@ void rest_contacts_at_bonds(Scene &s) {
         rest.distance.push_back(d);
     }
     set_reach(s.contacts, p, rest);
+}
+
+void keep_bonded_faces(Scene &s) {
+    const ParticleStore &p = s.particles;
+    std::vector<std::uint64_t> &keys = s.bonded_rest.face_key;
+    keys.clear();
+    keys.reserve(s.bonds.size());
+    for (std::size_t b = 0; b < s.bonds.size(); ++b)
+        keys.push_back(BondedRest::key_of(p.id[s.bonds.i[b]], p.id[s.bonds.j[b]]));
+    std::sort(keys.begin(), keys.end());
+    set_reach(s.contacts, p, s.bonded_rest);
 }
 
 } // namespace aedem

@@ -36,4 +36,9 @@ void finish_bonds(Scene &scene);
 // and bond springs engage together. Call once, after the bonds are made.
 void rest_contacts_at_bonds(Scene &scene);
 
+// Every pair bonded now keeps the memory of its bond (BondedRest::face_key):
+// once the bond is broken, the pair's contact slides with the faces' friction
+// (MaterialParams::residual_friction). Call once, after the bonds are made.
+void keep_bonded_faces(Scene &scene);
+
 } // namespace aedem

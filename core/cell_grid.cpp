@@ -104,19 +104,23 @@ void carry_springs(const ContactStore &old, const PairList &pairs, const Particl
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         const std::uint32_t a = pairs.i[k], b = pairs.j[k];
         const double reach = rest.reach(p.id[a], p.id[b], p.radius[a] + p.radius[b]);
+        const std::uint8_t face = rest.face(p.id[a], p.id[b]);
         while (o < old.size() && (old.i[o] < a || (old.i[o] == a && old.j[o] < b)))
             ++o;
         if (o < old.size() && old.i[o] == a && old.j[o] == b)
-            out.push(a, b, old.history, o, reach);
+            out.push(a, b, old.history, o, reach, face);
         else
-            out.push(a, b, reach);
+            out.push(a, b, reach, face);
     }
 }
 
 void set_reach(ContactStore &c, const ParticleStore &p, const BondedRest &rest) {
     c.reach.resize(c.size());
-    for (std::size_t k = 0; k < c.size(); ++k)
+    c.face.resize(c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) {
         c.reach[k] = rest.reach(p.id[c.i[k]], p.id[c.j[k]], p.radius[c.i[k]] + p.radius[c.j[k]]);
+        c.face[k] = rest.face(p.id[c.i[k]], p.id[c.j[k]]);
+    }
 }
 
 } // namespace aedem

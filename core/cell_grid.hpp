@@ -48,10 +48,10 @@ class CellGrid {
 
 // The contact list for a new sorted pair list: pairs present in `old` (also
 // sorted by (i, j)) keep their tangential springs, new pairs start at zero;
-// each pair's reach comes from `rest` (rA + rB unless bonded at rest).
+// each pair's reach and face flag come from `rest` (rA + rB unless bonded at rest).
 void carry_springs(const ContactStore &old, const PairList &pairs, const ParticleStore &p, const BondedRest &rest,
                    ContactStore &out);
-// Each pair's reach set again from `rest` (after a checkpoint is read).
+// Each pair's reach and face flag set again from `rest` (after a checkpoint is read).
 void set_reach(ContactStore &c, const ParticleStore &p, const BondedRest &rest);
 
 } // namespace aedem

@@ -90,6 +90,10 @@ struct ContactStore {
     // Centre distance below which the pair is compressed: rA + rB, or the
     // bonded distance of a pair bonded at rest (BondedRest).
     AlignedVector<double> reach;
+    // 1: the faces of a bond between the pair, once it is broken, slide with
+    // their own friction (BondedRest::face_key); 0 elsewhere. Like reach, a
+    // constant of the pair, set again wherever reach is.
+    AlignedVector<std::uint8_t> face;
 
     std::size_t size() const { return i.size(); }
     AlignedVector<double> &column(std::size_t c) { return history.values[c]; }
@@ -101,6 +105,7 @@ struct ContactStore {
         for (auto &v : history.values)
             f(v);
         f(reach);
+        f(face);
     }
     void resize(std::size_t n) {
         for_each_array([n](auto &a) { a.resize(n); });
@@ -113,18 +118,21 @@ struct ContactStore {
         return c;
     }
     // A pair with no history yet.
-    void push(std::uint32_t a, std::uint32_t b, double r) {
+    void push(std::uint32_t a, std::uint32_t b, double r, std::uint8_t is_face = 0) {
         i.push_back(a);
         j.push_back(b);
         history.push_zero();
         reach.push_back(r);
+        face.push_back(is_face);
     }
     // A pair carrying row k of `from`'s history (same layout).
-    void push(std::uint32_t a, std::uint32_t b, const ContactHistory &from, std::size_t k, double r) {
+    void push(std::uint32_t a, std::uint32_t b, const ContactHistory &from, std::size_t k, double r,
+              std::uint8_t is_face = 0) {
         i.push_back(a);
         j.push_back(b);
         history.push_row(from, k);
         reach.push_back(r);
+        face.push_back(is_face);
     }
 };
 
@@ -138,6 +146,11 @@ struct BondedRest {
     std::vector<std::uint64_t> key; // sorted: (smaller id << 32) | larger id
     std::vector<double> distance;   // bonded centre distance (m)
     double max_gap = 0.0;           // largest distance - (rA + rB), >= 0: widens the neighbour search
+    // Sorted keys of the pairs bonded when the scene was built, kept only when
+    // the faces of a broken bond have a friction of their own
+    // (MaterialParams::residual_friction): a contact between such a pair that
+    // no intact bond holds is a broken bond's faces. Independent of `key`.
+    std::vector<std::uint64_t> face_key;
 
     static std::uint64_t key_of(std::uint32_t id_a, std::uint32_t id_b) {
         const std::uint64_t lo = std::min(id_a, id_b), hi = std::max(id_a, id_b);
@@ -151,6 +164,9 @@ struct BondedRest {
         const std::uint64_t k = key_of(id_a, id_b);
         const auto it = std::lower_bound(key.begin(), key.end(), k);
         return it != key.end() && *it == k ? distance[static_cast<std::size_t>(it - key.begin())] : radii_sum;
+    }
+    std::uint8_t face(std::uint32_t id_a, std::uint32_t id_b) const {
+        return !face_key.empty() && std::binary_search(face_key.begin(), face_key.end(), key_of(id_a, id_b)) ? 1 : 0;
     }
 };
 

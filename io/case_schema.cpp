@@ -97,9 +97,13 @@ std::vector<KeyDef> recording_keys() {
     };
 }
 
-// Rolling resistance of unbonded contacts (laws/rolling_resistance.hpp).
-std::vector<KeyDef> rolling_keys() {
+// The optional laws of the pairs no intact bond holds: rolling resistance
+// (laws/rolling_resistance.hpp) and the residual friction of broken faces.
+std::vector<KeyDef> optional_law_keys() {
     return {
+        real("material.residual_friction", "1", -1.0, 100.0, "-1",
+             "Coulomb coefficient of the faces of a broken bond (Yade JCFpm's residual friction); negative: "
+             "material.friction, the faces not told apart"),
         real("rolling.coefficient", "1", 0.0, 10.0, "0.0",
              "mu_r: rolling moment limit mu_r R_r Fn of unbonded contacts and platen contacts (0: no rolling "
              "resistance)"),
@@ -121,7 +125,7 @@ std::vector<KeyDef> reference_keys() {
 }
 
 // The model's keys (case, specimen, material, bonds, platens, loading,
-// integration, rolling), then the recording keys.
+// integration, the optional laws), then the recording keys.
 std::vector<KeyDef> make_schema() {
     std::vector<KeyDef> keys{
         text("case.name", "\"\"", {}, "run name; default: the case file's stem"),
@@ -236,7 +240,7 @@ std::vector<KeyDef> make_schema() {
              "alpha of local damping: each force and torque component times 1 - alpha sign(F v) (PFC, Yade; 0: none)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
     };
-    for (std::vector<KeyDef> (*group)() : {rolling_keys, reference_keys, recording_keys})
+    for (std::vector<KeyDef> (*group)() : {optional_law_keys, reference_keys, recording_keys})
         for (KeyDef &k : group())
             keys.push_back(std::move(k));
     return keys;

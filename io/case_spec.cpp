@@ -114,6 +114,7 @@ void bind_laws(const CaseConfig &c, CaseSpec &s) {
     m.youngs_modulus = c.real("material.youngs_modulus");
     m.ks_over_kn = c.real("material.ks_over_kn");
     m.friction = c.real("material.friction");
+    m.residual_friction = c.real("material.residual_friction");
     m.restitution = c.real("material.restitution");
     m.damping_rule = choice<Rule>(c, "material.damping_rule",
                                   {{"no_tension_exact", Rule::no_tension_exact}, {"closed_form", Rule::closed_form}});

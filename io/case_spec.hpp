@@ -50,6 +50,7 @@ struct CaseSpec {
     };
     struct Material {
         double youngs_modulus = 0.0, ks_over_kn = 0.0, friction = 0.0, restitution = 0.0;
+        double residual_friction = -1.0; // negative: the faces of a broken bond slide as any contact
         enum class DampingRule { no_tension_exact, closed_form } damping_rule = DampingRule::no_tension_exact;
         StiffnessReading contact_stiffness = StiffnessReading::pair, bond_stiffness = StiffnessReading::pair;
     };

@@ -21,7 +21,11 @@ enum class StiffnessReading : std::uint8_t {
 struct MaterialParams {
     double youngs_modulus = 30e9; // E0 (Pa)
     double ks_over_kn = 0.4;
-    double friction = 0.5;      // particle-particle
+    double friction = 0.5; // particle-particle
+    // The faces of a broken bond (Yade JCFpm's residual friction); acts only on
+    // the pairs the scene keeps as faces (BondedRest::face_key), none unless
+    // the case gives it.
+    double residual_friction = 0.5;
     double damping_ratio = 0.0; // zeta of the contact dashpots
     StiffnessReading contact_reading = StiffnessReading::pair;
     StiffnessReading bond_reading = StiffnessReading::pair;

@@ -147,3 +147,38 @@ TEST_CASE("bonded pair at rest with dashpots: the contact applies them once it t
               1e-9 * (kn_bond + kn_contact) * u);
     }
 }
+
+TEST_CASE("residual friction: a broken bond's faces slide at mu_face Fn, a pair never bonded at mu Fn") {
+    constexpr double mu = 0.3, mu_face = 0.7, u = 1e-6, v = 1.0;
+    for (const MakeKernel &make : {MakeKernel(reference_kernel), MakeKernel(fast_double), MakeKernel(fast_mixed)}) {
+        Scene s = test::empty_scene(E0, 1.0); // restitution 1: no dashpots, Fn = kn u
+        s.material.contact_reading = StiffnessReading::series;
+        s.material.friction = mu;
+        s.material.residual_friction = mu_face;
+        // two pairs of unequal spheres compressed by u, B driven across the normal at v; the first bonded
+        // by a weak bond that the shear breaks at once, the second never bonded
+        for (double x0 : {0.0, 0.05}) {
+            test::add_sphere(s, {x0, 0, 0}, ra, Motion::fixed);
+            test::add_sphere(s, {x0 + ra + rb - u, 0, 0}, rb, Motion::driven, {0, v, 0});
+        }
+        BondRecipe recipe;
+        recipe.radius_ratio = lambda;
+        add_bond(s, 0, 1, recipe, 1e3, 1e3);
+        finish_bonds(s);
+        keep_bonded_faces(s);
+        REQUIRE(s.bonded_rest.face_key.size() == 1);
+        s.dt = 1e-8;
+        std::unique_ptr<Kernel> k = make(s);
+        INFO(k->name());
+        // ks v dt a call: about 300 calls to reach 0.7 Fn; the compressed B is pushed along +x
+        for (int n = 0; n < 1000; ++n)
+            k->compute_forces(s, false);
+        REQUIRE(s.bonds.size() == 0);
+        const double fn = kn_contact * u;
+        const double tolerance = k->name().find("mixed") != std::string::npos ? 1e-5 : 1e-9;
+        CHECK(std::abs(s.particles.fx[1] - fn) <= tolerance * fn);
+        CHECK(std::abs(s.particles.fx[3] - fn) <= tolerance * fn);
+        CHECK(std::abs(std::abs(s.particles.fy[1]) - mu_face * fn) <= tolerance * fn);
+        CHECK(std::abs(std::abs(s.particles.fy[3]) - mu * fn) <= tolerance * fn);
+    }
+}

@@ -365,6 +365,11 @@ Scene breaking_pack(const fast::Features &f) {
     }
     const double mu_platen = f.friction ? 0.3 : 0.0;
     s.material.friction = f.friction ? 0.5 : 0.0;
+    // with bonds and friction, the broken bonds' faces slide with a friction of their own
+    if (f.bonds && f.friction) {
+        s.material.residual_friction = 0.8;
+        keep_bonded_faces(s);
+    }
     if (!f.damping)
         s.material.damping_ratio = 0.0;
     // A limit low enough that spinning spheres reach it, and a dashpot where the scene damps. The dashpot

@@ -30,11 +30,16 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
     constexpr std::size_t rc = C::rolling ? C::rolling_column : 0;
     double *frx = cp.column(rc).data(), *fry = cp.column(rc + 1).data(), *frz = cp.column(rc + 2).data();
     const RollingMaterial rolling = s.rolling;
+    // the faces of broken bonds slide with their own friction where the scene keeps them apart
+    const std::uint8_t *face = cp.face.data();
+    const bool faces = C::friction && !s.bonded_rest.face_key.empty();
+    const Real mu = static_cast<Real>(m.friction), mu_face = static_cast<Real>(m.residual_friction);
     // a scene without bonds has no bonded rest distances: its reach is rA + rB
     const double *creach = cp.reach.data();
     // indexed by the slot t of a touching candidate in the block
     Real *ofx = blk.fx, *ofy = blk.fy, *ofz = blk.fz;
     Real *tax = blk.tax, *tay = blk.tay, *taz = blk.taz, *tbx = blk.tbx, *tby = blk.tby, *tbz = blk.tbz;
+    const Real *tmu = blk.mu;
     Real *oe = blk.energy, *oviscous = blk.viscous, *ofriction = blk.friction, *orolling = blk.rolling;
     std::uint32_t *touching_list = blk.candidate, *ta_list = blk.a, *tb_list = blk.b;
     std::uint8_t *tnow = blk.touching, *live = spring_live_.data();
@@ -80,6 +85,7 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
                 tsx[t] = fsx[c];
                 tsy[t] = fsy[c];
                 tsz[t] = fsz[c];
+                blk.mu[t] = faces && face[c] ? mu_face : mu;
             }
             if constexpr (C::rolling) {
                 trx[t] = frx[c];
@@ -110,7 +116,7 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
                                                   static_cast<Real>(ma[7][t]), static_cast<Real>(mb[7][t]))
                                  : Real(0);
             const ContactParams<Real> cpar =
-                ContactParams<Real>::template pair<D>(m, ra, rb, m_eff, static_cast<Real>(m.friction));
+                ContactParams<Real>::template pair<D>(m, ra, rb, m_eff, C::friction ? tmu[t] : Real(0));
             const ContactResult<Real, double> r = [&]() AEDEM_INLINE_LAMBDA {
                 if constexpr (C::friction)
                     return contact_law(k, cpar, Vec3d{tsx[t], tsy[t], tsz[t]}, static_cast<Real>(dt));

@@ -9,7 +9,9 @@ Features scene_features(const Scene &s) {
     bool platen_friction = false;
     for (const Platen &pl : s.platens)
         platen_friction = platen_friction || pl.friction > 0.0;
-    f.friction = s.material.friction > 0.0 || platen_friction;
+    // the faces of broken bonds may slide with friction where other contacts have none
+    const bool face_friction = !s.bonded_rest.face_key.empty() && s.material.residual_friction > 0.0;
+    f.friction = s.material.friction > 0.0 || platen_friction || face_friction;
     // Without bonds and friction nothing exerts a torque: spins never change.
     f.rotation = f.bonds || f.friction;
     f.damping = s.material.damping_ratio > 0.0;

@@ -72,6 +72,7 @@ template <class Real> struct alignas(64) ContactBlock {
     Real fx[pair_block], fy[pair_block], fz[pair_block];
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
     Real energy[pair_block], viscous[pair_block], friction[pair_block], rolling[pair_block];
+    Real mu[pair_block]; // the touching pair's Coulomb coefficient: a broken bond's faces may have their own
 };
 
 // Real: the type of the per-pair arithmetic and its result arrays (double,

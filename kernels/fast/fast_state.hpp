@@ -108,7 +108,7 @@ template <class Real, bool B, bool R, class C, bool D> void FastKernel<Real, B, 
         const std::size_t a = cp.i[c], b = cp.j[c];
         const Vec3d d = p.position(b) - p.position(a);
         if (contact_touches(d.x, d.y, d.z, cp.reach[c])) // the test the contact loop applies
-            s.contacts.push(cp.i[c], cp.j[c], cp.history, c, cp.reach[c]);
+            s.contacts.push(cp.i[c], cp.j[c], cp.history, c, cp.reach[c], cp.face[c]);
     }
     for (std::size_t k = 0; k < s.platens.size(); ++k) {
         Platen &pl = s.platens[k];

@@ -39,7 +39,7 @@ bool ReferenceKernel::bonded(std::size_t a, std::size_t b) const {
 void ReferenceKernel::start_step(Scene &s) {
     s.fit_contact_history();
     bonded_pairs_.clear();
-    if (!s.rolling.active())
+    if (!s.rolling.active() && s.bonded_rest.face_key.empty()) // the laws that tell bonded pairs apart
         return;
     for (std::size_t b = 0; b < s.bonds.size(); ++b)
         bonded_pairs_.push_back(BondedRest::key_of(s.bonds.i[b], s.bonds.j[b]));
@@ -118,8 +118,11 @@ void ReferenceKernel::contact_forces(Scene &s) {
         const PairKinematics<double> k =
             contact_kinematics(p.position(a), p.position(b), p.velocity(a), p.velocity(b), p.spin(a), p.spin(b),
                                p.radius[a], p.radius[b], ct.reach[n]);
+        // a broken bond's faces: a pair the scene keeps as faces that no intact bond holds
+        const bool broken_face = ct.face[n] != 0 && !bonded(a, b);
+        const double mu = broken_face ? s.material.residual_friction : s.material.friction;
         const ContactParams<double> cp =
-            ContactParams<double>::pair(s.material, p.radius[a], p.radius[b], pair_mass(p, a, b), s.material.friction);
+            ContactParams<double>::pair(s.material, p.radius[a], p.radius[b], pair_mass(p, a, b), mu);
         double *fs[3] = {&ct.column(0)[n], &ct.column(1)[n], &ct.column(2)[n]};
         const ContactResult<double> r = contact_law(k, cp, Vec3d{*fs[0], *fs[1], *fs[2]}, s.dt);
         *fs[0] = r.shear_spring.x;
