@@ -130,7 +130,7 @@ aedem_layer(ae EXPOSE ae
 aedem_layer(sim EXPOSE sim
   SOURCES sim/measurements.cpp sim/strain_gauges.cpp sim/confinement.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
           sim/thread_governor.cpp sim/protocols/load_protocol.cpp sim/protocols/monotonic.cpp sim/protocols/cyclic.cpp
-          sim/protocols/confined.cpp
+          sim/protocols/confined.cpp sim/protocols/lateral_servo.cpp
   LINKS aedem_kernels)
 target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io

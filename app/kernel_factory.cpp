@@ -31,6 +31,10 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
         if (f.size() == 4 || f.size() == 5)
             features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0, f.size() == 5 && f[4] != 0};
     }
+    if (ranks > 1 && loop.lateral_servo) // its gauges read every particle's position every 10 steps
+        throw CaseError(fmt::format("{}: \"lateral_servo\" runs on one rank (its gauges are read from the whole "
+                                    "specimen); run it without mpirun",
+                                    spec.locate("loading.protocol")));
     if (ranks > 1) {
         ParticleReads reads; // what the loop's recorders read, and when
         reads.sensor_interval = loop.sensors.id.empty() ? 0 : loop.sensor_rows.every_steps;

@@ -71,6 +71,8 @@ std::string test_kind(const Prepared &p) {
         return "confined_compression";
     if (b.cyclic)
         return "cyclic_compression";
+    if (b.servo)
+        return "lateral_servo_compression";
     return b.scene.platens.empty() ? "none" : "uniaxial_compression";
 }
 
@@ -188,6 +190,8 @@ LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
         l.cycles = p.built.cycles;
     if (p.built.confined)
         l.confinement = p.built.confinement;
+    if (p.built.servo)
+        l.lateral_servo = p.built.lateral_servo;
     l.snapshots.at_strains = p.spec.output.snapshot_strains;
     l.sensors = content.sensors;
     l.sensor_rows = Schedule::steps(p.spec.sensors.interval_steps);

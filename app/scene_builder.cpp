@@ -319,6 +319,23 @@ void set_cycles(const CaseSpec &spec, BuiltScene &b) {
     b.end_time = travel * b.frame.initial_height / c.load_speed;
 }
 
+void set_lateral_servo(const CaseSpec &spec, BuiltScene &b) {
+    const CaseSpec::Loading &l = spec.loading;
+    if (!b.frame.gauges.valid())
+        spec.fail("loading.protocol", "\"lateral_servo\" reads the lateral gauges, and this specimen is too small "
+                                      "for them (each gauge layer needs 3 particles in the middle half)");
+    LateralServoSettings &c = b.lateral_servo;
+    c.top_speed = spec.platens.top_velocity;
+    c.bottom_speed = spec.platens.bottom_velocity;
+    const double axial_rate = (c.top_speed + c.bottom_speed) / b.frame.initial_height;
+    // a Poisson ratio of 0.25: about the elastic stage's pace at the platens' nominal speed
+    c.lateral_strain_rate = l.lateral_strain_rate > 0.0 ? l.lateral_strain_rate : 0.25 * axial_rate;
+    c.band = l.servo_band;
+    c.final_strain = b.final_strain;
+    c.final_lateral_strain = l.final_lateral_strain;
+    b.servo = true;
+}
+
 void set_end(const CaseSpec &spec, BuiltScene &b) {
     const double dt = b.scene.dt;
     b.final_strain = spec.loading.final_strain;
@@ -330,6 +347,8 @@ void set_end(const CaseSpec &spec, BuiltScene &b) {
             b.final_strain * b.frame.initial_height / (spec.platens.top_velocity + spec.platens.bottom_velocity);
     if (spec.loading.protocol == CaseSpec::Loading::Protocol::cyclic)
         set_cycles(spec, b);
+    if (spec.loading.protocol == CaseSpec::Loading::Protocol::lateral_servo)
+        set_lateral_servo(spec, b);
     // a confined test's estimate: the hydrostatic stage's hold (and about as long again to reach the
     // pressure), then the loading
     if (b.confined)

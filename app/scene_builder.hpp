@@ -32,6 +32,8 @@ struct BuiltScene {
     CyclicLoading cycles;
     bool confined = false;
     ConfinementSettings confinement;
+    bool servo = false; // Class II: the platens servo-controlled on the lateral gauges
+    LateralServoSettings lateral_servo;
     std::uint64_t seed = 0;
 };
 

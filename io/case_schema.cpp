@@ -112,6 +112,19 @@ std::vector<KeyDef> optional_law_keys() {
     };
 }
 
+// Class II control (sim/protocols/lateral_servo.cpp).
+std::vector<KeyDef> lateral_servo_keys() {
+    return {
+        real("loading.lateral_strain_rate", "1/s", 0.0, 1e6, "0",
+             "lateral_servo: the lateral gauges' expansion grows at this rate; 0: 0.25 x the platens' nominal axial "
+             "strain rate"),
+        positive("loading.servo_band", "1", 1.0, "2e-4",
+                 "lateral_servo: expansion ahead of the target at which the platens back off at full speed"),
+        positive("loading.final_lateral_strain", "1", 10.0, "0.02",
+                 "lateral_servo: the test also ends when the lateral expansion reaches this"),
+    };
+}
+
 // Published values a case is compared with: ensembles and figures draw them only where a case declares them.
 std::vector<KeyDef> reference_keys() {
     return {
@@ -204,8 +217,9 @@ std::vector<KeyDef> make_schema() {
         real("loading.final_strain", "1", 0.0, 1.0, "0.025",
              "stop at this platen strain (platens enabled; direct tension: this elongation)"),
         real("loading.end_time", "s", 0.0, 1e9, "0", "> 0: stop at this time instead of the strain"),
-        text("loading.protocol", "\"monotonic\"", {"monotonic", "cyclic"},
-             "monotonic, or load-unload-reload cycles (then to final_strain)"),
+        text("loading.protocol", "\"monotonic\"", {"monotonic", "cyclic", "lateral_servo"},
+             "monotonic, load-unload-reload cycles (then to final_strain), or Class II: the platens servo-controlled "
+             "on the lateral expansion"),
         text("loading.cycle_control", "\"strain\"", {"strain", "stress"}, "the cycle peaks are strains or stresses"),
         KeyDef{"loading.cycle_peaks",
                KeyType::real_array,
@@ -240,7 +254,7 @@ std::vector<KeyDef> make_schema() {
              "alpha of local damping: each force and torque component times 1 - alpha sign(F v) (PFC, Yade; 0: none)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
     };
-    for (std::vector<KeyDef> (*group)() : {optional_law_keys, reference_keys, recording_keys})
+    for (std::vector<KeyDef> (*group)() : {optional_law_keys, lateral_servo_keys, reference_keys, recording_keys})
         for (KeyDef &k : group())
             keys.push_back(std::move(k));
     return keys;

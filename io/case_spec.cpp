@@ -143,8 +143,12 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     using Control = CaseSpec::Loading::CycleControl;
     l.final_strain = c.real("loading.final_strain");
     l.end_time = c.real("loading.end_time");
-    l.protocol =
-        choice<Protocol>(c, "loading.protocol", {{"monotonic", Protocol::monotonic}, {"cyclic", Protocol::cyclic}});
+    l.protocol = choice<Protocol>(
+        c, "loading.protocol",
+        {{"monotonic", Protocol::monotonic}, {"cyclic", Protocol::cyclic}, {"lateral_servo", Protocol::lateral_servo}});
+    l.lateral_strain_rate = c.real("loading.lateral_strain_rate");
+    l.servo_band = c.real("loading.servo_band");
+    l.final_lateral_strain = c.real("loading.final_lateral_strain");
     l.cycle_control =
         choice<Control>(c, "loading.cycle_control", {{"strain", Control::strain}, {"stress", Control::stress}});
     l.cycle_peaks = c.reals("loading.cycle_peaks");
@@ -184,6 +188,14 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
             c.fail("loading.end_time", "a confined test ends at loading.final_strain");
         if (!(p.top_velocity + p.bottom_velocity > 0.0))
             c.fail("platens.top_velocity", "the platens must approach each other after the hydrostatic stage");
+    }
+    if (l.protocol == Protocol::lateral_servo) {
+        if (!p.enabled || l.mode == Mode::direct_tension)
+            c.fail("loading.protocol", "\"lateral_servo\" drives the platens in compression (platens.enabled)");
+        if (cf.enabled())
+            c.fail("loading.protocol", "\"lateral_servo\" is an unconfined test (confinement.pressure = 0)");
+        if (l.end_time > 0.0)
+            c.fail("loading.end_time", "a lateral servo ends at loading.final_strain or loading.final_lateral_strain");
     }
     if (l.protocol != Protocol::cyclic)
         return;

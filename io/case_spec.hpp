@@ -65,7 +65,8 @@ struct CaseSpec {
     };
     struct Loading {
         double final_strain = 0.0, end_time = 0.0;
-        enum class Protocol { monotonic, cyclic } protocol = Protocol::monotonic;
+        enum class Protocol { monotonic, cyclic, lateral_servo } protocol = Protocol::monotonic;
+        double lateral_strain_rate = 0.0, servo_band = 0.0, final_lateral_strain = 0.0; // lateral_servo
         enum class CycleControl { strain, stress } cycle_control = CycleControl::strain;
         std::vector<double> cycle_peaks;
         double unload_stress_ratio = 0.0, unload_velocity = 0.0;

@@ -37,6 +37,8 @@ struct LoopSettings {
     // a confined (triaxial) test: a hydrostatic stage, then axial loading to the
     // confinement's final strain with the side walls servo-controlled (the frame's sides)
     std::optional<ConfinementSettings> confinement;
+    // Class II: the platens servo-controlled on the lateral gauges (the frame's gauges must be valid)
+    std::optional<LateralServoSettings> lateral_servo;
     Schedule snapshots;                         // at strains, or by steps; the observer's snapshot()
     SensorLayout sensors;                       // none: no sensor rows
     Schedule sensor_rows = Schedule::steps(10); // by steps

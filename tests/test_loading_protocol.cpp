@@ -1,10 +1,15 @@
-// The cyclic loading controller and the Felicity ratio rule.
+// The cyclic loading controller, the Felicity ratio rule and the lateral servo's control law.
 #include "ae/kaiser.hpp"
+#include "scene_helpers.hpp"
 #include "sim/loading_protocol.hpp"
+#include "sim/protocols/load_protocol.hpp"
+#include "sim/strain_gauges.hpp"
 
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
+#include <memory>
 
 using namespace aedem;
 
@@ -75,4 +80,66 @@ TEST_CASE("Felicity ratio: AE resuming at, above and below the previous maximum"
     CHECK(early[0].ratio == doctest::Approx(3.8e6 / 10e6)); // AE before the previous maximum: Kaiser effect broken
     const auto none = ae::felicity_ratios({1.0}, t, stress, cycle, loading, 3);
     CHECK(std::isnan(none[0].ratio)); // AE did not resume: no ratio, not a 0 that reads like one
+}
+
+TEST_CASE("lateral servo (Class II): the platens' speed follows the gauges' expansion against its target") {
+    // a block of spheres 5 x 5 across and 7 high; the lateral gauges are 4 mm long, so moving the far
+    // half of the block by u along x and y expands them by u / 4 mm
+    Scene s = test::empty_scene();
+    const double r = 1e-3, d = 2.0 * r;
+    for (int k = 0; k < 7; ++k)
+        for (int i = 0; i < 5; ++i)
+            for (int j = 0; j < 5; ++j)
+                test::add_sphere(s, {r + i * d, r + j * d, r + k * d}, r);
+    s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
+                 Platen{"top", {0, 0, 7 * d}, {0, 0, -1}, {0, 0, 0}, 0.0, {}, {}, 0.0}};
+    LoadFrame frame{1, 0, 7 * d, 5 * d * 5 * d, place_strain_gauges(s.particles), {-1, -1, -1, -1}};
+    REQUIRE(frame.gauges.valid());
+    const std::vector<double> x0(s.particles.x.begin(), s.particles.x.end()),
+        y0(s.particles.y.begin(), s.particles.y.end());
+    const auto expand_to = [&](double expansion) {
+        const double u = expansion * 4e-3;
+        for (std::size_t i = 0; i < s.particles.size(); ++i) {
+            s.particles.x[i] = x0[i] + (x0[i] > 5e-3 ? u : 0.0);
+            s.particles.y[i] = y0[i] + (y0[i] > 5e-3 ? u : 0.0);
+        }
+    };
+    LoopSettings settings;
+    settings.lateral_servo = LateralServoSettings{0.1, 2e-4, 0.03, 0.01, 0.025, 0.02, 50.0};
+    LoopState state;
+    std::unique_ptr<LoadProtocol> servo = make_load_protocol(settings, state);
+    s.time = 0.01; // the target expansion 1e-3
+    const auto speeds_at = [&](LoadProtocol &p, std::int64_t step, double expansion) {
+        s.step = step;
+        expand_to(expansion);
+        REQUIRE(p.drive(s, frame));
+        return std::array<double, 2>{s.platens[1].velocity.z, s.platens[0].velocity.z};
+    };
+    const auto near = [](std::array<double, 2> v, double top, double bottom) {
+        return std::abs(v[0] - top) < 1e-12 && std::abs(v[1] - bottom) < 1e-12;
+    };
+    CHECK(near(speeds_at(*servo, 0, 0.5e-3), -0.03, 0.01)); // behind the target: full speed
+    CHECK(near(speeds_at(*servo, 10, 1e-3), -0.03, 0.01));  // on it
+    // ahead by a quarter of the band: half speed; by half of it: at rest; by the band or more: full reverse
+    CHECK(near(speeds_at(*servo, 20, 1.05e-3), -0.015, 0.005));
+    CHECK(near(speeds_at(*servo, 30, 1.1e-3), 0.0, 0.0));
+    CHECK(near(speeds_at(*servo, 40, 1.5e-3), 0.03, -0.01));
+    // between readings (every 10 steps) the speed is kept
+    CHECK(near(speeds_at(*servo, 45, 0.0), 0.03, -0.01));
+    // a checkpoint keeps what a resumed test reads before its next reading
+    servo->save(state);
+    std::unique_ptr<LoadProtocol> resumed = make_load_protocol(settings, state);
+    CHECK(near(speeds_at(*resumed, 47, 0.0), 0.03, -0.01));
+    CHECK(near(speeds_at(*resumed, 50, 1.05e-3), -0.015, 0.005));
+    CHECK(resumed->going(s, frame, 1000));
+    // the end: the expansion reaches final_lateral_strain, or the platens the final strain
+    speeds_at(*resumed, 60, 0.02);
+    CHECK_FALSE(resumed->going(s, frame, 1000));
+    speeds_at(*resumed, 70, 1e-3);
+    CHECK(resumed->going(s, frame, 1000));
+    s.platens[1].travel = {0, 0, -0.026 * 7 * d};
+    CHECK_FALSE(resumed->going(s, frame, 1000));
+    Observables obs;
+    resumed->label(obs);
+    CHECK(obs.loading == 1.0);
 }

@@ -2,7 +2,7 @@
 // A loading mode as the stepping loop sees it: what it does to the scene
 // before each step, when the test has ended, what of it a checkpoint keeps,
 // and its columns of a sample. One file per mode (monotonic.cpp, cyclic.cpp,
-// confined.cpp; direct tension and the Brazilian disc are monotonic on their
+// confined.cpp, lateral_servo.cpp; direct tension and the Brazilian disc are monotonic on their
 // own frames), made by make_load_protocol from the loop's settings.
 #include "sim/simulation.hpp"
 
@@ -36,6 +36,7 @@ inline const std::vector<double> *saved_array(const LoopState &state, const std:
 std::unique_ptr<LoadProtocol> make_monotonic_protocol();
 std::unique_ptr<LoadProtocol> make_cyclic_protocol(const CyclicLoading &cycles, const LoopState &state);
 std::unique_ptr<LoadProtocol> make_confined_protocol(const ConfinementSettings &settings, const LoopState &state);
+std::unique_ptr<LoadProtocol> make_lateral_servo_protocol(const LateralServoSettings &settings, const LoopState &state);
 
 // The protocol the settings ask for, restored from `state` (a resumed run's).
 std::unique_ptr<LoadProtocol> make_load_protocol(const LoopSettings &settings, const LoopState &state);

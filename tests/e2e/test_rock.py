@@ -214,6 +214,51 @@ def checkpoint_step(path):
         return -1
 
 
+def test_class_ii(binary, tmp):
+    """Class II (loading.protocol = "lateral_servo"): the platens follow the lateral gauges' expansion. Through the
+    peak the expansion outruns its target and the platens back off (the stress-strain curve snaps back), the test
+    ends when the expansion reaches its limit, and a run interrupted and resumed is the straight run bit for bit."""
+    args = ("--threads", "1", "--set", "loading.protocol=lateral_servo", "--set", "loading.final_strain=0.03",
+            "--set", "output.figures=false", "--set", "output.checkpoint_interval_steps=5000")
+    straight, cut = tmp + "_straight", tmp + "_cut"
+    code, out, err = run(binary, "run", SMALL, "--out", straight, *args)
+    check(code == 0, err)
+    with h5py.File(os.path.join(straight, "results.h5"), "r") as f:
+        check(f["parameters/test_kind"][()].decode() == "lateral_servo_compression", "test_kind of a Class II test")
+        o = f["observables"]
+        strain, speed = o["strain/value"][()], o["loading/value"][()]
+        time_ = o["strain/time"][()]
+        expansion = -0.5 * (o["lateral_strain_x/value"][()] + o["lateral_strain_y/value"][()])
+        rate = 0.25 * 0.03 / float(f["parameters/derived/initial_height"][0])
+        peak = int(np.argmax(o["stress_top/value"][()]))
+    check(speed.min() <= -0.99 and speed.max() == 1.0, f"the platens' speed ratio spans {speed.min()}..{speed.max()}")
+    check(strain.max() - strain[-1] > 1e-4 and strain.max() < 0.03, "no snap-back: the strain never fell")
+    # ahead of its target (by the band) wherever the platens back off at full speed: the servo reads the gauges
+    backing = speed <= -0.99
+    check(np.all(expansion[backing] >= rate * time_[backing] + 2e-4 - 5e-4), "backing off with the gauges behind")
+    check(np.all(speed[:peak // 2] == 1.0), "the elastic stage is not at full speed")
+    # the last sample (every 200 steps) comes at most an interval before the step that reached the limit
+    check(expansion[-1] >= 0.019 and strain[-1] < 0.03, f"ended at expansion {expansion[-1]}, strain {strain[-1]}")
+    wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
+    p = subprocess.Popen([binary, "run", SMALL, "--out", cut, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    deadline = time.time() + 120
+    while checkpoint_step(os.path.join(cut, "checkpoint.h5")) < 5000 and p.poll() is None and time.time() < deadline:
+        time.sleep(0.005)
+    time.sleep(0.3 * wall)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate()
+    check(p.returncode == 4, f"SIGINT: exit {p.returncode}\n{err}")
+    code, out, err = run(binary, "resume", cut)
+    check(code == 0, err)
+    at = int(re.search(r"at step (\d+)", out).group(1))
+    bad = compare_results(os.path.join(straight, "results.h5"), os.path.join(cut, "results.h5"))
+    check(not bad, f"resumed at step {at}: differs in {bad}")
+    print(f"Class II: peak at strain {strain[peak]:.5f}, the strain snapped back from {strain.max():.5f} to "
+          f"{strain[-1]:.5f}, speed ratio down to {speed.min():.2f}, expansion {expansion[-1]:.4f} at the end; "
+          f"interrupted and resumed at step {at}: identical")
+
+
 def test_resume(binary, tmp):
     """A confined run killed (SIGKILL) during its hydrostatic stage, resumed, killed again in the axial stage and
     resumed ends bitwise equal to the uninterrupted run: the stage and its hold count come back from the checkpoint."""
