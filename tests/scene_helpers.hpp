@@ -33,6 +33,14 @@ inline std::size_t add_sphere(Scene &s, Vec3d x, double r, Motion motion = Motio
     return k;
 }
 
+// A block of nx x ny x nz touching spheres of radius r, the centres at odd multiples of r from the origin.
+inline void add_block(Scene &s, int nx, int ny, int nz, double r) {
+    for (int k = 0; k < nz; ++k)
+        for (int i = 0; i < nx; ++i)
+            for (int j = 0; j < ny; ++j)
+                add_sphere(s, {r + 2 * r * i, r + 2 * r * j, r + 2 * r * k}, r);
+}
+
 // Two spheres of radius r along x, A at the origin, B at distance 2r + gap.
 inline Scene two_bonded_spheres(double r, Motion a, Motion b, double tensile = 100e6, double shear = 100e6,
                                 double gap = 0.0) {

@@ -87,10 +87,7 @@ TEST_CASE("lateral servo (Class II): the platens' speed follows the gauges' expa
     // half of the block by u along x and y expands them by u / 4 mm
     Scene s = test::empty_scene();
     const double r = 1e-3, d = 2.0 * r;
-    for (int k = 0; k < 7; ++k)
-        for (int i = 0; i < 5; ++i)
-            for (int j = 0; j < 5; ++j)
-                test::add_sphere(s, {r + i * d, r + j * d, r + k * d}, r);
+    test::add_block(s, 5, 5, 7, r);
     s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
                  Platen{"top", {0, 0, 7 * d}, {0, 0, -1}, {0, 0, 0}, 0.0, {}, {}, 0.0}};
     LoadFrame frame{1, 0, 7 * d, 5 * d * 5 * d, place_strain_gauges(s.particles), {-1, -1, -1, -1}};

@@ -150,11 +150,8 @@ TEST_CASE("strain gauges: layers at a quarter and three quarters of each extent,
     // x the layers are the columns x = 3 and 7 mm within y, z of the middle
     // half; a move of the x = 7 mm layer by u gives -u / L0
     Scene s = test::empty_scene();
-    const double r = 1e-3, d = 2.0 * r;
-    for (int k = 0; k < 7; ++k)
-        for (int i = 0; i < 5; ++i)
-            for (int j = 0; j < 5; ++j)
-                test::add_sphere(s, {r + i * d, r + j * d, r + k * d}, r);
+    const double r = 1e-3;
+    test::add_block(s, 5, 5, 7, r);
     // a fixed sphere is no part of the specimen's gauges
     test::add_sphere(s, {0.05, 0.05, 0.05}, r, Motion::fixed);
     const StrainGauges g = place_strain_gauges(s.particles);
