@@ -254,6 +254,11 @@ def test_class_ii(binary, tmp):
     at = int(re.search(r"at step (\d+)", out).group(1))
     bad = compare_results(os.path.join(straight, "results.h5"), os.path.join(cut, "results.h5"))
     check(not bad, f"resumed at step {at}: differs in {bad}")
+    tool = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "compare_curves.py")
+    r = subprocess.run(["/usr/bin/python3", tool, "--out", cut, f"straight (Class II)={straight}/results.h5",
+                        f"resumed (Class II)={cut}/results.h5"], capture_output=True, text=True)
+    check(r.returncode == 0 and os.path.getsize(os.path.join(cut, "curves.png")) > 10000 and "cut off" not in r.stderr,
+          f"compare_curves.py: exit {r.returncode} {r.stderr}")
     print(f"Class II: peak at strain {strain[peak]:.5f}, the strain snapped back from {strain.max():.5f} to "
           f"{strain[-1]:.5f}, speed ratio down to {speed.min():.2f}, expansion {expansion[-1]:.4f} at the end; "
           f"interrupted and resumed at step {at}: identical")
