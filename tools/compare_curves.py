@@ -5,7 +5,8 @@ servo goes below 0 where it backs off).
 
 Usage: compare_curves.py --out DIR [--title TEXT] NAME=OUT/results.h5 ...
 
-Writes DIR/curves.png. Runs are told apart by name; a name ending in "(Class II)" is drawn dashed.
+Writes DIR/curves.png. Runs are told apart by name; a name ending in "(Class II)" is drawn dashed, in the colour of
+the run of the same name without it, and the expansion axis then spans twice the Class II runs' range.
 """
 import os
 import sys
@@ -58,8 +59,10 @@ def main(argv):
         axes[1].plot(expansion, stress, style, color=colour, lw=1.2, label=name)
         axes[2].plot(time_ms, speed, style, color=colour, lw=1.0, label=name)
     axes[0].set(xlabel="platen strain", ylabel="axial stress (MPa)")
-    axes[1].set(xlabel="lateral expansion (gauges)", ylabel="axial stress (MPa)",
-                xlim=(0, np.nanmax([np.nanmax(curves(p)[2]) for _, p in runs]) * 1.05))
+    # the expansion axis to twice the Class II runs' end (their range), else every run's
+    servo = [p for n, p in runs if n.endswith("(Class II)")] or [p for _, p in runs]
+    reach = np.nanmax([np.nanmax(curves(p)[2]) for p in servo]) * (2.0 if len(servo) < len(runs) else 1.05)
+    axes[1].set(xlabel="lateral expansion (gauges)", ylabel="axial stress (MPa)", xlim=(0, reach))
     axes[2].set(xlabel="time (ms)", ylabel="platen speed / nominal")
     axes[0].legend(fontsize=8)
     if title:
