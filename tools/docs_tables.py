@@ -534,6 +534,28 @@ def ae_location_table(e, undamped):
     return "\n".join(out)
 
 
+def class_ii_table(constant, servo):
+    """The paper case over seeds at the constant platen rate and under Class II control (each at its own end)."""
+    def cell(e, key, f):
+        if key in e["statistics"]:
+            v = e["statistics"][key]
+            return f"{f.format(v['mean'])} +- {f.format(v['sd'])}"
+        values = [r[key] for r in e["runs"] if key in r and r[key] == r[key]]
+        mean = sum(values) / len(values)
+        sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1)) if len(values) > 1 else float("nan")
+        return f"{f.format(mean)} +- {f.format(sd)}"
+    rows = [("peak stress (MPa)", "peak_MPa", "{:.0f}"), ("peak strain", "peak_strain", "{:.4f}"),
+            ("AE onset by number", "onset_strain_count", "{:.4f}"),
+            ("AE onset by energy", "onset_strain_energy", "{:.4f}"),
+            ("largest drop within strain 0.001 / peak", "steepest_drop_over_peak", "{:.2f}"),
+            ("breaks", "breaks", "{:.0f}"), ("AE events", "events", "{:.0f}"), ("b, maximum likelihood", "b_mle", "{:.2f}")]
+    out = [f"| figure | constant rate, {len(constant['seeds'])} seeds | Class II, {len(servo['seeds'])} seeds |",
+           "| --- | --- | --- |"]
+    for label, key, f in rows:
+        out.append(f"| {label} | {cell(constant, key, f)} | {cell(servo, key, f)} |")
+    return "\n".join(out)
+
+
 def rock_table(triaxial, tension, brazilian, core):
     """The paper's rock in the standard tests: strengths, elastic constants, envelope, b against confinement."""
     per = {round(p["pressure_MPa"]): p for p in triaxial["per_pressure"]}
@@ -620,7 +642,10 @@ def main():
                                                        load("cases/results/ji2013_brazilian/ensemble.json"),
                                                        load("cases/results/ji2013_core/ensemble.json"))),
                                ("triaxial-table", markdown_table("cases/results/ji2013_triaxial/triaxial.md")),
-                               ("class-ii-table", markdown_table("cases/results/ji2013_class_ii/summary.md"))],
+                               ("class-ii-table", markdown_table("cases/results/ji2013_class_ii/summary.md")),
+                               ("class-ii-ensemble-table",
+                                class_ii_table(load("cases/results/ji2013_ensemble/ensemble.json"),
+                                               load("cases/results/ji2013_class_ii_ensemble/ensemble.json")))],
         "docs/ae.md": [("ae-science-table", ae_science_table(load("cases/results/ji2013_ae_science/ensemble.json"))),
                        ("ae-location-table", ae_location_table(load("cases/results/ji2013_ae_science/ensemble.json"),
                                                             load("cases/results/ji2013_ae_science/undamped_prepeak.json")))],
