@@ -102,11 +102,10 @@ Observables measure(const Scene &s, const LoadFrame &f, double kinetic_energy, s
     }
     if (f.gauges.valid()) {
         const std::array<double, 3> e = gauge_strains(f.gauges, s.particles);
-        // the two lateral gauges in axis order (loading along z: x, then y)
-        const std::size_t a = static_cast<std::size_t>(f.gauges.axis);
-        o.gauge_axial_strain = e[a];
-        o.lateral_strain_x = e[(a + 1) % 3 < (a + 2) % 3 ? (a + 1) % 3 : (a + 2) % 3];
-        o.lateral_strain_y = e[(a + 1) % 3 < (a + 2) % 3 ? (a + 2) % 3 : (a + 1) % 3];
+        const std::array<double, 2> lateral = lateral_strains(f.gauges, e);
+        o.gauge_axial_strain = e[static_cast<std::size_t>(f.gauges.axis)];
+        o.lateral_strain_x = lateral[0];
+        o.lateral_strain_y = lateral[1];
         o.volumetric_strain = e[0] + e[1] + e[2];
     } else {
         o.gauge_axial_strain = o.lateral_strain_x = o.lateral_strain_y = o.volumetric_strain =

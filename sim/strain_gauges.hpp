@@ -9,6 +9,7 @@
 // reordering does not matter.
 #include "core/particles.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -38,5 +39,11 @@ StrainGauges place_strain_gauges(const ParticleStore &p, int axis = 2);
 // Strain of each gauge now (compression positive, like the platen strain):
 // (L0 - L) / L0, L the layers' mean separation.
 std::array<double, 3> gauge_strains(const StrainGauges &g, const ParticleStore &p);
+
+// The two lateral gauges' strains of `e` (gauge_strains) in axis order: loading along z, x then y.
+inline std::array<double, 2> lateral_strains(const StrainGauges &g, const std::array<double, 3> &e) {
+    const std::size_t a = static_cast<std::size_t>(g.axis), u = (a + 1) % 3, v = (a + 2) % 3;
+    return {e[std::min(u, v)], e[std::max(u, v)]};
+}
 
 } // namespace aedem

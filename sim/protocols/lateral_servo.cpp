@@ -31,10 +31,9 @@ class LateralServo final : public LoadProtocol {
     }
     bool drive(Scene &s, const LoadFrame &f) override {
         if (s.step % every == 0) {
-            const std::array<double, 3> e = gauge_strains(f.gauges, s.particles);
-            const std::size_t a = static_cast<std::size_t>(f.gauges.axis);
+            const std::array<double, 2> lateral = lateral_strains(f.gauges, gauge_strains(f.gauges, s.particles));
             // compression positive: the lateral gauges' expansion is their negative strain
-            expansion_ = -0.5 * (e[(a + 1) % 3] + e[(a + 2) % 3]);
+            expansion_ = -0.5 * (lateral[0] + lateral[1]);
             const double error = p_.lateral_strain_rate * s.time - expansion_;
             // full speed on or behind the target, full reverse one band ahead of it
             speed_ = std::clamp(1.0 + 2.0 * error / p_.band, -1.0, 1.0);
