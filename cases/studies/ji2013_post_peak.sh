@@ -28,23 +28,7 @@ changes=(
     "rolling.coefficient=1 rolling.damping_ratio=0.3 material.restitution=0.14 material.residual_friction=1"
     "rolling.coefficient=1.5 rolling.damping_ratio=0.3 material.restitution=0.14 material.residual_friction=0.8"
 )
-mkdir -p "$out/runs"
-args=()
-pids=()
-for k in "${!names[@]}"; do
-    name=${names[$k]}
-    dir="$out/runs/$(echo "$name" | tr -c 'a-z0-9.\n' '_')"
-    sets=()
-    for s in ${changes[$k]}; do sets+=(--set "$s"); done
-    build/aedem run cases/ji2013_uniaxial.toml --out "$dir" "${common[@]}" "${sets[@]}" > "$dir.log" 2>&1 &
-    pids+=($!)
-    args+=("$name=$dir/results.h5")
-    if [ ${#pids[@]} -eq 2 ]; then
-        for p in "${pids[@]}"; do wait "$p" || { echo "a run failed: see $out/runs/*.log"; exit 1; }; done
-        pids=()
-    fi
-done
-for p in "${pids[@]}"; do wait "$p" || { echo "a run failed: see $out/runs/*.log"; exit 1; }; done
-/usr/bin/python3 tools/compare_runs.py --out cases/results/ji2013_post_peak \
-    --title "After the peak: the levers of broken and unbonded pairs, paper specimen, seed 2015, 0.03 m/s" \
-    --command "bash cases/studies/ji2013_post_peak.sh" "${args[@]}"
+. cases/studies/run_variants.sh
+run_variants "$out" cases/results/ji2013_post_peak \
+    "After the peak: the levers of broken and unbonded pairs, paper specimen, seed 2015, 0.03 m/s" \
+    "bash cases/studies/ji2013_post_peak.sh"
