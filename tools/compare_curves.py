@@ -49,9 +49,10 @@ def main(argv):
         return 2
     os.makedirs(out, exist_ok=True)
     fig, axes = plt.subplots(1, 3, figsize=(15.0, 4.6), layout="constrained")
-    colours = {}
+    colours, widest = {}, {}  # the largest expansion of each run
     for name, path in runs:
         strain, stress, expansion, time_ms, speed = curves(path)
+        widest[name] = np.nanmax(expansion)
         seed = name.replace("(Class II)", "").strip()
         colour = colours.setdefault(seed, f"C{len(colours)}")
         style = "--" if name.endswith("(Class II)") else "-"
@@ -60,8 +61,8 @@ def main(argv):
         axes[2].plot(time_ms, speed, style, color=colour, lw=1.0, label=name)
     axes[0].set(xlabel="platen strain", ylabel="axial stress (MPa)")
     # the expansion axis to twice the Class II runs' end (their range), else every run's
-    servo = [p for n, p in runs if n.endswith("(Class II)")] or [p for _, p in runs]
-    reach = np.nanmax([np.nanmax(curves(p)[2]) for p in servo]) * (2.0 if len(servo) < len(runs) else 1.05)
+    servo = [n for n, _ in runs if n.endswith("(Class II)")] or [n for n, _ in runs]
+    reach = max(widest[n] for n in servo) * (2.0 if len(servo) < len(runs) else 1.05)
     axes[1].set(xlabel="lateral expansion (gauges)", ylabel="axial stress (MPa)", xlim=(0, reach))
     axes[2].set(xlabel="time (ms)", ylabel="platen speed / nominal")
     axes[0].legend(fontsize=8)
