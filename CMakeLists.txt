@@ -83,7 +83,7 @@ add_custom_target(aedem_version
 #   kernels: the Kernel interface, reference/ and fast/                 -> core
 #   ae:      events, Gutenberg-Richter, Kaiser/Felicity, picking         -> base
 #   sim:     measurements, load control, energy ledger, sensors, kinetic
-#            recorder                                          -> core, kernels
+#            and moment-tensor recorders               -> core, kernels, ae
 #   io:      case schema and configuration, CSV, HDF5, results, checkpoint,
 #            XDMF, the AE analysis of a results file           -> sim, ae
 #   app:     the commands, the scene builder, progress, figures       -> io
@@ -130,8 +130,8 @@ aedem_layer(ae EXPOSE ae
 aedem_layer(sim EXPOSE sim
   SOURCES sim/measurements.cpp sim/strain_gauges.cpp sim/confinement.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
           sim/thread_governor.cpp sim/protocols/load_protocol.cpp sim/protocols/monotonic.cpp sim/protocols/cyclic.cpp
-          sim/protocols/confined.cpp sim/protocols/lateral_servo.cpp
-  LINKS aedem_kernels)
+          sim/protocols/confined.cpp sim/protocols/lateral_servo.cpp sim/source_forces.cpp sim/moment_recorder.cpp
+  LINKS aedem_kernels aedem_ae)
 target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io
   SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/catalogue_columns.cpp io/h5_writer.cpp io/h5_rebuild.cpp

@@ -21,6 +21,7 @@ add_executable(aedem_tests
   test_break_log.cpp
   test_sensors.cpp
   test_moment_tensor.cpp
+  test_dynamic_moment.cpp
   test_location.cpp
   test_strain_gauges.cpp
   test_simulation.cpp
