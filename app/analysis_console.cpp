@@ -109,14 +109,22 @@ void print_recorders(const AnalysisSummary &a) {
                 1e3 * a.location_error_p90);
     }
     if (a.moment_tensors && a.events > 0) {
-        const auto &t = a.source_types;
-        const double n = static_cast<double>(t[0] + t[1] + t[2] + t[3]);
-        const auto pct = [&](std::size_t c) { return n > 0 ? 100.0 * static_cast<double>(t[c]) / n : std::nan(""); };
-        say("moment tensors  Mw {:.2f} to {:.2f}; b(Mw) MLE {:.3f} +- {:.3f}, Mc {:.2f} ({} events above); source "
-            "types "
-            "(Ohtsu): tensile {:.0f} %, shear {:.0f} %, mixed {:.0f} %, closing {:.0f} %\n",
-            a.mw_min, a.mw_max, a.gr_mw.b_mle, a.gr_mw.b_shi_bolt, a.gr_mw.mc, a.gr_mw.events_above_mc, pct(0), pct(1),
-            pct(2), pct(3));
+        const auto shares = [](const std::array<std::size_t, 4> &t) {
+            const double n = static_cast<double>(t[0] + t[1] + t[2] + t[3]);
+            std::array<double, 4> p{};
+            for (std::size_t c = 0; c < 4; ++c)
+                p[c] = n > 0 ? 100.0 * static_cast<double>(t[c]) / n : std::nan("");
+            return p;
+        };
+        const std::array<double, 4> d = shares(a.source_types), st = shares(a.source_types_static);
+        say("moment tensors  {}: Mw {:.2f} to {:.2f}; b(Mw) MLE {:.3f} +- {:.3f}, Mc {:.2f} ({} events above); "
+            "source types (Ohtsu): tensile {:.0f} %, shear {:.0f} %, mixed {:.0f} %, closing {:.0f} %\n",
+            a.dynamic_moments ? "dynamic" : "static", a.mw_min, a.mw_max, a.gr_mw.b_mle, a.gr_mw.b_shi_bolt, a.gr_mw.mc,
+            a.gr_mw.events_above_mc, d[0], d[1], d[2], d[3]);
+        if (a.dynamic_moments)
+            say("                static (released bond forces): tensile {:.0f} %, shear {:.0f} %, mixed {:.0f} %, "
+                "closing {:.0f} %\n",
+                st[0], st[1], st[2], st[3]);
     }
     for (const ae::FelicityRatio &x : a.felicity)
         say("reload {}        previous max {:.4g} MPa, AE resumes at {:.4g} MPa: Felicity ratio {:.3f} ({} events on "

@@ -35,6 +35,10 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
         throw CaseError(fmt::format("{}: \"lateral_servo\" runs on one rank (its gauges are read from the whole "
                                     "specimen); run it without mpirun",
                                     spec.locate("loading.protocol")));
+    if (ranks > 1 && loop.moments) // it reads the bonds and contacts around every break
+        throw CaseError(fmt::format("{}: dynamic moment tensors run on one rank (the bonds and contacts around a break "
+                                    "are read from the whole scene); run without mpirun or set it false",
+                                    spec.locate("ae.dynamic_moments")));
     if (ranks > 1) {
         ParticleReads reads; // what the loop's recorders read, and when
         reads.sensor_interval = loop.sensors.id.empty() ? 0 : loop.sensor_rows.every_steps;

@@ -41,6 +41,7 @@ class RunOutputs final : public LoopObserver {
         results_.append_sensors(step, time, row, normal_velocity);
     }
     void kinetic(const std::vector<ae::KineticResult> &done) override { results_.append_kinetic(done); }
+    void moments(const std::vector<ae::MomentResult> &done) override { results_.append_moments(done); }
     void snapshot(const Scene &s, double strain) override {
         results_.append_snapshot(s, strain);
         if (xdmf_)

@@ -158,27 +158,44 @@ std::uint64_t checkpoint_estimate(const Scene &s) {
     return 64 * 1024 + 8 * (30 * s.particles.size() + 25 * s.bonds.size() + 8 * s.contacts.size());
 }
 
+// The event clustering's windows as a run can know them: Lc, and Tc = Lc / (0.5 Vs0)
+// unless the case gives them (the modulus is measured only after the run: the
+// contact modulus E0 bounds it from above).
+std::pair<double, double> run_windows(const Prepared &p, double length) {
+    const CaseSpec::Ae &a = p.spec.ae;
+    if (a.time_window > 0.0)
+        return {length, a.time_window};
+    const Scene &s = p.built.scene;
+    const ParticleStore &ps = s.particles;
+    const double density = ps.size() ? ps.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[0], 3)) : 1.0;
+    const double solid = p.built.generated ? p.built.generator.solid_fraction : 1.0;
+    const double g = s.material.youngs_modulus / (2.0 * (1.0 + a.poisson_ratio));
+    return {length, length / (0.5 * std::sqrt(g / (density * solid)))};
+}
+
 // The kinetic-magnitude recorder's radius and window (see the case keys).
 ae::KineticSettings kinetic_settings(const Prepared &p) {
     const CaseSpec::Ae &a = p.spec.ae;
-    const Scene &s = p.built.scene;
     ae::KineticSettings k;
     k.interval_steps = a.kinetic_interval_steps;
     k.radius = a.kinetic_radius > 0.0  ? a.kinetic_radius
                : a.length_window > 0.0 ? a.length_window
                                        : p.built.mean_diameter;
-    if (a.kinetic_window > 0.0 || a.time_window > 0.0) {
-        k.window = a.kinetic_window > 0.0 ? a.kinetic_window : a.time_window;
-    } else {
-        // the modulus is measured only after the run: the contact modulus E0 bounds it from above
-        const ParticleStore &ps = s.particles;
-        const double density =
-            ps.size() ? ps.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[0], 3)) : 1.0;
-        const double solid = p.built.generated ? p.built.generator.solid_fraction : 1.0;
-        const double g = s.material.youngs_modulus / (2.0 * (1.0 + a.poisson_ratio));
-        k.window = k.radius / (0.5 * std::sqrt(g / (density * solid)));
-    }
+    k.window = a.kinetic_window > 0.0 ? a.kinetic_window : run_windows(p, k.radius).second;
     return k;
+}
+
+// The moment-tensor recorder's sources: linked by the clustering's windows (see the case keys).
+ae::MomentSettings moment_settings(const Prepared &p) {
+    const CaseSpec::Ae &a = p.spec.ae;
+    ae::MomentSettings m;
+    const auto [lc, tc] = run_windows(p, a.length_window > 0.0 ? a.length_window : p.built.mean_diameter);
+    m.radius = a.moment_radius;
+    m.link_distance = lc;
+    m.link_time = tc;
+    m.window = a.moment_window > 0.0 ? a.moment_window : tc;
+    m.interval_steps = a.moment_interval_steps;
+    return m;
 }
 
 LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
@@ -197,6 +214,8 @@ LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
     l.sensor_rows = Schedule::steps(p.spec.sensors.interval_steps);
     if (content.kinetic_magnitude)
         l.kinetic = kinetic_settings(p);
+    if (content.dynamic_moments)
+        l.moments = moment_settings(p);
     return l;
 }
 
@@ -207,6 +226,7 @@ OutputContent output_content(const CaseSpec &spec, const Scene &scene, const Loa
     const CaseSpec::Sensors &sn = spec.sensors;
     c.sensors = choose_sensors(scene.particles, sn.count, 2, sn.face_diameter);
     c.kinetic_magnitude = spec.ae.kinetic_magnitude;
+    c.dynamic_moments = spec.ae.dynamic_moments;
     c.picker = ae::PickerSettings{sn.sta_samples, sn.lta_samples, sn.trigger_ratio, sn.detrigger_ratio};
     c.enabled = !spec.output.snapshot_strains.empty();
     c.bonds = spec.output.snapshot_bonds;

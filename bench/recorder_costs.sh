@@ -16,15 +16,19 @@ trap 'rm -rf "$out"' EXIT
 common=(--threads 1 --fixed-threads --set loading.final_strain=0.0005 --set bonds.tensile_strength_mean=3e6
         --set output.figures=false --set output.ae_analysis=false --set "output.snapshot_strains=[]"
         --set output.xdmf=false)
-none=(--set output.energy_budget=false --set sensors.count=0 --set ae.kinetic_magnitude=false)
+# each configuration: energy budget, sensors, kinetic magnitude, dynamic moment tensors
+set_of() {
+    echo "--set output.energy_budget=$1 --set sensors.count=$2 --set ae.kinetic_magnitude=$3 --set ae.dynamic_moments=$4"
+}
 declare -A config=(
-    [none]="${none[*]}"
-    [energy_budget]="--set output.energy_budget=true --set sensors.count=0 --set ae.kinetic_magnitude=false"
-    [sensors_20]="--set output.energy_budget=false --set sensors.count=20 --set ae.kinetic_magnitude=false"
-    [kinetic_magnitude]="--set output.energy_budget=false --set sensors.count=0 --set ae.kinetic_magnitude=true"
-    [all]="--set output.energy_budget=true --set sensors.count=20 --set ae.kinetic_magnitude=true"
+    [none]="$(set_of false 0 false false)"
+    [energy_budget]="$(set_of true 0 false false)"
+    [sensors_20]="$(set_of false 20 false false)"
+    [kinetic_magnitude]="$(set_of false 0 true false)"
+    [dynamic_moments]="$(set_of false 0 false true)"
+    [all]="$(set_of true 20 true true)"
 )
-order=(none energy_budget sensors_20 kinetic_magnitude all)
+order=(none energy_budget sensors_20 kinetic_magnitude dynamic_moments all)
 rows=()
 for rep in $(seq 1 "$reps"); do
     for name in "${order[@]}"; do

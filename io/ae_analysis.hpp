@@ -95,7 +95,9 @@ struct AnalysisSummary {
     bool moment_tensors = false;
     ae::GutenbergRichter gr_mw;
     double mw_min = 0.0, mw_max = 0.0;
-    std::array<std::size_t, 4> source_types{}; // by ae::SourceType
+    std::array<std::size_t, 4> source_types{};        // by ae::SourceType, of the main (dynamic if recorded) tensors
+    std::array<std::size_t, 4> source_types_static{}; // of the static tensors
+    bool dynamic_moments = false;                     // the run recorded dynamic moment tensors
     // source location from the sensors' picks
     std::size_t located = 0, isolated_events = 0;
     double p_wave_speed = 0.0, location_error_median = 0.0, location_error_p90 = 0.0;

@@ -10,24 +10,15 @@
 
 namespace aedem::analysis {
 
-// Moment tensors: per event the sum of its breaks' force-dipole tensors,
-// decomposed (ae/moment_tensor.hpp); Mw and its own Gutenberg-Richter fit.
-void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalog &b, const ae::EventCatalog &events,
-                            double bin_width) {
-    if (b.fx.size() != b.size())
-        return;
-    const std::size_t ne = events.events.size();
-    std::vector<ae::MomentTensor> tensor(ne, ae::MomentTensor{});
-    for (std::size_t k = 0; k < b.size(); ++k) {
-        const std::int64_t e = events.event_of_break[k];
-        if (e < 0)
-            continue;
-        ae::accumulate(tensor[static_cast<std::size_t>(e)],
-                       ae::break_moment_tensor({b.fx[k], b.fy[k], b.fz[k]}, {b.dx[k], b.dy[k], b.dz[k]}));
-    }
+namespace {
+
+// The events' tensors decomposed, under /events/ae/<name><suffix>; the source
+// types counted into `types` (events whose tensor is finite).
+std::vector<double> write_tensors(H5File &f, const std::vector<ae::MomentTensor> &tensor, const std::string &suffix,
+                                  const std::string &rule, std::array<std::size_t, 4> &types) {
     std::vector<double> flat, m0, mw, iso, clvd, dc, t_axis, b_axis, p_axis, eigen, finite;
     std::vector<std::uint8_t> type;
-    a.source_types = {};
+    types = {};
     for (const ae::MomentTensor &m : tensor) {
         const ae::SourceDecomposition d = ae::decompose(m);
         flat.insert(flat.end(), m.begin(), m.end());
@@ -43,47 +34,108 @@ void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalo
         type.push_back(static_cast<std::uint8_t>(d.type));
         if (std::isfinite(d.mw) && std::isfinite(d.dc)) {
             finite.push_back(d.mw);
-            ++a.source_types[static_cast<std::size_t>(d.type)];
+            ++types[static_cast<std::size_t>(d.type)];
         }
     }
     const std::string e = "/events/ae/";
-    f.write_array(e + "moment_tensor", flat, "N m", 6);
-    f.set_attribute(e + "moment_tensor", "components", "xx, yy, zz, xy, xz, yz");
-    f.set_attribute(
-        e + "moment_tensor", "rule",
-        "sum over the event's breaks of -sym(F (x) d): F the force the bond exerted on j just before it broke, "
-        "d = x_j - x_i (the force dipole the break removes, applied at the sphere centres; bond moments and the "
-        "redistribution of the neighbouring forces are not part of it)");
-    f.write_array(e + "m0", m0, "N m");
-    f.set_attribute(e + "m0", "rule", "|M_ISO| + |M_CLVD| + M_DC (Vavrycuk 2015)");
-    f.write_array(e + "mw", mw, "1");
-    f.set_attribute(e + "mw", "rule", "Hanks & Kanamori: 2/3 (log10 M0 - 9.1), M0 in N m");
-    f.write_array(e + "iso", iso, "%");
-    f.write_array(e + "clvd", clvd, "%");
-    f.write_array(e + "dc", dc, "%");
-    f.set_attribute(e + "iso", "rule",
+    const auto name = [&](const char *n) { return e + n + suffix; };
+    f.write_array(name("moment_tensor"), flat, "N m", 6);
+    f.set_attribute(name("moment_tensor"), "components", "xx, yy, zz, xy, xz, yz");
+    f.set_attribute(name("moment_tensor"), "rule", rule);
+    f.write_array(name("m0"), m0, "N m");
+    f.set_attribute(name("m0"), "rule", "|M_ISO| + |M_CLVD| + M_DC (Vavrycuk 2015)");
+    f.write_array(name("mw"), mw, "1");
+    f.set_attribute(name("mw"), "rule", "Hanks & Kanamori: 2/3 (log10 M0 - 9.1), M0 in N m");
+    f.write_array(name("iso"), iso, "%");
+    f.write_array(name("clvd"), clvd, "%");
+    f.write_array(name("dc"), dc, "%");
+    f.set_attribute(name("iso"), "rule",
                     "Vavrycuk (2015): 100 M_ISO / M0, signed (opening positive); |iso| + |clvd| + dc = 100");
-    f.write_array(e + "eigenvalues", eigen, "N m", 3);
-    f.set_attribute(e + "eigenvalues", "order", "descending");
-    f.write_array(e + "t_axis", t_axis, "1", 3);
-    f.write_array(e + "b_axis", b_axis, "1", 3);
-    f.write_array(e + "p_axis", p_axis, "1", 3);
-    f.set_attribute(e + "t_axis", "meaning",
+    f.write_array(name("eigenvalues"), eigen, "N m", 3);
+    f.set_attribute(name("eigenvalues"), "order", "descending");
+    f.write_array(name("t_axis"), t_axis, "1", 3);
+    f.write_array(name("b_axis"), b_axis, "1", 3);
+    f.write_array(name("p_axis"), p_axis, "1", 3);
+    f.set_attribute(name("t_axis"), "meaning",
                     "unit eigenvector of the largest eigenvalue (tension axis), largest component positive");
-    f.write_array(e + "source_type", type, "1");
-    f.set_attribute(e + "source_type", "legend", ae::source_type_legend());
-    f.set_attribute(e + "source_type", "rule",
+    f.write_array(name("source_type"), type, "1");
+    f.set_attribute(name("source_type"), "legend", ae::source_type_legend());
+    f.set_attribute(name("source_type"), "rule",
                     "Ohtsu (1991): dc >= 60 % shear, dc <= 40 % tensile (closing when iso < 0), mixed between");
+    return finite;
+}
+
+const char *static_rule = "sum over the event's breaks of -sym(F (x) d): F the force the bond exerted on j just before "
+                          "it broke, d = x_j - x_i (the force dipole the break removes, applied at the sphere "
+                          "centres; bond moments and the redistribution of the neighbouring forces are not part of it)";
+
+// Per event the sum of the tensors of the recorder's sources whose first break is in it (NaN: none).
+std::vector<ae::MomentTensor> dynamic_tensors(H5File &f, const ae::EventCatalog &events) {
+    const std::string g = "/events/sources/";
+    const std::vector<std::int64_t> first = f.read<std::int64_t>(g + "first_break");
+    const std::vector<double> flat = f.read<double>(g + "moment_tensor");
+    if (flat.size() != 6 * first.size())
+        throw H5Error(g + "moment_tensor: not 6 components per source");
+    const double nan = std::nan("");
+    std::vector<ae::MomentTensor> tensor(events.events.size(), {nan, nan, nan, nan, nan, nan});
+    for (std::size_t k = 0; k < first.size(); ++k) {
+        if (first[k] < 0 || static_cast<std::size_t>(first[k]) >= events.event_of_break.size())
+            throw H5Error(fmt::format("{}first_break: row {} is not in the break log", g, first[k]));
+        const std::int64_t e = events.event_of_break[static_cast<std::size_t>(first[k])];
+        if (e < 0)
+            continue;
+        ae::MomentTensor &t = tensor[static_cast<std::size_t>(e)];
+        if (std::isnan(t[0]))
+            t = {};
+        for (std::size_t c = 0; c < 6; ++c)
+            t[c] += flat[6 * k + c];
+    }
+    return tensor;
+}
+
+} // namespace
+
+// Moment tensors: per event the static sum of its breaks' force dipoles
+// (ae/moment_tensor.hpp) under /events/ae/*_static, and the main datasets from
+// the recorder's dynamic tensors where the run recorded them, else the static
+// ones; Mw and its own Gutenberg-Richter fit from the main ones.
+void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalog &b, const ae::EventCatalog &events,
+                            double bin_width) {
+    if (b.fx.size() != b.size())
+        return;
+    const std::size_t ne = events.events.size();
+    std::vector<ae::MomentTensor> tensor(ne, ae::MomentTensor{});
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        const std::int64_t e = events.event_of_break[k];
+        if (e < 0)
+            continue;
+        ae::accumulate(tensor[static_cast<std::size_t>(e)],
+                       ae::break_moment_tensor({b.fx[k], b.fy[k], b.fz[k]}, {b.dx[k], b.dy[k], b.dz[k]}));
+    }
+    std::vector<double> finite = write_tensors(f, tensor, "_static", static_rule, a.source_types_static);
+    a.dynamic_moments = f.exists("/events/sources/first_break");
+    if (a.dynamic_moments)
+        finite = write_tensors(f, dynamic_tensors(f, events), "",
+                               "dynamic (Hazzard & Young 2002): the sum of the event's sources' tensors at their "
+                               "largest scalar moment (/events/sources)",
+                               a.source_types);
+    else
+        finite = write_tensors(f, tensor, "", std::string("static, as moment_tensor_static: ") + static_rule,
+                               a.source_types);
     a.moment_tensors = true;
     a.gr_mw = ae::gutenberg_richter(finite, bin_width);
     a.mw_min = finite.empty() ? std::nan("") : *std::min_element(finite.begin(), finite.end());
     a.mw_max = finite.empty() ? std::nan("") : *std::max_element(finite.begin(), finite.end());
     write_gutenberg_richter(f, a.gr_mw, "/analysis/gutenberg_richter_mw/",
-                            "moment magnitudes: /events/ae/mw (Hanks & Kanamori)");
+                            a.dynamic_moments ? "moment magnitudes of the dynamic tensors: /events/ae/mw"
+                                              : "moment magnitudes of the static tensors: /events/ae/mw");
     const std::string st = "/analysis/source_types/";
     std::vector<std::int64_t> counts(a.source_types.begin(), a.source_types.end());
     f.write_array(st + "count", counts, "1");
     f.set_attribute(st + "count", "legend", ae::source_type_legend());
+    std::vector<std::int64_t> counts_static(a.source_types_static.begin(), a.source_types_static.end());
+    f.write_array(st + "count_static", counts_static, "1");
+    f.set_attribute(st + "count_static", "legend", ae::source_type_legend());
 }
 
 // Kinetic-energy magnitudes: an event's kinetic energy is the largest rise

@@ -125,6 +125,22 @@ std::vector<KeyDef> lateral_servo_keys() {
     };
 }
 
+// The dynamic moment-tensor recorder (sim/moment_recorder.hpp).
+std::vector<KeyDef> moment_recorder_keys() {
+    return {
+        flag("ae.dynamic_moments", "false",
+             "record dynamic moment tensors (Hazzard & Young: the force changes the broken bonds' particles exert on "
+             "their surroundings, in-run); off: the static tensors of the released bond forces only"),
+        real("ae.moment_radius", "m", 0.0, 1e6, "0",
+             "dynamic moment tensors: also the free particles within this of a break join its source; 0: the broken "
+             "bond's two particles"),
+        real("ae.moment_window", "s", 0.0, 1e6, "0",
+             "dynamic moment tensors: a source is read until this long after its last break; 0: the link time "
+             "(ae.time_window, else Lc / (0.5 Vs0), Vs0 from the contact modulus)"),
+        integer("ae.moment_interval_steps", 1, 1e9, "5", "dynamic moment tensors: steps between two readings"),
+    };
+}
+
 // Published values a case is compared with: ensembles and figures draw them only where a case declares them.
 std::vector<KeyDef> reference_keys() {
     return {
@@ -139,6 +155,10 @@ std::vector<KeyDef> reference_keys() {
 
 // The model's keys (case, specimen, material, bonds, platens, loading,
 // integration, the optional laws), then the recording keys.
+// The keys kept in groups of their own, beside make_schema's.
+std::vector<KeyDef> (*const key_groups[])() = {optional_law_keys, lateral_servo_keys, moment_recorder_keys,
+                                               reference_keys, recording_keys};
+
 std::vector<KeyDef> make_schema() {
     std::vector<KeyDef> keys{
         text("case.name", "\"\"", {}, "run name; default: the case file's stem"),
@@ -254,7 +274,7 @@ std::vector<KeyDef> make_schema() {
              "alpha of local damping: each force and torque component times 1 - alpha sign(F v) (PFC, Yade; 0: none)"),
         vec3("integration.gravity", "m/s^2", -1e6, 1e6, "[0.0, 0.0, 0.0]", "gravity"),
     };
-    for (std::vector<KeyDef> (*group)() : {optional_law_keys, lateral_servo_keys, reference_keys, recording_keys})
+    for (std::vector<KeyDef> (*group)() : key_groups)
         for (KeyDef &k : group())
             keys.push_back(std::move(k));
     return keys;

@@ -91,6 +91,9 @@ struct CaseSpec {
         bool kinetic_magnitude = false;
         double kinetic_radius = 0.0, kinetic_window = 0.0;
         std::int64_t kinetic_interval_steps = 1;
+        bool dynamic_moments = false; // the moment-tensor recorder
+        double moment_radius = 0.0, moment_window = 0.0;
+        std::int64_t moment_interval_steps = 5;
     };
     struct Sensors {
         std::size_t count = 0;

@@ -151,6 +151,27 @@ constexpr const char *budget_names[] = {"viscous_loss",       "friction_loss",  
                                         "broken_bond_energy", "energy_residual", "rolling_loss"};
 } // namespace
 
+void ResultsFile::open_moment_columns() {
+    const std::string g = "/events/sources/";
+    column(m_first_, g + "first_break", "1");
+    column(m_count_, g + "break_count", "1");
+    column(m_rows_, g + "breaks", "1");
+    column(m_tensor_, g + "moment_tensor", "N m", {6});
+    column(m_m0_, g + "m0", "N m");
+    column(m_time_, g + "peak_time", "s");
+    column(m_particles_, g + "particles", "1");
+    if (reopen_)
+        return;
+    file_.set_attribute(g + "moment_tensor", "components", "xx, yy, zz, xy, xz, yz");
+    file_.set_attribute(g + "moment_tensor", "definition",
+                        "Hazzard & Young (2002): the change since joining of every bond and contact force the "
+                        "source's particles exert on particles outside, times its arm from the centre of the break "
+                        "the particle joined by, summed and symmetrised; the tensor of the largest scalar moment "
+                        "over the source (rows in the order the sources ended)");
+    file_.set_attribute(g + "breaks", "meaning",
+                        "break-log rows of the sources in turn, break_count of them each, ascending within a source");
+}
+
 void ResultsFile::open_sensor_columns() {
     const std::string g = "/sensors/";
     if (reopen_ && file_.exists(g + "particle")) {
@@ -240,6 +261,19 @@ void ResultsFile::append_kinetic(const std::vector<ae::KineticResult> &done) {
     }
 }
 
+void ResultsFile::append_moments(const std::vector<ae::MomentResult> &done) {
+    for (const ae::MomentResult &r : done) {
+        m_first_.append(static_cast<std::int64_t>(r.rows.front()));
+        m_count_.append(static_cast<std::int64_t>(r.rows.size()));
+        for (std::uint64_t row : r.rows)
+            m_rows_.append(static_cast<std::int64_t>(row));
+        m_tensor_.append(r.tensor.data(), 1);
+        m_m0_.append(r.m0);
+        m_time_.append(r.peak_time);
+        m_particles_.append(r.particles);
+    }
+}
+
 void ResultsFile::open_columns() {
     content_.bonds = content_.bonds && bond_count_ > 0; // a granular scene has no bond series
     const std::pair<const char *, const char *> names[] = {{"strain", "1"},
@@ -305,6 +339,8 @@ void ResultsFile::open_columns() {
                 "Hazzard & Young (2000): largest rise of the summed kinetic energy of the free particles within "
                 "ae.kinetic_radius of the break, over ae.kinetic_window after it; rows in the order the watches ended");
     }
+    if (content_.dynamic_moments)
+        open_moment_columns();
     if (!content_.enabled)
         return;
     const std::size_t n = particle_count_, b = bond_count_;

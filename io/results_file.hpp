@@ -12,6 +12,7 @@
 #include "io/h5_writer.hpp"
 #include "sim/kinetic_recorder.hpp"
 #include "sim/measurements.hpp"
+#include "sim/moment_recorder.hpp"
 #include "sim/sensors.hpp"
 
 #include <functional>
@@ -46,6 +47,7 @@ struct OutputContent {
     SensorLayout sensors;           // virtual sensors (none: no /sensors group)
     ae::PickerSettings picker;      // stored with the sensors for the analysis
     bool kinetic_magnitude = false; // /events/breaks_kinetic: the kinetic-energy rise after each break
+    bool dynamic_moments = false;   // /events/sources: the moment-tensor recorder's sources
 };
 
 // One written snapshot, as the XDMF sidecar needs it.
@@ -77,6 +79,8 @@ class ResultsFile {
                         const std::vector<double> &normal_velocity);
     // Finished kinetic-energy watches (break-log row, energy rise in J).
     void append_kinetic(const std::vector<ae::KineticResult> &done);
+    // Finished moment-tensor sources (their break rows, tensor at the largest scalar moment).
+    void append_moments(const std::vector<ae::MomentResult> &done);
     void set_status(const std::string &status);
     const std::string &status() const { return status_; } // the last set_status ("" before any)
     // Writes what is buffered (sensor rows) and flushes the file.
@@ -98,6 +102,7 @@ class ResultsFile {
     };
     void open_columns();
     void open_sensor_columns();
+    void open_moment_columns();
     template <class T>
     void column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
     template <class T>
@@ -117,6 +122,9 @@ class ResultsFile {
     std::vector<double> sensor_times_, sensor_rows_, sensor_vn_rows_; // output interval, not per sensor sample
     H5Column<std::int64_t> k_row_;
     H5Column<double> k_energy_;
+    H5Column<std::int64_t> m_first_, m_count_, m_rows_;
+    H5Column<double> m_tensor_, m_m0_, m_time_;
+    H5Column<std::uint32_t> m_particles_;
     std::size_t breaks_written_ = 0;
     std::string status_;
     H5Column<std::int64_t> b_step_;

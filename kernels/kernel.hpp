@@ -53,6 +53,11 @@ class Kernel {
     // Writes the kernel's contact state into scene.contacts and each platen's
     // contacts (canonical form: touching pairs only), for output and checks.
     virtual void sync_contacts(Scene &scene) = 0;
+    // The kernel's contact candidates as they are after the last step, their
+    // springs current: touching or not (contact_touches tells), in the kernel's
+    // order. For recorders that read a few contacts often, without the copy
+    // sync_contacts makes. The scene's own contacts where the kernel keeps none.
+    virtual const ContactStore &contact_pairs(const Scene &scene) const { return scene.contacts; }
     virtual std::string name() const = 0;
     // Checkpoints: what the kernel keeps between steps besides the scene, and
     // putting it back into a kernel made for the restored scene.

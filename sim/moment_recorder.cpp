@@ -110,12 +110,14 @@ void MomentRecorder::join(const Scene &s, std::size_t row) {
         into.add_member(id, x, true);
 }
 
-void MomentRecorder::read(const Scene &s) {
+void MomentRecorder::read(const Scene &s, const ContactStore &ct) {
     const ParticleStore &p = s.particles;
     const auto located = [&](std::uint32_t id) {
         return id < index_of_id_.size() && index_of_id_[id] < p.size() && p.id[index_of_id_[id]] == id;
     };
-    std::vector<std::uint8_t> any(p.size(), 0);
+    std::vector<std::uint8_t> &any = any_, &inside = inside_;
+    any.assign(p.size(), 0);
+    inside.assign(p.size(), 0);
     for (const Source &src : sources_)
         for (std::uint32_t id : src.ids) {
             if (!located(id))
@@ -125,19 +127,20 @@ void MomentRecorder::read(const Scene &s) {
             any[index_of_id_[id]] = 1;
         }
     // the bonds and contacts that touch any source, found once for all of them
-    std::vector<std::uint32_t> bonds, contacts;
+    std::vector<std::uint32_t> &bonds = bonds_, &contacts = contacts_;
+    bonds.clear();
+    contacts.clear();
     for (std::size_t b = 0; b < s.bonds.size(); ++b)
         if (any[s.bonds.i[b]] || any[s.bonds.j[b]])
             bonds.push_back(static_cast<std::uint32_t>(b));
-    for (std::size_t n = 0; n < s.contacts.size(); ++n)
-        if (any[s.contacts.i[n]] || any[s.contacts.j[n]])
+    for (std::size_t n = 0; n < ct.size(); ++n)
+        if (any[ct.i[n]] || any[ct.j[n]])
             contacts.push_back(static_cast<std::uint32_t>(n));
-    std::vector<std::uint8_t> inside(p.size(), 0);
-    std::vector<BoundaryForce> now;
+    std::vector<BoundaryForce> &now = now_;
     for (Source &src : sources_) {
         for (std::uint32_t id : src.ids)
             inside[index_of_id_[id]] = 1;
-        boundary_forces(s, inside, now, &bonds, &contacts);
+        boundary_forces(s, ct, inside, now, &bonds, &contacts);
         for (std::uint32_t id : src.ids)
             inside[index_of_id_[id]] = 0;
         // forces between members are internal: what they had added stays
@@ -187,14 +190,14 @@ MomentResult MomentRecorder::result(const Source &src) const {
     return r;
 }
 
-std::vector<MomentResult> MomentRecorder::update(const Scene &s, std::size_t first) {
+std::vector<MomentResult> MomentRecorder::update(const Scene &s, std::size_t first, const ContactStore &contacts) {
     const bool reading = reads(s, first);
     for (std::size_t row = first; row < s.breaks.size(); ++row)
         join(s, row);
     std::vector<MomentResult> done;
     if (!reading)
         return done;
-    read(s);
+    read(s, contacts);
     std::size_t kept = 0;
     for (std::size_t k = 0; k < sources_.size(); ++k) {
         if (s.time - sources_[k].last_break >= settings_.window) {

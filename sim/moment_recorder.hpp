@@ -13,6 +13,7 @@
 // case asks for it.
 #include "ae/moment_tensor.hpp"
 #include "core/scene.hpp"
+#include "sim/source_forces.hpp"
 
 #include <cstdint>
 #include <map>
@@ -40,14 +41,14 @@ struct MomentResult {
 class MomentRecorder {
   public:
     explicit MomentRecorder(const MomentSettings &s) : settings_(s) {}
-    // Whether update() this step reads forces, so the kernel's contacts must be
-    // written into the scene first (Kernel::sync_contacts).
+    // Whether update() reads forces this step: after a break, and every interval while a source is open.
     bool reads(const Scene &s, std::size_t first_new_break) const {
         return first_new_break < s.breaks.size() || (!sources_.empty() && s.step % settings_.interval_steps == 0);
     }
     // After a step: joins the breaks [first, end) to sources, reads them if
-    // reads() said so; returns the sources that ended.
-    std::vector<MomentResult> update(const Scene &s, std::size_t first_new_break);
+    // reads() says so, with the contacts of `contacts` (Kernel::contact_pairs);
+    // returns the sources that ended.
+    std::vector<MomentResult> update(const Scene &s, std::size_t first_new_break, const ContactStore &contacts);
     // Every source still open, as if the run ended now.
     std::vector<MomentResult> finish();
     std::size_t active() const { return sources_.size(); }
@@ -76,12 +77,16 @@ class MomentRecorder {
         const Vec3d &centre_of(std::uint32_t id) const;
     };
     void join(const Scene &s, std::size_t row);
-    void read(const Scene &s);
+    void read(const Scene &s, const ContactStore &contacts);
     MomentResult result(const Source &src) const;
 
     MomentSettings settings_;
     std::vector<Source> sources_;
     std::vector<std::uint32_t> index_of_id_;
+    // a reading's scratch (kept: no allocation per reading)
+    std::vector<std::uint8_t> any_, inside_;
+    std::vector<std::uint32_t> bonds_, contacts_;
+    std::vector<BoundaryForce> now_;
 };
 
 } // namespace aedem::ae

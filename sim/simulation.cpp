@@ -30,6 +30,48 @@ std::string instability_cause(const StepReport &r, const EnergyLedger &e, const 
                        EnergyLedger::held(s, r.motion.kinetic_energy), e.input(s));
 }
 
+// The in-run recorders that follow breaks (kinetic-energy watches, moment-tensor
+// sources): made from the settings, restored from a resumed run's state.
+class EventRecorders {
+  public:
+    EventRecorders(const LoopSettings &settings, const LoopState &state) {
+        const KernelState &saved = state.recorder;
+        if (settings.kinetic) {
+            kinetic_ = std::make_unique<ae::KineticRecorder>(*settings.kinetic);
+            if (saved.reals.count("kinetic_row"))
+                kinetic_->restore(saved.reals, saved.indices);
+        }
+        if (settings.moments) {
+            moments_ = std::make_unique<ae::MomentRecorder>(*settings.moments);
+            if (saved.reals.count("moment_sources"))
+                moments_->restore(saved.reals, saved.indices);
+        }
+    }
+    void save(LoopState &state) const {
+        state.recorder = KernelState{};
+        if (kinetic_)
+            kinetic_->save(state.recorder.reals, state.recorder.indices);
+        if (moments_)
+            moments_->save(state.recorder.reals, state.recorder.indices);
+    }
+    void after_step(Kernel &kernel, Scene &s, std::size_t breaks_before, LoopObserver &observer) {
+        if (kinetic_)
+            observer.kinetic(kinetic_->update(s, breaks_before));
+        if (moments_)
+            observer.moments(moments_->update(s, breaks_before, kernel.contact_pairs(s)));
+    }
+    void finish(LoopObserver &observer) {
+        if (kinetic_)
+            observer.kinetic(kinetic_->finish());
+        if (moments_)
+            observer.moments(moments_->finish());
+    }
+
+  private:
+    std::unique_ptr<ae::KineticRecorder> kinetic_;
+    std::unique_ptr<ae::MomentRecorder> moments_;
+};
+
 } // namespace
 
 LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const LoopSettings &settings, double dt_critical,
@@ -41,19 +83,12 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     const bool budget = settings.energy_budget;
     SensorRecorder sensors(settings.sensors);
     std::vector<double> sensor_row, sensor_velocity;
-    std::unique_ptr<ae::KineticRecorder> kinetic;
-    if (settings.kinetic) {
-        kinetic = std::make_unique<ae::KineticRecorder>(*settings.kinetic);
-        if (!state.recorder.reals.empty())
-            kinetic->restore(state.recorder.reals, state.recorder.indices);
-    }
+    EventRecorders recorders(settings, state);
     const std::unique_ptr<LoadProtocol> protocol = make_load_protocol(settings, state);
     // what the next call or a resume restores
     const auto keep_state = [&] {
         protocol->save(state);
-        state.recorder = KernelState{};
-        if (kinetic)
-            kinetic->save(state.recorder.reals, state.recorder.indices);
+        recorders.save(state);
     };
     const auto sample = [&](const StepReport &r, std::int64_t step) {
         kernel.sync_contacts(s);
@@ -119,8 +154,7 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
                  {}});
         if (sampled)
             sample(r, k);
-        if (kinetic)
-            observer.kinetic(kinetic->update(s, breaks_before));
+        recorders.after_step(kernel, s, breaks_before, observer);
         if (sensors.size() > 0 && sensor_due.due(s.step)) {
             sensors.record(s.particles, sensor_row, sensor_velocity);
             observer.sensors(s.step, s.time, sensor_row, sensor_velocity);
@@ -144,8 +178,7 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             return ended({LoopEnd::paused, {}, {}});
         }
     }
-    if (kinetic)
-        observer.kinetic(kinetic->finish()); // watches cut short by the end of the test
+    recorders.finish(observer); // watches and sources cut short by the end of the test
     return ended({LoopEnd::completed, {}, {}});
 }
 

@@ -11,6 +11,7 @@
 #include "sim/kinetic_recorder.hpp"
 #include "sim/loading_protocol.hpp"
 #include "sim/measurements.hpp"
+#include "sim/moment_recorder.hpp"
 #include "sim/schedule.hpp"
 #include "sim/sensors.hpp"
 
@@ -43,6 +44,7 @@ struct LoopSettings {
     SensorLayout sensors;                       // none: no sensor rows
     Schedule sensor_rows = Schedule::steps(10); // by steps
     std::optional<ae::KineticSettings> kinetic; // the kinetic-energy magnitude recorder, if asked for
+    std::optional<ae::MomentSettings> moments;  // the dynamic moment-tensor recorder, if asked for
     // Above 1: the step's thread count is chosen while the run goes, at most
     // this many (ThreadGovernor); otherwise the OpenMP setting is kept.
     int adapt_threads = 0;
@@ -61,7 +63,7 @@ struct LoopState {
     EnergyLedger energy;
     KernelState protocol;            // the load protocol's state as named arrays (LoadProtocol::save)
     std::uint64_t next_snapshot = 0; // the snapshot schedule's next strain (index into its at_strains)
-    KernelState recorder;            // the kinetic-energy watches
+    KernelState recorder;            // the kinetic-energy watches and the moment-tensor sources
     // the thread choice, kept across the calls of a run in parts (not checkpointed: a resumed run starts afresh)
     std::shared_ptr<ThreadGovernor> governor;
 };
@@ -75,6 +77,8 @@ class LoopObserver {
                          const std::vector<double> & /*normal_velocity*/) {}
     // Watches of the kinetic-energy recorder that ended this step (often none).
     virtual void kinetic(const std::vector<ae::KineticResult> &) {}
+    // Sources of the moment-tensor recorder that ended this step (often none).
+    virtual void moments(const std::vector<ae::MomentResult> &) {}
     // The platen strain reached the next snapshot strain (contacts synced).
     virtual void snapshot(const Scene &, double /*strain*/) {}
     virtual void progress(std::int64_t /*step*/, double /*strain*/) {}

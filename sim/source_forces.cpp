@@ -30,8 +30,9 @@ void add(std::vector<BoundaryForce> &out, const ParticleStore &p, const std::vec
 
 } // namespace
 
-void boundary_forces(const Scene &s, const std::vector<std::uint8_t> &inside, std::vector<BoundaryForce> &out,
-                     const std::vector<std::uint32_t> *bonds, const std::vector<std::uint32_t> *contacts) {
+void boundary_forces(const Scene &s, const ContactStore &ct, const std::vector<std::uint8_t> &inside,
+                     std::vector<BoundaryForce> &out, const std::vector<std::uint32_t> *bonds,
+                     const std::vector<std::uint32_t> *contacts) {
     out.clear();
     const ParticleStore &p = s.particles;
     const BondStore &bd = s.bonds;
@@ -46,7 +47,6 @@ void boundary_forces(const Scene &s, const std::vector<std::uint8_t> &inside, st
         const Vec3d point = p.position(i) + d * (p.radius[i] / (p.radius[i] + p.radius[j]));
         add(out, p, inside, i, j, 0, bond_force_on_j(s, b), point);
     }
-    const ContactStore &ct = s.contacts;
     const std::size_t nc = contacts ? contacts->size() : ct.size();
     for (std::size_t q = 0; q < nc; ++q) {
         const std::size_t n = contacts ? (*contacts)[q] : q;

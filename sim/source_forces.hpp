@@ -25,10 +25,10 @@ Vec3d bond_force_on_j(const Scene &s, std::size_t b);
 
 // Every bond and touching contact with exactly one end flagged in `inside`
 // (by particle index), in (pair, kind) order; of the bonds and contacts at the
-// given indices only, when given. `s.contacts` must be current
-// (Kernel::sync_contacts).
-void boundary_forces(const Scene &s, const std::vector<std::uint8_t> &inside, std::vector<BoundaryForce> &out,
-                     const std::vector<std::uint32_t> *bonds = nullptr,
+// given indices only, when given. The contacts are `ct`'s: a kernel's
+// (Kernel::contact_pairs) or the scene's after Kernel::sync_contacts.
+void boundary_forces(const Scene &s, const ContactStore &ct, const std::vector<std::uint8_t> &inside,
+                     std::vector<BoundaryForce> &out, const std::vector<std::uint32_t> *bonds = nullptr,
                      const std::vector<std::uint32_t> *contacts = nullptr);
 
 } // namespace aedem::ae

@@ -146,9 +146,7 @@ std::vector<MomentResult> run_breaks(Scene s, const std::vector<std::uint32_t> &
     for (int n = 0; n <= steps; ++n) {
         const std::size_t first = s.breaks.size();
         k->step(s, false);
-        if (rec.reads(s, first))
-            k->sync_contacts(s);
-        for (MomentResult &r : rec.update(s, first))
+        for (MomentResult &r : rec.update(s, first, k->contact_pairs(s)))
             out.push_back(std::move(r));
     }
     for (MomentResult &r : rec.finish())
@@ -183,8 +181,8 @@ TEST_CASE("dynamic moment tensor: the recorder's bookkeeping equals a brute forc
         k->step(s, false);
         const bool reads = rec.reads(s, first);
         if (reads)
-            k->sync_contacts(s);
-        REQUIRE(rec.update(s, first).empty());
+            k->sync_contacts(s); // the brute force reads the scene's copy, the recorder the kernel's own pairs
+        REQUIRE(rec.update(s, first, k->contact_pairs(s)).empty());
         if (first == 0 && s.breaks.size() == 1) { // the brute force's region and baseline, by its own rule
             const BreakRecord &br = s.breaks[0];
             centre = {br.x, br.y, br.z};
@@ -193,10 +191,10 @@ TEST_CASE("dynamic moment tensor: the recorder's bookkeeping equals a brute forc
                 inside[i] = s.particles.id[i] == br.i || s.particles.id[i] == br.j ||
                             (s.particles.motion[i] == static_cast<std::uint8_t>(Motion::free) &&
                              norm(s.particles.position(i) - centre) <= m.radius);
-            boundary_forces(s, inside, base);
+            boundary_forces(s, s.contacts, inside, base);
         }
         if (reads && !base.empty()) {
-            boundary_forces(s, inside, now); // every bond and contact scanned
+            boundary_forces(s, s.contacts, inside, now); // every bond and contact scanned
             MomentTensor t{};
             const auto add = [&t](const Vec3d &g, const Vec3d &r, double sign) {
                 const double v[6] = {g.x * r.x,
@@ -346,24 +344,23 @@ TEST_CASE("dynamic moment tensor: a recorder saved and restored mid-source goes 
     for (int n = 0; n <= 800; ++n) {
         const std::size_t first = s.breaks.size();
         k->step(s, false);
-        if (straight.reads(s, first))
-            k->sync_contacts(s);
-        for (MomentResult &r : straight.update(s, first))
+        const ContactStore &pairs = k->contact_pairs(s);
+        for (MomentResult &r : straight.update(s, first, pairs))
             a.push_back(r);
         if (n < 100) {
-            for (MomentResult &r : resumed.update(s, first))
+            for (MomentResult &r : resumed.update(s, first, pairs))
                 c.push_back(r);
         } else if (n == 100) {
             REQUIRE(resumed.active() == 1);
             std::map<std::string, std::vector<double>> reals;
             std::map<std::string, std::vector<std::uint32_t>> ids;
-            resumed.update(s, first);
+            resumed.update(s, first, pairs);
             resumed.save(reals, ids);
             MomentRecorder fresh(m);
             fresh.restore(reals, ids);
             resumed = fresh;
         } else {
-            for (MomentResult &r : resumed.update(s, first))
+            for (MomentResult &r : resumed.update(s, first, pairs))
                 c.push_back(r);
         }
     }
@@ -378,7 +375,7 @@ TEST_CASE("dynamic moment tensor: a recorder saved and restored mid-source goes 
     std::map<std::string, std::vector<std::uint32_t>> ids;
     MomentRecorder open(m);
     Scene t = s;
-    open.update(t, 0);
+    open.update(t, 0, t.contacts);
     open.save(reals, ids);
     ids["moment_counts"].push_back(1);
     CHECK_THROWS_AS(MomentRecorder(m).restore(reals, ids), std::invalid_argument);

@@ -416,10 +416,13 @@ def recorder_table(costs):
     labels = (("none", "none"), ("energy_budget", "energy budget (losses summed every step)"),
               ("sensors_20", "20 virtual sensors (every 10 steps)"),
               ("kinetic_magnitude", "kinetic magnitude (watches around each break)"),
-              ("all", "all three (the paper case)"))
+              ("dynamic_moments", "dynamic moment tensors (sources around each break)"),
+              ("all", "all four (the paper case)"))
     out = ["| recorders on | us per step (median) | over none | runs (us per step) | breaks |",
            "| --- | --- | --- | --- | --- |"]
     for key, label in labels:
+        if key not in runs:  # measured before that recorder existed
+            continue
         rs = runs[key]
         m = median(rs)
         over = "" if key == "none" else f"{m - base:+.0f} us ({100 * (m - base) / base:+.1f} %)"
@@ -493,14 +496,29 @@ def ae_science_table(e):
         return f"{fmt.format(scale * v['mean'])} +- {fmt.format(scale * v['sd'])}"
 
     pct = lambda key: ms(key, "{:.0f}", 100.0)
+    dynamic = st.get("source_closing_fraction_static", {}).get("n", 0) > 0
+
+    def interval(key):
+        v = st[key]
+        return f"{v['mean']:.2f} (95 % interval {v['ci_lo']:.2f} - {v['ci_hi']:.2f})"
+
+    reading = ("the dynamic tensor (Hazzard & Young: the force changes its broken bonds' particles exert on their "
+               "surroundings)" if dynamic else "the static tensor (the force dipoles its breaks release)")
     rows = [
         ("Mw, smallest / median / largest", f"{ms('mw_min')} / {ms('mw_median')} / {ms('mw_max')}",
-         "Hanks-Kanamori from each event's moment tensor (the force dipoles its breaks release)"),
-        ("b of Mw (maximum likelihood), Mc", f"{ms('b_mle_mw')}, Mc {ms('mc_mw')}", "the b rules of the energy magnitudes, on Mw"),
+         f"Hanks-Kanamori from each event's moment tensor, {reading}"),
+        ("b of Mw (maximum likelihood), Mc", f"{interval('b_mle_mw')}, Mc {ms('mc_mw')}",
+         "the b rules of the energy magnitudes, on Mw"),
         ("source type: tensile / shear / mixed / closing (% of events)",
          f"{pct('source_tensile_fraction')} / {pct('source_shear_fraction')} / {pct('source_mixed_fraction')} / "
          f"{pct('source_closing_fraction')}",
          "Vavrycuk decomposition, Ohtsu's DC 40 / 60 % thresholds"),
+    ]
+    if dynamic:
+        rows.append(("static tensors: tensile / closing (% of events), median Mw",
+                     f"{pct('source_tensile_fraction_static')} / {pct('source_closing_fraction_static')}, "
+                     f"{ms('mw_static_median')}", "the force dipoles the breaks release, same events"))
+    rows += [
         ("events detected by 1 / 4 / 20 sensors (%)",
          f"{pct('detection_1')} / {pct('detection_4')} / {pct('detection_20')}",
          "picks on each transducer face's normal acceleration, matched to events"),

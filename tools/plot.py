@@ -432,7 +432,17 @@ def moment_tensors(f, out, written):
     ax.set_title("Mw against the energy magnitudes", fontsize=9)
     kinds = np.bincount(f[e + "source_type"][()][ok], minlength=4)
     labels = ["tensile", "shear", "mixed", "closing"]
-    ax2.bar(labels, 100 * kinds / max(kinds.sum(), 1), color=["tab:red", "tab:blue", "tab:purple", "tab:gray"])
+    rule = f[e + "moment_tensor"].attrs.get("rule", "")
+    dynamic = "dynamic" in (rule.decode() if isinstance(rule, bytes) else str(rule))
+    at = np.arange(4)
+    ax2.bar(at - 0.2, 100 * kinds / max(kinds.sum(), 1), 0.4, color=["tab:red", "tab:blue", "tab:purple", "tab:gray"],
+            label="dynamic (Hazzard & Young)" if dynamic else "static (released bond forces)")
+    if dynamic and e + "source_type_static" in f:
+        ks = np.bincount(f[e + "source_type_static"][()][np.isfinite(f[e + "mw_static"][()])], minlength=4)
+        ax2.bar(at + 0.2, 100 * ks / max(ks.sum(), 1), 0.4, color="none", edgecolor="k", hatch="//",
+                label="static (released bond forces)")
+    ax2.set_xticks(at, labels)
+    ax2.legend(fontsize=7)
     ax2.set_ylabel("events (%)")
     ax2.set_title("source type (Ohtsu: DC >= 60 % shear, <= 40 % tensile)", fontsize=9)
     g = "analysis/gutenberg_richter_mw/"

@@ -162,6 +162,14 @@ def ae_science(f):
                     "b_mle_mw": float(g["b_mle"][0]), "mc_mw": float(g["mc"][0]),
                     "source_tensile_fraction": kinds[0] / total, "source_shear_fraction": kinds[1] / total,
                     "source_mixed_fraction": kinds[2] / total, "source_closing_fraction": kinds[3] / total})
+        rule = f[e + "moment_tensor"].attrs.get("rule", "")
+        if "dynamic" in (rule.decode() if isinstance(rule, bytes) else str(rule)):  # the static readings beside them
+            mws = f[e + "mw_static"][()]
+            oks = np.isfinite(mws)
+            ks = np.bincount(f[e + "source_type_static"][()][oks], minlength=4)
+            out.update({"mw_static_median": float(np.median(mws[oks])),
+                        "source_tensile_fraction_static": ks[0] / max(int(ks.sum()), 1),
+                        "source_closing_fraction_static": ks[3] / max(int(ks.sum()), 1)})
     a = "analysis/sensors/"
     if a + "sensor_count" in f:
         k = list(f[a + "sensor_count"][()])

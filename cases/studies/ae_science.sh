@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The paper case's AE science over seeds: moment tensors, source types,
-# detection by the virtual transducers, source location. The case as it is
-# over four seeds (two single-thread runs at a time, about 20 minutes each on
-# a 2-core machine), the figures of the first seed, and one seed without
+# The paper case's AE science over seeds: moment tensors (dynamic and static),
+# source types, detection by the virtual transducers, source location. The
+# case as it is over eight seeds (two single-thread runs at a time, about 40
+# minutes on a 2-core machine), the figures of the first seed, and one seed without
 # local damping up to strain 0.012 (before the peak: the events are alone in
 # time), which shows what the damping does to the waves the sensors locate
 # from. Keeps the summaries and figures (not the runs) in
@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 aedem=${1:-build/aedem}
-seeds=${2:-4}
+seeds=${2:-8}
 scratch=${AEDEM_SCRATCH:-out/ji2013_ensemble}
 keep=cases/results/ji2013_ae_science
 mkdir -p "$keep"

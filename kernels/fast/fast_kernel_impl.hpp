@@ -136,6 +136,7 @@ template <class Real, bool Bonds, bool Rotation, class Contact, bool Damping> cl
     }
 
     void sync_contacts(Scene &s) override;
+    const ContactStore &contact_pairs(const Scene &) const override { return verlet_.pairs(); }
     KernelState save_state() const override;
     void restore_state(const Scene &s, const KernelState &state) override;
 

@@ -626,14 +626,17 @@ def test_determinism(binary, tmp):
 
 
 def test_recorders_leave_physics(binary, tmp):
-    """The AE recorders only watch: a run with the energy budget, 20 sensors and the kinetic magnitude on steps
-    the same particles, bonds and breaks, bit for bit, as one with all of them off (same case, seed, threads).
+    """The AE recorders only watch: a run with the energy budget, 20 sensors, the kinetic magnitude and the dynamic
+    moment tensors on steps the same particles, bonds and breaks, bit for bit, as one with all of them off (same
+    case, seed, threads).
     Built with fused multiply-adds formed only where the source writes them: otherwise the compiler's choice
     differs between the two builds of the step and round-off alone tells the runs apart."""
     args = ["--set", "bonds.tensile_strength_mean=20e6", "--set", "loading.final_strain=0.004",
             "--set", "output.figures=false", "--threads", "1", "--fixed-threads"]
-    on = ["--set", "output.energy_budget=true", "--set", "sensors.count=20", "--set", "ae.kinetic_magnitude=true"]
-    off = ["--set", "output.energy_budget=false", "--set", "sensors.count=0", "--set", "ae.kinetic_magnitude=false"]
+    on = ["--set", "output.energy_budget=true", "--set", "sensors.count=20", "--set", "ae.kinetic_magnitude=true",
+          "--set", "ae.dynamic_moments=true"]
+    off = ["--set", "output.energy_budget=false", "--set", "sensors.count=0", "--set", "ae.kinetic_magnitude=false",
+           "--set", "ae.dynamic_moments=false"]
     runs = {}
     for name, extra in (("on", on), ("off", off)):
         code, out, err = run(binary, "run", SMALL, "--out", f"{tmp}_{name}", *args, *extra)
@@ -898,6 +901,8 @@ RESTART_ARGS = ("--set", "loading.final_strain=0.005", "--set", "output.snapshot
                 "--set", "output.figures=false", "--set", "sensors.count=6", "--set", "ae.kinetic_magnitude=true",
                 # rolling resistance: its springs travel through checkpoints and between ranks too
                 "--set", "rolling.coefficient=0.1", "--set", "rolling.damping_ratio=0.2")
+# one rank only: the dynamic moment tensors' open sources travel through checkpoints too
+SERIAL_RESTART_ARGS = (*RESTART_ARGS, "--set", "ae.dynamic_moments=true")
 
 
 def last_sample(path):
@@ -918,10 +923,10 @@ def test_restart_equal(binary, tmp):
     run's bit for bit, on 1 and on 2 threads."""
     for threads in ("1", "2"):
         straight, cut = f"{tmp}_straight_{threads}", f"{tmp}_cut_{threads}"
-        code, out, err = run(binary, "run", SMALL, "--out", straight, "--threads", threads, *RESTART_ARGS)
+        code, out, err = run(binary, "run", SMALL, "--out", straight, "--threads", threads, *SERIAL_RESTART_ARGS)
         check(code == 0, err)
         wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
-        p = subprocess.Popen([binary, "run", SMALL, "--out", cut, "--threads", threads, *RESTART_ARGS],
+        p = subprocess.Popen([binary, "run", SMALL, "--out", cut, "--threads", threads, *SERIAL_RESTART_ARGS],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wait_for_checkpoint(p, cut)
         time.sleep(0.4 * wall)
@@ -1029,7 +1034,7 @@ def test_kill_resume(binary, tmp):
     """kill -9 at 20 random moments, `aedem resume` each: all finish, lose at most one checkpoint interval, and end
     bitwise equal to the uninterrupted run."""
     ref = f"{tmp}_ref"
-    code, out, err = run(binary, "run", SMALL, "--out", ref, *RESTART_ARGS)
+    code, out, err = run(binary, "run", SMALL, "--out", ref, *SERIAL_RESTART_ARGS)
     check(code == 0, err)
     wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
     rng = np.random.default_rng(11)
@@ -1037,7 +1042,7 @@ def test_kill_resume(binary, tmp):
     lost = []
     for k in range(20):
         out_dir = f"{tmp}_{k}"
-        p = subprocess.Popen([binary, "run", SMALL, "--out", out_dir, *RESTART_ARGS],
+        p = subprocess.Popen([binary, "run", SMALL, "--out", out_dir, *SERIAL_RESTART_ARGS],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         # from the step-0 checkpoint on (before it there is nothing to resume: the case is run again), some kills
         # land after the end; a fixed allowance for the set-up raced with a loaded machine
