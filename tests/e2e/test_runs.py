@@ -435,7 +435,8 @@ def test_energy_balance(binary, tmp):
     """A weakened pack compressed through its failure: the budget closes."""
     code, out, err = run(binary, "run", SMALL, "--out", tmp, "--threads", "2", "--set", "loading.final_strain=0.01",
                          "--set", "bonds.tensile_strength_mean=20e6", "--set", "output.figures=false",
-                         "--set", "sensors.count=12", "--set", "ae.kinetic_magnitude=true")
+                         "--set", "sensors.count=12", "--set", "ae.kinetic_magnitude=true",
+                         "--set", "ae.dynamic_moments=true")
     check(code == 0, f"run failed: {err}")
     with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
         # Hazzard & Young kinetic magnitudes of the same run: every break watched once
@@ -483,18 +484,41 @@ def test_energy_balance(binary, tmp):
         for k in range(nb):
             d = -np.outer(force[k], branch[k])
             m[of_break[k]] += 0.5 * (d + d.T)
-        mt = f["events/ae/moment_tensor"][()]
+        mt = f["events/ae/moment_tensor_static"][()]
         check(mt.shape == (ne, 6), f"moment tensor shape {mt.shape}")
         mine = np.c_[m[:, 0, 0], m[:, 1, 1], m[:, 2, 2], m[:, 0, 1], m[:, 0, 2], m[:, 1, 2]]
-        check(np.allclose(mt, mine, rtol=1e-9, atol=1e-12 * np.abs(mine).max()), "moment tensors = the break log's dipoles")
+        check(np.allclose(mt, mine, rtol=1e-9, atol=1e-12 * np.abs(mine).max()), "static tensors = the break log's dipoles")
         ev_eig = np.sort(np.linalg.eigvalsh(m), axis=1)[:, ::-1]
-        check(np.allclose(f["events/ae/eigenvalues"][()], ev_eig, atol=1e-9 * np.abs(ev_eig).max()), "eigenvalues")
+        check(np.allclose(f["events/ae/eigenvalues_static"][()], ev_eig, atol=1e-9 * np.abs(ev_eig).max()), "eigenvalues")
+        # the dynamic tensors: every break in one source once; an event's tensor the sum of its sources'
+        src = f["events/sources/"]
+        first, count, rows = src["first_break"][()], src["break_count"][()], src["breaks"][()]
+        check(np.array_equal(np.sort(rows), np.arange(nb)) and count.sum() == nb, "each break in exactly one source")
+        check(np.array_equal(first, rows[np.r_[0, np.cumsum(count)[:-1]]]), "a source's first break leads its rows")
+        dyn = np.full((ne, 6), np.nan)
+        for k, t in enumerate(src["moment_tensor"][()]):
+            e_k = of_break[first[k]]
+            dyn[e_k] = t if np.isnan(dyn[e_k, 0]) else dyn[e_k] + t
+        got = f["events/ae/moment_tensor"][()]
+        check(np.array_equal(np.isnan(got[:, 0]), np.isnan(dyn[:, 0])) and
+              np.allclose(got[~np.isnan(dyn[:, 0])], dyn[~np.isnan(dyn[:, 0])], rtol=1e-12, atol=0),
+              "dynamic tensors = the sums of the events' sources")
+        check(b"dynamic" in bytes(f["events/ae/moment_tensor"].attrs["rule"]), "the main tensor says it is the dynamic one")
+        full = np.zeros((ne, 3, 3))
+        for a_, (i_, j_) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
+            full[:, i_, j_] = full[:, j_, i_] = np.nan_to_num(got[:, a_])
+        dyn_eig = np.sort(np.linalg.eigvalsh(full), axis=1)[:, ::-1]
+        fine = ~np.isnan(got[:, 0])
+        check(np.allclose(f["events/ae/eigenvalues"][()][fine], dyn_eig[fine], atol=1e-9 * np.abs(dyn_eig).max()),
+              "dynamic eigenvalues")
         iso, clvd, dc = f["events/ae/iso"][()], f["events/ae/clvd"][()], f["events/ae/dc"][()]
-        check(np.allclose(np.abs(iso) + np.abs(clvd) + dc, 100.0), "ISO + CLVD + DC = 100 %")
+        check(np.allclose((np.abs(iso) + np.abs(clvd) + dc)[fine], 100.0), "ISO + CLVD + DC = 100 %")
         m0, mw = f["events/ae/m0"][()], f["events/ae/mw"][()]
-        check(np.allclose(mw, 2 / 3 * (np.log10(m0) - 9.1)), "Hanks-Kanamori")
+        check(np.allclose(mw, 2 / 3 * (np.log10(m0) - 9.1), equal_nan=True), "Hanks-Kanamori")
         kinds = np.bincount(f["events/ae/source_type"][()], minlength=4)
-        print(f"moment tensors: Mw {mw.min():.2f} to {mw.max():.2f}; tensile / shear / mixed / closing {kinds}")
+        static = np.bincount(f["events/ae/source_type_static"][()], minlength=4)
+        print(f"moment tensors: Mw {np.nanmin(mw):.2f} to {np.nanmax(mw):.2f} from {len(first)} sources; tensile / "
+              f"shear / mixed / closing {kinds} (static {static})")
         loc = f["analysis/location/"]
         check(set(loc["event"][()]) <= set(range(ne)) and np.all(loc["sensors_used"][()] >= 4), "located events")
         check(np.all(loc["error"][()] >= 0), "location errors")
