@@ -24,6 +24,10 @@ class RankObserver final : public LoopObserver {
         if (root_)
             root_->kinetic(done);
     }
+    void moments(const std::vector<ae::MomentResult> &done) override {
+        if (root_)
+            root_->moments(done);
+    }
     void snapshot(const Scene &s, double strain) override {
         if (root_)
             root_->snapshot(s, strain);
