@@ -518,6 +518,10 @@ def ae_science_table(e):
         rows.append(("static tensors: tensile / closing (% of events), median Mw",
                      f"{pct('source_tensile_fraction_static')} / {pct('source_closing_fraction_static')}, "
                      f"{ms('mw_static_median')}", "the force dipoles the breaks release, same events"))
+        rows.append(("closing among single-break events / breaks of a bond in compression (%)",
+                     f"{pct('closing_fraction_single_break')} / {pct('compressed_break_fraction')}",
+                     "a bond that breaks (by its bending stress) while its normal force is compressive releases "
+                     "an implosive dipole"))
     rows += [
         ("events detected by 1 / 4 / 20 sensors (%)",
          f"{pct('detection_1')} / {pct('detection_4')} / {pct('detection_20')}",

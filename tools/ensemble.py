@@ -53,6 +53,8 @@ FIELDS = [("modulus_GPa", "elastic modulus (GPa)"), ("tangent_initial_GPa", "tan
           ("mw_static_median", "Mw of the static tensors, median"),
           ("source_tensile_fraction_static", "static tensors: source type tensile"),
           ("source_closing_fraction_static", "static tensors: source type closing"),
+          ("closing_fraction_single_break", "single-break events: source type closing"),
+          ("compressed_break_fraction", "breaks whose bond was in compression (released force pushes apart)"),
           ("detection_1", "detected by 1 sensor (acceleration picks)"),
           ("detection_4", "detected by 4 sensors"), ("detection_20", "detected by 20 sensors"),
           ("detection_1_kinetic_energy", "detected by 1 sensor, kinetic-energy picks"),

@@ -170,6 +170,14 @@ def ae_science(f):
             out.update({"mw_static_median": float(np.median(mws[oks])),
                         "source_tensile_fraction_static": ks[0] / max(int(ks.sum()), 1),
                         "source_closing_fraction_static": ks[3] / max(int(ks.sum()), 1)})
+        # a bond whose released force pushes its spheres apart was in compression when it broke
+        b = "events/breaks/"
+        push = (f[b + "force_x"][()] * f[b + "branch_x"][()] + f[b + "force_y"][()] * f[b + "branch_y"][()] +
+                f[b + "force_z"][()] * f[b + "branch_z"][()])
+        out["compressed_break_fraction"] = float(np.mean(push > 0)) if len(push) else float("nan")
+        single = f[e + "break_count"][()] == 1
+        kinds = f[e + "source_type"][()]
+        out["closing_fraction_single_break"] = float(np.mean(kinds[single & ok] == 3)) if np.any(single & ok) else float("nan")
     a = "analysis/sensors/"
     if a + "sensor_count" in f:
         k = list(f[a + "sensor_count"][()])
