@@ -28,7 +28,7 @@ const Vec3d middle{0.5 * edge, 0.5 * edge, 0.5 * edge};
 // (1 + strain) along x (or in pure shear: x stretched and y shortened by
 // strain) with a shell of spheres held, relaxed with local damping; bonds too
 // strong to break.
-Scene strained_pack(bool shear) {
+Scene make_strained_pack(bool shear) {
     GeneratorSettings g;
     g.box = {edge, edge, edge};
     g.count = 3000;
@@ -64,6 +64,16 @@ Scene strained_pack(bool shear) {
     for (int n = 0; n < 6000; ++n)
         k->step(s, false);
     return s;
+}
+
+// The two packs, made once for all the tests (each test takes a copy).
+const Scene &strained_pack(bool shear) {
+    if (shear) {
+        static const Scene pure_shear = make_strained_pack(true);
+        return pure_shear;
+    }
+    static const Scene uniaxial = make_strained_pack(false);
+    return uniaxial;
 }
 
 // Lame constants of the pack's interior from its bond forces (Love-Weber
@@ -162,7 +172,7 @@ double iso_of_tensile_crack(const Lame &l) {
 } // namespace
 
 TEST_CASE("dynamic moment tensor: the recorder's bookkeeping equals a brute force of its definition") {
-    Scene s = strained_pack(false);
+    Scene s = strained_pack(false); // a copy
     const std::size_t b = central_bond(s, {1, 0, 0});
     s.bonds.tensile_strength[b] = s.bonds.shear_strength[b] = 1.0;
     s.local_damping = 0.0;
@@ -330,7 +340,7 @@ TEST_CASE("dynamic moment tensor: two breaks apart in one source add up, and M0 
 }
 
 TEST_CASE("dynamic moment tensor: a recorder saved and restored mid-source goes on bit for bit") {
-    Scene s = strained_pack(false);
+    Scene s = strained_pack(false); // a copy
     const std::size_t b = central_bond(s, {1, 0, 0});
     s.bonds.tensile_strength[b] = s.bonds.shear_strength[b] = 1.0;
     const std::size_t b2 = central_bond(s, {1, 0, 0}, {b});
