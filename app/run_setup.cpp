@@ -158,19 +158,19 @@ std::uint64_t checkpoint_estimate(const Scene &s) {
     return 64 * 1024 + 8 * (30 * s.particles.size() + 25 * s.bonds.size() + 8 * s.contacts.size());
 }
 
-// The event clustering's windows as a run can know them: Lc, and Tc = Lc / (0.5 Vs0)
-// unless the case gives them (the modulus is measured only after the run: the
-// contact modulus E0 bounds it from above).
-std::pair<double, double> run_windows(const Prepared &p, double length) {
+// The clustering's time window as a run can know it for a length window:
+// Tc = length / (0.5 Vs0) unless the case gives it (the modulus is measured only
+// after the run: the contact modulus E0 bounds it from above).
+double run_time_window(const Prepared &p, double length) {
     const CaseSpec::Ae &a = p.spec.ae;
     if (a.time_window > 0.0)
-        return {length, a.time_window};
+        return a.time_window;
     const Scene &s = p.built.scene;
     const ParticleStore &ps = s.particles;
     const double density = ps.size() ? ps.mass[0] / (4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[0], 3)) : 1.0;
     const double solid = p.built.generated ? p.built.generator.solid_fraction : 1.0;
     const double g = s.material.youngs_modulus / (2.0 * (1.0 + a.poisson_ratio));
-    return {length, length / (0.5 * std::sqrt(g / (density * solid)))};
+    return length / (0.5 * std::sqrt(g / (density * solid)));
 }
 
 // The kinetic-magnitude recorder's radius and window (see the case keys).
@@ -181,7 +181,7 @@ ae::KineticSettings kinetic_settings(const Prepared &p) {
     k.radius = a.kinetic_radius > 0.0  ? a.kinetic_radius
                : a.length_window > 0.0 ? a.length_window
                                        : p.built.mean_diameter;
-    k.window = a.kinetic_window > 0.0 ? a.kinetic_window : run_windows(p, k.radius).second;
+    k.window = a.kinetic_window > 0.0 ? a.kinetic_window : run_time_window(p, k.radius);
     return k;
 }
 
@@ -189,7 +189,8 @@ ae::KineticSettings kinetic_settings(const Prepared &p) {
 ae::MomentSettings moment_settings(const Prepared &p) {
     const CaseSpec::Ae &a = p.spec.ae;
     ae::MomentSettings m;
-    const auto [lc, tc] = run_windows(p, a.length_window > 0.0 ? a.length_window : p.built.mean_diameter);
+    const double lc = a.length_window > 0.0 ? a.length_window : p.built.mean_diameter;
+    const double tc = run_time_window(p, lc);
     m.radius = a.moment_radius;
     m.link_distance = lc;
     m.link_time = tc;
