@@ -125,18 +125,18 @@ aedem_layer(kernels EXPOSE kernels
   LINKS aedem_core)
 aedem_layer(ae EXPOSE ae
   SOURCES ae/event_clustering.cpp ae/gutenberg_richter.cpp ae/kaiser.cpp ae/picking.cpp ae/moment_tensor.cpp
-          ae/location.cpp ae/pipeline.cpp
+          ae/location.cpp ae/pipeline.cpp ae/wave_speed.cpp
   LINKS aedem_base Eigen3::Eigen)
 aedem_layer(sim EXPOSE sim
   SOURCES sim/measurements.cpp sim/strain_gauges.cpp sim/confinement.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
           sim/thread_governor.cpp sim/protocols/load_protocol.cpp sim/protocols/monotonic.cpp sim/protocols/cyclic.cpp
-          sim/protocols/confined.cpp sim/protocols/lateral_servo.cpp sim/source_forces.cpp sim/moment_recorder.cpp
+          sim/protocols/confined.cpp sim/protocols/lateral_servo.cpp sim/source_forces.cpp sim/moment_recorder.cpp sim/active_source.cpp sim/softening_recorder.cpp
   LINKS aedem_kernels aedem_ae)
 target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io
   SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/catalogue_columns.cpp io/h5_writer.cpp io/h5_rebuild.cpp
-          io/results_file.cpp io/xdmf_writer.cpp io/checkpoint.cpp io/sha256.cpp io/ae_analysis.cpp
-          io/analysis_write.cpp io/analysis_sensors.cpp io/analysis_moments.cpp
+          io/results_file.cpp io/results_recorders.cpp io/xdmf_writer.cpp io/checkpoint.cpp io/sha256.cpp io/ae_analysis.cpp
+          io/analysis_write.cpp io/analysis_sensors.cpp io/analysis_moments.cpp io/analysis_location.cpp
   LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
 target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
 # mpi: running one scene on many ranks over MPI (the halo exchange, the
@@ -150,7 +150,7 @@ endif()
 aedem_layer(app EXPOSE app
   SOURCES app/scene_builder.cpp app/figures.cpp app/progress.cpp app/run_driver.cpp app/case_run.cpp app/run_setup.cpp
           app/run_report.cpp app/kernel_factory.cpp app/resume_checks.cpp app/analysis_console.cpp app/output_lock.cpp app/stop_signal.cpp app/disk_space.cpp
-          app/mpi_launch.cpp app/plausibility.cpp app/run_status.cpp
+          app/mpi_launch.cpp app/plausibility.cpp app/run_status.cpp app/active_sources.cpp
   LINKS aedem_io)
 if(TARGET aedem_mpi) # `mpirun -np N aedem run CASE`
   target_link_libraries(aedem_app PUBLIC aedem_mpi)

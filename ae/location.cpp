@@ -97,4 +97,96 @@ SourceLocation locate(const std::vector<Arrival> &a, const LocationSettings &s) 
     return best;
 }
 
+SourceLocation locate_from(const std::vector<Arrival> &a, const LocationSettings &s, const Vec3d &x0, double t0) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (a.size() < 4 || !(s.speed > 0.0))
+        return SourceLocation{{nan, nan, nan}, nan, nan, 0, false};
+    return solve_from(a, s, Eigen::Vector4d{x0.x, x0.y, x0.z, t0});
+}
+
+Association associate(const std::vector<Pick> &picks, const std::vector<Vec3d> &sensors, const AssociationSettings &s) {
+    Association best;
+    std::size_t most = 0;
+    double tightest = std::numeric_limits<double>::infinity();
+    const int n = std::max(s.nodes, 2);
+    const std::size_t m = picks.size();
+    std::vector<std::pair<double, std::size_t>> reduced(m); // (t - travel, pick)
+    std::vector<std::size_t> in_window(sensors.size(), 0);
+    for (int ix = 0; ix < n; ++ix)
+        for (int iy = 0; iy < n; ++iy)
+            for (int iz = 0; iz < n; ++iz) {
+                const auto at = [&](double lo, double hi, int i) { return lo + (hi - lo) * i / (n - 1); };
+                const Vec3d node{at(s.lo.x, s.hi.x, ix), at(s.lo.y, s.hi.y, iy), at(s.lo.z, s.hi.z, iz)};
+                for (std::size_t q = 0; q < m; ++q)
+                    reduced[q] = {picks[q].time - norm(node - sensors[picks[q].sensor]) / s.speed, q};
+                std::sort(reduced.begin(), reduced.end());
+                // windows of width 2 tolerance over the reduced times: sensors counted once each
+                std::fill(in_window.begin(), in_window.end(), 0);
+                std::size_t distinct = 0, first = 0;
+                for (std::size_t last = 0; last < m; ++last) {
+                    if (in_window[picks[reduced[last].second].sensor]++ == 0)
+                        ++distinct;
+                    while (reduced[last].first - reduced[first].first > 2.0 * s.tolerance)
+                        if (--in_window[picks[reduced[first++].second].sensor] == 0)
+                            --distinct;
+                    const double origin = 0.5 * (reduced[first].first + reduced[last].first);
+                    if (distinct < most || origin < s.t0_from || origin > s.t0_to)
+                        continue;
+                    // one pick per sensor: the one nearest the window's middle
+                    std::vector<std::size_t> chosen(sensors.size(), m);
+                    for (std::size_t q = first; q <= last; ++q) {
+                        const std::size_t k = picks[reduced[q].second].sensor;
+                        if (chosen[k] == m ||
+                            std::abs(reduced[q].first - origin) <
+                                std::abs(picks[chosen[k]].time - origin - norm(node - sensors[k]) / s.speed))
+                            chosen[k] = reduced[q].second;
+                    }
+                    double spread = 0.0;
+                    for (std::size_t k = 0; k < sensors.size(); ++k)
+                        if (chosen[k] < m) {
+                            const double r = picks[chosen[k]].time - norm(node - sensors[k]) / s.speed - origin;
+                            spread += r * r;
+                        }
+                    if (distinct > most || spread < tightest) {
+                        most = distinct;
+                        tightest = spread;
+                        best.node = node;
+                        best.origin = origin;
+                        best.picks.clear();
+                        for (std::size_t k = 0; k < sensors.size(); ++k)
+                            if (chosen[k] < m)
+                                best.picks.push_back(chosen[k]);
+                    }
+                }
+            }
+    return best;
+}
+
+RobustLocation locate_rejecting(const std::vector<Arrival> &arrivals, const LocationSettings &s, const Vec3d &x0,
+                                double t0, std::size_t fewest, double limit) {
+    RobustLocation out;
+    for (std::size_t k = 0; k < arrivals.size(); ++k)
+        out.kept.push_back(k);
+    std::vector<Arrival> used = arrivals;
+    out.location = locate_from(used, s, x0, t0);
+    while (used.size() > fewest && std::isfinite(out.location.rms)) {
+        std::size_t worst = 0;
+        double largest = -1.0;
+        for (std::size_t q = 0; q < used.size(); ++q) {
+            const double r =
+                std::abs(used[q].time - out.location.origin_time - norm(out.location.x - used[q].sensor) / s.speed);
+            if (r > largest) {
+                largest = r;
+                worst = q;
+            }
+        }
+        if (largest <= limit)
+            break;
+        used.erase(used.begin() + static_cast<std::ptrdiff_t>(worst));
+        out.kept.erase(out.kept.begin() + static_cast<std::ptrdiff_t>(worst));
+        out.location = locate_from(used, s, out.location.x, out.location.origin_time);
+    }
+    return out;
+}
+
 } // namespace aedem::ae

@@ -60,6 +60,51 @@ std::size_t aic_onset(const std::vector<double> &x, std::size_t from, std::size_
     return onset;
 }
 
+double robust_noise(const std::vector<double> &x, std::size_t from, std::size_t to) {
+    to = std::min(to, x.size());
+    if (to <= from)
+        return 0.0;
+    std::vector<double> v(x.begin() + static_cast<std::ptrdiff_t>(from), x.begin() + static_cast<std::ptrdiff_t>(to));
+    const auto median = [](std::vector<double> &u) {
+        const auto mid = u.begin() + static_cast<std::ptrdiff_t>(u.size() / 2);
+        std::nth_element(u.begin(), mid, u.end());
+        return *mid;
+    };
+    const double centre = median(v);
+    for (double &u : v)
+        u = std::abs(u - centre);
+    return 1.4826 * median(v);
+}
+
+std::vector<std::size_t> lobe_picks(const std::vector<double> &x, std::size_t from, std::size_t to, double noise,
+                                    const LobePicker &s, std::size_t most) {
+    std::vector<std::size_t> picks;
+    to = std::min(to, x.size());
+    std::size_t k = from;
+    while (k < to && picks.size() < most) {
+        if (!(std::abs(x[k]) > s.trigger * noise)) {
+            ++k;
+            continue;
+        }
+        const double sign = x[k] > 0.0 ? 1.0 : -1.0;
+        std::size_t end = k, peak = k;
+        while (end < to && sign * x[end] > 0.0) {
+            if (sign * x[end] > sign * x[peak])
+                peak = end;
+            ++end;
+        }
+        const double height = sign * x[peak];
+        if (height >= s.quality * noise) {
+            std::size_t q = k;
+            while (sign * x[q] < s.fraction * height)
+                ++q;
+            picks.push_back(q);
+        }
+        k = end + 1;
+    }
+    return picks;
+}
+
 std::vector<std::int64_t> match_picks(const std::vector<double> &pick_time, double sx, double sy, double sz,
                                       const std::vector<EventWindow> &events, const MatchRule &rule) {
     // events by start time; a pick looks back over those that started before it

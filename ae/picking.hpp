@@ -28,6 +28,26 @@ std::vector<std::size_t> sta_lta_picks(const std::vector<double> &record, const 
 // after the onset, more for weaker arrivals. Windows of fewer than 6 samples: `to`.
 std::size_t aic_onset(const std::vector<double> &x, std::size_t from, std::size_t to);
 
+// The noise level of x[from, to): 1.4826 x its median absolute deviation (the
+// standard deviation of Gaussian noise; a pulse inside moves it little).
+double robust_noise(const std::vector<double> &x, std::size_t from, std::size_t to);
+
+// First-lobe picks on a signed record (the P-wave picker of location): a
+// lobe starts where |x| first exceeds `trigger` x noise; it runs while x keeps
+// that sign; it counts when its peak reaches `quality` x noise, and its pick is
+// the first sample that reaches `fraction` of the peak. A fixed fraction of
+// the pulse's own height is picked alike at every distance and strength, where
+// a threshold on the noise would pick the weak precursor of a strong pulse and
+// the body of a weak one. After a lobe the search goes on past its end, up to
+// `most` picks in [from, to).
+struct LobePicker {
+    double trigger = 5.0;
+    double quality = 10.0;
+    double fraction = 0.2;
+};
+std::vector<std::size_t> lobe_picks(const std::vector<double> &x, std::size_t from, std::size_t to, double noise,
+                                    const LobePicker &s, std::size_t most);
+
 struct EventWindow {
     double start = 0.0, end = 0.0; // s
     double x = 0.0, y = 0.0, z = 0.0;

@@ -102,11 +102,20 @@ void print_recorders(const AnalysisSummary &a) {
             a.sensors, a.picks, a.matched_picks, rates);
         say("                picking on kinetic energy instead: {} picks ({} matched); detected: {}\n", a.picks_kinetic,
             a.matched_picks_kinetic, before);
-        if (a.p_wave_speed > 0.0)
-            say("location        {} of {} events alone in time located inside the specimen (4 sensors or more, Vp = "
-                "{:.0f} m/s); error to the breaks' centroid: median {:.3g} mm, 90 % {:.3g} mm\n",
-                a.located, a.isolated_events, a.p_wave_speed, 1e3 * a.location_error_median,
+        if (a.p_wave_speed > 0.0) {
+            say("location        Vp = {:.0f} m/s {} (from the static modulus: {:.0f} m/s); {} of {} events alone in "
+                "time "
+                "located inside the specimen from 6 picks or more ({} picked on 6 sensors); error to the breaks' "
+                "centroid: median {:.3g} mm, 90 % {:.3g} mm\n",
+                a.p_wave_speed, a.p_wave_speed_measured ? "by the calibration shots" : "from the static modulus",
+                a.p_wave_speed_modulus, a.located, a.isolated_events, a.picked_events, 1e3 * a.location_error_median,
                 1e3 * a.location_error_p90);
+            if (a.onsets > 0)
+                say("                softening onsets (the bonds passing their strength: {} of them): {} of {} alone "
+                    "in time located ({} picked on 6 sensors); error median {:.3g} mm, 90 % {:.3g} mm\n",
+                    a.onsets, a.onsets_located, a.onsets_isolated, a.onsets_picked, 1e3 * a.onset_error_median,
+                    1e3 * a.onset_error_p90);
+        }
     }
     if (a.moment_tensors && a.events > 0) {
         const auto shares = [](const std::array<std::size_t, 4> &t) {

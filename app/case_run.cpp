@@ -1,5 +1,6 @@
 #include "app/case_run.hpp"
 
+#include "app/active_sources.hpp"
 #include "app/disk_space.hpp"
 #include "app/kernel_factory.hpp"
 #include "app/mpi_launch.hpp"
@@ -190,6 +191,13 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
         r.disk.emplace(folder, checkpoint_estimate(s));
         r.disk->require("a run of this case");
         r.results.emplace(path, meta, s, output_content(p.spec, s, p.built.frame));
+        if (o.ranks == 1) { // under mpirun the location takes the speed from the modulus (docs/ae.md)
+            const double spent = record_active_sources(p, s, loop.sensors, r.results->file());
+            if (spent > 0.0)
+                say("active sources  {} calibration shots timed at the sensors ({:.1f} s)\n",
+                    std::min(p.spec.sensors.active_sources, loop.sensors.id.size()), spent);
+            std::fflush(stdout);
+        }
         run->open_outputs(0.0);
         return run;
     } catch (...) {

@@ -39,6 +39,10 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
         throw CaseError(fmt::format("{}: dynamic moment tensors run on one rank (the bonds and contacts around a break "
                                     "are read from the whole scene); run without mpirun or set it false",
                                     spec.locate("ae.dynamic_moments")));
+    if (ranks > 1 && loop.softening) // it reads every bond's damage after every step
+        throw CaseError(fmt::format("{}: softening onsets are recorded on one rank (every bond is read after every "
+                                    "step); run without mpirun or set it false",
+                                    spec.locate("ae.softening_onsets")));
     if (ranks > 1) {
         ParticleReads reads; // what the loop's recorders read, and when
         reads.sensor_interval = loop.sensors.id.empty() ? 0 : loop.sensor_rows.every_steps;

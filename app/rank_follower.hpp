@@ -28,6 +28,10 @@ class RankObserver final : public LoopObserver {
         if (root_)
             root_->moments(done);
     }
+    void softening(const std::vector<SofteningOnset> &onsets) override {
+        if (root_)
+            root_->softening(onsets);
+    }
     void snapshot(const Scene &s, double strain) override {
         if (root_)
             root_->snapshot(s, strain);

@@ -42,6 +42,7 @@ class RunOutputs final : public LoopObserver {
     }
     void kinetic(const std::vector<ae::KineticResult> &done) override { results_.append_kinetic(done); }
     void moments(const std::vector<ae::MomentResult> &done) override { results_.append_moments(done); }
+    void softening(const std::vector<SofteningOnset> &onsets) override { results_.append_softening(onsets); }
     void snapshot(const Scene &s, double strain) override {
         results_.append_snapshot(s, strain);
         if (xdmf_)

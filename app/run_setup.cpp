@@ -217,6 +217,7 @@ LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
         l.kinetic = kinetic_settings(p);
     if (content.dynamic_moments)
         l.moments = moment_settings(p);
+    l.softening = content.softening;
     return l;
 }
 
@@ -228,6 +229,7 @@ OutputContent output_content(const CaseSpec &spec, const Scene &scene, const Loa
     c.sensors = choose_sensors(scene.particles, sn.count, 2, sn.face_diameter);
     c.kinetic_magnitude = spec.ae.kinetic_magnitude;
     c.dynamic_moments = spec.ae.dynamic_moments;
+    c.softening = spec.ae.softening_onsets && scene.bonds.size() > 0;
     c.picker = ae::PickerSettings{sn.sta_samples, sn.lta_samples, sn.trigger_ratio, sn.detrigger_ratio};
     c.enabled = !spec.output.snapshot_strains.empty();
     c.bonds = spec.output.snapshot_bonds;

@@ -98,9 +98,14 @@ struct AnalysisSummary {
     std::array<std::size_t, 4> source_types{};        // by ae::SourceType, of the main (dynamic if recorded) tensors
     std::array<std::size_t, 4> source_types_static{}; // of the static tensors
     bool dynamic_moments = false;                     // the run recorded dynamic moment tensors
-    // source location from the sensors' picks
-    std::size_t located = 0, isolated_events = 0;
+    // source location from the sensors' picks: the AE events (break clusters), and the bonds' softening onsets
+    // (the moments they radiate) when the run recorded them
+    std::size_t located = 0, isolated_events = 0, picked_events = 0;
     double p_wave_speed = 0.0, location_error_median = 0.0, location_error_p90 = 0.0;
+    double p_wave_speed_modulus = 0.0; // from the measured modulus; p_wave_speed is the shots' when they were fired
+    bool p_wave_speed_measured = false;
+    std::size_t onsets = 0, onsets_isolated = 0, onsets_picked = 0, onsets_located = 0;
+    double onset_error_median = 0.0, onset_error_p90 = 0.0;
 };
 
 // Analyses OUT/results.h5 in place (replacing an earlier analysis) and

@@ -1,7 +1,7 @@
 #include "io/analysis_parts.hpp"
 
-#include "ae/location.hpp"
 #include "ae/picking.hpp"
+#include "io/analysis_location.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -70,130 +70,79 @@ std::vector<double> normal_acceleration(const std::vector<double> &vn, const std
     return r;
 }
 
-double quantile(std::vector<double> v, double q) {
-    if (v.empty())
-        return std::nan("");
-    std::sort(v.begin(), v.end());
-    const double pos = q * static_cast<double>(v.size() - 1);
-    const std::size_t lo = static_cast<std::size_t>(pos);
-    const std::size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 } // namespace
 
-// Each event seen by four sensors or more is located from the first pick of
-// each of them (Geiger's method, P-wave speed `vp`), against its breaks' centroid.
-void locate_events(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, const SensorPicks &picks,
-                   const std::vector<double> &xyz, double vp, double sample_dt, double picker_window,
-                   const Vec3d &box_lo, const Vec3d &box_hi) {
-    const std::size_t ne = events.events.size(), ns = picks.detected.size();
-    std::vector<std::vector<double>> first(ne, std::vector<double>(ns, std::numeric_limits<double>::infinity()));
-    for (std::size_t q = 0; q < picks.time.size(); ++q)
-        if (picks.event[q] >= 0) {
-            double &t = first[static_cast<std::size_t>(picks.event[q])][static_cast<std::size_t>(picks.sensor[q])];
-            t = std::min(t, picks.time[q]);
-        }
-    // Only an event alone in time can be told apart at the sensors: no other
-    // event starts within the longest travel across the sensor array (plus the
-    // picker's window) before its start or after its end.
+// The events, and the bonds' softening onsets when the run recorded them,
+// located from the sensors' records: the P-wave speed of the calibration
+// shots when there were any, else vp (from the measured modulus).
+void locate_all(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, SensorRecords &records, double vp,
+                const ae::PickerSettings &pk) {
+    // the specimen's initial bounding box (sphere surfaces included)
+    const std::vector<double> x0 = f.read<double>("/particles/specimen/initial_position");
+    const std::vector<double> r0 = f.read<double>("/particles/specimen/radius");
     Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (std::size_t s = 0; s < ns; ++s) {
-        lo = {std::min(lo.x, xyz[3 * s]), std::min(lo.y, xyz[3 * s + 1]), std::min(lo.z, xyz[3 * s + 2])};
-        hi = {std::max(hi.x, xyz[3 * s]), std::max(hi.y, xyz[3 * s + 1]), std::max(hi.z, xyz[3 * s + 2])};
+    for (std::size_t i = 0; i < r0.size() && 3 * i + 2 < x0.size(); ++i) {
+        lo = {std::min(lo.x, x0[3 * i] - r0[i]), std::min(lo.y, x0[3 * i + 1] - r0[i]),
+              std::min(lo.z, x0[3 * i + 2] - r0[i])};
+        hi = {std::max(hi.x, x0[3 * i] + r0[i]), std::max(hi.y, x0[3 * i + 1] + r0[i]),
+              std::max(hi.z, x0[3 * i + 2] + r0[i])};
     }
-    const double alone = norm(hi - lo) / vp + picker_window;
-    std::vector<double> starts;
-    for (const ae::AeEvent &ev : events.events)
+    LocationRules rules;
+    const double measured = active_source_speed(f, records.position, rules.picker);
+    a.p_wave_speed_modulus = vp;
+    a.p_wave_speed_measured = measured > 0.0;
+    a.p_wave_speed = a.p_wave_speed_measured ? measured : vp;
+    rules.speed = a.p_wave_speed;
+    rules.lo = lo;
+    rules.hi = hi;
+    // only a source alone in time can be told apart at the sensors: no other starts within the longest travel
+    // across the sensor array (plus the STA window) of it
+    Vec3d slo{1e300, 1e300, 1e300}, shi{-1e300, -1e300, -1e300};
+    for (const Vec3d &p : records.position) {
+        slo = {std::min(slo.x, p.x), std::min(slo.y, p.y), std::min(slo.z, p.z)};
+        shi = {std::max(shi.x, p.x), std::max(shi.y, p.y), std::max(shi.z, p.z)};
+    }
+    const double alone = norm(shi - slo) / rules.speed + pk.sta * records.sample_dt;
+    const bool onsets = f.exists("/events/softening/time");
+    const std::vector<double> onset_time = onsets ? f.read<double>("/events/softening/time") : std::vector<double>{};
+    std::vector<double> starts = onset_time;
+    std::vector<SourceWindow> windows;
+    for (const ae::AeEvent &ev : events.events) {
         starts.push_back(ev.start_time);
-    std::sort(starts.begin(), starts.end());
-    const auto isolated = [&](const ae::AeEvent &ev) {
-        const auto from = std::lower_bound(starts.begin(), starts.end(), ev.start_time - alone);
-        const auto last = std::upper_bound(starts.begin(), starts.end(), ev.end_time + alone);
-        return last - from == 1; // itself only
-    };
-    std::vector<std::int64_t> event, used;
-    std::vector<std::uint8_t> inside;
-    std::vector<double> x, y, z, error, origin, rms, error_inside;
-    a.isolated_events = 0;
-    for (std::size_t e = 0; e < ne; ++e) {
-        if (!isolated(events.events[e]))
-            continue;
-        ++a.isolated_events;
-        std::vector<ae::Arrival> arrivals;
-        for (std::size_t s = 0; s < ns; ++s)
-            if (std::isfinite(first[e][s]))
-                arrivals.push_back({{xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2]}, first[e][s]});
-        if (arrivals.size() < 4)
-            continue;
-        ae::SourceLocation l = ae::locate(arrivals, ae::LocationSettings{vp});
-        // a pick of another wave (a neighbouring event's, a reflection) spoils the fit: while the
-        // residuals exceed two sample intervals and five arrivals or more remain, the worst one goes
-        while (arrivals.size() > 4 && l.rms > 2.0 * sample_dt) {
-            std::size_t worst = 0;
-            double largest = -1.0;
-            for (std::size_t q = 0; q < arrivals.size(); ++q) {
-                const double r = std::abs(arrivals[q].time - l.origin_time - norm(l.x - arrivals[q].sensor) / vp);
-                if (r > largest) {
-                    largest = r;
-                    worst = q;
-                }
-            }
-            arrivals.erase(arrivals.begin() + static_cast<std::ptrdiff_t>(worst));
-            l = ae::locate(arrivals, ae::LocationSettings{vp});
-        }
-        const ae::AeEvent &ev = events.events[e];
-        event.push_back(static_cast<std::int64_t>(e));
-        used.push_back(static_cast<std::int64_t>(arrivals.size()));
-        x.push_back(l.x.x);
-        y.push_back(l.x.y);
-        z.push_back(l.x.z);
-        error.push_back(norm(l.x - Vec3d{ev.x, ev.y, ev.z}));
-        origin.push_back(l.origin_time);
-        rms.push_back(l.rms);
-        // a source outside the specimen is no location (the fit ran off with inconsistent picks)
-        const bool in = l.x.x >= box_lo.x && l.x.x <= box_hi.x && l.x.y >= box_lo.y && l.x.y <= box_hi.y &&
-                        l.x.z >= box_lo.z && l.x.z <= box_hi.z;
-        inside.push_back(in ? 1 : 0);
-        if (in)
-            error_inside.push_back(error.back());
+        windows.push_back({ev.start_time, ev.end_time, {ev.x, ev.y, ev.z}});
     }
-    a.located = error_inside.size();
-    a.p_wave_speed = vp;
-    a.location_error_median = quantile(error_inside, 0.5);
-    a.location_error_p90 = quantile(error_inside, 0.9);
-    const std::string g = "/analysis/location/";
-    f.write_array(g + "event", event, "1");
-    f.write_array(g + "x", x, "m");
-    f.write_array(g + "y", y, "m");
-    f.write_array(g + "z", z, "m");
-    f.write_array(g + "error", error, "m");
-    f.write_array(g + "sensors_used", used, "1");
-    f.write_array(g + "origin_time", origin, "s");
-    f.write_array(g + "rms_residual", rms, "s");
-    f.write_array(g + "inside", inside, "1");
-    f.set_attribute(g + "inside", "rule",
-                    "1: the source lies inside the specimen's initial bounding box (the only ones "
-                    "counted as located; error_median and error_p90 are over these)");
-    write_scalar(f, g + "located_inside", static_cast<double>(a.located), "1");
-    write_scalar(f, g + "p_wave_speed", vp, "m/s");
-    write_scalar(f, g + "isolated_events", static_cast<double>(a.isolated_events), "1");
-    write_scalar(f, g + "isolation_window", alone, "s");
-    f.set_attribute(
-        g + "isolated_events", "rule",
-        "events with no other event starting within isolation_window (the "
-        "longest travel across the sensor array at the P-wave speed plus the STA window) of their start and end; "
-        "only these are located");
-    write_scalar(f, g + "error_median", a.location_error_median, "m");
-    write_scalar(f, g + "error_p90", a.location_error_p90, "m");
-    f.set_attribute(g + "error", "meaning", "distance from the located source to the centroid of the event's breaks");
-    f.set_attribute(
-        g + "x", "rule",
-        "Geiger's method (damped Gauss-Newton on x, y, z and the origin time) on the first acceleration pick "
-        "(AIC onset) of each sensor matched to the event, events with 4 sensors or more; while the rms residual "
-        "exceeds two sample intervals and 5 arrivals or more remain, the worst arrival is dropped; P-wave speed "
-        "from the measured modulus, the Poisson ratio (/analysis/specimen/poisson_ratio_for_wave_speeds) and the bulk "
-        "density");
+    std::sort(starts.begin(), starts.end());
+    // an event's waves may leave before its first break (its bonds softened first): its origin from `alone`
+    // before its start to a few samples after its end
+    rules.origin_before = alone;
+    rules.origin_after = 4.0 * records.sample_dt;
+    const LocationOutcome ev = locate_sources(f, "/analysis/location/", windows, starts, alone, records, rules);
+    a.isolated_events = ev.isolated;
+    a.picked_events = ev.picked;
+    a.located = ev.located;
+    a.location_error_median = ev.error_median;
+    a.location_error_p90 = ev.error_p90;
+    write_scalar(f, "/analysis/location/p_wave_speed_modulus", vp, "m/s");
+    f.set_attribute("/analysis/location/p_wave_speed", "source",
+                    a.p_wave_speed_measured ? "the calibration shots (/analysis/active_source)"
+                                            : "the measured modulus, Poisson ratio and bulk density (no shots)");
+    if (!onsets)
+        return;
+    const std::vector<double> ox = f.read<double>("/events/softening/x"), oy = f.read<double>("/events/softening/y"),
+                              oz = f.read<double>("/events/softening/z");
+    std::vector<SourceWindow> onset_windows;
+    for (std::size_t k = 0; k < onset_time.size() && k < ox.size(); ++k)
+        onset_windows.push_back({onset_time[k], onset_time[k], {ox[k], oy[k], oz[k]}});
+    // a bond sheds its force within some microseconds of passing its strength
+    rules.origin_before = rules.origin_after = alone / 3.0;
+    const LocationOutcome on =
+        locate_sources(f, "/analysis/location_softening/", onset_windows, starts, alone, records, rules);
+    a.onsets = onset_windows.size();
+    a.onsets_isolated = on.isolated;
+    a.onsets_picked = on.picked;
+    a.onsets_located = on.located;
+    a.onset_error_median = on.error_median;
+    a.onset_error_p90 = on.error_p90;
 }
 
 // Picks on every sensor, matched to the events (paper Fig. 9), the detection
@@ -292,17 +241,13 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
                                  : std::nan(""),
                  "1");
     if (velocity && vp > 0.0) {
-        // the specimen's initial bounding box (sphere surfaces included)
-        const std::vector<double> x0 = f.read<double>("/particles/specimen/initial_position");
-        const std::vector<double> r0 = f.read<double>("/particles/specimen/radius");
-        Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-        for (std::size_t i = 0; i < r0.size() && 3 * i + 2 < x0.size(); ++i) {
-            lo = {std::min(lo.x, x0[3 * i] - r0[i]), std::min(lo.y, x0[3 * i + 1] - r0[i]),
-                  std::min(lo.z, x0[3 * i + 2] - r0[i])};
-            hi = {std::max(hi.x, x0[3 * i] + r0[i]), std::max(hi.y, x0[3 * i + 1] + r0[i]),
-                  std::max(hi.z, x0[3 * i + 2] + r0[i])};
-        }
-        locate_events(f, a, events, picks, xyz, vp, sample_dt, pk.sta * sample_dt, lo, hi);
+        SensorRecords records{std::vector<double>(time.begin(), time.begin() + static_cast<std::ptrdiff_t>(nt)),
+                              std::move(acceleration),
+                              {},
+                              sample_dt};
+        for (std::size_t s = 0; s < ns; ++s)
+            records.position.push_back({xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2]});
+        locate_all(f, a, events, records, vp, pk);
     }
 }
 

@@ -63,6 +63,9 @@ std::vector<KeyDef> recording_keys() {
         real("sensors.face_diameter", "m", 0.0, 1e6, "0",
              "transducer face: the normal velocity is the mean over the surface particles within it; 0: two mean "
              "particle diameters"),
+        integer("sensors.active_sources", 0, 1e6, "4",
+                "P-wave speed for location: before loading, a pulse at each of the first N sensors is timed at the "
+                "others (a pencil-lead calibration); 0: the speed from the measured modulus"),
         integer("sensors.sta_samples", 1, 1e6, "5", "picker: short-term window (samples)"),
         integer("sensors.lta_samples", 1, 1e8, "200", "picker: long-term window (samples) before the short one"),
         positive("sensors.trigger_ratio", "1", 1e12, "4", "picker: a pulse starts where STA/LTA reaches this"),
@@ -138,6 +141,9 @@ std::vector<KeyDef> moment_recorder_keys() {
              "dynamic moment tensors: a source is read until this long after its last break; 0: the link time "
              "(ae.time_window, else Lc / (0.5 Vs0), Vs0 from the contact modulus)"),
         integer("ae.moment_interval_steps", 1, 1e9, "5", "dynamic moment tensors: steps between two readings"),
+        flag("ae.softening_onsets", "false",
+             "record the step each bond first passes its strength (when it sheds most of its energy and radiates, "
+             "long before it breaks at alpha): /events/softening, the wave sources location is judged against"),
     };
 }
 

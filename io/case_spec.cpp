@@ -249,12 +249,14 @@ void bind_ae(const CaseConfig &c, CaseSpec::Ae &a, CaseSpec::Sensors &s) {
     a.kinetic_window = c.real("ae.kinetic_window");
     a.kinetic_interval_steps = c.integer("ae.kinetic_interval_steps");
     a.dynamic_moments = c.boolean("ae.dynamic_moments");
+    a.softening_onsets = c.boolean("ae.softening_onsets");
     a.moment_radius = c.real("ae.moment_radius");
     a.moment_window = c.real("ae.moment_window");
     a.moment_interval_steps = c.integer("ae.moment_interval_steps");
     s.count = static_cast<std::size_t>(c.integer("sensors.count"));
     s.interval_steps = c.integer("sensors.interval_steps");
     s.face_diameter = c.real("sensors.face_diameter");
+    s.active_sources = static_cast<std::size_t>(c.integer("sensors.active_sources"));
     s.sta_samples = static_cast<int>(c.integer("sensors.sta_samples"));
     s.lta_samples = static_cast<int>(c.integer("sensors.lta_samples"));
     s.trigger_ratio = c.real("sensors.trigger_ratio");

@@ -91,7 +91,8 @@ struct CaseSpec {
         bool kinetic_magnitude = false;
         double kinetic_radius = 0.0, kinetic_window = 0.0;
         std::int64_t kinetic_interval_steps = 1;
-        bool dynamic_moments = false; // the moment-tensor recorder
+        bool dynamic_moments = false;  // the moment-tensor recorder
+        bool softening_onsets = false; // the softening-onset recorder
         double moment_radius = 0.0, moment_window = 0.0;
         std::int64_t moment_interval_steps = 5;
     };
@@ -99,6 +100,7 @@ struct CaseSpec {
         std::size_t count = 0;
         std::int64_t interval_steps = 1;
         double face_diameter = 0.0; // 0: two mean particle diameters
+        std::size_t active_sources = 0;
         int sta_samples = 1, lta_samples = 1;
         double trigger_ratio = 0.0, detrigger_ratio = 0.0;
     };

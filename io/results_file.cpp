@@ -142,6 +142,14 @@ void ResultsFile::series(Series<T> &s, const std::string &group, const std::stri
     column(s.value, group + "/value", unit, std::move(row));
 }
 
+// the recorders' columns are opened in io/results_recorders.cpp
+template void ResultsFile::column(H5Column<std::int64_t> &, const std::string &, const std::string &,
+                                  std::vector<std::size_t>);
+template void ResultsFile::column(H5Column<double> &, const std::string &, const std::string &,
+                                  std::vector<std::size_t>);
+template void ResultsFile::column(H5Column<std::uint32_t> &, const std::string &, const std::string &,
+                                  std::vector<std::size_t>);
+
 namespace {
 // The specimen's gauge strains (1), written when its gauges are valid.
 constexpr const char *gauge_names[] = {"gauge_axial_strain", "lateral_strain_x", "lateral_strain_y",
@@ -150,27 +158,6 @@ constexpr const char *gauge_names[] = {"gauge_axial_strain", "lateral_strain_x",
 constexpr const char *budget_names[] = {"viscous_loss",       "friction_loss",   "damage_loss",
                                         "broken_bond_energy", "energy_residual", "rolling_loss"};
 } // namespace
-
-void ResultsFile::open_moment_columns() {
-    const std::string g = "/events/sources/";
-    column(m_first_, g + "first_break", "1");
-    column(m_count_, g + "break_count", "1");
-    column(m_rows_, g + "breaks", "1");
-    column(m_tensor_, g + "moment_tensor", "N m", {6});
-    column(m_m0_, g + "m0", "N m");
-    column(m_time_, g + "peak_time", "s");
-    column(m_particles_, g + "particles", "1");
-    if (reopen_)
-        return;
-    file_.set_attribute(g + "moment_tensor", "components", "xx, yy, zz, xy, xz, yz");
-    file_.set_attribute(g + "moment_tensor", "definition",
-                        "Hazzard & Young (2002): the change since joining of every bond and contact force the "
-                        "source's particles exert on particles outside, times its arm from the centre of the break "
-                        "the particle joined by, summed and symmetrised; the tensor of the largest scalar moment "
-                        "over the source (rows in the order the sources ended)");
-    file_.set_attribute(g + "breaks", "meaning",
-                        "break-log rows of the sources in turn, break_count of them each, ascending within a source");
-}
 
 void ResultsFile::open_sensor_columns() {
     const std::string g = "/sensors/";
@@ -254,26 +241,6 @@ void ResultsFile::flush() {
     file_.flush();
 }
 
-void ResultsFile::append_kinetic(const std::vector<ae::KineticResult> &done) {
-    for (const ae::KineticResult &r : done) {
-        k_row_.append(static_cast<std::int64_t>(r.break_row));
-        k_energy_.append(r.energy);
-    }
-}
-
-void ResultsFile::append_moments(const std::vector<ae::MomentResult> &done) {
-    for (const ae::MomentResult &r : done) {
-        m_first_.append(static_cast<std::int64_t>(r.rows.front()));
-        m_count_.append(static_cast<std::int64_t>(r.rows.size()));
-        for (std::uint64_t row : r.rows)
-            m_rows_.append(static_cast<std::int64_t>(row));
-        m_tensor_.append(r.tensor.data(), 1);
-        m_m0_.append(r.m0);
-        m_time_.append(r.peak_time);
-        m_particles_.append(r.particles);
-    }
-}
-
 void ResultsFile::open_columns() {
     content_.bonds = content_.bonds && bond_count_ > 0; // a granular scene has no bond series
     const std::pair<const char *, const char *> names[] = {{"strain", "1"},
@@ -341,6 +308,8 @@ void ResultsFile::open_columns() {
     }
     if (content_.dynamic_moments)
         open_moment_columns();
+    if (content_.softening)
+        open_softening_columns();
     if (!content_.enabled)
         return;
     const std::size_t n = particle_count_, b = bond_count_;

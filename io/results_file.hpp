@@ -14,6 +14,7 @@
 #include "sim/measurements.hpp"
 #include "sim/moment_recorder.hpp"
 #include "sim/sensors.hpp"
+#include "sim/softening_recorder.hpp"
 
 #include <functional>
 #include <map>
@@ -48,6 +49,7 @@ struct OutputContent {
     ae::PickerSettings picker;      // stored with the sensors for the analysis
     bool kinetic_magnitude = false; // /events/breaks_kinetic: the kinetic-energy rise after each break
     bool dynamic_moments = false;   // /events/sources: the moment-tensor recorder's sources
+    bool softening = false;         // /events/softening: each bond's softening onset
 };
 
 // One written snapshot, as the XDMF sidecar needs it.
@@ -81,6 +83,8 @@ class ResultsFile {
     void append_kinetic(const std::vector<ae::KineticResult> &done);
     // Finished moment-tensor sources (their break rows, tensor at the largest scalar moment).
     void append_moments(const std::vector<ae::MomentResult> &done);
+    // Bonds that passed their strength this step.
+    void append_softening(const std::vector<SofteningOnset> &onsets);
     void set_status(const std::string &status);
     const std::string &status() const { return status_; } // the last set_status ("" before any)
     // Writes what is buffered (sensor rows) and flushes the file.
@@ -103,6 +107,7 @@ class ResultsFile {
     void open_columns();
     void open_sensor_columns();
     void open_moment_columns();
+    void open_softening_columns();
     template <class T>
     void column(H5Column<T> &c, const std::string &path, const std::string &unit, std::vector<std::size_t> row = {});
     template <class T>
@@ -125,6 +130,9 @@ class ResultsFile {
     H5Column<std::int64_t> m_first_, m_count_, m_rows_;
     H5Column<double> m_tensor_, m_m0_, m_time_;
     H5Column<std::uint32_t> m_particles_;
+    H5Column<std::int64_t> so_step_;
+    H5Column<double> so_time_, so_x_, so_y_, so_z_;
+    H5Column<std::uint32_t> so_bond_, so_i_, so_j_;
     std::size_t breaks_written_ = 0;
     std::string status_;
     H5Column<std::int64_t> b_step_;

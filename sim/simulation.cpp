@@ -34,8 +34,10 @@ std::string instability_cause(const StepReport &r, const EnergyLedger &e, const 
 // sources): made from the settings, restored from a resumed run's state.
 class EventRecorders {
   public:
-    EventRecorders(const LoopSettings &settings, const LoopState &state) {
+    EventRecorders(const LoopSettings &settings, const LoopState &state, const Scene &s) {
         const KernelState &saved = state.recorder;
+        if (settings.softening) // no state of its own: the bonds' kappa says which have softened
+            softening_ = std::make_unique<SofteningRecorder>(s.bonds);
         if (settings.kinetic) {
             kinetic_ = std::make_unique<ae::KineticRecorder>(*settings.kinetic);
             if (saved.reals.count("kinetic_row"))
@@ -59,6 +61,11 @@ class EventRecorders {
             observer.kinetic(kinetic_->update(s, breaks_before));
         if (moments_)
             observer.moments(moments_->update(s, breaks_before, kernel.contact_pairs(s)));
+        if (softening_) {
+            const std::vector<SofteningOnset> &found = softening_->scan(s);
+            if (!found.empty())
+                observer.softening(found);
+        }
     }
     void finish(LoopObserver &observer) {
         if (kinetic_)
@@ -70,6 +77,7 @@ class EventRecorders {
   private:
     std::unique_ptr<ae::KineticRecorder> kinetic_;
     std::unique_ptr<ae::MomentRecorder> moments_;
+    std::unique_ptr<SofteningRecorder> softening_;
 };
 
 } // namespace
@@ -83,7 +91,7 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
     const bool budget = settings.energy_budget;
     SensorRecorder sensors(settings.sensors);
     std::vector<double> sensor_row, sensor_velocity;
-    EventRecorders recorders(settings, state);
+    EventRecorders recorders(settings, state, s);
     const std::unique_ptr<LoadProtocol> protocol = make_load_protocol(settings, state);
     // what the next call or a resume restores
     const auto keep_state = [&] {

@@ -14,6 +14,7 @@
 #include "sim/moment_recorder.hpp"
 #include "sim/schedule.hpp"
 #include "sim/sensors.hpp"
+#include "sim/softening_recorder.hpp"
 
 #include <cstdint>
 #include <limits>
@@ -45,6 +46,7 @@ struct LoopSettings {
     Schedule sensor_rows = Schedule::steps(10); // by steps
     std::optional<ae::KineticSettings> kinetic; // the kinetic-energy magnitude recorder, if asked for
     std::optional<ae::MomentSettings> moments;  // the dynamic moment-tensor recorder, if asked for
+    bool softening = false;                     // the softening-onset recorder
     // Above 1: the step's thread count is chosen while the run goes, at most
     // this many (ThreadGovernor); otherwise the OpenMP setting is kept.
     int adapt_threads = 0;
@@ -79,6 +81,8 @@ class LoopObserver {
     virtual void kinetic(const std::vector<ae::KineticResult> &) {}
     // Sources of the moment-tensor recorder that ended this step (often none).
     virtual void moments(const std::vector<ae::MomentResult> &) {}
+    // Bonds that passed their strength this step (often none).
+    virtual void softening(const std::vector<SofteningOnset> &) {}
     // The platen strain reached the next snapshot strain (contacts synced).
     virtual void snapshot(const Scene &, double /*strain*/) {}
     virtual void progress(std::int64_t /*step*/, double /*strain*/) {}

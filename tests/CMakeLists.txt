@@ -23,6 +23,7 @@ add_executable(aedem_tests
   test_moment_tensor.cpp
   test_dynamic_moment.cpp
   test_location.cpp
+  test_wave_location.cpp
   test_strain_gauges.cpp
   test_simulation.cpp
   test_schedule.cpp

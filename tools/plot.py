@@ -14,7 +14,7 @@ Writes into OUT/figures/ (each figure only when the run holds its data):
   fig9_sensors.png            kinetic energy of five virtual sensors with their picks and the AE events, and the
                               detection rate against the number of sensors (Fig. 9; runs with sensors.count > 0)
   moment_tensors.png          Mw against the energy magnitudes, the source types, the frequency-Mw distribution
-  location.png                sources located from the sensors' picks against the events' break centroids
+  location.png                sources located from the sensors' picks against their true positions; the calibration shots
 A laboratory catalogue's folder (OUT/analysis.h5 of `aedem analyze CATALOGUE.csv --out OUT`) gets
   fig8_frequency_magnitude.png, b_value_series.png (against time without a strain column) and
   ae_series.png (cumulative AE count and energy against time).
@@ -460,34 +460,58 @@ def moment_tensors(f, out, written):
 
 
 def location(f, out, written):
-    """Located sources against the events' break centroids."""
-    g = "analysis/location/"
-    if g + "error" not in f or len(f[g + "error"]) == 0:
-        notice(out, "location.png", "source location", "no event was located (no sensors, or no event alone in time "
-               "seen by 4 sensors)", written)
+    """Sources located from the sensors' picks against their true positions, and the calibration shots."""
+    groups = [(g, name, truth) for g, name, truth in
+              [("analysis/location/", "AE events", "events/ae/"),
+               ("analysis/location_softening/", "softening onsets", "events/softening/")]
+              if g + "error" in f and int(f[g + "inside"][()].sum()) > 0]
+    shots = "analysis/active_source/"
+    if not groups:
+        notice(out, "location.png", "source location", "no source was located inside the specimen (no sensors, or "
+               "none alone in time and picked on 6 sensors)", written)
         return
-    ev, err = f[g + "event"][()], f[g + "error"][()]
-    x = np.c_[f[g + "x"][()], f[g + "y"][()], f[g + "z"][()]]
-    true = np.c_[f["events/ae/x"][()][ev], f["events/ae/y"][()][ev], f["events/ae/z"][()][ev]]
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10.0, 4.2), layout="constrained")
-    for k, (name, style) in enumerate([("x", "r."), ("y", "g."), ("z", "b.")]):
-        ax.plot(true[:, k] * 1e3, x[:, k] * 1e3, style, ms=4, label=name)
-    lo, hi = 1e3 * np.nanmin(true), 1e3 * np.nanmax(true)
-    ax.plot([lo, hi], [lo, hi], "k-", lw=0.6)
-    ax.set_xlim(lo - 5, hi + 5)
-    ax.set_ylim(lo - 20, hi + 20)
-    ax.set_xlabel("break centroid (mm)")
+    fig, axes = plt.subplots(1, 3, figsize=(14.0, 4.2), layout="constrained")
+    ax, ax2, ax3 = axes
+    for g, name, truth in groups:
+        inside = f[g + "inside"][()].astype(bool)
+        src = f[g + "source"][()][inside]
+        x = np.c_[f[g + "x"][()], f[g + "y"][()], f[g + "z"][()]][inside]
+        true = np.c_[f[truth + "x"][()][src], f[truth + "y"][()][src], f[truth + "z"][()][src]]
+        marker = "." if "events" in name else "x"
+        for k, (axis, colour) in enumerate([("x", "r"), ("y", "g"), ("z", "b")]):
+            ax.plot(true[:, k] * 1e3, x[:, k] * 1e3, colour + marker, ms=4,
+                    label=f"{name}, {axis}" if k == 0 or "events" in name else None)
+        err = np.linalg.norm(x - true, axis=1) * 1e3
+        isolated = int(f[g + "isolated"][0])
+        ax2.hist(np.minimum(err, 100.0), bins=np.linspace(0, 100, 41), histtype="step", lw=1.2,
+                 label=f"{name}: {len(err)} of {isolated} alone in time, median {np.median(err):.1f} mm")
+    ax.plot([0, 100], [0, 100], "k-", lw=0.6)
+    ax.set_xlabel("true position (mm)")
     ax.set_ylabel("located (mm)")
-    ax.legend(fontsize=8)
-    ax.set_title(f"{len(ev)} events located", fontsize=9)
-    finite = err[np.isfinite(err)] * 1e3
-    ax2.hist(np.minimum(finite, 100.0), bins=40, color="0.4")
-    ax2.axvline(np.median(finite), color="r", ls="--", label=f"median {np.median(finite):.1f} mm")
+    ax.legend(fontsize=7)
+    ax.set_title("x (red), y (green), z (blue)", fontsize=9)
     ax2.set_xlabel("location error (mm; the last bin: 100 and beyond)")
-    ax2.set_ylabel("events")
-    ax2.legend(fontsize=8)
+    ax2.set_ylabel("sources located inside")
+    ax2.legend(fontsize=7)
+    if shots + "distance" in f and len(f[shots + "distance"]) > 0:
+        d, t, kept = f[shots + "distance"][()], f[shots + "arrival_time"][()], f[shots + "kept"][()].astype(bool)
+        ax3.plot(d[kept] * 1e3, t[kept] * 1e6, "k.", ms=5, label="first-lobe picks")
+        ax3.plot(d[~kept] * 1e3, t[~kept] * 1e6, "rx", ms=5, label="dropped")
+        v, t0 = f[shots + "p_wave_speed"][0], f[shots + "intercept"][0]
+        if v > 0:
+            dd = np.linspace(0, d.max(), 10)
+            ax3.plot(dd * 1e3, (t0 + dd / v) * 1e6, "b-", lw=0.8, label=f"{v:.0f} m/s")
+        vm = f["analysis/location/p_wave_speed_modulus"][0] if "analysis/location/p_wave_speed_modulus" in f else 0
+        if vm > 0:
+            ax3.plot(dd * 1e3, (t0 + dd / vm) * 1e6, "g--", lw=0.8, label=f"static modulus: {vm:.0f} m/s")
+        ax3.set_xlabel("source-receiver distance (mm)")
+        ax3.set_ylabel("arrival (us after the pulse)")
+        ax3.legend(fontsize=7)
+        ax3.set_title("calibration shots (a pulse at one sensor, timed at the others)", fontsize=9)
+    else:
+        ax3.axis("off")
     fig.suptitle(f"{title_of(f)}: sources located from the virtual sensors' picks (P wave "
-                 f"{f[g + 'p_wave_speed'][0]:.0f} m/s)", fontsize=10)
+                 f"{f['analysis/location/p_wave_speed'][0]:.0f} m/s)", fontsize=10)
     save(fig, out, "location.png", written)
 
 

@@ -191,10 +191,23 @@ def ae_science(f):
         out["matched_pick_fraction"] = float(f[a + "matched_pick_fraction"][0])
     g = "analysis/location/"
     if g + "error" in f:
+        isolated = g + "isolated" if g + "isolated" in f else g + "isolated_events"  # earlier files
         located = int(f[g + "located_inside"][0]) if g + "located_inside" in f else int(len(f[g + "event"]))
-        out.update({"located": located, "isolated_events": int(f[g + "isolated_events"][0]),
+        out.update({"located": located, "isolated_events": int(f[isolated][0]),
                     "location_error_median_mm": 1e3 * float(f[g + "error_median"][0]),
-                    "location_error_p90_mm": 1e3 * float(f[g + "error_p90"][0])})
+                    "location_error_p90_mm": 1e3 * float(f[g + "error_p90"][0]),
+                    "p_wave_speed": float(f[g + "p_wave_speed"][0])})
+        out["located_fraction"] = located / out["isolated_events"] if out["isolated_events"] else float("nan")
+        if g + "p_wave_speed_modulus" in f:
+            out["p_wave_speed_modulus"] = float(f[g + "p_wave_speed_modulus"][0])
+    g = "analysis/location_softening/"
+    if g + "error" in f:
+        iso = int(f[g + "isolated"][0])
+        out.update({"onsets": int(len(f["events/softening/time"])), "onsets_isolated": iso,
+                    "onsets_located": int(f[g + "located_inside"][0]),
+                    "onsets_located_fraction": int(f[g + "located_inside"][0]) / iso if iso else float("nan"),
+                    "onset_error_median_mm": 1e3 * float(f[g + "error_median"][0]),
+                    "onset_error_p90_mm": 1e3 * float(f[g + "error_p90"][0])})
     return out
 
 

@@ -264,16 +264,19 @@ def test_kill_resume(binary, tmp):
 
 
 def test_refusals(binary, tmp):
-    """Under mpirun: the reference kernel, dynamic moment tensors and commands other than run and resume are refused
-    with a message."""
+    """Under mpirun: the reference kernel, dynamic moment tensors, softening onsets and commands other than run and
+    resume are refused with a message."""
     code, out, err = run(2, binary, "run", SMALL, "--out", tmp, "--set", "integration.kernel=\"reference\"")
     check(code != 0 and "reference kernel runs on one rank" in err, f"reference kernel: {code} {err}")
     code, out, err = run(2, binary, "run", SMALL, "--out", f"{tmp}_moments", "--set", "ae.dynamic_moments=true")
     check(code != 0 and "dynamic moment tensors run on one rank" in err and "ae.dynamic_moments" in err,
           f"dynamic moments: {code} {err}")
+    code, out, err = run(2, binary, "run", SMALL, "--out", f"{tmp}_onsets", "--set", "ae.softening_onsets=true")
+    check(code != 0 and "softening onsets are recorded on one rank" in err and "ae.softening_onsets" in err,
+          f"softening onsets: {code} {err}")
     code, out, err = run(2, binary, "validate", SMALL)
     check(code != 0 and "only `run` and `resume`" in err, f"validate: {code} {err}")
-    print("mpirun: the reference kernel, dynamic moment tensors and `validate` refused with a message")
+    print("mpirun: the reference kernel, dynamic moment tensors, softening onsets and `validate` refused with a message")
 
 
 def main():

@@ -436,7 +436,7 @@ def test_energy_balance(binary, tmp):
     code, out, err = run(binary, "run", SMALL, "--out", tmp, "--threads", "2", "--set", "loading.final_strain=0.01",
                          "--set", "bonds.tensile_strength_mean=20e6", "--set", "output.figures=false",
                          "--set", "sensors.count=12", "--set", "ae.kinetic_magnitude=true",
-                         "--set", "ae.dynamic_moments=true")
+                         "--set", "ae.dynamic_moments=true", "--set", "ae.softening_onsets=true")
     check(code == 0, f"run failed: {err}")
     with h5py.File(os.path.join(tmp, "results.h5"), "r") as f:
         # Hazzard & Young kinetic magnitudes of the same run: every break watched once
@@ -519,13 +519,34 @@ def test_energy_balance(binary, tmp):
         static = np.bincount(f["events/ae/source_type_static"][()], minlength=4)
         print(f"moment tensors: Mw {np.nanmin(mw):.2f} to {np.nanmax(mw):.2f} from {len(first)} sources; tensile / "
               f"shear / mixed / closing {kinds} (static {static})")
-        loc = f["analysis/location/"]
-        check(set(loc["event"][()]) <= set(range(ne)) and np.all(loc["sensors_used"][()] >= 4), "located events")
-        check(np.all(loc["error"][()] >= 0), "location errors")
-        inside = loc["inside"][()].astype(bool)
-        check(len(inside) == len(loc["event"]) and loc["located_inside"][0] == inside.sum(), "located inside the specimen")
-        if inside.any():
-            check(abs(loc["error_median"][0] - np.median(loc["error"][()][inside])) < 1e-12, "median error over the inside ones")
+        # calibration shots: the location's speed is theirs, fitted to their kept picks
+        shots = f["analysis/active_source/"]
+        d, t, kept = shots["distance"][()], shots["arrival_time"][()], shots["kept"][()].astype(bool)
+        slope, t0 = np.polyfit(d[kept], t[kept], 1)
+        check(abs(1 / slope - shots["p_wave_speed"][0]) < 1e-6 * shots["p_wave_speed"][0], "shot speed = the line's")
+        check(f["analysis/location/p_wave_speed"][0] == shots["p_wave_speed"][0], "location at the shots' speed")
+        check(len(set(shots["source"][()])) == min(4, 12), "four shots")
+        # softening onsets: once per bond, in time order, never after the bond's break
+        so = f["events/softening/"]
+        bond, when = so["bond"][()], so["time"][()]
+        check(len(np.unique(bond)) == len(bond) and np.all(np.diff(when) >= 0), "one onset per bond, in time order")
+        broken = dict(zip(f["events/breaks/bond"][()], f["events/breaks/time"][()]))
+        both = [b for b in bond if b in broken]
+        check(len(both) > 0 and all(when[bond == b][0] <= broken[b] for b in both), "an onset precedes its break")
+        print(f"softening onsets: {len(bond)} bonds ({len(both)} broken since), {len(broken)} breaks")
+        for group, catalogue in (("analysis/location/", ne), ("analysis/location_softening/", len(bond))):
+            loc = f[group]
+            check(set(loc["source"][()]) <= set(range(catalogue)) and np.all(loc["sensors_used"][()] >= 6),
+                  f"{group}: sources located from 6 picks or more")
+            check(np.all(loc["sensors_used"][()] <= loc["sensors_picked"][()]), f"{group}: used <= picked")
+            check(np.all(loc["error"][()] >= 0), "location errors")
+            inside = loc["inside"][()].astype(bool)
+            check(len(inside) == len(loc["source"]) and loc["located_inside"][0] == inside.sum(),
+                  f"{group}: located inside the specimen")
+            check(loc["picked"][0] <= loc["isolated"][0] and inside.sum() <= loc["picked"][0], f"{group}: counts")
+            if inside.any():
+                check(abs(loc["error_median"][0] - np.median(loc["error"][()][inside])) < 1e-12,
+                      "median error over the inside ones")
         csv = np.genfromtxt(os.path.join(tmp, "ae_events.csv"), delimiter=",", names=True)
         check(len(csv) == ne and np.allclose(csv["energy_J"], f["events/ae/energy"][()], rtol=1e-8), "ae_events.csv")
         o = {k: f[f"observables/{k}/value"][()] for k in f["observables"]}
