@@ -34,26 +34,68 @@ bool inside(const Vec3d &x, const Vec3d &lo, const Vec3d &hi) {
     return x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y && x.z >= lo.z && x.z <= hi.z;
 }
 
-// Every sensor's first-lobe picks in [from, to) of the records, the noise
-// taken from the `quiet` samples before `from`.
-std::vector<ae::Pick> window_picks(const SensorRecords &r, std::size_t from, std::size_t to, std::size_t quiet,
-                                   const ae::LobePicker &picker) {
-    std::vector<ae::Pick> picks;
-    for (std::size_t s = 0; s < r.acceleration.size(); ++s) {
-        const std::vector<double> &a = r.acceleration[s];
-        double noise = ae::robust_noise(a, from > quiet ? from - quiet : 0, from);
-        if (!(noise > 0.0)) { // a silent record: round-off is no arrival
+// The noise of each sensor's record over the `quiet` samples before `from`;
+// a silent stretch (round-off only): a millionth of the window's largest value.
+std::vector<double> noise_levels(const SensorRecords &r, std::size_t from, std::size_t to, std::size_t quiet) {
+    std::vector<double> noise;
+    for (const std::vector<double> &a : r.acceleration) {
+        double n = ae::robust_noise(a, from > quiet ? from - quiet : 0, from);
+        if (!(n > 0.0)) {
             double largest = 0.0;
             for (std::size_t k = from; k < std::min(to, a.size()); ++k)
                 largest = std::max(largest, std::abs(a[k]));
-            noise = 1e-6 * largest;
+            n = 1e-6 * largest;
         }
-        if (!(noise > 0.0))
-            continue;
-        for (std::size_t k : ae::lobe_picks(a, from, to, noise, picker, 3))
-            picks.push_back({s, r.time[k]});
+        noise.push_back(n);
     }
+    return noise;
+}
+
+// Each sensor's first lobe in [from[s], to[s]) (none where the noise is 0).
+std::vector<ae::Pick> first_lobes(const SensorRecords &r, const std::vector<std::size_t> &from,
+                                  const std::vector<std::size_t> &to, const std::vector<double> &noise,
+                                  const ae::LobePicker &picker) {
+    std::vector<ae::Pick> picks;
+    for (std::size_t s = 0; s < r.acceleration.size(); ++s)
+        if (noise[s] > 0.0)
+            for (std::size_t k : ae::lobe_picks(r.acceleration[s], from[s], to[s], noise[s], picker, 1))
+                picks.push_back({s, r.time[k]});
     return picks;
+}
+
+// The sample at or after time t.
+std::size_t sample_at(const SensorRecords &r, double t) {
+    return static_cast<std::size_t>(std::lower_bound(r.time.begin(), r.time.end(), t) - r.time.begin());
+}
+
+// A second pass from a first location: every sensor picked again near its
+// predicted arrival (a sensor whose first lobe was another wave's gets its P
+// wave), those the wave reaches at grazing incidence left out. The first
+// location stands if fewer than `fewest` sensors remain.
+ae::RobustLocation second_pass(const SensorRecords &r, const ae::RobustLocation &first,
+                               const std::vector<double> &noise, const LocationRules &rules, double tolerance) {
+    const std::size_t ns = r.position.size();
+    const ae::SourceLocation &l = first.location;
+    std::vector<std::size_t> near_from(ns), near_to(ns);
+    std::vector<double> predicted(ns);
+    for (std::size_t k = 0; k < ns; ++k) {
+        predicted[k] = l.origin_time + norm(r.position[k] - l.x) / rules.speed;
+        near_from[k] = sample_at(r, predicted[k] - 3.0 * tolerance);
+        near_to[k] = sample_at(r, predicted[k] + 2.0 * tolerance);
+    }
+    std::vector<ae::Arrival> second;
+    for (const ae::Pick &p : first_lobes(r, near_from, near_to, noise, rules.picker)) {
+        const Vec3d ray = r.position[p.sensor] - l.x;
+        const bool grazing =
+            r.normal.size() == ns && std::abs(dot(ray, r.normal[p.sensor])) < rules.grazing * norm(ray);
+        if (!grazing && std::abs(p.time - predicted[p.sensor]) <= 2.0 * tolerance)
+            second.push_back({r.position[p.sensor], p.time});
+    }
+    if (second.size() < rules.fewest)
+        return first;
+    const ae::RobustLocation again = ae::locate_rejecting(second, ae::LocationSettings{rules.speed}, l.x, l.origin_time,
+                                                          rules.fewest, 2.0 * r.sample_dt);
+    return std::isfinite(again.location.rms) ? again : first;
 }
 
 } // namespace
@@ -81,11 +123,12 @@ LocationOutcome locate_sources(H5File &f, const std::string &g, const std::vecto
         ++out.isolated;
         as.t0_from = w.start - rules.origin_before;
         as.t0_to = w.end + rules.origin_after;
-        const auto sample = [&](double t) {
-            return static_cast<std::size_t>(std::lower_bound(r.time.begin(), r.time.end(), t) - r.time.begin());
-        };
+        const auto sample = [&](double t) { return sample_at(r, t); };
+        const std::size_t from = sample(as.t0_from), to = sample(as.t0_to + travel + rules.origin_after);
+        const std::vector<double> noise = noise_levels(r, from, to, quiet);
+        const std::size_t ns = r.position.size();
         const std::vector<ae::Pick> picks =
-            window_picks(r, sample(as.t0_from), sample(as.t0_to + travel + rules.origin_after), quiet, rules.picker);
+            first_lobes(r, std::vector<std::size_t>(ns, from), std::vector<std::size_t>(ns, to), noise, rules.picker);
         std::vector<std::uint8_t> seen(r.position.size(), 0);
         std::size_t sensors_picked = 0;
         for (const ae::Pick &p : picks)
@@ -99,8 +142,10 @@ LocationOutcome locate_sources(H5File &f, const std::string &g, const std::vecto
         std::vector<ae::Arrival> arrivals;
         for (std::size_t q : a.picks)
             arrivals.push_back({r.position[picks[q].sensor], picks[q].time});
-        const ae::RobustLocation l =
+        ae::RobustLocation l =
             ae::locate_rejecting(arrivals, ae::LocationSettings{rules.speed}, a.node, a.origin, rules.fewest, 2.0 * dt);
+        if (std::isfinite(l.location.rms))
+            l = second_pass(r, l, noise, rules, as.tolerance);
         const bool ok = std::isfinite(l.location.rms) && inside(l.location.x, rules.lo, rules.hi);
         source.push_back(static_cast<std::int64_t>(e));
         picked.push_back(static_cast<std::int64_t>(sensors_picked));
@@ -140,11 +185,13 @@ LocationOutcome locate_sources(H5File &f, const std::string &g, const std::vecto
                     "isolation_window of their start and end; only these are located");
     f.set_attribute(g + "picked", "rule", "isolated sources with first-lobe picks on at least 6 sensors");
     f.set_attribute(g + "x", "rule",
-                    "every sensor's first-lobe picks (a lobe from 5 x the noise before the window, peak at least "
-                    "10 x, picked at 0.2 of its peak) between the earliest origin and the latest arrival; the "
-                    "grid node (21 per axis over the specimen) and origin that gather the most sensors within 4 "
-                    "sample intervals of t0 + distance / Vp; Geiger's method from it on those picks, the worst "
-                    "dropped while its residual exceeds 2 sample intervals and more than 6 remain");
+                    "each sensor's first lobe (from 5 x the noise before the window, peak at least 10 x, picked at "
+                    "0.2 of its peak) between the earliest origin and the latest arrival; the grid node (21 per "
+                    "axis over the specimen) and origin that gather the most sensors within 4 sample intervals of "
+                    "t0 + distance / Vp; Geiger's method from it on those picks, the worst dropped while its "
+                    "residual exceeds 2 sample intervals and more than 6 remain; then every sensor picked again "
+                    "within 8 sample intervals of its predicted arrival, those at incidence cosine below 0.2 left "
+                    "out, and located once more (kept if 6 picks or more)");
     f.set_attribute(g + "inside", "rule", "1: located inside the specimen's box (only these count as located)");
     f.set_attribute(g + "error", "meaning", "distance from the located source to the source's true position");
     return out;

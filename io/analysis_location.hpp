@@ -17,6 +17,7 @@ struct SensorRecords {
     std::vector<double> time;                      // s, one per sample
     std::vector<std::vector<double>> acceleration; // [sensor][sample], along each face's normal (m/s^2)
     std::vector<Vec3d> position;                   // m
+    std::vector<Vec3d> normal;                     // outward unit normal of each sensor's face
     double sample_dt = 0.0;
 };
 
@@ -33,7 +34,10 @@ struct LocationRules {
     double origin_after = 0.0;  // and follow its end by this (s)
     ae::LobePicker picker;
     std::size_t fewest = 6; // P picks a location needs
-    Vec3d lo{}, hi{};       // the specimen's box: grid, and the bound of a location
+    // a transducer senses the motion along its face's normal: a P wave that reaches it nearly along the face
+    // (incidence cosine below this, from the first location) moves it little, and its pick is a later phase's
+    double grazing = 0.2;
+    Vec3d lo{}, hi{}; // the specimen's box: grid, and the bound of a location
 };
 
 struct LocationOutcome {

@@ -244,9 +244,15 @@ void analyse_sensors(H5File &f, AnalysisSummary &a, const ae::EventCatalog &even
         SensorRecords records{std::vector<double>(time.begin(), time.begin() + static_cast<std::ptrdiff_t>(nt)),
                               std::move(acceleration),
                               {},
+                              {},
                               sample_dt};
         for (std::size_t s = 0; s < ns; ++s)
             records.position.push_back({xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2]});
+        if (f.exists(g + "normal")) {
+            const std::vector<double> n = f.read<double>(g + "normal");
+            for (std::size_t s = 0; s < ns && 3 * s + 2 < n.size(); ++s)
+                records.normal.push_back({n[3 * s], n[3 * s + 1], n[3 * s + 2]});
+        }
         locate_all(f, a, events, records, vp, pk);
     }
 }
