@@ -136,7 +136,7 @@ target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io
   SOURCES io/case_schema.cpp io/case_config.cpp io/case_spec.cpp io/csv_reader.cpp io/catalogue_columns.cpp io/h5_writer.cpp io/h5_rebuild.cpp
           io/results_file.cpp io/results_recorders.cpp io/xdmf_writer.cpp io/checkpoint.cpp io/sha256.cpp io/ae_analysis.cpp
-          io/analysis_write.cpp io/analysis_sensors.cpp io/analysis_moments.cpp io/analysis_location.cpp
+          io/analysis_write.cpp io/analysis_sensors.cpp io/analysis_moments.cpp io/analysis_location.cpp io/analysis_readings.cpp
   LINKS aedem_sim aedem_ae tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto ${HDF5_C_LIBRARIES})
 target_include_directories(aedem_io PUBLIC ${HDF5_INCLUDE_DIRS})
 # mpi: running one scene on many ranks over MPI (the halo exchange, the

@@ -12,6 +12,9 @@ namespace aedem::ae {
 // Paper eq. 5 with lg = log10 and the energy in joules: M = 2/3 (lg E - 4.8).
 double magnitude_from_energy(double joules);
 
+// The fewest events N(>= M) a bin of the least-squares fit holds.
+inline constexpr std::int64_t lsq_fewest = 10;
+
 struct GutenbergRichter {
     static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     double bin_width = 0.1;
@@ -31,9 +34,10 @@ struct GutenbergRichter {
     double b_shi_bolt = nan;                              // 1-sigma uncertainty of b_mle
     double b_bootstrap_low = nan, b_bootstrap_high = nan; // 2.5 and 97.5 percentiles
     // The paper's least-squares fit of lg N(>=M) against M over the
-    // high-magnitude portion: bins from the maximum-curvature magnitude up to
-    // the last bin with N >= 2 (the straight part; the top tail of one or two
-    // events is left out).
+    // high-magnitude portion, an objective range: bins from the goodness-of-fit
+    // Mc (the maximum-curvature magnitude when no Mc had 10 events) up to the
+    // last bin with N >= lsq_fewest (10): the top tail of a few events, which
+    // alone moved the fit's upper end and its b, is left out.
     double b_lsq = nan, a_lsq = nan, lsq_from = nan, lsq_to = nan;
     bool valid = false; // enough events above Mc for a b value (>= 10)
 };

@@ -192,6 +192,12 @@ void print_summary(const AnalysisSummary &a) {
             "with Hazzard & Young kinetic-energy magnitudes\n",
             q.b_lsq, q.b_mle, q.b_shi_bolt, q.mc, q.events_above_mc);
     }
+    if (a.readings.size() > 1) {
+        std::string line;
+        for (const AnalysisSummary::Reading &r : a.readings)
+            line += fmt::format("{}{}: {:.2f} / {:.2f}", line.empty() ? "" : "; ", r.name, r.gr.b_lsq, r.gr.b_mle);
+        say("b by reading    least squares / MLE: {} (the same rules for each; docs/ae.md)\n", line);
+    }
     print_recorders(a);
 }
 

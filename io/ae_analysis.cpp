@@ -278,6 +278,7 @@ AnalysisSummary analyze_results_file(const std::string &path, const AnalysisSett
     stop_if_asked(s, path, "after the sensors");
     analyse_kinetic(f, a, events, s.bin_width);
     stop_if_asked(s, path, "after the kinetic magnitudes");
+    analyse_magnitude_readings(f, a, events, s.bin_width);
     f.set_attribute("/", "analysis", "complete");
     f.flush();
     write_event_csv((std::filesystem::path(path).parent_path() / "ae_events.csv").string(), events, series,

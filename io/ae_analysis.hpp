@@ -84,6 +84,12 @@ struct AnalysisSummary {
     // Hazzard & Young kinetic-energy magnitudes (when the run recorded them)
     bool kinetic = false;
     ae::GutenbergRichter gr_kinetic;
+    // every magnitude reading's Gutenberg-Richter fit, side by side (io/analysis_readings.cpp)
+    struct Reading {
+        std::string name, definition;
+        ae::GutenbergRichter gr;
+    };
+    std::vector<Reading> readings;
     // virtual sensors (when the run recorded them)
     std::size_t sensors = 0, picks = 0, matched_picks = 0;
     std::vector<std::size_t> sensor_counts;

@@ -50,6 +50,11 @@ void analyse_moment_tensors(H5File &f, AnalysisSummary &a, const ae::BreakCatalo
 // Kinetic-energy magnitudes: an event's kinetic energy is the largest rise
 // recorded after any of its breaks.
 void analyse_kinetic(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, double bin_width);
+// The magnitude readings side by side: the largest break's and the summed
+// strain energy, the kinetic-energy rise (when recorded), the moment magnitude
+// (when tensors were made); each one's b by least squares and by maximum
+// likelihood under the same rules, under /analysis/magnitude_readings/.
+void analyse_magnitude_readings(H5File &f, AnalysisSummary &a, const ae::EventCatalog &events, double bin_width);
 // The event catalogue as CSV, for spreadsheets and other codes.
 void write_event_csv(const std::string &path, const ae::EventCatalog &events, const Series &series,
                      ae::MagnitudeEnergy magnitude_energy);

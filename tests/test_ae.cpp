@@ -297,3 +297,38 @@ TEST_CASE("AE pipeline: isolated pairs of breaks make one event each, with eq. 5
         CHECK(r.kaiser.valid);
     }
 }
+
+TEST_CASE("Gutenberg-Richter least squares: from the goodness-of-fit Mc to the last magnitude with 10 events") {
+    Random rng(23);
+    std::vector<double> m;
+    for (int k = 0; k < 800; ++k)
+        m.push_back(std::round((-5.05 - std::log10(1.0 - rng.uniform()) / 1.7) * 10.0) / 10.0);
+    m.insert(m.end(), {-2.0, -1.6, -1.1}); // a sparse top tail
+    const GutenbergRichter g = gutenberg_richter(m, 0.1, 0, 1);
+    REQUIRE(g.goodness_of_fit_valid);
+    // the range by the rule, counted here from the magnitudes themselves
+    double top = -1e9;
+    for (int bin = -60; bin <= 0; ++bin) {
+        const double centre = 0.1 * bin;
+        const auto n = std::count_if(m.begin(), m.end(), [&](double v) { return v >= centre - 0.05 - 1e-9; });
+        if (n >= 10)
+            top = std::max(top, centre);
+    }
+    CHECK(g.lsq_from == doctest::Approx(g.mc_goodness_of_fit));
+    CHECK(g.lsq_to == doctest::Approx(top));
+    // the slope by a second least squares over the same bins
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+    for (int bin = static_cast<int>(std::lround(g.lsq_from * 10)); bin <= static_cast<int>(std::lround(top * 10));
+         ++bin) {
+        const double centre = 0.1 * bin;
+        const double y = std::log10(static_cast<double>(
+            std::count_if(m.begin(), m.end(), [&](double v) { return v >= centre - 0.05 - 1e-9; })));
+        sx += centre;
+        sy += y;
+        sxx += centre * centre;
+        sxy += centre * y;
+        n += 1;
+    }
+    CHECK(g.b_lsq == doctest::Approx(-(n * sxy - sx * sy) / (n * sxx - sx * sx)).epsilon(1e-12));
+    CHECK(std::abs(g.b_lsq - 1.7) < 0.2); // the tail left out, the slope is the catalogue's
+}

@@ -47,6 +47,11 @@ FIELDS = [("modulus_GPa", "elastic modulus (GPa)"), ("tangent_initial_GPa", "tan
           ("inside_box_fraction", "inside the initial box + 1 diameter at the end"),
           ("mw_min", "Mw, smallest"), ("mw_median", "Mw, median"), ("mw_max", "Mw, largest"),
           ("b_mle_mw", "b of Mw (MLE)"), ("mc_mw", "Mc of Mw"),
+          *[(f"{field}_{r}", f"{label}, {name}") for r, name in
+            (("largest_break", "largest break"), ("event_sum", "event sum"), ("kinetic", "kinetic"),
+             ("moment", "moment magnitude")) for field, label in
+            (("b_lsq", "b (least squares)"), ("b_mle", "b (MLE)"), ("mc", "Mc"), ("lsq_from", "LSQ fit from M"),
+             ("lsq_to", "LSQ fit to M"))],
           ("source_tensile_fraction", "source type tensile (fraction of events)"),
           ("source_shear_fraction", "source type shear"), ("source_mixed_fraction", "source type mixed"),
           ("source_closing_fraction", "source type closing"),

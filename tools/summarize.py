@@ -148,9 +148,21 @@ def ae_summary(f):
     }
 
 
+def magnitude_readings(f):
+    """Each magnitude reading's b by least squares and maximum likelihood (/analysis/magnitude_readings)."""
+    g = "analysis/magnitude_readings/"
+    if g + "reading" not in f:
+        return {}
+    out = {}
+    for k, name in enumerate(n.decode() if isinstance(n, bytes) else str(n) for n in f[g + "reading"][()]):
+        for field in ("b_lsq", "b_mle", "mc", "lsq_from", "lsq_to"):
+            out[f"{field}_{name}"] = float(f[g + field][k])
+    return out
+
+
 def ae_science(f):
     """Moment magnitudes and source types, the sensors' detection rates and the location error."""
-    out = {}
+    out = magnitude_readings(f)
     e = "events/ae/"
     if e + "mw" in f and len(f[e + "mw"]):
         mw = f[e + "mw"][()]

@@ -519,6 +519,21 @@ def test_energy_balance(binary, tmp):
         static = np.bincount(f["events/ae/source_type_static"][()], minlength=4)
         print(f"moment tensors: Mw {np.nanmin(mw):.2f} to {np.nanmax(mw):.2f} from {len(first)} sources; tensile / "
               f"shear / mixed / closing {kinds} (static {static})")
+        # the magnitude readings side by side: each the fit of its own group, the summed-energy one recomputed
+        r = f["analysis/magnitude_readings/"]
+        names = [n.decode() for n in r["reading"][()]]
+        check(names == ["largest_break", "event_sum", "kinetic", "moment"], f"readings {names}")
+        for k, group in ((0, "gutenberg_richter"), (2, "gutenberg_richter_kinetic"), (3, "gutenberg_richter_mw")):
+            g_ = f[f"analysis/{group}/"]
+            same = np.array_equal([r["b_mle"][k], r["b_lsq"][k]], [g_["b_mle"][0], g_["b_lsq"][0]], equal_nan=True)
+            check(same, f"{names[k]}: its own fit ({r['b_mle'][k]}, {r['b_lsq'][k]} against {g_['b_mle'][0]}, "
+                        f"{g_['b_lsq'][0]})")
+        summed = 2.0 / 3.0 * (np.log10(f["events/ae/energy"][()]) - 4.8)
+        mc = r["mc"][1]
+        top = summed[summed >= mc - 0.05 - 1e-9]
+        check(abs(r["b_mle"][1] - np.log10(np.e) / (top.mean() - (mc - 0.05))) < 1e-9, "event-sum b by Aki-Utsu")
+        print("b by reading (LSQ / MLE): " + ", ".join(f"{n} {r['b_lsq'][k]:.2f} / {r['b_mle'][k]:.2f}"
+                                                      for k, n in enumerate(names)))
         # calibration shots: the location's speed is theirs, fitted to their kept picks
         shots = f["analysis/active_source/"]
         d, t, kept = shots["distance"][()], shots["arrival_time"][()], shots["kept"][()].astype(bool)
