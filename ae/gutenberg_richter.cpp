@@ -165,17 +165,17 @@ GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double
             g.b_bootstrap_high = bs[static_cast<std::size_t>(0.975 * static_cast<double>(bs.size() - 1))];
         }
     }
-    // least squares over the high-magnitude portion: from the goodness-of-fit Mc (where the catalogue is
-    // complete; the maximum-curvature magnitude when no Mc had 10 events) to the largest magnitude still
-    // counting 10 events (the sparse top tail moves a fit by its last points alone)
-    const double from = g.goodness_of_fit_valid ? g.mc_goodness_of_fit : g.mc_max_curvature;
+    // least squares over the high-magnitude portion: from the Mc the maximum likelihood uses (both estimators
+    // over the same complete part) to the largest magnitude still counting 10 events (the sparse top tail
+    // moves a fit by its last points alone); three bins at least
+    const double from = g.mc;
     std::vector<double> x, y;
     for (std::size_t k = 0; k < g.magnitude.size(); ++k)
         if (g.magnitude[k] >= from - 1e-9 * dm && g.cumulative[k] >= lsq_fewest) {
             x.push_back(g.magnitude[k]);
             y.push_back(std::log10(static_cast<double>(g.cumulative[k])));
         }
-    if (x.size() >= 2) {
+    if (x.size() >= 3) {
         double slope = 0.0;
         fit_line(x, y, g.a_lsq, slope);
         g.b_lsq = -slope;

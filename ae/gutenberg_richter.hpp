@@ -34,10 +34,10 @@ struct GutenbergRichter {
     double b_shi_bolt = nan;                              // 1-sigma uncertainty of b_mle
     double b_bootstrap_low = nan, b_bootstrap_high = nan; // 2.5 and 97.5 percentiles
     // The paper's least-squares fit of lg N(>=M) against M over the
-    // high-magnitude portion, an objective range: bins from the goodness-of-fit
-    // Mc (the maximum-curvature magnitude when no Mc had 10 events) up to the
-    // last bin with N >= lsq_fewest (10): the top tail of a few events, which
-    // alone moved the fit's upper end and its b, is left out.
+    // high-magnitude portion, an objective range: bins from Mc (the maximum
+    // likelihood's, maximum curvature + 0.2) up to the last bin with
+    // N >= lsq_fewest (10): the top tail of a few events, which alone moved
+    // the fit's upper end and its b, is left out. Fewer than three bins: NaN.
     double b_lsq = nan, a_lsq = nan, lsq_from = nan, lsq_to = nan;
     bool valid = false; // enough events above Mc for a b value (>= 10)
 };

@@ -58,8 +58,8 @@ void analyse_magnitude_readings(H5File &f, AnalysisSummary &a, const ae::EventCa
     f.write_array(g + "events_above_mc", above, "1");
     f.write_array(g + "valid", valid, "1");
     f.set_attribute(g + "b_lsq", "rule",
-                    "least squares of lg N(>= M) on M from the goodness-of-fit Mc (the maximum-curvature "
-                    "magnitude when no Mc had 10 events) to the largest magnitude with N >= 10");
+                    "least squares of lg N(>= M) on M from mc (maximum curvature + 0.2, the MLE's) to the largest "
+                    "magnitude with N >= 10, three bins at least (else NaN)");
     f.set_attribute(g + "b_mle", "rule",
                     "Aki-Utsu with the binning correction above Mc = maximum curvature + 0.2; Shi-Bolt 1 sigma; "
                     "bootstrap 95 %");

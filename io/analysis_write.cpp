@@ -187,8 +187,8 @@ void write_gutenberg_richter(H5File &f, const ae::GutenbergRichter &g, const std
                 : fmt::format("{} events above Mc: below the 10 a b value needs (NaN where not computable at all)",
                               g.events_above_mc));
     f.set_attribute(gr + "b_lsq", "rule",
-                    "least squares of log10 N(>=M) over bins from the goodness-of-fit Mc (the maximum-curvature "
-                    "magnitude when no Mc had 10 events) up to the last with N >= 10");
+                    "least squares of log10 N(>=M) over bins from mc (maximum curvature + 0.2, the MLE's) up to "
+                    "the last with N >= 10, three bins at least (else NaN)");
     f.set_attribute(gr + "b_mle", "rule",
                     "Aki-Utsu with binning correction over M >= mc = maximum curvature (1-2-1 smoothed) + 0.2");
     f.set_attribute(gr + "magnitude", "definition", definition);

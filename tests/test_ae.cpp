@@ -298,14 +298,13 @@ TEST_CASE("AE pipeline: isolated pairs of breaks make one event each, with eq. 5
     }
 }
 
-TEST_CASE("Gutenberg-Richter least squares: from the goodness-of-fit Mc to the last magnitude with 10 events") {
+TEST_CASE("Gutenberg-Richter least squares: from Mc to the last magnitude with 10 events") {
     Random rng(23);
     std::vector<double> m;
     for (int k = 0; k < 800; ++k)
         m.push_back(std::round((-5.05 - std::log10(1.0 - rng.uniform()) / 1.7) * 10.0) / 10.0);
     m.insert(m.end(), {-2.0, -1.6, -1.1}); // a sparse top tail
     const GutenbergRichter g = gutenberg_richter(m, 0.1, 0, 1);
-    REQUIRE(g.goodness_of_fit_valid);
     // the range by the rule, counted here from the magnitudes themselves
     double top = -1e9;
     for (int bin = -60; bin <= 0; ++bin) {
@@ -314,7 +313,7 @@ TEST_CASE("Gutenberg-Richter least squares: from the goodness-of-fit Mc to the l
         if (n >= 10)
             top = std::max(top, centre);
     }
-    CHECK(g.lsq_from == doctest::Approx(g.mc_goodness_of_fit));
+    CHECK(g.lsq_from == doctest::Approx(g.mc));
     CHECK(g.lsq_to == doctest::Approx(top));
     // the slope by a second least squares over the same bins
     double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
