@@ -9,6 +9,7 @@
 #include "kernels/reference/reference_kernel.hpp"
 #include "scene_helpers.hpp"
 #include "sim/active_source.hpp"
+#include "sim/softening_recorder.hpp"
 
 #include <doctest/doctest.h>
 
@@ -180,4 +181,38 @@ TEST_CASE("calibration shot: along a bonded chain the fitted speed is the chain'
     CHECK(f.used == ns - 1);
     CHECK(f.speed ==
           doctest::Approx(c).epsilon(0.03)); // 1.9 %: the 0.2-of-peak pick runs a little ahead on a dispersive chain
+}
+
+TEST_CASE("softening onsets: the step a bond first passes its strength, once, before its break") {
+    const double r = 1e-3, strength = 2e6;
+    Scene s = test::two_bonded_spheres(r, Motion::fixed, Motion::driven, strength, 1e12);
+    s.dt = 1e-8;
+    s.particles.vx[1] = 0.05; // pull B away along the bond
+    const double kn = s.bonds.kn[0], area = std::numbers::pi * s.bonds.disk_radius[0] * s.bonds.disk_radius[0];
+    const double rest = s.bonds.rest_distance[0];
+    SofteningRecorder recorder(s.bonds);
+    reference::ReferenceKernel k;
+    std::vector<SofteningOnset> onsets;
+    std::int64_t expected = -1;
+    for (int n = 0; n < 4000 && s.breaks.size() == 0; ++n) {
+        // the step's forces see the positions before it: its normal stress, tension positive
+        const double stress = kn * (s.particles.x[1] - s.particles.x[0] - rest) / area;
+        if (expected < 0 && stress > strength)
+            expected = s.step + 1; // the recorder reads after the step
+        k.step(s);
+        const std::vector<SofteningOnset> &found = recorder.scan(s);
+        onsets.insert(onsets.end(), found.begin(), found.end());
+    }
+    REQUIRE(expected > 0);
+    REQUIRE(onsets.size() == 1);
+    CHECK(onsets[0].step == expected);
+    CHECK(onsets[0].bond == 0);
+    CHECK(onsets[0].x.x == doctest::Approx(0.5 * (s.particles.x[0] + 2.0 * r + 0.05 * s.dt * expected)).epsilon(1e-6));
+    REQUIRE(s.breaks.size() == 1); // it broke at kappa = alpha, long after
+    CHECK(s.breaks[0].step > onsets[0].step + 10);
+    // a recorder made for a scene whose bond has softened already records nothing more
+    Scene again = test::two_bonded_spheres(r, Motion::fixed, Motion::driven, strength, 1e12);
+    again.bonds.kappa[0] = 1.5;
+    SofteningRecorder late(again.bonds);
+    CHECK(late.scan(again).empty());
 }
