@@ -530,7 +530,7 @@ def ae_science_table(e):
          f"{pct('detection_1_kinetic_energy')} / - / {pct('detection_20_kinetic_energy')}", "the former picker, same runs"),
         ("picks matched to an event (%)", pct("matched_pick_fraction"), "the rest fall outside every event's travel-time window"),
         ("events alone in time / located inside the specimen", f"{ms('isolated_events', '{:.0f}')} / "
-         f"{ms('located', '{:.0f}')}", "4 sensors or more, Geiger's method at the P-wave speed"),
+         f"{ms('located', '{:.0f}')}", "6 picks or more: moveout association on a grid, then Geiger's method"),
         ("location error, median / 90th percentile (mm)",
          f"{ms('location_error_median_mm', '{:.0f}')} / {ms('location_error_p90_mm', '{:.0f}')}",
          "distance to the event's break centroid, events located inside the specimen (a 100 mm cube)"),
@@ -542,17 +542,49 @@ def ae_science_table(e):
     return "\n".join(out)
 
 
-def ae_location_table(e, undamped):
-    """Location and detection with the case's local damping (over seeds) and without it (one seed, before the peak)."""
-    st = e["statistics"]
-    row = lambda name, get: (f"| {name} | {get('isolated_events'):.0f} | {get('located'):.0f} | "
-                             f"{get('location_error_median_mm'):.0f} | {get('location_error_p90_mm'):.0f} | "
-                             f"{100 * get('detection_20'):.0f} | {100 * get('matched_pick_fraction'):.0f} |")
-    out = ["| run | events alone in time | located inside | error median (mm) | error 90 % (mm) | detected by 20 sensors (%) "
-           "| picks matched (%) |", "| --- | --- | --- | --- | --- | --- | --- |",
-           row(f"the paper case (local damping 0.1, rolling resistance), to strain 0.025, mean of {len(e['seeds'])} seeds",
-               lambda k: st[k]["mean"]),
-           row("no local damping, to strain 0.012, seed 2013", lambda k: undamped[k])]
+def magnitude_readings_table(e):
+    """Each magnitude reading's b over the seeds, least squares and maximum likelihood under the same rules."""
+    st, n = e["statistics"], len(e["seeds"])
+
+    def cell(key, fmt="{:.2f}"):
+        v = st.get(key)
+        if not v or v.get("n", 0) == 0:
+            return "-"
+        return f"{fmt.format(v['mean'])} ({fmt.format(v['ci_lo'])} - {fmt.format(v['ci_hi'])})"
+
+    out = [f"| reading | b, least squares (95 % interval, {n} seeds) | its fit, M from / to | b, maximum likelihood | "
+           "Mc |", "| --- | --- | --- | --- | --- |"]
+    for key, name in (("largest_break", "largest single-break strain energy (the paper case's)"),
+                      ("event_sum", "event-summed strain energy"), ("kinetic", "Hazzard & Young kinetic energy"),
+                      ("moment", "moment magnitude Mw (dynamic tensor)")):
+        frm, to = st.get(f"lsq_from_{key}"), st.get(f"lsq_to_{key}")
+        fit = f"{frm['mean']:.2f} / {to['mean']:.2f}" if frm and to and frm.get("n") else "-"
+        out.append(f"| {name} | {cell('b_lsq_' + key)} | {fit} | {cell('b_mle_' + key)} | {cell('mc_' + key)} |")
+    return "\n".join(out)
+
+
+def ae_location_table(paper, waves):
+    """Location of the AE events and of the bonds' softening onsets: the paper case and the wave-run case, each over
+    its seeds (mean, with the 95 % interval of the mean)."""
+    def cell(st, key, fmt="{:.0f}", scale=1.0):
+        v = st.get(key)
+        if not v or v.get("n", 0) == 0:
+            return "-"
+        return (f"{fmt.format(scale * v['mean'])} ({fmt.format(scale * v['ci_lo'])} - "
+                f"{fmt.format(scale * v['ci_hi'])})")
+
+    out = ["| run | sources | alone in time | located inside (%) | error median (mm) | error 90 % (mm) | Vp of "
+           "location / of the static modulus (m/s) |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for name, e in (("the paper case (local damping 0.1, 0.03 m/s, 20 sensors, to strain 0.025)", paper),
+                    ("the wave-run case (no local damping, 0.01 m/s, 40 sensors, to strain 0.018)", waves)):
+        st, n = e["statistics"], len(e["seeds"])
+        speeds = f"{cell(st, 'p_wave_speed')} / {cell(st, 'p_wave_speed_modulus')}"
+        out.append(f"| {name}, {n} seeds | AE events | {cell(st, 'isolated_events')} | "
+                   f"{cell(st, 'located_fraction', scale=100.0)} | {cell(st, 'location_error_median_mm')} | "
+                   f"{cell(st, 'location_error_p90_mm')} | {speeds} |")
+        out.append(f"| | softening onsets | {cell(st, 'onsets_isolated')} | "
+                   f"{cell(st, 'onsets_located_fraction', scale=100.0)} | {cell(st, 'onset_error_median_mm')} | "
+                   f"{cell(st, 'onset_error_p90_mm')} | |")
     return "\n".join(out)
 
 
@@ -642,7 +674,9 @@ def main():
         "README.md": [("paper-table", paper_table(ensemble)), ("speed-table", speed_table(bench)),
                       ("paper-run-line", paper_run_table(paper_run)),
                       ("peers-line", readme_peers_table(load("bench/results/peers_lammps.json"))),
-                      ("mpi-line", readme_mpi_table(load("bench/results/mpi_scaling.json"), load("bench/results/comm_model.json")))],
+                      ("mpi-line", readme_mpi_table(load("bench/results/mpi_scaling.json"), load("bench/results/comm_model.json"))),
+                      ("location-table", ae_location_table(load("cases/results/ji2013_ae_science/ensemble.json"),
+                                                           load("cases/results/ji2013_waves/ensemble.json")))],
         "docs/calibration.md": [("readings-table", markdown_table("cases/results/ji2013_readings/summary.md")),
                                 ("calibration-trail", calibration_trail()),
                                 ("ensemble-table", markdown_table("cases/results/ji2013_ensemble/ensemble.md")),
@@ -669,8 +703,10 @@ def main():
                                 class_ii_table(load("cases/results/ji2013_ensemble/ensemble.json"),
                                                load("cases/results/ji2013_class_ii_ensemble/ensemble.json")))],
         "docs/ae.md": [("ae-science-table", ae_science_table(load("cases/results/ji2013_ae_science/ensemble.json"))),
+                       ("magnitude-readings-table",
+                        magnitude_readings_table(load("cases/results/ji2013_ae_science/ensemble.json"))),
                        ("ae-location-table", ae_location_table(load("cases/results/ji2013_ae_science/ensemble.json"),
-                                                            load("cases/results/ji2013_ae_science/undamped_prepeak.json")))],
+                                                            load("cases/results/ji2013_waves/ensemble.json")))],
         "docs/accuracy.md": [("precision-ensemble-table",
                               precision_table(load("cases/results/ji2013_precision_ensemble/double/ensemble.json"),
                                               load("cases/results/ji2013_precision_ensemble/mixed/ensemble.json")))],
