@@ -181,6 +181,8 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
         Scene &s = p.built.scene;
         tell(1);
         const LoopSettings loop = loop_settings(p, output_content(p.spec, s, p.built.frame));
+        // the calibration shots on the scene as built, before the run's kernel takes it (under mpirun: its parts)
+        const ActiveShots shots = fire_active_sources(p, s, loop.sensors);
         r.kernel = make_kernel(p.spec, s, nullptr, o.ranks, loop);
         say("kernel          {} on {} thread(s){}\n", r.kernel->name(), o.threads, o.ranks > 1 ? " per rank" : "");
         std::fflush(stdout);
@@ -191,11 +193,10 @@ std::unique_ptr<CaseRun> CaseRun::start(const RunOptions &options) {
         r.disk.emplace(folder, checkpoint_estimate(s));
         r.disk->require("a run of this case");
         r.results.emplace(path, meta, s, output_content(p.spec, s, p.built.frame));
-        if (o.ranks == 1) { // under mpirun the location takes the speed from the modulus (docs/ae.md)
-            const double spent = record_active_sources(p, s, loop.sensors, r.results->file());
-            if (spent > 0.0)
-                say("active sources  {} calibration shots timed at the sensors ({:.1f} s)\n",
-                    std::min(p.spec.sensors.active_sources, loop.sensors.id.size()), spent);
+        write_active_sources(shots, loop.sensors.id.size(), r.results->file());
+        if (!shots.source.empty()) {
+            say("active sources  {} calibration shots timed at the sensors ({:.1f} s)\n", shots.source.size(),
+                shots.seconds);
             std::fflush(stdout);
         }
         run->open_outputs(0.0);
