@@ -1,5 +1,6 @@
 #include "ae/gutenberg_richter.hpp"
 
+#include "ae/line_fit.hpp"
 #include "core/random.hpp"
 
 #include <algorithm>
@@ -23,18 +24,6 @@ std::vector<double> above(const std::vector<double> &m, double mc, double dm) {
 
 double mean(const std::vector<double> &v) {
     return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-}
-
-// Least-squares line y = a + s x.
-void fit_line(const std::vector<double> &x, const std::vector<double> &y, double &a, double &slope) {
-    const double mx = mean(x), my = mean(y);
-    double sxy = 0.0, sxx = 0.0;
-    for (std::size_t k = 0; k < x.size(); ++k) {
-        sxy += (x[k] - mx) * (y[k] - my);
-        sxx += (x[k] - mx) * (x[k] - mx);
-    }
-    slope = sxx > 0.0 ? sxy / sxx : 0.0;
-    a = my - slope * mx;
 }
 
 } // namespace
@@ -176,9 +165,9 @@ GutenbergRichter gutenberg_richter(const std::vector<double> &magnitudes, double
             y.push_back(std::log10(static_cast<double>(g.cumulative[k])));
         }
     if (x.size() >= 3) {
-        double slope = 0.0;
-        fit_line(x, y, g.a_lsq, slope);
-        g.b_lsq = -slope;
+        const Line line = fit_line(x, y);
+        g.a_lsq = line.intercept;
+        g.b_lsq = -line.slope;
         g.lsq_from = x.front();
         g.lsq_to = x.back();
     }

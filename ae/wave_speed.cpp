@@ -1,5 +1,7 @@
 #include "ae/wave_speed.hpp"
 
+#include "ae/line_fit.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -23,22 +25,19 @@ WaveSpeedFit fit_wave_speed(const std::vector<double> &d, const std::vector<doub
     const std::size_t n = std::min(d.size(), t.size());
     fit.kept.assign(n, 1);
     for (int round = 0; round < 20; ++round) {
-        double sd = 0.0, st = 0.0, sdd = 0.0, sdt = 0.0, m = 0.0;
+        std::vector<double> kd, kt;
         for (std::size_t k = 0; k < n; ++k)
             if (fit.kept[k]) {
-                sd += d[k];
-                st += t[k];
-                sdd += d[k] * d[k];
-                sdt += d[k] * t[k];
-                m += 1.0;
+                kd.push_back(d[k]);
+                kt.push_back(t[k]);
             }
-        const double det = m * sdd - sd * sd;
-        if (m < 3.0 || !(det > 0.0)) {
+        const Line line = fit_line(kd, kt);
+        if (kd.size() < 3 || !line.valid) {
             if (round == 0)
-                return WaveSpeedFit{0.0, 0.0, 0.0, static_cast<std::size_t>(m), fit.kept};
+                return WaveSpeedFit{0.0, 0.0, 0.0, kd.size(), fit.kept};
             break; // the last round's drops left too few: the fit before them stands
         }
-        const double slope = (m * sdt - sd * st) / det, t0 = (st - slope * sd) / m;
+        const double slope = line.slope, t0 = line.intercept, m = static_cast<double>(kd.size());
         std::vector<double> residual(n), kept_abs;
         double ss = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
