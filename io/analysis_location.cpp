@@ -3,6 +3,7 @@
 #include "ae/location.hpp"
 #include "ae/wave_speed.hpp"
 #include "io/analysis_parts.hpp"
+#include "sim/sensors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,14 +21,6 @@ double quantile(std::vector<double> v, double q) {
     const std::size_t lo = static_cast<std::size_t>(pos);
     const std::size_t hi = std::min(lo + 1, v.size() - 1);
     return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-double array_span(const std::vector<Vec3d> &p) {
-    double span = 0.0;
-    for (const Vec3d &a : p)
-        for (const Vec3d &b : p)
-            span = std::max(span, norm(a - b));
-    return span;
 }
 
 bool inside(const Vec3d &x, const Vec3d &lo, const Vec3d &hi) {
@@ -104,7 +97,7 @@ LocationOutcome locate_sources(H5File &f, const std::string &g, const std::vecto
                                const std::vector<double> &others, double alone, const SensorRecords &r,
                                const LocationRules &rules) {
     LocationOutcome out;
-    const double dt = r.sample_dt, travel = array_span(r.position) / rules.speed;
+    const double dt = r.sample_dt, travel = sensor_span(r.position) / rules.speed;
     const std::size_t quiet = static_cast<std::size_t>(std::max(20.0, std::round(alone / dt)));
     ae::AssociationSettings as;
     as.speed = rules.speed;

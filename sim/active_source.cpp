@@ -34,10 +34,7 @@ ActiveShot fire_active_shot(Scene &scene, Kernel &kernel, const SensorLayout &se
 }
 
 std::int64_t active_shot_steps(const SensorLayout &sensors, double speed_estimate, double dt) {
-    double span = 0.0;
-    for (const Vec3d &a : sensors.position)
-        for (const Vec3d &b : sensors.position)
-            span = std::max(span, norm(a - b));
+    const double span = sensor_span(sensors.position);
     if (!(speed_estimate > 0.0) || !(dt > 0.0))
         return 0;
     return static_cast<std::int64_t>(std::ceil(3.0 * span / speed_estimate / dt));

@@ -112,6 +112,14 @@ SensorLayout choose_sensors(const ParticleStore &p, std::size_t count, int axis,
     return out;
 }
 
+double sensor_span(const std::vector<Vec3d> &positions) {
+    double span = 0.0;
+    for (const Vec3d &a : positions)
+        for (const Vec3d &b : positions)
+            span = std::max(span, norm(a - b));
+    return span;
+}
+
 SensorRecorder::SensorRecorder(const SensorLayout &layout)
     : id_(layout.id), index_(layout.id.size(), 0), normal_(layout.normal), face_start_(layout.face_start),
       face_id_(layout.face_id), face_index_(layout.face_id.size(), 0) {

@@ -35,6 +35,9 @@ SensorLayout choose_sensors(const ParticleStore &p, std::size_t count, int axis 
 // mass-weighted mean velocity of each sensor's face along its outward normal
 // (m/s), what a transducer glued to the face senses: its derivative is the
 // picker's record (docs/ae.md).
+// The largest distance between two sensors (m): the longest straight path a wave crosses the array by.
+double sensor_span(const std::vector<Vec3d> &positions);
+
 class SensorRecorder {
   public:
     explicit SensorRecorder(const SensorLayout &layout);
