@@ -76,7 +76,8 @@ add_custom_target(aedem_version
 # each target's include root holds links to its own folder only: a header of a
 # layer that is not linked (an upward include) is not found and the build
 # fails (tests/layers checks that it does).
-#   base:    core/{vec3,inline,aligned,random}.hpp, the math every layer uses
+#   base:    core/{vec3,inline,aligned,random}.hpp, the math every layer uses,
+#            core/case_keys.hpp, how a part declares and reads case keys
 #   laws:    laws/, the pure per-pair laws and their parameters -> base
 #   core:    stores, scene, cells, Verlet list, Morton order, integrator,
 #            bonds, generator, critical time step                     -> laws
@@ -110,7 +111,7 @@ function(aedem_layer name)
   endif()
 endfunction()
 
-aedem_layer(base EXPOSE core/vec3.hpp core/inline.hpp core/aligned.hpp core/random.hpp)
+aedem_layer(base EXPOSE core/vec3.hpp core/inline.hpp core/aligned.hpp core/random.hpp core/case_keys.hpp)
 aedem_layer(laws EXPOSE laws LINKS aedem_base)
 aedem_layer(core EXPOSE core
   SOURCES core/cell_grid.cpp core/leapfrog.cpp core/bond_factory.cpp core/critical_timestep.cpp

@@ -31,10 +31,9 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
         if (f.size() == 4 || f.size() == 5)
             features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0, f.size() == 5 && f[4] != 0};
     }
-    if (ranks > 1 && loop.lateral_servo) // its gauges read every particle's position every 10 steps
-        throw CaseError(fmt::format("{}: \"lateral_servo\" runs on one rank (its gauges are read from the whole "
-                                    "specimen); run it without mpirun",
-                                    spec.locate("loading.protocol")));
+    if (const LoadingMode &mode = find_loading_mode(spec.loading.protocol); ranks > 1 && !mode.one_rank.empty())
+        throw CaseError(fmt::format("{}: \"{}\" runs on one rank ({}); run it without mpirun",
+                                    spec.locate("loading.protocol"), mode.name, mode.one_rank));
     if (ranks > 1 && loop.moments) // it reads the bonds and contacts around every break
         throw CaseError(fmt::format("{}: dynamic moment tensors run on one rank (the bonds and contacts around a break "
                                     "are read from the whole scene); run without mpirun or set it false",

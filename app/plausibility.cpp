@@ -40,6 +40,13 @@ std::vector<std::string> plausibility_warnings(const CaseSpec &spec, const Built
         warn(key, fmt::format("{:g} {} is far from {} ({:g} to {:g} {}){}", v, unit, what, lo, hi, unit,
                               likely_unit(v, lo, hi, unit)));
     };
+    // a key of another loading mode than the case's: most likely loading.protocol was meant to change
+    for (const LoadingMode &m : loading_modes())
+        if (m.name != spec.loading.protocol)
+            for (const KeyDef &k : m.keys)
+                if (spec.config().given(k.path))
+                    warn(k.path, fmt::format("belongs to loading.protocol = \"{}\" and is not used by \"{}\"", m.name,
+                                             spec.loading.protocol));
     range("material.youngs_modulus", spec.material.youngs_modulus, r.modulus_lo, r.modulus_hi, "Pa",
           "a rock's Young's modulus");
     range("specimen.density", spec.specimen.density, r.density_lo, r.density_hi, "kg/m^3", "a rock's density");

@@ -69,10 +69,8 @@ std::string test_kind(const Prepared &p) {
         return "direct_tension";
     if (b.confined)
         return "confined_compression";
-    if (b.cyclic)
-        return "cyclic_compression";
-    if (b.servo)
-        return "lateral_servo_compression";
+    if (const std::string &kind = find_loading_mode(p.spec.loading.protocol).test_kind; !kind.empty())
+        return kind;
     return b.scene.platens.empty() ? "none" : "uniaxial_compression";
 }
 
@@ -204,12 +202,9 @@ LoopSettings loop_settings(const Prepared &p, const OutputContent &content) {
     l.total_steps = p.built.steps_to_end;
     l.samples = Schedule::steps(p.spec.output.interval_steps);
     l.energy_budget = content.energy_budget;
-    if (p.built.cyclic)
-        l.cycles = p.built.cycles;
+    l.protocol = p.built.loading.make;
     if (p.built.confined)
         l.confinement = p.built.confinement;
-    if (p.built.servo)
-        l.lateral_servo = p.built.lateral_servo;
     l.snapshots.at_strains = p.spec.output.snapshot_strains;
     l.sensors = content.sensors;
     l.sensor_rows = Schedule::steps(p.spec.sensors.interval_steps);

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace aedem {
@@ -298,44 +299,6 @@ void add_grips(const CaseSpec &spec, BuiltScene &b) {
     b.frame.area = loaded_area(spec);
 }
 
-void set_cycles(const CaseSpec &spec, BuiltScene &b) {
-    const CaseSpec::Loading &l = spec.loading;
-    CyclicLoading &c = b.cycles;
-    c.control = l.cycle_control == CaseSpec::Loading::CycleControl::stress ? CyclicLoading::Control::stress
-                                                                           : CyclicLoading::Control::strain;
-    c.peaks = l.cycle_peaks;
-    c.final_strain = b.final_strain;
-    c.unload_stress_ratio = l.unload_stress_ratio;
-    c.load_speed = spec.platens.top_velocity;
-    c.unload_speed = l.unload_velocity;
-    b.cyclic = true;
-    // estimate for progress: every strain peak loaded and about unloaded again
-    double travel = b.final_strain;
-    if (c.control == CyclicLoading::Control::strain)
-        for (double peak : c.peaks)
-            travel += 2.0 * peak * (c.load_speed / c.unload_speed + 1.0) / 2.0;
-    else
-        travel *= 2.0;
-    b.end_time = travel * b.frame.initial_height / c.load_speed;
-}
-
-void set_lateral_servo(const CaseSpec &spec, BuiltScene &b) {
-    const CaseSpec::Loading &l = spec.loading;
-    if (!b.frame.gauges.valid())
-        spec.fail("loading.protocol", "\"lateral_servo\" reads the lateral gauges, and this specimen is too small "
-                                      "for them (each gauge layer needs 3 particles in the middle half)");
-    LateralServoSettings &c = b.lateral_servo;
-    c.top_speed = spec.platens.top_velocity;
-    c.bottom_speed = spec.platens.bottom_velocity;
-    const double axial_rate = (c.top_speed + c.bottom_speed) / b.frame.initial_height;
-    // a Poisson ratio of 0.25: about the elastic stage's pace at the platens' nominal speed
-    c.lateral_strain_rate = l.lateral_strain_rate > 0.0 ? l.lateral_strain_rate : 0.25 * axial_rate;
-    c.band = l.servo_band;
-    c.final_strain = b.final_strain;
-    c.final_lateral_strain = l.final_lateral_strain;
-    b.servo = true;
-}
-
 void set_end(const CaseSpec &spec, BuiltScene &b) {
     const double dt = b.scene.dt;
     b.final_strain = spec.loading.final_strain;
@@ -345,10 +308,12 @@ void set_end(const CaseSpec &spec, BuiltScene &b) {
     else if (b.end_time <= 0.0) // the binding checked that the platens approach each other
         b.end_time =
             b.final_strain * b.frame.initial_height / (spec.platens.top_velocity + spec.platens.bottom_velocity);
-    if (spec.loading.protocol == CaseSpec::Loading::Protocol::cyclic)
-        set_cycles(spec, b);
-    if (spec.loading.protocol == CaseSpec::Loading::Protocol::lateral_servo)
-        set_lateral_servo(spec, b);
+    try {
+        b.loading = spec.loading.bound(b.frame, b.end_time);
+    } catch (const std::invalid_argument &e) {
+        spec.fail("loading.protocol", e.what());
+    }
+    b.end_time = b.loading.end_time;
     // a confined test's estimate: the hydrostatic stage's hold (and about as long again to reach the
     // pressure), then the loading
     if (b.confined)

@@ -6,8 +6,8 @@
 #include "core/specimen_generator.hpp"
 #include "io/case_spec.hpp"
 #include "sim/confinement.hpp"
-#include "sim/loading_protocol.hpp"
 #include "sim/measurements.hpp"
+#include "sim/protocols/load_protocol.hpp"
 
 #include <array>
 
@@ -26,14 +26,11 @@ struct BuiltScene {
     std::array<std::size_t, 4> touching_sides{}; // a confined test: of each side wall (x-, x+, y-, y+)
     double final_strain = 0.0;
     double end_time = 0.0;         // s
-    std::int64_t steps_to_end = 0; // cyclic: an estimate (the protocol decides when it ends)
+    std::int64_t steps_to_end = 0; // a mode that ends itself: an estimate (the protocol decides when it ends)
     TimestepEstimate estimate;     // the critical step of the scene as built (dt is decided from it)
-    bool cyclic = false;
-    CyclicLoading cycles;
+    FramedLoading loading;         // the case's loading mode on this frame (sim/protocols/)
     bool confined = false;
     ConfinementSettings confinement;
-    bool servo = false; // Class II: the platens servo-controlled on the lateral gauges
-    LateralServoSettings lateral_servo;
     std::uint64_t seed = 0;
 };
 

@@ -28,7 +28,7 @@ struct ConfigValue {
     bool given = false; // set by the case or the command line
 };
 
-class CaseConfig {
+class CaseConfig final : public KeyValues {
   public:
     static CaseConfig load(const std::string &path, const std::vector<std::string> &overrides = {});
     // A case given as text (a script's dictionary): `path` names it in messages,
@@ -36,15 +36,17 @@ class CaseConfig {
     static CaseConfig parse(const std::string &text, const std::string &path,
                             const std::vector<std::string> &overrides = {});
 
-    double real(const std::string &key) const;
-    std::int64_t integer(const std::string &key) const;
-    bool boolean(const std::string &key) const;
-    const std::string &text(const std::string &key) const;
-    const std::vector<double> &reals(const std::string &key) const;
-    bool given(const std::string &key) const;
+    double real(const std::string &key) const override;
+    std::int64_t integer(const std::string &key) const override;
+    bool boolean(const std::string &key) const override;
+    const std::string &text(const std::string &key) const override;
+    const std::vector<double> &reals(const std::string &key) const override;
+    bool given(const std::string &key) const override;
     // "file:line:column: key 'k'" for error messages about a key's value.
     std::string locate(const std::string &key) const;
-    [[noreturn]] void fail(const std::string &key, const std::string &message) const;
+    [[noreturn]] void fail(const std::string &key, const std::string &message) const override;
+    // A key the binding leaves unread on purpose (another loading mode's): not reported by unread_keys().
+    void set_aside(const std::string &key) const { read_.insert(key); }
 
     const std::string &path() const { return path_; }
     const std::string &case_text() const { return case_text_; }

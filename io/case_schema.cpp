@@ -1,5 +1,7 @@
 #include "io/case_schema.hpp"
 
+#include "sim/protocols/load_protocol.hpp"
+
 #include <algorithm>
 #include <cctype>
 
@@ -7,31 +9,12 @@ namespace aedem {
 
 namespace {
 
-constexpr double inf = 1e308;
-
-KeyDef real(std::string path, std::string unit, double lo, double hi, std::string def, std::string help,
-            bool lo_exclusive = false) {
-    KeyDef k{std::move(path), KeyType::real, std::move(unit), lo, hi, lo_exclusive, std::move(def), {}, 0,
-             std::move(help)};
-    return k;
-}
-KeyDef positive(std::string path, std::string unit, double hi, std::string def, std::string help) {
-    return real(std::move(path), std::move(unit), 0.0, hi, std::move(def), std::move(help), true);
-}
-KeyDef integer(std::string path, double lo, double hi, std::string def, std::string help) {
-    return KeyDef{std::move(path), KeyType::integer, "1", lo, hi, false, std::move(def), {}, 0, std::move(help)};
-}
-KeyDef text(std::string path, std::string def, std::vector<std::string> choices, std::string help) {
-    return KeyDef{std::move(path), KeyType::string,    "", -inf,           inf, false,
-                  std::move(def),  std::move(choices), 0,  std::move(help)};
-}
-KeyDef flag(std::string path, std::string def, std::string help) {
-    return KeyDef{std::move(path), KeyType::boolean, "", -inf, inf, false, std::move(def), {}, 0, std::move(help)};
-}
-KeyDef vec3(std::string path, std::string unit, double lo, double hi, std::string def, std::string help) {
-    return KeyDef{std::move(path), KeyType::real_array, std::move(unit), lo, hi, false, std::move(def), {}, 3,
-                  std::move(help)};
-}
+using keys::flag;
+using keys::integer;
+using keys::positive;
+using keys::real;
+using keys::text;
+using keys::vec3;
 
 // The keys of what is recorded and analysed: AE, sensors, outputs.
 std::vector<KeyDef> recording_keys() {
@@ -115,17 +98,25 @@ std::vector<KeyDef> optional_law_keys() {
     };
 }
 
-// Class II control (sim/protocols/lateral_servo.cpp).
-std::vector<KeyDef> lateral_servo_keys() {
-    return {
-        real("loading.lateral_strain_rate", "1/s", 0.0, 1e6, "0",
-             "lateral_servo: the lateral gauges' expansion grows at this rate; 0: 0.25 x the platens' nominal axial "
-             "strain rate"),
-        positive("loading.servo_band", "1", 1.0, "2e-4",
-                 "lateral_servo: expansion ahead of the target at which the platens back off at full speed"),
-        positive("loading.final_lateral_strain", "1", 10.0, "0.02",
-                 "lateral_servo: the test also ends when the lateral expansion reaches this"),
-    };
+// The loading modes' own keys (sim/protocols/), each mode's in its file.
+std::vector<KeyDef> loading_mode_keys() {
+    std::vector<KeyDef> out;
+    for (const LoadingMode &m : loading_modes())
+        for (const KeyDef &k : m.keys)
+            out.push_back(k);
+    return out;
+}
+
+// loading.protocol: one choice per mode, its help from theirs.
+KeyDef protocol_key() {
+    std::vector<std::string> names;
+    std::string help = "the loading mode:";
+    for (const LoadingMode &m : loading_modes()) {
+        names.push_back(m.name);
+        help += " " + m.name + ": " + m.help + ";";
+    }
+    help.back() = '.';
+    return text("loading.protocol", "\"monotonic\"", std::move(names), std::move(help));
 }
 
 // The dynamic moment-tensor recorder (sim/moment_recorder.hpp).
@@ -162,7 +153,7 @@ std::vector<KeyDef> reference_keys() {
 // The model's keys (case, specimen, material, bonds, platens, loading,
 // integration, the optional laws), then the recording keys.
 // The keys kept in groups of their own, beside make_schema's.
-std::vector<KeyDef> (*const key_groups[])() = {optional_law_keys, lateral_servo_keys, moment_recorder_keys,
+std::vector<KeyDef> (*const key_groups[])() = {optional_law_keys, loading_mode_keys, moment_recorder_keys,
                                                reference_keys, recording_keys};
 
 std::vector<KeyDef> make_schema() {
@@ -243,23 +234,7 @@ std::vector<KeyDef> make_schema() {
         real("loading.final_strain", "1", 0.0, 1.0, "0.025",
              "stop at this platen strain (platens enabled; direct tension: this elongation)"),
         real("loading.end_time", "s", 0.0, 1e9, "0", "> 0: stop at this time instead of the strain"),
-        text("loading.protocol", "\"monotonic\"", {"monotonic", "cyclic", "lateral_servo"},
-             "monotonic, load-unload-reload cycles (then to final_strain), or Class II: the platens servo-controlled "
-             "on the lateral expansion"),
-        text("loading.cycle_control", "\"strain\"", {"strain", "stress"}, "the cycle peaks are strains or stresses"),
-        KeyDef{"loading.cycle_peaks",
-               KeyType::real_array,
-               "1 or Pa",
-               0.0,
-               1e12,
-               true,
-               "[]",
-               {},
-               0,
-               "increasing peak levels of the cycles (strain, or stress in Pa)"},
-        real("loading.unload_stress_ratio", "1", 0.0, 1.0, "0.1",
-             "unload until the stress falls to this fraction of the cycle's peak"),
-        positive("loading.unload_velocity", "m/s", 1e5, "0.03", "upward speed of the top platen while unloading"),
+        protocol_key(),
 
         positive("integration.dt", "s", 1.0, "7.5e-8", "time step"),
         real("integration.dt_ratio", "1", 0.0, 10.0, "0",

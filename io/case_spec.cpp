@@ -132,6 +132,26 @@ void bind_laws(const CaseConfig &c, CaseSpec &s) {
         c.fail("damage.alpha", "must be >= damage.eps_r_ratio");
 }
 
+// The loading mode's own checks and keys (sim/protocols/), after the ones every mode shares.
+void bind_loading_mode(const CaseConfig &c, CaseSpec &s) {
+    CaseSpec::Loading &l = s.loading;
+    l.protocol = c.text("loading.protocol");
+    const LoadingMode &mode = find_loading_mode(l.protocol);
+    const CaseSpec::Platens &p = s.platens;
+    const bool tension = l.mode == CaseSpec::Loading::Mode::direct_tension;
+    l.bound = mode.bind(LoadingCase{c, p.enabled, tension, s.confinement.enabled(), p.top_velocity, p.bottom_velocity,
+                                    l.final_strain, l.end_time});
+    // what a mode forgot to refuse: the confined test and direct tension run their own loading
+    if (l.protocol != "monotonic" && s.confinement.enabled())
+        c.fail("confinement.pressure", fmt::format("a confined test is not combined with \"{}\"", l.protocol));
+    if (l.protocol != "monotonic" && tension)
+        c.fail("loading.protocol", fmt::format("\"{}\" is not combined with direct tension", l.protocol));
+    for (const LoadingMode &other : loading_modes())
+        if (&other != &mode)
+            for (const KeyDef &k : other.keys)
+                c.set_aside(k.path); // app/plausibility warns when one is given
+}
+
 void bind_loading(const CaseConfig &c, CaseSpec &s) {
     CaseSpec::Platens &p = s.platens;
     p.enabled = c.boolean("platens.enabled");
@@ -139,21 +159,8 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     p.top_velocity = c.real("platens.top_velocity");
     p.bottom_velocity = c.real("platens.bottom_velocity");
     CaseSpec::Loading &l = s.loading;
-    using Protocol = CaseSpec::Loading::Protocol;
-    using Control = CaseSpec::Loading::CycleControl;
     l.final_strain = c.real("loading.final_strain");
     l.end_time = c.real("loading.end_time");
-    l.protocol = choice<Protocol>(
-        c, "loading.protocol",
-        {{"monotonic", Protocol::monotonic}, {"cyclic", Protocol::cyclic}, {"lateral_servo", Protocol::lateral_servo}});
-    l.lateral_strain_rate = c.real("loading.lateral_strain_rate");
-    l.servo_band = c.real("loading.servo_band");
-    l.final_lateral_strain = c.real("loading.final_lateral_strain");
-    l.cycle_control =
-        choice<Control>(c, "loading.cycle_control", {{"strain", Control::strain}, {"stress", Control::stress}});
-    l.cycle_peaks = c.reals("loading.cycle_peaks");
-    l.unload_stress_ratio = c.real("loading.unload_stress_ratio");
-    l.unload_velocity = c.real("loading.unload_velocity");
     using Mode = CaseSpec::Loading::Mode;
     l.mode =
         choice<Mode>(c, "loading.mode", {{"compression", Mode::compression}, {"direct_tension", Mode::direct_tension}});
@@ -162,8 +169,6 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     if (l.mode == Mode::direct_tension) {
         if (p.enabled)
             c.fail("loading.mode", "direct tension grips the end layers: set platens.enabled = false");
-        if (l.protocol == Protocol::cyclic)
-            c.fail("loading.mode", "direct tension and a cyclic protocol are not combined");
     } else if (l.end_time <= 0.0 && !(p.enabled && p.top_velocity + p.bottom_velocity > 0.0)) {
         c.fail("loading.end_time", "must be > 0 when the platens do not approach each other");
     }
@@ -182,38 +187,12 @@ void bind_loading(const CaseConfig &c, CaseSpec &s) {
     if (cf.enabled()) {
         if (!p.enabled)
             c.fail("confinement.pressure", "a confined test needs the platens");
-        if (l.protocol == Protocol::cyclic)
-            c.fail("confinement.pressure", "confinement and a cyclic protocol are not combined");
         if (l.end_time > 0.0)
             c.fail("loading.end_time", "a confined test ends at loading.final_strain");
         if (!(p.top_velocity + p.bottom_velocity > 0.0))
             c.fail("platens.top_velocity", "the platens must approach each other after the hydrostatic stage");
     }
-    if (l.protocol == Protocol::lateral_servo) {
-        if (!p.enabled || l.mode == Mode::direct_tension)
-            c.fail("loading.protocol", "\"lateral_servo\" drives the platens in compression (platens.enabled)");
-        if (cf.enabled())
-            c.fail("loading.protocol", "\"lateral_servo\" is an unconfined test (confinement.pressure = 0)");
-        if (l.end_time > 0.0)
-            c.fail("loading.end_time", "a lateral servo ends at loading.final_strain or loading.final_lateral_strain");
-    }
-    if (l.protocol != Protocol::cyclic)
-        return;
-    if (!p.enabled)
-        c.fail("loading.protocol", "\"cyclic\" needs the platens");
-    if (l.end_time > 0.0)
-        c.fail("loading.end_time", "a cyclic protocol ends at loading.final_strain");
-    if (l.cycle_peaks.empty())
-        c.fail("loading.protocol", "\"cyclic\" needs loading.cycle_peaks with at least one peak");
-    for (std::size_t k = 1; k < l.cycle_peaks.size(); ++k)
-        if (!(l.cycle_peaks[k] > l.cycle_peaks[k - 1]))
-            c.fail("loading.cycle_peaks", "the peaks must increase");
-    if (l.cycle_control == Control::strain && l.cycle_peaks.back() >= l.final_strain)
-        c.fail("loading.cycle_peaks", "strain peaks must stay below loading.final_strain");
-    if (!(p.top_velocity > 0.0))
-        c.fail("platens.top_velocity", "must be > 0 for a cyclic protocol");
-    if (p.bottom_velocity != 0.0)
-        c.fail("platens.bottom_velocity", "must be 0 for a cyclic protocol");
+    bind_loading_mode(c, s);
 }
 
 void bind_integration(const CaseConfig &c, CaseSpec::Integration &i) {

@@ -8,6 +8,7 @@
 #include "laws/damage_law.hpp"
 #include "laws/material.hpp"
 #include "laws/rolling_resistance.hpp"
+#include "sim/protocols/load_protocol.hpp"
 
 #include <array>
 #include <cstdint>
@@ -65,11 +66,8 @@ struct CaseSpec {
     };
     struct Loading {
         double final_strain = 0.0, end_time = 0.0;
-        enum class Protocol { monotonic, cyclic, lateral_servo } protocol = Protocol::monotonic;
-        double lateral_strain_rate = 0.0, servo_band = 0.0, final_lateral_strain = 0.0; // lateral_servo
-        enum class CycleControl { strain, stress } cycle_control = CycleControl::strain;
-        std::vector<double> cycle_peaks;
-        double unload_stress_ratio = 0.0, unload_velocity = 0.0;
+        std::string protocol = "monotonic"; // the loading mode (sim/protocols/), its keys read into `bound`
+        BoundLoading bound;
         enum class Mode { compression, direct_tension } mode = Mode::compression;
         double grip_velocity = 0.0, grip_layer_ratio = 0.0;
     };

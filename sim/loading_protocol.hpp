@@ -18,18 +18,6 @@ struct CyclicLoading {
     double final_strain = 0.025;      // after the last cycle: load to this strain
 };
 
-// Class II control (sim/protocols/lateral_servo.cpp): the platens follow the
-// lateral gauges' expansion, which is to grow at lateral_strain_rate.
-struct LateralServoSettings {
-    double lateral_strain_rate = 0.0;  // 1/s, the target expansion's growth
-    double band = 2e-4;                // expansion ahead of the target at which the platens back off at full speed
-    double top_speed = 0.0;            // m/s, the top platen's nominal downward speed
-    double bottom_speed = 0.0;         // m/s, the bottom platen's nominal upward speed
-    double final_strain = 0.025;       // the test ends at this platen strain,
-    double final_lateral_strain = 0.0; // or at this expansion,
-    double runaway_factor = 50.0;      // or after this many times the constant-rate test's steps
-};
-
 class LoadController {
   public:
     explicit LoadController(const CyclicLoading &protocol) : p_(protocol) {}

@@ -17,6 +17,7 @@
 #include "sim/softening_recorder.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -29,18 +30,22 @@ namespace aedem {
 // the integration has left its stability region (contacts would be skipped).
 inline constexpr double max_step_over_radius = 0.05;
 
+class LoadProtocol;
+struct LoopState;
+// A loading mode bound to a case and a frame (sim/protocols/load_protocol.hpp):
+// its protocol, fresh, or taken up from a saved state.
+using ProtocolMaker = std::function<std::unique_ptr<LoadProtocol>(const LoopState &)>;
+
 struct LoopSettings {
     // Monotonic: the step to stop at. Cyclic or confined: an estimate for the
     // progress; the protocol ends the test, and 20 x this stops a runaway.
     std::int64_t total_steps = 0;
     Schedule samples = Schedule::steps(1000); // by steps (and the last step); the observer's sample()
     bool energy_budget = true;                // the kernel sums losses: keep the ledger's losses
-    std::optional<CyclicLoading> cycles;      // a load-unload-reload protocol, else monotonic
+    ProtocolMaker protocol;                   // the case's loading mode (empty: monotonic)
     // a confined (triaxial) test: a hydrostatic stage, then axial loading to the
     // confinement's final strain with the side walls servo-controlled (the frame's sides)
     std::optional<ConfinementSettings> confinement;
-    // Class II: the platens servo-controlled on the lateral gauges (the frame's gauges must be valid)
-    std::optional<LateralServoSettings> lateral_servo;
     Schedule snapshots;                         // at strains, or by steps; the observer's snapshot()
     SensorLayout sensors;                       // none: no sensor rows
     Schedule sensor_rows = Schedule::steps(10); // by steps

@@ -1,5 +1,6 @@
 // The cyclic loading controller, the Felicity ratio rule and the lateral servo's control law.
 #include "ae/kaiser.hpp"
+#include "io/case_config.hpp"
 #include "scene_helpers.hpp"
 #include "sim/loading_protocol.hpp"
 #include "sim/protocols/load_protocol.hpp"
@@ -101,8 +102,17 @@ TEST_CASE("lateral servo (Class II): the platens' speed follows the gauges' expa
             s.particles.y[i] = y0[i] + (y0[i] > 5e-3 ? u : 0.0);
         }
     };
+    // the mode as a case binds it: its keys read, then placed on the frame
+    const CaseConfig keys = CaseConfig::parse("[loading]\nprotocol = \"lateral_servo\"\nlateral_strain_rate = 0.1\n"
+                                              "servo_band = 2e-4\nfinal_lateral_strain = 0.02\n",
+                                              "servo.toml");
+    const LoadingMode &mode = find_loading_mode("lateral_servo");
+    CHECK(mode.test_kind == "lateral_servo_compression");
+    const BoundLoading bound = mode.bind(LoadingCase{keys, true, false, false, 0.03, 0.01, 0.025, 0.0});
+    const FramedLoading framed = bound(frame, 0.5);
+    CHECK(framed.end_time == 0.5); // ends by its own rule; the constant-rate test's time for the progress
     LoopSettings settings;
-    settings.lateral_servo = LateralServoSettings{0.1, 2e-4, 0.03, 0.01, 0.025, 0.02, 50.0};
+    settings.protocol = framed.make;
     LoopState state;
     std::unique_ptr<LoadProtocol> servo = make_load_protocol(settings, state);
     s.time = 0.01; // the target expansion 1e-3

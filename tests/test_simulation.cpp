@@ -3,14 +3,17 @@
 #include "core/bond_factory.hpp"
 #include "core/critical_timestep.hpp"
 #include "core/specimen_generator.hpp"
+#include "io/case_config.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "scene_helpers.hpp"
+#include "sim/protocols/load_protocol.hpp"
 #include "sim/simulation.hpp"
 
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <set>
+#include <sstream>
 
 using namespace aedem;
 
@@ -146,13 +149,16 @@ TEST_CASE("simulation loop: a cyclic protocol unloads after its peak and ends at
     std::unique_ptr<Kernel> kernel = fast::make_fast_kernel(t.scene);
     LoopSettings settings;
     const double h = t.frame.initial_height;
-    CyclicLoading c;
-    c.peaks = {300 * 0.5 * t.scene.dt / h};
-    c.final_strain = 600 * 0.5 * t.scene.dt / h;
-    c.load_speed = 0.5;
-    c.unload_speed = 0.5;
-    c.unload_stress_ratio = 0.5;
-    settings.cycles = c;
+    // the mode as a case binds it: one strain peak at 300 steps of loading, the end at 600
+    const double peak = 300 * 0.5 * t.scene.dt / h, final_strain = 600 * 0.5 * t.scene.dt / h;
+    std::ostringstream text;
+    text.precision(17);
+    text << "[loading]\nprotocol = \"cyclic\"\ncycle_peaks = [" << peak
+         << "]\nunload_velocity = 0.5\nunload_stress_ratio = 0.5\n";
+    const CaseConfig keys = CaseConfig::parse(text.str(), "cyclic.toml");
+    const BoundLoading bound =
+        find_loading_mode("cyclic").bind(LoadingCase{keys, true, false, false, 0.5, 0.0, final_strain, 0.0});
+    settings.protocol = bound(t.frame, 0.0).make;
     settings.total_steps = 2000;
     settings.samples = Schedule::steps(1);
     LoopState state;
@@ -170,5 +176,5 @@ TEST_CASE("simulation loop: a cyclic protocol unloads after its peak and ends at
     CHECK(end.end == LoopEnd::completed);
     CHECK(legs.unloaded);
     CHECK(legs.cycles == std::set<double>{0.0, 1.0});
-    CHECK(legs.strain == doctest::Approx(c.final_strain).epsilon(0.01));
+    CHECK(legs.strain == doctest::Approx(final_strain).epsilon(0.01));
 }

@@ -17,6 +17,16 @@ namespace aedem {
 
 namespace {
 
+struct LateralServoSettings {
+    double lateral_strain_rate = 0.0;  // 1/s, the target expansion's growth
+    double band = 2e-4;                // expansion ahead of the target at which the platens back off at full speed
+    double top_speed = 0.0;            // m/s, the top platen's nominal downward speed
+    double bottom_speed = 0.0;         // m/s, the bottom platen's nominal upward speed
+    double final_strain = 0.025;       // the test ends at this platen strain,
+    double final_lateral_strain = 0.0; // or at this expansion,
+    double runaway_factor = 50.0;      // or after this many times the constant-rate test's steps
+};
+
 class LateralServo final : public LoadProtocol {
   public:
     LateralServo(const LateralServoSettings &settings, const LoopState &state) : p_(settings) {
@@ -56,11 +66,55 @@ class LateralServo final : public LoadProtocol {
     double speed_ = 1.0, expansion_ = 0.0;
 };
 
+std::vector<KeyDef> lateral_servo_keys() {
+    return {
+        keys::real("loading.lateral_strain_rate", "1/s", 0.0, 1e6, "0",
+                   "lateral_servo: the lateral gauges' expansion grows at this rate; 0: 0.25 x the platens' nominal "
+                   "axial strain rate"),
+        keys::positive("loading.servo_band", "1", 1.0, "2e-4",
+                       "lateral_servo: expansion ahead of the target at which the platens back off at full speed"),
+        keys::positive("loading.final_lateral_strain", "1", 10.0, "0.02",
+                       "lateral_servo: the test also ends when the lateral expansion reaches this"),
+    };
+}
+
+BoundLoading bind_lateral_servo(const LoadingCase &c) {
+    const KeyValues &k = c.keys;
+    if (!c.platens || c.tension)
+        k.fail("loading.protocol", "\"lateral_servo\" drives the platens in compression (platens.enabled)");
+    if (c.confined)
+        k.fail("loading.protocol", "\"lateral_servo\" is an unconfined test (confinement.pressure = 0)");
+    if (c.end_time > 0.0)
+        k.fail("loading.end_time", "a lateral servo ends at loading.final_strain or loading.final_lateral_strain");
+    LateralServoSettings p;
+    p.top_speed = c.top_speed;
+    p.bottom_speed = c.bottom_speed;
+    p.band = k.real("loading.servo_band");
+    p.final_strain = c.final_strain;
+    p.final_lateral_strain = k.real("loading.final_lateral_strain");
+    const double rate = k.real("loading.lateral_strain_rate");
+    return [p, rate](const LoadFrame &frame, double planned_end) {
+        if (!frame.gauges.valid())
+            throw std::invalid_argument("\"lateral_servo\" reads the lateral gauges, and this specimen is too small "
+                                        "for them (each gauge layer needs 3 particles in the middle half)");
+        LateralServoSettings q = p;
+        const double axial_rate = (q.top_speed + q.bottom_speed) / frame.initial_height;
+        // a Poisson ratio of 0.25: about the elastic stage's pace at the platens' nominal speed
+        q.lateral_strain_rate = rate > 0.0 ? rate : 0.25 * axial_rate;
+        return FramedLoading{planned_end,
+                             [q](const LoopState &state) { return std::make_unique<LateralServo>(q, state); }};
+    };
+}
+
 } // namespace
 
-std::unique_ptr<LoadProtocol> make_lateral_servo_protocol(const LateralServoSettings &settings,
-                                                          const LoopState &state) {
-    return std::make_unique<LateralServo>(settings, state);
+LoadingMode lateral_servo_mode() {
+    return {"lateral_servo",
+            "Class II: the platens servo-controlled on the lateral expansion, which grows at a constant rate",
+            "lateral_servo_compression",
+            "its gauges are read from the whole specimen",
+            lateral_servo_keys(),
+            bind_lateral_servo};
 }
 
 } // namespace aedem

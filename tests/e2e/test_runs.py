@@ -73,13 +73,15 @@ def test_refusal(binary, tmp):
 
 def test_plausibility(binary, tmp):
     """Valid values a user rarely means: a modulus and a strength given in GPa and MPa as Pa, a platen at 30 m/s,
-    a strength sd above a third of its mean each warn naming the key (and the likely unit); a box far too large for
+    a strength sd above a third of its mean, a key of another loading mode than the case's each warn naming the key
+    (and the likely unit); a box far too large for
     its spheres is refused; the warnings are stored in /parameters/warnings, and --quiet-warnings keeps them off
     stderr only; the case as shipped warns of nothing."""
     wrong = [("material.youngs_modulus=30", "material.youngs_modulus", "meant 30 GPa"),
              ("bonds.tensile_strength_mean=100", "bonds.tensile_strength_mean", "meant 100 MPa"),
              ("platens.top_velocity=30", "platens.top_velocity", "wave crossings"),
-             ("bonds.shear_strength_sd=90e6", "bonds.shear_strength_sd", "drawn again")]
+             ("bonds.shear_strength_sd=90e6", "bonds.shear_strength_sd", "drawn again"),
+             ("loading.unload_velocity=0.1", "loading.unload_velocity", "not used by \"monotonic\"")]
     for setting, key, says in wrong:
         code, out, err = run(binary, "validate", SMALL, "--set", setting)
         check(code == 0, f"{setting}: a warning, not a refusal: {err}")
