@@ -26,8 +26,8 @@ namespace aedem {
 
 struct RunMetadata {
     std::string case_path, case_text, case_sha256, resolved_config, version, argv, kernel;
-    // which test: uniaxial_compression, cyclic_compression, confined_compression, lateral_servo_compression,
-    // direct_tension, brazilian, or none (no platens)
+    // which test: uniaxial_compression, confined_compression, direct_tension, brazilian, none (no platens), or
+    // the loading mode's own (LoadingMode::test_kind: cyclic_compression, lateral_servo_compression, ...)
     std::string test_kind;
     std::uint64_t seed = 0;
     int threads = 1;
