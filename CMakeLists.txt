@@ -131,7 +131,7 @@ aedem_layer(ae EXPOSE ae
 aedem_layer(sim EXPOSE sim
   SOURCES sim/measurements.cpp sim/strain_gauges.cpp sim/confinement.cpp sim/loading_protocol.cpp sim/sensors.cpp sim/kinetic_recorder.cpp sim/simulation.cpp
           sim/thread_governor.cpp sim/protocols/load_protocol.cpp sim/protocols/monotonic.cpp sim/protocols/cyclic.cpp
-          sim/protocols/confined.cpp sim/protocols/lateral_servo.cpp sim/source_forces.cpp sim/moment_recorder.cpp sim/active_source.cpp sim/softening_recorder.cpp
+          sim/protocols/confined.cpp sim/protocols/lateral_servo.cpp sim/protocols/stress_rate.cpp sim/source_forces.cpp sim/moment_recorder.cpp sim/active_source.cpp sim/softening_recorder.cpp
   LINKS aedem_kernels aedem_ae)
 target_link_libraries(aedem_sim PRIVATE fmt::fmt)
 aedem_layer(io EXPOSE io

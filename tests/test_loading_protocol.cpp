@@ -150,3 +150,77 @@ TEST_CASE("lateral servo (Class II): the platens' speed follows the gauges' expa
     resumed->label(obs);
     CHECK(obs.loading == 1.0);
 }
+
+TEST_CASE("stress rate (load control): the platens' speed follows the stress against its target, the test ends "
+          "after the peak") {
+    Scene s = test::empty_scene();
+    const double h = 0.1, area = 0.01;
+    s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0}, 0.0, {}, {}, 0.0},
+                 Platen{"top", {0, 0, h}, {0, 0, -1}, {0, 0, 0}, 0.0, {}, {}, 0.0}};
+    const LoadFrame frame{1, 0, h, area, {}, {-1, -1, -1, -1}};
+    const std::string text = "[loading]\nprotocol = \"stress_rate\"\nstress_rate = 1e9\nstress_band = 1e6\n"
+                             "end_stress_ratio = 0.5\n";
+    const CaseConfig keys = CaseConfig::parse(text, "rate.toml");
+    const LoadingMode &mode = find_loading_mode("stress_rate");
+    CHECK(mode.test_kind == "stress_rate_compression");
+    LoopSettings settings;
+    settings.protocol = mode.bind(LoadingCase{keys, true, false, false, 0.03, 0.01, 0.025, 0.0})(frame, 0.5).make;
+    LoopState state;
+    std::unique_ptr<LoadProtocol> servo = make_load_protocol(settings, state);
+    s.time = 0.01; // the target: 10 MPa
+    // the stress the platens measure: each pushes on the particles with sigma x area
+    const auto speeds_at = [&](LoadProtocol &p, double stress) {
+        s.platens[0].force_on_particles = {0, 0, stress * area};
+        s.platens[1].force_on_particles = {0, 0, -stress * area};
+        const bool on = p.drive(s, frame);
+        return std::array<double, 3>{s.platens[1].velocity.z, s.platens[0].velocity.z, on ? 1.0 : 0.0};
+    };
+    const auto near = [](std::array<double, 3> v, double top, double bottom, bool on) {
+        return std::abs(v[0] - top) < 1e-12 && std::abs(v[1] - bottom) < 1e-12 && (v[2] != 0.0) == on;
+    };
+    // a fresh test: a stress far below half its small peak is the platens' first touch, not a failure
+    CHECK(near(speeds_at(*servo, 1.5e6), -0.03, 0.01, true));
+    CHECK(near(speeds_at(*servo, 0.2e6), -0.03, 0.01, true));
+    // a band or more behind the target: full speed; half a band: half; on it: at rest; ahead: backing off
+    CHECK(near(speeds_at(*servo, 8e6), -0.03, 0.01, true));
+    CHECK(near(speeds_at(*servo, 9.5e6), -0.015, 0.005, true));
+    CHECK(near(speeds_at(*servo, 10e6), 0.0, 0.0, true));
+    CHECK(near(speeds_at(*servo, 10.25e6), 0.0075, -0.0025, true));
+    CHECK(near(speeds_at(*servo, 12e6), 0.03, -0.01, true));
+    CHECK(servo->going(s, frame, 1000));
+    Observables obs;
+    servo->label(obs);
+    CHECK(obs.loading == -1.0);
+    // a checkpoint keeps the peak: the resumed test ends where the stress falls below half of 12 MPa
+    servo->save(state);
+    std::unique_ptr<LoadProtocol> resumed = make_load_protocol(settings, state);
+    CHECK(near(speeds_at(*resumed, 6.1e6), -0.03, 0.01, true));
+    CHECK(resumed->going(s, frame, 1000));
+    CHECK(near(speeds_at(*resumed, 5.9e6), -0.03, 0.01, false));
+    // or at the final strain, or at 20 x the planned steps
+    std::unique_ptr<LoadProtocol> fresh = make_load_protocol(settings, LoopState{});
+    speeds_at(*fresh, 1e6);
+    CHECK(fresh->going(s, frame, 1000));
+    s.platens[1].travel = {0, 0, -0.026 * h};
+    CHECK_FALSE(fresh->going(s, frame, 1000));
+    s.platens[1].travel = {0, 0, 0};
+    s.step = 20000;
+    CHECK_FALSE(fresh->going(s, frame, 1000));
+    // a damaged state is refused
+    state.protocol.reals["stress_servo"] = {2.0, 1e6};
+    CHECK_THROWS_AS(make_load_protocol(settings, state), std::invalid_argument);
+    // the case's checks name their keys
+    const auto refused = [&](const std::string &extra, bool platens, double end_time) {
+        const CaseConfig k = CaseConfig::parse("[loading]\nprotocol = \"stress_rate\"\n" + extra, "bad.toml");
+        try {
+            (void)mode.bind(LoadingCase{k, platens, false, false, 0.03, 0.0, 0.025, end_time});
+        } catch (const CaseError &e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    CHECK(refused("", true, 0.0).find("key 'loading.stress_rate'") != std::string::npos);
+    CHECK(refused("stress_rate = 1e9\n", true, 1.0).find("key 'loading.end_time'") != std::string::npos);
+    CHECK(refused("stress_rate = 1e9\n", false, 0.0).find("key 'loading.protocol'") != std::string::npos);
+    CHECK(refused("stress_rate = 1e9\n", true, 0.0).empty());
+}

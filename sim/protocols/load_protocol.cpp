@@ -8,9 +8,11 @@ namespace aedem {
 LoadingMode monotonic_mode();
 LoadingMode cyclic_mode();
 LoadingMode lateral_servo_mode();
+LoadingMode stress_rate_mode();
 
 const std::vector<LoadingMode> &loading_modes() {
-    static const std::vector<LoadingMode> modes{monotonic_mode(), cyclic_mode(), lateral_servo_mode()};
+    static const std::vector<LoadingMode> modes{monotonic_mode(), cyclic_mode(), lateral_servo_mode(),
+                                                stress_rate_mode()};
     return modes;
 }
 

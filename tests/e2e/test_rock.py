@@ -214,6 +214,27 @@ def checkpoint_step(path):
         return -1
 
 
+def interrupted_is_straight(binary, args, straight, cut, straight_out):
+    """SMALL run with `args` interrupted (SIGINT) after its first checkpoint at step 5000 and resumed: results.h5
+    equal to the straight run's bit for bit. Returns the step it resumed at."""
+    wall = float(re.search(r"wall time\s+([0-9.]+) s", straight_out).group(1))
+    p = subprocess.Popen([binary, "run", SMALL, "--out", cut, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    deadline = time.time() + 120
+    while checkpoint_step(os.path.join(cut, "checkpoint.h5")) < 5000 and p.poll() is None and time.time() < deadline:
+        time.sleep(0.005)
+    time.sleep(0.3 * wall)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate()
+    check(p.returncode == 4, f"SIGINT: exit {p.returncode}\n{err}")
+    code, out, err = run(binary, "resume", cut)
+    check(code == 0, err)
+    at = int(re.search(r"at step (\d+)", out).group(1))
+    bad = compare_results(os.path.join(straight, "results.h5"), os.path.join(cut, "results.h5"))
+    check(not bad, f"resumed at step {at}: differs in {bad}")
+    return at
+
+
 def test_class_ii(binary, tmp):
     """Class II (loading.protocol = "lateral_servo"): the platens follow the lateral gauges' expansion. Through the
     peak the expansion outruns its target and the platens back off (the stress-strain curve snaps back), the test
@@ -239,21 +260,7 @@ def test_class_ii(binary, tmp):
     check(np.all(speed[:peak // 2] == 1.0), "the elastic stage is not at full speed")
     # the last sample (every 200 steps) comes at most an interval before the step that reached the limit
     check(expansion[-1] >= 0.019 and strain[-1] < 0.03, f"ended at expansion {expansion[-1]}, strain {strain[-1]}")
-    wall = float(re.search(r"wall time\s+([0-9.]+) s", out).group(1))
-    p = subprocess.Popen([binary, "run", SMALL, "--out", cut, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True)
-    deadline = time.time() + 120
-    while checkpoint_step(os.path.join(cut, "checkpoint.h5")) < 5000 and p.poll() is None and time.time() < deadline:
-        time.sleep(0.005)
-    time.sleep(0.3 * wall)
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate()
-    check(p.returncode == 4, f"SIGINT: exit {p.returncode}\n{err}")
-    code, out, err = run(binary, "resume", cut)
-    check(code == 0, err)
-    at = int(re.search(r"at step (\d+)", out).group(1))
-    bad = compare_results(os.path.join(straight, "results.h5"), os.path.join(cut, "results.h5"))
-    check(not bad, f"resumed at step {at}: differs in {bad}")
+    at = interrupted_is_straight(binary, args, straight, cut, out)
     tool = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "compare_curves.py")
     r = subprocess.run(["/usr/bin/python3", tool, "--out", cut, f"straight (Class II)={straight}/results.h5",
                         f"resumed (Class II)={cut}/results.h5"], capture_output=True, text=True)
@@ -261,6 +268,48 @@ def test_class_ii(binary, tmp):
           f"compare_curves.py: exit {r.returncode} {r.stderr}")
     print(f"Class II: peak at strain {strain[peak]:.5f}, the strain snapped back from {strain.max():.5f} to "
           f"{strain[-1]:.5f}, speed ratio down to {speed.min():.2f}, expansion {expansion[-1]:.4f} at the end; "
+          f"interrupted and resumed at step {at}: identical")
+
+
+def test_load_control(binary, tmp):
+    """Load control (loading.protocol = "stress_rate"): the platens follow the axial stress, which is to grow at a
+    constant rate. Up to near the peak the stress stays within the servo's band of its target, the test ends once the
+    stress has fallen below half its peak (before the final strain), and a run interrupted and resumed is the straight
+    run bit for bit."""
+    rate, band = 3e9, 1e6
+    args = ("--threads", "1", "--set", "loading.protocol=stress_rate", "--set", f"loading.stress_rate={rate}",
+            "--set", f"loading.stress_band={band}", "--set", "loading.final_strain=0.05", "--set",
+            "output.figures=false", "--set", "output.checkpoint_interval_steps=5000")
+    straight, cut = tmp + "_straight", tmp + "_cut"
+    code, out, err = run(binary, "run", SMALL, "--out", straight, *args)
+    check(code == 0, err)
+    with h5py.File(os.path.join(straight, "results.h5"), "r") as f:
+        check(f["parameters/test_kind"][()].decode() == "stress_rate_compression", "test_kind of load control")
+        o = f["observables"]
+        strain, speed, time_ = o["strain/value"][()], o["loading/value"][()], o["strain/time"][()]
+        sample_step = o["strain/step"][()]
+        stress = 0.5 * (o["stress_top/value"][()] + o["stress_bottom/value"][()])
+    peak = int(np.argmax(stress))
+    # the servo's steady lag is its speed ratio times the band: within one band of the target until the stress
+    # nears the peak (the platens' speed is capped at platens.top_velocity), but for the moments after a break
+    rising = (time_ < 0.8 * time_[peak]) & (stress > 2 * band)
+    error = np.abs(rate * time_[rising] - stress[rising])
+    check(rising.sum() >= 100 and np.quantile(error, 0.95) <= band and error.max() <= 3 * band,
+          f"the stress strays from its target by {np.quantile(error, 0.95) / 1e6:.2f} MPa (95 %), "
+          f"{error.max() / 1e6:.2f} MPa (largest) before the peak")
+    check(0.0 < np.median(speed[rising]) < 0.9 and np.mean(speed[rising] >= 1.0) < 0.05,
+          f"the servo ran at full speed before the peak (median {np.median(speed[rising]):.2f}): not load control")
+    # the servo reads the stress every step: the first step whose stress is below half the peak ends the test,
+    # so no sample after the peak lies below it, and the last one (every 200 steps) is at most an interval before
+    steps = int(re.search(r"over (\d+) steps", out).group(1))
+    check(np.all(stress[peak:] >= 0.5 * stress[peak]) and sample_step[-1] >= steps - 200 and strain[-1] < 0.05
+          and stress[-1] < 0.8 * stress[peak],
+          f"ended at step {steps} (last sample {sample_step[-1]}), {stress[-1] / stress[peak]:.2f} of the peak, strain "
+          f"{strain[-1]:.4f}")
+    at = interrupted_is_straight(binary, args, straight, cut, out)
+    print(f"load control: peak {stress[peak] / 1e6:.1f} MPa at strain {strain[peak]:.5f}, the stress within "
+          f"{np.quantile(error, 0.95) / 1e6:.2f} MPa (95 %) of {rate / 1e9:g} GPa/s x t before it (median speed "
+          f"ratio {np.median(speed[rising]):.2f}), ended at step {steps} after its fall below half of it; "
           f"interrupted and resumed at step {at}: identical")
 
 
