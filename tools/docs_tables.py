@@ -699,6 +699,7 @@ def main():
                                                        load("cases/results/ji2013_core/ensemble.json"))),
                                ("triaxial-table", markdown_table("cases/results/ji2013_triaxial/triaxial.md")),
                                ("class-ii-table", markdown_table("cases/results/ji2013_class_ii/summary.md")),
+                               ("load-control-table", markdown_table("cases/results/ji2013_load_control/summary.md")),
                                ("class-ii-ensemble-table",
                                 class_ii_table(load("cases/results/ji2013_ensemble/ensemble.json"),
                                                load("cases/results/ji2013_class_ii_ensemble/ensemble.json")))],
