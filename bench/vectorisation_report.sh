@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The compiler's evidence that the fast kernel's pair loops are vectorised:
 # compiles both precisions' translation units with -fopt-info-vec-optimized
-# (same flags as the build) and writes, for each loop of
-# kernels/fast/fast_kernel_members.hpp that GCC vectorised, its source line and
-# how many specialisations were vectorised at which width, into
+# (same flags as the build) and writes, for each loop of the fast kernel's
+# parts (kernels/fast/*.hpp) that GCC vectorised, its source line and how many
+# specialisations were vectorised at which width, into
 # bench/results/vectorisation.txt. Usage: bench/vectorisation_report.sh [build dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,11 +26,14 @@ wait
     echo "# count, file:line:column of the loop, width; loops that matter: the pair-law loops (listed below)"
     for v in double mixed; do
         echo "## $v"
-        grep "fast_kernel_members.hpp" "$tmp/$v.txt" | grep -v "basic block" | sed 's/^.*kernels\///; s/: optimized: / /' |
-            sort | uniq -c | sort -k2 -t: -n
-        # the law loops: the loop after each `#pragma GCC ivdep`
-        grep -n -A1 "#pragma GCC ivdep" kernels/fast/fast_kernel_members.hpp | grep -E "^[0-9]+-" |
-            sed -E 's/^([0-9]+)- */law loop at line \1: /'
+        grep "kernels/fast/.*\.hpp" "$tmp/$v.txt" | grep -v "basic block" | sed 's/^.*kernels\///; s/: optimized: / /' |
+            sort | uniq -c | sort -k2,2 -k3 -t: -n
+    done
+    # the law loops: the loop after each `#pragma GCC ivdep`
+    echo "## the law loops"
+    for f in kernels/fast/*.hpp; do
+        grep -n -A1 "#pragma GCC ivdep" "$f" | grep -E "^[0-9]+-" |
+            sed -E "s|^([0-9]+)- *|${f#kernels/}:\1: |"
     done
 } > "$out"
 echo "wrote $out"
