@@ -6,6 +6,7 @@
 #include "io/case_config.hpp"
 #include "io/csv_reader.hpp"
 #include "io/h5_writer.hpp"
+#include "io/observable_columns.hpp"
 #include "sim/measurements.hpp"
 
 #include <fmt/format.h>
@@ -82,22 +83,22 @@ RunData read_run_data(const H5File &f) {
         if (!std::isfinite(b.time[k]) || !std::isfinite(b.energy[k]) || !(b.energy[k] >= 0.0) ||
             !std::isfinite(b.x[k]) || !std::isfinite(b.y[k]) || !std::isfinite(b.z[k]))
             throw H5Error(fmt::format("{}: row {} is not finite (or its energy is negative)", br, k));
-    series.time = f.read<double>("/observables/strain/time");
-    series.strain = f.read<double>("/observables/strain/value");
-    const std::vector<double> top = f.read<double>("/observables/stress_top/value");
-    const std::vector<double> bottom = f.read<double>("/observables/stress_bottom/value");
+    series.time = f.read<double>(observable::strain.time());
+    series.strain = f.read<double>(observable::strain.value());
+    const std::vector<double> top = f.read<double>(observable::stress_top.value());
+    const std::vector<double> bottom = f.read<double>(observable::stress_bottom.value());
     series.stress.resize(top.size());
     for (std::size_t k = 0; k < top.size(); ++k)
         series.stress[k] = 0.5 * (top[k] + bottom[k]);
-    if (f.exists("/observables/cycle/value")) {
-        series.cycle = f.read<double>("/observables/cycle/value");
-        series.loading = f.read<double>("/observables/loading/value");
+    if (f.exists(observable::cycle.value())) {
+        series.cycle = f.read<double>(observable::cycle.value());
+        series.loading = f.read<double>(observable::loading.value());
     }
-    if (f.exists("/observables/gauge_axial_strain/value")) {
-        series.gauge_axial = f.read<double>("/observables/gauge_axial_strain/value");
-        const std::vector<double> lx = f.read<double>("/observables/lateral_strain_x/value");
-        const std::vector<double> ly = f.read<double>("/observables/lateral_strain_y/value");
-        series.volumetric = f.read<double>("/observables/volumetric_strain/value");
+    if (f.exists(observable::gauge_axial_strain.value())) {
+        series.gauge_axial = f.read<double>(observable::gauge_axial_strain.value());
+        const std::vector<double> lx = f.read<double>(observable::lateral_strain_x.value());
+        const std::vector<double> ly = f.read<double>(observable::lateral_strain_y.value());
+        series.volumetric = f.read<double>(observable::volumetric_strain.value());
         series.lateral.resize(std::min(lx.size(), ly.size()));
         for (std::size_t k = 0; k < series.lateral.size(); ++k)
             series.lateral[k] = 0.5 * (lx[k] + ly[k]);
@@ -111,12 +112,13 @@ RunData read_run_data(const H5File &f) {
     }
     series.tension = kind == "direct_tension" || (kind.empty() && f.exists("/parameters/derived/direct_tension") &&
                                                   f.read_scalar("/parameters/derived/direct_tension") != 0.0);
-    if (f.exists("/observables/confining_stress_x/value")) {
-        series.confining_x = f.read<double>("/observables/confining_stress_x/value");
-        series.confining_y = f.read<double>("/observables/confining_stress_y/value");
-        series.stage = f.read<double>("/observables/stage/value");
+    if (f.exists(observable::confining_stress_x.value())) {
+        series.confining_x = f.read<double>(observable::confining_stress_x.value());
+        series.confining_y = f.read<double>(observable::confining_stress_y.value());
+        series.stage = f.read<double>(observable::stage.value());
         if (!f.exists("/parameters/derived/confining_pressure"))
-            throw H5Error("/observables/confining_stress_x exists but /parameters/derived/confining_pressure does not");
+            throw H5Error(observable::confining_stress_x.group() +
+                          " exists but /parameters/derived/confining_pressure does not");
         series.pressure = f.read_scalar("/parameters/derived/confining_pressure");
     }
     std::size_t n = std::min({series.time.size(), series.strain.size(), series.stress.size()});

@@ -1,5 +1,7 @@
 #include "io/results_file.hpp"
 
+#include "io/observable_columns.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -150,15 +152,6 @@ template void ResultsFile::column(H5Column<double> &, const std::string &, const
 template void ResultsFile::column(H5Column<std::uint32_t> &, const std::string &, const std::string &,
                                   std::vector<std::size_t>);
 
-namespace {
-// The specimen's gauge strains (1), written when its gauges are valid.
-constexpr const char *gauge_names[] = {"gauge_axial_strain", "lateral_strain_x", "lateral_strain_y",
-                                       "volumetric_strain"};
-// The energy budget's cumulative series (J), written when the case asks for the budget.
-constexpr const char *budget_names[] = {"viscous_loss",       "friction_loss",   "damage_loss",
-                                        "broken_bond_energy", "energy_residual", "rolling_loss"};
-} // namespace
-
 void ResultsFile::open_sensor_columns() {
     const std::string g = "/sensors/";
     if (reopen_ && file_.exists(g + "particle")) {
@@ -243,33 +236,16 @@ void ResultsFile::flush() {
 
 void ResultsFile::open_columns() {
     content_.bonds = content_.bonds && bond_count_ > 0; // a granular scene has no bond series
-    const std::pair<const char *, const char *> names[] = {{"strain", "1"},
-                                                           {"stress_top", "Pa"},
-                                                           {"stress_bottom", "Pa"},
-                                                           {"bonds_broken", "1"},
-                                                           {"bond_strain_energy", "J"},
-                                                           {"contact_strain_energy", "J"},
-                                                           {"kinetic_energy", "J"},
-                                                           {"platen_work", "J"},
-                                                           {"bond_count", "1"},
-                                                           {"contact_count", "1"},
-                                                           {"cycle", "1"},
-                                                           {"loading", "1"}};
-    for (const auto &[n, u] : names)
-        series(observables_[n], std::string("/observables/") + n, u);
-    if (content_.energy_budget)
-        for (const char *n : budget_names)
-            series(observables_[n], std::string("/observables/") + n, "J");
-    if (content_.gauges)
-        for (const char *n : gauge_names)
-            series(observables_[n], std::string("/observables/") + n, "1");
-    if (content_.confined) {
-        for (const char *n : {"confining_stress_x", "confining_stress_y"})
-            series(observables_[n], std::string("/observables/") + n, "Pa");
-        series(observables_["stage"], "/observables/stage", "1");
-        if (!reopen_)
-            file_.set_attribute("/observables/stage/value", "legend", "0 hydrostatic, 1 axial loading");
+    using When = ObservableColumn::When;
+    for (const ObservableColumn *c : observable_columns) {
+        const bool wanted = c->when == When::always || (c->when == When::budget && content_.energy_budget) ||
+                            (c->when == When::gauges && content_.gauges) ||
+                            (c->when == When::confined && content_.confined);
+        if (wanted)
+            series(observables_[std::string(c->name)], c->group(), std::string(c->unit));
     }
+    if (content_.confined && !reopen_)
+        file_.set_attribute(observable::stage.value(), "legend", "0 hydrostatic, 1 axial loading");
     const std::string e = "/events/breaks/";
     column(b_step_, e + "step", "1");
     column(b_time_, e + "time", "s");
@@ -455,39 +431,14 @@ void ResultsFile::append_snapshot(const Scene &scene, double strain) {
 }
 
 void ResultsFile::append(const Observables &o) {
-    const std::pair<const char *, double> values[] = {{"strain", o.strain},
-                                                      {"stress_top", o.stress_top},
-                                                      {"stress_bottom", o.stress_bottom},
-                                                      {"bonds_broken", o.bonds_broken},
-                                                      {"bond_strain_energy", o.bond_strain_energy},
-                                                      {"contact_strain_energy", o.contact_strain_energy},
-                                                      {"kinetic_energy", o.kinetic_energy},
-                                                      {"platen_work", o.platen_work},
-                                                      {"bond_count", o.bond_count},
-                                                      {"contact_count", o.contact_count},
-                                                      {"cycle", o.cycle},
-                                                      {"loading", o.loading},
-                                                      {"viscous_loss", o.viscous_loss},
-                                                      {"friction_loss", o.friction_loss},
-                                                      {"damage_loss", o.damage_loss},
-                                                      {"broken_bond_energy", o.broken_bond_energy},
-                                                      {"energy_residual", o.energy_residual},
-                                                      {"rolling_loss", o.rolling_loss},
-                                                      {"gauge_axial_strain", o.gauge_axial_strain},
-                                                      {"lateral_strain_x", o.lateral_strain_x},
-                                                      {"lateral_strain_y", o.lateral_strain_y},
-                                                      {"volumetric_strain", o.volumetric_strain},
-                                                      {"confining_stress_x", o.confining_stress_x},
-                                                      {"confining_stress_y", o.confining_stress_y},
-                                                      {"stage", o.stage}};
-    for (const auto &[n, v] : values) {
-        const auto it = observables_.find(n);
+    for (const ObservableColumn *c : observable_columns) {
+        const auto it = observables_.find(std::string(c->name));
         if (it == observables_.end())
             continue; // not asked for
         Series<double> &s = it->second;
         s.step.append(o.step);
         s.time.append(o.time);
-        s.value.append(v);
+        s.value.append(o.*(c->field));
     }
 }
 
