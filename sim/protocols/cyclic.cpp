@@ -23,7 +23,7 @@ class Cyclic final : public LoadProtocol {
         controller_.restore(LoadController::State{static_cast<int>(c[0]), c[1] != 0.0, c[2] != 0.0, c[3]});
     }
     bool drive(Scene &s, const LoadFrame &f) override {
-        const double stress = 0.5 * (platen_stress(s, f, f.top) + platen_stress(s, f, f.bottom));
+        const double stress = mean_platen_stress(s, f);
         s.platens[static_cast<std::size_t>(f.top)].velocity =
             Vec3d{0, 0, -controller_.speed(platen_strain(s, f), stress)};
         return !controller_.done();

@@ -48,8 +48,7 @@ class LateralServo final : public LoadProtocol {
             // full speed on or behind the target, full reverse one band ahead of it
             speed_ = std::clamp(1.0 + 2.0 * error / p_.band, -1.0, 1.0);
         }
-        s.platens[static_cast<std::size_t>(f.top)].velocity = Vec3d{0, 0, -p_.top_speed * speed_};
-        s.platens[static_cast<std::size_t>(f.bottom)].velocity = Vec3d{0, 0, p_.bottom_speed * speed_};
+        set_platen_speeds(s, f, p_.top_speed, p_.bottom_speed, speed_);
         return true;
     }
     bool going(const Scene &s, const LoadFrame &f, std::int64_t total) const override {
@@ -80,12 +79,8 @@ std::vector<KeyDef> lateral_servo_keys() {
 
 BoundLoading bind_lateral_servo(const LoadingCase &c) {
     const KeyValues &k = c.keys;
-    if (!c.platens || c.tension)
-        k.fail("loading.protocol", "\"lateral_servo\" drives the platens in compression (platens.enabled)");
-    if (c.confined)
-        k.fail("loading.protocol", "\"lateral_servo\" is an unconfined test (confinement.pressure = 0)");
-    if (c.end_time > 0.0)
-        k.fail("loading.end_time", "a lateral servo ends at loading.final_strain or loading.final_lateral_strain");
+    require_platen_servo(c, "lateral_servo",
+                         "a lateral servo ends at loading.final_strain or loading.final_lateral_strain");
     LateralServoSettings p;
     p.top_speed = c.top_speed;
     p.bottom_speed = c.bottom_speed;

@@ -23,6 +23,15 @@ const LoadingMode &find_loading_mode(const std::string &name) {
     throw std::invalid_argument("no loading mode \"" + name + "\"");
 }
 
+void require_platen_servo(const LoadingCase &c, const std::string &name, const std::string &ends) {
+    if (!c.platens || c.tension)
+        c.keys.fail("loading.protocol", "\"" + name + "\" drives the platens in compression (platens.enabled)");
+    if (c.confined)
+        c.keys.fail("loading.protocol", "\"" + name + "\" is an unconfined test (confinement.pressure = 0)");
+    if (c.end_time > 0.0)
+        c.keys.fail("loading.end_time", ends);
+}
+
 std::unique_ptr<LoadProtocol> make_load_protocol(const LoopSettings &settings, const LoopState &state) {
     if (settings.confinement)
         return make_confined_protocol(*settings.confinement, state);

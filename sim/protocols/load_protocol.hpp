@@ -1,10 +1,9 @@
 #pragma once
 // A loading mode as the stepping loop sees it: what it does to the scene
 // before each step, when the test has ended, what of it a checkpoint keeps,
-// and its columns of a sample. One file per mode (monotonic.cpp, cyclic.cpp,
-// lateral_servo.cpp) declares a LoadingMode: its name in loading.protocol,
-// its keys, how it checks and binds a case, its test kind; load_protocol.cpp
-// lists them. The confined test (confined.cpp) is made
+// and its columns of a sample. One file per mode (sim/protocols/*.cpp)
+// declares a LoadingMode: its name in loading.protocol, its keys, how it
+// checks and binds a case, its test kind; load_protocol.cpp lists them. The confined test (confined.cpp) is made
 // from the confinement's settings, direct tension and the Brazilian disc are
 // monotonic on their own frames.
 #include "core/case_keys.hpp"
@@ -38,6 +37,17 @@ inline const std::vector<double> *saved_array(const LoopState &state, const std:
     return it == state.protocol.reals.end() ? nullptr : &it->second;
 }
 
+// The axial stress a servo reads: the mean of the two platens' (Pa, compression positive).
+inline double mean_platen_stress(const Scene &s, const LoadFrame &f) {
+    return 0.5 * (platen_stress(s, f, f.top) + platen_stress(s, f, f.bottom));
+}
+
+// Both platens at `fraction` of their nominal speeds towards each other (negative: apart).
+inline void set_platen_speeds(Scene &s, const LoadFrame &f, double top_speed, double bottom_speed, double fraction) {
+    s.platens[static_cast<std::size_t>(f.top)].velocity = Vec3d{0, 0, -top_speed * fraction};
+    s.platens[static_cast<std::size_t>(f.bottom)].velocity = Vec3d{0, 0, bottom_speed * fraction};
+}
+
 // The loading as the case states it, for a mode to check and read its keys.
 struct LoadingCase {
     const KeyValues &keys;
@@ -48,6 +58,11 @@ struct LoadingCase {
     double final_strain = 0.0;                  // loading.final_strain
     double end_time = 0.0;                      // loading.end_time (0: the test ends at its strain)
 };
+
+// What a mode that servo-controls both platens in unconfined compression and
+// ends by its own rule refuses: no platens, direct tension, confinement, an
+// end time (`ends` says what ends it instead). Fails naming the key.
+void require_platen_servo(const LoadingCase &c, const std::string &name, const std::string &ends);
 
 // A mode placed on the specimen's frame: the test's estimated duration (the
 // progress, and a runaway's stop at a multiple of it) and its protocol,

@@ -41,14 +41,13 @@ class StressRate final : public LoadProtocol {
     // False once the stress has fallen below end_ratio of a peak above two bands (not the platens' first touch):
     // the test ends before this step (so no checkpoint follows a failure: the state needs no stress).
     bool drive(Scene &s, const LoadFrame &f) override {
-        const double stress = 0.5 * (platen_stress(s, f, f.top) + platen_stress(s, f, f.bottom));
+        const double stress = mean_platen_stress(s, f);
         peak_ = std::max(peak_, stress);
         if (peak_ > 2.0 * p_.band && stress < p_.end_ratio * peak_)
             return false;
         // proportional within one band of the target, full speed (or full reverse) beyond it
         speed_ = std::clamp((p_.rate * s.time - stress) / p_.band, -1.0, 1.0);
-        s.platens[static_cast<std::size_t>(f.top)].velocity = Vec3d{0, 0, -p_.top_speed * speed_};
-        s.platens[static_cast<std::size_t>(f.bottom)].velocity = Vec3d{0, 0, p_.bottom_speed * speed_};
+        set_platen_speeds(s, f, p_.top_speed, p_.bottom_speed, speed_);
         return true;
     }
     bool going(const Scene &s, const LoadFrame &f, std::int64_t total) const override {
@@ -78,12 +77,7 @@ std::vector<KeyDef> stress_rate_keys() {
 
 BoundLoading bind_stress_rate(const LoadingCase &c) {
     const KeyValues &k = c.keys;
-    if (!c.platens || c.tension)
-        k.fail("loading.protocol", "\"stress_rate\" drives the platens in compression (platens.enabled)");
-    if (c.confined)
-        k.fail("loading.protocol", "\"stress_rate\" is an unconfined test (confinement.pressure = 0)");
-    if (c.end_time > 0.0)
-        k.fail("loading.end_time", "a stress-rate test ends after its peak or at loading.final_strain");
+    require_platen_servo(c, "stress_rate", "a stress-rate test ends after its peak or at loading.final_strain");
     StressRateSettings p;
     p.rate = k.real("loading.stress_rate");
     if (!(p.rate > 0.0))
