@@ -25,12 +25,10 @@ std::unique_ptr<Kernel> make_kernel(const CaseSpec &spec, Scene &s, const Kernel
     options.energy_budget = spec.output.energy_budget;
     options.mixed_precision = i.precision == CaseSpec::Integration::Precision::mixed;
     fast::Features features = fast::scene_features(s);
-    // the features the run started with (4 values: saved before rolling resistance existed)
-    if (saved && saved->indices.count("features")) {
-        const std::vector<std::uint32_t> &f = saved->indices.at("features");
-        if (f.size() == 4 || f.size() == 5)
-            features = fast::Features{f[0] != 0, f[1] != 0, f[2] != 0, f[3] != 0, f.size() == 5 && f[4] != 0};
-    }
+    // the features the run started with (fewer values: saved before an add-on existed)
+    if (saved && saved->indices.count("features"))
+        if (const std::optional<fast::Features> f = fast::features_from_record(saved->indices.at("features")))
+            features = *f;
     if (const LoadingMode &mode = find_loading_mode(spec.loading.protocol); ranks > 1 && !mode.one_rank.empty())
         throw CaseError(fmt::format("{}: \"{}\" runs on one rank ({}); run it without mpirun",
                                     spec.locate("loading.protocol"), mode.name, mode.one_rank));

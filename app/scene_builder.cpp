@@ -346,7 +346,7 @@ BuiltScene build_scene(const CaseSpec &spec) {
                                    ? damping_ratio_closed_form(e)
                                    : damping_ratio_no_tension(e);
     s.damage = spec.damage;
-    s.rolling = spec.rolling;
+    s.addons = spec.addons;
 
     const double density = spec.specimen.density;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> packing_contacts;

@@ -89,7 +89,7 @@ BENCHMARK(paper_step_fast)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTi
 void paper_step_fast_without_rolling(benchmark::State &state) {
     omp_set_num_threads(static_cast<int>(state.range(0)));
     aedem::Scene s = loaded_paper_specimen();
-    s.rolling = aedem::RollingMaterial{};
+    s.addon<aedem::RollingResistance>() = aedem::RollingMaterial{};
     auto k = aedem::fast::make_fast_kernel(s);
     for (auto _ : state)
         k->step(s, false);

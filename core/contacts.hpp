@@ -3,8 +3,8 @@
 // kept sorted by (i, j), i < j, so the history of persisting contacts is
 // carried over by a linear merge when the list is rebuilt.
 #include "core/aligned.hpp"
+#include "laws/contact_addons.hpp"
 #include "laws/contact_history.hpp"
-#include "laws/rolling_resistance.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -19,12 +19,14 @@ using HistoryLayout = std::vector<HistoryColumn>;
 inline HistoryLayout shear_only_layout() {
     return {shear_spring_columns.begin(), shear_spring_columns.end()};
 }
-// The layout of a scene's contacts: the rolling spring's columns when its
-// contacts resist rolling.
-inline HistoryLayout contact_layout(bool rolling) {
+// The layout of a scene's contacts: the shear spring's columns, then those of
+// each active contact add-on.
+inline HistoryLayout contact_layout(AddOnMask addons) {
     HistoryLayout l = shear_only_layout();
-    if (rolling)
-        l.insert(l.end(), rolling_spring_columns.begin(), rolling_spring_columns.end());
+    each_addon([&](auto i) {
+        if (addon_active(addons, i.value))
+            l.insert(l.end(), ContactAddOn<i.value>::columns.begin(), ContactAddOn<i.value>::columns.end());
+    });
     return l;
 }
 

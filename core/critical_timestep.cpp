@@ -105,17 +105,13 @@ double largest_eigenvalue(const ParticleStore &p, const std::vector<Spring> &spr
     return lambda;
 }
 
-// Rolling resistance's spring acts on the relative rolling rotation as a
-// bond's bending spring does (laws/rolling_resistance.hpp).
-double rolling_stiffness(const Scene &s, double ks, double r_roll) {
-    return s.rolling.active() ? rolling_stiffness(s.rolling, ks, r_roll) : 0.0;
-}
-
-// An unbonded contact (a bonded pair's contact resists no rolling while its bond holds).
+// An unbonded contact, with the rotational springs of the contact add-ons
+// (laws/contact_addons.hpp; a bonded pair's contact has none while its bond holds).
 Spring pair_spring(const Scene &s, std::int64_t a, std::int64_t b, const Vec3d &normal, double ra, double rb,
-                   bool rolling = true) {
+                   bool addons = true) {
     const double kn = contact_normal_stiffness(s.material, ra, rb), ks = s.material.ks_over_kn * kn;
-    return Spring{a, b, normal, ra, rb, kn, ks, 0.0, rolling ? rolling_stiffness(s, ks, rolling_radius(ra, rb)) : 0.0};
+    const AddOnStiffness k = addons ? addon_stiffness(s.addons, ks, rolling_radius(ra, rb)) : AddOnStiffness{};
+    return Spring{a, b, normal, ra, rb, kn, ks, k.twist, k.bend};
 }
 
 } // namespace
@@ -167,8 +163,9 @@ TimestepEstimate estimate_critical_timestep(const Scene &s, double gap_ratio) {
                 if (gap > gap_ratio * 2.0 * p.radius[i])
                     continue;
                 const double kn = wall_normal_stiffness(s.material, p.radius[i]), ks = s.material.ks_over_kn * kn;
+                const AddOnStiffness k = addon_stiffness(s.addons, ks, p.radius[i]);
                 springs.push_back(Spring{-1, static_cast<std::int64_t>(i), pl.normal, p.radius[i], p.radius[i], kn, ks,
-                                         0.0, rolling_stiffness(s, ks, p.radius[i])});
+                                         k.twist, k.bend});
             }
         }
     }

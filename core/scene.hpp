@@ -10,6 +10,7 @@
 #include "laws/damage_law.hpp"
 #include "laws/material.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,7 +41,7 @@ struct StepTotals {
     double viscous_loss = 0.0;  // contact and bond dashpots, platen contacts included, and local damping
     double friction_loss = 0.0; // Coulomb slip
     double damage_loss = 0.0;   // bonds whose damage grew (not the energy of breaking bonds: the break log has it)
-    double rolling_loss = 0.0;  // rolling resistance: its plastic limit and its dashpot
+    std::array<double, addon_count> addon_loss{}; // each contact add-on's (laws/contact_addons.hpp)
     std::size_t breaks_this_step = 0;
 };
 
@@ -52,7 +53,7 @@ struct Scene {
     std::vector<Platen> platens;
     MaterialParams material;
     DamageLaw damage;
-    RollingMaterial rolling; // off unless the case gives a rolling coefficient; then contacts carry its columns
+    AddOnMaterials addons; // the contact add-ons' parameters; an active one's columns are in every contact store
     Vec3d gravity{0, 0, 0};
     double local_damping = 0.0; // alpha of the integrator's local damping (core/leapfrog.hpp), 0 for none
     double dt = 0.0;
@@ -61,11 +62,16 @@ struct Scene {
     BreakLog breaks;
     StepTotals totals;
 
-    // The contacts' history columns made to match the scene's laws (rolling
-    // resistance adds its spring's); cheap when they already do. Both kernels
+    // Add-on A's parameters (e.g. scene.addon<RollingResistance>()).
+    template <class A> typename A::Material &addon() { return std::get<typename A::Material>(addons); }
+    template <class A> const typename A::Material &addon() const { return std::get<typename A::Material>(addons); }
+    AddOnMask active_addons() const { return aedem::active_addons(addons); }
+
+    // The contacts' history columns made to match the scene's laws (an active
+    // add-on adds its columns); cheap when they already do. Both kernels
     // call it before they step.
     void fit_contact_history() {
-        const HistoryLayout layout = contact_layout(rolling.active());
+        const HistoryLayout layout = contact_layout(active_addons());
         if (!contacts.history.has_layout(layout))
             contacts.history.adopt(layout, contacts.size());
         for (Platen &p : platens)

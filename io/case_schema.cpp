@@ -1,5 +1,6 @@
 #include "io/case_schema.hpp"
 
+#include "laws/contact_addons.hpp"
 #include "sim/protocols/load_protocol.hpp"
 
 #include <algorithm>
@@ -83,19 +84,20 @@ std::vector<KeyDef> recording_keys() {
     };
 }
 
-// The optional laws of the pairs no intact bond holds: rolling resistance
-// (laws/rolling_resistance.hpp) and the residual friction of broken faces.
+// The optional laws of the pairs no intact bond holds: the residual friction
+// of broken faces, and each contact add-on's keys (laws/contact_addons.hpp),
+// declared by its law.
 std::vector<KeyDef> optional_law_keys() {
-    return {
+    std::vector<KeyDef> out{
         real("material.residual_friction", "1", -1.0, 100.0, "-1",
              "Coulomb coefficient of the faces of a broken bond (Yade JCFpm's residual friction); negative: "
              "material.friction, the faces not told apart"),
-        real("rolling.coefficient", "1", 0.0, 10.0, "0.0",
-             "mu_r: rolling moment limit mu_r R_r Fn of unbonded contacts and platen contacts (0: no rolling "
-             "resistance)"),
-        positive("rolling.stiffness_ratio", "1", 1e6, "1.0", "rolling stiffness / (ks R_r^2), R_r = rA rB / (rA + rB)"),
-        real("rolling.damping_ratio", "1", 0.0, 10.0, "0.0", "zeta of the rolling dashpot, 2 zeta sqrt(I_r k_r)"),
     };
+    each_addon([&](auto i) {
+        for (KeyDef &k : ContactAddOn<i.value>::keys())
+            out.push_back(std::move(k));
+    });
+    return out;
 }
 
 // The loading modes' own keys (sim/protocols/), each mode's in its file.

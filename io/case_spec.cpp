@@ -106,9 +106,7 @@ void bind_laws(const CaseConfig &c, CaseSpec &s) {
     s.damage.alpha = c.real("damage.alpha");
     s.damage.beta = c.real("damage.beta");
     s.damage.eps_r_ratio = c.real("damage.eps_r_ratio");
-    s.rolling.coefficient = c.real("rolling.coefficient");
-    s.rolling.stiffness_ratio = c.real("rolling.stiffness_ratio");
-    s.rolling.damping_ratio = c.real("rolling.damping_ratio");
+    each_addon([&](auto i) { std::get<i.value>(s.addons) = ContactAddOn<i.value>::bind(c); });
     using Rule = CaseSpec::Material::DampingRule;
     CaseSpec::Material &m = s.material;
     m.youngs_modulus = c.real("material.youngs_modulus");

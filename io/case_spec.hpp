@@ -5,9 +5,9 @@
 // together (a cyclic protocol's peaks against its end strain, ...) run when
 // the case is bound; errors name file:line:column and key as the key table does.
 #include "io/case_config.hpp"
+#include "laws/contact_addons.hpp"
 #include "laws/damage_law.hpp"
 #include "laws/material.hpp"
-#include "laws/rolling_resistance.hpp"
 #include "sim/protocols/load_protocol.hpp"
 
 #include <array>
@@ -122,8 +122,8 @@ struct CaseSpec {
     Case case_;
     Specimen specimen;
     Bonds bonds;
-    DamageLaw damage;        // the law's own parameters, bound once (laws/damage_law.hpp)
-    RollingMaterial rolling; // laws/rolling_resistance.hpp; off unless rolling.coefficient > 0
+    DamageLaw damage;      // the law's own parameters, bound once (laws/damage_law.hpp)
+    AddOnMaterials addons; // the contact add-ons' (laws/contact_addons.hpp), each bound by its law
     Material material;
     Platens platens;
     Confinement confinement;

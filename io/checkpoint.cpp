@@ -402,8 +402,7 @@ void write_checkpoint(const std::string &path, const Scene &scene, const Checkpo
         f.write_array("/identity/step", std::vector<std::int64_t>{scene.step}, "1");
         f.write_array("/identity/wall_seconds", std::vector<double>{id.wall_seconds}, "s");
         const DriverState &d = c.state;
-        const std::array<double, 7> ledger = d.energy.values();
-        f.write_array("/driver/energy", std::vector<double>(ledger.begin(), ledger.end()), "J");
+        f.write_array("/driver/energy", d.energy.values(), "J");
         f.write_array("/driver/next_snapshot", std::vector<std::int64_t>{static_cast<std::int64_t>(d.next_snapshot)},
                       "1");
         std::string names;
@@ -453,14 +452,13 @@ Checkpoint read_checkpoint(const std::string &path, Scene *scene) {
     id.wall_seconds = scalar(f, "/identity/wall_seconds");
     DriverState &d = c.state;
     const std::vector<double> ledger = f.read<double>("/driver/energy");
-    // 6 values: written before the rolling term existed (it was 0)
-    if (ledger.size() != 6 && ledger.size() != 7)
+    // fewer values: written before an add-on's term existed (it was 0)
+    if (ledger.size() < EnergyLedger::fixed_terms || ledger.size() > EnergyLedger::fixed_terms + addon_count)
         throw H5Error("checkpoint: /driver is malformed");
     for (double v : ledger)
         if (!std::isfinite(v))
             throw H5Error("checkpoint: /driver/energy is non-finite");
-    d.energy = EnergyLedger::from(
-        {ledger[0], ledger[1], ledger[2], ledger[3], ledger[4], ledger[5], ledger.size() > 6 ? ledger[6] : 0.0});
+    d.energy = EnergyLedger::from(ledger);
     d.protocol = read_protocol_state(f);
     d.next_snapshot = static_cast<std::uint64_t>(integer(f, "/driver/next_snapshot"));
     const std::string names = f.read_text("/driver/column_names");

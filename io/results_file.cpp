@@ -438,7 +438,7 @@ void ResultsFile::append(const Observables &o) {
         Series<double> &s = it->second;
         s.step.append(o.step);
         s.time.append(o.time);
-        s.value.append(o.*(c->field));
+        s.value.append(c->read(o));
     }
 }
 

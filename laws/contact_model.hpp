@@ -1,25 +1,33 @@
 #pragma once
 // The contact laws a kernel is compiled with: the Coulomb contact (or its
-// frictionless form) and, optionally, rolling resistance. The kernels take it
-// as a template parameter, so a scene without friction or rolling pays for
-// neither; the scene's history layout follows from it.
-#include "laws/contact_history.hpp"
-#include "laws/rolling_resistance.hpp"
+// frictionless form) and the active contact add-ons (laws/contact_addons.hpp).
+// The kernels take it as a template parameter, so a scene without friction or
+// an add-on pays for neither; the scene's history layout follows from it.
+#include "laws/contact_addons.hpp"
 
+#include <bit>
 #include <cstddef>
+#include <string>
 
 namespace aedem {
 
-template <bool Friction, bool Rolling> struct ContactModel {
+template <bool Friction, AddOnMask Addons> struct ContactModel {
     static constexpr bool friction = Friction;
-    static constexpr bool rolling = Rolling;
-    // history columns: the shear spring, then the rolling spring
+    static constexpr AddOnMask addons = Addons;
+    static constexpr bool any_addon = Addons != 0;
+    template <std::size_t I> static constexpr bool has = addon_active(Addons, I);
+    // history columns: the shear spring, then each active add-on's
     static constexpr std::size_t shear_column = 0;
-    static constexpr std::size_t rolling_column = shear_spring_columns.size();
-    static constexpr std::size_t width = shear_spring_columns.size() + (Rolling ? rolling_spring_columns.size() : 0);
-    static constexpr const char *label = Rolling    ? (Friction ? "friction,rolling," : "rolling,")
-                                         : Friction ? "friction,"
-                                                    : "";
+    template <std::size_t I> static constexpr std::size_t column = addon_column(Addons, I);
+    static constexpr std::size_t width = shear_spring_columns.size() + 3 * std::popcount(Addons);
+    static std::string label() {
+        std::string s = Friction ? "friction," : "";
+        each_addon([&](auto i) {
+            if (has<i.value>)
+                s += std::string(ContactAddOn<i.value>::name) + ",";
+        });
+        return s;
+    }
 };
 
 } // namespace aedem

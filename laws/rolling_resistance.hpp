@@ -7,10 +7,11 @@
 // the shear spring, and capped at mu_r R_r Fn; a dashpot acts while the
 // spring holds. Pure function: kinematics, the contact's normal force and the
 // history in, moment and new history out.
-#include "laws/contact_history.hpp"
-#include "laws/pair_kinematics.hpp"
+#include "laws/contact_addon.hpp"
 
 #include <array>
+#include <string_view>
+#include <vector>
 
 namespace aedem {
 
@@ -98,13 +99,46 @@ AEDEM_INLINE RollingResult<T, S> rolling_law(const PairKinematics<T> &k, const R
     return r;
 }
 
-// A sphere of radius r and mass `mass` on a platen (rigid, not spinning):
-// rolling radius r, inertia the sphere's about its contact point.
-AEDEM_INLINE RollingResult<double> platen_rolling(const RollingMaterial &m, const PairKinematics<double> &k, double ks,
-                                                  double fn, double mass, double r, const Vec3<double> &history,
-                                                  double dt) {
-    const RollingParams<double> p = RollingParams<double>::make(m, ks, r, contact_point_inertia(mass, r));
-    return rolling_law(k, p, fn, history, dt);
-}
+// The law as a contact add-on (laws/contact_addon.hpp).
+struct RollingResistance {
+    static constexpr std::string_view name = "rolling";
+    static constexpr AddOnLoss loss{"rolling_loss", "rolling resistance: its plastic limit and its dashpot"};
+    static constexpr const std::array<HistoryColumn, 3> &columns = rolling_spring_columns;
+    using Material = RollingMaterial;
+
+    static std::vector<KeyDef> keys() {
+        return {
+            keys::real("rolling.coefficient", "1", 0.0, 10.0, "0.0",
+                       "mu_r: rolling moment limit mu_r R_r Fn of unbonded contacts and platen contacts (0: no "
+                       "rolling resistance)"),
+            keys::positive("rolling.stiffness_ratio", "1", 1e6, "1.0",
+                           "rolling stiffness / (ks R_r^2), R_r = rA rB / (rA + rB)"),
+            keys::real("rolling.damping_ratio", "1", 0.0, 10.0, "0.0",
+                       "zeta of the rolling dashpot, 2 zeta sqrt(I_r k_r)"),
+        };
+    }
+    static Material bind(const KeyValues &c) {
+        return {c.real("rolling.coefficient"), c.real("rolling.stiffness_ratio"), c.real("rolling.damping_ratio")};
+    }
+    // The spring acts on the relative rolling rotation as a bond's bending spring does.
+    static AddOnStiffness stiffness(const Material &m, double ks, double r_roll) {
+        return {0.0, rolling_stiffness(m, ks, r_roll)};
+    }
+    template <class T, class S>
+    AEDEM_INLINE static AddOnResult<T, S> pair(const Material &m, const PairKinematics<T> &k, const AddOnPair<T> &c,
+                                               const Vec3<S> &history, T dt) {
+        const RollingParams<T> p = RollingParams<T>::make(m, c.ks, rolling_radius(c.ra, c.rb),
+                                                          relative_rolling_inertia(c.mass_a, c.ra, c.mass_b, c.rb));
+        const RollingResult<T, S> r = rolling_law(k, p, c.fn, history, dt);
+        return {r.moment_on_b, r.spring, r.strain_energy, r.plastic_loss + r.viscous_power * dt};
+    }
+    // A sphere on a platen: rolling radius r, inertia the sphere's about its contact point.
+    static AddOnResult<double> wall(const Material &m, const PairKinematics<double> &k, const AddOnWall &c,
+                                    const Vec3d &history, double dt) {
+        const RollingParams<double> p = RollingParams<double>::make(m, c.ks, c.r, contact_point_inertia(c.mass, c.r));
+        const RollingResult<double> r = rolling_law(k, p, c.fn, history, dt);
+        return {r.moment_on_b, r.spring, r.strain_energy, r.plastic_loss + r.viscous_power * dt};
+    }
+};
 
 } // namespace aedem

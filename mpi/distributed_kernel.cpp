@@ -116,7 +116,7 @@ DistributedKernel::DistributedKernel(MPI_Comm comm, const Scene &whole, Scene &l
                                      const fast::Features &features, const DomainDecomposition *given,
                                      const KernelState *layout)
     : comm_(comm), options_(options), features_(features) {
-    features_.friction = features_.friction || features_.rolling; // as make_fast_kernel makes them
+    features_.friction = features_.friction || features_.addons != 0; // as make_fast_kernel makes them
     features_.rotation = features_.rotation || features_.bonds || features_.friction;
     MPI_Comm_rank(comm_, &rank_);
     int size = 1;
@@ -346,7 +346,7 @@ LeapfrogResult DistributedKernel::reduce(Scene &s, const LeapfrogSums &sums, std
     const std::size_t fresh = s.breaks.size() - mark;
     const bool finite = std::isfinite(sums.worst) && std::isfinite(sums.ke2);
     std::vector<double> &b = sums_;
-    b.assign(3 * np + 11, 0.0);
+    b.assign(3 * np + 10 + addon_count, 0.0);
     for (std::size_t k = 0; k < np; ++k) {
         const Vec3d f = s.platens[k].force_on_particles;
         b[3 * k] = f.x;
@@ -364,7 +364,8 @@ LeapfrogResult DistributedKernel::reduce(Scene &s, const LeapfrogSums &sums, std
     t[7] = sums.damped;
     t[8] = finite ? 0.0 : 1.0;
     t[9] = static_cast<double>(fresh);
-    t[10] = s.totals.rolling_loss;
+    for (std::size_t a = 0; a < addon_count; ++a)
+        t[10 + a] = s.totals.addon_loss[a];
     MPI_Allreduce(MPI_IN_PLACE, b.data(), static_cast<int>(b.size()), MPI_DOUBLE, MPI_SUM, comm_);
     double worst = finite ? sums.worst : std::numeric_limits<double>::infinity();
     MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_DOUBLE, MPI_MAX, comm_);
@@ -379,7 +380,8 @@ LeapfrogResult DistributedKernel::reduce(Scene &s, const LeapfrogSums &sums, std
     s.totals.viscous_loss = t[2] + (options_.energy_budget ? t[7] : 0.0); // local damping's loss, as one rank counts it
     s.totals.friction_loss = t[3];
     s.totals.damage_loss = t[4];
-    s.totals.rolling_loss = t[10];
+    for (std::size_t a = 0; a < addon_count; ++a)
+        s.totals.addon_loss[a] = t[10 + a];
     const std::size_t total = static_cast<std::size_t>(t[9]);
     if (total > 0) { // every rank's breaks of this step, in bond id order, into every rank's log
         int size = 1;

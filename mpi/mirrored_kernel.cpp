@@ -181,7 +181,7 @@ KernelState MirroredKernel::save_state() const {
         throw std::logic_error("mirrored kernel: save_state without capture_state at this step");
     KernelState k;
     const fast::Features &f = kernel_->features();
-    k.indices["features"] = {f.bonds, f.rotation, f.friction, f.damping, f.rolling};
+    k.indices["features"] = fast::feature_record(f);
     k.indices["ranks"] = {static_cast<std::uint32_t>(kernel_->ranks())};
     k.reals["decomposition"] = kernel_->decomposition().to_values();
     k.reals["rank_states"] = rank_states_;

@@ -45,11 +45,11 @@ struct Observables {
     double cycle = 0.0;   // loading protocol: 0 first loading, n the n-th reload
     double loading = 1.0; // +1 loading, -1 unloading
     // The energy budget (cumulative J; filled by the run driver when it keeps one):
-    double viscous_loss = 0.0;       // dashpots
-    double friction_loss = 0.0;      // Coulomb slip
-    double rolling_loss = 0.0;       // rolling resistance
-    double damage_loss = 0.0;        // damage growth of intact bonds
-    double broken_bond_energy = 0.0; // strain energy of the bonds when they broke
+    double viscous_loss = 0.0;                    // dashpots
+    double friction_loss = 0.0;                   // Coulomb slip
+    std::array<double, addon_count> addon_loss{}; // each contact add-on's (laws/contact_addons.hpp)
+    double damage_loss = 0.0;                     // damage growth of intact bonds
+    double broken_bond_energy = 0.0;              // strain energy of the bonds when they broke
     // energy in (initial + platens + gravity) - kinetic - stored - losses - broken_bond_energy
     double energy_residual = 0.0;
 };

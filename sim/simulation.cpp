@@ -105,7 +105,7 @@ LoopOutcome run_loop(Scene &s, Kernel &kernel, const LoadFrame &frame, const Loo
             obs.viscous_loss = energy.viscous;
             obs.friction_loss = energy.friction;
             obs.damage_loss = energy.damage;
-            obs.rolling_loss = energy.rolling;
+            obs.addon_loss = energy.addons;
             obs.broken_bond_energy = energy.broken;
             obs.energy_residual = energy.residual(s, r.motion.kinetic_energy);
         }

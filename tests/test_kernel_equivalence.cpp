@@ -7,6 +7,7 @@
 #include "core/verlet_list.hpp"
 #include "kernels/fast/fast_kernel.hpp"
 #include "kernels/reference/reference_kernel.hpp"
+#include "oracles/break_log_compare.hpp"
 #include "oracles/pair_oracle.hpp"
 #include "scene_helpers.hpp"
 
@@ -314,8 +315,9 @@ std::vector<fast::Features> every_specialisation() {
                 if (!bonds && !friction)
                     out.push_back({bonds, false, friction, damping});
                 out.push_back({bonds, true, friction, damping});
-                if (friction) // rolling resistance: compiled with rotation and the shear spring
-                    out.push_back({bonds, true, true, damping, true});
+                if (friction) // each set of contact add-ons: compiled with rotation and the shear spring
+                    for (AddOnMask m = 1; m < (AddOnMask{1} << addon_count); ++m)
+                        out.push_back({bonds, true, true, damping, m});
             }
     return out;
 }
@@ -376,51 +378,12 @@ Scene breaking_pack(const fast::Features &f) {
     // switches off at the limit (the law's discontinuity, as sliding's for the shear dashpot): where single
     // precision decides the limit otherwise than double, the moment jumps by cr |w|. With this pack's spins
     // (50 rad/s) a ratio of 0.4 made that jump 9e-4 of the largest torque, 0.1 keeps it within the mixed tolerance.
-    if (f.rolling)
-        s.rolling = RollingMaterial{0.05, 1.5, f.damping ? 0.1 : 0.0};
+    if (addon_active(f.addons, addon_index<RollingResistance>))
+        s.addon<RollingResistance>() = RollingMaterial{0.05, 1.5, f.damping ? 0.1 : 0.0};
     s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0.0}, mu_platen, {}, {}, 0.0},
                  Platen{"top", {0, 0, 0.04}, {0, 0, -1}, {0, 0, -0.5}, mu_platen, {}, {}, 0.0}};
     s.dt = 5e-8;
     return s;
-}
-
-// The break log in (step, bond id) order: which bond broke when, between
-// which particles, in which mode, exactly; its stresses, energy and place to
-// `tolerance` of the largest magnitude.
-void check_same_breaks(const BreakLog &ref, const BreakLog &opt, double tolerance) {
-    const auto sorted = [](const BreakLog &log) {
-        std::vector<BreakRecord> v;
-        for (std::size_t k = 0; k < log.size(); ++k)
-            v.push_back(log[k]);
-        std::sort(v.begin(), v.end(), [](const BreakRecord &a, const BreakRecord &b) {
-            return a.step != b.step ? a.step < b.step : a.bond < b.bond;
-        });
-        return v;
-    };
-    const std::vector<BreakRecord> a = sorted(ref), b = sorted(opt);
-    REQUIRE(a.size() == b.size());
-    double sigma_scale = 0.0, energy_scale = 0.0, force_scale = 0.0;
-    for (const BreakRecord &r : a) {
-        sigma_scale = std::max({sigma_scale, std::abs(r.sigma), std::abs(r.tau)});
-        energy_scale = std::max(energy_scale, r.energy);
-        force_scale = std::max(force_scale, norm(r.force));
-    }
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        CHECK(a[k].step == b[k].step);
-        CHECK(a[k].bond == b[k].bond);
-        CHECK(a[k].i == b[k].i);
-        CHECK(a[k].j == b[k].j);
-        CHECK(a[k].mode == b[k].mode);
-        CHECK(std::abs(a[k].sigma - b[k].sigma) <= tolerance * sigma_scale);
-        CHECK(std::abs(a[k].tau - b[k].tau) <= tolerance * sigma_scale);
-        CHECK(std::abs(a[k].energy - b[k].energy) <= tolerance * energy_scale);
-        CHECK(std::abs(a[k].x - b[k].x) <= tolerance * 0.04);
-        CHECK(std::abs(a[k].z - b[k].z) <= tolerance * 0.04);
-        // the released force and the branch vector behind the moment tensors
-        CHECK(norm(a[k].force - b[k].force) <= tolerance * force_scale);
-        CHECK(norm(a[k].branch - b[k].branch) <= tolerance * 0.04);
-    }
-    CHECK((a.empty() || force_scale > 0.0));
 }
 
 } // namespace
@@ -445,12 +408,14 @@ static int check_every_specialisation(bool mixed) {
             std::unique_ptr<Kernel> fk = fast::make_fast_kernel(opt, f, o);
             reference::ReferenceKernel rk;
             std::size_t damaged = 0; // most bonds in softening at one time (intact, 1 < kappa <= alpha)
-            double rolling_ref = 0.0, rolling_opt = 0.0;
+            std::array<double, addon_count> addon_ref{}, addon_opt{};
             for (int n = 0; n < 300; ++n) {
                 rk.step(ref, n % 25 == 0);
                 fk->step(opt, n % 25 == 0);
-                rolling_ref += ref.totals.rolling_loss;
-                rolling_opt += opt.totals.rolling_loss;
+                for (std::size_t a = 0; a < addon_count; ++a) {
+                    addon_ref[a] += ref.totals.addon_loss[a];
+                    addon_opt[a] += opt.totals.addon_loss[a];
+                }
                 std::size_t now = 0;
                 for (std::size_t b = 0; b < ref.bonds.size(); ++b)
                     now += ref.bonds.kappa[b] > 1.0 ? 1 : 0;
@@ -463,21 +428,25 @@ static int check_every_specialisation(bool mixed) {
             INFO(fk->name());
             // the variant is the one asked for, and the scene exercises what it has
             CHECK(fk->name().find(f.bonds ? "bonds" : "[") != std::string::npos);
-            CHECK((fk->name().find("rolling") != std::string::npos) == f.rolling);
-            if (f.rolling) {
-                MESSAGE(fk->name() << ": rolling loss " << rolling_ref << " vs " << rolling_opt);
-                CHECK(rolling_ref > 0.0); // the limit was reached
-                CHECK(std::abs(rolling_ref - rolling_opt) <= tolerance * rolling_ref);
-            } else {
-                CHECK(rolling_ref == 0.0);
-                CHECK(rolling_opt == 0.0);
-            }
+            each_addon([&](auto i) {
+                const std::string name(ContactAddOn<i.value>::name);
+                const double lr = addon_ref[i.value], lo = addon_opt[i.value];
+                CHECK((fk->name().find(name + ",") != std::string::npos) == addon_active(f.addons, i.value));
+                if (addon_active(f.addons, i.value)) {
+                    MESSAGE(fk->name() << ": " << name << " loss " << lr << " vs " << lo);
+                    CHECK(lr > 0.0); // the limit was reached
+                    CHECK(std::abs(lr - lo) <= tolerance * lr);
+                } else {
+                    CHECK(lr == 0.0);
+                    CHECK(lo == 0.0);
+                }
+            });
             if (f.bonds) {
                 CHECK(ref.breaks.size() >= 20);
                 CHECK(ref.bonds.size() > 0); // not everything broke: the survivors' states are compared too
                 CHECK(damaged > 0);          // bonds went through the softening branch
             }
-            check_same_breaks(ref.breaks, opt.breaks, tolerance);
+            test::check_same_breaks(ref.breaks, opt.breaks, tolerance);
             // torques only where the kernel integrates rotation (elsewhere the reference's are round-off)
             const double worst =
                 worst_difference(snapshot(ref), snapshot(opt), f.rotation && (f.bonds || f.friction) ? 12 : 9);
@@ -493,14 +462,18 @@ static int check_every_specialisation(bool mixed) {
     return specialisations;
 }
 
+// The kernels there are, counted apart from every_specialisation: per damping choice, unbonded frictionless with
+// and without rotation, bonded frictionless, and with friction each of the 2^n sets of add-ons, bonded or not.
+constexpr int specialisation_count = 2 * (3 + 2 * (1 << addon_count));
+
 // Two test cases, so that the sanitizer stage can run the double one alone (the mixed one instantiates the same
 // code in float; .ci/sanitize says so).
 TEST_CASE("fast kernel = reference through damage and breaks: every specialisation, double, 2 threads") {
-    CHECK(check_every_specialisation(false) == 14);
+    CHECK(check_every_specialisation(false) == specialisation_count);
 }
 
 TEST_CASE("fast kernel = reference through damage and breaks: every specialisation, mixed precision, 2 threads") {
-    CHECK(check_every_specialisation(true) == 14);
+    CHECK(check_every_specialisation(true) == specialisation_count);
 }
 
 TEST_CASE("fast kernel = reference: a frictional contact that parts and touches again starts from a zero spring, also "

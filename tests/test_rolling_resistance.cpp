@@ -85,7 +85,7 @@ constexpr double g = 9.81, r = 2e-3, v0 = 0.01, mu_r = 0.1;
 Scene rolling_sphere(double coefficient) {
     Scene s = test::empty_scene(30e9, 0.5);
     s.material.friction = 1.0;
-    s.rolling = RollingMaterial{coefficient, 1.0, 0.5};
+    s.addon<RollingResistance>() = RollingMaterial{coefficient, 1.0, 0.5};
     s.platens = {Platen{"floor", {0, 0, 0}, {0, 0, 1}, {0, 0, 0}, 1.0, {}, {}, 0.0}};
     const double kn = wall_normal_stiffness(s.material, r);
     test::add_sphere(s, {0, 0, 0}, r, Motion::free, {v0, 0, 0}, {0, v0 / r, 0});
@@ -105,7 +105,7 @@ Rolled roll(Kernel &k, Scene &s, int steps) {
     out.kinetic0 = 0.5 * p.mass[0] * v0 * v0 + 0.5 * (0.4 * p.mass[0] * r * r) * (v0 / r) * (v0 / r);
     for (int n = 0; n < steps; ++n) {
         k.step(s, false);
-        out.rolling_loss += s.totals.rolling_loss;
+        out.rolling_loss += s.totals.addon_loss[addon_index<RollingResistance>];
     }
     out.distance = p.x[0];
     out.speed = std::abs(p.vx[0]);

@@ -26,10 +26,22 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
     const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data(), *fr = free_.data();
     const double *pos = pos_.data(), *mot = mot_.data();
     double *fsx = cp.column(0).data(), *fsy = cp.column(1).data(), *fsz = cp.column(2).data();
-    // the rolling spring's columns (with rolling resistance; aliases of the shear spring's without, never read)
-    constexpr std::size_t rc = C::rolling ? C::rolling_column : 0;
-    double *frx = cp.column(rc).data(), *fry = cp.column(rc + 1).data(), *frz = cp.column(rc + 2).data();
-    const RollingMaterial rolling = s.rolling;
+    // the active contact add-ons' history columns (an inactive add-on's stay null, never read)
+    double *hcol[3 * addon_count] = {};
+    each_addon([&](auto i) {
+        if constexpr (C::template has<i.value>)
+            for (std::size_t j = 0; j < 3; ++j)
+                hcol[3 * i.value + j] = cp.column(C::template column<i.value> + j).data();
+    });
+    const AddOnMaterials addons = s.addons;
+    // g(h) for each history column h of the active add-ons (chosen at compile time)
+    const auto each_addon_column = [&](auto &&g) AEDEM_INLINE_LAMBDA {
+        each_addon([&](auto i) AEDEM_INLINE_LAMBDA {
+            if constexpr (C::template has<i.value>)
+                for (std::size_t j = 0; j < 3; ++j)
+                    g(3 * i.value + j);
+        });
+    };
     // the faces of broken bonds slide with their own friction where the scene keeps them apart
     const std::uint8_t *face = cp.face.data();
     const bool faces = C::friction && !s.bonded_rest.face_key.empty();
@@ -40,11 +52,12 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
     Real *ofx = blk.fx, *ofy = blk.fy, *ofz = blk.fz;
     Real *tax = blk.tax, *tay = blk.tay, *taz = blk.taz, *tbx = blk.tbx, *tby = blk.tby, *tbz = blk.tbz;
     const Real *tmu = blk.mu;
-    Real *oe = blk.energy, *oviscous = blk.viscous, *ofriction = blk.friction, *orolling = blk.rolling;
+    Real *oe = blk.energy, *oviscous = blk.viscous, *ofriction = blk.friction;
+    Real(*const oloss)[pair_block] = blk.addon_loss;
     std::uint32_t *touching_list = blk.candidate, *ta_list = blk.a, *tb_list = blk.b;
     std::uint8_t *tnow = blk.touching, *live = spring_live_.data();
     double *tsx = blk.sx, *tsy = blk.sy, *tsz = blk.sz, *treach = blk.reach;
-    double *trx = blk.rx, *try_ = blk.ry, *trz = blk.rz;
+    double(*const th)[pair_block] = blk.addon_history;
     const double(*const xa)[pair_block] = blk.side_a.pos, (*const xb)[pair_block] = blk.side_b.pos;
     const double(*const ma)[pair_block] = blk.side_a.mot, (*const mb)[pair_block] = blk.side_b.mot;
     for (std::size_t s0 = c0; s0 < c1; s0 += pair_block) {
@@ -70,8 +83,7 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
                 const std::uint8_t now = tnow[k - s0];
                 if (live[c] > now) {
                     fsx[c] = fsy[c] = fsz[c] = 0.0;
-                    if constexpr (C::rolling)
-                        frx[c] = fry[c] = frz[c] = 0.0;
+                    each_addon_column([&](std::size_t h) { hcol[h][c] = 0.0; });
                 }
                 live[c] = now;
             }
@@ -87,11 +99,7 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
                 tsz[t] = fsz[c];
                 blk.mu[t] = faces && face[c] ? mu_face : mu;
             }
-            if constexpr (C::rolling) {
-                trx[t] = frx[c];
-                try_[t] = fry[c];
-                trz[t] = frz[c];
-            }
+            each_addon_column([&](std::size_t h) { th[h][t] = hcol[h][c]; });
         }
         blk.side_a.fill(pos, mot, ta_list, touching_count);
         blk.side_b.fill(pos, mot, tb_list, touching_count);
@@ -131,30 +139,32 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
             ofx[t] = r.force_on_b.x;
             ofy[t] = r.force_on_b.y;
             ofz[t] = r.force_on_b.z;
-            // rolling resistance: a moment on B (on A its negative), no force
-            const RollingResult<Real, double> rr = [&]() AEDEM_INLINE_LAMBDA {
-                if constexpr (C::rolling) {
-                    const Real r_roll = rolling_radius(static_cast<Real>(ra), static_cast<Real>(rb));
-                    const RollingParams<Real> rp = RollingParams<Real>::make(
-                        rolling, cpar.ks, r_roll,
-                        relative_rolling_inertia(static_cast<Real>(ma[7][t]), static_cast<Real>(ra),
-                                                 static_cast<Real>(mb[7][t]), static_cast<Real>(rb)));
-                    return rolling_law(k, rp, r.normal_force, Vec3d{trx[t], try_[t], trz[t]}, static_cast<Real>(dt));
-                } else {
-                    return RollingResult<Real, double>{};
-                }
-            }();
-            if constexpr (C::rolling) {
-                trx[t] = rr.spring.x;
-                try_[t] = rr.spring.y;
-                trz[t] = rr.spring.z;
-            }
+            Real e = r.strain_energy;
             if constexpr (R) {
                 Vec3<Real> ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
-                if constexpr (C::rolling) {
-                    ta -= rr.moment_on_b;
-                    tb += rr.moment_on_b;
-                }
+                // each active add-on: a moment on B (on A its negative), no force
+                each_addon([&](auto i) AEDEM_INLINE_LAMBDA {
+                    constexpr std::size_t I = i.value;
+                    if constexpr (C::template has<I>) {
+                        const AddOnPair<Real> pair{cpar.ks,
+                                                   r.normal_force,
+                                                   static_cast<Real>(ra),
+                                                   static_cast<Real>(rb),
+                                                   static_cast<Real>(ma[7][t]),
+                                                   static_cast<Real>(mb[7][t])};
+                        const AddOnResult<Real, double> a = ContactAddOn<I>::pair(
+                            std::get<I>(addons), k, pair, Vec3d{th[3 * I][t], th[3 * I + 1][t], th[3 * I + 2][t]},
+                            static_cast<Real>(dt));
+                        th[3 * I][t] = a.history.x;
+                        th[3 * I + 1][t] = a.history.y;
+                        th[3 * I + 2][t] = a.history.z;
+                        ta -= a.moment_on_b;
+                        tb += a.moment_on_b;
+                        e += a.strain_energy;
+                        if constexpr (Budget)
+                            oloss[I][t] = a.loss;
+                    }
+                });
                 tax[t] = ta.x;
                 tay[t] = ta.y;
                 taz[t] = ta.z;
@@ -163,12 +173,10 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
                 tbz[t] = tb.z;
             }
             if constexpr (Energy)
-                oe[t] = C::rolling ? r.strain_energy + rr.strain_energy : r.strain_energy;
+                oe[t] = e;
             if constexpr (Budget) {
                 oviscous[t] = r.viscous_power * static_cast<Real>(dt);
                 ofriction[t] = r.friction_loss;
-                if constexpr (C::rolling) // the rolling term takes the law's plastic loss and its dashpot's
-                    orolling[t] = rr.plastic_loss + rr.viscous_power * static_cast<Real>(dt);
             }
         }
         if constexpr (Energy)
@@ -176,8 +184,10 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
         if constexpr (Budget) {
             add_in_order(losses.viscous, oviscous, 0, touching_count);
             add_in_order(losses.friction, ofriction, 0, touching_count);
-            if constexpr (C::rolling)
-                add_in_order(losses.rolling, orolling, 0, touching_count);
+            each_addon([&](auto i) {
+                if constexpr (C::template has<i.value>)
+                    add_in_order(losses.addon[i.value], oloss[i.value], 0, touching_count);
+            });
         }
         f.touch_block(ta_list, tb_list, touching_count);
         for (std::size_t t = 0; t < touching_count; ++t) {
@@ -187,11 +197,9 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
                 fsy[c] = tsy[t];
                 fsz[c] = tsz[t];
             }
-            if constexpr (C::rolling) {
+            if constexpr (C::any_addon) {
                 const std::size_t c = touching_list[t];
-                frx[c] = trx[t];
-                fry[c] = try_[t];
-                frz[c] = trz[t];
+                each_addon_column([&](std::size_t h) { hcol[h][c] = th[h][t]; });
             }
             f.add_pair_force(ta_list[t], tb_list[t], ofx[t], ofy[t], ofz[t]);
             if constexpr (R)

@@ -10,13 +10,16 @@
 //
 // The step is specialised at compile time on the pair arithmetic's precision
 // (double, or mixed: see FastOptions) and on what the scene has (bonds,
-// rotation, friction, rolling resistance, damping) and whether this step must sum energies; the
+// rotation, friction, the contact add-ons, damping) and whether this step must sum energies; the
 // combination is chosen once when the kernel is made. The energy budget's
 // losses (dashpots, friction, damage) are summed on every step only when the
 // kernel is made with `energy_budget`; without it they cost nothing.
 #include "kernels/kernel.hpp"
 
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <vector>
 
 namespace aedem::fast {
 
@@ -25,8 +28,17 @@ struct Features {
     bool rotation = true; // torques and spins: needed by bonds and by friction
     bool friction = true; // tangential springs of contacts and platens
     bool damping = true;  // dashpots
-    bool rolling = false; // rolling resistance of unbonded contacts (needs rotation and the shear spring)
+    // the active contact add-ons of unbonded contacts (laws/contact_addons.hpp: bit I is add-on I); they
+    // exert moments and keep their contacts' shear spring, so they need rotation and friction
+    AddOnMask addons = 0;
 };
+
+// The features as a checkpoint records them: bonds, rotation, friction,
+// damping, then one value per add-on; a record made before an add-on existed
+// lacks its value (off).
+std::vector<std::uint32_t> feature_record(const Features &f);
+// std::nullopt: not a record of features (fewer than 4 values, or more than the add-ons known).
+std::optional<Features> features_from_record(const std::vector<std::uint32_t> &record);
 
 struct FastOptions {
     double skin_ratio = 0.1; // Verlet skin / mean particle diameter

@@ -68,10 +68,10 @@ template <class Real> struct alignas(64) ContactBlock {
     std::uint32_t candidate[pair_block], a[pair_block], b[pair_block];
     std::uint8_t touching[pair_block]; // by place in the block of candidates
     double sx[pair_block], sy[pair_block], sz[pair_block], reach[pair_block];
-    double rx[pair_block], ry[pair_block], rz[pair_block]; // the rolling spring (with rolling resistance)
+    double addon_history[3 * addon_count][pair_block]; // each add-on's three columns (the active ones' only)
     Real fx[pair_block], fy[pair_block], fz[pair_block];
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
-    Real energy[pair_block], viscous[pair_block], friction[pair_block], rolling[pair_block];
+    Real energy[pair_block], viscous[pair_block], friction[pair_block], addon_loss[addon_count][pair_block];
     Real mu[pair_block]; // the touching pair's Coulomb coefficient: a broken bond's faces may have their own
 };
 
@@ -141,14 +141,15 @@ template <class Real, bool Bonds, bool Rotation, class Contact, bool Damping> cl
     void restore_state(const Scene &s, const KernelState &state) override;
 
     std::string name() const override {
-        return std::string("fast[") + (Bonds ? "bonds," : "") + (Rotation ? "rotation," : "") + Contact::label +
+        return std::string("fast[") + (Bonds ? "bonds," : "") + (Rotation ? "rotation," : "") + Contact::label() +
                (Damping ? "damping" : "") + "]" + (std::is_same_v<Real, double> ? "" : "-mixed");
     }
 
   private:
     // Losses of one chunk's pairs this step (J).
     struct Losses {
-        double viscous = 0.0, friction = 0.0, damage = 0.0, rolling = 0.0;
+        double viscous = 0.0, friction = 0.0, damage = 0.0;
+        std::array<double, addon_count> addon{}; // each contact add-on's
     };
     template <bool Integrate> LeapfrogResult dispatch(Scene &s, bool energy) {
         if (options_.energy_budget)

@@ -15,8 +15,12 @@ void FastKernel<Real, B, R, C, D>::platen_loop(Scene &s, std::size_t pk, typenam
     const Vec3d origin = s.platen_position(pl);
     const MaterialParams m = s.material;
     double *fsx = pc.column(0).data(), *fsy = pc.column(1).data(), *fsz = pc.column(2).data();
-    constexpr std::size_t rc = C::rolling ? C::rolling_column : 0;
-    double *frx = pc.column(rc).data(), *fry = pc.column(rc + 1).data(), *frz = pc.column(rc + 2).data();
+    double *hcol[3 * addon_count] = {}; // the active add-ons' history columns
+    each_addon([&](auto i) {
+        if constexpr (C::template has<i.value>)
+            for (std::size_t j = 0; j < 3; ++j)
+                hcol[3 * i.value + j] = pc.column(C::template column<i.value> + j).data();
+    });
     std::size_t q0, q1;
     chunk(pc.particle.size(), piece, pieces, q0, q1);
     for (std::size_t q = q0; q < q1; ++q) {
@@ -24,8 +28,10 @@ void FastKernel<Real, B, R, C, D>::platen_loop(Scene &s, std::size_t pk, typenam
         const double gap = dot(p.position(i) - origin, pl.normal);
         if (gap >= p.radius[i]) {
             fsx[q] = fsy[q] = fsz[q] = 0.0;
-            if constexpr (C::rolling)
-                frx[q] = fry[q] = frz[q] = 0.0;
+            each_addon([&](auto a) {
+                if constexpr (C::template has<a.value>)
+                    hcol[3 * a.value][q] = hcol[3 * a.value + 1][q] = hcol[3 * a.value + 2][q] = 0.0;
+            });
             continue;
         }
         const PairKinematics<double> k =
@@ -44,18 +50,23 @@ void FastKernel<Real, B, R, C, D>::platen_loop(Scene &s, std::size_t pk, typenam
         f.add_force(i, r.force_on_b.x, r.force_on_b.y, r.force_on_b.z);
         if constexpr (R) {
             Vec3d t = cross(k.lever_b, r.force_on_b);
-            if constexpr (C::rolling) {
-                const RollingResult<double> rr = platen_rolling(s.rolling, k, cpar.ks, r.normal_force, p.mass[i],
-                                                                p.radius[i], Vec3d{frx[q], fry[q], frz[q]}, s.dt);
-                frx[q] = rr.spring.x;
-                fry[q] = rr.spring.y;
-                frz[q] = rr.spring.z;
-                t += rr.moment_on_b;
-                if constexpr (Energy)
-                    energy += rr.strain_energy;
-                if constexpr (Budget)
-                    losses.rolling += rr.plastic_loss + rr.viscous_power * s.dt;
-            }
+            each_addon([&](auto a) {
+                constexpr std::size_t I = a.value;
+                if constexpr (C::template has<I>) {
+                    double *h[3] = {hcol[3 * I], hcol[3 * I + 1], hcol[3 * I + 2]};
+                    const AddOnResult<double> o = ContactAddOn<I>::wall(
+                        std::get<I>(s.addons), k, {cpar.ks, r.normal_force, p.radius[i], p.mass[i]},
+                        Vec3d{h[0][q], h[1][q], h[2][q]}, s.dt);
+                    h[0][q] = o.history.x;
+                    h[1][q] = o.history.y;
+                    h[2][q] = o.history.z;
+                    t += o.moment_on_b;
+                    if constexpr (Energy)
+                        energy += o.strain_energy;
+                    if constexpr (Budget)
+                        losses.addon[I] += o.loss;
+                }
+            });
             f.add_torque(i, t.x, t.y, t.z);
         }
         total += r.force_on_b;

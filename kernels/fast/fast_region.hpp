@@ -45,7 +45,7 @@ LeapfrogResult FastKernel<Real, B, R, C, D>::region(Scene &s, PhaseTimes *times)
     // per chunk: bond energy, contact energy, 2 x kinetic energy, external work,
     // viscous, friction and damage losses, local damping's loss (padded to a cache line each: no
     // false sharing between threads)
-    constexpr std::size_t stride = 9;
+    constexpr std::size_t stride = 8 + addon_count;
     std::vector<double> &partial = partial_;
     partial.assign(nchunks * stride, 0.0);
     s.totals = StepTotals{};
@@ -108,7 +108,8 @@ LeapfrogResult FastKernel<Real, B, R, C, D>::region(Scene &s, PhaseTimes *times)
             mine[4] = losses.viscous;
             mine[5] = losses.friction;
             mine[6] = losses.damage;
-            mine[8] = losses.rolling;
+            for (std::size_t a = 0; a < addon_count; ++a)
+                mine[8 + a] = losses.addon[a];
         }
         if constexpr (Profile) {
             if (t == 0) {
@@ -163,7 +164,8 @@ LeapfrogResult FastKernel<Real, B, R, C, D>::region(Scene &s, PhaseTimes *times)
         losses.friction += partial[c * stride + 5];
         losses.damage += partial[c * stride + 6];
         losses.viscous += partial[c * stride + 7];
-        losses.rolling += partial[c * stride + 8];
+        for (std::size_t a = 0; a < addon_count; ++a)
+            losses.addon[a] += partial[c * stride + 8 + a];
     }
     for (std::size_t k = 0; k < np; ++k) {
         Platen &pl = s.platens[k];
@@ -181,7 +183,7 @@ LeapfrogResult FastKernel<Real, B, R, C, D>::region(Scene &s, PhaseTimes *times)
         s.totals.viscous_loss = losses.viscous;
         s.totals.friction_loss = losses.friction;
         s.totals.damage_loss = losses.damage;
-        s.totals.rolling_loss = losses.rolling;
+        s.totals.addon_loss = losses.addon;
     }
     LeapfrogResult r;
     r.kinetic_energy = 0.5 * ke2;

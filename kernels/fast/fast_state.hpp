@@ -8,7 +8,7 @@ namespace aedem::fast {
 template <class Real, bool B, bool R, class C, bool D> KernelState FastKernel<Real, B, R, C, D>::save_state() const {
     KernelState k;
     const VerletList::State v = verlet_.state();
-    k.indices["features"] = {B, R, C::friction, D, C::rolling};
+    k.indices["features"] = feature_record(Features{B, R, C::friction, D, C::addons});
     k.indices["pair_precision_bits"] = {8 * sizeof(Real)};
     k.indices["verlet_built"] = {v.built};
     k.indices["verlet_i"].assign(v.pairs.i.begin(), v.pairs.i.end());
@@ -48,11 +48,9 @@ const std::vector<T> &field(const std::map<std::string, std::vector<T>> &m, cons
 template <class Real, bool B, bool R, class C, bool D>
 void FastKernel<Real, B, R, C, D>::restore_state(const Scene &s, const KernelState &k) {
     const std::size_t particles = s.particles.size();
-    const std::vector<std::uint32_t> features{B, R, C::friction, D, C::rolling};
-    std::vector<std::uint32_t> saved = field(k.indices, "features");
-    if (saved.size() == 4) // saved before rolling resistance existed
-        saved.push_back(0);
-    if (saved != features)
+    const std::vector<std::uint32_t> features = feature_record(Features{B, R, C::friction, D, C::addons});
+    const std::optional<Features> saved = features_from_record(field(k.indices, "features"));
+    if (!saved || feature_record(*saved) != features)
         throw std::invalid_argument("kernel state: saved by a kernel specialised for other scene features");
     // states saved before the mixed-precision kernel existed are double
     const auto bits = k.indices.find("pair_precision_bits");

@@ -1,8 +1,8 @@
 #include "kernels/reference/reference_kernel.hpp"
 
 #include "laws/bond_law.hpp"
+#include "laws/contact_addons.hpp"
 #include "laws/contact_law.hpp"
-#include "laws/rolling_resistance.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -39,7 +39,7 @@ bool ReferenceKernel::bonded(std::size_t a, std::size_t b) const {
 void ReferenceKernel::start_step(Scene &s) {
     s.fit_contact_history();
     bonded_pairs_.clear();
-    if (!s.rolling.active() && s.bonded_rest.face_key.empty()) // the laws that tell bonded pairs apart
+    if (s.active_addons() == 0 && s.bonded_rest.face_key.empty()) // the laws that tell bonded pairs apart
         return;
     for (std::size_t b = 0; b < s.bonds.size(); ++b)
         bonded_pairs_.push_back(BondedRest::key_of(s.bonds.i[b], s.bonds.j[b]));
@@ -131,21 +131,30 @@ void ReferenceKernel::contact_forces(Scene &s) {
         s.totals.contact_strain_energy += r.strain_energy;
         s.totals.viscous_loss += r.viscous_power * s.dt;
         s.totals.friction_loss += r.friction_loss;
-        Vec3d moment{};
-        if (s.rolling.active() && !bonded(a, b)) {
-            double *mr[3] = {&ct.column(3)[n], &ct.column(4)[n], &ct.column(5)[n]};
-            const RollingParams<double> rp =
-                RollingParams<double>::make(s.rolling, cp.ks, rolling_radius(p.radius[a], p.radius[b]),
-                                            relative_rolling_inertia(p.mass[a], p.radius[a], p.mass[b], p.radius[b]));
-            const RollingResult<double> rr = rolling_law(k, rp, r.normal_force, Vec3d{*mr[0], *mr[1], *mr[2]}, s.dt);
-            *mr[0] = rr.spring.x;
-            *mr[1] = rr.spring.y;
-            *mr[2] = rr.spring.z;
-            moment = rr.moment_on_b;
-            s.totals.contact_strain_energy += rr.strain_energy;
-            s.totals.rolling_loss += rr.plastic_loss + rr.viscous_power * s.dt;
-        }
-        apply_pair(p, a, b, k, r.force_on_b, moment);
+        // the contact add-ons act on pairs no intact bond holds, in the list's order
+        const AddOnMask mask = s.active_addons();
+        const bool free = mask != 0 && !bonded(a, b);
+        p.add_force(b, r.force_on_b);
+        p.add_force(a, -r.force_on_b);
+        Vec3d ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
+        each_addon([&](auto i) {
+            if (!free || !addon_active(mask, i.value))
+                return;
+            const std::size_t c = addon_column(mask, i.value);
+            double *h[3] = {&ct.column(c)[n], &ct.column(c + 1)[n], &ct.column(c + 2)[n]};
+            const AddOnPair<double> pair{cp.ks, r.normal_force, p.radius[a], p.radius[b], p.mass[a], p.mass[b]};
+            const AddOnResult<double> o =
+                ContactAddOn<i.value>::pair(std::get<i.value>(s.addons), k, pair, Vec3d{*h[0], *h[1], *h[2]}, s.dt);
+            *h[0] = o.history.x;
+            *h[1] = o.history.y;
+            *h[2] = o.history.z;
+            ta -= o.moment_on_b;
+            tb += o.moment_on_b;
+            s.totals.contact_strain_energy += o.strain_energy;
+            s.totals.addon_loss[i.value] += o.loss;
+        });
+        p.add_torque(b, tb);
+        p.add_torque(a, ta);
     }
 }
 
@@ -183,19 +192,23 @@ void ReferenceKernel::platen_forces(Scene &s) {
             s.totals.friction_loss += r.friction_loss;
             p.add_force(i, r.force_on_b);
             Vec3d torque = cross(k.lever_b, r.force_on_b);
-            if (s.rolling.active()) {
-                Vec3d spring{};
+            const AddOnMask mask = s.active_addons();
+            each_addon([&](auto a) {
+                if (!addon_active(mask, a.value))
+                    return;
+                const std::size_t c = addon_column(mask, a.value);
+                Vec3d h{};
                 if (had)
-                    spring = {pl.contacts.column(3)[o], pl.contacts.column(4)[o], pl.contacts.column(5)[o]};
-                const RollingResult<double> rr =
-                    platen_rolling(s.rolling, k, cp.ks, r.normal_force, p.mass[i], p.radius[i], spring, s.dt);
-                next.column(3).back() = rr.spring.x;
-                next.column(4).back() = rr.spring.y;
-                next.column(5).back() = rr.spring.z;
-                torque += rr.moment_on_b;
-                s.totals.contact_strain_energy += rr.strain_energy;
-                s.totals.rolling_loss += rr.plastic_loss + rr.viscous_power * s.dt;
-            }
+                    h = {pl.contacts.column(c)[o], pl.contacts.column(c + 1)[o], pl.contacts.column(c + 2)[o]};
+                const AddOnResult<double> add = ContactAddOn<a.value>::wall(
+                    std::get<a.value>(s.addons), k, {cp.ks, r.normal_force, p.radius[i], p.mass[i]}, h, s.dt);
+                next.column(c).back() = add.history.x;
+                next.column(c + 1).back() = add.history.y;
+                next.column(c + 2).back() = add.history.z;
+                torque += add.moment_on_b;
+                s.totals.contact_strain_energy += add.strain_energy;
+                s.totals.addon_loss[a.value] += add.loss;
+            });
             p.add_torque(i, torque);
             pl.force_on_particles += r.force_on_b;
         }
