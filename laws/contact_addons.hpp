@@ -4,6 +4,7 @@
 // added and their losses are listed. A new add-on: its header, included and
 // named here.
 #include "laws/rolling_resistance.hpp"
+#include "laws/twisting_resistance.hpp"
 
 #include <cstdint>
 #include <tuple>
@@ -18,7 +19,7 @@ template <class... A> struct AddOnList {
     using Materials = std::tuple<typename A::Material...>;
 };
 
-using ContactAddOns = AddOnList<RollingResistance>;
+using ContactAddOns = AddOnList<RollingResistance, TwistingResistance>;
 
 inline constexpr std::size_t addon_count = ContactAddOns::size;
 template <std::size_t I> using ContactAddOn = ContactAddOns::at<I>;

@@ -6,6 +6,7 @@ add_executable(aedem_tests
   test_bonded_rest.cpp
   test_local_damping.cpp
   test_rolling_resistance.cpp
+  test_twisting_resistance.cpp
   test_contact.cpp
   test_elastic_cluster.cpp
   test_timestep.cpp

@@ -380,6 +380,9 @@ Scene breaking_pack(const fast::Features &f) {
     // (50 rad/s) a ratio of 0.4 made that jump 9e-4 of the largest torque, 0.1 keeps it within the mixed tolerance.
     if (addon_active(f.addons, addon_index<RollingResistance>))
         s.addon<RollingResistance>() = RollingMaterial{0.05, 1.5, f.damping ? 0.1 : 0.0};
+    // the twisting limit reached by the same spins, its dashpot kept small for the same reason
+    if (addon_active(f.addons, addon_index<TwistingResistance>))
+        s.addon<TwistingResistance>() = TwistingMaterial{0.05, 0.7, f.damping ? 0.1 : 0.0};
     s.platens = {Platen{"bottom", {0, 0, 0}, {0, 0, 1}, {0, 0, 0.0}, mu_platen, {}, {}, 0.0},
                  Platen{"top", {0, 0, 0.04}, {0, 0, -1}, {0, 0, -0.5}, mu_platen, {}, {}, 0.0}};
     s.dt = 5e-8;

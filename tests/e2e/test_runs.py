@@ -125,6 +125,7 @@ OBSERVABLES = {"strain": "1", "stress_top": "Pa", "stress_bottom": "Pa", "bonds_
                "bond_strain_energy": "J", "contact_strain_energy": "J", "kinetic_energy": "J",
                "platen_work": "J", "bond_count": "1", "contact_count": "1",
                "viscous_loss": "J", "friction_loss": "J", "damage_loss": "J", "broken_bond_energy": "J", "rolling_loss": "J",
+               "twisting_loss": "J",
                "energy_residual": "J", "gauge_axial_strain": "1", "lateral_strain_x": "1", "lateral_strain_y": "1",
                "volumetric_strain": "1"}
 BREAKS = {"step": "1", "time": "s", "bond": "1", "i": "1", "j": "1", "x": "m", "y": "m", "z": "m",
@@ -961,8 +962,9 @@ RESTART_ARGS = ("--set", "loading.final_strain=0.005", "--set", "output.snapshot
                 "--set", "bonds.tensile_strength_mean=40e6", "--set", "bonds.shear_strength_mean=40e6",
                 "--set", "output.checkpoint_interval_steps=4000", "--set", "output.interval_steps=100",
                 "--set", "output.figures=false", "--set", "sensors.count=6", "--set", "ae.kinetic_magnitude=true",
-                # rolling resistance: its springs travel through checkpoints and between ranks too
-                "--set", "rolling.coefficient=0.1", "--set", "rolling.damping_ratio=0.2")
+                # rolling and twisting resistance: their springs travel through checkpoints and between ranks too
+                "--set", "rolling.coefficient=0.1", "--set", "rolling.damping_ratio=0.2",
+                "--set", "twisting.coefficient=0.1", "--set", "twisting.damping_ratio=0.2")
 # one rank only: the dynamic moment tensors' open sources travel through checkpoints too
 SERIAL_RESTART_ARGS = (*RESTART_ARGS, "--set", "ae.dynamic_moments=true")
 
