@@ -8,7 +8,8 @@ namespace aedem::fast {
 template <class Real, bool B, bool R, class C, bool D>
 template <bool Energy, bool Budget>
 void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1,
-                                                double &energy, Losses &losses, ContactBlock<Real> &blk) {
+                                                double &energy, Losses &losses,
+                                                ContactBlock<Real, C::addon_slots> &blk) {
     ContactStore &cp = verlet_.pairs();
     const MaterialParams m = s.material;
     const double dt = s.dt;
@@ -26,21 +27,16 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
     const std::uint32_t *ci = cp.i.data(), *cj = cp.j.data(), *fr = free_.data();
     const double *pos = pos_.data(), *mot = mot_.data();
     double *fsx = cp.column(0).data(), *fsy = cp.column(1).data(), *fsz = cp.column(2).data();
-    // the active contact add-ons' history columns (an inactive add-on's stay null, never read)
-    double *hcol[3 * addon_count] = {};
-    each_addon([&](auto i) {
-        if constexpr (C::template has<i.value>)
-            for (std::size_t j = 0; j < 3; ++j)
-                hcol[3 * i.value + j] = cp.column(C::template column<i.value> + j).data();
-    });
+    // the active contact add-ons' history columns, after the shear spring's: slot k's are 3k .. 3k + 2
+    constexpr std::size_t addon_columns = 3 * C::addon_slots;
+    double *hcol[addon_columns ? addon_columns : 1] = {};
+    for (std::size_t h = 0; h < addon_columns; ++h)
+        hcol[h] = cp.column(shear_spring_columns.size() + h).data();
     const AddOnMaterials addons = s.addons;
-    // g(h) for each history column h of the active add-ons (chosen at compile time)
+    // g(h) for each history column h of the active add-ons
     const auto each_addon_column = [&](auto &&g) AEDEM_INLINE_LAMBDA {
-        each_addon([&](auto i) AEDEM_INLINE_LAMBDA {
-            if constexpr (C::template has<i.value>)
-                for (std::size_t j = 0; j < 3; ++j)
-                    g(3 * i.value + j);
-        });
+        for (std::size_t h = 0; h < addon_columns; ++h)
+            g(h);
     };
     // the faces of broken bonds slide with their own friction where the scene keeps them apart
     const std::uint8_t *face = cp.face.data();
@@ -144,7 +140,7 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
                 Vec3<Real> ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
                 // each active add-on: a moment on B (on A its negative), no force
                 each_addon([&](auto i) AEDEM_INLINE_LAMBDA {
-                    constexpr std::size_t I = i.value;
+                    constexpr std::size_t I = i.value, J = C::template slot<I>; // the add-on, its slot
                     if constexpr (C::template has<I>) {
                         const AddOnPair<Real> pair{cpar.ks,
                                                    r.normal_force,
@@ -153,16 +149,16 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
                                                    static_cast<Real>(ma[7][t]),
                                                    static_cast<Real>(mb[7][t])};
                         const AddOnResult<Real, double> a = ContactAddOn<I>::pair(
-                            std::get<I>(addons), k, pair, Vec3d{th[3 * I][t], th[3 * I + 1][t], th[3 * I + 2][t]},
+                            std::get<I>(addons), k, pair, Vec3d{th[3 * J][t], th[3 * J + 1][t], th[3 * J + 2][t]},
                             static_cast<Real>(dt));
-                        th[3 * I][t] = a.history.x;
-                        th[3 * I + 1][t] = a.history.y;
-                        th[3 * I + 2][t] = a.history.z;
+                        th[3 * J][t] = a.history.x;
+                        th[3 * J + 1][t] = a.history.y;
+                        th[3 * J + 2][t] = a.history.z;
                         ta -= a.moment_on_b;
                         tb += a.moment_on_b;
                         e += a.strain_energy;
                         if constexpr (Budget)
-                            oloss[I][t] = a.loss;
+                            oloss[J][t] = a.loss;
                     }
                 });
                 tax[t] = ta.x;
@@ -186,7 +182,7 @@ void FastKernel<Real, B, R, C, D>::contact_loop(Scene &s, typename Forces::View 
             add_in_order(losses.friction, ofriction, 0, touching_count);
             each_addon([&](auto i) {
                 if constexpr (C::template has<i.value>)
-                    add_in_order(losses.addon[i.value], oloss[i.value], 0, touching_count);
+                    add_in_order(losses.addon[i.value], oloss[C::template slot<i.value>], 0, touching_count);
             });
         }
         f.touch_block(ta_list, tb_list, touching_count);

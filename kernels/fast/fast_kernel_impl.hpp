@@ -63,15 +63,16 @@ template <class Real> struct alignas(64) BondBlock {
 
 // One block of contact candidates: the touching ones compacted with their
 // particles and springs, and the law's results for them.
-template <class Real> struct alignas(64) ContactBlock {
+// Slots: the kernel's active add-ons (one slot's arrays kept without any).
+template <class Real, std::size_t Slots> struct alignas(64) ContactBlock {
     SideRecords<pair_block> side_a, side_b;
     std::uint32_t candidate[pair_block], a[pair_block], b[pair_block];
     std::uint8_t touching[pair_block]; // by place in the block of candidates
     double sx[pair_block], sy[pair_block], sz[pair_block], reach[pair_block];
-    double addon_history[3 * addon_count][pair_block]; // each add-on's three columns (the active ones' only)
+    double addon_history[3 * (Slots ? Slots : 1)][pair_block]; // each active add-on's three columns
     Real fx[pair_block], fy[pair_block], fz[pair_block];
     Real tax[pair_block], tay[pair_block], taz[pair_block], tbx[pair_block], tby[pair_block], tbz[pair_block];
-    Real energy[pair_block], viscous[pair_block], friction[pair_block], addon_loss[addon_count][pair_block];
+    Real energy[pair_block], viscous[pair_block], friction[pair_block], addon_loss[Slots ? Slots : 1][pair_block];
     Real mu[pair_block]; // the touching pair's Coulomb coefficient: a broken bond's faces may have their own
 };
 
@@ -169,7 +170,7 @@ template <class Real, bool Bonds, bool Rotation, class Contact, bool Damping> cl
                    double &contact_energy, Losses &losses, BondBlock<Real> &blk);
     template <bool Energy, bool Budget>
     void contact_loop(Scene &s, typename Forces::View f, std::size_t c0, std::size_t c1, double &energy, Losses &losses,
-                      ContactBlock<Real> &blk);
+                      ContactBlock<Real, Contact::addon_slots> &blk);
     template <bool Energy, bool Budget>
     void platen_loop(Scene &s, std::size_t k, typename Forces::View f, int piece, int pieces, double &energy,
                      Losses &losses, Vec3d &force);
@@ -226,7 +227,8 @@ template <class Real, bool Bonds, bool Rotation, class Contact, bool Damping> cl
     std::vector<std::uint32_t> removed_; // this step's broken bonds, by decreasing index
     // per chunk: the scratch of its current block
     std::vector<BondBlock<Real>, AlignedAllocator<BondBlock<Real>>> bond_blocks_;
-    std::vector<ContactBlock<Real>, AlignedAllocator<ContactBlock<Real>>> contact_blocks_;
+    using ContactBlockType = ContactBlock<Real, Contact::addon_slots>;
+    std::vector<ContactBlockType, AlignedAllocator<ContactBlockType>> contact_blocks_;
     std::vector<Vec3d> platen_force_; // per chunk and platen
     std::vector<double> partial_;     // per chunk: energies, kinetic energy, external work, losses
 };
