@@ -21,7 +21,10 @@ for precision in double mixed; do
     rows+=("{\"precision\": \"$precision\", \"threads\": $threads, \"wall_seconds\": $seconds, \"us_per_step\": $us, \"steps\": $steps, \"threads_used\": \"$used\"}")
 done
 {
-    echo "{\"date\": \"$(date -u +%FT%TZ)\", \"version\": \"$("$build/aedem" --version 2>/dev/null | head -1)\", \"runs\": ["
+    model=$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')
+    avx512=$(grep -q ' avx512f' /proc/cpuinfo && echo true || echo false)
+    echo "{\"date\": \"$(date -u +%FT%TZ)\", \"version\": \"$("$build/aedem" --version 2>/dev/null | head -1)\","
+    echo " \"cpu\": {\"model\": \"$model\", \"avx512\": $avx512}, \"runs\": ["
     (IFS=,; echo "${rows[*]}")
     echo "]}"
 } > bench/results/paper_run.json

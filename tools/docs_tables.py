@@ -218,7 +218,9 @@ def paper_run_table(run):
     for r in run["runs"]:
         out.append(f"| {r['precision']} | {r['threads']} | {r['wall_seconds']:.0f} | {r['us_per_step']:.0f} | {r['steps']} | {r['threads_used']} |")
     out.append("")
-    out.append(f"Measured {run['date'][:10]} with {run['version']}.")
+    cpu = run.get("cpu")
+    where = f" on {cpu['model']} ({'AVX-512' if cpu['avx512'] else 'AVX2, no AVX-512'})" if cpu else ""
+    out.append(f"Measured {run['date'][:10]} with {run['version']}{where}.")
     return "\n".join(out)
 
 
@@ -281,30 +283,65 @@ def peers_table(peers):
         tail += (f" A 2 x lead over LAMMPS' model on the paper specimen means {half:.0f} us per step; aedem's laws "
                  f"alone take {floor['double_us_per_step']:.0f} (double) and {floor['mixed_us_per_step']:.0f} us "
                  f"(mixed): such a lead is {verdict}.")
+    cores = peers.get("on_1_and_2_cores")
+    if cores:
+        n = len(cores["rounds"])
+        tail += ("\n\nOn 1 and 2 cores, in the same run: LAMMPS on 1 and 2 MPI ranks and aedem on 1 and 2 threads, "
+                 f"alternated in {n} rounds (each round 1 core, then 2), medians of the rounds (us per step):\n\n"
+                 "| cores | LAMMPS, harmonic + gran/hooke, at rest | aedem, full model, the paper run's first "
+                 f"{a['steps']} steps | LAMMPS / aedem | aedem kernel alone, loaded specimen, double | "
+                 "LAMMPS / aedem kernel |\n| --- | --- | --- | --- | --- | --- |\n")
+        rows = []
+        for c in (1, 2):
+            lm, st, kn = cores[f"lammps_{c}_median"], cores[f"aedem_start_{c}_median"], cores[f"aedem_kernel_{c}_median"]
+            rows.append(f"| {c} | {lm:.0f} | {st:.0f} | {lm / st:.2f} | {kn:.0f} | {lm / kn:.2f} |")
+        spread = {c: (min(r[f"aedem_start_{c}"] for r in cores["rounds"]),
+                      max(r[f"aedem_start_{c}"] for r in cores["rounds"])) for c in (1, 2)}
+        tail += "\n".join(rows) + (
+            f"\n\nThe rounds' range, aedem's run loop: {spread[1][0]:.0f}-{spread[1][1]:.0f} us on 1 thread, "
+            f"{spread[2][0]:.0f}-{spread[2][1]:.0f} us on 2; 2 threads over 1: aedem "
+            f"{cores['aedem_start_1_median'] / cores['aedem_start_2_median']:.2f} x, LAMMPS "
+            f"{cores['lammps_1_median'] / cores['lammps_2_median']:.2f} x.")
     return "\n".join(out) + tail
 
 
 def readme_peers_table(peers):
-    """README.md: LAMMPS' simpler model against aedem's kernel and its laws alone (bench/peers/lammps_paper.py)."""
+    """README.md: LAMMPS' simpler model against aedem's kernel and its laws alone (bench/peers/lammps_paper.py), on 1
+    and 2 cores (medians of the alternated rounds) where the run has them."""
     l = peers["lammps_harmonic_gran_hooke_1_rank_at_rest"]
     k = peers["aedem_full_model_1_thread_loaded_kernel_only"]
     floor = peers["aedem_laws_alone_1_thread_loaded"]
-    half = 0.5 * l["us_per_step"]
-    out = ["| paper specimen, 1 core | us per step | LAMMPS / this |", "| --- | --- | --- |",
-           f"| LAMMPS: harmonic bonds (central springs) + gran/hooke contacts | {l['us_per_step']:.0f} | |",
-           f"| aedem: full model (parallel bonds with moments and damage, frictional contacts), double | "
-           f"{k['double_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_double']:.2f} |",
-           f"| aedem: full model, mixed precision | {k['mixed_us_per_step']:.0f} | {peers['lammps_over_aedem_loaded_mixed']:.2f} |",
-           f"| aedem's laws alone (their arithmetic on data in L1, no overhead), double | "
-           f"{floor['double_us_per_step']:.0f} | {peers['lammps_over_aedem_laws_alone_double']:.2f} |",
-           f"| aedem's laws alone, mixed precision | {floor['mixed_us_per_step']:.0f} | "
-           f"{peers['lammps_over_aedem_laws_alone_mixed']:.2f} |"]
+    cores = peers.get("on_1_and_2_cores")
+    l1 = cores["lammps_1_median"] if cores else l["us_per_step"]
+    k1 = cores["aedem_kernel_1_median"] if cores else k["double_us_per_step"]
+    half = 0.5 * l1
+    two = cores is not None
+    head = ("| paper specimen | 1 core: us per step | LAMMPS / this | 2 cores | LAMMPS / this |" if two else
+            "| paper specimen, 1 core | us per step | LAMMPS / this |")
+    out = [head, "| --- | --- | --- |" + (" --- | --- |" if two else "")]
+
+    def row(name, v1, ratio1, v2=None, ratio2=None):
+        r = f"| {name} | {v1:.0f} |" + (f" {ratio1} |" if ratio1 else " |")
+        if two:
+            r += (f" {v2:.0f} |" + (f" {ratio2} |" if ratio2 else " |")) if v2 is not None else " | |"
+        return r
+    out.append(row("LAMMPS: harmonic bonds (central springs) + gran/hooke contacts", l1, "",
+                   cores["lammps_2_median"] if two else None, ""))
+    out.append(row("aedem: full model (parallel bonds with moments and damage, frictional contacts), double", k1,
+                   f"{l1 / k1:.2f}", cores["aedem_kernel_2_median"] if two else None,
+                   f"{cores['lammps_2_median'] / cores['aedem_kernel_2_median']:.2f}" if two else None))
+    out.append(row("aedem: full model, mixed precision", k["mixed_us_per_step"], f"{l1 / k['mixed_us_per_step']:.2f}"))
+    out.append(row("aedem's laws alone (their arithmetic on data in L1, no overhead), double",
+                   floor["double_us_per_step"], f"{l1 / floor['double_us_per_step']:.2f}"))
+    out.append(row("aedem's laws alone, mixed precision", floor["mixed_us_per_step"],
+                   f"{l1 / floor['mixed_us_per_step']:.2f}"))
     cpu = peers.get("cpu", {})
     verdict = ("more than half of LAMMPS' step: a 2 x lead over LAMMPS' simpler model is beyond aedem's model on "
                "this CPU" if min(floor["double_us_per_step"], floor["mixed_us_per_step"]) > half else
                "less than half of LAMMPS' step")
+    rounds = f", medians of {len(cores['rounds'])} alternated rounds" if two else ""
     return ("\n".join(out) + f"\n\nMeasured {peers['date'][:10]} with {peers['version']} on {cpu.get('model', '?')} "
-            f"({'AVX-512' if cpu.get('avx512') else 'AVX2'}). The laws alone take {verdict}.")
+            f"({'AVX-512' if cpu.get('avx512') else 'AVX2'}){rounds}. The laws alone take {verdict}.")
 
 
 def comm_model_table(model):

@@ -3,8 +3,8 @@
 
 LAMMPS (Debian's `lammps`, installed on demand: `apt-get install lammps`) runs the simpler model on the same spheres and
 bonds: harmonic bonds (central springs, no moments, no breakage test) and gran/hooke contacts with friction, the
-paper's time step, one MPI rank, one thread. aedem runs its full model on the same specimen (bench_kernels'
-paper_step_fast and paper_step_fast_mixed, 1 thread). Both take the specimen from one short aedem run's results.h5
+paper's time step, on 1 and on 2 MPI ranks (one thread each). aedem runs its full model on the same specimen on 1 and
+2 threads (bench_kernels' paper_step_fast, and paper_step_fast_mixed on 1 thread). Both take the specimen from one short aedem run's results.h5
 (initial positions, radii, bonds), so the packing and the bond list are the same. LAMMPS steps the specimen at rest;
 aedem is timed twice: its kernel on the loaded specimen (bench_kernels, the kernel alone) and the first 5000 steps of
 the paper run from the specimen at rest (the whole run loop with the AE recorders on). Then aedem's laws alone: their
@@ -12,10 +12,14 @@ arithmetic on data in L1 (bench_scaling's bond_law_l1, contact_law_l1) times the
 contacts, the time its full model could not beat on this CPU with no overhead at all. Above 1 in the ratios, aedem is
 faster.
 
+The host's speed drifts (its second core most), so the timings are taken in alternated rounds (`--rounds N`, 5 by
+default): each round runs LAMMPS and aedem on 1 core, then both on 2, and the table reports each one's median over the
+rounds (the rounds are kept in the JSON).
+
 The same is then done, in the same run, on a specimen of the same grains with about 10^5 spheres (the paper's box
 scaled up; `--large N` sets the count, 0 leaves it out): LAMMPS and aedem's whole run loop at rest, fewer steps.
 
-Usage: bench/peers/lammps_paper.py [build dir] [--large N]. Writes bench/results/peers_lammps.json.
+Usage: bench/peers/lammps_paper.py [build dir] [--large N] [--rounds N]. Writes bench/results/peers_lammps.json.
 """
 import json
 import os
@@ -88,7 +92,7 @@ def write_data(path, x, r, ids, bonds, rest):
             f.write(f"{k + 1} {k + 1} {index[int(a)]} {index[int(b)]}\n")
 
 
-def run_lammps(tmp, rest, steps=STEPS, data="paper.data"):
+def run_lammps(tmp, rest, steps=STEPS, data="paper.data", ranks=1):
     kn = KN
     script = f"""units si
 atom_style hybrid sphere bond
@@ -110,8 +114,9 @@ run {steps}
 """
     with open(os.path.join(tmp, "in.paper"), "w") as f:
         f.write(script)
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    p = subprocess.run(["lmp", "-in", os.path.join(tmp, "in.paper"), "-log", "none"], cwd=tmp, env=env,
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    launch = ["mpirun", "-np", str(ranks), "--bind-to", "none"] if ranks > 1 else []
+    p = subprocess.run([*launch, "lmp", "-in", os.path.join(tmp, "in.paper"), "-log", "none"], cwd=tmp, env=env,
                        capture_output=True, text=True, check=True)
     m = re.search(r"Loop time of ([0-9.e+-]+) on (\d+) procs for (\d+) steps", p.stdout)
     pairs = re.search(r"Total # of neighbors = (\d+)", p.stdout)
@@ -120,21 +125,21 @@ run {steps}
             "version": p.stdout.splitlines()[0].strip()}
 
 
-def run_aedem_start(build, tmp, count=0, steps=STEPS):
-    """The first `steps` steps of the paper run, from the same specimen at rest (the state LAMMPS runs), 1 thread."""
+def run_aedem_start(build, tmp, count=0, steps=STEPS, threads=1):
+    """The first `steps` steps of the paper run, from the same specimen at rest (the state LAMMPS runs)."""
     out = os.path.join(tmp, f"start{count}")
     p = subprocess.run([os.path.join(build, "aedem"), "run", "cases/ji2013_uniaxial.toml", "--out", out,
                         "--set", f"loading.final_strain={0.025 * steps / 1111104 * height_ratio(count):.9g}",
                         "--set", "output.figures=false",
-                        "--set", "output.ae_analysis=false", "--threads", "1", "--fixed-threads", *size_sets(count)],
+                        "--set", "output.ae_analysis=false", "--threads", str(threads), "--fixed-threads", *size_sets(count)],
                        cwd=ROOT, check=True, capture_output=True, text=True)
     m = re.search(r"^wall time +[0-9.]+ s \(([0-9.]+) us per step over (\d+) steps", p.stdout, re.M)
     return {"us_per_step": float(m.group(1)), "steps": int(m.group(2))}
 
 
-def medians(build, bench, pattern):
+def medians(build, bench, pattern, repetitions=3):
     out = subprocess.run([os.path.join(build, "bench", bench), f"--benchmark_filter={pattern}",
-                          "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true",
+                          f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=true",
                           "--benchmark_format=json"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
     return {b["run_name"]: b for b in json.loads(out)["benchmarks"] if b.get("aggregate_name") == "median"}
 
@@ -144,6 +149,30 @@ def run_aedem(build):
     d, m = med["paper_step_fast/1/min_time:2.000/real_time"], med["paper_step_fast_mixed/1/min_time:2.000/real_time"]
     return {"double_us_per_step": d["real_time"], "mixed_us_per_step": m["real_time"],
             "bonds": d["bonds"], "touching_contacts": d["contacts"]}
+
+
+def run_aedem_kernel(build, threads):
+    """bench_kernels' paper_step_fast on `threads` threads, once (a round's reading)."""
+    med = medians(build, "bench_kernels", f"paper_step_fast/{threads}/", repetitions=1)
+    return med[f"paper_step_fast/{threads}/min_time:2.000/real_time"]["real_time"]
+
+
+def rounds_on_cores(build, tmp, rest, rounds):
+    """LAMMPS and aedem alternated, 1 core then 2 in each round; every reading kept."""
+    out = []
+    for k in range(rounds):
+        row = {}
+        for cores in (1, 2):
+            row[f"lammps_{cores}"] = run_lammps(tmp, rest, ranks=cores)["us_per_step"]
+            row[f"aedem_start_{cores}"] = run_aedem_start(build, tmp, threads=cores)["us_per_step"]
+            row[f"aedem_kernel_{cores}"] = run_aedem_kernel(build, cores)
+        print(f"round {k + 1}: " + ", ".join(f"{n} {v:.0f}" for n, v in row.items()), file=sys.stderr)
+        out.append(row)
+    return out
+
+
+def median(values):
+    return float(np.median(np.asarray(values, dtype=float)))
 
 
 def run_floor(build, kernel):
@@ -170,7 +199,11 @@ def cpu():
 
 def main():
     args = sys.argv[1:]
-    large = 100000
+    large, rounds = 100000, 5
+    if "--rounds" in args:
+        k = args.index("--rounds")
+        rounds = int(args[k + 1])
+        del args[k:k + 2]
     if "--large" in args:
         k = args.index("--large")
         large = int(args[k + 1])
@@ -187,6 +220,7 @@ def main():
         aedem = run_aedem(build)
         floor = run_floor(build, aedem)
         aedem_start = run_aedem_start(build, tmp)
+        on_cores = rounds_on_cores(build, tmp, rest, rounds)
         big = None
         if large:
             xl, rl, idsl, bondsl, restl = specimen(build, tmp, large)
@@ -210,6 +244,12 @@ def main():
               "lammps_over_aedem_laws_alone_double": lammps["us_per_step"] / floor["double_us_per_step"],
               "lammps_over_aedem_laws_alone_mixed": lammps["us_per_step"] / floor["mixed_us_per_step"],
               "cpu": cpu()}
+    cores = {"rounds": on_cores}
+    for c in (1, 2):
+        for name in ("lammps", "aedem_start", "aedem_kernel"):
+            cores[f"{name}_{c}_median"] = median([r[f"{name}_{c}"] for r in on_cores])
+        cores[f"lammps_over_aedem_at_rest_{c}"] = cores[f"lammps_{c}_median"] / cores[f"aedem_start_{c}_median"]
+    result["on_1_and_2_cores"] = cores
     if big:
         result["large"] = big
     result["date"] = subprocess.run(["date", "-u", "+%Y-%m-%dT%H:%M:%SZ"], capture_output=True, text=True).stdout.strip()
