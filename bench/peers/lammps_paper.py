@@ -131,7 +131,8 @@ def run_aedem_start(build, tmp, count=0, steps=STEPS, threads=1):
     p = subprocess.run([os.path.join(build, "aedem"), "run", "cases/ji2013_uniaxial.toml", "--out", out,
                         "--set", f"loading.final_strain={0.025 * steps / 1111104 * height_ratio(count):.9g}",
                         "--set", "output.figures=false",
-                        "--set", "output.ae_analysis=false", "--threads", str(threads), "--fixed-threads", *size_sets(count)],
+                        "--set", "output.ae_analysis=false", "--threads", str(threads), "--fixed-threads", "--overwrite",
+                        *size_sets(count)],
                        cwd=ROOT, check=True, capture_output=True, text=True)
     m = re.search(r"^wall time +[0-9.]+ s \(([0-9.]+) us per step over (\d+) steps", p.stdout, re.M)
     return {"us_per_step": float(m.group(1)), "steps": int(m.group(2))}
@@ -141,7 +142,9 @@ def medians(build, bench, pattern, repetitions=3):
     out = subprocess.run([os.path.join(build, "bench", bench), f"--benchmark_filter={pattern}",
                           f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=true",
                           "--benchmark_format=json"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    return {b["run_name"]: b for b in json.loads(out)["benchmarks"] if b.get("aggregate_name") == "median"}
+    # one repetition reports no aggregates: its one reading is the median
+    wanted = "median" if repetitions > 1 else None
+    return {b["run_name"]: b for b in json.loads(out)["benchmarks"] if b.get("aggregate_name") == wanted}
 
 
 def run_aedem(build):
