@@ -9,7 +9,6 @@
 #include <iterator>
 #include <string>
 #include <string_view>
-#include <utility>
 
 namespace aedem {
 
@@ -108,10 +107,7 @@ constexpr auto all_observable_columns() {
     std::size_t k = 0;
     for (const ObservableColumn *c : columns_before_addons)
         out[k++] = c;
-    [&]<std::size_t... I>(std::index_sequence<I...>) {
-        ((out[k++] = &observable::addon_loss<I>), ...);
-    }
-    (std::make_index_sequence<addon_count>{});
+    each_addon([&](auto i) { out[k++] = &observable::addon_loss<i.value>; });
     for (const ObservableColumn *c : columns_after_addons)
         out[k++] = c;
     return out;

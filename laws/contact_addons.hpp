@@ -6,6 +6,7 @@
 #include "laws/rolling_resistance.hpp"
 #include "laws/twisting_resistance.hpp"
 
+#include <bit>
 #include <cstdint>
 #include <tuple>
 #include <type_traits>
@@ -64,12 +65,15 @@ constexpr bool addon_active(AddOnMask mask, std::size_t i) {
     return ((mask >> i) & 1u) != 0;
 }
 
+// Add-on i's place among `mask`'s active add-ons: the stores and the kernels'
+// buffers hold only theirs, in the list's order.
+constexpr std::size_t addon_slot(AddOnMask mask, std::size_t i) {
+    return static_cast<std::size_t>(std::popcount(mask & ((AddOnMask{1} << i) - 1)));
+}
+
 // The first history column of add-on i in a contact store with `mask`'s add-ons (the shear spring's come first).
 constexpr std::size_t addon_column(AddOnMask mask, std::size_t i) {
-    std::size_t c = shear_spring_columns.size();
-    for (std::size_t k = 0; k < i; ++k)
-        c += addon_active(mask, k) ? 3 : 0;
-    return c;
+    return shear_spring_columns.size() + 3 * addon_slot(mask, i);
 }
 
 // The stiffness the active add-ons add to a contact whose effective radius is r_eff.

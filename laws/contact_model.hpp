@@ -18,12 +18,10 @@ template <bool Friction, AddOnMask Addons> struct ContactModel {
     template <std::size_t I> static constexpr bool has = addon_active(Addons, I);
     // history columns: the shear spring, then each active add-on's
     static constexpr std::size_t shear_column = 0;
-    template <std::size_t I> static constexpr std::size_t column = addon_column(Addons, I);
-    // the active add-ons numbered in order (a kernel's per-pair buffers hold only theirs)
+    // the active add-ons numbered in order: slot k's columns are the shear spring's + 3k .. + 3k + 2
     static constexpr std::size_t addon_slots = static_cast<std::size_t>(std::popcount(Addons));
-    template <std::size_t I>
-    static constexpr std::size_t slot = static_cast<std::size_t>(std::popcount(Addons &((AddOnMask{1} << I) - 1)));
-    static constexpr std::size_t width = shear_spring_columns.size() + 3 * std::popcount(Addons);
+    template <std::size_t I> static constexpr std::size_t slot = addon_slot(Addons, I);
+    static constexpr std::size_t width = shear_spring_columns.size() + 3 * addon_slots;
     static std::string label() {
         std::string s = Friction ? "friction," : "";
         each_addon([&](auto i) {

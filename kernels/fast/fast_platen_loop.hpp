@@ -15,12 +15,11 @@ void FastKernel<Real, B, R, C, D>::platen_loop(Scene &s, std::size_t pk, typenam
     const Vec3d origin = s.platen_position(pl);
     const MaterialParams m = s.material;
     double *fsx = pc.column(0).data(), *fsy = pc.column(1).data(), *fsz = pc.column(2).data();
-    double *hcol[3 * addon_count] = {}; // the active add-ons' history columns
-    each_addon([&](auto i) {
-        if constexpr (C::template has<i.value>)
-            for (std::size_t j = 0; j < 3; ++j)
-                hcol[3 * i.value + j] = pc.column(C::template column<i.value> + j).data();
-    });
+    // the active add-ons' history columns, after the shear spring's: slot k's are 3k .. 3k + 2
+    constexpr std::size_t addon_columns = 3 * C::addon_slots;
+    double *hcol[addon_columns ? addon_columns : 1] = {};
+    for (std::size_t h = 0; h < addon_columns; ++h)
+        hcol[h] = pc.column(shear_spring_columns.size() + h).data();
     std::size_t q0, q1;
     chunk(pc.particle.size(), piece, pieces, q0, q1);
     for (std::size_t q = q0; q < q1; ++q) {
@@ -28,10 +27,8 @@ void FastKernel<Real, B, R, C, D>::platen_loop(Scene &s, std::size_t pk, typenam
         const double gap = dot(p.position(i) - origin, pl.normal);
         if (gap >= p.radius[i]) {
             fsx[q] = fsy[q] = fsz[q] = 0.0;
-            each_addon([&](auto a) {
-                if constexpr (C::template has<a.value>)
-                    hcol[3 * a.value][q] = hcol[3 * a.value + 1][q] = hcol[3 * a.value + 2][q] = 0.0;
-            });
+            for (std::size_t h = 0; h < addon_columns; ++h)
+                hcol[h][q] = 0.0;
             continue;
         }
         const PairKinematics<double> k =
@@ -51,9 +48,9 @@ void FastKernel<Real, B, R, C, D>::platen_loop(Scene &s, std::size_t pk, typenam
         if constexpr (R) {
             Vec3d t = cross(k.lever_b, r.force_on_b);
             each_addon([&](auto a) {
-                constexpr std::size_t I = a.value;
+                constexpr std::size_t I = a.value, J = C::template slot<I>; // the add-on, its slot
                 if constexpr (C::template has<I>) {
-                    double *h[3] = {hcol[3 * I], hcol[3 * I + 1], hcol[3 * I + 2]};
+                    double *h[3] = {hcol[3 * J], hcol[3 * J + 1], hcol[3 * J + 2]};
                     const AddOnResult<double> o = ContactAddOn<I>::wall(
                         std::get<I>(s.addons), k, {cpar.ks, r.normal_force, p.radius[i], p.mass[i]},
                         Vec3d{h[0][q], h[1][q], h[2][q]}, s.dt);

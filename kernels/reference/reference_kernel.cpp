@@ -108,6 +108,7 @@ void ReferenceKernel::bond_forces(Scene &s) {
 void ReferenceKernel::contact_forces(Scene &s) {
     ParticleStore &p = s.particles;
     ContactStore &ct = s.contacts;
+    const AddOnMask mask = s.active_addons(); // the contact add-ons act on pairs no intact bond holds
     for (std::size_t n = 0; n < ct.size(); ++n) {
         const std::size_t a = ct.i[n], b = ct.j[n];
         const Vec3d d = p.position(b) - p.position(a);
@@ -131,14 +132,13 @@ void ReferenceKernel::contact_forces(Scene &s) {
         s.totals.contact_strain_energy += r.strain_energy;
         s.totals.viscous_loss += r.viscous_power * s.dt;
         s.totals.friction_loss += r.friction_loss;
-        // the contact add-ons act on pairs no intact bond holds, in the list's order
-        const AddOnMask mask = s.active_addons();
-        const bool free = mask != 0 && !bonded(a, b);
+        // the add-ons in the list's order
+        const bool unbonded = mask != 0 && !bonded(a, b);
         p.add_force(b, r.force_on_b);
         p.add_force(a, -r.force_on_b);
         Vec3d ta = cross(k.lever_a, -r.force_on_b), tb = cross(k.lever_b, r.force_on_b);
         each_addon([&](auto i) {
-            if (!free || !addon_active(mask, i.value))
+            if (!unbonded || !addon_active(mask, i.value))
                 return;
             const std::size_t c = addon_column(mask, i.value);
             double *h[3] = {&ct.column(c)[n], &ct.column(c + 1)[n], &ct.column(c + 2)[n]};
@@ -160,6 +160,7 @@ void ReferenceKernel::contact_forces(Scene &s) {
 
 void ReferenceKernel::platen_forces(Scene &s) {
     ParticleStore &p = s.particles;
+    const AddOnMask mask = s.active_addons();
     for (Platen &pl : s.platens) {
         const Vec3d origin = s.platen_position(pl);
         WallContactStore &next = next_wall_contacts_;
@@ -192,7 +193,6 @@ void ReferenceKernel::platen_forces(Scene &s) {
             s.totals.friction_loss += r.friction_loss;
             p.add_force(i, r.force_on_b);
             Vec3d torque = cross(k.lever_b, r.force_on_b);
-            const AddOnMask mask = s.active_addons();
             each_addon([&](auto a) {
                 if (!addon_active(mask, a.value))
                     return;
